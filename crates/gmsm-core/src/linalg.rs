@@ -1,0 +1,364 @@
+//! Dense and sparse LU behind one interface.
+//!
+//! A Jacobian is handed over as a fixed *pattern* of `(row, column)` positions (duplicates
+//! allowed: they are summed) and, per factorisation, the values in pattern order. The dense
+//! backend scatters them into a full matrix and uses faer's partially pivoted LU; the sparse
+//! backend builds the compressed-column structure and faer's symbolic LU (with its fill-reducing
+//! ordering) once, then only refactors numerically, reusing all storage.
+//!
+//! Rows are equilibrated (scaled to unit ∞-norm) before factoring: the shooting equations mix
+//! forces, angles and positions, and equilibration makes pivoting and the singularity test
+//! independent of those units. The solution is unchanged.
+
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::solvers::PartialPivLu;
+use faer::prelude::*;
+use faer::sparse::linalg::lu::{LuRef, NumericLu, SymbolicLu, factorize_symbolic_lu};
+use faer::sparse::{SparseColMat, SymbolicSparseColMat};
+use faer::{Conj, Mat, Par};
+
+use crate::error::Error;
+
+/// Which linear algebra backs the Newton solves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LinearSolverKind {
+    /// Dense up to [`AUTO_DENSE_MAX`] unknowns, sparse above.
+    #[default]
+    Auto,
+    /// Dense LU with partial pivoting.
+    Dense,
+    /// Sparse LU: symbolic factorisation once, numeric refactorisation per Jacobian.
+    Sparse,
+}
+
+/// Largest system [`LinearSolverKind::Auto`] solves densely. Chosen from the shooting benchmark
+/// (`cargo bench --bench shooting`): around a hundred unknowns the sparse LU's bookkeeping stops
+/// costing more than the dense LU's cubic work.
+pub const AUTO_DENSE_MAX: usize = 100;
+
+/// An LU factorisation of a square matrix with a fixed pattern.
+pub struct LinearSolver {
+    n: usize,
+    pattern: Vec<(usize, usize)>,
+    row_scale: Vec<f64>,
+    rhs: Mat<f64>,
+    backend: Backend,
+    factored: bool,
+}
+
+enum Backend {
+    Dense { a: Mat<f64>, lu: Option<PartialPivLu<f64>> },
+    Sparse(Box<SparseLu>),
+}
+
+struct SparseLu {
+    /// For each pattern entry, its slot in the compressed-column values.
+    slots: Vec<usize>,
+    mat: SparseColMat<usize, f64>,
+    symbolic: SymbolicLu<usize>,
+    numeric: NumericLu<usize, f64>,
+    factor_scratch: MemBuffer,
+    solve_scratch: MemBuffer,
+}
+
+impl std::fmt::Debug for LinearSolver {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("LinearSolver")
+            .field("n", &self.n)
+            .field("kind", &self.kind())
+            .field("pattern_len", &self.pattern.len())
+            .field("factored", &self.factored)
+            .finish()
+    }
+}
+
+impl LinearSolver {
+    /// Prepares a solver for `n × n` matrices with nonzeros at `pattern`.
+    ///
+    /// The sparse backend does its symbolic analysis here, once.
+    pub fn new(kind: LinearSolverKind, n: usize, pattern: &[(usize, usize)]) -> Result<Self, Error> {
+        if let Some(&(r, c)) = pattern.iter().find(|&&(r, c)| r >= n || c >= n) {
+            return Err(Error::DimensionMismatch {
+                what: "Jacobian pattern entry (row or column beyond the matrix size)",
+                expected: n,
+                found: r.max(c),
+            });
+        }
+        let resolved = match kind {
+            LinearSolverKind::Auto if n <= AUTO_DENSE_MAX => LinearSolverKind::Dense,
+            LinearSolverKind::Auto => LinearSolverKind::Sparse,
+            k => k,
+        };
+        let backend = match resolved {
+            LinearSolverKind::Sparse => Backend::Sparse(Box::new(SparseLu::new(n, pattern)?)),
+            _ => Backend::Dense { a: Mat::zeros(n, n), lu: None },
+        };
+        Ok(Self {
+            n,
+            pattern: pattern.to_vec(),
+            row_scale: vec![1.0; n],
+            rhs: Mat::zeros(n, 1),
+            backend,
+            factored: false,
+        })
+    }
+
+    /// The backend in use (never `Auto`).
+    pub fn kind(&self) -> LinearSolverKind {
+        match self.backend {
+            Backend::Dense { .. } => LinearSolverKind::Dense,
+            Backend::Sparse(_) => LinearSolverKind::Sparse,
+        }
+    }
+
+    /// Matrix size.
+    pub fn size(&self) -> usize {
+        self.n
+    }
+
+    /// `true` once a factorisation is held.
+    pub fn is_factored(&self) -> bool {
+        self.factored
+    }
+
+    /// Forgets the factorisation (the next solve needs a new [`factor`](Self::factor)).
+    pub fn invalidate(&mut self) {
+        self.factored = false;
+    }
+
+    /// Factors the matrix whose values, in pattern order, are `values`.
+    ///
+    /// Fails with [`Error::SingularJacobian`] (reported with `iteration = 0`; Newton fills in its
+    /// own count) when a pivot vanishes or the values are not finite.
+    pub fn factor(&mut self, values: &[f64]) -> Result<(), Error> {
+        self.factored = false;
+        if values.len() != self.pattern.len() {
+            return Err(Error::DimensionMismatch {
+                what: "Jacobian values",
+                expected: self.pattern.len(),
+                found: values.len(),
+            });
+        }
+        if let Some(index) = values.iter().position(|v| !v.is_finite()) {
+            return Err(Error::NonFiniteValue { what: "Jacobian", index });
+        }
+        self.row_scale.fill(0.0);
+        for (&(r, _), v) in self.pattern.iter().zip(values) {
+            self.row_scale[r] = self.row_scale[r].max(v.abs());
+        }
+        if let Some(row) = self.row_scale.iter().position(|&s| s == 0.0) {
+            return Err(singular(format!("row {row} of the Jacobian is zero")));
+        }
+        for s in &mut self.row_scale {
+            *s = 1.0 / *s;
+        }
+        match &mut self.backend {
+            Backend::Dense { a, lu } => {
+                a.fill(0.0);
+                for (&(r, c), v) in self.pattern.iter().zip(values) {
+                    a.col_as_slice_mut(c)[r] += v * self.row_scale[r];
+                }
+                let f = a.partial_piv_lu();
+                let u = f.U();
+                let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
+                for i in 0..self.n {
+                    let d = u[(i, i)].abs();
+                    lo = lo.min(d);
+                    hi = hi.max(d);
+                }
+                // `lo` is NaN-free here (values were checked finite); a zero pivot fails the test.
+                if self.n > 0 && lo <= hi * f64::EPSILON {
+                    return Err(singular(format!(
+                        "dense LU pivot ratio {:.1e} (smallest {lo:.1e}, largest {hi:.1e})",
+                        lo / hi
+                    )));
+                }
+                *lu = Some(f);
+            }
+            Backend::Sparse(s) => s.factor(&self.pattern, values, &self.row_scale)?,
+        }
+        self.factored = true;
+        Ok(())
+    }
+
+    /// Solves `A x = rhs` in place with the held factorisation.
+    pub fn solve_in_place(&mut self, rhs: &mut [f64]) -> Result<(), Error> {
+        if rhs.len() != self.n {
+            return Err(Error::DimensionMismatch {
+                what: "right-hand side",
+                expected: self.n,
+                found: rhs.len(),
+            });
+        }
+        if !self.factored {
+            return Err(singular("no factorisation held (factor failed or was invalidated)".into()));
+        }
+        let b = self.rhs.col_as_slice_mut(0);
+        for ((bi, ri), s) in b.iter_mut().zip(rhs.iter()).zip(&self.row_scale) {
+            *bi = ri * s;
+        }
+        match &mut self.backend {
+            Backend::Dense { lu: Some(lu), .. } => lu.solve_in_place(self.rhs.as_mut()),
+            Backend::Dense { lu: None, .. } => {
+                return Err(singular("no dense factorisation held".into()));
+            }
+            Backend::Sparse(s) => s.solve(self.rhs.as_mut()),
+        }
+        rhs.copy_from_slice(self.rhs.col_as_slice(0));
+        if rhs.iter().any(|x| !x.is_finite()) {
+            return Err(singular("the solution of the linear system is not finite".into()));
+        }
+        Ok(())
+    }
+}
+
+fn singular(detail: String) -> Error {
+    Error::SingularJacobian { iteration: 0, detail }
+}
+
+impl SparseLu {
+    fn new(n: usize, pattern: &[(usize, usize)]) -> Result<Self, Error> {
+        // Compressed columns: sort the distinct positions by (column, row).
+        let mut order: Vec<usize> = (0..pattern.len()).collect();
+        order.sort_unstable_by_key(|&k| (pattern[k].1, pattern[k].0));
+        let mut slots = vec![0; pattern.len()];
+        let mut col_ptr = vec![0usize; n + 1];
+        let mut row_idx = Vec::with_capacity(pattern.len());
+        let mut last = None;
+        for &k in &order {
+            let (r, c) = pattern[k];
+            if last != Some((r, c)) {
+                row_idx.push(r);
+                col_ptr[c + 1] += 1;
+                last = Some((r, c));
+            }
+            slots[k] = row_idx.len() - 1;
+        }
+        for c in 0..n {
+            col_ptr[c + 1] += col_ptr[c];
+        }
+        let nnz = row_idx.len();
+        let symbolic_mat = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
+        let mat = SparseColMat::new(symbolic_mat, vec![0.0; nnz]);
+        let symbolic = factorize_symbolic_lu(mat.symbolic(), Default::default())
+            .map_err(|e| singular(format!("sparse symbolic LU failed: {e:?}")))?;
+        let factor_scratch =
+            MemBuffer::new(symbolic.factorize_numeric_lu_scratch::<f64>(Par::Seq, Default::default()));
+        let solve_scratch = MemBuffer::new(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq));
+        Ok(Self { slots, mat, symbolic, numeric: NumericLu::new(), factor_scratch, solve_scratch })
+    }
+
+    fn factor(&mut self, pattern: &[(usize, usize)], values: &[f64], row_scale: &[f64]) -> Result<(), Error> {
+        let val = self.mat.val_mut();
+        val.fill(0.0);
+        for ((&slot, &(r, _)), v) in self.slots.iter().zip(pattern).zip(values) {
+            val[slot] += v * row_scale[r];
+        }
+        self.symbolic
+            .factorize_numeric_lu(
+                &mut self.numeric,
+                self.mat.as_ref(),
+                Par::Seq,
+                MemStack::new(&mut self.factor_scratch),
+                Default::default(),
+            )
+            .map(|_| ())
+            .map_err(|e| singular(format!("sparse LU: {e:?}")))
+    }
+
+    fn solve(&mut self, rhs: faer::MatMut<'_, f64>) {
+        LuRef::new_unchecked(&self.symbolic, &self.numeric).solve_in_place_with_conj(
+            Conj::No,
+            rhs,
+            Par::Seq,
+            MemStack::new(&mut self.solve_scratch),
+        );
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A 3×3 nonsymmetric matrix with a duplicated entry, in pattern form.
+    fn sample() -> (Vec<(usize, usize)>, Vec<f64>) {
+        let pattern = vec![(0, 0), (0, 2), (1, 0), (1, 1), (2, 1), (2, 2), (0, 0)];
+        let values = vec![1.0, 2.0, -1.0, 3.0, 4.0, 1e-3, 1.0];
+        (pattern, values)
+    }
+
+    #[test]
+    fn dense_and_sparse_solve_the_same_system() {
+        let (pattern, values) = sample();
+        let b = [1.0, 2.0, 3.0];
+        let mut sols = Vec::new();
+        for kind in [LinearSolverKind::Dense, LinearSolverKind::Sparse] {
+            let mut s = LinearSolver::new(kind, 3, &pattern).unwrap();
+            assert_eq!(s.kind(), kind);
+            s.factor(&values).unwrap();
+            let mut x = b;
+            s.solve_in_place(&mut x).unwrap();
+            // Residual check against the matrix itself (the duplicate (0,0) sums to 2).
+            let a = [[2.0, 0.0, 2.0], [-1.0, 3.0, 0.0], [0.0, 4.0, 1e-3]];
+            for i in 0..3 {
+                let ax: f64 = (0..3).map(|j| a[i][j] * x[j]).sum();
+                assert!((ax - b[i]).abs() < 1e-12, "{kind:?} row {i}: {ax}");
+            }
+            sols.push(x);
+            // Refactoring with new values reuses the structure.
+            let scaled: Vec<f64> = values.iter().map(|v| 2.0 * v).collect();
+            s.factor(&scaled).unwrap();
+            let mut y = b;
+            s.solve_in_place(&mut y).unwrap();
+            for i in 0..3 {
+                assert!((2.0 * y[i] - sols.last().unwrap()[i]).abs() < 1e-12);
+            }
+        }
+        for i in 0..3 {
+            assert!((sols[0][i] - sols[1][i]).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn auto_picks_by_size() {
+        let p: Vec<_> = (0..5).map(|i| (i, i)).collect();
+        assert_eq!(LinearSolver::new(LinearSolverKind::Auto, 5, &p).unwrap().kind(), LinearSolverKind::Dense);
+        let n = AUTO_DENSE_MAX + 1;
+        let p: Vec<_> = (0..n).map(|i| (i, i)).collect();
+        assert_eq!(
+            LinearSolver::new(LinearSolverKind::Auto, n, &p).unwrap().kind(),
+            LinearSolverKind::Sparse
+        );
+    }
+
+    #[test]
+    fn singular_matrices_are_errors_not_garbage() {
+        // Two equal rows.
+        let pattern = vec![(0, 0), (0, 1), (1, 0), (1, 1)];
+        let values = vec![1.0, 2.0, 1.0, 2.0];
+        for kind in [LinearSolverKind::Dense, LinearSolverKind::Sparse] {
+            let mut s = LinearSolver::new(kind, 2, &pattern).unwrap();
+            let r = s.factor(&values).and_then(|_| s.solve_in_place(&mut [1.0, 1.0]));
+            assert!(matches!(r, Err(Error::SingularJacobian { .. })), "{kind:?}: {r:?}");
+        }
+        // A structurally empty row.
+        let mut s = LinearSolver::new(LinearSolverKind::Sparse, 2, &[(0, 0), (0, 1)]).unwrap();
+        assert!(matches!(s.factor(&[1.0, 1.0]), Err(Error::SingularJacobian { .. })));
+        // Non-finite values.
+        let mut s = LinearSolver::new(LinearSolverKind::Dense, 1, &[(0, 0)]).unwrap();
+        assert!(matches!(s.factor(&[f64::NAN]), Err(Error::NonFiniteValue { .. })));
+        assert!(matches!(s.solve_in_place(&mut [1.0]), Err(Error::SingularJacobian { .. })));
+    }
+
+    #[test]
+    fn bad_sizes_are_errors() {
+        assert!(matches!(
+            LinearSolver::new(LinearSolverKind::Dense, 2, &[(0, 2)]),
+            Err(Error::DimensionMismatch { .. })
+        ));
+        let mut s = LinearSolver::new(LinearSolverKind::Dense, 1, &[(0, 0)]).unwrap();
+        assert!(matches!(s.factor(&[1.0, 2.0]), Err(Error::DimensionMismatch { .. })));
+        s.factor(&[1.0]).unwrap();
+        assert!(matches!(s.solve_in_place(&mut [1.0, 2.0]), Err(Error::DimensionMismatch { .. })));
+    }
+}

@@ -1,0 +1,394 @@
+//! Fixed-step marchers: classical RK4 (the paper's), and RK4 carrying the variational equations.
+//!
+//! The step `max_step` (the paper's `d`) need not divide the span: the span is cut into
+//! `ceil(span / max_step)` equal steps, so every step is at most `max_step` and the grid is
+//! uniform (later issues store history on exactly this grid).
+//!
+//! The variational march integrates `Φ' = J(u, q) Φ`, `Φ(u0) = I`, with the *same* RK4 stages
+//! as the state. Because Runge–Kutta methods commute with linearisation, the result is the exact
+//! derivative of the discrete RK4 map `q(u1) = M(q(u0))` (up to the accuracy of `J`), which is
+//! what Newton needs for quadratic convergence on the discrete shooting equations.
+
+use crate::error::{Error, first_non_finite};
+use crate::ode::OdeSystem;
+
+/// Work done by one march.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct MarchStats {
+    /// RK4 steps taken.
+    pub steps: usize,
+    /// Right-hand-side evaluations, including those spent on finite-difference Jacobians.
+    pub rhs_evaluations: u64,
+    /// Jacobian evaluations (analytic or finite-difference).
+    pub jacobian_evaluations: u64,
+}
+
+impl std::ops::AddAssign for MarchStats {
+    fn add_assign(&mut self, o: Self) {
+        self.steps += o.steps;
+        self.rhs_evaluations += o.rhs_evaluations;
+        self.jacobian_evaluations += o.jacobian_evaluations;
+    }
+}
+
+/// Number of equal RK4 steps of length at most `max_step` covering `span`.
+///
+/// A span that is a whole number of steps up to rounding (`1/0.005`) is not given an extra step.
+pub fn steps_for(span: f64, max_step: f64) -> usize {
+    let ratio = span.abs() / max_step;
+    ((ratio - 1e-9 * ratio.max(1.0)).ceil() as usize).max(1)
+}
+
+/// Checks a step and a span before marching.
+pub(crate) fn check_step(u0: f64, u1: f64, max_step: f64) -> Result<(), Error> {
+    if !(max_step.is_finite() && max_step > 0.0) {
+        return Err(Error::InvalidOption {
+            field: "max_step",
+            reason: format!("the RK4 step must be positive and finite, got {max_step}"),
+        });
+    }
+    if !(u0.is_finite() && u1.is_finite()) {
+        return Err(Error::InvalidOption {
+            field: "span",
+            reason: format!("the marching span must be finite, got [{u0}, {u1}]"),
+        });
+    }
+    if steps_for(u1 - u0, max_step) > 100_000_000 {
+        return Err(Error::InvalidOption {
+            field: "max_step",
+            reason: format!("step {max_step} needs more than 1e8 steps over [{u0}, {u1}]"),
+        });
+    }
+    Ok(())
+}
+
+/// Scratch space for the marchers, reused between calls so the march loop never allocates.
+#[derive(Debug, Default, Clone)]
+pub struct Rk4Workspace {
+    k: [Vec<f64>; 4],
+    stage: Vec<f64>,
+    jac: Vec<f64>,
+    kphi: [Vec<f64>; 4],
+    phi_stage: Vec<f64>,
+}
+
+impl Rk4Workspace {
+    /// An empty workspace; it grows to the system's size on first use.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    fn fit(&mut self, n: usize, variational: bool) {
+        for k in &mut self.k {
+            k.resize(n, 0.0);
+        }
+        self.stage.resize(n, 0.0);
+        if variational {
+            self.jac.resize(n * n, 0.0);
+            for k in &mut self.kphi {
+                k.resize(n * n, 0.0);
+            }
+            self.phi_stage.resize(n * n, 0.0);
+        }
+    }
+}
+
+fn check_len(what: &'static str, expected: usize, found: usize) -> Result<(), Error> {
+    if expected == found { Ok(()) } else { Err(Error::DimensionMismatch { what, expected, found }) }
+}
+
+fn check_finite(q: &[f64], u: f64) -> Result<(), Error> {
+    match first_non_finite(q) {
+        Some(component) => Err(Error::NonFinite { u, component }),
+        None => Ok(()),
+    }
+}
+
+/// Marches `q` from `u0` to `u1` with classical RK4, in place.
+///
+/// ```
+/// use gmsm_core::{FnSystem, Rk4Workspace, rk4_march};
+/// let sys = FnSystem::new(1, |_u, q: &[f64], dq: &mut [f64]| dq[0] = q[0]);
+/// let mut q = [1.0];
+/// rk4_march(&sys, 0.0, 1.0, 0.01, &mut q, &mut Rk4Workspace::new()).unwrap();
+/// assert!((q[0] - 1f64.exp()).abs() < 1e-9);
+/// ```
+pub fn rk4_march<S: OdeSystem + ?Sized>(
+    sys: &S,
+    u0: f64,
+    u1: f64,
+    max_step: f64,
+    q: &mut [f64],
+    ws: &mut Rk4Workspace,
+) -> Result<MarchStats, Error> {
+    rk4_march_with(sys, u0, u1, max_step, q, ws, |_, _| {})
+}
+
+/// [`rk4_march`] that also hands every grid point `(u, q(u))` to `observe`, the start included.
+///
+/// ```
+/// use gmsm_core::{FnSystem, Rk4Workspace, rk4_march_with};
+/// let sys = FnSystem::new(1, |_u, _q: &[f64], dq: &mut [f64]| dq[0] = 1.0);
+/// let mut seen = Vec::new();
+/// rk4_march_with(&sys, 0.0, 1.0, 0.3, &mut [0.0], &mut Rk4Workspace::new(), |u, q| {
+///     seen.push((u, q[0]))
+/// })
+/// .unwrap();
+/// assert_eq!(seen.len(), 5); // 1 / 0.3 → 4 equal steps of 0.25
+/// assert!((seen[2].1 - 0.5).abs() < 1e-15);
+/// ```
+pub fn rk4_march_with<S: OdeSystem + ?Sized>(
+    sys: &S,
+    u0: f64,
+    u1: f64,
+    max_step: f64,
+    q: &mut [f64],
+    ws: &mut Rk4Workspace,
+    mut observe: impl FnMut(f64, &[f64]),
+) -> Result<MarchStats, Error> {
+    let n = sys.dim();
+    check_len("march state", n, q.len())?;
+    check_step(u0, u1, max_step)?;
+    ws.fit(n, false);
+    let steps = steps_for(u1 - u0, max_step);
+    let h = (u1 - u0) / steps as f64;
+    let Rk4Workspace { k, stage, .. } = ws;
+    let [k1, k2, k3, k4] = k;
+    observe(u0, q);
+    for s in 0..steps {
+        let u = u0 + s as f64 * h;
+        sys.rhs(u, q, k1);
+        axpy_into(stage, q, 0.5 * h, k1);
+        sys.rhs(u + 0.5 * h, stage, k2);
+        axpy_into(stage, q, 0.5 * h, k2);
+        sys.rhs(u + 0.5 * h, stage, k3);
+        axpy_into(stage, q, h, k3);
+        sys.rhs(u + h, stage, k4);
+        for i in 0..n {
+            q[i] += h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+        }
+        let u_next = if s + 1 == steps { u1 } else { u0 + (s + 1) as f64 * h };
+        check_finite(q, u_next)?;
+        observe(u_next, q);
+    }
+    Ok(MarchStats { steps, rhs_evaluations: 4 * steps as u64, jacobian_evaluations: 0 })
+}
+
+/// Marches `q` and the state-transition matrix `Φ = ∂q(u1)/∂q(u0)` from `u0` to `u1`.
+///
+/// `phi` (row-major `n × n`) is overwritten: it starts as the identity. The Jacobian comes from
+/// [`OdeSystem::jacobian`], analytic where the system has one, finite differences otherwise.
+///
+/// ```
+/// use gmsm_core::{FnSystem, Rk4Workspace, rk4_march_variational};
+/// // q' = 2q: Φ = e^2 for the unit span.
+/// let sys = FnSystem::new(1, |_u, q: &[f64], dq: &mut [f64]| dq[0] = 2.0 * q[0]);
+/// let (mut q, mut phi) = ([1.0], [0.0]);
+/// rk4_march_variational(&sys, 0.0, 1.0, 0.01, &mut q, &mut phi, &mut Rk4Workspace::new())
+///     .unwrap();
+/// assert!((phi[0] - 2f64.exp()).abs() < 1e-7);
+/// ```
+pub fn rk4_march_variational<S: OdeSystem + ?Sized>(
+    sys: &S,
+    u0: f64,
+    u1: f64,
+    max_step: f64,
+    q: &mut [f64],
+    phi: &mut [f64],
+    ws: &mut Rk4Workspace,
+) -> Result<MarchStats, Error> {
+    let n = sys.dim();
+    check_len("march state", n, q.len())?;
+    check_len("state-transition matrix", n * n, phi.len())?;
+    check_step(u0, u1, max_step)?;
+    ws.fit(n, true);
+    phi.fill(0.0);
+    for i in 0..n {
+        phi[i * n + i] = 1.0;
+    }
+    let steps = steps_for(u1 - u0, max_step);
+    let h = (u1 - u0) / steps as f64;
+    let Rk4Workspace { k, stage, jac, kphi, phi_stage } = ws;
+    let [k1, k2, k3, k4] = k;
+    let [p1, p2, p3, p4] = kphi;
+    for s in 0..steps {
+        let u = u0 + s as f64 * h;
+        sys.rhs(u, q, k1);
+        sys.jacobian(u, q, jac);
+        mat_mul(n, jac, phi, p1);
+
+        axpy_into(stage, q, 0.5 * h, k1);
+        axpy_into(phi_stage, phi, 0.5 * h, p1);
+        sys.rhs(u + 0.5 * h, stage, k2);
+        sys.jacobian(u + 0.5 * h, stage, jac);
+        mat_mul(n, jac, phi_stage, p2);
+
+        axpy_into(stage, q, 0.5 * h, k2);
+        axpy_into(phi_stage, phi, 0.5 * h, p2);
+        sys.rhs(u + 0.5 * h, stage, k3);
+        sys.jacobian(u + 0.5 * h, stage, jac);
+        mat_mul(n, jac, phi_stage, p3);
+
+        axpy_into(stage, q, h, k3);
+        axpy_into(phi_stage, phi, h, p3);
+        sys.rhs(u + h, stage, k4);
+        sys.jacobian(u + h, stage, jac);
+        mat_mul(n, jac, phi_stage, p4);
+
+        for i in 0..n {
+            q[i] += h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+        }
+        for i in 0..n * n {
+            phi[i] += h / 6.0 * (p1[i] + 2.0 * (p2[i] + p3[i]) + p4[i]);
+        }
+        check_finite(q, u + h)?;
+        check_finite(phi, u + h).map_err(|e| match e {
+            Error::NonFinite { u, component } => Error::NonFinite { u, component: component / n },
+            e => e,
+        })?;
+    }
+    let jac_evals = 4 * steps as u64;
+    let fd_rhs = if sys.has_analytic_jacobian() { 0 } else { jac_evals * (n as u64 + 1) };
+    Ok(MarchStats { steps, rhs_evaluations: 4 * steps as u64 + fd_rhs, jacobian_evaluations: jac_evals })
+}
+
+/// `out = x + a * y`.
+#[inline]
+fn axpy_into(out: &mut [f64], x: &[f64], a: f64, y: &[f64]) {
+    for ((o, xi), yi) in out.iter_mut().zip(x).zip(y) {
+        *o = xi + a * yi;
+    }
+}
+
+/// `c = a b` for row-major `n × n` matrices.
+#[inline]
+fn mat_mul(n: usize, a: &[f64], b: &[f64], c: &mut [f64]) {
+    c[..n * n].fill(0.0);
+    for i in 0..n {
+        for k in 0..n {
+            let aik = a[i * n + k];
+            if aik != 0.0 {
+                let (brow, crow) = (&b[k * n..(k + 1) * n], &mut c[i * n..(i + 1) * n]);
+                for (cj, bj) in crow.iter_mut().zip(brow) {
+                    *cj += aik * bj;
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ode::FnSystem;
+
+    fn oscillator() -> impl OdeSystem {
+        FnSystem::new(2, |_u, q: &[f64], dq: &mut [f64]| {
+            dq[0] = q[1];
+            dq[1] = -q[0];
+        })
+    }
+
+    #[test]
+    fn steps_cover_the_span_without_a_spurious_extra_step() {
+        assert_eq!(steps_for(1.0, 0.005), 200);
+        assert_eq!(steps_for(0.05, 0.005), 10);
+        assert_eq!(steps_for(1.0, 0.3), 4);
+        assert_eq!(steps_for(1.0, 5.0), 1);
+        assert_eq!(steps_for(-1.0, 0.5), 2);
+    }
+
+    #[test]
+    fn rk4_is_fourth_order_with_steps_that_do_not_divide_the_span() {
+        let sys = oscillator();
+        let err = |d: f64| {
+            let mut q = [1.0, 0.0];
+            rk4_march(&sys, 0.0, 3.0, d, &mut q, &mut Rk4Workspace::new()).unwrap();
+            (q[0] - 3f64.cos()).abs()
+        };
+        // 3 / 0.07 is not whole: the span is cut into 43 equal steps.
+        let (e1, e2) = (err(0.14), err(0.07));
+        let ratio = e1 / e2;
+        assert!((13.0..19.0).contains(&ratio), "ratio {ratio}");
+    }
+
+    #[test]
+    fn marching_backwards_works() {
+        let sys = oscillator();
+        let mut q = [3f64.cos(), -3f64.sin()];
+        rk4_march(&sys, 3.0, 0.0, 0.001, &mut q, &mut Rk4Workspace::new()).unwrap();
+        assert!((q[0] - 1.0).abs() < 1e-11 && q[1].abs() < 1e-11);
+    }
+
+    #[test]
+    fn variational_matrix_is_the_derivative_of_the_discrete_map() {
+        // Nonlinear: pendulum. Compare Φ with central differences of the RK4 map itself.
+        let sys = FnSystem::new(2, |_u, q: &[f64], dq: &mut [f64]| {
+            dq[0] = q[1];
+            dq[1] = -4.0 * q[0].sin();
+        });
+        let q0 = [1.1, 0.3];
+        let mut ws = Rk4Workspace::new();
+        let (mut q, mut phi) = (q0, [0.0; 4]);
+        let stats = rk4_march_variational(&sys, 0.0, 2.0, 0.05, &mut q, &mut phi, &mut ws).unwrap();
+        assert_eq!(stats.steps, 40);
+        assert_eq!(stats.jacobian_evaluations, 160);
+        assert_eq!(stats.rhs_evaluations, 160 + 160 * 3);
+        for j in 0..2 {
+            let h = 1e-6;
+            let (mut qp, mut qm) = (q0, q0);
+            qp[j] += h;
+            qm[j] -= h;
+            rk4_march(&sys, 0.0, 2.0, 0.05, &mut qp, &mut ws).unwrap();
+            rk4_march(&sys, 0.0, 2.0, 0.05, &mut qm, &mut ws).unwrap();
+            for i in 0..2 {
+                let fd = (qp[i] - qm[i]) / (2.0 * h);
+                assert!((phi[i * 2 + j] - fd).abs() < 1e-6, "Φ[{i}{j}] {} vs {fd}", phi[i * 2 + j]);
+            }
+        }
+        let mut q_plain = q0;
+        rk4_march(&sys, 0.0, 2.0, 0.05, &mut q_plain, &mut ws).unwrap();
+        assert!((q_plain[0] - q[0]).abs() < 1e-14, "the state must not depend on Φ");
+    }
+
+    #[test]
+    fn blow_up_is_a_non_finite_error_not_a_number() {
+        // q' = q^2 from q = 1 blows up at u = 1.
+        let sys = FnSystem::new(1, |_u, q: &[f64], dq: &mut [f64]| dq[0] = q[0] * q[0]);
+        let mut q = [1.0];
+        let err = rk4_march(&sys, 0.0, 2.0, 0.01, &mut q, &mut Rk4Workspace::new()).unwrap_err();
+        match err {
+            Error::NonFinite { u, component: 0 } => assert!(u > 0.9 && u <= 2.0, "u = {u}"),
+            e => panic!("unexpected {e:?}"),
+        }
+    }
+
+    #[test]
+    fn bad_arguments_are_errors() {
+        let sys = oscillator();
+        let mut ws = Rk4Workspace::new();
+        let mut q = [1.0, 0.0];
+        assert!(matches!(
+            rk4_march(&sys, 0.0, 1.0, 0.0, &mut q, &mut ws),
+            Err(Error::InvalidOption { field: "max_step", .. })
+        ));
+        assert!(matches!(
+            rk4_march(&sys, 0.0, 1.0, f64::NAN, &mut q, &mut ws),
+            Err(Error::InvalidOption { .. })
+        ));
+        assert!(matches!(
+            rk4_march(&sys, 0.0, f64::INFINITY, 0.1, &mut q, &mut ws),
+            Err(Error::InvalidOption { .. })
+        ));
+        let mut short = [1.0];
+        assert!(matches!(
+            rk4_march(&sys, 0.0, 1.0, 0.1, &mut short, &mut ws),
+            Err(Error::DimensionMismatch { expected: 2, found: 1, .. })
+        ));
+        let mut phi = [0.0; 3];
+        assert!(matches!(
+            rk4_march_variational(&sys, 0.0, 1.0, 0.1, &mut q, &mut phi, &mut ws),
+            Err(Error::DimensionMismatch { expected: 4, found: 3, .. })
+        ));
+    }
+}

@@ -1,0 +1,280 @@
+//! The state-space ODE abstraction: `q' = f(u, q)`.
+//!
+//! The marching variable is called `u` (arc length in gmsm's beams, but nothing here knows
+//! that). A system supplies its dimension and an in-place right-hand side; everything else is
+//! optional. The Jacobian `∂f/∂q` defaults to forward differences, so a system that provides an
+//! analytic one (and says so through [`OdeSystem::has_analytic_jacobian`]) speeds up the
+//! variational march without any other code changing.
+//!
+//! Several independent systems marched side by side (ℓ links, each with its own `f_i`) are a
+//! [`Stack`]; the shooting solver also accepts a slice of systems directly and then exploits
+//! that their state-transition matrices are block diagonal.
+
+/// A first-order system `q' = f(u, q)` of fixed dimension.
+pub trait OdeSystem {
+    /// Number of states.
+    fn dim(&self) -> usize;
+
+    /// Writes `f(u, q)` into `dq`. Both slices have length [`dim`](Self::dim).
+    fn rhs(&self, u: f64, q: &[f64], dq: &mut [f64]);
+
+    /// `true` when [`jacobian`](Self::jacobian) is analytic rather than the finite-difference
+    /// default. Only informational (statistics, reports).
+    fn has_analytic_jacobian(&self) -> bool {
+        false
+    }
+
+    /// Writes `∂f/∂q` at `(u, q)` into `jac`, row-major (`jac[i * dim + j] = ∂f_i/∂q_j`).
+    ///
+    /// The default uses forward differences with increments scaled per component by
+    /// [`typical_magnitude`](Self::typical_magnitude).
+    fn jacobian(&self, u: f64, q: &[f64], jac: &mut [f64]) {
+        finite_difference_jacobian(self, u, q, jac);
+    }
+
+    /// Magnitude below which component `i` counts as "about zero" when choosing a
+    /// finite-difference increment. The default 1 suits O(1) states; a component that lives
+    /// around 1e-5 (an axial extension) should say so.
+    fn typical_magnitude(&self, i: usize) -> f64 {
+        let _ = i;
+        1.0
+    }
+}
+
+impl<S: OdeSystem + ?Sized> OdeSystem for &S {
+    fn dim(&self) -> usize {
+        (**self).dim()
+    }
+    fn rhs(&self, u: f64, q: &[f64], dq: &mut [f64]) {
+        (**self).rhs(u, q, dq)
+    }
+    fn has_analytic_jacobian(&self) -> bool {
+        (**self).has_analytic_jacobian()
+    }
+    fn jacobian(&self, u: f64, q: &[f64], jac: &mut [f64]) {
+        (**self).jacobian(u, q, jac)
+    }
+    fn typical_magnitude(&self, i: usize) -> f64 {
+        (**self).typical_magnitude(i)
+    }
+}
+
+impl<S: OdeSystem + ?Sized> OdeSystem for Box<S> {
+    fn dim(&self) -> usize {
+        (**self).dim()
+    }
+    fn rhs(&self, u: f64, q: &[f64], dq: &mut [f64]) {
+        (**self).rhs(u, q, dq)
+    }
+    fn has_analytic_jacobian(&self) -> bool {
+        (**self).has_analytic_jacobian()
+    }
+    fn jacobian(&self, u: f64, q: &[f64], jac: &mut [f64]) {
+        (**self).jacobian(u, q, jac)
+    }
+    fn typical_magnitude(&self, i: usize) -> f64 {
+        (**self).typical_magnitude(i)
+    }
+}
+
+/// Forward-difference Jacobian of `sys` at `(u, q)`, row-major into `jac`.
+///
+/// The increment for component `j` is `√ε · max(|q_j|, typical_magnitude(j))`, the usual
+/// compromise between truncation and cancellation error (about 8 correct digits).
+pub fn finite_difference_jacobian<S: OdeSystem + ?Sized>(sys: &S, u: f64, q: &[f64], jac: &mut [f64]) {
+    let n = sys.dim();
+    let mut f0 = vec![0.0; n];
+    let mut f1 = vec![0.0; n];
+    let mut qp = q.to_vec();
+    sys.rhs(u, q, &mut f0);
+    for j in 0..n {
+        let h = f64::EPSILON.sqrt() * q[j].abs().max(sys.typical_magnitude(j));
+        qp[j] = q[j] + h;
+        // The representable increment, not the intended one, is what the difference divides by.
+        let h = qp[j] - q[j];
+        sys.rhs(u, &qp, &mut f1);
+        for i in 0..n {
+            jac[i * n + j] = (f1[i] - f0[i]) / h;
+        }
+        qp[j] = q[j];
+    }
+}
+
+/// A system from a closure, for users who would rather not implement [`OdeSystem`].
+///
+/// ```
+/// use gmsm_core::{FnSystem, OdeSystem};
+/// // Harmonic oscillator q = [x, v].
+/// let sys = FnSystem::new(2, |_u, q: &[f64], dq: &mut [f64]| {
+///     dq[0] = q[1];
+///     dq[1] = -q[0];
+/// });
+/// let mut dq = [0.0; 2];
+/// sys.rhs(0.0, &[1.0, 0.0], &mut dq);
+/// assert_eq!(dq, [0.0, -1.0]);
+/// ```
+pub struct FnSystem<F> {
+    dim: usize,
+    f: F,
+}
+
+impl<F: Fn(f64, &[f64], &mut [f64])> FnSystem<F> {
+    /// A system of `dim` states with right-hand side `f(u, q, dq)`.
+    pub fn new(dim: usize, f: F) -> Self {
+        Self { dim, f }
+    }
+
+    /// Adds an analytic Jacobian `j(u, q, jac)` (row-major).
+    pub fn with_jacobian<J: Fn(f64, &[f64], &mut [f64])>(self, j: J) -> FnSystemWithJacobian<F, J> {
+        FnSystemWithJacobian { inner: self, j }
+    }
+}
+
+impl<F: Fn(f64, &[f64], &mut [f64])> OdeSystem for FnSystem<F> {
+    fn dim(&self) -> usize {
+        self.dim
+    }
+    fn rhs(&self, u: f64, q: &[f64], dq: &mut [f64]) {
+        (self.f)(u, q, dq)
+    }
+}
+
+/// A closure system with an analytic Jacobian; built by [`FnSystem::with_jacobian`].
+pub struct FnSystemWithJacobian<F, J> {
+    inner: FnSystem<F>,
+    j: J,
+}
+
+impl<F, J> OdeSystem for FnSystemWithJacobian<F, J>
+where
+    F: Fn(f64, &[f64], &mut [f64]),
+    J: Fn(f64, &[f64], &mut [f64]),
+{
+    fn dim(&self) -> usize {
+        self.inner.dim
+    }
+    fn rhs(&self, u: f64, q: &[f64], dq: &mut [f64]) {
+        (self.inner.f)(u, q, dq)
+    }
+    fn has_analytic_jacobian(&self) -> bool {
+        true
+    }
+    fn jacobian(&self, u: f64, q: &[f64], jac: &mut [f64]) {
+        (self.j)(u, q, jac)
+    }
+}
+
+/// Independent systems marched together as one: the state is their states concatenated, the
+/// Jacobian block diagonal.
+///
+/// ```
+/// use gmsm_core::{FnSystem, OdeSystem, Stack};
+/// let a = FnSystem::new(1, |_u, q: &[f64], dq: &mut [f64]| dq[0] = q[0]);
+/// let b = FnSystem::new(2, |_u, q: &[f64], dq: &mut [f64]| { dq[0] = q[1]; dq[1] = 0.0 });
+/// let stack = Stack::new(vec![Box::new(a) as Box<dyn OdeSystem>, Box::new(b)]);
+/// assert_eq!(stack.dim(), 3);
+/// assert_eq!(stack.offset(1), 1);
+/// ```
+pub struct Stack<S> {
+    parts: Vec<S>,
+    offsets: Vec<usize>,
+}
+
+impl<S: OdeSystem> Stack<S> {
+    /// Stacks `parts` in order.
+    pub fn new(parts: Vec<S>) -> Self {
+        let mut offsets = Vec::with_capacity(parts.len() + 1);
+        let mut o = 0;
+        for p in &parts {
+            offsets.push(o);
+            o += p.dim();
+        }
+        offsets.push(o);
+        Self { parts, offsets }
+    }
+
+    /// The stacked systems.
+    pub fn parts(&self) -> &[S] {
+        &self.parts
+    }
+
+    /// Index of the first state of part `i` in the stacked state.
+    pub fn offset(&self, i: usize) -> usize {
+        self.offsets[i]
+    }
+}
+
+impl<S: OdeSystem> OdeSystem for Stack<S> {
+    fn dim(&self) -> usize {
+        *self.offsets.last().unwrap_or(&0)
+    }
+    fn rhs(&self, u: f64, q: &[f64], dq: &mut [f64]) {
+        for (i, p) in self.parts.iter().enumerate() {
+            let r = self.offsets[i]..self.offsets[i + 1];
+            p.rhs(u, &q[r.clone()], &mut dq[r]);
+        }
+    }
+    fn has_analytic_jacobian(&self) -> bool {
+        self.parts.iter().all(|p| p.has_analytic_jacobian())
+    }
+    fn jacobian(&self, u: f64, q: &[f64], jac: &mut [f64]) {
+        let n = self.dim();
+        jac[..n * n].fill(0.0);
+        let mut block = Vec::new();
+        for (i, p) in self.parts.iter().enumerate() {
+            let (o, m) = (self.offsets[i], p.dim());
+            block.resize(m * m, 0.0);
+            p.jacobian(u, &q[o..o + m], &mut block);
+            for r in 0..m {
+                jac[(o + r) * n + o..(o + r) * n + o + m].copy_from_slice(&block[r * m..(r + 1) * m]);
+            }
+        }
+    }
+    fn typical_magnitude(&self, i: usize) -> f64 {
+        let part = self.offsets.partition_point(|&o| o <= i) - 1;
+        self.parts[part].typical_magnitude(i - self.offsets[part])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn finite_differences_match_an_analytic_jacobian() {
+        let f = |_u: f64, q: &[f64], dq: &mut [f64]| {
+            dq[0] = q[0].sin() * q[1];
+            dq[1] = q[1] * q[1] - 1e-5 * q[0];
+        };
+        let j = |_u: f64, q: &[f64], jac: &mut [f64]| {
+            jac.copy_from_slice(&[q[0].cos() * q[1], q[0].sin(), -1e-5, 2.0 * q[1]]);
+        };
+        let sys = FnSystem::new(2, f).with_jacobian(j);
+        let q = [0.7, -1.3];
+        let (mut exact, mut fd) = ([0.0; 4], [0.0; 4]);
+        sys.jacobian(0.0, &q, &mut exact);
+        finite_difference_jacobian(&sys, 0.0, &q, &mut fd);
+        for (a, b) in exact.iter().zip(&fd) {
+            assert!((a - b).abs() < 1e-7 * (1.0 + a.abs()), "{a} vs {b}");
+        }
+        assert!(sys.has_analytic_jacobian());
+    }
+
+    #[test]
+    fn stack_jacobian_is_block_diagonal() {
+        let a = FnSystem::new(1, |_u, q: &[f64], dq: &mut [f64]| dq[0] = 2.0 * q[0]);
+        let b = FnSystem::new(2, |_u, q: &[f64], dq: &mut [f64]| {
+            dq[0] = q[1];
+            dq[1] = 3.0 * q[0];
+        });
+        let stack = Stack::new(vec![Box::new(a) as Box<dyn OdeSystem>, Box::new(b)]);
+        let mut jac = [9.0; 9];
+        stack.jacobian(0.0, &[1.0, 1.0, 1.0], &mut jac);
+        let expected = [2.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 3.0, 0.0];
+        for (a, b) in jac.iter().zip(&expected) {
+            assert!((a - b).abs() < 1e-6);
+        }
+        assert_eq!(stack.typical_magnitude(2), 1.0);
+        assert!(!stack.has_analytic_jacobian());
+    }
+}

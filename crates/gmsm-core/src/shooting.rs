@@ -1,0 +1,398 @@
+//! Multiple shooting for two-point boundary value problems on `u ∈ [0, 1]`.
+//!
+//! `ℓ` independent systems (`q_i' = f_i(u, q_i)`, stacked state of size `n = Σ n_i`) are coupled
+//! only through boundary conditions `g(q(0), q(1)) = 0` (`n` equations). The span is cut into `N`
+//! equal subintervals; the unknowns are the stacked states `μ_j = q(u_j)` at the subinterval
+//! starts, `j = 0..N`, laid out as `x[j·n + offset_i + k]`. The residual is
+//!
+//! ```text
+//! rows 0..n               g(μ_0, q(1; μ_{N-1}))                     boundary conditions
+//! rows (j+1)·n..(j+2)·n   μ_{j+1} − q(u_{j+1}; μ_j),  j = 0..N-2     continuity
+//! ```
+//!
+//! Each subinterval is marched on its own, so the Jacobian is block structured: identity blocks,
+//! the state-transition matrices `Φ_{j,i}` (block diagonal over systems, `n_i × n_i` each), and
+//! the boundary rows `∂g/∂q(0)` and `∂g/∂q(1) · Φ_{N-1}`. Only those blocks are in the pattern,
+//! so the sparse LU sees `O(N n_i²)` nonzeros rather than `(N n)²`.
+//!
+//! Why more than one subinterval: a march from a poor guess can blow up before it reaches
+//! `u = 1`, and stiff solutions grow like `exp(λ u)`; short subintervals bound that growth.
+//! Accuracy depends on the RK4 step only, not on `N`.
+
+use crate::error::Error;
+use crate::march::{MarchStats, Rk4Workspace, rk4_march, rk4_march_variational, rk4_march_with, steps_for};
+use crate::newton::NonlinearProblem;
+use crate::ode::OdeSystem;
+
+/// Boundary conditions `g(q(0), q(1)) = 0` on the stacked state.
+pub trait BoundaryConditions {
+    /// Number of equations; must equal the stacked state dimension.
+    fn len(&self) -> usize;
+
+    /// `true` when there are no equations.
+    fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Writes `g(q0, q1)` into `g`.
+    fn residual(&self, q0: &[f64], q1: &[f64], g: &mut [f64]);
+
+    /// Entries `(row, column)` of `∂g/∂[q0, q1]`: column `c < n` is `q0[c]`, column `n + c` is
+    /// `q1[c]`. The default is dense; a mechanism states its few nonzeros. The pattern must
+    /// hold every entry that can be nonzero anywhere, not only at the current point.
+    fn pattern(&self) -> Vec<(usize, usize)> {
+        let n = self.len();
+        (0..n).flat_map(|r| (0..2 * n).map(move |c| (r, c))).collect()
+    }
+
+    /// Writes the Jacobian's values at `pattern`'s positions. The default uses forward
+    /// differences, column by column.
+    fn jacobian(&self, q0: &[f64], q1: &[f64], pattern: &[(usize, usize)], values: &mut [f64]) {
+        finite_difference_boundary_jacobian(self, q0, q1, pattern, values);
+    }
+
+    /// `true` when [`jacobian`](Self::jacobian) is analytic.
+    fn has_analytic_jacobian(&self) -> bool {
+        false
+    }
+}
+
+/// Forward-difference boundary Jacobian at `pattern`'s positions.
+pub fn finite_difference_boundary_jacobian<B: BoundaryConditions + ?Sized>(
+    bc: &B,
+    q0: &[f64],
+    q1: &[f64],
+    pattern: &[(usize, usize)],
+    values: &mut [f64],
+) {
+    let n = bc.len();
+    let (mut g0, mut g1) = (vec![0.0; n], vec![0.0; n]);
+    let mut q = [q0.to_vec(), q1.to_vec()];
+    bc.residual(q0, q1, &mut g0);
+    let mut columns: Vec<usize> = pattern.iter().map(|&(_, c)| c).collect();
+    columns.sort_unstable();
+    columns.dedup();
+    for c in columns {
+        let (side, k) = (c / n, c % n);
+        let base = q[side][k];
+        let h = f64::EPSILON.sqrt() * base.abs().max(1.0);
+        q[side][k] = base + h;
+        let h = q[side][k] - base;
+        bc.residual(&q[0], &q[1], &mut g1);
+        q[side][k] = base;
+        for (v, &(r, pc)) in values.iter_mut().zip(pattern) {
+            if pc == c {
+                *v = (g1[r] - g0[r]) / h;
+            }
+        }
+    }
+}
+
+/// Shooting settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ShootingOptions {
+    /// Number of equal subintervals `N` (1 = single shooting). Default 1.
+    pub subintervals: usize,
+    /// Largest RK4 step in `u` (the paper's `d`); need not divide a subinterval. Default 0.005.
+    pub max_step: f64,
+}
+
+impl Default for ShootingOptions {
+    fn default() -> Self {
+        Self { subintervals: 1, max_step: 0.005 }
+    }
+}
+
+/// The discretised boundary value problem, ready for [`Newton`](crate::Newton).
+pub struct MultipleShooting<'a, S, B: ?Sized> {
+    systems: &'a [S],
+    bc: &'a B,
+    options: ShootingOptions,
+    offsets: Vec<usize>,
+    n: usize,
+    bc_pattern: Vec<(usize, usize)>,
+    bc_values: Vec<f64>,
+    /// State-transition blocks: subinterval-major, then system, each `n_i × n_i` row-major.
+    phi: Vec<f64>,
+    phi_offsets: Vec<usize>,
+    q_end: Vec<f64>,
+    g: Vec<f64>,
+    ws: Rk4Workspace,
+    stats: MarchStats,
+}
+
+impl<'a, S: OdeSystem, B: BoundaryConditions + ?Sized> MultipleShooting<'a, S, B> {
+    /// Sets up the problem; checks sizes and options.
+    pub fn new(systems: &'a [S], bc: &'a B, options: ShootingOptions) -> Result<Self, Error> {
+        if options.subintervals == 0 {
+            return Err(Error::InvalidOption {
+                field: "subintervals",
+                reason: "must be at least 1, got 0".into(),
+            });
+        }
+        crate::march::check_step(0.0, 1.0 / options.subintervals as f64, options.max_step)?;
+        if systems.is_empty() {
+            return Err(Error::DimensionMismatch { what: "number of systems", expected: 1, found: 0 });
+        }
+        let mut offsets = vec![0];
+        let mut phi_offsets = vec![0];
+        for s in systems {
+            offsets.push(offsets.last().unwrap() + s.dim());
+            phi_offsets.push(phi_offsets.last().unwrap() + s.dim() * s.dim());
+        }
+        let n = *offsets.last().unwrap();
+        if bc.len() != n {
+            return Err(Error::DimensionMismatch {
+                what: "boundary conditions (equations vs stacked states)",
+                expected: n,
+                found: bc.len(),
+            });
+        }
+        let bc_pattern = bc.pattern();
+        if let Some(&(r, c)) = bc_pattern.iter().find(|&&(r, c)| r >= n || c >= 2 * n) {
+            return Err(Error::DimensionMismatch {
+                what: "boundary Jacobian pattern entry",
+                expected: 2 * n,
+                found: r.max(c),
+            });
+        }
+        let per_sub = *phi_offsets.last().unwrap();
+        Ok(Self {
+            systems,
+            bc,
+            options,
+            bc_values: vec![0.0; bc_pattern.len()],
+            bc_pattern,
+            phi: vec![0.0; per_sub * options.subintervals],
+            phi_offsets,
+            offsets,
+            n,
+            q_end: vec![0.0; n * options.subintervals],
+            g: vec![0.0; n],
+            ws: Rk4Workspace::new(),
+            stats: MarchStats::default(),
+        })
+    }
+
+    /// Stacked state dimension `n`.
+    pub fn state_dim(&self) -> usize {
+        self.n
+    }
+
+    /// Number of subintervals `N`.
+    pub fn subintervals(&self) -> usize {
+        self.options.subintervals
+    }
+
+    /// Offset of system `i` in the stacked state.
+    pub fn offset(&self, i: usize) -> usize {
+        self.offsets[i]
+    }
+
+    /// The subinterval starts `u_j = j / N`.
+    pub fn nodes(&self) -> Vec<f64> {
+        (0..self.subintervals()).map(|j| self.node(j)).collect()
+    }
+
+    fn node(&self, j: usize) -> f64 {
+        j as f64 / self.subintervals() as f64
+    }
+
+    /// Unknowns built from a stacked state as a function of `u`: `guess(u, q)` fills `q`.
+    pub fn guess_from(&self, mut guess: impl FnMut(f64, &mut [f64])) -> Vec<f64> {
+        let mut x = vec![0.0; self.n * self.subintervals()];
+        for (j, mu) in x.chunks_mut(self.n).enumerate() {
+            guess(self.node(j), mu);
+        }
+        x
+    }
+
+    /// Cumulative march work since construction.
+    pub fn march_stats(&self) -> MarchStats {
+        self.stats
+    }
+
+    /// The stacked state at `u = 1` for unknowns `x` (one march of the last subinterval).
+    pub fn end_state(&mut self, x: &[f64]) -> Result<Vec<f64>, Error> {
+        self.check_unknowns(x)?;
+        let j = self.subintervals() - 1;
+        let mut q = x[j * self.n..(j + 1) * self.n].to_vec();
+        let (u0, u1) = (self.node(j), 1.0);
+        for (i, sys) in self.systems.iter().enumerate() {
+            let r = self.offsets[i]..self.offsets[i + 1];
+            self.stats += rk4_march(sys, u0, u1, self.options.max_step, &mut q[r], &mut self.ws)?;
+        }
+        Ok(q)
+    }
+
+    /// The solution on the RK4 grid: `(u, states)` with `states[k]` the stacked state at `u[k]`,
+    /// from `u = 0` to `u = 1` (each subinterval marched from its `μ_j`).
+    pub fn profile(&mut self, x: &[f64]) -> Result<(Vec<f64>, Vec<Vec<f64>>), Error> {
+        self.check_unknowns(x)?;
+        let (n, big_n) = (self.n, self.subintervals());
+        let steps = steps_for(1.0 / big_n as f64, self.options.max_step);
+        let mut us = Vec::with_capacity(big_n * steps + 1);
+        let mut states = vec![vec![0.0; n]; big_n * steps + 1];
+        for j in 0..big_n {
+            let (u0, u1) = (self.node(j), self.node(j + 1));
+            for k in 0..=steps {
+                if j == 0 || k > 0 {
+                    us.push(u0 + (u1 - u0) * k as f64 / steps as f64);
+                }
+            }
+            for (i, sys) in self.systems.iter().enumerate() {
+                let (o, m) = (self.offsets[i], sys.dim());
+                let mut q = x[j * n + o..j * n + o + m].to_vec();
+                let mut k = 0;
+                let base = j * steps;
+                self.stats +=
+                    rk4_march_with(sys, u0, u1, self.options.max_step, &mut q, &mut self.ws, |_, qk| {
+                        states[base + k][o..o + m].copy_from_slice(qk);
+                        k += 1;
+                    })?;
+            }
+        }
+        Ok((us, states))
+    }
+
+    fn check_unknowns(&self, x: &[f64]) -> Result<(), Error> {
+        let expected = self.n * self.subintervals();
+        if x.len() == expected {
+            Ok(())
+        } else {
+            Err(Error::DimensionMismatch { what: "shooting unknowns", expected, found: x.len() })
+        }
+    }
+
+    /// Marches every subinterval from its `μ_j`, storing end states (and `Φ` when asked).
+    fn march_all(&mut self, x: &[f64], variational: bool) -> Result<(), Error> {
+        let (n, big_n) = (self.n, self.subintervals());
+        self.q_end.copy_from_slice(x);
+        let per_sub = *self.phi_offsets.last().unwrap();
+        for j in 0..big_n {
+            let (u0, u1) = (self.node(j), self.node(j + 1));
+            for (i, sys) in self.systems.iter().enumerate() {
+                let r = j * n + self.offsets[i]..j * n + self.offsets[i + 1];
+                let q = &mut self.q_end[r];
+                self.stats += if variational {
+                    let p = j * per_sub + self.phi_offsets[i]..j * per_sub + self.phi_offsets[i + 1];
+                    rk4_march_variational(
+                        sys,
+                        u0,
+                        u1,
+                        self.options.max_step,
+                        q,
+                        &mut self.phi[p],
+                        &mut self.ws,
+                    )?
+                } else {
+                    rk4_march(sys, u0, u1, self.options.max_step, q, &mut self.ws)?
+                };
+            }
+        }
+        Ok(())
+    }
+
+    fn write_residual(&mut self, x: &[f64], r: &mut [f64]) {
+        let (n, big_n) = (self.n, self.subintervals());
+        let q1 = &self.q_end[(big_n - 1) * n..];
+        self.bc.residual(&x[..n], q1, &mut self.g);
+        r[..n].copy_from_slice(&self.g);
+        for j in 0..big_n - 1 {
+            for k in 0..n {
+                r[(j + 1) * n + k] = x[(j + 1) * n + k] - self.q_end[j * n + k];
+            }
+        }
+    }
+
+    /// The system that owns stacked-state index `c`, and the index within it.
+    fn owner(&self, c: usize) -> (usize, usize) {
+        let i = self.offsets.partition_point(|&o| o <= c) - 1;
+        (i, c - self.offsets[i])
+    }
+}
+
+impl<S: OdeSystem, B: BoundaryConditions + ?Sized> NonlinearProblem for MultipleShooting<'_, S, B> {
+    fn len(&self) -> usize {
+        self.n * self.subintervals()
+    }
+
+    fn jacobian_pattern(&self) -> Vec<(usize, usize)> {
+        let (n, big_n) = (self.n, self.subintervals());
+        let last = (big_n - 1) * n;
+        let mut p = Vec::new();
+        for &(r, c) in &self.bc_pattern {
+            if c < n {
+                p.push((r, c));
+            } else {
+                // ∂g/∂q1 · Φ_{N-1}: the entry spreads over its system's columns.
+                let (i, _) = self.owner(c - n);
+                p.extend((self.offsets[i]..self.offsets[i + 1]).map(|k| (r, last + k)));
+            }
+        }
+        for j in 0..big_n - 1 {
+            let (row, col) = ((j + 1) * n, j * n);
+            p.extend((0..n).map(|k| (row + k, row + k)));
+            for i in 0..self.systems.len() {
+                let o = self.offsets[i];
+                let m = self.offsets[i + 1] - o;
+                for a in 0..m {
+                    p.extend((0..m).map(|b| (row + o + a, col + o + b)));
+                }
+            }
+        }
+        p
+    }
+
+    fn residual(&mut self, x: &[f64], r: &mut [f64]) -> Result<(), Error> {
+        self.check_unknowns(x)?;
+        self.march_all(x, false)?;
+        self.write_residual(x, r);
+        Ok(())
+    }
+
+    fn residual_and_jacobian(&mut self, x: &[f64], r: &mut [f64], jac: &mut [f64]) -> Result<(), Error> {
+        self.check_unknowns(x)?;
+        self.march_all(x, true)?;
+        self.write_residual(x, r);
+        let (n, big_n) = (self.n, self.subintervals());
+        let q1 = &self.q_end[(big_n - 1) * n..];
+        self.bc.jacobian(&x[..n], q1, &self.bc_pattern, &mut self.bc_values);
+        let per_sub = *self.phi_offsets.last().unwrap();
+        let mut v = 0;
+        for (&(_, c), &g) in self.bc_pattern.iter().zip(&self.bc_values) {
+            if c < n {
+                jac[v] = g;
+                v += 1;
+            } else {
+                let (i, a) = self.owner(c - n);
+                let m = self.offsets[i + 1] - self.offsets[i];
+                let phi = &self.phi[(big_n - 1) * per_sub + self.phi_offsets[i]..];
+                for b in 0..m {
+                    jac[v] = g * phi[a * m + b];
+                    v += 1;
+                }
+            }
+        }
+        for j in 0..big_n - 1 {
+            jac[v..v + n].fill(1.0);
+            v += n;
+            let phi = &self.phi[j * per_sub..(j + 1) * per_sub];
+            for p in phi {
+                jac[v] = -p;
+                v += 1;
+            }
+        }
+        debug_assert_eq!(v, jac.len());
+        Ok(())
+    }
+
+    fn unknown_scale(&self, idx: usize) -> f64 {
+        let (i, k) = self.owner(idx % self.n);
+        self.systems[i].typical_magnitude(k)
+    }
+
+    fn rhs_evaluations(&self) -> u64 {
+        self.stats.rhs_evaluations
+    }
+}
