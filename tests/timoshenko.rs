@@ -61,7 +61,8 @@ fn dense_and_sparse_agree_with_more_subintervals() {
     let mut sols = Vec::new();
     for kind in [LinearSolverKind::Dense, LinearSolverKind::Sparse] {
         let mut problem =
-            MultipleShooting::new(&sys, &sys[0], ShootingOptions { subintervals: 8, max_step: 0.01 }).unwrap();
+            MultipleShooting::new(&sys, &sys[0], ShootingOptions { subintervals: 8, max_step: 0.01 })
+                .unwrap();
         let mut x = vec![0.0; 32];
         let opts = NewtonOptions { linear_solver: kind, ..Default::default() };
         let stats = Newton::new(opts).unwrap().solve(&mut problem, &mut x).unwrap();

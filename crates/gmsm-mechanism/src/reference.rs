@@ -143,9 +143,8 @@ pub fn carlson_rd(mut x: f64, mut y: f64, mut z: f64) -> f64 {
             let ec = ea - eb;
             let ed = ea - 6.0 * eb;
             let ee = ed + ec + ec;
-            let series = 1.0
-                + ed * (-c1 + c5 * ed - c6 * dz * ee)
-                + dz * (c2 * ee + dz * (-c3 * ec + dz * c4 * ea));
+            let series =
+                1.0 + ed * (-c1 + c5 * ed - c6 * dz * ee) + dz * (c2 * ee + dz * (-c3 * ec + dz * c4 * ea));
             return 3.0 * sum + fac * series / (mean * mean.sqrt());
         }
     }
@@ -174,7 +173,13 @@ mod tests {
         let (mut f, mut e) = (0.0, 0.0);
         for i in 0..=n {
             let t = i as f64 * h;
-            let w = if i == 0 || i == n { 1.0 } else if i % 2 == 1 { 4.0 } else { 2.0 };
+            let w = if i == 0 || i == n {
+                1.0
+            } else if i % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            };
             let d = (1.0 - m * t.sin().powi(2)).sqrt();
             f += w / d;
             e += w * d;
@@ -198,13 +203,14 @@ mod tests {
 
     #[test]
     fn timoshenko_satisfies_its_boundary_conditions() {
-        let b = TimoshenkoCantilever { length: 2.0, ei: 3.0, kga: 7.0, distributed_load: 1.5, tip_force: 0.5 };
+        let b =
+            TimoshenkoCantilever { length: 2.0, ei: 3.0, kga: 7.0, distributed_load: 1.5, tip_force: 0.5 };
         let (w0, psi0) = timoshenko_cantilever(&b, 0.0);
         assert_eq!((w0, psi0), (0.0, 0.0));
         // Moment free tip: ψ'(L) = 0, by central difference.
         let h = 1e-5;
-        let dpsi =
-            (timoshenko_cantilever(&b, b.length + h).1 - timoshenko_cantilever(&b, b.length - h).1) / (2.0 * h);
+        let dpsi = (timoshenko_cantilever(&b, b.length + h).1 - timoshenko_cantilever(&b, b.length - h).1)
+            / (2.0 * h);
         assert!(dpsi.abs() < 1e-8);
     }
 }
