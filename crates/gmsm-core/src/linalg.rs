@@ -32,9 +32,10 @@ pub enum LinearSolverKind {
 }
 
 /// Largest system [`LinearSolverKind::Auto`] solves densely. Chosen from the shooting benchmark
-/// (`cargo bench --bench shooting`): around a hundred unknowns the sparse LU's bookkeeping stops
-/// costing more than the dense LU's cubic work.
-pub const AUTO_DENSE_MAX: usize = 100;
+/// (`cargo bench --bench shooting`, elastica): the sparse path was already as fast as the dense
+/// one at 40 unknowns (289 µs vs 322 µs per solve) and 52× faster at 800 (0.86 ms vs 45 ms);
+/// below a few dozen unknowns the dense LU is simplest and costs nothing measurable.
+pub const AUTO_DENSE_MAX: usize = 32;
 
 /// An LU factorisation of a square matrix with a fixed pattern.
 pub struct LinearSolver {

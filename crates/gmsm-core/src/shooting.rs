@@ -141,6 +141,9 @@ impl<'a, S: OdeSystem, B: BoundaryConditions + ?Sized> MultipleShooting<'a, S, B
             phi_offsets.push(phi_offsets.last().unwrap() + s.dim() * s.dim());
         }
         let n = *offsets.last().unwrap();
+        if n == 0 {
+            return Err(Error::DimensionMismatch { what: "stacked state dimension", expected: 1, found: 0 });
+        }
         if bc.len() != n {
             return Err(Error::DimensionMismatch {
                 what: "boundary conditions (equations vs stacked states)",
