@@ -13,3 +13,6 @@
 
 pub mod reference;
 pub mod samples;
+pub mod link;
+pub mod inputs;
+pub mod joints;

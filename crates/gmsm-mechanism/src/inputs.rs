@@ -1,0 +1,99 @@
+//! Time functions that drive joints: input angles, torques, forces.
+
+/// A scalar function of time.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Input {
+    /// A constant.
+    Constant(f64),
+    /// The paper's spin-up angle (Ex. 2): `φ = ω/T [t²/2 + (T/2π)² (cos(2πt/T) − 1)]` for
+    /// `t < T`, then `ω (t − T/2)`.
+    SpinUp {
+        /// Final angular velocity `ω_s`.
+        omega: f64,
+        /// Ramp time `T_s`.
+        ramp_time: f64,
+    },
+    /// `amplitude · sin(π t / half_period)` for `t < until`, 0 after (the slider-crank torque).
+    SinePulse {
+        /// Peak value.
+        amplitude: f64,
+        /// Half period of the sine.
+        half_period: f64,
+        /// Cut-off time.
+        until: f64,
+    },
+    /// Piecewise-linear through `(t, value)` points, held constant outside.
+    Table {
+        /// Strictly increasing times.
+        t: Vec<f64>,
+        /// Values at those times.
+        value: Vec<f64>,
+    },
+}
+
+impl Input {
+    /// The value at time `t`.
+    pub fn value(&self, t: f64) -> f64 {
+        match self {
+            Input::Constant(v) => *v,
+            Input::SpinUp { omega, ramp_time } => {
+                let tau = *ramp_time;
+                if t < tau {
+                    let w = std::f64::consts::TAU / tau;
+                    omega / tau * (0.5 * t * t + ((w * t).cos() - 1.0) / (w * w))
+                } else {
+                    omega * (t - 0.5 * tau)
+                }
+            }
+            Input::SinePulse { amplitude, half_period, until } => {
+                if t < *until {
+                    amplitude * (std::f64::consts::PI * t / half_period).sin()
+                } else {
+                    0.0
+                }
+            }
+            Input::Table { t: ts, value } => {
+                if ts.is_empty() {
+                    return 0.0;
+                }
+                let k = ts.partition_point(|&x| x <= t);
+                if k == 0 {
+                    value[0]
+                } else if k == ts.len() {
+                    value[ts.len() - 1]
+                } else {
+                    let w = (t - ts[k - 1]) / (ts[k] - ts[k - 1]);
+                    value[k - 1] + w * (value[k] - value[k - 1])
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn spin_up_is_smooth_at_the_end_of_the_ramp() {
+        let s = Input::SpinUp { omega: 2.0, ramp_time: 15.0 };
+        let (a, b) = (s.value(15.0 - 1e-7), s.value(15.0 + 1e-7));
+        assert!((a - b).abs() < 1e-6);
+        assert_eq!(s.value(0.0), 0.0);
+        assert!((s.value(15.0) - 15.0).abs() < 1e-12); // ω T / 2
+        // Angular velocity reaches ω: numerical derivative after the ramp.
+        assert!(((s.value(16.0) - s.value(15.5)) / 0.5 - 2.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn sine_pulse_and_table() {
+        let m = Input::SinePulse { amplitude: 0.01, half_period: 1.2, until: 1.2 };
+        assert!((m.value(0.6) - 0.01).abs() < 1e-15);
+        assert_eq!(m.value(1.3), 0.0);
+        let t = Input::Table { t: vec![0.0, 1.0, 3.0], value: vec![0.0, 2.0, 0.0] };
+        assert_eq!(t.value(-1.0), 0.0);
+        assert!((t.value(0.5) - 1.0).abs() < 1e-15);
+        assert!((t.value(2.0) - 1.0).abs() < 1e-15);
+        assert_eq!(t.value(5.0), 0.0);
+    }
+}

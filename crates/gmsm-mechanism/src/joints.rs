@@ -1,0 +1,350 @@
+//! Joint equations: the terminal constraints `g(q(0), q(1)) = 0` of a mechanism (paper Eq. 9 and
+//! Table 1), as one [`BoundaryConditions`] for the stacked link states.
+//!
+//! Sign convention: a link that *ends* at a joint (`u = 1`) contributes `+h(1)`, `+ν(1)`,
+//! `+EI/L ψ'(1)`; one that *starts* there (`u = 0`) contributes `−h(0)`, `−ν(0)`, `−EI/L ψ'(0)`.
+//! The signed sum at a joint equals the external load on it.
+//!
+//! Each joint kind expands into a handful of [`Constraint`]s (built in [`crate::model`]); this
+//! module only evaluates them. Targets that move with time (an input angle, a torque, a held
+//! displacement) are refreshed by [`JointSet::set_time`] before each solve.
+
+use gmsm_core::BoundaryConditions;
+
+use crate::inputs::Input;
+use crate::link::{DE, DPSI, E, H, NU, PSI, X, Y};
+
+/// One link end as seen by the joint equations.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EndSlot {
+    /// Link index.
+    pub link: usize,
+    /// `true` for `u = 1` (`LINK.end`), `false` for `u = 0` (`LINK.start`).
+    pub at_end: bool,
+    /// Offset of the link's state in the stacked state.
+    pub offset: usize,
+    /// `L`.
+    pub length: f64,
+    /// `EI`.
+    pub ei: f64,
+    /// `EA`.
+    pub ea: f64,
+}
+
+impl EndSlot {
+    /// `+1` at `u = 1`, `−1` at `u = 0`.
+    pub fn sign(&self) -> f64 {
+        if self.at_end { 1.0 } else { -1.0 }
+    }
+
+    /// Column of state component `comp` in `∂g/∂[q0, q1]` (`n` = stacked dimension).
+    pub fn col(&self, n: usize, comp: usize) -> usize {
+        if self.at_end { n + self.offset + comp } else { self.offset + comp }
+    }
+}
+
+/// The shapes of equation a joint can contribute; each evaluates to `lhs − target`.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Constraint {
+    /// `factor · q[comp]` at one end (position, angle, curvature conditions).
+    Component {
+        /// The end.
+        end: EndSlot,
+        /// State component index.
+        comp: usize,
+        /// Multiplier (`sign · EI/L` for a moment, 1 otherwise).
+        factor: f64,
+    },
+    /// `Σ sᵢ q_i[comp]` over ends: force balance along x (`comp = H`) or y (`comp = NU`).
+    ForceSum {
+        /// The joint's ends.
+        ends: Vec<EndSlot>,
+        /// `H` or `NU`.
+        comp: usize,
+    },
+    /// Moment balance about `ends[0]`: `Σ sᵢ EIᵢ/Lᵢ ψ'ᵢ + Σ [(xᵢ − x₀) sᵢ νᵢ − (yᵢ − y₀) sᵢ hᵢ]`.
+    MomentSum {
+        /// The joint's ends (the first is the reference point).
+        ends: Vec<EndSlot>,
+    },
+    /// `e(0) = 0` at a link start.
+    AxialStart {
+        /// The end.
+        end: EndSlot,
+    },
+    /// `EA e'(1) − L (h cos ψ + ν sin ψ)(1)` at a link end.
+    AxialEnd {
+        /// The end.
+        end: EndSlot,
+    },
+    /// The end lies on the line through `point` along unit `dir`: `(P − point) × dir`.
+    OnLine {
+        /// The end.
+        end: EndSlot,
+        /// A point of the line.
+        point: [f64; 2],
+        /// Unit direction.
+        dir: [f64; 2],
+    },
+    /// Force on the joint along `dir`: `s (h, ν) · dir` (a frictionless guide).
+    ForceAlong {
+        /// The end.
+        end: EndSlot,
+        /// Unit direction.
+        dir: [f64; 2],
+    },
+    /// `ψ_end − ψ_reference` (angles kept by a clamped plate or hub).
+    AngleDiff {
+        /// The end.
+        end: EndSlot,
+        /// The reference end.
+        reference: EndSlot,
+    },
+    /// Clamped rigid offset, component `axis` (0: x, 1: y):
+    /// `P_end − P_ref − d (cos, sin)(ψ_ref + beta)`.
+    RigidOffset {
+        /// The end.
+        end: EndSlot,
+        /// The reference end.
+        reference: EndSlot,
+        /// Distance between the two attachment points.
+        d: f64,
+        /// Direction of the offset relative to the reference end's tangent.
+        beta: f64,
+        /// 0 for x, 1 for y.
+        axis: usize,
+    },
+    /// Revolute plate: `|P_end − P_ref| − d`.
+    Distance {
+        /// The end.
+        end: EndSlot,
+        /// The reference end.
+        reference: EndSlot,
+        /// Distance kept.
+        d: f64,
+    },
+    /// Revolute plate, third and further ends, component `axis`:
+    /// `P_end − P_ref − ratio · R(theta) (P_frame − P_ref)`.
+    RigidFrame {
+        /// The end.
+        end: EndSlot,
+        /// The reference end.
+        reference: EndSlot,
+        /// The end that fixes the plate's orientation.
+        frame: EndSlot,
+        /// `d_end / d_frame`.
+        ratio: f64,
+        /// Angle from the frame direction to this end's direction.
+        theta: f64,
+        /// 0 for x, 1 for y.
+        axis: usize,
+    },
+}
+
+/// What the right-hand side of an equation follows in time.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Target {
+    /// Constant part.
+    pub base: f64,
+    /// Multiplier of the driven part.
+    pub scale: f64,
+    /// Input driving it (`None`: the driven part is the constant 1).
+    pub input: Option<usize>,
+    /// Subtract the input's value at `t = 0` (angles measured from the assembly).
+    pub from_start: bool,
+    /// Scaled by the load factor in a continuation solve.
+    pub is_load: bool,
+}
+
+impl Target {
+    /// A constant target.
+    pub fn constant(base: f64) -> Self {
+        Self { base, ..Default::default() }
+    }
+}
+
+/// One equation of the mechanism with its origin for messages.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Equation {
+    /// The shape.
+    pub constraint: Constraint,
+    /// Its time-dependent right-hand side.
+    pub target: Target,
+    /// Index of the joint that contributed it.
+    pub joint: usize,
+    /// What it states, for messages (`"x fixed"`, `"force balance x"`, …).
+    pub label: &'static str,
+}
+
+/// All joint equations of a mechanism.
+#[derive(Debug, Clone)]
+pub struct JointSet {
+    n: usize,
+    equations: Vec<Equation>,
+    values: Vec<f64>,
+    columns: Vec<Vec<usize>>,
+}
+
+impl JointSet {
+    /// Collects equations for a stacked state of dimension `n`.
+    pub fn new(n: usize, equations: Vec<Equation>) -> Self {
+        let columns = equations.iter().map(|e| columns_of(n, &e.constraint)).collect();
+        let values = equations.iter().map(|e| e.target.base).collect();
+        Self { n, equations, values, columns }
+    }
+
+    /// The equations.
+    pub fn equations(&self) -> &[Equation] {
+        &self.equations
+    }
+
+    /// Evaluates every target at time `t` with load factor `lambda` (1 outside continuation).
+    pub fn set_time(&mut self, t: f64, lambda: f64, inputs: &[Input]) {
+        for (v, e) in self.values.iter_mut().zip(&self.equations) {
+            let tg = &e.target;
+            let driven = match tg.input {
+                Some(i) => inputs[i].value(t) - if tg.from_start { inputs[i].value(0.0) } else { 0.0 },
+                None => 1.0,
+            };
+            let factor = if tg.is_load { lambda } else { 1.0 };
+            *v = tg.base + factor * tg.scale * driven;
+        }
+    }
+
+    /// Replaces the target of equation `index` (used by holds).
+    pub fn set_target(&mut self, index: usize, target: Target, constraint: Constraint, label: &'static str) {
+        let e = &mut self.equations[index];
+        e.constraint = constraint;
+        e.target = target;
+        e.label = label;
+        self.columns[index] = columns_of(self.n, &e.constraint);
+    }
+
+    fn eval(&self, k: usize, q0: &[f64], q1: &[f64]) -> f64 {
+        eval_constraint(&self.equations[k].constraint, q0, q1) - self.values[k]
+    }
+}
+
+fn get(e: &EndSlot, comp: usize, q0: &[f64], q1: &[f64]) -> f64 {
+    if e.at_end { q1[e.offset + comp] } else { q0[e.offset + comp] }
+}
+
+fn pos(e: &EndSlot, q0: &[f64], q1: &[f64]) -> [f64; 2] {
+    [get(e, X, q0, q1), get(e, Y, q0, q1)]
+}
+
+/// The left-hand side of a constraint.
+pub fn eval_constraint(c: &Constraint, q0: &[f64], q1: &[f64]) -> f64 {
+    match c {
+        Constraint::Component { end, comp, factor } => factor * get(end, *comp, q0, q1),
+        Constraint::ForceSum { ends, comp } => ends.iter().map(|e| e.sign() * get(e, *comp, q0, q1)).sum(),
+        Constraint::MomentSum { ends } => {
+            let r = pos(&ends[0], q0, q1);
+            ends.iter()
+                .map(|e| {
+                    let s = e.sign();
+                    let p = pos(e, q0, q1);
+                    s * e.ei / e.length * get(e, DPSI, q0, q1)
+                        + (p[0] - r[0]) * s * get(e, NU, q0, q1)
+                        - (p[1] - r[1]) * s * get(e, H, q0, q1)
+                })
+                .sum()
+        }
+        Constraint::AxialStart { end } => get(end, E, q0, q1),
+        Constraint::AxialEnd { end } => {
+            let (s, c) = get(end, PSI, q0, q1).sin_cos();
+            end.ea * get(end, DE, q0, q1) - end.length * (get(end, H, q0, q1) * c + get(end, NU, q0, q1) * s)
+        }
+        Constraint::OnLine { end, point, dir } => {
+            let p = pos(end, q0, q1);
+            (p[0] - point[0]) * dir[1] - (p[1] - point[1]) * dir[0]
+        }
+        Constraint::ForceAlong { end, dir } => {
+            end.sign() * (get(end, H, q0, q1) * dir[0] + get(end, NU, q0, q1) * dir[1])
+        }
+        Constraint::AngleDiff { end, reference } => get(end, PSI, q0, q1) - get(reference, PSI, q0, q1),
+        Constraint::RigidOffset { end, reference, d, beta, axis } => {
+            let (p, r) = (pos(end, q0, q1), pos(reference, q0, q1));
+            let a = get(reference, PSI, q0, q1) + beta;
+            let off = if *axis == 0 { d * a.cos() } else { d * a.sin() };
+            p[*axis] - r[*axis] - off
+        }
+        Constraint::Distance { end, reference, d } => {
+            let (p, r) = (pos(end, q0, q1), pos(reference, q0, q1));
+            (p[0] - r[0]).hypot(p[1] - r[1]) - d
+        }
+        Constraint::RigidFrame { end, reference, frame, ratio, theta, axis } => {
+            let (p, r, f) = (pos(end, q0, q1), pos(reference, q0, q1), pos(frame, q0, q1));
+            let (s, c) = theta.sin_cos();
+            let (fx, fy) = (f[0] - r[0], f[1] - r[1]);
+            let rotated = if *axis == 0 { c * fx - s * fy } else { s * fx + c * fy };
+            p[*axis] - r[*axis] - ratio * rotated
+        }
+    }
+}
+
+/// The pattern columns a constraint can depend on.
+fn columns_of(n: usize, c: &Constraint) -> Vec<usize> {
+    let mut cols = match c {
+        Constraint::Component { end, comp, .. } => vec![end.col(n, *comp)],
+        Constraint::ForceSum { ends, comp } => ends.iter().map(|e| e.col(n, *comp)).collect(),
+        Constraint::MomentSum { ends } => {
+            ends.iter().flat_map(|e| [DPSI, H, NU, X, Y].into_iter().map(move |k| e.col(n, k))).collect()
+        }
+        Constraint::AxialStart { end } => vec![end.col(n, E)],
+        Constraint::AxialEnd { end } => [PSI, H, NU, DE].iter().map(|&k| end.col(n, k)).collect(),
+        Constraint::OnLine { end, .. } => vec![end.col(n, X), end.col(n, Y)],
+        Constraint::ForceAlong { end, .. } => vec![end.col(n, H), end.col(n, NU)],
+        Constraint::AngleDiff { end, reference } => vec![end.col(n, PSI), reference.col(n, PSI)],
+        Constraint::RigidOffset { end, reference, .. } => {
+            vec![end.col(n, X), end.col(n, Y), reference.col(n, X), reference.col(n, Y), reference.col(n, PSI)]
+        }
+        Constraint::Distance { end, reference, .. } => {
+            vec![end.col(n, X), end.col(n, Y), reference.col(n, X), reference.col(n, Y)]
+        }
+        Constraint::RigidFrame { end, reference, frame, .. } => [end, reference, frame]
+            .iter()
+            .flat_map(|e| [e.col(n, X), e.col(n, Y)])
+            .collect(),
+    };
+    cols.sort_unstable();
+    cols.dedup();
+    cols
+}
+
+impl BoundaryConditions for JointSet {
+    fn len(&self) -> usize {
+        self.equations.len()
+    }
+
+    fn residual(&self, q0: &[f64], q1: &[f64], g: &mut [f64]) {
+        for (k, gk) in g.iter_mut().enumerate() {
+            *gk = self.eval(k, q0, q1);
+        }
+    }
+
+    fn pattern(&self) -> Vec<(usize, usize)> {
+        self.columns.iter().enumerate().flat_map(|(r, cols)| cols.iter().map(move |&c| (r, c))).collect()
+    }
+
+    /// Central differences, equation by equation over its own few columns: cheap (each joint
+    /// equation touches at most a few states) and accurate to about 1e-10.
+    fn jacobian(&self, q0: &[f64], q1: &[f64], _pattern: &[(usize, usize)], values: &mut [f64]) {
+        let mut q = [q0.to_vec(), q1.to_vec()];
+        let mut v = 0;
+        for (k, cols) in self.columns.iter().enumerate() {
+            for &c in cols {
+                let (side, i) = (c / self.n, c % self.n);
+                let base = q[side][i];
+                let h = f64::EPSILON.cbrt() * base.abs().max(1.0);
+                q[side][i] = base + h;
+                let fp = self.eval(k, &q[0], &q[1]);
+                q[side][i] = base - h;
+                let fm = self.eval(k, &q[0], &q[1]);
+                q[side][i] = base;
+                values[v] = (fp - fm) / (2.0 * h);
+                v += 1;
+            }
+        }
+    }
+}

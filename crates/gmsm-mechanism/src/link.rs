@@ -1,0 +1,358 @@
+//! The geometrically exact planar link (paper Eq. 8) as a state-space ODE in arc length.
+//!
+//! State, `n = 6` without axial stretch, `n = 8` with it:
+//! `[ψ, ψ', h, ν, x, y, e, e']` (indices [`PSI`] … [`DE`]), primes `d/du` on `u ∈ [0, 1]`.
+//!
+//! ```text
+//! ψ'' = (L²/EI) [ Iρ ψ̈ − (1 + e'/L)(ν cos ψ − h sin ψ) ]
+//! h'  = L (Aρ ẍ + σ1 ẋ − Aρ g_x)
+//! ν'  = L (Aρ ÿ + σ2 ẏ − Aρ g_y)
+//! x'  = (L + e') cos ψ,   y' = (L + e') sin ψ
+//! e'' = (L/EA) (h cos ψ + ν sin ψ)'                       (expanded with the lines above)
+//! ```
+//!
+//! In a time step the accelerations and velocities are affine in the unknown new position,
+//! `ẅ = c_a w − r_w(u)`, `ẇ = c_v w − s_w(u)` (see [`crate::dynamics`]), with the history terms
+//! `r_w`, `s_w` stored on the RK4 half-step grid ([`InertiaTerms`]). Statics drops them.
+//!
+//! Which terms exist is fixed when the link is built ([`build_link`]): stretch, rotary inertia,
+//! damping, gravity and inertia are const generic switches, so a link pays only for what it uses.
+
+use gmsm_core::OdeSystem;
+
+/// Index of ψ in a link state.
+pub const PSI: usize = 0;
+/// Index of ψ' = dψ/du.
+pub const DPSI: usize = 1;
+/// Index of h, the internal force along global x.
+pub const H: usize = 2;
+/// Index of ν, the internal force along global y.
+pub const NU: usize = 3;
+/// Index of x.
+pub const X: usize = 4;
+/// Index of y.
+pub const Y: usize = 5;
+/// Index of e, the axial displacement (stretching links only).
+pub const E: usize = 6;
+/// Index of e' = de/du.
+pub const DE: usize = 7;
+
+/// Physical properties of one link, SI units.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinkProps {
+    /// Undeformed length `L`.
+    pub length: f64,
+    /// Bending stiffness `EI`.
+    pub ei: f64,
+    /// Axial stiffness `EA`.
+    pub ea: f64,
+    /// Mass per length `Aρ`.
+    pub rho_a: f64,
+    /// Rotary inertia per length `Iρ`.
+    pub rho_i: f64,
+    /// Viscous damping per length along global x and y, `[σ1, σ2]`.
+    pub damping: [f64; 2],
+    /// Gravity, global, m/s².
+    pub gravity: [f64; 2],
+    /// Axial stretch (n = 8) or inextensible (n = 6).
+    pub stretch: bool,
+    /// Keep the rotary inertia term `Iρ ψ̈`.
+    pub rotary_inertia: bool,
+}
+
+impl LinkProps {
+    /// State dimension: 8 with stretch, 6 without.
+    pub fn dim(&self) -> usize {
+        if self.stretch { 8 } else { 6 }
+    }
+}
+
+/// History terms of one time step on the half-step grid (`2 m N + 1` points for `N`
+/// subintervals of `m` RK4 steps): `ẍ = c_a x − rx[k]`, `ẋ = c_v x − sx[k]`, likewise y and ψ.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct InertiaTerms {
+    /// Acceleration coefficient `c_a` (∝ 1/Δt²).
+    pub ca: f64,
+    /// Velocity coefficient `c_v` (∝ 1/Δt).
+    pub cv: f64,
+    /// Grid points per unit `u` (`2 m N`): point `k` sits at `u = k / per_unit`.
+    pub per_unit: f64,
+    /// `r_x` per grid point.
+    pub rx: Vec<f64>,
+    /// `r_y` per grid point.
+    pub ry: Vec<f64>,
+    /// `r_ψ` per grid point (rotary inertia only).
+    pub rpsi: Vec<f64>,
+    /// `s_x` per grid point (damping only).
+    pub sx: Vec<f64>,
+    /// `s_y` per grid point (damping only).
+    pub sy: Vec<f64>,
+}
+
+impl InertiaTerms {
+    /// Index of the grid point at `u` (the marcher only evaluates there).
+    #[inline]
+    fn index(&self, u: f64) -> usize {
+        let k = (u * self.per_unit).round();
+        debug_assert!((u * self.per_unit - k).abs() < 1e-6, "u = {u} is off the history grid");
+        (k.max(0.0) as usize).min(self.rx.len().saturating_sub(1))
+    }
+}
+
+/// A link's ODE as the shooting solver sees it, with access to its history terms.
+pub trait LinkSystem: OdeSystem + Send + Sync {
+    /// The link's properties.
+    fn props(&self) -> &LinkProps;
+    /// The history terms, `None` for a static link.
+    fn inertia(&self) -> Option<&InertiaTerms>;
+    /// Mutable history terms, `None` for a static link.
+    fn inertia_mut(&mut self) -> Option<&mut InertiaTerms>;
+}
+
+/// Builds the link ODE with exactly the terms in use: stretch and rotary inertia from `props`,
+/// damping and gravity when non-zero, inertia when `dynamic`.
+pub fn build_link(props: LinkProps, dynamic: bool) -> Box<dyn LinkSystem> {
+    let damped = props.damping != [0.0, 0.0];
+    let gravity = props.gravity != [0.0, 0.0];
+    let rotary = props.rotary_inertia && props.rho_i != 0.0 && dynamic;
+    let stretch = props.stretch;
+    macro_rules! pick {
+        ($($s:literal $r:literal $d:literal $g:literal $y:literal),* $(,)?) => {
+            match (stretch, rotary, damped && dynamic, gravity, dynamic) {
+                $(($s, $r, $d, $g, $y) => Box::new(Link::<$s, $r, $d, $g, $y>::new(props)),)*
+                _ => unreachable!("every combination is listed"),
+            }
+        };
+    }
+    pick!(
+        false false false false false, false false false true false,
+        true false false false false, true false false true false,
+        false false false false true, false false false true true,
+        false false true false true, false false true true true,
+        false true false false true, false true false true true,
+        false true true false true, false true true true true,
+        true false false false true, true false false true true,
+        true false true false true, true false true true true,
+        true true false false true, true true false true true,
+        true true true false true, true true true true true,
+    )
+}
+
+/// The link ODE, specialised by const switches: STretch, ROtary inertia, DAmping, GRavity,
+/// DYnamics.
+pub struct Link<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: bool> {
+    props: LinkProps,
+    inertia: InertiaTerms,
+    l2_ei: f64,
+    l_ea: f64,
+}
+
+impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: bool> Link<ST, RO, DA, GR, DY> {
+    fn new(props: LinkProps) -> Self {
+        let l2_ei = props.length * props.length / props.ei;
+        let l_ea = props.length / props.ea;
+        Self { props, inertia: InertiaTerms::default(), l2_ei, l_ea }
+    }
+
+    /// `(h', ν')` at grid point `u` and their derivatives with respect to x and y.
+    #[inline(always)]
+    fn force_rates(&self, u: f64, q: &[f64]) -> (f64, f64, f64) {
+        let p = &self.props;
+        let l = p.length;
+        let (mut dh, mut dnu) = (0.0, 0.0);
+        let mut dstiff = 0.0;
+        if DY {
+            let t = &self.inertia;
+            let k = t.index(u);
+            dh = p.rho_a * (t.ca * q[X] - t.rx[k]);
+            dnu = p.rho_a * (t.ca * q[Y] - t.ry[k]);
+            dstiff = p.rho_a * t.ca;
+            if DA {
+                dh += p.damping[0] * (t.cv * q[X] - t.sx[k]);
+                dnu += p.damping[1] * (t.cv * q[Y] - t.sy[k]);
+            }
+        }
+        if GR {
+            dh -= p.rho_a * p.gravity[0];
+            dnu -= p.rho_a * p.gravity[1];
+        }
+        (l * dh, l * dnu, l * dstiff)
+    }
+}
+
+impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: bool> OdeSystem
+    for Link<ST, RO, DA, GR, DY>
+{
+    fn dim(&self) -> usize {
+        if ST { 8 } else { 6 }
+    }
+
+    fn rhs(&self, u: f64, q: &[f64], dq: &mut [f64]) {
+        let l = self.props.length;
+        let (s, c) = q[PSI].sin_cos();
+        let (h, nu) = (q[H], q[NU]);
+        let de = if ST { q[DE] } else { 0.0 };
+        let bend = nu * c - h * s;
+        let mut curv = if ST { -(1.0 + de / l) * bend } else { -bend };
+        if RO {
+            let t = &self.inertia;
+            let k = t.index(u);
+            curv += self.props.rho_i * (t.ca * q[PSI] - t.rpsi[k]);
+        }
+        let (dh, dnu, _) = self.force_rates(u, q);
+        dq[PSI] = q[DPSI];
+        dq[DPSI] = self.l2_ei * curv;
+        dq[H] = dh;
+        dq[NU] = dnu;
+        dq[X] = (l + de) * c;
+        dq[Y] = (l + de) * s;
+        if ST {
+            dq[E] = q[DE];
+            dq[DE] = self.l_ea * (dh * c - h * s * q[DPSI] + dnu * s + nu * c * q[DPSI]);
+        }
+    }
+
+    fn has_analytic_jacobian(&self) -> bool {
+        true
+    }
+
+    fn jacobian(&self, u: f64, q: &[f64], jac: &mut [f64]) {
+        let n = self.dim();
+        let l = self.props.length;
+        let (s, c) = q[PSI].sin_cos();
+        let (h, nu) = (q[H], q[NU]);
+        let de = if ST { q[DE] } else { 0.0 };
+        let sf = if ST { 1.0 + de / l } else { 1.0 };
+        let bend = nu * c - h * s;
+        let (dh, dnu, dstiff) = self.force_rates(u, q);
+        let mut dhdx = dstiff;
+        if DA && DY {
+            dhdx += l * self.props.damping[0] * self.inertia.cv;
+        }
+        let mut dnudy = dstiff;
+        if DA && DY {
+            dnudy += l * self.props.damping[1] * self.inertia.cv;
+        }
+        jac[..n * n].fill(0.0);
+        let at = |i: usize, j: usize| i * n + j;
+        jac[at(PSI, DPSI)] = 1.0;
+        let mut d_curv_dpsi = sf * (nu * s + h * c);
+        if RO {
+            d_curv_dpsi += self.props.rho_i * self.inertia.ca;
+        }
+        jac[at(DPSI, PSI)] = self.l2_ei * d_curv_dpsi;
+        jac[at(DPSI, H)] = self.l2_ei * sf * s;
+        jac[at(DPSI, NU)] = -self.l2_ei * sf * c;
+        jac[at(H, X)] = dhdx;
+        jac[at(NU, Y)] = dnudy;
+        jac[at(X, PSI)] = -(l + de) * s;
+        jac[at(Y, PSI)] = (l + de) * c;
+        if ST {
+            jac[at(DPSI, DE)] = -self.l2_ei * bend / l;
+            jac[at(X, DE)] = c;
+            jac[at(Y, DE)] = s;
+            jac[at(E, DE)] = 1.0;
+            let w = q[DPSI];
+            let r = at(DE, 0);
+            jac[r + PSI] = self.l_ea * (-dh * s - h * c * w + dnu * c - nu * s * w);
+            jac[r + DPSI] = self.l_ea * (-h * s + nu * c);
+            jac[r + H] = -self.l_ea * s * w;
+            jac[r + NU] = self.l_ea * c * w;
+            jac[r + X] = self.l_ea * c * dhdx;
+            jac[r + Y] = self.l_ea * s * dnudy;
+        }
+    }
+
+    fn typical_magnitude(&self, i: usize) -> f64 {
+        match i {
+            H | NU => self.props.ei / (self.props.length * self.props.length),
+            X | Y => self.props.length,
+            E | DE => self.props.length,
+            _ => 1.0,
+        }
+    }
+}
+
+impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: bool> LinkSystem
+    for Link<ST, RO, DA, GR, DY>
+{
+    fn props(&self) -> &LinkProps {
+        &self.props
+    }
+    fn inertia(&self) -> Option<&InertiaTerms> {
+        if DY { Some(&self.inertia) } else { None }
+    }
+    fn inertia_mut(&mut self) -> Option<&mut InertiaTerms> {
+        if DY { Some(&mut self.inertia) } else { None }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use gmsm_core::finite_difference_jacobian;
+
+    fn props(stretch: bool, rotary: bool, damping: f64, gravity: f64) -> LinkProps {
+        LinkProps {
+            length: 0.4,
+            ei: 30.0,
+            ea: 5e6,
+            rho_a: 0.2,
+            rho_i: 1e-6,
+            damping: [damping, 0.5 * damping],
+            gravity: [0.3 * gravity, gravity],
+            stretch,
+            rotary_inertia: rotary,
+        }
+    }
+
+    #[test]
+    fn analytic_jacobian_matches_finite_differences_for_every_variant() {
+        for stretch in [false, true] {
+            for rotary in [false, true] {
+                for damping in [0.0, 0.7] {
+                    for gravity in [0.0, -9.81] {
+                        for dynamic in [false, true] {
+                            let mut link = build_link(props(stretch, rotary, damping, gravity), dynamic);
+                            if let Some(t) = link.inertia_mut() {
+                                t.ca = 4e4;
+                                t.cv = 400.0;
+                                t.per_unit = 10.0;
+                                let ramp = |a: f64| (0..11).map(|k| a + 0.1 * k as f64).collect::<Vec<_>>();
+                                (t.rx, t.ry, t.rpsi, t.sx, t.sy) =
+                                    (ramp(1.0), ramp(-2.0), ramp(0.5), ramp(3.0), ramp(0.2));
+                            }
+                            let n = link.dim();
+                            let q: Vec<f64> =
+                                [0.7, -0.3, 12.0, -4.0, 0.2, 0.1, 1e-5, 2e-5].into_iter().take(n).collect();
+                            let (mut a, mut f) = (vec![0.0; n * n], vec![0.0; n * n]);
+                            link.jacobian(0.3, &q, &mut a);
+                            finite_difference_jacobian(&link, 0.3, &q, &mut f);
+                            for i in 0..n * n {
+                                let tol = 1e-6 * (1.0 + a[i].abs());
+                                assert!(
+                                    (a[i] - f[i]).abs() < tol,
+                                    "S{stretch} R{rotary} D{damping} G{gravity} Y{dynamic}: \
+                                     J[{},{}] = {} vs {}",
+                                    i / n,
+                                    i % n,
+                                    a[i],
+                                    f[i]
+                                );
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn statics_ignores_inertia_and_history() {
+        let link = build_link(props(false, true, 0.7, 0.0), false);
+        assert!(link.inertia().is_none());
+        let mut dq = [0.0; 6];
+        link.rhs(0.5, &[0.0, 0.0, 1.0, 2.0, 0.0, 0.0], &mut dq);
+        assert_eq!((dq[H], dq[NU]), (0.0, 0.0));
+    }
+}
