@@ -16,3 +16,5 @@ pub mod samples;
 pub mod link;
 pub mod inputs;
 pub mod joints;
+pub mod model;
+pub mod scene;
