@@ -18,3 +18,4 @@ pub mod inputs;
 pub mod joints;
 pub mod model;
 pub mod scene;
+pub mod dynamics;

@@ -1,0 +1,956 @@
+//! Time stepping: each step a two-point boundary value problem in arc length.
+//!
+//! # The time discretisation
+//! One implementation covers both integrators, in the Arnold–Brüls form of generalized-α
+//! (Newmark is `αm = αf = 0`, `γ = a1`, `β = a2/2`). For every field `w ∈ {x, y, ψ}` at every
+//! history point, with `a` the acceleration-like variable and `ẅ` the true acceleration,
+//!
+//! ```text
+//! w_{n+1} = w_n + Δt v_n + Δt² ((½ − β) a_n + β a_{n+1})
+//! v_{n+1} = v_n + Δt ((1 − γ) a_n + γ a_{n+1})
+//! (1 − αm) a_{n+1} + αm a_n = (1 − αf) ẅ_{n+1} + αf ẅ_n
+//! ```
+//!
+//! Eliminating `a_{n+1}` leaves `ẅ_{n+1} = c_a w_{n+1} − r_n(u)` and `ẇ_{n+1} = c_v w_{n+1} −
+//! s_n(u)`: affine in the unknown position, with `r_n`, `s_n` from the stored history. The link
+//! ODE ([`crate::link`]) reads them on the RK4 half-step grid.
+//!
+//! # History on the marcher's grid
+//! The history enters the ODE multiplied by `c_a ∝ 1/Δt²`, so its values at the RK4 half steps
+//! must be fourth-order accurate: they are cubic Hermite interpolants of the converged grid
+//! states with their derivatives `f(u, q)` (a linear interpolation ruins soft links).
+//!
+//! # Starting
+//! When loads act at `t = 0` (gravity, applied forces, a released hold) the zero initial
+//! accelerations of the paper's Eq. 12 are wrong and delay the response by about `Δt/2`. The
+//! consistent accelerations come from a pre-step of length `τ ≪ Δt` with `β = ½`, which makes
+//! `a(τ) = 2 (w(τ) − w(0)) / τ²` the acceleration at `t = 0+` to `O(τ)`.
+
+use std::time::Instant;
+
+use gmsm_core::{
+    Error as CoreError, JacobianUpdate, MultipleShooting, Newton, NewtonOptions, ShootingOptions, SolveStats,
+    steps_for,
+};
+
+use crate::joints::JointSet;
+use crate::link::{DE, DPSI, E, H, LinkSystem, NU, PSI, X, Y, build_link};
+use crate::model::{GroundRotation, Integrator, JointKind, Load, Model, Quantity, Subintervals};
+
+/// Why a run stopped early.
+#[derive(Debug, Clone, thiserror::Error)]
+pub enum SimError {
+    /// Newton failed in a time step.
+    #[error("time step to t = {t:.6} s (step {step}) failed: {source}")]
+    StepFailed {
+        /// Time the step aimed at.
+        t: f64,
+        /// Step number (1 = first).
+        step: usize,
+        /// The solver's error, with iterations and residual.
+        source: CoreError,
+    },
+    /// A period-2Δt sawtooth grew until Newton failed: the known instability of undamped
+    /// Newmark on inextensible links.
+    #[error(
+        "numerical instability at t = {t:.6} s: a sawtooth of period 2·dt grew in {signal} \
+         (amplitude ×{growth:.1} over the last {steps} steps) until Newton failed. Undamped \
+         Newmark (a1 = a2 = 0.5) is unstable on inextensible links; use integrator = \
+         {{ kind = \"generalized_alpha\", rho_inf = 0.9 }} (or a1 > 0.5)"
+    )]
+    Instability {
+        /// Time the failing step aimed at.
+        t: f64,
+        /// What oscillated.
+        signal: String,
+        /// Amplitude growth factor of the sawtooth.
+        growth: f64,
+        /// Over how many steps.
+        steps: usize,
+    },
+    /// The initial static solve failed.
+    #[error("initial static solve failed: {0}")]
+    Static(CoreError),
+    /// Settings that cannot be run.
+    #[error("{0}")]
+    Setup(String),
+}
+
+/// Integrator coefficients in the Arnold–Brüls form.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Scheme {
+    /// `αm`.
+    pub alpha_m: f64,
+    /// `αf`.
+    pub alpha_f: f64,
+    /// `γ`.
+    pub gamma: f64,
+    /// `β`.
+    pub beta: f64,
+}
+
+impl Scheme {
+    /// The coefficients of an integrator.
+    pub fn of(integrator: Integrator) -> Self {
+        match integrator {
+            Integrator::Newmark { a1, a2 } => Self { alpha_m: 0.0, alpha_f: 0.0, gamma: a1, beta: 0.5 * a2 },
+            Integrator::GeneralizedAlpha { rho_inf } => {
+                let alpha_m = (2.0 * rho_inf - 1.0) / (rho_inf + 1.0);
+                let alpha_f = rho_inf / (rho_inf + 1.0);
+                let gamma = 0.5 + alpha_f - alpha_m;
+                Self { alpha_m, alpha_f, gamma, beta: 0.25 * (gamma + 0.5).powi(2) }
+            }
+        }
+    }
+
+    /// Acceleration coefficient `c_a` for step `dt`.
+    pub fn ca(&self, dt: f64) -> f64 {
+        (1.0 - self.alpha_m) / ((1.0 - self.alpha_f) * self.beta * dt * dt)
+    }
+
+    /// Velocity coefficient `c_v` for step `dt`.
+    pub fn cv(&self, dt: f64) -> f64 {
+        self.gamma / (self.beta * dt)
+    }
+}
+
+/// Position, velocity, acceleration-like and true acceleration of one field on the grid.
+#[derive(Debug, Clone, Default)]
+struct Field {
+    w: Vec<f64>,
+    v: Vec<f64>,
+    a: Vec<f64>,
+    acc: Vec<f64>,
+}
+
+impl Field {
+    fn at_rest(w: Vec<f64>) -> Self {
+        let n = w.len();
+        Self { w, v: vec![0.0; n], a: vec![0.0; n], acc: vec![0.0; n] }
+    }
+
+    /// `(r, s)` at point `k`: `ẅ = c_a w − r`, `ẇ = c_v w − s`.
+    fn terms(&self, k: usize, sc: &Scheme, dt: f64) -> (f64, f64) {
+        let pred = self.w[k] + dt * self.v[k] + dt * dt * (0.5 - sc.beta) * self.a[k];
+        let r = sc.ca(dt) * pred - (sc.alpha_m * self.a[k] - sc.alpha_f * self.acc[k]) / (1.0 - sc.alpha_f);
+        let s = sc.cv(dt) * pred - self.v[k] - dt * (1.0 - sc.gamma) * self.a[k];
+        (r, s)
+    }
+
+    /// Advances point `k` to the converged new position `w_new`.
+    fn advance(&mut self, k: usize, w_new: f64, sc: &Scheme, dt: f64) {
+        let (r, s) = self.terms(k, sc, dt);
+        let pred = self.w[k] + dt * self.v[k] + dt * dt * (0.5 - sc.beta) * self.a[k];
+        self.a[k] = (w_new - pred) / (sc.beta * dt * dt);
+        self.v[k] = sc.cv(dt) * w_new - s;
+        self.acc[k] = sc.ca(dt) * w_new - r;
+        self.w[k] = w_new;
+    }
+}
+
+/// Per-link state on the half-step grid.
+#[derive(Debug, Clone)]
+struct LinkState {
+    n: usize,
+    /// Full state at every half-grid point, row-major (`points × n`).
+    q: Vec<f64>,
+    /// `dq/du` at the full grid points (even indices), row-major; odd rows unused.
+    dq: Vec<f64>,
+    x: Field,
+    y: Field,
+    psi: Field,
+}
+
+/// Statistics of a run.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct RunStats {
+    /// Time steps taken.
+    pub steps: usize,
+    /// Newton iterations over all steps.
+    pub newton_iterations: usize,
+    /// Most Newton iterations in one step.
+    pub max_iterations: usize,
+    /// Jacobian evaluations over all steps.
+    pub jacobian_evaluations: usize,
+    /// Right-hand-side evaluations.
+    pub rhs_evaluations: u64,
+    /// Wall time of the stepping, s.
+    pub wall_time: f64,
+    /// Subintervals used.
+    pub subintervals: usize,
+}
+
+impl RunStats {
+    /// Mean Newton iterations per step.
+    pub fn mean_iterations(&self) -> f64 {
+        self.newton_iterations as f64 / self.steps.max(1) as f64
+    }
+}
+
+/// Energies at one instant, J.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Energy {
+    /// Kinetic.
+    pub kinetic: f64,
+    /// Strain (bending + axial).
+    pub strain: f64,
+    /// Gravity potential.
+    pub potential: f64,
+    /// Work done on the mechanism by inputs and applied loads since `t = 0`.
+    pub input_work: f64,
+    /// `kinetic + strain + potential − input_work`: constant for an exact undamped solution.
+    pub total: f64,
+}
+
+/// A time-stepping simulation of a [`Model`].
+pub struct Simulation {
+    model: Model,
+    links: Vec<Box<dyn LinkSystem>>,
+    joints: JointSet,
+    scheme: Scheme,
+    dt: f64,
+    shooting: ShootingOptions,
+    steps_per_sub: usize,
+    newton: Newton,
+    mu: Vec<f64>,
+    mu_prev: Option<Vec<f64>>,
+    state: Vec<LinkState>,
+    t: f64,
+    step: usize,
+    work: f64,
+    loads_prev: Vec<(f64, f64)>,
+    stats: RunStats,
+    sawtooth: Vec<f64>,
+}
+
+/// Shooting options, steps per subinterval and number of half-grid points.
+fn grid(subintervals: usize, step: f64) -> (ShootingOptions, usize, usize) {
+    let m = steps_for(1.0 / subintervals as f64, step);
+    (ShootingOptions { subintervals, max_step: step }, m, 2 * m * subintervals + 1)
+}
+
+/// `λ = (Aρ L⁴ c_a / EI)^{1/4}`: the growth rate across a link of the transverse solutions of
+/// the time-discrete u-ODE. Multiple shooting needs `λ / N` of order one.
+pub fn stiffness_exponent(model: &Model, ca: f64) -> f64 {
+    model.links.iter().map(|l| (l.props.rho_a * l.props.length.powi(4) * ca / l.props.ei).powf(0.25)).fold(0.0, f64::max)
+}
+
+/// The automatic number of subintervals: `max(4, ⌈λ/2⌉)`, at most 400.
+pub fn auto_subintervals(model: &Model, ca: f64) -> usize {
+    ((stiffness_exponent(model, ca) / 2.0).ceil() as usize).clamp(4, 400)
+}
+
+impl Simulation {
+    /// Prepares a dynamic run: initial static solve when holds are given, consistent initial
+    /// accelerations when loads act at `t = 0`.
+    pub fn new(model: Model) -> Result<Self, SimError> {
+        Self::build(model, true)
+    }
+
+    /// `startup`: run the initial static solve and the consistent start where the scene needs
+    /// them (off for the internal copies those two use).
+    fn build(model: Model, startup: bool) -> Result<Self, SimError> {
+        if !model.analysis.dynamic {
+            return Err(SimError::Setup(format!(
+                "scene \"{}\" is static (analysis.kind = \"static\"): use solve_static",
+                model.name
+            )));
+        }
+        let scheme = Scheme::of(model.analysis.integrator);
+        let dt = model.analysis.dt;
+        let n_sub = match model.analysis.subintervals {
+            Subintervals::Count(n) => n,
+            Subintervals::Auto => auto_subintervals(&model, scheme.ca(dt)),
+        };
+        let (shooting, m, points) = grid(n_sub, model.analysis.step);
+        let links: Vec<Box<dyn LinkSystem>> = model.links.iter().map(|l| build_link(l.props.clone(), true)).collect();
+        let newton = Newton::new(dynamic_newton_options()).map_err(|e| SimError::Setup(e.to_string()))?;
+        let per_unit = (2 * m * n_sub) as f64;
+        let mut sim = Self {
+            joints: model.joint_set(),
+            links,
+            scheme,
+            dt,
+            shooting,
+            steps_per_sub: m,
+            newton,
+            mu: Vec::new(),
+            mu_prev: None,
+            state: Vec::new(),
+            t: 0.0,
+            step: 0,
+            work: 0.0,
+            loads_prev: Vec::new(),
+            stats: RunStats { subintervals: n_sub, ..Default::default() },
+            sawtooth: Vec::new(),
+            model,
+        };
+        // Straight, at rest.
+        sim.mu = initial_unknowns(&sim.model, n_sub);
+        let initial: Vec<LinkState> = sim
+            .model
+            .links
+            .iter()
+            .map(|l| {
+                let n = l.props.dim();
+                let mut q = vec![0.0; points * n];
+                for k in 0..points {
+                    l.initial_state(k as f64 / per_unit, &mut q[k * n..(k + 1) * n]);
+                }
+                let col = |c: usize| (0..points).map(|k| q[k * n + c]).collect::<Vec<_>>();
+                LinkState {
+                    n,
+                    x: Field::at_rest(col(X)),
+                    y: Field::at_rest(col(Y)),
+                    psi: Field::at_rest(col(PSI)),
+                    dq: vec![0.0; points * n],
+                    q,
+                }
+            })
+            .collect();
+        sim.state = initial;
+        for link in &mut sim.links {
+            if let Some(t) = link.inertia_mut() {
+                t.per_unit = per_unit;
+                for v in [&mut t.rx, &mut t.ry, &mut t.rpsi, &mut t.sx, &mut t.sy] {
+                    v.resize(points, 0.0);
+                }
+            }
+        }
+        if startup && !sim.model.holds.is_empty() {
+            sim.initial_static_solve()?;
+        }
+        if startup && sim.loads_at_start() {
+            sim.consistent_start()?;
+        }
+        sim.loads_prev = sim.generalized_loads();
+        Ok(sim)
+    }
+
+    /// Current time.
+    pub fn t(&self) -> f64 {
+        self.t
+    }
+
+    /// The model being simulated.
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    /// Run statistics so far.
+    pub fn stats(&self) -> &RunStats {
+        &self.stats
+    }
+
+    /// Time step.
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// Whether anything acts at `t = 0` that makes zero initial accelerations wrong.
+    fn loads_at_start(&self) -> bool {
+        let m = &self.model;
+        if m.analysis.gravity != [0.0, 0.0] || !m.holds.is_empty() {
+            return true;
+        }
+        let acting = |l: &Load| match l {
+            Load::None => false,
+            Load::Constant(v) => *v != 0.0,
+            Load::Input(i) => m.inputs[*i].value(0.0) != 0.0,
+        };
+        m.joints.iter().any(|j| match &j.kind {
+            JointKind::Ground { rotation: GroundRotation::Torque(i), .. } => acting(&Load::Input(*i)),
+            JointKind::Free { force, moment } | JointKind::Plate { force, moment, .. } => {
+                force.iter().any(acting) || acting(moment)
+            }
+            JointKind::Slider { force, .. } => acting(force),
+            JointKind::Ground { .. } => false,
+        })
+    }
+
+    /// Static equilibrium with the holds in force, by load continuation when needed; the result
+    /// becomes the state at rest at `t = 0`.
+    fn initial_static_solve(&mut self) -> Result<(), SimError> {
+        let mut held = self.model.held_joint_set().map_err(SimError::Setup)?;
+        let statics: Vec<Box<dyn LinkSystem>> =
+            self.model.links.iter().map(|l| build_link(l.props.clone(), false)).collect();
+        let mu = solve_with_continuation(&self.model, &statics, &mut held, self.shooting, 0.0)?;
+        self.mu = mu;
+        self.refresh_grid_states(&statics)?;
+        for s in &mut self.state {
+            let n = s.n;
+            let col = |c: usize| (0..s.q.len() / n).map(|k| s.q[k * n + c]).collect::<Vec<_>>();
+            s.x = Field::at_rest(col(X));
+            s.y = Field::at_rest(col(Y));
+            s.psi = Field::at_rest(col(PSI));
+        }
+        Ok(())
+    }
+
+    /// Replaces the zero initial accelerations by those of a short pre-step (module docs).
+    fn consistent_start(&mut self) -> Result<(), SimError> {
+        let tau = 1e-3 * self.dt;
+        let pre = Scheme { alpha_m: 0.0, alpha_f: 0.0, gamma: 1.0, beta: 0.5 };
+        // The pre-step's u-ODE is stiffer (c_a ∝ 1/τ²): solve it on a shooting grid of its own.
+        let n_sub = auto_subintervals(&self.model, pre.ca(tau)).max(self.shooting.subintervals);
+        let mut copy = self.at_rest_copy(n_sub)?;
+        copy.take_step(tau, pre).map_err(|e| SimError::Setup(format!("consistent start (pre-step {tau:.1e} s): {e}")))?;
+        self.adopt_initial_accelerations(&copy);
+        Ok(())
+    }
+
+    /// A copy of this simulation's current (resting) configuration on another shooting grid.
+    fn at_rest_copy(&self, n_sub: usize) -> Result<Simulation, SimError> {
+        let mut model = self.model.clone();
+        model.analysis.subintervals = Subintervals::Count(n_sub);
+        let mut other = Simulation::build(model, false)?;
+        let points_other = other.state[0].x.w.len();
+        let steps_self = self.steps_per_sub * self.shooting.subintervals;
+        for (li, s) in self.state.iter().enumerate() {
+            let n = s.n;
+            for k in 0..points_other {
+                let u = k as f64 / (points_other - 1) as f64;
+                let q = interpolate(s, u, steps_self);
+                other.state[li].q[k * n..(k + 1) * n].copy_from_slice(&q);
+                other.state[li].x.w[k] = q[X];
+                other.state[li].y.w[k] = q[Y];
+                other.state[li].psi.w[k] = q[PSI];
+            }
+        }
+        other.mu = unknowns_from_states(&other);
+        Ok(other)
+    }
+
+    fn adopt_initial_accelerations(&mut self, pre: &Simulation) {
+        let per_self = (self.state[0].x.w.len() - 1) as f64;
+        let per_pre = (pre.state[0].x.w.len() - 1) as f64;
+        for (li, s) in self.state.iter_mut().enumerate() {
+            let p = &pre.state[li];
+            for k in 0..s.x.w.len() {
+                // The pre-step's acceleration field sampled at this grid (linear: it is smooth).
+                let kp = k as f64 / per_self * per_pre;
+                let k0 = (kp.floor() as usize).min(p.x.w.len() - 1);
+                let k1 = (k0 + 1).min(p.x.w.len() - 1);
+                let w = kp - k0 as f64;
+                let lerp = |f: &Field| (1.0 - w) * f.acc[k0] + w * f.acc[k1];
+                for (field, value) in [(&mut s.x, lerp(&p.x)), (&mut s.y, lerp(&p.y)), (&mut s.psi, lerp(&p.psi))] {
+                    field.a[k] = value;
+                    field.acc[k] = value;
+                }
+            }
+        }
+    }
+
+    /// Advances one time step of the scene's `dt`; returns the new time.
+    pub fn step(&mut self) -> Result<f64, SimError> {
+        let (dt, scheme) = (self.dt, self.scheme);
+        match self.take_step(dt, scheme) {
+            Ok(()) => Ok(self.t),
+            Err(e) => Err(self.classify_failure(e)),
+        }
+    }
+
+    fn take_step(&mut self, dt: f64, scheme: Scheme) -> Result<(), SimError> {
+        let t_new = self.t + dt;
+        let (ca, cv) = (scheme.ca(dt), scheme.cv(dt));
+        for (link, s) in self.links.iter_mut().zip(&self.state) {
+            let Some(tm) = link.inertia_mut() else { continue };
+            tm.ca = ca;
+            tm.cv = cv;
+            let damped = !tm.sx.is_empty();
+            let rotary = !tm.rpsi.is_empty();
+            for k in 0..s.x.w.len() {
+                let (rx, sx) = s.x.terms(k, &scheme, dt);
+                let (ry, sy) = s.y.terms(k, &scheme, dt);
+                tm.rx[k] = rx;
+                tm.ry[k] = ry;
+                if damped {
+                    tm.sx[k] = sx;
+                    tm.sy[k] = sy;
+                }
+                if rotary {
+                    tm.rpsi[k] = s.psi.terms(k, &scheme, dt).0;
+                }
+            }
+        }
+        self.joints.set_time(t_new, 1.0, &self.model.inputs);
+        let mut guess = self.mu.clone();
+        if let Some(prev) = &self.mu_prev {
+            for (g, p) in guess.iter_mut().zip(prev) {
+                *g = 2.0 * *g - p;
+            }
+        }
+        let stats = {
+            let mut problem =
+                MultipleShooting::new(&self.links, &self.joints, self.shooting).map_err(|e| SimError::Setup(e.to_string()))?;
+            self.newton.solve(&mut problem, &mut guess).map_err(|source| SimError::StepFailed {
+                t: t_new,
+                step: self.step + 1,
+                source,
+            })?
+        };
+        self.record_stats(&stats);
+        self.mu_prev = Some(std::mem::replace(&mut self.mu, guess));
+        self.refresh_grid_states_dynamic()?;
+        for s in &mut self.state {
+            let n = s.n;
+            for k in 0..s.x.w.len() {
+                let (x, y, p) = (s.q[k * n + X], s.q[k * n + Y], s.q[k * n + PSI]);
+                s.x.advance(k, x, &scheme, dt);
+                s.y.advance(k, y, &scheme, dt);
+                s.psi.advance(k, p, &scheme, dt);
+            }
+        }
+        self.t = t_new;
+        self.step += 1;
+        let loads = self.generalized_loads();
+        for (now, before) in loads.iter().zip(&self.loads_prev) {
+            self.work += 0.5 * (now.0 + before.0) * (now.1 - before.1);
+        }
+        self.loads_prev = loads;
+        self.sawtooth.push(self.mu[PSI]);
+        if self.sawtooth.len() > 16 {
+            self.sawtooth.remove(0);
+        }
+        Ok(())
+    }
+
+    fn record_stats(&mut self, s: &SolveStats) {
+        self.stats.steps += 1;
+        self.stats.newton_iterations += s.iterations;
+        self.stats.max_iterations = self.stats.max_iterations.max(s.iterations);
+        self.stats.jacobian_evaluations += s.jacobian_evaluations;
+        self.stats.rhs_evaluations += s.rhs_evaluations;
+    }
+
+    fn refresh_grid_states_dynamic(&mut self) -> Result<(), SimError> {
+        let links = std::mem::take(&mut self.links);
+        let r = self.refresh_grid_states(&links);
+        self.links = links;
+        r
+    }
+
+    /// Grid states (RK4 grid from the converged unknowns) and half points (cubic Hermite).
+    fn refresh_grid_states(&mut self, links: &[Box<dyn LinkSystem>]) -> Result<(), SimError> {
+        let mut problem =
+            MultipleShooting::new(links, &self.joints, self.shooting).map_err(|e| SimError::Setup(e.to_string()))?;
+        let (us, states) = problem.profile(&self.mu).map_err(|source| SimError::StepFailed {
+            t: self.t,
+            step: self.step,
+            source,
+        })?;
+        let offsets = self.model.offsets();
+        let h = 1.0 / (us.len() - 1) as f64;
+        for (li, s) in self.state.iter_mut().enumerate() {
+            let n = s.n;
+            let o = offsets[li];
+            let mut f = vec![0.0; n];
+            for (g, (u, q)) in us.iter().zip(&states).enumerate() {
+                let k = 2 * g;
+                s.q[k * n..(k + 1) * n].copy_from_slice(&q[o..o + n]);
+                links[li].rhs(*u, &q[o..o + n], &mut f);
+                s.dq[k * n..(k + 1) * n].copy_from_slice(&f);
+            }
+            for g in 0..us.len() - 1 {
+                let (a, b, mid) = (2 * g, 2 * g + 2, 2 * g + 1);
+                for c in 0..n {
+                    s.q[mid * n + c] = 0.5 * (s.q[a * n + c] + s.q[b * n + c])
+                        + h / 8.0 * (s.dq[a * n + c] - s.dq[b * n + c]);
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Generalized (force, displacement) pairs of every loaded or driven joint, for the
+    /// input work (trapezoidal in time).
+    fn generalized_loads(&self) -> Vec<(f64, f64)> {
+        let m = &self.model;
+        let t = self.t;
+        let value = |l: &Load| match l {
+            Load::None => 0.0,
+            Load::Constant(v) => *v,
+            Load::Input(i) => m.inputs[*i].value(t),
+        };
+        let mut out = Vec::new();
+        for j in &m.joints {
+            let e0 = j.ends[0];
+            let q = self.end_state(e0.link, e0.at_end);
+            match &j.kind {
+                JointKind::Ground { rotation: GroundRotation::Angle(_), .. } => {
+                    let moment: f64 = j
+                        .ends
+                        .iter()
+                        .map(|e| {
+                            let p = &m.links[e.link].props;
+                            let s = if e.at_end { 1.0 } else { -1.0 };
+                            s * p.ei / p.length * self.end_state(e.link, e.at_end)[DPSI]
+                        })
+                        .sum();
+                    out.push((moment, q[PSI]));
+                }
+                JointKind::Ground { rotation: GroundRotation::Torque(i), .. } => {
+                    out.push((value(&Load::Input(*i)), q[PSI]));
+                }
+                JointKind::Ground { .. } => {}
+                JointKind::Free { force, moment } | JointKind::Plate { force, moment, .. } => {
+                    out.push((value(&force[0]), q[X]));
+                    out.push((value(&force[1]), q[Y]));
+                    out.push((value(moment), q[PSI]));
+                }
+                JointKind::Slider { axis, force, .. } => out.push((value(force), q[X] * axis[0] + q[Y] * axis[1])),
+            }
+        }
+        out
+    }
+
+    fn end_state(&self, link: usize, at_end: bool) -> &[f64] {
+        let s = &self.state[link];
+        let k = if at_end { s.q.len() / s.n - 1 } else { 0 };
+        &s.q[k * s.n..(k + 1) * s.n]
+    }
+
+    /// Energies now.
+    pub fn energy(&self) -> Energy {
+        let mut e = Energy { input_work: self.work, ..Default::default() };
+        let h = 1.0 / ((self.state[0].x.w.len() - 1) / 2) as f64;
+        for (spec, s) in self.model.links.iter().zip(&self.state) {
+            let p = &spec.props;
+            let l = p.length;
+            let n = s.n;
+            let points = s.x.w.len();
+            let simpson = |f: &dyn Fn(usize) -> f64| {
+                (0..(points - 1) / 2).map(|g| h / 6.0 * (f(2 * g) + 4.0 * f(2 * g + 1) + f(2 * g + 2))).sum::<f64>()
+            };
+            let rot = if p.rotary_inertia { p.rho_i } else { 0.0 };
+            e.kinetic += 0.5
+                * l
+                * simpson(&|k| rot * s.psi.v[k].powi(2) + p.rho_a * (s.x.v[k].powi(2) + s.y.v[k].powi(2)));
+            e.strain += 0.5 / l
+                * simpson(&|k| {
+                    let bend = p.ei * s.q[k * n + DPSI].powi(2);
+                    if p.stretch { bend + p.ea * s.q[k * n + DE].powi(2) } else { bend }
+                });
+            if p.gravity != [0.0, 0.0] {
+                e.potential -=
+                    l * p.rho_a * simpson(&|k| p.gravity[0] * s.q[k * n + X] + p.gravity[1] * s.q[k * n + Y]);
+            }
+        }
+        e.total = e.kinetic + e.strain + e.potential - e.input_work;
+        e
+    }
+
+    /// The state of link `link` at `u`, interpolated (cubic Hermite) from the grid.
+    pub fn state_at(&self, link: usize, u: f64) -> Vec<f64> {
+        let s = &self.state[link];
+        interpolate(s, u, self.steps_per_sub * self.shooting.subintervals)
+    }
+
+    /// Probe values now, as `(column name, value)` in scene order.
+    pub fn probes(&self) -> Vec<(String, f64)> {
+        let mut out = Vec::new();
+        for p in &self.model.probes {
+            let q = self.state_at(p.point.link, p.point.u);
+            let spec = &self.model.links[p.point.link];
+            let p0 = spec.position(p.point.u);
+            let phi = p.frame.map(|i| self.model.inputs[i].value(self.t) - self.model.inputs[i].value(0.0));
+            for &quantity in &p.quantities {
+                let v = match quantity {
+                    Quantity::X => q[X],
+                    Quantity::Y => q[Y],
+                    Quantity::Psi => q[PSI],
+                    Quantity::Dx => q[X] - p0[0],
+                    Quantity::Dy => q[Y] - p0[1],
+                    Quantity::XLocal => {
+                        let f = phi.unwrap_or(0.0);
+                        f.cos() * q[X] + f.sin() * q[Y]
+                    }
+                    Quantity::YLocal => {
+                        let f = phi.unwrap_or(0.0);
+                        -f.sin() * q[X] + f.cos() * q[Y]
+                    }
+                    Quantity::E => q[E],
+                    Quantity::H => q[H],
+                    Quantity::Nu => q[NU],
+                    Quantity::Moment => spec.props.ei / spec.props.length * q[DPSI],
+                };
+                out.push((format!("{}.{}", p.name, quantity.name()), v));
+            }
+        }
+        out
+    }
+
+    /// Runs to `t_end` (the scene's when `None`), recording every step.
+    pub fn run(&mut self, t_end: Option<f64>) -> Result<RunResult, Box<RunFailure>> {
+        let t_end = t_end.unwrap_or(self.model.analysis.t_end);
+        let mut rec = Recorder::new(self);
+        let start = Instant::now();
+        let steps = ((t_end - self.t) / self.dt - 1e-9).ceil().max(0.0) as usize;
+        for _ in 0..steps {
+            if let Err(error) = self.step() {
+                self.stats.wall_time += start.elapsed().as_secs_f64();
+                let partial = rec.finish(self);
+                return Err(Box::new(RunFailure { error, partial }));
+            }
+            rec.record(self);
+        }
+        self.stats.wall_time += start.elapsed().as_secs_f64();
+        Ok(rec.finish(self))
+    }
+
+    /// Turns a Newton failure into an instability error when a growing sawtooth preceded it.
+    fn classify_failure(&self, e: SimError) -> SimError {
+        let SimError::StepFailed { t, .. } = &e else { return e };
+        let v = &self.sawtooth;
+        if v.len() < 8 {
+            return e;
+        }
+        let d2: Vec<f64> = v.windows(3).map(|w| w[2] - 2.0 * w[1] + w[0]).collect();
+        let tail = &d2[d2.len() - 6..];
+        let alternating = tail.windows(2).all(|w| w[0] * w[1] < 0.0);
+        let growth = tail[tail.len() - 1].abs() / tail[0].abs().max(f64::MIN_POSITIVE);
+        if alternating && growth > 2.0 {
+            SimError::Instability {
+                t: *t,
+                signal: format!("the angle at {}.start", self.model.links[0].name),
+                growth,
+                steps: tail.len(),
+            }
+        } else {
+            e
+        }
+    }
+}
+
+/// Newton settings for time steps: Jacobians kept across iterations and steps while they work.
+fn dynamic_newton_options() -> NewtonOptions {
+    NewtonOptions {
+        residual_tol: 1e-9,
+        step_tol: 1e-11,
+        max_iterations: 30,
+        jacobian: JacobianUpdate::Reuse { max_age: 6, max_contraction: 0.25 },
+        reuse_across_solves: true,
+        ..Default::default()
+    }
+}
+
+/// Unknowns of the straight initial configuration.
+fn initial_unknowns(model: &Model, n_sub: usize) -> Vec<f64> {
+    let offsets = model.offsets();
+    let n = model.state_dim();
+    let mut mu = vec![0.0; n * n_sub];
+    for j in 0..n_sub {
+        let u = j as f64 / n_sub as f64;
+        for (i, l) in model.links.iter().enumerate() {
+            let o = j * n + offsets[i];
+            l.initial_state(u, &mut mu[o..o + l.props.dim()]);
+        }
+    }
+    mu
+}
+
+fn unknowns_from_states(sim: &Simulation) -> Vec<f64> {
+    let n = sim.model.state_dim();
+    let offsets = sim.model.offsets();
+    let n_sub = sim.shooting.subintervals;
+    let mut mu = vec![0.0; n * n_sub];
+    for j in 0..n_sub {
+        for (i, s) in sim.state.iter().enumerate() {
+            let k = 2 * j * sim.steps_per_sub;
+            mu[j * n + offsets[i]..j * n + offsets[i] + s.n].copy_from_slice(&s.q[k * s.n..(k + 1) * s.n]);
+        }
+    }
+    mu
+}
+
+/// Cubic Hermite interpolation of a link state at `u` from the full grid (`steps` RK4 steps).
+fn interpolate(s: &LinkState, u: f64, steps: usize) -> Vec<f64> {
+    let n = s.n;
+    let x = u.clamp(0.0, 1.0) * steps as f64;
+    let g = (x.floor() as usize).min(steps.saturating_sub(1));
+    let t = x - g as f64;
+    let h = 1.0 / steps as f64;
+    let (a, b) = (2 * g, 2 * g + 2);
+    let (h00, h10, h01, h11) =
+        (2.0 * t.powi(3) - 3.0 * t * t + 1.0, t.powi(3) - 2.0 * t * t + t, -2.0 * t.powi(3) + 3.0 * t * t, t.powi(3) - t * t);
+    (0..n)
+        .map(|c| {
+            h00 * s.q[a * n + c] + h10 * h * s.dq[a * n + c] + h01 * s.q[b * n + c] + h11 * h * s.dq[b * n + c]
+        })
+        .collect()
+}
+
+/// Solves statics with the given joint set; on failure ramps the loads (held displacements
+/// included) from zero, halving the increment when a step fails.
+fn solve_with_continuation(
+    model: &Model,
+    links: &[Box<dyn LinkSystem>],
+    joints: &mut JointSet,
+    shooting: ShootingOptions,
+    t: f64,
+) -> Result<Vec<f64>, SimError> {
+    let mut newton = Newton::new(NewtonOptions { max_iterations: 40, ..Default::default() })
+        .map_err(|e| SimError::Setup(e.to_string()))?;
+    let mut mu = initial_unknowns(model, shooting.subintervals);
+    let mut solve = |joints: &mut JointSet, lambda: f64, x: &mut Vec<f64>| -> Result<(), CoreError> {
+        joints.set_time(t, lambda, &model.inputs);
+        let mut problem = MultipleShooting::new(links, &*joints, shooting)?;
+        let mut trial = x.clone();
+        newton.solve(&mut problem, &mut trial)?;
+        *x = trial;
+        Ok(())
+    };
+    if solve(joints, 1.0, &mut mu).is_ok() {
+        return Ok(mu);
+    }
+    let (mut lambda, mut inc) = (0.0f64, 0.125f64);
+    while lambda < 1.0 {
+        let next = (lambda + inc).min(1.0);
+        match solve(joints, next, &mut mu) {
+            Ok(()) => {
+                lambda = next;
+                inc = (inc * 1.5).min(0.25);
+            }
+            Err(e) => {
+                inc *= 0.5;
+                if inc < 1.0 / 4096.0 {
+                    return Err(SimError::Static(e));
+                }
+            }
+        }
+    }
+    Ok(mu)
+}
+
+/// A static solve of a static scene: the unknowns and the equilibrium's probe values.
+pub fn solve_static(model: &Model) -> Result<StaticResult, SimError> {
+    if model.analysis.dynamic {
+        return Err(SimError::Setup(format!("scene \"{}\" is dynamic: use Simulation", model.name)));
+    }
+    let n_sub = match model.analysis.subintervals {
+        Subintervals::Count(n) => n,
+        Subintervals::Auto => 2,
+    };
+    let (shooting, m, points) = grid(n_sub, model.analysis.step);
+    let links: Vec<Box<dyn LinkSystem>> = model.links.iter().map(|l| build_link(l.props.clone(), false)).collect();
+    let mut joints = model.joint_set();
+    let start = Instant::now();
+    let mu = solve_with_continuation(model, &links, &mut joints, shooting, 0.0)?;
+    // Reuse the dynamic machinery's grid and probes on a frozen copy.
+    let mut dynamic_model = model.clone();
+    dynamic_model.analysis.dynamic = true;
+    dynamic_model.analysis.dt = 1.0;
+    dynamic_model.analysis.subintervals = Subintervals::Count(n_sub);
+    dynamic_model.analysis.gravity = [0.0, 0.0];
+    dynamic_model.holds.clear();
+    let mut sim = Simulation::new(dynamic_model).map_err(|e| SimError::Setup(e.to_string()))?;
+    sim.model = model.clone();
+    sim.joints = joints;
+    sim.mu = mu.clone();
+    sim.refresh_grid_states(&links)?;
+    let _ = (m, points);
+    let probes = sim.probes();
+    let energy = sim.energy();
+    Ok(StaticResult { unknowns: mu, probes, strain_energy: energy.strain, wall_time: start.elapsed().as_secs_f64() })
+}
+
+/// The result of a static solve.
+#[derive(Debug, Clone)]
+pub struct StaticResult {
+    /// Converged shooting unknowns.
+    pub unknowns: Vec<f64>,
+    /// Probe values (`probe.quantity`, value).
+    pub probes: Vec<(String, f64)>,
+    /// Strain energy, J.
+    pub strain_energy: f64,
+    /// Wall time, s.
+    pub wall_time: f64,
+}
+
+impl StaticResult {
+    /// A probe value by column name.
+    pub fn probe(&self, name: &str) -> Option<f64> {
+        self.probes.iter().find(|(n, _)| n == name).map(|(_, v)| *v)
+    }
+}
+
+/// Time series of a run: one row per recorded instant (the start included).
+#[derive(Debug, Clone, Default)]
+pub struct RunResult {
+    /// Column names: `t`, probe columns, `energy.*`.
+    pub columns: Vec<String>,
+    /// Rows of values, same order as `columns`.
+    pub rows: Vec<Vec<f64>>,
+    /// Statistics.
+    pub stats: RunStats,
+}
+
+impl RunResult {
+    /// One column as a series.
+    pub fn column(&self, name: &str) -> Option<Vec<f64>> {
+        let k = self.columns.iter().position(|c| c == name)?;
+        Some(self.rows.iter().map(|r| r[k]).collect())
+    }
+
+    /// CSV text: a header line, then one line per row.
+    pub fn to_csv(&self) -> String {
+        let mut s = self.columns.join(",");
+        s.push('\n');
+        for r in &self.rows {
+            let line: Vec<String> = r.iter().map(|v| format!("{v:.12e}")).collect();
+            s.push_str(&line.join(","));
+            s.push('\n');
+        }
+        s
+    }
+}
+
+/// A run that stopped early, with everything computed before.
+#[derive(Debug, Clone)]
+pub struct RunFailure {
+    /// Why.
+    pub error: SimError,
+    /// The rows up to the last converged step.
+    pub partial: RunResult,
+}
+
+impl std::fmt::Display for RunFailure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} ({} steps completed)", self.error, self.partial.rows.len().saturating_sub(1))
+    }
+}
+
+impl std::error::Error for RunFailure {}
+
+/// Collects rows while stepping.
+struct Recorder {
+    result: RunResult,
+}
+
+impl Recorder {
+    fn new(sim: &Simulation) -> Self {
+        let mut columns = vec!["t".to_string()];
+        columns.extend(sim.probes().into_iter().map(|(n, _)| n));
+        for e in ["kinetic", "strain", "potential", "input_work", "total"] {
+            columns.push(format!("energy.{e}"));
+        }
+        let mut r = Self { result: RunResult { columns, rows: Vec::new(), stats: RunStats::default() } };
+        r.record(sim);
+        r
+    }
+
+    fn record(&mut self, sim: &Simulation) {
+        let mut row = vec![sim.t];
+        row.extend(sim.probes().into_iter().map(|(_, v)| v));
+        let e = sim.energy();
+        row.extend([e.kinetic, e.strain, e.potential, e.input_work, e.total]);
+        self.result.rows.push(row);
+    }
+
+    fn finish(&mut self, sim: &Simulation) -> RunResult {
+        let mut r = std::mem::take(&mut self.result);
+        r.stats = sim.stats.clone();
+        r
+    }
+}
+
