@@ -23,7 +23,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let s = &res.stats;
     println!("{path}: {} steps to t = {:.3} s in {:.3} s wall", s.steps, sim.t(), s.wall_time);
     println!("  slider x in [{lo:.6}, {hi:.6}] m");
-    println!("  input work {:.6e} J, max |energy drift| {drift:.3e} J ({:.2e} of the work)", w.last().unwrap_or(&0.0), drift / w.iter().fold(0.0f64, |m, v| m.max(v.abs())));
+    println!(
+        "  input work {:.6e} J, max |energy drift| {drift:.3e} J ({:.2e} of the work)",
+        w.last().unwrap_or(&0.0),
+        drift / w.iter().fold(0.0f64, |m, v| m.max(v.abs()))
+    );
     println!("  Newton iterations per step: mean {:.2}, max {}", s.mean_iterations(), s.max_iterations);
     std::fs::write(&csv, res.to_csv())?;
     println!("  wrote {csv}");

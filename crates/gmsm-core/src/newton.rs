@@ -250,6 +250,16 @@ impl Newton {
         &self.options
     }
 
+    /// Changes the residual tolerance (kept factorisations stay valid). A sequence of problems
+    /// whose residual scale changes, such as time steps of different length, uses this.
+    pub fn set_residual_tol(&mut self, tol: f64) -> Result<(), Error> {
+        let mut o = self.options.clone();
+        o.residual_tol = tol;
+        o.validate()?;
+        self.options = o;
+        Ok(())
+    }
+
     /// Drops any kept factorisation (e.g. after the problem changed abruptly).
     pub fn forget_jacobian(&mut self) {
         if let Some(s) = &mut self.solver {

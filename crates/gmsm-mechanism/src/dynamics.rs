@@ -50,12 +50,13 @@ pub enum SimError {
         /// The solver's error, with iterations and residual.
         source: CoreError,
     },
-    /// A period-2Δt sawtooth grew until Newton failed: the known instability of undamped
-    /// Newmark on inextensible links.
+    /// A period-2–4Δt oscillation grew until Newton failed: the known instability of undamped
+    /// Newmark on inextensible links (and on fast-spinning stretching ones).
     #[error(
-        "numerical instability at t = {t:.6} s: a sawtooth of period 2·dt grew in {signal} \
+        "numerical instability at t = {t:.6} s: an oscillation of period 2-4 dt grew in {signal} \
          (amplitude ×{growth:.1} over the last {steps} steps) until Newton failed. Undamped \
-         Newmark (a1 = a2 = 0.5) is unstable on inextensible links; use integrator = \
+         Newmark (a1 = a2 = 0.5) lets such oscillations grow on inextensible links and fast \
+         spinning ones; use integrator = \
          {{ kind = \"generalized_alpha\", rho_inf = 0.9 }} (or a1 > 0.5)"
     )]
     Instability {
@@ -220,7 +221,7 @@ pub struct Simulation {
     work: f64,
     loads_prev: Vec<(f64, f64)>,
     stats: RunStats,
-    sawtooth: Vec<f64>,
+    sawtooth: Vec<Vec<f64>>,
 }
 
 /// Shooting options, steps per subinterval and number of half-grid points.
@@ -232,7 +233,11 @@ fn grid(subintervals: usize, step: f64) -> (ShootingOptions, usize, usize) {
 /// `λ = (Aρ L⁴ c_a / EI)^{1/4}`: the growth rate across a link of the transverse solutions of
 /// the time-discrete u-ODE. Multiple shooting needs `λ / N` of order one.
 pub fn stiffness_exponent(model: &Model, ca: f64) -> f64 {
-    model.links.iter().map(|l| (l.props.rho_a * l.props.length.powi(4) * ca / l.props.ei).powf(0.25)).fold(0.0, f64::max)
+    model
+        .links
+        .iter()
+        .map(|l| (l.props.rho_a * l.props.length.powi(4) * ca / l.props.ei).powf(0.25))
+        .fold(0.0, f64::max)
 }
 
 /// The automatic number of subintervals: `max(4, ⌈λ/2⌉)`, at most 400.
@@ -263,7 +268,8 @@ impl Simulation {
             Subintervals::Auto => auto_subintervals(&model, scheme.ca(dt)),
         };
         let (shooting, m, points) = grid(n_sub, model.analysis.step);
-        let links: Vec<Box<dyn LinkSystem>> = model.links.iter().map(|l| build_link(l.props.clone(), true)).collect();
+        let links: Vec<Box<dyn LinkSystem>> =
+            model.links.iter().map(|l| build_link(l.props.clone(), true)).collect();
         let newton = Newton::new(dynamic_newton_options()).map_err(|e| SimError::Setup(e.to_string()))?;
         let per_unit = (2 * m * n_sub) as f64;
         let mut sim = Self {
@@ -389,12 +395,14 @@ impl Simulation {
 
     /// Replaces the zero initial accelerations by those of a short pre-step (module docs).
     fn consistent_start(&mut self) -> Result<(), SimError> {
-        let tau = 1e-3 * self.dt;
+        // Shorter than the first release sub-step, so that the start it gives is resolved.
+        let tau = self.dt / f64::powi(2.0, RELEASE_SUBSTEPS as i32 + 3);
         let pre = Scheme { alpha_m: 0.0, alpha_f: 0.0, gamma: 1.0, beta: 0.5 };
         // The pre-step's u-ODE is stiffer (c_a ∝ 1/τ²): solve it on a shooting grid of its own.
         let n_sub = auto_subintervals(&self.model, pre.ca(tau)).max(self.shooting.subintervals);
         let mut copy = self.at_rest_copy(n_sub)?;
-        copy.take_step(tau, pre).map_err(|e| SimError::Setup(format!("consistent start (pre-step {tau:.1e} s): {e}")))?;
+        copy.take_step(tau, pre)
+            .map_err(|e| SimError::Setup(format!("consistent start (pre-step {tau:.1e} s): {e}")))?;
         self.adopt_initial_accelerations(&copy);
         Ok(())
     }
@@ -433,7 +441,9 @@ impl Simulation {
                 let k1 = (k0 + 1).min(p.x.w.len() - 1);
                 let w = kp - k0 as f64;
                 let lerp = |f: &Field| (1.0 - w) * f.acc[k0] + w * f.acc[k1];
-                for (field, value) in [(&mut s.x, lerp(&p.x)), (&mut s.y, lerp(&p.y)), (&mut s.psi, lerp(&p.psi))] {
+                for (field, value) in
+                    [(&mut s.x, lerp(&p.x)), (&mut s.y, lerp(&p.y)), (&mut s.psi, lerp(&p.psi))]
+                {
                     field.a[k] = value;
                     field.acc[k] = value;
                 }
@@ -442,9 +452,40 @@ impl Simulation {
     }
 
     /// Advances one time step of the scene's `dt`; returns the new time.
+    ///
+    /// After a release (held displacements let go at `t = 0`) the first step is covered by
+    /// growing sub-steps `Δt/2^m, Δt/2^m, Δt/2^(m−1), …, Δt/2`: the accelerations jump at the
+    /// released joints, and a full first step would smear that jump over `Δt`.
     pub fn step(&mut self) -> Result<f64, SimError> {
         let (dt, scheme) = (self.dt, self.scheme);
-        match self.take_step(dt, scheme) {
+        let result = if self.step == 0 && !self.model.holds.is_empty() {
+            let m = RELEASE_SUBSTEPS;
+            let mut sizes = vec![dt / f64::powi(2.0, m as i32)];
+            sizes.extend((1..=m).rev().map(|k| dt / f64::powi(2.0, k as i32)));
+            let t0 = self.t;
+            let mut r = Ok(());
+            for (k, h) in sizes.iter().enumerate() {
+                self.newton.forget_jacobian();
+                r = self.take_step(*h, scheme);
+                if r.is_err() {
+                    break;
+                }
+                if k + 1 < sizes.len() {
+                    // Sub-steps are one recorded step: undo the per-step bookkeeping.
+                    self.step -= 1;
+                    self.stats.steps -= 1;
+                }
+            }
+            self.newton.forget_jacobian();
+            self.mu_prev = None;
+            if r.is_ok() {
+                self.t = t0 + dt;
+            }
+            r
+        } else {
+            self.take_step(dt, scheme)
+        };
+        match result {
             Ok(()) => Ok(self.t),
             Err(e) => Err(self.classify_failure(e)),
         }
@@ -474,6 +515,9 @@ impl Simulation {
             }
         }
         self.joints.set_time(t_new, 1.0, &self.model.inputs);
+        self.newton
+            .set_residual_tol(residual_tolerance(&self.model, ca))
+            .map_err(|e| SimError::Setup(e.to_string()))?;
         let mut guess = self.mu.clone();
         if let Some(prev) = &self.mu_prev {
             for (g, p) in guess.iter_mut().zip(prev) {
@@ -481,8 +525,8 @@ impl Simulation {
             }
         }
         let stats = {
-            let mut problem =
-                MultipleShooting::new(&self.links, &self.joints, self.shooting).map_err(|e| SimError::Setup(e.to_string()))?;
+            let mut problem = MultipleShooting::new(&self.links, &self.joints, self.shooting)
+                .map_err(|e| SimError::Setup(e.to_string()))?;
             self.newton.solve(&mut problem, &mut guess).map_err(|source| SimError::StepFailed {
                 t: t_new,
                 step: self.step + 1,
@@ -508,7 +552,7 @@ impl Simulation {
             self.work += 0.5 * (now.0 + before.0) * (now.1 - before.1);
         }
         self.loads_prev = loads;
-        self.sawtooth.push(self.mu[PSI]);
+        self.sawtooth.push(self.kinematic_unknowns());
         if self.sawtooth.len() > 16 {
             self.sawtooth.remove(0);
         }
@@ -532,8 +576,8 @@ impl Simulation {
 
     /// Grid states (RK4 grid from the converged unknowns) and half points (cubic Hermite).
     fn refresh_grid_states(&mut self, links: &[Box<dyn LinkSystem>]) -> Result<(), SimError> {
-        let mut problem =
-            MultipleShooting::new(links, &self.joints, self.shooting).map_err(|e| SimError::Setup(e.to_string()))?;
+        let mut problem = MultipleShooting::new(links, &self.joints, self.shooting)
+            .map_err(|e| SimError::Setup(e.to_string()))?;
         let (us, states) = problem.profile(&self.mu).map_err(|source| SimError::StepFailed {
             t: self.t,
             step: self.step,
@@ -598,7 +642,9 @@ impl Simulation {
                     out.push((value(&force[1]), q[Y]));
                     out.push((value(moment), q[PSI]));
                 }
-                JointKind::Slider { axis, force, .. } => out.push((value(force), q[X] * axis[0] + q[Y] * axis[1])),
+                JointKind::Slider { axis, force, .. } => {
+                    out.push((value(force), q[X] * axis[0] + q[Y] * axis[1]))
+                }
             }
         }
         out
@@ -620,7 +666,9 @@ impl Simulation {
             let n = s.n;
             let points = s.x.w.len();
             let simpson = |f: &dyn Fn(usize) -> f64| {
-                (0..(points - 1) / 2).map(|g| h / 6.0 * (f(2 * g) + 4.0 * f(2 * g + 1) + f(2 * g + 2))).sum::<f64>()
+                (0..(points - 1) / 2)
+                    .map(|g| h / 6.0 * (f(2 * g) + 4.0 * f(2 * g + 1) + f(2 * g + 2)))
+                    .sum::<f64>()
             };
             let rot = if p.rotary_inertia { p.rho_i } else { 0.0 };
             e.kinetic += 0.5
@@ -698,28 +746,87 @@ impl Simulation {
         Ok(rec.finish(self))
     }
 
-    /// Turns a Newton failure into an instability error when a growing sawtooth preceded it.
+    /// Positions, angles and extensions among the unknowns, each scaled by its link length
+    /// (forces left out: their scale differs by orders of magnitude).
+    fn kinematic_unknowns(&self) -> Vec<f64> {
+        let offsets = self.model.offsets();
+        let n = self.model.state_dim();
+        let mut out = Vec::new();
+        for mu in self.mu.chunks(n) {
+            for (i, l) in self.model.links.iter().enumerate() {
+                let o = offsets[i];
+                out.push(mu[o + PSI]);
+                out.push(mu[o + X] / l.props.length);
+                out.push(mu[o + Y] / l.props.length);
+                if l.props.stretch {
+                    out.push(mu[o + E] / l.props.length);
+                }
+            }
+        }
+        out
+    }
+
+    /// What entry `k` of [`Self::kinematic_unknowns`] is, for messages.
+    fn kinematic_name(&self, k: usize) -> String {
+        let per_node: Vec<(usize, &'static str)> = self
+            .model
+            .links
+            .iter()
+            .enumerate()
+            .flat_map(|(i, l)| {
+                let mut v = vec![(i, "angle"), (i, "x"), (i, "y")];
+                if l.props.stretch {
+                    v.push((i, "axial extension"));
+                }
+                v
+            })
+            .collect();
+        let (link, what) = per_node[k % per_node.len()];
+        let node = k / per_node.len();
+        format!("the {what} of link \"{}\" (subinterval {node})", self.model.links[link].name)
+    }
+
+    /// Turns a Newton failure into an instability error when a growing oscillation at the
+    /// highest frequencies the step resolves (period 2–4 Δt) preceded it. Third differences of
+    /// the unknowns remove the smooth motion (up to a quadratic in time) and keep such an
+    /// oscillation: it is unstable when they grew over the last steps and are no longer small
+    /// against the first differences (for a smooth motion their ratio is about `(ω Δt)²`).
     fn classify_failure(&self, e: SimError) -> SimError {
         let SimError::StepFailed { t, .. } = &e else { return e };
         let v = &self.sawtooth;
-        if v.len() < 8 {
+        if v.len() < 9 {
             return e;
         }
-        let d2: Vec<f64> = v.windows(3).map(|w| w[2] - 2.0 * w[1] + w[0]).collect();
-        let tail = &d2[d2.len() - 6..];
-        let alternating = tail.windows(2).all(|w| w[0] * w[1] < 0.0);
-        let growth = tail[tail.len() - 1].abs() / tail[0].abs().max(f64::MIN_POSITIVE);
-        if alternating && growth > 2.0 {
-            SimError::Instability {
-                t: *t,
-                signal: format!("the angle at {}.start", self.model.links[0].name),
-                growth,
-                steps: tail.len(),
-            }
+        let diff = |w: &[Vec<f64>], c: &[f64]| -> Vec<f64> {
+            (0..w[0].len()).map(|k| c.iter().zip(w).map(|(ci, wi)| ci * wi[k]).sum()).collect()
+        };
+        let d3: Vec<Vec<f64>> = v.windows(4).map(|w| diff(w, &[-1.0, 3.0, -3.0, 1.0])).collect();
+        let d1 = diff(&v[v.len() - 2..], &[-1.0, 1.0]);
+        let (last, first) = (&d3[d3.len() - 1], &d3[0]);
+        // The component (position, angle or extension, in link lengths) that is roughest.
+        let worst = (0..last.len()).filter(|&k| last[k].abs() > 1e-7).max_by(|&a, &b| {
+            (last[a].abs() / d1[a].abs().max(1e-12)).total_cmp(&(last[b].abs() / d1[b].abs().max(1e-12)))
+        });
+        let Some(k) = worst else { return e };
+        let growth = last[k].abs() / first[k].abs().max(f64::MIN_POSITIVE);
+        if growth > 1.5 && last[k].abs() > 0.1 * d1[k].abs() {
+            SimError::Instability { t: *t, signal: self.kinematic_name(k), growth, steps: d3.len() - 1 }
         } else {
             e
         }
     }
+}
+
+/// `m` of the release sub-steps `Δt/2^m, Δt/2^m, …, Δt/2` (see [`Simulation::step`]).
+const RELEASE_SUBSTEPS: usize = 6;
+
+/// Residual tolerance of a time step: `1e-9`, or rounding level when larger. The internal
+/// forces carry rounding of order `ε · c_a · Aρ L² ` (the inertia term is `c_a` times a position),
+/// so a fixed absolute tolerance cannot be met at small time steps.
+fn residual_tolerance(model: &Model, ca: f64) -> f64 {
+    let force_scale =
+        model.links.iter().map(|l| l.props.rho_a * l.props.length.powi(2) * ca).fold(0.0, f64::max);
+    1e-9f64.max(1e-15 * force_scale)
 }
 
 /// Newton settings for time steps: Jacobians kept across iterations and steps while they work.
@@ -771,11 +878,18 @@ fn interpolate(s: &LinkState, u: f64, steps: usize) -> Vec<f64> {
     let t = x - g as f64;
     let h = 1.0 / steps as f64;
     let (a, b) = (2 * g, 2 * g + 2);
-    let (h00, h10, h01, h11) =
-        (2.0 * t.powi(3) - 3.0 * t * t + 1.0, t.powi(3) - 2.0 * t * t + t, -2.0 * t.powi(3) + 3.0 * t * t, t.powi(3) - t * t);
+    let (h00, h10, h01, h11) = (
+        2.0 * t.powi(3) - 3.0 * t * t + 1.0,
+        t.powi(3) - 2.0 * t * t + t,
+        -2.0 * t.powi(3) + 3.0 * t * t,
+        t.powi(3) - t * t,
+    );
     (0..n)
         .map(|c| {
-            h00 * s.q[a * n + c] + h10 * h * s.dq[a * n + c] + h01 * s.q[b * n + c] + h11 * h * s.dq[b * n + c]
+            h00 * s.q[a * n + c]
+                + h10 * h * s.dq[a * n + c]
+                + h01 * s.q[b * n + c]
+                + h11 * h * s.dq[b * n + c]
         })
         .collect()
 }
@@ -832,7 +946,8 @@ pub fn solve_static(model: &Model) -> Result<StaticResult, SimError> {
         Subintervals::Auto => 2,
     };
     let (shooting, m, points) = grid(n_sub, model.analysis.step);
-    let links: Vec<Box<dyn LinkSystem>> = model.links.iter().map(|l| build_link(l.props.clone(), false)).collect();
+    let links: Vec<Box<dyn LinkSystem>> =
+        model.links.iter().map(|l| build_link(l.props.clone(), false)).collect();
     let mut joints = model.joint_set();
     let start = Instant::now();
     let mu = solve_with_continuation(model, &links, &mut joints, shooting, 0.0)?;
@@ -851,7 +966,12 @@ pub fn solve_static(model: &Model) -> Result<StaticResult, SimError> {
     let _ = (m, points);
     let probes = sim.probes();
     let energy = sim.energy();
-    Ok(StaticResult { unknowns: mu, probes, strain_energy: energy.strain, wall_time: start.elapsed().as_secs_f64() })
+    Ok(StaticResult {
+        unknowns: mu,
+        probes,
+        strain_energy: energy.strain,
+        wall_time: start.elapsed().as_secs_f64(),
+    })
 }
 
 /// The result of a static solve.
@@ -953,4 +1073,3 @@ impl Recorder {
         r
     }
 }
-

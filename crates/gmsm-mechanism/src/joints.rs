@@ -244,8 +244,7 @@ pub fn eval_constraint(c: &Constraint, q0: &[f64], q1: &[f64]) -> f64 {
                 .map(|e| {
                     let s = e.sign();
                     let p = pos(e, q0, q1);
-                    s * e.ei / e.length * get(e, DPSI, q0, q1)
-                        + (p[0] - r[0]) * s * get(e, NU, q0, q1)
+                    s * e.ei / e.length * get(e, DPSI, q0, q1) + (p[0] - r[0]) * s * get(e, NU, q0, q1)
                         - (p[1] - r[1]) * s * get(e, H, q0, q1)
                 })
                 .sum()
@@ -297,15 +296,20 @@ fn columns_of(n: usize, c: &Constraint) -> Vec<usize> {
         Constraint::ForceAlong { end, .. } => vec![end.col(n, H), end.col(n, NU)],
         Constraint::AngleDiff { end, reference } => vec![end.col(n, PSI), reference.col(n, PSI)],
         Constraint::RigidOffset { end, reference, .. } => {
-            vec![end.col(n, X), end.col(n, Y), reference.col(n, X), reference.col(n, Y), reference.col(n, PSI)]
+            vec![
+                end.col(n, X),
+                end.col(n, Y),
+                reference.col(n, X),
+                reference.col(n, Y),
+                reference.col(n, PSI),
+            ]
         }
         Constraint::Distance { end, reference, .. } => {
             vec![end.col(n, X), end.col(n, Y), reference.col(n, X), reference.col(n, Y)]
         }
-        Constraint::RigidFrame { end, reference, frame, .. } => [end, reference, frame]
-            .iter()
-            .flat_map(|e| [e.col(n, X), e.col(n, Y)])
-            .collect(),
+        Constraint::RigidFrame { end, reference, frame, .. } => {
+            [end, reference, frame].iter().flat_map(|e| [e.col(n, X), e.col(n, Y)]).collect()
+        }
     };
     cols.sort_unstable();
     cols.dedup();

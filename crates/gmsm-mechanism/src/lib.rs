@@ -11,11 +11,12 @@
 //! The geometrically exact link (paper Eq. 8), the joint library, TOML scenes and Newmark time
 //! stepping follow.
 
-pub mod reference;
-pub mod samples;
-pub mod link;
+pub mod builtin;
+pub mod dynamics;
 pub mod inputs;
 pub mod joints;
+pub mod link;
 pub mod model;
+pub mod reference;
+pub mod samples;
 pub mod scene;
-pub mod dynamics;

@@ -147,7 +147,9 @@ pub struct Link<const ST: bool, const RO: bool, const DA: bool, const GR: bool, 
     l_ea: f64,
 }
 
-impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: bool> Link<ST, RO, DA, GR, DY> {
+impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: bool>
+    Link<ST, RO, DA, GR, DY>
+{
     fn new(props: LinkProps) -> Self {
         let l2_ei = props.length * props.length / props.ei;
         let l_ea = props.length / props.ea;

@@ -341,7 +341,14 @@ impl Model {
 
     fn slot(&self, e: EndRef, offsets: &[usize]) -> EndSlot {
         let p = &self.links[e.link].props;
-        EndSlot { link: e.link, at_end: e.at_end, offset: offsets[e.link], length: p.length, ei: p.ei, ea: p.ea }
+        EndSlot {
+            link: e.link,
+            at_end: e.at_end,
+            offset: offsets[e.link],
+            length: p.length,
+            ei: p.ei,
+            ea: p.ea,
+        }
     }
 
     /// Initial tangent angle at a link end.
@@ -368,11 +375,21 @@ impl Model {
                     push(comp(s, Y), Target::constant(at[1]), "y fixed");
                     let psi0 = self.angle_at(joint.ends[k]);
                     match rotation {
-                        GroundRotation::Clamped => push(comp(s, PSI), Target::constant(psi0), "angle clamped"),
-                        GroundRotation::Pinned => push(comp(s, DPSI), Target::constant(0.0), "no moment (pin)"),
+                        GroundRotation::Clamped => {
+                            push(comp(s, PSI), Target::constant(psi0), "angle clamped")
+                        }
+                        GroundRotation::Pinned => {
+                            push(comp(s, DPSI), Target::constant(0.0), "no moment (pin)")
+                        }
                         GroundRotation::Angle(i) => push(
                             comp(s, PSI),
-                            Target { base: psi0, scale: 1.0, input: Some(*i), from_start: true, is_load: false },
+                            Target {
+                                base: psi0,
+                                scale: 1.0,
+                                input: Some(*i),
+                                from_start: true,
+                                is_load: false,
+                            },
                             "angle input",
                         ),
                         GroundRotation::Torque(_) if k > 0 => push(
@@ -394,13 +411,25 @@ impl Model {
                 push(Constraint::MomentSum { ends: slots.clone() }, moment.target(), "moment");
             }
             JointKind::Slider { at, axis, rotation, force } => {
-                push(Constraint::OnLine { end: first, point: *at, dir: *axis }, Target::constant(0.0), "on the guide");
-                push(Constraint::ForceAlong { end: first, dir: *axis }, force.target(), "force along the guide");
+                push(
+                    Constraint::OnLine { end: first, point: *at, dir: *axis },
+                    Target::constant(0.0),
+                    "on the guide",
+                );
+                push(
+                    Constraint::ForceAlong { end: first, dir: *axis },
+                    force.target(),
+                    "force along the guide",
+                );
                 match rotation {
-                    SliderRotation::Pinned => push(comp(first, DPSI), Target::constant(0.0), "no moment (pin)"),
-                    SliderRotation::Clamped => {
-                        push(comp(first, PSI), Target::constant(self.angle_at(joint.ends[0])), "angle clamped")
+                    SliderRotation::Pinned => {
+                        push(comp(first, DPSI), Target::constant(0.0), "no moment (pin)")
                     }
+                    SliderRotation::Clamped => push(
+                        comp(first, PSI),
+                        Target::constant(self.angle_at(joint.ends[0])),
+                        "angle clamped",
+                    ),
                 }
             }
             JointKind::Plate { rotation, force, moment } => {
@@ -423,7 +452,13 @@ impl Model {
                             let (d, beta) = if d > 1e-9 * scale { (d, a - psi_ref) } else { (0.0, 0.0) };
                             for (axis, label) in [(0, "rigid offset x"), (1, "rigid offset y")] {
                                 push(
-                                    Constraint::RigidOffset { end: slots[k], reference: first, d, beta, axis },
+                                    Constraint::RigidOffset {
+                                        end: slots[k],
+                                        reference: first,
+                                        d,
+                                        beta,
+                                        axis,
+                                    },
                                     Target::constant(0.0),
                                     label,
                                 );
@@ -472,8 +507,16 @@ impl Model {
                         }
                     }
                 }
-                push(Constraint::ForceSum { ends: slots.clone(), comp: H }, force[0].target(), "force balance x");
-                push(Constraint::ForceSum { ends: slots.clone(), comp: NU }, force[1].target(), "force balance y");
+                push(
+                    Constraint::ForceSum { ends: slots.clone(), comp: H },
+                    force[0].target(),
+                    "force balance x",
+                );
+                push(
+                    Constraint::ForceSum { ends: slots.clone(), comp: NU },
+                    force[1].target(),
+                    "force balance y",
+                );
                 // A point pin has no moment equation: with every ψ' = 0 it would read 0 = 0.
                 if *rotation == PlateRotation::Clamped || frame.is_some() {
                     push(Constraint::MomentSum { ends: slots.clone() }, moment.target(), "moment balance");
@@ -517,7 +560,10 @@ impl Model {
                 let k = set
                     .equations()
                     .iter()
-                    .position(|e| e.joint == j && matches!(&e.constraint, Constraint::ForceSum { comp: c, .. } if *c == comp))
+                    .position(|e| {
+                        e.joint == j
+                            && matches!(&e.constraint, Constraint::ForceSum { comp: c, .. } if *c == comp)
+                    })
                     .ok_or_else(|| {
                         format!(
                             "joint \"{}\" has no force balance along {} to replace with a held displacement",
@@ -526,7 +572,8 @@ impl Model {
                         )
                     })?;
                 let idx = if comp == H { 0 } else { 1 };
-                let target = Target { base: p0[idx], scale: delta, input: None, from_start: false, is_load: true };
+                let target =
+                    Target { base: p0[idx], scale: delta, input: None, from_start: false, is_load: true };
                 set.set_target(k, target, Constraint::Component { end: slot, comp: pos, factor: 1.0 }, label);
             }
         }

@@ -272,15 +272,17 @@ impl Model {
     pub fn from_file(path: impl AsRef<Path>) -> Result<Model, SceneError> {
         let path = path.as_ref();
         let file = path.display().to_string();
-        let text =
-            std::fs::read_to_string(path).map_err(|e| SceneError::Io { file: file.clone(), message: e.to_string() })?;
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| SceneError::Io { file: file.clone(), message: e.to_string() })?;
         Self::from_toml(&text, &file)
     }
 
     /// Parses and validates scene text; `origin` names it in messages (a path or `<string>`).
     pub fn from_toml(text: &str, origin: &str) -> Result<Model, SceneError> {
-        let raw: SceneFile = toml::from_str(text)
-            .map_err(|e| SceneError::Parse { file: origin.to_string(), message: e.to_string().trim_end().into() })?;
+        let raw: SceneFile = toml::from_str(text).map_err(|e| SceneError::Parse {
+            file: origin.to_string(),
+            message: e.to_string().trim_end().into(),
+        })?;
         Validator { file: origin.to_string() }.model(raw)
     }
 }
@@ -357,7 +359,13 @@ impl Validator {
         let dynamic = match a.kind.as_deref().unwrap_or("dynamic") {
             "dynamic" => true,
             "static" => false,
-            other => return Err(self.err(t, "kind", format!("must be \"static\" or \"dynamic\", got \"{other}\""))),
+            other => {
+                return Err(self.err(
+                    t,
+                    "kind",
+                    format!("must be \"static\" or \"dynamic\", got \"{other}\""),
+                ));
+            }
         };
         let t_end = match a.t_end {
             Some(v) if !(v.is_finite() && v >= 0.0) => {
@@ -385,7 +393,11 @@ impl Validator {
             }
             Some(IntegratorDef::GeneralizedAlpha { rho_inf }) => {
                 if !(rho_inf.is_finite() && (0.0..=1.0).contains(rho_inf)) {
-                    return Err(self.err(t, "integrator.rho_inf", format!("must lie in [0, 1], got {rho_inf}")));
+                    return Err(self.err(
+                        t,
+                        "integrator.rho_inf",
+                        format!("must lie in [0, 1], got {rho_inf}"),
+                    ));
                 }
                 Integrator::GeneralizedAlpha { rho_inf: *rho_inf }
             }
@@ -398,7 +410,11 @@ impl Validator {
             }
             Some(SubintervalsDef::Word(w)) if w == "auto" => Subintervals::Auto,
             Some(SubintervalsDef::Word(w)) => {
-                return Err(self.err(t, "subintervals", format!("must be a whole number or \"auto\", got \"{w}\"")));
+                return Err(self.err(
+                    t,
+                    "subintervals",
+                    format!("must be a whole number or \"auto\", got \"{w}\""),
+                ));
             }
         };
         let step = match a.step {
@@ -438,12 +454,20 @@ impl Validator {
                             return Err(self.err(
                                 &t,
                                 "value",
-                                format!("needs one value per time, got {} times and {} values", ts.len(), value.len()),
+                                format!(
+                                    "needs one value per time, got {} times and {} values",
+                                    ts.len(),
+                                    value.len()
+                                ),
                             ));
                         }
                         for (k, w) in ts.windows(2).enumerate() {
-                            if !(w[1] > w[0]) {
-                                return Err(self.err(&t, &format!("t[{}]", k + 1), "times must increase strictly"));
+                            if w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater) {
+                                return Err(self.err(
+                                    &t,
+                                    &format!("t[{}]", k + 1),
+                                    "times must increase strictly",
+                                ));
                             }
                         }
                         for (k, v) in ts.iter().chain(value).enumerate() {
@@ -471,13 +495,21 @@ impl Validator {
             }
             let length = self.positive(&t, "length", l.length)?;
             let mat = raw.materials.get(&l.material).ok_or_else(|| {
-                self.err(&t, "material", format!("unknown material \"{}\" (define [materials.{}])", l.material, l.material))
+                self.err(
+                    &t,
+                    "material",
+                    format!("unknown material \"{}\" (define [materials.{}])", l.material, l.material),
+                )
             })?;
             let mt = format!("materials.{}", l.material);
             let e = self.positive(&mt, "E", mat.E)?;
             let rho = self.positive(&mt, "rho", mat.rho)?;
             let sec = raw.sections.get(&l.section).ok_or_else(|| {
-                self.err(&t, "section", format!("unknown section \"{}\" (define [sections.{}])", l.section, l.section))
+                self.err(
+                    &t,
+                    "section",
+                    format!("unknown section \"{}\" (define [sections.{}])", l.section, l.section),
+                )
             })?;
             let st = format!("sections.{}", l.section);
             let (a, inertia) = match (sec.A, sec.I, &sec.rectangle) {
@@ -487,8 +519,12 @@ impl Validator {
                     let th = self.positive(&st, "rectangle.t", r.t)?;
                     (b * th, b * th.powi(3) / 12.0)
                 }
-                (None, _, None) => return Err(self.err(&st, "A", "missing (give A and I, or rectangle = { b, t })")),
-                (_, None, None) => return Err(self.err(&st, "I", "missing (give A and I, or rectangle = { b, t })")),
+                (None, _, None) => {
+                    return Err(self.err(&st, "A", "missing (give A and I, or rectangle = { b, t })"));
+                }
+                (_, None, None) => {
+                    return Err(self.err(&st, "I", "missing (give A and I, or rectangle = { b, t })"));
+                }
                 _ => return Err(self.err(&st, "rectangle", "give either A and I or a rectangle, not both")),
             };
             let angle = match (l.angle, l.angle_deg) {
@@ -501,7 +537,11 @@ impl Validator {
             let damping = l.damping.unwrap_or([0.0, 0.0]);
             for (k, d) in damping.iter().enumerate() {
                 if !(d.is_finite() && *d >= 0.0) {
-                    return Err(self.err(&t, &format!("damping[{k}]"), format!("must be non-negative, got {d}")));
+                    return Err(self.err(
+                        &t,
+                        &format!("damping[{k}]"),
+                        format!("must be non-negative, got {d}"),
+                    ));
                 }
             }
             out.push(LinkSpec {
@@ -535,7 +575,9 @@ impl Validator {
         let at_end = match which {
             "start" => false,
             "end" => true,
-            _ => return Err(self.err(table, field, format!("\"{s}\": the end must be \"start\" or \"end\""))),
+            _ => {
+                return Err(self.err(table, field, format!("\"{s}\": the end must be \"start\" or \"end\"")));
+            }
         };
         Ok(EndRef { link, at_end })
     }
@@ -543,15 +585,20 @@ impl Validator {
     fn value(&self, table: &str, field: &str, v: &ValueDef, inputs: &[String]) -> Result<Load, SceneError> {
         match v {
             ValueDef::Number(x) => Ok(Load::Constant(self.finite(table, field, *x)?)),
-            ValueDef::Input(name) => inputs
-                .iter()
-                .position(|n| n == name)
-                .map(Load::Input)
-                .ok_or_else(|| self.err(table, field, format!("unknown input \"{name}\" (define [inputs.{name}])"))),
+            ValueDef::Input(name) => {
+                inputs.iter().position(|n| n == name).map(Load::Input).ok_or_else(|| {
+                    self.err(table, field, format!("unknown input \"{name}\" (define [inputs.{name}])"))
+                })
+            }
         }
     }
 
-    fn joints(&self, defs: &[JointDef], links: &[LinkSpec], inputs: &[String]) -> Result<Vec<JointSpec>, SceneError> {
+    fn joints(
+        &self,
+        defs: &[JointDef],
+        links: &[LinkSpec],
+        inputs: &[String],
+    ) -> Result<Vec<JointSpec>, SceneError> {
         let mut out: Vec<JointSpec> = Vec::new();
         let mut used: BTreeMap<(usize, bool), String> = BTreeMap::new();
         for (i, j) in defs.iter().enumerate() {
@@ -566,7 +613,11 @@ impl Validator {
             for (k, s) in j.ends.iter().enumerate() {
                 let e = self.end_ref(&t, &format!("ends[{k}]"), s, links)?;
                 if let Some(other) = used.insert((e.link, e.at_end), j.name.clone()) {
-                    return Err(self.err(&t, "ends", format!("link end \"{s}\" is already used by joint \"{other}\"")));
+                    return Err(self.err(
+                        &t,
+                        "ends",
+                        format!("link end \"{s}\" is already used by joint \"{other}\""),
+                    ));
                 }
                 ends.push(e);
             }
@@ -574,7 +625,11 @@ impl Validator {
                 if ends.len() == 1 {
                     Ok(())
                 } else {
-                    Err(self.err(&t, "ends", format!("a {what} joint takes exactly one link end, got {}", ends.len())))
+                    Err(self.err(
+                        &t,
+                        "ends",
+                        format!("a {what} joint takes exactly one link end, got {}", ends.len()),
+                    ))
                 }
             };
             let no = |field: &str, present: bool| -> Result<(), SceneError> {
@@ -643,22 +698,38 @@ impl Validator {
                     single("slider")?;
                     no("moment", j.moment.is_some())?;
                     no("offsets", j.offsets.is_some())?;
-                    let axis = j.axis.ok_or_else(|| self.err(&t, "axis", "missing: the guide direction [ax, ay]"))?;
+                    let axis = j
+                        .axis
+                        .ok_or_else(|| self.err(&t, "axis", "missing: the guide direction [ax, ay]"))?;
                     let norm = axis[0].hypot(axis[1]);
                     if !(norm.is_finite() && norm > 0.0) {
-                        return Err(self.err(&t, "axis", format!("must be a non-zero finite vector, got {axis:?}")));
+                        return Err(self.err(
+                            &t,
+                            "axis",
+                            format!("must be a non-zero finite vector, got {axis:?}"),
+                        ));
                     }
                     let rotation = match &j.rotation {
                         None => SliderRotation::Pinned,
                         Some(RotationDef::Word(w)) if w == "free" || w == "pinned" => SliderRotation::Pinned,
                         Some(RotationDef::Word(w)) if w == "clamped" => SliderRotation::Clamped,
-                        _ => return Err(self.err(&t, "rotation", "a slider's rotation is \"free\" (pin on the slider) or \"clamped\"")),
+                        _ => {
+                            return Err(self.err(
+                                &t,
+                                "rotation",
+                                "a slider's rotation is \"free\" (pin on the slider) or \"clamped\"",
+                            ));
+                        }
                     };
                     let force = match &j.force {
                         None => Load::None,
                         Some(ForceDef::Along(v)) => self.value(&t, "force", v, inputs)?,
                         Some(ForceDef::Vector(_)) => {
-                            return Err(self.err(&t, "force", "a slider takes one force along its axis, a number or an input"));
+                            return Err(self.err(
+                                &t,
+                                "force",
+                                "a slider takes one force along its axis, a number or an input",
+                            ));
                         }
                     };
                     let at = match j.at {
@@ -673,11 +744,30 @@ impl Validator {
                     let rotation = match (j.kind.as_str(), &j.rotation) {
                         ("pin", None) => PlateRotation::Revolute,
                         ("weld", None) => PlateRotation::Clamped,
-                        ("plate", None) => return Err(self.err(&t, "rotation", "missing: \"clamped\" or \"free\"")),
+                        ("plate", None) => {
+                            return Err(self.err(&t, "rotation", "missing: \"clamped\" or \"free\""));
+                        }
                         ("plate", Some(RotationDef::Word(w))) if w == "clamped" => PlateRotation::Clamped,
-                        ("plate", Some(RotationDef::Word(w))) if w == "free" || w == "revolute" => PlateRotation::Revolute,
-                        ("plate", Some(_)) => return Err(self.err(&t, "rotation", "a plate's rotation is \"clamped\" or \"free\"")),
-                        _ => return Err(self.err(&t, "rotation", format!("a \"{}\" joint fixes its rotation; use kind = \"plate\" to choose", j.kind))),
+                        ("plate", Some(RotationDef::Word(w))) if w == "free" || w == "revolute" => {
+                            PlateRotation::Revolute
+                        }
+                        ("plate", Some(_)) => {
+                            return Err(self.err(
+                                &t,
+                                "rotation",
+                                "a plate's rotation is \"clamped\" or \"free\"",
+                            ));
+                        }
+                        _ => {
+                            return Err(self.err(
+                                &t,
+                                "rotation",
+                                format!(
+                                    "a \"{}\" joint fixes its rotation; use kind = \"plate\" to choose",
+                                    j.kind
+                                ),
+                            ));
+                        }
                     };
                     if j.kind != "plate" {
                         no("offsets", j.offsets.is_some())?;
@@ -690,7 +780,15 @@ impl Validator {
                         let (d, a) = ((p[0] - p0[0]).hypot(p[1] - p0[1]), (p[1] - p0[1]).atan2(p[0] - p0[0]));
                         match &j.offsets {
                             Some(offs) if offs.len() != ends.len() => {
-                                return Err(self.err(&t, "offsets", format!("needs one [distance, angle] per end: {} ends, {} offsets", ends.len(), offs.len())));
+                                return Err(self.err(
+                                    &t,
+                                    "offsets",
+                                    format!(
+                                        "needs one [distance, angle] per end: {} ends, {} offsets",
+                                        ends.len(),
+                                        offs.len()
+                                    ),
+                                ));
                             }
                             Some(offs) => {
                                 let [od, oa] = offs[k];
@@ -708,7 +806,11 @@ impl Validator {
                     JointKind::Plate { rotation, force: load_pair(&j.force)?, moment }
                 }
                 other => {
-                    return Err(self.err(&t, "kind", format!("unknown joint type \"{other}\" (ground, pin, weld, plate, slider, free)")));
+                    return Err(self.err(
+                        &t,
+                        "kind",
+                        format!("unknown joint type \"{other}\" (ground, pin, weld, plate, slider, free)"),
+                    ));
                 }
             };
             if let JointKind::Ground { at, .. } = &kind {
@@ -716,7 +818,14 @@ impl Validator {
                 for (k, e) in ends.iter().enumerate() {
                     let p = links[e.link].end_position(e.at_end);
                     if (p[0] - at[0]).hypot(p[1] - at[1]) > 1e-9 * scale.max(1.0) {
-                        return Err(self.err(&t, "at", format!("{} starts at ({}, {}), not at the ground point ({}, {})", j.ends[k], p[0], p[1], at[0], at[1])));
+                        return Err(self.err(
+                            &t,
+                            "at",
+                            format!(
+                                "{} starts at ({}, {}), not at the ground point ({}, {})",
+                                j.ends[k], p[0], p[1], at[0], at[1]
+                            ),
+                        ));
                     }
                 }
             }
@@ -748,12 +857,21 @@ impl Validator {
             .collect()
     }
 
-    fn probes(&self, defs: &[ProbeDef], links: &[LinkSpec], joints: &[JointSpec]) -> Result<Vec<Probe>, SceneError> {
+    fn probes(
+        &self,
+        defs: &[ProbeDef],
+        links: &[LinkSpec],
+        joints: &[JointSpec],
+    ) -> Result<Vec<Probe>, SceneError> {
         let mut out: Vec<Probe> = Vec::new();
         for (i, p) in defs.iter().enumerate() {
             let t = format!("probes[{i}] \"{}\"", p.name);
             if p.name.is_empty() || p.name.contains('.') || p.name == "energy" || p.name == "t" {
-                return Err(self.err(&t, "name", "must be non-empty, contain no '.', and not be \"t\" or \"energy\""));
+                return Err(self.err(
+                    &t,
+                    "name",
+                    "must be non-empty, contain no '.', and not be \"t\" or \"energy\"",
+                ));
             }
             if out.iter().any(|o| o.name == p.name) {
                 return Err(self.err(&t, "name", format!("duplicate probe name \"{}\"", p.name)));
@@ -784,7 +902,11 @@ impl Validator {
                     match joints[j].kind {
                         JointKind::Ground { rotation: GroundRotation::Angle(k), .. } => Some(k),
                         _ => {
-                            return Err(self.err(&t, "frame", format!("joint \"{name}\" has no input angle to rotate with")));
+                            return Err(self.err(
+                                &t,
+                                "frame",
+                                format!("joint \"{name}\" has no input angle to rotate with"),
+                            ));
                         }
                     }
                 }
@@ -797,13 +919,25 @@ impl Validator {
             let mut quantities = Vec::new();
             for (k, w) in words.iter().enumerate() {
                 let q = Quantity::parse(w).ok_or_else(|| {
-                    self.err(&t, &format!("quantities[{k}]"), format!("unknown quantity \"{w}\" ({})", Quantity::NAMES))
+                    self.err(
+                        &t,
+                        &format!("quantities[{k}]"),
+                        format!("unknown quantity \"{w}\" ({})", Quantity::NAMES),
+                    )
                 })?;
                 if q.needs_frame() && frame.is_none() {
-                    return Err(self.err(&t, &format!("quantities[{k}]"), format!("\"{w}\" needs frame = JOINT (a joint with an input angle)")));
+                    return Err(self.err(
+                        &t,
+                        &format!("quantities[{k}]"),
+                        format!("\"{w}\" needs frame = JOINT (a joint with an input angle)"),
+                    ));
                 }
                 if q == Quantity::E && !links[point.link].props.stretch {
-                    return Err(self.err(&t, &format!("quantities[{k}]"), "\"e\" needs a link with axial = true"));
+                    return Err(self.err(
+                        &t,
+                        &format!("quantities[{k}]"),
+                        "\"e\" needs a link with axial = true",
+                    ));
                 }
                 quantities.push(q);
             }

@@ -1,0 +1,50 @@
+//! The shipped scenes (`scenes/*.toml` at the workspace root), compiled in so that the CLI,
+//! the Python wheel, tests and benches all run the same files by name.
+
+use crate::model::Model;
+use crate::scene::SceneError;
+
+/// `(name, TOML text)` of every shipped scene.
+pub const SCENES: &[(&str, &str)] = &[
+    ("cantilever", include_str!("../../../scenes/cantilever.toml")),
+    ("slider_crank", include_str!("../../../scenes/slider_crank.toml")),
+    ("slider_crank_rubber", include_str!("../../../scenes/slider_crank_rubber.toml")),
+    ("spin_up", include_str!("../../../scenes/spin_up.toml")),
+    ("spin_up_case2", include_str!("../../../scenes/spin_up_case2.toml")),
+    ("four_bar", include_str!("../../../scenes/four_bar.toml")),
+];
+
+/// The TOML text of a shipped scene.
+pub fn text(name: &str) -> Option<&'static str> {
+    SCENES.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)
+}
+
+/// Names of the shipped scenes.
+pub fn names() -> impl Iterator<Item = &'static str> {
+    SCENES.iter().map(|(n, _)| *n)
+}
+
+/// A shipped scene, validated.
+pub fn load(name: &str) -> Result<Model, SceneError> {
+    let text = text(name).ok_or_else(|| SceneError::Invalid {
+        file: format!("builtin:{name}"),
+        table: "scene".into(),
+        field: "name".into(),
+        message: format!(
+            "no built-in scene \"{name}\" (built-in: {})",
+            names().collect::<Vec<_>>().join(", ")
+        ),
+    })?;
+    Model::from_toml(text, &format!("builtin:{name}"))
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn every_shipped_scene_validates() {
+        for name in super::names() {
+            super::load(name).unwrap_or_else(|e| panic!("{e}"));
+        }
+        assert!(super::load("nope").is_err());
+    }
+}
