@@ -5,7 +5,8 @@
 //! [`LinearSolver`] does its symbolic work once per pattern.
 //!
 //! # Convergence
-//! An iterate is accepted when the residual's ∞-norm is at most
+//! An iterate is accepted when the scaled residual's ∞-norm `max_i |r_i| / s_i` (with `s_i`
+//! from [`NonlinearProblem::residual_scale`]) is at most
 //! [`residual_tol`](NewtonOptions::residual_tol), or when the Newton correction is negligible:
 //! `|Δx_i| ≤ step_tol · (|x_i| + s_i)` for every unknown, with `s_i` the problem's
 //! [`unknown_scale`](NonlinearProblem::unknown_scale). The second test ends the iteration when
@@ -44,6 +45,14 @@ pub trait NonlinearProblem {
     /// Writes `F(x)` into `r` and the Jacobian's values, in pattern order, into `jac`.
     fn residual_and_jacobian(&mut self, x: &[f64], r: &mut [f64], jac: &mut [f64]) -> Result<(), Error>;
 
+    /// Typical magnitude of residual row `i` (default 1). Norms of the residual are taken of
+    /// `r_i / scale_i`, so that rows in different units (forces, positions, angles) are
+    /// measured against what is small *for them*.
+    fn residual_scale(&self, i: usize) -> f64 {
+        let _ = i;
+        1.0
+    }
+
     /// Typical magnitude of unknown `i`, for the step test (default 1).
     fn unknown_scale(&self, i: usize) -> f64 {
         let _ = i;
@@ -75,7 +84,7 @@ pub enum JacobianUpdate {
 /// Newton settings. `Default` gives the documented values.
 #[derive(Debug, Clone, PartialEq)]
 pub struct NewtonOptions {
-    /// Absolute ∞-norm residual tolerance. Default `1e-10`.
+    /// Tolerance on the scaled residual's ∞-norm. Default `1e-10`.
     pub residual_tol: f64,
     /// Relative step tolerance (see the module docs). Default `1e-12`.
     pub step_tol: f64,
@@ -171,7 +180,7 @@ pub struct SolveStats {
     pub backtracks: usize,
     /// ODE right-hand-side evaluations spent in this solve (when the problem counts them).
     pub rhs_evaluations: u64,
-    /// ∞-norm of the final residual.
+    /// Scaled ∞-norm of the final residual.
     pub residual: f64,
     /// Which linear algebra was used.
     pub linear_solver: Option<LinearSolverKind>,
@@ -226,6 +235,7 @@ pub struct Newton {
     x_try: Vec<f64>,
     dx: Vec<f64>,
     jac: Vec<f64>,
+    inv_scale: Vec<f64>,
 }
 
 impl Newton {
@@ -242,6 +252,7 @@ impl Newton {
             x_try: Vec::new(),
             dx: Vec::new(),
             jac: Vec::new(),
+            inv_scale: Vec::new(),
         })
     }
 
@@ -298,7 +309,7 @@ impl Newton {
             self.refresh(problem, x, &mut stats)?;
         }
         check_residual(&self.r)?;
-        let mut norm = inf_norm(&self.r);
+        let mut norm = inf_norm(&self.r, &self.inv_scale);
         let norm0 = norm;
 
         loop {
@@ -334,7 +345,7 @@ impl Newton {
                 }
                 stats.residual_evaluations += 1;
                 let trial = match problem.residual(&self.x_try, &mut self.r_try) {
-                    Ok(()) => inf_norm(&self.r_try),
+                    Ok(()) => inf_norm(&self.r_try, &self.inv_scale),
                     Err(Error::NonFinite { .. }) | Err(Error::NonFiniteValue { .. }) => f64::INFINITY,
                     Err(e) => return Err(e),
                 };
@@ -355,7 +366,7 @@ impl Newton {
             let Some(trial) = accepted else {
                 if !fresh {
                     self.refresh(problem, x, &mut stats)?;
-                    norm = inf_norm(&self.r);
+                    norm = inf_norm(&self.r, &self.inv_scale);
                     fresh = true;
                     continue;
                 }
@@ -388,7 +399,7 @@ impl Newton {
             fresh = rebuild;
             if rebuild {
                 self.refresh(problem, x, &mut stats)?;
-                norm = inf_norm(&self.r);
+                norm = inf_norm(&self.r, &self.inv_scale);
             }
         }
     }
@@ -403,6 +414,17 @@ impl Newton {
         }
         for v in [&mut self.r, &mut self.r_try, &mut self.x_try, &mut self.dx] {
             v.resize(n, 0.0);
+        }
+        self.inv_scale.clear();
+        for i in 0..n {
+            let s = problem.residual_scale(i);
+            if !(s.is_finite() && s > 0.0) {
+                return Err(Error::InvalidOption {
+                    field: "residual_scale",
+                    reason: format!("row {i} has scale {s}; scales must be positive and finite"),
+                });
+            }
+            self.inv_scale.push(1.0 / s);
         }
         self.jac.resize(self.pattern.len(), 0.0);
         Ok(())
@@ -451,8 +473,9 @@ fn held(solver: &mut Option<LinearSolver>) -> Result<&mut LinearSolver, Error> {
         .ok_or_else(|| Error::SingularJacobian { iteration: 0, detail: "no linear solver prepared".into() })
 }
 
-fn inf_norm(v: &[f64]) -> f64 {
-    v.iter().fold(0.0f64, |m, x| if x.is_nan() { f64::NAN } else { m.max(x.abs()) })
+/// `max_i |v_i| · w_i`, NaN if any entry is NaN.
+fn inf_norm(v: &[f64], w: &[f64]) -> f64 {
+    v.iter().zip(w).fold(0.0f64, |m, (x, s)| if x.is_nan() { f64::NAN } else { m.max(x.abs() * s) })
 }
 
 fn check_residual(r: &[f64]) -> Result<(), Error> {

@@ -55,6 +55,12 @@ pub trait BoundaryConditions {
     fn has_analytic_jacobian(&self) -> bool {
         false
     }
+
+    /// Typical magnitude of equation `i`, for Newton's scaled residual norm (default 1).
+    fn row_scale(&self, i: usize) -> f64 {
+        let _ = i;
+        1.0
+    }
 }
 
 /// Forward-difference boundary Jacobian at `pattern`'s positions.
@@ -388,6 +394,15 @@ impl<S: OdeSystem, B: BoundaryConditions + ?Sized> NonlinearProblem for Multiple
         }
         debug_assert_eq!(v, jac.len());
         Ok(())
+    }
+
+    fn residual_scale(&self, row: usize) -> f64 {
+        if row < self.n {
+            self.bc.row_scale(row)
+        } else {
+            // Continuity rows are differences of states: measured like the states.
+            self.unknown_scale(row)
+        }
     }
 
     fn unknown_scale(&self, idx: usize) -> f64 {

@@ -820,20 +820,23 @@ impl Simulation {
 /// `m` of the release sub-steps `Δt/2^m, Δt/2^m, …, Δt/2` (see [`Simulation::step`]).
 const RELEASE_SUBSTEPS: usize = 6;
 
-/// Residual tolerance of a time step: `1e-9`, or rounding level when larger. The internal
-/// forces carry rounding of order `ε · c_a · Aρ L² ` (the inertia term is `c_a` times a position),
-/// so a fixed absolute tolerance cannot be met at small time steps.
+/// Residual tolerance of a time step (scaled residual, see [`gmsm_core::NewtonOptions`]):
+/// `1e-13`, or the rounding level when larger. So small because the row scales (`EI/L²` for
+/// forces) can be far above the inertial forces of a light mechanism, and the energy balance
+/// of the slider crank was measured to need it (with `1e-11` its error stopped falling
+/// as `Δt²` below `Δt = 0.0025`). The internal forces carry rounding of order
+/// `ε · c_a · Aρ L²` (the inertia term is `c_a` times a position), which relative to their
+/// unit `EI/L²` is `ε λ⁴`, so a fixed tolerance cannot be met at small time steps.
 fn residual_tolerance(model: &Model, ca: f64) -> f64 {
-    let force_scale =
-        model.links.iter().map(|l| l.props.rho_a * l.props.length.powi(2) * ca).fold(0.0, f64::max);
-    1e-9f64.max(1e-15 * force_scale)
+    let lambda4 = stiffness_exponent(model, ca).powi(4);
+    1e-13f64.max(1e-15 * lambda4)
 }
 
 /// Newton settings for time steps: Jacobians kept across iterations and steps while they work.
 fn dynamic_newton_options() -> NewtonOptions {
     NewtonOptions {
-        residual_tol: 1e-9,
-        step_tol: 1e-11,
+        residual_tol: 1e-13,
+        step_tol: 1e-14,
         max_iterations: 30,
         jacobian: JacobianUpdate::Reuse { max_age: 6, max_contraction: 0.25 },
         reuse_across_solves: true,

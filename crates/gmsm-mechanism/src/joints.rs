@@ -183,6 +183,7 @@ pub struct JointSet {
     equations: Vec<Equation>,
     values: Vec<f64>,
     columns: Vec<Vec<usize>>,
+    scales: Vec<f64>,
 }
 
 impl JointSet {
@@ -190,7 +191,8 @@ impl JointSet {
     pub fn new(n: usize, equations: Vec<Equation>) -> Self {
         let columns = equations.iter().map(|e| columns_of(n, &e.constraint)).collect();
         let values = equations.iter().map(|e| e.target.base).collect();
-        Self { n, equations, values, columns }
+        let scales = equations.iter().map(|e| scale_of(&e.constraint)).collect();
+        Self { n, equations, values, columns, scales }
     }
 
     /// The equations.
@@ -282,6 +284,33 @@ pub fn eval_constraint(c: &Constraint, q0: &[f64], q1: &[f64]) -> f64 {
     }
 }
 
+/// The natural unit of a constraint's residual: a length for positions, `EI/L²` for forces,
+/// `EI/L` for moments, 1 for angles.
+fn scale_of(c: &Constraint) -> f64 {
+    let force = |e: &EndSlot| e.ei / (e.length * e.length);
+    let moment = |e: &EndSlot| e.ei / e.length;
+    match c {
+        Constraint::Component { end, comp, factor } => {
+            let unit = match *comp {
+                X | Y | E => end.length,
+                H | NU => force(end),
+                _ => 1.0, // ψ and ψ' (= L/EI times a moment) are dimensionless
+            };
+            unit * factor.abs().max(f64::MIN_POSITIVE)
+        }
+        Constraint::ForceSum { ends, .. } => force(&ends[0]),
+        Constraint::MomentSum { ends } => moment(&ends[0]),
+        Constraint::AxialStart { end } => end.length,
+        Constraint::AxialEnd { end } => moment(end),
+        Constraint::ForceAlong { end, .. } => force(end),
+        Constraint::AngleDiff { .. } => 1.0,
+        Constraint::OnLine { end, .. }
+        | Constraint::RigidOffset { end, .. }
+        | Constraint::Distance { end, .. }
+        | Constraint::RigidFrame { end, .. } => end.length,
+    }
+}
+
 /// The pattern columns a constraint can depend on.
 fn columns_of(n: usize, c: &Constraint) -> Vec<usize> {
     let mut cols = match c {
@@ -319,6 +348,10 @@ fn columns_of(n: usize, c: &Constraint) -> Vec<usize> {
 impl BoundaryConditions for JointSet {
     fn len(&self) -> usize {
         self.equations.len()
+    }
+
+    fn row_scale(&self, i: usize) -> f64 {
+        self.scales[i]
     }
 
     fn residual(&self, q0: &[f64], q1: &[f64], g: &mut [f64]) {

@@ -1,0 +1,81 @@
+//! Shared helpers of the integration tests: runs of shipped scenes and a rigid-body slider crank.
+#![allow(dead_code)]
+
+use gmsm_mechanism::builtin;
+use gmsm_mechanism::dynamics::{RunResult, Simulation};
+use gmsm_mechanism::model::Model;
+
+/// A shipped scene with an optional time step and end time.
+pub fn scene(name: &str, dt: Option<f64>, t_end: Option<f64>) -> Model {
+    let mut m = builtin::load(name).unwrap_or_else(|e| panic!("{e}"));
+    if let Some(dt) = dt {
+        m.analysis.dt = dt;
+    }
+    if let Some(t) = t_end {
+        m.analysis.t_end = t;
+    }
+    m
+}
+
+/// Runs a model to its end time; panics with the located error if a step fails.
+pub fn run(model: Model) -> RunResult {
+    let mut sim = Simulation::new(model).unwrap_or_else(|e| panic!("{e}"));
+    sim.run(None).unwrap_or_else(|f| panic!("{f}"))
+}
+
+/// Column `name` of a result.
+pub fn col(r: &RunResult, name: &str) -> Vec<f64> {
+    r.column(name).unwrap_or_else(|| panic!("no column {name} in {:?}", r.columns))
+}
+
+/// Rigid slider crank with uniform links of mass per length `rho_a`: crank `r` about the
+/// origin, rod `l`, massless slider on the x axis, torque `m(t)` on the crank. Returns the
+/// slider position at `t = k · every` for `k = 0..=steps`, integrated by RK4 with `substeps`
+/// steps per sample (error far below any flexible-model effect).
+pub fn rigid_slider_crank(
+    r: f64,
+    l: f64,
+    rho_a: f64,
+    m: impl Fn(f64) -> f64,
+    every: f64,
+    samples: usize,
+    substeps: usize,
+) -> Vec<f64> {
+    let (m1, m2) = (rho_a * r, rho_a * l);
+    let (i_o, i_g) = (m1 * r * r / 3.0, m2 * l * l / 12.0);
+    let root = |th: f64| (l * l - (r * th.sin()).powi(2)).sqrt();
+    let slider = |th: f64| r * th.cos() + root(th);
+    // Generalized inertia J(θ) = I_O + m2 |dG/dθ|² + I_G (dφ/dθ)².
+    let inertia = |th: f64| {
+        let (s, c) = th.sin_cos();
+        let dxc = -r * s - r * r * s * c / root(th);
+        let (gx, gy) = (0.5 * (-r * s + dxc), 0.5 * r * c);
+        let (x, y) = (r * c - slider(th), r * s);
+        let (dx, dy) = (-r * s - dxc, r * c);
+        let dphi = (x * dy - y * dx) / (x * x + y * y);
+        i_o + m2 * (gx * gx + gy * gy) + i_g * dphi * dphi
+    };
+    let f = |t: f64, z: [f64; 2]| {
+        let h = 1e-5;
+        let dj = (inertia(z[0] + h) - inertia(z[0] - h)) / (2.0 * h);
+        [z[1], (m(t) - 0.5 * dj * z[1] * z[1]) / inertia(z[0])]
+    };
+    let h = every / substeps as f64;
+    let mut z = [0.0, 0.0];
+    let mut out = vec![slider(0.0)];
+    let mut t = 0.0;
+    for _ in 0..samples {
+        for _ in 0..substeps {
+            let k1 = f(t, z);
+            let k2 = f(t + 0.5 * h, [z[0] + 0.5 * h * k1[0], z[1] + 0.5 * h * k1[1]]);
+            let k3 = f(t + 0.5 * h, [z[0] + 0.5 * h * k2[0], z[1] + 0.5 * h * k2[1]]);
+            let k4 = f(t + h, [z[0] + h * k3[0], z[1] + h * k3[1]]);
+            for i in 0..2 {
+                z[i] += h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+            }
+            t += h;
+        }
+        out.push(slider(z[0]));
+    }
+    out
+}
