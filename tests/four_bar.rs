@@ -1,0 +1,75 @@
+//! Paper Example 4: the spring-steel four-bar released from an 11 cm push (generalized-α).
+
+mod common;
+
+use common::{col, run, scene};
+use gmsm_mechanism::dynamics::{SimError, Simulation};
+use gmsm_mechanism::model::Integrator;
+
+/// Mean period from the downward zero crossings of `v`.
+fn period(t: &[f64], v: &[f64]) -> f64 {
+    let crossings: Vec<f64> = (1..v.len())
+        .filter(|&k| v[k - 1] > 0.0 && v[k] <= 0.0)
+        .map(|k| t[k - 1] + (t[k] - t[k - 1]) * v[k - 1] / (v[k - 1] - v[k]))
+        .collect();
+    (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f64
+}
+
+#[test]
+fn released_four_bar_sways_at_the_portal_frame_period_and_loses_little_energy() {
+    let model = scene("four_bar", None, None);
+    let (leg, coupler) = (&model.links[0].props, &model.links[1].props);
+    // Linear portal frame, fixed bases, rigid joints: k = 24 EI_c/h³ · (6ρ + 1)/(6ρ + 4),
+    // ρ = (I_b/L_b)/(I_c/h); the legs move with a fixed-guided shape (13/35 of their mass).
+    let (h, lb) = (leg.length, coupler.length);
+    let rho = (coupler.ei / lb) / (leg.ei / h);
+    let k = 24.0 * leg.ei / h.powi(3) * (6.0 * rho + 1.0) / (6.0 * rho + 4.0);
+    let mass = coupler.rho_a * lb + 2.0 * 13.0 / 35.0 * leg.rho_a * h;
+    let t_linear = std::f64::consts::TAU * (mass / k).sqrt();
+
+    let r = run(model);
+    let t = col(&r, "t");
+    let bx = col(&r, "B.dx");
+    let by = col(&r, "B.dy");
+    let total = col(&r, "energy.total");
+    let strain0 = col(&r, "energy.strain")[0];
+    let t_sim = period(&t, &bx);
+    let lost = (total[0] - total[total.len() - 1]) / strain0;
+    // Bending shortens a fixed-guided leg with tip offset δ by 0.6 δ²/h.
+    let shortening = 0.6 * 0.11f64.powi(2) / h;
+    let dy_max = by.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    eprintln!(
+        "four-bar: sway period {t_sim:.4} s (linear portal {t_linear:.4} s, {:+.2}%); max |B.dy| {dy_max:.5} m \
+         (0.6 δ²/h = {shortening:.5} m); energy lost {lost:.3e} of the initial strain energy {strain0:.4} J; \
+         Newton {:.2} mean / {} max; {:.2} s wall",
+        100.0 * (t_sim / t_linear - 1.0),
+        r.stats.mean_iterations(),
+        r.stats.max_iterations,
+        r.stats.wall_time
+    );
+    assert!((t_sim / t_linear - 1.0).abs() <= 0.05);
+    assert!(dy_max > 0.5 * shortening && dy_max < 2.0 * shortening, "B.dy {dy_max}");
+    assert!((0.0..3e-2).contains(&lost), "energy lost {lost:e}");
+
+    let r2 = run(scene("four_bar", Some(0.0025), None));
+    let total2 = col(&r2, "energy.total");
+    let lost2 = (total2[0] - total2[total2.len() - 1]) / strain0;
+    eprintln!("four-bar dt = 0.0025: energy lost {lost2:.3e} (ratio {:.2})", lost / lost2);
+    assert!((2.5..=8.0).contains(&(lost / lost2)), "ratio {}", lost / lost2);
+}
+
+#[test]
+fn undamped_newmark_on_the_four_bar_runs_or_names_the_instability() {
+    let mut model = scene("four_bar", None, None);
+    model.analysis.integrator = Integrator::Newmark { a1: 0.5, a2: 0.5 };
+    let mut sim = Simulation::new(model).unwrap();
+    match sim.run(None) {
+        Ok(r) => eprintln!("undamped Newmark ran to {} s", col(&r, "t").last().unwrap()),
+        Err(f) => {
+            eprintln!("undamped Newmark: {}", f.error);
+            assert!(matches!(f.error, SimError::Instability { .. }), "{}", f.error);
+            assert!(f.partial.rows.len() > 10, "the steps before the failure are kept");
+            assert!(f.error.to_string().contains("generalized_alpha"));
+        }
+    }
+}
