@@ -1,13 +1,12 @@
-//! The README's main job: the paper's elastic four-bar (Example 4), released from a 11 cm push.
+//! The README's main job: the paper's elastic four-bar (Example 4). The spring-steel frame is
+//! pushed 11 cm at J3, held (static solve), released at t = 0 and simulated for 2 s with
+//! generalized-α (ρ∞ = 0.9). Prints the x and y displacement range of the coupler midpoint B,
+//! the energy drift and the wall time; writes `four_bar.csv`.
 //!
-//! Not built yet: it needs the beam model, the joint library and Newmark stepping of the
-//! mechanism crate. Until then this example says so and runs what exists: the large-deflection
-//! cantilever through the same shooting and Newton solver.
+//! `cargo run --release --example four_bar`
 
-fn main() {
-    println!("four_bar: not available yet.");
-    println!("  missing: the geometrically exact link (paper Eq. 8), rigid-plate joints,");
-    println!("           TOML scenes and Newmark / generalized-alpha time stepping.");
-    println!("  meanwhile: `cargo run --release --example elastica` solves the static");
-    println!("           large-deflection cantilever with the same solver.");
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let model = gmsm::mechanism::builtin::load("four_bar")?;
+    gmsm::run_scene(model, &["B.dx", "B.dy", "J3.dx"], "four_bar.csv")?;
+    Ok(())
 }

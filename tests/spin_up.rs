@@ -6,7 +6,8 @@ use common::{col, run, scene};
 
 /// Mean of `v` over `t ∈ [t0, t1]`.
 fn mean_over(t: &[f64], v: &[f64], t0: f64, t1: f64) -> f64 {
-    let sel: Vec<f64> = t.iter().zip(v).filter(|(t, _)| **t >= t0 - 1e-9 && **t <= t1 + 1e-9).map(|(_, v)| *v).collect();
+    let sel: Vec<f64> =
+        t.iter().zip(v).filter(|(t, _)| **t >= t0 - 1e-9 && **t <= t1 + 1e-9).map(|(_, v)| *v).collect();
     sel.iter().sum::<f64>() / sel.len() as f64
 }
 
@@ -20,7 +21,8 @@ fn case_1_tip_deflection_and_steady_extension_match_the_paper() {
     let r = run(scene("spin_up", None, None));
     let t = col(&r, "t");
     let y = col(&r, "tip.y_local");
-    let (k, ymin) = y.iter().enumerate().fold((0, f64::INFINITY), |(k, m), (i, v)| if *v < m { (i, *v) } else { (k, m) });
+    let (k, ymin) =
+        y.iter().enumerate().fold((0, f64::INFINITY), |(k, m), (i, v)| if *v < m { (i, *v) } else { (k, m) });
     let e_mean = mean_over(&t, &col(&r, "tip.e"), 15.0, 20.0);
     let target = linear_extension(2766.67, 2.0, 8.0, 6.895e10);
     eprintln!(

@@ -268,6 +268,27 @@ struct HoldDef {
 // Loading and validation.
 
 impl Model {
+    /// Checks that every joint contributes as many equations as its link ends need (3 per end,
+    /// 4 with axial stretch), so that the total is `Σ nᵢ`; names the joint that is over- or
+    /// under-constrained. Scenes are checked on load; call this after editing a model in code.
+    pub fn check_equation_counts(&self, origin: &str) -> Result<(), SceneError> {
+        for (j, joint) in self.joints.iter().enumerate() {
+            let found = self.joint_equations(j).len();
+            let expected: usize =
+                joint.ends.iter().map(|e| if self.links[e.link].props.stretch { 4 } else { 3 }).sum();
+            if found != expected {
+                return Err(SceneError::ConstraintCount {
+                    file: origin.to_string(),
+                    joint: joint.name.clone(),
+                    expected,
+                    found,
+                    state: if found > expected { "over" } else { "under" },
+                });
+            }
+        }
+        Ok(())
+    }
+
     /// Reads and validates a scene file.
     pub fn from_file(path: impl AsRef<Path>) -> Result<Model, SceneError> {
         let path = path.as_ref();
@@ -336,21 +357,7 @@ impl Validator {
             holds,
         };
         self.topology(&model)?;
-        // Equation counts, joint by joint (a safeguard on the joint library itself).
-        for (j, joint) in model.joints.iter().enumerate() {
-            let found = model.joint_equations(j).len();
-            let expected: usize =
-                joint.ends.iter().map(|e| if model.links[e.link].props.stretch { 4 } else { 3 }).sum();
-            if found != expected {
-                return Err(SceneError::ConstraintCount {
-                    file: self.file.clone(),
-                    joint: joint.name.clone(),
-                    expected,
-                    found,
-                    state: if found > expected { "over" } else { "under" },
-                });
-            }
-        }
+        model.check_equation_counts(&self.file)?;
         Ok(model)
     }
 

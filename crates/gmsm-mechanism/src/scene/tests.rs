@@ -1,1 +1,158 @@
+//! Every class of bad scene gives a located error, never a panic.
 
+use super::SceneError;
+use crate::builtin;
+use crate::model::{JointKind, Load, Model};
+
+fn slider_crank() -> String {
+    builtin::text("slider_crank").unwrap().to_string()
+}
+
+/// Loads `text` and returns the error message (the test fails if it loads).
+fn error_of(text: &str) -> String {
+    match Model::from_toml(text, "bad.toml") {
+        Ok(_) => panic!("scene should have been rejected:\n{text}"),
+        Err(e) => {
+            let msg = e.to_string();
+            assert!(msg.starts_with("bad.toml: "), "message must name the file: {msg}");
+            msg
+        }
+    }
+}
+
+fn assert_mentions(msg: &str, parts: &[&str]) {
+    for p in parts {
+        assert!(msg.contains(p), "{msg:?} should mention {p:?}");
+    }
+}
+
+#[test]
+fn malformed_toml_gives_line_and_column() {
+    let msg = error_of("[scene]\nname = \"x\"\n[analysis\nkind = 1\n");
+    assert_mentions(&msg, &["line 3"]);
+}
+
+#[test]
+fn unknown_keys_are_rejected_by_name() {
+    let text = slider_crank().replace("length = 0.2", "length = 0.2\nlenght = 0.3");
+    assert_mentions(&error_of(&text), &["lenght", "line"]);
+    let text = slider_crank().replace("[analysis]", "[analysis]\nsolver = \"fast\"");
+    assert_mentions(&error_of(&text), &["solver"]);
+}
+
+#[test]
+fn wrong_types_are_located() {
+    let text = slider_crank().replace("length = 0.2", "length = \"short\"");
+    assert_mentions(&error_of(&text), &["length", "line"]);
+}
+
+#[test]
+fn non_positive_or_non_finite_properties_name_table_and_field() {
+    for (from, to, parts) in [
+        ("length = 0.2", "length = -0.2", vec!["links[0] \"crank\"", "length", "-0.2"]),
+        ("length = 0.2", "length = nan", vec!["links[0] \"crank\"", "length"]),
+        ("E = 70e9", "E = 0.0", vec!["materials.aluminium", "E"]),
+        ("rho = 2710.0", "rho = -1.0", vec!["materials.aluminium", "rho"]),
+        ("A = 7.225e-5", "A = 0.0", vec!["sections.bar", "A"]),
+        ("I = 4.350e-10", "I = inf", vec!["sections.bar", "I"]),
+        ("dt = 0.005", "dt = 0.0", vec!["analysis", "dt"]),
+        ("t_end = 3.0", "t_end = -1.0", vec!["analysis", "t_end"]),
+        ("subintervals = 20", "subintervals = 0", vec!["analysis", "subintervals"]),
+        ("step = 0.005", "step = 1.5", vec!["analysis", "step"]),
+    ] {
+        let text = slider_crank().replace(from, to);
+        assert_ne!(text, slider_crank(), "replacement {from} did not apply");
+        assert_mentions(&error_of(&text), &parts);
+    }
+}
+
+#[test]
+fn missing_section_fields_and_unknown_references() {
+    let text = slider_crank().replace("I = 4.350e-10\n", "");
+    assert_mentions(&error_of(&text), &["sections.bar", "I", "missing"]);
+    let text = slider_crank().replace(
+        "material = \"aluminium\"\nsection = \"bar\"\nstart = [0.0, 0.0]",
+        "material = \"steel\"\nsection = \"bar\"\nstart = [0.0, 0.0]",
+    );
+    assert_mentions(&error_of(&text), &["links[0]", "material", "steel"]);
+    let text = slider_crank().replace("rotation = { torque = \"M\" }", "rotation = { torque = \"Q\" }");
+    assert_mentions(&error_of(&text), &["joints[0] \"J1\"", "rotation.torque", "Q"]);
+}
+
+#[test]
+fn unknown_joint_type() {
+    let text = slider_crank().replace("kind = \"pin\"", "kind = \"hinge\"");
+    assert_mentions(&error_of(&text), &["joints[1] \"J2\"", "kind", "hinge"]);
+}
+
+#[test]
+fn link_ends_used_twice_or_not_at_all() {
+    let text = slider_crank().replace("ends = [\"rod.start\"]", "ends = [\"crank.end\"]");
+    assert_mentions(&error_of(&text), &["crank.end", "already used by joint \"J2\""]);
+    let text = slider_crank().replace(
+        "[[joints]]\nname = \"J3\"\nkind = \"slider\"\nends = [\"rod.start\"]\naxis = [1.0, 0.0]\n",
+        "",
+    );
+    assert_mentions(&error_of(&text), &["rod.start", "not attached"]);
+    let text = slider_crank().replace("ends = [\"rod.start\"]", "ends = [\"rod.middle\"]");
+    assert_mentions(&error_of(&text), &["rod.middle", "start", "end"]);
+}
+
+#[test]
+fn a_mechanism_not_connected_to_ground() {
+    let text = slider_crank()
+        .replace(
+            "kind = \"ground\"\nends = [\"crank.start\"]\nrotation = { torque = \"M\" }",
+            "kind = \"free\"\nends = [\"crank.start\"]",
+        )
+        .replace(
+            "kind = \"slider\"\nends = [\"rod.start\"]\naxis = [1.0, 0.0]",
+            "kind = \"free\"\nends = [\"rod.start\"]",
+        );
+    assert_mentions(&error_of(&text), &["not connected to ground", "crank", "rod"]);
+}
+
+#[test]
+fn duplicate_names_and_bad_probes() {
+    let text = slider_crank().replace("name = \"rod\"", "name = \"crank\"");
+    assert_mentions(&error_of(&text), &["duplicate link name"]);
+    let text = slider_crank().replace("at = { link = \"rod\", u = 0.5 }", "at = { link = \"rod\", u = 1.5 }");
+    assert_mentions(&error_of(&text), &["probes[2] \"rod_mid\"", "at.u", "1.5"]);
+    let text = slider_crank().replace("at = { link = \"rod\", u = 0.5 }", "at = { link = \"bar\", u = 0.5 }");
+    assert_mentions(&error_of(&text), &["probes[2]", "bar"]);
+    let text = slider_crank().replace("quantities = [\"psi\"]", "quantities = [\"speed\"]");
+    assert_mentions(&error_of(&text), &["quantities[0]", "speed"]);
+    let text = slider_crank().replace("quantities = [\"psi\"]", "quantities = [\"y_local\"]");
+    assert_mentions(&error_of(&text), &["y_local", "frame"]);
+}
+
+#[test]
+fn ground_point_must_match_the_link_and_offsets_must_match_the_geometry() {
+    let text = slider_crank()
+        .replace("rotation = { torque = \"M\" }", "rotation = { torque = \"M\" }\nat = [0.1, 0.0]");
+    assert_mentions(&error_of(&text), &["joints[0]", "at"]);
+    let text = builtin::text("four_bar").unwrap().replace("start = [0.4, 0.5]", "start = [0.45, 0.5]");
+    assert_mentions(&error_of(&text), &["joints[2] \"J3\"", "coincident", "plate"]);
+}
+
+#[test]
+fn over_and_under_constrained_joints_are_named() {
+    // Not reachable from a file (every joint kind brings its own count); models edited in
+    // code are checked by the same function.
+    let mut m = builtin::load("slider_crank").unwrap();
+    m.joints[1].kind = JointKind::Free { force: [Load::None; 2], moment: Load::None };
+    let e = m.check_equation_counts("edited").unwrap_err();
+    assert!(
+        matches!(&e, SceneError::ConstraintCount { joint, expected: 6, found: 3, state: "under", .. } if joint == "J2"),
+        "{e}"
+    );
+    assert!(e.to_string().contains("under-constrained"), "{e}");
+    builtin::load("four_bar").unwrap().check_equation_counts("ok").unwrap();
+}
+
+#[test]
+fn a_missing_file_is_an_io_error() {
+    let e = Model::from_file("/nonexistent/scene.toml").unwrap_err();
+    assert!(matches!(e, SceneError::Io { .. }));
+    assert!(e.to_string().contains("/nonexistent/scene.toml"));
+}

@@ -1,0 +1,85 @@
+//! Statics through the full link model, joint library and scene parser, against closed forms.
+
+use gmsm_mechanism::builtin;
+use gmsm_mechanism::dynamics::solve_static;
+use gmsm_mechanism::model::Model;
+use gmsm_mechanism::reference::elastica_tip_force;
+
+#[test]
+fn shipped_cantilever_matches_bisshopp_drucker() {
+    let model = builtin::load("cantilever").unwrap();
+    let l = model.links[0].props.length;
+    let r = solve_static(&model).unwrap();
+    let exact = elastica_tip_force(10.0).unwrap();
+    let (x, y) = (r.probe("tip.x").unwrap() / l, r.probe("tip.y").unwrap() / l);
+    let err = (x - exact.x).abs().max((y - exact.y).abs());
+    eprintln!("cantilever P L²/EI = 10: tip ({x:.10}, {y:.10}) L, error {err:.2e} L");
+    assert!(err <= 1e-8, "error {err:e}");
+    assert!((r.probe("tip.psi").unwrap() - exact.angle).abs() <= 1e-8);
+}
+
+/// A single clamped link with a loaded free end, as scene text.
+fn one_link(force: &str, moment: &str, axial: bool) -> String {
+    format!(
+        r#"
+[scene]
+name = "bar"
+[analysis]
+kind = "static"
+subintervals = 4
+[materials.m]
+E = 1e7
+rho = 1000.0
+[sections.s]
+A = 1e-4
+I = 1e-9
+[[links]]
+name = "bar"
+length = 1.0
+material = "m"
+section = "s"
+start = [0.0, 0.0]
+axial = {axial}
+[[joints]]
+name = "root"
+kind = "ground"
+ends = ["bar.start"]
+rotation = "clamped"
+[[joints]]
+name = "tip"
+kind = "free"
+ends = ["bar.end"]
+force = {force}
+moment = {moment}
+[[probes]]
+name = "tip"
+at = "bar.end"
+quantities = ["x", "y", "psi"{extra}]
+"#,
+        extra = if axial { ", \"e\"" } else { "" }
+    )
+}
+
+#[test]
+fn an_end_moment_of_two_pi_rolls_the_link_into_a_circle() {
+    // EI = 0.01 N m², L = 1: M = 2π EI / L.
+    let m = std::f64::consts::TAU * 0.01;
+    let model = Model::from_toml(&one_link("[0.0, 0.0]", &m.to_string(), false), "<circle>").unwrap();
+    let r = solve_static(&model).unwrap();
+    let (x, y, psi) = (r.probe("tip.x").unwrap(), r.probe("tip.y").unwrap(), r.probe("tip.psi").unwrap());
+    eprintln!("full circle: tip ({x:.3e}, {y:.3e}), angle {psi:.12}");
+    assert!((psi - std::f64::consts::TAU).abs() < 1e-9);
+    assert!(x.abs() < 1e-8 && y.abs() < 1e-8);
+}
+
+#[test]
+fn axial_tip_force_stretches_by_f_l_over_ea() {
+    // EA = 1e3 N: a 2 N pull stretches the 1 m bar by 2 mm, and the tip moves with it.
+    let model = Model::from_toml(&one_link("[2.0, 0.0]", "0.0", true), "<pull>").unwrap();
+    assert_eq!(model.links[0].props.dim(), 8);
+    let r = solve_static(&model).unwrap();
+    let (e, x) = (r.probe("tip.e").unwrap(), r.probe("tip.x").unwrap());
+    eprintln!("axial pull: e(1) = {e:.12e} m, x(1) = {x:.12}");
+    assert!((e - 2e-3).abs() < 1e-12, "e = {e}");
+    assert!((x - 1.002).abs() < 1e-12, "x = {x}");
+}
