@@ -315,6 +315,16 @@ impl Simulation {
             })
             .collect();
         sim.state = initial;
+        // Derivatives at the grid points, for Hermite interpolation of the resting state (the
+        // statics right-hand side: at rest its kinematic rows are exact).
+        for (spec, s) in sim.model.links.iter().zip(&mut sim.state) {
+            let statics = build_link(spec.props.clone(), false);
+            let n = s.n;
+            for k in (0..points).step_by(2) {
+                let (q, dq) = (&s.q[k * n..(k + 1) * n], &mut s.dq[k * n..(k + 1) * n]);
+                statics.rhs(k as f64 / per_unit, q, dq);
+            }
+        }
         for link in &mut sim.links {
             if let Some(t) = link.inertia_mut() {
                 t.per_unit = per_unit;
@@ -515,6 +525,7 @@ impl Simulation {
             }
         }
         self.joints.set_time(t_new, 1.0, &self.model.inputs);
+        self.joints.set_inertia(ca);
         self.newton
             .set_residual_tol(residual_tolerance(&self.model, ca))
             .map_err(|e| SimError::Setup(e.to_string()))?;
@@ -820,22 +831,28 @@ impl Simulation {
 /// `m` of the release sub-steps `Δt/2^m, Δt/2^m, …, Δt/2` (see [`Simulation::step`]).
 const RELEASE_SUBSTEPS: usize = 6;
 
-/// Residual tolerance of a time step (scaled residual, see [`gmsm_core::NewtonOptions`]):
-/// `1e-13`, or the rounding level when larger. So small because the row scales (`EI/L²` for
-/// forces) can be far above the inertial forces of a light mechanism, and the energy balance
-/// of the slider crank was measured to need it (with `1e-11` its error stopped falling
-/// as `Δt²` below `Δt = 0.0025`). The internal forces carry rounding of order
-/// `ε · c_a · Aρ L²` (the inertia term is `c_a` times a position), which relative to their
-/// unit `EI/L²` is `ε λ⁴`, so a fixed tolerance cannot be met at small time steps.
+/// Residual tolerance of a time step: [`DYNAMIC_RESIDUAL_TOL`], or the rounding level when
+/// larger. Forces carry rounding of order `ε c_a Aρ L²|x|` (the inertia term is `c_a` times an
+/// absolute position), and through `ψ'' ∝ L²/EI · force` angles and curvatures inherit it as
+/// `ε λ⁴` relative (`λ⁴ = Aρ L⁴ c_a / EI`). In practice the floor sits three orders below
+/// that bound (measured on the four-bar's pre-step, `λ⁴ ≈ 6e8`: stall at 8e-12).
 fn residual_tolerance(model: &Model, ca: f64) -> f64 {
     let lambda4 = stiffness_exponent(model, ca).powi(4);
-    1e-13f64.max(1e-15 * lambda4)
+    DYNAMIC_RESIDUAL_TOL.max(1e-3 * f64::EPSILON * lambda4)
 }
 
+/// Scaled residual tolerance of a time step (see [`dynamic_newton_options`]).
+const DYNAMIC_RESIDUAL_TOL: f64 = 1e-13;
+
 /// Newton settings for time steps: Jacobians kept across iterations and steps while they work.
+///
+/// The residual tolerance is on the scaled residual (forces against the inertial force scale
+/// of the step, positions against the link length). It is so small because the energy balance
+/// of the slider crank was measured to need it: with `1e-11` its error stopped falling as
+/// `Δt²` below `Δt = 0.0025`.
 fn dynamic_newton_options() -> NewtonOptions {
     NewtonOptions {
-        residual_tol: 1e-13,
+        residual_tol: DYNAMIC_RESIDUAL_TOL,
         step_tol: 1e-14,
         max_iterations: 30,
         jacobian: JacobianUpdate::Reuse { max_age: 6, max_contraction: 0.25 },

@@ -29,6 +29,8 @@ pub struct EndSlot {
     pub ei: f64,
     /// `EA`.
     pub ea: f64,
+    /// Mass per length `Aρ`.
+    pub rho_a: f64,
 }
 
 impl EndSlot {
@@ -183,7 +185,7 @@ pub struct JointSet {
     equations: Vec<Equation>,
     values: Vec<f64>,
     columns: Vec<Vec<usize>>,
-    scales: Vec<f64>,
+    ca: f64,
 }
 
 impl JointSet {
@@ -191,8 +193,7 @@ impl JointSet {
     pub fn new(n: usize, equations: Vec<Equation>) -> Self {
         let columns = equations.iter().map(|e| columns_of(n, &e.constraint)).collect();
         let values = equations.iter().map(|e| e.target.base).collect();
-        let scales = equations.iter().map(|e| scale_of(&e.constraint)).collect();
-        Self { n, equations, values, columns, scales }
+        Self { n, equations, values, columns, ca: 0.0 }
     }
 
     /// The equations.
@@ -211,6 +212,12 @@ impl JointSet {
             let factor = if tg.is_load { lambda } else { 1.0 };
             *v = tg.base + factor * tg.scale * driven;
         }
+    }
+
+    /// The acceleration coefficient `c_a` of the time step (0 in statics): force and moment
+    /// equations are measured against the inertial force scale it implies.
+    pub fn set_inertia(&mut self, ca: f64) {
+        self.ca = ca;
     }
 
     /// Replaces the target of equation `index` (used by holds).
@@ -284,11 +291,12 @@ pub fn eval_constraint(c: &Constraint, q0: &[f64], q1: &[f64]) -> f64 {
     }
 }
 
-/// The natural unit of a constraint's residual: a length for positions, `EI/L²` for forces,
-/// `EI/L` for moments, 1 for angles.
-fn scale_of(c: &Constraint) -> f64 {
-    let force = |e: &EndSlot| e.ei / (e.length * e.length);
-    let moment = |e: &EndSlot| e.ei / e.length;
+/// The natural unit of a constraint's residual: a length for positions, 1 for angles, and for
+/// forces `max(EI/L², Aρ L² c_a)` (elastic or, in a time step, inertial), that times `L` for
+/// moments.
+fn scale_of(c: &Constraint, ca: f64) -> f64 {
+    let force = |e: &EndSlot| (e.ei / (e.length * e.length)).max(e.rho_a * e.length * e.length * ca);
+    let moment = |e: &EndSlot| force(e) * e.length;
     match c {
         Constraint::Component { end, comp, factor } => {
             let unit = match *comp {
@@ -351,7 +359,7 @@ impl BoundaryConditions for JointSet {
     }
 
     fn row_scale(&self, i: usize) -> f64 {
-        self.scales[i]
+        scale_of(&self.equations[i].constraint, self.ca)
     }
 
     fn residual(&self, q0: &[f64], q1: &[f64], g: &mut [f64]) {

@@ -265,11 +265,17 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
         }
     }
 
+    /// Forces are measured against `max(EI/L², Aρ L² c_a)`: in a time step the inertial force
+    /// of moving a link by its own length can dwarf `EI/L²`, and rounding in the forces grows
+    /// with it; positions against `L`.
     fn typical_magnitude(&self, i: usize) -> f64 {
+        let p = &self.props;
         match i {
-            H | NU => self.props.ei / (self.props.length * self.props.length),
-            X | Y => self.props.length,
-            E | DE => self.props.length,
+            H | NU => {
+                let elastic = p.ei / (p.length * p.length);
+                if DY { elastic.max(p.rho_a * p.length * p.length * self.inertia.ca) } else { elastic }
+            }
+            X | Y | E | DE => p.length,
             _ => 1.0,
         }
     }

@@ -348,6 +348,7 @@ impl Model {
             length: p.length,
             ei: p.ei,
             ea: p.ea,
+            rho_a: p.rho_a,
         }
     }
 

@@ -1,0 +1,88 @@
+//! Rigid-body limit with gravity: a stiff link pinned to the ground, released horizontal at
+//! rest, swings like a rigid uniform rod. Gravity acts at t = 0, so this also checks the
+//! consistent start (zero initial accelerations would lag by about Δt/2, a first-order error).
+
+use gmsm_mechanism::dynamics::Simulation;
+use gmsm_mechanism::model::Model;
+
+fn scene(dt: f64) -> String {
+    format!(
+        r#"
+[scene]
+name = "pendulum"
+[analysis]
+t_end = 0.3
+dt = {dt}
+integrator = {{ kind = "generalized_alpha", rho_inf = 0.9 }}
+subintervals = 10
+gravity = [0.0, -9.81]
+[materials.steel]
+E = 200e9
+rho = 7850.0
+[sections.rod]
+rectangle = {{ b = 0.02, t = 0.02 }}
+[[links]]
+name = "rod"
+length = 0.5
+material = "steel"
+section = "rod"
+start = [0.0, 0.0]
+[[joints]]
+name = "pivot"
+kind = "ground"
+ends = ["rod.start"]
+rotation = "free"
+[[joints]]
+name = "tip"
+kind = "free"
+ends = ["rod.end"]
+[[probes]]
+name = "root"
+at = "rod.start"
+quantities = ["psi"]
+"#
+    )
+}
+
+/// Rigid uniform rod: θ̈ = −(3g / 2L) cos θ, θ from the horizontal, RK4 with tiny steps.
+fn rigid_angle(t_end: f64, l: f64) -> f64 {
+    let f = |z: [f64; 2]| [z[1], -1.5 * 9.81 / l * z[0].cos()];
+    let n = 30_000;
+    let h = t_end / n as f64;
+    let mut z = [0.0, 0.0];
+    for _ in 0..n {
+        let k1 = f(z);
+        let k2 = f([z[0] + 0.5 * h * k1[0], z[1] + 0.5 * h * k1[1]]);
+        let k3 = f([z[0] + 0.5 * h * k2[0], z[1] + 0.5 * h * k2[1]]);
+        let k4 = f([z[0] + h * k3[0], z[1] + h * k3[1]]);
+        for i in 0..2 {
+            z[i] += h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+        }
+    }
+    z[0]
+}
+
+#[test]
+fn a_stiff_pinned_link_swings_like_a_rigid_rod_with_second_order_error() {
+    let exact = rigid_angle(0.3, 0.5);
+    let errors: Vec<f64> = [0.01, 0.005]
+        .iter()
+        .map(|&dt| {
+            let model = Model::from_toml(&scene(dt), "<pendulum>").unwrap();
+            let mut sim = Simulation::new(model).unwrap();
+            let r = sim.run(None).unwrap();
+            let psi = *r.column("root.psi").unwrap().last().unwrap();
+            let energy = r.column("energy.total").unwrap();
+            let drift = energy.iter().fold(0.0f64, |m, e| m.max((e - energy[0]).abs()));
+            eprintln!(
+                "dt = {dt}: angle {psi:.6} rad vs rigid {exact:.6}, error {:.2e}; energy drift {drift:.2e} J",
+                (psi - exact).abs()
+            );
+            (psi - exact).abs()
+        })
+        .collect();
+    assert!(errors[1] < 2e-3, "error {}", errors[1]);
+    let ratio = errors[0] / errors[1];
+    eprintln!("halving dt: error ratio {ratio:.2}");
+    assert!(ratio > 3.0, "second order expected, ratio {ratio}");
+}
