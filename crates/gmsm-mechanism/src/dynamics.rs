@@ -978,7 +978,7 @@ pub fn solve_static(model: &Model) -> Result<StaticResult, SimError> {
     dynamic_model.analysis.subintervals = Subintervals::Count(n_sub);
     dynamic_model.analysis.gravity = [0.0, 0.0];
     dynamic_model.holds.clear();
-    let mut sim = Simulation::new(dynamic_model).map_err(|e| SimError::Setup(e.to_string()))?;
+    let mut sim = Simulation::build(dynamic_model, false)?;
     sim.model = model.clone();
     sim.joints = joints;
     sim.mu = mu.clone();
