@@ -7,6 +7,6 @@
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let model = gmsm::mechanism::builtin::load("four_bar")?;
-    gmsm::run_scene(model, &["B.dx", "B.dy", "J3.dx"], "four_bar.csv")?;
+    gmsm::run_scene(model, "four_bar.csv")?;
     Ok(())
 }

@@ -7,6 +7,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let rubber = std::env::args().nth(1).is_some_and(|a| a == "rubber");
     let name = if rubber { "slider_crank_rubber" } else { "slider_crank" };
     let model = gmsm::mechanism::builtin::load(name)?;
-    gmsm::run_scene(model, &["slider.x", "crank.psi", "rod_mid.dy"], &format!("{name}.csv"))?;
+    gmsm::run_scene(model, &format!("{name}.csv"))?;
     Ok(())
 }

@@ -7,6 +7,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let case2 = std::env::args().nth(1).is_some_and(|a| a == "case2");
     let name = if case2 { "spin_up_case2" } else { "spin_up" };
     let model = gmsm::mechanism::builtin::load(name)?;
-    gmsm::run_scene(model, &["tip.y_local", "tip.e"], &format!("{name}.csv"))?;
+    gmsm::run_scene(model, &format!("{name}.csv"))?;
     Ok(())
 }

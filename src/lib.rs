@@ -6,35 +6,110 @@
 //! - [`core`] (`gmsm-core`): ODE trait, RK4 marchers, multiple shooting, Newton on faer;
 //! - [`mechanism`] (`gmsm-mechanism`): the beam model, joints, scenes and time stepping.
 //!
-//! [`run_scene`] is what the examples share: run a scene, print a summary, write a CSV.
+//! What the CLI and the examples share lives here: finding a scene by path or name, the run
+//! summary, and writing results.
 
 pub use gmsm_core as core;
 pub use gmsm_mechanism as mechanism;
 
-use gmsm_mechanism::dynamics::{RunResult, Simulation, solve_static};
+use std::fmt::Write as _;
+use std::path::Path;
+
+use gmsm_mechanism::builtin;
+use gmsm_mechanism::dynamics::{RunResult, Simulation, StaticResult, solve_static};
 use gmsm_mechanism::model::Model;
+use gmsm_mechanism::scene::SceneError;
 
 /// Smallest and largest value of a series.
 pub fn range(v: &[f64]) -> (f64, f64) {
     v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(*x), b.max(*x)))
 }
 
-/// Runs `model` (statics or dynamics), prints a summary with the ranges of `highlight`
-/// columns, the energy balance and the wall time, and writes every column to `csv`.
-///
+/// A scene by file path, or by built-in name when no such file exists.
+pub fn load_scene(arg: &str) -> Result<Model, SceneError> {
+    if Path::new(arg).is_file() {
+        return Model::from_file(arg);
+    }
+    if builtin::text(arg).is_some() {
+        return builtin::load(arg);
+    }
+    Err(SceneError::Io {
+        file: arg.to_string(),
+        message: format!(
+            "no such file, and no built-in scene of that name (built-in: {})",
+            builtin::names().collect::<Vec<_>>().join(", ")
+        ),
+    })
+}
+
+/// The energy drift of a run: last minus first total, and the scale it is relative to (the
+/// largest of the initial strain energy, the initial total and the input work).
+pub fn energy_drift(res: &RunResult) -> Option<(f64, f64)> {
+    let total = res.column("energy.total")?;
+    let strain = res.column("energy.strain")?;
+    let work = res.column("energy.input_work")?;
+    let drift = total.last()? - total.first()?;
+    let (lo, hi) = range(&work);
+    let scale = total[0].abs().max(strain[0]).max(hi.abs()).max(lo.abs()).max(f64::MIN_POSITIVE);
+    Some((drift, scale))
+}
+
+/// A human summary of a dynamic run: steps, Newton work, wall time, energy drift, and the
+/// extremes of every probe column (`highlight` first when given).
+pub fn summary(name: &str, sim: &Simulation, res: &RunResult) -> String {
+    let s = &res.stats;
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "{name}: {} steps of {} s to t = {:.4} s, N = {} subintervals, {:.3} s wall",
+        s.steps,
+        sim.dt(),
+        sim.t(),
+        s.subintervals,
+        s.wall_time
+    );
+    let _ = writeln!(
+        out,
+        "  Newton iterations  {:.2} per step on average, {} at most ({} Jacobians)",
+        s.mean_iterations(),
+        s.max_iterations,
+        s.jacobian_evaluations
+    );
+    if let Some((drift, scale)) = energy_drift(res) {
+        let _ =
+            writeln!(out, "  energy drift       {drift:+.3e} J ({:+.2e} of {scale:.4e} J)", drift / scale);
+    }
+    for c in res.columns.iter().skip(1).filter(|c| !c.starts_with("energy.")) {
+        if let Some(v) = res.column(c) {
+            let (lo, hi) = range(&v);
+            let _ = writeln!(out, "  {c:<18} min {lo:+.6e}  max {hi:+.6e}");
+        }
+    }
+    out
+}
+
+/// A human summary of a static solve.
+pub fn static_summary(name: &str, r: &StaticResult) -> String {
+    let mut out = format!("{name}: static equilibrium in {:.2} ms\n", 1e3 * r.wall_time);
+    for (k, v) in &r.probes {
+        let _ = writeln!(out, "  {k:<18} {v:+.9e}");
+    }
+    let _ = writeln!(out, "  strain energy      {:.6e} J", r.strain_energy);
+    out
+}
+
+/// Writes a run as CSV, or as JSON when `path` ends in `.json`.
+pub fn write_result(res: &RunResult, path: &str) -> std::io::Result<()> {
+    let text = if path.ends_with(".json") { res.to_json() } else { res.to_csv() };
+    std::fs::write(path, text)
+}
+
+/// Runs `model` (statics or dynamics), prints the summary and writes every column to `csv`.
 /// A run that stops early prints where and why, writes what it computed, and returns the error.
-pub fn run_scene(
-    model: Model,
-    highlight: &[&str],
-    csv: &str,
-) -> Result<RunResult, Box<dyn std::error::Error>> {
+pub fn run_scene(model: Model, csv: &str) -> Result<RunResult, Box<dyn std::error::Error>> {
     if !model.analysis.dynamic {
         let r = solve_static(&model)?;
-        println!("{}: static equilibrium in {:.2} ms", model.name, 1e3 * r.wall_time);
-        for (k, v) in &r.probes {
-            println!("  {k:<14} {v:+.9}");
-        }
-        println!("  strain energy  {:.6e} J", r.strain_energy);
+        print!("{}", static_summary(&model.name, &r));
         let header: Vec<&str> = r.probes.iter().map(|(k, _)| k.as_str()).collect();
         let values: Vec<String> = r.probes.iter().map(|(_, v)| format!("{v:.12e}")).collect();
         std::fs::write(csv, format!("{}\n{}\n", header.join(","), values.join(",")))?;
@@ -43,41 +118,19 @@ pub fn run_scene(
     }
     let name = model.name.clone();
     let mut sim = Simulation::new(model)?;
-    let (res, failure) = match sim.run(None) {
-        Ok(r) => (r, None),
-        Err(f) => (f.partial.clone(), Some(f)),
+    let outcome = sim.run(None);
+    let res = match &outcome {
+        Ok(r) => r.clone(),
+        Err(f) => f.partial.clone(),
     };
-    let s = &res.stats;
-    println!(
-        "{name}: {} steps of {} s to t = {:.3} s, N = {} subintervals, {:.3} s wall",
-        s.steps,
-        sim.dt(),
-        sim.t(),
-        s.subintervals,
-        s.wall_time
-    );
-    for &h in highlight {
-        if let Some(c) = res.column(h) {
-            let (lo, hi) = range(&c);
-            println!("  {h:<18} from {lo:+.6e} to {hi:+.6e}");
-        }
-    }
-    if let (Some(total), Some(strain), Some(work)) =
-        (res.column("energy.total"), res.column("energy.strain"), res.column("energy.input_work"))
-    {
-        let drift = total.last().unwrap_or(&0.0) - total[0];
-        let scale = total[0].abs().max(strain[0]).max(range(&work).1.abs()).max(f64::MIN_POSITIVE);
-        println!("  energy drift       {drift:+.3e} J ({:+.2e} of {scale:.4e} J)", drift / scale);
-    }
-    println!(
-        "  Newton iterations  {:.2} per step on average, {} at most",
-        s.mean_iterations(),
-        s.max_iterations
-    );
-    std::fs::write(csv, res.to_csv())?;
+    print!("{}", summary(&name, &sim, &res));
+    write_result(&res, csv)?;
     println!("  wrote {csv}");
-    match failure {
-        Some(f) => Err(Box::new(*f)),
-        None => Ok(res),
+    match outcome {
+        Ok(r) => Ok(r),
+        Err(f) => {
+            println!("  stopped early: {}", f.error);
+            Err(f)
+        }
     }
 }

@@ -1,14 +1,235 @@
-//! The `gmsm` command line (scene runner). The scene format and time stepper land with the
-//! mechanism crate; until then this binary says so instead of pretending.
+//! The `gmsm` command line: run, check and list scenes.
 
+use std::io::IsTerminal;
 use std::process::ExitCode;
+use std::time::{Duration, Instant};
+
+use clap::{Parser, Subcommand};
+use gmsm::mechanism::builtin;
+use gmsm::mechanism::dynamics::{Simulation, solve_static};
+use gmsm::mechanism::scene::Overrides;
+use indicatif::{ProgressBar, ProgressStyle};
+
+/// Highly elastic planar mechanisms by the generalized multiple shooting method.
+#[derive(Parser)]
+#[command(version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run a scene (a TOML path or a built-in name) and write its probes and energies.
+    Run {
+        /// Scene file, or the name of a built-in scene (`gmsm scenes` lists them).
+        scene: String,
+        /// End time, s (default: the scene's `analysis.t_end`).
+        #[arg(long)]
+        t_end: Option<f64>,
+        /// Time step, s.
+        #[arg(long)]
+        dt: Option<f64>,
+        /// Shooting subintervals N (0 = automatic).
+        #[arg(long)]
+        subintervals: Option<usize>,
+        /// RK4 step d in the arc-length parameter u.
+        #[arg(long)]
+        step: Option<f64>,
+        /// Output file: `.csv` (default `SCENE.csv`) or `.json`.
+        #[arg(long, short)]
+        output: Option<String>,
+        /// No summary and no progress bar.
+        #[arg(long, short)]
+        quiet: bool,
+    },
+    /// Validate a scene and print its links, joints and equation counts.
+    Check {
+        /// Scene file or built-in name.
+        scene: String,
+    },
+    /// List the built-in scenes.
+    Scenes,
+    /// Print the TOML of a built-in scene, to copy and edit.
+    Show {
+        /// Built-in scene name.
+        name: String,
+    },
+}
 
 fn main() -> ExitCode {
-    eprintln!(
-        "gmsm {}: the scene runner (`gmsm run SCENE`) is not built yet.\n\
-         What works today: the numerical core and its static validations, e.g.\n  \
-         cargo run --release --example elastica",
-        env!("CARGO_PKG_VERSION")
-    );
+    match Cli::parse().command {
+        Command::Run { scene, t_end, dt, subintervals, step, output, quiet } => {
+            run(&scene, Overrides { t_end, dt, subintervals, step }, output, quiet)
+        }
+        Command::Check { scene } => check(&scene),
+        Command::Scenes => {
+            for name in builtin::names() {
+                let description = builtin::load(name).map(|m| m.description).unwrap_or_default();
+                println!("{name:<22} {description}");
+            }
+            ExitCode::SUCCESS
+        }
+        Command::Show { name } => match builtin::text(&name) {
+            Some(text) => {
+                print!("{text}");
+                ExitCode::SUCCESS
+            }
+            None => {
+                eprintln!(
+                    "error: no built-in scene \"{name}\" (built-in: {})",
+                    builtin::names().collect::<Vec<_>>().join(", ")
+                );
+                ExitCode::from(2)
+            }
+        },
+    }
+}
+
+/// Exit code 2: bad input; 1: the solver stopped early (what was computed is written).
+fn run(scene: &str, overrides: Overrides, output: Option<String>, quiet: bool) -> ExitCode {
+    let mut model = match gmsm::load_scene(scene) {
+        Ok(m) => m,
+        Err(e) => return input_error(e),
+    };
+    if let Err(e) = model.apply(&overrides, "command line") {
+        return input_error(e);
+    }
+    let output = output.unwrap_or_else(|| format!("{}.csv", model.name));
+    if !model.analysis.dynamic {
+        return match solve_static(&model) {
+            Ok(r) => {
+                if !quiet {
+                    print!("{}", gmsm::static_summary(&model.name, &r));
+                }
+                let header: Vec<&str> = r.probes.iter().map(|(k, _)| k.as_str()).collect();
+                let values: Vec<String> = r.probes.iter().map(|(_, v)| format!("{v:.12e}")).collect();
+                write_or_fail(&output, &format!("{}\n{}\n", header.join(","), values.join(",")), quiet)
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::from(1)
+            }
+        };
+    }
+    let name = model.name.clone();
+    let mut sim = match Simulation::new(model) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(1);
+        }
+    };
+    let show_progress = !quiet && std::io::stderr().is_terminal();
+    let start = Instant::now();
+    let mut bar: Option<ProgressBar> = None;
+    let outcome = sim.run_with(None, |t, t_end| {
+        if show_progress && bar.is_none() && start.elapsed() > Duration::from_secs(1) {
+            let b = ProgressBar::new(1000);
+            if let Ok(style) = ProgressStyle::with_template("{bar:40} t = {msg} s  [{elapsed} < {eta}]") {
+                b.set_style(style);
+            }
+            bar = Some(b);
+        }
+        if let Some(b) = &bar {
+            b.set_position((1000.0 * t / t_end.max(f64::MIN_POSITIVE)) as u64);
+            b.set_message(format!("{t:.3}"));
+        }
+    });
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    let (res, failure) = match outcome {
+        Ok(r) => (r, None),
+        Err(f) => (f.partial.clone(), Some(f)),
+    };
+    if !quiet {
+        print!("{}", gmsm::summary(&name, &sim, &res));
+    }
+    let text = if output.ends_with(".json") { res.to_json() } else { res.to_csv() };
+    let written = write_or_fail(&output, &text, quiet);
+    match failure {
+        Some(f) => {
+            eprintln!("error: {}", f.error);
+            eprintln!(
+                "stopped at t = {:.6} s after {} steps; {output} holds everything up to there",
+                sim.t(),
+                res.stats.steps
+            );
+            ExitCode::from(1)
+        }
+        None => written,
+    }
+}
+
+fn write_or_fail(path: &str, text: &str, quiet: bool) -> ExitCode {
+    match std::fs::write(path, text) {
+        Ok(()) => {
+            if !quiet {
+                println!("  wrote {path}");
+            }
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: cannot write {path}: {e}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn input_error(e: impl std::fmt::Display) -> ExitCode {
+    eprintln!("error: {e}");
     ExitCode::from(2)
+}
+
+fn check(scene: &str) -> ExitCode {
+    let model = match gmsm::load_scene(scene) {
+        Ok(m) => m,
+        Err(e) => return input_error(e),
+    };
+    println!("{}: {}", model.name, model.description);
+    let a = &model.analysis;
+    if a.dynamic {
+        println!(
+            "  dynamic: t_end = {} s, dt = {} s, {:?}, N = {:?}, d = {}",
+            a.t_end, a.dt, a.integrator, a.subintervals, a.step
+        );
+    } else {
+        println!("  static: N = {:?}, d = {}", a.subintervals, a.step);
+    }
+    println!("  links:");
+    for l in &model.links {
+        let p = &l.props;
+        println!(
+            "    {:<12} L = {} m, EI = {:.4e} N m², EA = {:.4e} N, rho A = {:.4e} kg/m, {} states",
+            l.name,
+            p.length,
+            p.ei,
+            p.ea,
+            p.rho_a,
+            p.dim()
+        );
+    }
+    println!("  joints:");
+    let mut total = 0;
+    for (j, joint) in model.joints.iter().enumerate() {
+        let eqs = model.joint_equations(j);
+        total += eqs.len();
+        let ends: Vec<String> = joint
+            .ends
+            .iter()
+            .map(|e| format!("{}.{}", model.links[e.link].name, if e.at_end { "end" } else { "start" }))
+            .collect();
+        let labels: Vec<&str> = eqs.iter().map(|e| e.label).collect();
+        println!(
+            "    {:<8} {} equations on {}: {}",
+            joint.name,
+            eqs.len(),
+            ends.join(", "),
+            labels.join("; ")
+        );
+    }
+    let n = model.state_dim();
+    println!("  equations {total} = states {n} (per subinterval start); unknowns n x N = {n} x N");
+    ExitCode::SUCCESS
 }

@@ -741,6 +741,15 @@ impl Simulation {
 
     /// Runs to `t_end` (the scene's when `None`), recording every step.
     pub fn run(&mut self, t_end: Option<f64>) -> Result<RunResult, Box<RunFailure>> {
+        self.run_with(t_end, |_, _| {})
+    }
+
+    /// [`run`](Self::run) calling `progress(t, t_end)` after every step (for progress bars).
+    pub fn run_with(
+        &mut self,
+        t_end: Option<f64>,
+        mut progress: impl FnMut(f64, f64),
+    ) -> Result<RunResult, Box<RunFailure>> {
         let t_end = t_end.unwrap_or(self.model.analysis.t_end);
         let mut rec = Recorder::new(self);
         let start = Instant::now();
@@ -752,6 +761,7 @@ impl Simulation {
                 return Err(Box::new(RunFailure { error, partial }));
             }
             rec.record(self);
+            progress(self.t, t_end);
         }
         self.stats.wall_time += start.elapsed().as_secs_f64();
         Ok(rec.finish(self))
@@ -1030,6 +1040,33 @@ impl RunResult {
     pub fn column(&self, name: &str) -> Option<Vec<f64>> {
         let k = self.columns.iter().position(|c| c == name)?;
         Some(self.rows.iter().map(|r| r[k]).collect())
+    }
+
+    /// JSON text: `{"columns": [...], "data": {"t": [...], ...}, "stats": {...}}`.
+    pub fn to_json(&self) -> String {
+        let num = |v: f64| if v.is_finite() { format!("{v:.12e}") } else { "null".into() };
+        let cols: Vec<String> = self
+            .columns
+            .iter()
+            .enumerate()
+            .map(|(k, c)| {
+                let vals: Vec<String> = self.rows.iter().map(|r| num(r[k])).collect();
+                format!("\"{c}\": [{}]", vals.join(", "))
+            })
+            .collect();
+        let names: Vec<String> = self.columns.iter().map(|c| format!("\"{c}\"")).collect();
+        let s = &self.stats;
+        format!(
+            "{{\"columns\": [{}], \"data\": {{{}}}, \"stats\": {{\"steps\": {}, \"newton_iterations\": {},              \"max_iterations\": {}, \"jacobian_evaluations\": {}, \"wall_time\": {}, \"subintervals\": {}}}}}\n",
+            names.join(", "),
+            cols.join(", "),
+            s.steps,
+            s.newton_iterations,
+            s.max_iterations,
+            s.jacobian_evaluations,
+            num(s.wall_time),
+            s.subintervals
+        )
     }
 
     /// CSV text: a header line, then one line per row.

@@ -267,7 +267,55 @@ struct HoldDef {
 // ---------------------------------------------------------------------------------------------
 // Loading and validation.
 
+/// Analysis settings to override after loading (CLI flags, Python keyword arguments); `None`
+/// keeps the scene's value. Checked by the same rules as the scene file.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Overrides {
+    /// End time, s.
+    pub t_end: Option<f64>,
+    /// Time step, s.
+    pub dt: Option<f64>,
+    /// Shooting subintervals (0 means "auto").
+    pub subintervals: Option<usize>,
+    /// RK4 step in `u`.
+    pub step: Option<f64>,
+}
+
 impl Model {
+    /// Applies `o`; `origin` names the source in messages (e.g. `command line`).
+    pub fn apply(&mut self, o: &Overrides, origin: &str) -> Result<(), SceneError> {
+        let v = Validator { file: origin.to_string() };
+        if let Some(t) = o.t_end {
+            if !(t.is_finite() && t >= 0.0) {
+                return Err(v.err("analysis", "t_end", format!("must be non-negative and finite, got {t}")));
+            }
+            self.analysis.t_end = t;
+        }
+        if let Some(dt) = o.dt {
+            self.analysis.dt = v.positive("analysis", "dt", dt)?;
+        }
+        if let Some(n) = o.subintervals {
+            self.analysis.subintervals = match n {
+                0 => Subintervals::Auto,
+                n if n <= 100_000 => Subintervals::Count(n),
+                n => {
+                    return Err(v.err("analysis", "subintervals", format!("must be at most 100000, got {n}")));
+                }
+            };
+        }
+        if let Some(d) = o.step {
+            if !(d.is_finite() && d > 0.0 && d <= 1.0) {
+                return Err(v.err(
+                    "analysis",
+                    "step",
+                    format!("the RK4 step in u must lie in (0, 1], got {d}"),
+                ));
+            }
+            self.analysis.step = d;
+        }
+        Ok(())
+    }
+
     /// Checks that every joint contributes as many equations as its link ends need (3 per end,
     /// 4 with axial stretch), so that the total is `Σ nᵢ`; names the joint that is over- or
     /// under-constrained. Scenes are checked on load; call this after editing a model in code.
