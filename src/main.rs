@@ -1,14 +1,12 @@
 //! The `gmsm` command line: run, check and list scenes.
 
-use std::io::IsTerminal;
 use std::process::ExitCode;
-use std::time::{Duration, Instant};
 
 use clap::{Parser, Subcommand};
 use gmsm::mechanism::builtin;
 use gmsm::mechanism::dynamics::{Simulation, solve_static};
+use gmsm::mechanism::progress::TerminalProgress;
 use gmsm::mechanism::scene::Overrides;
-use indicatif::{ProgressBar, ProgressStyle};
 
 /// Highly elastic planar mechanisms by the generalized multiple shooting method.
 #[derive(Parser)]
@@ -120,25 +118,9 @@ fn run(scene: &str, overrides: Overrides, output: Option<String>, quiet: bool) -
             return ExitCode::from(1);
         }
     };
-    let show_progress = !quiet && std::io::stderr().is_terminal();
-    let start = Instant::now();
-    let mut bar: Option<ProgressBar> = None;
-    let outcome = sim.run_with(None, |t, t_end| {
-        if show_progress && bar.is_none() && start.elapsed() > Duration::from_secs(1) {
-            let b = ProgressBar::new(1000);
-            if let Ok(style) = ProgressStyle::with_template("{bar:40} t = {msg} s  [{elapsed} < {eta}]") {
-                b.set_style(style);
-            }
-            bar = Some(b);
-        }
-        if let Some(b) = &bar {
-            b.set_position((1000.0 * t / t_end.max(f64::MIN_POSITIVE)) as u64);
-            b.set_message(format!("{t:.3}"));
-        }
-    });
-    if let Some(b) = bar {
-        b.finish_and_clear();
-    }
+    let mut progress = TerminalProgress::new(!quiet);
+    let outcome = sim.run_with(None, |s, t_end| progress.update(s.t(), t_end));
+    progress.finish();
     let (res, failure) = match outcome {
         Ok(r) => (r, None),
         Err(f) => (f.partial.clone(), Some(f)),

@@ -699,6 +699,12 @@ impl Simulation {
         e
     }
 
+    /// RK4 steps over a link (`N × steps per subinterval`): [`state_at`](Self::state_at) at
+    /// `u = k / grid_steps()` is a grid value, not an interpolant.
+    pub fn grid_steps(&self) -> usize {
+        self.steps_per_sub * self.shooting.subintervals
+    }
+
     /// The state of link `link` at `u`, interpolated (cubic Hermite) from the grid.
     pub fn state_at(&self, link: usize, u: f64) -> Vec<f64> {
         let s = &self.state[link];
@@ -744,11 +750,12 @@ impl Simulation {
         self.run_with(t_end, |_, _| {})
     }
 
-    /// [`run`](Self::run) calling `progress(t, t_end)` after every step (for progress bars).
+    /// [`run`](Self::run) calling `observe(self, t_end)` after every step (progress bars,
+    /// snapshots of the deformed shape).
     pub fn run_with(
         &mut self,
         t_end: Option<f64>,
-        mut progress: impl FnMut(f64, f64),
+        mut observe: impl FnMut(&Simulation, f64),
     ) -> Result<RunResult, Box<RunFailure>> {
         let t_end = t_end.unwrap_or(self.model.analysis.t_end);
         let mut rec = Recorder::new(self);
@@ -761,7 +768,7 @@ impl Simulation {
                 return Err(Box::new(RunFailure { error, partial }));
             }
             rec.record(self);
-            progress(self.t, t_end);
+            observe(self, t_end);
         }
         self.stats.wall_time += start.elapsed().as_secs_f64();
         Ok(rec.finish(self))

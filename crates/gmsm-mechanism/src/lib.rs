@@ -17,6 +17,8 @@ pub mod inputs;
 pub mod joints;
 pub mod link;
 pub mod model;
+#[cfg(feature = "progress")]
+pub mod progress;
 pub mod reference;
 pub mod samples;
 pub mod scene;

@@ -299,7 +299,11 @@ impl Model {
                 0 => Subintervals::Auto,
                 n if n <= 100_000 => Subintervals::Count(n),
                 n => {
-                    return Err(v.err("analysis", "subintervals", format!("must be at most 100000, got {n}")));
+                    return Err(v.err(
+                        "analysis",
+                        "subintervals",
+                        format!("must be at most 100000, got {n}"),
+                    ));
                 }
             };
         }

@@ -1,0 +1,26 @@
+"""gmsm: highly elastic planar mechanisms by the generalized multiple shooting method.
+
+The Rust library does the work; this package re-exports its Python bindings:
+
+- :class:`Scene` -- a validated scene (``Scene.from_toml``, ``Scene.builtin``, ``with_params``);
+- :class:`Simulation` -- time stepping (``step``, ``run``, ``state``, ``shape``, ``probes``, ``energy``);
+- :class:`Result` -- time series as numpy arrays (``res.t``, ``res["probe.quantity"]``, ``res.energy``);
+- :func:`solve_static` -- equilibrium of a static scene;
+- :class:`SolverError` -- a run that stopped early, with ``.t``, ``.iterations``, ``.residual`` and
+  the rows computed before the failure in ``.partial``.
+
+Bad scenes raise ``ValueError`` with the file, table and field named. Plotting lives in
+:mod:`gmsm.plot` (needs matplotlib: ``pip install "gmsm[plot]"``).
+"""
+
+from ._gmsm import Result, Scene, Simulation, SolverError, builtin_scenes, builtin_toml, solve_static
+
+__all__ = [
+    "Result",
+    "Scene",
+    "Simulation",
+    "SolverError",
+    "builtin_scenes",
+    "builtin_toml",
+    "solve_static",
+]

@@ -1,0 +1,125 @@
+"""Plots of gmsm results (matplotlib): time series, deformed shapes, animations.
+
+Every function takes an optional ``path``: when given, the figure is saved there and closed.
+"""
+
+from __future__ import annotations
+
+from typing import Iterable, Optional, Sequence, Union
+
+
+def _plt():
+    try:
+        import matplotlib
+
+        if matplotlib.get_backend().lower() not in ("agg", "pdf", "svg") and not _has_display():
+            matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError as e:  # pragma: no cover - depends on the environment
+        raise ImportError('gmsm.plot needs matplotlib: pip install "gmsm[plot]"') from e
+    return plt
+
+
+def _has_display() -> bool:
+    import os
+
+    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+
+
+def _finish(fig, path: Optional[str]):
+    if path is not None:
+        fig.savefig(path, dpi=120, bbox_inches="tight")
+        _plt().close(fig)
+    return fig
+
+
+def time_series(res, columns: Optional[Sequence[str]] = None, path: Optional[str] = None):
+    """Probe columns against time, one panel per column (all probe columns by default)."""
+    plt = _plt()
+    cols = list(columns) if columns is not None else [c for c in res.columns if c != "t" and not c.startswith("energy.")]
+    if not cols:
+        raise ValueError("no columns to plot")
+    fig, axes = plt.subplots(len(cols), 1, sharex=True, figsize=(7, 1.8 * len(cols) + 0.6), squeeze=False)
+    for ax, c in zip(axes[:, 0], cols):
+        ax.plot(res.t, res[c])
+        ax.set_ylabel(c)
+        ax.grid(True, alpha=0.3)
+    axes[-1, 0].set_xlabel("t [s]")
+    return _finish(fig, path)
+
+
+def energies(res, path: Optional[str] = None):
+    """Kinetic, strain, potential, input work and total energy against time."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for k, v in res.energy.items():
+        ax.plot(res.t, v, label=k, linewidth=2.0 if k == "total" else 1.0)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("energy [J]")
+    ax.legend()
+    ax.grid(True, alpha=0.3)
+    return _finish(fig, path)
+
+
+def _frames(source) -> list:
+    snaps = getattr(source, "snapshots", None)
+    if not snaps:
+        raise ValueError("no snapshots: run with sim.run(..., snapshot_every=K)")
+    return list(snaps)
+
+
+def snapshots(res, every: int = 1, path: Optional[str] = None):
+    """Deformed shapes recorded by ``sim.run(snapshot_every=K)``, overlaid (later = darker)."""
+    plt = _plt()
+    frames = _frames(res)[:: max(1, every)]
+    fig, ax = plt.subplots(figsize=(6, 6))
+    for i, (t, links) in enumerate(frames):
+        shade = min(1.0, 0.2 + 0.8 * (i + 1) / len(frames))
+        for x, y in links.values():
+            ax.plot(x, y, color=(0.1, 0.3, 0.8, shade), linewidth=1.0)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_title(f"{len(frames)} shapes, t = {frames[0][0]:.3g} to {frames[-1][0]:.3g} s")
+    return _finish(fig, path)
+
+
+def animate(res_or_sim, path: str, fps: int = 25, t_end: Optional[float] = None, every: int = 1):
+    """Animation of the deformed mechanism saved to ``path`` (``.gif`` via Pillow, ``.mp4`` via ffmpeg).
+
+    Accepts a :class:`gmsm.Result` recorded with ``snapshot_every`` or a :class:`gmsm.Simulation`,
+    which is then run to ``t_end`` recording every ``every``-th step.
+    """
+    plt = _plt()
+    from matplotlib import animation
+
+    if hasattr(res_or_sim, "run") and not hasattr(res_or_sim, "snapshots"):
+        res_or_sim = res_or_sim.run(t_end, progress=False, snapshot_every=max(1, every))
+    frames = _frames(res_or_sim)
+    xs = [v for _, links in frames for x, _ in links.values() for v in x]
+    ys = [v for _, links in frames for _, y in links.values() for v in y]
+    pad = 0.05 * max(max(xs) - min(xs), max(ys) - min(ys), 1e-9)
+    fig, ax = plt.subplots(figsize=(5, 5))
+    ax.set_xlim(min(xs) - pad, max(xs) + pad)
+    ax.set_ylim(min(ys) - pad, max(ys) + pad)
+    ax.set_aspect("equal")
+    names = list(frames[0][1].keys())
+    lines = {n: ax.plot([], [], linewidth=2)[0] for n in names}
+    title = ax.set_title("")
+
+    def draw(k):
+        t, links = frames[k]
+        for n, (x, y) in links.items():
+            lines[n].set_data(x, y)
+        title.set_text(f"t = {t:.3f} s")
+        return list(lines.values()) + [title]
+
+    anim = animation.FuncAnimation(fig, draw, frames=len(frames), blit=False)
+    writer: Union[animation.PillowWriter, animation.FFMpegWriter]
+    writer = animation.FFMpegWriter(fps=fps) if path.endswith(".mp4") else animation.PillowWriter(fps=fps)
+    anim.save(path, writer=writer)
+    plt.close(fig)
+    return path
+
+
+__all__: Iterable[str] = ["time_series", "energies", "snapshots", "animate"]

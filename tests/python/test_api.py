@@ -1,0 +1,90 @@
+"""The Python API: scenes, simulations and results, with consistent shapes and dtypes."""
+
+import pathlib
+
+import numpy as np
+import pytest
+
+import gmsm
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+
+
+def test_builtin_scenes_and_loading():
+    names = gmsm.builtin_scenes()
+    assert {"slider_crank", "spin_up", "four_bar", "cantilever"} <= set(names)
+    from_file = gmsm.Scene.from_toml(str(ROOT / "scenes" / "slider_crank.toml"))
+    from_text = gmsm.Scene.from_toml(gmsm.builtin_toml("slider_crank"))
+    assert from_file.name == from_text.name == "slider_crank"
+    assert from_file.links == ["crank", "rod"]
+    assert "slider.x" in from_file.probe_columns
+    assert from_file.dynamic and from_file.dt == 0.005 and from_file.subintervals == 20
+
+
+def test_with_params_overrides_without_editing_toml():
+    s = gmsm.Scene.builtin("slider_crank")
+    t = s.with_params(dt=0.0025, subintervals=10, step=0.01, t_end=0.1)
+    assert (t.dt, t.subintervals, t.step, t.t_end) == (0.0025, 10, 0.01, 0.1)
+    assert s.dt == 0.005, "the original is unchanged"
+    assert s.with_params(subintervals=0).subintervals == 0  # automatic
+
+
+def test_run_result_arrays_are_consistent():
+    sim = gmsm.Simulation(gmsm.Scene.builtin("slider_crank").with_params(t_end=0.2))
+    res = sim.run(progress=False)
+    assert isinstance(res, gmsm.Result)
+    assert res.t.dtype == np.float64 and res.t.ndim == 1
+    assert len(res) == len(res.t) == 41
+    for c in res.columns:
+        assert res[c].shape == res.t.shape and res[c].dtype == np.float64
+    assert set(res.energy) == {"kinetic", "strain", "potential", "input_work", "total"}
+    assert all(v.shape == res.t.shape for v in res.energy.values())
+    assert res.stats["steps"] == 40 and res.stats["mean_iterations"] > 0 and res.stats["wall_time"] > 0
+    assert "slider.x" in res and "nope" not in res
+    with pytest.raises(KeyError):
+        res["nope"]
+    assert sim.t == pytest.approx(0.2)
+
+
+def test_step_state_shape_probes_energy():
+    sim = gmsm.Simulation(gmsm.Scene.builtin("slider_crank"))
+    t = sim.step()
+    assert t == pytest.approx(0.005) and sim.t == t
+    st = sim.state("rod")
+    assert {"u", "x", "y", "psi", "psi_prime", "h", "nu", "moment"} <= set(st)
+    assert st["u"][0] == 0.0 and st["u"][-1] == 1.0
+    assert st["x"][0] == pytest.approx(0.6, abs=1e-6)  # the slider end
+    sh = sim.shape("crank", n=11)
+    assert sh["x"].shape == (11,)
+    assert sh["x"][-1] == pytest.approx(0.2, abs=1e-6)
+    probes = sim.probes()
+    assert set(probes) == set(gmsm.Scene.builtin("slider_crank").probe_columns)
+    e = sim.energy()
+    assert e["total"] == pytest.approx(e["kinetic"] + e["strain"] + e["potential"] - e["input_work"])
+    with pytest.raises(KeyError):
+        sim.state("piston")
+    with pytest.raises(ValueError):
+        sim.shape("rod", n=1)
+
+
+def test_stretching_link_state_has_axial_fields():
+    sim = gmsm.Simulation(gmsm.Scene.builtin("spin_up"))
+    sim.step()
+    assert {"e", "e_prime"} <= set(sim.state("beam"))
+
+
+def test_to_csv(tmp_path):
+    res = gmsm.Simulation(gmsm.Scene.builtin("slider_crank").with_params(t_end=0.05)).run(progress=False)
+    path = tmp_path / "out.csv"
+    res.to_csv(str(path))
+    lines = path.read_text().splitlines()
+    assert lines[0].split(",") == res.columns
+    assert len(lines) == len(res) + 1
+
+
+def test_solve_static_matches_the_elastica():
+    r = gmsm.solve_static(gmsm.Scene.builtin("cantilever"))
+    # Bisshopp & Drucker, P L^2/EI = 10: tip at (0.4450044022, 0.8106090249) L, L = 0.5 m.
+    assert r["tip.x"] == pytest.approx(0.5 * 0.4450044022, abs=1e-8)
+    assert r["tip.y"] == pytest.approx(0.5 * 0.8106090249, abs=1e-8)
+    assert r["energy.strain"] > 0

@@ -1,0 +1,68 @@
+"""Every error path: bad scenes are ValueErrors with located messages, solver failures are
+SolverErrors that keep what was computed."""
+
+import pytest
+
+import gmsm
+
+
+def test_bad_scene_text_names_table_and_field():
+    text = gmsm.builtin_toml("slider_crank").replace("length = 0.2", "length = -0.2")
+    with pytest.raises(ValueError, match=r'links\[0\] "crank"\] length: must be positive'):
+        gmsm.Scene.from_toml(text)
+
+
+def test_unknown_key_and_malformed_toml():
+    with pytest.raises(ValueError, match="lenght"):
+        gmsm.Scene.from_toml(gmsm.builtin_toml("slider_crank").replace("length = 0.2", "lenght = 0.2"))
+    with pytest.raises(ValueError, match="line"):
+        gmsm.Scene.from_toml("[scene\nname = 1\n")
+
+
+def test_missing_file_and_unknown_builtin():
+    with pytest.raises(ValueError, match="no built-in scene"):
+        gmsm.Scene.builtin("nope")
+    with pytest.raises(ValueError):
+        gmsm.Scene.from_toml("/nonexistent/scene.toml")
+    with pytest.raises(ValueError):
+        gmsm.builtin_toml("nope")
+
+
+def test_bad_overrides():
+    s = gmsm.Scene.builtin("slider_crank")
+    with pytest.raises(ValueError, match="dt"):
+        s.with_params(dt=-1.0)
+    with pytest.raises(ValueError, match="step"):
+        s.with_params(step=2.0)
+    with pytest.raises(ValueError, match="t_end"):
+        s.with_params(t_end=float("nan"))
+    with pytest.raises(ValueError, match="t_end"):
+        gmsm.Simulation(s).run(t_end=-1.0, progress=False)
+    with pytest.raises(ValueError):
+        gmsm.Simulation(s).run(t_end=0.01, progress=False, snapshot_every=0)
+
+
+def test_static_scene_is_not_a_simulation_and_vice_versa():
+    with pytest.raises(ValueError, match="static"):
+        gmsm.Simulation(gmsm.Scene.builtin("cantilever"))
+    with pytest.raises(ValueError, match="dynamic"):
+        gmsm.solve_static(gmsm.Scene.builtin("slider_crank"))
+
+
+def test_solver_failure_is_a_solver_error_with_the_partial_result():
+    # The four-bar with undamped Newmark: a period-2-4 dt oscillation grows until Newton fails.
+    text = gmsm.builtin_toml("four_bar").replace(
+        'integrator = { kind = "generalized_alpha", rho_inf = 0.9 }',
+        'integrator = { kind = "newmark", a1 = 0.5, a2 = 0.5 }',
+    )
+    sim = gmsm.Simulation(gmsm.Scene.from_toml(text))
+    with pytest.raises(gmsm.SolverError) as info:
+        sim.run(progress=False)
+    e = info.value
+    assert isinstance(e, RuntimeError)
+    assert "instability" in str(e) and "generalized_alpha" in str(e)
+    assert 0.5 < e.t < 2.0
+    partial = e.partial
+    assert isinstance(partial, gmsm.Result)
+    assert len(partial) > 50 and partial.t[-1] < e.t
+    assert partial["B.dx"].shape == partial.t.shape
