@@ -1,0 +1,85 @@
+//! The `gmsm` binary: outputs, exit codes and messages.
+
+use std::process::Command;
+
+fn gmsm(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_gmsm")).args(args).output().expect("run gmsm")
+}
+
+fn tmp(name: &str) -> String {
+    let dir = std::env::temp_dir().join(format!("gmsm-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name).to_string_lossy().into_owned()
+}
+
+#[test]
+fn run_writes_csv_and_json_and_prints_a_summary() {
+    let csv = tmp("sc.csv");
+    let out = gmsm(&["run", "slider_crank", "--t-end", "0.2", "--output", &csv]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    for part in ["40 steps", "Newton iterations", "energy drift", "slider.x", "wall"] {
+        assert!(stdout.contains(part), "summary lacks {part}: {stdout}");
+    }
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let header = text.lines().next().unwrap();
+    assert!(header.starts_with("t,slider.x,slider.y,crank.psi"), "{header}");
+    assert!(header.ends_with("energy.kinetic,energy.strain,energy.potential,energy.input_work,energy.total"));
+    assert_eq!(text.lines().count(), 42);
+    let json = tmp("sc.json");
+    let out = gmsm(&["run", "slider_crank", "--t-end", "0.05", "--dt", "0.0025", "--quiet", "-o", &json]);
+    assert!(out.status.success());
+    assert!(out.stdout.is_empty(), "--quiet prints nothing");
+    let j = std::fs::read_to_string(&json).unwrap();
+    assert!(
+        j.starts_with("{\"columns\": [\"t\", ") && j.contains("\"steps\": 20"),
+        "{}",
+        &j[..200.min(j.len())]
+    );
+}
+
+#[test]
+fn check_scenes_and_show() {
+    let out = gmsm(&["check", "four_bar"]);
+    assert!(out.status.success());
+    let s = String::from_utf8_lossy(&out.stdout);
+    assert!(s.contains("equations 18 = states 18"), "{s}");
+    let out = gmsm(&["scenes"]);
+    assert!(String::from_utf8_lossy(&out.stdout).contains("spin_up_case2"));
+    let out = gmsm(&["show", "cantilever"]);
+    assert!(String::from_utf8_lossy(&out.stdout).contains("[[links]]"));
+    assert_eq!(gmsm(&["show", "nope"]).status.code(), Some(2));
+}
+
+#[test]
+fn bad_input_exits_2_with_a_located_message() {
+    let path = tmp("bad.toml");
+    let text =
+        gmsm_mechanism::builtin::text("slider_crank").unwrap().replace("length = 0.2", "length = -0.2");
+    std::fs::write(&path, text).unwrap();
+    let out = gmsm(&["run", &path]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains(&path) && err.contains("links[0] \"crank\"") && err.contains("length"), "{err}");
+    let out = gmsm(&["run", "slider_crank", "--dt=-1"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("[analysis] dt"));
+    assert_eq!(gmsm(&["run", "no_such_scene"]).status.code(), Some(2));
+}
+
+#[test]
+fn a_solver_failure_exits_1_and_keeps_the_steps_computed() {
+    let path = tmp("four_bar_newmark.toml");
+    let text = gmsm_mechanism::builtin::text("four_bar").unwrap().replace(
+        "integrator = { kind = \"generalized_alpha\", rho_inf = 0.9 }",
+        "integrator = { kind = \"newmark\", a1 = 0.5, a2 = 0.5 }",
+    );
+    std::fs::write(&path, text).unwrap();
+    let csv = tmp("partial.csv");
+    let out = gmsm(&["run", &path, "--quiet", "--output", &csv]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("instability") && err.contains("stopped at t ="), "{err}");
+    let rows = std::fs::read_to_string(&csv).unwrap().lines().count();
+    assert!(rows > 50, "partial result has {rows} lines");
+}
