@@ -39,6 +39,9 @@ fn single_shooting_reproduces_eq_14_to_round_off_for_any_step() {
         }
         let tip = problem.end_state(&x).unwrap();
         let tip_err = (tip[0] - w_tip).abs() / scale;
+        eprintln!(
+            "d = {d}: tip error {tip_err:.2e}, worst profile error {worst:.2e} (relative to the tip deflection)"
+        );
         assert!(tip_err <= 1e-12, "d = {d}: tip error {tip_err:e}");
         assert!(worst <= 1e-12, "d = {d}: profile error {worst:e}");
     }
