@@ -2,6 +2,8 @@
 //! rest, swings like a rigid uniform rod. Gravity acts at t = 0, so this also checks the
 //! consistent start (zero initial accelerations would lag by about Δt/2, a first-order error).
 
+mod common;
+
 use gmsm_mechanism::dynamics::Simulation;
 use gmsm_mechanism::model::Model;
 
@@ -46,20 +48,10 @@ quantities = ["psi"]
 
 /// Rigid uniform rod: θ̈ = −(3g / 2L) cos θ, θ from the horizontal, RK4 with tiny steps.
 fn rigid_angle(t_end: f64, l: f64) -> f64 {
-    let f = |z: [f64; 2]| [z[1], -1.5 * 9.81 / l * z[0].cos()];
+    let f = |_t: f64, z: [f64; 2]| [z[1], -1.5 * 9.81 / l * z[0].cos()];
     let n = 30_000;
     let h = t_end / n as f64;
-    let mut z = [0.0, 0.0];
-    for _ in 0..n {
-        let k1 = f(z);
-        let k2 = f([z[0] + 0.5 * h * k1[0], z[1] + 0.5 * h * k1[1]]);
-        let k3 = f([z[0] + 0.5 * h * k2[0], z[1] + 0.5 * h * k2[1]]);
-        let k4 = f([z[0] + h * k3[0], z[1] + h * k3[1]]);
-        for i in 0..2 {
-            z[i] += h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
-        }
-    }
-    z[0]
+    (0..n).fold([0.0, 0.0], |z, k| common::rk4_step(&f, k as f64 * h, z, h))[0]
 }
 
 #[test]

@@ -66,16 +66,23 @@ pub fn rigid_slider_crank(
     let mut t = 0.0;
     for _ in 0..samples {
         for _ in 0..substeps {
-            let k1 = f(t, z);
-            let k2 = f(t + 0.5 * h, [z[0] + 0.5 * h * k1[0], z[1] + 0.5 * h * k1[1]]);
-            let k3 = f(t + 0.5 * h, [z[0] + 0.5 * h * k2[0], z[1] + 0.5 * h * k2[1]]);
-            let k4 = f(t + h, [z[0] + h * k3[0], z[1] + h * k3[1]]);
-            for i in 0..2 {
-                z[i] += h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
-            }
+            z = rk4_step(&f, t, z, h);
             t += h;
         }
         out.push(slider(z[0]));
+    }
+    out
+}
+
+/// One classical RK4 step of a two-state system `z' = f(t, z)`.
+pub fn rk4_step(f: &impl Fn(f64, [f64; 2]) -> [f64; 2], t: f64, z: [f64; 2], h: f64) -> [f64; 2] {
+    let k1 = f(t, z);
+    let k2 = f(t + 0.5 * h, [z[0] + 0.5 * h * k1[0], z[1] + 0.5 * h * k1[1]]);
+    let k3 = f(t + 0.5 * h, [z[0] + 0.5 * h * k2[0], z[1] + 0.5 * h * k2[1]]);
+    let k4 = f(t + h, [z[0] + h * k3[0], z[1] + h * k3[1]]);
+    let mut out = z;
+    for i in 0..2 {
+        out[i] += h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
     }
     out
 }

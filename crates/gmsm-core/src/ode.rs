@@ -41,41 +41,31 @@ pub trait OdeSystem {
     }
 }
 
-impl<S: OdeSystem + ?Sized> OdeSystem for &S {
-    fn dim(&self) -> usize {
-        (**self).dim()
-    }
-    fn rhs(&self, u: f64, q: &[f64], dq: &mut [f64]) {
-        (**self).rhs(u, q, dq)
-    }
-    fn has_analytic_jacobian(&self) -> bool {
-        (**self).has_analytic_jacobian()
-    }
-    fn jacobian(&self, u: f64, q: &[f64], jac: &mut [f64]) {
-        (**self).jacobian(u, q, jac)
-    }
-    fn typical_magnitude(&self, i: usize) -> f64 {
-        (**self).typical_magnitude(i)
-    }
+/// References and boxes of systems are systems (so a slice of `Box<dyn OdeSystem>` can be
+/// shot as well as a slice of concrete systems).
+macro_rules! delegate_ode_system {
+    ($($ty:ty),*) => {$(
+        impl<S: OdeSystem + ?Sized> OdeSystem for $ty {
+            fn dim(&self) -> usize {
+                (**self).dim()
+            }
+            fn rhs(&self, u: f64, q: &[f64], dq: &mut [f64]) {
+                (**self).rhs(u, q, dq)
+            }
+            fn has_analytic_jacobian(&self) -> bool {
+                (**self).has_analytic_jacobian()
+            }
+            fn jacobian(&self, u: f64, q: &[f64], jac: &mut [f64]) {
+                (**self).jacobian(u, q, jac)
+            }
+            fn typical_magnitude(&self, i: usize) -> f64 {
+                (**self).typical_magnitude(i)
+            }
+        }
+    )*};
 }
 
-impl<S: OdeSystem + ?Sized> OdeSystem for Box<S> {
-    fn dim(&self) -> usize {
-        (**self).dim()
-    }
-    fn rhs(&self, u: f64, q: &[f64], dq: &mut [f64]) {
-        (**self).rhs(u, q, dq)
-    }
-    fn has_analytic_jacobian(&self) -> bool {
-        (**self).has_analytic_jacobian()
-    }
-    fn jacobian(&self, u: f64, q: &[f64], jac: &mut [f64]) {
-        (**self).jacobian(u, q, jac)
-    }
-    fn typical_magnitude(&self, i: usize) -> f64 {
-        (**self).typical_magnitude(i)
-    }
-}
+delegate_ode_system!(&S, Box<S>);
 
 /// Forward-difference Jacobian of `sys` at `(u, q)`, row-major into `jac`.
 ///
