@@ -982,25 +982,23 @@ pub fn solve_static(model: &Model) -> Result<StaticResult, SimError> {
         Subintervals::Count(n) => n,
         Subintervals::Auto => 2,
     };
-    let (shooting, m, points) = grid(n_sub, model.analysis.step);
+    let (shooting, _, _) = grid(n_sub, model.analysis.step);
     let links: Vec<Box<dyn LinkSystem>> =
         model.links.iter().map(|l| build_link(l.props.clone(), false)).collect();
-    let mut joints = model.joint_set();
+    // Held displacements are prescribed displacements in statics.
+    let mut joints = model.held_joint_set().map_err(SimError::Setup)?;
     let start = Instant::now();
     let mu = solve_with_continuation(model, &links, &mut joints, shooting, 0.0)?;
-    // Reuse the dynamic machinery's grid and probes on a frozen copy.
-    let mut dynamic_model = model.clone();
-    dynamic_model.analysis.dynamic = true;
-    dynamic_model.analysis.dt = 1.0;
-    dynamic_model.analysis.subintervals = Subintervals::Count(n_sub);
-    dynamic_model.analysis.gravity = [0.0, 0.0];
-    dynamic_model.holds.clear();
-    let mut sim = Simulation::build(dynamic_model, false)?;
-    sim.model = model.clone();
+    // The probes and energies come from the stepper's grid machinery, on a copy that never steps
+    // (its time step is a placeholder).
+    let mut frozen = model.clone();
+    frozen.analysis.dynamic = true;
+    frozen.analysis.dt = 1.0;
+    frozen.analysis.subintervals = Subintervals::Count(n_sub);
+    let mut sim = Simulation::build(frozen, false)?;
     sim.joints = joints;
     sim.mu = mu.clone();
     sim.refresh_grid_states(&links)?;
-    let _ = (m, points);
     let probes = sim.probes();
     let energy = sim.energy();
     Ok(StaticResult {

@@ -543,8 +543,8 @@ impl Model {
     }
 
     /// The joint set with the initial holds in force: each held displacement replaces the
-    /// force balance of the joint at that end in the same direction. `None` for a hold whose
-    /// joint has no such balance (a ground joint fixes the end already).
+    /// force balance of the joint at that end in the same direction. An error names a hold
+    /// whose joint has no such balance (a ground joint fixes the end already).
     pub fn held_joint_set(&self) -> Result<JointSet, String> {
         let mut set = self.joint_set();
         let offsets = self.offsets();

@@ -410,6 +410,9 @@ impl Validator {
         };
         self.topology(&model)?;
         model.check_equation_counts(&self.file)?;
+        if let Err(message) = model.held_joint_set() {
+            return Err(self.err("initial.hold", "at", message));
+        }
         Ok(model)
     }
 

@@ -156,3 +156,11 @@ fn a_missing_file_is_an_io_error() {
     assert!(matches!(e, SceneError::Io { .. }));
     assert!(e.to_string().contains("/nonexistent/scene.toml"));
 }
+
+#[test]
+fn a_hold_on_a_grounded_end_is_rejected_at_load() {
+    let text = builtin::text("four_bar")
+        .unwrap()
+        .replace("at = \"coupler.end\"            # J3", "at = \"left.start\"");
+    assert_mentions(&error_of(&text), &["initial.hold", "J1", "force balance"]);
+}
