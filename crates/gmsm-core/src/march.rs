@@ -213,26 +213,22 @@ pub fn rk4_march_variational<S: OdeSystem + ?Sized>(
     let [p1, p2, p3, p4] = kphi;
     for s in 0..steps {
         let u = u0 + s as f64 * h;
-        sys.rhs(u, q, k1);
-        sys.jacobian(u, q, jac);
+        sys.rhs_and_jacobian(u, q, k1, jac);
         mat_mul(n, jac, phi, p1);
 
         axpy_into(stage, q, 0.5 * h, k1);
         axpy_into(phi_stage, phi, 0.5 * h, p1);
-        sys.rhs(u + 0.5 * h, stage, k2);
-        sys.jacobian(u + 0.5 * h, stage, jac);
+        sys.rhs_and_jacobian(u + 0.5 * h, stage, k2, jac);
         mat_mul(n, jac, phi_stage, p2);
 
         axpy_into(stage, q, 0.5 * h, k2);
         axpy_into(phi_stage, phi, 0.5 * h, p2);
-        sys.rhs(u + 0.5 * h, stage, k3);
-        sys.jacobian(u + 0.5 * h, stage, jac);
+        sys.rhs_and_jacobian(u + 0.5 * h, stage, k3, jac);
         mat_mul(n, jac, phi_stage, p3);
 
         axpy_into(stage, q, h, k3);
         axpy_into(phi_stage, phi, h, p3);
-        sys.rhs(u + h, stage, k4);
-        sys.jacobian(u + h, stage, jac);
+        sys.rhs_and_jacobian(u + h, stage, k4, jac);
         mat_mul(n, jac, phi_stage, p4);
 
         for i in 0..n {

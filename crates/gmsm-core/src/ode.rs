@@ -32,6 +32,14 @@ pub trait OdeSystem {
         finite_difference_jacobian(self, u, q, jac);
     }
 
+    /// `f(u, q)` and `∂f/∂q` together, as the variational march needs them. The default calls
+    /// [`rhs`](Self::rhs) and [`jacobian`](Self::jacobian); a system whose two share work (the
+    /// sine and cosine of an angle, say) overrides it.
+    fn rhs_and_jacobian(&self, u: f64, q: &[f64], dq: &mut [f64], jac: &mut [f64]) {
+        self.rhs(u, q, dq);
+        self.jacobian(u, q, jac);
+    }
+
     /// Magnitude below which component `i` counts as "about zero" when choosing a
     /// finite-difference increment. The default 1 suits O(1) states; a component that lives
     /// around 1e-5 (an axial extension) should say so.
@@ -57,6 +65,9 @@ macro_rules! delegate_ode_system {
             }
             fn jacobian(&self, u: f64, q: &[f64], jac: &mut [f64]) {
                 (**self).jacobian(u, q, jac)
+            }
+            fn rhs_and_jacobian(&self, u: f64, q: &[f64], dq: &mut [f64], jac: &mut [f64]) {
+                (**self).rhs_and_jacobian(u, q, dq, jac)
             }
             fn typical_magnitude(&self, i: usize) -> f64 {
                 (**self).typical_magnitude(i)

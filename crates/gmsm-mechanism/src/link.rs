@@ -180,18 +180,10 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
         }
         (l * dh, l * dnu, l * dstiff)
     }
-}
 
-impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: bool> OdeSystem
-    for Link<ST, RO, DA, GR, DY>
-{
-    fn dim(&self) -> usize {
-        if ST { 8 } else { 6 }
-    }
-
-    fn rhs(&self, u: f64, q: &[f64], dq: &mut [f64]) {
+    #[inline(always)]
+    fn rhs_with(&self, u: f64, q: &[f64], s: f64, c: f64, dq: &mut [f64]) {
         let l = self.props.length;
-        let (s, c) = q[PSI].sin_cos();
         let (h, nu) = (q[H], q[NU]);
         let de = if ST { q[DE] } else { 0.0 };
         let bend = nu * c - h * s;
@@ -214,14 +206,10 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
         }
     }
 
-    fn has_analytic_jacobian(&self) -> bool {
-        true
-    }
-
-    fn jacobian(&self, u: f64, q: &[f64], jac: &mut [f64]) {
-        let n = self.dim();
+    #[inline(always)]
+    fn jacobian_with(&self, u: f64, q: &[f64], s: f64, c: f64, jac: &mut [f64]) {
+        let n = if ST { 8 } else { 6 };
         let l = self.props.length;
-        let (s, c) = q[PSI].sin_cos();
         let (h, nu) = (q[H], q[NU]);
         let de = if ST { q[DE] } else { 0.0 };
         let sf = if ST { 1.0 + de / l } else { 1.0 };
@@ -263,6 +251,35 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
             jac[r + X] = self.l_ea * c * dhdx;
             jac[r + Y] = self.l_ea * s * dnudy;
         }
+    }
+}
+
+impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: bool> OdeSystem
+    for Link<ST, RO, DA, GR, DY>
+{
+    fn dim(&self) -> usize {
+        if ST { 8 } else { 6 }
+    }
+
+    fn rhs(&self, u: f64, q: &[f64], dq: &mut [f64]) {
+        let (s, c) = q[PSI].sin_cos();
+        self.rhs_with(u, q, s, c, dq);
+    }
+
+    fn has_analytic_jacobian(&self) -> bool {
+        true
+    }
+
+    fn jacobian(&self, u: f64, q: &[f64], jac: &mut [f64]) {
+        let (s, c) = q[PSI].sin_cos();
+        self.jacobian_with(u, q, s, c, jac);
+    }
+
+    /// One `sin_cos` for both: it dominated the variational march's profile.
+    fn rhs_and_jacobian(&self, u: f64, q: &[f64], dq: &mut [f64], jac: &mut [f64]) {
+        let (s, c) = q[PSI].sin_cos();
+        self.rhs_with(u, q, s, c, dq);
+        self.jacobian_with(u, q, s, c, jac);
     }
 
     /// Forces are measured against `max(EI/L², Aρ L² c_a)`: in a time step the inertial force
@@ -336,6 +353,10 @@ mod tests {
                             let (mut a, mut f) = (vec![0.0; n * n], vec![0.0; n * n]);
                             link.jacobian(0.3, &q, &mut a);
                             finite_difference_jacobian(&link, 0.3, &q, &mut f);
+                            let (mut dq, mut dq2, mut a2) = (vec![0.0; n], vec![0.0; n], vec![0.0; n * n]);
+                            link.rhs(0.3, &q, &mut dq);
+                            link.rhs_and_jacobian(0.3, &q, &mut dq2, &mut a2);
+                            assert_eq!((&dq, &a), (&dq2, &a2), "rhs_and_jacobian must equal rhs + jacobian");
                             for i in 0..n * n {
                                 let tol = 1e-6 * (1.0 + a[i].abs());
                                 assert!(
