@@ -35,8 +35,9 @@ fn errors(name: &str, dt: f64) -> (f64, f64, f64, f64) {
 
 #[test]
 fn aluminium_balances_energy_follows_the_rigid_crank_and_is_second_order() {
-    let (bal, dev, _, _) = errors("slider_crank", 0.005);
+    let (bal, dev, iterations, _) = errors("slider_crank", 0.005);
     assert!(bal <= 1e-3, "energy balance {bal:e}");
+    assert!(iterations <= 3.0, "mean Newton iterations per step {iterations}");
     assert!(dev <= 1e-3, "slider deviation {dev:e} of the stroke");
     let (bal2, dev2, _, _) = errors("slider_crank", 0.0025);
     let (rb, rd) = (bal / bal2, dev / dev2);

@@ -35,6 +35,11 @@ fn case_1_tip_deflection_and_steady_extension_match_the_paper() {
         r.stats.wall_time
     );
     assert!((ymin + 0.280).abs() <= 0.002, "min deflection {ymin}");
+    assert!(
+        r.stats.mean_iterations() <= 3.0,
+        "mean Newton iterations per step {}",
+        r.stats.mean_iterations()
+    );
     assert!((t[k] - 7.0).abs() <= 0.05, "at t = {}", t[k]);
     assert!((target - 2.7393e-5).abs() < 1e-9);
     assert!((e_mean / target - 1.0).abs() <= 1e-3, "mean extension {e_mean:e} vs {target:e}");
