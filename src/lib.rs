@@ -15,6 +15,7 @@ pub use gmsm_mechanism as mechanism;
 use std::fmt::Write as _;
 use std::path::Path;
 
+use gmsm_mechanism::accuracy::ErrorEstimate;
 use gmsm_mechanism::builtin;
 use gmsm_mechanism::dynamics::{RunResult, Simulation, StaticResult, solve_static};
 use gmsm_mechanism::model::Model;
@@ -84,6 +85,28 @@ pub fn summary(name: &str, sim: &Simulation, res: &RunResult) -> String {
             let (lo, hi) = range(&v);
             let _ = writeln!(out, "  {c:<18} min {lo:+.6e}  max {hi:+.6e}");
         }
+    }
+    out
+}
+
+/// The error estimate of a run, one line per probe column and for the total energy.
+pub fn error_summary(e: &ErrorEstimate) -> String {
+    let mut out = format!(
+        "  error estimate (Richardson: 2d for space, 2dt for time, order {} in time)\n",
+        e.time_order
+    );
+    let fmt = |v: Option<(f64, f64)>| v.map_or("n/a".to_string(), |(m, _)| format!("{m:.2e}"));
+    for c in e.columns.iter().filter(|c| !c.column.starts_with("energy.") || c.column == "energy.total") {
+        let _ = writeln!(
+            out,
+            "  {:<18} space {:>9}  time {:>9}  (largest over the run)",
+            c.column,
+            fmt(c.space),
+            fmt(c.time)
+        );
+    }
+    for n in &e.notes {
+        let _ = writeln!(out, "  note: {n}");
     }
     out
 }

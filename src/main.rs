@@ -3,6 +3,7 @@
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
+use gmsm::mechanism::accuracy::run_with_error_estimate;
 use gmsm::mechanism::builtin;
 use gmsm::mechanism::dynamics::{Simulation, solve_static};
 use gmsm::mechanism::progress::TerminalProgress;
@@ -40,6 +41,9 @@ enum Command {
         /// No summary and no progress bar.
         #[arg(long, short)]
         quiet: bool,
+        /// Skip the error estimate (two companion runs, with 2d and with 2dt, on other threads).
+        #[arg(long)]
+        no_estimate: bool,
     },
     /// Validate a scene and print its links, joints and equation counts.
     Check {
@@ -57,8 +61,8 @@ enum Command {
 
 fn main() -> ExitCode {
     match Cli::parse().command {
-        Command::Run { scene, t_end, dt, subintervals, step, output, quiet } => {
-            run(&scene, Overrides { t_end, dt, subintervals, step }, output, quiet)
+        Command::Run { scene, t_end, dt, subintervals, step, output, quiet, no_estimate } => {
+            run(&scene, Overrides { t_end, dt, subintervals, step }, output, quiet, !no_estimate)
         }
         Command::Check { scene } => check(&scene),
         Command::Scenes => {
@@ -85,7 +89,7 @@ fn main() -> ExitCode {
 }
 
 /// Exit code 2: bad input; 1: the solver stopped early (what was computed is written).
-fn run(scene: &str, overrides: Overrides, output: Option<String>, quiet: bool) -> ExitCode {
+fn run(scene: &str, overrides: Overrides, output: Option<String>, quiet: bool, estimate: bool) -> ExitCode {
     let mut model = match gmsm::load_scene(scene) {
         Ok(m) => m,
         Err(e) => return input_error(e),
@@ -119,7 +123,12 @@ fn run(scene: &str, overrides: Overrides, output: Option<String>, quiet: bool) -
         }
     };
     let mut progress = TerminalProgress::new(!quiet);
-    let outcome = sim.run_with(None, |s, t_end| progress.update(s.t(), t_end));
+    let observe = |s: &Simulation, t_end: f64| progress.update(s.t(), t_end);
+    let (outcome, errors) = if estimate {
+        run_with_error_estimate(&mut sim, None, observe)
+    } else {
+        (sim.run_with(None, observe), None)
+    };
     progress.finish();
     let (res, failure) = match outcome {
         Ok(r) => (r, None),
@@ -127,6 +136,9 @@ fn run(scene: &str, overrides: Overrides, output: Option<String>, quiet: bool) -
     };
     if !quiet {
         print!("{}", gmsm::summary(&name, &sim, &res));
+        if let Some(e) = &errors {
+            print!("{}", gmsm::error_summary(e));
+        }
     }
     let text = if output.ends_with(".json") { res.to_json() } else { res.to_csv() };
     let written = write_or_fail(&output, &text, quiet);

@@ -18,7 +18,7 @@ fn run_writes_csv_and_json_and_prints_a_summary() {
     let out = gmsm(&["run", "slider_crank", "--t-end", "0.2", "--output", &csv]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let stdout = String::from_utf8_lossy(&out.stdout);
-    for part in ["40 steps", "Newton iterations", "energy drift", "slider.x", "wall"] {
+    for part in ["40 steps", "Newton iterations", "energy drift", "slider.x", "wall", "error estimate"] {
         assert!(stdout.contains(part), "summary lacks {part}: {stdout}");
     }
     let text = std::fs::read_to_string(&csv).unwrap();

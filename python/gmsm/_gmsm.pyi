@@ -85,6 +85,7 @@ class Simulation:
         progress: bool = True,
         snapshot_every: Optional[int] = None,
         snapshot_points: int = 40,
+        estimate_error: bool = True,
     ) -> Result: ...
 
 def builtin_scenes() -> List[str]: ...

@@ -3,6 +3,7 @@
 
 use std::collections::BTreeMap;
 
+use gmsm_mechanism::accuracy::{ErrorEstimate, run_with_error_estimate};
 use gmsm_mechanism::builtin;
 use gmsm_mechanism::dynamics::{
     RunFailure, RunResult, SimError, Simulation as RustSimulation, solve_static as rust_static,
@@ -179,6 +180,7 @@ fn solve_static(py: Python<'_>, scene: &Scene) -> PyResult<BTreeMap<String, f64>
 pub struct PyRunResult {
     inner: RunResult,
     snapshots: Vec<Snapshot>,
+    errors: Option<ErrorEstimate>,
 }
 
 #[pymethods]
@@ -237,6 +239,20 @@ impl PyRunResult {
         d.set_item("rhs_evaluations", s.rhs_evaluations)?;
         d.set_item("wall_time", s.wall_time)?;
         d.set_item("subintervals", s.subintervals)?;
+        if let Some(e) = &self.errors {
+            let est = PyDict::new(py);
+            for c in &e.columns {
+                let item = PyDict::new(py);
+                item.set_item("space_max", c.space.map(|v| v.0))?;
+                item.set_item("space_end", c.space.map(|v| v.1))?;
+                item.set_item("time_max", c.time.map(|v| v.0))?;
+                item.set_item("time_end", c.time.map(|v| v.1))?;
+                est.set_item(&c.column, item)?;
+            }
+            d.set_item("error_estimate", est)?;
+            d.set_item("error_notes", e.notes.clone())?;
+            d.set_item("time_order", e.time_order)?;
+        }
         Ok(d)
     }
 
@@ -298,7 +314,7 @@ fn failure_to_py(py: Python<'_>, f: RunFailure, snapshots: Vec<Snapshot>) -> PyE
     };
     let err = SolverError::new_err(f.to_string());
     let value = err.value(py);
-    let partial = Py::new(py, PyRunResult { inner: f.partial, snapshots });
+    let partial = Py::new(py, PyRunResult { inner: f.partial, snapshots, errors: None });
     let set = || -> PyResult<()> {
         value.setattr("t", t)?;
         value.setattr("iterations", iterations)?;
@@ -376,9 +392,11 @@ impl PySimulation {
     }
 
     /// Runs to `t_end` (the scene's when None) without holding the GIL. `progress` shows a bar on
-    /// long runs in a terminal; `snapshot_every` records the deformed shape every that many steps.
-    /// Raises `SolverError` (with `.partial`) when a step fails.
-    #[pyo3(signature = (t_end=None, progress=true, snapshot_every=None, snapshot_points=40))]
+    /// long runs in a terminal; `snapshot_every` records the deformed shape every that many steps;
+    /// `estimate_error` adds Richardson error estimates (companion runs with 2d and 2dt on other
+    /// threads) to `res.stats["error_estimate"]`. Raises `SolverError` (with `.partial`) when a
+    /// step fails.
+    #[pyo3(signature = (t_end=None, progress=true, snapshot_every=None, snapshot_points=40, estimate_error=true))]
     fn run(
         &mut self,
         py: Python<'_>,
@@ -386,6 +404,7 @@ impl PySimulation {
         progress: bool,
         snapshot_every: Option<usize>,
         snapshot_points: usize,
+        estimate_error: bool,
     ) -> PyResult<PyRunResult> {
         if let Some(t) = t_end {
             if !(t.is_finite() && t >= 0.0) {
@@ -396,7 +415,7 @@ impl PySimulation {
             return Err(value_error("snapshot_every must be at least 1 and snapshot_points at least 2"));
         }
         let sim = &mut self.sim;
-        let (outcome, snapshots) = py.detach(move || {
+        let (outcome, errors, snapshots) = py.detach(move || {
             let mut bar = TerminalProgress::new(progress);
             let mut snaps = Vec::new();
             let names: Vec<String> = sim.model().links.iter().map(|l| l.name.clone()).collect();
@@ -417,18 +436,23 @@ impl PySimulation {
                 take(sim);
             }
             let mut k = 0usize;
-            let outcome = sim.run_with(t_end, |s, end| {
+            let observe = |s: &RustSimulation, end: f64| {
                 bar.update(s.t(), end);
                 k += 1;
                 if snapshot_every.is_some_and(|e| k % e == 0) {
                     take(s);
                 }
-            });
+            };
+            let (outcome, errors) = if estimate_error {
+                run_with_error_estimate(sim, t_end, observe)
+            } else {
+                (sim.run_with(t_end, observe), None)
+            };
             bar.finish();
-            (outcome, snaps)
+            (outcome, errors, snaps)
         });
         match outcome {
-            Ok(inner) => Ok(PyRunResult { inner, snapshots }),
+            Ok(inner) => Ok(PyRunResult { inner, snapshots, errors }),
             Err(f) => Err(failure_to_py(py, *f, snapshots)),
         }
     }

@@ -41,6 +41,11 @@ def test_run_result_arrays_are_consistent():
     assert all(v.shape == res.t.shape for v in res.energy.values())
     assert res.stats["steps"] == 40 and res.stats["mean_iterations"] > 0 and res.stats["wall_time"] > 0
     assert "slider.x" in res and "nope" not in res
+    est = res.stats["error_estimate"]["slider.x"]
+    assert est["time_max"] > est["space_max"] > 0, est
+    assert res.stats["time_order"] == 2
+    quick = gmsm.Simulation(gmsm.Scene.builtin("slider_crank").with_params(t_end=0.05)).run(progress=False, estimate_error=False)
+    assert "error_estimate" not in quick.stats
     with pytest.raises(KeyError):
         res["nope"]
     assert sim.t == pytest.approx(0.2)

@@ -11,6 +11,7 @@
 //! The geometrically exact link (paper Eq. 8), the joint library, TOML scenes and Newmark time
 //! stepping follow.
 
+pub mod accuracy;
 pub mod builtin;
 pub mod dynamics;
 pub mod inputs;

@@ -1,0 +1,56 @@
+//! The a-posteriori error estimates against the true errors measured with fine reference runs.
+
+mod common;
+
+use common::{col, run, scene};
+use gmsm_mechanism::accuracy::run_with_error_estimate;
+use gmsm_mechanism::dynamics::{RunResult, Simulation};
+
+/// Largest |a − b| over the rows `a` shares with `b` (b sampled every `stride` rows).
+fn max_diff(a: &RunResult, b: &RunResult, column: &str, stride: usize) -> (f64, f64) {
+    let (x, y) = (col(a, column), col(b, column));
+    let d: Vec<f64> =
+        x.iter().enumerate().filter_map(|(i, v)| y.get(i * stride).map(|w| (v - w).abs())).collect();
+    (d.iter().fold(0.0f64, |m, v| m.max(*v)), *d.last().unwrap())
+}
+
+/// `divisor`: the reference time step is `dt / divisor` (its own error `1/divisor²` of the run's).
+fn check(name: &str, column: &str, t_end: f64, divisor: usize) {
+    let model = scene(name, None, Some(t_end));
+    let mut sim = Simulation::new(model.clone()).unwrap();
+    let (res, est) = run_with_error_estimate(&mut sim, None, |_, _| {});
+    let res = res.unwrap();
+    let est = est.unwrap();
+    let c = est.column(column).unwrap();
+    let (space, time) = (c.space.unwrap(), c.time.unwrap());
+    // True time error: against dt / divisor.
+    let mut fine_t = model.clone();
+    fine_t.analysis.dt /= divisor as f64;
+    let true_time = max_diff(&res, &run(fine_t), column, divisor);
+    // True space error: against d/4.
+    let mut fine_d = model.clone();
+    fine_d.analysis.step /= 4.0;
+    let true_space = max_diff(&res, &run(fine_d), column, 1);
+    eprintln!(
+        "{name} {column}: time error estimate {:.3e} (max) / {:.3e} (end), true {:.3e} / {:.3e}; \
+         space estimate {:.3e} / {:.3e}, true {:.3e} / {:.3e}",
+        time.0, time.1, true_time.0, true_time.1, space.0, space.1, true_space.0, true_space.1
+    );
+    let ratio = time.0 / true_time.0;
+    assert!((1.0 / 3.0..=3.0).contains(&ratio), "time estimate off by {ratio}");
+    let ratio = space.0 / true_space.0;
+    assert!((1.0 / 3.0..=3.0).contains(&ratio), "space estimate off by {ratio}");
+}
+
+#[test]
+fn slider_crank_estimates_are_within_a_factor_3() {
+    check("slider_crank", "slider.x", 3.0, 4);
+}
+
+#[test]
+fn spin_up_estimates_are_within_a_factor_3() {
+    // The first 8 s (the deflection peak is at 7 s): at dt/4 = 0.00125 undamped Newmark on the
+    // spinning beam grows an oscillation and fails near t = 10 s, and at dt/3 one starts to
+    // corrupt the reference after the ramp, so later times are no reference.
+    check("spin_up", "tip.y_local", 8.0, 4);
+}
