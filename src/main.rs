@@ -3,7 +3,7 @@
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
-use gmsm::mechanism::accuracy::run_with_error_estimate;
+use gmsm::mechanism::accuracy::{run_with_error_estimate, work_precision};
 use gmsm::mechanism::builtin;
 use gmsm::mechanism::dynamics::{Simulation, solve_static};
 use gmsm::mechanism::progress::TerminalProgress;
@@ -45,6 +45,21 @@ enum Command {
         #[arg(long)]
         no_estimate: bool,
     },
+    /// Work-precision report: sweep dt, the RK4 step and N; wall time and error against a fine
+    /// reference (dt/4, d/2) for a probe column.
+    Precision {
+        /// Scene file or built-in name.
+        scene: String,
+        /// The column to measure (default: the first probe column).
+        #[arg(long)]
+        probe: Option<String>,
+        /// End time, s (default: the scene's).
+        #[arg(long)]
+        t_end: Option<f64>,
+        /// CSV output path (default: SCENE-precision.csv).
+        #[arg(long, short)]
+        output: Option<String>,
+    },
     /// Validate a scene and print its links, joints and equation counts.
     Check {
         /// Scene file or built-in name.
@@ -65,6 +80,7 @@ fn main() -> ExitCode {
             run(&scene, Overrides { t_end, dt, subintervals, step }, output, quiet, !no_estimate)
         }
         Command::Check { scene } => check(&scene),
+        Command::Precision { scene, probe, t_end, output } => precision(&scene, probe, t_end, output),
         Command::Scenes => {
             for name in builtin::names() {
                 let description = builtin::load(name).map(|m| m.description).unwrap_or_default();
@@ -174,6 +190,29 @@ fn write_or_fail(path: &str, text: &str, quiet: bool) -> ExitCode {
 fn input_error(e: impl std::fmt::Display) -> ExitCode {
     eprintln!("error: {e}");
     ExitCode::from(2)
+}
+
+fn precision(scene: &str, probe: Option<String>, t_end: Option<f64>, output: Option<String>) -> ExitCode {
+    let model = match gmsm::load_scene(scene) {
+        Ok(m) => m,
+        Err(e) => return input_error(e),
+    };
+    let Some(column) = probe.or_else(|| {
+        model.probes.first().and_then(|p| p.quantities.first().map(|q| format!("{}.{}", p.name, q.name())))
+    }) else {
+        return input_error("the scene has no probes; give --probe energy.total or add a [[probes]] table");
+    };
+    match work_precision(&model, &column, t_end) {
+        Ok(report) => {
+            print!("{}", report.table());
+            let path = output.unwrap_or_else(|| format!("{}-precision.csv", model.name));
+            write_or_fail(&path, &report.to_csv(), false)
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(1)
+        }
+    }
 }
 
 fn check(scene: &str) -> ExitCode {

@@ -6,6 +6,7 @@ The Rust library does the work; this package re-exports its Python bindings:
 - :class:`Simulation` -- time stepping (``step``, ``run``, ``state``, ``shape``, ``probes``, ``energy``);
 - :class:`Result` -- time series as numpy arrays (``res.t``, ``res["probe.quantity"]``, ``res.energy``);
 - :func:`solve_static` -- equilibrium of a static scene;
+- :func:`precision` -- a work-precision report (sweeps of dt, d and N against a fine reference);
 - :class:`SolverError` -- a run that stopped early, with ``.t``, ``.iterations``, ``.residual`` and
   the rows computed before the failure in ``.partial``.
 
@@ -13,7 +14,7 @@ Bad scenes raise ``ValueError`` with the file, table and field named. Plotting l
 :mod:`gmsm.plot` (needs matplotlib: ``pip install "gmsm[plot]"``).
 """
 
-from ._gmsm import Result, Scene, Simulation, SolverError, builtin_scenes, builtin_toml, solve_static
+from ._gmsm import Result, Scene, Simulation, SolverError, builtin_scenes, builtin_toml, precision, solve_static
 
 __all__ = [
     "Result",
@@ -22,5 +23,6 @@ __all__ = [
     "SolverError",
     "builtin_scenes",
     "builtin_toml",
+    "precision",
     "solve_static",
 ]

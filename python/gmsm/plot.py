@@ -122,4 +122,24 @@ def animate(res_or_sim, path: str, fps: int = 25, t_end: Optional[float] = None,
     return path
 
 
-__all__: Iterable[str] = ["time_series", "energies", "snapshots", "animate"]
+def work_precision(report, path: Optional[str] = None):
+    """Log error against log wall time, one curve per swept knob (from :func:`gmsm.precision`)."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(6.5, 4.5))
+    for knob in ("dt", "step", "subintervals"):
+        pts = [p for p in report["points"] if p["knob"] == knob and p["failure"] is None and p["max_error"] > 0]
+        if not pts:
+            continue
+        ax.loglog([p["wall_time"] for p in pts], [p["max_error"] for p in pts], "o-", label=knob)
+        for p in pts:
+            ax.annotate(f"{p['value']:g}", (p["wall_time"], p["max_error"]), fontsize=7, xytext=(3, 3), textcoords="offset points")
+    ax.axhline(report["reference_error"], color="grey", linestyle=":", label="reference error")
+    ax.set_xlabel("wall time [s]")
+    ax.set_ylabel(f"max error of {report['column']}")
+    ax.set_title("work-precision")
+    ax.legend()
+    ax.grid(True, which="both", alpha=0.3)
+    return _finish(fig, path)
+
+
+__all__: Iterable[str] = ["time_series", "energies", "snapshots", "animate", "work_precision"]

@@ -3,7 +3,7 @@
 
 use std::collections::BTreeMap;
 
-use gmsm_mechanism::accuracy::{ErrorEstimate, run_with_error_estimate};
+use gmsm_mechanism::accuracy::{ErrorEstimate, run_with_error_estimate, work_precision};
 use gmsm_mechanism::builtin;
 use gmsm_mechanism::dynamics::{
     RunFailure, RunResult, SimError, Simulation as RustSimulation, solve_static as rust_static,
@@ -173,6 +173,52 @@ fn solve_static(py: Python<'_>, scene: &Scene) -> PyResult<BTreeMap<String, f64>
     let mut out: BTreeMap<String, f64> = r.probes.into_iter().collect();
     out.insert("energy.strain".into(), r.strain_energy);
     Ok(out)
+}
+
+/// Work-precision report of a dynamic scene for one column (default: the first probe column):
+/// `{"column", "reference", "reference_error", "points": [{"knob", "value", "wall_time",
+/// "max_error", "end_error", "mean_iterations", "failure"}]}`.
+#[pyfunction]
+#[pyo3(signature = (scene, probe=None, t_end=None))]
+fn precision<'py>(
+    py: Python<'py>,
+    scene: &Scene,
+    probe: Option<String>,
+    t_end: Option<f64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let model = scene.model.clone();
+    let column = probe
+        .or_else(|| {
+            model
+                .probes
+                .first()
+                .and_then(|p| p.quantities.first().map(|q| format!("{}.{}", p.name, q.name())))
+        })
+        .ok_or_else(|| value_error("the scene has no probes; pass probe=\"energy.total\""))?;
+    let report =
+        py.detach(move || work_precision(&model, &column, t_end)).map_err(PyRuntimeError::new_err)?;
+    let d = PyDict::new(py);
+    d.set_item("column", &report.column)?;
+    d.set_item("reference", &report.reference)?;
+    d.set_item("reference_error", report.reference_error)?;
+    let points = report
+        .points
+        .iter()
+        .map(|p| {
+            let e = PyDict::new(py);
+            e.set_item("knob", p.knob)?;
+            e.set_item("value", p.value)?;
+            e.set_item("wall_time", p.wall_time)?;
+            e.set_item("max_error", p.max_error)?;
+            e.set_item("end_error", p.end_error)?;
+            e.set_item("mean_iterations", p.mean_iterations)?;
+            e.set_item("failure", p.failure.clone())?;
+            Ok(e)
+        })
+        .collect::<PyResult<Vec<_>>>()?;
+    d.set_item("points", points)?;
+    d.set_item("table", report.table())?;
+    Ok(d)
 }
 
 /// A run's time series.
@@ -491,6 +537,7 @@ fn _gmsm(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(builtin_scenes, m)?)?;
     m.add_function(wrap_pyfunction!(builtin_toml, m)?)?;
     m.add_function(wrap_pyfunction!(solve_static, m)?)?;
+    m.add_function(wrap_pyfunction!(precision, m)?)?;
     m.add("SolverError", m.py().get_type::<SolverError>())?;
     Ok(())
 }

@@ -93,3 +93,16 @@ def test_solve_static_matches_the_elastica():
     assert r["tip.x"] == pytest.approx(0.5 * 0.4450044022, abs=1e-8)
     assert r["tip.y"] == pytest.approx(0.5 * 0.8106090249, abs=1e-8)
     assert r["energy.strain"] > 0
+
+
+def test_precision_report_sweeps_the_knobs():
+    report = gmsm.precision(gmsm.Scene.builtin("slider_crank"), probe="slider.x", t_end=0.3)
+    assert report["column"] == "slider.x" and report["reference_error"] >= 0
+    knobs = [p["knob"] for p in report["points"]]
+    assert knobs.count("dt") == knobs.count("step") == knobs.count("subintervals") == 4
+    dt = [p for p in report["points"] if p["knob"] == "dt"]
+    # Second order in time: halving dt divides the error by about 4.
+    ratio = dt[1]["max_error"] / dt[2]["max_error"]
+    assert 3.0 < ratio < 5.5, ratio
+    with pytest.raises(RuntimeError, match="no column"):
+        gmsm.precision(gmsm.Scene.builtin("slider_crank"), probe="nope", t_end=0.05)

@@ -11,7 +11,10 @@
 //! `|Δx_i| ≤ step_tol · (|x_i| + s_i)` for every unknown, with `s_i` the problem's
 //! [`unknown_scale`](NonlinearProblem::unknown_scale). The second test ends the iteration when
 //! the residual has reached its rounding floor (large forces carry rounding far above an
-//! absolute tolerance) without pretending that floor is zero.
+//! absolute tolerance) without pretending that floor is zero. When even a fresh Jacobian's
+//! direction cannot decrease the residual and its correction is below
+//! [`stagnation_tol`](NewtonOptions::stagnation_tol), the residual is at its rounding floor and
+//! the iterate is accepted as well; far from a solution the same situation is a failure.
 //!
 //! # Jacobian reuse
 //! With [`JacobianUpdate::Reuse`] the factorisation is kept while each step still contracts
@@ -101,6 +104,10 @@ pub struct NewtonOptions {
     pub jacobian: JacobianUpdate,
     /// Keep the factorisation from the previous solve as the starting Jacobian. Default off.
     pub reuse_across_solves: bool,
+    /// Stagnation: when no step length decreases the residual even with a fresh Jacobian, but
+    /// the full Newton correction is below this (relative, as `step_tol`), the iterate is at the
+    /// accuracy rounding allows and is accepted. Default `1e-9`.
+    pub stagnation_tol: f64,
     /// Dense, sparse, or chosen by size. Default [`LinearSolverKind::Auto`].
     pub linear_solver: LinearSolverKind,
 }
@@ -116,6 +123,7 @@ impl Default for NewtonOptions {
             divergence_factor: 1e8,
             jacobian: JacobianUpdate::EveryIteration,
             reuse_across_solves: false,
+            stagnation_tol: 1e-9,
             linear_solver: LinearSolverKind::Auto,
         }
     }
@@ -135,6 +143,7 @@ impl NewtonOptions {
         positive("step_tol", self.step_tol)?;
         positive("min_step_length", self.min_step_length)?;
         positive("divergence_factor", self.divergence_factor)?;
+        positive("stagnation_tol", self.stagnation_tol)?;
         if self.min_step_length > 1.0 {
             return Err(Error::InvalidOption {
                 field: "min_step_length",
@@ -334,8 +343,10 @@ impl Newton {
             for d in &mut self.dx {
                 *d = -*d;
             }
-            let negligible =
-                (0..n).all(|i| self.dx[i].abs() <= opts.step_tol * (x[i].abs() + problem.unknown_scale(i)));
+            let relative_step =
+                |tol: f64| (0..n).all(|i| self.dx[i].abs() <= tol * (x[i].abs() + problem.unknown_scale(i)));
+            let negligible = relative_step(opts.step_tol);
+            let stagnant = relative_step(opts.stagnation_tol);
 
             // Line search on the residual's ∞-norm.
             let mut lambda = 1.0;
@@ -369,6 +380,11 @@ impl Newton {
                     norm = inf_norm(&self.r, &self.inv_scale);
                     fresh = true;
                     continue;
+                }
+                if stagnant && opts.line_search {
+                    // The residual sits at its rounding floor: nothing left to gain.
+                    finish(&mut stats, problem, norm);
+                    return Ok(stats);
                 }
                 let reason = if opts.line_search { Failure::LineSearch } else { Failure::Diverged };
                 return Err(self.failure(reason, problem, x, stats, norm, rhs_start));
