@@ -1,0 +1,106 @@
+//! The pieces of a time step and whole runs at the paper's settings (N = 20, d = dt = 0.005):
+//! one RK4 subinterval march of a dynamic link, one shooting residual of the slider crank's
+//! time step, one Newmark step, and whole runs of the slider crank (3 s) and spin-up Case 1
+//! (15 s). Targets (issue 5, single-threaded on this 2-core machine): slider crank < 0.15 s,
+//! spin-up < 0.5 s.
+//!
+//! `GMSM_BENCH_QUICK=1 cargo bench --bench steps` runs shortened runs (0.3 s / 1.5 s simulated).
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use gmsm_core::{MultipleShooting, NonlinearProblem, Rk4Workspace, ShootingOptions, rk4_march};
+use gmsm_mechanism::builtin;
+use gmsm_mechanism::dynamics::{Scheme, Simulation};
+use gmsm_mechanism::link::{LinkSystem, X, Y, build_link};
+use gmsm_mechanism::model::Model;
+use std::hint::black_box;
+
+/// The slider crank's links as dynamic ODEs with the history of a mechanism at rest.
+fn resting_links(model: &Model) -> Vec<Box<dyn LinkSystem>> {
+    let scheme = Scheme::of(model.analysis.integrator);
+    let ca = scheme.ca(model.analysis.dt);
+    let points = 2 * 10 * 20 + 1;
+    model
+        .links
+        .iter()
+        .map(|spec| {
+            let mut link = build_link(spec.props.clone(), true);
+            if let Some(t) = link.inertia_mut() {
+                t.ca = ca;
+                t.cv = scheme.cv(model.analysis.dt);
+                t.per_unit = (points - 1) as f64;
+                let mut q = vec![0.0; spec.props.dim()];
+                for k in 0..points {
+                    spec.initial_state(k as f64 / t.per_unit, &mut q);
+                    t.rx.push(ca * q[X]);
+                    t.ry.push(ca * q[Y]);
+                }
+            }
+            link
+        })
+        .collect()
+}
+
+fn pieces(c: &mut Criterion) {
+    let model = builtin::load("slider_crank").unwrap();
+    let links = resting_links(&model);
+    let mut ws = Rk4Workspace::new();
+    let mut q0 = vec![0.0; 6];
+    model.links[1].initial_state(0.0, &mut q0);
+    c.bench_function("rk4_subinterval_dynamic_link", |b| {
+        b.iter(|| {
+            let mut q = q0.clone();
+            rk4_march(&links[1], 0.0, 0.05, 0.005, &mut q, &mut ws).unwrap();
+            black_box(q)
+        })
+    });
+
+    let joints = model.joint_set();
+    let options = ShootingOptions { subintervals: 20, max_step: 0.005 };
+    let mut problem = MultipleShooting::new(&links, &joints, options).unwrap();
+    let offsets = model.offsets();
+    let x = problem.guess_from(|u, q| {
+        for (i, l) in model.links.iter().enumerate() {
+            l.initial_state(u, &mut q[offsets[i]..offsets[i + 1]]);
+        }
+    });
+    let mut r = vec![0.0; x.len()];
+    c.bench_function("shooting_residual_slider_crank", |b| {
+        b.iter(|| {
+            problem.residual(&x, &mut r).unwrap();
+            black_box(r[0])
+        })
+    });
+
+    // Steps of the 3 s scene, restarted at its end (one restart per 600 steps is in the timing).
+    let fresh = || Simulation::new(builtin::load("slider_crank").unwrap()).unwrap();
+    let mut sim = fresh();
+    c.bench_function("newmark_step_slider_crank", |b| {
+        b.iter(|| {
+            if sim.t() >= 3.0 {
+                sim = fresh();
+            }
+            black_box(sim.step().unwrap())
+        })
+    });
+}
+
+fn runs(c: &mut Criterion) {
+    let quick = std::env::var("GMSM_BENCH_QUICK").is_ok();
+    let mut group = c.benchmark_group("runs");
+    group.sample_size(10);
+    for (name, t_end) in
+        [("slider_crank", if quick { 0.3 } else { 3.0 }), ("spin_up", if quick { 1.5 } else { 15.0 })]
+    {
+        let model = builtin::load(name).unwrap();
+        group.bench_function(format!("{name}_{t_end}s"), |b| {
+            b.iter(|| {
+                let mut sim = Simulation::new(model.clone()).unwrap();
+                black_box(sim.run(Some(t_end)).unwrap().rows.len())
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, pieces, runs);
+criterion_main!(benches);
