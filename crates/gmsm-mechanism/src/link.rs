@@ -93,9 +93,10 @@ impl InertiaTerms {
     /// Index of the grid point at `u` (the marcher only evaluates there).
     #[inline]
     fn index(&self, u: f64) -> usize {
-        let k = (u * self.per_unit).round();
-        debug_assert!((u * self.per_unit - k).abs() < 1e-6, "u = {u} is off the history grid");
-        (k.max(0.0) as usize).min(self.rx.len().saturating_sub(1))
+        let x = u * self.per_unit;
+        debug_assert!((x - x.round()).abs() < 1e-6, "u = {u} is off the history grid");
+        // Truncation of x + ½ rounds (u ≥ 0); `f64::round` is a library call on baseline x86-64.
+        ((x + 0.5).max(0.0) as usize).min(self.rx.len().saturating_sub(1))
     }
 }
 
