@@ -76,6 +76,9 @@ pub fn summary(name: &str, sim: &Simulation, res: &RunResult) -> String {
         s.max_iterations,
         s.jacobian_evaluations
     );
+    if s.recoveries > 0 {
+        let _ = writeln!(out, "  recoveries         {} failed steps redone with halved steps", s.recoveries);
+    }
     if let Some((drift, scale)) = energy_drift(res) {
         let _ =
             writeln!(out, "  energy drift       {drift:+.3e} J ({:+.2e} of {scale:.4e} J)", drift / scale);

@@ -285,6 +285,7 @@ impl PyRunResult {
         d.set_item("rhs_evaluations", s.rhs_evaluations)?;
         d.set_item("wall_time", s.wall_time)?;
         d.set_item("subintervals", s.subintervals)?;
+        d.set_item("recoveries", s.recoveries)?;
         if let Some(e) = &self.errors {
             let est = PyDict::new(py);
             for c in &e.columns {

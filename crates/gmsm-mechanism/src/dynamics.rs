@@ -54,10 +54,7 @@ pub enum SimError {
     /// Newmark on inextensible links (and on fast-spinning stretching ones).
     #[error(
         "numerical instability at t = {t:.6} s: an oscillation of period 2-4 dt grew in {signal} \
-         (amplitude ×{growth:.1} over the last {steps} steps) until Newton failed. Undamped \
-         Newmark (a1 = a2 = 0.5) lets such oscillations grow on inextensible links and fast \
-         spinning ones; use integrator = \
-         {{ kind = \"generalized_alpha\", rho_inf = 0.9 }} (or a1 > 0.5)"
+         (amplitude ×{growth:.1} over the last {steps} steps) until Newton failed. {hint}"
     )]
     Instability {
         /// Time the failing step aimed at.
@@ -68,6 +65,8 @@ pub enum SimError {
         growth: f64,
         /// Over how many steps.
         steps: usize,
+        /// What to change.
+        hint: String,
     },
     /// The initial static solve failed.
     #[error("initial static solve failed: {0}")]
@@ -179,6 +178,8 @@ pub struct RunStats {
     pub wall_time: f64,
     /// Subintervals used.
     pub subintervals: usize,
+    /// Steps that failed and were covered by halved steps instead.
+    pub recoveries: usize,
 }
 
 impl RunStats {
@@ -470,38 +471,72 @@ impl Simulation {
     /// released joints, and a full first step would smear that jump over `Δt`.
     pub fn step(&mut self) -> Result<f64, SimError> {
         let (dt, scheme) = (self.dt, self.scheme);
+        let (t0, step0, steps0) = (self.t, self.step, self.stats.steps);
         let result = if self.step == 0 && !self.model.holds.is_empty() {
             let m = RELEASE_SUBSTEPS;
             let mut sizes = vec![dt / f64::powi(2.0, m as i32)];
             sizes.extend((1..=m).rev().map(|k| dt / f64::powi(2.0, k as i32)));
-            let t0 = self.t;
-            let mut r = Ok(());
-            for (k, h) in sizes.iter().enumerate() {
+            let r = sizes.iter().try_for_each(|&h| {
                 self.newton.forget_jacobian();
-                r = self.take_step(*h, scheme);
-                if r.is_err() {
-                    break;
-                }
-                if k + 1 < sizes.len() {
-                    // Sub-steps are one recorded step: undo the per-step bookkeeping.
-                    self.step -= 1;
-                    self.stats.steps -= 1;
-                }
-            }
-            self.newton.forget_jacobian();
-            self.mu_prev = None;
-            self.mu_prev2 = None;
-            if r.is_ok() {
-                self.t = t0 + dt;
-            }
+                self.take_step(h, scheme)
+            });
+            self.restart_after_substeps();
             r
         } else {
-            self.take_step(dt, scheme)
+            self.advance(dt, scheme, 0)
         };
+        if result.is_ok() {
+            // Sub-steps (release, recovery) make one recorded step, ending exactly on the grid.
+            self.step = step0 + 1;
+            self.stats.steps = steps0 + 1;
+            self.t = t0 + dt;
+        }
         match result {
             Ok(()) => Ok(self.t),
             Err(e) => Err(self.classify_failure(e)),
         }
+    }
+
+    /// Takes a step of `h`; when Newton fails, covers it instead by two halves, up to
+    /// `analysis.step_cuts` times (each cut counted in [`RunStats::recoveries`]).
+    fn advance(&mut self, h: f64, scheme: Scheme, depth: usize) -> Result<(), SimError> {
+        match self.take_step(h, scheme) {
+            // A growing high-frequency oscillation is the integrator's, not the step's: halving
+            // the step would only make it grow sooner. Name it at once.
+            Err(e @ SimError::StepFailed { .. }) if depth == 0 && self.looks_unstable(&e) => {
+                Err(self.classify_failure(e))
+            }
+            Err(SimError::StepFailed { .. })
+                if depth < self.model.analysis.step_cuts && self.can_cut(h, scheme) =>
+            {
+                self.stats.recoveries += 1;
+                self.restart_after_substeps();
+                self.advance(0.5 * h, scheme, depth + 1)?;
+                self.advance(0.5 * h, scheme, depth + 1)?;
+                self.restart_after_substeps();
+                Ok(())
+            }
+            r => r,
+        }
+    }
+
+    fn looks_unstable(&self, e: &SimError) -> bool {
+        matches!(self.classify_failure(e.clone()), SimError::Instability { .. })
+    }
+
+    /// A halved step stiffens the u-ODE (`λ ∝ Δt^{-1/2}`): cut only while the subintervals
+    /// still cover it (the automatic choice for the half step at most 4 N; N = 20 at λ ≈ 155
+    /// was measured to converge).
+    fn can_cut(&self, h: f64, scheme: Scheme) -> bool {
+        auto_subintervals(&self.model, scheme.ca(0.5 * h)) <= 4 * self.shooting.subintervals
+    }
+
+    /// After steps of another length: the extrapolation history and the kept factorisation
+    /// no longer fit the next step.
+    fn restart_after_substeps(&mut self) {
+        self.newton.forget_jacobian();
+        self.mu_prev = None;
+        self.mu_prev2 = None;
     }
 
     fn take_step(&mut self, dt: f64, scheme: Scheme) -> Result<(), SimError> {
@@ -577,9 +612,12 @@ impl Simulation {
             self.work += 0.5 * (now.0 + before.0) * (now.1 - before.1);
         }
         self.loads_prev = loads;
-        self.sawtooth.push(self.kinematic_unknowns());
-        if self.sawtooth.len() > 16 {
-            self.sawtooth.remove(0);
+        if dt == self.dt {
+            // The instability signal is read on full steps only.
+            self.sawtooth.push(self.kinematic_unknowns());
+            if self.sawtooth.len() > 16 {
+                self.sawtooth.remove(0);
+            }
         }
         Ok(())
     }
@@ -852,10 +890,35 @@ impl Simulation {
         let Some(k) = worst else { return e };
         let growth = last[k].abs() / first[k].abs().max(f64::MIN_POSITIVE);
         if growth > 1.5 && last[k].abs() > 0.1 * d1[k].abs() {
-            SimError::Instability { t: *t, signal: self.kinematic_name(k), growth, steps: d3.len() - 1 }
+            SimError::Instability {
+                t: *t,
+                signal: self.kinematic_name(k),
+                growth,
+                steps: d3.len() - 1,
+                hint: instability_hint(self.model.analysis.integrator),
+            }
         } else {
             e
         }
+    }
+}
+
+/// What to change when the integrator let a high-frequency oscillation grow.
+fn instability_hint(integrator: Integrator) -> String {
+    match integrator {
+        Integrator::Newmark { a1, .. } if a1 <= 0.5 => {
+            "Undamped Newmark (a1 = 0.5) lets such oscillations grow on \
+             inextensible links and fast spinning ones; use integrator = { kind = \"generalized_alpha\", \
+             rho_inf = 0.9 } (or a1 > 0.5)"
+                .into()
+        }
+        Integrator::Newmark { a1, .. } => {
+            format!("Newmark with a1 = {a1} damps them too little here; raise a1 or use generalized_alpha")
+        }
+        Integrator::GeneralizedAlpha { rho_inf } => format!(
+            "Generalized-alpha with rho_inf = {rho_inf} damps them too little here; lower rho_inf (try {:.1})",
+            (rho_inf - 0.2).max(0.0)
+        ),
     }
 }
 

@@ -48,6 +48,8 @@ pub struct Analysis {
     pub step: f64,
     /// Gravity, m/s².
     pub gravity: [f64; 2],
+    /// How often a failed time step may be halved before the run stops (0: never).
+    pub step_cuts: usize,
 }
 
 /// A link and its initial placement (straight, at rest).

@@ -109,6 +109,7 @@ struct AnalysisDef {
     subintervals: Option<SubintervalsDef>,
     step: Option<f64>,
     gravity: Option<[f64; 2]>,
+    step_cuts: Option<i64>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -465,7 +466,8 @@ impl Validator {
             }
         };
         let subintervals = match &a.subintervals {
-            None => Subintervals::Count(if dynamic { 20 } else { 2 }),
+            None if dynamic => Subintervals::Auto,
+            None => Subintervals::Count(2),
             Some(SubintervalsDef::Count(n)) if *n >= 1 && *n <= 100_000 => Subintervals::Count(*n as usize),
             Some(SubintervalsDef::Count(n)) => {
                 return Err(self.err(t, "subintervals", format!("must be between 1 and 100000, got {n}")));
@@ -490,7 +492,12 @@ impl Validator {
         for (k, g) in gravity.iter().enumerate() {
             self.finite(t, &format!("gravity[{k}]"), *g)?;
         }
-        Ok(Analysis { dynamic, t_end, dt, integrator, subintervals, step, gravity })
+        let step_cuts = match a.step_cuts {
+            None => 3,
+            Some(n) if (0..=10).contains(&n) => n as usize,
+            Some(n) => return Err(self.err(t, "step_cuts", format!("must be between 0 and 10, got {n}"))),
+        };
+        Ok(Analysis { dynamic, t_end, dt, integrator, subintervals, step, gravity, step_cuts })
     }
 
     fn inputs(&self, defs: &BTreeMap<String, InputDef>) -> Result<Vec<Input>, SceneError> {

@@ -1,0 +1,103 @@
+//! Stiff and extreme cases: each passes its physics check or stops with a typed error that
+//! names what happened; none panics or returns NaN.
+
+mod common;
+
+use common::{col, rigid_slider_crank, run, scene};
+use gmsm_mechanism::dynamics::{SimError, Simulation};
+use gmsm_mechanism::model::{Integrator, Model, Subintervals};
+
+fn torque(t: f64) -> f64 {
+    if t < 1.2 { 0.01 * (std::f64::consts::PI * t / 1.2).sin() } else { 0.0 }
+}
+
+#[test]
+fn near_rigid_slider_cranks_approach_the_rigid_solution() {
+    for factor in [1e3, 1e6] {
+        let mut model = scene("slider_crank", None, None);
+        for l in &mut model.links {
+            l.props.ei *= factor;
+            l.props.ea *= factor;
+        }
+        let r = run(model.clone());
+        let x = col(&r, "slider.x");
+        let rigid = rigid_slider_crank(0.2, 0.4, model.links[0].props.rho_a, torque, 0.005, x.len() - 1, 50);
+        let dev = x.iter().zip(&rigid).fold(0.0f64, |m, (a, b)| m.max((a - b).abs())) / 0.4;
+        eprintln!(
+            "E x {factor:e}: slider vs rigid {dev:.2e} of the stroke, Newton {:.2} / step",
+            r.stats.mean_iterations()
+        );
+        assert!(dev < 1e-3, "{dev:e}");
+    }
+}
+
+fn spin_up_generalized_alpha(dt: f64, subintervals: Subintervals, t_end: f64) -> Model {
+    let mut m = scene("spin_up", Some(dt), Some(t_end));
+    m.analysis.integrator = Integrator::GeneralizedAlpha { rho_inf: 0.9 };
+    m.analysis.subintervals = subintervals;
+    m
+}
+
+#[test]
+fn a_tiny_time_step_converges_with_the_automatic_subintervals() {
+    // dt = 1e-4: λ ≈ 155 across the beam; "auto" takes N = ⌈λ/2⌉ = 78.
+    let r = run(spin_up_generalized_alpha(1e-4, Subintervals::Auto, 0.2));
+    eprintln!(
+        "dt = 1e-4, auto N = {}: {} steps, Newton {:.2} / step",
+        r.stats.subintervals,
+        r.stats.steps,
+        r.stats.mean_iterations()
+    );
+    assert_eq!(r.stats.subintervals, 78);
+    assert!(col(&r, "tip.y_local").iter().all(|v| v.is_finite()));
+    // Too few subintervals: a typed error, not a wrong answer.
+    let mut sim = Simulation::new(spin_up_generalized_alpha(1e-4, Subintervals::Count(5), 0.2)).unwrap();
+    let f = sim.run(None).unwrap_err();
+    eprintln!("dt = 1e-4, N = 5: {}", f.error);
+    assert!(matches!(f.error, SimError::StepFailed { .. } | SimError::Instability { .. }), "{}", f.error);
+}
+
+#[test]
+fn a_large_time_step_still_tracks_the_spin_up() {
+    let r = run(scene("spin_up", Some(0.05), None));
+    let ymin = col(&r, "tip.y_local").iter().fold(f64::INFINITY, |m, v| m.min(*v));
+    eprintln!("dt = 0.05: min tip deflection {ymin:.4} m (dt = 0.005: -0.2804)");
+    assert!((ymin + 0.2804).abs() < 0.003, "{ymin}");
+}
+
+#[test]
+fn undamped_newmark_instabilities_are_named() {
+    // The rubber slider crank grows a sawtooth in the crank angle near 3.4-3.5 s.
+    let mut sim = Simulation::new(scene("slider_crank_rubber", None, Some(10.0))).unwrap();
+    let f = sim.run(None).unwrap_err();
+    eprintln!("rubber, Newmark 0.5/0.5: {}", f.error);
+    let SimError::Instability { t, .. } = f.error else { panic!("expected an instability, got {}", f.error) };
+    assert!((3.0..4.0).contains(&t), "t = {t}");
+    assert!(col(&f.partial, "t").last().unwrap() > &3.0, "steps before the failure are kept");
+    // A smaller step makes it appear sooner: spin-up at dt = 1e-4 fails near 0.09 s. The
+    // detector does not always recognise this one (the failure comes inside the halved
+    // recovery steps); the error is typed either way.
+    let mut m = scene("spin_up", Some(1e-4), Some(0.3));
+    m.analysis.subintervals = Subintervals::Auto;
+    let f = Simulation::new(m).unwrap().run(None).unwrap_err();
+    eprintln!("spin-up, Newmark, dt = 1e-4: {}", f.error);
+    assert!(matches!(f.error, SimError::Instability { .. } | SimError::StepFailed { .. }), "{}", f.error);
+    assert!(col(&f.partial, "t").last().unwrap() > &0.05);
+}
+
+#[test]
+fn generalized_alpha_runs_the_rubber_crank_for_ten_seconds() {
+    for rho_inf in [0.8, 0.6] {
+        let mut m = scene("slider_crank_rubber", None, Some(10.0));
+        m.analysis.integrator = Integrator::GeneralizedAlpha { rho_inf };
+        let r = run(m);
+        let (t, total, work) = (col(&r, "t"), col(&r, "energy.total"), col(&r, "energy.input_work"));
+        let w12 = work[t.iter().position(|&x| x >= 1.2 - 1e-9).unwrap()];
+        let lost = (total[0] - total[total.len() - 1]) / w12;
+        eprintln!(
+            "rubber 0-10 s, generalized-alpha rho_inf = {rho_inf}: dissipated {:.2} % of W(1.2 s)",
+            100.0 * lost
+        );
+        assert!(lost > 0.0 && lost < 0.05, "{lost}");
+    }
+}
