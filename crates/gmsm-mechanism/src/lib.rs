@@ -14,6 +14,7 @@
 pub mod accuracy;
 pub mod builtin;
 pub mod dynamics;
+pub mod generate;
 pub mod inputs;
 pub mod joints;
 pub mod link;
