@@ -164,3 +164,74 @@ fn a_hold_on_a_grounded_end_is_rejected_at_load() {
         .replace("at = \"coupler.end\"            # J3", "at = \"left.start\"");
     assert_mentions(&error_of(&text), &["initial.hold", "J1", "force balance"]);
 }
+
+/// A small deterministic mutation fuzzer: shipped scenes with lines deleted, duplicated,
+/// swapped or truncated, and numbers replaced by extreme values. Every outcome must be a model
+/// or a located error; a panic fails the test. `cargo test -p gmsm-mechanism fuzz` runs 400
+/// mutations per scene; `GMSM_FUZZ_ROUNDS=100000` a longer campaign.
+#[test]
+fn fuzzed_scenes_never_panic() {
+    let rounds: usize = std::env::var("GMSM_FUZZ_ROUNDS").ok().and_then(|s| s.parse().ok()).unwrap_or(400);
+    let mut state: u64 = 0x9e37_79b9_7f4a_7c15;
+    let mut next = move |n: usize| {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state % n.max(1) as u64) as usize
+    };
+    let specials =
+        ["-1.0", "0.0", "-0.0", "nan", "inf", "-inf", "1e308", "1e-308", "\"x\"", "[]", "{}", "true"];
+    let (mut ok, mut rejected) = (0, 0);
+    for (name, text) in builtin::SCENES {
+        for _ in 0..rounds {
+            let mut lines: Vec<String> = text.lines().map(String::from).collect();
+            for _ in 0..1 + next(3) {
+                let i = next(lines.len());
+                match next(6) {
+                    0 => {
+                        lines.remove(i);
+                    }
+                    1 => {
+                        let l = lines[i].clone();
+                        lines.insert(i, l);
+                    }
+                    2 => {
+                        let j = next(lines.len());
+                        lines.swap(i, j);
+                    }
+                    3 => {
+                        if let Some((k, _)) = lines[i].split_once(" = ") {
+                            lines[i] = format!("{k} = {}", specials[next(specials.len())]);
+                        }
+                    }
+                    4 => {
+                        let cut = next(lines[i].len() + 1);
+                        lines[i].truncate(cut);
+                    }
+                    _ => lines.insert(i, format!("bogus_{} = 1", next(100))),
+                }
+                if lines.is_empty() {
+                    break;
+                }
+            }
+            let mutated = lines.join("\n");
+            let outcome = std::panic::catch_unwind(|| match Model::from_toml(&mutated, "fuzz.toml") {
+                Ok(m) => {
+                    let _ = m.joint_set();
+                    m.check_equation_counts("fuzz.toml").map(|_| true)
+                }
+                Err(e) => {
+                    assert!(e.to_string().starts_with("fuzz.toml: "), "unlocated error: {e}");
+                    Ok(false)
+                }
+            });
+            match outcome {
+                Ok(Ok(true)) => ok += 1,
+                Ok(_) => rejected += 1,
+                Err(_) => panic!("scene {name} mutated into a panic:\n{mutated}"),
+            }
+        }
+    }
+    eprintln!("fuzz: {ok} mutated scenes loaded, {rejected} rejected with located errors, no panic");
+    assert!(ok > 0 && rejected > 0, "ok {ok}, rejected {rejected}");
+}
