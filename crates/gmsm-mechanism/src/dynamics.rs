@@ -33,9 +33,12 @@ use gmsm_core::{
     steps_for,
 };
 
+use crate::integrator::Field;
+pub use crate::integrator::Scheme;
 use crate::joints::JointSet;
 use crate::link::{DE, DPSI, E, H, LinkSystem, NU, PSI, X, Y, build_link};
 use crate::model::{GroundRotation, Integrator, JointKind, Load, Model, Quantity, Subintervals};
+pub use crate::results::{RunFailure, RunResult, StaticResult};
 
 /// Why a run stopped early.
 #[derive(Debug, Clone, thiserror::Error)]
@@ -74,78 +77,6 @@ pub enum SimError {
     /// Settings that cannot be run.
     #[error("{0}")]
     Setup(String),
-}
-
-/// Integrator coefficients in the Arnold–Brüls form.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Scheme {
-    /// `αm`.
-    pub alpha_m: f64,
-    /// `αf`.
-    pub alpha_f: f64,
-    /// `γ`.
-    pub gamma: f64,
-    /// `β`.
-    pub beta: f64,
-}
-
-impl Scheme {
-    /// The coefficients of an integrator.
-    pub fn of(integrator: Integrator) -> Self {
-        match integrator {
-            Integrator::Newmark { a1, a2 } => Self { alpha_m: 0.0, alpha_f: 0.0, gamma: a1, beta: 0.5 * a2 },
-            Integrator::GeneralizedAlpha { rho_inf } => {
-                let alpha_m = (2.0 * rho_inf - 1.0) / (rho_inf + 1.0);
-                let alpha_f = rho_inf / (rho_inf + 1.0);
-                let gamma = 0.5 + alpha_f - alpha_m;
-                Self { alpha_m, alpha_f, gamma, beta: 0.25 * (gamma + 0.5).powi(2) }
-            }
-        }
-    }
-
-    /// Acceleration coefficient `c_a` for step `dt`.
-    pub fn ca(&self, dt: f64) -> f64 {
-        (1.0 - self.alpha_m) / ((1.0 - self.alpha_f) * self.beta * dt * dt)
-    }
-
-    /// Velocity coefficient `c_v` for step `dt`.
-    pub fn cv(&self, dt: f64) -> f64 {
-        self.gamma / (self.beta * dt)
-    }
-}
-
-/// Position, velocity, acceleration-like and true acceleration of one field on the grid.
-#[derive(Debug, Clone, Default)]
-struct Field {
-    w: Vec<f64>,
-    v: Vec<f64>,
-    a: Vec<f64>,
-    acc: Vec<f64>,
-}
-
-impl Field {
-    fn at_rest(w: Vec<f64>) -> Self {
-        let n = w.len();
-        Self { w, v: vec![0.0; n], a: vec![0.0; n], acc: vec![0.0; n] }
-    }
-
-    /// `(r, s)` at point `k`: `ẅ = c_a w − r`, `ẇ = c_v w − s`.
-    fn terms(&self, k: usize, sc: &Scheme, dt: f64) -> (f64, f64) {
-        let pred = self.w[k] + dt * self.v[k] + dt * dt * (0.5 - sc.beta) * self.a[k];
-        let r = sc.ca(dt) * pred - (sc.alpha_m * self.a[k] - sc.alpha_f * self.acc[k]) / (1.0 - sc.alpha_f);
-        let s = sc.cv(dt) * pred - self.v[k] - dt * (1.0 - sc.gamma) * self.a[k];
-        (r, s)
-    }
-
-    /// Advances point `k` to the converged new position `w_new`.
-    fn advance(&mut self, k: usize, w_new: f64, sc: &Scheme, dt: f64) {
-        let (r, s) = self.terms(k, sc, dt);
-        let pred = self.w[k] + dt * self.v[k] + dt * dt * (0.5 - sc.beta) * self.a[k];
-        self.a[k] = (w_new - pred) / (sc.beta * dt * dt);
-        self.v[k] = sc.cv(dt) * w_new - s;
-        self.acc[k] = sc.ca(dt) * w_new - r;
-        self.w[k] = w_new;
-    }
 }
 
 /// Per-link state on the half-step grid.
@@ -1090,101 +1021,6 @@ pub fn solve_static(model: &Model) -> Result<StaticResult, SimError> {
         wall_time: start.elapsed().as_secs_f64(),
     })
 }
-
-/// The result of a static solve.
-#[derive(Debug, Clone)]
-pub struct StaticResult {
-    /// Converged shooting unknowns.
-    pub unknowns: Vec<f64>,
-    /// Probe values (`probe.quantity`, value).
-    pub probes: Vec<(String, f64)>,
-    /// Strain energy, J.
-    pub strain_energy: f64,
-    /// Wall time, s.
-    pub wall_time: f64,
-}
-
-impl StaticResult {
-    /// A probe value by column name.
-    pub fn probe(&self, name: &str) -> Option<f64> {
-        self.probes.iter().find(|(n, _)| n == name).map(|(_, v)| *v)
-    }
-}
-
-/// Time series of a run: one row per recorded instant (the start included).
-#[derive(Debug, Clone, Default)]
-pub struct RunResult {
-    /// Column names: `t`, probe columns, `energy.*`.
-    pub columns: Vec<String>,
-    /// Rows of values, same order as `columns`.
-    pub rows: Vec<Vec<f64>>,
-    /// Statistics.
-    pub stats: RunStats,
-}
-
-impl RunResult {
-    /// One column as a series.
-    pub fn column(&self, name: &str) -> Option<Vec<f64>> {
-        let k = self.columns.iter().position(|c| c == name)?;
-        Some(self.rows.iter().map(|r| r[k]).collect())
-    }
-
-    /// JSON text: `{"columns": [...], "data": {"t": [...], ...}, "stats": {...}}`.
-    pub fn to_json(&self) -> String {
-        let num = |v: f64| if v.is_finite() { format!("{v:.12e}") } else { "null".into() };
-        let cols: Vec<String> = self
-            .columns
-            .iter()
-            .enumerate()
-            .map(|(k, c)| {
-                let vals: Vec<String> = self.rows.iter().map(|r| num(r[k])).collect();
-                format!("\"{c}\": [{}]", vals.join(", "))
-            })
-            .collect();
-        let names: Vec<String> = self.columns.iter().map(|c| format!("\"{c}\"")).collect();
-        let s = &self.stats;
-        format!(
-            "{{\"columns\": [{}], \"data\": {{{}}}, \"stats\": {{\"steps\": {}, \"newton_iterations\": {},              \"max_iterations\": {}, \"jacobian_evaluations\": {}, \"wall_time\": {}, \"subintervals\": {}}}}}\n",
-            names.join(", "),
-            cols.join(", "),
-            s.steps,
-            s.newton_iterations,
-            s.max_iterations,
-            s.jacobian_evaluations,
-            num(s.wall_time),
-            s.subintervals
-        )
-    }
-
-    /// CSV text: a header line, then one line per row.
-    pub fn to_csv(&self) -> String {
-        let mut s = self.columns.join(",");
-        s.push('\n');
-        for r in &self.rows {
-            let line: Vec<String> = r.iter().map(|v| format!("{v:.12e}")).collect();
-            s.push_str(&line.join(","));
-            s.push('\n');
-        }
-        s
-    }
-}
-
-/// A run that stopped early, with everything computed before.
-#[derive(Debug, Clone)]
-pub struct RunFailure {
-    /// Why.
-    pub error: SimError,
-    /// The rows up to the last converged step.
-    pub partial: RunResult,
-}
-
-impl std::fmt::Display for RunFailure {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{} ({} steps completed)", self.error, self.partial.rows.len().saturating_sub(1))
-    }
-}
-
-impl std::error::Error for RunFailure {}
 
 /// Collects rows while stepping.
 struct Recorder {

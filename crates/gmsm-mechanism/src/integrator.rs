@@ -1,0 +1,78 @@
+//! The time discretisation shared by Newmark and generalized-α, in the Arnold–Brüls form:
+//! every field `w ∈ {x, y, ψ}` at every history point has `ẅ_{n+1} = c_a w_{n+1} − r_n` and
+//! `ẇ_{n+1} = c_v w_{n+1} − s_n` (see [`crate::dynamics`] for the derivation and why the history
+//! lives on the RK4 half-step grid).
+
+use crate::model::Integrator;
+
+/// Integrator coefficients in the Arnold–Brüls form.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Scheme {
+    /// `αm`.
+    pub alpha_m: f64,
+    /// `αf`.
+    pub alpha_f: f64,
+    /// `γ`.
+    pub gamma: f64,
+    /// `β`.
+    pub beta: f64,
+}
+
+impl Scheme {
+    /// The coefficients of an integrator.
+    pub fn of(integrator: Integrator) -> Self {
+        match integrator {
+            Integrator::Newmark { a1, a2 } => Self { alpha_m: 0.0, alpha_f: 0.0, gamma: a1, beta: 0.5 * a2 },
+            Integrator::GeneralizedAlpha { rho_inf } => {
+                let alpha_m = (2.0 * rho_inf - 1.0) / (rho_inf + 1.0);
+                let alpha_f = rho_inf / (rho_inf + 1.0);
+                let gamma = 0.5 + alpha_f - alpha_m;
+                Self { alpha_m, alpha_f, gamma, beta: 0.25 * (gamma + 0.5).powi(2) }
+            }
+        }
+    }
+
+    /// Acceleration coefficient `c_a` for step `dt`.
+    pub fn ca(&self, dt: f64) -> f64 {
+        (1.0 - self.alpha_m) / ((1.0 - self.alpha_f) * self.beta * dt * dt)
+    }
+
+    /// Velocity coefficient `c_v` for step `dt`.
+    pub fn cv(&self, dt: f64) -> f64 {
+        self.gamma / (self.beta * dt)
+    }
+}
+
+/// Position, velocity, acceleration-like and true acceleration of one field on the grid.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Field {
+    pub(crate) w: Vec<f64>,
+    pub(crate) v: Vec<f64>,
+    pub(crate) a: Vec<f64>,
+    pub(crate) acc: Vec<f64>,
+}
+
+impl Field {
+    pub(crate) fn at_rest(w: Vec<f64>) -> Self {
+        let n = w.len();
+        Self { w, v: vec![0.0; n], a: vec![0.0; n], acc: vec![0.0; n] }
+    }
+
+    /// `(r, s)` at point `k`: `ẅ = c_a w − r`, `ẇ = c_v w − s`.
+    pub(crate) fn terms(&self, k: usize, sc: &Scheme, dt: f64) -> (f64, f64) {
+        let pred = self.w[k] + dt * self.v[k] + dt * dt * (0.5 - sc.beta) * self.a[k];
+        let r = sc.ca(dt) * pred - (sc.alpha_m * self.a[k] - sc.alpha_f * self.acc[k]) / (1.0 - sc.alpha_f);
+        let s = sc.cv(dt) * pred - self.v[k] - dt * (1.0 - sc.gamma) * self.a[k];
+        (r, s)
+    }
+
+    /// Advances point `k` to the converged new position `w_new`.
+    pub(crate) fn advance(&mut self, k: usize, w_new: f64, sc: &Scheme, dt: f64) {
+        let (r, s) = self.terms(k, sc, dt);
+        let pred = self.w[k] + dt * self.v[k] + dt * dt * (0.5 - sc.beta) * self.a[k];
+        self.a[k] = (w_new - pred) / (sc.beta * dt * dt);
+        self.v[k] = sc.cv(dt) * w_new - s;
+        self.acc[k] = sc.ca(dt) * w_new - r;
+        self.w[k] = w_new;
+    }
+}
