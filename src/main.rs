@@ -197,9 +197,7 @@ fn precision(scene: &str, probe: Option<String>, t_end: Option<f64>, output: Opt
         Ok(m) => m,
         Err(e) => return input_error(e),
     };
-    let Some(column) = probe.or_else(|| {
-        model.probes.first().and_then(|p| p.quantities.first().map(|q| format!("{}.{}", p.name, q.name())))
-    }) else {
+    let Some(column) = probe.or_else(|| model.probe_columns().into_iter().next()) else {
         return input_error("the scene has no probes; give --probe energy.total or add a [[probes]] table");
     };
     match work_precision(&model, &column, t_end) {

@@ -129,11 +129,7 @@ impl Scene {
     /// Probe columns (`probe.quantity`).
     #[getter]
     fn probe_columns(&self) -> Vec<String> {
-        self.model
-            .probes
-            .iter()
-            .flat_map(|p| p.quantities.iter().map(move |q| format!("{}.{}", p.name, q.name())))
-            .collect()
+        self.model.probe_columns()
     }
 
     fn __repr__(&self) -> String {
@@ -188,12 +184,7 @@ fn precision<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let model = scene.model.clone();
     let column = probe
-        .or_else(|| {
-            model
-                .probes
-                .first()
-                .and_then(|p| p.quantities.first().map(|q| format!("{}.{}", p.name, q.name())))
-        })
+        .or_else(|| model.probe_columns().into_iter().next())
         .ok_or_else(|| value_error("the scene has no probes; pass probe=\"energy.total\""))?;
     let report =
         py.detach(move || work_precision(&model, &column, t_end)).map_err(PyRuntimeError::new_err)?;

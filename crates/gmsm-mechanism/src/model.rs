@@ -336,6 +336,14 @@ impl Model {
         o
     }
 
+    /// The probe output columns, `probe.quantity`, in scene order.
+    pub fn probe_columns(&self) -> Vec<String> {
+        self.probes
+            .iter()
+            .flat_map(|p| p.quantities.iter().map(move |q| format!("{}.{}", p.name, q.name())))
+            .collect()
+    }
+
     /// Stacked state dimension `Σ nᵢ`.
     pub fn state_dim(&self) -> usize {
         self.links.iter().map(|l| l.props.dim()).sum()
