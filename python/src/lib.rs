@@ -47,7 +47,11 @@ impl Scene {
     /// Loads a scene from a TOML file path, or from TOML text.
     #[staticmethod]
     fn from_toml(path_or_text: &str) -> PyResult<Self> {
-        let model = if !path_or_text.contains('\n') && std::path::Path::new(path_or_text).is_file() {
+        let one_line = !path_or_text.contains('\n');
+        let model = if one_line
+            && (std::path::Path::new(path_or_text).is_file() || path_or_text.ends_with(".toml"))
+        {
+            // A path (a missing `*.toml` file is reported as such, not as bad TOML).
             Model::from_file(path_or_text)
         } else {
             Model::from_toml(path_or_text, "<string>")

@@ -22,7 +22,7 @@ def test_unknown_key_and_malformed_toml():
 def test_missing_file_and_unknown_builtin():
     with pytest.raises(ValueError, match="no built-in scene"):
         gmsm.Scene.builtin("nope")
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match="/nonexistent/scene.toml: cannot read"):
         gmsm.Scene.from_toml("/nonexistent/scene.toml")
     with pytest.raises(ValueError):
         gmsm.builtin_toml("nope")
