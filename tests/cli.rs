@@ -79,7 +79,11 @@ fn a_solver_failure_exits_1_and_keeps_the_steps_computed() {
     let out = gmsm(&["run", &path, "--quiet", "--output", &csv]);
     assert_eq!(out.status.code(), Some(1));
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("instability") && err.contains("stopped at t ="), "{err}");
+    assert!(
+        (err.contains("instability") || err.contains("energy balance broken"))
+            && err.contains("stopped at t ="),
+        "{err}"
+    );
     let rows = std::fs::read_to_string(&csv).unwrap().lines().count();
     assert!(rows > 50, "partial result has {rows} lines");
 }

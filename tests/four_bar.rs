@@ -67,7 +67,11 @@ fn undamped_newmark_on_the_four_bar_runs_or_names_the_instability() {
         Ok(r) => eprintln!("undamped Newmark ran to {} s", col(&r, "t").last().unwrap()),
         Err(f) => {
             eprintln!("undamped Newmark: {}", f.error);
-            assert!(matches!(f.error, SimError::Instability { .. }), "{}", f.error);
+            assert!(
+                matches!(f.error, SimError::Instability { .. } | SimError::EnergyGrowth { .. }),
+                "{}",
+                f.error
+            );
             assert!(f.partial.rows.len() > 10, "the steps before the failure are kept");
             assert!(f.error.to_string().contains("generalized_alpha"));
         }

@@ -6,6 +6,20 @@ use gmsm_mechanism::model::Model;
 use gmsm_mechanism::reference::elastica_tip_force;
 
 #[test]
+fn a_heavier_tip_force_of_twenty_still_matches() {
+    // P L²/EI = 20: past the shipped scene's 10, from the straight guess.
+    let text = builtin::text("cantilever").unwrap().replace("13.333333333333334", "26.666666666666668");
+    let model = Model::from_toml(&text, "<cantilever 20>").unwrap();
+    let l = model.links[0].props.length;
+    let r = solve_static(&model).unwrap();
+    let exact = elastica_tip_force(20.0).unwrap();
+    let err =
+        (r.probe("tip.x").unwrap() / l - exact.x).abs().max((r.probe("tip.y").unwrap() / l - exact.y).abs());
+    eprintln!("cantilever P L²/EI = 20: tip error {err:.2e} L (tip at {:.6}, {:.6} L)", exact.x, exact.y);
+    assert!(err <= 1e-8, "{err:e}");
+}
+
+#[test]
 fn shipped_cantilever_matches_bisshopp_drucker() {
     let model = builtin::load("cantilever").unwrap();
     let l = model.links[0].props.length;

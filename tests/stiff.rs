@@ -54,7 +54,14 @@ fn a_tiny_time_step_converges_with_the_automatic_subintervals() {
     let mut sim = Simulation::new(spin_up_generalized_alpha(1e-4, Subintervals::Count(5), 0.2)).unwrap();
     let f = sim.run(None).unwrap_err();
     eprintln!("dt = 1e-4, N = 5: {}", f.error);
-    assert!(matches!(f.error, SimError::StepFailed { .. } | SimError::Instability { .. }), "{}", f.error);
+    assert!(
+        matches!(
+            f.error,
+            SimError::StepFailed { .. } | SimError::Instability { .. } | SimError::EnergyGrowth { .. }
+        ),
+        "{}",
+        f.error
+    );
 }
 
 #[test]
@@ -81,7 +88,14 @@ fn undamped_newmark_instabilities_are_named() {
     m.analysis.subintervals = Subintervals::Auto;
     let f = Simulation::new(m).unwrap().run(None).unwrap_err();
     eprintln!("spin-up, Newmark, dt = 1e-4: {}", f.error);
-    assert!(matches!(f.error, SimError::Instability { .. } | SimError::StepFailed { .. }), "{}", f.error);
+    assert!(
+        matches!(
+            f.error,
+            SimError::Instability { .. } | SimError::EnergyGrowth { .. } | SimError::StepFailed { .. }
+        ),
+        "{}",
+        f.error
+    );
     assert!(col(&f.partial, "t").last().unwrap() > &0.05);
 }
 
@@ -99,5 +113,52 @@ fn generalized_alpha_runs_the_rubber_crank_for_ten_seconds() {
             100.0 * lost
         );
         assert!(lost > 0.0 && lost < 0.05, "{lost}");
+    }
+}
+
+#[test]
+fn long_aluminium_run_energy_guard_and_generalized_alpha() {
+    // Undamped Newmark: the energy starts to grow near 4.6 s; the guard stops the run at 2 %
+    // (5.6 s) instead of returning the growth as results (Newton alone failed only at 6.7 s).
+    let mut sim = Simulation::new(scene("slider_crank", None, Some(20.0))).unwrap();
+    let f = sim.run(None).unwrap_err();
+    eprintln!("aluminium 0-20 s, Newmark: {}", f.error);
+    let SimError::EnergyGrowth { t, .. } = f.error else { panic!("{}", f.error) };
+    assert!((4.0..7.0).contains(&t));
+    // Generalized-alpha 0.9 runs the 4000 steps; the energy after the pulse is kept to 1e-4.
+    let mut m = scene("slider_crank", None, Some(20.0));
+    m.analysis.integrator = Integrator::GeneralizedAlpha { rho_inf: 0.9 };
+    let r = run(m);
+    let (t, total, work) = (col(&r, "t"), col(&r, "energy.total"), col(&r, "energy.input_work"));
+    let k = t.iter().position(|&x| x >= 1.2 - 1e-9).unwrap();
+    let drift = (total[total.len() - 1] - total[k]) / work[k];
+    eprintln!(
+        "aluminium 0-20 s, generalized-alpha 0.9: energy change after the input stops {drift:.2e} of W"
+    );
+    assert_eq!(r.stats.steps, 4000);
+    assert!(drift.abs() < 1e-3, "{drift}");
+}
+
+#[test]
+fn high_spin_extension_matches_the_linear_estimate() {
+    for omega in [4.0, 6.0, 10.0] {
+        let mut m = scene("spin_up", None, None);
+        m.analysis.integrator = Integrator::GeneralizedAlpha { rho_inf: 0.9 };
+        m.inputs[0] = gmsm_mechanism::inputs::Input::SpinUp { omega, ramp_time: 15.0 };
+        let r = run(m);
+        let (t, e) = (col(&r, "t"), col(&r, "tip.e"));
+        let late: Vec<f64> = t.iter().zip(&e).filter(|(t, _)| **t >= 15.0 - 1e-9).map(|(_, e)| *e).collect();
+        let mean = late.iter().sum::<f64>() / late.len() as f64;
+        let (rho, l, modulus): (f64, f64, f64) = (2766.67, 8.0, 6.895e10);
+        let linear = rho * omega * omega * l.powi(3) / (3.0 * modulus);
+        // The exact static bar gives tan(z)/z − 1 = z²/3 (1 + 2z²/5 + …), z² = ρω²L²/E.
+        let nonlinear = 0.4 * rho * omega * omega * l * l / modulus;
+        eprintln!(
+            "omega = {omega}: mean extension {mean:.6e} m, linear {linear:.6e} ({:+.3} %), expected nonlinear \
+             correction {:+.4} %",
+            100.0 * (mean / linear - 1.0),
+            100.0 * nonlinear
+        );
+        assert!((mean / linear - 1.0).abs() < 1e-3);
     }
 }

@@ -351,7 +351,7 @@ fn failure_to_py(py: Python<'_>, f: RunFailure, snapshots: Vec<Snapshot>) -> PyE
             let nc = source.not_converged();
             (*t, nc.map(|n| n.iterations), nc.map(|n| n.residual))
         }
-        SimError::Instability { t, .. } => (*t, None, None),
+        SimError::Instability { t, .. } | SimError::EnergyGrowth { t, .. } => (*t, None, None),
         _ => (f64::NAN, None, None),
     };
     let err = SolverError::new_err(f.to_string());

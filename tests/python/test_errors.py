@@ -60,7 +60,7 @@ def test_solver_failure_is_a_solver_error_with_the_partial_result():
         sim.run(progress=False)
     e = info.value
     assert isinstance(e, RuntimeError)
-    assert "instability" in str(e) and "generalized_alpha" in str(e)
+    assert ("instability" in str(e) or "energy balance broken" in str(e)) and "generalized_alpha" in str(e)
     assert 0.5 < e.t < 2.0
     partial = e.partial
     assert isinstance(partial, gmsm.Result)

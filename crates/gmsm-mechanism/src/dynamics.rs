@@ -71,6 +71,23 @@ pub enum SimError {
         /// What to change.
         hint: String,
     },
+    /// The total energy grew beyond the energy guard: the integrator is unstable here.
+    #[error(
+        "energy balance broken at t = {t:.6} s: the total energy grew by {:.1} % of the energy in \
+         play (guard {:.1} %; analysis.energy_guard). {hint}",
+        100.0 * growth,
+        100.0 * guard
+    )]
+    EnergyGrowth {
+        /// Time of the step that crossed the guard.
+        t: f64,
+        /// Growth as a fraction of the energy in play.
+        growth: f64,
+        /// The guard.
+        guard: f64,
+        /// What to change.
+        hint: String,
+    },
     /// The initial static solve failed.
     #[error("initial static solve failed: {0}")]
     Static(CoreError),
@@ -155,6 +172,11 @@ pub struct Simulation {
     loads_prev: Vec<(f64, f64)>,
     stats: RunStats,
     sawtooth: Vec<Vec<f64>>,
+    /// Total energy at `t = 0` and the largest energy in play so far, for the energy guard.
+    energy0: f64,
+    energy_scale: f64,
+    /// The guard's relative growth and energy scale over the last steps.
+    energy_growth: Vec<(f64, f64)>,
 }
 
 /// Shooting options, steps per subinterval and number of half-grid points.
@@ -223,6 +245,9 @@ impl Simulation {
             loads_prev: Vec::new(),
             stats: RunStats { subintervals: n_sub, ..Default::default() },
             sawtooth: Vec::new(),
+            energy0: 0.0,
+            energy_scale: 0.0,
+            energy_growth: Vec::new(),
             model,
         };
         // Straight, at rest.
@@ -274,6 +299,9 @@ impl Simulation {
             sim.consistent_start()?;
         }
         sim.loads_prev = sim.generalized_loads();
+        let e = sim.energy();
+        sim.energy0 = e.total;
+        sim.energy_scale = e.kinetic + e.strain + e.potential.abs();
         Ok(sim)
     }
 
@@ -423,9 +451,44 @@ impl Simulation {
             self.t = t0 + dt;
         }
         match result {
-            Ok(()) => Ok(self.t),
+            Ok(()) => self.check_energy().map(|()| self.t),
             Err(e) => Err(self.classify_failure(e)),
         }
+    }
+
+    /// The energy guard: with or without numerical damping the total energy (kinetic + strain +
+    /// potential − input work) must not grow; an integrator going unstable makes it grow long
+    /// before Newton fails (aluminium slider crank under undamped Newmark: +1 % at 5.4 s, Newton
+    /// failure only at 6.7 s), so the run stops there instead of returning the growth as results.
+    fn check_energy(&mut self) -> Result<(), SimError> {
+        let guard = self.model.analysis.energy_guard;
+        let e = self.energy();
+        self.energy_scale =
+            self.energy_scale.max(e.kinetic + e.strain + e.potential.abs() + e.input_work.abs());
+        let growth = (e.total - self.energy0) / self.energy_scale.max(f64::MIN_POSITIVE);
+        self.energy_growth.push((growth, self.energy_scale));
+        if self.energy_growth.len() > ENERGY_GUARD_STEPS {
+            self.energy_growth.remove(0);
+        }
+        // While the energy in play is still building up (the first steps from rest, a ramp),
+        // relative errors of rounding or start-up size can exceed any guard. An instability
+        // grows against an established energy: ask for a growth that rose over the last
+        // ENERGY_GUARD_STEPS steps while the energy in play changed by less than 10 %.
+        let full = self.energy_growth.len() == ENERGY_GUARD_STEPS;
+        let (first_growth, first_scale) = self.energy_growth[0];
+        // And an energy in play worth guarding: above a millionth of the energy that bends every
+        // link through one radian (Σ EI/L), so that start-up noise of 1e-20 J is ignored.
+        let floor = 1e-6 * self.model.links.iter().map(|l| l.props.ei / l.props.length).sum::<f64>();
+        let established = full && self.energy_scale < 1.1 * first_scale && self.energy_scale > floor;
+        if guard > 0.0 && growth > guard && established && growth > first_growth {
+            return Err(SimError::EnergyGrowth {
+                t: self.t,
+                growth,
+                guard,
+                hint: instability_hint(self.model.analysis.integrator),
+            });
+        }
+        Ok(())
     }
 
     /// Takes a step of `h`; when Newton fails, covers it instead by two halves, up to
@@ -833,6 +896,9 @@ impl Simulation {
         }
     }
 }
+
+/// Steps over which the energy guard asks the growth to rise.
+const ENERGY_GUARD_STEPS: usize = 20;
 
 /// What to change when the integrator let a high-frequency oscillation grow.
 fn instability_hint(integrator: Integrator) -> String {

@@ -50,6 +50,9 @@ pub struct Analysis {
     pub gravity: [f64; 2],
     /// How often a failed time step may be halved before the run stops (0: never).
     pub step_cuts: usize,
+    /// Stop when the total energy grows by more than this fraction of the energy in play
+    /// (0: never).
+    pub energy_guard: f64,
 }
 
 /// A link and its initial placement (straight, at rest).

@@ -110,6 +110,7 @@ struct AnalysisDef {
     step: Option<f64>,
     gravity: Option<[f64; 2]>,
     step_cuts: Option<i64>,
+    energy_guard: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -497,7 +498,14 @@ impl Validator {
             Some(n) if (0..=10).contains(&n) => n as usize,
             Some(n) => return Err(self.err(t, "step_cuts", format!("must be between 0 and 10, got {n}"))),
         };
-        Ok(Analysis { dynamic, t_end, dt, integrator, subintervals, step, gravity, step_cuts })
+        let energy_guard = match a.energy_guard {
+            None => 0.02,
+            Some(g) if g.is_finite() && g >= 0.0 => g,
+            Some(g) => {
+                return Err(self.err(t, "energy_guard", format!("must be non-negative and finite, got {g}")));
+            }
+        };
+        Ok(Analysis { dynamic, t_end, dt, integrator, subintervals, step, gravity, step_cuts, energy_guard })
     }
 
     fn inputs(&self, defs: &BTreeMap<String, InputDef>) -> Result<Vec<Input>, SceneError> {

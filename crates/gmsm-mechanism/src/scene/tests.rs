@@ -59,6 +59,8 @@ fn non_positive_or_non_finite_properties_name_table_and_field() {
         ("t_end = 3.0", "t_end = -1.0", vec!["analysis", "t_end"]),
         ("subintervals = 20", "subintervals = 0", vec!["analysis", "subintervals"]),
         ("step = 0.005", "step = 1.5", vec!["analysis", "step"]),
+        ("step = 0.005", "step = 0.005\nstep_cuts = 40", vec!["analysis", "step_cuts"]),
+        ("step = 0.005", "step = 0.005\nenergy_guard = -1.0", vec!["analysis", "energy_guard"]),
     ] {
         let text = slider_crank().replace(from, to);
         assert_ne!(text, slider_crank(), "replacement {from} did not apply");
