@@ -57,7 +57,10 @@ pub enum SimError {
     /// Newmark on inextensible links (and on fast-spinning stretching ones).
     #[error(
         "numerical instability at t = {t:.6} s: an oscillation of period 2-4 dt grew in {signal} \
-         (amplitude ×{growth:.1} over the last {steps} steps) until Newton failed. {hint}"
+         (amplitude ×{growth:.1} over the last {steps} steps) until Newton failed. {hint}. If the \
+         failure stays at the same time when the time step or the damping changes, the mechanism \
+         itself reached a state the model cannot follow (a link folding through a singular \
+         configuration, say), not an unstable integrator"
     )]
     Instability {
         /// Time the failing step aimed at.
