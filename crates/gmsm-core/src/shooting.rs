@@ -125,6 +125,11 @@ pub struct MultipleShooting<'a, S, B: ?Sized> {
     g: Vec<f64>,
     ws: Rk4Workspace,
     stats: MarchStats,
+    /// States on the RK4 grid from the last residual march (`points × n`), and the unknowns it
+    /// was marched from: [`profile`](Self::profile) of a converged solution then costs nothing.
+    grid: Vec<f64>,
+    grid_x: Vec<f64>,
+    grid_valid: bool,
 }
 
 impl<'a, S: OdeSystem, B: BoundaryConditions + ?Sized> MultipleShooting<'a, S, B> {
@@ -180,6 +185,9 @@ impl<'a, S: OdeSystem, B: BoundaryConditions + ?Sized> MultipleShooting<'a, S, B
             g: vec![0.0; n],
             ws: Rk4Workspace::new(),
             stats: MarchStats::default(),
+            grid: Vec::new(),
+            grid_x: Vec::new(),
+            grid_valid: false,
         })
     }
 
@@ -238,29 +246,20 @@ impl<'a, S: OdeSystem, B: BoundaryConditions + ?Sized> MultipleShooting<'a, S, B
     /// from `u = 0` to `u = 1` (each subinterval marched from its `μ_j`).
     pub fn profile(&mut self, x: &[f64]) -> Result<(Vec<f64>, Vec<Vec<f64>>), Error> {
         self.check_unknowns(x)?;
+        if !(self.grid_valid && self.grid_x == x) {
+            self.march_all(x, false)?;
+        }
         let (n, big_n) = (self.n, self.subintervals());
         let steps = steps_for(1.0 / big_n as f64, self.options.max_step);
-        let mut us = Vec::with_capacity(big_n * steps + 1);
-        let mut states = vec![vec![0.0; n]; big_n * steps + 1];
-        for j in 0..big_n {
-            let (u0, u1) = (self.node(j), self.node(j + 1));
-            for k in 0..=steps {
-                if j == 0 || k > 0 {
-                    us.push(u0 + (u1 - u0) * k as f64 / steps as f64);
-                }
-            }
-            for (i, sys) in self.systems.iter().enumerate() {
-                let (o, m) = (self.offsets[i], sys.dim());
-                let mut q = x[j * n + o..j * n + o + m].to_vec();
-                let mut k = 0;
-                let base = j * steps;
-                self.stats +=
-                    rk4_march_with(sys, u0, u1, self.options.max_step, &mut q, &mut self.ws, |_, qk| {
-                        states[base + k][o..o + m].copy_from_slice(qk);
-                        k += 1;
-                    })?;
-            }
-        }
+        let total = big_n * steps;
+        let us = (0..=total)
+            .map(|g| {
+                let (j, k) = ((g / steps).min(big_n - 1), g - (g / steps).min(big_n - 1) * steps);
+                let (u0, u1) = (self.node(j), self.node(j + 1));
+                u0 + (u1 - u0) * k as f64 / steps as f64
+            })
+            .collect();
+        let states = self.grid.chunks(n).map(<[f64]>::to_vec).collect();
         Ok((us, states))
     }
 
@@ -278,10 +277,16 @@ impl<'a, S: OdeSystem, B: BoundaryConditions + ?Sized> MultipleShooting<'a, S, B
         let (n, big_n) = (self.n, self.subintervals());
         self.q_end.copy_from_slice(x);
         let per_sub = *self.phi_offsets.last().unwrap();
+        let steps = steps_for(1.0 / big_n as f64, self.options.max_step);
+        self.grid_valid = false;
+        if !variational {
+            self.grid.resize((big_n * steps + 1) * n, 0.0);
+        }
         for j in 0..big_n {
             let (u0, u1) = (self.node(j), self.node(j + 1));
             for (i, sys) in self.systems.iter().enumerate() {
-                let r = j * n + self.offsets[i]..j * n + self.offsets[i + 1];
+                let o = self.offsets[i];
+                let r = j * n + o..j * n + self.offsets[i + 1];
                 let q = &mut self.q_end[r];
                 self.stats += if variational {
                     let p = j * per_sub + self.phi_offsets[i]..j * per_sub + self.phi_offsets[i + 1];
@@ -295,9 +300,21 @@ impl<'a, S: OdeSystem, B: BoundaryConditions + ?Sized> MultipleShooting<'a, S, B
                         &mut self.ws,
                     )?
                 } else {
-                    rk4_march(sys, u0, u1, self.options.max_step, q, &mut self.ws)?
+                    // Grid point j·steps + k; the node shared with subinterval j − 1 is written
+                    // again from μ_j, as the unknowns say.
+                    let (grid, m) = (&mut self.grid, sys.dim());
+                    let mut k = j * steps;
+                    rk4_march_with(sys, u0, u1, self.options.max_step, q, &mut self.ws, |_, qk| {
+                        grid[k * n + o..k * n + o + m].copy_from_slice(qk);
+                        k += 1;
+                    })?
                 };
             }
+        }
+        if !variational {
+            self.grid_x.clear();
+            self.grid_x.extend_from_slice(x);
+            self.grid_valid = true;
         }
         Ok(())
     }

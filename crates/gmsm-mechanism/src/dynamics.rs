@@ -580,19 +580,20 @@ impl Simulation {
             }
             _ => {}
         }
-        let stats = {
+        let failed = |source| SimError::StepFailed { t: t_new, step: self.step + 1, source };
+        let (stats, profile) = {
             let mut problem = MultipleShooting::new(&self.links, &self.joints, self.shooting)
                 .map_err(|e| SimError::Setup(e.to_string()))?;
-            self.newton.solve(&mut problem, &mut guess).map_err(|source| SimError::StepFailed {
-                t: t_new,
-                step: self.step + 1,
-                source,
-            })?
+            let stats = self.newton.solve(&mut problem, &mut guess).map_err(failed)?;
+            // Newton's last residual was marched from the solution: its grid comes for free.
+            (stats, problem.profile(&guess).map_err(failed)?)
         };
         self.record_stats(&stats);
         self.mu_prev2 = self.mu_prev.take();
         self.mu_prev = Some(std::mem::replace(&mut self.mu, guess));
-        self.refresh_grid_states_dynamic()?;
+        let links = std::mem::take(&mut self.links);
+        self.fill_grid_states(&links, profile);
+        self.links = links;
         for s in &mut self.state {
             let n = s.n;
             for k in 0..s.x.w.len() {
@@ -627,22 +628,22 @@ impl Simulation {
         self.stats.rhs_evaluations += s.rhs_evaluations;
     }
 
-    fn refresh_grid_states_dynamic(&mut self) -> Result<(), SimError> {
-        let links = std::mem::take(&mut self.links);
-        let r = self.refresh_grid_states(&links);
-        self.links = links;
-        r
-    }
-
     /// Grid states (RK4 grid from the converged unknowns) and half points (cubic Hermite).
     fn refresh_grid_states(&mut self, links: &[Box<dyn LinkSystem>]) -> Result<(), SimError> {
         let mut problem = MultipleShooting::new(links, &self.joints, self.shooting)
             .map_err(|e| SimError::Setup(e.to_string()))?;
-        let (us, states) = problem.profile(&self.mu).map_err(|source| SimError::StepFailed {
+        let profile = problem.profile(&self.mu).map_err(|source| SimError::StepFailed {
             t: self.t,
             step: self.step,
             source,
         })?;
+        self.fill_grid_states(links, profile);
+        Ok(())
+    }
+
+    /// Stores a profile on the half-step grid: grid points as marched, their derivatives, and
+    /// the half points by cubic Hermite interpolation.
+    fn fill_grid_states(&mut self, links: &[Box<dyn LinkSystem>], (us, states): (Vec<f64>, Vec<Vec<f64>>)) {
         let offsets = self.model.offsets();
         let h = 1.0 / (us.len() - 1) as f64;
         for (li, s) in self.state.iter_mut().enumerate() {
@@ -663,7 +664,6 @@ impl Simulation {
                 }
             }
         }
-        Ok(())
     }
 
     /// Generalized (force, displacement) pairs of every loaded or driven joint, for the
