@@ -176,6 +176,7 @@ pub struct Simulation {
     stats: RunStats,
     sawtooth: Vec<Vec<f64>>,
     /// Total energy at `t = 0` and the largest energy in play so far, for the energy guard.
+    energy_now: Energy,
     energy0: f64,
     energy_scale: f64,
     /// The guard's relative growth and energy scale over the last steps.
@@ -248,6 +249,7 @@ impl Simulation {
             loads_prev: Vec::new(),
             stats: RunStats { subintervals: n_sub, ..Default::default() },
             sawtooth: Vec::new(),
+            energy_now: Energy::default(),
             energy0: 0.0,
             energy_scale: 0.0,
             energy_growth: Vec::new(),
@@ -302,7 +304,8 @@ impl Simulation {
             sim.consistent_start()?;
         }
         sim.loads_prev = sim.generalized_loads();
-        let e = sim.energy();
+        let e = sim.compute_energy();
+        sim.energy_now = e;
         sim.energy0 = e.total;
         sim.energy_scale = e.kinetic + e.strain + e.potential.abs();
         Ok(sim)
@@ -388,7 +391,7 @@ impl Simulation {
         model.analysis.subintervals = Subintervals::Count(n_sub);
         let mut other = Simulation::build(model, false)?;
         let points_other = other.state[0].x.w.len();
-        let steps_self = self.steps_per_sub * self.shooting.subintervals;
+        let steps_self = self.grid_steps();
         for (li, s) in self.state.iter().enumerate() {
             let n = s.n;
             for k in 0..points_other {
@@ -465,7 +468,8 @@ impl Simulation {
     /// failure only at 6.7 s), so the run stops there instead of returning the growth as results.
     fn check_energy(&mut self) -> Result<(), SimError> {
         let guard = self.model.analysis.energy_guard;
-        let e = self.energy();
+        let e = self.compute_energy();
+        self.energy_now = e;
         self.energy_scale =
             self.energy_scale.max(e.kinetic + e.strain + e.potential.abs() + e.input_work.abs());
         let growth = (e.total - self.energy0) / self.energy_scale.max(f64::MIN_POSITIVE);
@@ -716,8 +720,12 @@ impl Simulation {
         &s.q[k * s.n..(k + 1) * s.n]
     }
 
-    /// Energies now.
+    /// Energies now (computed once per step, when the step is taken).
     pub fn energy(&self) -> Energy {
+        self.energy_now
+    }
+
+    fn compute_energy(&self) -> Energy {
         let mut e = Energy { input_work: self.work, ..Default::default() };
         let h = 1.0 / ((self.state[0].x.w.len() - 1) / 2) as f64;
         for (spec, s) in self.model.links.iter().zip(&self.state) {
@@ -757,7 +765,7 @@ impl Simulation {
     /// The state of link `link` at `u`, interpolated (cubic Hermite) from the grid.
     pub fn state_at(&self, link: usize, u: f64) -> Vec<f64> {
         let s = &self.state[link];
-        interpolate(s, u, self.steps_per_sub * self.shooting.subintervals)
+        interpolate(s, u, self.grid_steps())
     }
 
     /// Probe values now, as `(column name, value)` in scene order.
@@ -1082,7 +1090,7 @@ pub fn solve_static(model: &Model) -> Result<StaticResult, SimError> {
     sim.mu = mu.clone();
     sim.refresh_grid_states(&links)?;
     let probes = sim.probes();
-    let energy = sim.energy();
+    let energy = sim.compute_energy();
     Ok(StaticResult {
         unknowns: mu,
         probes,
