@@ -9,6 +9,27 @@ use gmsm::mechanism::dynamics::{Simulation, solve_static};
 use gmsm::mechanism::progress::TerminalProgress;
 use gmsm::mechanism::scene::Overrides;
 
+/// `print!` that survives a closed stdout (`gmsm run … | head`) instead of panicking; see
+/// [`stdout_failed`].
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        if let Err(e) = write!(std::io::stdout().lock(), $($arg)*) {
+            stdout_failed(e);
+        }
+    }};
+}
+
+/// `println!` with [`say!`]'s handling of a closed stdout.
+macro_rules! sayln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        if let Err(e) = writeln!(std::io::stdout().lock(), $($arg)*) {
+            stdout_failed(e);
+        }
+    }};
+}
+
 /// Highly elastic planar mechanisms by the generalized multiple shooting method.
 #[derive(Parser)]
 #[command(version, about)]
@@ -84,13 +105,13 @@ fn main() -> ExitCode {
         Command::Scenes => {
             for name in builtin::names() {
                 let description = builtin::load(name).map(|m| m.description).unwrap_or_default();
-                println!("{name:<22} {description}");
+                sayln!("{name:<22} {description}");
             }
             ExitCode::SUCCESS
         }
         Command::Show { name } => match builtin::text(&name) {
             Some(text) => {
-                print!("{text}");
+                say!("{text}");
                 ExitCode::SUCCESS
             }
             None => {
@@ -118,7 +139,7 @@ fn run(scene: &str, overrides: Overrides, output: Option<String>, quiet: bool, e
         return match solve_static(&model) {
             Ok(r) => {
                 if !quiet {
-                    print!("{}", gmsm::static_summary(&model.name, &r));
+                    say!("{}", gmsm::static_summary(&model.name, &r));
                 }
                 let header: Vec<&str> = r.probes.iter().map(|(k, _)| k.as_str()).collect();
                 let values: Vec<String> = r.probes.iter().map(|(_, v)| format!("{v:.12e}")).collect();
@@ -151,9 +172,9 @@ fn run(scene: &str, overrides: Overrides, output: Option<String>, quiet: bool, e
         Err(f) => (f.partial.clone(), Some(f)),
     };
     if !quiet {
-        print!("{}", gmsm::summary(&name, &sim, &res));
+        say!("{}", gmsm::summary(&name, &sim, &res));
         if let Some(e) = &errors {
-            print!("{}", gmsm::error_summary(e));
+            say!("{}", gmsm::error_summary(e));
         }
     }
     let text = if output.ends_with(".json") { res.to_json() } else { res.to_csv() };
@@ -176,7 +197,7 @@ fn write_or_fail(path: &str, text: &str, quiet: bool) -> ExitCode {
     match std::fs::write(path, text) {
         Ok(()) => {
             if !quiet {
-                println!("  wrote {path}");
+                sayln!("  wrote {path}");
             }
             ExitCode::SUCCESS
         }
@@ -202,7 +223,7 @@ fn precision(scene: &str, probe: Option<String>, t_end: Option<f64>, output: Opt
     };
     match work_precision(&model, &column, t_end) {
         Ok(report) => {
-            print!("{}", report.table());
+            say!("{}", report.table());
             let path = output.unwrap_or_else(|| format!("{}-precision.csv", model.name));
             write_or_fail(&path, &report.to_csv(), false)
         }
@@ -218,20 +239,24 @@ fn check(scene: &str) -> ExitCode {
         Ok(m) => m,
         Err(e) => return input_error(e),
     };
-    println!("{}: {}", model.name, model.description);
+    sayln!("{}: {}", model.name, model.description);
     let a = &model.analysis;
     if a.dynamic {
-        println!(
+        sayln!(
             "  dynamic: t_end = {} s, dt = {} s, {:?}, N = {:?}, d = {}",
-            a.t_end, a.dt, a.integrator, a.subintervals, a.step
+            a.t_end,
+            a.dt,
+            a.integrator,
+            a.subintervals,
+            a.step
         );
     } else {
-        println!("  static: N = {:?}, d = {}", a.subintervals, a.step);
+        sayln!("  static: N = {:?}, d = {}", a.subintervals, a.step);
     }
-    println!("  links:");
+    sayln!("  links:");
     for l in &model.links {
         let p = &l.props;
-        println!(
+        sayln!(
             "    {:<12} L = {} m, EI = {:.4e} N m², EA = {:.4e} N, rho A = {:.4e} kg/m, {} states",
             l.name,
             p.length,
@@ -241,7 +266,7 @@ fn check(scene: &str) -> ExitCode {
             p.dim()
         );
     }
-    println!("  joints:");
+    sayln!("  joints:");
     let mut total = 0;
     for (j, joint) in model.joints.iter().enumerate() {
         let eqs = model.joint_equations(j);
@@ -252,15 +277,21 @@ fn check(scene: &str) -> ExitCode {
             .map(|e| format!("{}.{}", model.links[e.link].name, if e.at_end { "end" } else { "start" }))
             .collect();
         let labels: Vec<&str> = eqs.iter().map(|e| e.label).collect();
-        println!(
-            "    {:<8} {} equations on {}: {}",
-            joint.name,
-            eqs.len(),
-            ends.join(", "),
-            labels.join("; ")
-        );
+        sayln!("    {:<8} {} equations on {}: {}", joint.name, eqs.len(), ends.join(", "), labels.join("; "));
     }
     let n = model.state_dim();
-    println!("  equations {total} = states {n} (per subinterval start); unknowns n x N = {n} x N");
+    sayln!("  equations {total} = states {n} (per subinterval start); unknowns n x N = {n} x N");
     ExitCode::SUCCESS
+}
+
+/// A reader that stopped reading (a pipe into `head`) is not an error of the run: the rest of
+/// the output is dropped and the run still writes its files and returns its exit code. Any
+/// other write error is reported once on stderr.
+fn stdout_failed(e: std::io::Error) {
+    static REPORTED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+    if e.kind() != std::io::ErrorKind::BrokenPipe
+        && !REPORTED.swap(true, std::sync::atomic::Ordering::Relaxed)
+    {
+        eprintln!("error: cannot write to standard output: {e}");
+    }
 }

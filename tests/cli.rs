@@ -87,3 +87,21 @@ fn a_solver_failure_exits_1_and_keeps_the_steps_computed() {
     let rows = std::fs::read_to_string(&csv).unwrap().lines().count();
     assert!(rows > 50, "partial result has {rows} lines");
 }
+
+#[test]
+fn a_closed_stdout_is_not_a_panic_and_the_file_is_still_written() {
+    use std::process::Stdio;
+    let csv = tmp("piped.csv");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_gmsm"))
+        .args(["run", "slider_crank", "--t-end", "0.05", "--no-estimate", "-o", &csv])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("run gmsm");
+    drop(child.stdout.take()); // the reader goes away before the summary is printed (`| head -0`)
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert_eq!(std::fs::read_to_string(&csv).unwrap().lines().count(), 12);
+}

@@ -213,23 +213,19 @@ pub fn rk4_march_variational<S: OdeSystem + ?Sized>(
     let [p1, p2, p3, p4] = kphi;
     for s in 0..steps {
         let u = u0 + s as f64 * h;
-        sys.rhs_and_jacobian(u, q, k1, jac);
-        mat_mul(n, jac, phi, p1);
+        sys.rhs_and_tangent(u, q, k1, phi, p1, jac);
 
         axpy_into(stage, q, 0.5 * h, k1);
         axpy_into(phi_stage, phi, 0.5 * h, p1);
-        sys.rhs_and_jacobian(u + 0.5 * h, stage, k2, jac);
-        mat_mul(n, jac, phi_stage, p2);
+        sys.rhs_and_tangent(u + 0.5 * h, stage, k2, phi_stage, p2, jac);
 
         axpy_into(stage, q, 0.5 * h, k2);
         axpy_into(phi_stage, phi, 0.5 * h, p2);
-        sys.rhs_and_jacobian(u + 0.5 * h, stage, k3, jac);
-        mat_mul(n, jac, phi_stage, p3);
+        sys.rhs_and_tangent(u + 0.5 * h, stage, k3, phi_stage, p3, jac);
 
         axpy_into(stage, q, h, k3);
         axpy_into(phi_stage, phi, h, p3);
-        sys.rhs_and_jacobian(u + h, stage, k4, jac);
-        mat_mul(n, jac, phi_stage, p4);
+        sys.rhs_and_tangent(u + h, stage, k4, phi_stage, p4, jac);
 
         for i in 0..n {
             q[i] += h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
@@ -253,23 +249,6 @@ pub fn rk4_march_variational<S: OdeSystem + ?Sized>(
 fn axpy_into(out: &mut [f64], x: &[f64], a: f64, y: &[f64]) {
     for ((o, xi), yi) in out.iter_mut().zip(x).zip(y) {
         *o = xi + a * yi;
-    }
-}
-
-/// `c = a b` for row-major `n × n` matrices.
-#[inline]
-fn mat_mul(n: usize, a: &[f64], b: &[f64], c: &mut [f64]) {
-    c[..n * n].fill(0.0);
-    for i in 0..n {
-        for k in 0..n {
-            let aik = a[i * n + k];
-            if aik != 0.0 {
-                let (brow, crow) = (&b[k * n..(k + 1) * n], &mut c[i * n..(i + 1) * n]);
-                for (cj, bj) in crow.iter_mut().zip(brow) {
-                    *cj += aik * bj;
-                }
-            }
-        }
     }
 }
 

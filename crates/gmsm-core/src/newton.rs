@@ -110,6 +110,14 @@ pub struct NewtonOptions {
     pub stagnation_tol: f64,
     /// Dense, sparse, or chosen by size. Default [`LinearSolverKind::Auto`].
     pub linear_solver: LinearSolverKind,
+    /// When a direction came from a kept factorisation (see
+    /// [`reuse_across_solves`](Self::reuse_across_solves)), evaluate the full-step trial with
+    /// its Jacobian. If the trial is accepted but not converged (the usual case in time
+    /// stepping: the kept Jacobian's step gets close, a fresh one finishes), the fresh Jacobian
+    /// is then already there and the residual pass that would precede it is saved; when the
+    /// trial converges or is rejected, the Jacobian was spent for nothing. Only with
+    /// [`JacobianUpdate::EveryIteration`]. Default off.
+    pub speculative_jacobian: bool,
 }
 
 impl Default for NewtonOptions {
@@ -125,6 +133,7 @@ impl Default for NewtonOptions {
             reuse_across_solves: false,
             stagnation_tol: 1e-9,
             linear_solver: LinearSolverKind::Auto,
+            speculative_jacobian: false,
         }
     }
 }
@@ -350,12 +359,23 @@ impl Newton {
 
             // Line search on the residual's ∞-norm.
             let mut lambda = 1.0;
+            let mut jacobian_at_trial;
             let accepted = loop {
                 for i in 0..n {
                     self.x_try[i] = x[i] + lambda * self.dx[i];
                 }
-                stats.residual_evaluations += 1;
-                let trial = match problem.residual(&self.x_try, &mut self.r_try) {
+                jacobian_at_trial = !fresh
+                    && lambda == 1.0
+                    && opts.speculative_jacobian
+                    && opts.jacobian == JacobianUpdate::EveryIteration;
+                let evaluated = if jacobian_at_trial {
+                    stats.jacobian_evaluations += 1;
+                    problem.residual_and_jacobian(&self.x_try, &mut self.r_try, &mut self.jac)
+                } else {
+                    stats.residual_evaluations += 1;
+                    problem.residual(&self.x_try, &mut self.r_try)
+                };
+                let trial = match evaluated {
                     Ok(()) => inf_norm(&self.r_try, &self.inv_scale),
                     Err(Error::NonFinite { .. }) | Err(Error::NonFiniteValue { .. }) => f64::INFINITY,
                     Err(e) => return Err(e),
@@ -413,7 +433,9 @@ impl Newton {
                 }
             };
             fresh = rebuild;
-            if rebuild {
+            if rebuild && jacobian_at_trial {
+                self.factor(&mut stats)?;
+            } else if rebuild {
                 self.refresh(problem, x, &mut stats)?;
                 norm = inf_norm(&self.r, &self.inv_scale);
             }
@@ -455,6 +477,11 @@ impl Newton {
     ) -> Result<(), Error> {
         problem.residual_and_jacobian(x, &mut self.r, &mut self.jac)?;
         stats.jacobian_evaluations += 1;
+        self.factor(stats)
+    }
+
+    /// Factors the Jacobian values in `self.jac`.
+    fn factor(&mut self, stats: &mut SolveStats) -> Result<(), Error> {
         stats.factorizations += 1;
         self.jac_age = 0;
         held(&mut self.solver)?.factor(&self.jac).map_err(|e| with_iteration(e, stats.iterations))
@@ -566,6 +593,28 @@ mod tests {
         let second = newton.solve(&mut Rosen { calls: 0 }, &mut y).unwrap();
         assert_eq!(second.jacobian_evaluations, 0, "{second:?}");
         assert!((y[0] - 1.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn speculative_jacobian_saves_the_residual_pass_before_a_fresh_jacobian() {
+        let run = |speculative_jacobian: bool| {
+            let opts =
+                NewtonOptions { reuse_across_solves: true, speculative_jacobian, ..Default::default() };
+            let mut newton = Newton::new(opts).unwrap();
+            newton.solve(&mut Rosen { calls: 0 }, &mut [0.9, 0.8]).unwrap();
+            let mut y = [1.05, 1.12];
+            let stats = newton.solve(&mut Rosen { calls: 0 }, &mut y).unwrap();
+            (y, stats)
+        };
+        let ((plain_x, plain), (spec_x, spec)) = (run(false), run(true));
+        assert!((plain_x[0] - spec_x[0]).abs() < 1e-12 && (plain_x[1] - spec_x[1]).abs() < 1e-12);
+        assert_eq!(plain.iterations, spec.iterations, "{plain:?} vs {spec:?}");
+        assert!(spec.residual_evaluations < plain.residual_evaluations, "{plain:?} vs {spec:?}");
+        assert!(
+            spec.residual_evaluations + spec.jacobian_evaluations
+                < plain.residual_evaluations + plain.jacobian_evaluations,
+            "{plain:?} vs {spec:?}"
+        );
     }
 
     #[test]

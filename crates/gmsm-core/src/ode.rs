@@ -40,6 +40,22 @@ pub trait OdeSystem {
         self.jacobian(u, q, jac);
     }
 
+    /// `f(u, q)` into `dq` and the product `J(u, q) · phi` into `out`, for the row-major
+    /// `n × n` matrix `phi`: one stage of the variational march. `jac` (`n × n`) is scratch.
+    /// The default forms the dense Jacobian; a system with a sparse one overrides this.
+    fn rhs_and_tangent(
+        &self,
+        u: f64,
+        q: &[f64],
+        dq: &mut [f64],
+        phi: &[f64],
+        out: &mut [f64],
+        jac: &mut [f64],
+    ) {
+        self.rhs_and_jacobian(u, q, dq, jac);
+        mat_mul(self.dim(), jac, phi, out);
+    }
+
     /// Magnitude below which component `i` counts as "about zero" when choosing a
     /// finite-difference increment. The default 1 suits O(1) states; a component that lives
     /// around 1e-5 (an axial extension) should say so.
@@ -69,6 +85,17 @@ macro_rules! delegate_ode_system {
             fn rhs_and_jacobian(&self, u: f64, q: &[f64], dq: &mut [f64], jac: &mut [f64]) {
                 (**self).rhs_and_jacobian(u, q, dq, jac)
             }
+            fn rhs_and_tangent(
+                &self,
+                u: f64,
+                q: &[f64],
+                dq: &mut [f64],
+                phi: &[f64],
+                out: &mut [f64],
+                jac: &mut [f64],
+            ) {
+                (**self).rhs_and_tangent(u, q, dq, phi, out, jac)
+            }
             fn typical_magnitude(&self, i: usize) -> f64 {
                 (**self).typical_magnitude(i)
             }
@@ -77,6 +104,23 @@ macro_rules! delegate_ode_system {
 }
 
 delegate_ode_system!(&S, Box<S>);
+
+/// `c = a b` for row-major `n × n` matrices, skipping the zeros of `a` (Jacobians are sparse).
+#[inline]
+pub(crate) fn mat_mul(n: usize, a: &[f64], b: &[f64], c: &mut [f64]) {
+    c[..n * n].fill(0.0);
+    for i in 0..n {
+        for k in 0..n {
+            let aik = a[i * n + k];
+            if aik != 0.0 {
+                let (brow, crow) = (&b[k * n..(k + 1) * n], &mut c[i * n..(i + 1) * n]);
+                for (cj, bj) in crow.iter_mut().zip(brow) {
+                    *cj += aik * bj;
+                }
+            }
+        }
+    }
+}
 
 /// Forward-difference Jacobian of `sys` at `(u, q)`, row-major into `jac`.
 ///

@@ -964,6 +964,7 @@ fn dynamic_newton_options() -> NewtonOptions {
         // Newton, which needed 3.4-6.3 (Reuse { max_age: 6, max_contraction: 0.25 }).
         jacobian: JacobianUpdate::EveryIteration,
         reuse_across_solves: true,
+        speculative_jacobian: true,
         ..Default::default()
     }
 }

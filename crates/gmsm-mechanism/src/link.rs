@@ -207,52 +207,126 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
         }
     }
 
+    /// The nonzeros of `∂f/∂q` at `(u, q)`: the Jacobian is sparse (16 of 64 entries with
+    /// stretch, 10 of 36 without), and the variational march multiplies by it four times per
+    /// RK4 step, so it is applied from this list rather than as a dense matrix.
     #[inline(always)]
-    fn jacobian_with(&self, u: f64, q: &[f64], s: f64, c: f64, jac: &mut [f64]) {
-        let n = if ST { 8 } else { 6 };
+    fn tangent_with(&self, u: f64, q: &[f64], s: f64, c: f64) -> Tangent {
         let l = self.props.length;
         let (h, nu) = (q[H], q[NU]);
         let de = if ST { q[DE] } else { 0.0 };
         let sf = if ST { 1.0 + de / l } else { 1.0 };
-        let bend = nu * c - h * s;
         let (dh, dnu, dstiff) = self.force_rates(u, q);
-        let mut dhdx = dstiff;
+        let (mut dh_dx, mut dnu_dy) = (dstiff, dstiff);
         if DA && DY {
-            dhdx += l * self.props.damping[0] * self.inertia.cv;
+            dh_dx += l * self.props.damping[0] * self.inertia.cv;
+            dnu_dy += l * self.props.damping[1] * self.inertia.cv;
         }
-        let mut dnudy = dstiff;
-        if DA && DY {
-            dnudy += l * self.props.damping[1] * self.inertia.cv;
-        }
-        jac[..n * n].fill(0.0);
-        let at = |i: usize, j: usize| i * n + j;
-        jac[at(PSI, DPSI)] = 1.0;
         let mut d_curv_dpsi = sf * (nu * s + h * c);
         if RO {
             d_curv_dpsi += self.props.rho_i * self.inertia.ca;
         }
-        jac[at(DPSI, PSI)] = self.l2_ei * d_curv_dpsi;
-        jac[at(DPSI, H)] = self.l2_ei * sf * s;
-        jac[at(DPSI, NU)] = -self.l2_ei * sf * c;
-        jac[at(H, X)] = dhdx;
-        jac[at(NU, Y)] = dnudy;
-        jac[at(X, PSI)] = -(l + de) * s;
-        jac[at(Y, PSI)] = (l + de) * c;
+        let mut t = Tangent {
+            dpsi: [self.l2_ei * d_curv_dpsi, self.l2_ei * sf * s, -self.l2_ei * sf * c, 0.0],
+            dh_dx,
+            dnu_dy,
+            x_psi: -(l + de) * s,
+            y_psi: (l + de) * c,
+            de: [0.0; 6],
+        };
         if ST {
-            jac[at(DPSI, DE)] = -self.l2_ei * bend / l;
+            t.dpsi[3] = -self.l2_ei * (nu * c - h * s) / l;
+            let w = q[DPSI];
+            let k = self.l_ea;
+            t.de = [
+                k * (-dh * s - h * c * w + dnu * c - nu * s * w),
+                k * (-h * s + nu * c),
+                -k * s * w,
+                k * c * w,
+                k * c * dh_dx,
+                k * s * dnu_dy,
+            ];
+        }
+        t
+    }
+
+    #[inline(always)]
+    fn jacobian_with(&self, u: f64, q: &[f64], s: f64, c: f64, jac: &mut [f64]) {
+        let n = if ST { 8 } else { 6 };
+        let t = self.tangent_with(u, q, s, c);
+        jac[..n * n].fill(0.0);
+        let at = |i: usize, j: usize| i * n + j;
+        jac[at(PSI, DPSI)] = 1.0;
+        jac[at(DPSI, PSI)] = t.dpsi[0];
+        jac[at(DPSI, H)] = t.dpsi[1];
+        jac[at(DPSI, NU)] = t.dpsi[2];
+        jac[at(H, X)] = t.dh_dx;
+        jac[at(NU, Y)] = t.dnu_dy;
+        jac[at(X, PSI)] = t.x_psi;
+        jac[at(Y, PSI)] = t.y_psi;
+        if ST {
+            jac[at(DPSI, DE)] = t.dpsi[3];
             jac[at(X, DE)] = c;
             jac[at(Y, DE)] = s;
             jac[at(E, DE)] = 1.0;
-            let w = q[DPSI];
-            let r = at(DE, 0);
-            jac[r + PSI] = self.l_ea * (-dh * s - h * c * w + dnu * c - nu * s * w);
-            jac[r + DPSI] = self.l_ea * (-h * s + nu * c);
-            jac[r + H] = -self.l_ea * s * w;
-            jac[r + NU] = self.l_ea * c * w;
-            jac[r + X] = self.l_ea * c * dhdx;
-            jac[r + Y] = self.l_ea * s * dnudy;
+            jac[at(DE, 0)..at(DE, 0) + 6].copy_from_slice(&t.de);
         }
     }
+
+    /// `out = J · phi` for row-major `n × n` `phi`, from the nonzeros alone.
+    #[inline(always)]
+    fn apply_tangent(t: &Tangent, s: f64, c: f64, phi: &[f64], out: &mut [f64]) {
+        let n = if ST { 8 } else { 6 };
+        let row = |i: usize| &phi[i * n..(i + 1) * n];
+        let (p_psi, p_dpsi, p_h, p_nu, p_x, p_y) = (row(PSI), row(DPSI), row(H), row(NU), row(X), row(Y));
+        let (out_psi, rest) = out[..n * n].split_at_mut(n);
+        let (out_dpsi, rest) = rest.split_at_mut(n);
+        let (out_h, rest) = rest.split_at_mut(n);
+        let (out_nu, rest) = rest.split_at_mut(n);
+        let (out_x, rest) = rest.split_at_mut(n);
+        let (out_y, rest) = rest.split_at_mut(n);
+        for j in 0..n {
+            out_psi[j] = p_dpsi[j];
+            out_dpsi[j] = t.dpsi[0] * p_psi[j] + t.dpsi[1] * p_h[j] + t.dpsi[2] * p_nu[j];
+            out_h[j] = t.dh_dx * p_x[j];
+            out_nu[j] = t.dnu_dy * p_y[j];
+            out_x[j] = t.x_psi * p_psi[j];
+            out_y[j] = t.y_psi * p_psi[j];
+        }
+        if ST {
+            let p_de = row(DE);
+            let (out_e, out_de) = rest.split_at_mut(n);
+            for j in 0..n {
+                out_dpsi[j] += t.dpsi[3] * p_de[j];
+                out_x[j] += c * p_de[j];
+                out_y[j] += s * p_de[j];
+                out_e[j] = p_de[j];
+                out_de[j] = t.de[0] * p_psi[j]
+                    + t.de[1] * p_dpsi[j]
+                    + t.de[2] * p_h[j]
+                    + t.de[3] * p_nu[j]
+                    + t.de[4] * p_x[j]
+                    + t.de[5] * p_y[j];
+            }
+        }
+    }
+}
+
+/// Nonzeros of a link's Jacobian besides the constant ones (`∂ψ/∂ψ'`, `∂e/∂e'`, and
+/// `∂(x, y)'/∂e'` = `(cos ψ, sin ψ)`).
+struct Tangent {
+    /// Row ψ'': columns ψ, h, ν, e'.
+    dpsi: [f64; 4],
+    /// `∂h'/∂x`.
+    dh_dx: f64,
+    /// `∂ν'/∂y`.
+    dnu_dy: f64,
+    /// `∂x'/∂ψ`.
+    x_psi: f64,
+    /// `∂y'/∂ψ`.
+    y_psi: f64,
+    /// Row e'': columns ψ, ψ', h, ν, x, y.
+    de: [f64; 6],
 }
 
 impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: bool> OdeSystem
@@ -281,6 +355,23 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
         let (s, c) = q[PSI].sin_cos();
         self.rhs_with(u, q, s, c, dq);
         self.jacobian_with(u, q, s, c, jac);
+    }
+
+    /// The product from the Jacobian's nonzeros: the dense product was 19 % of the spin-up's
+    /// profile.
+    fn rhs_and_tangent(
+        &self,
+        u: f64,
+        q: &[f64],
+        dq: &mut [f64],
+        phi: &[f64],
+        out: &mut [f64],
+        _: &mut [f64],
+    ) {
+        let (s, c) = q[PSI].sin_cos();
+        self.rhs_with(u, q, s, c, dq);
+        let t = self.tangent_with(u, q, s, c);
+        Self::apply_tangent(&t, s, c, phi, out);
     }
 
     /// Forces are measured against `max(EI/L², Aρ L² c_a)`: in a time step the inertial force
@@ -358,6 +449,18 @@ mod tests {
                             link.rhs(0.3, &q, &mut dq);
                             link.rhs_and_jacobian(0.3, &q, &mut dq2, &mut a2);
                             assert_eq!((&dq, &a), (&dq2, &a2), "rhs_and_jacobian must equal rhs + jacobian");
+                            let phi: Vec<f64> = (0..n * n).map(|k| ((k * 7919) % 23) as f64 - 11.0).collect();
+                            let (mut dq3, mut tangent, mut scratch) =
+                                (vec![0.0; n], vec![0.0; n * n], vec![0.0; n * n]);
+                            link.rhs_and_tangent(0.3, &q, &mut dq3, &phi, &mut tangent, &mut scratch);
+                            assert_eq!(dq3, dq, "rhs_and_tangent's rhs");
+                            for i in 0..n {
+                                for j in 0..n {
+                                    let dense: f64 = (0..n).map(|k| a[i * n + k] * phi[k * n + j]).sum();
+                                    let t = tangent[i * n + j];
+                                    assert!((t - dense).abs() <= 1e-12 * (1.0 + dense.abs()), "J·Φ[{i},{j}]");
+                                }
+                            }
                             for i in 0..n * n {
                                 let tol = 1e-6 * (1.0 + a[i].abs());
                                 assert!(
