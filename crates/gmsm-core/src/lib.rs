@@ -68,9 +68,13 @@ pub mod shooting;
 
 pub use error::{Error, Failure, NotConverged};
 pub use linalg::{AUTO_DENSE_MAX, LinearSolver, LinearSolverKind};
-pub use march::{MarchStats, Rk4Workspace, rk4_march, rk4_march_variational, rk4_march_with, steps_for};
+pub use march::{
+    MarchStats, Rk4Workspace, rk4_march, rk4_march_variational, rk4_march_variational_with, rk4_march_with,
+    steps_for,
+};
 pub use newton::{JacobianUpdate, Newton, NewtonOptions, NonlinearProblem, SolveStats};
 pub use ode::{FnSystem, FnSystemWithJacobian, OdeSystem, Stack, finite_difference_jacobian};
 pub use shooting::{
-    BoundaryConditions, MultipleShooting, ShootingOptions, finite_difference_boundary_jacobian,
+    BoundaryConditions, MultipleShooting, ShootingBuffers, ShootingOptions,
+    finite_difference_boundary_jacobian,
 };

@@ -97,7 +97,14 @@ fn check_len(what: &'static str, expected: usize, found: usize) -> Result<(), Er
     if expected == found { Ok(()) } else { Err(Error::DimensionMismatch { what, expected, found }) }
 }
 
+/// Checks a march state after every step. The sum is a branch-free screen (any non-finite
+/// entry makes it non-finite); only when it fails is the culprit looked for, and a sum that
+/// merely overflowed passes.
+#[inline(always)]
 fn check_finite(q: &[f64], u: f64) -> Result<(), Error> {
+    if q.iter().sum::<f64>().is_finite() {
+        return Ok(());
+    }
     match first_non_finite(q) {
         Some(component) => Err(Error::NonFinite { u, component }),
         None => Ok(()),
@@ -197,6 +204,22 @@ pub fn rk4_march_variational<S: OdeSystem + ?Sized>(
     phi: &mut [f64],
     ws: &mut Rk4Workspace,
 ) -> Result<MarchStats, Error> {
+    rk4_march_variational_with(sys, u0, u1, max_step, q, phi, ws, |_, _| {})
+}
+
+/// [`rk4_march_variational`] that also hands every grid point `(u, q(u))` to `observe`, the
+/// start included (as [`rk4_march_with`]).
+#[allow(clippy::too_many_arguments)]
+pub fn rk4_march_variational_with<S: OdeSystem + ?Sized>(
+    sys: &S,
+    u0: f64,
+    u1: f64,
+    max_step: f64,
+    q: &mut [f64],
+    phi: &mut [f64],
+    ws: &mut Rk4Workspace,
+    mut observe: impl FnMut(f64, &[f64]),
+) -> Result<MarchStats, Error> {
     let n = sys.dim();
     check_len("march state", n, q.len())?;
     check_len("state-transition matrix", n * n, phi.len())?;
@@ -211,6 +234,7 @@ pub fn rk4_march_variational<S: OdeSystem + ?Sized>(
     let Rk4Workspace { k, stage, jac, kphi, phi_stage } = ws;
     let [k1, k2, k3, k4] = k;
     let [p1, p2, p3, p4] = kphi;
+    observe(u0, q);
     for s in 0..steps {
         let u = u0 + s as f64 * h;
         sys.rhs_and_tangent(u, q, k1, phi, p1, jac);
@@ -233,11 +257,13 @@ pub fn rk4_march_variational<S: OdeSystem + ?Sized>(
         for i in 0..n * n {
             phi[i] += h / 6.0 * (p1[i] + 2.0 * (p2[i] + p3[i]) + p4[i]);
         }
-        check_finite(q, u + h)?;
-        check_finite(phi, u + h).map_err(|e| match e {
+        let u_next = if s + 1 == steps { u1 } else { u0 + (s + 1) as f64 * h };
+        check_finite(q, u_next)?;
+        check_finite(phi, u_next).map_err(|e| match e {
             Error::NonFinite { u, component } => Error::NonFinite { u, component: component / n },
             e => e,
         })?;
+        observe(u_next, q);
     }
     let jac_evals = 4 * steps as u64;
     let fd_rhs = if sys.has_analytic_jacobian() { 0 } else { jac_evals * (n as u64 + 1) };

@@ -10,6 +10,9 @@
 //! [`Stack`]; the shooting solver also accepts a slice of systems directly and then exploits
 //! that their state-transition matrices are block diagonal.
 
+use crate::error::Error;
+use crate::march::{MarchStats, Rk4Workspace};
+
 /// A first-order system `q' = f(u, q)` of fixed dimension.
 pub trait OdeSystem {
     /// Number of states.
@@ -56,6 +59,39 @@ pub trait OdeSystem {
         mat_mul(self.dim(), jac, phi, out);
     }
 
+    /// Classical RK4 from `u0` to `u1` ([`rk4_march_with`](crate::rk4_march_with)). Not meant
+    /// to be overridden: the default is compiled for each implementing type, so the
+    /// right-hand side inlines into the march loop and a caller holding a `dyn OdeSystem`
+    /// pays one virtual call per march instead of four per RK4 step.
+    fn march(
+        &self,
+        u0: f64,
+        u1: f64,
+        max_step: f64,
+        q: &mut [f64],
+        ws: &mut Rk4Workspace,
+        observe: &mut dyn FnMut(f64, &[f64]),
+    ) -> Result<MarchStats, Error> {
+        crate::march::rk4_march_with(self, u0, u1, max_step, q, ws, observe)
+    }
+
+    /// RK4 with the variational equations
+    /// ([`rk4_march_variational_with`](crate::march::rk4_march_variational_with)), compiled per
+    /// type like [`march`](Self::march).
+    #[allow(clippy::too_many_arguments)]
+    fn march_variational(
+        &self,
+        u0: f64,
+        u1: f64,
+        max_step: f64,
+        q: &mut [f64],
+        phi: &mut [f64],
+        ws: &mut Rk4Workspace,
+        observe: &mut dyn FnMut(f64, &[f64]),
+    ) -> Result<MarchStats, Error> {
+        crate::march::rk4_march_variational_with(self, u0, u1, max_step, q, phi, ws, observe)
+    }
+
     /// Magnitude below which component `i` counts as "about zero" when choosing a
     /// finite-difference increment. The default 1 suits O(1) states; a component that lives
     /// around 1e-5 (an axial extension) should say so.
@@ -95,6 +131,29 @@ macro_rules! delegate_ode_system {
                 jac: &mut [f64],
             ) {
                 (**self).rhs_and_tangent(u, q, dq, phi, out, jac)
+            }
+            fn march(
+                &self,
+                u0: f64,
+                u1: f64,
+                max_step: f64,
+                q: &mut [f64],
+                ws: &mut Rk4Workspace,
+                observe: &mut dyn FnMut(f64, &[f64]),
+            ) -> Result<MarchStats, Error> {
+                (**self).march(u0, u1, max_step, q, ws, observe)
+            }
+            fn march_variational(
+                &self,
+                u0: f64,
+                u1: f64,
+                max_step: f64,
+                q: &mut [f64],
+                phi: &mut [f64],
+                ws: &mut Rk4Workspace,
+                observe: &mut dyn FnMut(f64, &[f64]),
+            ) -> Result<MarchStats, Error> {
+                (**self).march_variational(u0, u1, max_step, q, phi, ws, observe)
             }
             fn typical_magnitude(&self, i: usize) -> f64 {
                 (**self).typical_magnitude(i)

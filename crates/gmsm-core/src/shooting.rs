@@ -20,7 +20,7 @@
 //! Accuracy depends on the RK4 step only, not on `N`.
 
 use crate::error::Error;
-use crate::march::{MarchStats, Rk4Workspace, rk4_march, rk4_march_variational, rk4_march_with, steps_for};
+use crate::march::{MarchStats, Rk4Workspace, rk4_march, steps_for};
 use crate::newton::NonlinearProblem;
 use crate::ode::OdeSystem;
 
@@ -109,6 +109,19 @@ impl Default for ShootingOptions {
     }
 }
 
+/// The storage of a [`MultipleShooting`] problem, handed from one problem to the next (time
+/// steps set up a new problem per step) so that a sequence of solves allocates nothing.
+#[derive(Debug, Default)]
+pub struct ShootingBuffers {
+    bc_values: Vec<f64>,
+    phi: Vec<f64>,
+    q_end: Vec<f64>,
+    g: Vec<f64>,
+    ws: Rk4Workspace,
+    grid: Vec<f64>,
+    grid_x: Vec<f64>,
+}
+
 /// The discretised boundary value problem, ready for [`Newton`](crate::Newton).
 pub struct MultipleShooting<'a, S, B: ?Sized> {
     systems: &'a [S],
@@ -125,8 +138,8 @@ pub struct MultipleShooting<'a, S, B: ?Sized> {
     g: Vec<f64>,
     ws: Rk4Workspace,
     stats: MarchStats,
-    /// States on the RK4 grid from the last residual march (`points × n`), and the unknowns it
-    /// was marched from: [`profile`](Self::profile) of a converged solution then costs nothing.
+    /// States on the RK4 grid from the last march (`points × n`), and the unknowns it was
+    /// marched from: [`profile`](Self::profile) of a converged solution then costs nothing.
     grid: Vec<f64>,
     grid_x: Vec<f64>,
     grid_valid: bool,
@@ -135,6 +148,17 @@ pub struct MultipleShooting<'a, S, B: ?Sized> {
 impl<'a, S: OdeSystem, B: BoundaryConditions + ?Sized> MultipleShooting<'a, S, B> {
     /// Sets up the problem; checks sizes and options.
     pub fn new(systems: &'a [S], bc: &'a B, options: ShootingOptions) -> Result<Self, Error> {
+        Self::with_buffers(systems, bc, options, ShootingBuffers::default())
+    }
+
+    /// [`new`](Self::new) reusing the storage of an earlier problem
+    /// ([`into_buffers`](Self::into_buffers)).
+    pub fn with_buffers(
+        systems: &'a [S],
+        bc: &'a B,
+        options: ShootingOptions,
+        buffers: ShootingBuffers,
+    ) -> Result<Self, Error> {
         if options.subintervals == 0 {
             return Err(Error::InvalidOption {
                 field: "subintervals",
@@ -171,24 +195,39 @@ impl<'a, S: OdeSystem, B: BoundaryConditions + ?Sized> MultipleShooting<'a, S, B
             });
         }
         let per_sub = *phi_offsets.last().unwrap();
+        let ShootingBuffers { mut bc_values, mut phi, mut q_end, mut g, ws, mut grid, mut grid_x } = buffers;
+        bc_values.resize(bc_pattern.len(), 0.0);
+        phi.resize(per_sub * options.subintervals, 0.0);
+        q_end.resize(n * options.subintervals, 0.0);
+        g.resize(n, 0.0);
+        let points =
+            options.subintervals * steps_for(1.0 / options.subintervals as f64, options.max_step) + 1;
+        grid.resize(points * n, 0.0);
+        grid_x.clear();
         Ok(Self {
             systems,
             bc,
             options,
-            bc_values: vec![0.0; bc_pattern.len()],
+            bc_values,
             bc_pattern,
-            phi: vec![0.0; per_sub * options.subintervals],
+            phi,
             phi_offsets,
             offsets,
             n,
-            q_end: vec![0.0; n * options.subintervals],
-            g: vec![0.0; n],
-            ws: Rk4Workspace::new(),
+            q_end,
+            g,
+            ws,
             stats: MarchStats::default(),
-            grid: Vec::new(),
-            grid_x: Vec::new(),
+            grid,
+            grid_x,
             grid_valid: false,
         })
+    }
+
+    /// Gives the storage back for the next problem.
+    pub fn into_buffers(self) -> ShootingBuffers {
+        let Self { bc_values, phi, q_end, g, ws, grid, grid_x, .. } = self;
+        ShootingBuffers { bc_values, phi, q_end, g, ws, grid, grid_x }
     }
 
     /// Stacked state dimension `n`.
@@ -245,11 +284,9 @@ impl<'a, S: OdeSystem, B: BoundaryConditions + ?Sized> MultipleShooting<'a, S, B
     /// The solution on the RK4 grid: `(u, states)` with `states[k]` the stacked state at `u[k]`,
     /// from `u = 0` to `u = 1` (each subinterval marched from its `μ_j`).
     pub fn profile(&mut self, x: &[f64]) -> Result<(Vec<f64>, Vec<Vec<f64>>), Error> {
-        self.check_unknowns(x)?;
-        if !(self.grid_valid && self.grid_x == x) {
-            self.march_all(x, false)?;
-        }
-        let (n, big_n) = (self.n, self.subintervals());
+        let n = self.n;
+        let states = self.profile_states(x)?.chunks(n).map(<[f64]>::to_vec).collect();
+        let big_n = self.subintervals();
         let steps = steps_for(1.0 / big_n as f64, self.options.max_step);
         let total = big_n * steps;
         let us = (0..=total)
@@ -259,8 +296,18 @@ impl<'a, S: OdeSystem, B: BoundaryConditions + ?Sized> MultipleShooting<'a, S, B
                 u0 + (u1 - u0) * k as f64 / steps as f64
             })
             .collect();
-        let states = self.grid.chunks(n).map(<[f64]>::to_vec).collect();
         Ok((us, states))
+    }
+
+    /// The states of [`profile`](Self::profile), flat (`points × n`, point `k` at
+    /// `u = k / (points − 1)` up to rounding), borrowed: no copy when `x` was the last point
+    /// marched, as it is after a converged Newton solve.
+    pub fn profile_states(&mut self, x: &[f64]) -> Result<&[f64], Error> {
+        self.check_unknowns(x)?;
+        if !(self.grid_valid && self.grid_x == x) {
+            self.march_all(x, false)?;
+        }
+        Ok(&self.grid)
     }
 
     fn check_unknowns(&self, x: &[f64]) -> Result<(), Error> {
@@ -279,43 +326,32 @@ impl<'a, S: OdeSystem, B: BoundaryConditions + ?Sized> MultipleShooting<'a, S, B
         let per_sub = *self.phi_offsets.last().unwrap();
         let steps = steps_for(1.0 / big_n as f64, self.options.max_step);
         self.grid_valid = false;
-        if !variational {
-            self.grid.resize((big_n * steps + 1) * n, 0.0);
-        }
         for j in 0..big_n {
             let (u0, u1) = (self.node(j), self.node(j + 1));
             for (i, sys) in self.systems.iter().enumerate() {
                 let o = self.offsets[i];
                 let r = j * n + o..j * n + self.offsets[i + 1];
                 let q = &mut self.q_end[r];
+                // Grid point j·steps + k; the node shared with subinterval j − 1 is written
+                // again from μ_j, as the unknowns say.
+                let (grid, m) = (&mut self.grid, sys.dim());
+                let mut k = j * steps;
+                let mut record = |_: f64, qk: &[f64]| {
+                    grid[k * n + o..k * n + o + m].copy_from_slice(qk);
+                    k += 1;
+                };
+                let h = self.options.max_step;
                 self.stats += if variational {
                     let p = j * per_sub + self.phi_offsets[i]..j * per_sub + self.phi_offsets[i + 1];
-                    rk4_march_variational(
-                        sys,
-                        u0,
-                        u1,
-                        self.options.max_step,
-                        q,
-                        &mut self.phi[p],
-                        &mut self.ws,
-                    )?
+                    sys.march_variational(u0, u1, h, q, &mut self.phi[p], &mut self.ws, &mut record)?
                 } else {
-                    // Grid point j·steps + k; the node shared with subinterval j − 1 is written
-                    // again from μ_j, as the unknowns say.
-                    let (grid, m) = (&mut self.grid, sys.dim());
-                    let mut k = j * steps;
-                    rk4_march_with(sys, u0, u1, self.options.max_step, q, &mut self.ws, |_, qk| {
-                        grid[k * n + o..k * n + o + m].copy_from_slice(qk);
-                        k += 1;
-                    })?
+                    sys.march(u0, u1, h, q, &mut self.ws, &mut record)?
                 };
             }
         }
-        if !variational {
-            self.grid_x.clear();
-            self.grid_x.extend_from_slice(x);
-            self.grid_valid = true;
-        }
+        self.grid_x.clear();
+        self.grid_x.extend_from_slice(x);
+        self.grid_valid = true;
         Ok(())
     }
 

@@ -29,8 +29,8 @@
 use std::time::Instant;
 
 use gmsm_core::{
-    Error as CoreError, JacobianUpdate, MultipleShooting, Newton, NewtonOptions, ShootingOptions, SolveStats,
-    steps_for,
+    Error as CoreError, JacobianUpdate, MultipleShooting, Newton, NewtonOptions, ShootingBuffers,
+    ShootingOptions, SolveStats, steps_for,
 };
 
 use crate::integrator::Field;
@@ -181,6 +181,8 @@ pub struct Simulation {
     energy_scale: f64,
     /// The guard's relative growth and energy scale over the last steps.
     energy_growth: Vec<(f64, f64)>,
+    /// Storage handed from each step's shooting problem to the next.
+    buffers: ShootingBuffers,
 }
 
 /// Shooting options, steps per subinterval and number of half-grid points.
@@ -253,6 +255,7 @@ impl Simulation {
             energy0: 0.0,
             energy_scale: 0.0,
             energy_growth: Vec::new(),
+            buffers: ShootingBuffers::default(),
             model,
         };
         // Straight, at rest.
@@ -585,19 +588,17 @@ impl Simulation {
             _ => {}
         }
         let failed = |source| SimError::StepFailed { t: t_new, step: self.step + 1, source };
-        let (stats, profile) = {
-            let mut problem = MultipleShooting::new(&self.links, &self.joints, self.shooting)
-                .map_err(|e| SimError::Setup(e.to_string()))?;
-            let stats = self.newton.solve(&mut problem, &mut guess).map_err(failed)?;
-            // Newton's last residual was marched from the solution: its grid comes for free.
-            (stats, problem.profile(&guess).map_err(failed)?)
-        };
+        let buffers = std::mem::take(&mut self.buffers);
+        let mut problem = MultipleShooting::with_buffers(&self.links, &self.joints, self.shooting, buffers)
+            .map_err(|e| SimError::Setup(e.to_string()))?;
+        let stats = self.newton.solve(&mut problem, &mut guess).map_err(failed)?;
+        // Newton's last residual was marched from the solution: its grid comes for free.
+        let states = problem.profile_states(&guess).map_err(failed)?;
+        fill_grid_states(&mut self.state, &self.links, states);
+        self.buffers = problem.into_buffers();
         self.record_stats(&stats);
         self.mu_prev2 = self.mu_prev.take();
         self.mu_prev = Some(std::mem::replace(&mut self.mu, guess));
-        let links = std::mem::take(&mut self.links);
-        self.fill_grid_states(&links, profile);
-        self.links = links;
         for s in &mut self.state {
             let n = s.n;
             for k in 0..s.x.w.len() {
@@ -636,38 +637,13 @@ impl Simulation {
     fn refresh_grid_states(&mut self, links: &[Box<dyn LinkSystem>]) -> Result<(), SimError> {
         let mut problem = MultipleShooting::new(links, &self.joints, self.shooting)
             .map_err(|e| SimError::Setup(e.to_string()))?;
-        let profile = problem.profile(&self.mu).map_err(|source| SimError::StepFailed {
+        let states = problem.profile_states(&self.mu).map_err(|source| SimError::StepFailed {
             t: self.t,
             step: self.step,
             source,
         })?;
-        self.fill_grid_states(links, profile);
+        fill_grid_states(&mut self.state, links, states);
         Ok(())
-    }
-
-    /// Stores a profile on the half-step grid: grid points as marched, their derivatives, and
-    /// the half points by cubic Hermite interpolation.
-    fn fill_grid_states(&mut self, links: &[Box<dyn LinkSystem>], (us, states): (Vec<f64>, Vec<Vec<f64>>)) {
-        let offsets = self.model.offsets();
-        let h = 1.0 / (us.len() - 1) as f64;
-        for (li, s) in self.state.iter_mut().enumerate() {
-            let n = s.n;
-            let o = offsets[li];
-            let mut f = vec![0.0; n];
-            for (g, (u, q)) in us.iter().zip(&states).enumerate() {
-                let k = 2 * g;
-                s.q[k * n..(k + 1) * n].copy_from_slice(&q[o..o + n]);
-                links[li].rhs(*u, &q[o..o + n], &mut f);
-                s.dq[k * n..(k + 1) * n].copy_from_slice(&f);
-            }
-            for g in 0..us.len() - 1 {
-                let (a, b, mid) = (2 * g, 2 * g + 2, 2 * g + 1);
-                for c in 0..n {
-                    s.q[mid * n + c] = 0.5 * (s.q[a * n + c] + s.q[b * n + c])
-                        + h / 8.0 * (s.dq[a * n + c] - s.dq[b * n + c]);
-                }
-            }
-        }
     }
 
     /// Generalized (force, displacement) pairs of every loaded or driven joint, for the
@@ -945,6 +921,33 @@ fn residual_tolerance(model: &Model, ca: f64) -> f64 {
 
 /// Scaled residual tolerance of a time step (see [`dynamic_newton_options`]).
 const DYNAMIC_RESIDUAL_TOL: f64 = 1e-13;
+
+/// Stores a profile (flat stacked states on the uniform RK4 grid, as
+/// [`MultipleShooting::profile_states`] gives them) on the half-step grid: grid points as
+/// marched, their derivatives, and the half points by cubic Hermite interpolation.
+fn fill_grid_states(state: &mut [LinkState], links: &[Box<dyn LinkSystem>], states: &[f64]) {
+    let stride: usize = state.iter().map(|s| s.n).sum();
+    let points = states.len() / stride;
+    let h = 1.0 / (points - 1) as f64;
+    let mut o = 0;
+    for (s, link) in state.iter_mut().zip(links) {
+        let n = s.n;
+        for (g, q) in states.chunks_exact(stride).enumerate() {
+            let k = 2 * g;
+            let q = &q[o..o + n];
+            s.q[k * n..(k + 1) * n].copy_from_slice(q);
+            link.rhs(g as f64 * h, q, &mut s.dq[k * n..(k + 1) * n]);
+        }
+        for g in 0..points - 1 {
+            let (a, b, mid) = (2 * g, 2 * g + 2, 2 * g + 1);
+            for c in 0..n {
+                s.q[mid * n + c] =
+                    0.5 * (s.q[a * n + c] + s.q[b * n + c]) + h / 8.0 * (s.dq[a * n + c] - s.dq[b * n + c]);
+            }
+        }
+        o += n;
+    }
+}
 
 /// Newton settings for time steps: full Newton within a step, the last factorisation reused
 /// for the first iteration of the next step.

@@ -336,8 +336,9 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
         if ST { 8 } else { 6 }
     }
 
+    #[inline(always)]
     fn rhs(&self, u: f64, q: &[f64], dq: &mut [f64]) {
-        let (s, c) = q[PSI].sin_cos();
+        let (s, c) = libm::sincos(q[PSI]);
         self.rhs_with(u, q, s, c, dq);
     }
 
@@ -346,19 +347,20 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
     }
 
     fn jacobian(&self, u: f64, q: &[f64], jac: &mut [f64]) {
-        let (s, c) = q[PSI].sin_cos();
+        let (s, c) = libm::sincos(q[PSI]);
         self.jacobian_with(u, q, s, c, jac);
     }
 
     /// One `sin_cos` for both: it dominated the variational march's profile.
     fn rhs_and_jacobian(&self, u: f64, q: &[f64], dq: &mut [f64], jac: &mut [f64]) {
-        let (s, c) = q[PSI].sin_cos();
+        let (s, c) = libm::sincos(q[PSI]);
         self.rhs_with(u, q, s, c, dq);
         self.jacobian_with(u, q, s, c, jac);
     }
 
     /// The product from the Jacobian's nonzeros: the dense product was 19 % of the spin-up's
     /// profile.
+    #[inline(always)]
     fn rhs_and_tangent(
         &self,
         u: f64,
@@ -368,7 +370,7 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
         out: &mut [f64],
         _: &mut [f64],
     ) {
-        let (s, c) = q[PSI].sin_cos();
+        let (s, c) = libm::sincos(q[PSI]);
         self.rhs_with(u, q, s, c, dq);
         let t = self.tangent_with(u, q, s, c);
         Self::apply_tangent(&t, s, c, phi, out);
