@@ -3,7 +3,8 @@
 //! `time ∝ ℓ^a` and `time ∝ N^b` (least squares in log-log). Plain timing, not criterion: each
 //! point is the best of three short runs.
 //!
-//! `cargo bench --bench scaling`
+//! `cargo bench --bench scaling`; `GMSM_BENCH_QUICK=1` (CI, through `cargo test --benches`)
+//! runs a few small points only, to show the bench still works.
 
 use std::time::Instant;
 
@@ -11,9 +12,13 @@ use gmsm_mechanism::dynamics::Simulation;
 use gmsm_mechanism::generate::chain_toml;
 use gmsm_mechanism::model::Model;
 
-/// Seconds per time step: best of three runs of 20 steps.
+fn quick() -> bool {
+    std::env::var_os("GMSM_BENCH_QUICK").is_some()
+}
+
+/// Seconds per time step: best of three runs of 20 steps (3 when quick).
 fn time_per_step(links: usize, subintervals: usize) -> f64 {
-    let steps = 20;
+    let steps = if quick() { 3 } else { 20 };
     let model = Model::from_toml(&chain_toml(links, subintervals, steps as f64 * 0.005), "<chain>").unwrap();
     (0..3)
         .map(|_| {
@@ -38,13 +43,15 @@ fn exponent(points: &[(f64, f64)]) -> f64 {
 fn main() {
     let mut by_links = Vec::new();
     println!("links  N   ms/step");
-    for links in [1usize, 2, 4, 8, 16, 32, 64] {
+    let (link_counts, subinterval_counts): (&[usize], &[usize]) =
+        if quick() { (&[1, 2, 4], &[10, 20]) } else { (&[1, 2, 4, 8, 16, 32, 64], &[10, 20, 50, 100, 200]) };
+    for &links in link_counts {
         let t = time_per_step(links, 20);
         println!("{links:>5} 20 {:>9.3}", 1e3 * t);
         by_links.push((links as f64, t));
     }
     let mut by_n = Vec::new();
-    for n in [10usize, 20, 50, 100, 200] {
+    for &n in subinterval_counts {
         let t = time_per_step(4, n);
         println!("    4 {n:>3} {:>9.3}", 1e3 * t);
         by_n.push((n as f64, t));

@@ -3,7 +3,8 @@
 #   1. formatting and lints (cargo fmt --check, clippy with warnings as errors)
 #   2. the Python wheel built into a fresh virtualenv (.venv) with its plotting extra
 #   3. the Rust tests of the whole workspace (unit, integration, doc tests)
-#   4. the pytest suite (tests/python) against the installed wheel and the gmsm binary
+#   4. every benchmark run once, shortened (GMSM_BENCH_QUICK): they still build and run
+#   5. the pytest suite (tests/python) against the installed wheel and the gmsm binary
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -21,6 +22,9 @@ python -m pip install --quiet "./python[plot]" pytest
 
 echo "== cargo test"
 cargo test --workspace --quiet
+
+echo "== benchmarks, once each and shortened"
+GMSM_BENCH_QUICK=1 cargo test --benches --quiet
 
 echo "== pytest"
 cargo build --quiet --bin gmsm
