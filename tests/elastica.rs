@@ -107,16 +107,18 @@ fn a_failed_solve_is_an_error_with_the_last_iterate_not_a_wrong_answer() {
 }
 
 #[test]
-fn dense_and_sparse_paths_give_the_same_solution() {
+fn dense_sparse_and_block_paths_give_the_same_solution() {
     let mut sols = Vec::new();
-    for kind in [LinearSolverKind::Dense, LinearSolverKind::Sparse] {
+    for kind in [LinearSolverKind::Dense, LinearSolverKind::Sparse, LinearSolverKind::Bordered] {
         let opts = NewtonOptions { linear_solver: kind, ..Default::default() };
         let (_, x, stats) = solve(Elastica::tip_force(10.0), 20, 0.005, opts).unwrap();
         assert_eq!(stats.linear_solver, Some(kind));
         sols.push(x);
     }
-    let diff = sols[0].iter().zip(&sols[1]).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
-    assert!(diff <= 1e-10, "dense vs sparse differ by {diff:e}");
+    for (other, name) in [(&sols[1], "sparse"), (&sols[2], "block")] {
+        let diff = sols[0].iter().zip(other).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        assert!(diff <= 1e-10, "dense vs {name} differ by {diff:e}");
+    }
 }
 
 #[test]

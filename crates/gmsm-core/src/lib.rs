@@ -59,6 +59,7 @@
 //! Reference: Lan, Lee, Liou, "Dynamics of highly elastic mechanisms using the generalized
 //! multiple shooting method", Mech. Mach. Theory 44 (2009) 2164–2178.
 
+mod bordered;
 pub mod error;
 pub mod linalg;
 pub mod march;
@@ -67,7 +68,7 @@ pub mod ode;
 pub mod shooting;
 
 pub use error::{Error, Failure, NotConverged};
-pub use linalg::{AUTO_DENSE_MAX, LinearSolver, LinearSolverKind};
+pub use linalg::{AUTO_BORDERED_MAX_BLOCK, AUTO_DENSE_MAX, LinearSolver, LinearSolverKind};
 pub use march::{
     MarchStats, Rk4Workspace, rk4_march, rk4_march_variational, rk4_march_variational_with, rk4_march_with,
     steps_for,

@@ -1,10 +1,12 @@
-//! Dense and sparse LU behind one interface.
+//! Dense, sparse and block-structured LU behind one interface.
 //!
 //! A Jacobian is handed over as a fixed *pattern* of `(row, column)` positions (duplicates
 //! allowed: they are summed) and, per factorisation, the values in pattern order. The dense
 //! backend scatters them into a full matrix and uses faer's partially pivoted LU; the sparse
 //! backend builds the compressed-column structure and faer's symbolic LU (with its fill-reducing
-//! ordering) once, then only refactors numerically, reusing all storage.
+//! ordering) once, then only refactors numerically, reusing all storage. The block backend
+//! ([`LinearSolverKind::Bordered`], `bordered.rs`) does partial-pivoting elimination in dense
+//! panels along the multiple-shooting structure, for problems that say they have it.
 //!
 //! Rows are equilibrated (scaled to unit ∞-norm) before factoring: the shooting equations mix
 //! forces, angles and positions, and equilibration makes pivoting and the singularity test
@@ -17,6 +19,7 @@ use faer::sparse::linalg::lu::{LuRef, NumericLu, SymbolicLu, factorize_symbolic_
 use faer::sparse::{SparseColMat, SymbolicSparseColMat};
 use faer::{Conj, Mat, Par};
 
+use crate::bordered::BorderedLu;
 use crate::error::Error;
 
 /// Which linear algebra backs the Newton solves.
@@ -29,6 +32,10 @@ pub enum LinearSolverKind {
     Dense,
     /// Sparse LU: symbolic factorisation once, numeric refactorisation per Jacobian.
     Sparse,
+    /// Block-column LU of the multiple-shooting structure (boundary rows on the first and last
+    /// blocks, block-bidiagonal continuity rows), with partial pivoting; needs the block size
+    /// (see [`LinearSolver::with_blocks`]). Falls back to sparse when the pattern does not fit.
+    Bordered,
 }
 
 /// Largest system [`LinearSolverKind::Auto`] solves densely. Chosen from the shooting benchmark
@@ -36,6 +43,13 @@ pub enum LinearSolverKind {
 /// one at 40 unknowns (289 µs vs 322 µs per solve) and 52× faster at 800 (0.86 ms vs 45 ms);
 /// below a few dozen unknowns the dense LU is simplest and costs nothing measurable.
 pub const AUTO_DENSE_MAX: usize = 32;
+
+/// Largest block (stacked state of all links) for which [`LinearSolverKind::Auto`] uses the
+/// block-column LU on a multiple-shooting Jacobian. Measured on whole runs against the sparse
+/// LU (N = 20): one stretching link (8 states) 10 % faster, the slider crank (12) 3 % faster,
+/// the four-bar (18) 7 % slower, a 4-link chain (24) 3 % slower: it treats the block-diagonal
+/// `Φ` of several links as dense.
+pub const AUTO_BORDERED_MAX_BLOCK: usize = 16;
 
 /// An LU factorisation of a square matrix with a fixed pattern.
 pub struct LinearSolver {
@@ -50,6 +64,7 @@ pub struct LinearSolver {
 enum Backend {
     Dense { a: Mat<f64>, lu: Option<PartialPivLu<f64>> },
     Sparse(Box<SparseLu>),
+    Bordered(Box<BorderedLu>),
 }
 
 struct SparseLu {
@@ -78,6 +93,18 @@ impl LinearSolver {
     ///
     /// The sparse backend does its symbolic analysis here, once.
     pub fn new(kind: LinearSolverKind, n: usize, pattern: &[(usize, usize)]) -> Result<Self, Error> {
+        Self::with_blocks(kind, n, pattern, None)
+    }
+
+    /// [`new`](Self::new) for a matrix known to have the multiple-shooting structure in blocks
+    /// of `block` unknowns: [`Auto`](LinearSolverKind::Auto) then picks the block-column LU
+    /// when the blocks are at most [`AUTO_BORDERED_MAX_BLOCK`] and there are at least two.
+    pub fn with_blocks(
+        kind: LinearSolverKind,
+        n: usize,
+        pattern: &[(usize, usize)],
+        block: Option<usize>,
+    ) -> Result<Self, Error> {
         if let Some(&(r, c)) = pattern.iter().find(|&&(r, c)| r >= n || c >= n) {
             return Err(Error::DimensionMismatch {
                 what: "Jacobian pattern entry (row or column beyond the matrix size)",
@@ -85,14 +112,26 @@ impl LinearSolver {
                 found: r.max(c),
             });
         }
-        let resolved = match kind {
-            LinearSolverKind::Auto if n <= AUTO_DENSE_MAX => LinearSolverKind::Dense,
-            LinearSolverKind::Auto => LinearSolverKind::Sparse,
-            k => k,
+        let bordered = || {
+            let b = block.filter(|&b| b > 0 && n % b == 0)?;
+            BorderedLu::new(b, n / b, pattern).map(Box::new)
         };
-        let backend = match resolved {
-            LinearSolverKind::Sparse => Backend::Sparse(Box::new(SparseLu::new(n, pattern)?)),
-            _ => Backend::Dense { a: Mat::zeros(n, n), lu: None },
+        let small_blocks = block.is_some_and(|b| b <= AUTO_BORDERED_MAX_BLOCK && b < n);
+        let backend = match kind {
+            LinearSolverKind::Auto if small_blocks => match bordered() {
+                Some(b) => Backend::Bordered(b),
+                None if n <= AUTO_DENSE_MAX => Backend::Dense { a: Mat::zeros(n, n), lu: None },
+                None => Backend::Sparse(Box::new(SparseLu::new(n, pattern)?)),
+            },
+            LinearSolverKind::Auto if n <= AUTO_DENSE_MAX => Backend::Dense { a: Mat::zeros(n, n), lu: None },
+            LinearSolverKind::Bordered => match bordered() {
+                Some(b) => Backend::Bordered(b),
+                None => Backend::Sparse(Box::new(SparseLu::new(n, pattern)?)),
+            },
+            LinearSolverKind::Dense => Backend::Dense { a: Mat::zeros(n, n), lu: None },
+            LinearSolverKind::Auto | LinearSolverKind::Sparse => {
+                Backend::Sparse(Box::new(SparseLu::new(n, pattern)?))
+            }
         };
         Ok(Self {
             n,
@@ -109,6 +148,7 @@ impl LinearSolver {
         match self.backend {
             Backend::Dense { .. } => LinearSolverKind::Dense,
             Backend::Sparse(_) => LinearSolverKind::Sparse,
+            Backend::Bordered(_) => LinearSolverKind::Bordered,
         }
     }
 
@@ -177,6 +217,15 @@ impl LinearSolver {
                 *lu = Some(f);
             }
             Backend::Sparse(s) => s.factor(&self.pattern, values, &self.row_scale)?,
+            Backend::Bordered(b) => {
+                let (lo, hi) = b.factor(values, &self.pattern, &self.row_scale);
+                if lo <= hi * f64::EPSILON {
+                    return Err(singular(format!(
+                        "block LU pivot ratio {:.1e} (smallest {lo:.1e}, largest {hi:.1e})",
+                        lo / hi
+                    )));
+                }
+            }
         }
         self.factored = true;
         Ok(())
@@ -204,6 +253,7 @@ impl LinearSolver {
                 return Err(singular("no dense factorisation held".into()));
             }
             Backend::Sparse(s) => s.solve(self.rhs.as_mut()),
+            Backend::Bordered(b) => b.solve(self.rhs.col_as_slice_mut(0)),
         }
         rhs.copy_from_slice(self.rhs.col_as_slice(0));
         if rhs.iter().any(|x| !x.is_finite()) {

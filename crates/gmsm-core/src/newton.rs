@@ -66,6 +66,12 @@ pub trait NonlinearProblem {
     fn rhs_evaluations(&self) -> u64 {
         0
     }
+
+    /// Block size when the Jacobian has the multiple-shooting structure (see
+    /// [`LinearSolverKind::Bordered`]); `None` (the default) for anything else.
+    fn block_size(&self) -> Option<usize> {
+        None
+    }
 }
 
 /// When the Jacobian is rebuilt.
@@ -447,7 +453,8 @@ impl Newton {
         let pattern = problem.jacobian_pattern();
         let same = self.solver.as_ref().is_some_and(|s| s.size() == n) && pattern == self.pattern;
         if !same {
-            self.solver = Some(LinearSolver::new(self.options.linear_solver, n, &pattern)?);
+            let kind = self.options.linear_solver;
+            self.solver = Some(LinearSolver::with_blocks(kind, n, &pattern, problem.block_size())?);
             self.pattern = pattern;
         }
         for v in [&mut self.r, &mut self.r_try, &mut self.x_try, &mut self.dx] {

@@ -466,4 +466,8 @@ impl<S: OdeSystem, B: BoundaryConditions + ?Sized> NonlinearProblem for Multiple
     fn rhs_evaluations(&self) -> u64 {
         self.stats.rhs_evaluations
     }
+
+    fn block_size(&self) -> Option<usize> {
+        Some(self.n)
+    }
 }
