@@ -162,3 +162,44 @@ fn high_spin_extension_matches_the_linear_estimate() {
         assert!((mean / linear - 1.0).abs() < 1e-3);
     }
 }
+
+#[test]
+fn a_very_soft_crank_balances_energy_until_it_stops_with_a_typed_error() {
+    // E = 0.3 MPa, a tenth of the rubber: the same torque pulse (M L / EI = 15 rad) winds the
+    // crank's root 2.3 turns and drags the slider far past the rigid stroke [0.2, 0.6] m, to
+    // x < -0.2 m; near t = 1.0 s the slider end accelerates like the tip of a whip and the step
+    // fails. That time does not move with dt (0.005, 0.0025, 0.00125 all stop at 1.01 s), nor
+    // with axial stretch: the mechanism, not the integrator. Until then the energy balances,
+    // to second order in dt.
+    let soft = |dt: f64| {
+        let mut m = scene("slider_crank_rubber", Some(dt), Some(1.5));
+        for l in &mut m.links {
+            l.props.ei *= 0.1;
+            l.props.ea *= 0.1;
+        }
+        m.analysis.integrator = Integrator::GeneralizedAlpha { rho_inf: 0.8 };
+        m.analysis.subintervals = Subintervals::Auto;
+        let f = Simulation::new(m).unwrap().run(None).unwrap_err();
+        eprintln!("E = 0.3 MPa, dt = {dt}: {}", f.error);
+        let t_fail = match f.error {
+            SimError::Instability { t, .. } | SimError::StepFailed { t, .. } | SimError::EnergyGrowth { t, .. } => t,
+            e => panic!("expected a typed step failure, got {e}"),
+        };
+        let r = &f.partial;
+        let (t, total, work) = (col(r, "t"), col(r, "energy.total"), col(r, "energy.input_work"));
+        let k = t.iter().position(|&x| x >= 0.99 - 1e-9).unwrap();
+        let balance = (total[k] - total[0]).abs() / work[k];
+        let slider_min = col(r, "slider.x").iter().fold(f64::INFINITY, |m, v| m.min(*v));
+        let wound = col(r, "crank.psi").iter().fold(0.0f64, |m, v| m.max(*v));
+        eprintln!(
+            "  to 0.99 s: energy balance {balance:.1e} of the input work, slider down to {slider_min:.3} m, \
+             crank root turned {wound:.2} rad"
+        );
+        assert!(slider_min < -0.1 && wound > 4.0 * std::f64::consts::PI, "{slider_min} {wound}");
+        (t_fail, balance)
+    };
+    let (t1, b1) = soft(0.005);
+    let (t2, b2) = soft(0.0025);
+    assert!((0.95..1.1).contains(&t1) && (t1 - t2).abs() < 0.03, "{t1} vs {t2}");
+    assert!(b1 < 3e-3 && b1 / b2 > 3.0, "{b1:e} then {b2:e}");
+}
