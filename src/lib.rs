@@ -77,7 +77,14 @@ pub fn summary(name: &str, sim: &Simulation, res: &RunResult) -> String {
         s.jacobian_evaluations
     );
     if s.recoveries > 0 {
-        let _ = writeln!(out, "  recoveries         {} failed steps redone with halved steps", s.recoveries);
+        let halved = s.recoveries - s.refinements;
+        let _ = write!(
+            out,
+            "  recoveries         {} failed steps redone: {halved} with halved steps",
+            s.recoveries
+        );
+        let _ =
+            writeln!(out, ", {} with more subintervals (N = {} from then on)", s.refinements, s.subintervals);
     }
     if let Some((drift, scale)) = energy_drift(res) {
         let _ =

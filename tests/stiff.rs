@@ -50,18 +50,31 @@ fn a_tiny_time_step_converges_with_the_automatic_subintervals() {
     );
     assert_eq!(r.stats.subintervals, 78);
     assert!(col(&r, "tip.y_local").iter().all(|v| v.is_finite()));
-    // Too few subintervals: a typed error, not a wrong answer.
-    let mut sim = Simulation::new(spin_up_generalized_alpha(1e-4, Subintervals::Count(5), 0.2)).unwrap();
-    let f = sim.run(None).unwrap_err();
-    eprintln!("dt = 1e-4, N = 5: {}", f.error);
-    assert!(
-        matches!(
-            f.error,
-            SimError::StepFailed { .. } | SimError::Instability { .. } | SimError::EnergyGrowth { .. }
-        ),
-        "{}",
-        f.error
+    // Too few subintervals (N = 5, λ / N = 31): the first step fails, is redone with N raised
+    // on the same RK4 grid (to 100: 100 × 2 steps = 5 × 40), and the run matches the automatic one.
+    let few = run(spin_up_generalized_alpha(1e-4, Subintervals::Count(5), 0.2));
+    eprintln!(
+        "dt = 1e-4, N = 5: {} recoveries, {} by more subintervals, N = {} at the end",
+        few.stats.recoveries, few.stats.refinements, few.stats.subintervals
     );
+    assert_eq!((few.stats.refinements, few.stats.subintervals), (1, 100));
+    let dev = col(&few, "tip.y_local")
+        .iter()
+        .zip(col(&r, "tip.y_local"))
+        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    // The two RK4 grids differ (78 × 3 and 100 × 2 steps), so their answers differ by the
+    // RK4 error, far below the deflection itself.
+    let scale = col(&r, "tip.y_local").iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    eprintln!("N = 5 refined vs auto: {dev:.1e} of a deflection of {scale:.1e} m");
+    assert!(dev < 1e-3 * scale, "N = 5 refined vs auto: {dev:e} of {scale:e}");
+    // With recovery off: a typed error, not a wrong answer.
+    let mut m = spin_up_generalized_alpha(1e-4, Subintervals::Count(5), 0.2);
+    m.analysis.step_cuts = 0;
+    let f = Simulation::new(m).unwrap().run(None).unwrap_err();
+    eprintln!("dt = 1e-4, N = 5, no recovery: {}", f.error);
+    let SimError::TooFewSubintervals { subintervals, needed, .. } = f.error else { panic!("{}", f.error) };
+    assert_eq!((subintervals, needed), (5, 78));
+    assert!(f.error.to_string().contains("analysis.subintervals = \"auto\""), "{}", f.error);
 }
 
 #[test]
@@ -81,21 +94,14 @@ fn undamped_newmark_instabilities_are_named() {
     let SimError::Instability { t, .. } = f.error else { panic!("expected an instability, got {}", f.error) };
     assert!((3.0..4.0).contains(&t), "t = {t}");
     assert!(col(&f.partial, "t").last().unwrap() > &3.0, "steps before the failure are kept");
-    // A smaller step makes it appear sooner: spin-up at dt = 1e-4 fails near 0.09 s. The
-    // detector does not always recognise this one (the failure comes inside the halved
-    // recovery steps); the error is typed either way.
+    // A smaller step makes it appear sooner: spin-up at dt = 1e-4 fails near 0.09 s, where the
+    // oscillation already dominates the angle's motion (third differences above the first).
     let mut m = scene("spin_up", Some(1e-4), Some(0.3));
     m.analysis.subintervals = Subintervals::Auto;
     let f = Simulation::new(m).unwrap().run(None).unwrap_err();
     eprintln!("spin-up, Newmark, dt = 1e-4: {}", f.error);
-    assert!(
-        matches!(
-            f.error,
-            SimError::Instability { .. } | SimError::EnergyGrowth { .. } | SimError::StepFailed { .. }
-        ),
-        "{}",
-        f.error
-    );
+    let SimError::Instability { t, .. } = f.error else { panic!("expected an instability, got {}", f.error) };
+    assert!((0.05..0.15).contains(&t), "t = {t}");
     assert!(col(&f.partial, "t").last().unwrap() > &0.05);
 }
 
@@ -182,7 +188,9 @@ fn a_very_soft_crank_balances_energy_until_it_stops_with_a_typed_error() {
         let f = Simulation::new(m).unwrap().run(None).unwrap_err();
         eprintln!("E = 0.3 MPa, dt = {dt}: {}", f.error);
         let t_fail = match f.error {
-            SimError::Instability { t, .. } | SimError::StepFailed { t, .. } | SimError::EnergyGrowth { t, .. } => t,
+            SimError::Instability { t, .. }
+            | SimError::StepFailed { t, .. }
+            | SimError::EnergyGrowth { t, .. } => t,
             e => panic!("expected a typed step failure, got {e}"),
         };
         let r = &f.partial;

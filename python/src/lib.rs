@@ -281,6 +281,7 @@ impl PyRunResult {
         d.set_item("wall_time", s.wall_time)?;
         d.set_item("subintervals", s.subintervals)?;
         d.set_item("recoveries", s.recoveries)?;
+        d.set_item("refinements", s.refinements)?;
         if let Some(e) = &self.errors {
             let est = PyDict::new(py);
             for c in &e.columns {
@@ -347,7 +348,7 @@ impl PySimulation {
 
 fn failure_to_py(py: Python<'_>, f: RunFailure, snapshots: Vec<Snapshot>) -> PyErr {
     let (t, iterations, residual) = match &f.error {
-        SimError::StepFailed { t, source, .. } => {
+        SimError::StepFailed { t, source, .. } | SimError::TooFewSubintervals { t, source, .. } => {
             let nc = source.not_converged();
             (*t, nc.map(|n| n.iterations), nc.map(|n| n.residual))
         }

@@ -53,11 +53,35 @@ pub enum SimError {
         /// The solver's error, with iterations and residual.
         source: CoreError,
     },
+    /// Newton failed in a time step with fewer subintervals than the stiffness of the
+    /// time-discrete u-ODE asks for (and recovery could not raise them, or was off).
+    #[error(
+        "time step to t = {t:.6} s (step {step}) failed with N = {subintervals} subintervals, fewer \
+         than the {needed} the step's stiffness asks for (transverse solutions grow like \
+         exp({lambda:.0} u) across the stiffest link; N should be about half that): set \
+         analysis.subintervals = \"auto\" or at least {needed}, or keep analysis.step_cuts > 0 so \
+         that failed steps are redone with more. Solver: {source}"
+    )]
+    TooFewSubintervals {
+        /// Time the step aimed at.
+        t: f64,
+        /// Step number (1 = first).
+        step: usize,
+        /// `N` in force.
+        subintervals: usize,
+        /// The automatic `N` for the scene's time step.
+        needed: usize,
+        /// The stiffness exponent `λ` across the stiffest link.
+        lambda: f64,
+        /// The solver's error, with iterations and residual.
+        source: CoreError,
+    },
     /// A period-2–4Δt oscillation grew until Newton failed: the known instability of undamped
     /// Newmark on inextensible links (and on fast-spinning stretching ones).
     #[error(
-        "numerical instability at t = {t:.6} s: an oscillation of period 2-4 dt grew in {signal} \
-         (amplitude ×{growth:.1} over the last {steps} steps) until Newton failed. {hint}. If the \
+        "numerical instability at t = {t:.6} s: an oscillation of period 2-4 dt built up in {signal} \
+         (its third differences in time {roughness:.2}× its first; amplitude ×{growth:.1} over the \
+         last {steps} steps) until Newton failed. {hint}. If the \
          failure stays at the same time when the time step or the damping changes, the mechanism \
          itself reached a state the model cannot follow (a link folding through a singular \
          configuration, say), not an unstable integrator"
@@ -69,6 +93,9 @@ pub enum SimError {
         signal: String,
         /// Amplitude growth factor of the sawtooth.
         growth: f64,
+        /// Third differences over first differences at the failure: about `(ω Δt)²` for a
+        /// resolved motion, of order one or more when the 2–4 Δt oscillation dominates.
+        roughness: f64,
         /// Over how many steps.
         steps: usize,
         /// What to change.
@@ -129,8 +156,11 @@ pub struct RunStats {
     pub wall_time: f64,
     /// Subintervals used.
     pub subintervals: usize,
-    /// Steps that failed and were covered by halved steps instead.
+    /// Failed steps that were redone, by halved steps or with more subintervals.
     pub recoveries: usize,
+    /// Of those, the retries with more subintervals ([`subintervals`](Self::subintervals) is
+    /// the count in force at the end).
+    pub refinements: usize,
 }
 
 impl RunStats {
@@ -501,8 +531,10 @@ impl Simulation {
         Ok(())
     }
 
-    /// Takes a step of `h`; when Newton fails, covers it instead by two halves, up to
-    /// `analysis.step_cuts` times (each cut counted in [`RunStats::recoveries`]).
+    /// Takes a step of `h`; when Newton fails, redoes it, up to `analysis.step_cuts` times
+    /// nested (each counted in [`RunStats::recoveries`]): with more subintervals when the
+    /// u-ODE is too stiff for the current `N` (the halved step would outgrow it, or the march
+    /// overflowed or made the Jacobian singular), otherwise as two halves.
     fn advance(&mut self, h: f64, scheme: Scheme, depth: usize) -> Result<(), SimError> {
         match self.take_step(h, scheme) {
             // A growing high-frequency oscillation is the integrator's, not the step's: halving
@@ -510,9 +542,16 @@ impl Simulation {
             Err(e @ SimError::StepFailed { .. }) if depth == 0 && self.looks_unstable(&e) => {
                 Err(self.classify_failure(e))
             }
-            Err(SimError::StepFailed { .. })
-                if depth < self.model.analysis.step_cuts && self.can_cut(h, scheme) =>
-            {
+            Err(e @ SimError::StepFailed { .. }) if depth < self.model.analysis.step_cuts => {
+                let too_stiff = !self.can_cut(h, scheme) || stiffness_symptom(&e);
+                if too_stiff && self.refine_subintervals(h, scheme) {
+                    self.stats.recoveries += 1;
+                    self.stats.refinements += 1;
+                    return self.advance(h, scheme, depth + 1);
+                }
+                if !self.can_cut(h, scheme) {
+                    return Err(e);
+                }
                 self.stats.recoveries += 1;
                 self.restart_after_substeps();
                 self.advance(0.5 * h, scheme, depth + 1)?;
@@ -524,8 +563,29 @@ impl Simulation {
         }
     }
 
+    /// Raises `N` on the same RK4 grid (`N' m' = N m` RK4 steps per link), so that the
+    /// history, the grid states and the link terms carry over untouched: the smallest such
+    /// `N' ≥ max(2N, automatic N for a step h)`, at most 400. `false` when there is none.
+    fn refine_subintervals(&mut self, h: f64, scheme: Scheme) -> bool {
+        let total = self.grid_steps();
+        let (old, d) = (self.shooting.subintervals, self.shooting.max_step);
+        let want = (2 * old).max(auto_subintervals(&self.model, scheme.ca(h)));
+        let Some(new) = (want..=total.min(400)).find(|&k| k * steps_for(1.0 / k as f64, d) == total) else {
+            return false;
+        };
+        let (shooting, m, _) = grid(new, d);
+        self.shooting = shooting;
+        self.steps_per_sub = m;
+        self.stats.subintervals = new;
+        self.mu = unknowns_from_states(self);
+        // The extrapolation history and the instability signal are per node: start them again.
+        self.restart_after_substeps();
+        self.sawtooth.clear();
+        true
+    }
+
     fn looks_unstable(&self, e: &SimError) -> bool {
-        matches!(self.classify_failure(e.clone()), SimError::Instability { .. })
+        matches!(self.classify_instability(e.clone()), SimError::Instability { .. })
     }
 
     /// A halved step stiffens the u-ODE (`λ ∝ Δt^{-1/2}`): cut only while the subintervals
@@ -847,12 +907,27 @@ impl Simulation {
         format!("the {what} of link \"{}\" (subinterval {node})", self.model.links[link].name)
     }
 
+    /// Names a Newton failure: an instability ([`classify_instability`](Self::classify_instability)),
+    /// else too few subintervals for the step's stiffness, else a plain step failure.
+    fn classify_failure(&self, e: SimError) -> SimError {
+        let e = self.classify_instability(e);
+        let SimError::StepFailed { t, step, source } = e else { return e };
+        let ca = self.scheme.ca(self.dt);
+        let needed = auto_subintervals(&self.model, ca);
+        if self.shooting.subintervals < needed {
+            let lambda = stiffness_exponent(&self.model, ca);
+            let subintervals = self.shooting.subintervals;
+            return SimError::TooFewSubintervals { t, step, subintervals, needed, lambda, source };
+        }
+        SimError::StepFailed { t, step, source }
+    }
+
     /// Turns a Newton failure into an instability error when a growing oscillation at the
     /// highest frequencies the step resolves (period 2–4 Δt) preceded it. Third differences of
     /// the unknowns remove the smooth motion (up to a quadratic in time) and keep such an
     /// oscillation: it is unstable when they grew over the last steps and are no longer small
     /// against the first differences (for a smooth motion their ratio is about `(ω Δt)²`).
-    fn classify_failure(&self, e: SimError) -> SimError {
+    fn classify_instability(&self, e: SimError) -> SimError {
         let SimError::StepFailed { t, .. } = &e else { return e };
         let v = &self.sawtooth;
         if v.len() < 9 {
@@ -870,11 +945,16 @@ impl Simulation {
         });
         let Some(k) = worst else { return e };
         let growth = last[k].abs() / first[k].abs().max(f64::MIN_POSITIVE);
-        if growth > 1.5 && last[k].abs() > 0.1 * d1[k].abs() {
+        let roughness = last[k].abs() / d1[k].abs().max(f64::MIN_POSITIVE);
+        // Growing and no longer small, or already dominating the motion (a resolved motion has
+        // roughness (ω Δt)² ≪ 1; the spin-up under Newmark at dt = 1e-4 fails at 4.3 with the
+        // growth already over).
+        if (growth > 1.5 && roughness > 0.1) || roughness > 1.0 {
             SimError::Instability {
                 t: *t,
                 signal: self.kinematic_name(k),
                 growth,
+                roughness,
                 steps: d3.len() - 1,
                 hint: instability_hint(self.model.analysis.integrator),
             }
@@ -882,6 +962,15 @@ impl Simulation {
             e
         }
     }
+}
+
+/// Failures that more subintervals cure: a march that overflowed, a Jacobian made singular by
+/// state-transition matrices of `exp(λ / N)` size.
+fn stiffness_symptom(e: &SimError) -> bool {
+    matches!(
+        e,
+        SimError::StepFailed { source: CoreError::NonFinite { .. } | CoreError::SingularJacobian { .. }, .. }
+    )
 }
 
 /// Steps over which the energy guard asks the growth to rise.
