@@ -13,22 +13,39 @@ fn torque(t: f64) -> f64 {
 
 #[test]
 fn near_rigid_slider_cranks_approach_the_rigid_solution() {
-    for factor in [1e3, 1e6] {
-        let mut model = scene("slider_crank", None, None);
+    // Stiffer links make the time-discrete u-ODE *less* stiff (λ ∝ EI^(-1/4)); what grows is
+    // the force scale, which the residual and Jacobian scaling absorb: Newton needs 2 iterations
+    // per step at every factor, with or without axial stretch (EA × 1e6 as well).
+    let deviation = |factor: f64, axial: bool, dt: f64| {
+        let mut model = scene("slider_crank", Some(dt), None);
         for l in &mut model.links {
             l.props.ei *= factor;
             l.props.ea *= factor;
+            l.props.stretch = axial;
         }
         let r = run(model.clone());
         let x = col(&r, "slider.x");
-        let rigid = rigid_slider_crank(0.2, 0.4, model.links[0].props.rho_a, torque, 0.005, x.len() - 1, 50);
-        let dev = x.iter().zip(&rigid).fold(0.0f64, |m, (a, b)| m.max((a - b).abs())) / 0.4;
+        let every = 0.005;
+        let rigid = rigid_slider_crank(0.2, 0.4, model.links[0].props.rho_a, torque, every, 600, 50);
+        let stride = (every / dt).round() as usize;
+        let dev = rigid.iter().enumerate().fold(0.0f64, |m, (k, b)| m.max((x[k * stride] - b).abs())) / 0.4;
         eprintln!(
-            "E x {factor:e}: slider vs rigid {dev:.2e} of the stroke, Newton {:.2} / step",
+            "E x {factor:e}, axial {axial}, dt = {dt}: slider vs rigid {dev:.2e} of the stroke, Newton {:.2} / step",
             r.stats.mean_iterations()
         );
-        assert!(dev < 1e-3, "{dev:e}");
+        assert!(r.stats.mean_iterations() <= 2.5);
+        dev
+    };
+    let mut coarse = 0.0;
+    for factor in [1e3, 1e6] {
+        for axial in [false, true] {
+            coarse = deviation(factor, axial, 0.005);
+            assert!(coarse < 1e-3);
+        }
     }
+    // What is left is Newmark's error in time: it falls 4x per halving of dt.
+    let fine = deviation(1e6, true, 0.0025);
+    assert!(coarse / fine > 3.5 && coarse / fine < 4.5, "{coarse:e} then {fine:e}");
 }
 
 fn spin_up_generalized_alpha(dt: f64, subintervals: Subintervals, t_end: f64) -> Model {
