@@ -66,3 +66,21 @@ def test_solver_failure_is_a_solver_error_with_the_partial_result():
     assert isinstance(partial, gmsm.Result)
     assert len(partial) > 50 and partial.t[-1] < e.t
     assert partial["B.dx"].shape == partial.t.shape
+
+
+def test_too_few_subintervals_are_refined_or_named():
+    # dt = 1e-4 on the spin-up wants N = 78; N = 5 is raised by the recovery (to 100) ...
+    text = gmsm.builtin_toml("spin_up").replace(
+        'integrator = { kind = "newmark", a1 = 0.5, a2 = 0.5 }',
+        'integrator = { kind = "generalized_alpha", rho_inf = 0.9 }',
+    )
+    assert "generalized_alpha" in text
+    scene = gmsm.Scene.from_toml(text).with_params(dt=1e-4, subintervals=5, t_end=0.13)
+    res = gmsm.Simulation(scene).run(progress=False)
+    assert res.stats["refinements"] == 1 and res.stats["subintervals"] == 100
+    # ... and with recovery off the error names the N to use and keeps the steps before it.
+    off = gmsm.Scene.from_toml(text.replace("[analysis]", "[analysis]\nstep_cuts = 0"))
+    with pytest.raises(gmsm.SolverError, match='at least 78') as info:
+        gmsm.Simulation(off.with_params(dt=1e-4, subintervals=5, t_end=0.13)).run(progress=False)
+    assert 0.1 < info.value.t < 0.13 and info.value.iterations is not None
+    assert len(info.value.partial) > 1000
