@@ -139,41 +139,16 @@ impl BorderedLu {
                 row[..n].copy_from_slice(&self.p[j * per + i * n..j * per + (i + 1) * n]);
                 row[r_col..r_col + n].copy_from_slice(&self.r[j * per + i * n..j * per + (i + 1) * n]);
             }
-            for k in 0..n {
-                let pivot = (k..2 * n)
-                    .max_by(|&x, &y| panel[x * w + k].abs().total_cmp(&panel[y * w + k].abs()))
-                    .unwrap_or(k);
-                self.pivots[j * n + k] = pivot;
-                if pivot != k {
-                    for c in 0..w {
-                        panel.swap(k * w + c, pivot * w + c);
-                    }
-                }
-                let d = panel[k * w + k];
-                lo = lo.min(d.abs());
-                hi = hi.max(d.abs());
-                if d == 0.0 {
-                    continue; // singular: reported through `lo`
-                }
-                let (upper, lower) = panel.split_at_mut((k + 1) * w);
-                let pivot_row = &upper[k * w..(k + 1) * w];
-                for row in lower.chunks_exact_mut(w) {
-                    let l = row[k] / d;
-                    row[k] = l;
-                    if l != 0.0 {
-                        for (x, &u) in row[k + 1..].iter_mut().zip(&pivot_row[k + 1..]) {
-                            *x -= l * u;
-                        }
-                    }
-                }
-            }
+            let (l1, h1) = eliminate(panel, w, &mut self.pivots[j * n..(j + 1) * n]);
+            lo = lo.min(l1);
+            hi = hi.max(h1);
         }
         // The last block: the final carry's border part (μ_{N-1} and the border coincide).
         let prev = &self.panels[(self.blocks - 2) * 6 * per..];
         for i in 0..n {
             self.last[i * n..(i + 1) * n].copy_from_slice(&prev[(n + i) * w + 2 * n..(n + i + 1) * w]);
         }
-        let (l2, h2) = dense_lu(n, &mut self.last, &mut self.last_pivots);
+        let (l2, h2) = eliminate(&mut self.last, n, &mut self.last_pivots);
         (lo.min(l2), hi.max(h2))
     }
 
@@ -186,23 +161,18 @@ impl BorderedLu {
         for j in 0..blocks - 1 {
             self.work[n..].copy_from_slice(&x[(j + 1) * n..(j + 2) * n]);
             let panel = &self.panels[j * 6 * per..(j + 1) * 6 * per];
-            // Rows were swapped whole (multipliers included), so all swaps come first.
-            for k in 0..n {
-                self.work.swap(k, self.pivots[j * n + k]);
-            }
-            for k in 0..n {
-                let wk = self.work[k];
-                for i in k + 1..2 * n {
-                    self.work[i] -= panel[i * w + k] * wk;
-                }
-            }
+            forward(panel, w, &self.pivots[j * n..(j + 1) * n], &mut self.work);
             self.y[j * n..(j + 1) * n].copy_from_slice(&self.work[..n]);
             self.work.copy_within(n..2 * n, 0);
         }
         // The last block.
         let last = &mut x[(blocks - 1) * n..];
         last.copy_from_slice(&self.work[..n]);
-        dense_lu_solve(n, &self.last, &self.last_pivots, last);
+        forward(&self.last, n, &self.last_pivots, last);
+        for i in (0..n).rev() {
+            let row = &self.last[i * n..(i + 1) * n];
+            last[i] = (last[i] - dot(&row[i + 1..], &last[i + 1..])) / row[i];
+        }
         // Backward: U_jj μ_j = y_j − U_j,j+1 μ_{j+1} − U_j,border μ_{N-1}.
         for j in (0..blocks - 1).rev() {
             let panel = &self.panels[j * 6 * per..(j + 1) * 6 * per];
@@ -228,47 +198,53 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
-/// In-place LU with partial pivoting of a row-major `n × n` matrix; smallest and largest pivot.
-fn dense_lu(n: usize, a: &mut [f64], pivots: &mut [usize]) -> (f64, f64) {
+/// Gaussian elimination with partial pivoting of the first `pivots.len()` columns of the
+/// row-major array `a` (rows of width `w`), in place: rows are swapped whole, multipliers are
+/// stored below the diagonal. Returns the smallest and largest pivot magnitudes (a zero pivot
+/// is skipped and reported through the smallest).
+fn eliminate(a: &mut [f64], w: usize, pivots: &mut [usize]) -> (f64, f64) {
+    let rows = a.len() / w;
     let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
-    for k in 0..n {
-        let p = (k..n).max_by(|&x, &y| a[x * n + k].abs().total_cmp(&a[y * n + k].abs())).unwrap_or(k);
-        pivots[k] = p;
+    for (k, pivot) in pivots.iter_mut().enumerate() {
+        let p = (k..rows).max_by(|&x, &y| a[x * w + k].abs().total_cmp(&a[y * w + k].abs())).unwrap_or(k);
+        *pivot = p;
         if p != k {
-            for c in 0..n {
-                a.swap(k * n + c, p * n + c);
+            for c in 0..w {
+                a.swap(k * w + c, p * w + c);
             }
         }
-        let d = a[k * n + k];
+        let d = a[k * w + k];
         lo = lo.min(d.abs());
         hi = hi.max(d.abs());
         if d == 0.0 {
             continue;
         }
-        for i in k + 1..n {
-            let l = a[i * n + k] / d;
-            a[i * n + k] = l;
-            for c in k + 1..n {
-                a[i * n + c] -= l * a[k * n + c];
+        let (upper, lower) = a.split_at_mut((k + 1) * w);
+        let pivot_row = &upper[k * w..(k + 1) * w];
+        for row in lower.chunks_exact_mut(w) {
+            let l = row[k] / d;
+            row[k] = l;
+            if l != 0.0 {
+                for (x, &u) in row[k + 1..].iter_mut().zip(&pivot_row[k + 1..]) {
+                    *x -= l * u;
+                }
             }
         }
     }
     (lo, hi)
 }
 
-fn dense_lu_solve(n: usize, lu: &[f64], pivots: &[usize], x: &mut [f64]) {
+/// Applies [`eliminate`]'s row operations to the vector `x` (one entry per row of `a`).
+fn forward(a: &[f64], w: usize, pivots: &[usize], x: &mut [f64]) {
+    // Rows were swapped whole (multipliers included), so all swaps come first.
     for (k, &p) in pivots.iter().enumerate() {
         x.swap(k, p);
     }
-    for k in 0..n {
+    for k in 0..pivots.len() {
         let xk = x[k];
-        for i in k + 1..n {
-            x[i] -= lu[i * n + k] * xk;
+        for (i, xi) in x.iter_mut().enumerate().skip(k + 1) {
+            *xi -= a[i * w + k] * xk;
         }
-    }
-    for i in (0..n).rev() {
-        let s = x[i] - dot(&lu[i * n + i + 1..(i + 1) * n], &x[i + 1..]);
-        x[i] = s / lu[i * n + i];
     }
 }
 
