@@ -4,7 +4,7 @@
 mod common;
 
 use common::{col, rigid_slider_crank, run, scene};
-use gmsm_mechanism::dynamics::{SimError, Simulation};
+use gmsm_mechanism::dynamics::{InstabilityCheck, SimError, Simulation};
 use gmsm_mechanism::model::{Integrator, Model, Subintervals};
 
 fn torque(t: f64) -> f64 {
@@ -108,8 +108,13 @@ fn undamped_newmark_instabilities_are_named() {
     let mut sim = Simulation::new(scene("slider_crank_rubber", None, Some(10.0))).unwrap();
     let f = sim.run(None).unwrap_err();
     eprintln!("rubber, Newmark 0.5/0.5: {}", f.error);
-    let SimError::Instability { t, .. } = f.error else { panic!("expected an instability, got {}", f.error) };
-    assert!((3.0..4.0).contains(&t), "t = {t}");
+    let SimError::Instability { t, check, .. } = &f.error else {
+        panic!("expected an instability, got {}", f.error)
+    };
+    assert!((3.0..4.0).contains(t), "t = {t}");
+    // The check run with dt/2 fails sooner: the integrator, and the message says what to use.
+    assert!(matches!(check, Some(InstabilityCheck::Sooner { at, .. }) if at < t), "{check:?}");
+    assert!(f.error.to_string().contains("generalized_alpha"), "{}", f.error);
     assert!(col(&f.partial, "t").last().unwrap() > &3.0, "steps before the failure are kept");
     // A smaller step makes it appear sooner: spin-up at dt = 1e-4 fails near 0.09 s, where the
     // oscillation already dominates the angle's motion (third differences above the first).
@@ -192,8 +197,8 @@ fn a_very_soft_crank_balances_energy_until_it_stops_with_a_typed_error() {
     // crank's root 2.3 turns and drags the slider far past the rigid stroke [0.2, 0.6] m, to
     // x < -0.2 m; near t = 1.0 s the slider end accelerates like the tip of a whip and the step
     // fails. That time does not move with dt (0.005, 0.0025, 0.00125 all stop at 1.01 s), nor
-    // with axial stretch: the mechanism, not the integrator. Until then the energy balances,
-    // to second order in dt.
+    // with axial stretch or rho_inf: the mechanism, not the integrator, as the error's own
+    // check run with dt/2 finds. Until then the energy balances, to second order in dt.
     let soft = |dt: f64| {
         let mut m = scene("slider_crank_rubber", Some(dt), Some(1.5));
         for l in &mut m.links {
@@ -204,12 +209,13 @@ fn a_very_soft_crank_balances_energy_until_it_stops_with_a_typed_error() {
         m.analysis.subintervals = Subintervals::Auto;
         let f = Simulation::new(m).unwrap().run(None).unwrap_err();
         eprintln!("E = 0.3 MPa, dt = {dt}: {}", f.error);
-        let t_fail = match f.error {
-            SimError::Instability { t, .. }
-            | SimError::StepFailed { t, .. }
-            | SimError::EnergyGrowth { t, .. } => t,
-            e => panic!("expected a typed step failure, got {e}"),
-        };
+        // Named as an instability, and the check run with dt/2 fails at the same time: the
+        // message says it is the mechanism, not the integrator.
+        let SimError::Instability { t: t_fail, check, .. } = &f.error else { panic!("{}", f.error) };
+        let t_fail = *t_fail;
+        let Some(InstabilityCheck::SameTime { from, at }) = check else { panic!("{check:?}") };
+        assert!((at - t_fail).abs() <= 2.0 * dt && *from < at - 0.05, "{from} {at} vs {t_fail}");
+        assert!(f.error.to_string().contains("does not move with the time step"), "{}", f.error);
         let r = &f.partial;
         let (t, total, work) = (col(r, "t"), col(r, "energy.total"), col(r, "energy.input_work"));
         let k = t.iter().position(|&x| x >= 0.99 - 1e-9).unwrap();

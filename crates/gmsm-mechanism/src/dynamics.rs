@@ -81,10 +81,7 @@ pub enum SimError {
     #[error(
         "numerical instability at t = {t:.6} s: an oscillation of period 2-4 dt built up in {signal} \
          (its third differences in time {roughness:.2}× its first; amplitude ×{growth:.1} over the \
-         last {steps} steps) until Newton failed. {hint}. If the \
-         failure stays at the same time when the time step or the damping changes, the mechanism \
-         itself reached a state the model cannot follow (a link folding through a singular \
-         configuration, say), not an unstable integrator"
+         last {steps} steps) until Newton failed. {hint}"
     )]
     Instability {
         /// Time the failing step aimed at.
@@ -98,8 +95,10 @@ pub enum SimError {
         roughness: f64,
         /// Over how many steps.
         steps: usize,
-        /// What to change.
+        /// What to change (after the check run, when there was one).
         hint: String,
+        /// The check run with half the time step from a recent state, when one was made.
+        check: Option<InstabilityCheck>,
     },
     /// The total energy grew beyond the energy guard: the integrator is unstable here.
     #[error(
@@ -185,6 +184,19 @@ pub struct Energy {
     pub total: f64,
 }
 
+impl SimError {
+    /// The time of the step that failed, for the errors of a time step.
+    pub fn time(&self) -> Option<f64> {
+        match self {
+            SimError::StepFailed { t, .. }
+            | SimError::TooFewSubintervals { t, .. }
+            | SimError::Instability { t, .. }
+            | SimError::EnergyGrowth { t, .. } => Some(*t),
+            SimError::Static(_) | SimError::Setup(_) => None,
+        }
+    }
+}
+
 /// A time-stepping simulation of a [`Model`].
 pub struct Simulation {
     model: Model,
@@ -213,7 +225,58 @@ pub struct Simulation {
     energy_growth: Vec<(f64, f64)>,
     /// Storage handed from each step's shooting problem to the next.
     buffers: ShootingBuffers,
+    /// The two latest checkpoints (older first), for the check run after an instability.
+    checkpoints: [Option<Checkpoint>; 2],
+    /// A check run itself: takes no checkpoints and makes no check runs.
+    checking: bool,
 }
+
+/// What an instability check run found, restarted from a recent state with half the time
+/// step and no recovery.
+#[derive(Debug, Clone, PartialEq)]
+pub enum InstabilityCheck {
+    /// It failed at about the same time (within two steps): the failure does not move with the
+    /// time step, so it is the mechanism's, not the integrator's.
+    SameTime {
+        /// Start of the check run.
+        from: f64,
+        /// Where it failed.
+        at: f64,
+    },
+    /// It failed sooner: an integrator instability, which smaller steps bring on earlier.
+    Sooner {
+        /// Start of the check run.
+        from: f64,
+        /// Where it failed.
+        at: f64,
+    },
+    /// It ran past the failure: the step was too coarse for the motion.
+    Passed {
+        /// Start of the check run.
+        from: f64,
+        /// How far it ran.
+        through: f64,
+    },
+}
+
+/// The state a check run restarts from.
+#[derive(Debug, Clone)]
+struct Checkpoint {
+    t: f64,
+    step: usize,
+    state: Vec<LinkState>,
+    mu: Vec<f64>,
+    /// The unknowns one and two steps earlier, for the check run's predictor.
+    mu_prev: Option<Vec<f64>>,
+    mu_prev2: Option<Vec<f64>>,
+    work: f64,
+    loads_prev: Vec<(f64, f64)>,
+    energy0: f64,
+    energy_scale: f64,
+}
+
+/// Steps between checkpoints: a check run covers 25-50 steps (50-100 half steps).
+const CHECKPOINT_EVERY: usize = 25;
 
 /// Shooting options, steps per subinterval and number of half-grid points.
 fn grid(subintervals: usize, step: f64) -> (ShootingOptions, usize, usize) {
@@ -286,6 +349,8 @@ impl Simulation {
             energy_scale: 0.0,
             energy_growth: Vec::new(),
             buffers: ShootingBuffers::default(),
+            checkpoints: [None, None],
+            checking: false,
             model,
         };
         // Straight, at rest.
@@ -490,9 +555,104 @@ impl Simulation {
             self.t = t0 + dt;
         }
         match result {
-            Ok(()) => self.check_energy().map(|()| self.t),
-            Err(e) => Err(self.classify_failure(e)),
+            Ok(()) => {
+                self.check_energy()?;
+                if !self.checking && self.step % CHECKPOINT_EVERY == 0 {
+                    let newer = self.checkpoints[1].take();
+                    self.checkpoints = [newer, Some(self.checkpoint())];
+                }
+                Ok(self.t)
+            }
+            Err(e) => Err(self.with_check(self.classify_failure(e))),
         }
+    }
+
+    fn checkpoint(&self) -> Checkpoint {
+        Checkpoint {
+            t: self.t,
+            step: self.step,
+            state: self.state.clone(),
+            mu: self.mu.clone(),
+            mu_prev: self.mu_prev.clone(),
+            mu_prev2: self.mu_prev2.clone(),
+            work: self.work,
+            loads_prev: self.loads_prev.clone(),
+            energy0: self.energy0,
+            energy_scale: self.energy_scale,
+        }
+    }
+
+    /// An instability error with the verdict of a check run: the last steps again with half
+    /// the time step, from the older checkpoint. The same failure time means the mechanism
+    /// (no integrator gets past it), a sooner one the integrator's instability, none a step too
+    /// coarse for the motion. Costs at most 100 half steps, once per run.
+    fn with_check(&self, e: SimError) -> SimError {
+        let SimError::Instability { t, signal, growth, roughness, steps, hint, check: None } = e else {
+            return e;
+        };
+        let check = if self.checking { None } else { self.check_run(t) };
+        let hint = match &check {
+            Some(InstabilityCheck::SameTime { from, at }) => format!(
+                "A check run from t = {from:.4} s with dt/2 fails at t = {at:.4} s as well: the failure \
+                 does not move with the time step, so the mechanism reached a state the model cannot \
+                 follow (a link folding through a singular configuration, an end whipping), and \
+                 neither another integrator nor a smaller step gets past it"
+            ),
+            Some(InstabilityCheck::Sooner { from, at }) => format!(
+                "A check run from t = {from:.4} s with dt/2 fails sooner, at t = {at:.4} s: the \
+                 integrator's instability, which smaller steps bring on earlier. {hint}"
+            ),
+            Some(InstabilityCheck::Passed { from, through }) => format!(
+                "A check run from t = {from:.4} s with dt/2 runs through t = {through:.4} s: the time \
+                 step is too coarse for this motion; halve dt"
+            ),
+            None => format!(
+                "{hint}. If the failure stays at the same time when the time step or the damping \
+                 changes, the mechanism itself reached a state the model cannot follow (a link \
+                 folding through a singular configuration, say), not an unstable integrator"
+            ),
+        };
+        SimError::Instability { t, signal, growth, roughness, steps, hint, check }
+    }
+
+    /// Runs from the older checkpoint with dt/2 (recovery as in the run) to two steps past
+    /// `t_fail`.
+    fn check_run(&self, t_fail: f64) -> Option<InstabilityCheck> {
+        let cp = self.checkpoints.iter().flatten().next()?;
+        let mut model = self.model.clone();
+        model.analysis.dt = 0.5 * self.dt;
+        model.analysis.subintervals = Subintervals::Count(self.shooting.subintervals);
+        let mut sim = Simulation::build(model, false).ok()?;
+        // The predictor's history at the half spacing, by quadratic interpolation of the
+        // checkpoint's: μ(t − dt/2) = (3 μ(t) + 6 μ(t − dt) − μ(t − 2 dt)) / 8, μ(t − dt) as kept.
+        if let (Some(p1), Some(p2)) = (&cp.mu_prev, &cp.mu_prev2) {
+            let half: Vec<f64> =
+                cp.mu.iter().zip(p1).zip(p2).map(|((a, b), c)| (3.0 * a + 6.0 * b - c) / 8.0).collect();
+            sim.mu_prev = Some(half);
+            sim.mu_prev2 = Some(p1.clone());
+        }
+        sim.checking = true;
+        sim.t = cp.t;
+        sim.step = 2 * cp.step;
+        sim.stats.steps = sim.step;
+        sim.state = cp.state.clone();
+        sim.mu = cp.mu.clone();
+        sim.work = cp.work;
+        sim.loads_prev = cp.loads_prev.clone();
+        sim.energy0 = cp.energy0;
+        sim.energy_scale = cp.energy_scale;
+        let through = t_fail + 2.0 * self.dt;
+        while sim.t < through - 1e-9 * self.dt {
+            if let Err(e) = sim.step() {
+                let at = e.time().unwrap_or(sim.t);
+                return Some(if at < t_fail - 2.0 * self.dt {
+                    InstabilityCheck::Sooner { from: cp.t, at }
+                } else {
+                    InstabilityCheck::SameTime { from: cp.t, at }
+                });
+            }
+        }
+        Some(InstabilityCheck::Passed { from: cp.t, through: sim.t })
     }
 
     /// The energy guard: with or without numerical damping the total energy (kinetic + strain +
@@ -955,6 +1115,7 @@ impl Simulation {
                 signal: self.kinematic_name(k),
                 growth,
                 roughness,
+                check: None,
                 steps: d3.len() - 1,
                 hint: instability_hint(self.model.analysis.integrator),
             }
