@@ -14,6 +14,10 @@ class SolverError(RuntimeError):
     iterations: Optional[int]
     residual: Optional[float]
     partial: "Result"
+    kind: str
+    """"step_failed", "too_few_subintervals", "instability", "energy_growth", ..."""
+    verdict: Optional[str]
+    """For an instability, the check run's verdict: "integrator", "mechanism" or "time_step"."""
 
 class Scene:
     """A validated scene: a mechanism and its analysis settings."""

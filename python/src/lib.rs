@@ -6,7 +6,8 @@ use std::collections::BTreeMap;
 use gmsm_mechanism::accuracy::{ErrorEstimate, run_with_error_estimate, work_precision};
 use gmsm_mechanism::builtin;
 use gmsm_mechanism::dynamics::{
-    RunFailure, RunResult, SimError, Simulation as RustSimulation, solve_static as rust_static,
+    InstabilityCheck, RunFailure, RunResult, SimError, Simulation as RustSimulation,
+    solve_static as rust_static,
 };
 use gmsm_mechanism::link::{DE, DPSI, E, H, NU, PSI, X, Y};
 use gmsm_mechanism::model::{Model, Subintervals};
@@ -355,6 +356,20 @@ fn failure_to_py(py: Python<'_>, f: RunFailure, snapshots: Vec<Snapshot>) -> PyE
         SimError::Instability { t, .. } | SimError::EnergyGrowth { t, .. } => (*t, None, None),
         _ => (f64::NAN, None, None),
     };
+    let kind = match &f.error {
+        SimError::StepFailed { .. } => "step_failed",
+        SimError::TooFewSubintervals { .. } => "too_few_subintervals",
+        SimError::Instability { .. } => "instability",
+        SimError::EnergyGrowth { .. } => "energy_growth",
+        SimError::Static(_) => "static_failed",
+        SimError::Setup(_) => "setup",
+    };
+    let verdict = match &f.error {
+        SimError::Instability { check: Some(InstabilityCheck::SameTime { .. }), .. } => Some("mechanism"),
+        SimError::Instability { check: Some(InstabilityCheck::Sooner { .. }), .. } => Some("integrator"),
+        SimError::Instability { check: Some(InstabilityCheck::Passed { .. }), .. } => Some("time_step"),
+        _ => None,
+    };
     let err = SolverError::new_err(f.to_string());
     let value = err.value(py);
     let partial = Py::new(py, PyRunResult { inner: f.partial, snapshots, errors: None });
@@ -363,6 +378,8 @@ fn failure_to_py(py: Python<'_>, f: RunFailure, snapshots: Vec<Snapshot>) -> PyE
         value.setattr("iterations", iterations)?;
         value.setattr("residual", residual)?;
         value.setattr("partial", partial?)?;
+        value.setattr("kind", kind)?;
+        value.setattr("verdict", verdict)?;
         Ok(())
     };
     match set() {

@@ -83,4 +83,15 @@ def test_too_few_subintervals_are_refined_or_named():
     with pytest.raises(gmsm.SolverError, match='at least 78') as info:
         gmsm.Simulation(off.with_params(dt=1e-4, subintervals=5, t_end=0.13)).run(progress=False)
     assert 0.1 < info.value.t < 0.13 and info.value.iterations is not None
+    assert info.value.kind == "too_few_subintervals" and info.value.verdict is None
     assert len(info.value.partial) > 1000
+
+
+def test_an_instability_carries_the_check_runs_verdict():
+    # Undamped Newmark on the rubber crank: the check run with dt/2 fails sooner.
+    scene = gmsm.Scene.builtin("slider_crank_rubber").with_params(t_end=4.0)
+    with pytest.raises(gmsm.SolverError) as info:
+        gmsm.Simulation(scene).run(progress=False)
+    e = info.value
+    assert e.kind == "instability" and e.verdict == "integrator", (e.kind, e.verdict, str(e))
+    assert 3.0 < e.t < 4.0 and "generalized_alpha" in str(e)
