@@ -106,14 +106,13 @@ pub fn error_summary(e: &ErrorEstimate) -> String {
         e.time_order
     );
     let fmt = |v: Option<(f64, f64)>| v.map_or("n/a".to_string(), |(m, _)| format!("{m:.2e}"));
+    let span = match e.covered_until {
+        (None, None) => "largest over the run",
+        _ => "largest over the span each covers, see the notes",
+    };
     for c in e.columns.iter().filter(|c| !c.column.starts_with("energy.") || c.column == "energy.total") {
-        let _ = writeln!(
-            out,
-            "  {:<18} space {:>9}  time {:>9}  (largest over the run)",
-            c.column,
-            fmt(c.space),
-            fmt(c.time)
-        );
+        let _ =
+            writeln!(out, "  {:<18} space {:>9}  time {:>9}  ({span})", c.column, fmt(c.space), fmt(c.time));
     }
     for n in &e.notes {
         let _ = writeln!(out, "  note: {n}");

@@ -54,3 +54,25 @@ fn spin_up_estimates_are_within_a_factor_3() {
     // corrupt the reference after the ramp, so later times are no reference.
     check("spin_up", "tip.y_local", 8.0, 4);
 }
+
+#[test]
+fn a_failed_companion_still_estimates_the_span_it_covered() {
+    // The rubber crank under undamped Newmark: the companion with 2 dt goes unstable at 2.63 s,
+    // before the run's end (3 s); its rows up to there still give the time estimate.
+    let mut sim = Simulation::new(scene("slider_crank_rubber", None, None)).unwrap();
+    let (res, est) = run_with_error_estimate(&mut sim, None, |_, _| {});
+    assert!(res.is_ok());
+    let est = est.unwrap();
+    let (space_until, time_until) = est.covered_until;
+    eprintln!("rubber: time estimate until {time_until:?}; notes {:?}", est.notes);
+    assert_eq!(space_until, None, "the 2d companion runs through");
+    let until = time_until.expect("the 2 dt companion failed part-way");
+    assert!((2.0..3.0).contains(&until), "{until}");
+    assert!(
+        est.notes.iter().any(|n| n.contains("only up to") && n.contains("instability")),
+        "{:?}",
+        est.notes
+    );
+    let (max, _) = est.column("slider.x").unwrap().time.unwrap();
+    assert!(max.is_finite() && max > 0.0 && max < 1e-2, "{max}");
+}

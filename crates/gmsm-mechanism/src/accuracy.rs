@@ -14,8 +14,9 @@
 //! companion). Reported per column: the largest over time and the value at the end. The
 //! estimate is asymptotic: it is trustworthy when halving the step changes the answer by about
 //! the factor `2^p`, which holds on the shipped scenes (tests compare it with fine reference
-//! runs). A companion that fails (a doubled time step can be unstable) leaves that estimate out
-//! and says why.
+//! runs). A companion that fails (a doubled time step can be unstable) still gives the estimate
+//! over the span it covered, and the notes say so and why; a companion that failed at once
+//! gives none.
 
 use crate::dynamics::{RunFailure, RunResult, Simulation};
 use crate::model::{Integrator, Model};
@@ -38,8 +39,11 @@ pub struct ErrorEstimate {
     pub columns: Vec<ColumnError>,
     /// Order assumed for the time integrator.
     pub time_order: u32,
-    /// Why an estimate is missing, if one is.
+    /// Why an estimate is missing or partial, if one is.
     pub notes: Vec<String>,
+    /// When a companion failed part-way: the last time its estimate covers (space, time).
+    /// Then "largest" means over `[0, that time]`, and "end" is the value there.
+    pub covered_until: (Option<f64>, Option<f64>),
 }
 
 impl ErrorEstimate {
@@ -71,32 +75,51 @@ pub fn run_with_error_estimate(
     space_model.analysis.step = (2.0 * model.analysis.step).min(1.0);
     let mut time_model = model.clone();
     time_model.analysis.dt = 2.0 * model.analysis.dt;
-    let companion = move |m: Model| -> Result<RunResult, String> {
-        let mut s = Simulation::new(m).map_err(|e| e.to_string())?;
-        s.run(Some(t_end)).map_err(|f| f.error.to_string())
+    // A failed companion keeps its rows: they still estimate the error up to its failure.
+    let companion = move |m: Model| -> Companion {
+        match Simulation::new(m) {
+            Err(e) => Companion { rows: None, failure: Some(e.to_string()) },
+            Ok(mut s) => match s.run(Some(t_end)) {
+                Ok(r) => Companion { rows: Some(r), failure: None },
+                Err(f) => Companion { rows: Some(f.partial), failure: Some(f.error.to_string()) },
+            },
+        }
     };
     let (main, space, time) = std::thread::scope(|scope| {
         let space = scope.spawn(move || companion(space_model));
         let time = scope.spawn(move || companion(time_model));
         let main = sim.run_with(Some(t_end), observe);
-        let join = |h: std::thread::ScopedJoinHandle<'_, Result<RunResult, String>>| {
-            h.join().unwrap_or_else(|_| Err("the companion run panicked".into()))
+        let join = |h: std::thread::ScopedJoinHandle<'_, Companion>| {
+            h.join().unwrap_or_else(|_| Companion { rows: None, failure: Some("it panicked".into()) })
         };
         (main, join(space), join(time))
     });
     let Ok(run) = &main else { return (main, None) };
     let order = time_order(model.analysis.integrator);
     let mut estimate = ErrorEstimate { time_order: order, ..Default::default() };
-    let mut space_cmp = None;
-    match &space {
-        Ok(r) => space_cmp = Some((r, 1, 15.0)),
-        Err(e) => estimate.notes.push(format!("no space estimate: the run with step 2d failed: {e}")),
-    }
-    let mut time_cmp = None;
-    match &time {
-        Ok(r) => time_cmp = Some((r, 2, f64::from(2u32.pow(order) - 1))),
-        Err(e) => estimate.notes.push(format!("no time estimate: the run with 2 dt failed: {e}")),
-    }
+    // The companion's rows, or those it computed before failing (at least two), and up to when.
+    let mut usable = |c: Companion, what: &str, setting: &str| -> Option<(RunResult, Option<f64>)> {
+        match (c.rows, c.failure) {
+            (Some(r), None) => Some((r, None)),
+            (Some(r), Some(e)) if r.rows.len() >= 2 => {
+                let until = r.rows.last().map_or(0.0, |row| row[0]);
+                estimate.notes.push(format!(
+                    "{what} estimate only up to t = {until:.4} s: the run with {setting} failed: {e}"
+                ));
+                Some((r, Some(until)))
+            }
+            (_, e) => {
+                let e = e.unwrap_or_else(|| "no rows".into());
+                estimate.notes.push(format!("no {what} estimate: the run with {setting} failed: {e}"));
+                None
+            }
+        }
+    };
+    let space_run = usable(space, "space", "step 2d");
+    let time_run = usable(time, "time", "2 dt");
+    estimate.covered_until = (space_run.as_ref().and_then(|r| r.1), time_run.as_ref().and_then(|r| r.1));
+    let space_cmp = space_run.as_ref().map(|(r, _)| (r, 1, 15.0));
+    let time_cmp = time_run.as_ref().map(|(r, _)| (r, 2, f64::from(2u32.pow(order) - 1)));
     for (k, name) in run.columns.iter().enumerate().skip(1) {
         let compare = |c: Option<(&RunResult, usize, f64)>| {
             let (other, stride, factor) = c?;
@@ -117,6 +140,12 @@ pub fn run_with_error_estimate(
         });
     }
     (main, Some(estimate))
+}
+
+/// A companion run: its rows (all of them, or those before it failed) and why it failed.
+struct Companion {
+    rows: Option<RunResult>,
+    failure: Option<String>,
 }
 
 /// One setting of a work-precision sweep and what it bought.
