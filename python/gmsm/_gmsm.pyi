@@ -1,6 +1,6 @@
 """Type stubs of the native module (re-exported by ``gmsm``)."""
 
-from typing import Dict, Iterator, List, Optional, Tuple
+from typing import Any, Dict, Iterator, List, Optional, Tuple
 
 import numpy as np
 import numpy.typing as npt
@@ -67,7 +67,15 @@ class Result:
     @property
     def energy(self) -> Dict[str, FloatArray]: ...
     @property
-    def stats(self) -> Dict[str, float]: ...
+    def stats(self) -> Dict[str, Any]:
+        """Work and accuracy of the run: ``steps``, ``newton_iterations``, ``mean_iterations``,
+        ``max_iterations``, ``jacobian_evaluations``, ``rhs_evaluations``, ``wall_time``,
+        ``subintervals`` (in force at the end), ``recoveries`` (failed steps redone) and
+        ``refinements`` (of those, with more subintervals); with an error estimate also
+        ``error_estimate`` (per column ``space_max``, ``space_end``, ``time_max``, ``time_end``),
+        ``error_notes``, ``time_order``, and ``space_estimate_until`` / ``time_estimate_until``
+        (set when a companion run failed part-way: the estimate covers t up to there)."""
+        ...
     @property
     def snapshots(self) -> List[Tuple[float, Dict[str, Tuple[FloatArray, FloatArray]]]]: ...
     def to_csv(self, path: str) -> None: ...

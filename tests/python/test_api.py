@@ -44,6 +44,7 @@ def test_run_result_arrays_are_consistent():
     est = res.stats["error_estimate"]["slider.x"]
     assert est["time_max"] > est["space_max"] > 0, est
     assert res.stats["time_order"] == 2
+    assert res.stats["time_estimate_until"] is None and res.stats["space_estimate_until"] is None
     quick = gmsm.Simulation(gmsm.Scene.builtin("slider_crank").with_params(t_end=0.05)).run(progress=False, estimate_error=False)
     assert "error_estimate" not in quick.stats
     with pytest.raises(KeyError):
