@@ -765,7 +765,8 @@ impl Simulation {
 
     fn take_step(&mut self, dt: f64, scheme: Scheme) -> Result<(), SimError> {
         let t_new = self.t + dt;
-        let (ca, cv) = (scheme.ca(dt), scheme.cv(dt));
+        let coefficients = scheme.at(dt);
+        let (ca, cv) = (coefficients.ca, coefficients.cv);
         for (link, s) in self.links.iter_mut().zip(&self.state) {
             let Some(tm) = link.inertia_mut() else { continue };
             tm.ca = ca;
@@ -773,8 +774,8 @@ impl Simulation {
             let damped = !tm.sx.is_empty();
             let rotary = !tm.rpsi.is_empty();
             for k in 0..s.x.w.len() {
-                let (rx, sx) = s.x.terms(k, &scheme, dt);
-                let (ry, sy) = s.y.terms(k, &scheme, dt);
+                let (rx, sx) = s.x.terms(k, &coefficients);
+                let (ry, sy) = s.y.terms(k, &coefficients);
                 tm.rx[k] = rx;
                 tm.ry[k] = ry;
                 if damped {
@@ -782,7 +783,7 @@ impl Simulation {
                     tm.sy[k] = sy;
                 }
                 if rotary {
-                    tm.rpsi[k] = s.psi.terms(k, &scheme, dt).0;
+                    tm.rpsi[k] = s.psi.terms(k, &coefficients).0;
                 }
             }
         }
@@ -823,9 +824,9 @@ impl Simulation {
             let n = s.n;
             for k in 0..s.x.w.len() {
                 let (x, y, p) = (s.q[k * n + X], s.q[k * n + Y], s.q[k * n + PSI]);
-                s.x.advance(k, x, &scheme, dt);
-                s.y.advance(k, y, &scheme, dt);
-                s.psi.advance(k, p, &scheme, dt);
+                s.x.advance(k, x, &coefficients);
+                s.y.advance(k, y, &coefficients);
+                s.psi.advance(k, p, &coefficients);
             }
         }
         self.t = t_new;

@@ -59,20 +59,62 @@ impl Field {
     }
 
     /// `(r, s)` at point `k`: `ẅ = c_a w − r`, `ẇ = c_v w − s`.
-    pub(crate) fn terms(&self, k: usize, sc: &Scheme, dt: f64) -> (f64, f64) {
-        let pred = self.w[k] + dt * self.v[k] + dt * dt * (0.5 - sc.beta) * self.a[k];
-        let r = sc.ca(dt) * pred - (sc.alpha_m * self.a[k] - sc.alpha_f * self.acc[k]) / (1.0 - sc.alpha_f);
-        let s = sc.cv(dt) * pred - self.v[k] - dt * (1.0 - sc.gamma) * self.a[k];
+    #[inline]
+    pub(crate) fn terms(&self, k: usize, c: &StepCoefficients) -> (f64, f64) {
+        let pred = self.predictor(k, c);
+        let r = c.ca * pred - c.am * self.a[k] + c.af * self.acc[k];
+        let s = c.cv * pred - self.v[k] - c.v_a * self.a[k];
         (r, s)
     }
 
     /// Advances point `k` to the converged new position `w_new`.
-    pub(crate) fn advance(&mut self, k: usize, w_new: f64, sc: &Scheme, dt: f64) {
-        let (r, s) = self.terms(k, sc, dt);
-        let pred = self.w[k] + dt * self.v[k] + dt * dt * (0.5 - sc.beta) * self.a[k];
-        self.a[k] = (w_new - pred) / (sc.beta * dt * dt);
-        self.v[k] = sc.cv(dt) * w_new - s;
-        self.acc[k] = sc.ca(dt) * w_new - r;
+    #[inline]
+    pub(crate) fn advance(&mut self, k: usize, w_new: f64, c: &StepCoefficients) {
+        let (r, s) = self.terms(k, c);
+        let pred = self.predictor(k, c);
+        self.a[k] = (w_new - pred) * c.inv_beta_dt2;
+        self.v[k] = c.cv * w_new - s;
+        self.acc[k] = c.ca * w_new - r;
         self.w[k] = w_new;
+    }
+
+    #[inline]
+    fn predictor(&self, k: usize, c: &StepCoefficients) -> f64 {
+        self.w[k] + c.dt * self.v[k] + c.w_a * self.a[k]
+    }
+}
+
+/// A [`Scheme`]'s coefficients for one step length, computed once per step: the history update
+/// touches every grid point of every field, and the divisions were a visible part of it.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct StepCoefficients {
+    dt: f64,
+    /// `c_a`, `c_v`.
+    pub(crate) ca: f64,
+    pub(crate) cv: f64,
+    /// `Δt² (½ − β)`: the predictor's weight of `a`.
+    w_a: f64,
+    /// `Δt (1 − γ)`: the velocity history's weight of `a`.
+    v_a: f64,
+    /// `αm / (1 − αf)`, `αf / (1 − αf)`.
+    am: f64,
+    af: f64,
+    /// `1 / (β Δt²)`.
+    inv_beta_dt2: f64,
+}
+
+impl Scheme {
+    /// The coefficients for a step of `dt`.
+    pub(crate) fn at(&self, dt: f64) -> StepCoefficients {
+        StepCoefficients {
+            dt,
+            ca: self.ca(dt),
+            cv: self.cv(dt),
+            w_a: dt * dt * (0.5 - self.beta),
+            v_a: dt * (1.0 - self.gamma),
+            am: self.alpha_m / (1.0 - self.alpha_f),
+            af: self.alpha_f / (1.0 - self.alpha_f),
+            inv_beta_dt2: 1.0 / (self.beta * dt * dt),
+        }
     }
 }
