@@ -119,10 +119,11 @@ impl BorderedLu {
         for j in 0..self.blocks - 1 {
             let (done, rest) = self.panels.split_at_mut(j * 6 * per);
             let panel = &mut rest[..6 * per];
-            panel.fill(0.0);
-            // Carry rows: from the boundary rows for j = 0, else the previous panel's lower half.
+            // Carry rows: from the boundary rows for j = 0, else the previous panel's lower half;
+            // nothing on μ_{j+1} yet.
             for i in 0..n {
                 let row = &mut panel[i * w..(i + 1) * w];
+                row[n..2 * n].fill(0.0);
                 if j == 0 {
                     row[..n].copy_from_slice(&self.a[i * n..(i + 1) * n]);
                     row[2 * n..].copy_from_slice(&self.b[i * n..(i + 1) * n]);
@@ -136,6 +137,7 @@ impl BorderedLu {
             let r_col = if j + 2 == self.blocks { 2 * n } else { n };
             for i in 0..n {
                 let row = &mut panel[(n + i) * w..(n + i + 1) * w];
+                row[n..].fill(0.0);
                 row[..n].copy_from_slice(&self.p[j * per + i * n..j * per + (i + 1) * n]);
                 row[r_col..r_col + n].copy_from_slice(&self.r[j * per + i * n..j * per + (i + 1) * n]);
             }
