@@ -17,7 +17,7 @@
 //! | RK4 and RK4 with variational equations (`Φ = ∂q(u1)/∂q(u0)`) | [`march`] |
 //! | boundary conditions and the shooting residual/Jacobian | [`shooting`] |
 //! | Newton with line search and Jacobian reuse | [`newton`] |
-//! | dense and sparse LU behind one interface | [`linalg`] |
+//! | dense, sparse and block-structured LU behind one interface | [`linalg`] (block LU: `bordered.rs`) |
 //! | the error type | [`error`] |
 //!
 //! ## Example: a linear BVP solved in one Newton step
