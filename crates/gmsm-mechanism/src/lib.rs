@@ -15,7 +15,7 @@
 //! | results | [`results`] |
 //! | error estimates and work-precision sweeps | [`accuracy`] |
 //! | input time functions | [`inputs`] |
-//! | closed forms and small validation problems | [`reference`], [`samples`] |
+//! | closed forms and small validation problems | [`reference`](mod@reference), [`samples`] |
 //!
 //! ```
 //! use gmsm_mechanism::{builtin, dynamics::Simulation};
