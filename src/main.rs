@@ -221,6 +221,9 @@ fn precision(scene: &str, probe: Option<String>, t_end: Option<f64>, output: Opt
     let Some(column) = probe.or_else(|| model.probe_columns().into_iter().next()) else {
         return input_error("the scene has no probes; give --probe energy.total or add a [[probes]] table");
     };
+    if let Err(e) = model.check_column(&column) {
+        return input_error(format!("--probe: {e}"));
+    }
     match work_precision(&model, &column, t_end) {
         Ok(report) => {
             say!("{}", report.table());

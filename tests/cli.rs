@@ -105,3 +105,23 @@ fn a_closed_stdout_is_not_a_panic_and_the_file_is_still_written() {
     assert!(!stderr.contains("panicked"), "{stderr}");
     assert_eq!(std::fs::read_to_string(&csv).unwrap().lines().count(), 12);
 }
+
+#[test]
+fn precision_prints_a_table_and_writes_its_csv() {
+    let csv = tmp("precision.csv");
+    let out = gmsm(&["precision", "slider_crank", "--probe", "slider.x", "--t-end", "0.1", "-o", &csv]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("subintervals") && stdout.contains("reference"), "{stdout}");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("knob,value,wall_time,max_error,end_error,mean_iterations,failure"));
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 12, "4 values of each of dt, step, subintervals");
+    // Halving dt cuts the error about 4x (Newmark is second order).
+    let dt_err: Vec<f64> = rows.iter().filter(|r| r[0] == "dt").map(|r| r[3].parse().unwrap()).collect();
+    assert!(dt_err.windows(2).all(|w| w[0] / w[1] > 2.5), "{dt_err:?}");
+    let bad = gmsm(&["precision", "slider_crank", "--probe", "nope"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("nope"));
+}

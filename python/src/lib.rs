@@ -191,6 +191,7 @@ fn precision<'py>(
     let column = probe
         .or_else(|| model.probe_columns().into_iter().next())
         .ok_or_else(|| value_error("the scene has no probes; pass probe=\"energy.total\""))?;
+    model.check_column(&column).map_err(|e| value_error(format!("probe: {e}")))?;
     let report =
         py.detach(move || work_precision(&model, &column, t_end)).map_err(PyRuntimeError::new_err)?;
     let d = PyDict::new(py);

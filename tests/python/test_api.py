@@ -105,5 +105,5 @@ def test_precision_report_sweeps_the_knobs():
     # Second order in time: halving dt divides the error by about 4.
     ratio = dt[1]["max_error"] / dt[2]["max_error"]
     assert 3.0 < ratio < 5.5, ratio
-    with pytest.raises(RuntimeError, match="no column"):
+    with pytest.raises(ValueError, match="no column"):
         gmsm.precision(gmsm.Scene.builtin("slider_crank"), probe="nope", t_end=0.05)

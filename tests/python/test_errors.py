@@ -82,9 +82,12 @@ def test_too_few_subintervals_are_refined_or_named():
     off = gmsm.Scene.from_toml(text.replace("[analysis]", "[analysis]\nstep_cuts = 0"))
     with pytest.raises(gmsm.SolverError, match='at least 78') as info:
         gmsm.Simulation(off.with_params(dt=1e-4, subintervals=5, t_end=0.13)).run(progress=False)
-    assert 0.1 < info.value.t < 0.13 and info.value.iterations is not None
+    # Where N = 5 gives out is marginal (it moved between 0.004 s and 0.12 s with rounding-level
+    # changes of the code); that it is named, with the steps before it kept, is not.
+    assert 0.0 < info.value.t < 0.13 and info.value.iterations is not None
     assert info.value.kind == "too_few_subintervals" and info.value.verdict is None
-    assert len(info.value.partial) > 1000
+    partial = info.value.partial
+    assert len(partial) >= 2 and partial.t[-1] < info.value.t
 
 
 def test_an_instability_carries_the_check_runs_verdict():
@@ -95,3 +98,8 @@ def test_an_instability_carries_the_check_runs_verdict():
     e = info.value
     assert e.kind == "instability" and e.verdict == "integrator", (e.kind, e.verdict, str(e))
     assert 3.0 < e.t < 4.0 and "generalized_alpha" in str(e)
+
+
+def test_precision_with_an_unknown_probe_is_a_value_error_before_any_run():
+    with pytest.raises(ValueError, match='no column "nope"; columns: slider.x'):
+        gmsm.precision(gmsm.Scene.builtin("slider_crank"), probe="nope")

@@ -232,6 +232,7 @@ impl PrecisionReport {
 /// `column` against a reference run with `dt/4` and `d/2`. The reference's own error is
 /// estimated against the same setting with `dt/2` (Richardson) and reported.
 pub fn work_precision(model: &Model, column: &str, t_end: Option<f64>) -> Result<PrecisionReport, String> {
+    model.check_column(column)?;
     let t_end = t_end.unwrap_or(model.analysis.t_end);
     let (dt, d) = (model.analysis.dt, model.analysis.step);
     let run = |m: Model| -> Result<RunResult, String> {

@@ -1363,9 +1363,7 @@ impl Recorder {
     fn new(sim: &Simulation) -> Self {
         let mut columns = vec!["t".to_string()];
         columns.extend(sim.probes().into_iter().map(|(n, _)| n));
-        for e in ["kinetic", "strain", "potential", "input_work", "total"] {
-            columns.push(format!("energy.{e}"));
-        }
+        columns.extend(crate::model::ENERGY_COLUMNS.iter().map(|e| format!("energy.{e}")));
         let mut r = Self { result: RunResult { columns, rows: Vec::new(), stats: RunStats::default() } };
         r.record(sim);
         r

@@ -5,6 +5,9 @@ use crate::inputs::Input;
 use crate::joints::{Constraint, EndSlot, Equation, JointSet, Target};
 use crate::link::{DPSI, H, LinkProps, NU, PSI, X, Y};
 
+/// The energy columns of every run, `energy.NAME`, in output order.
+pub const ENERGY_COLUMNS: [&str; 5] = ["kinetic", "strain", "potential", "input_work", "total"];
+
 /// Time integrator of a dynamic analysis.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Integrator {
@@ -345,6 +348,24 @@ impl Model {
             .iter()
             .flat_map(|p| p.quantities.iter().map(move |q| format!("{}.{}", p.name, q.name())))
             .collect()
+    }
+
+    /// Every output column of a run after `t`: the probe columns, then `energy.*`.
+    pub fn output_columns(&self) -> Vec<String> {
+        let mut columns = self.probe_columns();
+        columns.extend(ENERGY_COLUMNS.iter().map(|e| format!("energy.{e}")));
+        columns
+    }
+
+    /// Checks that `column` is one of [`output_columns`](Self::output_columns); the error lists
+    /// them.
+    pub fn check_column(&self, column: &str) -> Result<(), String> {
+        let columns = self.output_columns();
+        if columns.iter().any(|c| c == column) {
+            Ok(())
+        } else {
+            Err(format!("no column \"{column}\"; columns: {}", columns.join(", ")))
+        }
     }
 
     /// Stacked state dimension `Σ nᵢ`.
