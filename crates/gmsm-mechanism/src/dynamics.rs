@@ -264,6 +264,8 @@ pub enum InstabilityCheck {
 struct Checkpoint {
     t: f64,
     step: usize,
+    /// `N` then (a later refinement changes the layout of the unknowns, not the grid).
+    subintervals: usize,
     state: Vec<LinkState>,
     mu: Vec<f64>,
     /// The unknowns one and two steps earlier, for the check run's predictor.
@@ -571,6 +573,7 @@ impl Simulation {
         Checkpoint {
             t: self.t,
             step: self.step,
+            subintervals: self.shooting.subintervals,
             state: self.state.clone(),
             mu: self.mu.clone(),
             mu_prev: self.mu_prev.clone(),
@@ -621,7 +624,7 @@ impl Simulation {
         let cp = self.checkpoints.iter().flatten().next()?;
         let mut model = self.model.clone();
         model.analysis.dt = 0.5 * self.dt;
-        model.analysis.subintervals = Subintervals::Count(self.shooting.subintervals);
+        model.analysis.subintervals = Subintervals::Count(cp.subintervals);
         let mut sim = Simulation::build(model, false).ok()?;
         // The predictor's history at the half spacing, by quadratic interpolation of the
         // checkpoint's: μ(t − dt/2) = (3 μ(t) + 6 μ(t − dt) − μ(t − 2 dt)) / 8, μ(t − dt) as kept.
@@ -644,7 +647,8 @@ impl Simulation {
         let through = t_fail + 2.0 * self.dt;
         while sim.t < through - 1e-9 * self.dt {
             if let Err(e) = sim.step() {
-                let at = e.time().unwrap_or(sim.t);
+                // Only a failed step is a verdict; anything else leaves the question open.
+                let at = e.time()?;
                 return Some(if at < t_fail - 2.0 * self.dt {
                     InstabilityCheck::Sooner { from: cp.t, at }
                 } else {
