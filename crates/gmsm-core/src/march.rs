@@ -171,9 +171,7 @@ pub fn rk4_march_with<S: OdeSystem + ?Sized>(
         sys.rhs(u + 0.5 * h, stage, k3);
         axpy_into(stage, q, h, k3);
         sys.rhs(u + h, stage, k4);
-        for i in 0..n {
-            q[i] += h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
-        }
+        rk4_combine(q, h, [k1, k2, k3, k4]);
         let u_next = if s + 1 == steps { u1 } else { u0 + (s + 1) as f64 * h };
         check_finite(q, u_next)?;
         observe(u_next, q);
@@ -251,12 +249,8 @@ pub fn rk4_march_variational_with<S: OdeSystem + ?Sized>(
         axpy_into(phi_stage, phi, h, p3);
         sys.rhs_and_tangent(u + h, stage, k4, phi_stage, p4, jac);
 
-        for i in 0..n {
-            q[i] += h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
-        }
-        for i in 0..n * n {
-            phi[i] += h / 6.0 * (p1[i] + 2.0 * (p2[i] + p3[i]) + p4[i]);
-        }
+        rk4_combine(q, h, [k1, k2, k3, k4]);
+        rk4_combine(phi, h, [p1, p2, p3, p4]);
         let u_next = if s + 1 == steps { u1 } else { u0 + (s + 1) as f64 * h };
         check_finite(q, u_next)?;
         check_finite(phi, u_next).map_err(|e| match e {
@@ -268,6 +262,15 @@ pub fn rk4_march_variational_with<S: OdeSystem + ?Sized>(
     let jac_evals = 4 * steps as u64;
     let fd_rhs = if sys.has_analytic_jacobian() { 0 } else { jac_evals * (n as u64 + 1) };
     Ok(MarchStats { steps, rhs_evaluations: 4 * steps as u64 + fd_rhs, jacobian_evaluations: jac_evals })
+}
+
+/// The RK4 update `x += h/6 (k1 + 2 k2 + 2 k3 + k4)`, without index checks.
+#[inline]
+fn rk4_combine(x: &mut [f64], h: f64, [k1, k2, k3, k4]: [&[f64]; 4]) {
+    let w = h / 6.0;
+    for ((((xi, a), b), c), d) in x.iter_mut().zip(k1).zip(k2).zip(k3).zip(k4) {
+        *xi += w * (a + 2.0 * (b + c) + d);
+    }
 }
 
 /// `out = x + a * y`.
