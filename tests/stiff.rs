@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{col, rigid_slider_crank, run, scene};
+use common::{assert_finite, col, rigid_slider_crank, run, scene};
 use gmsm_mechanism::dynamics::{InstabilityCheck, SimError, Simulation};
 use gmsm_mechanism::model::{Integrator, Model, Subintervals};
 
@@ -116,6 +116,7 @@ fn undamped_newmark_instabilities_are_named() {
     assert!(matches!(check, Some(InstabilityCheck::Sooner { at, .. }) if at < t), "{check:?}");
     assert!(f.error.to_string().contains("generalized_alpha"), "{}", f.error);
     assert!(col(&f.partial, "t").last().unwrap() > &3.0, "steps before the failure are kept");
+    assert_finite(&f.partial);
     // A smaller step makes it appear sooner: spin-up at dt = 1e-4 fails near 0.09 s, where the
     // oscillation already dominates the angle's motion (third differences above the first).
     let mut m = scene("spin_up", Some(1e-4), Some(0.3));
@@ -217,6 +218,7 @@ fn a_very_soft_crank_balances_energy_until_it_stops_with_a_typed_error() {
         assert!((at - t_fail).abs() <= 2.0 * dt && *from < at - 0.05, "{from} {at} vs {t_fail}");
         assert!(f.error.to_string().contains("does not move with the time step"), "{}", f.error);
         let r = &f.partial;
+        assert_finite(r);
         let (t, total, work) = (col(r, "t"), col(r, "energy.total"), col(r, "energy.input_work"));
         let k = t.iter().position(|&x| x >= 0.99 - 1e-9).unwrap();
         let balance = (total[k] - total[0]).abs() / work[k];

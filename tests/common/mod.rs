@@ -17,10 +17,22 @@ pub fn scene(name: &str, dt: Option<f64>, t_end: Option<f64>) -> Model {
     m
 }
 
-/// Runs a model to its end time; panics with the located error if a step fails.
+/// Runs a model to its end time; panics with the located error if a step fails, and checks
+/// that every value of the result is finite (no NaN is ever a result).
 pub fn run(model: Model) -> RunResult {
     let mut sim = Simulation::new(model).unwrap_or_else(|e| panic!("{e}"));
-    sim.run(None).unwrap_or_else(|f| panic!("{f}"))
+    let r = sim.run(None).unwrap_or_else(|f| panic!("{f}"));
+    assert_finite(&r);
+    r
+}
+
+/// Every value of a result (or of the rows kept by a failed run) is finite.
+pub fn assert_finite(r: &RunResult) {
+    for row in &r.rows {
+        if let Some(k) = row.iter().position(|v| !v.is_finite()) {
+            panic!("non-finite {} = {} at t = {}", r.columns[k], row[k], row[0]);
+        }
+    }
 }
 
 /// Column `name` of a result.
