@@ -76,6 +76,14 @@ pub fn summary(name: &str, sim: &Simulation, res: &RunResult) -> String {
         s.max_iterations,
         s.jacobian_evaluations
     );
+    if let Some(n) = s.subintervals_raised_from {
+        let _ = writeln!(
+            out,
+            "  subintervals       raised from the scene's {n} to {} (the step's stiffness is more than {} per subinterval at N = {n})",
+            s.subintervals,
+            gmsm_mechanism::dynamics::MAX_LAMBDA_PER_SUBINTERVAL
+        );
+    }
     if s.recoveries > 0 {
         let halved = s.recoveries - s.refinements;
         let _ = write!(

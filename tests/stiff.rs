@@ -67,31 +67,26 @@ fn a_tiny_time_step_converges_with_the_automatic_subintervals() {
     );
     assert_eq!(r.stats.subintervals, 78);
     assert!(col(&r, "tip.y_local").iter().all(|v| v.is_finite()));
-    // Too few subintervals (N = 5, λ / N = 31): the first step fails, is redone with N raised
-    // on the same RK4 grid (to 100: 100 × 2 steps = 5 × 40), and the run matches the automatic one.
+    // Too few subintervals (N = 5, λ / N = 31): Newton still converges for a while, on a
+    // solution off by 0.35 % (rounding amplified by exp(31) across a subinterval), so N is
+    // raised at the start to the automatic 78, reported, and the run is the automatic one.
     let few = run(spin_up_generalized_alpha(1e-4, Subintervals::Count(5), 0.2));
     eprintln!(
-        "dt = 1e-4, N = 5: {} recoveries, {} by more subintervals, N = {} at the end",
-        few.stats.recoveries, few.stats.refinements, few.stats.subintervals
+        "dt = 1e-4, N = 5: raised from {:?} to {}",
+        few.stats.subintervals_raised_from, few.stats.subintervals
     );
-    assert_eq!((few.stats.refinements, few.stats.subintervals), (1, 100));
-    let dev = col(&few, "tip.y_local")
+    assert_eq!((few.stats.subintervals_raised_from, few.stats.subintervals), (Some(5), 78));
+    assert_eq!(col(&few, "tip.y_local"), col(&r, "tip.y_local"));
+    // At 12 per subinterval (N = 13) the scene's N is kept and agrees with N = 100 to 1e-9.
+    let kept = run(spin_up_generalized_alpha(1e-4, Subintervals::Count(13), 0.2));
+    assert_eq!((kept.stats.subintervals_raised_from, kept.stats.subintervals), (None, 13));
+    let dev = col(&kept, "tip.y_local")
         .iter()
         .zip(col(&r, "tip.y_local"))
         .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
-    // The two RK4 grids differ (78 × 3 and 100 × 2 steps), so their answers differ by the
-    // RK4 error, far below the deflection itself.
     let scale = col(&r, "tip.y_local").iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    eprintln!("N = 5 refined vs auto: {dev:.1e} of a deflection of {scale:.1e} m");
-    assert!(dev < 1e-3 * scale, "N = 5 refined vs auto: {dev:e} of {scale:e}");
-    // With recovery off: a typed error, not a wrong answer.
-    let mut m = spin_up_generalized_alpha(1e-4, Subintervals::Count(5), 0.2);
-    m.analysis.step_cuts = 0;
-    let f = Simulation::new(m).unwrap().run(None).unwrap_err();
-    eprintln!("dt = 1e-4, N = 5, no recovery: {}", f.error);
-    let SimError::TooFewSubintervals { subintervals, needed, .. } = f.error else { panic!("{}", f.error) };
-    assert_eq!((subintervals, needed), (5, 78));
-    assert!(f.error.to_string().contains("analysis.subintervals = \"auto\""), "{}", f.error);
+    eprintln!("N = 13 vs auto: {dev:.1e} of a deflection of {scale:.1e} m");
+    assert!(dev < 1e-3 * scale, "{dev:e} of {scale:e}");
 }
 
 #[test]

@@ -284,6 +284,7 @@ impl PyRunResult {
         d.set_item("subintervals", s.subintervals)?;
         d.set_item("recoveries", s.recoveries)?;
         d.set_item("refinements", s.refinements)?;
+        d.set_item("subintervals_raised_from", s.subintervals_raised_from)?;
         if let Some(e) = &self.errors {
             let est = PyDict::new(py);
             for c in &e.columns {

@@ -68,26 +68,19 @@ def test_solver_failure_is_a_solver_error_with_the_partial_result():
     assert partial["B.dx"].shape == partial.t.shape
 
 
-def test_too_few_subintervals_are_refined_or_named():
-    # dt = 1e-4 on the spin-up wants N = 78; N = 5 is raised by the recovery (to 100) ...
+def test_too_few_subintervals_are_raised_and_reported():
+    # dt = 1e-4 on the spin-up wants N = 78; N = 5 (31 per subinterval) would converge on a
+    # wrong answer for a while, so it is raised at the start, and the stats say so.
     text = gmsm.builtin_toml("spin_up").replace(
         'integrator = { kind = "newmark", a1 = 0.5, a2 = 0.5 }',
         'integrator = { kind = "generalized_alpha", rho_inf = 0.9 }',
     )
     assert "generalized_alpha" in text
-    scene = gmsm.Scene.from_toml(text).with_params(dt=1e-4, subintervals=5, t_end=0.13)
+    scene = gmsm.Scene.from_toml(text).with_params(dt=1e-4, subintervals=5, t_end=0.01)
     res = gmsm.Simulation(scene).run(progress=False)
-    assert res.stats["refinements"] == 1 and res.stats["subintervals"] == 100
-    # ... and with recovery off the error names the N to use and keeps the steps before it.
-    off = gmsm.Scene.from_toml(text.replace("[analysis]", "[analysis]\nstep_cuts = 0"))
-    with pytest.raises(gmsm.SolverError, match='at least 78') as info:
-        gmsm.Simulation(off.with_params(dt=1e-4, subintervals=5, t_end=0.13)).run(progress=False)
-    # Where N = 5 gives out is marginal (it moved between 0.004 s and 0.12 s with rounding-level
-    # changes of the code); that it is named, with the steps before it kept, is not.
-    assert 0.0 < info.value.t < 0.13 and info.value.iterations is not None
-    assert info.value.kind == "too_few_subintervals" and info.value.verdict is None
-    partial = info.value.partial
-    assert len(partial) >= 2 and partial.t[-1] < info.value.t
+    assert res.stats["subintervals_raised_from"] == 5 and res.stats["subintervals"] == 78
+    kept = gmsm.Simulation(scene.with_params(subintervals=20)).run(progress=False)
+    assert kept.stats["subintervals_raised_from"] is None and kept.stats["subintervals"] == 20
 
 
 def test_an_instability_carries_the_check_runs_verdict():

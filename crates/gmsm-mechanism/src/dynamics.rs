@@ -160,7 +160,16 @@ pub struct RunStats {
     /// Of those, the retries with more subintervals ([`subintervals`](Self::subintervals) is
     /// the count in force at the end).
     pub refinements: usize,
+    /// The scene's `N` when it was raised at the start to the automatic one because the
+    /// stiffness across a subinterval, `λ / N`, exceeded [`MAX_LAMBDA_PER_SUBINTERVAL`].
+    pub subintervals_raised_from: Option<usize>,
 }
+
+/// Largest stiffness exponent per subinterval, `λ / N`, run as given. Rounding is amplified
+/// about `exp(λ / N)` across a subinterval: at 12 that is 1.6e5, harmless; the spin-up at
+/// dt = 1e-4 (λ = 155) with N = 5 (31 per subinterval) converged for 63 steps and then failed,
+/// and those steps were off by 0.35 % of the deflection (N = 13 and more agree to 1e-9).
+pub const MAX_LAMBDA_PER_SUBINTERVAL: f64 = 12.0;
 
 impl RunStats {
     /// Mean Newton iterations per step.
@@ -317,11 +326,22 @@ impl Simulation {
                 model.name
             )));
         }
+        let step = model.analysis.step;
+        if !(step.is_finite() && (crate::scene::MIN_STEP..=1.0).contains(&step)) {
+            return Err(SimError::Setup(format!(
+                "analysis.step = {step}: the RK4 step in u must lie in [{:e}, 1]",
+                crate::scene::MIN_STEP
+            )));
+        }
         let scheme = Scheme::of(model.analysis.integrator);
         let dt = model.analysis.dt;
-        let n_sub = match model.analysis.subintervals {
-            Subintervals::Count(n) => n,
-            Subintervals::Auto => auto_subintervals(&model, scheme.ca(dt)),
+        let automatic = auto_subintervals(&model, scheme.ca(dt));
+        let lambda = stiffness_exponent(&model, scheme.ca(dt));
+        let (n_sub, raised_from) = match model.analysis.subintervals {
+            // Too few to be accurate even where Newton converges: raised, and reported.
+            Subintervals::Count(n) if lambda > MAX_LAMBDA_PER_SUBINTERVAL * n as f64 => (automatic, Some(n)),
+            Subintervals::Count(n) => (n, None),
+            Subintervals::Auto => (automatic, None),
         };
         let (shooting, m, points) = grid(n_sub, model.analysis.step);
         let links: Vec<Box<dyn LinkSystem>> =
@@ -344,7 +364,11 @@ impl Simulation {
             step: 0,
             work: 0.0,
             loads_prev: Vec::new(),
-            stats: RunStats { subintervals: n_sub, ..Default::default() },
+            stats: RunStats {
+                subintervals: n_sub,
+                subintervals_raised_from: raised_from,
+                ..Default::default()
+            },
             sawtooth: Vec::new(),
             energy_now: Energy::default(),
             energy0: 0.0,
@@ -626,6 +650,9 @@ impl Simulation {
         model.analysis.dt = 0.5 * self.dt;
         model.analysis.subintervals = Subintervals::Count(cp.subintervals);
         let mut sim = Simulation::build(model, false).ok()?;
+        if sim.grid_steps() != self.grid_steps() {
+            return None; // N was raised for the half step: the checkpoint's grid does not fit
+        }
         // The predictor's history at the half spacing, by quadratic interpolation of the
         // checkpoint's: μ(t − dt/2) = (3 μ(t) + 6 μ(t − dt) − μ(t − 2 dt)) / 8, μ(t − dt) as kept.
         if let (Some(p1), Some(p2)) = (&cp.mu_prev, &cp.mu_prev2) {
@@ -1385,5 +1412,54 @@ impl Recorder {
         let mut r = std::mem::take(&mut self.result);
         r.stats = sim.stats.clone();
         r
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::builtin;
+
+    #[test]
+    fn a_failure_with_fewer_subintervals_than_the_automatic_choice_says_which_to_use() {
+        let mut model = builtin::load("spin_up").unwrap();
+        model.analysis.integrator = Integrator::GeneralizedAlpha { rho_inf: 0.9 };
+        model.analysis.dt = 1e-4;
+        model.analysis.subintervals = Subintervals::Count(14); // λ / N = 11: kept
+        let sim = Simulation::new(model).unwrap();
+        assert_eq!(sim.stats.subintervals_raised_from, None);
+        let source = CoreError::InvalidOption { field: "x", reason: "a stand-in failure".into() };
+        let named = sim.classify_failure(SimError::StepFailed { t: 0.1, step: 1000, source });
+        let SimError::TooFewSubintervals { subintervals, needed, .. } = &named else { panic!("{named}") };
+        assert_eq!((*subintervals, *needed), (14, 78));
+        assert!(named.to_string().contains("analysis.subintervals = \"auto\""), "{named}");
+    }
+
+    #[test]
+    fn refining_keeps_the_grid_and_the_run_goes_on_as_if_started_so() {
+        let model = builtin::load("spin_up").unwrap();
+        let mut refined = Simulation::new(model.clone()).unwrap();
+        for _ in 0..10 {
+            refined.step().unwrap();
+        }
+        let (dt, scheme) = (refined.dt, refined.scheme);
+        assert!(refined.refine_subintervals(dt, scheme));
+        // 20 x 10 RK4 steps become 40 x 5: the same grid.
+        assert_eq!((refined.shooting.subintervals, refined.steps_per_sub), (40, 5));
+        assert_eq!(refined.mu.len(), 40 * model.state_dim());
+        let mut from_start = model.clone();
+        from_start.analysis.subintervals = Subintervals::Count(40);
+        let mut direct = Simulation::new(from_start).unwrap();
+        for _ in 0..10 {
+            direct.step().unwrap();
+        }
+        for _ in 0..20 {
+            refined.step().unwrap();
+            direct.step().unwrap();
+        }
+        let (a, b) = (refined.state_at(0, 1.0), direct.state_at(0, 1.0));
+        for (x, y) in a.iter().zip(&b) {
+            assert!((x - y).abs() <= 1e-9 * (1.0 + y.abs()), "{a:?} vs {b:?}");
+        }
     }
 }

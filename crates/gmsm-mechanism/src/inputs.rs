@@ -39,8 +39,18 @@ impl Input {
             Input::SpinUp { omega, ramp_time } => {
                 let tau = *ramp_time;
                 if t < tau {
-                    let w = std::f64::consts::TAU / tau;
-                    omega / tau * (0.5 * t * t + ((w * t).cos() - 1.0) / (w * w))
+                    // t²/2 + (cos wt − 1)/w² = (t²/2)(1 − (sin x / x)²) with x = wt/2 = πt/T:
+                    // the paper's form cancels catastrophically for small wt (and is 0/0 for a
+                    // huge T), this one does not.
+                    let x = std::f64::consts::PI * t / tau;
+                    let g = if x.abs() < 0.1 {
+                        let x2 = x * x;
+                        x2 * (1.0 / 3.0 + x2 * (-2.0 / 45.0 + x2 * (1.0 / 315.0 - x2 * (2.0 / 14175.0))))
+                    } else {
+                        let r = x.sin() / x;
+                        1.0 - r * r
+                    };
+                    omega / tau * 0.5 * t * t * g
                 } else {
                     omega * (t - 0.5 * tau)
                 }
@@ -83,6 +93,28 @@ mod tests {
         assert!((s.value(15.0) - 15.0).abs() < 1e-12); // ω T / 2
         // Angular velocity reaches ω: numerical derivative after the ramp.
         assert!(((s.value(16.0) - s.value(15.5)) / 0.5 - 2.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn spin_up_is_accurate_at_small_times_and_finite_for_any_ramp() {
+        let s = Input::SpinUp { omega: 2.0, ramp_time: 15.0 };
+        // Leading term ω π² t⁴ / (6 T³), relative corrections −(2/15) x² + x⁴/105, x = πt/T.
+        for t in [1e-6, 1e-3, 0.1] {
+            let x: f64 = std::f64::consts::PI * t / 15.0;
+            let lead = 2.0 * std::f64::consts::PI.powi(2) * t.powi(4) / (6.0 * 15f64.powi(3));
+            let want = lead * (1.0 - 2.0 / 15.0 * x * x + x.powi(4) / 105.0);
+            assert!((s.value(t) - want).abs() <= 1e-9 * want, "t = {t}: {} vs {want}", s.value(t));
+        }
+        // Both branches of the series switch agree with the closed form away from t = 0.
+        let closed = |t: f64| {
+            let w = std::f64::consts::TAU / 15.0;
+            2.0 / 15.0 * (0.5 * t * t + ((w * t).cos() - 1.0) / (w * w))
+        };
+        for t in [0.47, 0.48, 0.5, 3.0, 14.9] {
+            assert!((s.value(t) - closed(t)).abs() <= 1e-12 * closed(t), "t = {t}");
+        }
+        let huge = Input::SpinUp { omega: 2.0, ramp_time: 1e308 };
+        assert!(huge.value(1.0).is_finite() && huge.value(1.0) >= 0.0);
     }
 
     #[test]

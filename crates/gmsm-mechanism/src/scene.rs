@@ -16,6 +16,12 @@ use crate::model::{
     PlateRotation, Probe, ProbePoint, Quantity, SliderRotation, Subintervals,
 };
 
+/// Smallest RK4 step in `u` accepted: a million steps per link (the paper's is 0.005).
+pub const MIN_STEP: f64 = 1e-6;
+/// Largest initial link angle accepted, rad (160 turns).
+const MAX_ANGLE: f64 = 1e3;
+/// Largest coordinate accepted for a link start, m.
+const MAX_COORDINATE: f64 = 1e6;
 /// A scene that could not be read or is not a valid mechanism.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SceneError {
@@ -310,11 +316,11 @@ impl Model {
             };
         }
         if let Some(d) = o.step {
-            if !(d.is_finite() && d > 0.0 && d <= 1.0) {
+            if !(d.is_finite() && (MIN_STEP..=1.0).contains(&d)) {
                 return Err(v.err(
                     "analysis",
                     "step",
-                    format!("the RK4 step in u must lie in (0, 1], got {d}"),
+                    format!("the RK4 step in u must lie in [{MIN_STEP:e}, 1], got {d}"),
                 ));
             }
             self.analysis.step = d;
@@ -386,6 +392,17 @@ impl Validator {
 
     fn finite(&self, table: &str, field: &str, v: f64) -> Result<f64, SceneError> {
         if v.is_finite() { Ok(v) } else { Err(self.err(table, field, format!("must be finite, got {v}"))) }
+    }
+
+    /// Finite and at most `limit` in magnitude: inputs far beyond any mechanism (an angle of
+    /// 1e308 rad, a link at 1e300 m) lose every digit the time stepping needs and end in NaN.
+    fn bounded(&self, table: &str, field: &str, v: f64, limit: f64, unit: &str) -> Result<f64, SceneError> {
+        let v = self.finite(table, field, v)?;
+        if v.abs() <= limit {
+            Ok(v)
+        } else {
+            Err(self.err(table, field, format!("must lie within ±{limit:e} {unit}, got {v:e}")))
+        }
     }
 
     fn model(&self, raw: SceneFile) -> Result<Model, SceneError> {
@@ -483,8 +500,12 @@ impl Validator {
             }
         };
         let step = match a.step {
-            Some(v) if !(v.is_finite() && v > 0.0 && v <= 1.0) => {
-                return Err(self.err(t, "step", format!("the RK4 step in u must lie in (0, 1], got {v}")));
+            Some(v) if !(v.is_finite() && (MIN_STEP..=1.0).contains(&v)) => {
+                return Err(self.err(
+                    t,
+                    "step",
+                    format!("the RK4 step in u must lie in [{MIN_STEP:e}, 1], got {v}"),
+                ));
             }
             Some(v) => v,
             None => 0.005,
@@ -606,11 +627,16 @@ impl Validator {
             };
             let angle = match (l.angle, l.angle_deg) {
                 (Some(_), Some(_)) => return Err(self.err(&t, "angle", "give angle or angle_deg, not both")),
-                (Some(a), None) => self.finite(&t, "angle", a)?,
-                (None, Some(d)) => self.finite(&t, "angle_deg", d)?.to_radians(),
+                (Some(a), None) => self.bounded(&t, "angle", a, MAX_ANGLE, "rad")?,
+                (None, Some(d)) => {
+                    self.bounded(&t, "angle_deg", d, MAX_ANGLE.to_degrees(), "degrees")?.to_radians()
+                }
                 (None, None) => 0.0,
             };
-            let start = [self.finite(&t, "start[0]", l.start[0])?, self.finite(&t, "start[1]", l.start[1])?];
+            let start = [
+                self.bounded(&t, "start[0]", l.start[0], MAX_COORDINATE, "m")?,
+                self.bounded(&t, "start[1]", l.start[1], MAX_COORDINATE, "m")?,
+            ];
             let damping = l.damping.unwrap_or([0.0, 0.0]);
             for (k, d) in damping.iter().enumerate() {
                 if !(d.is_finite() && *d >= 0.0) {
@@ -621,16 +647,33 @@ impl Validator {
                     ));
                 }
             }
+            // Each input can be a fine number while a product over- or underflows (A = 1e308
+            // makes Aρ infinite and every energy NaN): the products are what the model uses.
+            let (ei, ea, rho_a, rho_i) = (e * inertia, e * a, rho * a, rho * inertia);
+            for (what, v) in [("E·I", ei), ("E·A", ea), ("ρ·A", rho_a), ("ρ·I", rho_i), ("L", length)] {
+                if !(v.is_finite() && v >= f64::MIN_POSITIVE) {
+                    return Err(self.err(
+                        &t,
+                        "section",
+                        format!(
+                            "{what} = {v:e} from material \"{}\" (E = {e:e}, rho = {rho:e}) and section \"{}\" \
+                             (A = {a:e}, I = {inertia:e}) is out of floating-point range; use SI values of \
+                             sensible size",
+                            l.material, l.section
+                        ),
+                    ));
+                }
+            }
             out.push(LinkSpec {
                 name: l.name.clone(),
                 start,
                 angle,
                 props: LinkProps {
                     length,
-                    ei: e * inertia,
-                    ea: e * a,
-                    rho_a: rho * a,
-                    rho_i: rho * inertia,
+                    ei,
+                    ea,
+                    rho_a,
+                    rho_i,
                     damping,
                     gravity: analysis.gravity,
                     stretch: l.axial,

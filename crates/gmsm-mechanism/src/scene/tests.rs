@@ -61,6 +61,10 @@ fn non_positive_or_non_finite_properties_name_table_and_field() {
         ("step = 0.005", "step = 1.5", vec!["analysis", "step"]),
         ("step = 0.005", "step = 0.005\nstep_cuts = 40", vec!["analysis", "step_cuts"]),
         ("step = 0.005", "step = 0.005\nenergy_guard = -1.0", vec!["analysis", "energy_guard"]),
+        // Each number fine, their products out of range (found by the fuzzer: A = 1e308 made
+        // every energy NaN).
+        ("A = 7.225e-5", "A = 1e308", vec!["links[0] \"crank\"", "E·A = inf", "out of floating-point range"]),
+        ("I = 4.350e-10", "I = 1e-320", vec!["links[0] \"crank\"", "E·I", "out of floating-point range"]),
     ] {
         let text = slider_crank().replace(from, to);
         assert_ne!(text, slider_crank(), "replacement {from} did not apply");
@@ -167,9 +171,35 @@ fn a_hold_on_a_grounded_end_is_rejected_at_load() {
     assert_mentions(&error_of(&text), &["initial.hold", "J1", "force balance"]);
 }
 
+/// What a user gets from a scene that loaded: a static solve, or three time steps, must give
+/// finite numbers or a typed error, never a panic (checked by the fuzzer's `catch_unwind`).
+fn solve_briefly(mut m: Model) {
+    if !m.analysis.dynamic {
+        if let Ok(r) = crate::dynamics::solve_static(&m) {
+            assert!(r.probes.iter().all(|(_, v)| v.is_finite()), "{:?}", r.probes);
+            assert!(r.unknowns.iter().all(|v| v.is_finite()));
+        }
+        return;
+    }
+    let t_end = 3.0 * m.analysis.dt;
+    if !(t_end.is_finite() && t_end > 0.0) {
+        return;
+    }
+    m.analysis.t_end = t_end;
+    let Ok(mut sim) = crate::dynamics::Simulation::new(m) else { return };
+    let rows = match sim.run(Some(t_end)) {
+        Ok(r) => r.rows,
+        Err(f) => f.partial.rows,
+    };
+    for row in rows {
+        assert!(row.iter().all(|v| v.is_finite()), "non-finite result row {row:?}");
+    }
+}
+
 /// A small deterministic mutation fuzzer: shipped scenes with lines deleted, duplicated,
 /// swapped or truncated, and numbers replaced by extreme values. Every outcome must be a model
-/// or a located error; a panic fails the test. `cargo test -p gmsm-mechanism fuzz` runs 400
+/// or a located error, and every model must solve briefly ([`solve_briefly`]) to finite numbers
+/// or a typed error; a panic fails the test. `cargo test -p gmsm-mechanism fuzz` runs 400
 /// mutations per scene; `GMSM_FUZZ_ROUNDS=100000` a longer campaign.
 #[test]
 fn fuzzed_scenes_never_panic() {
@@ -220,7 +250,11 @@ fn fuzzed_scenes_never_panic() {
             let outcome = std::panic::catch_unwind(|| match Model::from_toml(&mutated, "fuzz.toml") {
                 Ok(m) => {
                     let _ = m.joint_set();
-                    m.check_equation_counts("fuzz.toml").map(|_| true)
+                    let counted = m.check_equation_counts("fuzz.toml").map(|_| true);
+                    if counted.is_ok() {
+                        solve_briefly(m);
+                    }
+                    counted
                 }
                 Err(e) => {
                     assert!(e.to_string().starts_with("fuzz.toml: "), "unlocated error: {e}");
