@@ -50,7 +50,8 @@ impl Input {
                         let r = x.sin() / x;
                         1.0 - r * r
                     };
-                    omega / tau * 0.5 * t * t * g
+                    // t/T before ω/T: a ramp of 1e-308 s must not make ∞ · 0 at t = 0.
+                    omega * 0.5 * t * (t / tau) * g
                 } else {
                     omega * (t - 0.5 * tau)
                 }
@@ -115,6 +116,9 @@ mod tests {
         }
         let huge = Input::SpinUp { omega: 2.0, ramp_time: 1e308 };
         assert!(huge.value(1.0).is_finite() && huge.value(1.0) >= 0.0);
+        let tiny = Input::SpinUp { omega: 2.0, ramp_time: 1e-308 };
+        assert_eq!(tiny.value(0.0), 0.0);
+        assert!((tiny.value(1.0) - 2.0).abs() < 1e-12);
     }
 
     #[test]
