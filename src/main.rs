@@ -22,12 +22,9 @@ macro_rules! say {
 
 /// `println!` with [`say!`]'s handling of a closed stdout.
 macro_rules! sayln {
-    ($($arg:tt)*) => {{
-        use std::io::Write as _;
-        if let Err(e) = writeln!(std::io::stdout().lock(), $($arg)*) {
-            stdout_failed(e);
-        }
-    }};
+    ($($arg:tt)*) => {
+        say!("{}\n", format_args!($($arg)*))
+    };
 }
 
 /// Highly elastic planar mechanisms by the generalized multiple shooting method.

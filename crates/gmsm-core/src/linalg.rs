@@ -112,26 +112,24 @@ impl LinearSolver {
                 found: r.max(c),
             });
         }
-        let bordered = || {
-            let b = block.filter(|&b| b > 0 && n % b == 0)?;
-            BorderedLu::new(b, n / b, pattern).map(Box::new)
-        };
+        // The block LU when asked for (or chosen by Auto) and the pattern fits it; otherwise
+        // Bordered falls back to sparse, Auto to its size rule.
         let small_blocks = block.is_some_and(|b| b <= AUTO_BORDERED_MAX_BLOCK && b < n);
-        let backend = match kind {
-            LinearSolverKind::Auto if small_blocks => match bordered() {
-                Some(b) => Backend::Bordered(b),
-                None if n <= AUTO_DENSE_MAX => Backend::Dense { a: Mat::zeros(n, n), lu: None },
-                None => Backend::Sparse(Box::new(SparseLu::new(n, pattern)?)),
-            },
-            LinearSolverKind::Auto if n <= AUTO_DENSE_MAX => Backend::Dense { a: Mat::zeros(n, n), lu: None },
-            LinearSolverKind::Bordered => match bordered() {
-                Some(b) => Backend::Bordered(b),
-                None => Backend::Sparse(Box::new(SparseLu::new(n, pattern)?)),
-            },
-            LinearSolverKind::Dense => Backend::Dense { a: Mat::zeros(n, n), lu: None },
-            LinearSolverKind::Auto | LinearSolverKind::Sparse => {
-                Backend::Sparse(Box::new(SparseLu::new(n, pattern)?))
+        let wants_block = match kind {
+            LinearSolverKind::Bordered => true,
+            LinearSolverKind::Auto => small_blocks,
+            _ => false,
+        };
+        let block_lu = block
+            .filter(|&b| wants_block && b > 0 && n % b == 0)
+            .and_then(|b| BorderedLu::new(b, n / b, pattern));
+        let backend = match (block_lu, kind) {
+            (Some(b), _) => Backend::Bordered(Box::new(b)),
+            (None, LinearSolverKind::Dense) => Backend::Dense { a: Mat::zeros(n, n), lu: None },
+            (None, LinearSolverKind::Auto) if n <= AUTO_DENSE_MAX => {
+                Backend::Dense { a: Mat::zeros(n, n), lu: None }
             }
+            (None, _) => Backend::Sparse(Box::new(SparseLu::new(n, pattern)?)),
         };
         Ok(Self {
             n,
