@@ -36,15 +36,18 @@ fn near_rigid_slider_cranks_approach_the_rigid_solution() {
         assert!(r.stats.mean_iterations() <= 2.5);
         dev
     };
-    let mut coarse = 0.0;
+    let mut coarse = None;
     for factor in [1e3, 1e6] {
         for axial in [false, true] {
-            coarse = deviation(factor, axial, 0.005);
-            assert!(coarse < 1e-3);
+            let dev = deviation(factor, axial, 0.005);
+            assert!(dev < 1e-3);
+            if (factor, axial) == (1e6, true) {
+                coarse = Some(dev);
+            }
         }
     }
     // What is left is Newmark's error in time: it falls 4x per halving of dt.
-    let fine = deviation(1e6, true, 0.0025);
+    let (coarse, fine) = (coarse.unwrap(), deviation(1e6, true, 0.0025));
     assert!(coarse / fine > 3.5 && coarse / fine < 4.5, "{coarse:e} then {fine:e}");
 }
 
