@@ -307,7 +307,12 @@ pub fn stiffness_exponent(model: &Model, ca: f64) -> f64 {
 
 /// The automatic number of subintervals: `max(4, ⌈λ/2⌉)`, at most 400.
 pub fn auto_subintervals(model: &Model, ca: f64) -> usize {
-    ((stiffness_exponent(model, ca) / 2.0).ceil() as usize).clamp(4, 400)
+    subintervals_for(stiffness_exponent(model, ca))
+}
+
+/// [`auto_subintervals`] for a known `λ`.
+fn subintervals_for(lambda: f64) -> usize {
+    ((lambda / 2.0).ceil() as usize).clamp(4, 400)
 }
 
 impl Simulation {
@@ -335,8 +340,8 @@ impl Simulation {
         }
         let scheme = Scheme::of(model.analysis.integrator);
         let dt = model.analysis.dt;
-        let automatic = auto_subintervals(&model, scheme.ca(dt));
         let lambda = stiffness_exponent(&model, scheme.ca(dt));
+        let automatic = subintervals_for(lambda);
         let (n_sub, raised_from) = match model.analysis.subintervals {
             // Too few to be accurate even where Newton converges: raised, and reported.
             Subintervals::Count(n) if lambda > MAX_LAMBDA_PER_SUBINTERVAL * n as f64 => (automatic, Some(n)),
@@ -1104,10 +1109,9 @@ impl Simulation {
     fn classify_failure(&self, e: SimError) -> SimError {
         let e = self.classify_instability(e);
         let SimError::StepFailed { t, step, source } = e else { return e };
-        let ca = self.scheme.ca(self.dt);
-        let needed = auto_subintervals(&self.model, ca);
+        let lambda = stiffness_exponent(&self.model, self.scheme.ca(self.dt));
+        let needed = subintervals_for(lambda);
         if self.shooting.subintervals < needed {
-            let lambda = stiffness_exponent(&self.model, ca);
             let subintervals = self.shooting.subintervals;
             return SimError::TooFewSubintervals { t, step, subintervals, needed, lambda, source };
         }
