@@ -251,10 +251,8 @@ pub fn work_precision(model: &Model, column: &str, t_end: Option<f64>) -> Result
     let reference =
         run(with(dt / 4.0, d / 2.0, None)).map_err(|e| format!("the reference run failed: {e}"))?;
     let check = run(with(dt / 2.0, d / 2.0, None)).map_err(|e| format!("the reference check failed: {e}"))?;
-    let k =
-        reference.columns.iter().position(|c| c == column).ok_or_else(|| {
-            format!("no column \"{column}\"; columns: {}", reference.columns[1..].join(", "))
-        })?;
+    // Checked against the model's columns before any run; a run's columns are those.
+    let k = reference.columns.iter().position(|c| c == column).ok_or("the reference run lacks the column")?;
     let error = |r: &RunResult, dt_run: f64| -> (f64, f64) {
         let stride = (dt_run / (dt / 4.0)).round() as usize;
         let diffs: Vec<f64> = r

@@ -1397,8 +1397,7 @@ struct Recorder {
 impl Recorder {
     fn new(sim: &Simulation) -> Self {
         let mut columns = vec!["t".to_string()];
-        columns.extend(sim.probes().into_iter().map(|(n, _)| n));
-        columns.extend(crate::model::ENERGY_COLUMNS.iter().map(|e| format!("energy.{e}")));
+        columns.extend(sim.model.output_columns());
         let mut r = Self { result: RunResult { columns, rows: Vec::new(), stats: RunStats::default() } };
         r.record(sim);
         r
