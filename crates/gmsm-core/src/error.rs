@@ -3,7 +3,7 @@
 //! Every failure is a value that carries the numbers explaining it; nothing in this crate panics
 //! on bad input. A Newton failure keeps the last iterate so that a caller can report or reuse it.
 
-use crate::newton::SolveStats;
+use crate::stats::SolveStats;
 
 /// Everything that can go wrong in the core.
 #[derive(Debug, Clone, thiserror::Error)]
@@ -114,6 +114,11 @@ impl Error {
             _ => None,
         }
     }
+}
+
+/// A singular-matrix error from a linear solver (Newton fills in its iteration).
+pub(crate) fn singular(detail: String) -> Error {
+    Error::SingularJacobian { iteration: 0, detail }
 }
 
 /// Returns the index of the first non-finite entry, if any.

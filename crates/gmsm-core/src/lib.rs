@@ -13,11 +13,12 @@
 //!
 //! | piece | where |
 //! |---|---|
-//! | the ODE trait `q' = f(u, q)`, closure wrapper, stacks | [`ode`] |
+//! | the ODE trait `q' = f(u, q)`, closure wrapper | [`ode`] |
 //! | RK4 and RK4 with variational equations (`Φ = ∂q(u1)/∂q(u0)`) | [`march`] |
 //! | boundary conditions and the shooting residual/Jacobian | [`shooting`] |
-//! | Newton with line search and Jacobian reuse | [`newton`] |
-//! | dense, sparse and block-structured LU behind one interface | [`linalg`] (block LU: `bordered.rs`) |
+//! | Newton (`newton/`: the loop, its options, convergence test and line search) | [`newton`] |
+//! | dense, sparse and block-structured LU behind one interface | [`linalg`] (`linalg/`: one file per backend) |
+//! | work counts of marches and solves | [`stats`] |
 //! | the error type | [`error`] |
 //!
 //! ## Example: a linear BVP solved in one Newton step
@@ -59,23 +60,23 @@
 //! Reference: Lan, Lee, Liou, "Dynamics of highly elastic mechanisms using the generalized
 //! multiple shooting method", Mech. Mach. Theory 44 (2009) 2164–2178.
 
-mod bordered;
 pub mod error;
 pub mod linalg;
 pub mod march;
 pub mod newton;
 pub mod ode;
 pub mod shooting;
+pub mod stats;
 
 pub use error::{Error, Failure, NotConverged};
 pub use linalg::{AUTO_BORDERED_MAX_BLOCK, AUTO_DENSE_MAX, LinearSolver, LinearSolverKind};
 pub use march::{
-    MarchStats, Rk4Workspace, rk4_march, rk4_march_variational, rk4_march_variational_with, rk4_march_with,
-    steps_for,
+    Rk4Workspace, rk4_march, rk4_march_variational, rk4_march_variational_with, rk4_march_with, steps_for,
 };
-pub use newton::{JacobianUpdate, Newton, NewtonOptions, NonlinearProblem, SolveStats};
-pub use ode::{FnSystem, FnSystemWithJacobian, OdeSystem, Stack, finite_difference_jacobian};
+pub use newton::{JacobianUpdate, Newton, NewtonOptions, NonlinearProblem};
+pub use ode::{FnSystem, FnSystemWithJacobian, OdeSystem, finite_difference_jacobian};
 pub use shooting::{
     BoundaryConditions, MultipleShooting, ShootingBuffers, ShootingOptions,
     finite_difference_boundary_jacobian,
 };
+pub use stats::{MarchStats, SolveStats};

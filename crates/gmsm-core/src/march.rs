@@ -11,25 +11,7 @@
 
 use crate::error::{Error, first_non_finite};
 use crate::ode::OdeSystem;
-
-/// Work done by one march.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub struct MarchStats {
-    /// RK4 steps taken.
-    pub steps: usize,
-    /// Right-hand-side evaluations, including those spent on finite-difference Jacobians.
-    pub rhs_evaluations: u64,
-    /// Jacobian evaluations (analytic or finite-difference).
-    pub jacobian_evaluations: u64,
-}
-
-impl std::ops::AddAssign for MarchStats {
-    fn add_assign(&mut self, o: Self) {
-        self.steps += o.steps;
-        self.rhs_evaluations += o.rhs_evaluations;
-        self.jacobian_evaluations += o.jacobian_evaluations;
-    }
-}
+use crate::stats::MarchStats;
 
 /// Number of equal RK4 steps of length at most `max_step` covering `span`.
 ///

@@ -6,12 +6,13 @@
 //! analytic one (and says so through [`OdeSystem::has_analytic_jacobian`]) speeds up the
 //! variational march without any other code changing.
 //!
-//! Several independent systems marched side by side (ℓ links, each with its own `f_i`) are a
-//! [`Stack`]; the shooting solver also accepts a slice of systems directly and then exploits
-//! that their state-transition matrices are block diagonal.
+//! Several independent systems marched side by side (ℓ links, each with its own `f_i`) are
+//! handed to the shooting solver as a slice, which exploits that their state-transition
+//! matrices are block diagonal.
 
 use crate::error::Error;
-use crate::march::{MarchStats, Rk4Workspace};
+use crate::march::Rk4Workspace;
+use crate::stats::MarchStats;
 
 /// A first-order system `q' = f(u, q)` of fixed dimension.
 pub trait OdeSystem {
@@ -268,78 +269,6 @@ where
     }
 }
 
-/// Independent systems marched together as one: the state is their states concatenated, the
-/// Jacobian block diagonal.
-///
-/// ```
-/// use gmsm_core::{FnSystem, OdeSystem, Stack};
-/// let a = FnSystem::new(1, |_u, q: &[f64], dq: &mut [f64]| dq[0] = q[0]);
-/// let b = FnSystem::new(2, |_u, q: &[f64], dq: &mut [f64]| { dq[0] = q[1]; dq[1] = 0.0 });
-/// let stack = Stack::new(vec![Box::new(a) as Box<dyn OdeSystem>, Box::new(b)]);
-/// assert_eq!(stack.dim(), 3);
-/// assert_eq!(stack.offset(1), 1);
-/// ```
-pub struct Stack<S> {
-    parts: Vec<S>,
-    offsets: Vec<usize>,
-}
-
-impl<S: OdeSystem> Stack<S> {
-    /// Stacks `parts` in order.
-    pub fn new(parts: Vec<S>) -> Self {
-        let mut offsets = Vec::with_capacity(parts.len() + 1);
-        let mut o = 0;
-        for p in &parts {
-            offsets.push(o);
-            o += p.dim();
-        }
-        offsets.push(o);
-        Self { parts, offsets }
-    }
-
-    /// The stacked systems.
-    pub fn parts(&self) -> &[S] {
-        &self.parts
-    }
-
-    /// Index of the first state of part `i` in the stacked state.
-    pub fn offset(&self, i: usize) -> usize {
-        self.offsets[i]
-    }
-}
-
-impl<S: OdeSystem> OdeSystem for Stack<S> {
-    fn dim(&self) -> usize {
-        *self.offsets.last().unwrap_or(&0)
-    }
-    fn rhs(&self, u: f64, q: &[f64], dq: &mut [f64]) {
-        for (i, p) in self.parts.iter().enumerate() {
-            let r = self.offsets[i]..self.offsets[i + 1];
-            p.rhs(u, &q[r.clone()], &mut dq[r]);
-        }
-    }
-    fn has_analytic_jacobian(&self) -> bool {
-        self.parts.iter().all(|p| p.has_analytic_jacobian())
-    }
-    fn jacobian(&self, u: f64, q: &[f64], jac: &mut [f64]) {
-        let n = self.dim();
-        jac[..n * n].fill(0.0);
-        let mut block = Vec::new();
-        for (i, p) in self.parts.iter().enumerate() {
-            let (o, m) = (self.offsets[i], p.dim());
-            block.resize(m * m, 0.0);
-            p.jacobian(u, &q[o..o + m], &mut block);
-            for r in 0..m {
-                jac[(o + r) * n + o..(o + r) * n + o + m].copy_from_slice(&block[r * m..(r + 1) * m]);
-            }
-        }
-    }
-    fn typical_magnitude(&self, i: usize) -> f64 {
-        let part = self.offsets.partition_point(|&o| o <= i) - 1;
-        self.parts[part].typical_magnitude(i - self.offsets[part])
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -362,23 +291,5 @@ mod tests {
             assert!((a - b).abs() < 1e-7 * (1.0 + a.abs()), "{a} vs {b}");
         }
         assert!(sys.has_analytic_jacobian());
-    }
-
-    #[test]
-    fn stack_jacobian_is_block_diagonal() {
-        let a = FnSystem::new(1, |_u, q: &[f64], dq: &mut [f64]| dq[0] = 2.0 * q[0]);
-        let b = FnSystem::new(2, |_u, q: &[f64], dq: &mut [f64]| {
-            dq[0] = q[1];
-            dq[1] = 3.0 * q[0];
-        });
-        let stack = Stack::new(vec![Box::new(a) as Box<dyn OdeSystem>, Box::new(b)]);
-        let mut jac = [9.0; 9];
-        stack.jacobian(0.0, &[1.0, 1.0, 1.0], &mut jac);
-        let expected = [2.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 3.0, 0.0];
-        for (a, b) in jac.iter().zip(&expected) {
-            assert!((a - b).abs() < 1e-6);
-        }
-        assert_eq!(stack.typical_magnitude(2), 1.0);
-        assert!(!stack.has_analytic_jacobian());
     }
 }

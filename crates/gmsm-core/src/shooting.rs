@@ -20,9 +20,10 @@
 //! Accuracy depends on the RK4 step only, not on `N`.
 
 use crate::error::Error;
-use crate::march::{MarchStats, Rk4Workspace, rk4_march, steps_for};
+use crate::march::{Rk4Workspace, rk4_march, steps_for};
 use crate::newton::NonlinearProblem;
 use crate::ode::OdeSystem;
+use crate::stats::MarchStats;
 
 /// Boundary conditions `g(q(0), q(1)) = 0` on the stacked state.
 pub trait BoundaryConditions {
@@ -45,15 +46,10 @@ pub trait BoundaryConditions {
         (0..n).flat_map(|r| (0..2 * n).map(move |c| (r, c))).collect()
     }
 
-    /// Writes the Jacobian's values at `pattern`'s positions. The default uses forward
-    /// differences, column by column.
-    fn jacobian(&self, q0: &[f64], q1: &[f64], pattern: &[(usize, usize)], values: &mut [f64]) {
-        finite_difference_boundary_jacobian(self, q0, q1, pattern, values);
-    }
-
-    /// `true` when [`jacobian`](Self::jacobian) is analytic.
-    fn has_analytic_jacobian(&self) -> bool {
-        false
+    /// Writes the Jacobian's values in the order of [`pattern`](Self::pattern). The default
+    /// uses forward differences, column by column.
+    fn jacobian(&self, q0: &[f64], q1: &[f64], values: &mut [f64]) {
+        finite_difference_boundary_jacobian(self, q0, q1, &self.pattern(), values);
     }
 
     /// Typical magnitude of equation `i`, for Newton's scaled residual norm (default 1).
@@ -240,16 +236,7 @@ impl<'a, S: OdeSystem, B: BoundaryConditions + ?Sized> MultipleShooting<'a, S, B
         self.options.subintervals
     }
 
-    /// Offset of system `i` in the stacked state.
-    pub fn offset(&self, i: usize) -> usize {
-        self.offsets[i]
-    }
-
-    /// The subinterval starts `u_j = j / N`.
-    pub fn nodes(&self) -> Vec<f64> {
-        (0..self.subintervals()).map(|j| self.node(j)).collect()
-    }
-
+    /// The start `u_j = j / N` of subinterval `j`.
     fn node(&self, j: usize) -> f64 {
         j as f64 / self.subintervals() as f64
     }
@@ -261,11 +248,6 @@ impl<'a, S: OdeSystem, B: BoundaryConditions + ?Sized> MultipleShooting<'a, S, B
             guess(self.node(j), mu);
         }
         x
-    }
-
-    /// Cumulative march work since construction.
-    pub fn march_stats(&self) -> MarchStats {
-        self.stats
     }
 
     /// The stacked state at `u = 1` for unknowns `x` (one march of the last subinterval).
@@ -419,7 +401,7 @@ impl<S: OdeSystem, B: BoundaryConditions + ?Sized> NonlinearProblem for Multiple
         self.write_residual(x, r);
         let (n, big_n) = (self.n, self.subintervals());
         let q1 = &self.q_end[(big_n - 1) * n..];
-        self.bc.jacobian(&x[..n], q1, &self.bc_pattern, &mut self.bc_values);
+        self.bc.jacobian(&x[..n], q1, &mut self.bc_values);
         let per_sub = *self.phi_offsets.last().unwrap();
         let mut v = 0;
         for (&(_, c), &g) in self.bc_pattern.iter().zip(&self.bc_values) {

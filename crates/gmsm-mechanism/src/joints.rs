@@ -374,7 +374,7 @@ impl BoundaryConditions for JointSet {
 
     /// Central differences, equation by equation over its own few columns: cheap (each joint
     /// equation touches at most a few states) and accurate to about 1e-10.
-    fn jacobian(&self, q0: &[f64], q1: &[f64], _pattern: &[(usize, usize)], values: &mut [f64]) {
+    fn jacobian(&self, q0: &[f64], q1: &[f64], values: &mut [f64]) {
         let mut q = [q0.to_vec(), q1.to_vec()];
         let mut v = 0;
         for (k, cols) in self.columns.iter().enumerate() {

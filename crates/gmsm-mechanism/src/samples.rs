@@ -58,11 +58,8 @@ impl BoundaryConditions for Timoshenko {
     fn pattern(&self) -> Vec<(usize, usize)> {
         vec![(0, 0), (1, 2), (2, 4 + 3), (3, 4 + 1), (3, 4 + 2)]
     }
-    fn jacobian(&self, _q0: &[f64], _q1: &[f64], _pattern: &[(usize, usize)], values: &mut [f64]) {
+    fn jacobian(&self, _q0: &[f64], _q1: &[f64], values: &mut [f64]) {
         values.copy_from_slice(&[1.0, 1.0, 1.0, self.0.kga, -self.0.kga]);
-    }
-    fn has_analytic_jacobian(&self) -> bool {
-        true
     }
 }
 
@@ -137,11 +134,8 @@ impl BoundaryConditions for Elastica {
     fn pattern(&self) -> Vec<(usize, usize)> {
         vec![(0, 0), (1, 2), (2, 3), (3, 4 + 1)]
     }
-    fn jacobian(&self, _q0: &[f64], _q1: &[f64], _pattern: &[(usize, usize)], values: &mut [f64]) {
+    fn jacobian(&self, _q0: &[f64], _q1: &[f64], values: &mut [f64]) {
         values.fill(1.0);
-    }
-    fn has_analytic_jacobian(&self) -> bool {
-        true
     }
 }
 
@@ -180,7 +174,7 @@ mod tests {
         for bc in [&e as &dyn BoundaryConditions, &t] {
             let p = bc.pattern();
             let (mut a, mut f) = (vec![0.0; p.len()], vec![0.0; p.len()]);
-            bc.jacobian(&q, &q1, &p, &mut a);
+            bc.jacobian(&q, &q1, &mut a);
             finite_difference_boundary_jacobian(bc, &q, &q1, &p, &mut f);
             assert_close(&a, &f, 1e-6);
         }

@@ -5,51 +5,23 @@
 //! backend scatters them into a full matrix and uses faer's partially pivoted LU; the sparse
 //! backend builds the compressed-column structure and faer's symbolic LU (with its fill-reducing
 //! ordering) once, then only refactors numerically, reusing all storage. The block backend
-//! ([`LinearSolverKind::Bordered`], `bordered.rs`) does partial-pivoting elimination in dense
+//! ([`LinearSolverKind::Bordered`], `linalg/bordered.rs`) does partial-pivoting elimination in dense
 //! panels along the multiple-shooting structure, for problems that say they have it.
 //!
 //! Rows are equilibrated (scaled to unit ∞-norm) before factoring: the shooting equations mix
 //! forces, angles and positions, and equilibration makes pivoting and the singularity test
 //! independent of those units. The solution is unchanged.
 
-use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::linalg::solvers::PartialPivLu;
-use faer::prelude::*;
-use faer::sparse::linalg::lu::{LuRef, NumericLu, SymbolicLu, factorize_symbolic_lu};
-use faer::sparse::{SparseColMat, SymbolicSparseColMat};
-use faer::{Conj, Mat, Par};
+mod bordered;
+mod dense;
+pub(crate) mod kind;
+mod sparse;
 
-use crate::bordered::BorderedLu;
-use crate::error::Error;
+use faer::Mat;
 
-/// Which linear algebra backs the Newton solves.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum LinearSolverKind {
-    /// Dense up to [`AUTO_DENSE_MAX`] unknowns, sparse above.
-    #[default]
-    Auto,
-    /// Dense LU with partial pivoting.
-    Dense,
-    /// Sparse LU: symbolic factorisation once, numeric refactorisation per Jacobian.
-    Sparse,
-    /// Block-column LU of the multiple-shooting structure (boundary rows on the first and last
-    /// blocks, block-bidiagonal continuity rows), with partial pivoting; needs the block size
-    /// (see [`LinearSolver::with_blocks`]). Falls back to sparse when the pattern does not fit.
-    Bordered,
-}
-
-/// Largest system [`LinearSolverKind::Auto`] solves densely. Chosen from the shooting benchmark
-/// (`cargo bench --bench shooting`, elastica): the sparse path was already as fast as the dense
-/// one at 40 unknowns (289 µs vs 322 µs per solve) and 52× faster at 800 (0.86 ms vs 45 ms);
-/// below a few dozen unknowns the dense LU is simplest and costs nothing measurable.
-pub const AUTO_DENSE_MAX: usize = 32;
-
-/// Largest block (stacked state of all links) for which [`LinearSolverKind::Auto`] uses the
-/// block-column LU on a multiple-shooting Jacobian. Measured on whole runs against the sparse
-/// LU (N = 20): one stretching link (8 states) 10 % faster, the slider crank (12) 3 % faster,
-/// the four-bar (18) 7 % slower, a 4-link chain (24) 3 % slower: it treats the block-diagonal
-/// `Φ` of several links as dense.
-pub const AUTO_BORDERED_MAX_BLOCK: usize = 16;
+pub use self::kind::{AUTO_BORDERED_MAX_BLOCK, AUTO_DENSE_MAX, LinearSolverKind};
+use self::{bordered::BorderedLu, dense::DenseLu, sparse::SparseLu};
+use crate::error::{Error, singular};
 
 /// An LU factorisation of a square matrix with a fixed pattern.
 pub struct LinearSolver {
@@ -62,19 +34,9 @@ pub struct LinearSolver {
 }
 
 enum Backend {
-    Dense { a: Mat<f64>, lu: Option<PartialPivLu<f64>> },
+    Dense(Box<DenseLu>),
     Sparse(Box<SparseLu>),
     Bordered(Box<BorderedLu>),
-}
-
-struct SparseLu {
-    /// For each pattern entry, its slot in the compressed-column values.
-    slots: Vec<usize>,
-    mat: SparseColMat<usize, f64>,
-    symbolic: SymbolicLu<usize>,
-    numeric: NumericLu<usize, f64>,
-    factor_scratch: MemBuffer,
-    solve_scratch: MemBuffer,
 }
 
 impl std::fmt::Debug for LinearSolver {
@@ -114,21 +76,12 @@ impl LinearSolver {
         }
         // The block LU when asked for (or chosen by Auto) and the pattern fits it; otherwise
         // Bordered falls back to sparse, Auto to its size rule.
-        let small_blocks = block.is_some_and(|b| b <= AUTO_BORDERED_MAX_BLOCK && b < n);
-        let wants_block = match kind {
-            LinearSolverKind::Bordered => true,
-            LinearSolverKind::Auto => small_blocks,
-            _ => false,
-        };
         let block_lu = block
-            .filter(|&b| wants_block && b > 0 && n % b == 0)
+            .filter(|&b| kind.tries_blocks(n, block) && b > 0 && n % b == 0)
             .and_then(|b| BorderedLu::new(b, n / b, pattern));
-        let backend = match (block_lu, kind) {
+        let backend = match (block_lu, kind.without_blocks(n)) {
             (Some(b), _) => Backend::Bordered(Box::new(b)),
-            (None, LinearSolverKind::Dense) => Backend::Dense { a: Mat::zeros(n, n), lu: None },
-            (None, LinearSolverKind::Auto) if n <= AUTO_DENSE_MAX => {
-                Backend::Dense { a: Mat::zeros(n, n), lu: None }
-            }
+            (None, LinearSolverKind::Dense) => Backend::Dense(Box::new(DenseLu::new(n))),
             (None, _) => Backend::Sparse(Box::new(SparseLu::new(n, pattern)?)),
         };
         Ok(Self {
@@ -144,7 +97,7 @@ impl LinearSolver {
     /// The backend in use (never `Auto`).
     pub fn kind(&self) -> LinearSolverKind {
         match self.backend {
-            Backend::Dense { .. } => LinearSolverKind::Dense,
+            Backend::Dense(_) => LinearSolverKind::Dense,
             Backend::Sparse(_) => LinearSolverKind::Sparse,
             Backend::Bordered(_) => LinearSolverKind::Bordered,
         }
@@ -192,28 +145,7 @@ impl LinearSolver {
             *s = 1.0 / *s;
         }
         match &mut self.backend {
-            Backend::Dense { a, lu } => {
-                a.fill(0.0);
-                for (&(r, c), v) in self.pattern.iter().zip(values) {
-                    a.col_as_slice_mut(c)[r] += v * self.row_scale[r];
-                }
-                let f = a.partial_piv_lu();
-                let u = f.U();
-                let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
-                for i in 0..self.n {
-                    let d = u[(i, i)].abs();
-                    lo = lo.min(d);
-                    hi = hi.max(d);
-                }
-                // `lo` is NaN-free here (values were checked finite); a zero pivot fails the test.
-                if self.n > 0 && lo <= hi * f64::EPSILON {
-                    return Err(singular(format!(
-                        "dense LU pivot ratio {:.1e} (smallest {lo:.1e}, largest {hi:.1e})",
-                        lo / hi
-                    )));
-                }
-                *lu = Some(f);
-            }
+            Backend::Dense(d) => d.factor(&self.pattern, values, &self.row_scale)?,
             Backend::Sparse(s) => s.factor(&self.pattern, values, &self.row_scale)?,
             Backend::Bordered(b) => {
                 let (lo, hi) = b.factor(values, &self.pattern, &self.row_scale);
@@ -246,10 +178,7 @@ impl LinearSolver {
             *bi = ri * s;
         }
         match &mut self.backend {
-            Backend::Dense { lu: Some(lu), .. } => lu.solve_in_place(self.rhs.as_mut()),
-            Backend::Dense { lu: None, .. } => {
-                return Err(singular("no dense factorisation held".into()));
-            }
+            Backend::Dense(d) => d.solve(self.rhs.as_mut())?,
             Backend::Sparse(s) => s.solve(self.rhs.as_mut()),
             Backend::Bordered(b) => b.solve(self.rhs.col_as_slice_mut(0)),
         }
@@ -258,70 +187,6 @@ impl LinearSolver {
             return Err(singular("the solution of the linear system is not finite".into()));
         }
         Ok(())
-    }
-}
-
-fn singular(detail: String) -> Error {
-    Error::SingularJacobian { iteration: 0, detail }
-}
-
-impl SparseLu {
-    fn new(n: usize, pattern: &[(usize, usize)]) -> Result<Self, Error> {
-        // Compressed columns: sort the distinct positions by (column, row).
-        let mut order: Vec<usize> = (0..pattern.len()).collect();
-        order.sort_unstable_by_key(|&k| (pattern[k].1, pattern[k].0));
-        let mut slots = vec![0; pattern.len()];
-        let mut col_ptr = vec![0usize; n + 1];
-        let mut row_idx = Vec::with_capacity(pattern.len());
-        let mut last = None;
-        for &k in &order {
-            let (r, c) = pattern[k];
-            if last != Some((r, c)) {
-                row_idx.push(r);
-                col_ptr[c + 1] += 1;
-                last = Some((r, c));
-            }
-            slots[k] = row_idx.len() - 1;
-        }
-        for c in 0..n {
-            col_ptr[c + 1] += col_ptr[c];
-        }
-        let nnz = row_idx.len();
-        let symbolic_mat = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
-        let mat = SparseColMat::new(symbolic_mat, vec![0.0; nnz]);
-        let symbolic = factorize_symbolic_lu(mat.symbolic(), Default::default())
-            .map_err(|e| singular(format!("sparse symbolic LU failed: {e:?}")))?;
-        let factor_scratch =
-            MemBuffer::new(symbolic.factorize_numeric_lu_scratch::<f64>(Par::Seq, Default::default()));
-        let solve_scratch = MemBuffer::new(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq));
-        Ok(Self { slots, mat, symbolic, numeric: NumericLu::new(), factor_scratch, solve_scratch })
-    }
-
-    fn factor(&mut self, pattern: &[(usize, usize)], values: &[f64], row_scale: &[f64]) -> Result<(), Error> {
-        let val = self.mat.val_mut();
-        val.fill(0.0);
-        for ((&slot, &(r, _)), v) in self.slots.iter().zip(pattern).zip(values) {
-            val[slot] += v * row_scale[r];
-        }
-        self.symbolic
-            .factorize_numeric_lu(
-                &mut self.numeric,
-                self.mat.as_ref(),
-                Par::Seq,
-                MemStack::new(&mut self.factor_scratch),
-                Default::default(),
-            )
-            .map(|_| ())
-            .map_err(|e| singular(format!("sparse LU: {e:?}")))
-    }
-
-    fn solve(&mut self, rhs: faer::MatMut<'_, f64>) {
-        LuRef::new_unchecked(&self.symbolic, &self.numeric).solve_in_place_with_conj(
-            Conj::No,
-            rhs,
-            Par::Seq,
-            MemStack::new(&mut self.solve_scratch),
-        );
     }
 }
 

@@ -1,0 +1,151 @@
+//! Newton on small systems: convergence and work counts, reuse, failures, options.
+
+use super::*;
+use crate::error::Failure;
+use crate::linalg::LinearSolverKind;
+/// Rosenbrock-like system with a counter: F = [10(y - x²), 1 - x].
+struct Rosen {
+    calls: u64,
+}
+impl NonlinearProblem for Rosen {
+    fn len(&self) -> usize {
+        2
+    }
+    fn jacobian_pattern(&self) -> Vec<(usize, usize)> {
+        vec![(0, 0), (0, 1), (1, 0)]
+    }
+    fn residual(&mut self, x: &[f64], r: &mut [f64]) -> Result<(), Error> {
+        self.calls += 1;
+        r[0] = 10.0 * (x[1] - x[0] * x[0]);
+        r[1] = 1.0 - x[0];
+        Ok(())
+    }
+    fn residual_and_jacobian(&mut self, x: &[f64], r: &mut [f64], j: &mut [f64]) -> Result<(), Error> {
+        self.residual(x, r)?;
+        j.copy_from_slice(&[-20.0 * x[0], 10.0, -1.0]);
+        Ok(())
+    }
+    fn rhs_evaluations(&self) -> u64 {
+        self.calls
+    }
+}
+
+#[test]
+fn full_newton_converges_and_counts_work() {
+    let mut newton = Newton::new(NewtonOptions::default()).unwrap();
+    let mut x = [-1.2, 1.0];
+    let s = newton.solve(&mut Rosen { calls: 0 }, &mut x).unwrap();
+    assert!((x[0] - 1.0).abs() < 1e-12 && (x[1] - 1.0).abs() < 1e-12);
+    assert_eq!(s.factorizations, s.jacobian_evaluations);
+    assert!(s.iterations >= 2 && s.iterations <= 15, "{s:?}");
+    assert_eq!(s.rhs_evaluations as usize, s.residual_evaluations + s.jacobian_evaluations);
+    assert_eq!(s.linear_solver, Some(LinearSolverKind::Dense));
+}
+
+#[test]
+fn reuse_across_solves_skips_the_jacobian_for_a_nearby_problem() {
+    let opts = NewtonOptions {
+        jacobian: JacobianUpdate::Reuse { max_age: 20, max_contraction: 0.9 },
+        reuse_across_solves: true,
+        ..Default::default()
+    };
+    let mut newton = Newton::new(opts).unwrap();
+    let mut x = [0.9, 0.8];
+    let first = newton.solve(&mut Rosen { calls: 0 }, &mut x).unwrap();
+    assert!(first.jacobian_evaluations >= 1);
+    let mut y = [x[0] + 1e-4, x[1]];
+    let second = newton.solve(&mut Rosen { calls: 0 }, &mut y).unwrap();
+    assert_eq!(second.jacobian_evaluations, 0, "{second:?}");
+    assert!((y[0] - 1.0).abs() < 1e-9);
+}
+
+#[test]
+fn speculative_jacobian_saves_the_residual_pass_before_a_fresh_jacobian() {
+    let run = |speculative_jacobian: bool| {
+        let opts = NewtonOptions { reuse_across_solves: true, speculative_jacobian, ..Default::default() };
+        let mut newton = Newton::new(opts).unwrap();
+        newton.solve(&mut Rosen { calls: 0 }, &mut [0.9, 0.8]).unwrap();
+        let mut y = [1.05, 1.12];
+        let stats = newton.solve(&mut Rosen { calls: 0 }, &mut y).unwrap();
+        (y, stats)
+    };
+    let ((plain_x, plain), (spec_x, spec)) = (run(false), run(true));
+    assert!((plain_x[0] - spec_x[0]).abs() < 1e-12 && (plain_x[1] - spec_x[1]).abs() < 1e-12);
+    assert_eq!(plain.iterations, spec.iterations, "{plain:?} vs {spec:?}");
+    assert!(spec.residual_evaluations < plain.residual_evaluations, "{plain:?} vs {spec:?}");
+    assert!(
+        spec.residual_evaluations + spec.jacobian_evaluations
+            < plain.residual_evaluations + plain.jacobian_evaluations,
+        "{plain:?} vs {spec:?}"
+    );
+}
+
+#[test]
+fn failure_carries_iterations_residual_and_last_iterate() {
+    let opts = NewtonOptions { max_iterations: 1, ..Default::default() };
+    let mut x = [-1.2, 1.0];
+    let err = Newton::new(opts).unwrap().solve(&mut Rosen { calls: 0 }, &mut x).unwrap_err();
+    let nc = err.not_converged().expect("a Newton failure");
+    assert_eq!(nc.reason, Failure::MaxIterations);
+    assert_eq!(nc.iterations, 1);
+    assert!(nc.residual > 1e-10);
+    assert_eq!(nc.last_iterate, x.to_vec());
+    assert!(err.to_string().contains("did not converge"), "{err}");
+}
+
+#[test]
+fn no_root_is_a_line_search_failure() {
+    // F(x) = x² + 1 has no real root.
+    struct NoRoot;
+    impl NonlinearProblem for NoRoot {
+        fn len(&self) -> usize {
+            1
+        }
+        fn jacobian_pattern(&self) -> Vec<(usize, usize)> {
+            vec![(0, 0)]
+        }
+        fn residual(&mut self, x: &[f64], r: &mut [f64]) -> Result<(), Error> {
+            r[0] = x[0] * x[0] + 1.0;
+            Ok(())
+        }
+        fn residual_and_jacobian(&mut self, x: &[f64], r: &mut [f64], j: &mut [f64]) -> Result<(), Error> {
+            self.residual(x, r)?;
+            j[0] = 2.0 * x[0];
+            Ok(())
+        }
+    }
+    let mut x = [0.5];
+    let err = Newton::new(NewtonOptions::default()).unwrap().solve(&mut NoRoot, &mut x).unwrap_err();
+    let nc = err.not_converged().unwrap();
+    assert!(matches!(nc.reason, Failure::LineSearch | Failure::MaxIterations), "{nc}");
+    assert!(nc.residual >= 1.0);
+    // Starting on the extremum, the Jacobian is singular: a distinct error.
+    let mut x = [0.0];
+    let err = Newton::new(NewtonOptions::default()).unwrap().solve(&mut NoRoot, &mut x).unwrap_err();
+    assert!(matches!(err, Error::SingularJacobian { iteration: 0, .. }), "{err:?}");
+}
+
+#[test]
+fn options_are_validated() {
+    let bad = [
+        NewtonOptions { residual_tol: 0.0, ..Default::default() },
+        NewtonOptions { step_tol: f64::NAN, ..Default::default() },
+        NewtonOptions { max_iterations: 0, ..Default::default() },
+        NewtonOptions { min_step_length: 2.0, ..Default::default() },
+        NewtonOptions {
+            jacobian: JacobianUpdate::Reuse { max_age: 0, max_contraction: 0.5 },
+            ..Default::default()
+        },
+        NewtonOptions {
+            jacobian: JacobianUpdate::Reuse { max_age: 3, max_contraction: 1.5 },
+            ..Default::default()
+        },
+    ];
+    for o in bad {
+        assert!(matches!(Newton::new(o), Err(Error::InvalidOption { .. })));
+    }
+    let mut x = [0.0; 3];
+    let err =
+        Newton::new(NewtonOptions::default()).unwrap().solve(&mut Rosen { calls: 0 }, &mut x).unwrap_err();
+    assert!(matches!(err, Error::DimensionMismatch { expected: 2, found: 3, .. }));
+}
