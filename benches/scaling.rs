@@ -8,9 +8,8 @@
 
 use std::time::Instant;
 
-use gmsm_mechanism::dynamics::Simulation;
 use gmsm_mechanism::generate::chain_toml;
-use gmsm_mechanism::model::Model;
+use gmsm_mechanism::stepping::Simulation;
 
 fn quick() -> bool {
     std::env::var_os("GMSM_BENCH_QUICK").is_some()
@@ -19,7 +18,9 @@ fn quick() -> bool {
 /// Seconds per time step: best of three runs of 20 steps (3 when quick).
 fn time_per_step(links: usize, subintervals: usize) -> f64 {
     let steps = if quick() { 3 } else { 20 };
-    let model = Model::from_toml(&chain_toml(links, subintervals, steps as f64 * 0.005), "<chain>").unwrap();
+    let model =
+        gmsm_mechanism::scene::from_toml(&chain_toml(links, subintervals, steps as f64 * 0.005), "<chain>")
+            .unwrap();
     (0..3)
         .map(|_| {
             let mut sim = Simulation::new(model.clone()).unwrap();

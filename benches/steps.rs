@@ -9,32 +9,37 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use gmsm_core::{MultipleShooting, NonlinearProblem, Rk4Workspace, ShootingOptions, rk4_march};
 use gmsm_mechanism::builtin;
-use gmsm_mechanism::dynamics::{Scheme, Simulation};
-use gmsm_mechanism::link::{LinkSystem, X, Y, build_link};
+use gmsm_mechanism::integrator::{Field, Scheme};
+use gmsm_mechanism::joints::JointSet;
+use gmsm_mechanism::link::{LinkSystem, PSI, X, Y, build_link};
 use gmsm_mechanism::model::Model;
+use gmsm_mechanism::stepping::Simulation;
 use std::hint::black_box;
 
-/// The slider crank's links as dynamic ODEs with the history of a mechanism at rest.
+/// The slider crank's links as dynamic ODEs with the history of a mechanism at rest (N = 20,
+/// 10 RK4 steps each).
 fn resting_links(model: &Model) -> Vec<Box<dyn LinkSystem>> {
-    let scheme = Scheme::of(model.analysis.integrator);
-    let ca = scheme.ca(model.analysis.dt);
+    let coefficients = Scheme::of(model.analysis.integrator).at(model.analysis.dt);
     let points = 2 * 10 * 20 + 1;
     model
         .links
         .iter()
         .map(|spec| {
             let mut link = build_link(spec.props.clone(), true);
-            if let Some(t) = link.inertia_mut() {
-                t.ca = ca;
-                t.cv = scheme.cv(model.analysis.dt);
-                t.per_unit = (points - 1) as f64;
-                let mut q = vec![0.0; spec.props.dim()];
-                for k in 0..points {
-                    spec.initial_state(k as f64 / t.per_unit, &mut q);
-                    t.rx.push(ca * q[X]);
-                    t.ry.push(ca * q[Y]);
-                }
-            }
+            let mut q = vec![0.0; spec.props.dim()];
+            let mut column = |c: usize| {
+                let u = |k: usize| k as f64 / (points - 1) as f64;
+                Field::at_rest(
+                    (0..points)
+                        .map(|k| {
+                            spec.initial_state(u(k), &mut q);
+                            q[c]
+                        })
+                        .collect(),
+                )
+            };
+            let (x, y, psi) = (column(X), column(Y), column(PSI));
+            link.load_history(&coefficients, &x, &y, &psi);
             link
         })
         .collect()
@@ -54,7 +59,7 @@ fn pieces(c: &mut Criterion) {
         })
     });
 
-    let joints = model.joint_set();
+    let joints = JointSet::of(&model);
     let options = ShootingOptions { subintervals: 20, max_step: 0.005 };
     let mut problem = MultipleShooting::new(&links, &joints, options).unwrap();
     let offsets = model.offsets();

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Every check CI runs, in the order it runs them; any failure stops with a non-zero exit.
-#   1. formatting and lints (cargo fmt --check, clippy with warnings as errors)
+#   1. formatting and lints (cargo fmt --check, clippy with warnings as errors, the source
+#      layout: no import cycle between files but the one kept on purpose)
 #   2. the Python wheel built into a fresh virtualenv (.venv) with its plotting extra
 #   3. the Rust tests of the whole workspace (unit, integration, doc tests)
 #   4. every benchmark run once, shortened (GMSM_BENCH_QUICK): they still build and run
@@ -12,6 +13,8 @@ echo "== cargo fmt --check"
 cargo fmt --all --check
 echo "== cargo clippy"
 cargo clippy --workspace --all-targets --quiet -- -D warnings
+echo "== source layout"
+python3 scripts/check_layout.py
 
 echo "== python wheel into .venv"
 python3 -m venv .venv

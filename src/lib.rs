@@ -17,9 +17,11 @@ use std::path::Path;
 
 use gmsm_mechanism::accuracy::ErrorEstimate;
 use gmsm_mechanism::builtin;
-use gmsm_mechanism::dynamics::{RunResult, Simulation, StaticResult, solve_static};
 use gmsm_mechanism::model::Model;
-use gmsm_mechanism::scene::SceneError;
+use gmsm_mechanism::results::{RunResult, StaticResult};
+use gmsm_mechanism::scene::{self, SceneError};
+use gmsm_mechanism::statics::solve_static;
+use gmsm_mechanism::stepping::{MAX_LAMBDA_PER_SUBINTERVAL, Simulation};
 
 /// Smallest and largest value of a series.
 pub fn range(v: &[f64]) -> (f64, f64) {
@@ -29,17 +31,14 @@ pub fn range(v: &[f64]) -> (f64, f64) {
 /// A scene by file path, or by built-in name when no such file exists.
 pub fn load_scene(arg: &str) -> Result<Model, SceneError> {
     if Path::new(arg).is_file() {
-        return Model::from_file(arg);
+        return scene::from_file(arg);
     }
     if builtin::text(arg).is_some() {
         return builtin::load(arg);
     }
     Err(SceneError::Io {
         file: arg.to_string(),
-        message: format!(
-            "no such file, and no built-in scene of that name (built-in: {})",
-            builtin::names().collect::<Vec<_>>().join(", ")
-        ),
+        message: format!("no such file, and {}", builtin::not_found(arg)),
     })
 }
 
@@ -80,8 +79,7 @@ pub fn summary(name: &str, sim: &Simulation, res: &RunResult) -> String {
         let _ = writeln!(
             out,
             "  subintervals       raised from the scene's {n} to {} (the step's stiffness is more than {} per subinterval at N = {n})",
-            s.subintervals,
-            gmsm_mechanism::dynamics::MAX_LAMBDA_PER_SUBINTERVAL
+            s.subintervals, MAX_LAMBDA_PER_SUBINTERVAL
         );
     }
     if s.recoveries > 0 {
@@ -138,10 +136,9 @@ pub fn static_summary(name: &str, r: &StaticResult) -> String {
     out
 }
 
-/// Writes a run as CSV, or as JSON when `path` ends in `.json`.
-pub fn write_result(res: &RunResult, path: &str) -> std::io::Result<()> {
-    let text = if path.ends_with(".json") { res.to_json() } else { res.to_csv() };
-    std::fs::write(path, text)
+/// A run as the text of `path`: JSON when it ends in `.json`, CSV otherwise.
+pub fn result_text(res: &RunResult, path: &str) -> String {
+    if path.ends_with(".json") { res.to_json() } else { res.to_csv() }
 }
 
 /// Runs `model` (statics or dynamics), prints the summary and writes every column to `csv`.
@@ -150,9 +147,7 @@ pub fn run_scene(model: Model, csv: &str) -> Result<RunResult, Box<dyn std::erro
     if !model.analysis.dynamic {
         let r = solve_static(&model)?;
         print!("{}", static_summary(&model.name, &r));
-        let header: Vec<&str> = r.probes.iter().map(|(k, _)| k.as_str()).collect();
-        let values: Vec<String> = r.probes.iter().map(|(_, v)| format!("{v:.12e}")).collect();
-        std::fs::write(csv, format!("{}\n{}\n", header.join(","), values.join(",")))?;
+        std::fs::write(csv, r.to_csv())?;
         println!("  wrote {csv}");
         return Ok(RunResult::default());
     }
@@ -164,7 +159,7 @@ pub fn run_scene(model: Model, csv: &str) -> Result<RunResult, Box<dyn std::erro
         Err(f) => f.partial.clone(),
     };
     print!("{}", summary(&name, &sim, &res));
-    write_result(&res, csv)?;
+    std::fs::write(csv, result_text(&res, csv))?;
     println!("  wrote {csv}");
     match outcome {
         Ok(r) => Ok(r),

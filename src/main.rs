@@ -5,9 +5,13 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use gmsm::mechanism::accuracy::{run_with_error_estimate, work_precision};
 use gmsm::mechanism::builtin;
-use gmsm::mechanism::dynamics::{Simulation, solve_static};
+use gmsm::mechanism::joints::joint_equations;
+use gmsm::mechanism::model::Overrides;
+use gmsm::mechanism::observe::{check_column, probe_columns};
 use gmsm::mechanism::progress::TerminalProgress;
-use gmsm::mechanism::scene::Overrides;
+use gmsm::mechanism::scene::apply_overrides;
+use gmsm::mechanism::statics::solve_static;
+use gmsm::mechanism::stepping::Simulation;
 
 /// `print!` that survives a closed stdout (`gmsm run … | head`) instead of panicking; see
 /// [`stdout_failed`].
@@ -111,13 +115,7 @@ fn main() -> ExitCode {
                 say!("{text}");
                 ExitCode::SUCCESS
             }
-            None => {
-                eprintln!(
-                    "error: no built-in scene \"{name}\" (built-in: {})",
-                    builtin::names().collect::<Vec<_>>().join(", ")
-                );
-                ExitCode::from(2)
-            }
+            None => input_error(builtin::not_found(&name)),
         },
     }
 }
@@ -128,7 +126,7 @@ fn run(scene: &str, overrides: Overrides, output: Option<String>, quiet: bool, e
         Ok(m) => m,
         Err(e) => return input_error(e),
     };
-    if let Err(e) = model.apply(&overrides, "command line") {
+    if let Err(e) = apply_overrides(&mut model, &overrides, "command line") {
         return input_error(e);
     }
     let output = output.unwrap_or_else(|| format!("{}.csv", model.name));
@@ -138,9 +136,7 @@ fn run(scene: &str, overrides: Overrides, output: Option<String>, quiet: bool, e
                 if !quiet {
                     say!("{}", gmsm::static_summary(&model.name, &r));
                 }
-                let header: Vec<&str> = r.probes.iter().map(|(k, _)| k.as_str()).collect();
-                let values: Vec<String> = r.probes.iter().map(|(_, v)| format!("{v:.12e}")).collect();
-                write_or_fail(&output, &format!("{}\n{}\n", header.join(","), values.join(",")), quiet)
+                write_or_fail(&output, &r.to_csv(), quiet)
             }
             Err(e) => {
                 eprintln!("error: {e}");
@@ -174,8 +170,7 @@ fn run(scene: &str, overrides: Overrides, output: Option<String>, quiet: bool, e
             say!("{}", gmsm::error_summary(e));
         }
     }
-    let text = if output.ends_with(".json") { res.to_json() } else { res.to_csv() };
-    let written = write_or_fail(&output, &text, quiet);
+    let written = write_or_fail(&output, &gmsm::result_text(&res, &output), quiet);
     match failure {
         Some(f) => {
             eprintln!("error: {}", f.error);
@@ -215,10 +210,10 @@ fn precision(scene: &str, probe: Option<String>, t_end: Option<f64>, output: Opt
         Ok(m) => m,
         Err(e) => return input_error(e),
     };
-    let Some(column) = probe.or_else(|| model.probe_columns().into_iter().next()) else {
+    let Some(column) = probe.or_else(|| probe_columns(&model).into_iter().next()) else {
         return input_error("the scene has no probes; give --probe energy.total or add a [[probes]] table");
     };
-    if let Err(e) = model.check_column(&column) {
+    if let Err(e) = check_column(&model, &column) {
         return input_error(format!("--probe: {e}"));
     }
     match work_precision(&model, &column, t_end) {
@@ -269,13 +264,9 @@ fn check(scene: &str) -> ExitCode {
     sayln!("  joints:");
     let mut total = 0;
     for (j, joint) in model.joints.iter().enumerate() {
-        let eqs = model.joint_equations(j);
+        let eqs = joint_equations(&model, j);
         total += eqs.len();
-        let ends: Vec<String> = joint
-            .ends
-            .iter()
-            .map(|e| format!("{}.{}", model.links[e.link].name, if e.at_end { "end" } else { "start" }))
-            .collect();
+        let ends: Vec<String> = joint.ends.iter().map(|&e| model.end_name(e)).collect();
         let labels: Vec<&str> = eqs.iter().map(|e| e.label).collect();
         sayln!("    {:<8} {} equations on {}: {}", joint.name, eqs.len(), ends.join(", "), labels.join("; "));
     }

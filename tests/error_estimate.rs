@@ -4,7 +4,8 @@ mod common;
 
 use common::{col, run, scene};
 use gmsm_mechanism::accuracy::run_with_error_estimate;
-use gmsm_mechanism::dynamics::{RunResult, Simulation};
+use gmsm_mechanism::results::RunResult;
+use gmsm_mechanism::stepping::Simulation;
 
 /// Largest |a − b| over the rows `a` shares with `b` (b sampled every `stride` rows).
 fn max_diff(a: &RunResult, b: &RunResult, column: &str, stride: usize) -> (f64, f64) {

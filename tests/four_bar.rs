@@ -3,8 +3,9 @@
 mod common;
 
 use common::{col, run, scene};
-use gmsm_mechanism::dynamics::{SimError, Simulation};
+use gmsm_mechanism::error::SimError;
 use gmsm_mechanism::model::Integrator;
+use gmsm_mechanism::stepping::Simulation;
 
 /// Mean period from the downward zero crossings of `v`.
 fn period(t: &[f64], v: &[f64]) -> f64 {

@@ -11,10 +11,10 @@ fn slider_crank_with(extra: &str) -> Model {
         .unwrap()
         .replace("section = \"bar\"\n", &format!("section = \"bar\"\n{extra}\n"))
         .replace("t_end = 3.0", "t_end = 2.0");
-    Model::from_toml(&text, "<slider crank variant>").unwrap()
+    gmsm_mechanism::scene::from_toml(&text, "<slider crank variant>").unwrap()
 }
 
-fn w12(r: &gmsm_mechanism::dynamics::RunResult) -> f64 {
+fn w12(r: &gmsm_mechanism::results::RunResult) -> f64 {
     let t = col(r, "t");
     col(r, "energy.input_work")[t.iter().position(|&x| x >= 1.2 - 1e-9).unwrap()]
 }

@@ -4,8 +4,7 @@
 
 mod common;
 
-use gmsm_mechanism::dynamics::Simulation;
-use gmsm_mechanism::model::Model;
+use gmsm_mechanism::stepping::Simulation;
 
 fn scene(dt: f64) -> String {
     format!(
@@ -60,7 +59,7 @@ fn a_stiff_pinned_link_swings_like_a_rigid_rod_with_second_order_error() {
     let errors: Vec<f64> = [0.01, 0.005]
         .iter()
         .map(|&dt| {
-            let model = Model::from_toml(&scene(dt), "<pendulum>").unwrap();
+            let model = gmsm_mechanism::scene::from_toml(&scene(dt), "<pendulum>").unwrap();
             let mut sim = Simulation::new(model).unwrap();
             let r = sim.run(None).unwrap();
             let psi = *r.column("root.psi").unwrap().last().unwrap();

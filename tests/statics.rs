@@ -1,15 +1,15 @@
 //! Statics through the full link model, joint library and scene parser, against closed forms.
 
 use gmsm_mechanism::builtin;
-use gmsm_mechanism::dynamics::solve_static;
-use gmsm_mechanism::model::Model;
 use gmsm_mechanism::reference::elastica_tip_force;
+use gmsm_mechanism::scene::from_toml;
+use gmsm_mechanism::statics::solve_static;
 
 #[test]
 fn a_heavier_tip_force_of_twenty_still_matches() {
     // P L²/EI = 20: past the shipped scene's 10, from the straight guess.
     let text = builtin::text("cantilever").unwrap().replace("13.333333333333334", "26.666666666666668");
-    let model = Model::from_toml(&text, "<cantilever 20>").unwrap();
+    let model = from_toml(&text, "<cantilever 20>").unwrap();
     let l = model.links[0].props.length;
     let r = solve_static(&model).unwrap();
     let exact = elastica_tip_force(20.0).unwrap();
@@ -78,7 +78,7 @@ quantities = ["x", "y", "psi"{extra}]
 fn an_end_moment_of_two_pi_rolls_the_link_into_a_circle() {
     // EI = 0.01 N m², L = 1: M = 2π EI / L.
     let m = std::f64::consts::TAU * 0.01;
-    let model = Model::from_toml(&one_link("[0.0, 0.0]", &m.to_string(), false), "<circle>").unwrap();
+    let model = from_toml(&one_link("[0.0, 0.0]", &m.to_string(), false), "<circle>").unwrap();
     let r = solve_static(&model).unwrap();
     let (x, y, psi) = (r.probe("tip.x").unwrap(), r.probe("tip.y").unwrap(), r.probe("tip.psi").unwrap());
     eprintln!("full circle: tip ({x:.3e}, {y:.3e}), angle {psi:.12}");
@@ -89,7 +89,7 @@ fn an_end_moment_of_two_pi_rolls_the_link_into_a_circle() {
 #[test]
 fn axial_tip_force_stretches_by_f_l_over_ea() {
     // EA = 1e3 N: a 2 N pull stretches the 1 m bar by 2 mm, and the tip moves with it.
-    let model = Model::from_toml(&one_link("[2.0, 0.0]", "0.0", true), "<pull>").unwrap();
+    let model = from_toml(&one_link("[2.0, 0.0]", "0.0", true), "<pull>").unwrap();
     assert_eq!(model.links[0].props.dim(), 8);
     let r = solve_static(&model).unwrap();
     let (e, x) = (r.probe("tip.e").unwrap(), r.probe("tip.x").unwrap());

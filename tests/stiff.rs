@@ -4,8 +4,9 @@
 mod common;
 
 use common::{assert_finite, col, rigid_slider_crank, run, scene};
-use gmsm_mechanism::dynamics::{InstabilityCheck, SimError, Simulation};
+use gmsm_mechanism::error::{InstabilityCheck, SimError};
 use gmsm_mechanism::model::{Integrator, Model, Subintervals};
+use gmsm_mechanism::stepping::Simulation;
 
 fn torque(t: f64) -> f64 {
     if t < 1.2 { 0.01 * (std::f64::consts::PI * t / 1.2).sin() } else { 0.0 }

@@ -7,9 +7,10 @@ The Rust library does the work; this package re-exports its Python bindings:
 - :class:`Result` -- time series as numpy arrays (``res.t``, ``res["probe.quantity"]``, ``res.energy``);
 - :func:`solve_static` -- equilibrium of a static scene;
 - :func:`precision` -- a work-precision report (sweeps of dt, d and N against a fine reference);
-- :class:`SolverError` -- a run that stopped early, with ``.t``, ``.iterations``, ``.residual``,
+- :class:`SolverError` -- a run or solve that stopped (from ``Simulation(...)``, ``step``,
+  ``run``, ``solve_static`` and ``precision`` alike), with ``.t``, ``.iterations``, ``.residual``,
   what happened in ``.kind`` (and, for an instability, the check run's ``.verdict``:
-  ``"integrator"``, ``"mechanism"`` or ``"time_step"``) and the rows computed before the failure
+  ``"integrator"``, ``"mechanism"`` or ``"time_step"``) and what was computed before the failure
   in ``.partial``.
 
 Bad scenes raise ``ValueError`` with the file, table and field named. Plotting lives in

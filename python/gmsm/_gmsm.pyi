@@ -8,14 +8,20 @@ import numpy.typing as npt
 FloatArray = npt.NDArray[np.float64]
 
 class SolverError(RuntimeError):
-    """A run that stopped early."""
+    """A run or a solve that stopped: raised by ``Simulation(...)`` (a start-up that fails),
+    ``Simulation.step``, ``Simulation.run``, ``solve_static`` and ``precision`` alike."""
 
-    t: float
+    t: Optional[float]
+    """When it failed, s (0 for a start-up; None for a static solve)."""
     iterations: Optional[int]
+    """Newton iterations of the failed solve, when Newton gave up."""
     residual: Optional[float]
+    """Scaled residual where Newton gave up."""
     partial: "Result"
+    """What was computed before: every row of a run, the state reached for ``step``, no rows
+    for a start-up or a static solve."""
     kind: str
-    """"step_failed", "too_few_subintervals", "instability", "energy_growth", ..."""
+    """"step_failed", "too_few_subintervals", "instability", "energy_growth", "static_failed"."""
     verdict: Optional[str]
     """For an instability, the check run's verdict: "integrator", "mechanism" or "time_step"."""
 
@@ -54,15 +60,17 @@ class Scene:
     def probe_columns(self) -> List[str]: ...
 
 class Result:
-    """Time series of a run."""
+    """Time series of a run. Reads like a pandas DataFrame: ``len()`` is the number of rows
+    (instants); iteration, ``keys()``, ``in`` and ``[]`` go by column name."""
 
     @property
     def t(self) -> FloatArray: ...
     @property
     def columns(self) -> List[str]: ...
     def keys(self) -> List[str]: ...
-    def __getitem__(self, name: str) -> FloatArray: ...
-    def __contains__(self, name: str) -> bool: ...
+    def __iter__(self) -> Iterator[str]: ...
+    def __getitem__(self, key: str, /) -> FloatArray: ...
+    def __contains__(self, key: str, /) -> bool: ...
     def __len__(self) -> int: ...
     @property
     def energy(self) -> Dict[str, FloatArray]: ...

@@ -2,8 +2,9 @@
 #![allow(dead_code)]
 
 use gmsm_mechanism::builtin;
-use gmsm_mechanism::dynamics::{RunResult, Simulation};
 use gmsm_mechanism::model::Model;
+use gmsm_mechanism::results::RunResult;
+use gmsm_mechanism::stepping::Simulation;
 
 /// A shipped scene with an optional time step and end time.
 pub fn scene(name: &str, dt: Option<f64>, t_end: Option<f64>) -> Model {

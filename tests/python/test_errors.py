@@ -96,3 +96,79 @@ def test_an_instability_carries_the_check_runs_verdict():
 def test_precision_with_an_unknown_probe_is_a_value_error_before_any_run():
     with pytest.raises(ValueError, match='no column "nope"; columns: slider.x'):
         gmsm.precision(gmsm.Scene.builtin("slider_crank"), probe="nope")
+
+
+# Every entry point that can fail raises SolverError with every attribute the stub declares.
+
+STUB_ATTRIBUTES = ("t", "iterations", "residual", "partial", "kind", "verdict")
+
+
+def assert_complete(e, kind):
+    assert isinstance(e, gmsm.SolverError) and isinstance(e, RuntimeError)
+    for name in STUB_ATTRIBUTES:
+        assert hasattr(e, name), f"SolverError lacks .{name}"
+    assert e.kind == kind, (e.kind, str(e))
+    assert isinstance(e.partial, gmsm.Result)
+    assert e.t is None or isinstance(e.t, float)
+    assert e.verdict is None or e.kind == "instability"
+
+
+def newmark_four_bar():
+    return gmsm.Scene.from_toml(
+        gmsm.builtin_toml("four_bar").replace(
+            'integrator = { kind = "generalized_alpha", rho_inf = 0.9 }',
+            'integrator = { kind = "newmark", a1 = 0.5, a2 = 0.5 }',
+        )
+    )
+
+
+def test_a_start_that_fails_is_a_solver_error_at_t_0():
+    # The coupler cannot be pulled 3 m: the held equilibrium does not exist.
+    scene = gmsm.Scene.from_toml(gmsm.builtin_toml("four_bar").replace("dx = 0.11", "dx = 3.0"))
+    with pytest.raises(gmsm.SolverError) as info:
+        gmsm.Simulation(scene)
+    e = info.value
+    assert_complete(e, "static_failed")
+    assert e.t == 0.0 and len(e.partial) == 0 and "B.dx" in e.partial
+    assert e.iterations is not None and e.residual > 0
+
+
+def test_a_step_that_fails_is_a_solver_error_with_the_state_reached():
+    sim = gmsm.Simulation(newmark_four_bar())
+    with pytest.raises(gmsm.SolverError) as info:
+        for _ in range(2000):
+            sim.step()
+    e = info.value
+    assert_complete(e, e.kind)
+    assert e.kind in ("instability", "energy_growth") and 0.5 < e.t < 2.0
+    assert len(e.partial) == 1 and e.partial.t[0] == pytest.approx(sim.t)
+
+
+def test_a_run_that_fails_is_a_solver_error_with_its_rows():
+    with pytest.raises(gmsm.SolverError) as info:
+        gmsm.Simulation(newmark_four_bar()).run(progress=False, estimate_error=False)
+    e = info.value
+    assert_complete(e, e.kind)
+    assert e.kind in ("instability", "energy_growth") and len(e.partial) > 50
+
+
+def test_a_static_solve_that_fails_is_a_solver_error_without_a_time():
+    # A cantilever pinned at its root is a mechanism: the Jacobian is singular.
+    scene = gmsm.Scene.from_toml(
+        gmsm.builtin_toml("cantilever").replace('rotation = "clamped"', 'rotation = "free"')
+    )
+    with pytest.raises(gmsm.SolverError) as info:
+        gmsm.solve_static(scene)
+    e = info.value
+    assert_complete(e, "static_failed")
+    assert e.t is None and len(e.partial) == 0
+
+
+def test_a_precision_report_whose_reference_fails_is_a_solver_error():
+    # The reference (dt/4) of undamped Newmark on the four-bar grows its instability sooner.
+    with pytest.raises(gmsm.SolverError) as info:
+        gmsm.precision(newmark_four_bar(), probe="B.dx", t_end=1.5)
+    e = info.value
+    assert "reference run failed" in str(e)
+    assert_complete(e, e.kind)
+    assert e.kind in ("instability", "energy_growth") and len(e.partial) > 10

@@ -18,8 +18,10 @@
 //! over the span it covered, and the notes say so and why; a companion that failed at once
 //! gives none.
 
-use crate::dynamics::{RunFailure, RunResult, Simulation};
-use crate::model::{Integrator, Model};
+use crate::model::{Integrator, Model, STEP_RANGE, Subintervals};
+use crate::observe::check_column;
+use crate::results::{RunFailure, RunResult};
+use crate::stepping::Simulation;
 
 /// Estimated errors of one output column.
 #[derive(Debug, Clone, PartialEq)]
@@ -72,7 +74,7 @@ pub fn run_with_error_estimate(
     let model = sim.model().clone();
     let t_end = t_end.unwrap_or(model.analysis.t_end);
     let mut space_model = model.clone();
-    space_model.analysis.step = (2.0 * model.analysis.step).min(1.0);
+    space_model.analysis.step = (2.0 * model.analysis.step).min(*STEP_RANGE.end());
     let mut time_model = model.clone();
     time_model.analysis.dt = 2.0 * model.analysis.dt;
     // A failed companion keeps its rows: they still estimate the error up to its failure.
@@ -146,6 +148,22 @@ pub fn run_with_error_estimate(
 struct Companion {
     rows: Option<RunResult>,
     failure: Option<String>,
+}
+
+/// Why a work-precision report could not be made.
+#[derive(Debug, Clone, thiserror::Error)]
+pub enum PrecisionError {
+    /// The column is not one of the run's (the message lists them).
+    #[error("{0}")]
+    Column(String),
+    /// The reference run, or the run that checks it, failed.
+    #[error("the reference {which} failed: {}", failure.error)]
+    Reference {
+        /// `run` or `check`.
+        which: &'static str,
+        /// What it computed before, and why it stopped.
+        failure: Box<RunFailure>,
+    },
 }
 
 /// One setting of a work-precision sweep and what it bought.
@@ -231,28 +249,36 @@ impl PrecisionReport {
 /// (5, 10, 20, 40), one knob at a time, and measures each run's wall time and the error of
 /// `column` against a reference run with `dt/4` and `d/2`. The reference's own error is
 /// estimated against the same setting with `dt/2` (Richardson) and reported.
-pub fn work_precision(model: &Model, column: &str, t_end: Option<f64>) -> Result<PrecisionReport, String> {
-    model.check_column(column)?;
+pub fn work_precision(
+    model: &Model,
+    column: &str,
+    t_end: Option<f64>,
+) -> Result<PrecisionReport, PrecisionError> {
+    check_column(model, column).map_err(PrecisionError::Column)?;
     let t_end = t_end.unwrap_or(model.analysis.t_end);
     let (dt, d) = (model.analysis.dt, model.analysis.step);
-    let run = |m: Model| -> Result<RunResult, String> {
-        let mut s = Simulation::new(m).map_err(|e| e.to_string())?;
-        s.run(Some(t_end)).map_err(|f| f.error.to_string())
+    let run = |m: Model| -> Result<RunResult, Box<RunFailure>> {
+        let mut s = Simulation::new(m)
+            .map_err(|error| Box::new(RunFailure { error, partial: RunResult::default() }))?;
+        s.run(Some(t_end))
     };
     let with = |dt: f64, d: f64, n: Option<usize>| {
         let mut m = model.clone();
         m.analysis.dt = dt;
-        m.analysis.step = d.min(1.0);
+        m.analysis.step = d.min(*STEP_RANGE.end());
         if let Some(n) = n {
-            m.analysis.subintervals = crate::model::Subintervals::Count(n);
+            m.analysis.subintervals = Subintervals::Count(n);
         }
         m
     };
-    let reference =
-        run(with(dt / 4.0, d / 2.0, None)).map_err(|e| format!("the reference run failed: {e}"))?;
-    let check = run(with(dt / 2.0, d / 2.0, None)).map_err(|e| format!("the reference check failed: {e}"))?;
+    let failed = |which| move |failure| PrecisionError::Reference { which, failure };
+    let reference = run(with(dt / 4.0, d / 2.0, None)).map_err(failed("run"))?;
+    let check = run(with(dt / 2.0, d / 2.0, None)).map_err(failed("check"))?;
     // Checked against the model's columns before any run; a run's columns are those.
-    let k = reference.columns.iter().position(|c| c == column).ok_or("the reference run lacks the column")?;
+    let k =
+        reference.columns.iter().position(|c| c == column).ok_or_else(|| {
+            PrecisionError::Column(format!("the reference run lacks the column \"{column}\""))
+        })?;
     let error = |r: &RunResult, dt_run: f64| -> (f64, f64) {
         let stride = (dt_run / (dt / 4.0)).round() as usize;
         let diffs: Vec<f64> = r
@@ -279,14 +305,14 @@ pub fn work_precision(model: &Model, column: &str, t_end: Option<f64>) -> Result
                     failure: None,
                 }
             }
-            Err(e) => PrecisionPoint {
+            Err(f) => PrecisionPoint {
                 knob,
                 value,
                 wall_time: f64::NAN,
                 max_error: f64::NAN,
                 end_error: f64::NAN,
                 mean_iterations: f64::NAN,
-                failure: Some(e),
+                failure: Some(f.error.to_string()),
             },
         };
         points.push(p);

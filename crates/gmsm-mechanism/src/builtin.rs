@@ -2,7 +2,7 @@
 //! the Python wheel, tests and benches all run the same files by name.
 
 use crate::model::Model;
-use crate::scene::SceneError;
+use crate::scene::{SceneError, from_toml};
 
 /// `(name, TOML text)` of every shipped scene.
 pub const SCENES: &[(&str, &str)] = &[
@@ -25,18 +25,20 @@ pub fn names() -> impl Iterator<Item = &'static str> {
     SCENES.iter().map(|(n, _)| *n)
 }
 
+/// The message for a name that is no shipped scene: `no built-in scene "NAME" (built-in: …)`.
+pub fn not_found(name: &str) -> String {
+    format!("no built-in scene \"{name}\" (built-in: {})", names().collect::<Vec<_>>().join(", "))
+}
+
 /// A shipped scene, validated.
 pub fn load(name: &str) -> Result<Model, SceneError> {
     let text = text(name).ok_or_else(|| SceneError::Invalid {
         file: format!("builtin:{name}"),
         table: "scene".into(),
         field: "name".into(),
-        message: format!(
-            "no built-in scene \"{name}\" (built-in: {})",
-            names().collect::<Vec<_>>().join(", ")
-        ),
+        message: not_found(name),
     })?;
-    Model::from_toml(text, &format!("builtin:{name}"))
+    from_toml(text, &format!("builtin:{name}"))
 }
 
 #[cfg(test)]

@@ -61,12 +61,11 @@ until = 0.1
 
 #[cfg(test)]
 mod tests {
-    use crate::model::Model;
 
     #[test]
     fn generated_chains_validate() {
         for n in [1, 2, 7] {
-            let m = Model::from_toml(&super::chain_toml(n, 10, 0.1), "<chain>").unwrap();
+            let m = crate::scene::from_toml(&super::chain_toml(n, 10, 0.1), "<chain>").unwrap();
             assert_eq!(m.links.len(), n);
             assert_eq!(m.joints.len(), n + 1);
         }

@@ -1,9 +1,9 @@
 //! The time discretisation shared by Newmark and generalized-α, in the Arnold–Brüls form:
 //! every field `w ∈ {x, y, ψ}` at every history point has `ẅ_{n+1} = c_a w_{n+1} − r_n` and
-//! `ẇ_{n+1} = c_v w_{n+1} − s_n` (see [`crate::dynamics`] for the derivation and why the history
+//! `ẇ_{n+1} = c_v w_{n+1} − s_n` (see [`crate::stepping`] for the derivation and why the history
 //! lives on the RK4 half-step grid).
 
-use crate::model::Integrator;
+use crate::model::analysis::Integrator;
 
 /// Integrator coefficients in the Arnold–Brüls form.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -43,24 +43,30 @@ impl Scheme {
     }
 }
 
-/// Position, velocity, acceleration-like and true acceleration of one field on the grid.
+/// Position, velocity, acceleration-like and true acceleration of one field (x, y or ψ of a
+/// link) at every point of the half-step grid.
 #[derive(Debug, Clone, Default)]
-pub(crate) struct Field {
-    pub(crate) w: Vec<f64>,
-    pub(crate) v: Vec<f64>,
-    pub(crate) a: Vec<f64>,
-    pub(crate) acc: Vec<f64>,
+pub struct Field {
+    /// Position `w`.
+    pub w: Vec<f64>,
+    /// Velocity `ẇ`.
+    pub v: Vec<f64>,
+    /// The acceleration-like variable `a` of generalized-α (`ẅ` for Newmark).
+    pub a: Vec<f64>,
+    /// The true acceleration `ẅ`.
+    pub acc: Vec<f64>,
 }
 
 impl Field {
-    pub(crate) fn at_rest(w: Vec<f64>) -> Self {
+    /// At rest at positions `w`.
+    pub fn at_rest(w: Vec<f64>) -> Self {
         let n = w.len();
         Self { w, v: vec![0.0; n], a: vec![0.0; n], acc: vec![0.0; n] }
     }
 
     /// `(r, s)` at point `k`: `ẅ = c_a w − r`, `ẇ = c_v w − s`.
     #[inline]
-    pub(crate) fn terms(&self, k: usize, c: &StepCoefficients) -> (f64, f64) {
+    pub fn terms(&self, k: usize, c: &StepCoefficients) -> (f64, f64) {
         let pred = self.predictor(k, c);
         let r = c.ca * pred - c.am * self.a[k] + c.af * self.acc[k];
         let s = c.cv * pred - self.v[k] - c.v_a * self.a[k];
@@ -69,7 +75,7 @@ impl Field {
 
     /// Advances point `k` to the converged new position `w_new`.
     #[inline]
-    pub(crate) fn advance(&mut self, k: usize, w_new: f64, c: &StepCoefficients) {
+    pub fn advance(&mut self, k: usize, w_new: f64, c: &StepCoefficients) {
         let (r, s) = self.terms(k, c);
         let pred = self.predictor(k, c);
         self.a[k] = (w_new - pred) * c.inv_beta_dt2;
@@ -87,11 +93,12 @@ impl Field {
 /// A [`Scheme`]'s coefficients for one step length, computed once per step: the history update
 /// touches every grid point of every field, and the divisions were a visible part of it.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct StepCoefficients {
+pub struct StepCoefficients {
     dt: f64,
-    /// `c_a`, `c_v`.
-    pub(crate) ca: f64,
-    pub(crate) cv: f64,
+    /// `c_a`.
+    pub ca: f64,
+    /// `c_v`.
+    pub cv: f64,
     /// `Δt² (½ − β)`: the predictor's weight of `a`.
     w_a: f64,
     /// `Δt (1 − γ)`: the velocity history's weight of `a`.
@@ -105,7 +112,7 @@ pub(crate) struct StepCoefficients {
 
 impl Scheme {
     /// The coefficients for a step of `dt`.
-    pub(crate) fn at(&self, dt: f64) -> StepCoefficients {
+    pub fn at(&self, dt: f64) -> StepCoefficients {
         StepCoefficients {
             dt,
             ca: self.ca(dt),

@@ -6,19 +6,23 @@
 //!
 //! | piece | module |
 //! |---|---|
-//! | the link ODE (paper Eq. 8), analytic Jacobian | [`link`] |
-//! | joint equations (paper Table 1, Eq. 9) | [`joints`], built per joint kind in [`model`] |
-//! | TOML scenes and their validation | [`scene`] (format: `docs/scene-format.md`) |
+//! | a validated mechanism: links, joints, probes, analysis settings with their defaults and ranges | [`model`] |
+//! | TOML scenes: schema and validation per table | [`scene`] (format: `docs/scene-format.md`) |
 //! | shipped scenes | [`builtin`] |
-//! | Newmark / generalized-α coefficients | [`integrator`] |
-//! | time stepping, energies, probes, statics | [`dynamics`] |
-//! | results | [`results`] |
+//! | the link ODE (paper Eq. 8), analytic Jacobian, its history terms | [`link`] |
+//! | joint equations (paper Table 1, Eq. 9): constraints, the joint set, the joint library | [`joints`] |
+//! | the `u` grid shared by statics and dynamics: link profiles, interpolation | [`grid`] |
+//! | static equilibrium | [`statics`] |
+//! | Newmark / generalized-α coefficients and fields | [`integrator`] |
+//! | time stepping: run state, step, start-up, recovery, diagnostics | [`stepping`] |
+//! | probes, energies, output columns, the recorder | [`observe`] |
+//! | what runs return, CSV and JSON | [`results`], failures in [`error`] |
 //! | error estimates and work-precision sweeps | [`accuracy`] |
 //! | input time functions | [`inputs`] |
 //! | closed forms and small validation problems | [`reference`](mod@reference), [`samples`] |
 //!
 //! ```
-//! use gmsm_mechanism::{builtin, dynamics::Simulation};
+//! use gmsm_mechanism::{builtin, stepping::Simulation};
 //! let mut model = builtin::load("slider_crank")?;
 //! model.analysis.t_end = 0.05;
 //! let result = Simulation::new(model)?.run(None)?;
@@ -28,16 +32,20 @@
 
 pub mod accuracy;
 pub mod builtin;
-pub mod dynamics;
+pub mod error;
 pub mod generate;
+pub mod grid;
 pub mod inputs;
 pub mod integrator;
 pub mod joints;
 pub mod link;
 pub mod model;
+pub mod observe;
 #[cfg(feature = "progress")]
 pub mod progress;
 pub mod reference;
 pub mod results;
 pub mod samples;
 pub mod scene;
+pub mod statics;
+pub mod stepping;

@@ -12,13 +12,16 @@
 //! ```
 //!
 //! In a time step the accelerations and velocities are affine in the unknown new position,
-//! `ẅ = c_a w − r_w(u)`, `ẇ = c_v w − s_w(u)` (see [`crate::dynamics`]), with the history terms
-//! `r_w`, `s_w` stored on the RK4 half-step grid ([`InertiaTerms`]). Statics drops them.
+//! `ẅ = c_a w − r_w(u)`, `ẇ = c_v w − s_w(u)` (see [`crate::stepping`]), with the history terms
+//! `r_w`, `s_w` stored on the RK4 half-step grid ([`InertiaTerms`]), loaded by the link itself
+//! from the integrator's fields ([`LinkSystem::load_history`]). Statics drops them.
 //!
 //! Which terms exist is fixed when the link is built ([`build_link`]): stretch, rotary inertia,
 //! damping, gravity and inertia are const generic switches, so a link pays only for what it uses.
 
 use gmsm_core::OdeSystem;
+
+use crate::integrator::{Field, StepCoefficients};
 
 /// Index of ψ in a link state.
 pub const PSI: usize = 0;
@@ -69,24 +72,25 @@ impl LinkProps {
 
 /// History terms of one time step on the half-step grid (`2 m N + 1` points for `N`
 /// subintervals of `m` RK4 steps): `ẍ = c_a x − rx[k]`, `ẋ = c_v x − sx[k]`, likewise y and ψ.
+/// Only the link writes them ([`LinkSystem::load_history`]), and only those its terms use.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct InertiaTerms {
     /// Acceleration coefficient `c_a` (∝ 1/Δt²).
-    pub ca: f64,
+    ca: f64,
     /// Velocity coefficient `c_v` (∝ 1/Δt).
-    pub cv: f64,
+    cv: f64,
     /// Grid points per unit `u` (`2 m N`): point `k` sits at `u = k / per_unit`.
-    pub per_unit: f64,
+    per_unit: f64,
     /// `r_x` per grid point.
-    pub rx: Vec<f64>,
+    rx: Vec<f64>,
     /// `r_y` per grid point.
-    pub ry: Vec<f64>,
+    ry: Vec<f64>,
     /// `r_ψ` per grid point (rotary inertia only).
-    pub rpsi: Vec<f64>,
+    rpsi: Vec<f64>,
     /// `s_x` per grid point (damping only).
-    pub sx: Vec<f64>,
+    sx: Vec<f64>,
     /// `s_y` per grid point (damping only).
-    pub sy: Vec<f64>,
+    sy: Vec<f64>,
 }
 
 impl InertiaTerms {
@@ -106,8 +110,9 @@ pub trait LinkSystem: OdeSystem + Send + Sync {
     fn props(&self) -> &LinkProps;
     /// The history terms, `None` for a static link.
     fn inertia(&self) -> Option<&InertiaTerms>;
-    /// Mutable history terms, `None` for a static link.
-    fn inertia_mut(&mut self) -> Option<&mut InertiaTerms>;
+    /// Loads the history of a time step with coefficients `c` from the integrator's fields
+    /// x, y and ψ on the half-step grid (a static link has no history and ignores it).
+    fn load_history(&mut self, c: &StepCoefficients, x: &Field, y: &Field, psi: &Field);
 }
 
 /// Builds the link ODE with exactly the terms in use: stretch and rotary inertia from `props`,
@@ -401,14 +406,40 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
     fn inertia(&self) -> Option<&InertiaTerms> {
         if DY { Some(&self.inertia) } else { None }
     }
-    fn inertia_mut(&mut self) -> Option<&mut InertiaTerms> {
-        if DY { Some(&mut self.inertia) } else { None }
+
+    fn load_history(&mut self, c: &StepCoefficients, x: &Field, y: &Field, psi: &Field) {
+        if !DY {
+            return;
+        }
+        let t = &mut self.inertia;
+        let points = x.w.len();
+        (t.ca, t.cv, t.per_unit) = (c.ca, c.cv, (points - 1) as f64);
+        for (v, used) in
+            [(&mut t.rx, true), (&mut t.ry, true), (&mut t.rpsi, RO), (&mut t.sx, DA), (&mut t.sy, DA)]
+        {
+            if used {
+                v.resize(points, 0.0);
+            }
+        }
+        for k in 0..points {
+            let (rx, sx) = x.terms(k, c);
+            let (ry, sy) = y.terms(k, c);
+            (t.rx[k], t.ry[k]) = (rx, ry);
+            if DA {
+                (t.sx[k], t.sy[k]) = (sx, sy);
+            }
+            if RO {
+                t.rpsi[k] = psi.terms(k, c).0;
+            }
+        }
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::integrator::Scheme;
+    use crate::model::Integrator;
     use gmsm_core::finite_difference_jacobian;
 
     fn props(stretch: bool, rotary: bool, damping: f64, gravity: f64) -> LinkProps {
@@ -433,14 +464,16 @@ mod tests {
                     for gravity in [0.0, -9.81] {
                         for dynamic in [false, true] {
                             let mut link = build_link(props(stretch, rotary, damping, gravity), dynamic);
-                            if let Some(t) = link.inertia_mut() {
-                                t.ca = 4e4;
-                                t.cv = 400.0;
-                                t.per_unit = 10.0;
-                                let ramp = |a: f64| (0..11).map(|k| a + 0.1 * k as f64).collect::<Vec<_>>();
-                                (t.rx, t.ry, t.rpsi, t.sx, t.sy) =
-                                    (ramp(1.0), ramp(-2.0), ramp(0.5), ramp(3.0), ramp(0.2));
-                            }
+                            // A history on 11 points (u = k / 10) with c_a = 4e4, c_v = 200.
+                            let ramp = |a: f64| (0..11).map(|k| a + 0.1 * k as f64).collect::<Vec<_>>();
+                            let field = |a: f64| Field {
+                                w: ramp(a),
+                                v: ramp(3.0 * a),
+                                a: ramp(0.2),
+                                acc: ramp(-0.1),
+                            };
+                            let c = Scheme::of(Integrator::Newmark { a1: 0.5, a2: 0.5 }).at(0.01);
+                            link.load_history(&c, &field(1.0), &field(-2.0), &field(0.5));
                             let n = link.dim();
                             let q: Vec<f64> =
                                 [0.7, -0.3, 12.0, -4.0, 0.2, 0.1, 1e-5, 2e-5].into_iter().take(n).collect();

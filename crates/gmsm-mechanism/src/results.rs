@@ -1,7 +1,45 @@
 //! What a run or a static solve returns: time series with statistics, the partial result of a
-//! run that stopped, and static equilibria.
+//! run that stopped, static equilibria; and how each is written (CSV, JSON).
 
-use crate::dynamics::{RunStats, SimError};
+use serde::Serialize;
+use serde::ser::SerializeMap;
+
+use crate::error::SimError;
+
+/// Statistics of a run.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct RunStats {
+    /// Time steps taken.
+    pub steps: usize,
+    /// Newton iterations over all steps.
+    pub newton_iterations: usize,
+    /// Most Newton iterations in one step.
+    pub max_iterations: usize,
+    /// Jacobian evaluations over all steps.
+    pub jacobian_evaluations: usize,
+    /// Right-hand-side evaluations.
+    pub rhs_evaluations: u64,
+    /// Wall time of the stepping, s.
+    pub wall_time: f64,
+    /// Subintervals used.
+    pub subintervals: usize,
+    /// Failed steps that were redone, by halved steps or with more subintervals.
+    pub recoveries: usize,
+    /// Of those, the retries with more subintervals ([`subintervals`](Self::subintervals) is
+    /// the count in force at the end).
+    pub refinements: usize,
+    /// The scene's `N` when it was raised at the start to the automatic one because the
+    /// stiffness across a subinterval, `λ / N`, exceeded
+    /// [`MAX_LAMBDA_PER_SUBINTERVAL`](crate::stepping::MAX_LAMBDA_PER_SUBINTERVAL).
+    pub subintervals_raised_from: Option<usize>,
+}
+
+impl RunStats {
+    /// Mean Newton iterations per step.
+    pub fn mean_iterations(&self) -> f64 {
+        self.newton_iterations as f64 / self.steps.max(1) as f64
+    }
+}
 
 /// The result of a static solve.
 #[derive(Debug, Clone)]
@@ -20,6 +58,13 @@ impl StaticResult {
     /// A probe value by column name.
     pub fn probe(&self, name: &str) -> Option<f64> {
         self.probes.iter().find(|(n, _)| n == name).map(|(_, v)| *v)
+    }
+
+    /// CSV text: the probe columns, then one row of values.
+    pub fn to_csv(&self) -> String {
+        let header: Vec<&str> = self.probes.iter().map(|(k, _)| k.as_str()).collect();
+        let values: Vec<String> = self.probes.iter().map(|(_, v)| csv_number(*v)).collect();
+        format!("{}\n{}\n", header.join(","), values.join(","))
     }
 }
 
@@ -41,31 +86,16 @@ impl RunResult {
         Some(self.rows.iter().map(|r| r[k]).collect())
     }
 
-    /// JSON text: `{"columns": [...], "data": {"t": [...], ...}, "stats": {...}}`.
+    /// JSON text: `{"columns": [...], "data": {"t": [...], ...}, "stats": {...}}`, every
+    /// statistic included, non-finite values as `null`.
     pub fn to_json(&self) -> String {
-        let num = |v: f64| if v.is_finite() { format!("{v:.12e}") } else { "null".into() };
-        let cols: Vec<String> = self
-            .columns
-            .iter()
-            .enumerate()
-            .map(|(k, c)| {
-                let vals: Vec<String> = self.rows.iter().map(|r| num(r[k])).collect();
-                format!("\"{c}\": [{}]", vals.join(", "))
-            })
-            .collect();
-        let names: Vec<String> = self.columns.iter().map(|c| format!("\"{c}\"")).collect();
-        let s = &self.stats;
-        format!(
-            "{{\"columns\": [{}], \"data\": {{{}}}, \"stats\": {{\"steps\": {}, \"newton_iterations\": {},              \"max_iterations\": {}, \"jacobian_evaluations\": {}, \"wall_time\": {}, \"subintervals\": {}}}}}\n",
-            names.join(", "),
-            cols.join(", "),
-            s.steps,
-            s.newton_iterations,
-            s.max_iterations,
-            s.jacobian_evaluations,
-            num(s.wall_time),
-            s.subintervals
-        )
+        let mut out = Vec::new();
+        let mut ser = serde_json::Serializer::with_formatter(&mut out, Spaced);
+        let doc = Document { columns: &self.columns, data: Data(self), stats: &self.stats };
+        // Writing to memory cannot fail, and every key is a string.
+        doc.serialize(&mut ser).expect("a run serializes to JSON");
+        out.push(b'\n');
+        String::from_utf8(out).expect("serde_json writes UTF-8")
     }
 
     /// CSV text: a header line, then one line per row.
@@ -73,11 +103,64 @@ impl RunResult {
         let mut s = self.columns.join(",");
         s.push('\n');
         for r in &self.rows {
-            let line: Vec<String> = r.iter().map(|v| format!("{v:.12e}")).collect();
+            let line: Vec<String> = r.iter().map(|v| csv_number(*v)).collect();
             s.push_str(&line.join(","));
             s.push('\n');
         }
         s
+    }
+}
+
+/// A number as every CSV of gmsm writes it: 13 significant digits.
+fn csv_number(v: f64) -> String {
+    format!("{v:.12e}")
+}
+
+#[derive(Serialize)]
+struct Document<'a> {
+    columns: &'a [String],
+    data: Data<'a>,
+    stats: &'a RunStats,
+}
+
+/// The columns of a run as a map from name to series.
+struct Data<'a>(&'a RunResult);
+
+impl Serialize for Data<'_> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let r = self.0;
+        let mut map = s.serialize_map(Some(r.columns.len()))?;
+        for (k, name) in r.columns.iter().enumerate() {
+            let series: Vec<f64> = r.rows.iter().map(|row| row[k]).collect();
+            map.serialize_entry(name, &series)?;
+        }
+        map.end()
+    }
+}
+
+/// JSON on one line with a space after each `,` and `:` (`{"a": [1, 2]}`): readable, and what
+/// the writer has always produced.
+struct Spaced;
+
+impl serde_json::ser::Formatter for Spaced {
+    fn begin_array_value<W: ?Sized + std::io::Write>(
+        &mut self,
+        w: &mut W,
+        first: bool,
+    ) -> std::io::Result<()> {
+        if first { Ok(()) } else { w.write_all(b", ") }
+    }
+
+    fn begin_object_key<W: ?Sized + std::io::Write>(
+        &mut self,
+        w: &mut W,
+        first: bool,
+    ) -> std::io::Result<()> {
+        if first { Ok(()) } else { w.write_all(b", ") }
+    }
+
+    fn begin_object_value<W: ?Sized + std::io::Write>(&mut self, w: &mut W) -> std::io::Result<()> {
+        w.write_all(b": ")
     }
 }
 

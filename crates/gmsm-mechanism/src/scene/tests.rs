@@ -1,7 +1,9 @@
 //! Every class of bad scene gives a located error, never a panic.
 
-use super::SceneError;
+use super::error::SceneError;
+use super::{from_file, from_toml};
 use crate::builtin;
+use crate::joints::check_equation_counts;
 use crate::model::{JointKind, Load, Model};
 
 fn slider_crank() -> String {
@@ -10,7 +12,7 @@ fn slider_crank() -> String {
 
 /// Loads `text` and returns the error message (the test fails if it loads).
 fn error_of(text: &str) -> String {
-    match Model::from_toml(text, "bad.toml") {
+    match from_toml(text, "bad.toml") {
         Ok(_) => panic!("scene should have been rejected:\n{text}"),
         Err(e) => {
             let msg = e.to_string();
@@ -147,18 +149,18 @@ fn over_and_under_constrained_joints_are_named() {
     // code are checked by the same function.
     let mut m = builtin::load("slider_crank").unwrap();
     m.joints[1].kind = JointKind::Free { force: [Load::None; 2], moment: Load::None };
-    let e = m.check_equation_counts("edited").unwrap_err();
+    let e = SceneError::count("edited", check_equation_counts(&m).unwrap_err());
     assert!(
         matches!(&e, SceneError::ConstraintCount { joint, expected: 6, found: 3, state: "under", .. } if joint == "J2"),
         "{e}"
     );
     assert!(e.to_string().contains("under-constrained"), "{e}");
-    builtin::load("four_bar").unwrap().check_equation_counts("ok").unwrap();
+    check_equation_counts(&builtin::load("four_bar").unwrap()).unwrap();
 }
 
 #[test]
 fn a_missing_file_is_an_io_error() {
-    let e = Model::from_file("/nonexistent/scene.toml").unwrap_err();
+    let e = from_file("/nonexistent/scene.toml").unwrap_err();
     assert!(matches!(e, SceneError::Io { .. }));
     assert!(e.to_string().contains("/nonexistent/scene.toml"));
 }
@@ -175,7 +177,7 @@ fn a_hold_on_a_grounded_end_is_rejected_at_load() {
 /// finite numbers or a typed error, never a panic (checked by the fuzzer's `catch_unwind`).
 fn solve_briefly(mut m: Model) {
     if !m.analysis.dynamic {
-        if let Ok(r) = crate::dynamics::solve_static(&m) {
+        if let Ok(r) = crate::statics::solve_static(&m) {
             assert!(r.probes.iter().all(|(_, v)| v.is_finite()), "{:?}", r.probes);
             assert!(r.unknowns.iter().all(|v| v.is_finite()));
         }
@@ -186,7 +188,7 @@ fn solve_briefly(mut m: Model) {
         return;
     }
     m.analysis.t_end = t_end;
-    let Ok(mut sim) = crate::dynamics::Simulation::new(m) else { return };
+    let Ok(mut sim) = crate::stepping::Simulation::new(m) else { return };
     let rows = match sim.run(Some(t_end)) {
         Ok(r) => r.rows,
         Err(f) => f.partial.rows,
@@ -247,10 +249,10 @@ fn fuzzed_scenes_never_panic() {
                 }
             }
             let mutated = lines.join("\n");
-            let outcome = std::panic::catch_unwind(|| match Model::from_toml(&mutated, "fuzz.toml") {
+            let outcome = std::panic::catch_unwind(|| match from_toml(&mutated, "fuzz.toml") {
                 Ok(m) => {
-                    let _ = m.joint_set();
-                    let counted = m.check_equation_counts("fuzz.toml").map(|_| true);
+                    let _ = crate::joints::JointSet::of(&m);
+                    let counted = check_equation_counts(&m).map(|_| true);
                     if counted.is_ok() {
                         solve_briefly(m);
                     }

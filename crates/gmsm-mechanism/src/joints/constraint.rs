@@ -1,17 +1,12 @@
-//! Joint equations: the terminal constraints `g(q(0), q(1)) = 0` of a mechanism (paper Eq. 9 and
-//! Table 1), as one [`BoundaryConditions`] for the stacked link states.
+//! The shapes of joint equation, each evaluated from the link states at `u = 0` and `u = 1`:
+//! left-hand side, natural unit (for Newton's scaled residual) and the state columns it reads.
 //!
 //! Sign convention: a link that *ends* at a joint (`u = 1`) contributes `+h(1)`, `+ν(1)`,
 //! `+EI/L ψ'(1)`; one that *starts* there (`u = 0`) contributes `−h(0)`, `−ν(0)`, `−EI/L ψ'(0)`.
 //! The signed sum at a joint equals the external load on it.
-//!
-//! Each joint kind expands into a handful of [`Constraint`]s (built in [`crate::model`]); this
-//! module only evaluates them. Targets that move with time (an input angle, a torque, a held
-//! displacement) are refreshed by [`JointSet::set_time`] before each solve.
 
-use gmsm_core::BoundaryConditions;
+use nalgebra::{Point2, Unit, UnitComplex, Vector2};
 
-use crate::inputs::Input;
 use crate::link::{DE, DPSI, E, H, NU, PSI, X, Y};
 
 /// One link end as seen by the joint equations.
@@ -84,16 +79,16 @@ pub enum Constraint {
         /// The end.
         end: EndSlot,
         /// A point of the line.
-        point: [f64; 2],
+        point: Point2<f64>,
         /// Unit direction.
-        dir: [f64; 2],
+        dir: Unit<Vector2<f64>>,
     },
     /// Force on the joint along `dir`: `s (h, ν) · dir` (a frictionless guide).
     ForceAlong {
         /// The end.
         end: EndSlot,
         /// Unit direction.
-        dir: [f64; 2],
+        dir: Unit<Vector2<f64>>,
     },
     /// `ψ_end − ψ_reference` (angles kept by a clamped plate or hub).
     AngleDiff {
@@ -143,103 +138,12 @@ pub enum Constraint {
     },
 }
 
-/// What the right-hand side of an equation follows in time.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Target {
-    /// Constant part.
-    pub base: f64,
-    /// Multiplier of the driven part.
-    pub scale: f64,
-    /// Input driving it (`None`: the driven part is the constant 1).
-    pub input: Option<usize>,
-    /// Subtract the input's value at `t = 0` (angles measured from the assembly).
-    pub from_start: bool,
-    /// Scaled by the load factor in a continuation solve.
-    pub is_load: bool,
-}
-
-impl Target {
-    /// A constant target.
-    pub fn constant(base: f64) -> Self {
-        Self { base, ..Default::default() }
-    }
-}
-
-/// One equation of the mechanism with its origin for messages.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Equation {
-    /// The shape.
-    pub constraint: Constraint,
-    /// Its time-dependent right-hand side.
-    pub target: Target,
-    /// Index of the joint that contributed it.
-    pub joint: usize,
-    /// What it states, for messages (`"x fixed"`, `"force balance x"`, …).
-    pub label: &'static str,
-}
-
-/// All joint equations of a mechanism.
-#[derive(Debug, Clone)]
-pub struct JointSet {
-    n: usize,
-    equations: Vec<Equation>,
-    values: Vec<f64>,
-    columns: Vec<Vec<usize>>,
-    ca: f64,
-}
-
-impl JointSet {
-    /// Collects equations for a stacked state of dimension `n`.
-    pub fn new(n: usize, equations: Vec<Equation>) -> Self {
-        let columns = equations.iter().map(|e| columns_of(n, &e.constraint)).collect();
-        let values = equations.iter().map(|e| e.target.base).collect();
-        Self { n, equations, values, columns, ca: 0.0 }
-    }
-
-    /// The equations.
-    pub fn equations(&self) -> &[Equation] {
-        &self.equations
-    }
-
-    /// Evaluates every target at time `t` with load factor `lambda` (1 outside continuation).
-    pub fn set_time(&mut self, t: f64, lambda: f64, inputs: &[Input]) {
-        for (v, e) in self.values.iter_mut().zip(&self.equations) {
-            let tg = &e.target;
-            let driven = match tg.input {
-                Some(i) => inputs[i].value(t) - if tg.from_start { inputs[i].value(0.0) } else { 0.0 },
-                None => 1.0,
-            };
-            let factor = if tg.is_load { lambda } else { 1.0 };
-            *v = tg.base + factor * tg.scale * driven;
-        }
-    }
-
-    /// The acceleration coefficient `c_a` of the time step (0 in statics): force and moment
-    /// equations are measured against the inertial force scale it implies.
-    pub fn set_inertia(&mut self, ca: f64) {
-        self.ca = ca;
-    }
-
-    /// Replaces the target of equation `index` (used by holds).
-    pub fn set_target(&mut self, index: usize, target: Target, constraint: Constraint, label: &'static str) {
-        let e = &mut self.equations[index];
-        e.constraint = constraint;
-        e.target = target;
-        e.label = label;
-        self.columns[index] = columns_of(self.n, &e.constraint);
-    }
-
-    fn eval(&self, k: usize, q0: &[f64], q1: &[f64]) -> f64 {
-        eval_constraint(&self.equations[k].constraint, q0, q1) - self.values[k]
-    }
-}
-
-fn get(e: &EndSlot, comp: usize, q0: &[f64], q1: &[f64]) -> f64 {
+pub(super) fn get(e: &EndSlot, comp: usize, q0: &[f64], q1: &[f64]) -> f64 {
     if e.at_end { q1[e.offset + comp] } else { q0[e.offset + comp] }
 }
 
-fn pos(e: &EndSlot, q0: &[f64], q1: &[f64]) -> [f64; 2] {
-    [get(e, X, q0, q1), get(e, Y, q0, q1)]
+fn pos(e: &EndSlot, q0: &[f64], q1: &[f64]) -> Point2<f64> {
+    Point2::new(get(e, X, q0, q1), get(e, Y, q0, q1))
 }
 
 /// The left-hand side of a constraint.
@@ -252,9 +156,9 @@ pub fn eval_constraint(c: &Constraint, q0: &[f64], q1: &[f64]) -> f64 {
             ends.iter()
                 .map(|e| {
                     let s = e.sign();
-                    let p = pos(e, q0, q1);
-                    s * e.ei / e.length * get(e, DPSI, q0, q1) + (p[0] - r[0]) * s * get(e, NU, q0, q1)
-                        - (p[1] - r[1]) * s * get(e, H, q0, q1)
+                    let arm = pos(e, q0, q1) - r;
+                    s * e.ei / e.length * get(e, DPSI, q0, q1) + arm.x * s * get(e, NU, q0, q1)
+                        - arm.y * s * get(e, H, q0, q1)
                 })
                 .sum()
         }
@@ -263,30 +167,24 @@ pub fn eval_constraint(c: &Constraint, q0: &[f64], q1: &[f64]) -> f64 {
             let (s, c) = get(end, PSI, q0, q1).sin_cos();
             end.ea * get(end, DE, q0, q1) - end.length * (get(end, H, q0, q1) * c + get(end, NU, q0, q1) * s)
         }
-        Constraint::OnLine { end, point, dir } => {
-            let p = pos(end, q0, q1);
-            (p[0] - point[0]) * dir[1] - (p[1] - point[1]) * dir[0]
-        }
+        Constraint::OnLine { end, point, dir } => (pos(end, q0, q1) - point).perp(dir),
         Constraint::ForceAlong { end, dir } => {
-            end.sign() * (get(end, H, q0, q1) * dir[0] + get(end, NU, q0, q1) * dir[1])
+            end.sign() * (get(end, H, q0, q1) * dir.x + get(end, NU, q0, q1) * dir.y)
         }
         Constraint::AngleDiff { end, reference } => get(end, PSI, q0, q1) - get(reference, PSI, q0, q1),
         Constraint::RigidOffset { end, reference, d, beta, axis } => {
-            let (p, r) = (pos(end, q0, q1), pos(reference, q0, q1));
             let a = get(reference, PSI, q0, q1) + beta;
-            let off = if *axis == 0 { d * a.cos() } else { d * a.sin() };
-            p[*axis] - r[*axis] - off
+            let offset = if *axis == 0 { d * a.cos() } else { d * a.sin() };
+            (pos(end, q0, q1) - pos(reference, q0, q1))[*axis] - offset
         }
         Constraint::Distance { end, reference, d } => {
-            let (p, r) = (pos(end, q0, q1), pos(reference, q0, q1));
-            (p[0] - r[0]).hypot(p[1] - r[1]) - d
+            let v = pos(end, q0, q1) - pos(reference, q0, q1);
+            v.x.hypot(v.y) - d
         }
         Constraint::RigidFrame { end, reference, frame, ratio, theta, axis } => {
-            let (p, r, f) = (pos(end, q0, q1), pos(reference, q0, q1), pos(frame, q0, q1));
-            let (s, c) = theta.sin_cos();
-            let (fx, fy) = (f[0] - r[0], f[1] - r[1]);
-            let rotated = if *axis == 0 { c * fx - s * fy } else { s * fx + c * fy };
-            p[*axis] - r[*axis] - ratio * rotated
+            let r = pos(reference, q0, q1);
+            let rotated = UnitComplex::new(*theta) * (pos(frame, q0, q1) - r);
+            (pos(end, q0, q1) - r)[*axis] - ratio * rotated[*axis]
         }
     }
 }
@@ -294,7 +192,7 @@ pub fn eval_constraint(c: &Constraint, q0: &[f64], q1: &[f64]) -> f64 {
 /// The natural unit of a constraint's residual: a length for positions, 1 for angles, and for
 /// forces `max(EI/L², Aρ L² c_a)` (elastic or, in a time step, inertial), that times `L` for
 /// moments.
-fn scale_of(c: &Constraint, ca: f64) -> f64 {
+pub(super) fn scale_of(c: &Constraint, ca: f64) -> f64 {
     let force = |e: &EndSlot| (e.ei / (e.length * e.length)).max(e.rho_a * e.length * e.length * ca);
     let moment = |e: &EndSlot| force(e) * e.length;
     match c {
@@ -320,7 +218,7 @@ fn scale_of(c: &Constraint, ca: f64) -> f64 {
 }
 
 /// The pattern columns a constraint can depend on.
-fn columns_of(n: usize, c: &Constraint) -> Vec<usize> {
+pub(super) fn columns_of(n: usize, c: &Constraint) -> Vec<usize> {
     let mut cols = match c {
         Constraint::Component { end, comp, .. } => vec![end.col(n, *comp)],
         Constraint::ForceSum { ends, comp } => ends.iter().map(|e| e.col(n, *comp)).collect(),
@@ -351,45 +249,4 @@ fn columns_of(n: usize, c: &Constraint) -> Vec<usize> {
     cols.sort_unstable();
     cols.dedup();
     cols
-}
-
-impl BoundaryConditions for JointSet {
-    fn len(&self) -> usize {
-        self.equations.len()
-    }
-
-    fn row_scale(&self, i: usize) -> f64 {
-        scale_of(&self.equations[i].constraint, self.ca)
-    }
-
-    fn residual(&self, q0: &[f64], q1: &[f64], g: &mut [f64]) {
-        for (k, gk) in g.iter_mut().enumerate() {
-            *gk = self.eval(k, q0, q1);
-        }
-    }
-
-    fn pattern(&self) -> Vec<(usize, usize)> {
-        self.columns.iter().enumerate().flat_map(|(r, cols)| cols.iter().map(move |&c| (r, c))).collect()
-    }
-
-    /// Central differences, equation by equation over its own few columns: cheap (each joint
-    /// equation touches at most a few states) and accurate to about 1e-10.
-    fn jacobian(&self, q0: &[f64], q1: &[f64], values: &mut [f64]) {
-        let mut q = [q0.to_vec(), q1.to_vec()];
-        let mut v = 0;
-        for (k, cols) in self.columns.iter().enumerate() {
-            for &c in cols {
-                let (side, i) = (c / self.n, c % self.n);
-                let base = q[side][i];
-                let h = f64::EPSILON.cbrt() * base.abs().max(1.0);
-                q[side][i] = base + h;
-                let fp = self.eval(k, &q[0], &q[1]);
-                q[side][i] = base - h;
-                let fm = self.eval(k, &q[0], &q[1]);
-                q[side][i] = base;
-                values[v] = (fp - fm) / (2.0 * h);
-                v += 1;
-            }
-        }
-    }
 }

@@ -1,0 +1,205 @@
+//! The arc-length grid shared by statics and time stepping: the shooting grid, each link's
+//! state along `u` on the RK4 half-step grid, and its interpolation.
+//!
+//! A link's *profile* holds the full state at every point of the half-step grid (`2 m N + 1`
+//! points for `N` subintervals of `m` RK4 steps): the grid points as marched, their derivatives
+//! `f(u, q)`, and the half points by cubic Hermite interpolation, which is what the time
+//! stepper's history needs (see [`crate::stepping`]) and what probes interpolate between.
+
+use gmsm_core::{MultipleShooting, ShootingOptions, steps_for};
+
+use crate::joints::JointSet;
+use crate::link::LinkSystem;
+use crate::model::Model;
+
+/// The shooting grid: `N` subintervals of `m` RK4 steps of at most `d`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Grid {
+    /// `N` and `d`, as the shooting solver takes them.
+    pub shooting: ShootingOptions,
+    /// `m`, RK4 steps per subinterval.
+    pub steps_per_sub: usize,
+}
+
+impl Grid {
+    /// `subintervals` of the RK4 step `step`.
+    pub fn new(subintervals: usize, step: f64) -> Self {
+        let m = steps_for(1.0 / subintervals as f64, step);
+        Self { shooting: ShootingOptions { subintervals, max_step: step }, steps_per_sub: m }
+    }
+
+    /// `N`.
+    pub fn subintervals(&self) -> usize {
+        self.shooting.subintervals
+    }
+
+    /// RK4 steps over a link, `N m`.
+    pub fn steps(&self) -> usize {
+        self.steps_per_sub * self.shooting.subintervals
+    }
+
+    /// Points of the half-step grid, `2 N m + 1`.
+    pub fn points(&self) -> usize {
+        2 * self.steps() + 1
+    }
+}
+
+/// One link's state on the half-step grid.
+#[derive(Debug, Clone)]
+pub struct LinkProfile {
+    /// State dimension.
+    pub n: usize,
+    /// Full state at every half-grid point, row-major (`points × n`).
+    pub q: Vec<f64>,
+    /// `dq/du` at the full grid points (even indices), row-major; odd rows unused.
+    pub dq: Vec<f64>,
+}
+
+impl LinkProfile {
+    /// The state at half-grid point `k`.
+    pub fn at(&self, k: usize) -> &[f64] {
+        &self.q[k * self.n..(k + 1) * self.n]
+    }
+
+    /// Number of half-grid points.
+    pub fn points(&self) -> usize {
+        self.q.len() / self.n
+    }
+
+    /// The state at `u = 0` or `u = 1`.
+    pub fn end(&self, at_end: bool) -> &[f64] {
+        self.at(if at_end { self.points() - 1 } else { 0 })
+    }
+
+    /// Component `c` at every half-grid point.
+    pub fn column(&self, c: usize) -> Vec<f64> {
+        (0..self.points()).map(|k| self.q[k * self.n + c]).collect()
+    }
+
+    /// A profile of `n` states on `points` half-grid points, all zero (to be filled).
+    pub fn zeros(n: usize, points: usize) -> Self {
+        Self { n, q: vec![0.0; points * n], dq: vec![0.0; points * n] }
+    }
+
+    /// The link straight and at rest, with the derivatives of `statics` at the grid points (at
+    /// rest its kinematic rows are exact).
+    pub fn at_rest(model: &Model, link: usize, grid: &Grid, statics: &dyn LinkSystem) -> Self {
+        let spec = &model.links[link];
+        let (n, points) = (spec.props.dim(), grid.points());
+        let per_unit = (points - 1) as f64;
+        let mut q = vec![0.0; points * n];
+        for k in 0..points {
+            spec.initial_state(k as f64 / per_unit, &mut q[k * n..(k + 1) * n]);
+        }
+        let mut dq = vec![0.0; points * n];
+        for k in (0..points).step_by(2) {
+            statics.rhs(k as f64 / per_unit, &q[k * n..(k + 1) * n], &mut dq[k * n..(k + 1) * n]);
+        }
+        Self { n, q, dq }
+    }
+
+    /// The state at `u`, by cubic Hermite interpolation of the full grid (`steps` RK4 steps).
+    pub fn interpolate(&self, u: f64, steps: usize) -> Vec<f64> {
+        let n = self.n;
+        let x = u.clamp(0.0, 1.0) * steps as f64;
+        let g = (x.floor() as usize).min(steps.saturating_sub(1));
+        let t = x - g as f64;
+        let h = 1.0 / steps as f64;
+        let (a, b) = (2 * g, 2 * g + 2);
+        let (h00, h10, h01, h11) = (
+            2.0 * t.powi(3) - 3.0 * t * t + 1.0,
+            t.powi(3) - 2.0 * t * t + t,
+            -2.0 * t.powi(3) + 3.0 * t * t,
+            t.powi(3) - t * t,
+        );
+        (0..n)
+            .map(|c| {
+                h00 * self.q[a * n + c]
+                    + h10 * h * self.dq[a * n + c]
+                    + h01 * self.q[b * n + c]
+                    + h11 * h * self.dq[b * n + c]
+            })
+            .collect()
+    }
+}
+
+/// Stores a solution (flat stacked states on the uniform RK4 grid, as
+/// [`MultipleShooting::profile_states`](gmsm_core::MultipleShooting::profile_states) gives
+/// them) in the links' profiles: grid points as marched, their derivatives, and the half points
+/// by cubic Hermite interpolation.
+pub fn fill_profiles<'a>(
+    profiles: impl Iterator<Item = &'a mut LinkProfile>,
+    links: &[Box<dyn LinkSystem>],
+    states: &[f64],
+) {
+    let stride: usize = links.iter().map(|l| l.dim()).sum();
+    let points = states.len() / stride;
+    let h = 1.0 / (points - 1) as f64;
+    let mut o = 0;
+    for (s, link) in profiles.zip(links) {
+        let n = s.n;
+        for (g, q) in states.chunks_exact(stride).enumerate() {
+            let k = 2 * g;
+            let q = &q[o..o + n];
+            s.q[k * n..(k + 1) * n].copy_from_slice(q);
+            link.rhs(g as f64 * h, q, &mut s.dq[k * n..(k + 1) * n]);
+        }
+        for g in 0..points - 1 {
+            let (a, b, mid) = (2 * g, 2 * g + 2, 2 * g + 1);
+            for c in 0..n {
+                s.q[mid * n + c] =
+                    0.5 * (s.q[a * n + c] + s.q[b * n + c]) + h / 8.0 * (s.dq[a * n + c] - s.dq[b * n + c]);
+            }
+        }
+        o += n;
+    }
+}
+
+/// Shooting unknowns of the straight initial configuration on `n_sub` subintervals.
+pub fn initial_unknowns(model: &Model, n_sub: usize) -> Vec<f64> {
+    let offsets = model.offsets();
+    let n = model.state_dim();
+    let mut mu = vec![0.0; n * n_sub];
+    for j in 0..n_sub {
+        let u = j as f64 / n_sub as f64;
+        for (i, l) in model.links.iter().enumerate() {
+            let o = j * n + offsets[i];
+            l.initial_state(u, &mut mu[o..o + l.props.dim()]);
+        }
+    }
+    mu
+}
+
+/// Shooting unknowns read off the profiles at the subinterval starts of `grid`.
+pub fn unknowns_from_profiles<'a>(
+    model: &Model,
+    profiles: impl Iterator<Item = &'a LinkProfile>,
+    grid: &Grid,
+) -> Vec<f64> {
+    let n = model.state_dim();
+    let offsets = model.offsets();
+    let n_sub = grid.subintervals();
+    let mut mu = vec![0.0; n * n_sub];
+    for (i, s) in profiles.enumerate() {
+        for j in 0..n_sub {
+            let k = 2 * j * grid.steps_per_sub;
+            mu[j * n + offsets[i]..j * n + offsets[i] + s.n].copy_from_slice(s.at(k));
+        }
+    }
+    mu
+}
+
+/// Marches the converged unknowns `mu` once more on `grid` and stores the solution in the
+/// profiles ([`fill_profiles`]). The joint equations only shape the problem; the march reads the
+/// unknowns alone.
+pub fn march_profiles<'a>(
+    links: &[Box<dyn LinkSystem>],
+    joints: &JointSet,
+    grid: &Grid,
+    mu: &[f64],
+    profiles: impl Iterator<Item = &'a mut LinkProfile>,
+) -> Result<(), gmsm_core::Error> {
+    let mut problem = MultipleShooting::new(links, joints, grid.shooting)?;
+    fill_profiles(profiles, links, problem.profile_states(mu)?);
+    Ok(())
+}

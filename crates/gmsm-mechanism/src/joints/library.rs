@@ -1,0 +1,287 @@
+//! The joint library: each joint kind of a [`Model`] as its equations (paper Table 1 and Eq. 9),
+//! the holds of a static start as replaced equations, and the count check that ties them to the
+//! unknowns.
+
+use super::constraint::{Constraint, EndSlot};
+use super::set::{Equation, JointSet, Target};
+use crate::link::{DPSI, H, NU, PSI, X, Y};
+use crate::model::{
+    COINCIDENT, EndRef, GroundRotation, JointKind, Load, Model, PlateRotation, SliderRotation, length_scale,
+    offsets_from_first,
+};
+
+/// A joint whose equations do not match its link ends (only reachable for models edited in
+/// code: every joint kind of a scene brings its own count).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct CountMismatch {
+    /// Joint name.
+    pub joint: String,
+    /// Equations required by its ends.
+    pub expected: usize,
+    /// Equations it produced.
+    pub found: usize,
+}
+
+impl CountMismatch {
+    /// `over` or `under`.
+    pub fn state(&self) -> &'static str {
+        if self.found > self.expected { "over" } else { "under" }
+    }
+}
+
+/// What a load contributes as a right-hand side: scaled by the load factor in continuation.
+fn load_target(load: Load) -> Target {
+    match load {
+        Load::None => Target { is_load: true, ..Default::default() },
+        Load::Constant(v) => Target { scale: v, is_load: true, ..Default::default() },
+        Load::Input(i) => Target { scale: 1.0, input: Some(i), is_load: true, ..Default::default() },
+    }
+}
+
+/// Collects the equations of one joint.
+struct Builder<'a> {
+    model: &'a Model,
+    joint: usize,
+    /// The joint's ends as the equations see them.
+    slots: Vec<EndSlot>,
+    out: Vec<Equation>,
+}
+
+impl Builder<'_> {
+    fn push(&mut self, constraint: Constraint, target: Target, label: &'static str) {
+        self.out.push(Equation { constraint, target, joint: self.joint, label });
+    }
+
+    /// `q[comp] = value` at one end.
+    fn fix(&mut self, end: EndSlot, comp: usize, target: Target, label: &'static str) {
+        self.push(Constraint::Component { end, comp, factor: 1.0 }, target, label);
+    }
+
+    /// Initial tangent angle at end `k` of the joint.
+    fn angle_at(&self, k: usize) -> f64 {
+        self.model.links[self.model.joints[self.joint].ends[k].link].angle
+    }
+
+    fn ground(&mut self, at: nalgebra::Point2<f64>, rotation: GroundRotation) {
+        for (k, s) in self.slots.clone().into_iter().enumerate() {
+            self.fix(s, X, Target::constant(at.x), "x fixed");
+            self.fix(s, Y, Target::constant(at.y), "y fixed");
+            let psi0 = self.angle_at(k);
+            match rotation {
+                GroundRotation::Clamped => self.fix(s, PSI, Target::constant(psi0), "angle clamped"),
+                GroundRotation::Pinned => self.fix(s, DPSI, Target::constant(0.0), "no moment (pin)"),
+                GroundRotation::Angle(i) => {
+                    let target =
+                        Target { base: psi0, scale: 1.0, input: Some(i), from_start: true, is_load: false };
+                    self.fix(s, PSI, target, "angle input")
+                }
+                GroundRotation::Torque(_) if k > 0 => self.push(
+                    Constraint::AngleDiff { end: s, reference: self.slots[0] },
+                    Target::constant(psi0 - self.angle_at(0)),
+                    "angle kept on the hub",
+                ),
+                GroundRotation::Torque(i) => self.push(
+                    Constraint::MomentSum { ends: self.slots.clone() },
+                    load_target(Load::Input(i)),
+                    "torque input",
+                ),
+            }
+        }
+    }
+
+    /// Force balance along x and y of every end: `Σ s (h, ν) = force`.
+    fn force_balance(&mut self, force: [Load; 2], labels: [&'static str; 2]) {
+        for ((comp, load), label) in [H, NU].into_iter().zip(force).zip(labels) {
+            self.push(Constraint::ForceSum { ends: self.slots.clone(), comp }, load_target(load), label);
+        }
+    }
+
+    fn free(&mut self, force: [Load; 2], moment: Load) {
+        self.force_balance(force, ["force x", "force y"]);
+        self.push(Constraint::MomentSum { ends: self.slots.clone() }, load_target(moment), "moment");
+    }
+
+    fn slider(&mut self, kind: &JointKind) {
+        let JointKind::Slider { at, axis, rotation, force } = kind else { return };
+        let first = self.slots[0];
+        self.push(
+            Constraint::OnLine { end: first, point: *at, dir: *axis },
+            Target::constant(0.0),
+            "on the guide",
+        );
+        self.push(
+            Constraint::ForceAlong { end: first, dir: *axis },
+            load_target(*force),
+            "force along the guide",
+        );
+        match rotation {
+            SliderRotation::Pinned => self.fix(first, DPSI, Target::constant(0.0), "no moment (pin)"),
+            SliderRotation::Clamped => {
+                self.fix(first, PSI, Target::constant(self.angle_at(0)), "angle clamped")
+            }
+        }
+    }
+
+    /// A rigid plate (a point joint when its ends coincide): offsets kept (Eq. 9c), angles kept
+    /// (9e) or every end pinned (9f), force balance (9a) and moment balance about the first end
+    /// (9d).
+    fn plate(&mut self, rotation: PlateRotation, force: [Load; 2], moment: Load) {
+        let geometry = offsets_from_first(&self.model.links, &self.model.joints[self.joint].ends);
+        let apart = COINCIDENT * length_scale(&self.model.links);
+        // The first end away from the first: it fixes the orientation of a revolute plate.
+        let frame = (1..self.slots.len()).find(|&k| geometry[k].0 > apart);
+        let first = self.slots[0];
+        let psi_ref = self.angle_at(0);
+        match (rotation, frame) {
+            (PlateRotation::Clamped, _) | (PlateRotation::Revolute, None) => {
+                for k in 1..self.slots.len() {
+                    let (d, a) = geometry[k];
+                    let (d, beta) = if d > apart { (d, a - psi_ref) } else { (0.0, 0.0) };
+                    for (axis, label) in [(0, "rigid offset x"), (1, "rigid offset y")] {
+                        let c =
+                            Constraint::RigidOffset { end: self.slots[k], reference: first, d, beta, axis };
+                        self.push(c, Target::constant(0.0), label);
+                    }
+                }
+            }
+            (PlateRotation::Revolute, Some(f)) => {
+                let c = Constraint::Distance { end: self.slots[f], reference: first, d: geometry[f].0 };
+                self.push(c, Target::constant(0.0), "distance kept");
+                for k in (1..self.slots.len()).filter(|&k| k != f) {
+                    let (d, a) = geometry[k];
+                    let (ratio, theta) = (d / geometry[f].0, a - geometry[f].1);
+                    for (axis, label) in [(0, "rigid plate x"), (1, "rigid plate y")] {
+                        let (end, frame) = (self.slots[k], self.slots[f]);
+                        let c = Constraint::RigidFrame { end, reference: first, frame, ratio, theta, axis };
+                        self.push(c, Target::constant(0.0), label);
+                    }
+                }
+            }
+        }
+        match rotation {
+            PlateRotation::Clamped => {
+                for k in 1..self.slots.len() {
+                    let c = Constraint::AngleDiff { end: self.slots[k], reference: first };
+                    self.push(c, Target::constant(self.angle_at(k) - psi_ref), "angle kept");
+                }
+            }
+            PlateRotation::Revolute => {
+                for s in self.slots.clone() {
+                    self.fix(s, DPSI, Target::constant(0.0), "no moment (pin)");
+                }
+            }
+        }
+        self.force_balance(force, ["force balance x", "force balance y"]);
+        // A point pin has no moment equation: with every ψ' = 0 it would read 0 = 0.
+        if rotation == PlateRotation::Clamped || frame.is_some() {
+            self.push(
+                Constraint::MomentSum { ends: self.slots.clone() },
+                load_target(moment),
+                "moment balance",
+            );
+        }
+    }
+
+    /// With axial stretch, every link also gets `e(0) = 0` at its start and the axial force
+    /// condition at its end.
+    fn axial(&mut self) {
+        for s in self.slots.clone() {
+            if self.model.links[s.link].props.stretch {
+                if s.at_end {
+                    self.push(Constraint::AxialEnd { end: s }, Target::constant(0.0), "axial force");
+                } else {
+                    self.push(Constraint::AxialStart { end: s }, Target::constant(0.0), "e(0) = 0");
+                }
+            }
+        }
+    }
+}
+
+/// One link end as the equations see it.
+fn slot(model: &Model, e: EndRef, offsets: &[usize]) -> EndSlot {
+    let p = &model.links[e.link].props;
+    EndSlot {
+        link: e.link,
+        at_end: e.at_end,
+        offset: offsets[e.link],
+        length: p.length,
+        ei: p.ei,
+        ea: p.ea,
+        rho_a: p.rho_a,
+    }
+}
+
+/// The equations joint `j` contributes (paper Table 1 and Eq. 9; the sign convention is in
+/// [`super::constraint`]).
+pub fn joint_equations(model: &Model, j: usize) -> Vec<Equation> {
+    let offsets = model.offsets();
+    let joint = &model.joints[j];
+    let slots = joint.ends.iter().map(|&e| slot(model, e, &offsets)).collect();
+    let mut b = Builder { model, joint: j, slots, out: Vec::new() };
+    match &joint.kind {
+        JointKind::Ground { at, rotation } => b.ground(*at, *rotation),
+        JointKind::Free { force, moment } => b.free(*force, *moment),
+        kind @ JointKind::Slider { .. } => b.slider(kind),
+        JointKind::Plate { rotation, force, moment } => b.plate(*rotation, *force, *moment),
+    }
+    b.axial();
+    b.out
+}
+
+impl JointSet {
+    /// All joint equations of `model`.
+    pub fn of(model: &Model) -> Self {
+        let eqs = (0..model.joints.len()).flat_map(|j| joint_equations(model, j)).collect();
+        JointSet::new(model.state_dim(), eqs)
+    }
+
+    /// The joint set with the initial holds in force: each held displacement replaces the
+    /// force balance of the joint at that end in the same direction. An error names a hold
+    /// whose joint has no such balance (a ground joint fixes the end already).
+    pub fn held(model: &Model) -> Result<Self, String> {
+        let mut set = Self::of(model);
+        let offsets = model.offsets();
+        for h in &model.holds {
+            let j = model
+                .joints
+                .iter()
+                .position(|j| j.ends.contains(&h.end))
+                .ok_or_else(|| "held end is not attached to a joint".to_string())?;
+            let p0 = model.links[h.end.link].end_position(h.end.at_end);
+            for (delta, comp, pos, label) in [(h.dx, H, X, "held x"), (h.dy, NU, Y, "held y")] {
+                let Some(delta) = delta else { continue };
+                let is_balance = |e: &Equation| {
+                    e.joint == j
+                        && matches!(&e.constraint, Constraint::ForceSum { comp: c, .. } if *c == comp)
+                };
+                let k = set.equations().iter().position(is_balance).ok_or_else(|| {
+                    format!(
+                        "joint \"{}\" has no force balance along {} to replace with a held displacement",
+                        model.joints[j].name,
+                        if comp == H { "x" } else { "y" }
+                    )
+                })?;
+                let base = if comp == H { p0.x } else { p0.y };
+                let target = Target { base, scale: delta, input: None, from_start: false, is_load: true };
+                let held =
+                    Constraint::Component { end: slot(model, h.end, &offsets), comp: pos, factor: 1.0 };
+                set.set_target(k, target, held, label);
+            }
+        }
+        Ok(set)
+    }
+}
+
+/// Checks that every joint contributes as many equations as its link ends need (3 per end, 4
+/// with axial stretch), so that the total is `Σ nᵢ`; names the first joint that is over- or
+/// under-constrained. Scenes are checked on load; call this after editing a model in code.
+pub fn check_equation_counts(model: &Model) -> Result<(), CountMismatch> {
+    for (j, joint) in model.joints.iter().enumerate() {
+        let found = joint_equations(model, j).len();
+        let expected = joint.ends.iter().map(|e| if model.links[e.link].props.stretch { 4 } else { 3 }).sum();
+        if found != expected {
+            return Err(CountMismatch { joint: joint.name.clone(), expected, found });
+        }
+    }
+    Ok(())
+}

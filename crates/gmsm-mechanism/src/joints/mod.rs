@@ -1,0 +1,19 @@
+//! Joint equations: the terminal constraints `g(q(0), q(1)) = 0` of a mechanism (paper Eq. 9
+//! and Table 1).
+//!
+//! | piece | file |
+//! |---|---|
+//! | the shapes of equation (position, angle, balance, rigid offsets), their units and columns | `constraint.rs` |
+//! | the set of a mechanism's equations as one `BoundaryConditions`, targets that follow time | `set.rs` |
+//! | the joint library: joint kind → equations, holds, the equation count check | `library.rs` |
+//!
+//! Targets that move with time (an input angle, a torque, a held displacement) are refreshed by
+//! [`JointSet::set_time`] before each solve.
+
+mod constraint;
+mod library;
+mod set;
+
+pub use self::constraint::{Constraint, EndSlot, eval_constraint};
+pub use self::library::{CountMismatch, check_equation_counts, joint_equations};
+pub use self::set::{Equation, JointSet, Target};

@@ -1,0 +1,202 @@
+//! The analysis settings of a scene, and every default and range they have: one place that the
+//! scene parser, the command-line and Python overrides and the stepper all check against.
+
+use std::ops::RangeInclusive;
+
+/// Time integrator of a dynamic analysis.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Integrator {
+    /// Newmark `(a1, a2) = (γ, 2β)`; `(0.5, 0.5)` is the paper's average acceleration.
+    Newmark {
+        /// `a1 = γ`.
+        a1: f64,
+        /// `a2 = 2β`.
+        a2: f64,
+    },
+    /// Generalized-α (Chung–Hulbert) in the Arnold–Brüls form, spectral radius `ρ∞`.
+    GeneralizedAlpha {
+        /// High-frequency spectral radius `ρ∞ ∈ [0, 1]`.
+        rho_inf: f64,
+    },
+}
+
+/// How many shooting subintervals.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Subintervals {
+    /// A fixed number.
+    Count(usize),
+    /// Chosen from the stiffness of the time-discrete u-ODE.
+    Auto,
+}
+
+/// Analysis settings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Analysis {
+    /// Dynamic (time stepping) or static.
+    pub dynamic: bool,
+    /// End time, s.
+    pub t_end: f64,
+    /// Time step, s.
+    pub dt: f64,
+    /// Time integrator.
+    pub integrator: Integrator,
+    /// Shooting subintervals.
+    pub subintervals: Subintervals,
+    /// RK4 step in u.
+    pub step: f64,
+    /// Gravity, m/s².
+    pub gravity: [f64; 2],
+    /// How often a failed time step may be halved before the run stops (0: never).
+    pub step_cuts: usize,
+    /// Stop when the total energy grows by more than this fraction of the energy in play
+    /// (0: never).
+    pub energy_guard: f64,
+}
+
+/// The paper's integrator, Newmark's average acceleration.
+pub const DEFAULT_INTEGRATOR: Integrator = Integrator::Newmark { a1: 0.5, a2: 0.5 };
+/// `ρ∞` of generalized-α when a scene gives none.
+pub const DEFAULT_RHO_INF: f64 = 0.9;
+/// The paper's RK4 step in `u`.
+pub const DEFAULT_STEP: f64 = 0.005;
+/// The RK4 steps accepted: down to a million steps per link.
+pub const STEP_RANGE: RangeInclusive<f64> = 1e-6..=1.0;
+/// Subintervals of a static analysis when a scene gives none.
+pub const DEFAULT_STATIC_SUBINTERVALS: usize = 2;
+/// Most subintervals accepted.
+pub const MAX_SUBINTERVALS: usize = 100_000;
+/// Nested halvings of a failed time step when a scene gives none, and the most accepted.
+pub const DEFAULT_STEP_CUTS: usize = 3;
+/// Most nested halvings accepted.
+pub const MAX_STEP_CUTS: usize = 10;
+/// The energy guard when a scene gives none.
+pub const DEFAULT_ENERGY_GUARD: f64 = 0.02;
+
+/// A setting that breaks its rule.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SettingError {
+    /// The key in `[analysis]`, e.g. `dt` or `integrator.a1`.
+    pub field: String,
+    /// The rule, with the offending value.
+    pub message: String,
+}
+
+fn broken(field: &str, message: String) -> SettingError {
+    SettingError { field: field.into(), message }
+}
+
+/// The rule of each setting: the value accepted, or what is wrong with it.
+pub mod rules {
+    use super::*;
+
+    /// End time: non-negative and finite.
+    pub fn t_end(v: f64) -> Result<f64, SettingError> {
+        if v.is_finite() && v >= 0.0 {
+            Ok(v)
+        } else {
+            Err(broken("t_end", format!("must be non-negative and finite, got {v}")))
+        }
+    }
+
+    /// Time step: positive and finite.
+    pub fn dt(v: f64) -> Result<f64, SettingError> {
+        if v.is_finite() && v > 0.0 {
+            Ok(v)
+        } else {
+            Err(broken("dt", format!("must be positive and finite, got {v}")))
+        }
+    }
+
+    /// RK4 step in `u`: within [`STEP_RANGE`].
+    pub fn step(v: f64) -> Result<f64, SettingError> {
+        if v.is_finite() && STEP_RANGE.contains(&v) {
+            Ok(v)
+        } else {
+            let (lo, hi) = (STEP_RANGE.start(), STEP_RANGE.end());
+            Err(broken("step", format!("the RK4 step in u must lie in [{lo:e}, {hi}], got {v}")))
+        }
+    }
+
+    /// A subinterval count: 1 to [`MAX_SUBINTERVALS`].
+    pub fn subintervals(n: i64) -> Result<Subintervals, SettingError> {
+        match usize::try_from(n) {
+            Ok(n) if (1..=MAX_SUBINTERVALS).contains(&n) => Ok(Subintervals::Count(n)),
+            _ => Err(broken("subintervals", format!("must be between 1 and {MAX_SUBINTERVALS}, got {n}"))),
+        }
+    }
+
+    /// Nested halvings of a failed step: 0 to [`MAX_STEP_CUTS`].
+    pub fn step_cuts(n: i64) -> Result<usize, SettingError> {
+        match usize::try_from(n) {
+            Ok(n) if n <= MAX_STEP_CUTS => Ok(n),
+            _ => Err(broken("step_cuts", format!("must be between 0 and {MAX_STEP_CUTS}, got {n}"))),
+        }
+    }
+
+    /// The energy guard: non-negative and finite.
+    pub fn energy_guard(g: f64) -> Result<f64, SettingError> {
+        if g.is_finite() && g >= 0.0 {
+            Ok(g)
+        } else {
+            Err(broken("energy_guard", format!("must be non-negative and finite, got {g}")))
+        }
+    }
+
+    /// Newmark: `a1 ≥ 0.5` (unconditionally stable, at most first-order damping), `a2 > 0`.
+    pub fn newmark(a1: f64, a2: f64) -> Result<Integrator, SettingError> {
+        if !(a1.is_finite() && a1 >= 0.5) {
+            return Err(broken("integrator.a1", format!("must be at least 0.5, got {a1}")));
+        }
+        if !(a2.is_finite() && a2 > 0.0) {
+            return Err(broken("integrator.a2", format!("must be positive, got {a2}")));
+        }
+        Ok(Integrator::Newmark { a1, a2 })
+    }
+
+    /// Generalized-α: `ρ∞ ∈ [0, 1]`.
+    pub fn generalized_alpha(rho_inf: f64) -> Result<Integrator, SettingError> {
+        if rho_inf.is_finite() && (0.0..=1.0).contains(&rho_inf) {
+            Ok(Integrator::GeneralizedAlpha { rho_inf })
+        } else {
+            Err(broken("integrator.rho_inf", format!("must lie in [0, 1], got {rho_inf}")))
+        }
+    }
+}
+
+/// Analysis settings to override after loading (CLI flags, Python keyword arguments); `None`
+/// keeps the scene's value. Checked by the same [`rules`] as the scene file.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Overrides {
+    /// End time, s.
+    pub t_end: Option<f64>,
+    /// Time step, s.
+    pub dt: Option<f64>,
+    /// Shooting subintervals (0 means "auto").
+    pub subintervals: Option<usize>,
+    /// RK4 step in `u`.
+    pub step: Option<f64>,
+}
+
+impl Overrides {
+    /// Applies the overrides to `a`, or says which breaks its rule (then `a` is unchanged).
+    pub fn apply(&self, a: &mut Analysis) -> Result<(), SettingError> {
+        let mut out = a.clone();
+        if let Some(t) = self.t_end {
+            out.t_end = rules::t_end(t)?;
+        }
+        if let Some(dt) = self.dt {
+            out.dt = rules::dt(dt)?;
+        }
+        if let Some(n) = self.subintervals {
+            out.subintervals = match n {
+                0 => Subintervals::Auto,
+                n => rules::subintervals(i64::try_from(n).unwrap_or(i64::MAX))?,
+            };
+        }
+        if let Some(d) = self.step {
+            out.step = rules::step(d)?;
+        }
+        *a = out;
+        Ok(())
+    }
+}

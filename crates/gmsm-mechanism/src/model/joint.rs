@@ -1,0 +1,133 @@
+//! The joint kinds of a mechanism (paper Table 1 and Eq. 9) with their parameters and the
+//! loads applied at joints, as a scene gives them; [`crate::joints`] turns each into its
+//! equations.
+
+use nalgebra::{Point2, Unit, Vector2};
+
+use crate::inputs::Input;
+
+/// A link end.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct EndRef {
+    /// Link index.
+    pub link: usize,
+    /// `u = 1` when true.
+    pub at_end: bool,
+}
+
+impl EndRef {
+    /// Its arc-length parameter, 0 or 1.
+    pub fn u(&self) -> f64 {
+        if self.at_end { 1.0 } else { 0.0 }
+    }
+}
+
+/// A value given in a scene: nothing, a constant, or an input.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Load {
+    /// Zero.
+    None,
+    /// A constant.
+    Constant(f64),
+    /// Input by index.
+    Input(usize),
+}
+
+impl Load {
+    /// Its value at time `t`.
+    pub fn value(&self, inputs: &[Input], t: f64) -> f64 {
+        match self {
+            Load::None => 0.0,
+            Load::Constant(v) => *v,
+            Load::Input(i) => inputs[*i].value(t),
+        }
+    }
+}
+
+/// Rotation condition of a ground joint.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum GroundRotation {
+    /// Angle kept at its initial value.
+    Clamped,
+    /// Free rotation: no moment.
+    Pinned,
+    /// Angle driven by an input: `ψ = ψ_initial + φ(t) − φ(0)`.
+    Angle(usize),
+    /// Torque applied by an input.
+    Torque(usize),
+}
+
+/// Rotation of the link end on a slider.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SliderRotation {
+    /// Pin on the slider block.
+    Pinned,
+    /// Rigidly attached to the (non-rotating) block.
+    Clamped,
+}
+
+/// How link ends sit on a rigid plate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PlateRotation {
+    /// Angles between the ends kept.
+    Clamped,
+    /// Each end pinned to the plate.
+    Revolute,
+}
+
+/// Joint kinds (paper Table 1 and Eq. 9).
+#[derive(Debug, Clone, PartialEq)]
+pub enum JointKind {
+    /// Fixed to ground at `at`.
+    Ground {
+        /// Ground point.
+        at: Point2<f64>,
+        /// Rotation condition.
+        rotation: GroundRotation,
+    },
+    /// A free end with applied force and moment.
+    Free {
+        /// `[F_x, F_y]`.
+        force: [Load; 2],
+        /// Applied moment.
+        moment: Load,
+    },
+    /// A massless slider on the line through `at` along `axis`.
+    Slider {
+        /// A point of the guide.
+        at: Point2<f64>,
+        /// Guide direction.
+        axis: Unit<Vector2<f64>>,
+        /// Pin or clamp on the block.
+        rotation: SliderRotation,
+        /// Applied force along the axis.
+        force: Load,
+    },
+    /// A massless rigid plate joining link ends (a point joint when the ends coincide).
+    Plate {
+        /// Clamped or revolute ends.
+        rotation: PlateRotation,
+        /// Applied force.
+        force: [Load; 2],
+        /// Applied moment.
+        moment: Load,
+    },
+}
+
+/// A joint and the link ends it joins.
+#[derive(Debug, Clone, PartialEq)]
+pub struct JointSpec {
+    /// Name.
+    pub name: String,
+    /// Kind and parameters.
+    pub kind: JointKind,
+    /// The link ends.
+    pub ends: Vec<EndRef>,
+}
+
+impl JointKind {
+    /// Whether the joint holds its ends to the ground (a mechanism must reach one).
+    pub fn is_grounding(&self) -> bool {
+        matches!(self, JointKind::Ground { .. } | JointKind::Slider { .. })
+    }
+}

@@ -1,0 +1,139 @@
+//! A validated mechanism: links, joints, inputs, probes and analysis settings. Built from a
+//! scene file by [`crate::scene`]; the equations its joints imply come from [`crate::joints`].
+//!
+//! Geometry is in `nalgebra` terms: points of the plane are `Point2`, offsets and directions
+//! `Vector2`, so that positions read as `start + L u t̂` rather than as pairs of components.
+
+pub mod analysis;
+pub mod joint;
+pub mod probe;
+
+use nalgebra::{Point2, Vector2};
+
+pub use self::analysis::{
+    Analysis, DEFAULT_ENERGY_GUARD, DEFAULT_INTEGRATOR, DEFAULT_RHO_INF, DEFAULT_STATIC_SUBINTERVALS,
+    DEFAULT_STEP, DEFAULT_STEP_CUTS, Integrator, MAX_STEP_CUTS, MAX_SUBINTERVALS, Overrides, STEP_RANGE,
+    SettingError, Subintervals, rules,
+};
+pub use self::joint::{EndRef, GroundRotation, JointKind, JointSpec, Load, PlateRotation, SliderRotation};
+pub use self::probe::{Probe, ProbePoint, Quantity};
+use crate::inputs::Input;
+use crate::link::{LinkProps, PSI, X, Y};
+
+/// A link and its initial placement (straight, at rest).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinkSpec {
+    /// Name used in `LINK.start` / `LINK.end`.
+    pub name: String,
+    /// Position of `u = 0`.
+    pub start: Point2<f64>,
+    /// Initial tangent angle, radians.
+    pub angle: f64,
+    /// Physical properties.
+    pub props: LinkProps,
+}
+
+impl LinkSpec {
+    /// The unit tangent at assembly, `(cos ψ₀, sin ψ₀)`.
+    pub fn direction(&self) -> Vector2<f64> {
+        Vector2::new(self.angle.cos(), self.angle.sin())
+    }
+
+    /// Initial position of `u`.
+    pub fn position(&self, u: f64) -> Point2<f64> {
+        self.start + self.direction() * (self.props.length * u)
+    }
+
+    /// Initial position of the start (`false`) or end (`true`).
+    pub fn end_position(&self, at_end: bool) -> Point2<f64> {
+        self.position(if at_end { 1.0 } else { 0.0 })
+    }
+
+    /// The straight, unloaded initial state at `u`.
+    pub fn initial_state(&self, u: f64, q: &mut [f64]) {
+        q.fill(0.0);
+        let p = self.position(u);
+        q[PSI] = self.angle;
+        q[X] = p.x;
+        q[Y] = p.y;
+    }
+}
+
+/// The longest link: the length scale of coincidence tests.
+pub fn length_scale(links: &[LinkSpec]) -> f64 {
+    links.iter().map(|l| l.props.length).fold(0.0, f64::max)
+}
+
+/// Ends closer than this fraction of [`length_scale`] are coincident.
+pub const COINCIDENT: f64 = 1e-9;
+
+/// Where each of `ends` sits at assembly relative to the first: `(distance, global angle)`. A
+/// plate keeps these (paper Eq. 9c); point joints need every distance below [`COINCIDENT`].
+pub fn offsets_from_first(links: &[LinkSpec], ends: &[EndRef]) -> Vec<(f64, f64)> {
+    let position = |e: &EndRef| links[e.link].end_position(e.at_end);
+    let p0 = position(&ends[0]);
+    ends.iter()
+        .map(|e| {
+            let d = position(e) - p0;
+            (d.x.hypot(d.y), d.y.atan2(d.x))
+        })
+        .collect()
+}
+
+/// A displacement held during the initial static solve and released at `t = 0`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Hold {
+    /// The held link end.
+    pub end: EndRef,
+    /// Prescribed x displacement.
+    pub dx: Option<f64>,
+    /// Prescribed y displacement.
+    pub dy: Option<f64>,
+}
+
+/// A validated mechanism.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Model {
+    /// Scene name.
+    pub name: String,
+    /// Scene description.
+    pub description: String,
+    /// Analysis settings.
+    pub analysis: Analysis,
+    /// Links.
+    pub links: Vec<LinkSpec>,
+    /// Joints.
+    pub joints: Vec<JointSpec>,
+    /// Inputs (time functions), referred to by index.
+    pub inputs: Vec<Input>,
+    /// Probes.
+    pub probes: Vec<Probe>,
+    /// Initial holds.
+    pub holds: Vec<Hold>,
+}
+
+impl Model {
+    /// Offset of each link's state in the stacked state, and the total dimension last.
+    pub fn offsets(&self) -> Vec<usize> {
+        let mut o = vec![0];
+        for l in &self.links {
+            o.push(o.last().unwrap() + l.props.dim());
+        }
+        o
+    }
+
+    /// Stacked state dimension `Σ nᵢ`.
+    pub fn state_dim(&self) -> usize {
+        self.links.iter().map(|l| l.props.dim()).sum()
+    }
+
+    /// The index of the link named `name`.
+    pub fn link_index(&self, name: &str) -> Option<usize> {
+        self.links.iter().position(|l| l.name == name)
+    }
+
+    /// The name of a link end, `LINK.start` or `LINK.end`.
+    pub fn end_name(&self, e: EndRef) -> String {
+        format!("{}.{}", self.links[e.link].name, if e.at_end { "end" } else { "start" })
+    }
+}

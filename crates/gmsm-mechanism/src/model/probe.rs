@@ -1,0 +1,94 @@
+//! Probes: named points of links and the quantities recorded there.
+
+/// A point on a link.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ProbePoint {
+    /// Link index.
+    pub link: usize,
+    /// Arc-length parameter in [0, 1].
+    pub u: f64,
+}
+
+/// What a probe reports.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Quantity {
+    /// Global x.
+    X,
+    /// Global y.
+    Y,
+    /// Tangent angle.
+    Psi,
+    /// x displacement from the initial position.
+    Dx,
+    /// y displacement from the initial position.
+    Dy,
+    /// x in the frame rotating with an input angle.
+    XLocal,
+    /// y in the frame rotating with an input angle (the spin-up tip deflection).
+    YLocal,
+    /// Axial extension `e`.
+    E,
+    /// Internal force along x.
+    H,
+    /// Internal force along y.
+    Nu,
+    /// Bending moment `EI ψ'/L`.
+    Moment,
+}
+
+/// Every quantity with its scene and column name, in the order the docs list them.
+const NAMES: [(Quantity, &str); 11] = [
+    (Quantity::X, "x"),
+    (Quantity::Y, "y"),
+    (Quantity::Psi, "psi"),
+    (Quantity::Dx, "dx"),
+    (Quantity::Dy, "dy"),
+    (Quantity::XLocal, "x_local"),
+    (Quantity::YLocal, "y_local"),
+    (Quantity::E, "e"),
+    (Quantity::H, "h"),
+    (Quantity::Nu, "nu"),
+    (Quantity::Moment, "moment"),
+];
+
+impl Quantity {
+    /// The accepted names, for messages: `x, y, psi, …`.
+    pub fn names() -> String {
+        NAMES.iter().map(|(_, n)| *n).collect::<Vec<_>>().join(", ")
+    }
+
+    /// From its scene/CSV name.
+    pub fn parse(s: &str) -> Option<Self> {
+        NAMES.iter().find(|(_, n)| *n == s).map(|(q, _)| *q)
+    }
+
+    /// Its scene/CSV name.
+    pub fn name(self) -> &'static str {
+        NAMES.iter().find(|(q, _)| *q == self).map_or("?", |(_, n)| n)
+    }
+
+    /// Needs a rotating frame.
+    pub fn needs_frame(self) -> bool {
+        matches!(self, Self::XLocal | Self::YLocal)
+    }
+}
+
+/// A named probe.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Probe {
+    /// Name, the CSV column prefix.
+    pub name: String,
+    /// Where.
+    pub point: ProbePoint,
+    /// Input angle of the rotating frame, if any.
+    pub frame: Option<usize>,
+    /// What.
+    pub quantities: Vec<Quantity>,
+}
+
+impl Probe {
+    /// The output column of one of its quantities: `PROBE.QUANTITY`.
+    pub fn column(&self, q: Quantity) -> String {
+        format!("{}.{}", self.name, q.name())
+    }
+}

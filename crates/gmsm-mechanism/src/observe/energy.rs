@@ -1,0 +1,105 @@
+//! The energy audit: kinetic, strain and gravity potential energy by Simpson's rule on the
+//! half-step grid, and the generalized (force, displacement) pairs whose work the inputs do.
+
+use super::configuration::Configuration;
+use crate::link::{DE, DPSI, PSI, X, Y};
+use crate::model::{GroundRotation, JointKind, Load, Model};
+
+/// The energy columns of every run, `energy.NAME`, in output order: [`Energy::values`] gives
+/// them in this order.
+pub const ENERGY_COLUMNS: [&str; 5] = ["kinetic", "strain", "potential", "input_work", "total"];
+
+/// Energies at one instant, J.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Energy {
+    /// Kinetic.
+    pub kinetic: f64,
+    /// Strain (bending + axial).
+    pub strain: f64,
+    /// Gravity potential.
+    pub potential: f64,
+    /// Work done on the mechanism by inputs and applied loads since `t = 0`.
+    pub input_work: f64,
+    /// `kinetic + strain + potential − input_work`: constant for an exact undamped solution.
+    pub total: f64,
+}
+
+impl Energy {
+    /// The values in the order of [`ENERGY_COLUMNS`].
+    pub fn values(&self) -> [f64; 5] {
+        [self.kinetic, self.strain, self.potential, self.input_work, self.total]
+    }
+
+    /// The energy in play: what the energy guard and the drift are measured against.
+    pub fn in_play(&self) -> f64 {
+        self.kinetic + self.strain + self.potential.abs()
+    }
+}
+
+/// The energies of a configuration that has received `input_work` since `t = 0`.
+pub fn energy(model: &Model, config: &impl Configuration, input_work: f64) -> Energy {
+    let mut e = Energy { input_work, ..Default::default() };
+    for (i, spec) in model.links.iter().enumerate() {
+        let (p, s) = (&spec.props, config.profile(i));
+        let (l, n, points) = (p.length, s.n, s.points());
+        let h = 1.0 / ((points - 1) / 2) as f64;
+        let simpson = |f: &dyn Fn(usize) -> f64| {
+            (0..(points - 1) / 2)
+                .map(|g| h / 6.0 * (f(2 * g) + 4.0 * f(2 * g + 1) + f(2 * g + 2)))
+                .sum::<f64>()
+        };
+        if let Some(v) = config.velocity(i) {
+            let rot = if p.rotary_inertia { p.rho_i } else { 0.0 };
+            e.kinetic +=
+                0.5 * l * simpson(&|k| rot * v.psi[k].powi(2) + p.rho_a * (v.x[k].powi(2) + v.y[k].powi(2)));
+        }
+        e.strain += 0.5 / l
+            * simpson(&|k| {
+                let bend = p.ei * s.q[k * n + DPSI].powi(2);
+                if p.stretch { bend + p.ea * s.q[k * n + DE].powi(2) } else { bend }
+            });
+        if p.gravity != [0.0, 0.0] {
+            e.potential -=
+                l * p.rho_a * simpson(&|k| p.gravity[0] * s.q[k * n + X] + p.gravity[1] * s.q[k * n + Y]);
+        }
+    }
+    e.total = e.kinetic + e.strain + e.potential - e.input_work;
+    e
+}
+
+/// The generalized (force, displacement) pair of every loaded or driven joint at time `t`: the
+/// input work is their trapezoidal sum over time.
+pub fn generalized_loads(model: &Model, config: &impl Configuration, t: f64) -> Vec<(f64, f64)> {
+    let value = |l: &Load| l.value(&model.inputs, t);
+    let end_state = |e: &crate::model::EndRef| config.profile(e.link).end(e.at_end);
+    let mut out = Vec::new();
+    for j in &model.joints {
+        let q = end_state(&j.ends[0]);
+        match &j.kind {
+            JointKind::Ground { rotation: GroundRotation::Angle(_), .. } => {
+                // The drive's moment: what the links' ends carry at the hub.
+                let moment: f64 = j
+                    .ends
+                    .iter()
+                    .map(|e| {
+                        let p = &model.links[e.link].props;
+                        let s = if e.at_end { 1.0 } else { -1.0 };
+                        s * p.ei / p.length * end_state(e)[DPSI]
+                    })
+                    .sum();
+                out.push((moment, q[PSI]));
+            }
+            JointKind::Ground { rotation: GroundRotation::Torque(i), .. } => {
+                out.push((value(&Load::Input(*i)), q[PSI]));
+            }
+            JointKind::Ground { .. } => {}
+            JointKind::Free { force, moment } | JointKind::Plate { force, moment, .. } => {
+                out.push((value(&force[0]), q[X]));
+                out.push((value(&force[1]), q[Y]));
+                out.push((value(moment), q[PSI]));
+            }
+            JointKind::Slider { axis, force, .. } => out.push((value(force), q[X] * axis.x + q[Y] * axis.y)),
+        }
+    }
+    out
+}

@@ -1,0 +1,23 @@
+//! What a run or a solve reports, as functions of (model, configuration, t): probe values,
+//! energies and the input work, the output columns, and the recorder that collects rows.
+//! Statics, time stepping and the Python bindings call the same functions.
+//!
+//! | piece | file |
+//! |---|---|
+//! | what the observables read of a configuration | `configuration.rs` |
+//! | output column names and their order | `columns.rs` |
+//! | probe values | `probes.rs` |
+//! | energies, input work | `energy.rs` |
+//! | rows of a run | `recorder.rs` |
+
+mod columns;
+mod configuration;
+mod energy;
+mod probes;
+mod recorder;
+
+pub use self::columns::{check_column, output_columns, probe_columns};
+pub use self::configuration::{Configuration, LinkVelocity};
+pub use self::energy::{ENERGY_COLUMNS, Energy, energy, generalized_loads};
+pub use self::probes::probe_values;
+pub use self::recorder::Recorder;

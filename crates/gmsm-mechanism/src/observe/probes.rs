@@ -1,0 +1,37 @@
+//! Probe values: positions, angles, displacements, forces and moments at points of links.
+
+use nalgebra::{UnitComplex, Vector2};
+
+use super::configuration::Configuration;
+use crate::link::{DPSI, E, H, NU, PSI, X, Y};
+use crate::model::{Model, Quantity};
+
+/// The value of every probe quantity at time `t`, in the order of
+/// [`probe_columns`](super::probe_columns).
+pub fn probe_values(model: &Model, config: &impl Configuration, t: f64) -> Vec<f64> {
+    let mut out = Vec::new();
+    for p in &model.probes {
+        let q = config.profile(p.point.link).interpolate(p.point.u, config.grid_steps());
+        let spec = &model.links[p.point.link];
+        let at = Vector2::new(q[X], q[Y]);
+        // The frame turned by the input angle since t = 0 (the spinning hub's).
+        let turned = p.frame.map_or(0.0, |i| model.inputs[i].value(t) - model.inputs[i].value(0.0));
+        let local = || UnitComplex::new(turned).inverse_transform_vector(&at);
+        for &quantity in &p.quantities {
+            out.push(match quantity {
+                Quantity::X => q[X],
+                Quantity::Y => q[Y],
+                Quantity::Psi => q[PSI],
+                Quantity::Dx => q[X] - spec.position(p.point.u).x,
+                Quantity::Dy => q[Y] - spec.position(p.point.u).y,
+                Quantity::XLocal => local().x,
+                Quantity::YLocal => local().y,
+                Quantity::E => q[E],
+                Quantity::H => q[H],
+                Quantity::Nu => q[NU],
+                Quantity::Moment => spec.props.ei / spec.props.length * q[DPSI],
+            });
+        }
+    }
+    out
+}

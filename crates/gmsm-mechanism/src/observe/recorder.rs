@@ -1,0 +1,35 @@
+//! Collects the rows of a run as it steps: `t`, the probe values, the energies.
+
+use super::columns::output_columns;
+use super::energy::Energy;
+use crate::model::Model;
+use crate::results::{RunResult, RunStats};
+
+/// Rows in the order of [`output_columns`] after `t`.
+pub struct Recorder {
+    result: RunResult,
+}
+
+impl Recorder {
+    /// An empty record of `model`'s columns.
+    pub fn new(model: &Model) -> Self {
+        let mut columns = vec!["t".to_string()];
+        columns.extend(output_columns(model));
+        Self { result: RunResult { columns, rows: Vec::new(), stats: RunStats::default() } }
+    }
+
+    /// One row: time, probe values (in column order) and energies.
+    pub fn record(&mut self, t: f64, probes: Vec<f64>, energy: &Energy) {
+        let mut row = vec![t];
+        row.extend(probes);
+        row.extend(energy.values());
+        self.result.rows.push(row);
+    }
+
+    /// The rows so far with `stats`; the recorder starts empty again.
+    pub fn finish(&mut self, stats: RunStats) -> RunResult {
+        let mut r = std::mem::take(&mut self.result);
+        r.stats = stats;
+        r
+    }
+}

@@ -1,0 +1,77 @@
+//! `[analysis]`: every setting by its rule in [`crate::model::rules`], defaults from the same
+//! place.
+
+use super::check::Validator;
+use super::error::SceneError;
+use super::schema::{AnalysisDef, IntegratorDef, SubintervalsDef};
+use crate::model::{
+    Analysis, DEFAULT_ENERGY_GUARD, DEFAULT_INTEGRATOR, DEFAULT_STATIC_SUBINTERVALS, DEFAULT_STEP,
+    DEFAULT_STEP_CUTS, Subintervals, rules,
+};
+
+impl Validator<'_> {
+    pub(super) fn analysis(&self, a: &AnalysisDef) -> Result<Analysis, SceneError> {
+        let t = "analysis";
+        let dynamic = match a.kind.as_deref().unwrap_or("dynamic") {
+            "dynamic" => true,
+            "static" => false,
+            other => {
+                return Err(self.err(
+                    t,
+                    "kind",
+                    format!("must be \"static\" or \"dynamic\", got \"{other}\""),
+                ));
+            }
+        };
+        let required = |field: &str| self.err(t, field, "is required for a dynamic analysis");
+        let t_end = match a.t_end {
+            Some(v) => rules::t_end(v).map_err(|e| self.setting(e))?,
+            None if dynamic => return Err(required("t_end")),
+            None => 0.0,
+        };
+        let dt = match a.dt {
+            Some(v) => rules::dt(v).map_err(|e| self.setting(e))?,
+            None if dynamic => return Err(required("dt")),
+            None => 0.0,
+        };
+        let integrator = match &a.integrator {
+            None => DEFAULT_INTEGRATOR,
+            Some(IntegratorDef::Newmark { a1, a2 }) => {
+                rules::newmark(*a1, *a2).map_err(|e| self.setting(e))?
+            }
+            Some(IntegratorDef::GeneralizedAlpha { rho_inf }) => {
+                rules::generalized_alpha(*rho_inf).map_err(|e| self.setting(e))?
+            }
+        };
+        let subintervals = match &a.subintervals {
+            None if dynamic => Subintervals::Auto,
+            None => Subintervals::Count(DEFAULT_STATIC_SUBINTERVALS),
+            Some(SubintervalsDef::Count(n)) => rules::subintervals(*n).map_err(|e| self.setting(e))?,
+            Some(SubintervalsDef::Word(w)) if w == "auto" => Subintervals::Auto,
+            Some(SubintervalsDef::Word(w)) => {
+                return Err(self.err(
+                    t,
+                    "subintervals",
+                    format!("must be a whole number or \"auto\", got \"{w}\""),
+                ));
+            }
+        };
+        let step = match a.step {
+            Some(v) => rules::step(v).map_err(|e| self.setting(e))?,
+            None => DEFAULT_STEP,
+        };
+        let gravity = a.gravity.unwrap_or([0.0, 0.0]);
+        for (k, g) in gravity.iter().enumerate() {
+            self.finite(t, &format!("gravity[{k}]"), *g)?;
+        }
+        let step_cuts = match a.step_cuts {
+            None => DEFAULT_STEP_CUTS,
+            Some(n) => rules::step_cuts(n).map_err(|e| self.setting(e))?,
+        };
+        let energy_guard = match a.energy_guard {
+            None => DEFAULT_ENERGY_GUARD,
+            Some(g) => rules::energy_guard(g).map_err(|e| self.setting(e))?,
+        };
+        Ok(Analysis { dynamic, t_end, dt, integrator, subintervals, step, gravity, step_cuts, energy_guard })
+    }
+}

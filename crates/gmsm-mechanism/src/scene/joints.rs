@@ -1,0 +1,271 @@
+//! `[[joints]]`: each table by the schema of its kind (keys that do not apply are rejected
+//! there), then the rules serde cannot state: ends that exist and are used once, the number of
+//! ends a kind takes, geometry that agrees with the links.
+
+use std::collections::BTreeMap;
+
+use nalgebra::{Point2, Unit, Vector2};
+use toml::{Spanned, Table};
+
+use super::check::Validator;
+use super::error::SceneError;
+use super::schema::{
+    GroundDef, GroundRotationDef, JOINT_KINDS, JointDef, JointError, LoadsDef, PlateDef, SliderDef, ValueDef,
+    parse_joint,
+};
+use crate::model::{
+    COINCIDENT, EndRef, GroundRotation, JointKind, JointSpec, LinkSpec, Load, PlateRotation, SliderRotation,
+    length_scale, offsets_from_first,
+};
+
+/// What the rules of one joint see: its table label, its ends as written and resolved, the
+/// links and the input names.
+struct JointContext<'a> {
+    table: String,
+    names: &'a [String],
+    ends: Vec<EndRef>,
+    links: &'a [LinkSpec],
+    inputs: &'a [String],
+}
+
+impl Validator<'_> {
+    pub(super) fn joints(
+        &self,
+        defs: &[Spanned<Table>],
+        links: &[LinkSpec],
+        inputs: &[String],
+    ) -> Result<Vec<JointSpec>, SceneError> {
+        let mut out: Vec<JointSpec> = Vec::new();
+        let mut used: BTreeMap<(usize, bool), String> = BTreeMap::new();
+        for (i, def) in defs.iter().enumerate() {
+            let name = def.get_ref().get("name").and_then(|v| v.as_str());
+            let t = name.map_or(format!("joints[{i}]"), |n| format!("joints[{i}] \"{n}\""));
+            let (head, kind) =
+                parse_joint(def.get_ref().clone()).map_err(|e| self.joint_schema(&t, def.span().start, e))?;
+            if out.iter().any(|o| o.name == head.name) {
+                return Err(self.err(&t, "name", format!("duplicate joint name \"{}\"", head.name)));
+            }
+            if head.ends.is_empty() {
+                return Err(self.err(&t, "ends", "a joint needs at least one link end"));
+            }
+            let mut ends = Vec::new();
+            for (k, s) in head.ends.iter().enumerate() {
+                let e = self.end_ref(&t, &format!("ends[{k}]"), s, links)?;
+                if let Some(other) = used.insert((e.link, e.at_end), head.name.clone()) {
+                    return Err(self.err(
+                        &t,
+                        "ends",
+                        format!("link end \"{s}\" is already used by joint \"{other}\""),
+                    ));
+                }
+                ends.push(e);
+            }
+            let cx = JointContext { table: t, names: &head.ends, ends, links, inputs };
+            let kind = match kind {
+                JointDef::Ground(g) => self.ground(&cx, g)?,
+                JointDef::Free(l) => {
+                    self.single(&cx, "free")?;
+                    JointKind::Free {
+                        force: self.load_pair(&cx, &l.force)?,
+                        moment: self.moment(&cx, &l.moment)?,
+                    }
+                }
+                JointDef::Slider(s) => self.slider(&cx, s)?,
+                JointDef::Pin(l) => self.point_joint(&cx, "pin", PlateRotation::Revolute, l)?,
+                JointDef::Weld(l) => self.point_joint(&cx, "weld", PlateRotation::Clamped, l)?,
+                JointDef::Plate(p) => self.plate(&cx, p)?,
+            };
+            out.push(JointSpec { name: head.name, kind, ends: cx.ends });
+        }
+        for (li, l) in links.iter().enumerate() {
+            for (at_end, word) in [(false, "start"), (true, "end")] {
+                if !used.contains_key(&(li, at_end)) {
+                    let message = format!(
+                        "link end \"{}.{word}\" is not attached to any joint (use kind = \"free\" for a free end)",
+                        l.name
+                    );
+                    return Err(self.err("joints", "ends", message));
+                }
+            }
+        }
+        Ok(out)
+    }
+
+    /// A joint table that does not fit its schema, at byte `at` of the source.
+    fn joint_schema(&self, table: &str, at: usize, e: JointError) -> SceneError {
+        let schema = |message: String| SceneError::Schema {
+            file: self.file.to_string(),
+            table: table.to_string(),
+            line: self.line(at),
+            message,
+        };
+        match e {
+            JointError::Head(message) => schema(message),
+            JointError::Keys { kind, message } => schema(format!("a \"{kind}\" joint: {message}")),
+            JointError::UnknownKind(kind) => {
+                self.err(table, "kind", format!("unknown joint type \"{kind}\" ({JOINT_KINDS})"))
+            }
+            JointError::Misplaced { field, message } => self.err(table, field, message),
+        }
+    }
+
+    /// Kinds that take exactly one link end.
+    fn single(&self, cx: &JointContext, what: &str) -> Result<(), SceneError> {
+        if cx.ends.len() == 1 {
+            Ok(())
+        } else {
+            let message = format!("a {what} joint takes exactly one link end, got {}", cx.ends.len());
+            Err(self.err(&cx.table, "ends", message))
+        }
+    }
+
+    fn load_pair(&self, cx: &JointContext, f: &Option<[ValueDef; 2]>) -> Result<[Load; 2], SceneError> {
+        match f {
+            None => Ok([Load::None, Load::None]),
+            Some([a, b]) => Ok([
+                self.value(&cx.table, "force[0]", a, cx.inputs)?,
+                self.value(&cx.table, "force[1]", b, cx.inputs)?,
+            ]),
+        }
+    }
+
+    fn moment(&self, cx: &JointContext, m: &Option<ValueDef>) -> Result<Load, SceneError> {
+        m.as_ref().map_or(Ok(Load::None), |m| self.value(&cx.table, "moment", m, cx.inputs))
+    }
+
+    /// The point of a ground or slider joint: `at`, or where its first end starts.
+    fn anchor(&self, cx: &JointContext, at: Option<[f64; 2]>) -> Result<Point2<f64>, SceneError> {
+        match at {
+            Some(p) => self.point(&cx.table, "at", p),
+            None => Ok(cx.links[cx.ends[0].link].end_position(cx.ends[0].at_end)),
+        }
+    }
+
+    fn ground(&self, cx: &JointContext, g: GroundDef) -> Result<JointKind, SceneError> {
+        let t = &cx.table;
+        let words = "\"clamped\", \"free\", { angle = INPUT } or { torque = INPUT }";
+        let rotation = match g.rotation {
+            None => return Err(self.err(t, "rotation", format!("missing: {words}"))),
+            Some(GroundRotationDef::Word(w)) => match w.as_str() {
+                "clamped" => GroundRotation::Clamped,
+                "free" | "pinned" => GroundRotation::Pinned,
+                other => {
+                    return Err(self.err(t, "rotation", format!("unknown rotation \"{other}\" ({words})")));
+                }
+            },
+            Some(GroundRotationDef::Driven(d)) => match (&d.angle, &d.torque) {
+                (Some(a), None) => GroundRotation::Angle(self.input(t, "rotation.angle", a, cx.inputs)?),
+                (None, Some(m)) => GroundRotation::Torque(self.input(t, "rotation.torque", m, cx.inputs)?),
+                _ => {
+                    return Err(self.err(
+                        t,
+                        "rotation",
+                        "give exactly one of angle = INPUT or torque = INPUT",
+                    ));
+                }
+            },
+        };
+        let at = self.anchor(cx, g.at)?;
+        let scale = length_scale(cx.links);
+        for (k, e) in cx.ends.iter().enumerate() {
+            let p = cx.links[e.link].end_position(e.at_end);
+            if (p.x - at.x).hypot(p.y - at.y) > COINCIDENT * scale.max(1.0) {
+                let message = format!(
+                    "{} starts at ({}, {}), not at the ground point ({}, {})",
+                    cx.names[k], p.x, p.y, at.x, at.y
+                );
+                return Err(self.err(t, "at", message));
+            }
+        }
+        Ok(JointKind::Ground { at, rotation })
+    }
+
+    fn slider(&self, cx: &JointContext, s: SliderDef) -> Result<JointKind, SceneError> {
+        let t = &cx.table;
+        self.single(cx, "slider")?;
+        let axis = s.axis.ok_or_else(|| self.err(t, "axis", "missing: the guide direction [ax, ay]"))?;
+        let norm = axis[0].hypot(axis[1]);
+        if !(norm.is_finite() && norm > 0.0) {
+            return Err(self.err(t, "axis", format!("must be a non-zero finite vector, got {axis:?}")));
+        }
+        let rotation = match s.rotation.as_deref() {
+            None | Some("free" | "pinned") => SliderRotation::Pinned,
+            Some("clamped") => SliderRotation::Clamped,
+            Some(_) => {
+                let message = "a slider's rotation is \"free\" (pin on the slider) or \"clamped\"";
+                return Err(self.err(t, "rotation", message));
+            }
+        };
+        let force = s.force.as_ref().map_or(Ok(Load::None), |f| self.value(t, "force", f, cx.inputs))?;
+        let at = self.anchor(cx, s.at)?;
+        let axis = Unit::new_unchecked(Vector2::new(axis[0] / norm, axis[1] / norm));
+        Ok(JointKind::Slider { at, axis, rotation, force })
+    }
+
+    /// A pin or weld: a plate whose ends coincide.
+    fn point_joint(
+        &self,
+        cx: &JointContext,
+        kind: &str,
+        rotation: PlateRotation,
+        l: LoadsDef,
+    ) -> Result<JointKind, SceneError> {
+        let apart = COINCIDENT * length_scale(cx.links);
+        for (k, (d, _)) in offsets_from_first(cx.links, &cx.ends).into_iter().enumerate() {
+            if d > apart {
+                let message = format!(
+                    "a \"{kind}\" joint joins coincident ends, but {} is {d:.6} m from {}; use kind = \"plate\" for offsets",
+                    cx.names[k], cx.names[0]
+                );
+                return Err(self.err(&cx.table, "ends", message));
+            }
+        }
+        Ok(JointKind::Plate {
+            rotation,
+            force: self.load_pair(cx, &l.force)?,
+            moment: self.moment(cx, &l.moment)?,
+        })
+    }
+
+    /// A plate: its rotation, and its offsets, which follow from the links' geometry (given ones
+    /// must agree with it).
+    fn plate(&self, cx: &JointContext, p: PlateDef) -> Result<JointKind, SceneError> {
+        let t = &cx.table;
+        let rotation = match p.rotation.as_deref() {
+            None => return Err(self.err(t, "rotation", "missing: \"clamped\" or \"free\"")),
+            Some("clamped") => PlateRotation::Clamped,
+            Some("free" | "revolute") => PlateRotation::Revolute,
+            Some(_) => return Err(self.err(t, "rotation", "a plate's rotation is \"clamped\" or \"free\"")),
+        };
+        if let Some(offs) = &p.offsets {
+            if offs.len() != cx.ends.len() {
+                let message = format!(
+                    "needs one [distance, angle] per end: {} ends, {} offsets",
+                    cx.ends.len(),
+                    offs.len()
+                );
+                return Err(self.err(t, "offsets", message));
+            }
+            let p0 = cx.links[cx.ends[0].link].end_position(cx.ends[0].at_end);
+            let geometry = offsets_from_first(cx.links, &cx.ends);
+            for (k, (e, &[od, oa])) in cx.ends.iter().zip(offs).enumerate() {
+                let at = cx.links[e.link].end_position(e.at_end);
+                let given = p0 + Vector2::new(od * oa.cos(), od * oa.sin());
+                if (given - at).norm() > 1e-6 * length_scale(cx.links) {
+                    let (d, a) = geometry[k];
+                    let message = format!(
+                        "[{od}, {oa}] places {} at ({:.6}, {:.6}), but the link puts it at ({:.6}, {:.6}) \
+                         (distance {d:.6}, angle {a:.6} from the first end)",
+                        cx.names[k], given.x, given.y, at.x, at.y
+                    );
+                    return Err(self.err(t, &format!("offsets[{k}]"), message));
+                }
+            }
+        }
+        Ok(JointKind::Plate {
+            rotation,
+            force: self.load_pair(cx, &p.force)?,
+            moment: self.moment(cx, &p.moment)?,
+        })
+    }
+}

@@ -1,0 +1,89 @@
+//! TOML scene files: the schema (serde, unknown keys rejected) and its validation, table by
+//! table, into a [`Model`]. The format is documented in `docs/scene-format.md`.
+//!
+//! Errors name the file, the table and the field, and the line and column wherever the TOML
+//! parser knows them; nothing here panics on any input.
+//!
+//! | piece | file |
+//! |---|---|
+//! | the file as written (serde types; joints kind by kind) | `schema.rs` |
+//! | the error, located by file, table, field (and line where known) | `error.rs` |
+//! | the checks every table uses (positive, finite, bounded; link ends; values) | `check.rs` |
+//! | `[analysis]`, by the rules of [`crate::model::rules`] | `analysis.rs` |
+//! | `[materials]`, `[sections]`, `[[links]]` | `links.rs` |
+//! | `[inputs]` | `inputs.rs` |
+//! | `[[joints]]` | `joints.rs` |
+//! | `[[probes]]`, `[[initial.hold]]` | `probes.rs` |
+//! | the mechanism as a whole: grounded, equations that count | `topology.rs` |
+
+mod analysis;
+mod check;
+mod error;
+mod inputs;
+mod joints;
+mod links;
+mod probes;
+mod schema;
+mod topology;
+
+use std::path::Path;
+
+use self::check::Validator;
+pub use self::error::SceneError;
+use self::schema::SceneFile;
+use crate::model::{Model, Overrides};
+
+/// Reads and validates a scene file.
+pub fn from_file(path: impl AsRef<Path>) -> Result<Model, SceneError> {
+    let path = path.as_ref();
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| SceneError::Io { file: file.clone(), message: e.to_string() })?;
+    from_toml(&text, &file)
+}
+
+/// Parses and validates scene text; `origin` names it in messages (a path or `<string>`).
+pub fn from_toml(text: &str, origin: &str) -> Result<Model, SceneError> {
+    let raw: SceneFile = toml::from_str(text).map_err(|e| SceneError::Parse {
+        file: origin.to_string(),
+        message: e.to_string().trim_end().into(),
+    })?;
+    Validator { file: origin, text }.model(raw)
+}
+
+impl Validator<'_> {
+    /// Every table in turn, then the mechanism as a whole.
+    fn model(&self, raw: SceneFile) -> Result<Model, SceneError> {
+        if raw.scene.name.trim().is_empty() {
+            return Err(self.err("scene", "name", "must not be empty"));
+        }
+        let analysis = self.analysis(&raw.analysis)?;
+        let inputs = self.inputs(&raw.inputs)?;
+        let input_names: Vec<String> = raw.inputs.keys().cloned().collect();
+        let links = self.links(&raw, &analysis)?;
+        let joints = self.joints(&raw.joints, &links, &input_names)?;
+        let holds = self.holds(&raw.initial.hold, &links)?;
+        let probes = self.probes(&raw.probes, &links, &joints)?;
+        let model = Model {
+            name: raw.scene.name.clone(),
+            description: raw.scene.description.clone(),
+            analysis,
+            links,
+            joints,
+            inputs,
+            probes,
+            holds,
+        };
+        self.topology(&model)?;
+        Ok(model)
+    }
+}
+
+/// Applies analysis overrides to `model`; `origin` names their source in messages
+/// (`command line`, `with_params`). Checked by the same rules as the scene file.
+pub fn apply_overrides(model: &mut Model, o: &Overrides, origin: &str) -> Result<(), SceneError> {
+    o.apply(&mut model.analysis).map_err(|e| SceneError::setting(origin, e))
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,113 @@
+//! `[[probes]]` (points of links and what is recorded there) and `[[initial.hold]]`
+//! (displacements held before `t = 0`).
+
+use super::check::Validator;
+use super::error::SceneError;
+use super::schema::{HoldDef, PointDef, ProbeDef};
+use crate::model::{GroundRotation, Hold, JointKind, JointSpec, LinkSpec, Probe, ProbePoint, Quantity};
+
+impl Validator<'_> {
+    pub(super) fn holds(&self, defs: &[HoldDef], links: &[LinkSpec]) -> Result<Vec<Hold>, SceneError> {
+        defs.iter()
+            .enumerate()
+            .map(|(i, h)| {
+                let t = format!("initial.hold[{i}]");
+                let end = self.end_ref(&t, "at", &h.at, links)?;
+                if h.dx.is_none() && h.dy.is_none() {
+                    return Err(self.err(&t, "dx", "give dx and/or dy"));
+                }
+                let dx = h.dx.map(|v| self.finite(&t, "dx", v)).transpose()?;
+                let dy = h.dy.map(|v| self.finite(&t, "dy", v)).transpose()?;
+                Ok(Hold { end, dx, dy })
+            })
+            .collect()
+    }
+
+    pub(super) fn probes(
+        &self,
+        defs: &[ProbeDef],
+        links: &[LinkSpec],
+        joints: &[JointSpec],
+    ) -> Result<Vec<Probe>, SceneError> {
+        let mut out: Vec<Probe> = Vec::new();
+        for (i, p) in defs.iter().enumerate() {
+            let t = format!("probes[{i}] \"{}\"", p.name);
+            if p.name.is_empty() || p.name.contains('.') || p.name == "energy" || p.name == "t" {
+                let message = "must be non-empty, contain no '.', and not be \"t\" or \"energy\"";
+                return Err(self.err(&t, "name", message));
+            }
+            if out.iter().any(|o| o.name == p.name) {
+                return Err(self.err(&t, "name", format!("duplicate probe name \"{}\"", p.name)));
+            }
+            let point = match &p.at {
+                PointDef::End(s) => {
+                    let e = self.end_ref(&t, "at", s, links)?;
+                    ProbePoint { link: e.link, u: e.u() }
+                }
+                PointDef::Inside { link, u } => {
+                    let l = links
+                        .iter()
+                        .position(|l| &l.name == link)
+                        .ok_or_else(|| self.err(&t, "at.link", format!("unknown link \"{link}\"")))?;
+                    if !(u.is_finite() && (0.0..=1.0).contains(u)) {
+                        return Err(self.err(&t, "at.u", format!("must lie in [0, 1], got {u}")));
+                    }
+                    ProbePoint { link: l, u: *u }
+                }
+            };
+            let frame = match &p.frame {
+                None => None,
+                Some(name) => Some(self.frame(&t, name, joints)?),
+            };
+            let quantities = self.quantities(&t, p, frame.is_some(), &links[point.link])?;
+            out.push(Probe { name: p.name.clone(), point, frame, quantities });
+        }
+        Ok(out)
+    }
+
+    /// The input angle of the ground joint named `name`, for a rotating frame.
+    fn frame(&self, t: &str, name: &str, joints: &[JointSpec]) -> Result<usize, SceneError> {
+        let j = joints
+            .iter()
+            .find(|j| j.name == name)
+            .ok_or_else(|| self.err(t, "frame", format!("unknown joint \"{name}\"")))?;
+        match j.kind {
+            JointKind::Ground { rotation: GroundRotation::Angle(k), .. } => Ok(k),
+            _ => Err(self.err(t, "frame", format!("joint \"{name}\" has no input angle to rotate with"))),
+        }
+    }
+
+    /// The quantities of a probe on `link` (default `x`, `y`, `psi`), each checked to apply.
+    fn quantities(
+        &self,
+        t: &str,
+        p: &ProbeDef,
+        framed: bool,
+        link: &LinkSpec,
+    ) -> Result<Vec<Quantity>, SceneError> {
+        let words: Vec<String> =
+            p.quantities.clone().unwrap_or_else(|| vec!["x".into(), "y".into(), "psi".into()]);
+        if words.is_empty() {
+            return Err(self.err(t, "quantities", "must list at least one quantity"));
+        }
+        let mut quantities = Vec::new();
+        for (k, w) in words.iter().enumerate() {
+            let field = format!("quantities[{k}]");
+            let q = Quantity::parse(w).ok_or_else(|| {
+                self.err(t, &field, format!("unknown quantity \"{w}\" ({})", Quantity::names()))
+            })?;
+            if q.needs_frame() && !framed {
+                return Err(self.err(
+                    t,
+                    &field,
+                    format!("\"{w}\" needs frame = JOINT (a joint with an input angle)"),
+                ));
+            }
+            if q == Quantity::E && !link.props.stretch {
+                return Err(self.err(t, &field, "\"e\" needs a link with axial = true"));
+            }
+            quantities.push(q);
+        }
+        Ok(quantities)
+    }
+}

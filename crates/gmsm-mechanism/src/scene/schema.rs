@@ -1,0 +1,345 @@
+//! The scene file as written: serde types, unknown keys rejected. Joints are read in two
+//! stages ([`parse_joint`]): the keys every joint has, then the keys of its kind, so that a key
+//! that does not apply to the kind is rejected by its schema.
+
+use std::collections::BTreeMap;
+
+use serde::Deserialize;
+use toml::{Spanned, Table, Value};
+
+use crate::model::DEFAULT_RHO_INF;
+
+/// A whole scene file.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct SceneFile {
+    pub(super) scene: SceneMeta,
+    #[serde(default)]
+    pub(super) analysis: AnalysisDef,
+    #[serde(default)]
+    pub(super) materials: BTreeMap<String, MaterialDef>,
+    #[serde(default)]
+    pub(super) sections: BTreeMap<String, SectionDef>,
+    #[serde(default)]
+    pub(super) links: Vec<LinkDef>,
+    #[serde(default)]
+    pub(super) joints: Vec<Spanned<Table>>,
+    #[serde(default)]
+    pub(super) inputs: BTreeMap<String, InputDef>,
+    #[serde(default)]
+    pub(super) probes: Vec<ProbeDef>,
+    #[serde(default)]
+    pub(super) initial: InitialDef,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct SceneMeta {
+    pub(super) name: String,
+    #[serde(default)]
+    pub(super) description: String,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct AnalysisDef {
+    pub(super) kind: Option<String>,
+    pub(super) t_end: Option<f64>,
+    pub(super) dt: Option<f64>,
+    pub(super) integrator: Option<IntegratorDef>,
+    pub(super) subintervals: Option<SubintervalsDef>,
+    pub(super) step: Option<f64>,
+    pub(super) gravity: Option<[f64; 2]>,
+    pub(super) step_cuts: Option<i64>,
+    pub(super) energy_guard: Option<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub(super) enum IntegratorDef {
+    Newmark {
+        #[serde(default = "half")]
+        a1: f64,
+        #[serde(default = "half")]
+        a2: f64,
+    },
+    GeneralizedAlpha {
+        #[serde(default = "default_rho_inf")]
+        rho_inf: f64,
+    },
+}
+
+pub(super) fn half() -> f64 {
+    0.5
+}
+
+fn default_rho_inf() -> f64 {
+    DEFAULT_RHO_INF
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+pub(super) enum SubintervalsDef {
+    Count(i64),
+    Word(String),
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(non_snake_case)]
+pub(super) struct MaterialDef {
+    pub(super) E: f64,
+    pub(super) rho: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(non_snake_case)]
+pub(super) struct SectionDef {
+    pub(super) A: Option<f64>,
+    pub(super) I: Option<f64>,
+    pub(super) rectangle: Option<RectangleDef>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RectangleDef {
+    pub(super) b: f64,
+    pub(super) t: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct LinkDef {
+    pub(super) name: String,
+    pub(super) length: f64,
+    pub(super) material: String,
+    pub(super) section: String,
+    pub(super) start: [f64; 2],
+    pub(super) angle: Option<f64>,
+    pub(super) angle_deg: Option<f64>,
+    #[serde(default)]
+    pub(super) axial: bool,
+    #[serde(default)]
+    pub(super) rotary_inertia: bool,
+    pub(super) damping: Option<[f64; 2]>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub(super) enum InputDef {
+    Constant { value: f64 },
+    SpinUp { omega: f64, ramp_time: f64 },
+    SinePulse { amplitude: f64, half_period: f64, until: Option<f64> },
+    Table { t: Vec<f64>, value: Vec<f64> },
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct ProbeDef {
+    pub(super) name: String,
+    pub(super) at: PointDef,
+    pub(super) quantities: Option<Vec<String>>,
+    pub(super) frame: Option<String>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+pub(super) enum PointDef {
+    End(String),
+    Inside { link: String, u: f64 },
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct InitialDef {
+    #[serde(default)]
+    pub(super) hold: Vec<HoldDef>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct HoldDef {
+    pub(super) at: String,
+    pub(super) dx: Option<f64>,
+    pub(super) dy: Option<f64>,
+}
+
+// The joints, kind by kind.
+
+/// The keys every joint has.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct JointHead {
+    pub(super) name: String,
+    pub(super) kind: String,
+    pub(super) ends: Vec<String>,
+}
+
+/// The joint kinds, each with the keys it takes besides `name`, `kind` and `ends`.
+#[derive(Debug)]
+pub(super) enum JointDef {
+    Ground(GroundDef),
+    Free(LoadsDef),
+    Slider(SliderDef),
+    Pin(LoadsDef),
+    Weld(LoadsDef),
+    Plate(PlateDef),
+}
+
+/// The kind names, for messages.
+pub(super) const JOINT_KINDS: &str = "ground, pin, weld, plate, slider, free";
+
+/// `ground`: fixed at `at`, with a rotation condition.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct GroundDef {
+    pub(super) at: Option<[f64; 2]>,
+    pub(super) rotation: Option<GroundRotationDef>,
+}
+
+/// `free`, `pin`, `weld`: applied force and moment only.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct LoadsDef {
+    pub(super) force: Option<[ValueDef; 2]>,
+    pub(super) moment: Option<ValueDef>,
+}
+
+/// `slider`: a guide through `at` along `axis`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct SliderDef {
+    pub(super) axis: Option<[f64; 2]>,
+    pub(super) at: Option<[f64; 2]>,
+    pub(super) rotation: Option<String>,
+    pub(super) force: Option<ValueDef>,
+}
+
+/// `plate`: a rigid plate with its offsets.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct PlateDef {
+    pub(super) rotation: Option<String>,
+    pub(super) offsets: Option<Vec<[f64; 2]>>,
+    pub(super) force: Option<[ValueDef; 2]>,
+    pub(super) moment: Option<ValueDef>,
+}
+
+/// A ground joint's rotation: `"clamped"`, `"free"`, `{ angle = INPUT }`, `{ torque = INPUT }`.
+#[derive(Debug)]
+pub(super) enum GroundRotationDef {
+    Word(String),
+    Driven(DrivenDef),
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct DrivenDef {
+    pub(super) angle: Option<String>,
+    pub(super) torque: Option<String>,
+}
+
+impl<'de> Deserialize<'de> for GroundRotationDef {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Visitor;
+        impl<'de> serde::de::Visitor<'de> for Visitor {
+            type Value = GroundRotationDef;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("\"clamped\", \"free\", { angle = INPUT } or { torque = INPUT }")
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<Self::Value, E> {
+                Ok(GroundRotationDef::Word(v.to_string()))
+            }
+            fn visit_map<M: serde::de::MapAccess<'de>>(self, m: M) -> Result<Self::Value, M::Error> {
+                DrivenDef::deserialize(serde::de::value::MapAccessDeserializer::new(m))
+                    .map(GroundRotationDef::Driven)
+            }
+        }
+        d.deserialize_any(Visitor)
+    }
+}
+
+/// A number, or the name of an input.
+#[derive(Debug)]
+pub(super) enum ValueDef {
+    Number(f64),
+    Input(String),
+}
+
+impl<'de> Deserialize<'de> for ValueDef {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Visitor;
+        impl serde::de::Visitor<'_> for Visitor {
+            type Value = ValueDef;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a number or the name of an input")
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<Self::Value, E> {
+                Ok(ValueDef::Number(v))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<Self::Value, E> {
+                Ok(ValueDef::Number(v as f64))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<Self::Value, E> {
+                Ok(ValueDef::Number(v as f64))
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<Self::Value, E> {
+                Ok(ValueDef::Input(v.to_string()))
+            }
+        }
+        d.deserialize_any(Visitor)
+    }
+}
+
+/// Why a `[[joints]]` table does not fit its schema.
+#[derive(Debug)]
+pub(super) enum JointError {
+    /// The common keys (`name`, `kind`, `ends`) are missing or mistyped.
+    Head(String),
+    /// No such kind.
+    UnknownKind(String),
+    /// A key of the kind is mistyped, or a key does not apply to it.
+    Keys {
+        /// The kind.
+        kind: String,
+        /// serde's message (names the key).
+        message: String,
+    },
+    /// A key that does not apply, with the advice that the schema cannot give.
+    Misplaced {
+        /// The key.
+        field: &'static str,
+        /// What to do instead.
+        message: String,
+    },
+}
+
+/// One `[[joints]]` table: its common keys, then its kind's keys by the kind's schema.
+pub(super) fn parse_joint(mut table: Table) -> Result<(JointHead, JointDef), JointError> {
+    let text = |e: toml::de::Error| e.to_string().trim_end().replace('\n', " ");
+    let mut head = Table::new();
+    for key in ["name", "kind", "ends"] {
+        if let Some(v) = table.remove(key) {
+            head.insert(key.into(), v);
+        }
+    }
+    let head: JointHead = Value::Table(head).try_into().map_err(|e| JointError::Head(text(e)))?;
+    let kind = head.kind.clone();
+    if matches!(kind.as_str(), "pin" | "weld") && table.contains_key("rotation") {
+        let message = format!("a \"{kind}\" joint fixes its rotation; use kind = \"plate\" to choose");
+        return Err(JointError::Misplaced { field: "rotation", message });
+    }
+    let keys = |e: toml::de::Error| JointError::Keys { kind: kind.clone(), message: text(e) };
+    let rest = Value::Table(table);
+    let def = match kind.as_str() {
+        "ground" => JointDef::Ground(rest.try_into().map_err(keys)?),
+        "free" => JointDef::Free(rest.try_into().map_err(keys)?),
+        "slider" => JointDef::Slider(rest.try_into().map_err(keys)?),
+        "pin" => JointDef::Pin(rest.try_into().map_err(keys)?),
+        "weld" => JointDef::Weld(rest.try_into().map_err(keys)?),
+        "plate" => JointDef::Plate(rest.try_into().map_err(keys)?),
+        other => return Err(JointError::UnknownKind(other.to_string())),
+    };
+    Ok((head, def))
+}

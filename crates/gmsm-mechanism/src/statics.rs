@@ -1,0 +1,109 @@
+//! Static equilibrium: the links without inertia, the joints with the holds in force, solved
+//! directly or, when that fails, by ramping the loads (held displacements included) from zero.
+//! A static scene's result, and the resting start of a dynamic scene with holds.
+
+use std::time::Instant;
+
+use gmsm_core::{Error as CoreError, MultipleShooting, Newton, NewtonOptions};
+
+use crate::error::SimError;
+use crate::grid::{Grid, LinkProfile, initial_unknowns, march_profiles};
+use crate::joints::JointSet;
+use crate::link::{LinkSystem, build_link};
+use crate::model::{DEFAULT_STATIC_SUBINTERVALS, Model, Subintervals};
+use crate::observe::{Configuration, LinkVelocity, energy, probe_columns, probe_values};
+use crate::results::StaticResult;
+
+/// The links' ODEs without inertia.
+pub(crate) fn static_links(model: &Model) -> Vec<Box<dyn LinkSystem>> {
+    model.links.iter().map(|l| build_link(l.props.clone(), false)).collect()
+}
+
+/// Solves statics with the given joint set at time `t` (for the inputs); on failure ramps the
+/// loads (held displacements included) from zero, halving the increment when a step fails.
+pub(crate) fn solve_with_continuation(
+    model: &Model,
+    links: &[Box<dyn LinkSystem>],
+    joints: &mut JointSet,
+    grid: &Grid,
+    t: f64,
+) -> Result<Vec<f64>, SimError> {
+    let mut newton = Newton::new(NewtonOptions { max_iterations: 40, ..Default::default() })
+        .map_err(|e| SimError::Setup(e.to_string()))?;
+    let mut mu = initial_unknowns(model, grid.subintervals());
+    let mut solve = |joints: &mut JointSet, lambda: f64, x: &mut Vec<f64>| -> Result<(), CoreError> {
+        joints.set_time(t, lambda, &model.inputs);
+        let mut problem = MultipleShooting::new(links, &*joints, grid.shooting)?;
+        let mut trial = x.clone();
+        newton.solve(&mut problem, &mut trial)?;
+        *x = trial;
+        Ok(())
+    };
+    if solve(joints, 1.0, &mut mu).is_ok() {
+        return Ok(mu);
+    }
+    let (mut lambda, mut inc) = (0.0f64, 0.125f64);
+    while lambda < 1.0 {
+        let next = (lambda + inc).min(1.0);
+        match solve(joints, next, &mut mu) {
+            Ok(()) => {
+                lambda = next;
+                inc = (inc * 1.5).min(0.25);
+            }
+            Err(e) => {
+                inc *= 0.5;
+                if inc < 1.0 / 4096.0 {
+                    return Err(SimError::Static(e));
+                }
+            }
+        }
+    }
+    Ok(mu)
+}
+
+/// An equilibrium on its grid: what the observables read.
+struct Equilibrium {
+    grid: Grid,
+    profiles: Vec<LinkProfile>,
+}
+
+impl Configuration for Equilibrium {
+    fn profile(&self, link: usize) -> &LinkProfile {
+        &self.profiles[link]
+    }
+
+    fn velocity(&self, _link: usize) -> Option<LinkVelocity<'_>> {
+        None
+    }
+
+    fn grid_steps(&self) -> usize {
+        self.grid.steps()
+    }
+}
+
+/// A static solve of a static scene: the unknowns and the equilibrium's probe values.
+pub fn solve_static(model: &Model) -> Result<StaticResult, SimError> {
+    if model.analysis.dynamic {
+        return Err(SimError::Setup(format!("scene \"{}\" is dynamic: use Simulation", model.name)));
+    }
+    let n_sub = match model.analysis.subintervals {
+        Subintervals::Count(n) => n,
+        Subintervals::Auto => DEFAULT_STATIC_SUBINTERVALS,
+    };
+    let grid = Grid::new(n_sub, model.analysis.step);
+    let links = static_links(model);
+    // Held displacements are prescribed displacements in statics.
+    let mut joints = JointSet::held(model).map_err(SimError::Setup)?;
+    let start = Instant::now();
+    let mu = solve_with_continuation(model, &links, &mut joints, &grid, 0.0)?;
+    let profiles = model.links.iter().map(|l| LinkProfile::zeros(l.props.dim(), grid.points())).collect();
+    let mut eq = Equilibrium { grid, profiles };
+    march_profiles(&links, &joints, &grid, &mu, eq.profiles.iter_mut()).map_err(SimError::Static)?;
+    let probes = probe_columns(model).into_iter().zip(probe_values(model, &eq, 0.0)).collect();
+    Ok(StaticResult {
+        unknowns: mu,
+        probes,
+        strain_energy: energy(model, &eq, 0.0).strain,
+        wall_time: start.elapsed().as_secs_f64(),
+    })
+}

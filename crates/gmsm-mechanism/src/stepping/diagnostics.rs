@@ -1,0 +1,198 @@
+//! What watches a run and names its failures: the energy guard, the instability signal (a
+//! growing oscillation of period 2–4 Δt) and the check run that gives an instability its
+//! verdict, and the naming of too few subintervals.
+
+use super::Simulation;
+use super::solver::{stiffness_exponent, subintervals_for};
+use super::state::RunState;
+use super::watch::kinematic_name;
+use crate::error::{InstabilityCheck, SimError};
+use crate::model::{Integrator, Subintervals};
+use crate::observe::energy;
+
+/// Steps over which the energy guard asks the growth to rise.
+const ENERGY_GUARD_STEPS: usize = 20;
+
+impl Simulation {
+    /// The energy guard: with or without numerical damping the total energy (kinetic + strain +
+    /// potential − input work) must not grow; an integrator going unstable makes it grow long
+    /// before Newton fails (aluminium slider crank under undamped Newmark: +1 % at 5.4 s, Newton
+    /// failure only at 6.7 s), so the run stops there instead of returning the growth as results.
+    pub(super) fn check_energy(&mut self) -> Result<(), SimError> {
+        let model = &self.problem.model;
+        let guard = model.analysis.energy_guard;
+        let s = &mut self.state;
+        let e = energy(model, &*s, s.work);
+        s.energy = e;
+        s.energy_scale = s.energy_scale.max(e.in_play() + e.input_work.abs());
+        let growth = (e.total - s.energy0) / s.energy_scale.max(f64::MIN_POSITIVE);
+        let window = self.watch.energy_window();
+        window.push((growth, s.energy_scale));
+        if window.len() > ENERGY_GUARD_STEPS {
+            window.remove(0);
+        }
+        // While the energy in play is still building up (the first steps from rest, a ramp),
+        // relative errors of rounding or start-up size can exceed any guard. An instability
+        // grows against an established energy: ask for a growth that rose over the last
+        // ENERGY_GUARD_STEPS steps while the energy in play changed by less than 10 %.
+        let full = window.len() == ENERGY_GUARD_STEPS;
+        let (first_growth, first_scale) = window[0];
+        // And an energy in play worth guarding: above a millionth of the energy that bends every
+        // link through one radian (Σ EI/L), so that start-up noise of 1e-20 J is ignored.
+        let floor = 1e-6 * model.links.iter().map(|l| l.props.ei / l.props.length).sum::<f64>();
+        let established = full && s.energy_scale < 1.1 * first_scale && s.energy_scale > floor;
+        if guard > 0.0 && growth > guard && established && growth > first_growth {
+            return Err(SimError::EnergyGrowth {
+                t: s.t,
+                growth,
+                guard,
+                hint: instability_hint(model.analysis.integrator),
+            });
+        }
+        Ok(())
+    }
+
+    pub(super) fn looks_unstable(&self, e: &SimError) -> bool {
+        matches!(self.classify_instability(e.clone()), SimError::Instability { .. })
+    }
+
+    /// Names a Newton failure: an instability ([`classify_instability`](Self::classify_instability)),
+    /// else too few subintervals for the step's stiffness, else a plain step failure.
+    pub(super) fn classify_failure(&self, e: SimError) -> SimError {
+        let e = self.classify_instability(e);
+        let SimError::StepFailed { t, step, source } = e else { return e };
+        let lambda = stiffness_exponent(&self.problem.model, self.problem.scheme.ca(self.problem.dt));
+        let needed = subintervals_for(lambda);
+        let subintervals = self.state.grid.subintervals();
+        if subintervals < needed {
+            return SimError::TooFewSubintervals { t, step, subintervals, needed, lambda, source };
+        }
+        SimError::StepFailed { t, step, source }
+    }
+
+    /// Turns a Newton failure into an instability error when a growing oscillation at the
+    /// highest frequencies the step resolves (period 2–4 Δt) preceded it. Third differences of
+    /// the unknowns remove the smooth motion (up to a quadratic in time) and keep such an
+    /// oscillation: it is unstable when they grew over the last steps and are no longer small
+    /// against the first differences (for a smooth motion their ratio is about `(ω Δt)²`).
+    fn classify_instability(&self, e: SimError) -> SimError {
+        let SimError::StepFailed { t, .. } = &e else { return e };
+        let v = self.watch.signal();
+        if v.len() < 9 {
+            return e;
+        }
+        let diff = |w: &[Vec<f64>], c: &[f64]| -> Vec<f64> {
+            (0..w[0].len()).map(|k| c.iter().zip(w).map(|(ci, wi)| ci * wi[k]).sum()).collect()
+        };
+        let d3: Vec<Vec<f64>> = v.windows(4).map(|w| diff(w, &[-1.0, 3.0, -3.0, 1.0])).collect();
+        let d1 = diff(&v[v.len() - 2..], &[-1.0, 1.0]);
+        let (last, first) = (&d3[d3.len() - 1], &d3[0]);
+        // The component (position, angle or extension, in link lengths) that is roughest.
+        let worst = (0..last.len()).filter(|&k| last[k].abs() > 1e-7).max_by(|&a, &b| {
+            (last[a].abs() / d1[a].abs().max(1e-12)).total_cmp(&(last[b].abs() / d1[b].abs().max(1e-12)))
+        });
+        let Some(k) = worst else { return e };
+        let growth = last[k].abs() / first[k].abs().max(f64::MIN_POSITIVE);
+        let roughness = last[k].abs() / d1[k].abs().max(f64::MIN_POSITIVE);
+        // Growing and no longer small, or already dominating the motion (a resolved motion has
+        // roughness (ω Δt)² ≪ 1; the spin-up under Newmark at dt = 1e-4 fails at 4.3 with the
+        // growth already over).
+        if (growth > 1.5 && roughness > 0.1) || roughness > 1.0 {
+            SimError::Instability {
+                t: *t,
+                signal: kinematic_name(&self.problem.model, k),
+                growth,
+                roughness,
+                check: None,
+                steps: d3.len() - 1,
+                hint: instability_hint(self.problem.model.analysis.integrator),
+            }
+        } else {
+            e
+        }
+    }
+
+    /// An instability error with the verdict of a check run: the last steps again with half
+    /// the time step, from the older checkpoint. The same failure time means the mechanism
+    /// (no integrator gets past it), a sooner one the integrator's instability, none a step too
+    /// coarse for the motion. Costs at most 100 half steps, once per run.
+    pub(super) fn with_check(&self, e: SimError) -> SimError {
+        let SimError::Instability { t, signal, growth, roughness, steps, hint, check: None } = e else {
+            return e;
+        };
+        let check = if self.watch.checking { None } else { self.check_run(t) };
+        let hint = match &check {
+            Some(InstabilityCheck::SameTime { from, at }) => format!(
+                "A check run from t = {from:.4} s with dt/2 fails at t = {at:.4} s as well: the failure \
+                 does not move with the time step, so the mechanism reached a state the model cannot \
+                 follow (a link folding through a singular configuration, an end whipping), and \
+                 neither another integrator nor a smaller step gets past it"
+            ),
+            Some(InstabilityCheck::Sooner { from, at }) => format!(
+                "A check run from t = {from:.4} s with dt/2 fails sooner, at t = {at:.4} s: the \
+                 integrator's instability, which smaller steps bring on earlier. {hint}"
+            ),
+            Some(InstabilityCheck::Passed { from, through }) => format!(
+                "A check run from t = {from:.4} s with dt/2 runs through t = {through:.4} s: the time \
+                 step is too coarse for this motion; halve dt"
+            ),
+            None => format!(
+                "{hint}. If the failure stays at the same time when the time step or the damping \
+                 changes, the mechanism itself reached a state the model cannot follow (a link \
+                 folding through a singular configuration, say), not an unstable integrator"
+            ),
+        };
+        SimError::Instability { t, signal, growth, roughness, steps, hint, check }
+    }
+
+    /// Runs from the older checkpoint with dt/2 (recovery as in the run) to two steps past
+    /// `t_fail`.
+    fn check_run(&self, t_fail: f64) -> Option<InstabilityCheck> {
+        let cp = self.watch.older_checkpoint()?;
+        let mut model = self.problem.model.clone();
+        model.analysis.dt = 0.5 * self.problem.dt;
+        model.analysis.subintervals = Subintervals::Count(cp.grid.subintervals());
+        let mut sim = Simulation::at_rest(model).ok()?;
+        if sim.grid_steps() != self.grid_steps() {
+            return None; // N was raised for the half step: the checkpoint's grid does not fit
+        }
+        sim.watch.checking = true;
+        // The checkpoint at the half step: twice the steps, the predictor's history halved.
+        let grid = sim.state.grid;
+        let predictor = cp.predictor.halved(&cp.mu);
+        sim.state = RunState { grid, step: 2 * cp.step, predictor, ..cp.clone() };
+        sim.stats.steps = sim.state.step;
+        let through = t_fail + 2.0 * self.problem.dt;
+        while sim.state.t < through - 1e-9 * self.problem.dt {
+            if let Err(e) = sim.step() {
+                // Only a failed step is a verdict; anything else leaves the question open.
+                let at = e.time()?;
+                return Some(if at < t_fail - 2.0 * self.problem.dt {
+                    InstabilityCheck::Sooner { from: cp.t, at }
+                } else {
+                    InstabilityCheck::SameTime { from: cp.t, at }
+                });
+            }
+        }
+        Some(InstabilityCheck::Passed { from: cp.t, through: sim.state.t })
+    }
+}
+
+/// What to change when the integrator let a high-frequency oscillation grow.
+fn instability_hint(integrator: Integrator) -> String {
+    match integrator {
+        Integrator::Newmark { a1, .. } if a1 <= 0.5 => {
+            "Undamped Newmark (a1 = 0.5) lets such oscillations grow on \
+             inextensible links and fast spinning ones; use integrator = { kind = \"generalized_alpha\", \
+             rho_inf = 0.9 } (or a1 > 0.5)"
+                .into()
+        }
+        Integrator::Newmark { a1, .. } => {
+            format!("Newmark with a1 = {a1} damps them too little here; raise a1 or use generalized_alpha")
+        }
+        Integrator::GeneralizedAlpha { rho_inf } => format!(
+            "Generalized-alpha with rho_inf = {rho_inf} damps them too little here; lower rho_inf (try {:.1})",
+            (rho_inf - 0.2).max(0.0)
+        ),
+    }
+}

@@ -1,0 +1,138 @@
+//! Start-up: the static equilibrium with the holds in force, consistent initial accelerations
+//! when loads act at `t = 0`, and the release sub-steps of the first step.
+
+use super::Simulation;
+use super::solver::auto_subintervals;
+use super::state::LinkState;
+use crate::error::SimError;
+use crate::grid::{Grid, march_profiles, unknowns_from_profiles};
+use crate::integrator::{Field, Scheme};
+use crate::joints::JointSet;
+use crate::model::{GroundRotation, JointKind, Load, Subintervals};
+use crate::statics::{solve_with_continuation, static_links};
+
+/// `m` of the release sub-steps `Δt/2^m, Δt/2^m, …, Δt/2` (see [`Simulation::release`]).
+const RELEASE_SUBSTEPS: usize = 6;
+
+impl Simulation {
+    /// Brings the resting scene to its start: the held equilibrium when holds are given, the
+    /// consistent accelerations when loads act at `t = 0`; the energy references follow.
+    pub(super) fn start(&mut self) -> Result<(), SimError> {
+        if !self.problem.model.holds.is_empty() {
+            self.initial_static_solve()?;
+        }
+        if self.loads_at_start() {
+            self.consistent_start()?;
+        }
+        self.reset_energy_reference();
+        Ok(())
+    }
+
+    /// Whether anything acts at `t = 0` that makes zero initial accelerations wrong.
+    fn loads_at_start(&self) -> bool {
+        let m = &self.problem.model;
+        if m.analysis.gravity != [0.0, 0.0] || !m.holds.is_empty() {
+            return true;
+        }
+        let acting = |l: &Load| l.value(&m.inputs, 0.0) != 0.0;
+        m.joints.iter().any(|j| match &j.kind {
+            JointKind::Ground { rotation: GroundRotation::Torque(i), .. } => acting(&Load::Input(*i)),
+            JointKind::Free { force, moment } | JointKind::Plate { force, moment, .. } => {
+                force.iter().any(acting) || acting(moment)
+            }
+            JointKind::Slider { force, .. } => acting(force),
+            JointKind::Ground { .. } => false,
+        })
+    }
+
+    /// Static equilibrium with the holds in force, by load continuation when needed; the result
+    /// becomes the state at rest at `t = 0`.
+    fn initial_static_solve(&mut self) -> Result<(), SimError> {
+        let model = &self.problem.model;
+        let mut held = JointSet::held(model).map_err(SimError::Setup)?;
+        let statics = static_links(model);
+        let grid = self.state.grid;
+        let mu = solve_with_continuation(model, &statics, &mut held, &grid, 0.0)?;
+        let joints = &self.problem.joints;
+        march_profiles(&statics, joints, &grid, &mu, self.state.profiles_mut())
+            .map_err(|source| SimError::StepFailed { t: self.state.t, step: self.state.step, source })?;
+        self.state.mu = mu;
+        for s in &mut self.state.links {
+            *s = LinkState::at_rest(s.profile.clone());
+        }
+        Ok(())
+    }
+
+    /// Replaces the zero initial accelerations by those of a short pre-step (module docs).
+    fn consistent_start(&mut self) -> Result<(), SimError> {
+        // Shorter than the first release sub-step, so that the start it gives is resolved.
+        let tau = self.problem.dt / f64::powi(2.0, RELEASE_SUBSTEPS as i32 + 3);
+        let pre = Scheme { alpha_m: 0.0, alpha_f: 0.0, gamma: 1.0, beta: 0.5 };
+        // The pre-step's u-ODE is stiffer (c_a ∝ 1/τ²): solve it on a shooting grid of its own.
+        let n_sub = auto_subintervals(&self.problem.model, pre.ca(tau)).max(self.state.grid.subintervals());
+        let mut copy = self.at_rest_copy(n_sub)?;
+        copy.take_step(tau, pre)
+            .map_err(|e| SimError::Setup(format!("consistent start (pre-step {tau:.1e} s): {e}")))?;
+        self.adopt_initial_accelerations(&copy);
+        Ok(())
+    }
+
+    /// A copy of this simulation's current (resting) configuration on another shooting grid.
+    fn at_rest_copy(&self, n_sub: usize) -> Result<Simulation, SimError> {
+        let mut model = self.problem.model.clone();
+        model.analysis.subintervals = Subintervals::Count(n_sub);
+        let mut other = Simulation::at_rest(model)?;
+        let steps_self = self.grid_steps();
+        for (li, s) in self.state.links.iter().enumerate() {
+            let o = &mut other.state.links[li];
+            let (n, points) = (s.profile.n, o.x.w.len());
+            for k in 0..points {
+                let u = k as f64 / (points - 1) as f64;
+                let q = s.profile.interpolate(u, steps_self);
+                o.profile.q[k * n..(k + 1) * n].copy_from_slice(&q);
+                o.x.w[k] = q[crate::link::X];
+                o.y.w[k] = q[crate::link::Y];
+                o.psi.w[k] = q[crate::link::PSI];
+            }
+        }
+        let grid: Grid = other.state.grid;
+        other.state.mu =
+            unknowns_from_profiles(&other.problem.model, other.state.links.iter().map(|s| &s.profile), &grid);
+        Ok(other)
+    }
+
+    fn adopt_initial_accelerations(&mut self, pre: &Simulation) {
+        for (s, p) in self.state.links.iter_mut().zip(&pre.state.links) {
+            let (per_self, per_pre) = ((s.x.w.len() - 1) as f64, (p.x.w.len() - 1) as f64);
+            for k in 0..s.x.w.len() {
+                // The pre-step's acceleration field sampled at this grid (linear: it is smooth).
+                let kp = k as f64 / per_self * per_pre;
+                let k0 = (kp.floor() as usize).min(p.x.w.len() - 1);
+                let k1 = (k0 + 1).min(p.x.w.len() - 1);
+                let w = kp - k0 as f64;
+                let lerp = |f: &Field| (1.0 - w) * f.acc[k0] + w * f.acc[k1];
+                for (field, value) in
+                    [(&mut s.x, lerp(&p.x)), (&mut s.y, lerp(&p.y)), (&mut s.psi, lerp(&p.psi))]
+                {
+                    field.a[k] = value;
+                    field.acc[k] = value;
+                }
+            }
+        }
+    }
+
+    /// The first step after a release (held displacements let go at `t = 0`), as growing
+    /// sub-steps `Δt/2^m, Δt/2^m, Δt/2^(m−1), …, Δt/2`: the accelerations jump at the released
+    /// joints, and a full first step would smear that jump over `Δt`.
+    pub(super) fn release(&mut self, dt: f64, scheme: Scheme) -> Result<(), SimError> {
+        let m = RELEASE_SUBSTEPS;
+        let mut sizes = vec![dt / f64::powi(2.0, m as i32)];
+        sizes.extend((1..=m).rev().map(|k| dt / f64::powi(2.0, k as i32)));
+        let r = sizes.iter().try_for_each(|&h| {
+            self.newton.forget_jacobian();
+            self.take_step(h, scheme)
+        });
+        self.restart_after_substeps();
+        r
+    }
+}

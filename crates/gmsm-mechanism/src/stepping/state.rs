@@ -1,0 +1,141 @@
+//! The state of a run as one value: time, grid, every link's profile and integrator history,
+//! the shooting unknowns with the predictor's history, the input work and the energy guard's
+//! reference. A checkpoint is a clone.
+
+use crate::grid::{Grid, LinkProfile, initial_unknowns};
+use crate::integrator::Field;
+use crate::link::{PSI, X, Y};
+use crate::model::Model;
+use crate::observe::{Configuration, Energy, LinkVelocity};
+
+/// One link: its state along `u`, and per field x, y, ψ the integrator's history.
+#[derive(Debug, Clone)]
+pub(super) struct LinkState {
+    pub(super) profile: LinkProfile,
+    pub(super) x: Field,
+    pub(super) y: Field,
+    pub(super) psi: Field,
+}
+
+impl LinkState {
+    /// At rest in the configuration of `profile`.
+    pub(super) fn at_rest(profile: LinkProfile) -> Self {
+        let (x, y, psi) = (profile.column(X), profile.column(Y), profile.column(PSI));
+        Self { profile, x: Field::at_rest(x), y: Field::at_rest(y), psi: Field::at_rest(psi) }
+    }
+}
+
+/// The unknowns of the last steps, for the extrapolated guess of the next.
+#[derive(Debug, Clone, Default)]
+pub(super) struct Predictor {
+    /// The unknowns one and two steps ago.
+    prev: Option<Vec<f64>>,
+    prev2: Option<Vec<f64>>,
+}
+
+impl Predictor {
+    /// The guess from the current unknowns `mu`: quadratic through the last three steps
+    /// (linear after one), so that the first Newton correction starts an order of Δt smaller.
+    pub(super) fn guess(&self, mu: &[f64]) -> Vec<f64> {
+        let mut guess = mu.to_vec();
+        match (&self.prev, &self.prev2) {
+            (Some(p1), Some(p2)) => {
+                for ((g, a), b) in guess.iter_mut().zip(p1).zip(p2) {
+                    *g = 3.0 * (*g - a) + b;
+                }
+            }
+            (Some(p1), None) => {
+                for (g, a) in guess.iter_mut().zip(p1) {
+                    *g = 2.0 * *g - a;
+                }
+            }
+            _ => {}
+        }
+        guess
+    }
+
+    /// After a step from the unknowns `old`.
+    pub(super) fn push(&mut self, old: Vec<f64>) {
+        self.prev2 = self.prev.take();
+        self.prev = Some(old);
+    }
+
+    /// Forgets the history (after steps of another length, or a new layout of the unknowns).
+    pub(super) fn clear(&mut self) {
+        *self = Self::default();
+    }
+
+    /// The history at half the step, from unknowns `mu` with this history at the full step:
+    /// `μ(t − dt/2) = (3 μ(t) + 6 μ(t − dt) − μ(t − 2 dt)) / 8` (quadratic), `μ(t − dt)` as kept.
+    pub(super) fn halved(&self, mu: &[f64]) -> Self {
+        let (Some(p1), Some(p2)) = (&self.prev, &self.prev2) else { return Self::default() };
+        let half = mu.iter().zip(p1).zip(p2).map(|((a, b), c)| (3.0 * a + 6.0 * b - c) / 8.0).collect();
+        Self { prev: Some(half), prev2: Some(p1.clone()) }
+    }
+}
+
+/// Everything that evolves during a run.
+#[derive(Debug, Clone)]
+pub(super) struct RunState {
+    /// Time.
+    pub(super) t: f64,
+    /// Steps taken (sub-steps of a release or a recovery count as their one step).
+    pub(super) step: usize,
+    /// The shooting grid in force (recovery may raise `N`).
+    pub(super) grid: Grid,
+    pub(super) links: Vec<LinkState>,
+    /// The shooting unknowns.
+    pub(super) mu: Vec<f64>,
+    pub(super) predictor: Predictor,
+    /// Work of inputs and loads since `t = 0`, and the generalized loads at the last step.
+    pub(super) work: f64,
+    pub(super) loads_prev: Vec<(f64, f64)>,
+    /// The energies now (computed once per step).
+    pub(super) energy: Energy,
+    /// Total energy at `t = 0` and the largest energy in play so far, for the energy guard.
+    pub(super) energy0: f64,
+    pub(super) energy_scale: f64,
+}
+
+impl RunState {
+    /// `model` straight and at rest at `t = 0` on `grid`; `statics` are the links' ODEs
+    /// without inertia (their derivatives start the interpolation).
+    pub(super) fn at_rest(model: &Model, grid: Grid, statics: &[Box<dyn crate::link::LinkSystem>]) -> Self {
+        let links = (0..model.links.len())
+            .map(|i| LinkState::at_rest(LinkProfile::at_rest(model, i, &grid, statics[i].as_ref())))
+            .collect();
+        Self {
+            t: 0.0,
+            step: 0,
+            grid,
+            links,
+            mu: initial_unknowns(model, grid.subintervals()),
+            predictor: Predictor::default(),
+            work: 0.0,
+            loads_prev: Vec::new(),
+            energy: Energy::default(),
+            energy0: 0.0,
+            energy_scale: 0.0,
+        }
+    }
+
+    /// The profiles, in link order.
+    pub(super) fn profiles_mut(&mut self) -> impl Iterator<Item = &mut LinkProfile> {
+        self.links.iter_mut().map(|s| &mut s.profile)
+    }
+}
+
+impl Configuration for RunState {
+    fn profile(&self, link: usize) -> &LinkProfile {
+        &self.links[link].profile
+    }
+
+    fn velocity(&self, link: usize) -> Option<LinkVelocity<'_>> {
+        let s = &self.links[link];
+        Some(LinkVelocity { x: &s.x.v, y: &s.y.v, psi: &s.psi.v })
+    }
+
+    fn grid_steps(&self) -> usize {
+        self.grid.steps()
+    }
+}

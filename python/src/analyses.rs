@@ -1,0 +1,73 @@
+//! The module's analyses besides time stepping: a static solve, a work-precision report.
+
+use std::collections::BTreeMap;
+
+use gmsm_mechanism::accuracy::{PrecisionError, work_precision};
+use gmsm_mechanism::observe::{check_column, probe_columns};
+use gmsm_mechanism::results::RunResult;
+use gmsm_mechanism::statics::solve_static as rust_static;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::errors::{run_failure, sim_error, value_error};
+use crate::scene::Scene;
+
+/// Static equilibrium of a static scene: probe values and `energy.strain`. A solve that fails
+/// raises `SolverError` (`.t` is None).
+#[pyfunction]
+pub(crate) fn solve_static(py: Python<'_>, scene: &Scene) -> PyResult<BTreeMap<String, f64>> {
+    let model = scene.model.clone();
+    let r =
+        py.detach(move || rust_static(&model)).map_err(|e| sim_error(py, e, RunResult::default(), None))?;
+    let mut out: BTreeMap<String, f64> = r.probes.into_iter().collect();
+    out.insert("energy.strain".into(), r.strain_energy);
+    Ok(out)
+}
+
+/// Work-precision report of a dynamic scene for one column (default: the first probe column):
+/// `{"column", "reference", "reference_error", "points": [{"knob", "value", "wall_time",
+/// "max_error", "end_error", "mean_iterations", "failure"}]}`. A reference run that fails
+/// raises `SolverError` with its rows in `.partial`.
+#[pyfunction]
+#[pyo3(signature = (scene, probe=None, t_end=None))]
+pub(crate) fn precision<'py>(
+    py: Python<'py>,
+    scene: &Scene,
+    probe: Option<String>,
+    t_end: Option<f64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let model = scene.model.clone();
+    let column = probe
+        .or_else(|| probe_columns(&model).into_iter().next())
+        .ok_or_else(|| value_error("the scene has no probes; pass probe=\"energy.total\""))?;
+    check_column(&model, &column).map_err(|e| value_error(format!("probe: {e}")))?;
+    let report = py.detach(move || work_precision(&model, &column, t_end)).map_err(|e| {
+        let message = e.to_string();
+        match e {
+            PrecisionError::Column(_) => value_error(message),
+            PrecisionError::Reference { failure, .. } => run_failure(py, *failure, Vec::new(), Some(message)),
+        }
+    })?;
+    let d = PyDict::new(py);
+    d.set_item("column", &report.column)?;
+    d.set_item("reference", &report.reference)?;
+    d.set_item("reference_error", report.reference_error)?;
+    let points = report
+        .points
+        .iter()
+        .map(|p| {
+            let e = PyDict::new(py);
+            e.set_item("knob", p.knob)?;
+            e.set_item("value", p.value)?;
+            e.set_item("wall_time", p.wall_time)?;
+            e.set_item("max_error", p.max_error)?;
+            e.set_item("end_error", p.end_error)?;
+            e.set_item("mean_iterations", p.mean_iterations)?;
+            e.set_item("failure", p.failure.clone())?;
+            Ok(e)
+        })
+        .collect::<PyResult<Vec<_>>>()?;
+    d.set_item("points", points)?;
+    d.set_item("table", report.table())?;
+    Ok(d)
+}

@@ -1,0 +1,147 @@
+//! `Result`: a run's time series as numpy arrays, with its statistics and error estimate.
+//!
+//! It reads like a pandas `DataFrame`: `len()` is the number of rows (instants), while
+//! iteration, `keys()`, `in` and `[]` go by column name.
+
+use gmsm_mechanism::accuracy::ErrorEstimate;
+use gmsm_mechanism::observe::ENERGY_COLUMNS;
+use gmsm_mechanism::results::RunResult;
+use numpy::PyArray1;
+use pyo3::exceptions::{PyKeyError, PyRuntimeError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyIterator, PyList};
+
+use crate::arrays::array;
+
+/// The deformed shape at one instant: `(t, [(link, x, y)])`.
+pub(crate) type Snapshot = (f64, Vec<(String, Vec<f64>, Vec<f64>)>);
+
+/// A run's time series.
+#[pyclass(name = "Result", module = "gmsm")]
+pub struct PyRunResult {
+    inner: RunResult,
+    snapshots: Vec<Snapshot>,
+    errors: Option<ErrorEstimate>,
+}
+
+impl PyRunResult {
+    pub(crate) fn new(inner: RunResult, snapshots: Vec<Snapshot>) -> Self {
+        Self { inner, snapshots, errors: None }
+    }
+
+    pub(crate) fn with_estimate(mut self, errors: Option<ErrorEstimate>) -> Self {
+        self.errors = errors;
+        self
+    }
+}
+
+#[pymethods]
+impl PyRunResult {
+    /// Times, s.
+    #[getter]
+    fn t<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        array(py, self.inner.column("t").unwrap_or_default())
+    }
+
+    /// Every column name.
+    #[getter]
+    fn columns(&self) -> Vec<String> {
+        self.inner.columns.clone()
+    }
+
+    /// Column names (as for a mapping or a DataFrame).
+    fn keys(&self) -> Vec<String> {
+        self.inner.columns.clone()
+    }
+
+    /// Iterates over the column names (as a DataFrame does).
+    fn __iter__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyIterator>> {
+        PyList::new(py, &self.inner.columns)?.try_iter()
+    }
+
+    fn __getitem__<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        self.inner.column(name).map(|c| array(py, c)).ok_or_else(|| {
+            PyKeyError::new_err(format!("no column {name:?}; columns: {:?}", self.inner.columns))
+        })
+    }
+
+    fn __contains__(&self, name: &str) -> bool {
+        self.inner.columns.iter().any(|c| c == name)
+    }
+
+    /// The number of rows (recorded instants), as for a DataFrame.
+    fn __len__(&self) -> usize {
+        self.inner.rows.len()
+    }
+
+    /// Energies: `kinetic`, `strain`, `potential`, `input_work`, `total` (numpy arrays).
+    #[getter]
+    fn energy<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for k in ENERGY_COLUMNS {
+            d.set_item(k, array(py, self.inner.column(&format!("energy.{k}")).unwrap_or_default()))?;
+        }
+        Ok(d)
+    }
+
+    /// Run statistics: steps, Newton iterations (total, mean, max), Jacobians, wall time, N.
+    #[getter]
+    fn stats<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let s = &self.inner.stats;
+        let d = PyDict::new(py);
+        d.set_item("steps", s.steps)?;
+        d.set_item("newton_iterations", s.newton_iterations)?;
+        d.set_item("mean_iterations", s.mean_iterations())?;
+        d.set_item("max_iterations", s.max_iterations)?;
+        d.set_item("jacobian_evaluations", s.jacobian_evaluations)?;
+        d.set_item("rhs_evaluations", s.rhs_evaluations)?;
+        d.set_item("wall_time", s.wall_time)?;
+        d.set_item("subintervals", s.subintervals)?;
+        d.set_item("recoveries", s.recoveries)?;
+        d.set_item("refinements", s.refinements)?;
+        d.set_item("subintervals_raised_from", s.subintervals_raised_from)?;
+        if let Some(e) = &self.errors {
+            let est = PyDict::new(py);
+            for c in &e.columns {
+                let item = PyDict::new(py);
+                item.set_item("space_max", c.space.map(|v| v.0))?;
+                item.set_item("space_end", c.space.map(|v| v.1))?;
+                item.set_item("time_max", c.time.map(|v| v.0))?;
+                item.set_item("time_end", c.time.map(|v| v.1))?;
+                est.set_item(&c.column, item)?;
+            }
+            d.set_item("error_estimate", est)?;
+            d.set_item("error_notes", e.notes.clone())?;
+            d.set_item("time_order", e.time_order)?;
+            // When a companion failed part-way, its estimate covers t <= this only.
+            d.set_item("space_estimate_until", e.covered_until.0)?;
+            d.set_item("time_estimate_until", e.covered_until.1)?;
+        }
+        Ok(d)
+    }
+
+    /// Deformed shapes recorded during the run: a list of `(t, {link: (x, y)})`.
+    #[getter]
+    fn snapshots<'py>(&self, py: Python<'py>) -> PyResult<Vec<(f64, Bound<'py, PyDict>)>> {
+        self.snapshots
+            .iter()
+            .map(|(t, links)| {
+                let d = PyDict::new(py);
+                for (name, x, y) in links {
+                    d.set_item(name, (array(py, x.clone()), array(py, y.clone())))?;
+                }
+                Ok((*t, d))
+            })
+            .collect()
+    }
+
+    /// Writes the CSV (header `t`, probe columns, `energy.*`).
+    fn to_csv(&self, path: &str) -> PyResult<()> {
+        std::fs::write(path, self.inner.to_csv())
+            .map_err(|e| PyRuntimeError::new_err(format!("cannot write {path}: {e}")))
+    }
+
+    fn __repr__(&self) -> String {
+        format!("Result({} rows, columns {:?})", self.inner.rows.len(), self.inner.columns)
+    }
+}

@@ -1,0 +1,175 @@
+//! `Simulation`: time stepping of a dynamic scene, step by step or whole runs without the GIL,
+//! with progress, snapshots of the deformed shape and error estimates.
+
+use std::collections::BTreeMap;
+
+use gmsm_mechanism::accuracy::run_with_error_estimate;
+use gmsm_mechanism::link::{X, Y};
+use gmsm_mechanism::observe::{ENERGY_COLUMNS, Recorder};
+use gmsm_mechanism::progress::TerminalProgress;
+use gmsm_mechanism::stepping::Simulation as RustSimulation;
+use pyo3::exceptions::PyKeyError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::arrays::profile_dict;
+use crate::errors::{run_failure, sim_error, value_error};
+use crate::result::{PyRunResult, Snapshot};
+use crate::scene::Scene;
+
+/// A time-stepping simulation of a dynamic scene.
+#[pyclass(name = "Simulation", module = "gmsm")]
+pub struct PySimulation {
+    sim: RustSimulation,
+}
+
+/// The states along link `link` at `n` equally spaced `u`.
+fn shape_of(sim: &RustSimulation, link: usize, n: usize) -> (Vec<f64>, Vec<Vec<f64>>) {
+    let us: Vec<f64> = (0..n).map(|k| k as f64 / (n - 1).max(1) as f64).collect();
+    let states = us.iter().map(|&u| sim.state_at(link, u)).collect();
+    (us, states)
+}
+
+impl PySimulation {
+    fn link_index(&self, link: &str) -> PyResult<usize> {
+        self.sim.model().link_index(link).ok_or_else(|| {
+            let names: Vec<&str> = self.sim.model().links.iter().map(|l| l.name.as_str()).collect();
+            PyKeyError::new_err(format!("no link {link:?}; links: {names:?}"))
+        })
+    }
+
+    fn profile<'py>(&self, py: Python<'py>, link: usize, n: usize) -> PyResult<Bound<'py, PyDict>> {
+        let (us, states) = shape_of(&self.sim, link, n);
+        profile_dict(py, &self.sim.model().links[link].props, us, &states)
+    }
+}
+
+#[pymethods]
+impl PySimulation {
+    /// Prepares a run of a dynamic scene (initial static solve and consistent start included).
+    /// A start that fails raises `SolverError` (at `t = 0`, `.partial` without rows).
+    #[new]
+    fn new(py: Python<'_>, scene: &Scene) -> PyResult<Self> {
+        let model = scene.model.clone();
+        let empty = Recorder::new(&model).finish(Default::default());
+        let sim =
+            py.detach(move || RustSimulation::new(model)).map_err(|e| sim_error(py, e, empty, Some(0.0)))?;
+        Ok(Self { sim })
+    }
+
+    /// Current time, s.
+    #[getter]
+    fn t(&self) -> f64 {
+        self.sim.t()
+    }
+
+    /// Advances one time step; returns the new time. A step that fails raises `SolverError`
+    /// with the state reached (one row) in `.partial`.
+    fn step(&mut self, py: Python<'_>) -> PyResult<f64> {
+        let sim = &mut self.sim;
+        match py.detach(|| sim.step()) {
+            Ok(t) => Ok(t),
+            Err(e) => Err(sim_error(py, e, self.sim.current_row(), None)),
+        }
+    }
+
+    /// The state along a link at the RK4 grid points: numpy arrays `u`, `x`, `y`, `psi`,
+    /// `psi_prime`, `h`, `nu`, `moment` (and `e` for stretching links).
+    fn state<'py>(&self, py: Python<'py>, link: &str) -> PyResult<Bound<'py, PyDict>> {
+        let i = self.link_index(link)?;
+        self.profile(py, i, self.sim.grid_steps() + 1)
+    }
+
+    /// The deformed shape at `n` equally spaced points (cubic Hermite between grid points).
+    #[pyo3(signature = (link, n=50))]
+    fn shape<'py>(&self, py: Python<'py>, link: &str, n: usize) -> PyResult<Bound<'py, PyDict>> {
+        let i = self.link_index(link)?;
+        if n < 2 {
+            return Err(value_error("n must be at least 2"));
+        }
+        self.profile(py, i, n)
+    }
+
+    /// Probe values now: `{"probe.quantity": value}`.
+    fn probes(&self) -> BTreeMap<String, f64> {
+        self.sim.probes().into_iter().collect()
+    }
+
+    /// Energies now, J: kinetic, strain, potential, input_work, total.
+    fn energy(&self) -> BTreeMap<String, f64> {
+        ENERGY_COLUMNS.iter().map(|k| k.to_string()).zip(self.sim.energy().values()).collect()
+    }
+
+    /// Runs to `t_end` (the scene's when None) without holding the GIL. `progress` shows a bar on
+    /// long runs in a terminal; `snapshot_every` records the deformed shape every that many steps;
+    /// `estimate_error` adds Richardson error estimates (companion runs with 2d and 2dt on other
+    /// threads) to `res.stats["error_estimate"]`. Raises `SolverError` (with `.partial`) when a
+    /// step fails.
+    #[pyo3(signature = (t_end=None, progress=true, snapshot_every=None, snapshot_points=40, estimate_error=true))]
+    fn run(
+        &mut self,
+        py: Python<'_>,
+        t_end: Option<f64>,
+        progress: bool,
+        snapshot_every: Option<usize>,
+        snapshot_points: usize,
+        estimate_error: bool,
+    ) -> PyResult<PyRunResult> {
+        if let Some(t) = t_end {
+            if !(t.is_finite() && t >= 0.0) {
+                return Err(value_error(format!("t_end must be non-negative and finite, got {t}")));
+            }
+        }
+        if snapshot_every == Some(0) || snapshot_points < 2 {
+            return Err(value_error("snapshot_every must be at least 1 and snapshot_points at least 2"));
+        }
+        let sim = &mut self.sim;
+        let (outcome, errors, snapshots) = py.detach(move || {
+            let mut bar = TerminalProgress::new(progress);
+            let mut snaps = Vec::new();
+            let take =
+                |s: &RustSimulation, snaps: &mut Vec<Snapshot>| snaps.push(snapshot(s, snapshot_points));
+            if snapshot_every.is_some() {
+                take(sim, &mut snaps);
+            }
+            let mut k = 0usize;
+            let observe = |s: &RustSimulation, end: f64| {
+                bar.update(s.t(), end);
+                k += 1;
+                if snapshot_every.is_some_and(|e| k % e == 0) {
+                    take(s, &mut snaps);
+                }
+            };
+            let (outcome, errors) = if estimate_error {
+                run_with_error_estimate(sim, t_end, observe)
+            } else {
+                (sim.run_with(t_end, observe), None)
+            };
+            bar.finish();
+            (outcome, errors, snaps)
+        });
+        match outcome {
+            Ok(inner) => Ok(PyRunResult::new(inner, snapshots).with_estimate(errors)),
+            Err(f) => Err(run_failure(py, *f, snapshots, None)),
+        }
+    }
+
+    fn __repr__(&self) -> String {
+        format!("Simulation({:?}, t={})", self.sim.model().name, self.sim.t())
+    }
+}
+
+/// The deformed shape of every link now, at `points` points each.
+fn snapshot(s: &RustSimulation, points: usize) -> Snapshot {
+    let links = s
+        .model()
+        .links
+        .iter()
+        .enumerate()
+        .map(|(i, l)| {
+            let (_, states) = shape_of(s, i, points);
+            (l.name.clone(), states.iter().map(|q| q[X]).collect(), states.iter().map(|q| q[Y]).collect())
+        })
+        .collect();
+    (s.t(), links)
+}
