@@ -5,7 +5,7 @@
 mod common;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use gmsm_core::{Rk4Workspace, rk4_march, rk4_march_variational};
+use gmsm_core::{Rk4Workspace, Span, rk4_march, rk4_march_variational};
 use std::hint::black_box;
 
 fn march(c: &mut Criterion) {
@@ -19,7 +19,7 @@ fn march(c: &mut Criterion) {
         group.bench_with_input(BenchmarkId::new("state", n), &n, |b, _| {
             b.iter(|| {
                 let mut q = q0.clone();
-                rk4_march(&sys, 0.0, 1.0, 0.005, &mut q, &mut ws).unwrap();
+                rk4_march(&sys, Span::new(0.0, 1.0, 0.005), &mut q, &mut ws).unwrap();
                 black_box(q)
             })
         });
@@ -27,7 +27,7 @@ fn march(c: &mut Criterion) {
         group.bench_with_input(BenchmarkId::new("variational_fd", n), &n, |b, _| {
             b.iter(|| {
                 let mut q = q0.clone();
-                rk4_march_variational(&sys, 0.0, 1.0, 0.005, &mut q, &mut phi, &mut ws).unwrap();
+                rk4_march_variational(&sys, Span::new(0.0, 1.0, 0.005), &mut q, &mut phi, &mut ws).unwrap();
                 black_box(phi[0])
             })
         });

@@ -7,7 +7,7 @@
 //! `GMSM_BENCH_QUICK=1 cargo bench --bench steps` runs shortened runs (0.3 s / 1.5 s simulated).
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use gmsm_core::{MultipleShooting, NonlinearProblem, Rk4Workspace, ShootingOptions, rk4_march};
+use gmsm_core::{MultipleShooting, NonlinearProblem, Rk4Workspace, ShootingOptions, Span, rk4_march};
 use gmsm_mechanism::builtin;
 use gmsm_mechanism::integrator::{Field, Scheme};
 use gmsm_mechanism::joints::JointSet;
@@ -54,7 +54,7 @@ fn pieces(c: &mut Criterion) {
     c.bench_function("rk4_subinterval_dynamic_link", |b| {
         b.iter(|| {
             let mut q = q0.clone();
-            rk4_march(&links[1], 0.0, 0.05, 0.005, &mut q, &mut ws).unwrap();
+            rk4_march(&links[1], Span::new(0.0, 0.05, 0.005), &mut q, &mut ws).unwrap();
             black_box(q)
         })
     });

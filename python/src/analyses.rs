@@ -8,6 +8,7 @@ use gmsm_mechanism::results::RunResult;
 use gmsm_mechanism::statics::solve_static as rust_static;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use pythonize::pythonize;
 
 use crate::errors::{run_failure, sim_error, value_error};
 use crate::scene::Scene;
@@ -48,26 +49,7 @@ pub(crate) fn precision<'py>(
             PrecisionError::Reference { failure, .. } => run_failure(py, *failure, Vec::new(), Some(message)),
         }
     })?;
-    let d = PyDict::new(py);
-    d.set_item("column", &report.column)?;
-    d.set_item("reference", &report.reference)?;
-    d.set_item("reference_error", report.reference_error)?;
-    let points = report
-        .points
-        .iter()
-        .map(|p| {
-            let e = PyDict::new(py);
-            e.set_item("knob", p.knob)?;
-            e.set_item("value", p.value)?;
-            e.set_item("wall_time", p.wall_time)?;
-            e.set_item("max_error", p.max_error)?;
-            e.set_item("end_error", p.end_error)?;
-            e.set_item("mean_iterations", p.mean_iterations)?;
-            e.set_item("failure", p.failure.clone())?;
-            Ok(e)
-        })
-        .collect::<PyResult<Vec<_>>>()?;
-    d.set_item("points", points)?;
+    let d = pythonize(py, &report)?.cast_into::<PyDict>()?;
     d.set_item("table", report.table())?;
     Ok(d)
 }

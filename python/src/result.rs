@@ -10,6 +10,7 @@ use numpy::PyArray1;
 use pyo3::exceptions::{PyKeyError, PyRuntimeError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyIterator, PyList};
+use pythonize::pythonize;
 
 use crate::arrays::array;
 
@@ -88,18 +89,9 @@ impl PyRunResult {
     #[getter]
     fn stats<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let s = &self.inner.stats;
-        let d = PyDict::new(py);
-        d.set_item("steps", s.steps)?;
-        d.set_item("newton_iterations", s.newton_iterations)?;
+        // Every field of RunStats by its own name, and the mean the Rust side computes.
+        let d = pythonize(py, s)?.cast_into::<PyDict>()?;
         d.set_item("mean_iterations", s.mean_iterations())?;
-        d.set_item("max_iterations", s.max_iterations)?;
-        d.set_item("jacobian_evaluations", s.jacobian_evaluations)?;
-        d.set_item("rhs_evaluations", s.rhs_evaluations)?;
-        d.set_item("wall_time", s.wall_time)?;
-        d.set_item("subintervals", s.subintervals)?;
-        d.set_item("recoveries", s.recoveries)?;
-        d.set_item("refinements", s.refinements)?;
-        d.set_item("subintervals_raised_from", s.subintervals_raised_from)?;
         if let Some(e) = &self.errors {
             let est = PyDict::new(py);
             for c in &e.columns {

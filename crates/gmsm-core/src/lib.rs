@@ -70,11 +70,9 @@ pub mod stats;
 
 pub use error::{Error, Failure, NotConverged};
 pub use linalg::{AUTO_BORDERED_MAX_BLOCK, AUTO_DENSE_MAX, LinearSolver, LinearSolverKind};
-pub use march::{
-    Rk4Workspace, rk4_march, rk4_march_variational, rk4_march_variational_with, rk4_march_with, steps_for,
-};
+pub use march::{March, Rk4Workspace, Span, rk4, rk4_march, rk4_march_variational, steps_for};
 pub use newton::{JacobianUpdate, Newton, NewtonOptions, NonlinearProblem};
-pub use ode::{FnSystem, FnSystemWithJacobian, OdeSystem, finite_difference_jacobian};
+pub use ode::{FnSystem, FnSystemWithJacobian, OdeSystem, TangentProduct, finite_difference_jacobian};
 pub use shooting::{
     BoundaryConditions, MultipleShooting, ShootingBuffers, ShootingOptions,
     finite_difference_boundary_jacobian,

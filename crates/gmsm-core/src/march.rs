@@ -10,7 +10,7 @@
 //! what Newton needs for quadratic convergence on the discrete shooting equations.
 
 use crate::error::{Error, first_non_finite};
-use crate::ode::OdeSystem;
+use crate::ode::{OdeSystem, TangentProduct};
 use crate::stats::MarchStats;
 
 /// Number of equal RK4 steps of length at most `max_step` covering `span`.
@@ -93,52 +93,126 @@ fn check_finite(q: &[f64], u: f64) -> Result<(), Error> {
     }
 }
 
-/// Marches `q` from `u0` to `u1` with classical RK4, in place.
+/// The span of a march: from `u0` to `u1` in equal RK4 steps of at most `max_step` (the
+/// paper's `d`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Span {
+    /// Start.
+    pub u0: f64,
+    /// End (may lie below the start: the march then runs backwards).
+    pub u1: f64,
+    /// Largest RK4 step.
+    pub max_step: f64,
+}
+
+impl Span {
+    /// From `u0` to `u1` in steps of at most `max_step`.
+    pub fn new(u0: f64, u1: f64, max_step: f64) -> Self {
+        Self { u0, u1, max_step }
+    }
+}
+
+/// One march, everything it needs besides the system: the state `q` advanced in place over
+/// `span` and, for a variational march, the state-transition matrix `Φ = ∂q(u1)/∂q(u0)`
+/// (row-major `n × n`, overwritten: it starts as the identity). Every grid point `(u, q(u))`,
+/// the start included, is handed to `observe`.
+pub struct March<'a> {
+    /// Where and in what steps.
+    pub span: Span,
+    /// The state, advanced in place.
+    pub q: &'a mut [f64],
+    /// `Φ` for a variational march; `None` marches the state alone.
+    pub phi: Option<&'a mut [f64]>,
+    /// Scratch space.
+    pub ws: &'a mut Rk4Workspace,
+    /// Called at every grid point.
+    pub observe: &'a mut dyn FnMut(f64, &[f64]),
+}
+
+/// Runs `job` with classical RK4 (and the variational equations when it carries a `Φ`): the
+/// one marcher behind [`OdeSystem::march`], [`rk4_march`] and [`rk4_march_variational`].
 ///
 /// ```
-/// use gmsm_core::{FnSystem, Rk4Workspace, rk4_march};
+/// use gmsm_core::{FnSystem, March, Rk4Workspace, Span, rk4};
+/// let sys = FnSystem::new(1, |_u, _q: &[f64], dq: &mut [f64]| dq[0] = 1.0);
+/// let mut seen = Vec::new();
+/// let job = March {
+///     span: Span::new(0.0, 1.0, 0.3),
+///     q: &mut [0.0],
+///     phi: None,
+///     ws: &mut Rk4Workspace::new(),
+///     observe: &mut |u, q| seen.push((u, q[0])),
+/// };
+/// rk4(&sys, job).unwrap();
+/// assert_eq!(seen.len(), 5); // 1 / 0.3 → 4 equal steps of 0.25
+/// assert!((seen[2].1 - 0.5).abs() < 1e-15);
+/// ```
+pub fn rk4<S: OdeSystem + ?Sized>(sys: &S, job: March<'_>) -> Result<MarchStats, Error> {
+    let March { span, q, phi, ws, observe } = job;
+    let n = sys.dim();
+    check_len("march state", n, q.len())?;
+    if let Some(phi) = &phi {
+        check_len("state-transition matrix", n * n, phi.len())?;
+    }
+    check_step(span.u0, span.u1, span.max_step)?;
+    ws.fit(n, phi.is_some());
+    match phi {
+        None => plain(sys, span, q, ws, observe),
+        Some(phi) => variational(sys, span, q, phi, ws, observe),
+    }
+}
+
+/// Marches `q` over `span` with classical RK4, in place.
+///
+/// ```
+/// use gmsm_core::{FnSystem, Rk4Workspace, Span, rk4_march};
 /// let sys = FnSystem::new(1, |_u, q: &[f64], dq: &mut [f64]| dq[0] = q[0]);
 /// let mut q = [1.0];
-/// rk4_march(&sys, 0.0, 1.0, 0.01, &mut q, &mut Rk4Workspace::new()).unwrap();
+/// rk4_march(&sys, Span::new(0.0, 1.0, 0.01), &mut q, &mut Rk4Workspace::new()).unwrap();
 /// assert!((q[0] - 1f64.exp()).abs() < 1e-9);
 /// ```
 pub fn rk4_march<S: OdeSystem + ?Sized>(
     sys: &S,
-    u0: f64,
-    u1: f64,
-    max_step: f64,
+    span: Span,
     q: &mut [f64],
     ws: &mut Rk4Workspace,
 ) -> Result<MarchStats, Error> {
-    rk4_march_with(sys, u0, u1, max_step, q, ws, |_, _| {})
+    rk4(sys, March { span, q, phi: None, ws, observe: &mut |_, _| {} })
 }
 
-/// [`rk4_march`] that also hands every grid point `(u, q(u))` to `observe`, the start included.
+/// Marches `q` and the state-transition matrix `Φ = ∂q(u1)/∂q(u0)` over `span`.
+///
+/// `phi` (row-major `n × n`) is overwritten: it starts as the identity. The Jacobian comes from
+/// [`OdeSystem::jacobian`], analytic where the system has one, finite differences otherwise.
 ///
 /// ```
-/// use gmsm_core::{FnSystem, Rk4Workspace, rk4_march_with};
-/// let sys = FnSystem::new(1, |_u, _q: &[f64], dq: &mut [f64]| dq[0] = 1.0);
-/// let mut seen = Vec::new();
-/// rk4_march_with(&sys, 0.0, 1.0, 0.3, &mut [0.0], &mut Rk4Workspace::new(), |u, q| {
-///     seen.push((u, q[0]))
-/// })
-/// .unwrap();
-/// assert_eq!(seen.len(), 5); // 1 / 0.3 → 4 equal steps of 0.25
-/// assert!((seen[2].1 - 0.5).abs() < 1e-15);
+/// use gmsm_core::{FnSystem, Rk4Workspace, Span, rk4_march_variational};
+/// // q' = 2q: Φ = e^2 for the unit span.
+/// let sys = FnSystem::new(1, |_u, q: &[f64], dq: &mut [f64]| dq[0] = 2.0 * q[0]);
+/// let (mut q, mut phi) = ([1.0], [0.0]);
+/// let span = Span::new(0.0, 1.0, 0.01);
+/// rk4_march_variational(&sys, span, &mut q, &mut phi, &mut Rk4Workspace::new()).unwrap();
+/// assert!((phi[0] - 2f64.exp()).abs() < 1e-7);
 /// ```
-pub fn rk4_march_with<S: OdeSystem + ?Sized>(
+pub fn rk4_march_variational<S: OdeSystem + ?Sized>(
     sys: &S,
-    u0: f64,
-    u1: f64,
-    max_step: f64,
+    span: Span,
+    q: &mut [f64],
+    phi: &mut [f64],
+    ws: &mut Rk4Workspace,
+) -> Result<MarchStats, Error> {
+    rk4(sys, March { span, q, phi: Some(phi), ws, observe: &mut |_, _| {} })
+}
+
+/// The RK4 loop for the state alone (sizes checked, workspace fitted).
+fn plain<S: OdeSystem + ?Sized>(
+    sys: &S,
+    span: Span,
     q: &mut [f64],
     ws: &mut Rk4Workspace,
-    mut observe: impl FnMut(f64, &[f64]),
+    observe: &mut dyn FnMut(f64, &[f64]),
 ) -> Result<MarchStats, Error> {
-    let n = sys.dim();
-    check_len("march state", n, q.len())?;
-    check_step(u0, u1, max_step)?;
-    ws.fit(n, false);
+    let Span { u0, u1, max_step } = span;
     let steps = steps_for(u1 - u0, max_step);
     let h = (u1 - u0) / steps as f64;
     let Rk4Workspace { k, stage, .. } = ws;
@@ -161,50 +235,17 @@ pub fn rk4_march_with<S: OdeSystem + ?Sized>(
     Ok(MarchStats { steps, rhs_evaluations: 4 * steps as u64, jacobian_evaluations: 0 })
 }
 
-/// Marches `q` and the state-transition matrix `Φ = ∂q(u1)/∂q(u0)` from `u0` to `u1`.
-///
-/// `phi` (row-major `n × n`) is overwritten: it starts as the identity. The Jacobian comes from
-/// [`OdeSystem::jacobian`], analytic where the system has one, finite differences otherwise.
-///
-/// ```
-/// use gmsm_core::{FnSystem, Rk4Workspace, rk4_march_variational};
-/// // q' = 2q: Φ = e^2 for the unit span.
-/// let sys = FnSystem::new(1, |_u, q: &[f64], dq: &mut [f64]| dq[0] = 2.0 * q[0]);
-/// let (mut q, mut phi) = ([1.0], [0.0]);
-/// rk4_march_variational(&sys, 0.0, 1.0, 0.01, &mut q, &mut phi, &mut Rk4Workspace::new())
-///     .unwrap();
-/// assert!((phi[0] - 2f64.exp()).abs() < 1e-7);
-/// ```
-pub fn rk4_march_variational<S: OdeSystem + ?Sized>(
+/// The RK4 loop for the state and `Φ` with the same stages (sizes checked, workspace fitted).
+fn variational<S: OdeSystem + ?Sized>(
     sys: &S,
-    u0: f64,
-    u1: f64,
-    max_step: f64,
+    span: Span,
     q: &mut [f64],
     phi: &mut [f64],
     ws: &mut Rk4Workspace,
+    observe: &mut dyn FnMut(f64, &[f64]),
 ) -> Result<MarchStats, Error> {
-    rk4_march_variational_with(sys, u0, u1, max_step, q, phi, ws, |_, _| {})
-}
-
-/// [`rk4_march_variational`] that also hands every grid point `(u, q(u))` to `observe`, the
-/// start included (as [`rk4_march_with`]).
-#[allow(clippy::too_many_arguments)]
-pub fn rk4_march_variational_with<S: OdeSystem + ?Sized>(
-    sys: &S,
-    u0: f64,
-    u1: f64,
-    max_step: f64,
-    q: &mut [f64],
-    phi: &mut [f64],
-    ws: &mut Rk4Workspace,
-    mut observe: impl FnMut(f64, &[f64]),
-) -> Result<MarchStats, Error> {
+    let Span { u0, u1, max_step } = span;
     let n = sys.dim();
-    check_len("march state", n, q.len())?;
-    check_len("state-transition matrix", n * n, phi.len())?;
-    check_step(u0, u1, max_step)?;
-    ws.fit(n, true);
     phi.fill(0.0);
     for i in 0..n {
         phi[i * n + i] = 1.0;
@@ -214,23 +255,25 @@ pub fn rk4_march_variational_with<S: OdeSystem + ?Sized>(
     let Rk4Workspace { k, stage, jac, kphi, phi_stage } = ws;
     let [k1, k2, k3, k4] = k;
     let [p1, p2, p3, p4] = kphi;
+    let mut stage_at = |u: f64, q: &[f64], dq: &mut [f64], phi: &[f64], out: &mut [f64]| {
+        sys.rhs_and_tangent(u, q, dq, TangentProduct { phi, out, scratch: &mut jac[..] })
+    };
     observe(u0, q);
     for s in 0..steps {
         let u = u0 + s as f64 * h;
-        sys.rhs_and_tangent(u, q, k1, phi, p1, jac);
+        stage_at(u, q, k1, phi, p1);
 
         axpy_into(stage, q, 0.5 * h, k1);
         axpy_into(phi_stage, phi, 0.5 * h, p1);
-        sys.rhs_and_tangent(u + 0.5 * h, stage, k2, phi_stage, p2, jac);
+        stage_at(u + 0.5 * h, stage, k2, phi_stage, p2);
 
         axpy_into(stage, q, 0.5 * h, k2);
         axpy_into(phi_stage, phi, 0.5 * h, p2);
-        sys.rhs_and_tangent(u + 0.5 * h, stage, k3, phi_stage, p3, jac);
+        stage_at(u + 0.5 * h, stage, k3, phi_stage, p3);
 
         axpy_into(stage, q, h, k3);
         axpy_into(phi_stage, phi, h, p3);
-        sys.rhs_and_tangent(u + h, stage, k4, phi_stage, p4, jac);
-
+        stage_at(u + h, stage, k4, phi_stage, p4);
         rk4_combine(q, h, [k1, k2, k3, k4]);
         rk4_combine(phi, h, [p1, p2, p3, p4]);
         let u_next = if s + 1 == steps { u1 } else { u0 + (s + 1) as f64 * h };
@@ -289,7 +332,7 @@ mod tests {
         let sys = oscillator();
         let err = |d: f64| {
             let mut q = [1.0, 0.0];
-            rk4_march(&sys, 0.0, 3.0, d, &mut q, &mut Rk4Workspace::new()).unwrap();
+            rk4_march(&sys, Span::new(0.0, 3.0, d), &mut q, &mut Rk4Workspace::new()).unwrap();
             (q[0] - 3f64.cos()).abs()
         };
         // 3 / 0.07 is not whole: the span is cut into 43 equal steps.
@@ -302,7 +345,7 @@ mod tests {
     fn marching_backwards_works() {
         let sys = oscillator();
         let mut q = [3f64.cos(), -3f64.sin()];
-        rk4_march(&sys, 3.0, 0.0, 0.001, &mut q, &mut Rk4Workspace::new()).unwrap();
+        rk4_march(&sys, Span::new(3.0, 0.0, 0.001), &mut q, &mut Rk4Workspace::new()).unwrap();
         assert!((q[0] - 1.0).abs() < 1e-11 && q[1].abs() < 1e-11);
     }
 
@@ -316,7 +359,8 @@ mod tests {
         let q0 = [1.1, 0.3];
         let mut ws = Rk4Workspace::new();
         let (mut q, mut phi) = (q0, [0.0; 4]);
-        let stats = rk4_march_variational(&sys, 0.0, 2.0, 0.05, &mut q, &mut phi, &mut ws).unwrap();
+        let stats =
+            rk4_march_variational(&sys, Span::new(0.0, 2.0, 0.05), &mut q, &mut phi, &mut ws).unwrap();
         assert_eq!(stats.steps, 40);
         assert_eq!(stats.jacobian_evaluations, 160);
         assert_eq!(stats.rhs_evaluations, 160 + 160 * 3);
@@ -325,15 +369,15 @@ mod tests {
             let (mut qp, mut qm) = (q0, q0);
             qp[j] += h;
             qm[j] -= h;
-            rk4_march(&sys, 0.0, 2.0, 0.05, &mut qp, &mut ws).unwrap();
-            rk4_march(&sys, 0.0, 2.0, 0.05, &mut qm, &mut ws).unwrap();
+            rk4_march(&sys, Span::new(0.0, 2.0, 0.05), &mut qp, &mut ws).unwrap();
+            rk4_march(&sys, Span::new(0.0, 2.0, 0.05), &mut qm, &mut ws).unwrap();
             for i in 0..2 {
                 let fd = (qp[i] - qm[i]) / (2.0 * h);
                 assert!((phi[i * 2 + j] - fd).abs() < 1e-6, "Φ[{i}{j}] {} vs {fd}", phi[i * 2 + j]);
             }
         }
         let mut q_plain = q0;
-        rk4_march(&sys, 0.0, 2.0, 0.05, &mut q_plain, &mut ws).unwrap();
+        rk4_march(&sys, Span::new(0.0, 2.0, 0.05), &mut q_plain, &mut ws).unwrap();
         assert!((q_plain[0] - q[0]).abs() < 1e-14, "the state must not depend on Φ");
     }
 
@@ -342,7 +386,7 @@ mod tests {
         // q' = q^2 from q = 1 blows up at u = 1.
         let sys = FnSystem::new(1, |_u, q: &[f64], dq: &mut [f64]| dq[0] = q[0] * q[0]);
         let mut q = [1.0];
-        let err = rk4_march(&sys, 0.0, 2.0, 0.01, &mut q, &mut Rk4Workspace::new()).unwrap_err();
+        let err = rk4_march(&sys, Span::new(0.0, 2.0, 0.01), &mut q, &mut Rk4Workspace::new()).unwrap_err();
         match err {
             Error::NonFinite { u, component: 0 } => assert!(u > 0.9 && u <= 2.0, "u = {u}"),
             e => panic!("unexpected {e:?}"),
@@ -355,25 +399,25 @@ mod tests {
         let mut ws = Rk4Workspace::new();
         let mut q = [1.0, 0.0];
         assert!(matches!(
-            rk4_march(&sys, 0.0, 1.0, 0.0, &mut q, &mut ws),
+            rk4_march(&sys, Span::new(0.0, 1.0, 0.0), &mut q, &mut ws),
             Err(Error::InvalidOption { field: "max_step", .. })
         ));
         assert!(matches!(
-            rk4_march(&sys, 0.0, 1.0, f64::NAN, &mut q, &mut ws),
+            rk4_march(&sys, Span::new(0.0, 1.0, f64::NAN), &mut q, &mut ws),
             Err(Error::InvalidOption { .. })
         ));
         assert!(matches!(
-            rk4_march(&sys, 0.0, f64::INFINITY, 0.1, &mut q, &mut ws),
+            rk4_march(&sys, Span::new(0.0, f64::INFINITY, 0.1), &mut q, &mut ws),
             Err(Error::InvalidOption { .. })
         ));
         let mut short = [1.0];
         assert!(matches!(
-            rk4_march(&sys, 0.0, 1.0, 0.1, &mut short, &mut ws),
+            rk4_march(&sys, Span::new(0.0, 1.0, 0.1), &mut short, &mut ws),
             Err(Error::DimensionMismatch { expected: 2, found: 1, .. })
         ));
         let mut phi = [0.0; 3];
         assert!(matches!(
-            rk4_march_variational(&sys, 0.0, 1.0, 0.1, &mut q, &mut phi, &mut ws),
+            rk4_march_variational(&sys, Span::new(0.0, 1.0, 0.1), &mut q, &mut phi, &mut ws),
             Err(Error::DimensionMismatch { expected: 4, found: 3, .. })
         ));
     }

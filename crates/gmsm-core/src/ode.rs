@@ -11,8 +11,20 @@
 //! matrices are block diagonal.
 
 use crate::error::Error;
-use crate::march::Rk4Workspace;
+use crate::march::March;
 use crate::stats::MarchStats;
+
+/// The product `J(u, q) · Φ` one stage of the variational march asks for: `Φ` row-major
+/// `n × n`, the product into `out`, and `n × n` of `scratch` for a system that forms `J`
+/// densely.
+pub struct TangentProduct<'a> {
+    /// `Φ`.
+    pub phi: &'a [f64],
+    /// `J · Φ`, written.
+    pub out: &'a mut [f64],
+    /// Scratch (`n × n`).
+    pub scratch: &'a mut [f64],
+}
 
 /// A first-order system `q' = f(u, q)` of fixed dimension.
 pub trait OdeSystem {
@@ -44,53 +56,20 @@ pub trait OdeSystem {
         self.jacobian(u, q, jac);
     }
 
-    /// `f(u, q)` into `dq` and the product `J(u, q) · phi` into `out`, for the row-major
-    /// `n × n` matrix `phi`: one stage of the variational march. `jac` (`n × n`) is scratch.
-    /// The default forms the dense Jacobian; a system with a sparse one overrides this.
-    fn rhs_and_tangent(
-        &self,
-        u: f64,
-        q: &[f64],
-        dq: &mut [f64],
-        phi: &[f64],
-        out: &mut [f64],
-        jac: &mut [f64],
-    ) {
-        self.rhs_and_jacobian(u, q, dq, jac);
-        mat_mul(self.dim(), jac, phi, out);
+    /// `f(u, q)` into `dq` and the product `J(u, q) · Φ` into `t.out`: one stage of the
+    /// variational march. The default forms the dense Jacobian in `t.scratch`; a system with a
+    /// sparse one overrides this.
+    fn rhs_and_tangent(&self, u: f64, q: &[f64], dq: &mut [f64], t: TangentProduct<'_>) {
+        self.rhs_and_jacobian(u, q, dq, t.scratch);
+        mat_mul(self.dim(), t.scratch, t.phi, t.out);
     }
 
-    /// Classical RK4 from `u0` to `u1` ([`rk4_march_with`](crate::rk4_march_with)). Not meant
-    /// to be overridden: the default is compiled for each implementing type, so the
-    /// right-hand side inlines into the march loop and a caller holding a `dyn OdeSystem`
-    /// pays one virtual call per march instead of four per RK4 step.
-    fn march(
-        &self,
-        u0: f64,
-        u1: f64,
-        max_step: f64,
-        q: &mut [f64],
-        ws: &mut Rk4Workspace,
-        observe: &mut dyn FnMut(f64, &[f64]),
-    ) -> Result<MarchStats, Error> {
-        crate::march::rk4_march_with(self, u0, u1, max_step, q, ws, observe)
-    }
-
-    /// RK4 with the variational equations
-    /// ([`rk4_march_variational_with`](crate::march::rk4_march_variational_with)), compiled per
-    /// type like [`march`](Self::march).
-    #[allow(clippy::too_many_arguments)]
-    fn march_variational(
-        &self,
-        u0: f64,
-        u1: f64,
-        max_step: f64,
-        q: &mut [f64],
-        phi: &mut [f64],
-        ws: &mut Rk4Workspace,
-        observe: &mut dyn FnMut(f64, &[f64]),
-    ) -> Result<MarchStats, Error> {
-        crate::march::rk4_march_variational_with(self, u0, u1, max_step, q, phi, ws, observe)
+    /// Classical RK4 (with the variational equations when `job` carries a `Φ`), by
+    /// [`rk4`](crate::march::rk4). Not meant to be overridden: the default is compiled for each
+    /// implementing type, so the right-hand side inlines into the march loop and a caller
+    /// holding a `dyn OdeSystem` pays one virtual call per march instead of four per RK4 step.
+    fn march(&self, job: March<'_>) -> Result<MarchStats, Error> {
+        crate::march::rk4(self, job)
     }
 
     /// Magnitude below which component `i` counts as "about zero" when choosing a
@@ -122,39 +101,11 @@ macro_rules! delegate_ode_system {
             fn rhs_and_jacobian(&self, u: f64, q: &[f64], dq: &mut [f64], jac: &mut [f64]) {
                 (**self).rhs_and_jacobian(u, q, dq, jac)
             }
-            fn rhs_and_tangent(
-                &self,
-                u: f64,
-                q: &[f64],
-                dq: &mut [f64],
-                phi: &[f64],
-                out: &mut [f64],
-                jac: &mut [f64],
-            ) {
-                (**self).rhs_and_tangent(u, q, dq, phi, out, jac)
+            fn rhs_and_tangent(&self, u: f64, q: &[f64], dq: &mut [f64], t: TangentProduct<'_>) {
+                (**self).rhs_and_tangent(u, q, dq, t)
             }
-            fn march(
-                &self,
-                u0: f64,
-                u1: f64,
-                max_step: f64,
-                q: &mut [f64],
-                ws: &mut Rk4Workspace,
-                observe: &mut dyn FnMut(f64, &[f64]),
-            ) -> Result<MarchStats, Error> {
-                (**self).march(u0, u1, max_step, q, ws, observe)
-            }
-            fn march_variational(
-                &self,
-                u0: f64,
-                u1: f64,
-                max_step: f64,
-                q: &mut [f64],
-                phi: &mut [f64],
-                ws: &mut Rk4Workspace,
-                observe: &mut dyn FnMut(f64, &[f64]),
-            ) -> Result<MarchStats, Error> {
-                (**self).march_variational(u0, u1, max_step, q, phi, ws, observe)
+            fn march(&self, job: March<'_>) -> Result<MarchStats, Error> {
+                (**self).march(job)
             }
             fn typical_magnitude(&self, i: usize) -> f64 {
                 (**self).typical_magnitude(i)

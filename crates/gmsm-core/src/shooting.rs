@@ -20,7 +20,7 @@
 //! Accuracy depends on the RK4 step only, not on `N`.
 
 use crate::error::Error;
-use crate::march::{Rk4Workspace, rk4_march, steps_for};
+use crate::march::{March, Rk4Workspace, Span, rk4_march, steps_for};
 use crate::newton::NonlinearProblem;
 use crate::ode::OdeSystem;
 use crate::stats::MarchStats;
@@ -258,7 +258,7 @@ impl<'a, S: OdeSystem, B: BoundaryConditions + ?Sized> MultipleShooting<'a, S, B
         let (u0, u1) = (self.node(j), 1.0);
         for (i, sys) in self.systems.iter().enumerate() {
             let r = self.offsets[i]..self.offsets[i + 1];
-            self.stats += rk4_march(sys, u0, u1, self.options.max_step, &mut q[r], &mut self.ws)?;
+            self.stats += rk4_march(sys, Span::new(u0, u1, self.options.max_step), &mut q[r], &mut self.ws)?;
         }
         Ok(q)
     }
@@ -322,13 +322,10 @@ impl<'a, S: OdeSystem, B: BoundaryConditions + ?Sized> MultipleShooting<'a, S, B
                     grid[k * n + o..k * n + o + m].copy_from_slice(qk);
                     k += 1;
                 };
-                let h = self.options.max_step;
-                self.stats += if variational {
-                    let p = j * per_sub + self.phi_offsets[i]..j * per_sub + self.phi_offsets[i + 1];
-                    sys.march_variational(u0, u1, h, q, &mut self.phi[p], &mut self.ws, &mut record)?
-                } else {
-                    sys.march(u0, u1, h, q, &mut self.ws, &mut record)?
-                };
+                let span = Span::new(u0, u1, self.options.max_step);
+                let p = j * per_sub + self.phi_offsets[i]..j * per_sub + self.phi_offsets[i + 1];
+                let phi = variational.then(|| &mut self.phi[p]);
+                self.stats += sys.march(March { span, q, phi, ws: &mut self.ws, observe: &mut record })?;
             }
         }
         self.grid_x.clear();

@@ -167,7 +167,7 @@ pub enum PrecisionError {
 }
 
 /// One setting of a work-precision sweep and what it bought.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct PrecisionPoint {
     /// The knob swept: `"dt"`, `"step"` (RK4 `d`) or `"subintervals"` (`N`).
     pub knob: &'static str,
@@ -186,7 +186,7 @@ pub struct PrecisionPoint {
 }
 
 /// A work-precision report for one probe column.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct PrecisionReport {
     /// The probe column.
     pub column: String,

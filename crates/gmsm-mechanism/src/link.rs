@@ -19,7 +19,7 @@
 //! Which terms exist is fixed when the link is built ([`build_link`]): stretch, rotary inertia,
 //! damping, gravity and inertia are const generic switches, so a link pays only for what it uses.
 
-use gmsm_core::OdeSystem;
+use gmsm_core::{OdeSystem, TangentProduct};
 
 use crate::integrator::{Field, StepCoefficients};
 
@@ -366,19 +366,11 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
     /// The product from the Jacobian's nonzeros: the dense product was 19 % of the spin-up's
     /// profile.
     #[inline(always)]
-    fn rhs_and_tangent(
-        &self,
-        u: f64,
-        q: &[f64],
-        dq: &mut [f64],
-        phi: &[f64],
-        out: &mut [f64],
-        _: &mut [f64],
-    ) {
+    fn rhs_and_tangent(&self, u: f64, q: &[f64], dq: &mut [f64], product: TangentProduct<'_>) {
         let (s, c) = libm::sincos(q[PSI]);
         self.rhs_with(u, q, s, c, dq);
         let t = self.tangent_with(u, q, s, c);
-        Self::apply_tangent(&t, s, c, phi, out);
+        Self::apply_tangent(&t, s, c, product.phi, product.out);
     }
 
     /// Forces are measured against `max(EI/L², Aρ L² c_a)`: in a time step the inertial force
@@ -487,7 +479,9 @@ mod tests {
                             let phi: Vec<f64> = (0..n * n).map(|k| ((k * 7919) % 23) as f64 - 11.0).collect();
                             let (mut dq3, mut tangent, mut scratch) =
                                 (vec![0.0; n], vec![0.0; n * n], vec![0.0; n * n]);
-                            link.rhs_and_tangent(0.3, &q, &mut dq3, &phi, &mut tangent, &mut scratch);
+                            let product =
+                                TangentProduct { phi: &phi, out: &mut tangent, scratch: &mut scratch };
+                            link.rhs_and_tangent(0.3, &q, &mut dq3, product);
                             assert_eq!(dq3, dq, "rhs_and_tangent's rhs");
                             for i in 0..n {
                                 for j in 0..n {

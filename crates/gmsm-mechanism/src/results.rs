@@ -1,6 +1,8 @@
 //! What a run or a static solve returns: time series with statistics, the partial result of a
 //! run that stopped, static equilibria; and how each is written (CSV, JSON).
 
+use std::io::{self, Write};
+
 use serde::Serialize;
 use serde::ser::SerializeMap;
 
@@ -142,24 +144,23 @@ impl Serialize for Data<'_> {
 /// the writer has always produced.
 struct Spaced;
 
+impl Spaced {
+    /// `, ` before every element but the first.
+    fn separate<W: ?Sized + Write>(w: &mut W, first: bool) -> io::Result<()> {
+        if first { Ok(()) } else { w.write_all(b", ") }
+    }
+}
+
 impl serde_json::ser::Formatter for Spaced {
-    fn begin_array_value<W: ?Sized + std::io::Write>(
-        &mut self,
-        w: &mut W,
-        first: bool,
-    ) -> std::io::Result<()> {
-        if first { Ok(()) } else { w.write_all(b", ") }
+    fn begin_array_value<W: ?Sized + Write>(&mut self, w: &mut W, first: bool) -> io::Result<()> {
+        Self::separate(w, first)
     }
 
-    fn begin_object_key<W: ?Sized + std::io::Write>(
-        &mut self,
-        w: &mut W,
-        first: bool,
-    ) -> std::io::Result<()> {
-        if first { Ok(()) } else { w.write_all(b", ") }
+    fn begin_object_key<W: ?Sized + Write>(&mut self, w: &mut W, first: bool) -> io::Result<()> {
+        Self::separate(w, first)
     }
 
-    fn begin_object_value<W: ?Sized + std::io::Write>(&mut self, w: &mut W) -> std::io::Result<()> {
+    fn begin_object_value<W: ?Sized + Write>(&mut self, w: &mut W) -> io::Result<()> {
         w.write_all(b": ")
     }
 }

@@ -12,6 +12,8 @@
 //! of a general sparse LU; it pays while the blocks are small (a few links), because it treats
 //! `Φ_j`, block diagonal over links, as dense.
 
+use super::equilibrated::Equilibrated;
+
 /// Which structure slot a Jacobian pattern entry lands in.
 #[derive(Debug, Clone, Copy)]
 enum Slot {
@@ -95,18 +97,12 @@ impl BorderedLu {
 
     /// Factors the matrix with `values` in pattern order, each row scaled by `row_scale`.
     /// Returns the smallest and largest pivot magnitudes.
-    pub(crate) fn factor(
-        &mut self,
-        values: &[f64],
-        pattern: &[(usize, usize)],
-        row_scale: &[f64],
-    ) -> (f64, f64) {
+    pub(crate) fn factor(&mut self, m: &Equilibrated<'_>) -> (f64, f64) {
         let (n, per) = (self.n, self.n * self.n);
         for v in [&mut self.a, &mut self.b, &mut self.p, &mut self.r] {
             v.fill(0.0);
         }
-        for ((slot, &(row, _)), v) in self.slots.iter().zip(pattern).zip(values) {
-            let v = v * row_scale[row];
+        for (slot, (_, v)) in self.slots.iter().zip(m.entries()) {
             match *slot {
                 Slot::A(k) => self.a[k] += v,
                 Slot::B(k) => self.b[k] += v,
@@ -291,7 +287,8 @@ mod tests {
             let (pattern, values, dense) = shooting_matrix(n, blocks, (n * 31 + blocks) as u64);
             let mut lu = BorderedLu::new(n, blocks, &pattern).unwrap();
             let scale = vec![1.0; n * blocks];
-            let (lo, hi) = lu.factor(&values, &pattern, &scale);
+            let m = Equilibrated { pattern: &pattern, values: &values, row_scale: &scale };
+            let (lo, hi) = lu.factor(&m);
             assert!(lo > 0.0 && hi.is_finite());
             let x_true: Vec<f64> = (0..n * blocks).map(|i| (i as f64 * 0.37).sin()).collect();
             let size = n * blocks;

@@ -4,6 +4,7 @@ use faer::Mat;
 use faer::linalg::solvers::PartialPivLu;
 use faer::prelude::*;
 
+use super::equilibrated::Equilibrated;
 use crate::error::{Error, singular};
 
 /// A dense matrix and its factorisation.
@@ -17,18 +18,12 @@ impl DenseLu {
         Self { a: Mat::zeros(n, n), lu: None }
     }
 
-    /// Factors the matrix with `values` at `pattern` (rows scaled by `row_scale`). A pivot
-    /// ratio at rounding level is a singular matrix.
-    pub(super) fn factor(
-        &mut self,
-        pattern: &[(usize, usize)],
-        values: &[f64],
-        row_scale: &[f64],
-    ) -> Result<(), Error> {
+    /// Factors the matrix `m`. A pivot ratio at rounding level is a singular matrix.
+    pub(super) fn factor(&mut self, m: &Equilibrated<'_>) -> Result<(), Error> {
         self.lu = None;
         self.a.fill(0.0);
-        for (&(r, c), v) in pattern.iter().zip(values) {
-            self.a.col_as_slice_mut(c)[r] += v * row_scale[r];
+        for ((r, c), v) in m.entries() {
+            self.a.col_as_slice_mut(c)[r] += v;
         }
         let f = self.a.partial_piv_lu();
         let u = f.U();

@@ -14,13 +14,14 @@
 
 mod bordered;
 mod dense;
+mod equilibrated;
 pub(crate) mod kind;
 mod sparse;
 
 use faer::Mat;
 
 pub use self::kind::{AUTO_BORDERED_MAX_BLOCK, AUTO_DENSE_MAX, LinearSolverKind};
-use self::{bordered::BorderedLu, dense::DenseLu, sparse::SparseLu};
+use self::{bordered::BorderedLu, dense::DenseLu, equilibrated::Equilibrated, sparse::SparseLu};
 use crate::error::{Error, singular};
 
 /// An LU factorisation of a square matrix with a fixed pattern.
@@ -144,11 +145,12 @@ impl LinearSolver {
         for s in &mut self.row_scale {
             *s = 1.0 / *s;
         }
+        let m = Equilibrated { pattern: &self.pattern, values, row_scale: &self.row_scale };
         match &mut self.backend {
-            Backend::Dense(d) => d.factor(&self.pattern, values, &self.row_scale)?,
-            Backend::Sparse(s) => s.factor(&self.pattern, values, &self.row_scale)?,
+            Backend::Dense(d) => d.factor(&m)?,
+            Backend::Sparse(s) => s.factor(&m)?,
             Backend::Bordered(b) => {
-                let (lo, hi) = b.factor(values, &self.pattern, &self.row_scale);
+                let (lo, hi) = b.factor(&m);
                 if lo <= hi * f64::EPSILON {
                     return Err(singular(format!(
                         "block LU pivot ratio {:.1e} (smallest {lo:.1e}, largest {hi:.1e})",

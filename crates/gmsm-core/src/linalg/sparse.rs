@@ -6,6 +6,7 @@ use faer::sparse::linalg::lu::{LuRef, NumericLu, SymbolicLu, factorize_symbolic_
 use faer::sparse::{SparseColMat, SymbolicSparseColMat};
 use faer::{Conj, Par};
 
+use super::equilibrated::Equilibrated;
 use crate::error::{Error, singular};
 
 /// A sparse LU with its storage, for one pattern.
@@ -51,16 +52,11 @@ impl SparseLu {
         Ok(Self { slots, mat, symbolic, numeric: NumericLu::new(), factor_scratch, solve_scratch })
     }
 
-    pub(super) fn factor(
-        &mut self,
-        pattern: &[(usize, usize)],
-        values: &[f64],
-        row_scale: &[f64],
-    ) -> Result<(), Error> {
+    pub(super) fn factor(&mut self, m: &Equilibrated<'_>) -> Result<(), Error> {
         let val = self.mat.val_mut();
         val.fill(0.0);
-        for ((&slot, &(r, _)), v) in self.slots.iter().zip(pattern).zip(values) {
-            val[slot] += v * row_scale[r];
+        for (&slot, (_, v)) in self.slots.iter().zip(m.entries()) {
+            val[slot] += v;
         }
         self.symbolic
             .factorize_numeric_lu(
