@@ -3,7 +3,7 @@
 
 use super::configuration::Configuration;
 use crate::link::{DE, DPSI, PSI, X, Y};
-use crate::model::{GroundRotation, JointKind, Load, Model};
+use crate::model::{EndRef, GroundRotation, JointKind, Load, Model};
 
 /// The energy columns of every run, `energy.NAME`, in output order: [`Energy::values`] gives
 /// them in this order.
@@ -71,7 +71,7 @@ pub fn energy(model: &Model, config: &impl Configuration, input_work: f64) -> En
 /// input work is their trapezoidal sum over time.
 pub fn generalized_loads(model: &Model, config: &impl Configuration, t: f64) -> Vec<(f64, f64)> {
     let value = |l: &Load| l.value(&model.inputs, t);
-    let end_state = |e: &crate::model::EndRef| config.profile(e.link).end(e.at_end);
+    let end_state = |e: &EndRef| config.profile(e.link).end(e.at_end);
     let mut out = Vec::new();
     for j in &model.joints {
         let q = end_state(&j.ends[0]);

@@ -8,6 +8,7 @@ use crate::error::SimError;
 use crate::grid::{Grid, march_profiles, unknowns_from_profiles};
 use crate::integrator::{Field, Scheme};
 use crate::joints::JointSet;
+use crate::link::{PSI, X, Y};
 use crate::model::{GroundRotation, JointKind, Load, Subintervals};
 use crate::statics::{solve_with_continuation, static_links};
 
@@ -90,9 +91,7 @@ impl Simulation {
                 let u = k as f64 / (points - 1) as f64;
                 let q = s.profile.interpolate(u, steps_self);
                 o.profile.q[k * n..(k + 1) * n].copy_from_slice(&q);
-                o.x.w[k] = q[crate::link::X];
-                o.y.w[k] = q[crate::link::Y];
-                o.psi.w[k] = q[crate::link::PSI];
+                (o.x.w[k], o.y.w[k], o.psi.w[k]) = (q[X], q[Y], q[PSI]);
             }
         }
         let grid: Grid = other.state.grid;

@@ -4,7 +4,7 @@
 
 use crate::grid::{Grid, LinkProfile, initial_unknowns};
 use crate::integrator::Field;
-use crate::link::{PSI, X, Y};
+use crate::link::{LinkSystem, PSI, X, Y};
 use crate::model::Model;
 use crate::observe::{Configuration, Energy, LinkVelocity};
 
@@ -100,7 +100,7 @@ pub(super) struct RunState {
 impl RunState {
     /// `model` straight and at rest at `t = 0` on `grid`; `statics` are the links' ODEs
     /// without inertia (their derivatives start the interpolation).
-    pub(super) fn at_rest(model: &Model, grid: Grid, statics: &[Box<dyn crate::link::LinkSystem>]) -> Self {
+    pub(super) fn at_rest(model: &Model, grid: Grid, statics: &[Box<dyn LinkSystem>]) -> Self {
         let links = (0..model.links.len())
             .map(|i| LinkState::at_rest(LinkProfile::at_rest(model, i, &grid, statics[i].as_ref())))
             .collect();
