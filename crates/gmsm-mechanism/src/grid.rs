@@ -45,7 +45,7 @@ impl Grid {
 }
 
 /// One link's state on the half-step grid.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub struct LinkProfile {
     /// State dimension.
     pub n: usize,

@@ -13,7 +13,8 @@ pub enum LinearSolverKind {
     Sparse,
     /// Block-column LU of the multiple-shooting structure (boundary rows on the first and last
     /// blocks, block-bidiagonal continuity rows), with partial pivoting; needs the block size
-    /// (see [`LinearSolver::with_blocks`](super::LinearSolver::with_blocks)). Falls back to sparse when the pattern does not fit.
+    /// (see [`LinearSolver::with_blocks`](super::LinearSolver::with_blocks)). Falls back to
+    /// sparse when the pattern does not fit.
     Bordered,
 }
 

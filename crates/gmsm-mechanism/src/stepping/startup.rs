@@ -59,7 +59,7 @@ impl Simulation {
             .map_err(|source| SimError::StepFailed { t: self.state.t, step: self.state.step, source })?;
         self.state.mu = mu;
         for s in &mut self.state.links {
-            *s = LinkState::at_rest(s.profile.clone());
+            *s = LinkState::at_rest(std::mem::take(&mut s.profile));
         }
         Ok(())
     }
