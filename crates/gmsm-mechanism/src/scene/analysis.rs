@@ -60,7 +60,7 @@ impl Validator<'_> {
             Some(v) => rules::step(v).map_err(|e| self.setting(e))?,
             None => DEFAULT_STEP,
         };
-        let gravity = a.gravity.unwrap_or([0.0, 0.0]);
+        let gravity = a.gravity.map_or([0.0, 0.0], |g| g.0);
         for (k, g) in gravity.iter().enumerate() {
             self.finite(t, &format!("gravity[{k}]"), *g)?;
         }

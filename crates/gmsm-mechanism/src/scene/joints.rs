@@ -10,8 +10,8 @@ use toml::{Spanned, Table};
 use super::check::Validator;
 use super::error::SceneError;
 use super::schema::{
-    GroundDef, GroundRotationDef, JOINT_KINDS, JointDef, JointError, LoadsDef, PlateDef, SliderDef, ValueDef,
-    parse_joint,
+    GroundDef, GroundRotationDef, JOINT_KINDS, JointDef, JointError, LoadsDef, Planar, PlateDef, SliderDef,
+    ValueDef, parse_joint,
 };
 use crate::model::{
     COINCIDENT, EndRef, GroundRotation, JointKind, JointSpec, LinkSpec, Load, PlateRotation, SliderRotation,
@@ -119,10 +119,10 @@ impl Validator<'_> {
         }
     }
 
-    fn load_pair(&self, cx: &JointContext, f: &Option<[ValueDef; 2]>) -> Result<[Load; 2], SceneError> {
+    fn load_pair(&self, cx: &JointContext, f: &Option<Planar<ValueDef>>) -> Result<[Load; 2], SceneError> {
         match f {
             None => Ok([Load::None, Load::None]),
-            Some([a, b]) => Ok([
+            Some(Planar([a, b])) => Ok([
                 self.value(&cx.table, "force[0]", a, cx.inputs)?,
                 self.value(&cx.table, "force[1]", b, cx.inputs)?,
             ]),
@@ -134,9 +134,9 @@ impl Validator<'_> {
     }
 
     /// The point of a ground or slider joint: `at`, or where its first end starts.
-    fn anchor(&self, cx: &JointContext, at: Option<[f64; 2]>) -> Result<Point2<f64>, SceneError> {
+    fn anchor(&self, cx: &JointContext, at: Option<Planar<f64>>) -> Result<Point2<f64>, SceneError> {
         match at {
-            Some(p) => self.point(&cx.table, "at", p),
+            Some(p) => self.point(&cx.table, "at", p.0),
             None => Ok(cx.links[cx.ends[0].link].end_position(cx.ends[0].at_end)),
         }
     }
@@ -183,7 +183,7 @@ impl Validator<'_> {
     fn slider(&self, cx: &JointContext, s: SliderDef) -> Result<JointKind, SceneError> {
         let t = &cx.table;
         self.single(cx, "slider")?;
-        let axis = s.axis.ok_or_else(|| self.err(t, "axis", "missing: the guide direction [ax, ay]"))?;
+        let axis = s.axis.ok_or_else(|| self.err(t, "axis", "missing: the guide direction [ax, ay]"))?.0;
         let norm = axis[0].hypot(axis[1]);
         if !(norm.is_finite() && norm > 0.0) {
             return Err(self.err(t, "axis", format!("must be a non-zero finite vector, got {axis:?}")));
@@ -248,7 +248,7 @@ impl Validator<'_> {
             }
             let p0 = cx.links[cx.ends[0].link].end_position(cx.ends[0].at_end);
             let geometry = offsets_from_first(cx.links, &cx.ends);
-            for (k, (e, &[od, oa])) in cx.ends.iter().zip(offs).enumerate() {
+            for (k, (e, &Planar([od, oa]))) in cx.ends.iter().zip(offs).enumerate() {
                 let at = cx.links[e.link].end_position(e.at_end);
                 let given = p0 + Vector2::new(od * oa.cos(), od * oa.sin());
                 if (given - at).norm() > 1e-6 * length_scale(cx.links) {

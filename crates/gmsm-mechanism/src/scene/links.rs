@@ -38,8 +38,8 @@ impl Validator<'_> {
                 (None, None) => 0.0,
             };
             let start = Point2::new(
-                self.bounded(&t, "start[0]", l.start[0], MAX_COORDINATE, "m")?,
-                self.bounded(&t, "start[1]", l.start[1], MAX_COORDINATE, "m")?,
+                self.bounded(&t, "start[0]", l.start.0[0], MAX_COORDINATE, "m")?,
+                self.bounded(&t, "start[1]", l.start.0[1], MAX_COORDINATE, "m")?,
             );
             out.push(LinkSpec { name: l.name.clone(), start, angle, props });
         }
@@ -62,7 +62,7 @@ impl Validator<'_> {
         let mt = format!("materials.{}", l.material);
         let (e, rho) = (self.positive(&mt, "E", mat.E)?, self.positive(&mt, "rho", mat.rho)?);
         let (a, inertia) = self.section(t, raw, &l.section)?;
-        let damping = l.damping.unwrap_or([0.0, 0.0]);
+        let damping = l.damping.map_or([0.0, 0.0], |d| d.0);
         for (k, d) in damping.iter().enumerate() {
             if !(d.is_finite() && *d >= 0.0) {
                 return Err(self.err(t, &format!("damping[{k}]"), format!("must be non-negative, got {d}")));

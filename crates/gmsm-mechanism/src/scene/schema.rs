@@ -49,7 +49,7 @@ pub(super) struct AnalysisDef {
     pub(super) integrator: Option<IntegratorDef>,
     pub(super) subintervals: Option<SubintervalsDef>,
     pub(super) step: Option<f64>,
-    pub(super) gravity: Option<[f64; 2]>,
+    pub(super) gravity: Option<Planar<f64>>,
     pub(super) step_cuts: Option<i64>,
     pub(super) energy_guard: Option<f64>,
 }
@@ -115,14 +115,14 @@ pub(super) struct LinkDef {
     pub(super) length: f64,
     pub(super) material: String,
     pub(super) section: String,
-    pub(super) start: [f64; 2],
+    pub(super) start: Planar<f64>,
     pub(super) angle: Option<f64>,
     pub(super) angle_deg: Option<f64>,
     #[serde(default)]
     pub(super) axial: bool,
     #[serde(default)]
     pub(super) rotary_inertia: bool,
-    pub(super) damping: Option<[f64; 2]>,
+    pub(super) damping: Option<Planar<f64>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -194,7 +194,7 @@ pub(super) const JOINT_KINDS: &str = "ground, pin, weld, plate, slider, free";
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(super) struct GroundDef {
-    pub(super) at: Option<[f64; 2]>,
+    pub(super) at: Option<Planar<f64>>,
     pub(super) rotation: Option<GroundRotationDef>,
 }
 
@@ -202,7 +202,7 @@ pub(super) struct GroundDef {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(super) struct LoadsDef {
-    pub(super) force: Option<[ValueDef; 2]>,
+    pub(super) force: Option<Planar<ValueDef>>,
     pub(super) moment: Option<ValueDef>,
 }
 
@@ -210,8 +210,8 @@ pub(super) struct LoadsDef {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(super) struct SliderDef {
-    pub(super) axis: Option<[f64; 2]>,
-    pub(super) at: Option<[f64; 2]>,
+    pub(super) axis: Option<Planar<f64>>,
+    pub(super) at: Option<Planar<f64>>,
     pub(super) rotation: Option<String>,
     pub(super) force: Option<ValueDef>,
 }
@@ -221,8 +221,8 @@ pub(super) struct SliderDef {
 #[serde(deny_unknown_fields)]
 pub(super) struct PlateDef {
     pub(super) rotation: Option<String>,
-    pub(super) offsets: Option<Vec<[f64; 2]>>,
-    pub(super) force: Option<[ValueDef; 2]>,
+    pub(super) offsets: Option<Vec<Planar<f64>>>,
+    pub(super) force: Option<Planar<ValueDef>>,
     pub(super) moment: Option<ValueDef>,
 }
 
@@ -257,6 +257,38 @@ impl<'de> Deserialize<'de> for GroundRotationDef {
             }
         }
         d.deserialize_any(Visitor)
+    }
+}
+
+/// A vector of the plane, `[x, y]`: exactly two entries. A third (the `z` of a 3D habit, as
+/// in `gravity = [0, 0, -9.81]`) is an error that says the model is planar, never an entry
+/// dropped.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Planar<T>(pub(super) [T; 2]);
+
+/// What the error says a planar vector must be.
+const PLANAR: &str = "a planar vector [x, y] of exactly two entries (the model is planar: there is no z)";
+
+impl<'de, T: Deserialize<'de>> Deserialize<'de> for Planar<T> {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Visitor<T>(std::marker::PhantomData<T>);
+        impl<'de, T: Deserialize<'de>> serde::de::Visitor<'de> for Visitor<T> {
+            type Value = Planar<T>;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str(PLANAR)
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Self::Value, A::Error> {
+                let mut entries = Vec::new();
+                while let Some(v) = seq.next_element::<T>()? {
+                    entries.push(v);
+                }
+                let found = entries.len();
+                <[T; 2]>::try_from(entries)
+                    .map(Planar)
+                    .map_err(|_| serde::de::Error::invalid_length(found, &PLANAR))
+            }
+        }
+        d.deserialize_seq(Visitor(std::marker::PhantomData))
     }
 }
 

@@ -273,3 +273,33 @@ fn fuzzed_scenes_never_panic() {
     eprintln!("fuzz: {ok} mutated scenes loaded, {rejected} rejected with located errors, no panic");
     assert!(ok > 0 && rejected > 0, "ok {ok}, rejected {rejected}");
 }
+
+#[test]
+fn every_vector_has_exactly_two_entries_and_the_error_says_the_model_is_planar() {
+    // (replace, with, what the message must also name: the key's line or the key itself)
+    let sc = slider_crank();
+    let cases = [
+        ("[analysis]", "[analysis]\ngravity = [0.0, 0.0, -9.81]", "gravity ="),
+        ("start = [0.0, 0.0]", "start = [0.0, 0.0, 0.0]", "start ="),
+        ("start = [0.0, 0.0]", "start = [0.0]", "start ="),
+        ("angle = 0.0", "angle = 0.0\ndamping = [0.1, 0.1, 0.1]", "damping ="),
+        ("axis = [1.0, 0.0]", "axis = [1.0, 0.0, 0.0]", "in `axis`"),
+        ("axis = [1.0, 0.0]", "axis = [1.0, 0.0]\nat = [0.6, 0.0, 0.0]", "in `at`"),
+        ("rotation = { torque = \"M\" }", "rotation = { torque = \"M\" }\nat = [0.0]", "in `at`"),
+        ("kind = \"pin\"", "kind = \"pin\"\nforce = [0.0, 1.0, 0.0]", "in `force`"),
+    ];
+    for (from, to, names) in cases {
+        let text = sc.replacen(from, to, 1);
+        assert_ne!(text, sc, "replacement {from} did not apply");
+        assert_mentions(&error_of(&text), &["planar", "two entries", names]);
+    }
+    let plate = sc.replace(
+        "kind = \"pin\"",
+        "kind = \"plate\"\nrotation = \"free\"\noffsets = [[0.0, 0.0], [0.0, 0.0, 1.0]]",
+    );
+    assert_mentions(&error_of(&plate), &["planar", "in `offsets`"]);
+    let free = builtin::text("cantilever")
+        .unwrap()
+        .replace("force = [0.0, 13.333333333333334]", "force = [0.0, 13.333333333333334, 0.0]");
+    assert_mentions(&error_of(&free), &["planar", "in `force`"]);
+}
