@@ -42,18 +42,6 @@ pub fn load_scene(arg: &str) -> Result<Model, SceneError> {
     })
 }
 
-/// The energy drift of a run: last minus first total, and the scale it is relative to (the
-/// largest of the initial strain energy, the initial total and the input work).
-pub fn energy_drift(res: &RunResult) -> Option<(f64, f64)> {
-    let total = res.column("energy.total")?;
-    let strain = res.column("energy.strain")?;
-    let work = res.column("energy.input_work")?;
-    let drift = total.last()? - total.first()?;
-    let (lo, hi) = range(&work);
-    let scale = total[0].abs().max(strain[0]).max(hi.abs()).max(lo.abs()).max(f64::MIN_POSITIVE);
-    Some((drift, scale))
-}
-
 /// A human summary of a dynamic run: steps, Newton work, wall time, energy drift, and the
 /// extremes of every probe column (`highlight` first when given).
 pub fn summary(name: &str, sim: &Simulation, res: &RunResult) -> String {
@@ -92,9 +80,19 @@ pub fn summary(name: &str, sim: &Simulation, res: &RunResult) -> String {
         let _ =
             writeln!(out, ", {} with more subintervals (N = {} from then on)", s.refinements, s.subintervals);
     }
-    if let Some((drift, scale)) = energy_drift(res) {
-        let _ =
-            writeln!(out, "  energy drift       {drift:+.3e} J ({:+.2e} of {scale:.4e} J)", drift / scale);
+    if let Some(e) = res.energy_drift() {
+        let drift = e.drift;
+        let _ = match e.relative() {
+            Some(rel) => writeln!(
+                out,
+                "  energy drift       {drift:+.3e} J ({rel:+.2e} of the {:.4e} J in play)",
+                e.in_play
+            ),
+            None => writeln!(out, "  energy drift       {drift:+.3e} J (no energy in play)"),
+        };
+        if let Some(d) = e.dissipated {
+            let _ = writeln!(out, "  damping            {d:.4e} J dissipated (in the balance)");
+        }
     }
     for c in res.columns.iter().skip(1).filter(|c| !c.starts_with("energy.")) {
         if let Some(v) = res.column(c) {

@@ -5,7 +5,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use gmsm::mechanism::accuracy::{run_with_error_estimate, work_precision};
 use gmsm::mechanism::builtin;
-use gmsm::mechanism::joints::joint_equations;
+use gmsm::mechanism::joints::{JointSet, joint_equations};
 use gmsm::mechanism::model::Overrides;
 use gmsm::mechanism::observe::{check_column, probe_columns};
 use gmsm::mechanism::progress::TerminalProgress;
@@ -262,12 +262,23 @@ fn check(scene: &str) -> ExitCode {
         );
     }
     sayln!("  joints:");
+    // The equations before t = 0 when holds replace some (a validated scene's holds fit).
+    let held = JointSet::held(&model).ok().filter(|_| !model.holds.is_empty());
     let mut total = 0;
     for (j, joint) in model.joints.iter().enumerate() {
         let eqs = joint_equations(&model, j);
         total += eqs.len();
         let ends: Vec<String> = joint.ends.iter().map(|&e| model.end_name(e)).collect();
-        let labels: Vec<&str> = eqs.iter().map(|e| e.label).collect();
+        let before: Vec<&str> =
+            held.iter().flat_map(|h| h.equations()).filter(|e| e.joint == j).map(|e| e.label).collect();
+        let labels: Vec<String> = eqs
+            .iter()
+            .enumerate()
+            .map(|(k, e)| match before.get(k) {
+                Some(&b) if b != e.label => format!("{} (before t = 0: {b})", e.label),
+                _ => e.label.to_string(),
+            })
+            .collect();
         sayln!("    {:<8} {} equations on {}: {}", joint.name, eqs.len(), ends.join(", "), labels.join("; "));
     }
     let n = model.state_dim();

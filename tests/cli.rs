@@ -125,3 +125,27 @@ fn precision_prints_a_table_and_writes_its_csv() {
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("nope"));
 }
+
+#[test]
+fn check_shows_what_a_hold_replaces_and_a_static_scene_refuses_time_settings() {
+    let out = gmsm(&["check", "four_bar"]);
+    let s = String::from_utf8_lossy(&out.stdout);
+    assert!(s.contains("force balance x (before t = 0: held x)"), "{s}");
+    for flag in ["--dt", "--t-end"] {
+        let out = gmsm(&["run", "cantilever", flag, "0.1"]);
+        assert_eq!(out.status.code(), Some(2));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains("does not apply to a static analysis"), "{err}");
+    }
+}
+
+#[test]
+fn the_run_summary_measures_the_drift_against_the_energy_in_play() {
+    let csv = tmp("pendulum.csv");
+    let out = gmsm(&["run", "strip_pendulum", "--t-end", "1.0", "--no-estimate", "-o", &csv]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let s = String::from_utf8_lossy(&out.stdout);
+    // m g L / 2 = 0.530 J is in play (the scale was 2.2e-308 J, the relative drift 1e303).
+    let line = s.lines().find(|l| l.contains("energy drift")).unwrap();
+    assert!(line.contains("of the 5.297") && line.contains("J in play"), "{line}");
+}

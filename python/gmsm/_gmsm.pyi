@@ -1,6 +1,6 @@
 """Type stubs of the native module (re-exported by ``gmsm``)."""
 
-from typing import Any, Dict, Iterator, List, Optional, Tuple
+from typing import Any, Dict, Iterator, List, Optional, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -37,7 +37,7 @@ class Scene:
         *,
         t_end: Optional[float] = None,
         dt: Optional[float] = None,
-        subintervals: Optional[int] = None,
+        subintervals: Optional[Union[int, str]] = None,
         step: Optional[float] = None,
     ) -> "Scene": ...
     @property
@@ -51,7 +51,9 @@ class Scene:
     @property
     def dt(self) -> float: ...
     @property
-    def subintervals(self) -> int: ...
+    def subintervals(self) -> Union[int, str]:
+        """N, or "auto" (a run's N is in its ``stats["subintervals"]``)."""
+        ...
     @property
     def step(self) -> float: ...
     @property
@@ -73,7 +75,10 @@ class Result:
     def __contains__(self, key: str, /) -> bool: ...
     def __len__(self) -> int: ...
     @property
-    def energy(self) -> Dict[str, FloatArray]: ...
+    def energy(self) -> Dict[str, FloatArray]:
+        """kinetic, strain, potential, input_work, total; in a damped scene also damping (the
+        energy dissipated since t = 0: total + damping is the balance)."""
+        ...
     @property
     def stats(self) -> Dict[str, Any]:
         """Work and accuracy of the run: ``steps``, ``newton_iterations``, ``mean_iterations``,

@@ -4,7 +4,6 @@
 //! iteration, `keys()`, `in` and `[]` go by column name.
 
 use gmsm_mechanism::accuracy::ErrorEstimate;
-use gmsm_mechanism::observe::ENERGY_COLUMNS;
 use gmsm_mechanism::results::RunResult;
 use numpy::PyArray1;
 use pyo3::exceptions::{PyKeyError, PyRuntimeError};
@@ -75,12 +74,15 @@ impl PyRunResult {
         self.inner.rows.len()
     }
 
-    /// Energies: `kinetic`, `strain`, `potential`, `input_work`, `total` (numpy arrays).
+    /// Energies: `kinetic`, `strain`, `potential`, `input_work`, `total`, and in a damped scene
+    /// `damping` (dissipated since t = 0), as numpy arrays.
     #[getter]
     fn energy<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
-        for k in ENERGY_COLUMNS {
-            d.set_item(k, array(py, self.inner.column(&format!("energy.{k}")).unwrap_or_default()))?;
+        for c in &self.inner.columns {
+            if let Some(k) = c.strip_prefix("energy.") {
+                d.set_item(k, array(py, self.inner.column(c).unwrap_or_default()))?;
+            }
         }
         Ok(d)
     }

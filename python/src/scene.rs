@@ -39,15 +39,26 @@ impl Scene {
         builtin::load(name).map(|model| Scene { model }).map_err(value_error)
     }
 
-    /// A copy with analysis settings replaced (`subintervals=0` chooses automatically).
+    /// A copy with analysis settings replaced (`subintervals="auto"`, or 0, chooses
+    /// automatically). `t_end` and `dt` of a static scene are errors.
     #[pyo3(signature = (*, t_end=None, dt=None, subintervals=None, step=None))]
     fn with_params(
         &self,
         t_end: Option<f64>,
         dt: Option<f64>,
-        subintervals: Option<usize>,
+        subintervals: Option<SubintervalsArg>,
         step: Option<f64>,
     ) -> PyResult<Self> {
+        let subintervals = match subintervals {
+            None => None,
+            Some(SubintervalsArg::Count(n)) => Some(n),
+            Some(SubintervalsArg::Word(w)) if w == "auto" => Some(0),
+            Some(SubintervalsArg::Word(w)) => {
+                return Err(value_error(format!(
+                    "subintervals must be a whole number or \"auto\", got {w:?}"
+                )));
+            }
+        };
         let mut model = self.model.clone();
         apply_overrides(&mut model, &Overrides { t_end, dt, subintervals, step }, "with_params")
             .map_err(value_error)?;
@@ -84,12 +95,13 @@ impl Scene {
         self.model.analysis.dt
     }
 
-    /// Shooting subintervals (0 when automatic).
+    /// Shooting subintervals: a number, or `"auto"` (the N a run used is in its
+    /// `stats["subintervals"]`).
     #[getter]
-    fn subintervals(&self) -> usize {
+    fn subintervals<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         match self.model.analysis.subintervals {
-            Subintervals::Count(n) => n,
-            Subintervals::Auto => 0,
+            Subintervals::Count(n) => Ok(n.into_pyobject(py)?.into_any()),
+            Subintervals::Auto => Ok("auto".into_pyobject(py)?.into_any()),
         }
     }
 
@@ -120,9 +132,19 @@ impl Scene {
             if a.dynamic { "dynamic" } else { "static" },
             a.dt,
             a.t_end,
-            self.subintervals()
+            match a.subintervals {
+                Subintervals::Count(n) => n.to_string(),
+                Subintervals::Auto => "\"auto\"".into(),
+            }
         )
     }
+}
+
+/// `subintervals=` of `with_params`: a count, or a word (`"auto"`).
+#[derive(FromPyObject)]
+pub(crate) enum SubintervalsArg {
+    Count(usize),
+    Word(String),
 }
 
 /// Names of the shipped scenes.

@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 
 use gmsm_mechanism::accuracy::run_with_error_estimate;
 use gmsm_mechanism::link::{X, Y};
-use gmsm_mechanism::observe::{ENERGY_COLUMNS, Recorder};
+use gmsm_mechanism::observe::{Recorder, energy_columns};
 use gmsm_mechanism::progress::TerminalProgress;
 use gmsm_mechanism::stepping::Simulation as RustSimulation;
 use pyo3::exceptions::PyKeyError;
@@ -95,9 +95,12 @@ impl PySimulation {
         self.sim.probes().into_iter().collect()
     }
 
-    /// Energies now, J: kinetic, strain, potential, input_work, total.
+    /// Energies now, J: kinetic, strain, potential, input_work, total (and damping, the energy
+    /// dissipated, in a damped scene).
     fn energy(&self) -> BTreeMap<String, f64> {
-        ENERGY_COLUMNS.iter().map(|k| k.to_string()).zip(self.sim.energy().values()).collect()
+        let model = self.sim.model();
+        let values = self.sim.energy().values(model.is_damped());
+        energy_columns(model).into_iter().map(String::from).zip(values).collect()
     }
 
     /// Runs to `t_end` (the scene's when None) without holding the GIL. `progress` shows a bar on

@@ -26,7 +26,17 @@ def test_with_params_overrides_without_editing_toml():
     t = s.with_params(dt=0.0025, subintervals=10, step=0.01, t_end=0.1)
     assert (t.dt, t.subintervals, t.step, t.t_end) == (0.0025, 10, 0.01, 0.1)
     assert s.dt == 0.005, "the original is unchanged"
-    assert s.with_params(subintervals=0).subintervals == 0  # automatic
+    assert s.with_params(subintervals=0).subintervals == "auto"  # 0 or "auto" choose automatically
+    assert s.with_params(subintervals="auto").subintervals == "auto"
+    assert gmsm.Scene.builtin("strip_pendulum").subintervals == "auto"
+    res = gmsm.Simulation(s.with_params(subintervals="auto", t_end=0.01)).run(progress=False)
+    assert res.stats["subintervals"] >= 4  # the N the run used
+    with pytest.raises(ValueError, match="subintervals"):
+        s.with_params(subintervals="many")
+    # A static scene has no time: t_end and dt do not apply, and say so.
+    for key in ("t_end", "dt"):
+        with pytest.raises(ValueError, match=f"{key}.*static"):
+            gmsm.Scene.builtin("cantilever").with_params(**{key: 1.0})
 
 
 def test_run_result_arrays_are_consistent():

@@ -13,6 +13,7 @@ pub const SCENES: &[(&str, &str)] = &[
     ("spin_up_case2", include_str!("../../../scenes/spin_up_case2.toml")),
     ("four_bar", include_str!("../../../scenes/four_bar.toml")),
     ("chain", include_str!("../../../scenes/chain.toml")),
+    ("strip_pendulum", include_str!("../../../scenes/strip_pendulum.toml")),
 ];
 
 /// The TOML text of a shipped scene.

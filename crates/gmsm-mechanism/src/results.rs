@@ -7,6 +7,7 @@ use serde::Serialize;
 use serde::ser::SerializeMap;
 
 use crate::error::SimError;
+use crate::observe::energy::{DAMPING_COLUMN, Energy};
 
 /// Statistics of a run.
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
@@ -162,6 +163,56 @@ impl serde_json::ser::Formatter for Spaced {
 
     fn begin_object_value<W: ?Sized + Write>(&mut self, w: &mut W) -> io::Result<()> {
         w.write_all(b": ")
+    }
+}
+
+/// The energy audit of a run: how far the balance drifted, against the energy in play.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EnergyDrift {
+    /// Last minus first of the balance (`total + dissipated`), J.
+    pub drift: f64,
+    /// The largest energy in play over the run ([`Energy::in_play`]), J.
+    pub in_play: f64,
+    /// The energy dissipated by damping, for a damped scene, J.
+    pub dissipated: Option<f64>,
+}
+
+impl EnergyDrift {
+    /// `drift / in_play`, `None` when nothing was in play.
+    pub fn relative(&self) -> Option<f64> {
+        (self.in_play > 0.0).then(|| self.drift / self.in_play)
+    }
+}
+
+impl RunResult {
+    /// The energies of every row, from the `energy.*` columns.
+    pub fn energies(&self) -> Option<Vec<Energy>> {
+        let col = |name: &str| self.columns.iter().position(|c| c.strip_prefix("energy.") == Some(name));
+        let (k, s, p, w, t) =
+            (col("kinetic")?, col("strain")?, col("potential")?, col("input_work")?, col("total")?);
+        let d = col(DAMPING_COLUMN);
+        let energy = |r: &Vec<f64>| Energy {
+            kinetic: r[k],
+            strain: r[s],
+            potential: r[p],
+            input_work: r[w],
+            dissipated: d.map_or(0.0, |d| r[d]),
+            total: r[t],
+        };
+        Some(self.rows.iter().map(energy).collect())
+    }
+
+    /// The drift of the energy balance over the run, against the energy in play.
+    pub fn energy_drift(&self) -> Option<EnergyDrift> {
+        let energies = self.energies()?;
+        let (first, last) = (energies.first()?, energies.last()?);
+        let in_play = energies.iter().map(|e| e.in_play(first)).fold(0.0, f64::max);
+        let damped = self.columns.iter().any(|c| c.strip_prefix("energy.") == Some(DAMPING_COLUMN));
+        Some(EnergyDrift {
+            drift: last.balance() - first.balance(),
+            in_play,
+            dissipated: damped.then_some(last.dissipated),
+        })
     }
 }
 

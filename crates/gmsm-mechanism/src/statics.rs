@@ -103,7 +103,7 @@ pub fn solve_static(model: &Model) -> Result<StaticResult, SimError> {
     Ok(StaticResult {
         unknowns: mu,
         probes,
-        strain_energy: energy(model, &eq, 0.0).strain,
+        strain_energy: energy(model, &eq, 0.0, 0.0).strain,
         wall_time: start.elapsed().as_secs_f64(),
     })
 }

@@ -53,8 +53,11 @@ pub struct Analysis {
     pub energy_guard: f64,
 }
 
-/// The paper's integrator, Newmark's average acceleration.
-pub const DEFAULT_INTEGRATOR: Integrator = Integrator::Newmark { a1: 0.5, a2: 0.5 };
+/// The integrator of a scene that names none: generalized-α with `ρ∞ = 0.9`, which runs every
+/// shipped scene and the open links (a pendulum, an arm released under gravity) on which
+/// undamped Newmark grows a 2-4 Δt oscillation; it damps only that, and stays second order. The
+/// paper's scenes name the paper's Newmark 0.5 / 0.5 explicitly.
+pub const DEFAULT_INTEGRATOR: Integrator = Integrator::GeneralizedAlpha { rho_inf: DEFAULT_RHO_INF };
 /// `ρ∞` of generalized-α when a scene gives none.
 pub const DEFAULT_RHO_INF: f64 = 0.9;
 /// The paper's RK4 step in `u`.
@@ -179,7 +182,14 @@ pub struct Overrides {
 
 impl Overrides {
     /// Applies the overrides to `a`, or says which breaks its rule (then `a` is unchanged).
+    /// A static analysis has no time: `t_end` and `dt` do not apply to it.
     pub fn apply(&self, a: &mut Analysis) -> Result<(), SettingError> {
+        for (field, given) in [("t_end", self.t_end.is_some()), ("dt", self.dt.is_some())] {
+            if given && !a.dynamic {
+                let message = "does not apply to a static analysis (analysis.kind = \"static\")".into();
+                return Err(SettingError { field: field.into(), message });
+            }
+        }
         let mut out = a.clone();
         if let Some(t) = self.t_end {
             out.t_end = rules::t_end(t)?;

@@ -127,6 +127,11 @@ impl Model {
         self.links.iter().map(|l| l.props.dim()).sum()
     }
 
+    /// Whether any link has viscous damping (its runs then record the energy dissipated).
+    pub fn is_damped(&self) -> bool {
+        self.links.iter().any(|l| l.props.damping != [0.0, 0.0])
+    }
+
     /// The index of the link named `name`.
     pub fn link_index(&self, name: &str) -> Option<usize> {
         self.links.iter().position(|l| l.name == name)

@@ -1,7 +1,7 @@
 //! The output columns of a run, in the one order every writer uses: `t`, the probe columns in
 //! scene order, then the energies.
 
-use super::energy::ENERGY_COLUMNS;
+use super::energy::energy_columns;
 use crate::model::Model;
 
 /// The probe output columns, `probe.quantity`, in scene order.
@@ -12,7 +12,7 @@ pub fn probe_columns(model: &Model) -> Vec<String> {
 /// Every output column of a run after `t`: the probe columns, then `energy.*`.
 pub fn output_columns(model: &Model) -> Vec<String> {
     let mut columns = probe_columns(model);
-    columns.extend(ENERGY_COLUMNS.iter().map(|e| format!("energy.{e}")));
+    columns.extend(energy_columns(model).iter().map(|e| format!("energy.{e}")));
     columns
 }
 

@@ -6,8 +6,20 @@ use crate::link::{DE, DPSI, PSI, X, Y};
 use crate::model::{EndRef, GroundRotation, JointKind, Load, Model};
 
 /// The energy columns of every run, `energy.NAME`, in output order: [`Energy::values`] gives
-/// them in this order.
+/// them in this order. A damped scene adds [`DAMPING_COLUMN`] after them.
 pub const ENERGY_COLUMNS: [&str; 5] = ["kinetic", "strain", "potential", "input_work", "total"];
+
+/// The column of the energy dissipated by viscous damping since `t = 0`, in damped scenes.
+pub const DAMPING_COLUMN: &str = "damping";
+
+/// The energy columns of `model`'s runs, in output order.
+pub fn energy_columns(model: &Model) -> Vec<&'static str> {
+    let mut columns = ENERGY_COLUMNS.to_vec();
+    if model.is_damped() {
+        columns.push(DAMPING_COLUMN);
+    }
+    columns
+}
 
 /// Energies at one instant, J.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -20,34 +32,72 @@ pub struct Energy {
     pub potential: f64,
     /// Work done on the mechanism by inputs and applied loads since `t = 0`.
     pub input_work: f64,
-    /// `kinetic + strain + potential − input_work`: constant for an exact undamped solution.
+    /// Energy dissipated by viscous damping since `t = 0` (0 without damping).
+    pub dissipated: f64,
+    /// `kinetic + strain + potential − input_work`: constant for an exact undamped solution;
+    /// with damping it falls by [`dissipated`](Self::dissipated).
     pub total: f64,
 }
 
 impl Energy {
-    /// The values in the order of [`ENERGY_COLUMNS`].
-    pub fn values(&self) -> [f64; 5] {
-        [self.kinetic, self.strain, self.potential, self.input_work, self.total]
+    /// The values in the order of [`energy_columns`]: the damping column when `damped`.
+    pub fn values(&self, damped: bool) -> Vec<f64> {
+        let mut v = vec![self.kinetic, self.strain, self.potential, self.input_work, self.total];
+        if damped {
+            v.push(self.dissipated);
+        }
+        v
     }
 
-    /// The energy in play: what the energy guard and the drift are measured against.
-    pub fn in_play(&self) -> f64 {
-        self.kinetic + self.strain + self.potential.abs()
+    /// `total + dissipated`: constant for an exact solution, damped or not. What it loses or
+    /// gains is the integrator's (numerical damping, drift).
+    pub fn balance(&self) -> f64 {
+        self.total + self.dissipated
+    }
+
+    /// The energy in play now, against the energies `start` at `t = 0`: the largest of the
+    /// energy the links hold (kinetic + strain), the change of the potential (not its
+    /// datum-dependent value), the work of the inputs and the energy dissipated. Each measures
+    /// the same energy passing through (a pendulum's kinetic energy is its loss of potential, a
+    /// driven crank holds the work put in), so their largest is what is in play, counted once.
+    /// The energy guard and the drift report are measured against its largest value over a run.
+    pub fn in_play(&self, start: &Energy) -> f64 {
+        (self.kinetic + self.strain)
+            .max((self.potential - start.potential).abs())
+            .max(self.input_work.abs())
+            .max(self.dissipated)
     }
 }
 
-/// The energies of a configuration that has received `input_work` since `t = 0`.
-pub fn energy(model: &Model, config: &impl Configuration, input_work: f64) -> Energy {
-    let mut e = Energy { input_work, ..Default::default() };
+/// The viscous damping power `Σ L ∫ (σ1 ẋ² + σ2 ẏ²) du` of a configuration, W (0 at rest).
+pub fn damping_power(model: &Model, config: &impl Configuration) -> f64 {
+    let mut power = 0.0;
+    for (i, spec) in model.links.iter().enumerate() {
+        let (p, Some(v)) = (&spec.props, config.velocity(i)) else { continue };
+        if p.damping == [0.0, 0.0] {
+            continue;
+        }
+        let points = config.profile(i).points();
+        power +=
+            p.length * simpson(points, &|k| p.damping[0] * v.x[k].powi(2) + p.damping[1] * v.y[k].powi(2));
+    }
+    power
+}
+
+/// Simpson's rule over `u ∈ [0, 1]` on the half-step grid of `points` points.
+fn simpson(points: usize, f: &dyn Fn(usize) -> f64) -> f64 {
+    let h = 1.0 / ((points - 1) / 2) as f64;
+    (0..(points - 1) / 2).map(|g| h / 6.0 * (f(2 * g) + 4.0 * f(2 * g + 1) + f(2 * g + 2))).sum::<f64>()
+}
+
+/// The energies of a configuration that has received `input_work` and dissipated `dissipated`
+/// by damping since `t = 0`.
+pub fn energy(model: &Model, config: &impl Configuration, input_work: f64, dissipated: f64) -> Energy {
+    let mut e = Energy { input_work, dissipated, ..Default::default() };
     for (i, spec) in model.links.iter().enumerate() {
         let (p, s) = (&spec.props, config.profile(i));
         let (l, n, points) = (p.length, s.n, s.points());
-        let h = 1.0 / ((points - 1) / 2) as f64;
-        let simpson = |f: &dyn Fn(usize) -> f64| {
-            (0..(points - 1) / 2)
-                .map(|g| h / 6.0 * (f(2 * g) + 4.0 * f(2 * g + 1) + f(2 * g + 2)))
-                .sum::<f64>()
-        };
+        let simpson = |f: &dyn Fn(usize) -> f64| simpson(points, f);
         if let Some(v) = config.velocity(i) {
             let rot = if p.rotary_inertia { p.rho_i } else { 0.0 };
             e.kinetic +=

@@ -12,12 +12,14 @@
 
 mod columns;
 mod configuration;
-mod energy;
+pub mod energy;
 mod probes;
 mod recorder;
 
 pub use self::columns::{check_column, output_columns, probe_columns};
 pub use self::configuration::{Configuration, LinkVelocity};
-pub use self::energy::{ENERGY_COLUMNS, Energy, energy, generalized_loads};
+pub use self::energy::{
+    DAMPING_COLUMN, ENERGY_COLUMNS, Energy, damping_power, energy, energy_columns, generalized_loads,
+};
 pub use self::probes::probe_values;
 pub use self::recorder::Recorder;

@@ -8,6 +8,7 @@ use crate::results::{RunResult, RunStats};
 /// Rows in the order of [`output_columns`] after `t`.
 pub struct Recorder {
     result: RunResult,
+    damped: bool,
 }
 
 impl Recorder {
@@ -15,14 +16,15 @@ impl Recorder {
     pub fn new(model: &Model) -> Self {
         let mut columns = vec!["t".to_string()];
         columns.extend(output_columns(model));
-        Self { result: RunResult { columns, rows: Vec::new(), stats: RunStats::default() } }
+        let result = RunResult { columns, rows: Vec::new(), stats: RunStats::default() };
+        Self { result, damped: model.is_damped() }
     }
 
     /// One row: time, probe values (in column order) and energies.
     pub fn record(&mut self, t: f64, probes: Vec<f64>, energy: &Energy) {
         let mut row = vec![t];
         row.extend(probes);
-        row.extend(energy.values());
+        row.extend(energy.values(self.damped));
         self.result.rows.push(row);
     }
 

@@ -7,25 +7,26 @@ use super::solver::{stiffness_exponent, subintervals_for};
 use super::state::RunState;
 use super::watch::kinematic_name;
 use crate::error::{InstabilityCheck, SimError};
-use crate::model::{Integrator, Subintervals};
+use crate::model::{Integrator, Model, Subintervals};
 use crate::observe::energy;
 
 /// Steps over which the energy guard asks the growth to rise.
 const ENERGY_GUARD_STEPS: usize = 20;
 
 impl Simulation {
-    /// The energy guard: with or without numerical damping the total energy (kinetic + strain +
-    /// potential − input work) must not grow; an integrator going unstable makes it grow long
-    /// before Newton fails (aluminium slider crank under undamped Newmark: +1 % at 5.4 s, Newton
-    /// failure only at 6.7 s), so the run stops there instead of returning the growth as results.
+    /// The energy guard: with or without numerical damping the energy balance (kinetic + strain +
+    /// potential − input work + dissipated by damping) must not grow; an integrator going
+    /// unstable makes it grow long before Newton fails (aluminium slider crank under undamped
+    /// Newmark: +1 % at 5.4 s, Newton failure only at 6.7 s), so the run stops there instead of
+    /// returning the growth as results.
     pub(super) fn check_energy(&mut self) -> Result<(), SimError> {
         let model = &self.problem.model;
         let guard = model.analysis.energy_guard;
         let s = &mut self.state;
-        let e = energy(model, &*s, s.work);
+        let e = energy(model, &*s, s.work, s.dissipated);
         s.energy = e;
-        s.energy_scale = s.energy_scale.max(e.in_play() + e.input_work.abs());
-        let growth = (e.total - s.energy0) / s.energy_scale.max(f64::MIN_POSITIVE);
+        s.energy_scale = s.energy_scale.max(e.in_play(&s.start));
+        let growth = (e.balance() - s.start.balance()) / s.energy_scale.max(f64::MIN_POSITIVE);
         let window = self.watch.energy_window();
         window.push((growth, s.energy_scale));
         if window.len() > ENERGY_GUARD_STEPS {
@@ -37,10 +38,9 @@ impl Simulation {
         // ENERGY_GUARD_STEPS steps while the energy in play changed by less than 10 %.
         let full = window.len() == ENERGY_GUARD_STEPS;
         let (first_growth, first_scale) = window[0];
-        // And an energy in play worth guarding: above a millionth of the energy that bends every
-        // link through one radian (Σ EI/L), so that start-up noise of 1e-20 J is ignored.
-        let floor = 1e-6 * model.links.iter().map(|l| l.props.ei / l.props.length).sum::<f64>();
-        let established = full && s.energy_scale < 1.1 * first_scale && s.energy_scale > floor;
+        // And an energy in play worth guarding (see energy_guard_floor).
+        let established =
+            full && s.energy_scale < 1.1 * first_scale && s.energy_scale > energy_guard_floor(model);
         if guard > 0.0 && growth > guard && established && growth > first_growth {
             return Err(SimError::EnergyGrowth {
                 t: s.t,
@@ -176,6 +176,16 @@ impl Simulation {
         }
         Some(InstabilityCheck::Passed { from: cp.t, through: sim.state.t })
     }
+}
+
+/// The energy in play below which the energy guard stays silent: a millionth of the energy
+/// that bends the most flexible link through one radian (`min EI/L`), so that start-up noise
+/// (1e-20 J on the shipped scenes, and the rounding of a ramp that has hardly begun) is ignored.
+/// The most flexible link, because that is where a mechanism's energy goes: the floor was of
+/// `Σ EI/L`, which one stiff link made larger than all the energy the mechanism ever had (a
+/// flexible arm carrying a stiff payload link: floor 93 J, energy in play 3.5 J, guard silent).
+pub fn energy_guard_floor(model: &Model) -> f64 {
+    1e-6 * model.links.iter().map(|l| l.props.ei / l.props.length).fold(f64::INFINITY, f64::min)
 }
 
 /// What to change when the integrator let a high-frequency oscillation grow.

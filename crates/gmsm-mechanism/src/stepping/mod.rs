@@ -36,7 +36,7 @@
 //! | what the diagnostics remember between steps (signal, checkpoints) | `watch.rs` |
 //! | stiffness, automatic `N`, Newton settings of a step | `solver.rs` |
 
-mod diagnostics;
+pub mod diagnostics;
 mod recovery;
 mod solver;
 mod startup;
@@ -58,7 +58,9 @@ use crate::integrator::Scheme;
 use crate::joints::JointSet;
 use crate::link::{LinkSystem, build_link};
 use crate::model::{Model, Subintervals, rules};
-use crate::observe::{Energy, Recorder, energy, generalized_loads, probe_columns, probe_values};
+use crate::observe::{
+    Energy, Recorder, damping_power, energy, generalized_loads, probe_columns, probe_values,
+};
 use crate::results::{RunFailure, RunResult, RunStats};
 use crate::statics::static_links;
 
@@ -138,11 +140,12 @@ impl Simulation {
     /// The generalized loads and energies of the current state become the references of the
     /// input work and of the energy guard.
     fn reset_energy_reference(&mut self) {
-        let s = &mut self.state;
-        s.loads_prev = generalized_loads(&self.problem.model, s, s.t);
-        s.energy = energy(&self.problem.model, s, s.work);
-        s.energy0 = s.energy.total;
-        s.energy_scale = s.energy.in_play();
+        let (model, s) = (&self.problem.model, &mut self.state);
+        s.loads_prev = generalized_loads(model, s, s.t);
+        s.damping_power = damping_power(model, s);
+        s.energy = energy(model, s, s.work, s.dissipated);
+        s.start = s.energy;
+        s.energy_scale = s.energy.in_play(&s.start);
     }
 
     /// Current time.

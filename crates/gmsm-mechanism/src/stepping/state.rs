@@ -90,10 +90,14 @@ pub(super) struct RunState {
     /// Work of inputs and loads since `t = 0`, and the generalized loads at the last step.
     pub(super) work: f64,
     pub(super) loads_prev: Vec<(f64, f64)>,
+    /// Energy dissipated by damping since `t = 0`, and the damping power now (trapezoidal in
+    /// time, like the work).
+    pub(super) dissipated: f64,
+    pub(super) damping_power: f64,
     /// The energies now (computed once per step).
     pub(super) energy: Energy,
-    /// Total energy at `t = 0` and the largest energy in play so far, for the energy guard.
-    pub(super) energy0: f64,
+    /// The energies at `t = 0` and the largest energy in play so far, for the energy guard.
+    pub(super) start: Energy,
     pub(super) energy_scale: f64,
 }
 
@@ -113,8 +117,10 @@ impl RunState {
             predictor: Predictor::default(),
             work: 0.0,
             loads_prev: Vec::new(),
+            dissipated: 0.0,
+            damping_power: 0.0,
             energy: Energy::default(),
-            energy0: 0.0,
+            start: Energy::default(),
             energy_scale: 0.0,
         }
     }

@@ -9,7 +9,7 @@ use crate::error::SimError;
 use crate::grid::fill_profiles;
 use crate::integrator::Scheme;
 use crate::link::{PSI, X, Y};
-use crate::observe::generalized_loads;
+use crate::observe::{damping_power, generalized_loads};
 
 impl Simulation {
     /// Takes a step of `h` with `scheme` from the current state; on failure the state is
@@ -56,6 +56,9 @@ impl Simulation {
             state.work += 0.5 * (now.0 + before.0) * (now.1 - before.1);
         }
         state.loads_prev = loads;
+        let power = damping_power(&self.problem.model, &*state);
+        state.dissipated += 0.5 * (power + state.damping_power) * h;
+        state.damping_power = power;
         if h == self.problem.dt {
             // The instability signal is read on full steps only.
             self.watch.observe_step(&self.problem.model, &self.state);
