@@ -42,6 +42,11 @@ pub fn load_scene(arg: &str) -> Result<Model, SceneError> {
     })
 }
 
+/// The scene's warnings (values that look like unit mistakes), one line each.
+pub fn warnings(model: &Model) -> String {
+    model.warnings.iter().map(|w| format!("  warning: {w}\n")).collect()
+}
+
 /// A human summary of a dynamic run: steps, Newton work, wall time, energy drift, and the
 /// extremes of every probe column (`highlight` first when given).
 pub fn summary(name: &str, sim: &Simulation, res: &RunResult) -> String {

@@ -130,6 +130,9 @@ fn run(scene: &str, overrides: Overrides, output: Option<String>, quiet: bool, e
         return input_error(e);
     }
     let output = output.unwrap_or_else(|| format!("{}.csv", model.name));
+    if !quiet {
+        say!("{}", gmsm::warnings(&model));
+    }
     if !model.analysis.dynamic {
         return match solve_static(&model) {
             Ok(r) => {
@@ -235,6 +238,7 @@ fn check(scene: &str) -> ExitCode {
         Err(e) => return input_error(e),
     };
     sayln!("{}: {}", model.name, model.description);
+    say!("{}", gmsm::warnings(&model));
     let a = &model.analysis;
     if a.dynamic {
         sayln!(

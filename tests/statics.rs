@@ -97,3 +97,16 @@ fn axial_tip_force_stretches_by_f_l_over_ea() {
     assert!((e - 2e-3).abs() < 1e-12, "e = {e}");
     assert!((x - 1.002).abs() < 1e-12, "x = {x}");
 }
+
+#[test]
+fn a_static_scene_that_is_a_mechanism_says_so_and_which_joint_lets_it_move() {
+    // Pinned at the root, the cantilever turns freely: the static Jacobian is singular. The
+    // message named a missing or repeated boundary condition, and an "initial" static solve.
+    let text = builtin::text("cantilever").unwrap().replace("rotation = \"clamped\"", "rotation = \"free\"");
+    let e = solve_static(&from_toml(&text, "<pinned cantilever>").unwrap()).unwrap_err().to_string();
+    eprintln!("{e}");
+    for part in ["static solve failed", "mechanism", "1 free motion", "\"root\" (ground, free rotation)"] {
+        assert!(e.contains(part), "{part:?} missing from: {e}");
+    }
+    assert!(!e.contains("initial static") && !e.contains("boundary condition"), "{e}");
+}

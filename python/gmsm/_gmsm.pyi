@@ -59,6 +59,10 @@ class Scene:
     @property
     def links(self) -> List[str]: ...
     @property
+    def warnings(self) -> List[str]:
+        """Values that look like unit mistakes, each naming the table and field."""
+        ...
+    @property
     def probe_columns(self) -> List[str]: ...
 
 class Result:

@@ -29,7 +29,8 @@ fn kind(e: &SimError) -> &'static str {
         SimError::TooFewSubintervals { .. } => "too_few_subintervals",
         SimError::Instability { .. } => "instability",
         SimError::EnergyGrowth { .. } => "energy_growth",
-        SimError::Static(_) => "static_failed",
+        SimError::Static { .. } | SimError::Start { .. } => "static_failed",
+        SimError::VelocityJump { .. } => "velocity_jump",
         SimError::Setup(_) => "setup",
     }
 }
@@ -67,7 +68,9 @@ fn solver_error(
     let newton = match e {
         SimError::StepFailed { source, .. }
         | SimError::TooFewSubintervals { source, .. }
-        | SimError::Static(source) => source.not_converged(),
+        | SimError::VelocityJump { source, .. }
+        | SimError::Static { source, .. }
+        | SimError::Start { source, .. } => source.not_converged(),
         _ => None,
     };
     let verdict = match e {

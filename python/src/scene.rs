@@ -111,6 +111,13 @@ impl Scene {
         self.model.analysis.step
     }
 
+    /// Values that look like unit mistakes (`[table] field: what was likely meant`): the scene
+    /// runs as given.
+    #[getter]
+    fn warnings(&self) -> Vec<String> {
+        self.model.warnings.clone()
+    }
+
     /// Link names.
     #[getter]
     fn links(&self) -> Vec<String> {

@@ -117,3 +117,11 @@ def test_precision_report_sweeps_the_knobs():
     assert 3.0 < ratio < 5.5, ratio
     with pytest.raises(ValueError, match="no column"):
         gmsm.precision(gmsm.Scene.builtin("slider_crank"), probe="nope", t_end=0.05)
+
+
+def test_warnings_name_what_looks_like_a_unit_mistake():
+    assert all(gmsm.Scene.builtin(n).warnings == [] for n in gmsm.builtin_scenes())
+    text = gmsm.builtin_toml("cantilever").replace("E = 200e9", "E = 200.0")
+    scene = gmsm.Scene.from_toml(text)
+    (w,) = scene.warnings
+    assert "materials.steel" in w and "E" in w and "Pa" in w

@@ -12,10 +12,7 @@ pub enum Error {
     #[error("{0}")]
     NotConverged(Box<NotConverged>),
     /// The Jacobian (or its factorisation) is singular or numerically singular.
-    #[error(
-        "singular Jacobian at Newton iteration {iteration}: {detail} \
-         (a boundary condition may be missing or repeated)"
-    )]
+    #[error("singular Jacobian at Newton iteration {iteration}: {detail}")]
     SingularJacobian {
         /// Newton iteration at which the factorisation failed (0 = first).
         iteration: usize,

@@ -81,6 +81,25 @@ impl Input {
     }
 }
 
+impl Input {
+    /// The rate `dφ/dt` at `t = 0+`: 0 for the inputs that start from rest (a constant, the
+    /// spin-up ramp), the slope of the first segment of a table, `amplitude π / half_period` of
+    /// a sine pulse. As an angle input on links at rest, a non-zero rate is a jump in velocity.
+    pub fn initial_rate(&self) -> f64 {
+        match self {
+            Input::Constant(_) | Input::SpinUp { .. } => 0.0,
+            Input::SinePulse { amplitude, half_period, until } if *until > 0.0 => {
+                amplitude * std::f64::consts::PI / half_period
+            }
+            Input::SinePulse { .. } => 0.0,
+            Input::Table { t, value } => {
+                let k = t.partition_point(|&x| x <= 0.0);
+                if k == 0 || k == t.len() { 0.0 } else { (value[k] - value[k - 1]) / (t[k] - t[k - 1]) }
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

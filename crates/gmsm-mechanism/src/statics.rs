@@ -8,7 +8,7 @@ use gmsm_core::{Error as CoreError, MultipleShooting, Newton, NewtonOptions};
 
 use crate::error::SimError;
 use crate::grid::{Grid, LinkProfile, initial_unknowns, march_profiles};
-use crate::joints::JointSet;
+use crate::joints::{JointSet, moving_joints, rigid_mobility};
 use crate::link::{LinkSystem, build_link};
 use crate::model::{DEFAULT_STATIC_SUBINTERVALS, Model, Subintervals};
 use crate::observe::{Configuration, LinkVelocity, energy, probe_columns, probe_values};
@@ -20,16 +20,16 @@ pub(crate) fn static_links(model: &Model) -> Vec<Box<dyn LinkSystem>> {
 }
 
 /// Solves statics with the given joint set at time `t` (for the inputs); on failure ramps the
-/// loads (held displacements included) from zero, halving the increment when a step fails.
+/// loads (held displacements included) from zero, halving the increment when a step fails. The
+/// error is the last failure.
 pub(crate) fn solve_with_continuation(
     model: &Model,
     links: &[Box<dyn LinkSystem>],
     joints: &mut JointSet,
     grid: &Grid,
     t: f64,
-) -> Result<Vec<f64>, SimError> {
-    let mut newton = Newton::new(NewtonOptions { max_iterations: 40, ..Default::default() })
-        .map_err(|e| SimError::Setup(e.to_string()))?;
+) -> Result<Vec<f64>, CoreError> {
+    let mut newton = Newton::new(NewtonOptions { max_iterations: 40, ..Default::default() })?;
     let mut mu = initial_unknowns(model, grid.subintervals());
     let mut solve = |joints: &mut JointSet, lambda: f64, x: &mut Vec<f64>| -> Result<(), CoreError> {
         joints.set_time(t, lambda, &model.inputs);
@@ -53,12 +53,42 @@ pub(crate) fn solve_with_continuation(
             Err(e) => {
                 inc *= 0.5;
                 if inc < 1.0 / 4096.0 {
-                    return Err(SimError::Static(e));
+                    return Err(e);
                 }
             }
         }
     }
     Ok(mu)
+}
+
+/// What a static solve's failure means for the mechanism: a free motion nothing holds (with
+/// the joints it moves through), or equations that are dependent where they were solved.
+/// Empty, or starting with ". ".
+pub(crate) fn failure_hint(model: &Model, joints: &JointSet, e: &CoreError) -> String {
+    let singular = matches!(e, CoreError::SingularJacobian { .. });
+    let mobility = rigid_mobility(model, joints);
+    if mobility > 0 && (singular || e.not_converged().is_some()) {
+        let through = moving_joints(model);
+        let through =
+            if through.is_empty() { String::new() } else { format!(" through {}", through.join(", ")) };
+        format!(
+            ". The scene is a mechanism: taken as rigid links it has {mobility} free motion{}{through} (3 \
+             per link less the joints' position and angle conditions), and a static solve finds an \
+             equilibrium only where a load's stiffness holds each. Clamp the joint, hold a point with \
+             [[initial.hold]], or run the scene dynamically",
+            if mobility == 1 { "" } else { "s" }
+        )
+    } else if singular {
+        ". The joint equations are dependent in this configuration (links aligned at a dead point, \
+         or a joint condition that repeats another's)"
+            .into()
+    } else if !model.holds.is_empty() {
+        ". The held displacements may be out of the mechanism's reach (its links do not stretch that \
+         far) or need more load than the continuation could ramp in"
+            .into()
+    } else {
+        String::new()
+    }
 }
 
 /// An equilibrium on its grid: what the observables read.
@@ -93,12 +123,13 @@ pub fn solve_static(model: &Model) -> Result<StaticResult, SimError> {
     let grid = Grid::new(n_sub, model.analysis.step);
     let links = static_links(model);
     // Held displacements are prescribed displacements in statics.
-    let mut joints = JointSet::held(model).map_err(SimError::Setup)?;
+    let joints = JointSet::held(model).map_err(SimError::Setup)?;
     let start = Instant::now();
-    let mu = solve_with_continuation(model, &links, &mut joints, &grid, 0.0)?;
+    let failed = |source| SimError::Static { hint: failure_hint(model, &joints, &source), source };
+    let mu = solve_with_continuation(model, &links, &mut joints.clone(), &grid, 0.0).map_err(failed)?;
     let profiles = model.links.iter().map(|l| LinkProfile::zeros(l.props.dim(), grid.points())).collect();
     let mut eq = Equilibrium { grid, profiles };
-    march_profiles(&links, &joints, &grid, &mu, eq.profiles.iter_mut()).map_err(SimError::Static)?;
+    march_profiles(&links, &joints, &grid, &mu, eq.profiles.iter_mut()).map_err(failed)?;
     let probes = probe_columns(model).into_iter().zip(probe_values(model, &eq, 0.0)).collect();
     Ok(StaticResult {
         unknowns: mu,

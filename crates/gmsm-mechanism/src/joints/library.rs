@@ -285,3 +285,43 @@ pub fn check_equation_counts(model: &Model) -> Result<(), CountMismatch> {
     }
     Ok(())
 }
+
+/// The free motions of the mechanism taken as rigid links: 3 per link, less every position and
+/// angle condition among `set`'s equations (balances and moment-free ends fix no motion). A
+/// positive count is a mechanism: statics then finds an equilibrium only where a load's
+/// stiffness holds each motion (a pendulum hanging down), and a free motion left unheld makes
+/// the static Jacobian singular.
+pub fn rigid_mobility(model: &Model, set: &JointSet) -> i64 {
+    let kinematic = set
+        .equations()
+        .iter()
+        .filter(|e| match &e.constraint {
+            Constraint::Component { comp, .. } => [X, Y, PSI].contains(comp),
+            Constraint::OnLine { .. }
+            | Constraint::AngleDiff { .. }
+            | Constraint::RigidOffset { .. }
+            | Constraint::Distance { .. }
+            | Constraint::RigidFrame { .. } => true,
+            _ => false,
+        })
+        .count();
+    3 * model.links.len() as i64 - kinematic as i64
+}
+
+/// The joints through which a mechanism moves relative to ground: ground joints that leave the
+/// rotation free (a pin, a torque hub) and sliders.
+pub fn moving_joints(model: &Model) -> Vec<String> {
+    model
+        .joints
+        .iter()
+        .filter_map(|j| {
+            let how = match &j.kind {
+                JointKind::Ground { rotation: GroundRotation::Pinned, .. } => "ground, free rotation",
+                JointKind::Ground { rotation: GroundRotation::Torque(_), .. } => "ground, torque hub",
+                JointKind::Slider { .. } => "slider",
+                _ => return None,
+            };
+            Some(format!("\"{}\" ({how})", j.name))
+        })
+        .collect()
+}

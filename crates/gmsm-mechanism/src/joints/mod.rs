@@ -15,5 +15,7 @@ mod library;
 mod set;
 
 pub use self::constraint::{Constraint, EndSlot, eval_constraint};
-pub use self::library::{CountMismatch, check_equation_counts, joint_equations};
+pub use self::library::{
+    CountMismatch, check_equation_counts, joint_equations, moving_joints, rigid_mobility,
+};
 pub use self::set::{Equation, JointSet, Target};

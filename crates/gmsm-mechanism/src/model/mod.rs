@@ -110,6 +110,9 @@ pub struct Model {
     pub probes: Vec<Probe>,
     /// Initial holds.
     pub holds: Vec<Hold>,
+    /// What looked like a unit mistake when the scene was read (`[table] field: what was likely
+    /// meant`): warnings, for `gmsm check`, the run summary and Python.
+    pub warnings: Vec<String>,
 }
 
 impl Model {

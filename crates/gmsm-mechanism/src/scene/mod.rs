@@ -15,6 +15,7 @@
 //! | `[[joints]]` | `joints.rs` |
 //! | `[[probes]]`, `[[initial.hold]]` | `probes.rs` |
 //! | the mechanism as a whole: grounded, equations that count | `topology.rs` |
+//! | values valid but implausible in SI (unit mistakes): warnings | `plausibility.rs` |
 
 mod analysis;
 mod check;
@@ -22,6 +23,7 @@ mod error;
 mod inputs;
 mod joints;
 mod links;
+mod plausibility;
 mod probes;
 mod schema;
 mod topology;
@@ -64,7 +66,7 @@ impl Validator<'_> {
         let joints = self.joints(&raw.joints, &links, &input_names)?;
         let holds = self.holds(&raw.initial.hold, &links)?;
         let probes = self.probes(&raw.probes, &links, &joints)?;
-        let model = Model {
+        let mut model = Model {
             name: raw.scene.name.clone(),
             description: raw.scene.description.clone(),
             analysis,
@@ -73,8 +75,10 @@ impl Validator<'_> {
             inputs,
             probes,
             holds,
+            warnings: Vec::new(),
         };
         self.topology(&model)?;
+        model.warnings = self.warnings(&raw, &model);
         Ok(model)
     }
 }

@@ -199,7 +199,8 @@ fn solve_briefly(mut m: Model) {
 }
 
 /// A small deterministic mutation fuzzer: shipped scenes with lines deleted, duplicated,
-/// swapped or truncated, and numbers replaced by extreme values. Every outcome must be a model
+/// swapped or truncated, numbers replaced by extreme values or scaled as by a unit mistake, and
+/// vectors given an entry more or less. Every outcome must be a model
 /// or a located error, and every model must solve briefly ([`solve_briefly`]) to finite numbers
 /// or a typed error; a panic fails the test. `cargo test -p gmsm-mechanism fuzz` runs 400
 /// mutations per scene; `GMSM_FUZZ_ROUNDS=100000` a longer campaign.
@@ -221,7 +222,7 @@ fn fuzzed_scenes_never_panic() {
             let mut lines: Vec<String> = text.lines().map(String::from).collect();
             for _ in 0..1 + next(3) {
                 let i = next(lines.len());
-                match next(6) {
+                match next(8) {
                     0 => {
                         lines.remove(i);
                     }
@@ -242,7 +243,28 @@ fn fuzzed_scenes_never_panic() {
                         let cut = next(lines[i].len() + 1);
                         lines[i].truncate(cut);
                     }
-                    _ => lines.insert(i, format!("bogus_{} = 1", next(100))),
+                    5 => lines.insert(i, format!("bogus_{} = 1", next(100))),
+                    // A vector of the wrong length: an entry more (a 3D habit) or one less.
+                    6 => {
+                        if let (Some(open), Some(close)) = (lines[i].find('['), lines[i].rfind(']')) {
+                            lines[i] = if next(2) == 0 {
+                                format!("{}, 0.0{}", &lines[i][..close], &lines[i][close..])
+                            } else {
+                                let inner = &lines[i][open + 1..close];
+                                let kept = inner.rsplit_once(',').map_or("", |(a, _)| a);
+                                format!("{}{kept}{}", &lines[i][..=open], &lines[i][close..])
+                            };
+                        }
+                    }
+                    // A number in the wrong unit: a thousand times too large or too small.
+                    _ => {
+                        if let Some((k, v)) = lines[i].split_once(" = ") {
+                            if let Ok(x) = v.split('#').next().unwrap_or("").trim().parse::<f64>() {
+                                let factor = [1e3, 1e-3, 1e6, 1e-6][next(4)];
+                                lines[i] = format!("{k} = {:e}", x * factor);
+                            }
+                        }
+                    }
                 }
                 if lines.is_empty() {
                     break;
@@ -302,4 +324,39 @@ fn every_vector_has_exactly_two_entries_and_the_error_says_the_model_is_planar()
         .unwrap()
         .replace("force = [0.0, 13.333333333333334]", "force = [0.0, 13.333333333333334, 0.0]");
     assert_mentions(&error_of(&free), &["planar", "in `force`"]);
+}
+
+#[test]
+fn values_that_look_like_unit_mistakes_warn_and_name_the_field_and_the_likely_intent() {
+    for (name, _) in builtin::SCENES {
+        assert_eq!(builtin::load(name).unwrap().warnings, Vec::<String>::new(), "{name}");
+    }
+    let cantilever = builtin::text("cantilever").unwrap();
+    for (from, to, parts) in [
+        ("length = 0.5", "length = 500.0", vec!["links[0] \"beam\"", "length", "mm"]),
+        ("angle = 0.0", "angle = 90.0", vec!["links[0] \"beam\"", "angle", "angle_deg = 90"]),
+        ("E = 200e9", "E = 200.0", vec!["materials.steel", "E", "GPa", "Pa"]),
+        ("rho = 7850.0", "rho = 7.85", vec!["materials.steel", "rho", "g/cm³"]),
+        ("t = 0.001 }", "t = 0.1 }", vec!["links[0] \"beam\"", "section", "not a slender"]),
+        ("step = 0.005", "step = 0.005\ngravity = [0.0, -9810.0]", vec!["analysis", "gravity", "m/s²"]),
+    ] {
+        let text = cantilever.replace(from, to);
+        assert_ne!(text, cantilever, "{from}");
+        // A warning, not an error: the scene still loads.
+        let m = from_toml(&text, "units.toml").unwrap_or_else(|e| panic!("{e}"));
+        let all = m.warnings.join("\n");
+        assert_eq!(m.warnings.len(), 1, "{all}");
+        assert_mentions(&all, &parts);
+    }
+    // A crank driven at speed from t = 0: the drive jumps in velocity.
+    let jump =
+        slider_crank().replace("rotation = { torque = \"M\" }", "rotation = { angle = \"phi\" }").replace(
+            "[inputs.M]",
+            "[inputs.phi]\nkind = \"table\"\nt = [0.0, 10.0]\nvalue = [0.0, 1500.0]\n\n[inputs.M]",
+        );
+    let m = from_toml(&jump, "jump.toml").unwrap();
+    assert_mentions(
+        &m.warnings.join("\n"),
+        &["joints[0] \"J1\"", "150 rad/s", "jump in velocity", "spin_up"],
+    );
 }

@@ -7,8 +7,11 @@ use super::solver::{stiffness_exponent, subintervals_for};
 use super::state::RunState;
 use super::watch::kinematic_name;
 use crate::error::{InstabilityCheck, SimError};
-use crate::model::{Integrator, Model, Subintervals};
+use crate::model::{GroundRotation, Integrator, JointKind, Model, Subintervals};
 use crate::observe::energy;
+
+/// The early steps in which a failure with a jumping angle input is named as that jump.
+const VELOCITY_JUMP_STEPS: usize = 100;
 
 /// Steps over which the energy guard asks the growth to rise.
 const ENERGY_GUARD_STEPS: usize = 20;
@@ -59,6 +62,19 @@ impl Simulation {
     /// Names a Newton failure: an instability ([`classify_instability`](Self::classify_instability)),
     /// else too few subintervals for the step's stiffness, else a plain step failure.
     pub(super) fn classify_failure(&self, e: SimError) -> SimError {
+        // Early on, a drive that jumps in velocity explains any failure that follows it.
+        if let SimError::StepFailed { t, step, source } = e {
+            match self.jumping_drive() {
+                Some((joint, speed)) if step <= VELOCITY_JUMP_STEPS => {
+                    return SimError::VelocityJump { t, step, joint, speed, source };
+                }
+                _ => return self.classify_failure_without_jump(SimError::StepFailed { t, step, source }),
+            }
+        }
+        e
+    }
+
+    fn classify_failure_without_jump(&self, e: SimError) -> SimError {
         let e = self.classify_instability(e);
         let SimError::StepFailed { t, step, source } = e else { return e };
         let lambda = stiffness_exponent(&self.problem.model, self.problem.scheme.ca(self.problem.dt));
@@ -68,6 +84,19 @@ impl Simulation {
             return SimError::TooFewSubintervals { t, step, subintervals, needed, lambda, source };
         }
         SimError::StepFailed { t, step, source }
+    }
+
+    /// An angle input that starts at a speed while the links start at rest: its joint and the
+    /// speed.
+    fn jumping_drive(&self) -> Option<(String, f64)> {
+        let model = &self.problem.model;
+        model.joints.iter().find_map(|j| match j.kind {
+            JointKind::Ground { rotation: GroundRotation::Angle(i), .. } => {
+                let speed = model.inputs[i].initial_rate();
+                (speed != 0.0).then(|| (j.name.clone(), speed))
+            }
+            _ => None,
+        })
     }
 
     /// Turns a Newton failure into an instability error when a growing oscillation at the
@@ -115,7 +144,7 @@ impl Simulation {
     /// An instability error with the verdict of a check run: the last steps again with half
     /// the time step, from the older checkpoint. The same failure time means the mechanism
     /// (no integrator gets past it), a sooner one the integrator's instability, none a step too
-    /// coarse for the motion. Costs at most 100 half steps, once per run.
+    /// coarse for the motion. Costs at most 200 half steps, once per run.
     pub(super) fn with_check(&self, e: SimError) -> SimError {
         let SimError::Instability { t, signal, growth, roughness, steps, hint, check: None } = e else {
             return e;
@@ -145,8 +174,8 @@ impl Simulation {
         SimError::Instability { t, signal, growth, roughness, steps, hint, check }
     }
 
-    /// Runs from the older checkpoint with dt/2 (recovery as in the run) to two steps past
-    /// `t_fail`.
+    /// Runs from the older checkpoint with dt/2 (recovery as in the run) past `t_fail` by as much
+    /// as the checkpoint lies before it.
     fn check_run(&self, t_fail: f64) -> Option<InstabilityCheck> {
         let cp = self.watch.older_checkpoint()?;
         let mut model = self.problem.model.clone();
@@ -162,7 +191,10 @@ impl Simulation {
         let predictor = cp.predictor.halved(&cp.mu);
         sim.state = RunState { grid, step: 2 * cp.step, predictor, ..cp.clone() };
         sim.stats.steps = sim.state.step;
-        let through = t_fail + 2.0 * self.problem.dt;
+        // As far past the failure as the checkpoint lies before it: a failure that does not move
+        // with dt (the mechanism's) shows up there even when dt/2 shifts it by a few steps, and
+        // only a run that gets that far earns the verdict "too coarse".
+        let through = t_fail + (t_fail - cp.t).max(2.0 * self.problem.dt);
         while sim.state.t < through - 1e-9 * self.problem.dt {
             if let Err(e) = sim.step() {
                 // Only a failed step is a verdict; anything else leaves the question open.

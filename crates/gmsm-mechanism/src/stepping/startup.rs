@@ -10,7 +10,7 @@ use crate::integrator::{Field, Scheme};
 use crate::joints::JointSet;
 use crate::link::{PSI, X, Y};
 use crate::model::{GroundRotation, JointKind, Load, Subintervals};
-use crate::statics::{solve_with_continuation, static_links};
+use crate::statics::{failure_hint, solve_with_continuation, static_links};
 
 /// `m` of the release sub-steps `Δt/2^m, Δt/2^m, …, Δt/2` (see [`Simulation::release`]).
 const RELEASE_SUBSTEPS: usize = 6;
@@ -50,10 +50,11 @@ impl Simulation {
     /// becomes the state at rest at `t = 0`.
     fn initial_static_solve(&mut self) -> Result<(), SimError> {
         let model = &self.problem.model;
-        let mut held = JointSet::held(model).map_err(SimError::Setup)?;
+        let held = JointSet::held(model).map_err(SimError::Setup)?;
         let statics = static_links(model);
         let grid = self.state.grid;
-        let mu = solve_with_continuation(model, &statics, &mut held, &grid, 0.0)?;
+        let mu = solve_with_continuation(model, &statics, &mut held.clone(), &grid, 0.0)
+            .map_err(|source| SimError::Start { hint: failure_hint(model, &held, &source), source })?;
         let joints = &self.problem.joints;
         march_profiles(&statics, joints, &grid, &mu, self.state.profiles_mut())
             .map_err(|source| SimError::StepFailed { t: self.state.t, step: self.state.step, source })?;

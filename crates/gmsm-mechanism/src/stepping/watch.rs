@@ -6,7 +6,7 @@ use super::state::RunState;
 use crate::link::{E, PSI, X, Y};
 use crate::model::Model;
 
-/// Steps between checkpoints: a check run covers 25-50 steps (50-100 half steps).
+/// Steps between checkpoints: a check run starts 25-50 steps before the failure.
 const CHECKPOINT_EVERY: usize = 25;
 
 /// Full steps of the instability signal kept.

@@ -1,0 +1,115 @@
+//! Values that are valid but implausible in SI units, nearly always unit mistakes: a link of
+//! 500 m (meant mm), `angle = 90` (meant degrees), E of 70 (meant GPa). They are warnings, not
+//! errors: each names the table and field and says what was likely meant.
+//!
+//! The bounds hold every real solid and planar mechanism, from foams and gels to tungsten, from a
+//! micro-flexure to a crane boom, and no shipped or documented scene crosses them.
+
+use std::f64::consts::TAU;
+
+use super::check::Validator;
+use super::schema::SceneFile;
+use crate::model::{GroundRotation, JointKind, Model};
+
+/// Link lengths, m: 10 µm to 100 m.
+const LENGTH: (f64, f64) = (1e-5, 100.0);
+/// Young's moduli, Pa: soft gels (1 kPa) to diamond (1.2 TPa).
+const MODULUS: (f64, f64) = (1e3, 1.5e12);
+/// Densities, kg/m³: foams (10) to osmium (22 600).
+const DENSITY: (f64, f64) = (10.0, 25_000.0);
+/// Gravity, m/s²: the Moon's 1.6 to a few g of a centrifuge rig.
+const GRAVITY: (f64, f64) = (0.1, 100.0);
+
+impl Validator<'_> {
+    /// The warnings of a scene that validated into `model`.
+    pub(super) fn warnings(&self, raw: &SceneFile, model: &Model) -> Vec<String> {
+        let mut out = Vec::new();
+        let mut warn =
+            |table: &str, field: &str, message: String| out.push(format!("[{table}] {field}: {message}"));
+        for (i, (l, spec)) in raw.links.iter().zip(&model.links).enumerate() {
+            let t = format!("links[{i}] \"{}\"", l.name);
+            if !(LENGTH.0..=LENGTH.1).contains(&l.length) {
+                let meant =
+                    if l.length > LENGTH.1 { "a length in mm given as m?" } else { "a length in µm?" };
+                warn(
+                    &t,
+                    "length",
+                    format!(
+                        "{} m is outside {:e}..{} m: {meant} Lengths are in m",
+                        l.length, LENGTH.0, LENGTH.1
+                    ),
+                );
+            }
+            if let Some(a) = l.angle.filter(|a| a.abs() > TAU) {
+                warn(
+                    &t,
+                    "angle",
+                    format!("{a} rad is more than a turn: meant degrees? write angle_deg = {a}"),
+                );
+            }
+            let thickness = raw.sections.get(&l.section).and_then(|s| s.rectangle.as_ref()).map(|r| r.t);
+            if let Some(th) = thickness.filter(|&th| th > 0.1 * spec.props.length) {
+                let message = format!(
+                    "section \"{}\" is {th} m thick in the plane, over a tenth of the link's {} m: not a slender \
+                     beam (a thickness in mm given as m?)",
+                    l.section, spec.props.length
+                );
+                warn(&t, "section", message);
+            }
+        }
+        for (name, m) in &raw.materials {
+            let t = format!("materials.{name}");
+            if !(MODULUS.0..=MODULUS.1).contains(&m.E) {
+                let meant = if m.E < MODULUS.0 {
+                    "a modulus in MPa or GPa given as Pa?"
+                } else {
+                    "a modulus in kPa or MPa?"
+                };
+                warn(
+                    &t,
+                    "E",
+                    format!(
+                        "{:e} Pa is outside what solids have ({:e}..{:e} Pa): {meant} E is in Pa (aluminium 70e9)",
+                        m.E, MODULUS.0, MODULUS.1
+                    ),
+                );
+            }
+            if !(DENSITY.0..=DENSITY.1).contains(&m.rho) {
+                let meant = if m.rho < DENSITY.0 { "a density in g/cm³?" } else { "a density in g/m³?" };
+                warn(
+                    &t,
+                    "rho",
+                    format!(
+                        "{} kg/m³ is outside what solids have ({}..{} kg/m³): {meant} rho is in kg/m³ (aluminium 2700)",
+                        m.rho, DENSITY.0, DENSITY.1
+                    ),
+                );
+            }
+        }
+        let g = model.analysis.gravity;
+        let magnitude = g[0].hypot(g[1]);
+        if magnitude > 0.0 && !(GRAVITY.0..=GRAVITY.1).contains(&magnitude) {
+            warn(
+                "analysis",
+                "gravity",
+                format!(
+                    "|g| = {magnitude} m/s² is outside {}..{} m/s²: gravity is in m/s² (9.81)",
+                    GRAVITY.0, GRAVITY.1
+                ),
+            );
+        }
+        for (j, joint) in model.joints.iter().enumerate() {
+            if let JointKind::Ground { rotation: GroundRotation::Angle(i), .. } = joint.kind {
+                let speed = model.inputs[i].initial_rate();
+                if speed != 0.0 {
+                    let message = format!(
+                        "the angle input starts at {speed} rad/s while the links start at rest: a jump in \
+                         velocity at t = 0; ramp it up from rest (kind = \"spin_up\")"
+                    );
+                    warn(&format!("joints[{j}] \"{}\"", joint.name), "rotation.angle", message);
+                }
+            }
+        }
+        out
+    }
+}
