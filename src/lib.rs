@@ -21,7 +21,9 @@ use gmsm_mechanism::model::Model;
 use gmsm_mechanism::results::{RunResult, StaticResult};
 use gmsm_mechanism::scene::{self, SceneError};
 use gmsm_mechanism::statics::solve_static;
-use gmsm_mechanism::stepping::{MAX_LAMBDA_PER_SUBINTERVAL, Simulation};
+use gmsm_mechanism::stepping::{
+    COARSE_LAMBDA_PER_RK4_STEP, MAX_LAMBDA_PER_RK4_STEP, MAX_LAMBDA_PER_SUBINTERVAL, Simulation,
+};
 
 /// Smallest and largest value of a series.
 pub fn range(v: &[f64]) -> (f64, f64) {
@@ -71,8 +73,17 @@ pub fn summary(name: &str, sim: &Simulation, res: &RunResult) -> String {
     if let Some(n) = s.subintervals_raised_from {
         let _ = writeln!(
             out,
-            "  subintervals       raised from the scene's {n} to {} (the step's stiffness is more than {} per subinterval at N = {n})",
-            s.subintervals, MAX_LAMBDA_PER_SUBINTERVAL
+            "  subintervals       raised from the scene's {n} to {} (the step's stiffness exponent may be at most {} per subinterval and {} per RK4 step)",
+            s.subintervals, MAX_LAMBDA_PER_SUBINTERVAL, MAX_LAMBDA_PER_RK4_STEP
+        );
+    }
+    if s.stiffness_per_rk4_step() > COARSE_LAMBDA_PER_RK4_STEP {
+        let _ = writeln!(
+            out,
+            "  note: the RK4 step resolves the time step's stiffness coarsely (lambda h = {:.2}, lambda = {:.0}): long runs of soft links stay stable with lambda h <= 0.3, analysis.step <= {:.1e}",
+            s.stiffness_per_rk4_step(),
+            s.stiffness_exponent,
+            0.3 / s.stiffness_exponent
         );
     }
     if s.recoveries > 0 {

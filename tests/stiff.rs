@@ -236,6 +236,66 @@ fn a_very_soft_crank_balances_energy_until_it_stops_with_a_typed_error() {
     assert!(b1 < 3e-3 && b1 / b2 > 3.0, "{b1:e} then {b2:e}");
 }
 
+/// The very soft crank with a slider block of mass `block_mass` kg: a short, heavy, stiff link
+/// between the rod's end and the slider (the slider then holds the block's angle), the stand-in
+/// for a lumped slider mass until joints carry masses.
+fn very_soft_crank_with_a_slider_block(block_mass: f64) -> Model {
+    let section_area = 7.225e-5;
+    let rho = block_mass / (section_area * 0.01);
+    let original = gmsm_mechanism::builtin::text("slider_crank_rubber").unwrap();
+    let mut text = original.to_string();
+    for (from, to) in [
+        ("E = 3e6", "E = 3e5".to_string()),
+        (
+            "integrator = { kind = \"newmark\", a1 = 0.5, a2 = 0.5 }",
+            "integrator = { kind = \"generalized_alpha\", rho_inf = 0.8 }".into(),
+        ),
+        ("subintervals = 20", "subintervals = \"auto\"".into()),
+        (
+            "[[links]]\nname = \"crank\"",
+            format!(
+                "[materials.block]\nE = 2e11\nrho = {rho}\n\n[[links]]\nname = \"block\"\nlength = 0.01\nmaterial = \"block\"\n\
+             section = \"bar\"\nstart = [0.59, 0.0]\n\n[[links]]\nname = \"crank\""
+            ),
+        ),
+        (
+            "ends = [\"rod.start\"]\naxis = [1.0, 0.0]",
+            "ends = [\"block.start\"]\naxis = [1.0, 0.0]\nrotation = \"clamped\"\n\n\
+          [[joints]]\nname = \"J4\"\nkind = \"pin\"\nends = [\"block.end\", \"rod.start\"]"
+                .into(),
+        ),
+    ] {
+        assert!(text.contains(from), "the rubber crank scene no longer has {from:?}");
+        text = text.replace(from, &to);
+    }
+    gmsm_mechanism::scene::from_toml(&text, "soft crank with a slider block")
+        .unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn a_slider_mass_carries_the_very_soft_crank_past_its_stop() {
+    // Why the very soft crank stops at 1.01 s (the test above): its slider end is massless, and
+    // there the model has a finite-time singularity, not the method. Approaching the stop the
+    // slider's speed grows as (t* - t)^(-1/2) (-1.78, -2.14, -2.90, -3.92 m/s at 0.98, 0.99,
+    // 1.00, 1.005 s, the same to 3 digits at dt = 0.0025, 0.00125, 0.000625) while the kinetic
+    // energy stays at 0.087 J: a point without mass can reach any speed with finite energy. Give
+    // the end a mass and the stop moves, then goes: 1 % of the rod's mass stops at 1.015 s, 10 %
+    // at 1.035 s, 100 % at 1.28 s (another whip, at the crank), 10 times the rod's mass runs.
+    let rod_mass = 2550.0 * 7.225e-5 * 0.4;
+    let mut m = very_soft_crank_with_a_slider_block(10.0 * rod_mass);
+    m.analysis.t_end = 1.5;
+    let r = run(m);
+    let (t, total, work) = (col(&r, "t"), col(&r, "energy.total"), col(&r, "energy.input_work"));
+    let end = *work.last().unwrap();
+    let balance = (total.last().unwrap() - total[0]).abs() / end;
+    let slider_min = col(&r, "slider.x").iter().fold(f64::INFINITY, |m, v| m.min(*v));
+    eprintln!(
+        "slider block of 10 rod masses: to t = {:.2} s, balance {balance:.1e} of the input work, slider down to {slider_min:.3} m",
+        t.last().unwrap()
+    );
+    assert!((t.last().unwrap() - 1.5).abs() < 1e-9 && balance < 1e-3, "{balance}");
+}
+
 #[test]
 fn a_drive_that_starts_at_speed_is_named_as_a_velocity_jump() {
     // The crank prescribed at 150 rad/s from t = 0 while the links start at rest: the steps fail

@@ -87,7 +87,9 @@ class Result:
     def stats(self) -> Dict[str, Any]:
         """Work and accuracy of the run: ``steps``, ``newton_iterations``, ``mean_iterations``,
         ``max_iterations``, ``jacobian_evaluations``, ``rhs_evaluations``, ``wall_time``,
-        ``subintervals`` (in force at the end), ``recoveries`` (failed steps redone) and
+        ``subintervals`` (in force at the end), ``subintervals_raised_from`` (the scene's N when
+        it was too few), ``stiffness_exponent`` (lambda of a time step's u-ODE) and ``rk4_step``
+        (h in u; keep lambda h <= 0.3 on soft links), ``recoveries`` (failed steps redone) and
         ``refinements`` (of those, with more subintervals); with an error estimate also
         ``error_estimate`` (per column ``space_max``, ``space_end``, ``time_max``, ``time_end``),
         ``error_notes``, ``time_order``, and ``space_estimate_until`` / ``time_estimate_until``

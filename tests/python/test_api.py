@@ -21,6 +21,17 @@ def test_builtin_scenes_and_loading():
     assert from_file.dynamic and from_file.dt == 0.005 and from_file.subintervals == 20
 
 
+def test_the_very_flexible_pendulum_reports_its_stiffness():
+    s = gmsm.Scene.builtin("very_flexible_pendulum").with_params(t_end=0.002)
+    res = gmsm.Simulation(s).run(progress=False)
+    # lambda = 851 at dt = 2.5e-4 (the axial exponent), N = 400, and the scene's step resolves it.
+    assert res.stats["subintervals"] == 400 and res.stats["rk4_step"] == s.step == 5e-4
+    assert 800 < res.stats["stiffness_exponent"] < 900
+    tip_y = res["tip.y"]
+    t = res["t"]
+    assert np.allclose(tip_y, -0.5 * 9.81 * t**2, rtol=1e-9, atol=1e-15)  # free fall at first
+
+
 def test_with_params_overrides_without_editing_toml():
     s = gmsm.Scene.builtin("slider_crank")
     t = s.with_params(dt=0.0025, subintervals=10, step=0.01, t_end=0.1)

@@ -14,6 +14,7 @@ pub const SCENES: &[(&str, &str)] = &[
     ("four_bar", include_str!("../../../scenes/four_bar.toml")),
     ("chain", include_str!("../../../scenes/chain.toml")),
     ("strip_pendulum", include_str!("../../../scenes/strip_pendulum.toml")),
+    ("very_flexible_pendulum", include_str!("../../../scenes/very_flexible_pendulum.toml")),
 ];
 
 /// The TOML text of a shipped scene.

@@ -33,11 +33,23 @@ pub struct RunStats {
     pub refinements: usize,
     /// The scene's `N` when it was raised at the start to the automatic one because the
     /// stiffness across a subinterval, `λ / N`, exceeded
-    /// [`MAX_LAMBDA_PER_SUBINTERVAL`](crate::stepping::MAX_LAMBDA_PER_SUBINTERVAL).
+    /// [`MAX_LAMBDA_PER_SUBINTERVAL`](crate::stepping::MAX_LAMBDA_PER_SUBINTERVAL) or across an
+    /// RK4 step [`MAX_LAMBDA_PER_RK4_STEP`](crate::stepping::MAX_LAMBDA_PER_RK4_STEP).
     pub subintervals_raised_from: Option<usize>,
+    /// The time step's stiffness exponent `λ` at the start
+    /// ([`stiffness_exponent`](crate::stepping::stiffness_exponent)).
+    pub stiffness_exponent: f64,
+    /// The RK4 step `h` in `u` at the start (`d`, or a subinterval when shorter).
+    pub rk4_step: f64,
 }
 
 impl RunStats {
+    /// `λ h`: above [`COARSE_LAMBDA_PER_RK4_STEP`](crate::stepping::COARSE_LAMBDA_PER_RK4_STEP)
+    /// the grid resolves the time step's fast solutions coarsely (the run summary warns).
+    pub fn stiffness_per_rk4_step(&self) -> f64 {
+        self.stiffness_exponent * self.rk4_step
+    }
+
     /// Mean Newton iterations per step.
     pub fn mean_iterations(&self) -> f64 {
         self.newton_iterations as f64 / self.steps.max(1) as f64

@@ -203,11 +203,13 @@ fn solve_briefly(mut m: Model) {
 /// vectors given an entry more or less. Every outcome must be a model
 /// or a located error, and every model must solve briefly ([`solve_briefly`]) to finite numbers
 /// or a typed error; a panic fails the test. `cargo test -p gmsm-mechanism fuzz` runs 400
-/// mutations per scene; `GMSM_FUZZ_ROUNDS=100000` a longer campaign.
+/// mutations per scene; `GMSM_FUZZ_ROUNDS=100000` a longer campaign, and `GMSM_FUZZ_SEED=K`
+/// (K = 1, 2, …) another sequence of mutations, so that a campaign can run on every core.
 #[test]
 fn fuzzed_scenes_never_panic() {
     let rounds: usize = std::env::var("GMSM_FUZZ_ROUNDS").ok().and_then(|s| s.parse().ok()).unwrap_or(400);
-    let mut state: u64 = 0x9e37_79b9_7f4a_7c15;
+    let seed: u64 = std::env::var("GMSM_FUZZ_SEED").ok().and_then(|s| s.parse().ok()).unwrap_or(0);
+    let mut state: u64 = (0x9e37_79b9_7f4a_7c15 ^ seed.wrapping_mul(0xd1b5_4a32_d192_ed03)) | 1;
     let mut next = move |n: usize| {
         state ^= state << 13;
         state ^= state >> 7;
@@ -292,7 +294,9 @@ fn fuzzed_scenes_never_panic() {
             }
         }
     }
-    eprintln!("fuzz: {ok} mutated scenes loaded, {rejected} rejected with located errors, no panic");
+    eprintln!(
+        "fuzz (seed {seed}): {ok} mutated scenes loaded, {rejected} rejected with located errors, no panic"
+    );
     assert!(ok > 0 && rejected > 0, "ok {ok}, rejected {rejected}");
 }
 

@@ -48,8 +48,11 @@ use std::time::Instant;
 
 use gmsm_core::{Newton, ShootingBuffers};
 
-pub use self::solver::{MAX_LAMBDA_PER_SUBINTERVAL, auto_subintervals, stiffness_exponent};
-use self::solver::{dynamic_newton_options, subintervals_for};
+pub use self::solver::{
+    COARSE_LAMBDA_PER_RK4_STEP, MAX_LAMBDA_PER_RK4_STEP, MAX_LAMBDA_PER_SUBINTERVAL, MAX_SUBINTERVALS,
+    auto_subintervals, stiffness_exponent,
+};
+use self::solver::{dynamic_newton_options, rk4_step, subintervals_for, too_stiff_for};
 use self::state::RunState;
 use self::watch::Watch;
 use crate::error::SimError;
@@ -98,7 +101,7 @@ impl Simulation {
     /// The scene straight and at rest at `t = 0`, without the start-up: what the start-up's
     /// pre-step and the instability check run build on. `N` as the scene says, raised to the
     /// automatic one when the step's stiffness is more than [`MAX_LAMBDA_PER_SUBINTERVAL`] per
-    /// subinterval.
+    /// subinterval or [`MAX_LAMBDA_PER_RK4_STEP`] per RK4 step.
     fn at_rest(model: Model) -> Result<Self, SimError> {
         if !model.analysis.dynamic {
             return Err(SimError::Setup(format!(
@@ -114,7 +117,7 @@ impl Simulation {
         let automatic = subintervals_for(lambda);
         let (n_sub, raised_from) = match model.analysis.subintervals {
             // Too few to be accurate even where Newton converges: raised, and reported.
-            Subintervals::Count(n) if lambda > MAX_LAMBDA_PER_SUBINTERVAL * n as f64 => (automatic, Some(n)),
+            Subintervals::Count(n) if too_stiff_for(lambda, n, model.analysis.step) => (automatic, Some(n)),
             Subintervals::Count(n) => (n, None),
             Subintervals::Auto => (automatic, None),
         };
@@ -122,8 +125,13 @@ impl Simulation {
         let state = RunState::at_rest(&model, grid, &static_links(&model));
         let links = model.links.iter().map(|l| build_link(l.props.clone(), true)).collect();
         let newton = Newton::new(dynamic_newton_options()).map_err(|e| SimError::Setup(e.to_string()))?;
-        let stats =
-            RunStats { subintervals: n_sub, subintervals_raised_from: raised_from, ..Default::default() };
+        let stats = RunStats {
+            subintervals: n_sub,
+            subintervals_raised_from: raised_from,
+            stiffness_exponent: lambda,
+            rk4_step: rk4_step(n_sub, model.analysis.step),
+            ..Default::default()
+        };
         let joints = JointSet::of(&model);
         let mut sim = Self {
             problem: Problem { model, scheme, dt, links, joints },

@@ -4,7 +4,7 @@
 use gmsm_core::{Error as CoreError, steps_for};
 
 use super::Simulation;
-use super::solver::auto_subintervals;
+use super::solver::{MAX_SUBINTERVALS, auto_subintervals};
 use crate::error::SimError;
 use crate::grid::{Grid, unknowns_from_profiles};
 use crate::integrator::Scheme;
@@ -45,12 +45,14 @@ impl Simulation {
 
     /// Raises `N` on the same RK4 grid (`N' m' = N m` RK4 steps per link), so that the
     /// history, the profiles and the link terms carry over untouched: the smallest such
-    /// `N' ≥ max(2N, automatic N for a step h)`, at most 400. `false` when there is none.
+    /// `N' ≥ max(2N, automatic N for a step h)`, at most [`MAX_SUBINTERVALS`]. `false` when there is none.
     pub(super) fn refine_subintervals(&mut self, h: f64, scheme: Scheme) -> bool {
         let total = self.grid_steps();
         let (old, d) = (self.state.grid.subintervals(), self.state.grid.shooting.max_step);
         let want = (2 * old).max(auto_subintervals(&self.problem.model, scheme.ca(h)));
-        let Some(new) = (want..=total.min(400)).find(|&k| k * steps_for(1.0 / k as f64, d) == total) else {
+        let Some(new) =
+            (want..=total.min(MAX_SUBINTERVALS)).find(|&k| k * steps_for(1.0 / k as f64, d) == total)
+        else {
             return false;
         };
         let grid = Grid::new(new, d);

@@ -1,8 +1,9 @@
 //! How a time step is discretised in `u` and solved: the stiffness of the time-discrete u-ODE,
 //! the automatic number of subintervals it asks for, and Newton's settings for a step.
 
-use gmsm_core::{JacobianUpdate, NewtonOptions};
+use gmsm_core::{JacobianUpdate, NewtonOptions, steps_for};
 
+use crate::link::LinkProps;
 use crate::model::Model;
 
 /// Largest stiffness exponent per subinterval, `λ / N`, run as given. Rounding is amplified
@@ -11,24 +12,71 @@ use crate::model::Model;
 /// and those steps were off by 0.35 % of the deflection (N = 13 and more agree to 1e-9).
 pub const MAX_LAMBDA_PER_SUBINTERVAL: f64 = 12.0;
 
-/// `λ = (Aρ L⁴ c_a / EI)^{1/4}`: the growth rate across a link of the transverse solutions of
-/// the time-discrete u-ODE. Multiple shooting needs `λ / N` of order one.
+/// The largest growth rate across a link of the solutions of the time-discrete u-ODE, in `u`:
+/// the bending exponent `λ_b = (Aρ L⁴ c_a / EI)^{1/4}` and, for a stretching link, the axial one
+/// `λ_a = L (Aρ c_a / EA)^{1/2}` (`e'' ≈ λ_a² e`). Multiple shooting needs `λ / N` of order one,
+/// and RK4 a step `h` with `λ h` below its stability limit (see [`MAX_LAMBDA_PER_RK4_STEP`]).
+///
+/// `λ_a` grows as `c_a^{1/2}`, `λ_b` only as `c_a^{1/4}`: for slender links at the shipped time
+/// steps `λ_a` is the smaller, but in a short pre-step of a soft stretching link it dominates
+/// (the Berzeri–Shabana pendulum at `τ = 1.25e-4 s`: `λ_b = 750`, `λ_a = 1210`).
 pub fn stiffness_exponent(model: &Model, ca: f64) -> f64 {
     model
         .links
         .iter()
-        .map(|l| (l.props.rho_a * l.props.length.powi(4) * ca / l.props.ei).powf(0.25))
+        .map(|l| bending_exponent(&l.props, ca).max(axial_exponent(&l.props, ca)))
         .fold(0.0, f64::max)
 }
 
-/// The automatic number of subintervals: `max(4, ⌈λ/2⌉)`, at most 400.
+/// `λ_b = (Aρ L⁴ c_a / EI)^{1/4}` of one link.
+fn bending_exponent(p: &LinkProps, ca: f64) -> f64 {
+    (p.rho_a * p.length.powi(4) * ca / p.ei).powf(0.25)
+}
+
+/// `λ_a = L (Aρ c_a / EA)^{1/2}` of a stretching link, 0 for an inextensible one.
+fn axial_exponent(p: &LinkProps, ca: f64) -> f64 {
+    if p.stretch { p.length * (p.rho_a * ca / p.ea).sqrt() } else { 0.0 }
+}
+
+/// Largest `λ h` of an RK4 step `h` run as given. On the decaying solutions `e^{-λu}` RK4 is
+/// stable only for `λ h < 2.785` (its real stability limit); beyond it they grow spuriously and
+/// the shooting matrix becomes singular (block LU pivots of 1e-24 on a soft stretching link at
+/// `λ h = 9`). 2.5 keeps a margin.
+pub const MAX_LAMBDA_PER_RK4_STEP: f64 = 2.5;
+
+/// Whether `N` subintervals with the RK4 step `d` are too few for a step of stiffness `λ`: more
+/// than [`MAX_LAMBDA_PER_SUBINTERVAL`] per subinterval, or an RK4 step (`d`, or the subinterval
+/// when shorter) past [`MAX_LAMBDA_PER_RK4_STEP`].
+pub(super) fn too_stiff_for(lambda: f64, n: usize, d: f64) -> bool {
+    lambda > MAX_LAMBDA_PER_SUBINTERVAL * n as f64 || lambda * rk4_step(n, d) > MAX_LAMBDA_PER_RK4_STEP
+}
+
+/// The RK4 step in `u` of a grid of `n` subintervals and largest step `d`.
+pub(super) fn rk4_step(n: usize, d: f64) -> f64 {
+    let span = 1.0 / n as f64;
+    span / steps_for(span, d) as f64
+}
+
+/// `λ h` above which a run's summary warns that the RK4 step resolves the step's stiffness
+/// coarsely. Stable RK4 is not enough over many time steps: on the Berzeri–Shabana pendulum
+/// (dt = 1e-3, λ ≈ 310) generalized-α ρ∞ = 0.9 ran 0–0.6 s with the energy balanced to 9e-5 at
+/// `λ h = 0.31`, drifted by 1.3e-3 at 0.8 and failed at 0.33 s at 1.0 (an angle oscillation of
+/// period 2–4 dt): the poorly resolved fast solutions of the u-ODE feed the time integrator
+/// growth it does not damp.
+pub const COARSE_LAMBDA_PER_RK4_STEP: f64 = 0.5;
+
+/// Most subintervals per link that a step is given, automatically or by a recovery: beyond it
+/// the shooting matrix grows past what a step's Newton solve costs at the shipped scenes' speed.
+pub const MAX_SUBINTERVALS: usize = 400;
+
+/// The automatic number of subintervals: `max(4, ⌈λ/2⌉)`, at most [`MAX_SUBINTERVALS`].
 pub fn auto_subintervals(model: &Model, ca: f64) -> usize {
     subintervals_for(stiffness_exponent(model, ca))
 }
 
 /// [`auto_subintervals`] for a known `λ`.
 pub(super) fn subintervals_for(lambda: f64) -> usize {
-    ((lambda / 2.0).ceil() as usize).clamp(4, 400)
+    ((lambda / 2.0).ceil() as usize).clamp(4, MAX_SUBINTERVALS)
 }
 
 /// Scaled residual tolerance of a time step (see [`dynamic_newton_options`]).
@@ -40,7 +88,8 @@ const DYNAMIC_RESIDUAL_TOL: f64 = 1e-13;
 /// `ε λ⁴` relative (`λ⁴ = Aρ L⁴ c_a / EI`). In practice the floor sits three orders below
 /// that bound (measured on the four-bar's pre-step, `λ⁴ ≈ 6e8`: stall at 8e-12).
 pub(super) fn residual_tolerance(model: &Model, ca: f64) -> f64 {
-    let lambda4 = stiffness_exponent(model, ca).powi(4);
+    // The bending exponent: the axial one amplifies rounding only as `ε λ_a²`, far less.
+    let lambda4 = model.links.iter().map(|l| bending_exponent(&l.props, ca)).fold(0.0, f64::max).powi(4);
     DYNAMIC_RESIDUAL_TOL.max(1e-3 * f64::EPSILON * lambda4)
 }
 

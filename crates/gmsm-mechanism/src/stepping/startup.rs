@@ -2,7 +2,7 @@
 //! when loads act at `t = 0`, and the release sub-steps of the first step.
 
 use super::Simulation;
-use super::solver::auto_subintervals;
+use super::solver::{MAX_SUBINTERVALS, auto_subintervals, stiffness_exponent};
 use super::state::LinkState;
 use crate::error::SimError;
 use crate::grid::{Grid, march_profiles, unknowns_from_profiles};
@@ -67,9 +67,8 @@ impl Simulation {
 
     /// Replaces the zero initial accelerations by those of a short pre-step (module docs).
     fn consistent_start(&mut self) -> Result<(), SimError> {
-        // Shorter than the first release sub-step, so that the start it gives is resolved.
-        let tau = self.problem.dt / f64::powi(2.0, RELEASE_SUBSTEPS as i32 + 3);
         let pre = Scheme { alpha_m: 0.0, alpha_f: 0.0, gamma: 1.0, beta: 0.5 };
+        let tau = self.pre_step_length(pre);
         // The pre-step's u-ODE is stiffer (c_a ∝ 1/τ²): solve it on a shooting grid of its own.
         let n_sub = auto_subintervals(&self.problem.model, pre.ca(tau)).max(self.state.grid.subintervals());
         let mut copy = self.at_rest_copy(n_sub)?;
@@ -77,6 +76,22 @@ impl Simulation {
             .map_err(|e| SimError::Setup(format!("consistent start (pre-step {tau:.1e} s): {e}")))?;
         self.adopt_initial_accelerations(&copy);
         Ok(())
+    }
+
+    /// The pre-step's length: shorter than the first release sub-step, `Δt/2^(m+3)`, so that the
+    /// start it gives is resolved, but no shorter than the u-ODE allows. Its stiffness exponent
+    /// grows as `τ^(-1/2)`, and past `λ = 2·MAX_SUBINTERVALS` no grid resolves it (the
+    /// Berzeri–Shabana pendulum, `EI/(ρA L⁴) = 4e-4 s⁻²`: `λ = 5900` at `τ = 2e-6 s`, a singular
+    /// shooting matrix). So `τ` doubles until `λ` fits, at most to `Δt`: the accelerations are then
+    /// averages over a longer first interval, still consistent with the loads at `t = 0`.
+    fn pre_step_length(&self, pre: Scheme) -> f64 {
+        let dt = self.problem.dt;
+        let resolvable = 2.0 * MAX_SUBINTERVALS as f64;
+        let mut tau = dt / f64::powi(2.0, RELEASE_SUBSTEPS as i32 + 3);
+        while tau < dt && stiffness_exponent(&self.problem.model, pre.ca(tau)) > resolvable {
+            tau *= 2.0;
+        }
+        tau
     }
 
     /// A copy of this simulation's current (resting) configuration on another shooting grid.
