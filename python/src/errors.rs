@@ -76,7 +76,10 @@ fn solver_error(
     let verdict = match e {
         SimError::Instability { check: Some(InstabilityCheck::SameTime { .. }), .. } => Some("mechanism"),
         SimError::Instability { check: Some(InstabilityCheck::Sooner { .. }), .. } => Some("integrator"),
-        SimError::Instability { check: Some(InstabilityCheck::Passed { .. }), .. } => Some("time_step"),
+        SimError::Instability {
+            check: Some(InstabilityCheck::Passed { .. } | InstabilityCheck::Later { .. }),
+            ..
+        } => Some("time_step"),
         _ => None,
     };
     let err = SolverError::new_err(message);

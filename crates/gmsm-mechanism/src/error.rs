@@ -155,6 +155,15 @@ pub enum InstabilityCheck {
         /// Where it failed.
         at: f64,
     },
+    /// It failed later (by more than two steps), short of the end of the check: the failure
+    /// moves with the time step, which is too coarse for the motion (a fast event, or an
+    /// instability already under way at the checkpoint).
+    Later {
+        /// Start of the check run.
+        from: f64,
+        /// Where it failed.
+        at: f64,
+    },
     /// It ran past the failure: the step was too coarse for the motion.
     Passed {
         /// Start of the check run.

@@ -142,9 +142,9 @@ impl Simulation {
     }
 
     /// An instability error with the verdict of a check run: the last steps again with half
-    /// the time step, from the older checkpoint. The same failure time means the mechanism
-    /// (no integrator gets past it), a sooner one the integrator's instability, none a step too
-    /// coarse for the motion. Costs at most 200 half steps, once per run.
+    /// the time step, from the older checkpoint. The same failure time (within two steps) means
+    /// the mechanism (no integrator gets past it), a sooner one the integrator's instability, a
+    /// later one or none a step too coarse for the motion. Costs at most 200 half steps, once per run.
     pub(super) fn with_check(&self, e: SimError) -> SimError {
         let SimError::Instability { t, signal, growth, roughness, steps, hint, check: None } = e else {
             return e;
@@ -153,13 +153,19 @@ impl Simulation {
         let hint = match &check {
             Some(InstabilityCheck::SameTime { from, at }) => format!(
                 "A check run from t = {from:.4} s with dt/2 fails at t = {at:.4} s as well: the failure \
-                 does not move with the time step, so the mechanism reached a state the model cannot \
-                 follow (a link folding through a singular configuration, an end whipping), and \
-                 neither another integrator nor a smaller step gets past it"
+                 does not move with the time step, so most likely the mechanism reached a state the \
+                 model cannot follow (a link folding through a singular configuration, an end \
+                 whipping), which neither another integrator nor a somewhat smaller step gets past. \
+                 A fast event (a snap-through under a step load) can still need a step ten times \
+                 smaller: one run at dt/10 tells"
             ),
             Some(InstabilityCheck::Sooner { from, at }) => format!(
                 "A check run from t = {from:.4} s with dt/2 fails sooner, at t = {at:.4} s: the \
                  integrator's instability, which smaller steps bring on earlier. {hint}"
+            ),
+            Some(InstabilityCheck::Later { from, at }) => format!(
+                "A check run from t = {from:.4} s with dt/2 fails later, at t = {at:.4} s: the failure \
+                 moves with the time step, which is too coarse for this motion; halve dt"
             ),
             Some(InstabilityCheck::Passed { from, through }) => format!(
                 "A check run from t = {from:.4} s with dt/2 runs through t = {through:.4} s: the time \
@@ -199,8 +205,11 @@ impl Simulation {
             if let Err(e) = sim.step() {
                 // Only a failed step is a verdict; anything else leaves the question open.
                 let at = e.time()?;
-                return Some(if at < t_fail - 2.0 * self.problem.dt {
+                let near = 2.0 * self.problem.dt;
+                return Some(if at < t_fail - near {
                     InstabilityCheck::Sooner { from: cp.t, at }
+                } else if at > t_fail + near {
+                    InstabilityCheck::Later { from: cp.t, at }
                 } else {
                     InstabilityCheck::SameTime { from: cp.t, at }
                 });
