@@ -65,3 +65,32 @@ fn the_very_flexible_pendulum_converges_in_the_time_step() {
     eprintln!("tip at 0.3 s: {a:?} {b:?} {c:?}; differences {d1:.2e} then {d2:.2e} (ratio {:.2})", d1 / d2);
     assert!(d1 / d2 > 2.5, "{d1:e} then {d2:e}");
 }
+
+#[test]
+fn a_held_very_soft_cantilever_is_released_with_the_substeps_its_grid_resolves() {
+    // The same rod clamped, without gravity, its tip held up by 5 cm before t = 0: the release
+    // sub-steps used to start at dt/64, where the axial exponent (λ ∝ 1/h) left the grid a
+    // singular shooting matrix; now they start at the shortest sub-step the grid resolves.
+    let text = gmsm_mechanism::builtin::text("very_flexible_pendulum")
+        .unwrap()
+        .replace("rotation = \"free\"", "rotation = \"clamped\"")
+        .replace("gravity = [0.0, -9.81]", "gravity = [0.0, 0.0]")
+        + "\n[[initial.hold]]\nat = \"rod.end\"\ndy = 0.05\n";
+    let mut m =
+        gmsm_mechanism::scene::from_toml(&text, "held soft cantilever").unwrap_or_else(|e| panic!("{e}"));
+    (m.analysis.dt, m.analysis.t_end, m.analysis.step) = (1e-3, 0.2, 1e-3);
+    m.analysis.subintervals = Subintervals::Count(200);
+    let ei = m.links[0].props.ei;
+    let r = run(m);
+    let (strain, total) = (col(&r, "energy.strain"), col(&r, "energy.total"));
+    // Held: the strain energy of a tip deflection δ, 3 EI δ² / (2 L³) (linear; δ/L = 4 %).
+    let delta = 0.05;
+    let linear = 3.0 * ei * delta * delta / (2.0 * LENGTH.powi(3));
+    assert!((strain[0] / linear - 1.0).abs() < 1e-2, "{} against {linear}", strain[0]);
+    let drift = total.iter().map(|v| (v - total[0]).abs()).fold(0.0, f64::max) / strain[0];
+    eprintln!(
+        "held soft cantilever: strain {:.4e} J (linear {linear:.4e}), balance {drift:.1e} to 0.2 s",
+        strain[0]
+    );
+    assert!(drift < 1e-3, "{drift:e}");
+}

@@ -2,7 +2,7 @@
 //! when loads act at `t = 0`, and the release sub-steps of the first step.
 
 use super::Simulation;
-use super::solver::{MAX_SUBINTERVALS, auto_subintervals, stiffness_exponent};
+use super::solver::{MAX_SUBINTERVALS, auto_subintervals, stiffness_exponent, too_stiff_for};
 use super::state::LinkState;
 use crate::error::SimError;
 use crate::grid::{Grid, march_profiles, unknowns_from_profiles};
@@ -136,11 +136,24 @@ impl Simulation {
         }
     }
 
+    /// `m` of the release sub-steps: [`RELEASE_SUBSTEPS`], or fewer when the run's grid cannot
+    /// solve so short a step. The stiffness grows as the step shrinks (the axial exponent as
+    /// `1/h`): a very soft link clamped and held (E = 0.7 MPa, dt = 1e-3, N = 200) had a singular
+    /// shooting matrix at `dt/64`. The largest `m` whose first sub-step the grid resolves.
+    fn release_substeps(&self, dt: f64, scheme: Scheme) -> usize {
+        let (model, n) = (&self.problem.model, self.state.grid.subintervals());
+        let resolves = |m: usize| {
+            let lambda = stiffness_exponent(model, scheme.ca(dt / f64::powi(2.0, m as i32)));
+            !too_stiff_for(lambda, n, model.analysis.step)
+        };
+        (0..=RELEASE_SUBSTEPS).rev().find(|&m| resolves(m)).unwrap_or(0)
+    }
+
     /// The first step after a release (held displacements let go at `t = 0`), as growing
     /// sub-steps `Δt/2^m, Δt/2^m, Δt/2^(m−1), …, Δt/2`: the accelerations jump at the released
     /// joints, and a full first step would smear that jump over `Δt`.
     pub(super) fn release(&mut self, dt: f64, scheme: Scheme) -> Result<(), SimError> {
-        let m = RELEASE_SUBSTEPS;
+        let m = self.release_substeps(dt, scheme);
         let mut sizes = vec![dt / f64::powi(2.0, m as i32)];
         sizes.extend((1..=m).rev().map(|k| dt / f64::powi(2.0, k as i32)));
         let r = sizes.iter().try_for_each(|&h| {
