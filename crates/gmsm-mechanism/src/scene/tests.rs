@@ -3,6 +3,7 @@
 use super::error::SceneError;
 use super::{from_file, from_toml};
 use crate::builtin;
+use crate::inputs::Input;
 use crate::joints::check_equation_counts;
 use crate::model::{JointKind, Load, Model};
 
@@ -158,6 +159,45 @@ fn over_and_under_constrained_joints_are_named() {
     check_equation_counts(&builtin::load("four_bar").unwrap()).unwrap();
 }
 
+/// The slider crank with its torque `M` replaced by `definition` (TOML lines of `[inputs.M]`
+/// and any further input tables).
+/// `[inputs.M]` as a sum of every motion input kind (a torque small enough for the crank).
+const MOTION_INPUTS: &str = "[inputs.M]\nkind = \"sum\"\nof = [\"pulse\", \"move\", \"motor\"]\n\n\
+    [inputs.pulse]\nkind = \"expression\"\nvalue = \"0.01 * sin(pi * t / 1.2) * (t < 1.2)\"\n\n\
+    [inputs.move]\nkind = \"cycloidal\"\namplitude = 0.002\nduration = 0.5\nstart = 0.1\n\n\
+    [inputs.motor]\nkind = \"ramp\"\nrate = 0.001\nstart = 1.0\n";
+
+fn crank_with_torque(definition: &str) -> String {
+    let text = builtin::text("slider_crank").unwrap();
+    let old = "[inputs.M]\nkind = \"sine_pulse\"\namplitude = 0.01\nhalf_period = 1.2\nuntil = 1.2\n";
+    assert!(text.contains(old));
+    text.replace(old, definition)
+}
+
+#[test]
+fn motion_input_kinds_load_and_their_mistakes_are_located() {
+    let ok = crank_with_torque(MOTION_INPUTS);
+    let m = from_toml(&ok, "ok.toml").unwrap_or_else(|e| panic!("{e}"));
+    let sum = m.inputs.iter().find(|i| matches!(i, Input::Sum(_))).unwrap();
+    // At 0.6 s: the pulse at its peak, the move (0.1-0.6 s) complete, the motor not started.
+    let want = 0.01 * (std::f64::consts::PI * 0.6 / 1.2).sin() + 0.002 + 0.0;
+    assert!((sum.value(0.6) - want).abs() < 1e-15, "{} vs {want}", sum.value(0.6));
+    for (definition, parts) in [
+        (
+            "[inputs.M]\nkind = \"expression\"\nvalue = \"omega * t\"\n",
+            &["inputs.M", "value", "unknown name \"omega\""][..],
+        ),
+        ("[inputs.M]\nkind = \"expression\"\nvalue = \"-t^2\"\n", &["inputs.M", "value", "minus sign"]),
+        ("[inputs.M]\nkind = \"sum\"\nof = [\"M\"]\n", &["inputs.M", "of", "sums itself: M -> M"]),
+        ("[inputs.M]\nkind = \"sum\"\nof = [\"N\"]\n", &["inputs.M", "of", "no input \"N\""]),
+        ("[inputs.M]\nkind = \"sum\"\nof = []\n", &["inputs.M", "of", "names no input"]),
+        ("[inputs.M]\nkind = \"cycloidal\"\namplitude = 1.0\nduration = 0.0\n", &["inputs.M", "duration"]),
+        ("[inputs.M]\nkind = \"ramp\"\nrate = nan\n", &["inputs.M", "rate"]),
+    ] {
+        assert_mentions(&error_of(&crank_with_torque(definition)), parts);
+    }
+}
+
 #[test]
 fn a_missing_file_is_an_io_error() {
     let e = from_file("/nonexistent/scene.toml").unwrap_err();
@@ -198,6 +238,63 @@ fn solve_briefly(mut m: Model) {
     }
 }
 
+/// One to three mutations of a scene's lines (see [`fuzzed_scenes_never_panic`]), drawn by
+/// `next(n)` (a number below `n`).
+fn mutate(lines: &mut Vec<String>, next: &mut impl FnMut(usize) -> usize) {
+    let specials =
+        ["-1.0", "0.0", "-0.0", "nan", "inf", "-inf", "1e308", "1e-308", "\"x\"", "[]", "{}", "true"];
+    for _ in 0..1 + next(3) {
+        let i = next(lines.len());
+        match next(8) {
+            0 => {
+                lines.remove(i);
+            }
+            1 => {
+                let l = lines[i].clone();
+                lines.insert(i, l);
+            }
+            2 => {
+                let j = next(lines.len());
+                lines.swap(i, j);
+            }
+            3 => {
+                if let Some((k, _)) = lines[i].split_once(" = ") {
+                    lines[i] = format!("{k} = {}", specials[next(specials.len())]);
+                }
+            }
+            4 => {
+                let cut = next(lines[i].len() + 1);
+                lines[i].truncate(cut);
+            }
+            5 => lines.insert(i, format!("bogus_{} = 1", next(100))),
+            // A vector of the wrong length: an entry more (a 3D habit) or one less.
+            6 => {
+                if let (Some(open), Some(close)) = (lines[i].find('['), lines[i].rfind(']')) {
+                    lines[i] = if next(2) == 0 {
+                        format!("{}, 0.0{}", &lines[i][..close], &lines[i][close..])
+                    } else {
+                        let inner = &lines[i][open + 1..close];
+                        let kept = inner.rsplit_once(',').map_or("", |(a, _)| a);
+                        format!("{}{kept}{}", &lines[i][..=open], &lines[i][close..])
+                    };
+                }
+            }
+            // A number in the wrong unit: a thousand times too large or too small.
+            _ => {
+                if let Some((k, v)) = lines[i].split_once(" = ") {
+                    if let Ok(x) = v.split('#').next().unwrap_or("").trim().parse::<f64>() {
+                        let factor = [1e3, 1e-3, 1e6, 1e-6][next(4)];
+                        lines[i] = format!("{k} = {:e}", x * factor);
+                    }
+                }
+            }
+        }
+        if lines.is_empty() {
+            break;
+        }
+    }
+}
+
 /// A small deterministic mutation fuzzer: shipped scenes with lines deleted, duplicated,
 /// swapped or truncated, numbers replaced by extreme values or scaled as by a unit mistake, and
 /// vectors given an entry more or less. Every outcome must be a model
@@ -216,62 +313,14 @@ fn fuzzed_scenes_never_panic() {
         state ^= state << 17;
         (state % n.max(1) as u64) as usize
     };
-    let specials =
-        ["-1.0", "0.0", "-0.0", "nan", "inf", "-inf", "1e308", "1e-308", "\"x\"", "[]", "{}", "true"];
     let (mut ok, mut rejected) = (0, 0);
-    for (name, text) in builtin::SCENES {
+    // The shipped scenes, and the keys no shipped scene uses yet.
+    let motion_inputs = crank_with_torque(MOTION_INPUTS);
+    let corpus = builtin::SCENES.iter().copied().chain([("motion_inputs", motion_inputs.as_str())]);
+    for (name, text) in corpus {
         for _ in 0..rounds {
             let mut lines: Vec<String> = text.lines().map(String::from).collect();
-            for _ in 0..1 + next(3) {
-                let i = next(lines.len());
-                match next(8) {
-                    0 => {
-                        lines.remove(i);
-                    }
-                    1 => {
-                        let l = lines[i].clone();
-                        lines.insert(i, l);
-                    }
-                    2 => {
-                        let j = next(lines.len());
-                        lines.swap(i, j);
-                    }
-                    3 => {
-                        if let Some((k, _)) = lines[i].split_once(" = ") {
-                            lines[i] = format!("{k} = {}", specials[next(specials.len())]);
-                        }
-                    }
-                    4 => {
-                        let cut = next(lines[i].len() + 1);
-                        lines[i].truncate(cut);
-                    }
-                    5 => lines.insert(i, format!("bogus_{} = 1", next(100))),
-                    // A vector of the wrong length: an entry more (a 3D habit) or one less.
-                    6 => {
-                        if let (Some(open), Some(close)) = (lines[i].find('['), lines[i].rfind(']')) {
-                            lines[i] = if next(2) == 0 {
-                                format!("{}, 0.0{}", &lines[i][..close], &lines[i][close..])
-                            } else {
-                                let inner = &lines[i][open + 1..close];
-                                let kept = inner.rsplit_once(',').map_or("", |(a, _)| a);
-                                format!("{}{kept}{}", &lines[i][..=open], &lines[i][close..])
-                            };
-                        }
-                    }
-                    // A number in the wrong unit: a thousand times too large or too small.
-                    _ => {
-                        if let Some((k, v)) = lines[i].split_once(" = ") {
-                            if let Ok(x) = v.split('#').next().unwrap_or("").trim().parse::<f64>() {
-                                let factor = [1e3, 1e-3, 1e6, 1e-6][next(4)];
-                                lines[i] = format!("{k} = {:e}", x * factor);
-                            }
-                        }
-                    }
-                }
-                if lines.is_empty() {
-                    break;
-                }
-            }
+            mutate(&mut lines, &mut next);
             let mutated = lines.join("\n");
             let outcome = std::panic::catch_unwind(|| match from_toml(&mutated, "fuzz.toml") {
                 Ok(m) => {

@@ -1,5 +1,9 @@
 //! Time functions that drive joints: input angles, torques, forces.
 
+mod expression;
+
+pub use self::expression::Expression;
+
 /// A scalar function of time.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Input {
@@ -29,6 +33,29 @@ pub enum Input {
         /// Values at those times.
         value: Vec<f64>,
     },
+    /// Constant speed: `rate · (t − start)` after `start`, 0 before (a motor at speed; as an
+    /// angle input from `t = 0` the links must start with that speed).
+    Ramp {
+        /// Rate, value per second.
+        rate: f64,
+        /// Start time, s.
+        start: f64,
+    },
+    /// A rest-to-rest move by `amplitude` over `duration` from `start`: the cycloidal profile
+    /// `amplitude (s − sin(2πs)/2π)`, `s = (t − start)/duration` clamped to [0, 1], whose speed
+    /// and acceleration are zero at both ends.
+    Cycloidal {
+        /// Total change.
+        amplitude: f64,
+        /// Duration of the move, s.
+        duration: f64,
+        /// Start time, s.
+        start: f64,
+    },
+    /// The sum of other inputs (resolved from their names when the scene is loaded).
+    Sum(Vec<Input>),
+    /// An expression in `t` ([`Expression`]).
+    Expression(Expression),
 }
 
 impl Input {
@@ -63,6 +90,19 @@ impl Input {
                     0.0
                 }
             }
+            Input::Ramp { rate, start } => {
+                if t > *start {
+                    rate * (t - start)
+                } else {
+                    0.0
+                }
+            }
+            Input::Cycloidal { amplitude, duration, start } => {
+                let s = ((t - start) / duration).clamp(0.0, 1.0);
+                amplitude * (s - (std::f64::consts::TAU * s).sin() / std::f64::consts::TAU)
+            }
+            Input::Sum(parts) => parts.iter().map(|p| p.value(t)).sum(),
+            Input::Expression(e) => e.value(t),
             Input::Table { t: ts, value } => {
                 if ts.is_empty() {
                     return 0.0;
@@ -84,10 +124,23 @@ impl Input {
 impl Input {
     /// The rate `dφ/dt` at `t = 0+`: 0 for the inputs that start from rest (a constant, the
     /// spin-up ramp), the slope of the first segment of a table, `amplitude π / half_period` of
-    /// a sine pulse. As an angle input on links at rest, a non-zero rate is a jump in velocity.
+    /// a sine pulse, `rate` of a ramp from `t = 0`, a one-sided difference of an expression. As
+    /// an angle input on links at rest, a non-zero rate is a jump in velocity.
     pub fn initial_rate(&self) -> f64 {
         match self {
-            Input::Constant(_) | Input::SpinUp { .. } => 0.0,
+            Input::Constant(_) | Input::SpinUp { .. } | Input::Cycloidal { .. } => 0.0,
+            Input::Ramp { rate, start } => {
+                if *start <= 0.0 {
+                    *rate
+                } else {
+                    0.0
+                }
+            }
+            Input::Sum(parts) => parts.iter().map(Input::initial_rate).sum(),
+            Input::Expression(e) => {
+                let h = 1e-7;
+                (e.value(h) - e.value(0.0)) / h
+            }
             Input::SinePulse { amplitude, half_period, until } if *until > 0.0 => {
                 amplitude * std::f64::consts::PI / half_period
             }
@@ -138,6 +191,32 @@ mod tests {
         let tiny = Input::SpinUp { omega: 2.0, ramp_time: 1e-308 };
         assert_eq!(tiny.value(0.0), 0.0);
         assert!((tiny.value(1.0) - 2.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn ramp_cycloidal_and_sum() {
+        let r = Input::Ramp { rate: 150.0, start: 0.0 };
+        assert_eq!((r.value(-1.0), r.value(0.5), r.initial_rate()), (0.0, 75.0, 150.0));
+        assert_eq!(Input::Ramp { rate: 2.0, start: 1.0 }.initial_rate(), 0.0);
+        // Cycloidal: the full amplitude at the end, half at mid-move, and rest at both ends
+        // (speed and acceleration by central differences).
+        let c = Input::Cycloidal { amplitude: 0.5, duration: 2.0, start: 1.0 };
+        assert_eq!((c.value(0.0), c.value(1.0), c.value(3.0), c.value(9.0)), (0.0, 0.0, 0.5, 0.5));
+        assert!((c.value(2.0) - 0.25).abs() < 1e-15);
+        let h = 1e-4;
+        for t0 in [1.0, 3.0] {
+            let v = (c.value(t0 + h) - c.value(t0 - h)) / (2.0 * h);
+            let a = (c.value(t0 + h) - 2.0 * c.value(t0) + c.value(t0 - h)) / (h * h);
+            assert!(v.abs() < 1e-8 && a.abs() < 1e-3, "t = {t0}: v {v}, a {a}");
+        }
+        // Peak speed 2 amplitude / duration at mid-move.
+        let v_mid = (c.value(2.0 + h) - c.value(2.0 - h)) / (2.0 * h);
+        assert!((v_mid - 0.5).abs() < 1e-8, "{v_mid}");
+        let s = Input::Sum(vec![r.clone(), Input::Constant(1.0), c]);
+        assert!((s.value(2.0) - (300.0 + 1.0 + 0.25)).abs() < 1e-12);
+        assert_eq!(s.initial_rate(), 150.0);
+        let e = Input::Expression(Expression::parse("0.01 * sin(pi * t / 1.2) * (t < 1.2)").unwrap());
+        assert!((e.initial_rate() - 0.01 * std::f64::consts::PI / 1.2).abs() < 1e-8);
     }
 
     #[test]
