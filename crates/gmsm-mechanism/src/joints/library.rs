@@ -3,6 +3,7 @@
 //! unknowns.
 
 use super::constraint::{Constraint, EndSlot};
+use super::lumped::{Coordinate, Lumped, LumpedBody, LumpedSpring, Rotation, Term};
 use super::set::{Equation, JointSet, Target};
 use crate::link::{DPSI, H, NU, PSI, X, Y};
 use crate::model::{
@@ -44,12 +45,15 @@ struct Builder<'a> {
     joint: usize,
     /// The joint's ends as the equations see them.
     slots: Vec<EndSlot>,
+    /// Its body and spring, if any.
+    body: Option<LumpedBody>,
+    spring: Option<LumpedSpring>,
     out: Vec<Equation>,
 }
 
 impl Builder<'_> {
     fn push(&mut self, constraint: Constraint, target: Target, label: &'static str) {
-        self.out.push(Equation { constraint, target, joint: self.joint, label });
+        self.out.push(Equation { constraint, target, joint: self.joint, label, terms: Vec::new() });
     }
 
     /// `q[comp] = value` at one end.
@@ -69,6 +73,12 @@ impl Builder<'_> {
             let psi0 = self.angle_at(k);
             match rotation {
                 GroundRotation::Clamped => self.fix(s, PSI, Target::constant(psi0), "angle clamped"),
+                // A hub of its own (inertia, a spring to ground): its moment balance.
+                GroundRotation::Pinned if self.body.is_some() || self.spring.is_some() => self.push(
+                    Constraint::MomentSum { ends: vec![s] },
+                    Target::constant(0.0),
+                    "moment balance of the hub",
+                ),
                 GroundRotation::Pinned => self.fix(s, DPSI, Target::constant(0.0), "no moment (pin)"),
                 GroundRotation::Angle(i) => {
                     let target =
@@ -182,6 +192,50 @@ impl Builder<'_> {
         }
     }
 
+    /// The terms of the joint's body and spring (module docs of [`super::lumped`]): inertia and
+    /// weight in the force and moment balances, the spring's moment in the moment balance of a
+    /// hub or in the moment conditions of a pin's two ends.
+    fn lumped_terms(&mut self) {
+        let gravity = self.model.analysis.gravity;
+        let (body, spring) = (self.body, self.spring);
+        for e in &mut self.out {
+            match &mut e.constraint {
+                Constraint::ForceSum { comp, .. } => {
+                    let Some(b) = body else { continue };
+                    let (coord, axis) = if *comp == H { (b.x, 0) } else { (b.y, 1) };
+                    e.terms.push(Term::Acceleration { coord, coef: b.mass });
+                    e.target.base += b.mass * gravity[axis];
+                }
+                Constraint::ForceAlong { dir, .. } => {
+                    let Some(b) = body else { continue };
+                    e.terms.push(Term::Acceleration { coord: b.x, coef: b.mass * dir.x });
+                    e.terms.push(Term::Acceleration { coord: b.y, coef: b.mass * dir.y });
+                    e.target.base += b.mass * (gravity[0] * dir.x + gravity[1] * dir.y);
+                }
+                Constraint::MomentSum { ends } => {
+                    if let Some(b) = body {
+                        if let Some(angle) = b.angle {
+                            e.terms.push(Term::Acceleration { coord: angle, coef: b.inertia });
+                        }
+                        let reference = ends[0];
+                        e.terms.push(Term::BodyMoment { x: b.x, y: b.y, reference, mass: b.mass, gravity });
+                    }
+                    if let Some(sp) = spring {
+                        e.terms.extend(spring_terms(&sp, 1.0));
+                    }
+                }
+                // A pin's two ends: `+M` on the second, `−M` on the first.
+                Constraint::Component { end, comp: DPSI, factor } if spring.is_some() => {
+                    let sp = spring.unwrap();
+                    let sign = if *end == self.slots[0] { -1.0 } else { 1.0 };
+                    *factor = end.sign() * end.ei / end.length;
+                    e.terms.extend(spring_terms(&sp, sign));
+                }
+                _ => {}
+            }
+        }
+    }
+
     /// With axial stretch, every link also gets `e(0) = 0` at its start and the axial force
     /// condition at its end.
     fn axial(&mut self) {
@@ -194,6 +248,77 @@ impl Builder<'_> {
                 }
             }
         }
+    }
+}
+
+/// A spring's moment `sign · (k (Δψ − Δψ₀) + c Δψ̇)`.
+fn spring_terms(sp: &LumpedSpring, sign: f64) -> Vec<Term> {
+    let mut terms = vec![Term::Displacement { coord: sp.coord, coef: sign * sp.stiffness, rest: sp.rest }];
+    if sp.damping != 0.0 {
+        terms.push(Term::Velocity { coord: sp.coord, coef: sign * sp.damping });
+    }
+    terms
+}
+
+/// How the body at joint `j` turns (see [`Rotation`]).
+fn body_rotation(model: &Model, j: usize, slots: &[EndSlot]) -> Rotation {
+    let joint = &model.joints[j];
+    let end_rotation = || Rotation::End { end: slots[0], psi0: model.links[slots[0].link].angle };
+    match &joint.kind {
+        JointKind::Ground { .. } | JointKind::Free { .. } => end_rotation(),
+        JointKind::Plate { rotation: PlateRotation::Clamped, .. } => end_rotation(),
+        JointKind::Slider { .. } => Rotation::Fixed,
+        JointKind::Plate { rotation: PlateRotation::Revolute, .. } => {
+            let geometry = offsets_from_first(&model.links, &joint.ends);
+            let apart = COINCIDENT * length_scale(&model.links);
+            match (1..slots.len()).find(|&k| geometry[k].0 > apart) {
+                Some(f) => Rotation::Frame { reference: slots[0], frame: slots[f], angle0: geometry[f].1 },
+                None => Rotation::Fixed,
+            }
+        }
+    }
+}
+
+impl Lumped {
+    /// The bodies and springs of `model`'s joints with their coordinates.
+    pub fn of(model: &Model) -> Self {
+        let mut lumped = Lumped::default();
+        if !model.has_lumped() {
+            return lumped;
+        }
+        let offsets = model.offsets();
+        for (j, joint) in model.joints.iter().enumerate() {
+            let slots: Vec<EndSlot> = joint.ends.iter().map(|&e| slot(model, e, &offsets)).collect();
+            if let Some(b) = joint.body {
+                let rotation = body_rotation(model, j, &slots);
+                let point = |axis| Coordinate::Point {
+                    reference: slots[0],
+                    rotation,
+                    offset: b.center_of_mass,
+                    axis,
+                };
+                let (x, y) = (lumped.add(point(0)), lumped.add(point(1)));
+                let angle = (rotation != Rotation::Fixed).then(|| lumped.add(Coordinate::Angle(rotation)));
+                lumped.bodies.push(LumpedBody { joint: j, mass: b.mass, inertia: b.inertia, x, y, angle });
+            }
+            if let Some(sp) = joint.spring {
+                let angle = |s: &EndSlot| model.links[s.link].angle;
+                let (end, reference) = match slots.len() {
+                    1 => (slots[0], None),
+                    _ => (slots[1], Some(slots[0])),
+                };
+                let at_assembly = angle(&end) - reference.map_or(0.0, |r| angle(&r));
+                let coord = lumped.add(Coordinate::Relative { end, reference, at_assembly });
+                lumped.springs.push(LumpedSpring {
+                    joint: j,
+                    stiffness: sp.stiffness,
+                    damping: sp.damping,
+                    rest: sp.rest_angle,
+                    coord,
+                });
+            }
+        }
+        lumped
     }
 }
 
@@ -214,16 +339,23 @@ fn slot(model: &Model, e: EndRef, offsets: &[usize]) -> EndSlot {
 /// The equations joint `j` contributes (paper Table 1 and Eq. 9; the sign convention is in
 /// [`super::constraint`]).
 pub fn joint_equations(model: &Model, j: usize) -> Vec<Equation> {
+    joint_equations_with(model, j, &Lumped::of(model))
+}
+
+/// [`joint_equations`] with the model's lumped elements built already.
+fn joint_equations_with(model: &Model, j: usize, lumped: &Lumped) -> Vec<Equation> {
     let offsets = model.offsets();
     let joint = &model.joints[j];
     let slots = joint.ends.iter().map(|&e| slot(model, e, &offsets)).collect();
-    let mut b = Builder { model, joint: j, slots, out: Vec::new() };
+    let (body, spring) = (lumped.body_at(j).copied(), lumped.spring_at(j).copied());
+    let mut b = Builder { model, joint: j, slots, body, spring, out: Vec::new() };
     match &joint.kind {
         JointKind::Ground { at, rotation } => b.ground(*at, *rotation),
         JointKind::Free { force, moment } => b.free(*force, *moment),
         kind @ JointKind::Slider { .. } => b.slider(kind),
         JointKind::Plate { rotation, force, moment } => b.plate(*rotation, *force, *moment),
     }
+    b.lumped_terms();
     b.axial();
     b.out
 }
@@ -231,8 +363,9 @@ pub fn joint_equations(model: &Model, j: usize) -> Vec<Equation> {
 impl JointSet {
     /// All joint equations of `model`.
     pub fn of(model: &Model) -> Self {
-        let eqs = (0..model.joints.len()).flat_map(|j| joint_equations(model, j)).collect();
-        JointSet::new(model.state_dim(), eqs)
+        let lumped = Lumped::of(model);
+        let eqs = (0..model.joints.len()).flat_map(|j| joint_equations_with(model, j, &lumped)).collect();
+        JointSet::new(model.state_dim(), eqs, lumped)
     }
 
     /// The joint set with the initial holds in force: each held displacement replaces the

@@ -6,16 +6,19 @@
 //! | the shapes of equation (position, angle, balance, rigid offsets), their units and columns | `constraint.rs` |
 //! | the set of a mechanism's equations as one `BoundaryConditions`, targets that follow time | `set.rs` |
 //! | the joint library: joint kind → equations, holds, the equation count check | `library.rs` |
+//! | lumped bodies and springs at joints: their coordinates in time and the terms they add | `lumped.rs` |
 //!
 //! Targets that move with time (an input angle, a torque, a held displacement) are refreshed by
 //! [`JointSet::set_time`] before each solve.
 
 mod constraint;
 mod library;
+mod lumped;
 mod set;
 
 pub use self::constraint::{Constraint, EndSlot, eval_constraint};
 pub use self::library::{
     CountMismatch, check_equation_counts, joint_equations, moving_joints, rigid_mobility,
 };
+pub use self::lumped::{Coordinate, Lumped, LumpedBody, LumpedSpring, Rotation, Term};
 pub use self::set::{Equation, JointSet, Target};

@@ -3,8 +3,11 @@
 
 use gmsm_core::BoundaryConditions;
 
-use super::constraint::{Constraint, columns_of, eval_constraint, scale_of};
+use super::constraint::{Constraint, columns_of, eval_constraint, get, scale_of};
+use super::lumped::{Lumped, Term};
 use crate::inputs::Input;
+use crate::integrator::{Field, StepCoefficients};
+use crate::link::{X, Y};
 
 /// What the right-hand side of an equation follows in time.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -39,6 +42,19 @@ pub struct Equation {
     pub joint: usize,
     /// What it states, for messages (`"x fixed"`, `"force balance x"`, …).
     pub label: &'static str,
+    /// What lumped bodies and springs add to its left-hand side (mostly none).
+    pub terms: Vec<Term>,
+}
+
+/// The time discretisation of the lumped coordinates in the step being solved: `ẅ = c_a w −
+/// r`, `ẇ = c_v w − s`, and the last value of each (zero, and no history, in statics).
+#[derive(Debug, Clone, Default)]
+struct CoordinateHistory {
+    ca: f64,
+    cv: f64,
+    r: Vec<f64>,
+    s: Vec<f64>,
+    last: Vec<f64>,
 }
 
 /// All joint equations of a mechanism.
@@ -49,14 +65,50 @@ pub struct JointSet {
     values: Vec<f64>,
     columns: Vec<Vec<usize>>,
     ca: f64,
+    lumped: Lumped,
+    history: CoordinateHistory,
+}
+
+/// The pattern columns of an equation: its constraint's and its terms' coordinates'.
+fn equation_columns(n: usize, e: &Equation, lumped: &Lumped) -> Vec<usize> {
+    let mut cols = columns_of(n, &e.constraint);
+    for t in &e.terms {
+        cols.extend(t.own_columns(n));
+        for c in t.coordinates() {
+            cols.extend(lumped.coordinates[c].columns(n));
+        }
+    }
+    cols.sort_unstable();
+    cols.dedup();
+    cols
 }
 
 impl JointSet {
-    /// Collects equations for a stacked state of dimension `n`.
-    pub fn new(n: usize, equations: Vec<Equation>) -> Self {
-        let columns = equations.iter().map(|e| columns_of(n, &e.constraint)).collect();
+    /// Collects equations for a stacked state of dimension `n`, with the lumped elements their
+    /// terms refer to.
+    pub fn new(n: usize, equations: Vec<Equation>, lumped: Lumped) -> Self {
+        let columns = equations.iter().map(|e| equation_columns(n, e, &lumped)).collect();
         let values = equations.iter().map(|e| e.target.base).collect();
-        Self { n, equations, values, columns, ca: 0.0 }
+        let k = lumped.coordinates.len();
+        let history =
+            CoordinateHistory { last: vec![0.0; k], r: vec![0.0; k], s: vec![0.0; k], ..Default::default() };
+        Self { n, equations, values, columns, ca: 0.0, lumped, history }
+    }
+
+    /// The lumped bodies and springs and their coordinates.
+    pub fn lumped(&self) -> &Lumped {
+        &self.lumped
+    }
+
+    /// The history of the lumped coordinates for a step with coefficients `c`: one field per
+    /// coordinate, as the run keeps them.
+    pub fn load_history(&mut self, c: &StepCoefficients, fields: &[Field]) {
+        let h = &mut self.history;
+        (h.ca, h.cv) = (c.ca, c.cv);
+        for (k, f) in fields.iter().enumerate() {
+            (h.r[k], h.s[k]) = f.terms(0, c);
+            h.last[k] = f.w[0];
+        }
     }
 
     /// The equations.
@@ -89,11 +141,50 @@ impl JointSet {
         e.constraint = constraint;
         e.target = target;
         e.label = label;
-        self.columns[index] = columns_of(self.n, &e.constraint);
+        e.terms.clear();
+        self.columns[index] = equation_columns(self.n, e, &self.lumped);
     }
 
     fn eval(&self, k: usize, q0: &[f64], q1: &[f64]) -> f64 {
-        eval_constraint(&self.equations[k].constraint, q0, q1) - self.values[k]
+        let e = &self.equations[k];
+        let terms: f64 = e.terms.iter().map(|t| self.term(t, q0, q1)).sum();
+        eval_constraint(&e.constraint, q0, q1) + terms - self.values[k]
+    }
+
+    fn coordinate(&self, k: usize, q0: &[f64], q1: &[f64]) -> f64 {
+        self.lumped.coordinates[k].value(q0, q1, self.history.last[k])
+    }
+
+    fn term(&self, t: &Term, q0: &[f64], q1: &[f64]) -> f64 {
+        let h = &self.history;
+        let acc = |k: usize| h.ca * self.coordinate(k, q0, q1) - h.r[k];
+        match *t {
+            Term::Acceleration { coord, coef } => coef * acc(coord),
+            Term::Velocity { coord, coef } => coef * (h.cv * self.coordinate(coord, q0, q1) - h.s[coord]),
+            Term::Displacement { coord, coef, rest } => coef * (self.coordinate(coord, q0, q1) - rest),
+            Term::BodyMoment { x, y, reference, mass, gravity } => {
+                let arm_x = self.coordinate(x, q0, q1) - get(&reference, X, q0, q1);
+                let arm_y = self.coordinate(y, q0, q1) - get(&reference, Y, q0, q1);
+                let (fx, fy) = (mass * (acc(x) - gravity[0]), mass * (acc(y) - gravity[1]));
+                arm_x * fy - arm_y * fx
+            }
+        }
+    }
+
+    /// The natural unit of a term (what its residual is measured against, with its
+    /// equation's).
+    fn term_scale(&self, t: &Term) -> f64 {
+        let h = &self.history;
+        let unit = |k: usize| self.lumped.coordinates[k].unit();
+        match *t {
+            Term::Acceleration { coord, coef } => coef.abs() * h.ca * unit(coord),
+            Term::Velocity { coord, coef } => coef.abs() * h.cv * unit(coord),
+            Term::Displacement { coord, coef, .. } => coef.abs() * unit(coord),
+            Term::BodyMoment { reference, mass, gravity, .. } => {
+                let l = reference.length;
+                mass * l * (h.ca * l).max(gravity[0].hypot(gravity[1]))
+            }
+        }
     }
 }
 
@@ -103,7 +194,8 @@ impl BoundaryConditions for JointSet {
     }
 
     fn row_scale(&self, i: usize) -> f64 {
-        scale_of(&self.equations[i].constraint, self.ca)
+        let e = &self.equations[i];
+        e.terms.iter().map(|t| self.term_scale(t)).fold(scale_of(&e.constraint, self.ca), f64::max)
     }
 
     fn residual(&self, q0: &[f64], q1: &[f64], g: &mut [f64]) {

@@ -114,6 +114,31 @@ pub enum JointKind {
     },
 }
 
+/// A rigid body lumped at a joint (a slider block, a payload, a hub, a plate's own mass): what
+/// it adds to the joint's force and moment balance is its inertia and its weight.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Body {
+    /// Mass, kg.
+    pub mass: f64,
+    /// Rotary inertia about the centre of mass, kg m².
+    pub inertia: f64,
+    /// The centre of mass at assembly, from the joint's point (its first end): it turns with the
+    /// joint (the first end's tangent on a weld, plate or free end).
+    pub center_of_mass: Vector2<f64>,
+}
+
+/// A torsional spring and viscous damper (the pseudo-rigid-body model of a flexure): between
+/// the two ends of a pin, or between a ground joint's end and the ground.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct TorsionSpring {
+    /// Stiffness, N m/rad.
+    pub stiffness: f64,
+    /// Damping, N m s/rad.
+    pub damping: f64,
+    /// The relative rotation from assembly at which the spring is unloaded, rad.
+    pub rest_angle: f64,
+}
+
 /// A joint and the link ends it joins.
 #[derive(Debug, Clone, PartialEq)]
 pub struct JointSpec {
@@ -123,6 +148,10 @@ pub struct JointSpec {
     pub kind: JointKind,
     /// The link ends.
     pub ends: Vec<EndRef>,
+    /// A lumped body at the joint.
+    pub body: Option<Body>,
+    /// A torsional spring at the joint.
+    pub spring: Option<TorsionSpring>,
 }
 
 impl JointKind {

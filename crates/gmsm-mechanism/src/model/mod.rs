@@ -15,7 +15,9 @@ pub use self::analysis::{
     DEFAULT_STEP, DEFAULT_STEP_CUTS, Integrator, MAX_STEP_CUTS, MAX_SUBINTERVALS, Overrides, STEP_RANGE,
     SettingError, Subintervals, rules,
 };
-pub use self::joint::{EndRef, GroundRotation, JointKind, JointSpec, Load, PlateRotation, SliderRotation};
+pub use self::joint::{
+    Body, EndRef, GroundRotation, JointKind, JointSpec, Load, PlateRotation, SliderRotation, TorsionSpring,
+};
 pub use self::probe::{Probe, ProbePoint, Quantity};
 use crate::inputs::Input;
 use crate::link::{LinkProps, PSI, X, Y};
@@ -130,9 +132,16 @@ impl Model {
         self.links.iter().map(|l| l.props.dim()).sum()
     }
 
-    /// Whether any link has viscous damping (its runs then record the energy dissipated).
+    /// Whether any link or spring has viscous damping (its runs then record the energy
+    /// dissipated).
     pub fn is_damped(&self) -> bool {
         self.links.iter().any(|l| l.props.damping != [0.0, 0.0])
+            || self.joints.iter().any(|j| j.spring.is_some_and(|s| s.damping != 0.0))
+    }
+
+    /// Whether any joint carries a body or a spring (their terms cost nothing otherwise).
+    pub fn has_lumped(&self) -> bool {
+        self.joints.iter().any(|j| j.body.is_some() || j.spring.is_some())
     }
 
     /// The index of the link named `name`.

@@ -24,4 +24,15 @@ pub trait Configuration {
 
     /// RK4 steps over a link, `N m`: the full grid the profiles interpolate between.
     fn grid_steps(&self) -> usize;
+
+    /// The velocities of the lumped coordinates ([`crate::joints::Lumped`]); empty at rest.
+    fn lumped_velocities(&self) -> Vec<f64> {
+        Vec::new()
+    }
+
+    /// The links' states at `u = 0` and `u = 1`, stacked in link order.
+    fn boundary_states(&self, links: usize) -> (Vec<f64>, Vec<f64>) {
+        let stack = |at_end| (0..links).flat_map(|i| self.profile(i).end(at_end).to_vec()).collect();
+        (stack(false), stack(true))
+    }
 }

@@ -2,6 +2,7 @@
 //! half-step grid, and the generalized (force, displacement) pairs whose work the inputs do.
 
 use super::configuration::Configuration;
+use crate::joints::Lumped;
 use crate::link::{DE, DPSI, PSI, X, Y};
 use crate::model::{EndRef, GroundRotation, JointKind, Load, Model};
 
@@ -81,7 +82,34 @@ pub fn damping_power(model: &Model, config: &impl Configuration) -> f64 {
         power +=
             p.length * simpson(points, &|k| p.damping[0] * v.x[k].powi(2) + p.damping[1] * v.y[k].powi(2));
     }
+    if model.has_lumped() {
+        let v = config.lumped_velocities();
+        if !v.is_empty() {
+            power += Lumped::of(model).springs.iter().map(|s| s.damping * v[s.coord].powi(2)).sum::<f64>();
+        }
+    }
     power
+}
+
+/// What the lumped bodies and springs hold: kinetic `½ m |v_G|² + ½ J θ̇²`, strain
+/// `½ k (Δψ − Δψ₀)²` and the bodies' gravity potential `−m g · G`.
+fn lumped_energy(model: &Model, config: &impl Configuration) -> Energy {
+    let lumped = Lumped::of(model);
+    let (q0, q1) = config.boundary_states(model.links.len());
+    let w = lumped.values(&q0, &q1, &[]);
+    let v = config.lumped_velocities();
+    let speed = |k: usize| v.get(k).copied().unwrap_or(0.0);
+    let g = model.analysis.gravity;
+    let mut e = Energy::default();
+    for b in &lumped.bodies {
+        let spin = b.angle.map_or(0.0, speed);
+        e.kinetic += 0.5 * b.mass * (speed(b.x).powi(2) + speed(b.y).powi(2)) + 0.5 * b.inertia * spin * spin;
+        e.potential -= b.mass * (g[0] * w[b.x] + g[1] * w[b.y]);
+    }
+    for s in &lumped.springs {
+        e.strain += 0.5 * s.stiffness * (w[s.coord] - s.rest).powi(2);
+    }
+    e
 }
 
 /// Simpson's rule over `u ∈ [0, 1]` on the half-step grid of `points` points.
@@ -112,6 +140,11 @@ pub fn energy(model: &Model, config: &impl Configuration, input_work: f64, dissi
             e.potential -=
                 l * p.rho_a * simpson(&|k| p.gravity[0] * s.q[k * n + X] + p.gravity[1] * s.q[k * n + Y]);
         }
+    }
+    if model.has_lumped() {
+        let l = lumped_energy(model, config);
+        (e.kinetic, e.strain, e.potential) =
+            (e.kinetic + l.kinetic, e.strain + l.strain, e.potential + l.potential);
     }
     e.total = e.kinetic + e.strain + e.potential - e.input_work;
     e

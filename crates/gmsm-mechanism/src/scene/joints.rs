@@ -40,7 +40,7 @@ impl Validator<'_> {
         for (i, def) in defs.iter().enumerate() {
             let name = def.get_ref().get("name").and_then(|v| v.as_str());
             let t = name.map_or(format!("joints[{i}]"), |n| format!("joints[{i}] \"{n}\""));
-            let (head, kind) =
+            let (head, lumped, kind) =
                 parse_joint(def.get_ref().clone()).map_err(|e| self.joint_schema(&t, def.span().start, e))?;
             if out.iter().any(|o| o.name == head.name) {
                 return Err(self.err(&t, "name", format!("duplicate joint name \"{}\"", head.name)));
@@ -75,7 +75,8 @@ impl Validator<'_> {
                 JointDef::Weld(l) => self.point_joint(&cx, "weld", PlateRotation::Clamped, l)?,
                 JointDef::Plate(p) => self.plate(&cx, p)?,
             };
-            out.push(JointSpec { name: head.name, kind, ends: cx.ends });
+            let (body, spring) = self.lumped(&cx.table, &kind, &cx.ends, links, lumped)?;
+            out.push(JointSpec { name: head.name, kind, ends: cx.ends, body, spring });
         }
         for (li, l) in links.iter().enumerate() {
             for (at_end, word) in [(false, "start"), (true, "end")] {

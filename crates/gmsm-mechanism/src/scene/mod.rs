@@ -13,6 +13,7 @@
 //! | `[materials]`, `[sections]`, `[[links]]` | `links.rs` |
 //! | `[inputs]` | `inputs.rs` |
 //! | `[[joints]]` | `joints.rs` |
+//! | a joint's lumped body and torsional spring | `lumped.rs` |
 //! | `[[probes]]`, `[[initial.hold]]` | `probes.rs` |
 //! | the mechanism as a whole: grounded, equations that count | `topology.rs` |
 //! | values valid but implausible in SI (unit mistakes): warnings | `plausibility.rs` |
@@ -23,6 +24,7 @@ mod error;
 mod inputs;
 mod joints;
 mod links;
+mod lumped;
 mod plausibility;
 mod probes;
 mod schema;

@@ -230,6 +230,29 @@ pub(super) struct PlateDef {
     pub(super) moment: Option<ValueDef>,
 }
 
+/// The keys of a lumped body and spring, which any joint kind may carry (its rules say where
+/// each applies).
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct LumpedDef {
+    pub(super) mass: Option<f64>,
+    pub(super) inertia: Option<f64>,
+    pub(super) center_of_mass: Option<Planar<f64>>,
+    pub(super) spring: Option<SpringDef>,
+}
+
+/// `spring = { stiffness, damping, rest_angle }`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct SpringDef {
+    pub(super) stiffness: Option<f64>,
+    pub(super) damping: Option<f64>,
+    pub(super) rest_angle: Option<f64>,
+}
+
+/// The keys of [`LumpedDef`].
+const LUMPED_KEYS: [&str; 4] = ["mass", "inertia", "center_of_mass", "spring"];
+
 /// A ground joint's rotation: `"clamped"`, `"free"`, `{ angle = INPUT }`, `{ torque = INPUT }`.
 #[derive(Debug)]
 pub(super) enum GroundRotationDef {
@@ -351,8 +374,9 @@ pub(super) enum JointError {
     },
 }
 
-/// One `[[joints]]` table: its common keys, then its kind's keys by the kind's schema.
-pub(super) fn parse_joint(mut table: Table) -> Result<(JointHead, JointDef), JointError> {
+/// One `[[joints]]` table: its common keys, its lumped body and spring, then its kind's keys by
+/// the kind's schema.
+pub(super) fn parse_joint(mut table: Table) -> Result<(JointHead, LumpedDef, JointDef), JointError> {
     let text = |e: toml::de::Error| e.to_string().trim_end().replace('\n', " ");
     let mut head = Table::new();
     for key in ["name", "kind", "ends"] {
@@ -367,6 +391,13 @@ pub(super) fn parse_joint(mut table: Table) -> Result<(JointHead, JointDef), Joi
         return Err(JointError::Misplaced { field: "rotation", message });
     }
     let keys = |e: toml::de::Error| JointError::Keys { kind: kind.clone(), message: text(e) };
+    let mut lumped = Table::new();
+    for key in LUMPED_KEYS {
+        if let Some(v) = table.remove(key) {
+            lumped.insert(key.into(), v);
+        }
+    }
+    let lumped: LumpedDef = Value::Table(lumped).try_into().map_err(keys)?;
     let rest = Value::Table(table);
     let def = match kind.as_str() {
         "ground" => JointDef::Ground(rest.try_into().map_err(keys)?),
@@ -377,5 +408,5 @@ pub(super) fn parse_joint(mut table: Table) -> Result<(JointHead, JointDef), Joi
         "plate" => JointDef::Plate(rest.try_into().map_err(keys)?),
         other => return Err(JointError::UnknownKind(other.to_string())),
     };
-    Ok((head, def))
+    Ok((head, lumped, def))
 }

@@ -35,6 +35,9 @@ impl Simulation {
         if m.analysis.gravity != [0.0, 0.0] || !m.holds.is_empty() {
             return true;
         }
+        if m.joints.iter().any(|j| j.spring.is_some_and(|s| s.rest_angle != 0.0)) {
+            return true;
+        }
         let acting = |l: &Load| l.value(&m.inputs, 0.0) != 0.0;
         m.joints.iter().any(|j| match &j.kind {
             JointKind::Ground { rotation: GroundRotation::Torque(i), .. } => acting(&Load::Input(*i)),
@@ -62,6 +65,7 @@ impl Simulation {
         for s in &mut self.state.links {
             *s = LinkState::at_rest(std::mem::take(&mut s.profile));
         }
+        self.state.lumped_at_rest(self.problem.joints.lumped());
         Ok(())
     }
 
@@ -110,6 +114,7 @@ impl Simulation {
                 (o.x.w[k], o.y.w[k], o.psi.w[k]) = (q[X], q[Y], q[PSI]);
             }
         }
+        other.state.lumped = self.state.lumped.clone();
         let grid: Grid = other.state.grid;
         other.state.mu =
             unknowns_from_profiles(&other.problem.model, other.state.links.iter().map(|s| &s.profile), &grid);
@@ -117,6 +122,9 @@ impl Simulation {
     }
 
     fn adopt_initial_accelerations(&mut self, pre: &Simulation) {
+        for (s, p) in self.state.lumped.iter_mut().zip(&pre.state.lumped) {
+            (s.a[0], s.acc[0]) = (p.acc[0], p.acc[0]);
+        }
         for (s, p) in self.state.links.iter_mut().zip(&pre.state.links) {
             let (per_self, per_pre) = ((s.x.w.len() - 1) as f64, (p.x.w.len() - 1) as f64);
             for k in 0..s.x.w.len() {

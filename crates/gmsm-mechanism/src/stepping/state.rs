@@ -4,6 +4,7 @@
 
 use crate::grid::{Grid, LinkProfile, initial_unknowns};
 use crate::integrator::Field;
+use crate::joints::Lumped;
 use crate::link::{LinkSystem, PSI, X, Y};
 use crate::model::Model;
 use crate::observe::{Configuration, Energy, LinkVelocity};
@@ -84,6 +85,9 @@ pub(super) struct RunState {
     /// The shooting grid in force (recovery may raise `N`).
     pub(super) grid: Grid,
     pub(super) links: Vec<LinkState>,
+    /// The integrator history of each lumped coordinate (a body's centre of mass and rotation, a
+    /// spring's relative angle), one point each.
+    pub(super) lumped: Vec<Field>,
     /// The shooting unknowns.
     pub(super) mu: Vec<f64>,
     pub(super) predictor: Predictor,
@@ -108,11 +112,12 @@ impl RunState {
         let links = (0..model.links.len())
             .map(|i| LinkState::at_rest(LinkProfile::at_rest(model, i, &grid, statics[i].as_ref())))
             .collect();
-        Self {
+        let mut state = Self {
             t: 0.0,
             step: 0,
             grid,
             links,
+            lumped: Vec::new(),
             mu: initial_unknowns(model, grid.subintervals()),
             predictor: Predictor::default(),
             work: 0.0,
@@ -122,7 +127,15 @@ impl RunState {
             energy: Energy::default(),
             start: Energy::default(),
             energy_scale: 0.0,
-        }
+        };
+        state.lumped_at_rest(&Lumped::of(model));
+        state
+    }
+
+    /// The lumped coordinates at rest where the links are now.
+    pub(super) fn lumped_at_rest(&mut self, lumped: &Lumped) {
+        let (q0, q1) = self.boundary_states(self.links.len());
+        self.lumped = lumped.values(&q0, &q1, &[]).into_iter().map(|w| Field::at_rest(vec![w])).collect();
     }
 
     /// The profiles, in link order.
@@ -143,5 +156,9 @@ impl Configuration for RunState {
 
     fn grid_steps(&self) -> usize {
         self.grid.steps()
+    }
+
+    fn lumped_velocities(&self) -> Vec<f64> {
+        self.lumped.iter().map(|f| f.v[0]).collect()
     }
 }

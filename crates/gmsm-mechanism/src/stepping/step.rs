@@ -9,7 +9,7 @@ use crate::error::SimError;
 use crate::grid::fill_profiles;
 use crate::integrator::Scheme;
 use crate::link::{PSI, X, Y};
-use crate::observe::{damping_power, generalized_loads};
+use crate::observe::{Configuration, damping_power, generalized_loads};
 
 impl Simulation {
     /// Takes a step of `h` with `scheme` from the current state; on failure the state is
@@ -23,6 +23,7 @@ impl Simulation {
         }
         problem.joints.set_time(t_new, 1.0, &problem.model.inputs);
         problem.joints.set_inertia(c.ca);
+        problem.joints.load_history(&c, &state.lumped);
         newton
             .set_residual_tol(residual_tolerance(&problem.model, c.ca))
             .map_err(|e| SimError::Setup(e.to_string()))?;
@@ -47,6 +48,14 @@ impl Simulation {
                 s.x.advance(k, x, &c);
                 s.y.advance(k, y, &c);
                 s.psi.advance(k, p, &c);
+            }
+        }
+        if !state.lumped.is_empty() {
+            let (q0, q1) = state.boundary_states(state.links.len());
+            let near: Vec<f64> = state.lumped.iter().map(|f| f.w[0]).collect();
+            let lumped = self.problem.joints.lumped();
+            for (f, w) in state.lumped.iter_mut().zip(lumped.values(&q0, &q1, &near)) {
+                f.advance(0, w, &c);
             }
         }
         state.t = t_new;

@@ -1,0 +1,260 @@
+//! Lumped bodies and torsional springs at joints against closed forms: a compound pendulum
+//! with a tip mass (small-amplitude period and the elliptic-integral period of a release from
+//! the horizontal), a stiff bar on a torsional spring, a cantilever with a tip mass (the
+//! Euler–Bernoulli frequency equation), and the energy audit of each.
+
+mod common;
+
+use std::f64::consts::PI;
+
+use gmsm_mechanism::results::RunResult;
+use gmsm_mechanism::stepping::Simulation;
+
+fn run(text: &str) -> RunResult {
+    let model = gmsm_mechanism::scene::from_toml(text, "<bodies>").unwrap();
+    Simulation::new(model).unwrap().run(None).unwrap()
+}
+
+/// Times where `signal` crosses `level`, linearly interpolated between samples.
+fn crossings(t: &[f64], signal: &[f64], level: f64) -> Vec<f64> {
+    let s: Vec<f64> = signal.iter().map(|v| v - level).collect();
+    (1..t.len())
+        .filter(|&i| s[i - 1] * s[i] < 0.0 || (s[i] == 0.0 && s[i - 1] != 0.0))
+        .map(|i| t[i - 1] + (t[i] - t[i - 1]) * s[i - 1] / (s[i - 1] - s[i]))
+        .collect()
+}
+
+/// The complete elliptic integral of the first kind `K(k)`, by the arithmetic-geometric mean.
+fn elliptic_k(k: f64) -> f64 {
+    let (mut a, mut b) = (1.0f64, (1.0 - k * k).sqrt());
+    for _ in 0..40 {
+        (a, b) = (0.5 * (a + b), (a * b).sqrt());
+    }
+    PI / (2.0 * a)
+}
+
+/// The largest departure of the energy balance from its start, against the energy in play.
+fn energy_balance(r: &RunResult) -> f64 {
+    let total = common::col(r, "energy.total");
+    let kinetic = common::col(r, "energy.kinetic");
+    let strain = common::col(r, "energy.strain");
+    let in_play = kinetic.iter().zip(&strain).map(|(k, s)| k + s).fold(0.0, f64::max);
+    total.iter().map(|e| (e - total[0]).abs()).fold(0.0, f64::max) / in_play
+}
+
+/// A stiff steel rod 0.5 m, 20 x 20 mm, pinned at the origin at `angle`, with `tip` mass and
+/// inertia at its free end, under gravity.
+fn tip_mass_pendulum(angle: f64, dt: f64, t_end: f64) -> String {
+    format!(
+        r#"
+[scene]
+name = "tip_mass_pendulum"
+[analysis]
+t_end = {t_end}
+dt = {dt}
+integrator = {{ kind = "generalized_alpha", rho_inf = 0.9 }}
+subintervals = 10
+gravity = [0.0, -9.81]
+[materials.steel]
+E = 200e9
+rho = 7850.0
+[sections.rod]
+rectangle = {{ b = 0.02, t = 0.02 }}
+[[links]]
+name = "rod"
+length = 0.5
+material = "steel"
+section = "rod"
+start = [0.0, 0.0]
+angle = {angle}
+[[joints]]
+name = "pivot"
+kind = "ground"
+ends = ["rod.start"]
+rotation = "free"
+[[joints]]
+name = "tip"
+kind = "free"
+ends = ["rod.end"]
+mass = 3.0
+inertia = 0.001
+[[probes]]
+name = "root"
+at = "rod.start"
+quantities = ["psi"]
+"#
+    )
+}
+
+/// The compound pendulum's `I_O` about the pivot and `m g d` of the rod and its tip body.
+fn compound_pendulum() -> (f64, f64) {
+    let (l, m_rod, m_tip, j_tip) = (0.5, 7850.0 * 0.02 * 0.02 * 0.5, 3.0, 0.001);
+    (m_rod * l * l / 3.0 + m_tip * l * l + j_tip, 9.81 * (m_rod * l / 2.0 + m_tip * l))
+}
+
+#[test]
+fn a_pendulum_with_a_tip_body_released_horizontal_has_the_elliptic_integral_period() {
+    let (i_o, mgd) = compound_pendulum();
+    // Amplitude pi/2 from the bottom: T = 4 (I/mgd)^(1/2) K(sin(pi/4)).
+    let exact = 4.0 * (i_o / mgd).sqrt() * elliptic_k((PI / 4.0).sin());
+    let r = run(&tip_mass_pendulum(0.0, 1e-3, 1.3));
+    let (t, psi) = (common::col(&r, "t"), common::col(&r, "root.psi"));
+    // Through the bottom at T/4 going down and at 3T/4 coming back.
+    let c = crossings(&t, &psi, -PI / 2.0);
+    let period = 2.0 * (c[1] - c[0]);
+    let balance = energy_balance(&r);
+    eprintln!(
+        "period {period:.7} s vs {exact:.7} s (relative {:.2e}); energy balance {balance:.2e}",
+        period / exact - 1.0
+    );
+    assert!((period / exact - 1.0).abs() < 2e-5, "period {period} vs {exact}");
+    assert!(balance < 1e-4, "energy balance {balance}");
+}
+
+#[test]
+fn a_pendulum_with_a_tip_body_swings_at_the_compound_pendulum_frequency() {
+    let (i_o, mgd) = compound_pendulum();
+    let amplitude: f64 = 0.02;
+    // Small amplitude: T = 2 pi (I/mgd)^(1/2) (1 + theta0^2/16), the correction 2.5e-5.
+    let linear = 2.0 * PI * (i_o / mgd).sqrt();
+    let exact = 4.0 * (i_o / mgd).sqrt() * elliptic_k((amplitude / 2.0).sin());
+    let r = run(&tip_mass_pendulum(-PI / 2.0 + amplitude, 1e-3, 2.0));
+    let (t, psi) = (common::col(&r, "t"), common::col(&r, "root.psi"));
+    let c = crossings(&t, &psi, -PI / 2.0);
+    let period = c[2] - c[0];
+    eprintln!(
+        "period {period:.7} s vs {exact:.7} s (relative {:.2e}); linear {linear:.7} s",
+        period / exact - 1.0
+    );
+    assert!((period / exact - 1.0).abs() < 2e-5, "period {period} vs {exact}");
+    assert!((period / linear - 1.0).abs() < 1e-4, "period {period} vs linear {linear}");
+}
+
+#[test]
+fn a_stiff_bar_on_a_torsional_spring_oscillates_at_its_linear_frequency() {
+    // A steel bar 0.5 m, 20 x 20 mm on a ground spring k = 2 N m/rad, no gravity, its spring
+    // unloaded at 0.01 rad: it oscillates between 0 and 0.02 rad at omega = (k / I_O)^(1/2).
+    // The bar's own bending lengthens the period by about 2e-5 k / (N m/rad) (measured: 1.1e-3
+    // at k = 50, 1.0e-4 at k = 5), and the spring's sudden release rings its bending modes,
+    // whose energy the integrator's damping takes (2.3e-3 of the energy at k = 50, 9e-5 at 2).
+    let text = r#"
+[scene]
+name = "spring_bar"
+[analysis]
+t_end = 3.5
+dt = 1e-3
+integrator = { kind = "generalized_alpha", rho_inf = 0.9 }
+subintervals = "auto"
+[materials.steel]
+E = 200e9
+rho = 7850.0
+[sections.bar]
+rectangle = { b = 0.02, t = 0.02 }
+[[links]]
+name = "bar"
+length = 0.5
+material = "steel"
+section = "bar"
+start = [0.0, 0.0]
+[[joints]]
+name = "hinge"
+kind = "ground"
+ends = ["bar.start"]
+rotation = "free"
+spring = { stiffness = 2.0, rest_angle = 0.01 }
+[[joints]]
+name = "tip"
+kind = "free"
+ends = ["bar.end"]
+[[probes]]
+name = "hinge"
+at = "bar.start"
+quantities = ["psi"]
+"#;
+    let i_o = 7850.0 * 0.02 * 0.02 * 0.5 * 0.25 / 3.0;
+    let exact = 2.0 * PI * (i_o / 2.0f64).sqrt();
+    let r = run(text);
+    let (t, psi) = (common::col(&r, "t"), common::col(&r, "hinge.psi"));
+    let c = crossings(&t, &psi, 0.01);
+    let period = c[2] - c[0];
+    let peak = psi.iter().fold(0.0f64, |m, p| m.max(*p));
+    let balance = energy_balance(&r);
+    eprintln!(
+        "period {period:.7} s vs {exact:.7} s (relative {:.2e}); peak {peak:.6} rad; balance {balance:.2e}",
+        period / exact - 1.0
+    );
+    assert!((period / exact - 1.0).abs() < 1e-4, "period {period} vs {exact}");
+    assert!((peak - 0.02).abs() < 2e-5, "peak {peak}");
+    assert!(balance < 2e-4, "energy balance {balance}");
+}
+
+/// The first root `β` of the frequency equation of a clamped–free Euler–Bernoulli beam with a
+/// tip mass `ratio` times its own: `1 + cos β cosh β + ratio β (cos β sinh β − sin β cosh β) = 0`.
+fn tip_mass_beta(ratio: f64) -> f64 {
+    let f = |b: f64| 1.0 + b.cos() * b.cosh() + ratio * b * (b.cos() * b.sinh() - b.sin() * b.cosh());
+    let (mut lo, mut hi) = (0.1, 1.875_104_07);
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if f(lo) * f(mid) <= 0.0 { hi = mid } else { lo = mid }
+    }
+    0.5 * (lo + hi)
+}
+
+#[test]
+fn a_cantilever_with_a_tip_mass_vibrates_at_the_euler_bernoulli_tip_mass_frequency() {
+    // Steel strip 0.5 m x 20 x 2 mm, clamped, tip mass twice its own (0.314 kg), held 5 mm
+    // down at the tip (1 % of L: the geometric stiffening is of order 1e-4) and released; no
+    // gravity, no rotary inertia. N = 4 resolves the steps but not the release's first
+    // sub-steps (dt/64): the energy then gains 1e-3, against 6e-5 with N = "auto" (7).
+    let text = r#"
+[scene]
+name = "tip_mass_cantilever"
+[analysis]
+t_end = 1.2
+dt = 1e-3
+integrator = { kind = "generalized_alpha", rho_inf = 0.9 }
+subintervals = "auto"
+[materials.steel]
+E = 200e9
+rho = 7850.0
+[sections.strip]
+rectangle = { b = 0.02, t = 0.002 }
+[[links]]
+name = "strip"
+length = 0.5
+material = "steel"
+section = "strip"
+start = [0.0, 0.0]
+[[joints]]
+name = "clamp"
+kind = "ground"
+ends = ["strip.start"]
+rotation = "clamped"
+[[joints]]
+name = "tip"
+kind = "free"
+ends = ["strip.end"]
+mass = 0.314
+[[initial.hold]]
+at = "strip.end"
+dy = -0.005
+[[probes]]
+name = "tip"
+at = "strip.end"
+quantities = ["y"]
+"#;
+    let (ei, rho_a, l) = (200e9 * 0.02 * 0.002f64.powi(3) / 12.0, 7850.0 * 0.02 * 0.002, 0.5f64);
+    let beta = tip_mass_beta(0.314 / (rho_a * l));
+    let exact = 2.0 * PI / (beta * beta * (ei / (rho_a * l.powi(4))).sqrt());
+    let r = run(text);
+    let (t, y) = (common::col(&r, "t"), common::col(&r, "tip.y"));
+    let c = crossings(&t, &y, 0.0);
+    let period = c[2] - c[0];
+    let balance = energy_balance(&r);
+    eprintln!(
+        "beta {beta:.6}: period {period:.6} s vs {exact:.6} s (relative {:.2e}); balance {balance:.2e}",
+        period / exact - 1.0
+    );
+    assert!((period / exact - 1.0).abs() < 3e-4, "period {period} vs {exact}");
+    assert!(balance < 2e-4, "energy balance {balance}");
+}
