@@ -258,3 +258,160 @@ quantities = ["y"]
     assert!((period / exact - 1.0).abs() < 3e-4, "period {period} vs {exact}");
     assert!(balance < 2e-4, "energy balance {balance}");
 }
+
+#[test]
+fn a_stiff_slider_crank_with_a_slider_block_follows_the_rigid_crank_with_second_order_error() {
+    // The paper's aluminium slider crank made 1e6 times stiffer, with a slider block of half the
+    // rod's mass, against the rigid-body ODE with the block's inertia m_s (dx_s/dθ)².
+    use gmsm_mechanism::model::Body;
+    let torque = |t: f64| if t < 1.2 { 0.01 * (PI * t / 1.2).sin() } else { 0.0 };
+    let deviation = |dt: f64| {
+        let mut model = common::scene("slider_crank", Some(dt), Some(3.0));
+        for l in &mut model.links {
+            l.props.ei *= 1e6;
+        }
+        let rho_a = model.links[1].props.rho_a;
+        let block = 0.5 * rho_a * 0.4;
+        let slider = model.joints.iter_mut().find(|j| j.name == "J3").unwrap();
+        slider.body = Some(Body { mass: block, ..Default::default() });
+        let r = common::run(model);
+        let x = common::col(&r, "slider.x");
+        let every = 0.005;
+        let rigid = common::rigid_slider_crank(0.2, 0.4, rho_a, block, torque, every, 600, 50);
+        let stride = (every / dt).round() as usize;
+        let dev = rigid.iter().enumerate().fold(0.0f64, |m, (k, b)| m.max((x[k * stride] - b).abs())) / 0.4;
+        let balance = energy_balance(&r);
+        eprintln!(
+            "block {block:.4} kg, dt = {dt}: slider vs rigid {dev:.2e} of the stroke; balance {balance:.2e}"
+        );
+        (dev, balance)
+    };
+    let ((coarse, bal_coarse), (fine, bal_fine)) = (deviation(0.005), deviation(0.0025));
+    eprintln!("halving dt: deviation ratio {:.2}, balance ratio {:.2}", coarse / fine, bal_coarse / bal_fine);
+    assert!(coarse < 1e-3, "deviation {coarse}");
+    assert!(bal_coarse < 1e-3, "energy balance {bal_coarse}");
+    assert!((3.0..=5.5).contains(&(coarse / fine)), "ratio {}", coarse / fine);
+    assert!((3.0..=5.5).contains(&(bal_coarse / bal_fine)), "balance ratio {}", bal_coarse / bal_fine);
+}
+
+/// A static cantilever of steel strip 0.5 m x 20 x 1 mm with a tip force `f` perpendicular to
+/// it: elastic (`prbm = false`), or its pseudo-rigid-body model (`prbm = true`: a stiff stub of
+/// (1 − γ) L clamped, a pin with the spring γ K_Θ EI / L, a stiff bar of γ L; 1000 times the
+/// strip's stiffness, so that their bending moves the tip by 1e-3 of its deflection. Stiffer
+/// ones slow the static solve: 0.06 s at 1e3, 0.5 s at 1e4, 38 s at 1e6.)
+fn cantilever_or_prbm(f: f64, prbm: bool) -> String {
+    let (l, gamma, k_theta) = (0.5, 0.85, 2.65);
+    let ei = 200e9 * 0.02 * 0.001f64.powi(3) / 12.0;
+    let links = if prbm {
+        format!(
+            r#"
+[materials.stiff]
+E = 200e12
+rho = 7850.0
+[[links]]
+name = "stub"
+length = {stub}
+material = "stiff"
+section = "strip"
+start = [0.0, 0.0]
+[[links]]
+name = "beam"
+length = {bar}
+material = "stiff"
+section = "strip"
+start = [{stub}, 0.0]
+[[joints]]
+name = "hinge"
+kind = "pin"
+ends = ["stub.end", "beam.start"]
+spring = {{ stiffness = {k} }}
+[[joints]]
+name = "root"
+kind = "ground"
+ends = ["stub.start"]
+rotation = "clamped"
+"#,
+            stub = (1.0 - gamma) * l,
+            bar = gamma * l,
+            k = gamma * k_theta * ei / l
+        )
+    } else {
+        r#"
+[[links]]
+name = "beam"
+length = 0.5
+material = "steel"
+section = "strip"
+start = [0.0, 0.0]
+[[joints]]
+name = "root"
+kind = "ground"
+ends = ["beam.start"]
+rotation = "clamped"
+"#
+        .to_string()
+    };
+    format!(
+        r#"
+[scene]
+name = "prbm"
+[analysis]
+kind = "static"
+subintervals = 2
+[materials.steel]
+E = 200e9
+rho = 7850.0
+[sections.strip]
+rectangle = {{ b = 0.02, t = 0.001 }}
+{links}
+[[joints]]
+name = "tip"
+kind = "free"
+ends = ["beam.end"]
+force = [0.0, {f}]
+[[probes]]
+name = "tip"
+at = "beam.end"
+quantities = ["x", "y"]
+"#
+    )
+}
+
+#[test]
+fn a_cantilever_flexure_agrees_with_its_pseudo_rigid_body_model_on_a_pin_spring() {
+    // Howell's pseudo-rigid-body model of a cantilever with a force perpendicular to it:
+    // gamma = 0.85, K_theta = 2.65, equilibrium K Theta = F gamma L cos Theta, tip at
+    // (L (1 - gamma (1 - cos Theta)), gamma L sin Theta). Its own error in the tip position is a
+    // few per cent of the deflection (with K_theta = 2.65 it is stiffer than the beam at small
+    // loads: 3 gamma / K_theta = 0.962 of the linear deflection).
+    let (l, gamma) = (0.5, 0.85);
+    let ei = 200e9 * 0.02 * 0.001f64.powi(3) / 12.0;
+    let k = gamma * 2.65 * ei / l;
+    for load in [0.5, 1.5, 3.0] {
+        let f = load * ei / (l * l);
+        let mut theta = 0.0f64;
+        for _ in 0..50 {
+            let (g, dg) = (k * theta - f * gamma * l * theta.cos(), k + f * gamma * l * theta.sin());
+            theta -= g / dg;
+        }
+        let closed = (l * (1.0 - gamma * (1.0 - theta.cos())), gamma * l * theta.sin());
+        let tip = |prbm: bool| {
+            let model = gmsm_mechanism::scene::from_toml(&cantilever_or_prbm(f, prbm), "<prbm>").unwrap();
+            let r = gmsm_mechanism::statics::solve_static(&model).unwrap();
+            let get = |name: &str| r.probes.iter().find(|(n, _)| n == name).unwrap().1;
+            (get("tip.x"), get("tip.y"))
+        };
+        let (spring, elastic) = (tip(true), tip(false));
+        let deflection = (l - closed.0).hypot(closed.1);
+        let off = |a: (f64, f64), b: (f64, f64)| (a.0 - b.0).hypot(a.1 - b.1) / deflection;
+        eprintln!(
+            "F L^2/EI = {load}: Theta {:.2} deg, tip deflection {deflection:.4} m; of it, the pin-spring \
+             model vs its closed form {:.1e}, the elastica vs the model {:.2e}",
+            theta.to_degrees(),
+            off(spring, closed),
+            off(elastic, spring)
+        );
+        assert!(off(spring, closed) < 2e-3, "the pin-spring model solves its own closed form");
+        assert!(off(elastic, spring) < 0.05, "the elastica within the model's own error");
+    }
+}

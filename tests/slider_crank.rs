@@ -20,7 +20,7 @@ fn errors(name: &str, dt: f64) -> (f64, f64, f64, f64) {
     let balance = total.iter().fold(0.0f64, |m, v| m.max((v - total[0]).abs())) / w12;
     let model = scene(name, None, None);
     let rho_a = model.links[0].props.rho_a;
-    let rigid = rigid_slider_crank(0.2, 0.4, rho_a, torque, dt, t.len() - 1, 50);
+    let rigid = rigid_slider_crank(0.2, 0.4, rho_a, 0.0, torque, dt, t.len() - 1, 50);
     let x = col(&r, "slider.x");
     let dev = x.iter().zip(&rigid).fold(0.0f64, |m, (a, b)| m.max((a - b).abs())) / STROKE;
     eprintln!(

@@ -27,7 +27,7 @@ fn near_rigid_slider_cranks_approach_the_rigid_solution() {
         let r = run(model.clone());
         let x = col(&r, "slider.x");
         let every = 0.005;
-        let rigid = rigid_slider_crank(0.2, 0.4, model.links[0].props.rho_a, torque, every, 600, 50);
+        let rigid = rigid_slider_crank(0.2, 0.4, model.links[0].props.rho_a, 0.0, torque, every, 600, 50);
         let stride = (every / dt).round() as usize;
         let dev = rigid.iter().enumerate().fold(0.0f64, |m, (k, b)| m.max((x[k * stride] - b).abs())) / 0.4;
         eprintln!(

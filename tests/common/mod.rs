@@ -42,13 +42,14 @@ pub fn col(r: &RunResult, name: &str) -> Vec<f64> {
 }
 
 /// Rigid slider crank with uniform links of mass per length `rho_a`: crank `r` about the
-/// origin, rod `l`, massless slider on the x axis, torque `m(t)` on the crank. Returns the
+/// origin, rod `l`, a slider block of `slider_mass` on the x axis, torque `m(t)` on the crank. Returns the
 /// slider position at `t = k · every` for `k = 0..=steps`, integrated by RK4 with `substeps`
 /// steps per sample (error far below any flexible-model effect).
 pub fn rigid_slider_crank(
     r: f64,
     l: f64,
     rho_a: f64,
+    slider_mass: f64,
     m: impl Fn(f64) -> f64,
     every: f64,
     samples: usize,
@@ -58,7 +59,7 @@ pub fn rigid_slider_crank(
     let (i_o, i_g) = (m1 * r * r / 3.0, m2 * l * l / 12.0);
     let root = |th: f64| (l * l - (r * th.sin()).powi(2)).sqrt();
     let slider = |th: f64| r * th.cos() + root(th);
-    // Generalized inertia J(θ) = I_O + m2 |dG/dθ|² + I_G (dφ/dθ)².
+    // Generalized inertia J(θ) = I_O + m2 |dG/dθ|² + I_G (dφ/dθ)² + m_s (dx_s/dθ)².
     let inertia = |th: f64| {
         let (s, c) = th.sin_cos();
         let dxc = -r * s - r * r * s * c / root(th);
@@ -66,7 +67,7 @@ pub fn rigid_slider_crank(
         let (x, y) = (r * c - slider(th), r * s);
         let (dx, dy) = (-r * s - dxc, r * c);
         let dphi = (x * dy - y * dx) / (x * x + y * y);
-        i_o + m2 * (gx * gx + gy * gy) + i_g * dphi * dphi
+        i_o + m2 * (gx * gx + gy * gy) + i_g * dphi * dphi + slider_mass * dxc * dxc
     };
     let f = |t: f64, z: [f64; 2]| {
         let h = 1e-5;

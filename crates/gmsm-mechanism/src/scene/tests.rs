@@ -198,6 +198,51 @@ fn motion_input_kinds_load_and_their_mistakes_are_located() {
     }
 }
 
+/// The slider crank with a body or spring at every joint: hub inertia and a spring to ground,
+/// a pin with a mass and a spring between its ends, a slider block.
+fn crank_with_bodies() -> String {
+    slider_crank()
+        .replace("rotation = { torque = \"M\" }", "rotation = { torque = \"M\" }\ninertia = 1e-4\nspring = { stiffness = 0.01, damping = 1e-4 }")
+        .replace(
+            "ends = [\"crank.end\", \"rod.end\"]",
+            "ends = [\"crank.end\", \"rod.end\"]\nmass = 0.01\nspring = { stiffness = 0.02, rest_angle = 0.1 }",
+        )
+        .replace("axis = [1.0, 0.0]", "axis = [1.0, 0.0]\nmass = 0.02")
+}
+
+#[test]
+fn bodies_and_springs_load_and_their_mistakes_are_located() {
+    let m = from_toml(&crank_with_bodies(), "ok.toml").unwrap_or_else(|e| panic!("{e}"));
+    let (hub, pin, slider) = (&m.joints[0], &m.joints[1], &m.joints[2]);
+    assert_eq!(hub.body.map(|b| b.inertia), Some(1e-4));
+    assert_eq!(hub.spring.map(|s| (s.stiffness, s.damping, s.rest_angle)), Some((0.01, 1e-4, 0.0)));
+    assert_eq!(pin.body.map(|b| b.mass), Some(0.01));
+    assert_eq!(pin.spring.map(|s| s.rest_angle), Some(0.1));
+    assert_eq!(slider.body.map(|b| b.mass), Some(0.02));
+    assert!(m.is_damped());
+    check_equation_counts(&m).unwrap();
+    let bad = |from: &str, to: &str| error_of(&crank_with_bodies().replace(from, to));
+    for (from, to, parts) in [
+        ("mass = 0.02", "mass = -1.0", &["joints[2] \"J3\"", "mass", "negative"][..]),
+        ("mass = 0.02", "inertia = 1.0", &["J3", "inertia", "without turning"]),
+        ("mass = 0.02", "spring = { stiffness = 1.0 }", &["J3", "spring", "pin"]),
+        ("mass = 0.01\n", "inertia = 0.01\n", &["J2", "inertia", "weld"]),
+        ("stiffness = 0.02, ", "", &["J2", "spring.stiffness", "missing"]),
+        ("stiffness = 0.02", "stiffness = 0.02, preload = 1.0", &["J2", "preload"]),
+        ("damping = 1e-4", "damping = nan", &["J1", "spring.damping", "finite"]),
+        ("inertia = 1e-4", "mass = 1.0", &["J1", "mass", "carried by the ground"]),
+        ("rotation = { torque = \"M\" }", "rotation = \"clamped\"", &["J1", "does not move"]),
+        ("rotation = { torque = \"M\" }", "rotation = { angle = \"M\" }", &["J1", "prescribes"]),
+        (
+            "mass = 0.01\n",
+            "mass = 0.01\ncenter_of_mass = [0.0, 0.0, 0.0]\n",
+            &["J2", "center_of_mass", "planar"],
+        ),
+    ] {
+        assert_mentions(&bad(from, to), parts);
+    }
+}
+
 #[test]
 fn a_missing_file_is_an_io_error() {
     let e = from_file("/nonexistent/scene.toml").unwrap_err();
@@ -315,8 +360,11 @@ fn fuzzed_scenes_never_panic() {
     };
     let (mut ok, mut rejected) = (0, 0);
     // The shipped scenes, and the keys no shipped scene uses yet.
-    let motion_inputs = crank_with_torque(MOTION_INPUTS);
-    let corpus = builtin::SCENES.iter().copied().chain([("motion_inputs", motion_inputs.as_str())]);
+    let (motion_inputs, bodies) = (crank_with_torque(MOTION_INPUTS), crank_with_bodies());
+    let corpus = builtin::SCENES
+        .iter()
+        .copied()
+        .chain([("motion_inputs", motion_inputs.as_str()), ("bodies", bodies.as_str())]);
     for (name, text) in corpus {
         for _ in 0..rounds {
             let mut lines: Vec<String> = text.lines().map(String::from).collect();
