@@ -309,28 +309,3 @@ fn a_slider_mass_carries_the_very_soft_crank_past_its_stop() {
     );
     assert!((t.last().unwrap() - 1.5).abs() < 1e-9 && balance < 1e-3, "{balance}");
 }
-
-#[test]
-fn a_drive_that_starts_at_speed_is_named_as_a_velocity_jump() {
-    // The crank prescribed at 150 rad/s from t = 0 while the links start at rest: the steps fail
-    // within a few dozen steps, which was "line search found no decrease" and nothing else.
-    let text = gmsm_mechanism::builtin::text("slider_crank")
-        .unwrap()
-        .replace("rotation = { torque = \"M\" }", "rotation = { angle = \"phi\" }")
-        .replace(
-            "[inputs.M]",
-            "[inputs.phi]\nkind = \"table\"\nt = [0.0, 10.0]\nvalue = [0.0, 1500.0]\n\n[inputs.M]",
-        );
-    for integrator in
-        ["{ kind = \"newmark\", a1 = 0.5, a2 = 0.5 }", "{ kind = \"generalized_alpha\", rho_inf = 0.9 }"]
-    {
-        let text = text.replace("{ kind = \"newmark\", a1 = 0.5, a2 = 0.5 }", integrator);
-        let mut sim = Simulation::new(gmsm_mechanism::scene::from_toml(&text, "<jump>").unwrap()).unwrap();
-        let f = sim.run(None).unwrap_err();
-        eprintln!("{integrator}: {}", f.error);
-        let SimError::VelocityJump { joint, speed, step, .. } = &f.error else { panic!("{}", f.error) };
-        assert_eq!((joint.as_str(), *speed), ("J1", 150.0));
-        assert!(*step < 50 && f.error.to_string().contains("spin_up"), "{}", f.error);
-        assert_finite(&f.partial);
-    }
-}

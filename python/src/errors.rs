@@ -30,7 +30,6 @@ fn kind(e: &SimError) -> &'static str {
         SimError::Instability { .. } => "instability",
         SimError::EnergyGrowth { .. } => "energy_growth",
         SimError::Static { .. } | SimError::Start { .. } => "static_failed",
-        SimError::VelocityJump { .. } => "velocity_jump",
         SimError::Setup(_) => "setup",
     }
 }
@@ -68,7 +67,6 @@ fn solver_error(
     let newton = match e {
         SimError::StepFailed { source, .. }
         | SimError::TooFewSubintervals { source, .. }
-        | SimError::VelocityJump { source, .. }
         | SimError::Static { source, .. }
         | SimError::Start { source, .. } => source.not_converged(),
         _ => None,

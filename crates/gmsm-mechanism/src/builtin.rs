@@ -15,6 +15,7 @@ pub const SCENES: &[(&str, &str)] = &[
     ("chain", include_str!("../../../scenes/chain.toml")),
     ("strip_pendulum", include_str!("../../../scenes/strip_pendulum.toml")),
     ("very_flexible_pendulum", include_str!("../../../scenes/very_flexible_pendulum.toml")),
+    ("flexible_slider_crank", include_str!("../../../scenes/flexible_slider_crank.toml")),
 ];
 
 /// The TOML text of a shipped scene.

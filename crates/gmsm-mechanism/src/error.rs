@@ -97,26 +97,6 @@ pub enum SimError {
         /// As for [`SimError::Static`].
         hint: String,
     },
-    /// A time step early in the run failed while an angle input started at a speed the links,
-    /// at rest, do not have: a jump in velocity at `t = 0`.
-    #[error(
-        "time step to t = {t:.6} s (step {step}) failed: the angle input of joint \"{joint}\" starts \
-         at {speed:.4} rad/s while the links start at rest, a jump in velocity at t = 0 that the time \
-         stepping cannot follow. Start the drive smoothly: an input of kind = \"spin_up\" ramps the \
-         speed up from rest. Solver: {source}"
-    )]
-    VelocityJump {
-        /// Time the step aimed at.
-        t: f64,
-        /// Step number (1 = first).
-        step: usize,
-        /// The joint whose angle input jumps.
-        joint: String,
-        /// Its speed at `t = 0+`, rad/s.
-        speed: f64,
-        /// The solver's error.
-        source: CoreError,
-    },
     /// Settings that cannot be run.
     #[error("{0}")]
     Setup(String),
@@ -128,7 +108,6 @@ impl SimError {
         match self {
             SimError::StepFailed { t, .. }
             | SimError::TooFewSubintervals { t, .. }
-            | SimError::VelocityJump { t, .. }
             | SimError::Instability { t, .. }
             | SimError::EnergyGrowth { t, .. } => Some(*t),
             SimError::Static { .. } | SimError::Start { .. } | SimError::Setup(_) => None,

@@ -419,25 +419,26 @@ pub fn check_equation_counts(model: &Model) -> Result<(), CountMismatch> {
     Ok(())
 }
 
+/// Whether a constraint fixes a motion (a position or an angle) rather than balancing a load.
+pub fn is_kinematic(c: &Constraint) -> bool {
+    match c {
+        Constraint::Component { comp, .. } => [X, Y, PSI].contains(comp),
+        Constraint::OnLine { .. }
+        | Constraint::AngleDiff { .. }
+        | Constraint::RigidOffset { .. }
+        | Constraint::Distance { .. }
+        | Constraint::RigidFrame { .. } => true,
+        _ => false,
+    }
+}
+
 /// The free motions of the mechanism taken as rigid links: 3 per link, less every position and
 /// angle condition among `set`'s equations (balances and moment-free ends fix no motion). A
 /// positive count is a mechanism: statics then finds an equilibrium only where a load's
 /// stiffness holds each motion (a pendulum hanging down), and a free motion left unheld makes
 /// the static Jacobian singular.
 pub fn rigid_mobility(model: &Model, set: &JointSet) -> i64 {
-    let kinematic = set
-        .equations()
-        .iter()
-        .filter(|e| match &e.constraint {
-            Constraint::Component { comp, .. } => [X, Y, PSI].contains(comp),
-            Constraint::OnLine { .. }
-            | Constraint::AngleDiff { .. }
-            | Constraint::RigidOffset { .. }
-            | Constraint::Distance { .. }
-            | Constraint::RigidFrame { .. } => true,
-            _ => false,
-        })
-        .count();
+    let kinematic = set.equations().iter().filter(|e| is_kinematic(&e.constraint)).count();
     3 * model.links.len() as i64 - kinematic as i64
 }
 

@@ -93,6 +93,18 @@ pub struct Hold {
     pub dy: Option<f64>,
 }
 
+/// A link's rigid-body velocity at `t = 0`, as given (what is not given follows from the
+/// joints and the drives, see [`crate::stepping`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct InitialVelocity {
+    /// Link index.
+    pub link: usize,
+    /// Angular velocity, rad/s.
+    pub omega: Option<f64>,
+    /// Velocity of its start (`u = 0`), m/s.
+    pub velocity: Option<Vector2<f64>>,
+}
+
 /// A validated mechanism.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Model {
@@ -112,6 +124,8 @@ pub struct Model {
     pub probes: Vec<Probe>,
     /// Initial holds.
     pub holds: Vec<Hold>,
+    /// Initial link velocities given.
+    pub initial_velocities: Vec<InitialVelocity>,
     /// What looked like a unit mistake when the scene was read (`[table] field: what was likely
     /// meant`): warnings, for `gmsm check`, the run summary and Python.
     pub warnings: Vec<String>,

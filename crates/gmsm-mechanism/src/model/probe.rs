@@ -34,10 +34,13 @@ pub enum Quantity {
     Nu,
     /// Bending moment `EI ψ'/L`.
     Moment,
+    /// Transverse deflection from the chord between the link's ends (to the left of the chord
+    /// from start to end positive): the flexible slider crank's mid-span deflection.
+    Deflection,
 }
 
 /// Every quantity with its scene and column name, in the order the docs list them.
-const NAMES: [(Quantity, &str); 11] = [
+const NAMES: [(Quantity, &str); 12] = [
     (Quantity::X, "x"),
     (Quantity::Y, "y"),
     (Quantity::Psi, "psi"),
@@ -49,6 +52,7 @@ const NAMES: [(Quantity, &str); 11] = [
     (Quantity::H, "h"),
     (Quantity::Nu, "nu"),
     (Quantity::Moment, "moment"),
+    (Quantity::Deflection, "deflection"),
 ];
 
 impl Quantity {

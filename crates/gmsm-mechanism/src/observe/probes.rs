@@ -30,6 +30,13 @@ pub fn probe_values(model: &Model, config: &impl Configuration, t: f64) -> Vec<f
                 Quantity::H => q[H],
                 Quantity::Nu => q[NU],
                 Quantity::Moment => spec.props.ei / spec.props.length * q[DPSI],
+                Quantity::Deflection => {
+                    let profile = config.profile(p.point.link);
+                    let (a, b) = (profile.end(false), profile.end(true));
+                    let chord = Vector2::new(b[X] - a[X], b[Y] - a[Y]);
+                    let from_start = Vector2::new(q[X] - a[X], q[Y] - a[Y]);
+                    chord.perp(&from_start) / chord.norm().max(f64::MIN_POSITIVE)
+                }
             });
         }
     }

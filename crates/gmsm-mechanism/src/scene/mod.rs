@@ -14,7 +14,7 @@
 //! | `[inputs]` | `inputs.rs` |
 //! | `[[joints]]` | `joints.rs` |
 //! | a joint's lumped body and torsional spring | `lumped.rs` |
-//! | `[[probes]]`, `[[initial.hold]]` | `probes.rs` |
+//! | `[[probes]]`, `[[initial.hold]]`, `[[initial.velocity]]` | `probes.rs` |
 //! | the mechanism as a whole: grounded, equations that count | `topology.rs` |
 //! | values valid but implausible in SI (unit mistakes): warnings | `plausibility.rs` |
 
@@ -67,6 +67,7 @@ impl Validator<'_> {
         let links = self.links(&raw, &analysis)?;
         let joints = self.joints(&raw.joints, &links, &input_names)?;
         let holds = self.holds(&raw.initial.hold, &links)?;
+        let initial_velocities = self.initial_velocities(&raw.initial.velocity, &links)?;
         let probes = self.probes(&raw.probes, &links, &joints)?;
         let mut model = Model {
             name: raw.scene.name.clone(),
@@ -77,6 +78,7 @@ impl Validator<'_> {
             inputs,
             probes,
             holds,
+            initial_velocities,
             warnings: Vec::new(),
         };
         self.topology(&model)?;

@@ -9,7 +9,7 @@ use std::f64::consts::TAU;
 
 use super::check::Validator;
 use super::schema::SceneFile;
-use crate::model::{GroundRotation, JointKind, Model};
+use crate::model::Model;
 
 /// Link lengths, m: 10 µm to 100 m.
 const LENGTH: (f64, f64) = (1e-5, 100.0);
@@ -97,18 +97,6 @@ impl Validator<'_> {
                     GRAVITY.0, GRAVITY.1
                 ),
             );
-        }
-        for (j, joint) in model.joints.iter().enumerate() {
-            if let JointKind::Ground { rotation: GroundRotation::Angle(i), .. } = joint.kind {
-                let speed = model.inputs[i].initial_rate();
-                if speed != 0.0 {
-                    let message = format!(
-                        "the angle input starts at {speed} rad/s while the links start at rest: a jump in \
-                         velocity at t = 0; ramp it up from rest (kind = \"spin_up\")"
-                    );
-                    warn(&format!("joints[{j}] \"{}\"", joint.name), "rotation.angle", message);
-                }
-            }
         }
         out
     }

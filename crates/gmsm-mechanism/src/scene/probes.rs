@@ -1,10 +1,12 @@
-//! `[[probes]]` (points of links and what is recorded there) and `[[initial.hold]]`
-//! (displacements held before `t = 0`).
+//! `[[probes]]` (points of links and what is recorded there), `[[initial.hold]]`
+//! (displacements held before `t = 0`) and `[[initial.velocity]]` (link velocities at `t = 0`).
 
 use super::check::Validator;
 use super::error::SceneError;
-use super::schema::{HoldDef, PointDef, ProbeDef};
-use crate::model::{GroundRotation, Hold, JointKind, JointSpec, LinkSpec, Probe, ProbePoint, Quantity};
+use super::schema::{HoldDef, Planar, PointDef, ProbeDef, VelocityDef};
+use crate::model::{
+    GroundRotation, Hold, InitialVelocity, JointKind, JointSpec, LinkSpec, Probe, ProbePoint, Quantity,
+};
 
 impl Validator<'_> {
     pub(super) fn holds(&self, defs: &[HoldDef], links: &[LinkSpec]) -> Result<Vec<Hold>, SceneError> {
@@ -21,6 +23,41 @@ impl Validator<'_> {
                 Ok(Hold { end, dx, dy })
             })
             .collect()
+    }
+
+    pub(super) fn initial_velocities(
+        &self,
+        defs: &[VelocityDef],
+        links: &[LinkSpec],
+    ) -> Result<Vec<InitialVelocity>, SceneError> {
+        let mut out: Vec<InitialVelocity> = Vec::new();
+        for (i, v) in defs.iter().enumerate() {
+            let t = format!("initial.velocity[{i}]");
+            let link = links
+                .iter()
+                .position(|l| l.name == v.link)
+                .ok_or_else(|| self.err(&t, "link", format!("unknown link \"{}\"", v.link)))?;
+            if out.iter().any(|o| o.link == link) {
+                return Err(self.err(
+                    &t,
+                    "link",
+                    format!("link \"{}\" has an initial velocity already", v.link),
+                ));
+            }
+            if v.omega.is_none() && v.velocity.is_none() {
+                return Err(self.err(&t, "omega", "give omega (rad/s) and/or velocity = [vx, vy] (m/s)"));
+            }
+            let omega = v.omega.map(|w| self.bounded(&t, "omega", w, 1e6, "rad/s")).transpose()?;
+            let velocity = match v.velocity {
+                None => None,
+                Some(Planar([x, y])) => Some(nalgebra::Vector2::new(
+                    self.bounded(&t, "velocity[0]", x, 1e6, "m/s")?,
+                    self.bounded(&t, "velocity[1]", y, 1e6, "m/s")?,
+                )),
+            };
+            out.push(InitialVelocity { link, omega, velocity });
+        }
+        Ok(out)
     }
 
     pub(super) fn probes(

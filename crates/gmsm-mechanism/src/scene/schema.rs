@@ -159,6 +159,17 @@ pub(super) enum PointDef {
 pub(super) struct InitialDef {
     #[serde(default)]
     pub(super) hold: Vec<HoldDef>,
+    #[serde(default)]
+    pub(super) velocity: Vec<VelocityDef>,
+}
+
+/// `[[initial.velocity]]`: a link's rigid-body velocity at `t = 0`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct VelocityDef {
+    pub(super) link: String,
+    pub(super) omega: Option<f64>,
+    pub(super) velocity: Option<Planar<f64>>,
 }
 
 #[derive(Debug, Deserialize)]

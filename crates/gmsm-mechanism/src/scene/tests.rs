@@ -449,15 +449,4 @@ fn values_that_look_like_unit_mistakes_warn_and_name_the_field_and_the_likely_in
         assert_eq!(m.warnings.len(), 1, "{all}");
         assert_mentions(&all, &parts);
     }
-    // A crank driven at speed from t = 0: the drive jumps in velocity.
-    let jump =
-        slider_crank().replace("rotation = { torque = \"M\" }", "rotation = { angle = \"phi\" }").replace(
-            "[inputs.M]",
-            "[inputs.phi]\nkind = \"table\"\nt = [0.0, 10.0]\nvalue = [0.0, 1500.0]\n\n[inputs.M]",
-        );
-    let m = from_toml(&jump, "jump.toml").unwrap();
-    assert_mentions(
-        &m.warnings.join("\n"),
-        &["joints[0] \"J1\"", "150 rad/s", "jump in velocity", "spin_up"],
-    );
 }

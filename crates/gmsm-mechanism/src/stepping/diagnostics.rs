@@ -7,11 +7,8 @@ use super::solver::{stiffness_exponent, subintervals_for};
 use super::state::RunState;
 use super::watch::kinematic_name;
 use crate::error::{InstabilityCheck, SimError};
-use crate::model::{GroundRotation, Integrator, JointKind, Model, Subintervals};
+use crate::model::{Integrator, Model, Subintervals};
 use crate::observe::energy;
-
-/// The early steps in which a failure with a jumping angle input is named as that jump.
-const VELOCITY_JUMP_STEPS: usize = 100;
 
 /// Steps over which the energy guard asks the growth to rise.
 const ENERGY_GUARD_STEPS: usize = 20;
@@ -62,19 +59,6 @@ impl Simulation {
     /// Names a Newton failure: an instability ([`classify_instability`](Self::classify_instability)),
     /// else too few subintervals for the step's stiffness, else a plain step failure.
     pub(super) fn classify_failure(&self, e: SimError) -> SimError {
-        // Early on, a drive that jumps in velocity explains any failure that follows it.
-        if let SimError::StepFailed { t, step, source } = e {
-            match self.jumping_drive() {
-                Some((joint, speed)) if step <= VELOCITY_JUMP_STEPS => {
-                    return SimError::VelocityJump { t, step, joint, speed, source };
-                }
-                _ => return self.classify_failure_without_jump(SimError::StepFailed { t, step, source }),
-            }
-        }
-        e
-    }
-
-    fn classify_failure_without_jump(&self, e: SimError) -> SimError {
         let e = self.classify_instability(e);
         let SimError::StepFailed { t, step, source } = e else { return e };
         let lambda = stiffness_exponent(&self.problem.model, self.problem.scheme.ca(self.problem.dt));
@@ -84,19 +68,6 @@ impl Simulation {
             return SimError::TooFewSubintervals { t, step, subintervals, needed, lambda, source };
         }
         SimError::StepFailed { t, step, source }
-    }
-
-    /// An angle input that starts at a speed while the links start at rest: its joint and the
-    /// speed.
-    fn jumping_drive(&self) -> Option<(String, f64)> {
-        let model = &self.problem.model;
-        model.joints.iter().find_map(|j| match j.kind {
-            JointKind::Ground { rotation: GroundRotation::Angle(i), .. } => {
-                let speed = model.inputs[i].initial_rate();
-                (speed != 0.0).then(|| (j.name.clone(), speed))
-            }
-            _ => None,
-        })
     }
 
     /// Turns a Newton failure into an instability error when a growing oscillation at the

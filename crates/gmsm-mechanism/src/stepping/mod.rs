@@ -31,6 +31,7 @@
 //! | the run state, one cloneable value (a checkpoint is a clone) | `state.rs` |
 //! | one time step | `step.rs` |
 //! | start-up: holds, consistent start, release sub-steps | `startup.rs` |
+//! | initial velocities: the rigid-body velocity field the joints and drives imply at `t = 0` | `velocities.rs` |
 //! | recovery of a failed step: halved steps, more subintervals | `recovery.rs` |
 //! | energy guard, instability check and its verdicts | `diagnostics.rs` |
 //! | what the diagnostics remember between steps (signal, checkpoints) | `watch.rs` |
@@ -42,6 +43,7 @@ mod solver;
 mod startup;
 mod state;
 mod step;
+mod velocities;
 mod watch;
 
 use std::time::Instant;

@@ -4,6 +4,7 @@
 use super::Simulation;
 use super::solver::{MAX_SUBINTERVALS, auto_subintervals, stiffness_exponent, too_stiff_for};
 use super::state::LinkState;
+use super::velocities::{RigidVelocity, apply_velocities, initial_velocities, starts_moving};
 use crate::error::SimError;
 use crate::grid::{Grid, march_profiles, unknowns_from_profiles};
 use crate::integrator::{Field, Scheme};
@@ -22,8 +23,16 @@ impl Simulation {
         if !self.problem.model.holds.is_empty() {
             self.initial_static_solve()?;
         }
-        if self.loads_at_start() {
-            self.consistent_start()?;
+        let velocities = if starts_moving(&self.problem.model, &self.problem.joints) {
+            let z = initial_velocities(&self.problem.model, &self.problem.joints, &self.state)?;
+            apply_velocities(&self.problem.model, &self.problem.joints, &mut self.state, &z);
+            Some(z)
+        } else {
+            None
+        };
+        // A mechanism that starts moving has centripetal accelerations at t = 0.
+        if self.loads_at_start() || velocities.is_some() {
+            self.consistent_start(velocities.as_deref())?;
         }
         self.reset_energy_reference();
         Ok(())
@@ -69,13 +78,18 @@ impl Simulation {
         Ok(())
     }
 
-    /// Replaces the zero initial accelerations by those of a short pre-step (module docs).
-    fn consistent_start(&mut self) -> Result<(), SimError> {
+    /// Replaces the zero initial accelerations by those of a short pre-step (module docs), from
+    /// the initial velocities `z` when the mechanism starts moving.
+    fn consistent_start(&mut self, z: Option<&[RigidVelocity]>) -> Result<(), SimError> {
         let pre = Scheme { alpha_m: 0.0, alpha_f: 0.0, gamma: 1.0, beta: 0.5 };
         let tau = self.pre_step_length(pre);
         // The pre-step's u-ODE is stiffer (c_a ∝ 1/τ²): solve it on a shooting grid of its own.
         let n_sub = auto_subintervals(&self.problem.model, pre.ca(tau)).max(self.state.grid.subintervals());
         let mut copy = self.at_rest_copy(n_sub)?;
+        if let Some(z) = z {
+            let Simulation { problem, state, .. } = &mut copy;
+            apply_velocities(&problem.model, &problem.joints, state, z);
+        }
         copy.take_step(tau, pre)
             .map_err(|e| SimError::Setup(format!("consistent start (pre-step {tau:.1e} s): {e}")))?;
         self.adopt_initial_accelerations(&copy);

@@ -1,0 +1,161 @@
+//! Initial velocities: a mechanism that starts moving (a crank driven at speed from `t = 0`,
+//! links given a velocity in `[[initial.velocity]]`) starts with the velocity field its joints
+//! imply, not at rest with a jump at the drive.
+//!
+//! Each link moves as a rigid body at `t = 0`: `v(u) = v₀ + ω × (r(u) − r₀)`, `ψ̇ = ω`, three
+//! unknowns `z = (v₀x, v₀y, ω)` per link. The time derivative of every position and angle
+//! condition of the joints, `∂g/∂q · q̇ = ṫarget` (an angle input's rate, zero otherwise), and
+//! the velocities given are linear in `z`. Motions they leave free start as slowly as the joints
+//! allow: `z` is the solution of least kinetic energy, `min zᵀ M z` subject to them (`M` the links'
+//! rigid-body mass matrices), by the SVD of the constraints in the metric of `M`. Velocities given
+//! that contradict the joints are an error.
+
+use nalgebra::{DMatrix, DVector, Matrix3};
+
+use super::state::RunState;
+use crate::error::SimError;
+use crate::joints::{JointSet, eval_constraint, is_kinematic};
+use crate::link::{PSI, X, Y};
+use crate::model::Model;
+use crate::observe::Configuration;
+
+/// `(v₀x, v₀y, ω)` of one link at `t = 0`.
+pub(super) type RigidVelocity = [f64; 3];
+
+/// Whether the scene starts moving: an angle input with a rate at `t = 0`, or velocities given.
+pub(super) fn starts_moving(model: &Model, joints: &JointSet) -> bool {
+    !model.initial_velocities.is_empty()
+        || joints
+            .equations()
+            .iter()
+            .any(|e| e.target.input.is_some_and(|i| model.inputs[i].initial_rate() != 0.0))
+}
+
+/// The velocities at the boundaries, stacked like the states, of links moving as `z`.
+fn boundary_velocities(model: &Model, q0: &[f64], q1: &[f64], z: &[RigidVelocity]) -> (Vec<f64>, Vec<f64>) {
+    let offsets = model.offsets();
+    let (mut v0, mut v1) = (vec![0.0; q0.len()], vec![0.0; q1.len()]);
+    for (i, [vx, vy, w]) in z.iter().copied().enumerate() {
+        let o = offsets[i];
+        let (x0, y0) = (q0[o + X], q0[o + Y]);
+        for (q, v) in [(q0, &mut v0), (q1, &mut v1)] {
+            v[o + X] = vx - w * (q[o + Y] - y0);
+            v[o + Y] = vy + w * (q[o + X] - x0);
+            v[o + PSI] = w;
+        }
+    }
+    (v0, v1)
+}
+
+/// The rigid-body mass matrix of link `i` in `z` (velocity of its start and ω), for the
+/// kinetic energy `½ zᵀ M z`.
+fn link_mass_matrix(model: &Model, q0: &[f64], q1: &[f64], i: usize) -> Matrix3<f64> {
+    let (p, o) = (&model.links[i].props, model.offsets()[i]);
+    let m = p.rho_a * p.length;
+    // The centre from the start, and the inertia about the start.
+    let (gx, gy) = (0.5 * (q1[o + X] - q0[o + X]), 0.5 * (q1[o + Y] - q0[o + Y]));
+    let rot = if p.rotary_inertia { p.rho_i * p.length } else { 0.0 };
+    let i0 = m * p.length * p.length / 3.0 + rot;
+    Matrix3::new(m, 0.0, -m * gy, 0.0, m, m * gx, -m * gy, m * gx, i0)
+}
+
+/// The links' rigid velocities at `t = 0` in configuration `state` (module docs).
+pub(super) fn initial_velocities(
+    model: &Model,
+    joints: &JointSet,
+    state: &RunState,
+) -> Result<Vec<RigidVelocity>, SimError> {
+    let (q0, q1) = state.boundary_states(model.links.len());
+    let unknowns = 3 * model.links.len();
+    // Each row: a linear functional of z and its value.
+    let mut rows: Vec<(Vec<f64>, f64)> = Vec::new();
+    let unit = |k: usize| {
+        let mut z = vec![[0.0; 3]; model.links.len()];
+        z[k / 3][k % 3] = 1.0;
+        boundary_velocities(model, &q0, &q1, &z)
+    };
+    let basis: Vec<(Vec<f64>, Vec<f64>)> = (0..unknowns).map(unit).collect();
+    for e in joints.equations().iter().filter(|e| is_kinematic(&e.constraint)) {
+        // The directional derivative of the constraint along each unit motion.
+        let row = basis
+            .iter()
+            .map(|(d0, d1)| {
+                let h = 1e-7 * (1.0 + q0.iter().chain(&q1).fold(0.0f64, |m, v| m.max(v.abs())));
+                let shifted = |s: f64| {
+                    let a: Vec<f64> = q0.iter().zip(d0).map(|(q, d)| q + s * h * d).collect();
+                    let b: Vec<f64> = q1.iter().zip(d1).map(|(q, d)| q + s * h * d).collect();
+                    eval_constraint(&e.constraint, &a, &b)
+                };
+                (shifted(1.0) - shifted(-1.0)) / (2.0 * h)
+            })
+            .collect();
+        let rate = e.target.input.map_or(0.0, |i| e.target.scale * model.inputs[i].initial_rate());
+        rows.push((row, rate));
+    }
+    for given in &model.initial_velocities {
+        let mut pick = |k: usize, value: f64| {
+            let mut row = vec![0.0; unknowns];
+            row[3 * given.link + k] = 1.0;
+            rows.push((row, value));
+        };
+        if let Some(v) = given.velocity {
+            pick(0, v.x);
+            pick(1, v.y);
+        }
+        if let Some(w) = given.omega {
+            pick(2, w);
+        }
+    }
+    let a = DMatrix::from_fn(rows.len(), unknowns, |r, c| rows[r].0[c]);
+    let b = DVector::from_iterator(rows.len(), rows.iter().map(|r| r.1));
+    let mut m = DMatrix::<f64>::zeros(unknowns, unknowns);
+    for i in 0..model.links.len() {
+        m.view_mut((3 * i, 3 * i), (3, 3)).copy_from(&link_mass_matrix(model, &q0, &q1, i));
+    }
+    let setup = |message: String| SimError::Setup(format!("initial velocities: {message}"));
+    let chol = m.cholesky().ok_or_else(|| setup("the links' mass matrix is not positive".into()))?;
+    // z = L⁻ᵀ y with y the least-norm solution of (A L⁻ᵀ) y = b.
+    let l_inv_t = chol.l().transpose().try_inverse().ok_or_else(|| setup("singular mass matrix".into()))?;
+    let scaled = &a * &l_inv_t;
+    let svd = scaled.clone().svd(true, true);
+    let tol = 1e-10 * svd.singular_values.max();
+    let y = svd.solve(&b, tol).map_err(|e| setup(e.to_string()))?;
+    let z = &l_inv_t * y;
+    let misfit = (&a * &z - &b).amax();
+    if misfit > 1e-8 * (1.0 + b.amax()) {
+        return Err(setup(format!(
+            "the velocities given contradict the joints (a joint condition is violated at a rate of {misfit:.3e}): \
+             give fewer of them, or ones the joints allow"
+        )));
+    }
+    Ok((0..model.links.len()).map(|i| [z[3 * i], z[3 * i + 1], z[3 * i + 2]]).collect())
+}
+
+/// Gives the run state's history the velocities `z`: every point of every link, and every
+/// lumped coordinate (by its derivative along the motion).
+pub(super) fn apply_velocities(model: &Model, joints: &JointSet, state: &mut RunState, z: &[RigidVelocity]) {
+    let (q0, q1) = state.boundary_states(model.links.len());
+    for (s, &[vx, vy, w]) in state.links.iter_mut().zip(z) {
+        let (x0, y0) = (s.x.w[0], s.y.w[0]);
+        for k in 0..s.x.w.len() {
+            s.x.v[k] = vx - w * (s.y.w[k] - y0);
+            s.y.v[k] = vy + w * (s.x.w[k] - x0);
+            s.psi.v[k] = w;
+        }
+    }
+    if state.lumped.is_empty() {
+        return;
+    }
+    let (d0, d1) = boundary_velocities(model, &q0, &q1, z);
+    let h = 1e-7;
+    let near: Vec<f64> = state.lumped.iter().map(|f| f.w[0]).collect();
+    let at = |s: f64| {
+        let a: Vec<f64> = q0.iter().zip(&d0).map(|(q, d)| q + s * h * d).collect();
+        let b: Vec<f64> = q1.iter().zip(&d1).map(|(q, d)| q + s * h * d).collect();
+        joints.lumped().values(&a, &b, &near)
+    };
+    let (plus, minus) = (at(1.0), at(-1.0));
+    for (k, f) in state.lumped.iter_mut().enumerate() {
+        f.v[0] = (plus[k] - minus[k]) / (2.0 * h);
+    }
+}
