@@ -142,7 +142,7 @@ fn check_shows_what_a_hold_replaces_and_a_static_scene_refuses_time_settings() {
 #[test]
 fn the_run_summary_measures_the_drift_against_the_energy_in_play() {
     let csv = tmp("pendulum.csv");
-    let out = gmsm(&["run", "strip_pendulum", "--t-end", "1.0", "--no-estimate", "-o", &csv]);
+    let out = gmsm(&["run", "flexible_pendulum", "--t-end", "1.0", "--no-estimate", "-o", &csv]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let s = String::from_utf8_lossy(&out.stdout);
     // m g L / 2 = 0.530 J is in play (the scale was 2.2e-308 J, the relative drift 1e303).

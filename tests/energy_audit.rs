@@ -17,7 +17,7 @@ fn strip_mgl_2() -> f64 {
 fn a_pendulums_drift_is_measured_against_the_energy_in_play() {
     // Released from rest with no energy at t = 0: the scale was 2.2e-308 J before, and the
     // "relative drift" 1e303.
-    let r = run(scene("strip_pendulum", None, Some(2.0)));
+    let r = run(scene("flexible_pendulum", None, Some(2.0)));
     let e = r.energy_drift().unwrap();
     let rel = e.relative().unwrap();
     eprintln!("strip pendulum 0-2 s: drift {:.3e} J, {rel:.2e} of {:.4e} J in play", e.drift, e.in_play);
@@ -28,7 +28,7 @@ fn a_pendulums_drift_is_measured_against_the_energy_in_play() {
 
 #[test]
 fn damping_is_its_own_column_and_closes_the_balance() {
-    let text = gmsm_mechanism::builtin::text("strip_pendulum")
+    let text = gmsm_mechanism::builtin::text("flexible_pendulum")
         .unwrap()
         .replace("section = \"strip\"", "section = \"strip\"\ndamping = [0.05, 0.05]")
         .replace("t_end = 5.0", "t_end = 2.0");
@@ -107,10 +107,10 @@ ends = ["payload.end"]
 }
 
 #[test]
-fn a_scene_that_names_no_integrator_runs_the_strip_pendulum() {
+fn a_scene_that_names_no_integrator_runs_the_flexible_pendulum() {
     // The shipped strip pendulum names no integrator; undamped Newmark (the old default) stopped
     // it with "energy balance broken" at 1.95 s.
-    let m = scene("strip_pendulum", None, None);
+    let m = scene("flexible_pendulum", None, None);
     assert_eq!(m.analysis.integrator, gmsm_mechanism::model::DEFAULT_INTEGRATOR);
     let r = run(m);
     assert_eq!(r.stats.steps, 1000);

@@ -19,7 +19,7 @@ fn a_crank_at_constant_speed_starts_with_the_velocities_its_joints_imply_and_bal
     // At the dead centre: the crank turns at 150 rad/s about the hub, the rod about the slider
     // at 150 r / l, the slider block is at rest.
     let (omega, r_c, l) = (150.0f64, 0.15f64, 0.30f64);
-    let (m_crank, m_rod) = (7870.0 * 0.02 * 0.02 * r_c, 7870.0 * 2.8274334e-5 * l);
+    let (m_crank, m_rod) = (7870.0 * 0.05 * 0.015 * r_c, 7870.0 * 2.8274334e-5 * l);
     let closed = 0.5 * m_crank * r_c * r_c / 3.0 * omega * omega
         + 0.5 * m_rod * l * l / 3.0 * (omega * r_c / l).powi(2);
     let input = work.iter().fold(0.0f64, |m, w| m.max(w.abs()));

@@ -1,6 +1,6 @@
 """Type stubs of the native module (re-exported by ``gmsm``)."""
 
-from typing import Any, Dict, Iterator, List, Optional, Tuple, Union
+from typing import Any, Dict, Iterator, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -40,6 +40,17 @@ class Scene:
         subintervals: Optional[Union[int, str]] = None,
         step: Optional[float] = None,
     ) -> "Scene": ...
+    def with_input(
+        self, name: str, t: Sequence[float], value: Sequence[float], *, smooth: bool = True
+    ) -> "Scene":
+        """A copy with input `name` given as samples: a natural cubic spline through them
+        (`smooth=True`: continuous speed and acceleration, continued along its end tangents),
+        or piecewise linear and held constant outside (`smooth=False`)."""
+        ...
+    @property
+    def inputs(self) -> List[str]:
+        """The names of the scene's inputs, for `with_input`."""
+        ...
     @property
     def name(self) -> str: ...
     @property

@@ -2,6 +2,7 @@
 //! settings overridden by the same rules as the file.
 
 use gmsm_mechanism::builtin;
+use gmsm_mechanism::inputs::Input;
 use gmsm_mechanism::model::{Model, Overrides, Subintervals};
 use gmsm_mechanism::observe::probe_columns;
 use gmsm_mechanism::scene::{apply_overrides, from_file, from_toml};
@@ -63,6 +64,25 @@ impl Scene {
         apply_overrides(&mut model, &Overrides { t_end, dt, subintervals, step }, "with_params")
             .map_err(value_error)?;
         Ok(Scene { model })
+    }
+
+    /// A copy with the input `name` given as samples `(t, value)`: a natural cubic spline
+    /// through them (`smooth=True`, continuous speed and acceleration, continued along its end
+    /// tangents: what an angle input needs) or piecewise linear, held constant outside
+    /// (`smooth=False`, a scene's `table`). Every joint that refers to the input follows it.
+    #[pyo3(signature = (name, t, value, *, smooth=true))]
+    fn with_input(&self, name: &str, t: Vec<f64>, value: Vec<f64>, smooth: bool) -> PyResult<Self> {
+        let input = Input::from_samples(&t, &value, smooth)
+            .map_err(|e| value_error(format!("with_input(\"{name}\"): {}: {}", e.field, e.message)))?;
+        let mut model = self.model.clone();
+        model.replace_input(name, input).map_err(value_error)?;
+        Ok(Scene { model })
+    }
+
+    /// The names of the scene's inputs (`[inputs.NAME]`), for `with_input`.
+    #[getter]
+    fn inputs(&self) -> Vec<String> {
+        self.model.input_names.clone()
     }
 
     /// Scene name.

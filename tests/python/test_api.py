@@ -39,7 +39,7 @@ def test_with_params_overrides_without_editing_toml():
     assert s.dt == 0.005, "the original is unchanged"
     assert s.with_params(subintervals=0).subintervals == "auto"  # 0 or "auto" choose automatically
     assert s.with_params(subintervals="auto").subintervals == "auto"
-    assert gmsm.Scene.builtin("strip_pendulum").subintervals == "auto"
+    assert gmsm.Scene.builtin("flexible_pendulum").subintervals == "auto"
     res = gmsm.Simulation(s.with_params(subintervals="auto", t_end=0.01)).run(progress=False)
     assert res.stats["subintervals"] >= 4  # the N the run used
     with pytest.raises(ValueError, match="subintervals"):

@@ -13,9 +13,11 @@ pub const SCENES: &[(&str, &str)] = &[
     ("spin_up_case2", include_str!("../../../scenes/spin_up_case2.toml")),
     ("four_bar", include_str!("../../../scenes/four_bar.toml")),
     ("chain", include_str!("../../../scenes/chain.toml")),
-    ("strip_pendulum", include_str!("../../../scenes/strip_pendulum.toml")),
+    ("flexible_pendulum", include_str!("../../../scenes/flexible_pendulum.toml")),
     ("very_flexible_pendulum", include_str!("../../../scenes/very_flexible_pendulum.toml")),
     ("flexible_slider_crank", include_str!("../../../scenes/flexible_slider_crank.toml")),
+    ("robot_arm_payload", include_str!("../../../scenes/robot_arm_payload.toml")),
+    ("robot_arm_payload_move", include_str!("../../../scenes/robot_arm_payload_move.toml")),
 ];
 
 /// The TOML text of a shipped scene.

@@ -1,8 +1,10 @@
 //! Time functions that drive joints: input angles, torques, forces.
 
 mod expression;
+mod spline;
 
 pub use self::expression::Expression;
+pub use self::spline::Spline;
 
 /// A scalar function of time.
 #[derive(Debug, Clone, PartialEq)]
@@ -33,6 +35,9 @@ pub enum Input {
         /// Values at those times.
         value: Vec<f64>,
     },
+    /// A natural cubic spline through sampled points, continued along its end tangents
+    /// ([`Spline`]).
+    Spline(Spline),
     /// Constant speed: `rate · (t − start)` after `start`, 0 before (a motor at speed; as an
     /// angle input from `t = 0` the links must start with that speed).
     Ramp {
@@ -58,7 +63,43 @@ pub enum Input {
     Expression(Expression),
 }
 
+/// Why samples `(t, value)` make no input: the field at fault and what is wrong.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct SampleError {
+    /// `t`, `t[k]`, `value` or `value[k]`.
+    pub field: String,
+    /// What is wrong.
+    pub message: String,
+}
+
 impl Input {
+    /// A `table` (piecewise linear) or, with `smooth`, a `spline` through samples at strictly
+    /// increasing times: as many values as times, all finite, two at least for a spline.
+    pub fn from_samples(t: &[f64], value: &[f64], smooth: bool) -> Result<Input, SampleError> {
+        let fail = |field: String, message: &str| Err(SampleError { field, message: message.to_string() });
+        if t.len() != value.len() || t.is_empty() {
+            let message =
+                format!("needs one value per time, got {} times and {} values", t.len(), value.len());
+            return Err(SampleError { field: "value".into(), message });
+        }
+        if smooth && t.len() < 2 {
+            return fail("t".into(), "a spline needs at least two samples");
+        }
+        for (name, xs) in [("t", t), ("value", value)] {
+            if let Some(k) = xs.iter().position(|x| !x.is_finite()) {
+                return fail(format!("{name}[{k}]"), "must be finite");
+            }
+        }
+        if let Some(k) = t.windows(2).position(|w| w[1] <= w[0]) {
+            return fail(format!("t[{}]", k + 1), "times must increase strictly");
+        }
+        Ok(if smooth {
+            Input::Spline(Spline::natural(t, value))
+        } else {
+            Input::Table { t: t.to_vec(), value: value.to_vec() }
+        })
+    }
+
     /// The value at time `t`.
     pub fn value(&self, t: f64) -> f64 {
         match self {
@@ -103,6 +144,7 @@ impl Input {
             }
             Input::Sum(parts) => parts.iter().map(|p| p.value(t)).sum(),
             Input::Expression(e) => e.value(t),
+            Input::Spline(s) => s.value_and_slope(t).0,
             Input::Table { t: ts, value } => {
                 if ts.is_empty() {
                     return 0.0;
@@ -137,6 +179,7 @@ impl Input {
                 }
             }
             Input::Sum(parts) => parts.iter().map(Input::initial_rate).sum(),
+            Input::Spline(s) => s.value_and_slope(0.0).1,
             Input::Expression(e) => {
                 let h = 1e-7;
                 (e.value(h) - e.value(0.0)) / h

@@ -18,7 +18,7 @@ pub use self::analysis::{
 pub use self::joint::{
     Body, EndRef, GroundRotation, JointKind, JointSpec, Load, PlateRotation, SliderRotation, TorsionSpring,
 };
-pub use self::probe::{Probe, ProbePoint, Quantity};
+pub use self::probe::{FrameTurn, Probe, ProbeFrame, ProbePoint, Quantity};
 use crate::inputs::Input;
 use crate::link::{LinkProps, PSI, X, Y};
 
@@ -120,6 +120,8 @@ pub struct Model {
     pub joints: Vec<JointSpec>,
     /// Inputs (time functions), referred to by index.
     pub inputs: Vec<Input>,
+    /// Their names in the scene, in the same order.
+    pub input_names: Vec<String>,
     /// Probes.
     pub probes: Vec<Probe>,
     /// Initial holds.
@@ -161,6 +163,19 @@ impl Model {
     /// The index of the link named `name`.
     pub fn link_index(&self, name: &str) -> Option<usize> {
         self.links.iter().position(|l| l.name == name)
+    }
+
+    /// Replaces the input named `name` (keeping every joint and probe that refers to it): a
+    /// scene's torque or angle given as samples from Python. The error names the inputs there
+    /// are.
+    pub fn replace_input(&mut self, name: &str, input: Input) -> Result<(), String> {
+        let Some(k) = self.input_names.iter().position(|n| n == name) else {
+            let known =
+                if self.input_names.is_empty() { "none".to_string() } else { self.input_names.join(", ") };
+            return Err(format!("scene \"{}\" has no input \"{name}\" (its inputs: {known})", self.name));
+        };
+        self.inputs[k] = input;
+        Ok(())
     }
 
     /// The name of a link end, `LINK.start` or `LINK.end`.

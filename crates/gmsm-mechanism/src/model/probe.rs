@@ -22,9 +22,9 @@ pub enum Quantity {
     Dx,
     /// y displacement from the initial position.
     Dy,
-    /// x in the frame rotating with an input angle.
+    /// x in the frame of a hub (turning with its input angle or its link).
     XLocal,
-    /// y in the frame rotating with an input angle (the spin-up tip deflection).
+    /// y in the frame of a hub (the spin-up tip deflection, a robot arm's).
     YLocal,
     /// Axial extension `e`.
     E,
@@ -77,6 +77,31 @@ impl Quantity {
     }
 }
 
+/// The rotating frame of `x_local` / `y_local`: a hub's, turning about its ground point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ProbeFrame {
+    /// The hub's ground point: the frame's origin.
+    pub origin: nalgebra::Point2<f64>,
+    /// What turns it.
+    pub turn: FrameTurn,
+}
+
+/// What turns a probe's frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum FrameTurn {
+    /// An angle input, by index: the frame turns by `φ(t) − φ(0)`.
+    Input(usize),
+    /// The tangent of a link end at a torque-driven or free hub: the frame turns with it.
+    End {
+        /// The link end.
+        link: usize,
+        /// `u = 1` when true.
+        at_end: bool,
+        /// Its tangent angle at assembly.
+        psi0: f64,
+    },
+}
+
 /// A named probe.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Probe {
@@ -84,8 +109,8 @@ pub struct Probe {
     pub name: String,
     /// Where.
     pub point: ProbePoint,
-    /// Input angle of the rotating frame, if any.
-    pub frame: Option<usize>,
+    /// The rotating frame of `x_local` / `y_local`, if any.
+    pub frame: Option<ProbeFrame>,
     /// What.
     pub quantities: Vec<Quantity>,
 }

@@ -4,7 +4,7 @@ use nalgebra::{UnitComplex, Vector2};
 
 use super::configuration::Configuration;
 use crate::link::{DPSI, E, H, NU, PSI, X, Y};
-use crate::model::{Model, Quantity};
+use crate::model::{FrameTurn, Model, Quantity};
 
 /// The value of every probe quantity at time `t`, in the order of
 /// [`probe_columns`](super::probe_columns).
@@ -13,10 +13,17 @@ pub fn probe_values(model: &Model, config: &impl Configuration, t: f64) -> Vec<f
     for p in &model.probes {
         let q = config.profile(p.point.link).interpolate(p.point.u, config.grid_steps());
         let spec = &model.links[p.point.link];
-        let at = Vector2::new(q[X], q[Y]);
-        // The frame turned by the input angle since t = 0 (the spinning hub's).
-        let turned = p.frame.map_or(0.0, |i| model.inputs[i].value(t) - model.inputs[i].value(0.0));
-        let local = || UnitComplex::new(turned).inverse_transform_vector(&at);
+        // The hub's frame: about its ground point, turned since t = 0 by its input angle or with
+        // its link.
+        let local = || {
+            let Some(f) = p.frame else { return Vector2::new(q[X], q[Y]) };
+            let turned = match f.turn {
+                FrameTurn::Input(i) => model.inputs[i].value(t) - model.inputs[i].value(0.0),
+                FrameTurn::End { link, at_end, psi0 } => config.profile(link).end(at_end)[PSI] - psi0,
+            };
+            UnitComplex::new(turned)
+                .inverse_transform_vector(&Vector2::new(q[X] - f.origin.x, q[Y] - f.origin.y))
+        };
         for &quantity in &p.quantities {
             out.push(match quantity {
                 Quantity::X => q[X],

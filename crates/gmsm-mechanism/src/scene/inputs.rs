@@ -35,7 +35,12 @@ impl Validator<'_> {
                     None => f64::INFINITY,
                 },
             },
-            InputDef::Table { t: ts, value } => self.table(&t, ts, value)?,
+            InputDef::Table { t: ts, value } => {
+                Input::from_samples(ts, value, false).map_err(|e| self.err(&t, &e.field, e.message))?
+            }
+            InputDef::Spline { t: ts, value } => {
+                Input::from_samples(ts, value, true).map_err(|e| self.err(&t, &e.field, e.message))?
+            }
             InputDef::Ramp { rate, start: s } => {
                 Input::Ramp { rate: self.finite(&t, "rate", *rate)?, start: start(s)? }
             }
@@ -75,24 +80,5 @@ impl Validator<'_> {
                 Input::Sum(parts)
             }
         })
-    }
-
-    fn table(&self, t: &str, ts: &[f64], value: &[f64]) -> Result<Input, SceneError> {
-        if ts.len() != value.len() || ts.is_empty() {
-            return Err(self.err(
-                t,
-                "value",
-                format!("needs one value per time, got {} times and {} values", ts.len(), value.len()),
-            ));
-        }
-        for (k, w) in ts.windows(2).enumerate() {
-            if w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater) {
-                return Err(self.err(t, &format!("t[{}]", k + 1), "times must increase strictly"));
-            }
-        }
-        for (k, v) in ts.iter().chain(value).enumerate() {
-            self.finite(t, &format!("t/value entry {k}"), *v)?;
-        }
-        Ok(Input::Table { t: ts.to_vec(), value: value.to_vec() })
     }
 }

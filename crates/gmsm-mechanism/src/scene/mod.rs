@@ -76,6 +76,7 @@ impl Validator<'_> {
             links,
             joints,
             inputs,
+            input_names,
             probes,
             holds,
             initial_velocities,

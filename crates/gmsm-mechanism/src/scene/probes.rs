@@ -5,7 +5,8 @@ use super::check::Validator;
 use super::error::SceneError;
 use super::schema::{HoldDef, Planar, PointDef, ProbeDef, VelocityDef};
 use crate::model::{
-    GroundRotation, Hold, InitialVelocity, JointKind, JointSpec, LinkSpec, Probe, ProbePoint, Quantity,
+    FrameTurn, GroundRotation, Hold, InitialVelocity, JointKind, JointSpec, LinkSpec, Probe, ProbeFrame,
+    ProbePoint, Quantity,
 };
 
 impl Validator<'_> {
@@ -94,7 +95,7 @@ impl Validator<'_> {
             };
             let frame = match &p.frame {
                 None => None,
-                Some(name) => Some(self.frame(&t, name, joints)?),
+                Some(name) => Some(self.frame(&t, name, joints, links)?),
             };
             let quantities = self.quantities(&t, p, frame.is_some(), &links[point.link])?;
             out.push(Probe { name: p.name.clone(), point, frame, quantities });
@@ -102,16 +103,35 @@ impl Validator<'_> {
         Ok(out)
     }
 
-    /// The input angle of the ground joint named `name`, for a rotating frame.
-    fn frame(&self, t: &str, name: &str, joints: &[JointSpec]) -> Result<usize, SceneError> {
+    /// The frame of the hub named `name`: a ground joint driven by an angle or a torque, or free
+    /// with one end.
+    fn frame(
+        &self,
+        t: &str,
+        name: &str,
+        joints: &[JointSpec],
+        links: &[LinkSpec],
+    ) -> Result<ProbeFrame, SceneError> {
         let j = joints
             .iter()
             .find(|j| j.name == name)
             .ok_or_else(|| self.err(t, "frame", format!("unknown joint \"{name}\"")))?;
-        match j.kind {
-            JointKind::Ground { rotation: GroundRotation::Angle(k), .. } => Ok(k),
-            _ => Err(self.err(t, "frame", format!("joint \"{name}\" has no input angle to rotate with"))),
-        }
+        let end = j.ends[0];
+        let with_end = || FrameTurn::End { link: end.link, at_end: end.at_end, psi0: links[end.link].angle };
+        let (origin, turn) = match j.kind {
+            JointKind::Ground { at, rotation: GroundRotation::Angle(k) } => (at, FrameTurn::Input(k)),
+            JointKind::Ground { at, rotation: GroundRotation::Torque(_) } => (at, with_end()),
+            JointKind::Ground { at, rotation: GroundRotation::Pinned } if j.ends.len() == 1 => {
+                (at, with_end())
+            }
+            _ => {
+                let message = format!(
+                    "joint \"{name}\" is not a hub to turn with (a ground joint driven by an angle or a torque, or free with one end)"
+                );
+                return Err(self.err(t, "frame", message));
+            }
+        };
+        Ok(ProbeFrame { origin, turn })
     }
 
     /// The quantities of a probe on `link` (default `x`, `y`, `psi`), each checked to apply.
@@ -137,7 +157,9 @@ impl Validator<'_> {
                 return Err(self.err(
                     t,
                     &field,
-                    format!("\"{w}\" needs frame = JOINT (a joint with an input angle)"),
+                    format!(
+                        "\"{w}\" needs frame = JOINT (a hub: a ground joint driven by an angle or a torque)"
+                    ),
                 ));
             }
             if q == Quantity::E && !link.props.stretch {

@@ -132,6 +132,7 @@ pub(super) enum InputDef {
     SpinUp { omega: f64, ramp_time: f64 },
     SinePulse { amplitude: f64, half_period: f64, until: Option<f64> },
     Table { t: Vec<f64>, value: Vec<f64> },
+    Spline { t: Vec<f64>, value: Vec<f64> },
     Ramp { rate: f64, start: Option<f64> },
     Cycloidal { amplitude: f64, duration: f64, start: Option<f64> },
     Sum { of: Vec<String> },

@@ -1,0 +1,126 @@
+//! The shipped flexible robot arm with a payload: its residual vibration after a hub torque
+//! profile (the arm on a free hub with inertia) and after a rest-to-rest prescribed move (the
+//! arm clamped at the held hub) against the Euler–Bernoulli frequency equations of each, and
+//! the energy audit with the hub's and the payload's inertia.
+
+mod common;
+
+use std::f64::consts::PI;
+
+/// The arm: aluminium 1 m x 50 x 3 mm, payload 0.2 kg and 2e-4 kg m^2 at the tip.
+const EI: f64 = 70e9 * 0.05 * 0.003 * 0.003 * 0.003 / 12.0;
+const RHO_A: f64 = 2700.0 * 0.05 * 0.003;
+const L: f64 = 1.0;
+const PAYLOAD: (f64, f64) = (0.2, 2e-4);
+
+/// The determinant of a 4 x 4 matrix (Gaussian elimination with partial pivoting).
+fn det4(mut a: [[f64; 4]; 4]) -> f64 {
+    let mut det = 1.0;
+    for c in 0..4 {
+        let p = (c..4).max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs())).unwrap();
+        if a[p][c] == 0.0 {
+            return 0.0;
+        }
+        if p != c {
+            a.swap(p, c);
+            det = -det;
+        }
+        det *= a[c][c];
+        for r in c + 1..4 {
+            let f = a[r][c] / a[c][c];
+            for k in c..4 {
+                a[r][k] -= f * a[c][k];
+            }
+        }
+    }
+    det
+}
+
+/// The first non-zero angular frequency of the arm with a tip body, its root either clamped
+/// (`hub = None`) or pinned to a free hub of inertia `hub`: with `w = A cos βx + B sin βx +
+/// C cosh βx + D sinh βx`, `β⁴ = ρA ω²/EI`, the conditions `w(0) = 0`, then `w'(0) = 0` or
+/// `EI w''(0) + J_h ω² w'(0) = 0`, and at the tip `EI w''(L) − J_p ω² w'(L) = 0`,
+/// `EI w'''(L) + M ω² w(L) = 0` (from the stationarity of `U − ω² T`).
+fn arm_frequency(hub: Option<f64>) -> f64 {
+    let (m, jp) = PAYLOAD;
+    let det = |b: f64| {
+        let w2 = b.powi(4) * EI / RHO_A;
+        let (c, s, ch, sh) = ((b * L).cos(), (b * L).sin(), (b * L).cosh(), (b * L).sinh());
+        // Rows: the conditions; columns: A, B, C, D. Derivatives of cos, sin, cosh, sinh.
+        let root = match hub {
+            None => [0.0, b, 0.0, b],
+            Some(j) => {
+                let k = j * w2 / EI;
+                [-b * b, k * b, b * b, k * b]
+            }
+        };
+        let d2 = [-b * b * c, -b * b * s, b * b * ch, b * b * sh];
+        let d1 = [-b * s, b * c, b * sh, b * ch];
+        let d3 = [b.powi(3) * s, -b.powi(3) * c, b.powi(3) * sh, b.powi(3) * ch];
+        let w = [c, s, ch, sh];
+        let tip_moment: [f64; 4] = std::array::from_fn(|i| EI * d2[i] - jp * w2 * d1[i]);
+        let tip_shear: [f64; 4] = std::array::from_fn(|i| EI * d3[i] + m * w2 * w[i]);
+        det4([[1.0, 0.0, 1.0, 0.0], root, tip_moment, tip_shear])
+    };
+    // The first sign change above the rigid-body mode, then bisection.
+    let mut lo = 0.05 / L;
+    while det(lo) * det(lo + 0.01 / L) > 0.0 {
+        lo += 0.01 / L;
+    }
+    let mut hi = lo + 0.01 / L;
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if det(lo) * det(mid) <= 0.0 { hi = mid } else { lo = mid }
+    }
+    let b = 0.5 * (lo + hi);
+    b * b * (EI / RHO_A).sqrt()
+}
+
+/// The mean period of `signal` about zero after `after` s (zero crossings, two per period).
+fn residual_period(t: &[f64], signal: &[f64], after: f64) -> f64 {
+    let c: Vec<f64> = (1..t.len())
+        .filter(|&i| t[i - 1] >= after && signal[i - 1] * signal[i] < 0.0)
+        .map(|i| t[i - 1] + (t[i] - t[i - 1]) * signal[i - 1] / (signal[i - 1] - signal[i]))
+        .collect();
+    let periods = (c.len() - 1) / 2;
+    (c[2 * periods] - c[0]) / periods as f64
+}
+
+#[test]
+fn after_a_torque_profile_the_arm_vibrates_on_its_free_hub_at_the_frequency_equation_s_root() {
+    let r = common::run(common::scene("robot_arm_payload", None, None));
+    let (t, y) = (common::col(&r, "t"), common::col(&r, "tip.y_local"));
+    let period = residual_period(&t, &y, 1.2);
+    let exact = 2.0 * PI / arm_frequency(Some(0.01));
+    let total = common::col(&r, "energy.total");
+    let work = common::col(&r, "energy.input_work");
+    let input = work.iter().fold(0.0f64, |m, w| m.max(w.abs()));
+    let balance = (total.last().unwrap() - total[0]).abs() / input;
+    let peak = y.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    eprintln!(
+        "free hub: residual period {period:.5} s vs {exact:.5} s (relative {:.2e}); tip deflection up to \
+         {:.1} mm; energy balance {balance:.1e} of the largest input work {input:.4} J",
+        period / exact - 1.0,
+        peak * 1e3
+    );
+    assert!((period / exact - 1.0).abs() < 2e-3, "period {period} vs {exact}");
+    assert!(balance < 1e-3, "energy balance {balance}");
+}
+
+#[test]
+fn after_a_rest_to_rest_move_the_held_arm_vibrates_at_the_clamped_tip_mass_frequency() {
+    let r = common::run(common::scene("robot_arm_payload_move", None, None));
+    let (t, y) = (common::col(&r, "t"), common::col(&r, "tip.y_local"));
+    let period = residual_period(&t, &y, 1.2);
+    let exact = 2.0 * PI / arm_frequency(None);
+    let peak = y.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let residual = y.iter().zip(&t).filter(|(_, t)| **t > 1.0).fold(0.0f64, |m, (v, _)| m.max(v.abs()));
+    eprintln!(
+        "held hub: residual period {period:.5} s vs {exact:.5} s (relative {:.2e}); tip deflection up to \
+         {:.1} mm during the move, {:.1} mm after",
+        period / exact - 1.0,
+        peak * 1e3,
+        residual * 1e3
+    );
+    assert!((period / exact - 1.0).abs() < 2e-3, "period {period} vs {exact}");
+}
