@@ -21,10 +21,13 @@ pub(crate) fn profile_dict<'py>(
     let col = |c: usize| states.iter().map(|q| q[c]).collect::<Vec<f64>>();
     let d = PyDict::new(py);
     d.set_item("u", array(py, us))?;
-    for (name, c) in [("x", X), ("y", Y), ("psi", PSI), ("psi_prime", DPSI), ("h", H), ("nu", NU)] {
+    for (name, c) in [("x", X), ("y", Y), ("psi", PSI), ("h", H), ("nu", NU)] {
         d.set_item(name, array(py, col(c)))?;
     }
-    let m: Vec<f64> = states.iter().map(|q| props.ei / props.length * q[DPSI]).collect();
+    // A rigid link's slot holds its moment; it does not bend.
+    let psi_prime = if props.rigid { vec![0.0; states.len()] } else { col(DPSI) };
+    d.set_item("psi_prime", array(py, psi_prime))?;
+    let m: Vec<f64> = states.iter().map(|q| props.moment_factor() * q[DPSI]).collect();
     d.set_item("moment", array(py, m))?;
     if props.stretch {
         d.set_item("e", array(py, col(E)))?;

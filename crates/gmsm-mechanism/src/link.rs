@@ -16,6 +16,12 @@
 //! `r_w`, `s_w` stored on the RK4 half-step grid ([`InertiaTerms`]), loaded by the link itself
 //! from the integrator's fields ([`LinkSystem::load_history`]). Statics drops them.
 //!
+//! A rigid link ([`LinkProps::rigid`]) is the limit `EI → ∞` written in the internal moment
+//! `m = EI ψ'/L`: its `ψ'` slot holds `m`, with `ψ' = 0` and `m' = L [Iρ ψ̈ − (ν cos ψ − h sin ψ)]`.
+//! Its states are then polynomials in `u` of degree 3 at most (positions linear, forces quadratic,
+//! the moment cubic), which RK4 integrates exactly: its position and the balances along it are
+//! exact, with no stiffness to resolve.
+//!
 //! Which terms exist is fixed when the link is built ([`build_link`]): stretch, rotary inertia,
 //! damping, gravity and inertia are const generic switches, so a link pays only for what it uses.
 
@@ -61,9 +67,19 @@ pub struct LinkProps {
     pub stretch: bool,
     /// Keep the rotary inertia term `Iρ ψ̈`.
     pub rotary_inertia: bool,
+    /// A rigid link: it does not bend, and the state's `ψ'` slot holds the internal moment `m`
+    /// (`ψ ≡` const along it). `ei` is then a reference stiffness for the solver's scales only.
+    pub rigid: bool,
 }
 
 impl LinkProps {
+    /// The internal moment per unit of the state's `ψ'` slot: `EI/L` (`m = EI ψ'/L`), or 1 for
+    /// a rigid link, whose slot holds `m` itself. Every joint equation and observable reads the
+    /// moment through it, so they serve both kinds.
+    pub fn moment_factor(&self) -> f64 {
+        if self.rigid { 1.0 } else { self.ei / self.length }
+    }
+
     /// State dimension: 8 with stretch, 6 without.
     pub fn dim(&self) -> usize {
         if self.stretch { 8 } else { 6 }
@@ -149,6 +165,9 @@ pub fn build_link(props: LinkProps, dynamic: bool) -> Box<dyn LinkSystem> {
 pub struct Link<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: bool> {
     props: LinkProps,
     inertia: InertiaTerms,
+    /// `ψ'` per unit of the slot: 1, or 0 for a rigid link (whose slot holds the moment).
+    slope: f64,
+    /// The slot's rate per unit of `Iρ ψ̈ − (ν cos ψ − h sin ψ)`: `L²/EI`, or `L` for a rigid link.
     l2_ei: f64,
     l_ea: f64,
 }
@@ -157,9 +176,10 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
     Link<ST, RO, DA, GR, DY>
 {
     fn new(props: LinkProps) -> Self {
-        let l2_ei = props.length * props.length / props.ei;
+        let (slope, l2_ei) =
+            if props.rigid { (0.0, props.length) } else { (1.0, props.length * props.length / props.ei) };
         let l_ea = props.length / props.ea;
-        Self { props, inertia: InertiaTerms::default(), l2_ei, l_ea }
+        Self { props, inertia: InertiaTerms::default(), slope, l2_ei, l_ea }
     }
 
     /// `(h', ν')` at grid point `u` and their derivatives with respect to x and y.
@@ -200,7 +220,7 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
             curv += self.props.rho_i * (t.ca * q[PSI] - t.rpsi[k]);
         }
         let (dh, dnu, _) = self.force_rates(u, q);
-        dq[PSI] = q[DPSI];
+        dq[PSI] = self.slope * q[DPSI];
         dq[DPSI] = self.l2_ei * curv;
         dq[H] = dh;
         dq[NU] = dnu;
@@ -261,7 +281,7 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
         let t = self.tangent_with(u, q, s, c);
         jac[..n * n].fill(0.0);
         let at = |i: usize, j: usize| i * n + j;
-        jac[at(PSI, DPSI)] = 1.0;
+        jac[at(PSI, DPSI)] = self.slope;
         jac[at(DPSI, PSI)] = t.dpsi[0];
         jac[at(DPSI, H)] = t.dpsi[1];
         jac[at(DPSI, NU)] = t.dpsi[2];
@@ -280,7 +300,7 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
 
     /// `out = J · phi` for row-major `n × n` `phi`, from the nonzeros alone.
     #[inline(always)]
-    fn apply_tangent(t: &Tangent, s: f64, c: f64, phi: &[f64], out: &mut [f64]) {
+    fn apply_tangent(&self, t: &Tangent, s: f64, c: f64, phi: &[f64], out: &mut [f64]) {
         let n = if ST { 8 } else { 6 };
         let row = |i: usize| &phi[i * n..(i + 1) * n];
         let (p_psi, p_dpsi, p_h, p_nu, p_x, p_y) = (row(PSI), row(DPSI), row(H), row(NU), row(X), row(Y));
@@ -291,7 +311,7 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
         let (out_x, rest) = rest.split_at_mut(n);
         let (out_y, rest) = rest.split_at_mut(n);
         for j in 0..n {
-            out_psi[j] = p_dpsi[j];
+            out_psi[j] = self.slope * p_dpsi[j];
             out_dpsi[j] = t.dpsi[0] * p_psi[j] + t.dpsi[1] * p_h[j] + t.dpsi[2] * p_nu[j];
             out_h[j] = t.dh_dx * p_x[j];
             out_nu[j] = t.dnu_dy * p_y[j];
@@ -370,7 +390,7 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
         let (s, c) = libm::sincos(q[PSI]);
         self.rhs_with(u, q, s, c, dq);
         let t = self.tangent_with(u, q, s, c);
-        Self::apply_tangent(&t, s, c, product.phi, product.out);
+        self.apply_tangent(&t, s, c, product.phi, product.out);
     }
 
     /// Forces are measured against `max(EI/L², Aρ L² c_a)`: in a time step the inertial force
@@ -378,11 +398,14 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
     /// with it; positions against `L`.
     fn typical_magnitude(&self, i: usize) -> f64 {
         let p = &self.props;
+        let force = || {
+            let elastic = p.ei / (p.length * p.length);
+            if DY { elastic.max(p.rho_a * p.length * p.length * self.inertia.ca) } else { elastic }
+        };
         match i {
-            H | NU => {
-                let elastic = p.ei / (p.length * p.length);
-                if DY { elastic.max(p.rho_a * p.length * p.length * self.inertia.ca) } else { elastic }
-            }
+            H | NU => force(),
+            // A rigid link's slot holds its moment.
+            DPSI if p.rigid => force() * p.length,
             X | Y | E | DE => p.length,
             _ => 1.0,
         }
@@ -435,7 +458,9 @@ mod tests {
     use gmsm_core::finite_difference_jacobian;
 
     fn props(stretch: bool, rotary: bool, damping: f64, gravity: f64) -> LinkProps {
+        // A rigid link for the inextensible variants with gravity, so that both kinds are checked.
         LinkProps {
+            rigid: !stretch && gravity != 0.0 && damping == 0.0,
             length: 0.4,
             ei: 30.0,
             ea: 5e6,

@@ -26,6 +26,10 @@ pub struct EndSlot {
     pub ea: f64,
     /// Mass per length `Aρ`.
     pub rho_a: f64,
+    /// The internal moment per unit of the `ψ'` slot ([`crate::link::LinkProps::moment_factor`]).
+    pub moment_factor: f64,
+    /// A rigid link's end: its `ψ'` slot is a moment, measured against a moment scale.
+    pub rigid: bool,
 }
 
 impl EndSlot {
@@ -157,7 +161,7 @@ pub fn eval_constraint(c: &Constraint, q0: &[f64], q1: &[f64]) -> f64 {
                 .map(|e| {
                     let s = e.sign();
                     let arm = pos(e, q0, q1) - r;
-                    s * e.ei / e.length * get(e, DPSI, q0, q1) + arm.x * s * get(e, NU, q0, q1)
+                    s * e.moment_factor * get(e, DPSI, q0, q1) + arm.x * s * get(e, NU, q0, q1)
                         - arm.y * s * get(e, H, q0, q1)
                 })
                 .sum()
@@ -200,6 +204,7 @@ pub(super) fn scale_of(c: &Constraint, ca: f64) -> f64 {
             let unit = match *comp {
                 X | Y | E => end.length,
                 H | NU => force(end),
+                DPSI if end.rigid => force(end) * end.length,
                 _ => 1.0, // ψ and ψ' (= L/EI times a moment) are dimensionless
             };
             unit * factor.abs().max(f64::MIN_POSITIVE)

@@ -228,7 +228,7 @@ impl Builder<'_> {
                 Constraint::Component { end, comp: DPSI, factor } if spring.is_some() => {
                     let sp = spring.unwrap();
                     let sign = if *end == self.slots[0] { -1.0 } else { 1.0 };
-                    *factor = end.sign() * end.ei / end.length;
+                    *factor = end.sign() * end.moment_factor;
                     e.terms.extend(spring_terms(&sp, sign));
                 }
                 _ => {}
@@ -331,6 +331,8 @@ fn slot(model: &Model, e: EndRef, offsets: &[usize]) -> EndSlot {
         offset: offsets[e.link],
         length: p.length,
         ei: p.ei,
+        moment_factor: p.moment_factor(),
+        rigid: p.rigid,
         ea: p.ea,
         rho_a: p.rho_a,
     }

@@ -133,7 +133,8 @@ pub fn energy(model: &Model, config: &impl Configuration, input_work: f64, dissi
         }
         e.strain += 0.5 / l
             * simpson(&|k| {
-                let bend = p.ei * s.q[k * n + DPSI].powi(2);
+                // A rigid link holds no strain energy (its slot is the moment).
+                let bend = if p.rigid { 0.0 } else { p.ei * s.q[k * n + DPSI].powi(2) };
                 if p.stretch { bend + p.ea * s.q[k * n + DE].powi(2) } else { bend }
             });
         if p.gravity != [0.0, 0.0] {
@@ -167,7 +168,7 @@ pub fn generalized_loads(model: &Model, config: &impl Configuration, t: f64) -> 
                     .map(|e| {
                         let p = &model.links[e.link].props;
                         let s = if e.at_end { 1.0 } else { -1.0 };
-                        s * p.ei / p.length * end_state(e)[DPSI]
+                        s * p.moment_factor() * end_state(e)[DPSI]
                     })
                     .sum();
                 out.push((moment, q[PSI]));

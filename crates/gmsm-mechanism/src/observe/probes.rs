@@ -36,7 +36,7 @@ pub fn probe_values(model: &Model, config: &impl Configuration, t: f64) -> Vec<f
                 Quantity::E => q[E],
                 Quantity::H => q[H],
                 Quantity::Nu => q[NU],
-                Quantity::Moment => spec.props.ei / spec.props.length * q[DPSI],
+                Quantity::Moment => spec.props.moment_factor() * q[DPSI],
                 Quantity::Deflection => {
                     let profile = config.profile(p.point.link);
                     let (a, b) = (profile.end(false), profile.end(true));

@@ -43,10 +43,12 @@ impl Validator<'_> {
             );
             out.push(LinkSpec { name: l.name.clone(), start, angle, props });
         }
+        set_rigid_reference_stiffness(&mut out);
         Ok(out)
     }
 
-    /// A link's properties from its material and section.
+    /// A link's properties from its material and section (a rigid link's from its mass and
+    /// inertia, or from the material's density and the section).
     fn link_props(
         &self,
         t: &str,
@@ -55,44 +57,119 @@ impl Validator<'_> {
         analysis: &Analysis,
     ) -> Result<LinkProps, SceneError> {
         let length = self.positive(t, "length", l.length)?;
-        let mat = raw.materials.get(&l.material).ok_or_else(|| {
-            let message = format!("unknown material \"{}\" (define [materials.{}])", l.material, l.material);
-            self.err(t, "material", message)
-        })?;
-        let mt = format!("materials.{}", l.material);
-        let (e, rho) = (self.positive(&mt, "E", mat.E)?, self.positive(&mt, "rho", mat.rho)?);
-        let (a, inertia) = self.section(t, raw, &l.section)?;
         let damping = l.damping.map_or([0.0, 0.0], |d| d.0);
         for (k, d) in damping.iter().enumerate() {
             if !(d.is_finite() && *d >= 0.0) {
                 return Err(self.err(t, &format!("damping[{k}]"), format!("must be non-negative, got {d}")));
             }
         }
+        let base = LinkProps {
+            length,
+            ei: 1.0,
+            ea: 1.0,
+            rho_a: 1.0,
+            rho_i: 0.0,
+            damping,
+            gravity: analysis.gravity,
+            stretch: l.axial,
+            rotary_inertia: l.rotary_inertia,
+            rigid: l.rigid,
+        };
+        if l.rigid {
+            return self.rigid_props(t, raw, l, base);
+        }
+        for (key, v) in [("mass", l.mass), ("inertia", l.inertia)] {
+            if v.is_some() {
+                let message = "an elastic link's mass and inertia come from its material and section; \
+                               mass and inertia are for rigid links (rigid = true)";
+                return Err(self.err(t, key, message));
+            }
+        }
+        let (material, section) =
+            (self.named(t, "material", &l.material)?, self.named(t, "section", &l.section)?);
+        let (e, rho) = self.material(t, raw, material)?;
+        let (a, inertia) = self.section(t, raw, section)?;
         // Each input can be a fine number while a product over- or underflows (A = 1e308
         // makes Aρ infinite and every energy NaN): the products are what the model uses.
         let (ei, ea, rho_a, rho_i) = (e * inertia, e * a, rho * a, rho * inertia);
         for (what, v) in [("E·I", ei), ("E·A", ea), ("ρ·A", rho_a), ("ρ·I", rho_i), ("L", length)] {
             if !(v.is_finite() && v >= f64::MIN_POSITIVE) {
                 let message = format!(
-                    "{what} = {v:e} from material \"{}\" (E = {e:e}, rho = {rho:e}) and section \"{}\" \
-                     (A = {a:e}, I = {inertia:e}) is out of floating-point range; use SI values of \
-                     sensible size",
-                    l.material, l.section
+                    "{what} = {v:e} from material \"{material}\" (E = {e:e}, rho = {rho:e}) and section \
+                     \"{section}\" (A = {a:e}, I = {inertia:e}) is out of floating-point range; use SI values \
+                     of sensible size"
                 );
                 return Err(self.err(t, "section", message));
             }
         }
-        Ok(LinkProps {
-            length,
-            ei,
-            ea,
-            rho_a,
-            rho_i,
-            damping,
-            gravity: analysis.gravity,
-            stretch: l.axial,
-            rotary_inertia: l.rotary_inertia,
+        Ok(LinkProps { ei, ea, rho_a, rho_i, ..base })
+    }
+
+    /// A rigid link: `mass` (and `inertia` about its centre, at least that of a uniform bar,
+    /// `m L²/12`; the rest is rotary inertia along it), or `ρ A` (and `ρ I`) of its material and
+    /// section. Its `ei` is set by [`Self::links`] to a reference for the solver's scales.
+    fn rigid_props(
+        &self,
+        t: &str,
+        raw: &SceneFile,
+        l: &LinkDef,
+        base: LinkProps,
+    ) -> Result<LinkProps, SceneError> {
+        if l.axial {
+            return Err(self.err(t, "axial", "a rigid link does not stretch: leave axial out"));
+        }
+        let length = base.length;
+        match (l.mass, l.inertia) {
+            (None, Some(_)) => Err(self.err(t, "inertia", "give the rigid link's mass with its inertia")),
+            (Some(m), j) => {
+                let m = self.positive(t, "mass", m)?;
+                let bar = m * length * length / 12.0;
+                let j = match j {
+                    None => bar,
+                    Some(j) => self.positive(t, "inertia", j)?,
+                };
+                if j < bar * (1.0 - 1e-9) {
+                    let message = format!(
+                        "{j} kg m^2 is below m L^2/12 = {bar:e} kg m^2 of a uniform bar of that mass and \
+                         length: a rigid link's mass lies along it (put a concentrated mass on a joint)"
+                    );
+                    return Err(self.err(t, "inertia", message));
+                }
+                let rho_i = ((j - bar) / length).max(0.0);
+                Ok(LinkProps { rho_a: m / length, rho_i, rotary_inertia: rho_i > 0.0, ..base })
+            }
+            (None, None) => {
+                let material = self.named(t, "material", &l.material)?;
+                let section = self.named(t, "section", &l.section)?;
+                let (_, rho) = self.material(t, raw, material)?;
+                let (a, inertia) = self.section(t, raw, section)?;
+                let (rho_a, rho_i) = (rho * a, rho * inertia);
+                if !(rho_a.is_finite() && rho_a >= f64::MIN_POSITIVE && rho_i.is_finite()) {
+                    let message = format!("ρ·A = {rho_a:e} is out of floating-point range; use SI values");
+                    return Err(self.err(t, "section", message));
+                }
+                Ok(LinkProps { rho_a, rho_i, ..base })
+            }
+        }
+    }
+
+    /// A required name (`material`, `section`).
+    fn named<'n>(&self, t: &str, field: &str, v: &'n Option<String>) -> Result<&'n str, SceneError> {
+        v.as_deref().ok_or_else(|| {
+            let message =
+                format!("missing: the name of a [{field}s.NAME] table (or rigid = true with a mass)");
+            self.err(t, field, message)
         })
+    }
+
+    /// `(E, ρ)` of the material named `name`.
+    fn material(&self, t: &str, raw: &SceneFile, name: &str) -> Result<(f64, f64), SceneError> {
+        let mat = raw.materials.get(name).ok_or_else(|| {
+            let message = format!("unknown material \"{name}\" (define [materials.{name}])");
+            self.err(t, "material", message)
+        })?;
+        let mt = format!("materials.{name}");
+        Ok((self.positive(&mt, "E", mat.E)?, self.positive(&mt, "rho", mat.rho)?))
     }
 
     /// `(A, I)` of the section named `name`, given directly or as a rectangle.
@@ -113,5 +190,17 @@ impl Validator<'_> {
             (_, None, None) => Err(self.err(&st, "I", missing)),
             _ => Err(self.err(&st, "rectangle", "give either A and I or a rectangle, not both")),
         }
+    }
+}
+
+/// A rigid link's `ei` (and `ea`): the stiffest elastic link's `EI`, or, in a mechanism of rigid
+/// links only, `ρA L³ · 1 m/s²`. Used only where the solver measures forces and moments
+/// (residual and increment scales, the energy guard's floor): a rigid link's moment is its state.
+fn set_rigid_reference_stiffness(links: &mut [LinkSpec]) {
+    let elastic = links.iter().filter(|l| !l.props.rigid).map(|l| l.props.ei).fold(0.0, f64::max);
+    for l in links.iter_mut().filter(|l| l.props.rigid) {
+        let p = &mut l.props;
+        let reference = if elastic > 0.0 { elastic } else { p.rho_a * p.length.powi(3) };
+        (p.ei, p.ea) = (reference, reference);
     }
 }

@@ -47,12 +47,16 @@ impl Validator<'_> {
                     format!("{a} rad is more than a turn: meant degrees? write angle_deg = {a}"),
                 );
             }
-            let thickness = raw.sections.get(&l.section).and_then(|s| s.rectangle.as_ref()).map(|r| r.t);
+            // A rigid link need not be slender.
+            let section = l.section.as_ref().filter(|_| !l.rigid);
+            let thickness =
+                section.and_then(|s| raw.sections.get(s)).and_then(|s| s.rectangle.as_ref()).map(|r| r.t);
             if let Some(th) = thickness.filter(|&th| th > 0.1 * spec.props.length) {
                 let message = format!(
                     "section \"{}\" is {th} m thick in the plane, over a tenth of the link's {} m: not a slender \
                      beam (a thickness in mm given as m?)",
-                    l.section, spec.props.length
+                    l.section.as_deref().unwrap_or_default(),
+                    spec.props.length
                 );
                 warn(&t, "section", message);
             }

@@ -113,8 +113,8 @@ pub(super) struct RectangleDef {
 pub(super) struct LinkDef {
     pub(super) name: String,
     pub(super) length: f64,
-    pub(super) material: String,
-    pub(super) section: String,
+    pub(super) material: Option<String>,
+    pub(super) section: Option<String>,
     pub(super) start: Planar<f64>,
     pub(super) angle: Option<f64>,
     pub(super) angle_deg: Option<f64>,
@@ -123,6 +123,10 @@ pub(super) struct LinkDef {
     #[serde(default)]
     pub(super) rotary_inertia: bool,
     pub(super) damping: Option<Planar<f64>>,
+    #[serde(default)]
+    pub(super) rigid: bool,
+    pub(super) mass: Option<f64>,
+    pub(super) inertia: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]

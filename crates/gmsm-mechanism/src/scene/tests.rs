@@ -210,6 +210,81 @@ fn crank_with_bodies() -> String {
         .replace("axis = [1.0, 0.0]", "axis = [1.0, 0.0]\nmass = 0.02")
 }
 
+/// Keys no shipped scene uses: a rigid link given its mass and inertia, an initial velocity,
+/// a spline torque.
+const RIGID_AND_SAMPLED: &str = r#"
+[scene]
+name = "rigid_and_sampled"
+[analysis]
+t_end = 0.1
+dt = 0.005
+subintervals = 4
+gravity = [0.0, -9.81]
+[materials.steel]
+E = 200e9
+rho = 7850.0
+[sections.strip]
+rectangle = { b = 0.02, t = 0.002 }
+[[links]]
+name = "bar"
+length = 0.3
+start = [0.0, 0.0]
+rigid = true
+mass = 0.5
+inertia = 0.01
+[[links]]
+name = "strip"
+length = 0.4
+material = "steel"
+section = "strip"
+start = [0.3, 0.0]
+[inputs.M]
+kind = "spline"
+t = [0.0, 0.05, 0.1, 0.2]
+value = [0.0, 0.2, 0.1, 0.0]
+[[joints]]
+name = "hub"
+kind = "ground"
+ends = ["bar.start"]
+rotation = { torque = "M" }
+[[joints]]
+name = "elbow"
+kind = "pin"
+ends = ["bar.end", "strip.start"]
+spring = { stiffness = 5.0 }
+[[joints]]
+name = "tip"
+kind = "free"
+ends = ["strip.end"]
+mass = 0.05
+[[initial.velocity]]
+link = "bar"
+omega = 1.0
+[[probes]]
+name = "tip"
+at = "strip.end"
+quantities = ["x", "y", "deflection"]
+"#;
+
+#[test]
+fn the_rigid_and_sampled_scene_loads_and_runs() {
+    let m = from_toml(RIGID_AND_SAMPLED, "ok.toml").unwrap_or_else(|e| panic!("{e}"));
+    assert!(m.links[0].props.rigid && (m.links[0].props.rho_a - 0.5 / 0.3).abs() < 1e-12);
+    assert_eq!(m.initial_velocities.len(), 1);
+    assert!(matches!(m.inputs[0], Input::Spline(_)));
+    let r = crate::stepping::Simulation::new(m).unwrap().run(None).unwrap();
+    let total = r.column("energy.total").unwrap();
+    let work = r.column("energy.input_work").unwrap();
+    let scale = r
+        .column("energy.kinetic")
+        .unwrap()
+        .iter()
+        .fold(0.0f64, |m, k| m.max(*k))
+        .max(work.iter().fold(0.0, |m: f64, w| m.max(w.abs())));
+    let drift = total.iter().map(|e| (e - total[0]).abs()).fold(0.0, f64::max) / scale;
+    assert!(drift < 1e-2, "energy balance {drift}");
+}
+
 #[test]
 fn bodies_and_springs_load_and_their_mistakes_are_located() {
     let m = from_toml(&crank_with_bodies(), "ok.toml").unwrap_or_else(|e| panic!("{e}"));
@@ -361,10 +436,11 @@ fn fuzzed_scenes_never_panic() {
     let (mut ok, mut rejected) = (0, 0);
     // The shipped scenes, and the keys no shipped scene uses yet.
     let (motion_inputs, bodies) = (crank_with_torque(MOTION_INPUTS), crank_with_bodies());
-    let corpus = builtin::SCENES
-        .iter()
-        .copied()
-        .chain([("motion_inputs", motion_inputs.as_str()), ("bodies", bodies.as_str())]);
+    let corpus = builtin::SCENES.iter().copied().chain([
+        ("motion_inputs", motion_inputs.as_str()),
+        ("bodies", bodies.as_str()),
+        ("rigid_and_sampled", RIGID_AND_SAMPLED),
+    ]);
     for (name, text) in corpus {
         for _ in 0..rounds {
             let mut lines: Vec<String> = text.lines().map(String::from).collect();

@@ -28,9 +28,10 @@ pub fn stiffness_exponent(model: &Model, ca: f64) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// `λ_b = (Aρ L⁴ c_a / EI)^{1/4}` of one link.
+/// `λ_b = (Aρ L⁴ c_a / EI)^{1/4}` of one link; 0 for a rigid one (its u-ODE has no growing
+/// solutions: its states are polynomials in `u`).
 fn bending_exponent(p: &LinkProps, ca: f64) -> f64 {
-    (p.rho_a * p.length.powi(4) * ca / p.ei).powf(0.25)
+    if p.rigid { 0.0 } else { (p.rho_a * p.length.powi(4) * ca / p.ei).powf(0.25) }
 }
 
 /// `λ_a = L (Aρ c_a / EA)^{1/2}` of a stretching link, 0 for an inextensible one.
