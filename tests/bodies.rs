@@ -86,6 +86,38 @@ quantities = ["psi"]
     )
 }
 
+#[test]
+fn a_tip_body_with_its_centre_off_the_joint_swings_like_the_compound_pendulum_it_makes() {
+    // The tip body's centre 0.1 m beyond the tip along the rod and 0.05 m to its side (it turns
+    // with the tip's tangent), released from the horizontal: I_O = I_rod + J + m |OG|^2, and the
+    // swing's bottom is where OG points down: the rod then sits atan(0.05 / 0.6) off the vertical.
+    // The rod is rigid here: with the elastic steel rod the offset weight bends its tip's tangent
+    // (M L / EI ~ 5e-4 rad), and the period moves by 4e-5 (6e-5 at dt/2: not the time error).
+    let text = tip_mass_pendulum(0.0, 1e-3, 1.6)
+        .replace("section = \"rod\"", "section = \"rod\"\nrigid = true")
+        .replace("inertia = 0.001", "inertia = 0.001\ncenter_of_mass = [0.1, 0.05]");
+    let r = run(&text);
+    let (t, psi) = (common::col(&r, "t"), common::col(&r, "root.psi"));
+    let (l, m_rod, m, j) = (0.5, 7850.0 * 0.02 * 0.02 * 0.5, 3.0, 0.001);
+    let (gx, gy) = (l + 0.1, 0.05f64);
+    let i_o = m_rod * l * l / 3.0 + j + m * (gx * gx + gy * gy);
+    // Gravity's moment about O: m_rod g L/2 along the rod plus m g |OG| along OG.
+    let (cx, cy) = (m_rod * l / 2.0 + m * gx, m * gy);
+    let (d, offset) = (cx.hypot(cy), cy.atan2(cx));
+    let amplitude = PI / 2.0 + offset; // released with the centre of gravity at `offset` above the horizontal
+    let exact = 4.0 * (i_o / (9.81 * d)).sqrt() * elliptic_k((amplitude / 2.0).sin());
+    let bottom = -PI / 2.0 - offset;
+    let c = crossings(&t, &psi, bottom);
+    let period = 2.0 * (c[1] - c[0]);
+    let balance = energy_balance(&r);
+    eprintln!(
+        "offset centre: period {period:.7} s vs {exact:.7} s (relative {:.2e}); balance {balance:.2e}",
+        period / exact - 1.0
+    );
+    assert!((period / exact - 1.0).abs() < 2e-5, "period {period} vs {exact}");
+    assert!(balance < 1e-4, "energy balance {balance}");
+}
+
 /// The compound pendulum's `I_O` about the pivot and `m g d` of the rod and its tip body.
 fn compound_pendulum() -> (f64, f64) {
     let (l, m_rod, m_tip, j_tip) = (0.5, 7850.0 * 0.02 * 0.02 * 0.5, 3.0, 0.001);
