@@ -3,12 +3,14 @@
 //! unknowns.
 
 use super::constraint::{Constraint, EndSlot};
-use super::lumped::{Coordinate, Lumped, LumpedBody, LumpedSpring, Rotation, Term};
+use super::lumped::{
+    Coordinate, Lumped, LumpedBody, LumpedLinearSpring, LumpedSpring, Rotation, SpringForce, SpringPart, Term,
+};
 use super::set::{Equation, JointSet, Target};
 use crate::link::{DPSI, H, NU, PSI, X, Y};
 use crate::model::{
-    COINCIDENT, EndRef, GroundRotation, JointKind, Load, Model, PlateRotation, SliderRotation, length_scale,
-    offsets_from_first,
+    COINCIDENT, EndRef, GroundRotation, JointKind, Load, Model, PlateRotation, SliderRotation, SpringEnd,
+    length_scale, offsets_from_first,
 };
 
 /// A joint whose equations do not match its link ends (only reachable for models edited in
@@ -48,6 +50,8 @@ struct Builder<'a> {
     /// Its body and spring, if any.
     body: Option<LumpedBody>,
     spring: Option<LumpedSpring>,
+    /// The linear springs with an end at this joint: that end and the spring's other end.
+    linear: Vec<(LumpedLinearSpring, EndSlot, Option<EndSlot>)>,
     out: Vec<Equation>,
 }
 
@@ -198,21 +202,53 @@ impl Builder<'_> {
     fn lumped_terms(&mut self) {
         let gravity = self.model.analysis.gravity;
         let (body, spring) = (self.body, self.spring);
+        let linear = self.linear.clone();
+        let spring_force = |part: SpringPart| {
+            linear.iter().map(move |(sp, at, other)| {
+                Term::LinearSpring(SpringForce {
+                    coord: sp.coord,
+                    stiffness: sp.stiffness,
+                    damping: sp.damping,
+                    rest: sp.rest,
+                    at: *at,
+                    other: *other,
+                    anchor: sp.anchor,
+                    part,
+                })
+            })
+        };
         for e in &mut self.out {
             match &mut e.constraint {
                 Constraint::ForceSum { comp, .. } => {
+                    e.terms.extend(spring_force(SpringPart::Force(if *comp == H { 0 } else { 1 })));
                     let Some(b) = body else { continue };
                     let (coord, axis) = if *comp == H { (b.x, 0) } else { (b.y, 1) };
                     e.terms.push(Term::Acceleration { coord, coef: b.mass });
                     e.target.base += b.mass * gravity[axis];
                 }
                 Constraint::ForceAlong { dir, .. } => {
+                    e.terms.extend(spring_force(SpringPart::Along(dir.into_inner())));
                     let Some(b) = body else { continue };
                     e.terms.push(Term::Acceleration { coord: b.x, coef: b.mass * dir.x });
                     e.terms.push(Term::Acceleration { coord: b.y, coef: b.mass * dir.y });
                     e.target.base += b.mass * (gravity[0] * dir.x + gravity[1] * dir.y);
                 }
                 Constraint::MomentSum { ends } => {
+                    let reference = ends[0];
+                    let off_reference =
+                        linear.iter().filter(|(_, at, _)| *at != reference).map(|(sp, at, other)| {
+                            Term::LinearSpring(SpringForce {
+                                coord: sp.coord,
+                                stiffness: sp.stiffness,
+                                damping: sp.damping,
+                                rest: sp.rest,
+                                at: *at,
+                                other: *other,
+                                anchor: sp.anchor,
+                                part: SpringPart::Moment(reference),
+                            })
+                        });
+                    e.terms.extend(off_reference);
                     if let Some(b) = body {
                         if let Some(angle) = b.angle {
                             e.terms.push(Term::Acceleration { coord: angle, coef: b.inertia });
@@ -287,6 +323,23 @@ impl Lumped {
             return lumped;
         }
         let offsets = model.offsets();
+        for (k, s) in model.springs.iter().enumerate() {
+            let a = slot(model, s.from, &offsets);
+            let (b, anchor) = match s.to {
+                SpringEnd::End(e) => (Some(slot(model, e, &offsets)), nalgebra::Point2::origin()),
+                SpringEnd::Anchor(p) => (None, p),
+            };
+            let coord = lumped.add(Coordinate::Length { a, b, anchor });
+            lumped.linear.push(LumpedLinearSpring {
+                spring: k,
+                ends: (a, b),
+                anchor,
+                stiffness: s.stiffness,
+                damping: s.damping,
+                rest: s.rest_length,
+                coord,
+            });
+        }
         for (j, joint) in model.joints.iter().enumerate() {
             let slots: Vec<EndSlot> = joint.ends.iter().map(|&e| slot(model, e, &offsets)).collect();
             if let Some(b) = joint.body {
@@ -350,7 +403,18 @@ fn joint_equations_with(model: &Model, j: usize, lumped: &Lumped) -> Vec<Equatio
     let joint = &model.joints[j];
     let slots = joint.ends.iter().map(|&e| slot(model, e, &offsets)).collect();
     let (body, spring) = (lumped.body_at(j).copied(), lumped.spring_at(j).copied());
-    let mut b = Builder { model, joint: j, slots, body, spring, out: Vec::new() };
+    let linear = lumped
+        .linear
+        .iter()
+        .flat_map(|sp| {
+            let (a, b) = sp.ends;
+            let here = |e: &EndSlot| joint.ends.iter().any(|r| r.link == e.link && r.at_end == e.at_end);
+            let from_a = here(&a).then_some((*sp, a, b));
+            let from_b = b.filter(|b| here(b)).map(|b| (*sp, b, Some(a)));
+            from_a.into_iter().chain(from_b)
+        })
+        .collect();
+    let mut b = Builder { model, joint: j, slots, body, spring, linear, out: Vec::new() };
     match &joint.kind {
         JointKind::Ground { at, rotation } => b.ground(*at, *rotation),
         JointKind::Free { force, moment } => b.free(*force, *moment),

@@ -85,6 +85,15 @@ pub enum Coordinate {
     },
     /// A body's rotation from assembly.
     Angle(Rotation),
+    /// The distance from end `a` to end `b`, or to the ground point `anchor` (a linear spring).
+    Length {
+        /// The spring's first end.
+        a: EndSlot,
+        /// Its second end, or `None` for the anchor.
+        b: Option<EndSlot>,
+        /// The ground point when `b` is `None`.
+        anchor: Point2<f64>,
+    },
     /// `ψ_end − ψ_reference` less its value at assembly; against the ground when `reference` is
     /// `None`.
     Relative {
@@ -111,6 +120,10 @@ impl Coordinate {
                 let base = reference.map_or(0.0, |r| get(&r, PSI, q0, q1));
                 get(end, PSI, q0, q1) - base - at_assembly
             }
+            Coordinate::Length { a, b, anchor } => {
+                let other = b.map_or(*anchor, |b| pos(&b, q0, q1));
+                (other - pos(a, q0, q1)).norm()
+            }
         }
     }
 
@@ -128,16 +141,83 @@ impl Coordinate {
                 e.extend(reference.map(|r| (r, &[PSI][..])));
                 e
             }
+            Coordinate::Length { a, b, .. } => {
+                let mut e: Vec<(EndSlot, &[usize])> = vec![(*a, &[X, Y])];
+                e.extend(b.map(|b| (b, &[X, Y][..])));
+                e
+            }
         };
         ends.drain(..).flat_map(|(e, comps)| comps.iter().map(move |&c| e.col(n, c))).collect()
     }
 
-    /// Its natural unit: a length for points, 1 for angles.
+    /// Its natural unit: a length for points and lengths, 1 for angles.
     pub fn unit(&self) -> f64 {
         match self {
             Coordinate::Point { reference, .. } => reference.length,
+            Coordinate::Length { a, .. } => a.length,
             _ => 1.0,
         }
+    }
+}
+
+/// Which balance of a joint a linear spring's force enters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SpringPart {
+    /// Force balance along x (0) or y (1).
+    Force(usize),
+    /// Force along a slider's guide.
+    Along(Vector2<f64>),
+    /// Moment balance about this end.
+    Moment(EndSlot),
+}
+
+/// A linear spring's force on one of its ends, in one balance of that end's joint.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpringForce {
+    /// The spring's length coordinate.
+    pub coord: usize,
+    /// N/m.
+    pub stiffness: f64,
+    /// N s/m.
+    pub damping: f64,
+    /// Unloaded length, m.
+    pub rest: f64,
+    /// The end it acts on.
+    pub at: EndSlot,
+    /// The spring's other end, or `None` for its ground anchor.
+    pub other: Option<EndSlot>,
+    /// The anchor when `other` is `None`.
+    pub anchor: Point2<f64>,
+    /// The balance it enters.
+    pub part: SpringPart,
+}
+
+impl SpringForce {
+    /// Minus the spring's load on its end (the term of that end's balance), for length `length`
+    /// and length rate `rate`: the tension `k (ℓ − ℓ₀) + c ℓ̇` pulls the end toward the other.
+    pub fn term(&self, q0: &[f64], q1: &[f64], length: f64, rate: f64) -> f64 {
+        let p = pos(&self.at, q0, q1);
+        let other = self.other.map_or(self.anchor, |o| pos(&o, q0, q1));
+        let tension = self.stiffness * (length - self.rest) + self.damping * rate;
+        // The load on the end is tension · (other − p)/ℓ; the term is minus it.
+        let pull = (p - other) * (tension / length.max(f64::MIN_POSITIVE));
+        match self.part {
+            SpringPart::Force(axis) => pull[axis],
+            SpringPart::Along(dir) => pull.dot(&dir),
+            SpringPart::Moment(reference) => (p - pos(&reference, q0, q1)).perp(&pull),
+        }
+    }
+
+    /// The columns it reads besides its coordinate's.
+    fn columns(&self, n: usize) -> Vec<usize> {
+        let mut c = vec![self.at.col(n, X), self.at.col(n, Y)];
+        if let Some(o) = self.other {
+            c.extend([o.col(n, X), o.col(n, Y)]);
+        }
+        if let SpringPart::Moment(r) = self.part {
+            c.extend([r.col(n, X), r.col(n, Y)]);
+        }
+        c
     }
 }
 
@@ -181,6 +261,8 @@ pub enum Term {
         /// Gravity `[g_x, g_y]`.
         gravity: [f64; 2],
     },
+    /// A linear spring's force on an end of the joint.
+    LinearSpring(SpringForce),
 }
 
 impl Term {
@@ -193,6 +275,7 @@ impl Term {
                 vec![*coord]
             }
             Term::BodyMoment { x, y, .. } => vec![*x, *y],
+            Term::LinearSpring(f) => vec![f.coord],
         }
     }
 
@@ -200,6 +283,7 @@ impl Term {
     pub fn own_columns(&self, n: usize) -> Vec<usize> {
         match self {
             Term::BodyMoment { reference, .. } => vec![reference.col(n, X), reference.col(n, Y)],
+            Term::LinearSpring(f) => f.columns(n),
             _ => vec![],
         }
     }
@@ -237,6 +321,25 @@ pub struct LumpedSpring {
     pub coord: usize,
 }
 
+/// A linear spring, by its coordinate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LumpedLinearSpring {
+    /// Index in the model's springs.
+    pub spring: usize,
+    /// Its first end and its second (`None`: the anchor).
+    pub ends: (EndSlot, Option<EndSlot>),
+    /// The anchor when the second end is `None`.
+    pub anchor: Point2<f64>,
+    /// N/m.
+    pub stiffness: f64,
+    /// N s/m.
+    pub damping: f64,
+    /// Unloaded length, m.
+    pub rest: f64,
+    /// Its length.
+    pub coord: usize,
+}
+
 /// Every lumped element of a mechanism and the coordinates they need, in joint order.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Lumped {
@@ -244,8 +347,10 @@ pub struct Lumped {
     pub coordinates: Vec<Coordinate>,
     /// Bodies.
     pub bodies: Vec<LumpedBody>,
-    /// Springs.
+    /// Torsional springs.
     pub springs: Vec<LumpedSpring>,
+    /// Linear springs.
+    pub linear: Vec<LumpedLinearSpring>,
 }
 
 impl Lumped {

@@ -20,5 +20,7 @@ pub use self::constraint::{Constraint, EndSlot, eval_constraint};
 pub use self::library::{
     CountMismatch, check_equation_counts, is_kinematic, joint_equations, moving_joints, rigid_mobility,
 };
-pub use self::lumped::{Coordinate, Lumped, LumpedBody, LumpedSpring, Rotation, Term};
+pub use self::lumped::{
+    Coordinate, Lumped, LumpedBody, LumpedLinearSpring, LumpedSpring, Rotation, SpringForce, SpringPart, Term,
+};
 pub use self::set::{Equation, JointSet, Target};

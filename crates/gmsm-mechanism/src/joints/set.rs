@@ -4,7 +4,7 @@
 use gmsm_core::BoundaryConditions;
 
 use super::constraint::{Constraint, columns_of, eval_constraint, get, scale_of};
-use super::lumped::{Lumped, Term};
+use super::lumped::{Lumped, SpringPart, Term};
 use crate::inputs::Input;
 use crate::integrator::{Field, StepCoefficients};
 use crate::link::{X, Y};
@@ -168,6 +168,10 @@ impl JointSet {
                 let (fx, fy) = (mass * (acc(x) - gravity[0]), mass * (acc(y) - gravity[1]));
                 arm_x * fy - arm_y * fx
             }
+            Term::LinearSpring(f) => {
+                let length = self.coordinate(f.coord, q0, q1);
+                f.term(q0, q1, length, h.cv * length - h.s[f.coord])
+            }
         }
     }
 
@@ -183,6 +187,10 @@ impl JointSet {
             Term::BodyMoment { reference, mass, gravity, .. } => {
                 let l = reference.length;
                 mass * l * (h.ca * l).max(gravity[0].hypot(gravity[1]))
+            }
+            Term::LinearSpring(f) => {
+                let moment_arm = if matches!(f.part, SpringPart::Moment(_)) { f.at.length } else { 1.0 };
+                (f.stiffness + f.damping * h.cv) * f.at.length * moment_arm
             }
         }
     }

@@ -139,6 +139,33 @@ pub struct TorsionSpring {
     pub rest_angle: f64,
 }
 
+/// Where a linear spring's second end is.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SpringEnd {
+    /// A link end.
+    End(EndRef),
+    /// A fixed point of the ground.
+    Anchor(Point2<f64>),
+}
+
+/// A linear spring and viscous damper between a link end and another link end or a ground
+/// point: the force `k (ℓ − ℓ₀) + c ℓ̇` along the line between them acts on the joints there.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinearSpring {
+    /// Name, for messages.
+    pub name: String,
+    /// The first end.
+    pub from: EndRef,
+    /// The second end.
+    pub to: SpringEnd,
+    /// Stiffness, N/m.
+    pub stiffness: f64,
+    /// Damping, N s/m.
+    pub damping: f64,
+    /// Unloaded length, m.
+    pub rest_length: f64,
+}
+
 /// A joint and the link ends it joins.
 #[derive(Debug, Clone, PartialEq)]
 pub struct JointSpec {

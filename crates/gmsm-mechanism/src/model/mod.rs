@@ -16,7 +16,8 @@ pub use self::analysis::{
     SettingError, Subintervals, rules,
 };
 pub use self::joint::{
-    Body, EndRef, GroundRotation, JointKind, JointSpec, Load, PlateRotation, SliderRotation, TorsionSpring,
+    Body, EndRef, GroundRotation, JointKind, JointSpec, LinearSpring, Load, PlateRotation, SliderRotation,
+    SpringEnd, TorsionSpring,
 };
 pub use self::probe::{FrameTurn, Probe, ProbeFrame, ProbePoint, Quantity};
 use crate::inputs::Input;
@@ -128,6 +129,8 @@ pub struct Model {
     pub holds: Vec<Hold>,
     /// Initial link velocities given.
     pub initial_velocities: Vec<InitialVelocity>,
+    /// Linear springs between link ends or to the ground.
+    pub springs: Vec<LinearSpring>,
     /// What looked like a unit mistake when the scene was read (`[table] field: what was likely
     /// meant`): warnings, for `gmsm check`, the run summary and Python.
     pub warnings: Vec<String>,
@@ -153,11 +156,12 @@ impl Model {
     pub fn is_damped(&self) -> bool {
         self.links.iter().any(|l| l.props.damping != [0.0, 0.0])
             || self.joints.iter().any(|j| j.spring.is_some_and(|s| s.damping != 0.0))
+            || self.springs.iter().any(|s| s.damping != 0.0)
     }
 
     /// Whether any joint carries a body or a spring (their terms cost nothing otherwise).
     pub fn has_lumped(&self) -> bool {
-        self.joints.iter().any(|j| j.body.is_some() || j.spring.is_some())
+        !self.springs.is_empty() || self.joints.iter().any(|j| j.body.is_some() || j.spring.is_some())
     }
 
     /// The index of the link named `name`.
@@ -176,6 +180,16 @@ impl Model {
         };
         self.inputs[k] = input;
         Ok(())
+    }
+
+    /// The length of linear spring `s` at assembly.
+    pub fn assembled_length(&self, s: &LinearSpring) -> f64 {
+        let at = |e: EndRef| self.links[e.link].end_position(e.at_end);
+        let other = match s.to {
+            SpringEnd::End(e) => at(e),
+            SpringEnd::Anchor(p) => p,
+        };
+        (other - at(s.from)).norm()
     }
 
     /// The name of a link end, `LINK.start` or `LINK.end`.

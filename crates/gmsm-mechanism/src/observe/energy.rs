@@ -85,7 +85,9 @@ pub fn damping_power(model: &Model, config: &impl Configuration) -> f64 {
     if model.has_lumped() {
         let v = config.lumped_velocities();
         if !v.is_empty() {
-            power += Lumped::of(model).springs.iter().map(|s| s.damping * v[s.coord].powi(2)).sum::<f64>();
+            let lumped = Lumped::of(model);
+            power += lumped.springs.iter().map(|s| s.damping * v[s.coord].powi(2)).sum::<f64>();
+            power += lumped.linear.iter().map(|s| s.damping * v[s.coord].powi(2)).sum::<f64>();
         }
     }
     power
@@ -107,6 +109,9 @@ fn lumped_energy(model: &Model, config: &impl Configuration) -> Energy {
         e.potential -= b.mass * (g[0] * w[b.x] + g[1] * w[b.y]);
     }
     for s in &lumped.springs {
+        e.strain += 0.5 * s.stiffness * (w[s.coord] - s.rest).powi(2);
+    }
+    for s in &lumped.linear {
         e.strain += 0.5 * s.stiffness * (w[s.coord] - s.rest).powi(2);
     }
     e

@@ -6,10 +6,10 @@ use nalgebra::Vector2;
 
 use super::check::Validator;
 use super::error::SceneError;
-use super::schema::{LumpedDef, Planar, SpringDef};
+use super::schema::{LumpedDef, Planar, SpringDef, SpringLinkDef};
 use crate::model::{
-    Body, COINCIDENT, EndRef, GroundRotation, JointKind, LinkSpec, PlateRotation, TorsionSpring,
-    length_scale, offsets_from_first,
+    Body, COINCIDENT, EndRef, GroundRotation, JointKind, LinearSpring, LinkSpec, PlateRotation, SpringEnd,
+    TorsionSpring, length_scale, offsets_from_first,
 };
 
 /// How a joint kind can carry a body: whether it turns, whether it moves.
@@ -55,6 +55,56 @@ fn carrier(kind: &JointKind, ends: &[EndRef], links: &[LinkSpec]) -> Carrier {
 }
 
 impl Validator<'_> {
+    /// `[[springs]]`: each from a link end to another or to a ground `anchor`.
+    pub(super) fn springs(
+        &self,
+        defs: &[SpringLinkDef],
+        links: &[LinkSpec],
+    ) -> Result<Vec<LinearSpring>, SceneError> {
+        let mut out: Vec<LinearSpring> = Vec::new();
+        for (i, d) in defs.iter().enumerate() {
+            let t = format!("springs[{i}] \"{}\"", d.name);
+            if d.name.is_empty() || out.iter().any(|s| s.name == d.name) {
+                return Err(self.err(&t, "name", "must be non-empty and unique"));
+            }
+            let from = self.end_ref(&t, "from", &d.from, links)?;
+            let to = match (&d.to, d.anchor) {
+                (Some(e), None) => SpringEnd::End(self.end_ref(&t, "to", e, links)?),
+                (None, Some(Planar(p))) => SpringEnd::Anchor(self.point(&t, "anchor", p)?),
+                _ => {
+                    return Err(self.err(
+                        &t,
+                        "to",
+                        "give the other end: to = \"LINK.END\" or anchor = [x, y], one of them",
+                    ));
+                }
+            };
+            let start = links[from.link].end_position(from.at_end);
+            let other = match to {
+                SpringEnd::End(e) => links[e.link].end_position(e.at_end),
+                SpringEnd::Anchor(p) => p,
+            };
+            let assembled = (other - start).norm();
+            if assembled < COINCIDENT * length_scale(links).max(1.0) {
+                let message = "its ends coincide at assembly: a spring needs a direction (give ends apart)";
+                return Err(self.err(&t, "to", message));
+            }
+            let rest_length = match d.rest_length {
+                Some(l) => self.non_negative(&t, "rest_length", l, 1e6, "m")?,
+                None => assembled,
+            };
+            out.push(LinearSpring {
+                name: d.name.clone(),
+                from,
+                to,
+                stiffness: self.non_negative(&t, "stiffness", d.stiffness, 1e15, "N/m")?,
+                damping: self.non_negative(&t, "damping", d.damping.unwrap_or(0.0), 1e15, "N s/m")?,
+                rest_length,
+            });
+        }
+        Ok(out)
+    }
+
     /// The body and spring of a joint of `kind` joining `ends`.
     pub(super) fn lumped(
         &self,

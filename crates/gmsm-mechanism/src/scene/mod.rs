@@ -13,7 +13,7 @@
 //! | `[materials]`, `[sections]`, `[[links]]` | `links.rs` |
 //! | `[inputs]` | `inputs.rs` |
 //! | `[[joints]]` | `joints.rs` |
-//! | a joint's lumped body and torsional spring | `lumped.rs` |
+//! | a joint's lumped body and torsional spring; `[[springs]]` between link ends | `lumped.rs` |
 //! | `[[probes]]`, `[[initial.hold]]`, `[[initial.velocity]]` | `probes.rs` |
 //! | the mechanism as a whole: grounded, equations that count | `topology.rs` |
 //! | values valid but implausible in SI (unit mistakes): warnings | `plausibility.rs` |
@@ -68,6 +68,7 @@ impl Validator<'_> {
         let joints = self.joints(&raw.joints, &links, &input_names)?;
         let holds = self.holds(&raw.initial.hold, &links)?;
         let initial_velocities = self.initial_velocities(&raw.initial.velocity, &links)?;
+        let springs = self.springs(&raw.springs, &links)?;
         let probes = self.probes(&raw.probes, &links, &joints)?;
         let mut model = Model {
             name: raw.scene.name.clone(),
@@ -80,6 +81,7 @@ impl Validator<'_> {
             probes,
             holds,
             initial_velocities,
+            springs,
             warnings: Vec::new(),
         };
         self.topology(&model)?;

@@ -29,7 +29,22 @@ pub(super) struct SceneFile {
     #[serde(default)]
     pub(super) probes: Vec<ProbeDef>,
     #[serde(default)]
+    pub(super) springs: Vec<SpringLinkDef>,
+    #[serde(default)]
     pub(super) initial: InitialDef,
+}
+
+/// `[[springs]]`: a linear spring and damper from a link end to another or to a ground point.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct SpringLinkDef {
+    pub(super) name: String,
+    pub(super) from: String,
+    pub(super) to: Option<String>,
+    pub(super) anchor: Option<Planar<f64>>,
+    pub(super) stiffness: f64,
+    pub(super) damping: Option<f64>,
+    pub(super) rest_length: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]

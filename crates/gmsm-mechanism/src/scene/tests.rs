@@ -260,6 +260,18 @@ mass = 0.05
 [[initial.velocity]]
 link = "bar"
 omega = 1.0
+[[springs]]
+name = "tie"
+from = "bar.start"
+to = "strip.end"
+stiffness = 50.0
+damping = 0.1
+[[springs]]
+name = "return"
+from = "strip.end"
+anchor = [0.7, -0.5]
+stiffness = 20.0
+rest_length = 0.45
 [[probes]]
 name = "tip"
 at = "strip.end"
@@ -272,6 +284,21 @@ fn the_rigid_and_sampled_scene_loads_and_runs() {
     assert!(m.links[0].props.rigid && (m.links[0].props.rho_a - 0.5 / 0.3).abs() < 1e-12);
     assert_eq!(m.initial_velocities.len(), 1);
     assert!(matches!(m.inputs[0], Input::Spline(_)));
+    assert_eq!(m.springs.len(), 2);
+    for (from, to, parts) in [
+        ("stiffness = 50.0", "stiffness = -50.0", &["springs[0] \"tie\"", "stiffness", "negative"][..]),
+        ("to = \"strip.end\"", "to = \"strip.middle\"", &["springs[0]", "to", "start\" or \"end\""]),
+        (
+            "to = \"strip.end\"",
+            "to = \"strip.end\"\nanchor = [0.0, 1.0]",
+            &["springs[0]", "to", "one of them"],
+        ),
+        ("to = \"strip.end\"", "to = \"bar.start\"", &["springs[0]", "coincide"]),
+        ("rest_length = 0.45", "rest_length = -1.0", &["springs[1] \"return\"", "rest_length"]),
+        ("name = \"return\"", "name = \"tie\"", &["springs[1]", "name", "unique"]),
+    ] {
+        assert_mentions(&error_of(&RIGID_AND_SAMPLED.replace(from, to)), parts);
+    }
     let r = crate::stepping::Simulation::new(m).unwrap().run(None).unwrap();
     let total = r.column("energy.total").unwrap();
     let work = r.column("energy.input_work").unwrap();

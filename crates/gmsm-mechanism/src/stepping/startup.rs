@@ -44,7 +44,10 @@ impl Simulation {
         if m.analysis.gravity != [0.0, 0.0] || !m.holds.is_empty() {
             return true;
         }
-        if m.joints.iter().any(|j| j.spring.is_some_and(|s| s.rest_angle != 0.0)) {
+        // Preloaded springs.
+        if m.joints.iter().any(|j| j.spring.is_some_and(|s| s.rest_angle != 0.0))
+            || m.springs.iter().any(|s| s.stiffness != 0.0 && s.rest_length != m.assembled_length(s))
+        {
             return true;
         }
         let acting = |l: &Load| l.value(&m.inputs, 0.0) != 0.0;
