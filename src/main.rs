@@ -255,6 +255,18 @@ fn check(scene: &str) -> ExitCode {
     sayln!("  links:");
     for l in &model.links {
         let p = &l.props;
+        if p.rigid {
+            let (m, l2) = (p.rho_a * p.length, p.length * p.length);
+            sayln!(
+                "    {:<12} L = {} m, rigid: m = {:.4e} kg, J about its centre = {:.4e} kg m², {} states",
+                l.name,
+                p.length,
+                m,
+                m * l2 / 12.0 + if p.rotary_inertia { p.rho_i * p.length } else { 0.0 },
+                p.dim()
+            );
+            continue;
+        }
         sayln!(
             "    {:<12} L = {} m, EI = {:.4e} N m², EA = {:.4e} N, rho A = {:.4e} kg/m, {} states",
             l.name,
@@ -284,6 +296,39 @@ fn check(scene: &str) -> ExitCode {
             })
             .collect();
         sayln!("    {:<8} {} equations on {}: {}", joint.name, eqs.len(), ends.join(", "), labels.join("; "));
+        if let Some(b) = joint.body {
+            let (gx, gy) = (b.center_of_mass.x, b.center_of_mass.y);
+            sayln!("             body: m = {} kg, J = {} kg m², centre at [{gx}, {gy}] m", b.mass, b.inertia);
+        }
+        if let Some(sp) = joint.spring {
+            sayln!(
+                "             torsional spring: k = {} N m/rad, c = {} N m s/rad, rest angle {} rad",
+                sp.stiffness,
+                sp.damping,
+                sp.rest_angle
+            );
+        }
+    }
+    for sp in &model.springs {
+        let to = match sp.to {
+            gmsm::mechanism::model::SpringEnd::End(e) => model.end_name(e),
+            gmsm::mechanism::model::SpringEnd::Anchor(p) => format!("the ground at [{}, {}]", p.x, p.y),
+        };
+        sayln!(
+            "  spring {}: {} to {to}, k = {} N/m, c = {} N s/m, rest length {} m (at assembly {:.6} m)",
+            sp.name,
+            model.end_name(sp.from),
+            sp.stiffness,
+            sp.damping,
+            sp.rest_length,
+            model.assembled_length(sp)
+        );
+    }
+    for v in &model.initial_velocities {
+        let omega = v.omega.map_or(String::new(), |w| format!(" omega = {w} rad/s"));
+        let speed =
+            v.velocity.map_or(String::new(), |u| format!(" velocity of its start = [{}, {}] m/s", u.x, u.y));
+        sayln!("  initial velocity of {}:{omega}{speed}", model.links[v.link].name);
     }
     let n = model.state_dim();
     sayln!("  equations {total} = states {n} (per subinterval start); unknowns n x N = {n} x N");
