@@ -379,3 +379,54 @@ impl Lumped {
             .collect()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn end(link: usize, at_end: bool) -> EndSlot {
+        EndSlot {
+            link,
+            at_end,
+            offset: 6 * link,
+            length: 1.0,
+            ei: 1.0,
+            ea: 1.0,
+            rho_a: 1.0,
+            moment_factor: 1.0,
+            rigid: false,
+        }
+    }
+
+    #[test]
+    fn a_revolute_plate_s_angle_follows_its_frame_line_across_the_branch_cut() {
+        // Link 0 ends at the plate's first point, link 1 starts at its second, 1 m along +x at
+        // assembly; the plate turned by `a` puts the second point at (cos a, sin a).
+        let rotation = Rotation::Frame { reference: end(0, true), frame: end(1, false), angle0: 0.0 };
+        let at = |a: f64| {
+            let (mut q0, mut q1) = (vec![0.0; 12], vec![0.0; 12]);
+            (q1[X], q1[Y]) = (0.0, 0.0);
+            (q0[6 + X], q0[6 + Y]) = (a.cos(), a.sin());
+            (q0, q1)
+        };
+        // Turning on past pi stays continuous with the last value.
+        let mut near = 0.0;
+        for k in 0..=40 {
+            let a = 0.2 * k as f64;
+            let (q0, q1) = at(a);
+            let got = Coordinate::Angle(rotation).value(&q0, &q1, near);
+            assert!((got - a).abs() < 1e-12, "{got} vs {a}");
+            near = got;
+        }
+        // The centre of mass at (0.5, 0.2) from the first point turns with it.
+        let (q0, q1) = at(std::f64::consts::FRAC_PI_2);
+        let point = |axis| Coordinate::Point {
+            reference: end(0, true),
+            rotation,
+            offset: Vector2::new(0.5, 0.2),
+            axis,
+        };
+        let (x, y) = (point(0).value(&q0, &q1, 0.0), point(1).value(&q0, &q1, 0.0));
+        assert!((x + 0.2).abs() < 1e-12 && (y - 0.5).abs() < 1e-12, "({x}, {y})");
+    }
+}
