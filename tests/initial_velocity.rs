@@ -24,7 +24,7 @@ fn a_crank_at_constant_speed_starts_with_the_velocities_its_joints_imply_and_bal
         + 0.5 * m_rod * l * l / 3.0 * (omega * r_c / l).powi(2);
     let input = work.iter().fold(0.0f64, |m, w| m.max(w.abs()));
     // Over the run (its end) and the largest departure along the way, which is the time error
-    // of the rod's vibration: 1.24e-4 at dt = 1e-4, 3.1e-5 at dt = 5e-5.
+    // of the rod's vibration: 1.27e-4 at dt = 1e-4, about 4 times less at dt = 5e-5.
     let balance = (total.last().unwrap() - total[0]).abs() / input;
     let departure = total.iter().map(|e| (e - total[0]).abs()).fold(0.0, f64::max) / input;
     let crank = common::col(&r, "crank.psi");
