@@ -6,7 +6,7 @@ use clap::{Parser, Subcommand};
 use gmsm::mechanism::accuracy::{run_with_error_estimate, work_precision};
 use gmsm::mechanism::builtin;
 use gmsm::mechanism::joints::{JointSet, joint_equations};
-use gmsm::mechanism::model::Overrides;
+use gmsm::mechanism::model::{JointSpec, Model, Overrides, SpringEnd};
 use gmsm::mechanism::observe::{check_column, probe_columns};
 use gmsm::mechanism::progress::TerminalProgress;
 use gmsm::mechanism::scene::apply_overrides;
@@ -252,6 +252,36 @@ fn check(scene: &str) -> ExitCode {
     } else {
         sayln!("  static: N = {:?}, d = {}", a.subintervals, a.step);
     }
+    print_links(&model);
+    sayln!("  joints:");
+    // The equations before t = 0 when holds replace some (a validated scene's holds fit).
+    let held = JointSet::held(&model).ok().filter(|_| !model.holds.is_empty());
+    let mut total = 0;
+    for (j, joint) in model.joints.iter().enumerate() {
+        let eqs = joint_equations(&model, j);
+        total += eqs.len();
+        let ends: Vec<String> = joint.ends.iter().map(|&e| model.end_name(e)).collect();
+        let before: Vec<&str> =
+            held.iter().flat_map(|h| h.equations()).filter(|e| e.joint == j).map(|e| e.label).collect();
+        let labels: Vec<String> = eqs
+            .iter()
+            .enumerate()
+            .map(|(k, e)| match before.get(k) {
+                Some(&b) if b != e.label => format!("{} (before t = 0: {b})", e.label),
+                _ => e.label.to_string(),
+            })
+            .collect();
+        sayln!("    {:<8} {} equations on {}: {}", joint.name, eqs.len(), ends.join(", "), labels.join("; "));
+        print_lumped(joint);
+    }
+    print_springs_and_velocities(&model);
+    let n = model.state_dim();
+    sayln!("  equations {total} = states {n} (per subinterval start); unknowns n x N = {n} x N");
+    ExitCode::SUCCESS
+}
+
+/// `gmsm check`'s lines of the links: stiffness and mass, or a rigid link's mass and inertia.
+fn print_links(model: &Model) {
     sayln!("  links:");
     for l in &model.links {
         let p = &l.props;
@@ -277,42 +307,30 @@ fn check(scene: &str) -> ExitCode {
             p.dim()
         );
     }
-    sayln!("  joints:");
-    // The equations before t = 0 when holds replace some (a validated scene's holds fit).
-    let held = JointSet::held(&model).ok().filter(|_| !model.holds.is_empty());
-    let mut total = 0;
-    for (j, joint) in model.joints.iter().enumerate() {
-        let eqs = joint_equations(&model, j);
-        total += eqs.len();
-        let ends: Vec<String> = joint.ends.iter().map(|&e| model.end_name(e)).collect();
-        let before: Vec<&str> =
-            held.iter().flat_map(|h| h.equations()).filter(|e| e.joint == j).map(|e| e.label).collect();
-        let labels: Vec<String> = eqs
-            .iter()
-            .enumerate()
-            .map(|(k, e)| match before.get(k) {
-                Some(&b) if b != e.label => format!("{} (before t = 0: {b})", e.label),
-                _ => e.label.to_string(),
-            })
-            .collect();
-        sayln!("    {:<8} {} equations on {}: {}", joint.name, eqs.len(), ends.join(", "), labels.join("; "));
-        if let Some(b) = joint.body {
-            let (gx, gy) = (b.center_of_mass.x, b.center_of_mass.y);
-            sayln!("             body: m = {} kg, J = {} kg m², centre at [{gx}, {gy}] m", b.mass, b.inertia);
-        }
-        if let Some(sp) = joint.spring {
-            sayln!(
-                "             torsional spring: k = {} N m/rad, c = {} N m s/rad, rest angle {} rad",
-                sp.stiffness,
-                sp.damping,
-                sp.rest_angle
-            );
-        }
+}
+
+/// `gmsm check`'s lines of a joint's body and torsional spring.
+fn print_lumped(joint: &JointSpec) {
+    if let Some(b) = joint.body {
+        let (gx, gy) = (b.center_of_mass.x, b.center_of_mass.y);
+        sayln!("             body: m = {} kg, J = {} kg m², centre at [{gx}, {gy}] m", b.mass, b.inertia);
     }
+    if let Some(sp) = joint.spring {
+        sayln!(
+            "             torsional spring: k = {} N m/rad, c = {} N m s/rad, rest angle {} rad",
+            sp.stiffness,
+            sp.damping,
+            sp.rest_angle
+        );
+    }
+}
+
+/// `gmsm check`'s lines of the linear springs and the initial velocities.
+fn print_springs_and_velocities(model: &Model) {
     for sp in &model.springs {
         let to = match sp.to {
-            gmsm::mechanism::model::SpringEnd::End(e) => model.end_name(e),
-            gmsm::mechanism::model::SpringEnd::Anchor(p) => format!("the ground at [{}, {}]", p.x, p.y),
+            SpringEnd::End(e) => model.end_name(e),
+            SpringEnd::Anchor(p) => format!("the ground at [{}, {}]", p.x, p.y),
         };
         sayln!(
             "  spring {}: {} to {to}, k = {} N/m, c = {} N s/m, rest length {} m (at assembly {:.6} m)",
@@ -330,9 +348,6 @@ fn check(scene: &str) -> ExitCode {
             v.velocity.map_or(String::new(), |u| format!(" velocity of its start = [{}, {}] m/s", u.x, u.y));
         sayln!("  initial velocity of {}:{omega}{speed}", model.links[v.link].name);
     }
-    let n = model.state_dim();
-    sayln!("  equations {total} = states {n} (per subinterval start); unknowns n x N = {n} x N");
-    ExitCode::SUCCESS
 }
 
 /// A reader that stopped reading (a pipe into `head`) is not an error of the run: the rest of
