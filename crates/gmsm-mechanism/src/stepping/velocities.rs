@@ -14,7 +14,7 @@ use nalgebra::{DMatrix, DVector, Matrix3};
 
 use super::state::RunState;
 use crate::error::SimError;
-use crate::joints::{JointSet, eval_constraint, is_kinematic};
+use crate::joints::{Equation, JointSet, eval_constraint, is_kinematic};
 use crate::link::{PSI, X, Y};
 use crate::model::Model;
 use crate::observe::Configuration;
@@ -23,12 +23,13 @@ use crate::observe::Configuration;
 pub(super) type RigidVelocity = [f64; 3];
 
 /// Whether the scene starts moving: an angle input with a rate at `t = 0`, or velocities given.
+/// A torque or force input's rate is no motion: only position and angle conditions count (the
+/// slider crank's sine torque must leave its start untouched).
 pub(super) fn starts_moving(model: &Model, joints: &JointSet) -> bool {
-    !model.initial_velocities.is_empty()
-        || joints
-            .equations()
-            .iter()
-            .any(|e| e.target.input.is_some_and(|i| model.inputs[i].initial_rate() != 0.0))
+    let driven_at_speed = |e: &Equation| {
+        is_kinematic(&e.constraint) && e.target.input.is_some_and(|i| model.inputs[i].initial_rate() != 0.0)
+    };
+    !model.initial_velocities.is_empty() || joints.equations().iter().any(driven_at_speed)
 }
 
 /// The velocities at the boundaries, stacked like the states, of links moving as `z`.
@@ -157,5 +158,21 @@ pub(super) fn apply_velocities(model: &Model, joints: &JointSet, state: &mut Run
     let (plus, minus) = (at(1.0), at(-1.0));
     for (k, f) in state.lumped.iter_mut().enumerate() {
         f.v[0] = (plus[k] - minus[k]) / (2.0 * h);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::builtin;
+
+    #[test]
+    fn only_a_drive_at_speed_or_a_velocity_given_starts_a_mechanism_moving() {
+        // The slider crank's sine torque has a rate at t = 0, but a torque is no motion: its
+        // start must stay the paper's (bit for bit: scripts/compare_outputs.py).
+        for (name, moving) in [("slider_crank", false), ("chain", false), ("flexible_slider_crank", true)] {
+            let model = builtin::load(name).unwrap();
+            assert_eq!(starts_moving(&model, &JointSet::of(&model)), moving, "{name}");
+        }
     }
 }
