@@ -5,8 +5,8 @@
 //!
 //! ```text
 //! ψ'' = (L²/EI) [ Iρ ψ̈ − (1 + e'/L)(ν cos ψ − h sin ψ) ]
-//! h'  = L (Aρ ẍ + σ1 ẋ − Aρ g_x)
-//! ν'  = L (Aρ ÿ + σ2 ẏ − Aρ g_y)
+//! h'  = L (Aρ ẍ + σ1 ẋ − Aρ g_x − f_x(u))
+//! ν'  = L (Aρ ÿ + σ2 ẏ − Aρ g_y − f_y(u))
 //! x'  = (L + e') cos ψ,   y' = (L + e') sin ψ
 //! e'' = (L/EA) (h cos ψ + ν sin ψ)'                       (expanded with the lines above)
 //! ```
@@ -63,6 +63,9 @@ pub struct LinkProps {
     pub damping: [f64; 2],
     /// Gravity, global, m/s².
     pub gravity: [f64; 2],
+    /// A dead distributed load per length `f(u)`, global, N/m: its values at `u = 0` and `u = 1`,
+    /// linear between.
+    pub load: [[f64; 2]; 2],
     /// Axial stretch (n = 8) or inextensible (n = 6).
     pub stretch: bool,
     /// Keep the rotary inertia term `Iρ ψ̈`.
@@ -135,7 +138,8 @@ pub trait LinkSystem: OdeSystem + Send + Sync {
 /// damping and gravity when non-zero, inertia when `dynamic`.
 pub fn build_link(props: LinkProps, dynamic: bool) -> Box<dyn LinkSystem> {
     let damped = props.damping != [0.0, 0.0];
-    let gravity = props.gravity != [0.0, 0.0];
+    // Gravity and a distributed load are one term: a force per length along the link.
+    let gravity = props.gravity != [0.0, 0.0] || props.load != [[0.0; 2]; 2];
     let rotary = props.rotary_inertia && props.rho_i != 0.0 && dynamic;
     let stretch = props.stretch;
     macro_rules! pick {
@@ -201,8 +205,9 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
             }
         }
         if GR {
-            dh -= p.rho_a * p.gravity[0];
-            dnu -= p.rho_a * p.gravity[1];
+            let [f0, f1] = p.load;
+            dh -= p.rho_a * p.gravity[0] + f0[0] + (f1[0] - f0[0]) * u;
+            dnu -= p.rho_a * p.gravity[1] + f0[1] + (f1[1] - f0[1]) * u;
         }
         (l * dh, l * dnu, l * dstiff)
     }
@@ -461,6 +466,7 @@ mod tests {
         // A rigid link for the inextensible variants with gravity, so that both kinds are checked.
         LinkProps {
             rigid: !stretch && gravity != 0.0 && damping == 0.0,
+            load: [[0.0, 0.1 * gravity], [0.2 * gravity, -0.3 * gravity]],
             length: 0.4,
             ei: 30.0,
             ea: 5e6,

@@ -142,6 +142,13 @@ pub fn energy(model: &Model, config: &impl Configuration, input_work: f64, dissi
                 let bend = if p.rigid { 0.0 } else { p.ei * s.q[k * n + DPSI].powi(2) };
                 if p.stretch { bend + p.ea * s.q[k * n + DE].powi(2) } else { bend }
             });
+        if p.load != [[0.0; 2]; 2] {
+            // A dead load is conservative: its potential is minus its work, −L ∫ f(u) · r(u) du.
+            let [f0, f1] = p.load;
+            let u = |k: usize| k as f64 / (points - 1) as f64;
+            let f = |k: usize, axis: usize| f0[axis] + (f1[axis] - f0[axis]) * u(k);
+            e.potential -= l * simpson(&|k| f(k, 0) * s.q[k * n + X] + f(k, 1) * s.q[k * n + Y]);
+        }
         if p.gravity != [0.0, 0.0] {
             e.potential -=
                 l * p.rho_a * simpson(&|k| p.gravity[0] * s.q[k * n + X] + p.gravity[1] * s.q[k * n + Y]);

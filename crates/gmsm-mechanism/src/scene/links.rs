@@ -5,7 +5,7 @@ use nalgebra::Point2;
 
 use super::check::Validator;
 use super::error::SceneError;
-use super::schema::{LinkDef, SceneFile};
+use super::schema::{LinkDef, Planar, SceneFile};
 use crate::link::LinkProps;
 use crate::model::{Analysis, LinkSpec};
 
@@ -63,6 +63,7 @@ impl Validator<'_> {
                 return Err(self.err(t, &format!("damping[{k}]"), format!("must be non-negative, got {d}")));
             }
         }
+        let load = self.distributed_load(t, l)?;
         let base = LinkProps {
             length,
             ei: 1.0,
@@ -71,6 +72,7 @@ impl Validator<'_> {
             rho_i: 0.0,
             damping,
             gravity: analysis.gravity,
+            load,
             stretch: l.axial,
             rotary_inertia: l.rotary_inertia,
             rigid: l.rigid,
@@ -151,6 +153,21 @@ impl Validator<'_> {
                 Ok(LinkProps { rho_a, rho_i, ..base })
             }
         }
+    }
+
+    /// `load` (N/m at `u = 0`, global x and y) and `load_end` (at `u = 1`, default `load`).
+    fn distributed_load(&self, t: &str, l: &LinkDef) -> Result<[[f64; 2]; 2], SceneError> {
+        let mut out = [[0.0; 2]; 2];
+        for (k, (field, v)) in [("load", l.load), ("load_end", l.load_end.or(l.load))].into_iter().enumerate()
+        {
+            if let Some(Planar([x, y])) = v {
+                out[k] = [
+                    self.bounded(t, &format!("{field}[0]"), x, 1e12, "N/m")?,
+                    self.bounded(t, &format!("{field}[1]"), y, 1e12, "N/m")?,
+                ];
+            }
+        }
+        Ok(out)
     }
 
     /// A required name (`material`, `section`).

@@ -138,6 +138,8 @@ pub(super) struct LinkDef {
     #[serde(default)]
     pub(super) rotary_inertia: bool,
     pub(super) damping: Option<Planar<f64>>,
+    pub(super) load: Option<Planar<f64>>,
+    pub(super) load_end: Option<Planar<f64>>,
     #[serde(default)]
     pub(super) rigid: bool,
     pub(super) mass: Option<f64>,

@@ -238,6 +238,8 @@ length = 0.4
 material = "steel"
 section = "strip"
 start = [0.3, 0.0]
+load = [0.0, -1.0]
+load_end = [0.5, 0.0]
 [inputs.M]
 kind = "spline"
 t = [0.0, 0.05, 0.1, 0.2]

@@ -44,6 +44,9 @@ impl Simulation {
         if m.analysis.gravity != [0.0, 0.0] || !m.holds.is_empty() {
             return true;
         }
+        if m.links.iter().any(|l| l.props.load != [[0.0; 2]; 2]) {
+            return true;
+        }
         // Preloaded springs.
         if m.joints.iter().any(|j| j.spring.is_some_and(|s| s.rest_angle != 0.0))
             || m.springs.iter().any(|s| s.stiffness != 0.0 && s.rest_length != m.assembled_length(s))
