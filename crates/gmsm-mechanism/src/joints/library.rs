@@ -203,8 +203,10 @@ impl Builder<'_> {
         let gravity = self.model.analysis.gravity;
         let (body, spring) = (self.body, self.spring);
         let linear = self.linear.clone();
+        // A spring at the moment balance's reference point has no arm there: it is left out.
         let spring_force = |part: SpringPart| {
-            linear.iter().map(move |(sp, at, other)| {
+            let at_reference = move |at: &EndSlot| matches!(part, SpringPart::Moment(r) if r == *at);
+            linear.iter().filter(move |(_, at, _)| !at_reference(at)).map(move |(sp, at, other)| {
                 Term::LinearSpring(SpringForce {
                     coord: sp.coord,
                     stiffness: sp.stiffness,
@@ -235,20 +237,7 @@ impl Builder<'_> {
                 }
                 Constraint::MomentSum { ends } => {
                     let reference = ends[0];
-                    let off_reference =
-                        linear.iter().filter(|(_, at, _)| *at != reference).map(|(sp, at, other)| {
-                            Term::LinearSpring(SpringForce {
-                                coord: sp.coord,
-                                stiffness: sp.stiffness,
-                                damping: sp.damping,
-                                rest: sp.rest,
-                                at: *at,
-                                other: *other,
-                                anchor: sp.anchor,
-                                part: SpringPart::Moment(reference),
-                            })
-                        });
-                    e.terms.extend(off_reference);
+                    e.terms.extend(spring_force(SpringPart::Moment(reference)));
                     if let Some(b) = body {
                         if let Some(angle) = b.angle {
                             e.terms.push(Term::Acceleration { coord: angle, coef: b.inertia });
