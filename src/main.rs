@@ -306,6 +306,17 @@ fn print_links(model: &Model) {
             p.rho_a,
             p.dim()
         );
+        if !p.curvature.is_straight() {
+            let end = l.end_position(true);
+            sayln!(
+                "    {:<12} curved: turns {:+.4} rad (start to end), ends at ({:.6}, {:.6}) m at {:+.4} rad",
+                "",
+                l.end_angle(true) - l.angle,
+                end.x,
+                end.y,
+                l.end_angle(true)
+            );
+        }
     }
 }
 

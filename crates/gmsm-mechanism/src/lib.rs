@@ -10,6 +10,7 @@
 //! | TOML scenes: schema and validation per table | [`scene`] (format: `docs/scene-format.md`) |
 //! | shipped scenes | [`builtin`] |
 //! | the link ODE (paper Eq. 8), analytic Jacobian, its history terms | [`link`] |
+//! | a link's unstressed shape: natural curvature, its geometry | [`shape`] |
 //! | joint equations (paper Table 1, Eq. 9): constraints, the joint set, the joint library | [`joints`] |
 //! | the `u` grid shared by statics and dynamics: link profiles, interpolation | [`grid`] |
 //! | static equilibrium | [`statics`] |
@@ -47,5 +48,6 @@ pub mod reference;
 pub mod results;
 pub mod samples;
 pub mod scene;
+pub mod shape;
 pub mod statics;
 pub mod stepping;

@@ -16,6 +16,10 @@
 //! `r_w`, `s_w` stored on the RK4 half-step grid ([`InertiaTerms`]), loaded by the link itself
 //! from the integrator's fields ([`LinkSystem::load_history`]). Statics drops them.
 //!
+//! A curved link ([`LinkProps::curvature`]) carries the elastic curvature `ψ' − L κ₀(u)` in the
+//! `ψ'` slot, so the first row reads `dψ/du = slot + L κ₀(u)` and nothing else changes
+//! ([`crate::shape`]).
+//!
 //! A rigid link ([`LinkProps::rigid`]) is the limit `EI → ∞` written in the internal moment
 //! `m = EI ψ'/L`: its `ψ'` slot holds `m`, with `ψ' = 0` and `m' = L [Iρ ψ̈ − (ν cos ψ − h sin ψ)]`.
 //! Its states are then polynomials in `u` of degree 3 at most (positions linear, forces quadratic,
@@ -28,6 +32,7 @@
 use gmsm_core::{OdeSystem, TangentProduct};
 
 use crate::integrator::{Field, StepCoefficients};
+use crate::shape::Curvature;
 
 /// Index of ψ in a link state.
 pub const PSI: usize = 0;
@@ -73,6 +78,31 @@ pub struct LinkProps {
     /// A rigid link: it does not bend, and the state's `ψ'` slot holds the internal moment `m`
     /// (`ψ ≡` const along it). `ei` is then a reference stiffness for the solver's scales only.
     pub rigid: bool,
+    /// The natural curvature `κ₀(u)`: the `ψ'` slot holds `ψ' − L κ₀` ([`crate::shape`]).
+    pub curvature: Curvature,
+    /// The section's outer fibre, for stresses (`None`: not known, or a rigid link).
+    pub fibre: Option<Fibre>,
+}
+
+/// What the outer-fibre stress `N/A ∓ m c/I` needs of a section.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Fibre {
+    /// Area `A`, m².
+    pub area: f64,
+    /// Second moment `I`, m⁴.
+    pub inertia: f64,
+    /// Distance `c` of the outer fibres from the neutral axis, m (`t/2` for a rectangle).
+    pub distance: f64,
+}
+
+impl LinkProps {
+    /// The section forces at state `q`: axial `N` (tension positive), shear `Q` (along the left
+    /// normal) and moment `m` (counter-clockwise), as the part beyond the point exerts them on
+    /// the part before it (at a free end they are the applied load).
+    pub fn section_forces(&self, q: &[f64]) -> [f64; 3] {
+        let (s, c) = q[PSI].sin_cos();
+        [q[H] * c + q[NU] * s, q[NU] * c - q[H] * s, self.moment_factor() * q[DPSI]]
+    }
 }
 
 impl LinkProps {
@@ -226,6 +256,9 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
         }
         let (dh, dnu, _) = self.force_rates(u, q);
         dq[PSI] = self.slope * q[DPSI];
+        if !self.props.curvature.is_straight() {
+            dq[PSI] += l * self.props.curvature.at(u);
+        }
         dq[DPSI] = self.l2_ei * curv;
         dq[H] = dh;
         dq[NU] = dnu;
@@ -476,6 +509,8 @@ mod tests {
             gravity: [0.3 * gravity, gravity],
             stretch,
             rotary_inertia: rotary,
+            curvature: if stretch { Curvature::Polynomial(vec![0.5, -1.0]) } else { Curvature::Straight },
+            fibre: None,
         }
     }
 

@@ -67,7 +67,8 @@ impl Builder<'_> {
 
     /// Initial tangent angle at end `k` of the joint.
     fn angle_at(&self, k: usize) -> f64 {
-        self.model.links[self.model.joints[self.joint].ends[k].link].angle
+        let end = self.model.joints[self.joint].ends[k];
+        self.model.links[end.link].end_angle(end.at_end)
     }
 
     fn ground(&mut self, at: nalgebra::Point2<f64>, rotation: GroundRotation) {
@@ -288,7 +289,8 @@ fn spring_terms(sp: &LumpedSpring, sign: f64) -> Vec<Term> {
 /// How the body at joint `j` turns (see [`Rotation`]).
 fn body_rotation(model: &Model, j: usize, slots: &[EndSlot]) -> Rotation {
     let joint = &model.joints[j];
-    let end_rotation = || Rotation::End { end: slots[0], psi0: model.links[slots[0].link].angle };
+    let end_rotation =
+        || Rotation::End { end: slots[0], psi0: model.links[slots[0].link].end_angle(slots[0].at_end) };
     match &joint.kind {
         JointKind::Ground { .. } | JointKind::Free { .. } => end_rotation(),
         JointKind::Plate { rotation: PlateRotation::Clamped, .. } => end_rotation(),
@@ -344,7 +346,7 @@ impl Lumped {
                 lumped.bodies.push(LumpedBody { joint: j, mass: b.mass, inertia: b.inertia, x, y, angle });
             }
             if let Some(sp) = joint.spring {
-                let angle = |s: &EndSlot| model.links[s.link].angle;
+                let angle = |s: &EndSlot| model.links[s.link].end_angle(s.at_end);
                 let (end, reference) = match slots.len() {
                     1 => (slots[0], None),
                     _ => (slots[1], Some(slots[0])),

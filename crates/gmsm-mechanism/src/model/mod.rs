@@ -22,29 +22,40 @@ pub use self::joint::{
 pub use self::probe::{FrameTurn, Probe, ProbeFrame, ProbePoint, Quantity};
 use crate::inputs::Input;
 use crate::link::{LinkProps, PSI, X, Y};
+use crate::shape::Unstressed;
 
-/// A link and its initial placement (straight, at rest).
+/// A link and its initial placement (unstressed, at rest).
 #[derive(Debug, Clone, PartialEq)]
 pub struct LinkSpec {
     /// Name used in `LINK.start` / `LINK.end`.
     pub name: String,
     /// Position of `u = 0`.
     pub start: Point2<f64>,
-    /// Initial tangent angle, radians.
+    /// Initial tangent angle at `u = 0`, radians.
     pub angle: f64,
     /// Physical properties.
     pub props: LinkProps,
 }
 
 impl LinkSpec {
-    /// The unit tangent at assembly, `(cos ψ₀, sin ψ₀)`.
-    pub fn direction(&self) -> Vector2<f64> {
-        Vector2::new(self.angle.cos(), self.angle.sin())
+    /// The unstressed geometry ([`crate::shape`]).
+    pub fn unstressed(&self) -> Unstressed<'_> {
+        Unstressed {
+            start: self.start,
+            angle: self.angle,
+            length: self.props.length,
+            curvature: &self.props.curvature,
+        }
     }
 
-    /// Initial position of `u`.
+    /// Initial (unstressed) position of `u`.
     pub fn position(&self, u: f64) -> Point2<f64> {
-        self.start + self.direction() * (self.props.length * u)
+        self.unstressed().position(u)
+    }
+
+    /// Initial (unstressed) tangent angle at `u`, rad.
+    pub fn angle_at(&self, u: f64) -> f64 {
+        self.unstressed().angle_at(u)
     }
 
     /// Initial position of the start (`false`) or end (`true`).
@@ -52,11 +63,16 @@ impl LinkSpec {
         self.position(if at_end { 1.0 } else { 0.0 })
     }
 
-    /// The straight, unloaded initial state at `u`.
+    /// Initial tangent angle at the start (`false`) or end (`true`), rad.
+    pub fn end_angle(&self, at_end: bool) -> f64 {
+        self.angle_at(if at_end { 1.0 } else { 0.0 })
+    }
+
+    /// The unloaded initial state at `u`: the unstressed shape, no internal force.
     pub fn initial_state(&self, u: f64, q: &mut [f64]) {
         q.fill(0.0);
         let p = self.position(u);
-        q[PSI] = self.angle;
+        q[PSI] = self.angle_at(u);
         q[X] = p.x;
         q[Y] = p.y;
     }

@@ -32,15 +32,26 @@ pub enum Quantity {
     H,
     /// Internal force along y.
     Nu,
-    /// Bending moment `EI ψ'/L`.
+    /// Bending moment `EI (ψ' − ψ₀')/L`, counter-clockwise positive (what the part beyond `u`
+    /// exerts on the part before it).
     Moment,
+    /// Axial force `N = h cos ψ + ν sin ψ`, tension positive.
+    Axial,
+    /// Shear force `Q = ν cos ψ − h sin ψ`: along the left normal, on the part before `u`.
+    Shear,
+    /// Normal stress at the left outer fibre, `N/A − m c/I` (Pa).
+    StressLeft,
+    /// Normal stress at the right outer fibre, `N/A + m c/I` (Pa).
+    StressRight,
+    /// The larger outer-fibre stress magnitude, `|N|/A + |m| c/I` (Pa).
+    Stress,
     /// Transverse deflection from the chord between the link's ends (to the left of the chord
     /// from start to end positive): the flexible slider crank's mid-span deflection.
     Deflection,
 }
 
 /// Every quantity with its scene and column name, in the order the docs list them.
-const NAMES: [(Quantity, &str); 12] = [
+const NAMES: [(Quantity, &str); 17] = [
     (Quantity::X, "x"),
     (Quantity::Y, "y"),
     (Quantity::Psi, "psi"),
@@ -52,6 +63,11 @@ const NAMES: [(Quantity, &str); 12] = [
     (Quantity::H, "h"),
     (Quantity::Nu, "nu"),
     (Quantity::Moment, "moment"),
+    (Quantity::Axial, "axial"),
+    (Quantity::Shear, "shear"),
+    (Quantity::Stress, "stress"),
+    (Quantity::StressLeft, "stress_left"),
+    (Quantity::StressRight, "stress_right"),
     (Quantity::Deflection, "deflection"),
 ];
 
@@ -69,6 +85,11 @@ impl Quantity {
     /// Its scene/CSV name.
     pub fn name(self) -> &'static str {
         NAMES.iter().find(|(q, _)| *q == self).map_or("?", |(_, n)| n)
+    }
+
+    /// Needs a section's outer fibre (a rectangle, or `c` given).
+    pub fn needs_fibre(self) -> bool {
+        matches!(self, Self::Stress | Self::StressLeft | Self::StressRight)
     }
 
     /// Needs a rotating frame.

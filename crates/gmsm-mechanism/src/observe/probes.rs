@@ -37,15 +37,40 @@ pub fn probe_values(model: &Model, config: &impl Configuration, t: f64) -> Vec<f
                 Quantity::H => q[H],
                 Quantity::Nu => q[NU],
                 Quantity::Moment => spec.props.moment_factor() * q[DPSI],
+                Quantity::Axial => spec.props.section_forces(&q)[0],
+                Quantity::Shear => spec.props.section_forces(&q)[1],
+                Quantity::Stress | Quantity::StressLeft | Quantity::StressRight => {
+                    let [n, _, m] = spec.props.section_forces(&q);
+                    let f = spec.props.fibre.expect("stress probes are checked to have a fibre");
+                    let (axial, bending) = (n / f.area, m * f.distance / f.inertia);
+                    match quantity {
+                        Quantity::StressLeft => axial - bending,
+                        Quantity::StressRight => axial + bending,
+                        _ => axial.abs() + bending.abs(),
+                    }
+                }
                 Quantity::Deflection => {
                     let profile = config.profile(p.point.link);
                     let (a, b) = (profile.end(false), profile.end(true));
                     let chord = Vector2::new(b[X] - a[X], b[Y] - a[Y]);
                     let from_start = Vector2::new(q[X] - a[X], q[Y] - a[Y]);
-                    chord.perp(&from_start) / chord.norm().max(f64::MIN_POSITIVE)
+                    let deflection = chord.perp(&from_start) / chord.norm().max(f64::MIN_POSITIVE);
+                    // A curved link's unstressed rise above its chord is shape, not deflection.
+                    if spec.props.curvature.is_straight() {
+                        deflection
+                    } else {
+                        deflection - unstressed_rise(spec, p.point.u)
+                    }
                 }
             });
         }
     }
     out
+}
+
+/// How far `u` of `spec`'s unstressed shape lies off the line through its ends (left positive).
+fn unstressed_rise(spec: &crate::model::LinkSpec, u: f64) -> f64 {
+    let (a, b, r) = (spec.end_position(false), spec.end_position(true), spec.position(u));
+    let chord = b - a;
+    chord.perp(&(r - a)) / chord.norm().max(f64::MIN_POSITIVE)
 }

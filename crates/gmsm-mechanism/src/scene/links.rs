@@ -5,9 +5,10 @@ use nalgebra::Point2;
 
 use super::check::Validator;
 use super::error::SceneError;
-use super::schema::{LinkDef, Planar, SceneFile};
-use crate::link::LinkProps;
+use super::schema::{CurvatureDef, LinkDef, Planar, SceneFile};
+use crate::link::{Fibre, LinkProps};
 use crate::model::{Analysis, LinkSpec};
+use crate::shape::Curvature;
 
 /// Largest initial link angle accepted, rad (160 turns).
 const MAX_ANGLE: f64 = 1e3;
@@ -64,6 +65,7 @@ impl Validator<'_> {
             }
         }
         let load = self.distributed_load(t, l)?;
+        let curvature = self.natural_curvature(t, l, length)?;
         let base = LinkProps {
             length,
             ei: 1.0,
@@ -76,6 +78,8 @@ impl Validator<'_> {
             stretch: l.axial,
             rotary_inertia: l.rotary_inertia,
             rigid: l.rigid,
+            curvature,
+            fibre: None,
         };
         if l.rigid {
             return self.rigid_props(t, raw, l, base);
@@ -90,7 +94,7 @@ impl Validator<'_> {
         let (material, section) =
             (self.named(t, "material", &l.material)?, self.named(t, "section", &l.section)?);
         let (e, rho) = self.material(t, raw, material)?;
-        let (a, inertia) = self.section(t, raw, section)?;
+        let (a, inertia, fibre) = self.section(t, raw, section)?;
         // Each input can be a fine number while a product over- or underflows (A = 1e308
         // makes Aρ infinite and every energy NaN): the products are what the model uses.
         let (ei, ea, rho_a, rho_i) = (e * inertia, e * a, rho * a, rho * inertia);
@@ -104,7 +108,8 @@ impl Validator<'_> {
                 return Err(self.err(t, "section", message));
             }
         }
-        Ok(LinkProps { ei, ea, rho_a, rho_i, ..base })
+        let fibre = fibre.map(|distance| Fibre { area: a, inertia, distance });
+        Ok(LinkProps { ei, ea, rho_a, rho_i, fibre, ..base })
     }
 
     /// A rigid link: `mass` (and `inertia` about its centre, at least that of a uniform bar,
@@ -119,6 +124,11 @@ impl Validator<'_> {
     ) -> Result<LinkProps, SceneError> {
         if l.axial {
             return Err(self.err(t, "axial", "a rigid link does not stretch: leave axial out"));
+        }
+        if !base.curvature.is_straight() {
+            let message = "a rigid link is straight: model a curved rigid part as an elastic link of a stiff \
+                           material, or as a plate joint between straight rigid links";
+            return Err(self.err(t, curvature_key(l), message));
         }
         let length = base.length;
         match (l.mass, l.inertia) {
@@ -144,7 +154,7 @@ impl Validator<'_> {
                 let material = self.named(t, "material", &l.material)?;
                 let section = self.named(t, "section", &l.section)?;
                 let (_, rho) = self.material(t, raw, material)?;
-                let (a, inertia) = self.section(t, raw, section)?;
+                let (a, inertia, _) = self.section(t, raw, section)?;
                 let (rho_a, rho_i) = (rho * a, rho * inertia);
                 if !(rho_a.is_finite() && rho_a >= f64::MIN_POSITIVE && rho_i.is_finite()) {
                     let message = format!("ρ·A = {rho_a:e} is out of floating-point range; use SI values");
@@ -152,6 +162,100 @@ impl Validator<'_> {
                 }
                 Ok(LinkProps { rho_a, rho_i, ..base })
             }
+        }
+    }
+
+    /// The natural curvature from one of `radius`, `arc_angle`, `arc_angle_deg`, `curvature`
+    /// (a constant or polynomial coefficients in `u`) and `curvature_table`; straight without.
+    fn natural_curvature(&self, t: &str, l: &LinkDef, length: f64) -> Result<Curvature, SceneError> {
+        let given: Vec<&str> = [
+            ("radius", l.radius.is_some()),
+            ("arc_angle", l.arc_angle.is_some()),
+            ("arc_angle_deg", l.arc_angle_deg.is_some()),
+            ("curvature", l.curvature.is_some()),
+            ("curvature_table", l.curvature_table.is_some()),
+        ]
+        .into_iter()
+        .filter_map(|(k, g)| g.then_some(k))
+        .collect();
+        if given.len() > 1 {
+            let message = format!("give one of {} to shape the link, not several", given.join(", "));
+            return Err(self.err(t, given[1], message));
+        }
+        // At most 160 turns along the link, as for angles.
+        let turn = |field: &str, kappa: f64| -> Result<f64, SceneError> {
+            if (kappa * length).abs() > MAX_ANGLE {
+                let message = format!(
+                    "turns the link by {:e} rad (at most {MAX_ANGLE:e}); check the units",
+                    kappa * length
+                );
+                return Err(self.err(t, field, message));
+            }
+            Ok(kappa)
+        };
+        if let Some(r) = l.radius {
+            let r = self.finite(t, "radius", r)?;
+            if r == 0.0 {
+                return Err(self.err(t, "radius", "must be non-zero (leave it out for a straight link)"));
+            }
+            return Ok(Curvature::arc(turn("radius", 1.0 / r)?));
+        }
+        if let Some(a) = l.arc_angle {
+            return Ok(Curvature::arc(self.bounded(t, "arc_angle", a, MAX_ANGLE, "rad")? / length));
+        }
+        if let Some(a) = l.arc_angle_deg {
+            let a = self.bounded(t, "arc_angle_deg", a, MAX_ANGLE.to_degrees(), "degrees")?;
+            return Ok(Curvature::arc(a.to_radians() / length));
+        }
+        match (&l.curvature, &l.curvature_table) {
+            (Some(CurvatureDef::Constant(k)), _) => {
+                Ok(Curvature::arc(turn("curvature", self.finite(t, "curvature", *k)?)?))
+            }
+            (Some(CurvatureDef::Polynomial(c)), _) => {
+                if c.is_empty() || c.len() > 16 {
+                    return Err(self.err(
+                        t,
+                        "curvature",
+                        format!("give 1 to 16 coefficients, got {}", c.len()),
+                    ));
+                }
+                for (k, &ck) in c.iter().enumerate() {
+                    turn(&format!("curvature[{k}]"), self.finite(t, &format!("curvature[{k}]"), ck)?)?;
+                }
+                Ok(if c.iter().all(|&ck| ck == 0.0) {
+                    Curvature::Straight
+                } else {
+                    Curvature::Polynomial(c.clone())
+                })
+            }
+            (None, Some(table)) => {
+                let field = "curvature_table";
+                let (u, k) = (&table.u, &table.value);
+                if u.len() < 2 || u.len() != k.len() {
+                    let message = format!(
+                        "u and value need the same length, at least 2 (got {} and {})",
+                        u.len(),
+                        k.len()
+                    );
+                    return Err(self.err(t, field, message));
+                }
+                if u[0] != 0.0
+                    || u[u.len() - 1] != 1.0
+                    || u.iter().any(|x| !x.is_finite())
+                    || u.windows(2).any(|w| w[1] <= w[0])
+                {
+                    let message = "u must rise strictly from 0 to 1 (the link's arc-length coordinate)";
+                    return Err(self.err(t, &format!("{field}.u"), message));
+                }
+                for (i, &ki) in k.iter().enumerate() {
+                    turn(
+                        &format!("{field}.value[{i}]"),
+                        self.finite(t, &format!("{field}.value[{i}]"), ki)?,
+                    )?;
+                }
+                Ok(Curvature::Table { u: u.clone(), kappa: k.clone() })
+            }
+            (None, None) => Ok(Curvature::Straight),
         }
     }
 
@@ -189,24 +293,42 @@ impl Validator<'_> {
         Ok((self.positive(&mt, "E", mat.E)?, self.positive(&mt, "rho", mat.rho)?))
     }
 
-    /// `(A, I)` of the section named `name`, given directly or as a rectangle.
-    fn section(&self, t: &str, raw: &SceneFile, name: &str) -> Result<(f64, f64), SceneError> {
+    /// `(A, I, c)` of the section named `name`, given directly (`c`, the outer fibre's distance,
+    /// optional) or as a rectangle (`c = t/2`).
+    fn section(&self, t: &str, raw: &SceneFile, name: &str) -> Result<(f64, f64, Option<f64>), SceneError> {
         let sec = raw.sections.get(name).ok_or_else(|| {
             self.err(t, "section", format!("unknown section \"{name}\" (define [sections.{name}])"))
         })?;
         let st = format!("sections.{name}");
         let missing = "missing (give A and I, or rectangle = { b, t })";
         match (sec.A, sec.I, &sec.rectangle) {
-            (Some(a), Some(i), None) => Ok((self.positive(&st, "A", a)?, self.positive(&st, "I", i)?)),
+            (Some(a), Some(i), None) => {
+                let c = sec.c.map(|c| self.positive(&st, "c", c)).transpose()?;
+                Ok((self.positive(&st, "A", a)?, self.positive(&st, "I", i)?, c))
+            }
             (None, None, Some(r)) => {
+                if sec.c.is_some() {
+                    return Err(self.err(&st, "c", "a rectangle's outer fibre is at t/2: leave c out"));
+                }
                 let b = self.positive(&st, "rectangle.b", r.b)?;
                 let th = self.positive(&st, "rectangle.t", r.t)?;
-                Ok((b * th, b * th.powi(3) / 12.0))
+                Ok((b * th, b * th.powi(3) / 12.0, Some(0.5 * th)))
             }
             (None, _, None) => Err(self.err(&st, "A", missing)),
             (_, None, None) => Err(self.err(&st, "I", missing)),
             _ => Err(self.err(&st, "rectangle", "give either A and I or a rectangle, not both")),
         }
+    }
+}
+
+/// The key that shaped a link (for errors about its shape).
+fn curvature_key(l: &LinkDef) -> &'static str {
+    match () {
+        _ if l.radius.is_some() => "radius",
+        _ if l.arc_angle.is_some() => "arc_angle",
+        _ if l.arc_angle_deg.is_some() => "arc_angle_deg",
+        _ if l.curvature_table.is_some() => "curvature_table",
+        _ => "curvature",
     }
 }
 

@@ -117,7 +117,11 @@ impl Validator<'_> {
             .find(|j| j.name == name)
             .ok_or_else(|| self.err(t, "frame", format!("unknown joint \"{name}\"")))?;
         let end = j.ends[0];
-        let with_end = || FrameTurn::End { link: end.link, at_end: end.at_end, psi0: links[end.link].angle };
+        let with_end = || FrameTurn::End {
+            link: end.link,
+            at_end: end.at_end,
+            psi0: links[end.link].end_angle(end.at_end),
+        };
         let (origin, turn) = match j.kind {
             JointKind::Ground { at, rotation: GroundRotation::Angle(k) } => (at, FrameTurn::Input(k)),
             JointKind::Ground { at, rotation: GroundRotation::Torque(_) } => (at, with_end()),
@@ -161,6 +165,12 @@ impl Validator<'_> {
                         "\"{w}\" needs frame = JOINT (a hub: a ground joint driven by an angle or a torque)"
                     ),
                 ));
+            }
+            if q.needs_fibre() && link.props.fibre.is_none() {
+                let message = format!(
+                    "\"{w}\" needs the link's outer fibre: a rectangle section, or c (m) with A and I"
+                );
+                return Err(self.err(t, &field, message));
             }
             if q == Quantity::E && !link.props.stretch {
                 return Err(self.err(t, &field, "\"e\" needs a link with axial = true"));

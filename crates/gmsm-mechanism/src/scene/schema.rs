@@ -113,6 +113,7 @@ pub(super) struct MaterialDef {
 pub(super) struct SectionDef {
     pub(super) A: Option<f64>,
     pub(super) I: Option<f64>,
+    pub(super) c: Option<f64>,
     pub(super) rectangle: Option<RectangleDef>,
 }
 
@@ -144,6 +145,27 @@ pub(super) struct LinkDef {
     pub(super) rigid: bool,
     pub(super) mass: Option<f64>,
     pub(super) inertia: Option<f64>,
+    pub(super) radius: Option<f64>,
+    pub(super) arc_angle: Option<f64>,
+    pub(super) arc_angle_deg: Option<f64>,
+    pub(super) curvature: Option<CurvatureDef>,
+    pub(super) curvature_table: Option<CurvatureTableDef>,
+}
+
+/// `curvature`: a constant (1/m) or polynomial coefficients in `u`.
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+pub(super) enum CurvatureDef {
+    Constant(f64),
+    Polynomial(Vec<f64>),
+}
+
+/// `curvature_table = { u = [...], value = [...] }`: piecewise linear over `u`, 1/m.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct CurvatureTableDef {
+    pub(super) u: Vec<f64>,
+    pub(super) value: Vec<f64>,
 }
 
 #[derive(Debug, Deserialize)]

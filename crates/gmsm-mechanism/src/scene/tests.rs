@@ -280,6 +280,80 @@ at = "strip.end"
 quantities = ["x", "y", "deflection"]
 "#;
 
+/// Shapes and section forces: an arc welded to a link of polynomial curvature and one of a
+/// curvature table, a section given with its outer fibre, stress probes.
+const SHAPES: &str = r#"
+[scene]
+name = "shapes"
+[analysis]
+kind = "static"
+subintervals = 2
+[materials.steel]
+E = 200e9
+rho = 7850.0
+[sections.strip]
+rectangle = { b = 0.02, t = 0.002 }
+[sections.tube]
+A = 4e-5
+I = 1.3e-11
+c = 0.001
+[[links]]
+name = "arc"
+length = 0.3
+material = "steel"
+section = "strip"
+start = [0.0, 0.0]
+radius = 0.2
+[[links]]
+name = "wave"
+length = 0.3
+material = "steel"
+section = "tube"
+start = [0.1994989973208109, 0.18585255966645942]
+angle = 1.5
+curvature = [0.0, -4.0, 2.0]
+axial = true
+[[links]]
+name = "hook"
+length = 0.1
+material = "steel"
+section = "strip"
+start = [0.15, 0.42]
+angle_deg = 180.0
+curvature_table = { u = [0.0, 0.5, 1.0], value = [0.0, 10.0, 20.0] }
+[[joints]]
+name = "root"
+kind = "ground"
+ends = ["arc.start"]
+rotation = "clamped"
+[[joints]]
+name = "joint"
+kind = "weld"
+ends = ["arc.end", "wave.start"]
+[[joints]]
+name = "bend"
+kind = "plate"
+ends = ["wave.end", "hook.start"]
+rotation = "clamped"
+[[joints]]
+name = "tip"
+kind = "free"
+ends = ["hook.end"]
+force = [0.5, -2.0]
+moment = 0.01
+[[probes]]
+name = "mid"
+at = { link = "wave", u = 0.5 }
+quantities = ["axial", "shear", "moment", "stress", "stress_left", "stress_right", "deflection"]
+"#;
+
+#[test]
+fn the_shapes_scene_loads_and_solves() {
+    let m = from_toml(SHAPES, "ok.toml").unwrap_or_else(|e| panic!("{e}"));
+    let r = crate::statics::solve_static(&m).unwrap_or_else(|e| panic!("{e}"));
+    assert!(r.probes.iter().all(|(_, v)| v.is_finite()) && r.probes.len() == 7, "{:?}", r.probes);
+}
+
 #[test]
 fn the_rigid_and_sampled_scene_loads_and_runs() {
     let m = from_toml(RIGID_AND_SAMPLED, "ok.toml").unwrap_or_else(|e| panic!("{e}"));
@@ -469,6 +543,7 @@ fn fuzzed_scenes_never_panic() {
         ("motion_inputs", motion_inputs.as_str()),
         ("bodies", bodies.as_str()),
         ("rigid_and_sampled", RIGID_AND_SAMPLED),
+        ("shapes", SHAPES),
     ]);
     for (name, text) in corpus {
         for _ in 0..rounds {

@@ -51,12 +51,34 @@ fn boundary_velocities(model: &Model, q0: &[f64], q1: &[f64], z: &[RigidVelocity
 /// The rigid-body mass matrix of link `i` in `z` (velocity of its start and ω), for the
 /// kinetic energy `½ zᵀ M z`.
 fn link_mass_matrix(model: &Model, q0: &[f64], q1: &[f64], i: usize) -> Matrix3<f64> {
-    let (p, o) = (&model.links[i].props, model.offsets()[i]);
+    let (spec, o) = (&model.links[i], model.offsets()[i]);
+    let p = &spec.props;
     let m = p.rho_a * p.length;
-    // The centre from the start, and the inertia about the start.
-    let (gx, gy) = (0.5 * (q1[o + X] - q0[o + X]), 0.5 * (q1[o + Y] - q0[o + Y]));
     let rot = if p.rotary_inertia { p.rho_i * p.length } else { 0.0 };
-    let i0 = m * p.length * p.length / 3.0 + rot;
+    // The centre from the start, and the inertia about the start: of the chord for a straight
+    // link; of the unstressed shape, turned with the start's tangent, for a curved one.
+    let (gx, gy, i0) = if p.curvature.is_straight() {
+        let (gx, gy) = (0.5 * (q1[o + X] - q0[o + X]), 0.5 * (q1[o + Y] - q0[o + Y]));
+        (gx, gy, m * p.length * p.length / 3.0 + rot)
+    } else {
+        let points = 129;
+        let r = |k: usize| spec.position(k as f64 / (points - 1) as f64) - spec.start;
+        let weight = |k: usize| {
+            if k == 0 || k == points - 1 {
+                1.0
+            } else if k % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            }
+        };
+        let simpson = |f: &dyn Fn(usize) -> f64| {
+            (0..points).map(|k| weight(k) * f(k)).sum::<f64>() / (3.0 * (points - 1) as f64)
+        };
+        let g = nalgebra::Vector2::new(simpson(&|k| r(k).x), simpson(&|k| r(k).y));
+        let g = nalgebra::UnitComplex::new(q0[o + PSI] - spec.angle) * g;
+        (g.x, g.y, m * simpson(&|k| r(k).norm_squared()) + rot)
+    };
     Matrix3::new(m, 0.0, -m * gy, 0.0, m, m * gx, -m * gy, m * gx, i0)
 }
 
