@@ -7,8 +7,11 @@
 //!
 //! ```text
 //! rows 0..n               g(μ_0, q(1; μ_{N-1}))                     boundary conditions
-//! rows (j+1)·n..(j+2)·n   μ_{j+1} − q(u_{j+1}; μ_j),  j = 0..N-2     continuity
+//! rows (j+1)·n..(j+2)·n   μ_{j+1} − q(u_{j+1}; μ_j) − J_{j+1},  j = 0..N-2     continuity
 //! ```
+//!
+//! with `J` the jumps the boundary conditions put at interior nodes
+//! ([`BoundaryConditions::jump`]: a point load's step in the internal force), usually none.
 //!
 //! Each subinterval is marched on its own, so the Jacobian is block structured: identity blocks,
 //! the state-transition matrices `Φ_{j,i}` (block diagonal over systems, `n_i × n_i` each), and
@@ -56,6 +59,15 @@ pub trait BoundaryConditions {
     fn row_scale(&self, i: usize) -> f64 {
         let _ = i;
         1.0
+    }
+
+    /// The jump the solution makes at the interior node `u` (a point load there, whose internal
+    /// force steps by the load): continuity then reads `μ_{j+1} = q(u_{j+1}; μ_j) + jump`.
+    /// Writes the stacked jump into `jump` (zeros on entry) and returns whether there is one;
+    /// read once when the problem is set up. The default has none.
+    fn jump(&self, u: f64, jump: &mut [f64]) -> bool {
+        let _ = (u, jump);
+        false
     }
 }
 
@@ -116,6 +128,7 @@ pub struct ShootingBuffers {
     ws: Rk4Workspace,
     grid: Vec<f64>,
     grid_x: Vec<f64>,
+    jumps: Vec<f64>,
 }
 
 /// The discretised boundary value problem, ready for [`Newton`](crate::Newton).
@@ -139,6 +152,8 @@ pub struct MultipleShooting<'a, S, B: ?Sized> {
     grid: Vec<f64>,
     grid_x: Vec<f64>,
     grid_valid: bool,
+    /// Jumps at the interior nodes `1..N` (`(N − 1) × n`), or empty when there are none.
+    jumps: Vec<f64>,
 }
 
 impl<'a, S: OdeSystem, B: BoundaryConditions + ?Sized> MultipleShooting<'a, S, B> {
@@ -191,7 +206,18 @@ impl<'a, S: OdeSystem, B: BoundaryConditions + ?Sized> MultipleShooting<'a, S, B
             });
         }
         let per_sub = *phi_offsets.last().unwrap();
-        let ShootingBuffers { mut bc_values, mut phi, mut q_end, mut g, ws, mut grid, mut grid_x } = buffers;
+        let ShootingBuffers { mut bc_values, mut phi, mut q_end, mut g, ws, mut grid, mut grid_x, mut jumps } =
+            buffers;
+        jumps.clear();
+        jumps.resize(n * (options.subintervals - 1), 0.0);
+        let mut any = false;
+        for j in 1..options.subintervals {
+            let u = j as f64 / options.subintervals as f64;
+            any |= bc.jump(u, &mut jumps[(j - 1) * n..j * n]);
+        }
+        if !any {
+            jumps.clear();
+        }
         bc_values.resize(bc_pattern.len(), 0.0);
         phi.resize(per_sub * options.subintervals, 0.0);
         q_end.resize(n * options.subintervals, 0.0);
@@ -217,13 +243,14 @@ impl<'a, S: OdeSystem, B: BoundaryConditions + ?Sized> MultipleShooting<'a, S, B
             grid,
             grid_x,
             grid_valid: false,
+            jumps,
         })
     }
 
     /// Gives the storage back for the next problem.
     pub fn into_buffers(self) -> ShootingBuffers {
-        let Self { bc_values, phi, q_end, g, ws, grid, grid_x, .. } = self;
-        ShootingBuffers { bc_values, phi, q_end, g, ws, grid, grid_x }
+        let Self { bc_values, phi, q_end, g, ws, grid, grid_x, jumps, .. } = self;
+        ShootingBuffers { bc_values, phi, q_end, g, ws, grid, grid_x, jumps }
     }
 
     /// Stacked state dimension `n`.
@@ -342,6 +369,11 @@ impl<'a, S: OdeSystem, B: BoundaryConditions + ?Sized> MultipleShooting<'a, S, B
         for j in 0..big_n - 1 {
             for k in 0..n {
                 r[(j + 1) * n + k] = x[(j + 1) * n + k] - self.q_end[j * n + k];
+            }
+            if !self.jumps.is_empty() {
+                for k in 0..n {
+                    r[(j + 1) * n + k] -= self.jumps[j * n + k];
+                }
             }
         }
     }

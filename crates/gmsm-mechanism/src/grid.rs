@@ -53,6 +53,9 @@ pub struct LinkProfile {
     pub q: Vec<f64>,
     /// `dq/du` at the full grid points (even indices), row-major; odd rows unused.
     pub dq: Vec<f64>,
+    /// At a point load the state steps: `(half-grid index, q(u⁻), dq/du(u⁻))` there, the limit
+    /// from below (`q` holds the one from above), for what integrates or interpolates across.
+    pub left: Vec<(usize, Vec<f64>, Vec<f64>)>,
 }
 
 impl LinkProfile {
@@ -78,7 +81,7 @@ impl LinkProfile {
 
     /// A profile of `n` states on `points` half-grid points, all zero (to be filled).
     pub fn zeros(n: usize, points: usize) -> Self {
-        Self { n, q: vec![0.0; points * n], dq: vec![0.0; points * n] }
+        Self { n, q: vec![0.0; points * n], dq: vec![0.0; points * n], left: Vec::new() }
     }
 
     /// The link straight and at rest, with the derivatives of `statics` at the grid points (at
@@ -95,7 +98,17 @@ impl LinkProfile {
         for k in (0..points).step_by(2) {
             statics.rhs(k as f64 / per_unit, &q[k * n..(k + 1) * n], &mut dq[k * n..(k + 1) * n]);
         }
-        Self { n, q, dq }
+        Self { n, q, dq, left: Vec::new() }
+    }
+
+    /// The state and its derivative at half-grid point `k` as the interval below it ends:
+    /// the limit from below at a point load.
+    pub fn from_below(&self, k: usize) -> (&[f64], &[f64]) {
+        let n = self.n;
+        match self.left.iter().find(|(at, _, _)| *at == k) {
+            Some((_, q, dq)) => (q, dq),
+            None => (&self.q[k * n..(k + 1) * n], &self.dq[k * n..(k + 1) * n]),
+        }
     }
 
     /// The state at `u`, by cubic Hermite interpolation of the full grid (`steps` RK4 steps).
@@ -112,13 +125,9 @@ impl LinkProfile {
             -2.0 * t.powi(3) + 3.0 * t * t,
             t.powi(3) - t * t,
         );
+        let (qb, dqb) = self.from_below(b);
         (0..n)
-            .map(|c| {
-                h00 * self.q[a * n + c]
-                    + h10 * h * self.dq[a * n + c]
-                    + h01 * self.q[b * n + c]
-                    + h11 * h * self.dq[b * n + c]
-            })
+            .map(|c| h00 * self.q[a * n + c] + h10 * h * self.dq[a * n + c] + h01 * qb[c] + h11 * h * dqb[c])
             .collect()
     }
 }
@@ -144,11 +153,36 @@ pub fn fill_profiles<'a>(
             s.q[k * n..(k + 1) * n].copy_from_slice(q);
             link.rhs(g as f64 * h, q, &mut s.dq[k * n..(k + 1) * n]);
         }
+        s.left.clear();
+        let loads = &link.props().point_loads;
+        for (i, load) in loads.iter().enumerate() {
+            let g = (load.u * (points - 1) as f64).round() as usize;
+            if s.left.last().is_some_and(|(at, _, _)| *at == 2 * g) {
+                continue;
+            }
+            // Every load at this point (they are sorted by u).
+            let mut jump = vec![0.0; n];
+            for other in loads[i..].iter().take_while(|o| (o.u * (points - 1) as f64).round() as usize == g) {
+                link.props().add_jump(other, 1.0, &mut jump);
+            }
+            let mut q = s.q[2 * g * n..(2 * g + 1) * n].to_vec();
+            q.iter_mut().zip(&jump).for_each(|(v, j)| *v -= j);
+            let mut dq = vec![0.0; n];
+            link.rhs(load.u, &q, &mut dq);
+            s.left.push((2 * g, q, dq));
+        }
         for g in 0..points - 1 {
             let (a, b, mid) = (2 * g, 2 * g + 2, 2 * g + 1);
             for c in 0..n {
                 s.q[mid * n + c] =
                     0.5 * (s.q[a * n + c] + s.q[b * n + c]) + h / 8.0 * (s.dq[a * n + c] - s.dq[b * n + c]);
+            }
+        }
+        // Below a point load, from the limit there.
+        for (b, qb, dqb) in &s.left {
+            let (a, mid) = (b - 2, b - 1);
+            for c in 0..n {
+                s.q[mid * n + c] = 0.5 * (s.q[a * n + c] + qb[c]) + h / 8.0 * (s.dq[a * n + c] - dqb[c]);
             }
         }
         o += n;

@@ -82,6 +82,22 @@ pub struct LinkProps {
     pub curvature: Curvature,
     /// The section's outer fibre, for stresses (`None`: not known, or a rigid link).
     pub fibre: Option<Fibre>,
+    /// Dead point loads inside the link, by rising `u`.
+    pub point_loads: Vec<PointLoad>,
+}
+
+/// A dead point force and moment at `u` inside a link (`0 < u < 1`): the internal force and
+/// moment step there, `h(u⁺) − h(u⁻) = −F_x`, `ν` likewise, `m(u⁺) − m(u⁻) = −M` (a free end
+/// beyond `u` carries nothing). The shooting grid puts a node at `u`, and the step is a jump in
+/// its continuity equations ([`gmsm_core::BoundaryConditions::jump`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PointLoad {
+    /// Where, `0 < u < 1`.
+    pub u: f64,
+    /// Force, global x and y, N.
+    pub force: [f64; 2],
+    /// Moment, counter-clockwise, N m.
+    pub moment: f64,
 }
 
 /// What the outer-fibre stress `N/A ∓ m c/I` needs of a section.
@@ -111,6 +127,13 @@ impl LinkProps {
     /// moment through it, so they serve both kinds.
     pub fn moment_factor(&self) -> f64 {
         if self.rigid { 1.0 } else { self.ei / self.length }
+    }
+
+    /// Adds `lambda` times the step of the state across `load` (`q(u⁺) − q(u⁻)`) to `jump`.
+    pub fn add_jump(&self, load: &PointLoad, lambda: f64, jump: &mut [f64]) {
+        jump[H] -= lambda * load.force[0];
+        jump[NU] -= lambda * load.force[1];
+        jump[DPSI] -= lambda * load.moment / self.moment_factor();
     }
 
     /// State dimension: 8 with stretch, 6 without.
@@ -511,6 +534,7 @@ mod tests {
             rotary_inertia: rotary,
             curvature: if stretch { Curvature::Polynomial(vec![0.5, -1.0]) } else { Curvature::Straight },
             fibre: None,
+            point_loads: Vec::new(),
         }
     }
 

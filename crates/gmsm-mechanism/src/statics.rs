@@ -120,6 +120,7 @@ pub fn solve_static(model: &Model) -> Result<StaticResult, SimError> {
         Subintervals::Count(n) => n,
         Subintervals::Auto => DEFAULT_STATIC_SUBINTERVALS,
     };
+    let n_sub = model.subintervals_for(n_sub).map_err(SimError::Setup)?;
     let grid = Grid::new(n_sub, model.analysis.step);
     let links = static_links(model);
     // Held displacements are prescribed displacements in statics.

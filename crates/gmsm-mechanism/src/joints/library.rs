@@ -422,7 +422,7 @@ impl JointSet {
     pub fn of(model: &Model) -> Self {
         let lumped = Lumped::of(model);
         let eqs = (0..model.joints.len()).flat_map(|j| joint_equations_with(model, j, &lumped)).collect();
-        JointSet::new(model.state_dim(), eqs, lumped)
+        JointSet::new(model.state_dim(), eqs, lumped).with_point_loads(model)
     }
 
     /// The joint set with the initial holds in force: each held displacement replaces the

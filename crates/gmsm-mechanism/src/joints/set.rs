@@ -8,6 +8,7 @@ use super::lumped::{Lumped, SpringPart, Term};
 use crate::inputs::Input;
 use crate::integrator::{Field, StepCoefficients};
 use crate::link::{X, Y};
+use crate::model::{Model, POINT_LOAD_SNAP};
 
 /// What the right-hand side of an equation follows in time.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -67,6 +68,10 @@ pub struct JointSet {
     ca: f64,
     lumped: Lumped,
     history: CoordinateHistory,
+    /// Point loads inside links: `(u, the state's step across it in the stacked state at unit
+    /// load factor)`, and the load factor of the last [`Self::set_time`].
+    point_loads: Vec<(f64, Vec<(usize, f64)>)>,
+    lambda: f64,
 }
 
 /// The pattern columns of an equation: its constraint's and its terms' coordinates'.
@@ -92,7 +97,22 @@ impl JointSet {
         let k = lumped.coordinates.len();
         let history =
             CoordinateHistory { last: vec![0.0; k], r: vec![0.0; k], s: vec![0.0; k], ..Default::default() };
-        Self { n, equations, values, columns, ca: 0.0, lumped, history }
+        Self { n, equations, values, columns, ca: 0.0, lumped, history, point_loads: Vec::new(), lambda: 1.0 }
+    }
+
+    /// The point loads inside the links of `model` as jumps of the stacked state.
+    pub fn with_point_loads(mut self, model: &Model) -> Self {
+        let offsets = model.offsets();
+        for (i, l) in model.links.iter().enumerate() {
+            for load in &l.props.point_loads {
+                let mut jump = vec![0.0; l.props.dim()];
+                l.props.add_jump(load, 1.0, &mut jump);
+                let entries =
+                    jump.iter().enumerate().filter(|(_, v)| **v != 0.0).map(|(k, v)| (offsets[i] + k, *v));
+                self.point_loads.push((load.u, entries.collect()));
+            }
+        }
+        self
     }
 
     /// The lumped bodies and springs and their coordinates.
@@ -118,6 +138,7 @@ impl JointSet {
 
     /// Evaluates every target at time `t` with load factor `lambda` (1 outside continuation).
     pub fn set_time(&mut self, t: f64, lambda: f64, inputs: &[Input]) {
+        self.lambda = lambda;
         for (v, e) in self.values.iter_mut().zip(&self.equations) {
             let tg = &e.target;
             let driven = match tg.input {
@@ -210,6 +231,20 @@ impl BoundaryConditions for JointSet {
         for (k, gk) in g.iter_mut().enumerate() {
             *gk = self.eval(k, q0, q1);
         }
+    }
+
+    /// The point loads at node `u` (the grid puts a node at each, [`Model::subintervals_for`]).
+    fn jump(&self, u: f64, jump: &mut [f64]) -> bool {
+        let mut any = false;
+        for (at, entries) in &self.point_loads {
+            if (u - at).abs() < POINT_LOAD_SNAP {
+                for &(k, v) in entries {
+                    jump[k] += self.lambda * v;
+                }
+                any = true;
+            }
+        }
+        any
     }
 
     fn pattern(&self) -> Vec<(usize, usize)> {

@@ -99,6 +99,9 @@ pub fn offsets_from_first(links: &[LinkSpec], ends: &[EndRef]) -> Vec<(f64, f64)
         .collect()
 }
 
+/// A point load sits on a shooting node `j / N` closer than this in `u`.
+pub const POINT_LOAD_SNAP: f64 = 1e-9;
+
 /// A displacement held during the initial static solve and released at `t = 0`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Hold {
@@ -196,6 +199,34 @@ impl Model {
         };
         self.inputs[k] = input;
         Ok(())
+    }
+
+    /// Whether every point load inside a link sits on a node of `n` subintervals.
+    pub fn fits_point_loads(&self, n: usize) -> bool {
+        self.links.iter().flat_map(|l| &l.props.point_loads).all(|p| {
+            let x = p.u * n as f64;
+            (x - x.round()).abs() < POINT_LOAD_SNAP * n as f64
+        })
+    }
+
+    /// The fewest subintervals, at least `n`, that put a node at every point load (a load at
+    /// `u = 0.3` needs a multiple of 10), searched up to `max(n, 1000)`. The error names a load
+    /// no such `N` fits.
+    pub fn subintervals_for(&self, n: usize) -> Result<usize, String> {
+        let cap = n.max(1000);
+        if let Some(k) = (n..=cap).find(|&k| self.fits_point_loads(k)) {
+            return Ok(k);
+        }
+        let fits = |u: f64| {
+            (1..=cap).any(|k| (u * k as f64 - (u * k as f64).round()).abs() < POINT_LOAD_SNAP * k as f64)
+        };
+        let named = self.links.iter().flat_map(|l| l.props.point_loads.iter().map(move |p| (&l.name, p.u)));
+        let (link, u) =
+            named.clone().find(|&(_, u)| !fits(u)).or_else(|| named.last()).unwrap_or((&self.name, 0.0));
+        Err(format!(
+            "the point loads need a shooting node at each of their u (the load at u = {u} on link \"{link}\"), and \
+             no N from {n} to {cap} has them all: give u as fractions of small denominator (0.3, 0.25, 0.6666666667)"
+        ))
     }
 
     /// The length of linear spring `s` at assembly.

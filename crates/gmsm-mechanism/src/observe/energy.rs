@@ -136,12 +136,26 @@ pub fn energy(model: &Model, config: &impl Configuration, input_work: f64, dissi
             e.kinetic +=
                 0.5 * l * simpson(&|k| rot * v.psi[k].powi(2) + p.rho_a * (v.x[k].powi(2) + v.y[k].powi(2)));
         }
+        let density = |q: &[f64]| {
+            // A rigid link holds no strain energy (its slot is the moment).
+            let bend = if p.rigid { 0.0 } else { p.ei * q[DPSI].powi(2) };
+            if p.stretch { bend + p.ea * q[DE].powi(2) } else { bend }
+        };
         e.strain += 0.5 / l
             * simpson(&|k| {
-                // A rigid link holds no strain energy (its slot is the moment).
-                let bend = if p.rigid { 0.0 } else { p.ei * s.q[k * n + DPSI].powi(2) };
-                if p.stretch { bend + p.ea * s.q[k * n + DE].powi(2) } else { bend }
+                let above = density(&s.q[k * n..(k + 1) * n]);
+                // At a point load the moment steps: the panels below and above meet there.
+                match s.left.iter().find(|(at, _, _)| *at == k) {
+                    Some((_, below, _)) => 0.5 * (above + density(below)),
+                    None => above,
+                }
             });
+        for load in &p.point_loads {
+            // Dead, hence conservative: the potential is minus the work, −(F · r + M ψ) at u.
+            let k = (load.u * (points - 1) as f64).round() as usize;
+            let q = &s.q[k * n..(k + 1) * n];
+            e.potential -= load.force[0] * q[X] + load.force[1] * q[Y] + load.moment * q[PSI];
+        }
         if p.load != [[0.0; 2]; 2] {
             // A dead load is conservative: its potential is minus its work, −L ∫ f(u) · r(u) du.
             let [f0, f1] = p.load;

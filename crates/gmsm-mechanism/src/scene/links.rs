@@ -5,8 +5,8 @@ use nalgebra::Point2;
 
 use super::check::Validator;
 use super::error::SceneError;
-use super::schema::{CurvatureDef, LinkDef, Planar, SceneFile};
-use crate::link::{Fibre, LinkProps};
+use super::schema::{CurvatureDef, LinkDef, Planar, PointLoadDef, SceneFile};
+use crate::link::{Fibre, LinkProps, PointLoad};
 use crate::model::{Analysis, LinkSpec};
 use crate::shape::Curvature;
 
@@ -80,6 +80,7 @@ impl Validator<'_> {
             rigid: l.rigid,
             curvature,
             fibre: None,
+            point_loads: Vec::new(),
         };
         if l.rigid {
             return self.rigid_props(t, raw, l, base);
@@ -257,6 +258,50 @@ impl Validator<'_> {
             }
             (None, None) => Ok(Curvature::Straight),
         }
+    }
+
+    /// `[[loads]]`: each a force and moment at `0 < u < 1` of a link, onto its props (by rising
+    /// `u`). A load at an end belongs on the joint there; a stretching link takes none yet.
+    pub(super) fn point_loads(
+        &self,
+        defs: &[PointLoadDef],
+        links: &mut [LinkSpec],
+    ) -> Result<(), SceneError> {
+        let mut names: Vec<&str> = Vec::new();
+        for (i, d) in defs.iter().enumerate() {
+            let t = format!("loads[{i}] \"{}\"", d.name);
+            if d.name.is_empty() || names.contains(&d.name.as_str()) {
+                return Err(self.err(&t, "name", "must be non-empty and unique"));
+            }
+            names.push(&d.name);
+            let Some(link) = links.iter_mut().find(|l| l.name == d.link) else {
+                return Err(self.err(&t, "link", format!("unknown link \"{}\"", d.link)));
+            };
+            let u = self.finite(&t, "u", d.u)?;
+            if !(u > 0.0 && u < 1.0) {
+                let message = format!(
+                    "must lie inside the link, 0 < u < 1, got {u}: a load at an end goes on the joint there \
+                     (force, moment)"
+                );
+                return Err(self.err(&t, "u", message));
+            }
+            if link.props.stretch {
+                let message = "a point load on a stretching link (axial = true) is not supported yet: split the \
+                               link there and load the joint";
+                return Err(self.err(&t, "link", message));
+            }
+            let [fx, fy] = d.force.map_or([0.0; 2], |f| f.0);
+            let force =
+                [self.bounded(&t, "force[0]", fx, 1e12, "N")?, self.bounded(&t, "force[1]", fy, 1e12, "N")?];
+            let moment = self.bounded(&t, "moment", d.moment.unwrap_or(0.0), 1e12, "N m")?;
+            if d.force.is_none() && d.moment.is_none() {
+                return Err(self.err(&t, "force", "give a force = [Fx, Fy] (N), a moment (N m), or both"));
+            }
+            let loads = &mut link.props.point_loads;
+            loads.push(PointLoad { u, force, moment });
+            loads.sort_by(|a, b| a.u.total_cmp(&b.u));
+        }
+        Ok(())
     }
 
     /// `load` (N/m at `u = 0`, global x and y) and `load_end` (at `u = 1`, default `load`).

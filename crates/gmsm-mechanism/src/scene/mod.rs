@@ -64,7 +64,8 @@ impl Validator<'_> {
         let analysis = self.analysis(&raw.analysis)?;
         let inputs = self.inputs(&raw.inputs)?;
         let input_names: Vec<String> = raw.inputs.keys().cloned().collect();
-        let links = self.links(&raw, &analysis)?;
+        let mut links = self.links(&raw, &analysis)?;
+        self.point_loads(&raw.loads, &mut links)?;
         let joints = self.joints(&raw.joints, &links, &input_names)?;
         let holds = self.holds(&raw.initial.hold, &links)?;
         let initial_velocities = self.initial_velocities(&raw.initial.velocity, &links)?;

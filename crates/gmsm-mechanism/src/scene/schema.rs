@@ -32,6 +32,19 @@ pub(super) struct SceneFile {
     pub(super) springs: Vec<SpringLinkDef>,
     #[serde(default)]
     pub(super) initial: InitialDef,
+    #[serde(default)]
+    pub(super) loads: Vec<PointLoadDef>,
+}
+
+/// `[[loads]]`: a dead point force and moment at `u` inside a link.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct PointLoadDef {
+    pub(super) name: String,
+    pub(super) link: String,
+    pub(super) u: f64,
+    pub(super) force: Option<Planar<f64>>,
+    pub(super) moment: Option<f64>,
 }
 
 /// `[[springs]]`: a linear spring and damper from a link end to another or to a ground point.

@@ -312,7 +312,6 @@ section = "tube"
 start = [0.1994989973208109, 0.18585255966645942]
 angle = 1.5
 curvature = [0.0, -4.0, 2.0]
-axial = true
 [[links]]
 name = "hook"
 length = 0.1
@@ -341,6 +340,17 @@ kind = "free"
 ends = ["hook.end"]
 force = [0.5, -2.0]
 moment = 0.01
+[[loads]]
+name = "press"
+link = "arc"
+u = 0.25
+force = [0.0, -1.0]
+moment = 0.02
+[[loads]]
+name = "twist"
+link = "hook"
+u = 0.5
+moment = -0.01
 [[probes]]
 name = "mid"
 at = { link = "wave", u = 0.5 }

@@ -123,6 +123,7 @@ impl Simulation {
             Subintervals::Count(n) => (n, None),
             Subintervals::Auto => (automatic, None),
         };
+        let n_sub = model.subintervals_for(n_sub).map_err(SimError::Setup)?;
         let grid = Grid::new(n_sub, model.analysis.step);
         let state = RunState::at_rest(&model, grid, &static_links(&model));
         let links = model.links.iter().map(|l| build_link(l.props.clone(), true)).collect();

@@ -50,8 +50,8 @@ impl Simulation {
         let total = self.grid_steps();
         let (old, d) = (self.state.grid.subintervals(), self.state.grid.shooting.max_step);
         let want = (2 * old).max(auto_subintervals(&self.problem.model, scheme.ca(h)));
-        let Some(new) =
-            (want..=total.min(MAX_SUBINTERVALS)).find(|&k| k * steps_for(1.0 / k as f64, d) == total)
+        let Some(new) = (want..=total.min(MAX_SUBINTERVALS))
+            .find(|&k| k * steps_for(1.0 / k as f64, d) == total && self.problem.model.fits_point_loads(k))
         else {
             return false;
         };

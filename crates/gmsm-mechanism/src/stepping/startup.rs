@@ -44,7 +44,7 @@ impl Simulation {
         if m.analysis.gravity != [0.0, 0.0] || !m.holds.is_empty() {
             return true;
         }
-        if m.links.iter().any(|l| l.props.load != [[0.0; 2]; 2]) {
+        if m.links.iter().any(|l| l.props.load != [[0.0; 2]; 2] || !l.props.point_loads.is_empty()) {
             return true;
         }
         // Preloaded springs.

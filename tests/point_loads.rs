@@ -1,0 +1,237 @@
+//! Point loads inside links (`[[loads]]`): the internal force and moment step at `u`, a node of
+//! the shooting grid. Against the same beam split into two welded links loaded at the weld (far
+//! into the nonlinear range, statics and dynamics), the linear cantilever's closed forms, and
+//! the step in the section forces read on either side.
+
+mod common;
+
+const EI: f64 = 200e9 * 0.02 * 0.002 * 0.002 * 0.002 / 12.0;
+const L: f64 = 0.5;
+
+fn header(kind: &str) -> String {
+    format!(
+        r#"
+[scene]
+name = "point_loaded"
+[analysis]
+{kind}
+step = 0.002
+[materials.steel]
+E = 200e9
+rho = 7850.0
+[sections.strip]
+rectangle = {{ b = 0.02, t = 0.002 }}
+"#
+    )
+}
+
+const TAIL: &str = r#"
+[[probes]]
+name = "tip"
+at = "beam.end"
+quantities = ["x", "y", "psi"]
+"#;
+
+/// One link with the load at `a` (a fraction of `L`).
+fn one_link(kind: &str, a: f64, force: [f64; 2], moment: f64) -> String {
+    header(kind)
+        + &format!(
+            r#"
+[[links]]
+name = "beam"
+length = {L}
+material = "steel"
+section = "strip"
+start = [0.0, 0.0]
+[[joints]]
+name = "root"
+kind = "ground"
+ends = ["beam.start"]
+rotation = "clamped"
+[[joints]]
+name = "tip"
+kind = "free"
+ends = ["beam.end"]
+[[loads]]
+name = "press"
+link = "beam"
+u = {a}
+force = [{}, {}]
+moment = {moment}
+[[probes]]
+name = "below"
+at = {{ link = "beam", u = {} }}
+quantities = ["shear", "moment", "axial"]
+[[probes]]
+name = "above"
+at = {{ link = "beam", u = {a} }}
+quantities = ["shear", "moment", "axial"]
+"#,
+            force[0],
+            force[1],
+            a - 1e-7
+        )
+        + TAIL
+}
+
+/// The same beam as two links welded at `a L`, the load on the weld.
+fn two_links(kind: &str, a: f64, force: [f64; 2], moment: f64) -> String {
+    header(kind)
+        + &format!(
+            r#"
+[[links]]
+name = "root_part"
+length = {}
+material = "steel"
+section = "strip"
+start = [0.0, 0.0]
+[[links]]
+name = "beam"
+length = {}
+material = "steel"
+section = "strip"
+start = [{}, 0.0]
+[[joints]]
+name = "root"
+kind = "ground"
+ends = ["root_part.start"]
+rotation = "clamped"
+[[joints]]
+name = "weld"
+kind = "weld"
+ends = ["root_part.end", "beam.start"]
+force = [{}, {}]
+moment = {moment}
+[[joints]]
+name = "tip"
+kind = "free"
+ends = ["beam.end"]
+"#,
+            a * L,
+            (1.0 - a) * L,
+            a * L,
+            force[0],
+            force[1]
+        )
+        + TAIL
+}
+
+fn statics(text: &str) -> (impl Fn(&str) -> f64 + use<>, f64) {
+    let model = gmsm_mechanism::scene::from_toml(text, "<point>").unwrap_or_else(|e| panic!("{e}"));
+    let r = gmsm_mechanism::statics::solve_static(&model).unwrap_or_else(|e| panic!("{e}"));
+    let strain = r.strain_energy;
+    (move |name: &str| r.probes.iter().find(|(n, _)| n == name).unwrap_or_else(|| panic!("{name}")).1, strain)
+}
+
+#[test]
+fn a_point_load_at_u_0_3_bends_the_beam_as_two_welded_links_loaded_at_the_weld() {
+    // P L^2 / EI = 3 with a moment: the tip turns by about a radian.
+    let p = 3.0 * EI / (L * L);
+    let (force, moment) = ([0.3 * p, -p], -0.2 * p * L);
+    let kind = "kind = \"static\"\nsubintervals = 10";
+    let (one, e1) = statics(&one_link(kind, 0.3, force, moment));
+    let (two, e2) = statics(&two_links(kind, 0.3, force, moment));
+    let off = (one("tip.x") - two("tip.x")).hypot(one("tip.y") - two("tip.y"));
+    eprintln!(
+        "u = 0.3, P L^2/EI = 3: tip ({:.10}, {:.10}) psi {:.10} vs split ({:.10}, {:.10}) psi {:.10}: {off:.1e} m; strain {e1:.10e} vs {e2:.10e} J",
+        one("tip.x"),
+        one("tip.y"),
+        one("tip.psi"),
+        two("tip.x"),
+        two("tip.y"),
+        two("tip.psi")
+    );
+    assert!(off < 1e-10 * L, "{off}");
+    assert!((one("tip.psi") - two("tip.psi")).abs() < 1e-10);
+    assert!((e1 / e2 - 1.0).abs() < 1e-10, "{e1} {e2}");
+    // Across the load the section forces step by it (read just below and at u).
+    let (ds, dm) = (one("above.shear") - one("below.shear"), one("above.moment") - one("below.moment"));
+    let dn = one("above.axial") - one("below.axial");
+    // The step in the link frame: minus the load, -(F . t), -(F . n) and -M.
+    eprintln!(
+        "steps across the load: shear {ds:.6e}, axial {dn:.6e}, moment {dm:.6e} N m (M = {moment:.6e})"
+    );
+    assert!((dm + moment).abs() < 1e-4 * moment.abs(), "{dm}");
+    assert!(((ds * ds + dn * dn).sqrt() - force[0].hypot(force[1])).abs() < 1e-5 * p);
+}
+
+#[test]
+fn small_point_loads_deflect_a_cantilever_as_the_linear_closed_forms() {
+    let a = 0.4;
+    let x = a * L;
+    let kind = "kind = \"static\"\nsubintervals = 5";
+    // A force P at x: tip deflection P x^2 (3L - x) / 6EI; a moment M at x: M x (2L - x) / 2EI.
+    let p = 1e-5 * EI / (L * L);
+    let m = 1e-5 * EI / L;
+    let tip = |force: [f64; 2], moment: f64| {
+        let get = |s: f64| statics(&one_link(kind, a, [s * force[0], s * force[1]], s * moment)).0("tip.y");
+        // Antisymmetric part: the quadratic terms cancel.
+        0.5 * (get(1.0) - get(-1.0))
+    };
+    let (by_force, by_moment) = (tip([0.0, -p], 0.0), tip([0.0, 0.0], m));
+    let (exact_f, exact_m) = (-p * x * x * (3.0 * L - x) / (6.0 * EI), m * x * (2.0 * L - x) / (2.0 * EI));
+    eprintln!("force at x = {x}: {by_force:.9e} vs {exact_f:.9e}; moment: {by_moment:.9e} vs {exact_m:.9e}");
+    assert!((by_force / exact_f - 1.0).abs() < 1e-8);
+    assert!((by_moment / exact_m - 1.0).abs() < 1e-8);
+}
+
+#[test]
+fn a_point_load_in_a_dynamic_run_matches_the_welded_pair() {
+    let p = 0.5 * EI / (L * L);
+    let kind = "t_end = 0.05\ndt = 0.0005\nsubintervals = 10";
+    let run = |text: &str| common::run(gmsm_mechanism::scene::from_toml(text, "<point>").unwrap());
+    let (one, two) = (run(&one_link(kind, 0.3, [0.0, -p], 0.0)), run(&two_links(kind, 0.3, [0.0, -p], 0.0)));
+    let (y1, y2) = (common::col(&one, "tip.y"), common::col(&two, "tip.y"));
+    let apart = y1.iter().zip(&y2).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    let swing = y1.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let (e1, e2) = (common::col(&one, "energy.total"), common::col(&two, "energy.total"));
+    let drift = e1.iter().fold(0.0f64, |m, v| m.max((v - e1[0]).abs()));
+    eprintln!(
+        "dynamic: tip y apart {apart:.1e} m of a {swing:.3e} m swing; energy total drift {drift:.1e} J (pair {:.1e} J)",
+        e2.iter().fold(0.0f64, |m, v| m.max((v - e2[0]).abs()))
+    );
+    // Apart by the dynamic Newton tolerance (the static solves agree to 1e-13 m).
+    assert!(apart < 1e-7 * swing, "{apart}");
+}
+
+#[test]
+fn the_grid_puts_a_node_at_every_point_load() {
+    // subintervals = 4 cannot hold u = 0.3: raised to 10.
+    let model = gmsm_mechanism::scene::from_toml(
+        &one_link("kind = \"static\"\nsubintervals = 4", 0.3, [0.0, -1.0], 0.0),
+        "<n>",
+    )
+    .unwrap();
+    assert_eq!(model.subintervals_for(4), Ok(10));
+    assert_eq!(model.subintervals_for(20), Ok(20));
+    let odd = gmsm_mechanism::scene::from_toml(
+        &one_link("kind = \"static\"\nsubintervals = 4", 0.123456789, [0.0, -1.0], 0.0),
+        "<n>",
+    )
+    .unwrap();
+    let e = gmsm_mechanism::statics::solve_static(&odd).expect_err("no node").to_string();
+    assert!(
+        e.contains("u = 0.123456789") && e.contains("\"beam\"") && e.contains("small denominator"),
+        "{e}"
+    );
+}
+
+#[test]
+fn point_load_mistakes_are_located() {
+    let base = one_link("kind = \"static\"", 0.3, [0.0, -1.0], 0.0);
+    for (from, to, parts) in [
+        ("u = 0.3\n", "u = 1.0\n", &["loads[0] \"press\"", "u", "goes on the joint"][..]),
+        ("u = 0.3\n", "u = nan\n", &["loads[0]", "u", "finite"]),
+        ("link = \"beam\"\nu", "link = \"bean\"\nu", &["loads[0]", "link", "unknown link \"bean\""]),
+        ("force = [0, -1]\nmoment = 0\n", "", &["loads[0]", "force", "or both"]),
+        ("moment = 0\n", "moment = 1e300\n", &["loads[0]", "moment"]),
+        ("start = [0.0, 0.0]\n", "start = [0.0, 0.0]\naxial = true\n", &["loads[0]", "axial"]),
+    ] {
+        let text = base.replace(from, to);
+        assert_ne!(text, base, "{from:?} not in the scene");
+        let e = gmsm_mechanism::scene::from_toml(&text, "bad.toml").expect_err(to).to_string();
+        for p in parts {
+            assert!(e.contains(p), "{e:?} should mention {p:?}");
+        }
+    }
+}
