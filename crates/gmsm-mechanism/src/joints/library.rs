@@ -111,8 +111,16 @@ impl Builder<'_> {
         }
     }
 
-    fn free(&mut self, force: [Load; 2], moment: Load) {
+    fn free(&mut self, force: [Load; 2], moment: Load, follower: [f64; 2]) {
         self.force_balance(force, ["force x", "force y"]);
+        if follower != [0.0; 2] {
+            let [tangential, normal] = follower;
+            let end = self.slots[0];
+            for axis in 0..2 {
+                let k = self.out.len() - 2 + axis;
+                self.out[k].terms.push(Term::Follower { end, axis, tangential, normal });
+            }
+        }
         self.push(Constraint::MomentSum { ends: self.slots.clone() }, load_target(moment), "moment");
     }
 
@@ -408,7 +416,7 @@ fn joint_equations_with(model: &Model, j: usize, lumped: &Lumped) -> Vec<Equatio
     let mut b = Builder { model, joint: j, slots, body, spring, linear, out: Vec::new() };
     match &joint.kind {
         JointKind::Ground { at, rotation } => b.ground(*at, *rotation),
-        JointKind::Free { force, moment } => b.free(*force, *moment),
+        JointKind::Free { force, moment, follower } => b.free(*force, *moment, *follower),
         kind @ JointKind::Slider { .. } => b.slider(kind),
         JointKind::Plate { rotation, force, moment } => b.plate(*rotation, *force, *moment),
     }

@@ -263,6 +263,26 @@ pub enum Term {
     },
     /// A linear spring's force on an end of the joint.
     LinearSpring(SpringForce),
+    /// Minus component `axis` of a follower force `F_t t̂ + F_n n̂` at a free end (scaled by
+    /// the load factor): `t̂ = (cos ψ, sin ψ)`, `n̂ = (−sin ψ, cos ψ)` there.
+    Follower {
+        /// The end.
+        end: EndSlot,
+        /// 0: x, 1: y.
+        axis: usize,
+        /// `F_t`, N.
+        tangential: f64,
+        /// `F_n`, N.
+        normal: f64,
+    },
+}
+
+impl Term {
+    /// A follower force's global components at tangent angle `psi`.
+    pub fn follower_force(tangential: f64, normal: f64, psi: f64) -> [f64; 2] {
+        let (s, c) = psi.sin_cos();
+        [tangential * c - normal * s, tangential * s + normal * c]
+    }
 }
 
 impl Term {
@@ -276,6 +296,7 @@ impl Term {
             }
             Term::BodyMoment { x, y, .. } => vec![*x, *y],
             Term::LinearSpring(f) => vec![f.coord],
+            Term::Follower { .. } => vec![],
         }
     }
 
@@ -284,6 +305,7 @@ impl Term {
         match self {
             Term::BodyMoment { reference, .. } => vec![reference.col(n, X), reference.col(n, Y)],
             Term::LinearSpring(f) => f.columns(n),
+            Term::Follower { end, .. } => vec![end.col(n, PSI)],
             _ => vec![],
         }
     }

@@ -7,7 +7,7 @@ use super::constraint::{Constraint, columns_of, eval_constraint, get, scale_of};
 use super::lumped::{Lumped, SpringPart, Term};
 use crate::inputs::Input;
 use crate::integrator::{Field, StepCoefficients};
-use crate::link::{X, Y};
+use crate::link::{PSI, X, Y};
 use crate::model::{Model, POINT_LOAD_SNAP};
 
 /// What the right-hand side of an equation follows in time.
@@ -193,6 +193,9 @@ impl JointSet {
                 let length = self.coordinate(f.coord, q0, q1);
                 f.term(q0, q1, length, h.cv * length - h.s[f.coord])
             }
+            Term::Follower { end, axis, tangential, normal } => {
+                -self.lambda * Term::follower_force(tangential, normal, get(&end, PSI, q0, q1))[axis]
+            }
         }
     }
 
@@ -209,6 +212,7 @@ impl JointSet {
                 let l = reference.length;
                 mass * l * (h.ca * l).max(gravity[0].hypot(gravity[1]))
             }
+            Term::Follower { tangential, normal, .. } => tangential.hypot(normal),
             Term::LinearSpring(f) => {
                 let moment_arm = if matches!(f.part, SpringPart::Moment(_)) { f.at.length } else { 1.0 };
                 (f.stiffness + f.damping * h.cv) * f.at.length * moment_arm

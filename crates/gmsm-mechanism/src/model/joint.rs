@@ -91,6 +91,9 @@ pub enum JointKind {
         force: [Load; 2],
         /// Applied moment.
         moment: Load,
+        /// A follower force `[F_t, F_n]` along the end's tangent and left normal, turning with
+        /// them (N): not conservative.
+        follower: [f64; 2],
     },
     /// A massless slider on the line through `at` along `axis`.
     Slider {

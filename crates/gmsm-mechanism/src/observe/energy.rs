@@ -2,7 +2,7 @@
 //! half-step grid, and the generalized (force, displacement) pairs whose work the inputs do.
 
 use super::configuration::Configuration;
-use crate::joints::Lumped;
+use crate::joints::{Lumped, Term};
 use crate::link::{DE, DPSI, PSI, X, Y};
 use crate::model::{EndRef, GroundRotation, JointKind, Load, Model};
 
@@ -203,10 +203,16 @@ pub fn generalized_loads(model: &Model, config: &impl Configuration, t: f64) -> 
                 out.push((value(&Load::Input(*i)), q[PSI]));
             }
             JointKind::Ground { .. } => {}
-            JointKind::Free { force, moment } | JointKind::Plate { force, moment, .. } => {
+            JointKind::Free { force, moment, .. } | JointKind::Plate { force, moment, .. } => {
                 out.push((value(&force[0]), q[X]));
                 out.push((value(&force[1]), q[Y]));
                 out.push((value(moment), q[PSI]));
+                if let JointKind::Free { follower: [t, n], .. } = j.kind {
+                    // Not conservative: its work along the path, by the same trapezoidal sum.
+                    let [fx, fy] = Term::follower_force(t, n, q[PSI]);
+                    out.push((fx, q[X]));
+                    out.push((fy, q[Y]));
+                }
             }
             JointKind::Slider { axis, force, .. } => out.push((value(force), q[X] * axis.x + q[Y] * axis.y)),
         }

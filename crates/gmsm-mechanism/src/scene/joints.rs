@@ -65,9 +65,17 @@ impl Validator<'_> {
                 JointDef::Ground(g) => self.ground(&cx, g)?,
                 JointDef::Free(l) => {
                     self.single(&cx, "free")?;
+                    let follower = match l.follower {
+                        None => [0.0; 2],
+                        Some(Planar([t, n])) => [
+                            self.bounded(&cx.table, "follower[0]", t, 1e12, "N")?,
+                            self.bounded(&cx.table, "follower[1]", n, 1e12, "N")?,
+                        ],
+                    };
                     JointKind::Free {
                         force: self.load_pair(&cx, &l.force)?,
                         moment: self.moment(&cx, &l.moment)?,
+                        follower,
                     }
                 }
                 JointDef::Slider(s) => self.slider(&cx, s)?,

@@ -252,7 +252,7 @@ pub(super) struct JointHead {
 #[derive(Debug)]
 pub(super) enum JointDef {
     Ground(GroundDef),
-    Free(LoadsDef),
+    Free(FreeDef),
     Slider(SliderDef),
     Pin(LoadsDef),
     Weld(LoadsDef),
@@ -276,6 +276,15 @@ pub(super) struct GroundDef {
 pub(super) struct LoadsDef {
     pub(super) force: Option<Planar<ValueDef>>,
     pub(super) moment: Option<ValueDef>,
+}
+
+/// `free`: the loads of a point joint, and a follower force in the end's frame.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct FreeDef {
+    pub(super) force: Option<Planar<ValueDef>>,
+    pub(super) moment: Option<ValueDef>,
+    pub(super) follower: Option<Planar<f64>>,
 }
 
 /// `slider`: a guide through `at` along `axis`.

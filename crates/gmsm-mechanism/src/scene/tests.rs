@@ -149,7 +149,7 @@ fn over_and_under_constrained_joints_are_named() {
     // Not reachable from a file (every joint kind brings its own count); models edited in
     // code are checked by the same function.
     let mut m = builtin::load("slider_crank").unwrap();
-    m.joints[1].kind = JointKind::Free { force: [Load::None; 2], moment: Load::None };
+    m.joints[1].kind = JointKind::Free { force: [Load::None; 2], moment: Load::None, follower: [0.0; 2] };
     let e = SceneError::count("edited", check_equation_counts(&m).unwrap_err());
     assert!(
         matches!(&e, SceneError::ConstraintCount { joint, expected: 6, found: 3, state: "under", .. } if joint == "J2"),
@@ -340,6 +340,7 @@ kind = "free"
 ends = ["hook.end"]
 force = [0.5, -2.0]
 moment = 0.01
+follower = [-0.2, 1.0]
 [[loads]]
 name = "press"
 link = "arc"

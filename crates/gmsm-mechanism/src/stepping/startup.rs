@@ -56,7 +56,8 @@ impl Simulation {
         let acting = |l: &Load| l.value(&m.inputs, 0.0) != 0.0;
         m.joints.iter().any(|j| match &j.kind {
             JointKind::Ground { rotation: GroundRotation::Torque(i), .. } => acting(&Load::Input(*i)),
-            JointKind::Free { force, moment } | JointKind::Plate { force, moment, .. } => {
+            JointKind::Free { follower, .. } if *follower != [0.0; 2] => true,
+            JointKind::Free { force, moment, .. } | JointKind::Plate { force, moment, .. } => {
                 force.iter().any(acting) || acting(moment)
             }
             JointKind::Slider { force, .. } => acting(force),
