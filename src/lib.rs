@@ -142,12 +142,38 @@ pub fn error_summary(e: &ErrorEstimate) -> String {
 
 /// A human summary of a static solve.
 pub fn static_summary(name: &str, r: &StaticResult) -> String {
-    let mut out = format!("{name}: static equilibrium in {:.2} ms\n", 1e3 * r.wall_time);
+    let steps = if r.load_steps > 1 { format!(" in {} load steps", r.load_steps) } else { String::new() };
+    let mut out = format!(
+        "{name}: static equilibrium in {:.2} ms, {} Newton iterations{steps}\n",
+        1e3 * r.wall_time,
+        r.newton_iterations
+    );
     for (k, v) in &r.probes {
         let _ = writeln!(out, "  {k:<18} {v:+.9e}");
     }
+    for re in &r.reactions {
+        let _ = writeln!(
+            out,
+            "  reaction {:<9} Fx {:+.6e} N  Fy {:+.6e} N  M {:+.6e} N m",
+            re.joint, re.force[0], re.force[1], re.moment
+        );
+    }
     let _ = writeln!(out, "  strain energy      {:.6e} J", r.strain_energy);
     out
+}
+
+/// Writes a static result to `path`: JSON (outputs, reactions, shapes, Newton's work) when it
+/// ends in `.json`; otherwise the outputs' CSV there and the deformed shapes' CSV beside it
+/// (`NAME.shape.csv` for `NAME.csv`). Returns the paths written.
+pub fn write_static(r: &StaticResult, path: &str) -> std::io::Result<Vec<String>> {
+    if path.ends_with(".json") {
+        std::fs::write(path, r.to_json())?;
+        return Ok(vec![path.to_string()]);
+    }
+    let shape = format!("{}.shape.csv", path.strip_suffix(".csv").unwrap_or(path));
+    std::fs::write(path, r.to_csv())?;
+    std::fs::write(&shape, r.shapes_csv())?;
+    Ok(vec![path.to_string(), shape])
 }
 
 /// A run as the text of `path`: JSON when it ends in `.json`, CSV otherwise.
@@ -161,8 +187,9 @@ pub fn run_scene(model: Model, csv: &str) -> Result<RunResult, Box<dyn std::erro
     if !model.analysis.dynamic {
         let r = solve_static(&model)?;
         print!("{}", static_summary(&model.name, &r));
-        std::fs::write(csv, r.to_csv())?;
-        println!("  wrote {csv}");
+        for path in write_static(&r, csv)? {
+            println!("  wrote {path}");
+        }
         return Ok(RunResult::default());
     }
     let name = model.name.clone();

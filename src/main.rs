@@ -139,7 +139,18 @@ fn run(scene: &str, overrides: Overrides, output: Option<String>, quiet: bool, e
                 if !quiet {
                     say!("{}", gmsm::static_summary(&model.name, &r));
                 }
-                write_or_fail(&output, &r.to_csv(), quiet)
+                match gmsm::write_static(&r, &output) {
+                    Ok(paths) => {
+                        if !quiet {
+                            paths.iter().for_each(|p| sayln!("  wrote {p}"));
+                        }
+                        ExitCode::SUCCESS
+                    }
+                    Err(e) => {
+                        eprintln!("error: cannot write {output}: {e}");
+                        ExitCode::from(2)
+                    }
+                }
             }
             Err(e) => {
                 eprintln!("error: {e}");

@@ -17,13 +17,24 @@ Bad scenes raise ``ValueError`` with the file, table and field named. Plotting l
 :mod:`gmsm.plot` (needs matplotlib: ``pip install "gmsm[plot]"``).
 """
 
-from ._gmsm import Result, Scene, Simulation, SolverError, builtin_scenes, builtin_toml, precision, solve_static
+from ._gmsm import (
+    Result,
+    Scene,
+    Simulation,
+    SolverError,
+    StaticResult,
+    builtin_scenes,
+    builtin_toml,
+    precision,
+    solve_static,
+)
 
 __all__ = [
     "Result",
     "Scene",
     "Simulation",
     "SolverError",
+    "StaticResult",
     "builtin_scenes",
     "builtin_toml",
     "precision",

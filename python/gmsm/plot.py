@@ -84,6 +84,48 @@ def snapshots(res, every: int = 1, path: Optional[str] = None):
     return _finish(fig, path)
 
 
+def static_shape(res, color_by: Optional[str] = "stress", scale: float = 1.0, path: Optional[str] = None):
+    """A static equilibrium (:func:`gmsm.solve_static`): every link deformed, over its unstressed
+    shape (dashed grey), coloured by ``color_by`` (``"stress"``, ``"moment"``, ``"axial"``,
+    ``"shear"``, or None for one colour; a link without that quantity is drawn plain).
+    ``scale`` magnifies the displacements (1: as computed), for small deflections."""
+    plt = _plt()
+    import numpy as np
+    from matplotlib.collections import LineCollection
+
+    fig, ax = plt.subplots(figsize=(7, 5))
+    shapes = {name: res.shape(name) for name in res.links}
+    values = [s[color_by] for s in shapes.values() if color_by and color_by in s]
+    norm = None
+    if values:
+        lo = min(float(np.min(v)) for v in values)
+        hi = max(float(np.max(v)) for v in values)
+        norm = plt.Normalize(lo, hi if hi > lo else lo + 1.0)
+    for name, s in shapes.items():
+        x0, y0 = s["x0"], s["y0"]
+        x, y = x0 + scale * (s["x"] - x0), y0 + scale * (s["y"] - y0)
+        ax.plot(x0, y0, "--", color="0.6", linewidth=1.0)
+        if norm is not None and color_by in s:
+            points = np.column_stack([x, y]).reshape(-1, 1, 2)
+            segments = np.concatenate([points[:-1], points[1:]], axis=1)
+            lines = LineCollection(segments, cmap="viridis", norm=norm, linewidth=2.5)
+            lines.set_array(0.5 * (s[color_by][:-1] + s[color_by][1:]))
+            ax.add_collection(lines)
+        else:
+            ax.plot(x, y, color="C0", linewidth=2.0)
+        ax.annotate(name, (x[len(x) // 2], y[len(y) // 2]), fontsize=8, color="0.3")
+    if norm is not None:
+        unit = {"stress": "Pa", "moment": "N m", "axial": "N", "shear": "N"}.get(color_by, "")
+        fig.colorbar(plt.cm.ScalarMappable(norm=norm, cmap="viridis"), ax=ax, label=f"{color_by} [{unit}]")
+    ax.autoscale()
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    shown = "" if scale == 1.0 else f", displacements x{scale:g}"
+    ax.set_title(f"static equilibrium (dashed: unstressed){shown}")
+    return _finish(fig, path)
+
+
 def animate(res_or_sim, path: str, fps: int = 25, t_end: Optional[float] = None, every: int = 1):
     """Animation of the deformed mechanism saved to ``path`` (``.gif`` via Pillow, ``.mp4`` via ffmpeg).
 

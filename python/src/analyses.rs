@@ -1,7 +1,5 @@
 //! The module's analyses besides time stepping: a static solve, a work-precision report.
 
-use std::collections::BTreeMap;
-
 use gmsm_mechanism::accuracy::{PrecisionError, work_precision};
 use gmsm_mechanism::observe::{check_column, probe_columns};
 use gmsm_mechanism::results::RunResult;
@@ -12,17 +10,17 @@ use pythonize::pythonize;
 
 use crate::errors::{run_failure, sim_error, value_error};
 use crate::scene::Scene;
+use crate::static_result::PyStaticResult;
 
-/// Static equilibrium of a static scene: probe values and `energy.strain`. A solve that fails
-/// raises `SolverError` (`.t` is None).
+/// Static equilibrium of a static scene: a `StaticResult`, read like a dict of its outputs
+/// (probe values, reactions, `energy.strain`) with `shape(link)`. A solve that fails raises
+/// `SolverError` (`.t` is None).
 #[pyfunction]
-pub(crate) fn solve_static(py: Python<'_>, scene: &Scene) -> PyResult<BTreeMap<String, f64>> {
+pub(crate) fn solve_static(py: Python<'_>, scene: &Scene) -> PyResult<PyStaticResult> {
     let model = scene.model.clone();
     let r =
         py.detach(move || rust_static(&model)).map_err(|e| sim_error(py, e, RunResult::default(), None))?;
-    let mut out: BTreeMap<String, f64> = r.probes.into_iter().collect();
-    out.insert("energy.strain".into(), r.strain_energy);
-    Ok(out)
+    Ok(PyStaticResult::new(r))
 }
 
 /// Work-precision report of a dynamic scene for one column (default: the first probe column):

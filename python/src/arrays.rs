@@ -20,12 +20,17 @@ pub(crate) fn profile_dict<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let col = |c: usize| states.iter().map(|q| q[c]).collect::<Vec<f64>>();
     let d = PyDict::new(py);
-    d.set_item("u", array(py, us))?;
+    d.set_item("u", array(py, us.clone()))?;
     for (name, c) in [("x", X), ("y", Y), ("psi", PSI), ("h", H), ("nu", NU)] {
         d.set_item(name, array(py, col(c)))?;
     }
-    // A rigid link's slot holds its moment; it does not bend.
-    let psi_prime = if props.rigid { vec![0.0; states.len()] } else { col(DPSI) };
+    // A rigid link's slot holds its moment; it does not bend. A curved link's holds the elastic
+    // part of its curvature: dψ/du adds the natural L κ₀(u).
+    let psi_prime = if props.rigid {
+        vec![0.0; states.len()]
+    } else {
+        states.iter().zip(&us).map(|(q, &u)| q[DPSI] + props.length * props.curvature.at(u)).collect()
+    };
     d.set_item("psi_prime", array(py, psi_prime))?;
     let m: Vec<f64> = states.iter().map(|q| props.moment_factor() * q[DPSI]).collect();
     d.set_item("moment", array(py, m))?;

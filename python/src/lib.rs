@@ -6,6 +6,7 @@
 //! | `Simulation` | `simulation.rs` |
 //! | `Result` | `result.rs` |
 //! | `solve_static`, `precision` | `analyses.rs` |
+//! | `StaticResult` | `static_result.rs` |
 //! | `SolverError` and the one conversion of every Rust failure to Python | `errors.rs` |
 //! | numpy conversion | `arrays.rs` |
 //!
@@ -17,6 +18,7 @@ mod errors;
 mod result;
 mod scene;
 mod simulation;
+mod static_result;
 
 use pyo3::prelude::*;
 
@@ -26,6 +28,7 @@ fn _gmsm(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<scene::Scene>()?;
     m.add_class::<simulation::PySimulation>()?;
     m.add_class::<result::PyRunResult>()?;
+    m.add_class::<static_result::PyStaticResult>()?;
     m.add_function(wrap_pyfunction!(scene::builtin_scenes, m)?)?;
     m.add_function(wrap_pyfunction!(scene::builtin_toml, m)?)?;
     m.add_function(wrap_pyfunction!(analyses::solve_static, m)?)?;

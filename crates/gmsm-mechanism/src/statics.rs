@@ -11,12 +11,23 @@ use crate::grid::{Grid, LinkProfile, initial_unknowns, march_profiles};
 use crate::joints::{JointSet, moving_joints, rigid_mobility};
 use crate::link::{LinkSystem, build_link};
 use crate::model::{DEFAULT_STATIC_SUBINTERVALS, Model, Subintervals};
-use crate::observe::{Configuration, LinkVelocity, energy, probe_columns, probe_values};
+use crate::observe::{
+    Configuration, LinkVelocity, energy, link_shapes, probe_columns, probe_values, reactions,
+};
 use crate::results::StaticResult;
 
 /// The links' ODEs without inertia.
 pub(crate) fn static_links(model: &Model) -> Vec<Box<dyn LinkSystem>> {
     model.links.iter().map(|l| build_link(l.props.clone(), false)).collect()
+}
+
+/// Newton's work in a static solve.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct StaticWork {
+    /// Newton iterations, over every attempt.
+    pub iterations: usize,
+    /// Load steps that converged (1: the full load at once).
+    pub load_steps: usize,
 }
 
 /// Solves statics with the given joint set at time `t` (for the inputs); on failure ramps the
@@ -28,19 +39,26 @@ pub(crate) fn solve_with_continuation(
     joints: &mut JointSet,
     grid: &Grid,
     t: f64,
-) -> Result<Vec<f64>, CoreError> {
+) -> Result<(Vec<f64>, StaticWork), CoreError> {
     let mut newton = Newton::new(NewtonOptions { max_iterations: 40, ..Default::default() })?;
     let mut mu = initial_unknowns(model, grid.subintervals());
+    let mut work = StaticWork::default();
     let mut solve = |joints: &mut JointSet, lambda: f64, x: &mut Vec<f64>| -> Result<(), CoreError> {
         joints.set_time(t, lambda, &model.inputs);
         let mut problem = MultipleShooting::new(links, &*joints, grid.shooting)?;
         let mut trial = x.clone();
-        newton.solve(&mut problem, &mut trial)?;
+        let solved = newton.solve(&mut problem, &mut trial);
+        work.iterations += match &solved {
+            Ok(s) => s.iterations,
+            Err(e) => e.not_converged().map_or(0, |nc| nc.iterations),
+        };
+        solved?;
+        work.load_steps += 1;
         *x = trial;
         Ok(())
     };
     if solve(joints, 1.0, &mut mu).is_ok() {
-        return Ok(mu);
+        return Ok((mu, work));
     }
     let (mut lambda, mut inc) = (0.0f64, 0.125f64);
     while lambda < 1.0 {
@@ -58,7 +76,7 @@ pub(crate) fn solve_with_continuation(
             }
         }
     }
-    Ok(mu)
+    Ok((mu, work))
 }
 
 /// What a static solve's failure means for the mechanism: a free motion nothing holds (with
@@ -127,7 +145,8 @@ pub fn solve_static(model: &Model) -> Result<StaticResult, SimError> {
     let joints = JointSet::held(model).map_err(SimError::Setup)?;
     let start = Instant::now();
     let failed = |source| SimError::Static { hint: failure_hint(model, &joints, &source), source };
-    let mu = solve_with_continuation(model, &links, &mut joints.clone(), &grid, 0.0).map_err(failed)?;
+    let (mu, work) =
+        solve_with_continuation(model, &links, &mut joints.clone(), &grid, 0.0).map_err(failed)?;
     let profiles = model.links.iter().map(|l| LinkProfile::zeros(l.props.dim(), grid.points())).collect();
     let mut eq = Equilibrium { grid, profiles };
     march_profiles(&links, &joints, &grid, &mu, eq.profiles.iter_mut()).map_err(failed)?;
@@ -137,5 +156,9 @@ pub fn solve_static(model: &Model) -> Result<StaticResult, SimError> {
         probes,
         strain_energy: energy(model, &eq, 0.0, 0.0).strain,
         wall_time: start.elapsed().as_secs_f64(),
+        shapes: link_shapes(model, &eq),
+        reactions: reactions(model, &eq),
+        newton_iterations: work.iterations,
+        load_steps: work.load_steps,
     })
 }

@@ -9,12 +9,14 @@
 //! | probe values | `probes.rs` |
 //! | energies, input work | `energy.rs` |
 //! | rows of a run | `recorder.rs` |
+//! | deformed shapes and reactions (statics) | `shape.rs` |
 
 mod columns;
 mod configuration;
 pub mod energy;
 mod probes;
 mod recorder;
+mod shape;
 
 pub use self::columns::{check_column, output_columns, probe_columns};
 pub use self::configuration::{Configuration, LinkVelocity};
@@ -23,3 +25,4 @@ pub use self::energy::{
 };
 pub use self::probes::probe_values;
 pub use self::recorder::Recorder;
+pub use self::shape::{link_shapes, reactions};

@@ -72,7 +72,7 @@ impl Simulation {
         let held = JointSet::held(model).map_err(SimError::Setup)?;
         let statics = static_links(model);
         let grid = self.state.grid;
-        let mu = solve_with_continuation(model, &statics, &mut held.clone(), &grid, 0.0)
+        let (mu, _) = solve_with_continuation(model, &statics, &mut held.clone(), &grid, 0.0)
             .map_err(|source| SimError::Start { hint: failure_hint(model, &held, &source), source })?;
         let joints = &self.problem.joints;
         march_profiles(&statics, joints, &grid, &mu, self.state.profiles_mut())

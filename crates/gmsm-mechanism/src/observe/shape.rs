@@ -1,0 +1,71 @@
+//! The deformed shape of every link and the reactions at the ground: what a static solve
+//! reports besides its probes.
+
+use super::configuration::Configuration;
+use crate::link::{PSI, X, Y};
+use crate::model::{JointKind, Model};
+use crate::results::{LinkShape, Reaction};
+
+/// Every link's state and section forces at the RK4 grid points (`u = k / steps`), and at a
+/// point load both sides (the limit from below first).
+pub fn link_shapes(model: &Model, config: &impl Configuration) -> Vec<LinkShape> {
+    let steps = config.grid_steps();
+    model
+        .links
+        .iter()
+        .enumerate()
+        .map(|(i, spec)| {
+            let (p, profile) = (&spec.props, config.profile(i));
+            let mut shape = LinkShape { link: spec.name.clone(), ..Default::default() };
+            let fibre = p.fibre;
+            let mut push = |u: f64, q: &[f64]| {
+                let [n, v, m] = p.section_forces(q);
+                let r0 = spec.position(u);
+                shape.x0.push(r0.x);
+                shape.y0.push(r0.y);
+                shape.u.push(u);
+                shape.x.push(q[X]);
+                shape.y.push(q[Y]);
+                shape.psi.push(q[PSI]);
+                shape.axial.push(n);
+                shape.shear.push(v);
+                shape.moment.push(m);
+                if let Some(f) = fibre {
+                    shape.stress.push(n.abs() / f.area + m.abs() * f.distance / f.inertia);
+                }
+            };
+            for g in 0..=steps {
+                let k = 2 * g;
+                let u = g as f64 / steps as f64;
+                if let Some((_, below, _)) = profile.left.iter().find(|(at, _, _)| *at == k) {
+                    push(u, below);
+                }
+                push(u, profile.at(k));
+            }
+            shape
+        })
+        .collect()
+}
+
+/// What each ground joint and slider exerts on the link ends it holds: `Σ s (h, ν)` and
+/// `Σ s m` (a torque drive's or a spring's moment included), in the global frame.
+pub fn reactions(model: &Model, config: &impl Configuration) -> Vec<Reaction> {
+    model
+        .joints
+        .iter()
+        .filter(|j| matches!(j.kind, JointKind::Ground { .. } | JointKind::Slider { .. }))
+        .map(|j| {
+            let mut r = Reaction { joint: j.name.clone(), force: [0.0; 2], moment: 0.0 };
+            for e in &j.ends {
+                let props = &model.links[e.link].props;
+                let q = config.profile(e.link).end(e.at_end);
+                let s = if e.at_end { 1.0 } else { -1.0 };
+                let [_, _, m] = props.section_forces(q);
+                r.force[0] += s * q[crate::link::H];
+                r.force[1] += s * q[crate::link::NU];
+                r.moment += s * m;
+            }
+            r
+        })
+        .collect()
+}

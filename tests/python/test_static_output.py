@@ -1,0 +1,100 @@
+"""A static solve's outputs: the mapping of probes, reactions and strain energy, the deformed
+shape along every link with its section forces, JSON, and the plot of it."""
+
+import json
+
+import numpy as np
+import pytest
+
+import gmsm
+
+ARC = """
+[scene]
+name = "arc"
+[analysis]
+kind = "static"
+[materials.steel]
+E = 200e9
+rho = 7850.0
+[sections.strip]
+rectangle = { b = 0.02, t = 0.002 }
+[[links]]
+name = "beam"
+length = 0.3141592653589793
+material = "steel"
+section = "strip"
+start = [0.0, 0.0]
+radius = 0.2
+[[joints]]
+name = "root"
+kind = "ground"
+ends = ["beam.start"]
+rotation = "clamped"
+[[joints]]
+name = "tip"
+kind = "free"
+ends = ["beam.end"]
+force = [0.0, -5.0]
+[[loads]]
+name = "press"
+link = "beam"
+u = 0.5
+force = [1.0, 0.0]
+[[probes]]
+name = "tip"
+at = "beam.end"
+quantities = ["x", "y", "psi"]
+"""
+
+
+@pytest.fixture(scope="module")
+def res():
+    return gmsm.solve_static(gmsm.Scene.from_toml(ARC))
+
+
+def test_outputs_read_like_a_dict(res):
+    assert "tip.x" in res and "root.Fx" in res and "energy.strain" in res
+    assert list(res) == res.keys() and len(res) == len(res.items())
+    # The ground holds the loads: -5 N down at the tip, +1 N along x at mid-span.
+    assert res["root.Fx"] == pytest.approx(-1.0, abs=1e-9)
+    assert res["root.Fy"] == pytest.approx(5.0, abs=1e-9)
+    assert res.reactions["root"]["M"] == res["root.M"]
+    assert res.strain_energy == res["energy.strain"] > 0
+    assert res.newton_iterations >= 1 and res.load_steps >= 1
+    with pytest.raises(KeyError, match="outputs"):
+        res["tip.z"]
+
+
+def test_the_shape_along_the_link_carries_the_section_forces(res):
+    s = res.shape("beam")
+    assert {"u", "x", "y", "psi", "axial", "shear", "moment", "stress", "x0", "y0"} <= set(s)
+    assert s["u"][0] == 0.0 and s["u"][-1] == 1.0
+    assert s["x"][-1] == pytest.approx(res["tip.x"]) and s["y"][-1] == pytest.approx(res["tip.y"])
+    # The unstressed quarter circle ends at (R, R).
+    assert s["x0"][-1] == pytest.approx(0.2) and s["y0"][-1] == pytest.approx(0.2)
+    # The point load at u = 0.5 appears twice: the shear and axial force step by it there.
+    k = int(np.flatnonzero(s["u"] == 0.5)[0])
+    step = np.hypot(s["axial"][k + 1] - s["axial"][k], s["shear"][k + 1] - s["shear"][k])
+    assert step == pytest.approx(1.0, rel=1e-9)
+    # At the free end the section forces are the load: 5 N, no moment.
+    assert np.hypot(s["axial"][-1], s["shear"][-1]) == pytest.approx(5.0) and abs(s["moment"][-1]) < 1e-9
+    with pytest.raises(KeyError, match="links"):
+        res.shape("bean")
+
+
+def test_json_holds_everything(res):
+    doc = json.loads(res.to_json())
+    assert doc["outputs"]["root.Fy"] == pytest.approx(5.0)
+    assert doc["shapes"][0]["link"] == "beam" and len(doc["shapes"][0]["x"]) == len(res.shape("beam")["x"])
+    assert doc["reactions"][0]["joint"] == "root"
+
+
+def test_the_static_shape_plot(tmp_path, res):
+    pytest.importorskip("matplotlib")
+    import gmsm.plot
+
+    path = tmp_path / "arc.png"
+    gmsm.plot.static_shape(res, path=str(path))
+    assert path.stat().st_size > 1000
+    gmsm.plot.static_shape(res, color_by=None, scale=5.0, path=str(path))
+    assert path.stat().st_size > 1000
