@@ -6,7 +6,7 @@ use clap::{Parser, Subcommand};
 use gmsm::mechanism::accuracy::{run_with_error_estimate, work_precision};
 use gmsm::mechanism::builtin;
 use gmsm::mechanism::joints::{JointSet, joint_equations};
-use gmsm::mechanism::model::{JointSpec, Model, Overrides, SpringEnd};
+use gmsm::mechanism::model::{JointSpec, Model, Overrides, SpringEnd, Subintervals};
 use gmsm::mechanism::observe::{check_column, probe_columns};
 use gmsm::mechanism::progress::TerminalProgress;
 use gmsm::mechanism::scene::apply_overrides;
@@ -261,7 +261,11 @@ fn check(scene: &str) -> ExitCode {
             a.step
         );
     } else {
-        sayln!("  static: N = {:?}, d = {}", a.subintervals, a.step);
+        let n = match a.subintervals {
+            Subintervals::Count(n) => n.to_string(),
+            Subintervals::Auto => "auto".to_string(),
+        };
+        sayln!("  static: N = {n}, d = {}", a.step);
     }
     print_links(&model);
     sayln!("  joints:");

@@ -122,7 +122,7 @@ def static_shape(res, color_by: Optional[str] = "stress", scale: float = 1.0, pa
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     shown = "" if scale == 1.0 else f", displacements x{scale:g}"
-    ax.set_title(f"static equilibrium (dashed: unstressed){shown}")
+    ax.set_title(f"dashed: unstressed{shown}")
     return _finish(fig, path)
 
 

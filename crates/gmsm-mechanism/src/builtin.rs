@@ -18,6 +18,8 @@ pub const SCENES: &[(&str, &str)] = &[
     ("flexible_slider_crank", include_str!("../../../scenes/flexible_slider_crank.toml")),
     ("robot_arm_payload", include_str!("../../../scenes/robot_arm_payload.toml")),
     ("robot_arm_payload_move", include_str!("../../../scenes/robot_arm_payload_move.toml")),
+    ("compliant_guide", include_str!("../../../scenes/compliant_guide.toml")),
+    ("bistable_beam", include_str!("../../../scenes/bistable_beam.toml")),
 ];
 
 /// The TOML text of a shipped scene.
