@@ -113,3 +113,69 @@ fn distributed_load_mistakes_are_located() {
         }
     }
 }
+
+/// The tip `(x, y, ψ)` of the inextensible cantilever (clamped level at the origin) under a dead
+/// uniform load `q` per length downwards: `EI ψ'' = q (L − s) cos ψ`, `ψ(0) = 0`, `ψ'(L) = 0`,
+/// solved here by single shooting on the tip angle (bisection) with fine RK4 from the tip.
+fn self_weight_elastica(q: f64, ei: f64, l: f64) -> (f64, f64, f64) {
+    let march = |tip: f64| {
+        let steps = 4000;
+        let h = -l / steps as f64;
+        // (ψ, ψ', x, y) with x, y relative to the tip, at arc length s.
+        let rate = |s: f64, z: [f64; 4]| [z[1], q * (l - s) * z[0].cos() / ei, z[0].cos(), z[0].sin()];
+        let (mut s, mut z) = (l, [tip, 0.0, 0.0, 0.0]);
+        let add = |a: [f64; 4], b: [f64; 4], k: f64| {
+            [a[0] + k * b[0], a[1] + k * b[1], a[2] + k * b[2], a[3] + k * b[3]]
+        };
+        for _ in 0..steps {
+            let k1 = rate(s, z);
+            let k2 = rate(s + 0.5 * h, add(z, k1, 0.5 * h));
+            let k3 = rate(s + 0.5 * h, add(z, k2, 0.5 * h));
+            let k4 = rate(s + h, add(z, k3, h));
+            for i in 0..4 {
+                z[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+            }
+            s += h;
+        }
+        (z[0], -z[2], -z[3])
+    };
+    // The root angle as a function of the tip angle changes sign between a level tip and one
+    // hanging straight down: bisection finds the hanging equilibrium.
+    let (mut a, mut b) = (-std::f64::consts::FRAC_PI_2, 0.0);
+    let fa = march(a).0;
+    for _ in 0..80 {
+        let c = 0.5 * (a + b);
+        if (march(c).0 > 0.0) == (fa > 0.0) {
+            a = c;
+        } else {
+            b = c;
+        }
+    }
+    let (_, x, y) = march(b);
+    (x, y, b)
+}
+
+#[test]
+fn a_large_uniform_load_bends_a_cantilever_as_the_self_weight_elastica() {
+    let (ei, l) = (200e9 * 0.02 * 0.002f64.powi(3) / 12.0, 0.5f64);
+    for ratio in [3.0, 10.0, 100.0] {
+        let q = ratio * ei / l.powi(3);
+        let text = cantilever(&format!("load = [0.0, {}]", -q))
+            .replace("quantities = [\"dy\", \"psi\"]", "quantities = [\"x\", \"y\", \"dy\", \"psi\"]")
+            .replace("subintervals = 2", "subintervals = 4\nstep = 0.002");
+        let model = gmsm_mechanism::scene::from_toml(&text, "<load>").unwrap_or_else(|e| panic!("{e}"));
+        let r = gmsm_mechanism::statics::solve_static(&model).unwrap_or_else(|e| panic!("{e}"));
+        let get = |name: &str| r.probe(name).unwrap();
+        let (x, y, psi) = self_weight_elastica(q, ei, l);
+        let off = (get("tip.x") - x).hypot(get("tip.y") - y);
+        eprintln!(
+            "self-weight q L^3/EI = {ratio}: tip ({:.10}, {:.10}) psi {:.10} vs elastica ({x:.10}, {y:.10}) psi {psi:.10}: {off:.1e} m ({} load steps)",
+            get("tip.x"),
+            get("tip.y"),
+            get("tip.psi"),
+            r.load_steps
+        );
+        assert!(off < 1e-9 * l, "{off}");
+        assert!((get("tip.psi") - psi).abs() < 1e-9);
+    }
+}

@@ -30,9 +30,29 @@ pub(crate) struct StaticWork {
     pub load_steps: usize,
 }
 
+/// The static links with their distributed loads and gravity scaled by `lambda` (a load step of
+/// the continuation), or `None` when there are none to scale.
+fn ramped_links(model: &Model, lambda: f64) -> Option<Vec<Box<dyn LinkSystem>>> {
+    let along = |p: &crate::link::LinkProps| p.load != [[0.0; 2]; 2] || p.gravity != [0.0; 2];
+    if lambda == 1.0 || !model.links.iter().any(|l| along(&l.props)) {
+        return None;
+    }
+    let scale = |v: [f64; 2]| [lambda * v[0], lambda * v[1]];
+    let ramped = model.links.iter().map(|l| {
+        let p = &l.props;
+        let props = crate::link::LinkProps {
+            load: [scale(p.load[0]), scale(p.load[1])],
+            gravity: scale(p.gravity),
+            ..p.clone()
+        };
+        build_link(props, false)
+    });
+    Some(ramped.collect())
+}
+
 /// Solves statics with the given joint set at time `t` (for the inputs); on failure ramps the
-/// loads (held displacements included) from zero, halving the increment when a step fails. The
-/// error is the last failure.
+/// loads (held displacements, point loads, distributed loads and gravity included) from zero,
+/// halving the increment when a step fails. The error is the last failure.
 pub(crate) fn solve_with_continuation(
     model: &Model,
     links: &[Box<dyn LinkSystem>],
@@ -45,7 +65,8 @@ pub(crate) fn solve_with_continuation(
     let mut work = StaticWork::default();
     let mut solve = |joints: &mut JointSet, lambda: f64, x: &mut Vec<f64>| -> Result<(), CoreError> {
         joints.set_time(t, lambda, &model.inputs);
-        let mut problem = MultipleShooting::new(links, &*joints, grid.shooting)?;
+        let ramped = ramped_links(model, lambda);
+        let mut problem = MultipleShooting::new(ramped.as_deref().unwrap_or(links), &*joints, grid.shooting)?;
         let mut trial = x.clone();
         let solved = newton.solve(&mut problem, &mut trial);
         work.iterations += match &solved {
