@@ -321,6 +321,17 @@ fn print_links(model: &Model) {
             p.rho_a,
             p.dim()
         );
+        if let Some(t) = p.taper {
+            sayln!(
+                "    {:<12} tapered: b {} -> {} m, t {} -> {} m (EI at the end {:.4e} N m²)",
+                "",
+                t.b[0],
+                t.b[1],
+                t.t[0],
+                t.t[1],
+                p.ei * t.inertia_ratio(1.0)
+            );
+        }
         if !p.curvature.is_straight() {
             let end = l.end_position(true);
             sayln!(

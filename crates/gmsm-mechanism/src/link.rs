@@ -84,6 +84,44 @@ pub struct LinkProps {
     pub fibre: Option<Fibre>,
     /// Dead point loads inside the link, by rising `u`.
     pub point_loads: Vec<PointLoad>,
+    /// A rectangle section tapering linearly along the link (`None`: uniform). `ei`, `ea`,
+    /// `rho_a`, `rho_i` and `fibre` are then the values at `u = 0`, and the `ψ'` slot holds
+    /// `m L / EI(0)`.
+    pub taper: Option<Taper>,
+}
+
+/// A rectangle section whose width `b` and thickness `t` vary linearly from `u = 0` to `u = 1`:
+/// `A ∝ b t`, `I ∝ b t³`, the outer fibre at `t/2`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Taper {
+    /// `b` at `u = 0` and `u = 1`, m.
+    pub b: [f64; 2],
+    /// `t` at `u = 0` and `u = 1`, m.
+    pub t: [f64; 2],
+}
+
+impl Taper {
+    fn at(v: [f64; 2], u: f64) -> f64 {
+        v[0] + (v[1] - v[0]) * u
+    }
+
+    /// `A(u)/A(0)`.
+    #[inline]
+    pub fn area_ratio(&self, u: f64) -> f64 {
+        Self::at(self.b, u) * Self::at(self.t, u) / (self.b[0] * self.t[0])
+    }
+
+    /// `I(u)/I(0)`.
+    #[inline]
+    pub fn inertia_ratio(&self, u: f64) -> f64 {
+        Self::at(self.b, u) * Self::at(self.t, u).powi(3) / (self.b[0] * self.t[0].powi(3))
+    }
+
+    /// `t(u)/t(0)`.
+    #[inline]
+    pub fn depth_ratio(&self, u: f64) -> f64 {
+        Self::at(self.t, u) / self.t[0]
+    }
 }
 
 /// A dead point force and moment at `u` inside a link (`0 < u < 1`): the internal force and
@@ -127,6 +165,25 @@ impl LinkProps {
     /// moment through it, so they serve both kinds.
     pub fn moment_factor(&self) -> f64 {
         if self.rigid { 1.0 } else { self.ei / self.length }
+    }
+
+    /// `(A(u)/A(0), I(u)/I(0))`: (1, 1) for a uniform link.
+    #[inline]
+    pub fn section_ratios(&self, u: f64) -> (f64, f64) {
+        self.taper.map_or((1.0, 1.0), |t| (t.area_ratio(u), t.inertia_ratio(u)))
+    }
+
+    /// The outer fibre at `u` (`None` when the section has none).
+    pub fn fibre_at(&self, u: f64) -> Option<Fibre> {
+        let f = self.fibre?;
+        Some(match self.taper {
+            None => f,
+            Some(t) => Fibre {
+                area: f.area * t.area_ratio(u),
+                inertia: f.inertia * t.inertia_ratio(u),
+                distance: f.distance * t.depth_ratio(u),
+            },
+        })
     }
 
     /// Adds `lambda` times the step of the state across `load` (`q(u⁺) − q(u⁻)`) to `jump`.
@@ -239,6 +296,24 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
         Self { props, inertia: InertiaTerms::default(), slope, l2_ei, l_ea }
     }
 
+    /// `dψ/du` per unit of the slot at `u`: the slot is `m L / EI(0)`, so `EI(0)/EI(u)`.
+    #[inline(always)]
+    fn slope_at(&self, u: f64) -> f64 {
+        match self.props.taper {
+            None => self.slope,
+            Some(t) => self.slope / t.inertia_ratio(u),
+        }
+    }
+
+    /// `Iρ(u)`.
+    #[inline(always)]
+    fn rho_i(&self, u: f64) -> f64 {
+        match self.props.taper {
+            None => self.props.rho_i,
+            Some(t) => self.props.rho_i * t.inertia_ratio(u),
+        }
+    }
+
     /// `(h', ν')` at grid point `u` and their derivatives with respect to x and y.
     #[inline(always)]
     fn force_rates(&self, u: f64, q: &[f64]) -> (f64, f64, f64) {
@@ -246,12 +321,16 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
         let l = p.length;
         let (mut dh, mut dnu) = (0.0, 0.0);
         let mut dstiff = 0.0;
+        let rho_a = match p.taper {
+            None => p.rho_a,
+            Some(t) => p.rho_a * t.area_ratio(u),
+        };
         if DY {
             let t = &self.inertia;
             let k = t.index(u);
-            dh = p.rho_a * (t.ca * q[X] - t.rx[k]);
-            dnu = p.rho_a * (t.ca * q[Y] - t.ry[k]);
-            dstiff = p.rho_a * t.ca;
+            dh = rho_a * (t.ca * q[X] - t.rx[k]);
+            dnu = rho_a * (t.ca * q[Y] - t.ry[k]);
+            dstiff = rho_a * t.ca;
             if DA {
                 dh += p.damping[0] * (t.cv * q[X] - t.sx[k]);
                 dnu += p.damping[1] * (t.cv * q[Y] - t.sy[k]);
@@ -259,8 +338,8 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
         }
         if GR {
             let [f0, f1] = p.load;
-            dh -= p.rho_a * p.gravity[0] + f0[0] + (f1[0] - f0[0]) * u;
-            dnu -= p.rho_a * p.gravity[1] + f0[1] + (f1[1] - f0[1]) * u;
+            dh -= rho_a * p.gravity[0] + f0[0] + (f1[0] - f0[0]) * u;
+            dnu -= rho_a * p.gravity[1] + f0[1] + (f1[1] - f0[1]) * u;
         }
         (l * dh, l * dnu, l * dstiff)
     }
@@ -275,10 +354,10 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
         if RO {
             let t = &self.inertia;
             let k = t.index(u);
-            curv += self.props.rho_i * (t.ca * q[PSI] - t.rpsi[k]);
+            curv += self.rho_i(u) * (t.ca * q[PSI] - t.rpsi[k]);
         }
         let (dh, dnu, _) = self.force_rates(u, q);
-        dq[PSI] = self.slope * q[DPSI];
+        dq[PSI] = self.slope_at(u) * q[DPSI];
         if !self.props.curvature.is_straight() {
             dq[PSI] += l * self.props.curvature.at(u);
         }
@@ -310,9 +389,10 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
         }
         let mut d_curv_dpsi = sf * (nu * s + h * c);
         if RO {
-            d_curv_dpsi += self.props.rho_i * self.inertia.ca;
+            d_curv_dpsi += self.rho_i(u) * self.inertia.ca;
         }
         let mut t = Tangent {
+            psi_slope: self.slope_at(u),
             dpsi: [self.l2_ei * d_curv_dpsi, self.l2_ei * sf * s, -self.l2_ei * sf * c, 0.0],
             dh_dx,
             dnu_dy,
@@ -342,7 +422,7 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
         let t = self.tangent_with(u, q, s, c);
         jac[..n * n].fill(0.0);
         let at = |i: usize, j: usize| i * n + j;
-        jac[at(PSI, DPSI)] = self.slope;
+        jac[at(PSI, DPSI)] = t.psi_slope;
         jac[at(DPSI, PSI)] = t.dpsi[0];
         jac[at(DPSI, H)] = t.dpsi[1];
         jac[at(DPSI, NU)] = t.dpsi[2];
@@ -372,7 +452,7 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
         let (out_x, rest) = rest.split_at_mut(n);
         let (out_y, rest) = rest.split_at_mut(n);
         for j in 0..n {
-            out_psi[j] = self.slope * p_dpsi[j];
+            out_psi[j] = t.psi_slope * p_dpsi[j];
             out_dpsi[j] = t.dpsi[0] * p_psi[j] + t.dpsi[1] * p_h[j] + t.dpsi[2] * p_nu[j];
             out_h[j] = t.dh_dx * p_x[j];
             out_nu[j] = t.dnu_dy * p_y[j];
@@ -401,6 +481,8 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
 /// Nonzeros of a link's Jacobian besides the constant ones (`∂ψ/∂ψ'`, `∂e/∂e'`, and
 /// `∂(x, y)'/∂e'` = `(cos ψ, sin ψ)`).
 struct Tangent {
+    /// `∂ψ'/∂(slot)`: 1, `EI(0)/EI(u)` for a tapered link, 0 for a rigid one.
+    psi_slope: f64,
     /// Row ψ'': columns ψ, h, ν, e'.
     dpsi: [f64; 4],
     /// `∂h'/∂x`.
@@ -535,6 +617,8 @@ mod tests {
             curvature: if stretch { Curvature::Polynomial(vec![0.5, -1.0]) } else { Curvature::Straight },
             fibre: None,
             point_loads: Vec::new(),
+            taper: (!stretch && gravity != 0.0 && damping != 0.0)
+                .then_some(Taper { b: [0.02, 0.01], t: [0.002, 0.0015] }),
         }
     }
 

@@ -131,22 +131,34 @@ pub fn energy(model: &Model, config: &impl Configuration, input_work: f64, dissi
         let (p, s) = (&spec.props, config.profile(i));
         let (l, n, points) = (p.length, s.n, s.points());
         let simpson = |f: &dyn Fn(usize) -> f64| simpson(points, f);
+        let u = |k: usize| k as f64 / (points - 1) as f64;
+        // A tapered section's area and inertia relative to those at u = 0 (1 when uniform).
+        let ratios = |k: usize| p.section_ratios(u(k));
         if let Some(v) = config.velocity(i) {
             let rot = if p.rotary_inertia { p.rho_i } else { 0.0 };
-            e.kinetic +=
-                0.5 * l * simpson(&|k| rot * v.psi[k].powi(2) + p.rho_a * (v.x[k].powi(2) + v.y[k].powi(2)));
+            e.kinetic += 0.5
+                * l
+                * simpson(&|k| {
+                    let (fa, fi) = if p.taper.is_some() { ratios(k) } else { (1.0, 1.0) };
+                    fi * rot * v.psi[k].powi(2) + fa * p.rho_a * (v.x[k].powi(2) + v.y[k].powi(2))
+                });
         }
-        let density = |q: &[f64]| {
+        // The slot is m L / EI(0): the bending energy density is EI(0)² slot² / EI(u).
+        let density = |q: &[f64], k: usize| {
             // A rigid link holds no strain energy (its slot is the moment).
-            let bend = if p.rigid { 0.0 } else { p.ei * q[DPSI].powi(2) };
+            let bend = match (p.rigid, p.taper) {
+                (true, _) => 0.0,
+                (false, None) => p.ei * q[DPSI].powi(2),
+                (false, Some(_)) => p.ei * q[DPSI].powi(2) / ratios(k).1,
+            };
             if p.stretch { bend + p.ea * q[DE].powi(2) } else { bend }
         };
         e.strain += 0.5 / l
             * simpson(&|k| {
-                let above = density(&s.q[k * n..(k + 1) * n]);
+                let above = density(&s.q[k * n..(k + 1) * n], k);
                 // At a point load the moment steps: the panels below and above meet there.
                 match s.left.iter().find(|(at, _, _)| *at == k) {
-                    Some((_, below, _)) => 0.5 * (above + density(below)),
+                    Some((_, below, _)) => 0.5 * (above + density(below, k)),
                     None => above,
                 }
             });
@@ -159,13 +171,17 @@ pub fn energy(model: &Model, config: &impl Configuration, input_work: f64, dissi
         if p.load != [[0.0; 2]; 2] {
             // A dead load is conservative: its potential is minus its work, −L ∫ f(u) · r(u) du.
             let [f0, f1] = p.load;
-            let u = |k: usize| k as f64 / (points - 1) as f64;
             let f = |k: usize, axis: usize| f0[axis] + (f1[axis] - f0[axis]) * u(k);
             e.potential -= l * simpson(&|k| f(k, 0) * s.q[k * n + X] + f(k, 1) * s.q[k * n + Y]);
         }
         if p.gravity != [0.0, 0.0] {
-            e.potential -=
-                l * p.rho_a * simpson(&|k| p.gravity[0] * s.q[k * n + X] + p.gravity[1] * s.q[k * n + Y]);
+            let weight = |k: usize| p.gravity[0] * s.q[k * n + X] + p.gravity[1] * s.q[k * n + Y];
+            e.potential -= l
+                * p.rho_a
+                * match p.taper {
+                    None => simpson(&weight),
+                    Some(_) => simpson(&|k| ratios(k).0 * weight(k)),
+                };
         }
     }
     if model.has_lumped() {

@@ -41,7 +41,8 @@ pub fn probe_values(model: &Model, config: &impl Configuration, t: f64) -> Vec<f
                 Quantity::Shear => spec.props.section_forces(&q)[1],
                 Quantity::Stress | Quantity::StressLeft | Quantity::StressRight => {
                     let [n, _, m] = spec.props.section_forces(&q);
-                    let f = spec.props.fibre.expect("stress probes are checked to have a fibre");
+                    let f =
+                        spec.props.fibre_at(p.point.u).expect("stress probes are checked to have a fibre");
                     let (axial, bending) = (n / f.area, m * f.distance / f.inertia);
                     match quantity {
                         Quantity::StressLeft => axial - bending,

@@ -17,7 +17,6 @@ pub fn link_shapes(model: &Model, config: &impl Configuration) -> Vec<LinkShape>
         .map(|(i, spec)| {
             let (p, profile) = (&spec.props, config.profile(i));
             let mut shape = LinkShape { link: spec.name.clone(), ..Default::default() };
-            let fibre = p.fibre;
             let mut push = |u: f64, q: &[f64]| {
                 let [n, v, m] = p.section_forces(q);
                 let r0 = spec.position(u);
@@ -30,7 +29,7 @@ pub fn link_shapes(model: &Model, config: &impl Configuration) -> Vec<LinkShape>
                 shape.axial.push(n);
                 shape.shear.push(v);
                 shape.moment.push(m);
-                if let Some(f) = fibre {
+                if let Some(f) = p.fibre_at(u) {
                     shape.stress.push(n.abs() / f.area + m.abs() * f.distance / f.inertia);
                 }
             };

@@ -6,7 +6,7 @@ use nalgebra::Point2;
 use super::check::Validator;
 use super::error::SceneError;
 use super::schema::{CurvatureDef, LinkDef, Planar, PointLoadDef, SceneFile};
-use crate::link::{Fibre, LinkProps, PointLoad};
+use crate::link::{Fibre, LinkProps, PointLoad, Taper};
 use crate::model::{Analysis, LinkSpec};
 use crate::shape::Curvature;
 
@@ -81,6 +81,7 @@ impl Validator<'_> {
             curvature,
             fibre: None,
             point_loads: Vec::new(),
+            taper: None,
         };
         if l.rigid {
             return self.rigid_props(t, raw, l, base);
@@ -110,7 +111,11 @@ impl Validator<'_> {
             }
         }
         let fibre = fibre.map(|distance| Fibre { area: a, inertia, distance });
-        Ok(LinkProps { ei, ea, rho_a, rho_i, fibre, ..base })
+        let taper = match &l.section_end {
+            None => None,
+            Some(end) => Some(self.taper(t, raw, l, section, end)?),
+        };
+        Ok(LinkProps { ei, ea, rho_a, rho_i, fibre, taper, ..base })
     }
 
     /// A rigid link: `mass` (and `inertia` about its centre, at least that of a uniform bar,
@@ -125,6 +130,9 @@ impl Validator<'_> {
     ) -> Result<LinkProps, SceneError> {
         if l.axial {
             return Err(self.err(t, "axial", "a rigid link does not stretch: leave axial out"));
+        }
+        if l.section_end.is_some() {
+            return Err(self.err(t, "section_end", "a rigid link has no section to taper"));
         }
         if !base.curvature.is_straight() {
             let message = "a rigid link is straight: model a curved rigid part as an elastic link of a stiff \
@@ -258,6 +266,45 @@ impl Validator<'_> {
             }
             (None, None) => Ok(Curvature::Straight),
         }
+    }
+
+    /// A linear taper from the rectangle `section` at `u = 0` to the rectangle `end` at `u = 1`.
+    fn taper(
+        &self,
+        t: &str,
+        raw: &SceneFile,
+        l: &LinkDef,
+        section: &str,
+        end: &str,
+    ) -> Result<Taper, SceneError> {
+        let rectangle = |name: &str| -> Result<Option<(f64, f64)>, SceneError> {
+            let (a, _, c) = self.section(t, raw, name)?;
+            let is_rectangle = raw.sections.get(name).is_some_and(|s| s.rectangle.is_some());
+            Ok(c.filter(|_| is_rectangle).map(|c| (a / (2.0 * c), 2.0 * c)))
+        };
+        let field = "section_end";
+        if l.axial {
+            let message = "a tapered link does not stretch yet (axial = true): leave one of them out";
+            return Err(self.err(t, field, message));
+        }
+        let Some((b0, t0)) = rectangle(section)? else {
+            return Err(self.err(
+                t,
+                field,
+                format!("a taper runs between rectangles: section \"{section}\" is not one"),
+            ));
+        };
+        if !raw.sections.contains_key(end) {
+            return Err(self.err(t, field, format!("unknown section \"{end}\" (define [sections.{end}])")));
+        }
+        let Some((b1, t1)) = rectangle(end)? else {
+            return Err(self.err(
+                t,
+                field,
+                format!("a taper runs between rectangles: section \"{end}\" is not one"),
+            ));
+        };
+        Ok(Taper { b: [b0, b1], t: [t0, t1] })
     }
 
     /// `[[loads]]`: each a force and moment at `0 < u < 1` of a link, onto its props (by rising

@@ -163,6 +163,7 @@ pub(super) struct LinkDef {
     pub(super) arc_angle_deg: Option<f64>,
     pub(super) curvature: Option<CurvatureDef>,
     pub(super) curvature_table: Option<CurvatureTableDef>,
+    pub(super) section_end: Option<String>,
 }
 
 /// `curvature`: a constant (1/m) or polynomial coefficients in `u`.

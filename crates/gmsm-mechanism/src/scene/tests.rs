@@ -293,6 +293,8 @@ E = 200e9
 rho = 7850.0
 [sections.strip]
 rectangle = { b = 0.02, t = 0.002 }
+[sections.narrow]
+rectangle = { b = 0.01, t = 0.0015 }
 [sections.tube]
 A = 4e-5
 I = 1.3e-11
@@ -302,6 +304,7 @@ name = "arc"
 length = 0.3
 material = "steel"
 section = "strip"
+section_end = "narrow"
 start = [0.0, 0.0]
 radius = 0.2
 [[links]]

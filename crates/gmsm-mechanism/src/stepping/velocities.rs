@@ -53,16 +53,18 @@ fn boundary_velocities(model: &Model, q0: &[f64], q1: &[f64], z: &[RigidVelocity
 fn link_mass_matrix(model: &Model, q0: &[f64], q1: &[f64], i: usize) -> Matrix3<f64> {
     let (spec, o) = (&model.links[i], model.offsets()[i]);
     let p = &spec.props;
-    let m = p.rho_a * p.length;
     let rot = if p.rotary_inertia { p.rho_i * p.length } else { 0.0 };
-    // The centre from the start, and the inertia about the start: of the chord for a straight
-    // link; of the unstressed shape, turned with the start's tangent, for a curved one.
-    let (gx, gy, i0) = if p.curvature.is_straight() {
+    // The mass, the centre from the start, and the inertia about the start: of the chord for a
+    // straight uniform link; of the unstressed shape (and the section along it), turned with the
+    // start's tangent, for a curved or tapered one.
+    let (m, gx, gy, i0) = if p.curvature.is_straight() && p.taper.is_none() {
+        let m = p.rho_a * p.length;
         let (gx, gy) = (0.5 * (q1[o + X] - q0[o + X]), 0.5 * (q1[o + Y] - q0[o + Y]));
-        (gx, gy, m * p.length * p.length / 3.0 + rot)
+        (m, gx, gy, m * p.length * p.length / 3.0 + rot)
     } else {
         let points = 129;
-        let r = |k: usize| spec.position(k as f64 / (points - 1) as f64) - spec.start;
+        let u = |k: usize| k as f64 / (points - 1) as f64;
+        let r = |k: usize| spec.position(u(k)) - spec.start;
         let weight = |k: usize| {
             if k == 0 || k == points - 1 {
                 1.0
@@ -75,9 +77,15 @@ fn link_mass_matrix(model: &Model, q0: &[f64], q1: &[f64], i: usize) -> Matrix3<
         let simpson = |f: &dyn Fn(usize) -> f64| {
             (0..points).map(|k| weight(k) * f(k)).sum::<f64>() / (3.0 * (points - 1) as f64)
         };
-        let g = nalgebra::Vector2::new(simpson(&|k| r(k).x), simpson(&|k| r(k).y));
+        // Mass and rotary inertia per length relative to u = 0.
+        let (fa, fi) = (|k: usize| p.section_ratios(u(k)).0, |k: usize| p.section_ratios(u(k)).1);
+        let per_length = p.rho_a * p.length;
+        let m = per_length * simpson(&fa);
+        let g = nalgebra::Vector2::new(simpson(&|k| fa(k) * r(k).x), simpson(&|k| fa(k) * r(k).y))
+            * (per_length / m);
         let g = nalgebra::UnitComplex::new(q0[o + PSI] - spec.angle) * g;
-        (g.x, g.y, m * simpson(&|k| r(k).norm_squared()) + rot)
+        let i0 = per_length * simpson(&|k| fa(k) * r(k).norm_squared()) + rot * simpson(&fi);
+        (m, g.x, g.y, i0)
     };
     Matrix3::new(m, 0.0, -m * gy, 0.0, m, m * gx, -m * gy, m * gx, i0)
 }
