@@ -132,6 +132,36 @@ fn a_quarter_circle_under_a_small_tip_load_moves_as_castigliano_says() {
 }
 
 #[test]
+fn a_stretching_quarter_circle_adds_the_axial_compliance_castigliano_says() {
+    // Axial energy N^2/2EA with N = P_x cos(phi) + P_y sin(phi) adds
+    // R/EA (pi/4 P_x + P_y/2, P_x/2 + pi/4 P_y) to the bending deflection.
+    let (r, ea) = (0.2, 200e9 * 0.02 * 0.002);
+    let l = FRAC_PI_2 * r;
+    let p = 1e-4 * EI / (r * r);
+    for (px, py) in [(p, 0.0), (0.0, p)] {
+        let tip = |s: f64| {
+            let get = solve(&curved(
+                l,
+                &format!("radius = {r}\naxial = true"),
+                &format!("force = [{}, {}]", s * px, s * py),
+                0.005,
+            ));
+            (get("tip.dx"), get("tip.dy"))
+        };
+        let ((ax, ay), (bx, by)) = (tip(1.0), tip(-1.0));
+        let (dx, dy) = (0.5 * (ax - bx), 0.5 * (ay - by));
+        let (bx, by) = castigliano(r, px, py);
+        let (ex, ey) = (bx + r / ea * (PI / 4.0 * px + 0.5 * py), by + r / ea * (0.5 * px + PI / 4.0 * py));
+        let off = (dx - ex).hypot(dy - ey) / ex.hypot(ey);
+        let axial = (ex - bx).hypot(ey - by) / ex.hypot(ey);
+        eprintln!(
+            "stretching quarter circle, P = ({px:.3e}, {py:.3e}): off Castigliano with axial energy by {off:.1e} (the axial part is {axial:.1e})"
+        );
+        assert!(off < 1e-7 && axial > 1e-6, "{off}");
+    }
+}
+
+#[test]
 fn a_quarter_circle_under_a_large_tip_load_converges_at_fourth_order_in_the_step() {
     let r = 0.2;
     let l = FRAC_PI_2 * r;

@@ -367,8 +367,10 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
         dq[X] = (l + de) * c;
         dq[Y] = (l + de) * s;
         if ST {
+            // (h cos ψ + ν sin ψ)' with ψ' = dψ/du, the natural curvature's part included.
+            let w = dq[PSI];
             dq[E] = q[DE];
-            dq[DE] = self.l_ea * (dh * c - h * s * q[DPSI] + dnu * s + nu * c * q[DPSI]);
+            dq[DE] = self.l_ea * (dh * c - h * s * w + dnu * s + nu * c * w);
         }
     }
 
@@ -402,11 +404,15 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
         };
         if ST {
             t.dpsi[3] = -self.l2_ei * (nu * c - h * s) / l;
-            let w = q[DPSI];
+            // dψ/du, as in the rhs.
+            let mut w = t.psi_slope * q[DPSI];
+            if !self.props.curvature.is_straight() {
+                w += l * self.props.curvature.at(u);
+            }
             let k = self.l_ea;
             t.de = [
                 k * (-dh * s - h * c * w + dnu * c - nu * s * w),
-                k * (-h * s + nu * c),
+                k * (-h * s + nu * c) * t.psi_slope,
                 -k * s * w,
                 k * c * w,
                 k * c * dh_dx,
