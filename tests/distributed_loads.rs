@@ -179,3 +179,94 @@ fn a_large_uniform_load_bends_a_cantilever_as_the_self_weight_elastica() {
         assert!((get("tip.psi") - psi).abs() < 1e-9);
     }
 }
+
+/// The tip `(x, y, ψ)` of the cantilever (clamped level at the origin) under a uniform pressure
+/// `p` along its left normal, turning with it: from the free tip (`h = ν = 0`, `ψ' = 0`)
+/// `h' = p sin ψ`, `ν' = −p cos ψ`, `EI ψ'' = −(ν cos ψ − h sin ψ)` on arc length, single shooting
+/// on the tip angle by bisection.
+fn pressure_elastica(p: f64, ei: f64, l: f64) -> (f64, f64, f64) {
+    let march = |tip: f64| {
+        let steps = 4000;
+        let h = -l / steps as f64;
+        // (ψ, ψ', h, ν, x, y) from the tip.
+        let rate = |z: [f64; 6]| {
+            let (s, c) = z[0].sin_cos();
+            [z[1], -(z[3] * c - z[2] * s) / ei, p * s, -p * c, c, s]
+        };
+        let mut z = [tip, 0.0, 0.0, 0.0, 0.0, 0.0];
+        let add = |a: [f64; 6], b: [f64; 6], k: f64| std::array::from_fn::<f64, 6, _>(|i| a[i] + k * b[i]);
+        for _ in 0..steps {
+            let k1 = rate(z);
+            let k2 = rate(add(z, k1, 0.5 * h));
+            let k3 = rate(add(z, k2, 0.5 * h));
+            let k4 = rate(add(z, k3, h));
+            for i in 0..6 {
+                z[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+            }
+        }
+        (z[0], -z[4], -z[5])
+    };
+    let (mut a, mut b) = (0.0, 3.0);
+    let fa = march(a).0;
+    for _ in 0..80 {
+        let c = 0.5 * (a + b);
+        if (march(c).0 > 0.0) == (fa > 0.0) {
+            a = c;
+        } else {
+            b = c;
+        }
+    }
+    let (_, x, y) = march(b);
+    (x, y, b)
+}
+
+#[test]
+fn a_pressure_turns_with_the_link_as_the_shooting_reference_says() {
+    let (ei, l) = (200e9 * 0.02 * 0.002f64.powi(3) / 12.0, 0.5f64);
+    let solve = |p: f64| {
+        let text = cantilever(&format!("pressure = {p}"))
+            .replace("quantities = [\"dy\", \"psi\"]", "quantities = [\"x\", \"y\", \"dy\", \"psi\"]")
+            .replace("subintervals = 2", "subintervals = 4\nstep = 0.002");
+        let model = gmsm_mechanism::scene::from_toml(&text, "<pressure>").unwrap_or_else(|e| panic!("{e}"));
+        gmsm_mechanism::statics::solve_static(&model).unwrap_or_else(|e| panic!("{e}"))
+    };
+    // Small: the dead load's q L^4 / 8EI (the odd part; follower and dead differ at 2nd order).
+    let q = 1e-4 * ei / l.powi(3);
+    let dy = 0.5 * (solve(q).probe("tip.dy").unwrap() - solve(-q).probe("tip.dy").unwrap());
+    let exact = q * l.powi(4) / (8.0 * ei);
+    eprintln!("small pressure: tip {dy:.9e} m vs q L^4/8EI = {exact:.9e} ({:.1e})", dy / exact - 1.0);
+    assert!((dy / exact - 1.0).abs() < 1e-7);
+    // Large: the pressure curls the tip up by 0.5 and 1 rad.
+    for ratio in [3.0, 6.0] {
+        let p = ratio * ei / l.powi(3);
+        let r = solve(p);
+        let get = |n: &str| r.probe(n).unwrap();
+        let (x, y, psi) = pressure_elastica(p, ei, l);
+        let off = (get("tip.x") - x).hypot(get("tip.y") - y);
+        eprintln!(
+            "pressure p L^3/EI = {ratio}: tip ({:.10}, {:.10}) psi {:.10} vs reference ({x:.10}, {y:.10}) psi {psi:.10}: {off:.1e} m",
+            get("tip.x"),
+            get("tip.y"),
+            get("tip.psi")
+        );
+        assert!(off < 1e-9 * l && (get("tip.psi") - psi).abs() < 1e-9, "{off}");
+    }
+}
+
+#[test]
+fn a_suddenly_applied_pressure_keeps_the_energy_balance_with_its_work() {
+    let (ei, l) = (200e9 * 0.02 * 0.002f64.powi(3) / 12.0, 0.5f64);
+    let p = 1.0 * ei / l.powi(3);
+    let text = cantilever(&format!("pressure = {p}"))
+        .replace("kind = \"static\"\nsubintervals = 2", "t_end = 0.2\ndt = 0.0005\nsubintervals = 10");
+    let model = gmsm_mechanism::scene::from_toml(&text, "<pressure>").unwrap_or_else(|e| panic!("{e}"));
+    let r = common::run(model);
+    let (total, work) = (common::col(&r, "energy.total"), common::col(&r, "energy.input_work"));
+    let drift = total.iter().fold(0.0f64, |m, v| m.max((v - total[0]).abs()));
+    let in_play = work.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    eprintln!(
+        "sudden pressure: energy balance kept to {:.1e} of the {in_play:.3e} J of work done",
+        drift / in_play
+    );
+    assert!(in_play > 0.0 && drift < 1e-3 * in_play, "{drift} of {in_play}");
+}

@@ -84,6 +84,9 @@ pub struct LinkProps {
     pub fibre: Option<Fibre>,
     /// Dead point loads inside the link, by rising `u`.
     pub point_loads: Vec<PointLoad>,
+    /// A distributed load along the link's left normal `(−sin ψ, cos ψ)`, turning with it (a
+    /// pressure), N/m: its values at `u = 0` and `u = 1`, linear between. Not conservative.
+    pub pressure: [f64; 2],
     /// A rectangle section tapering linearly along the link (`None`: uniform). `ei`, `ea`,
     /// `rho_a`, `rho_i` and `fibre` are then the values at `u = 0`, and the `ψ'` slot holds
     /// `m L / EI(0)`.
@@ -249,7 +252,7 @@ pub trait LinkSystem: OdeSystem + Send + Sync {
 pub fn build_link(props: LinkProps, dynamic: bool) -> Box<dyn LinkSystem> {
     let damped = props.damping != [0.0, 0.0];
     // Gravity and a distributed load are one term: a force per length along the link.
-    let gravity = props.gravity != [0.0, 0.0] || props.load != [[0.0; 2]; 2];
+    let gravity = props.gravity != [0.0, 0.0] || props.load != [[0.0; 2]; 2] || props.pressure != [0.0; 2];
     let rotary = props.rotary_inertia && props.rho_i != 0.0 && dynamic;
     let stretch = props.stretch;
     macro_rules! pick {
@@ -305,6 +308,13 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
         }
     }
 
+    /// The pressure at `u`, N/m.
+    #[inline(always)]
+    fn pressure_at(&self, u: f64) -> f64 {
+        let [p0, p1] = self.props.pressure;
+        p0 + (p1 - p0) * u
+    }
+
     /// `Iρ(u)`.
     #[inline(always)]
     fn rho_i(&self, u: f64) -> f64 {
@@ -316,7 +326,7 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
 
     /// `(h', ν')` at grid point `u` and their derivatives with respect to x and y.
     #[inline(always)]
-    fn force_rates(&self, u: f64, q: &[f64]) -> (f64, f64, f64) {
+    fn force_rates(&self, u: f64, q: &[f64], s: f64, c: f64) -> (f64, f64, f64) {
         let p = &self.props;
         let l = p.length;
         let (mut dh, mut dnu) = (0.0, 0.0);
@@ -340,6 +350,12 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
             let [f0, f1] = p.load;
             dh -= rho_a * p.gravity[0] + f0[0] + (f1[0] - f0[0]) * u;
             dnu -= rho_a * p.gravity[1] + f0[1] + (f1[1] - f0[1]) * u;
+            if p.pressure != [0.0; 2] {
+                // f = p(u) (−sin ψ, cos ψ).
+                let pn = self.pressure_at(u);
+                dh += pn * s;
+                dnu -= pn * c;
+            }
         }
         (l * dh, l * dnu, l * dstiff)
     }
@@ -356,7 +372,7 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
             let k = t.index(u);
             curv += self.rho_i(u) * (t.ca * q[PSI] - t.rpsi[k]);
         }
-        let (dh, dnu, _) = self.force_rates(u, q);
+        let (dh, dnu, _) = self.force_rates(u, q, s, c);
         dq[PSI] = self.slope_at(u) * q[DPSI];
         if !self.props.curvature.is_straight() {
             dq[PSI] += l * self.props.curvature.at(u);
@@ -383,7 +399,7 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
         let (h, nu) = (q[H], q[NU]);
         let de = if ST { q[DE] } else { 0.0 };
         let sf = if ST { 1.0 + de / l } else { 1.0 };
-        let (dh, dnu, dstiff) = self.force_rates(u, q);
+        let (dh, dnu, dstiff) = self.force_rates(u, q, s, c);
         let (mut dh_dx, mut dnu_dy) = (dstiff, dstiff);
         if DA && DY {
             dh_dx += l * self.props.damping[0] * self.inertia.cv;
@@ -401,7 +417,12 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
             x_psi: -(l + de) * s,
             y_psi: (l + de) * c,
             de: [0.0; 6],
+            force_psi: [0.0; 2],
         };
+        if GR && self.props.pressure != [0.0; 2] {
+            let pn = self.pressure_at(u);
+            t.force_psi = [l * pn * c, l * pn * s];
+        }
         if ST {
             t.dpsi[3] = -self.l2_ei * (nu * c - h * s) / l;
             // dψ/du, as in the rhs.
@@ -411,7 +432,7 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
             }
             let k = self.l_ea;
             t.de = [
-                k * (-dh * s - h * c * w + dnu * c - nu * s * w),
+                k * (-dh * s - h * c * w + dnu * c - nu * s * w + c * t.force_psi[0] + s * t.force_psi[1]),
                 k * (-h * s + nu * c) * t.psi_slope,
                 -k * s * w,
                 k * c * w,
@@ -434,6 +455,8 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
         jac[at(DPSI, NU)] = t.dpsi[2];
         jac[at(H, X)] = t.dh_dx;
         jac[at(NU, Y)] = t.dnu_dy;
+        jac[at(H, PSI)] = t.force_psi[0];
+        jac[at(NU, PSI)] = t.force_psi[1];
         jac[at(X, PSI)] = t.x_psi;
         jac[at(Y, PSI)] = t.y_psi;
         if ST {
@@ -464,6 +487,12 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
             out_nu[j] = t.dnu_dy * p_y[j];
             out_x[j] = t.x_psi * p_psi[j];
             out_y[j] = t.y_psi * p_psi[j];
+        }
+        if GR && self.props.pressure != [0.0; 2] {
+            for j in 0..n {
+                out_h[j] += t.force_psi[0] * p_psi[j];
+                out_nu[j] += t.force_psi[1] * p_psi[j];
+            }
         }
         if ST {
             let p_de = row(DE);
@@ -501,6 +530,8 @@ struct Tangent {
     y_psi: f64,
     /// Row e'': columns ψ, ψ', h, ν, x, y.
     de: [f64; 6],
+    /// `(∂h'/∂ψ, ∂ν'/∂ψ)` of a pressure (zero without).
+    force_psi: [f64; 2],
 }
 
 impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: bool> OdeSystem
@@ -623,6 +654,7 @@ mod tests {
             curvature: if stretch { Curvature::Polynomial(vec![0.5, -1.0]) } else { Curvature::Straight },
             fibre: None,
             point_loads: Vec::new(),
+            pressure: [0.4 * gravity, -0.2 * gravity],
             taper: (!stretch && gravity != 0.0 && damping != 0.0)
                 .then_some(Taper { b: [0.02, 0.01], t: [0.002, 0.0015] }),
         }
@@ -671,7 +703,11 @@ mod tests {
                                 }
                             }
                             for i in 0..n * n {
-                                let tol = 1e-6 * (1.0 + a[i].abs());
+                                // Forward differences round to about eps |f_i| / h_j: large in
+                                // the inertial rows of a time step.
+                                let (row, col) = (i / n, i % n);
+                                let h = f64::EPSILON.sqrt() * q[col].abs().max(link.typical_magnitude(col));
+                                let tol = 1e-6 * (1.0 + a[i].abs()) + 4.0 * f64::EPSILON * dq[row].abs() / h;
                                 assert!(
                                     (a[i] - f[i]).abs() < tol,
                                     "S{stretch} R{rotary} D{damping} G{gravity} Y{dynamic}: \

@@ -33,7 +33,9 @@ pub(crate) struct StaticWork {
 /// The static links with their distributed loads and gravity scaled by `lambda` (a load step of
 /// the continuation), or `None` when there are none to scale.
 fn ramped_links(model: &Model, lambda: f64) -> Option<Vec<Box<dyn LinkSystem>>> {
-    let along = |p: &crate::link::LinkProps| p.load != [[0.0; 2]; 2] || p.gravity != [0.0; 2];
+    let along = |p: &crate::link::LinkProps| {
+        p.load != [[0.0; 2]; 2] || p.gravity != [0.0; 2] || p.pressure != [0.0; 2]
+    };
     if lambda == 1.0 || !model.links.iter().any(|l| along(&l.props)) {
         return None;
     }
@@ -43,6 +45,7 @@ fn ramped_links(model: &Model, lambda: f64) -> Option<Vec<Box<dyn LinkSystem>>> 
         let props = crate::link::LinkProps {
             load: [scale(p.load[0]), scale(p.load[1])],
             gravity: scale(p.gravity),
+            pressure: scale(p.pressure),
             ..p.clone()
         };
         build_link(props, false)

@@ -199,6 +199,28 @@ pub fn generalized_loads(model: &Model, config: &impl Configuration, t: f64) -> 
     let value = |l: &Load| l.value(&model.inputs, t);
     let end_state = |e: &EndRef| config.profile(e.link).end(e.at_end);
     let mut out = Vec::new();
+    // A pressure turns with the link: not conservative, its work summed along the path, point
+    // by point with Simpson's weights.
+    for (i, spec) in model.links.iter().enumerate().filter(|(_, s)| s.props.pressure != [0.0; 2]) {
+        let (p, s) = (&spec.props, config.profile(i));
+        let (n, points) = (s.n, s.points());
+        let panels = (points - 1) / 2;
+        for k in 0..points {
+            let weight = if k == 0 || k == points - 1 {
+                1.0
+            } else if k % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            };
+            let u = k as f64 / (points - 1) as f64;
+            let q = &s.q[k * n..(k + 1) * n];
+            let pn = p.pressure[0] + (p.pressure[1] - p.pressure[0]) * u;
+            let w = p.length * weight / (6.0 * panels as f64) * pn;
+            out.push((-w * q[PSI].sin(), q[X]));
+            out.push((w * q[PSI].cos(), q[Y]));
+        }
+    }
     for j in &model.joints {
         let q = end_state(&j.ends[0]);
         match &j.kind {

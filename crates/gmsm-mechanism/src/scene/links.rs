@@ -82,6 +82,7 @@ impl Validator<'_> {
             fibre: None,
             point_loads: Vec::new(),
             taper: None,
+            pressure: self.pressure(t, l)?,
         };
         if l.rigid {
             return self.rigid_props(t, raw, l, base);
@@ -349,6 +350,15 @@ impl Validator<'_> {
             loads.sort_by(|a, b| a.u.total_cmp(&b.u));
         }
         Ok(())
+    }
+
+    /// `pressure` (N/m at `u = 0`, along the left normal) and `pressure_end` (at `u = 1`,
+    /// default `pressure`).
+    fn pressure(&self, t: &str, l: &LinkDef) -> Result<[f64; 2], SceneError> {
+        let p0 = l.pressure.map(|p| self.bounded(t, "pressure", p, 1e12, "N/m")).transpose()?;
+        let p1 = l.pressure_end.map(|p| self.bounded(t, "pressure_end", p, 1e12, "N/m")).transpose()?;
+        let p0 = p0.unwrap_or(0.0);
+        Ok([p0, p1.unwrap_or(p0)])
     }
 
     /// `load` (N/m at `u = 0`, global x and y) and `load_end` (at `u = 1`, default `load`).

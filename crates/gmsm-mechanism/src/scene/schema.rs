@@ -164,6 +164,8 @@ pub(super) struct LinkDef {
     pub(super) curvature: Option<CurvatureDef>,
     pub(super) curvature_table: Option<CurvatureTableDef>,
     pub(super) section_end: Option<String>,
+    pub(super) pressure: Option<f64>,
+    pub(super) pressure_end: Option<f64>,
 }
 
 /// `curvature`: a constant (1/m) or polynomial coefficients in `u`.

@@ -315,6 +315,8 @@ section = "tube"
 start = [0.1994989973208109, 0.18585255966645942]
 angle = 1.5
 curvature = [0.0, -4.0, 2.0]
+pressure = 2.0
+pressure_end = -1.0
 [[links]]
 name = "hook"
 length = 0.1

@@ -44,7 +44,9 @@ impl Simulation {
         if m.analysis.gravity != [0.0, 0.0] || !m.holds.is_empty() {
             return true;
         }
-        if m.links.iter().any(|l| l.props.load != [[0.0; 2]; 2] || !l.props.point_loads.is_empty()) {
+        if m.links.iter().any(|l| {
+            l.props.load != [[0.0; 2]; 2] || !l.props.point_loads.is_empty() || l.props.pressure != [0.0; 2]
+        }) {
             return true;
         }
         // Preloaded springs.
