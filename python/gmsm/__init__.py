@@ -5,7 +5,8 @@ The Rust library does the work; this package re-exports its Python bindings:
 - :class:`Scene` -- a validated scene (``Scene.from_toml``, ``Scene.builtin``, ``with_params``);
 - :class:`Simulation` -- time stepping (``step``, ``run``, ``state``, ``shape``, ``probes``, ``energy``);
 - :class:`Result` -- time series as numpy arrays (``res.t``, ``res["probe.quantity"]``, ``res.energy``);
-- :func:`solve_static` -- equilibrium of a static scene;
+- :func:`solve_static` -- equilibrium of a static scene, a :class:`StaticResult` (outputs by name as
+  for a dict, ``shape(link)`` with section forces, ``reactions``, ``to_json``);
 - :func:`precision` -- a work-precision report (sweeps of dt, d and N against a fine reference);
 - :class:`SolverError` -- a run or solve that stopped (from ``Simulation(...)``, ``step``,
   ``run``, ``solve_static`` and ``precision`` alike), with ``.t``, ``.iterations``, ``.residual``,
