@@ -262,10 +262,15 @@ fn check(scene: &str) -> ExitCode {
         );
     } else {
         let n = match a.subintervals {
-            Subintervals::Count(n) => n.to_string(),
-            Subintervals::Auto => "auto".to_string(),
+            Subintervals::Count(n) => n,
+            Subintervals::Auto => gmsm::mechanism::model::DEFAULT_STATIC_SUBINTERVALS,
         };
-        sayln!("  static: N = {n}, d = {}", a.step);
+        let shown = match model.subintervals_for(n) {
+            Ok(k) if k != n => format!("{k} (raised from {n} for a node at every point load)"),
+            Ok(_) => n.to_string(),
+            Err(e) => format!("{n} ({e})"),
+        };
+        sayln!("  static: N = {shown}, d = {}", a.step);
     }
     print_links(&model);
     sayln!("  joints:");
