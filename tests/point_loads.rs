@@ -222,6 +222,8 @@ fn point_load_mistakes_are_located() {
     for (from, to, parts) in [
         ("u = 0.3\n", "u = 1.0\n", &["loads[0] \"press\"", "u", "goes on the joint"][..]),
         ("u = 0.3\n", "u = nan\n", &["loads[0]", "u", "finite"]),
+        // Found by the fuzzer: a load a hair from the end had no interior node.
+        ("u = 0.3\n", "u = 5e-10\n", &["loads[0]", "u", "goes on the"]),
         ("link = \"beam\"\nu", "link = \"bean\"\nu", &["loads[0]", "link", "unknown link \"bean\""]),
         ("force = [0, -1]\nmoment = 0\n", "", &["loads[0]", "force", "or both"]),
         ("moment = 0\n", "moment = 1e300\n", &["loads[0]", "moment"]),

@@ -157,7 +157,8 @@ pub fn fill_profiles<'a>(
         let loads = &link.props().point_loads;
         for (i, load) in loads.iter().enumerate() {
             let g = (load.u * (points - 1) as f64).round() as usize;
-            if s.left.last().is_some_and(|(at, _, _)| *at == 2 * g) {
+            // Only at an interior point (the model's N puts a node there, Model::subintervals_for).
+            if g == 0 || g >= points - 1 || s.left.last().is_some_and(|(at, _, _)| *at == 2 * g) {
                 continue;
             }
             // Every load at this point (they are sorted by u).

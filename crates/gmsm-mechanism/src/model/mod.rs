@@ -205,7 +205,10 @@ impl Model {
     pub fn fits_point_loads(&self, n: usize) -> bool {
         self.links.iter().flat_map(|l| &l.props.point_loads).all(|p| {
             let x = p.u * n as f64;
+            // An interior node: the ends are the joints'.
             (x - x.round()).abs() < POINT_LOAD_SNAP * n as f64
+                && x.round() >= 1.0
+                && x.round() <= (n - 1) as f64
         })
     }
 

@@ -326,10 +326,11 @@ impl Validator<'_> {
                 return Err(self.err(&t, "link", format!("unknown link \"{}\"", d.link)));
             };
             let u = self.finite(&t, "u", d.u)?;
-            if !(u > 0.0 && u < 1.0) {
+            // Within 1e-6 of an end it is the joint's load (and no interior node is that close).
+            if !(u >= 1e-6 && u <= 1.0 - 1e-6) {
                 let message = format!(
-                    "must lie inside the link, 0 < u < 1, got {u}: a load at an end goes on the joint there \
-                     (force, moment)"
+                    "must lie inside the link, 1e-6 <= u <= 1 - 1e-6, got {u}: a load at an end goes on the \
+                     joint there (force, moment)"
                 );
                 return Err(self.err(&t, "u", message));
             }
