@@ -327,7 +327,7 @@ impl Validator<'_> {
             };
             let u = self.finite(&t, "u", d.u)?;
             // Within 1e-6 of an end it is the joint's load (and no interior node is that close).
-            if !(u >= 1e-6 && u <= 1.0 - 1e-6) {
+            if !(1e-6..=1.0 - 1e-6).contains(&u) {
                 let message = format!(
                     "must lie inside the link, 1e-6 <= u <= 1 - 1e-6, got {u}: a load at an end goes on the \
                      joint there (force, moment)"
