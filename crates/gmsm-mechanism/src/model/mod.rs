@@ -102,6 +102,12 @@ pub fn offsets_from_first(links: &[LinkSpec], ends: &[EndRef]) -> Vec<(f64, f64)
 /// A point load sits on a shooting node `j / N` closer than this in `u`.
 pub const POINT_LOAD_SNAP: f64 = 1e-9;
 
+/// Whether `n` subintervals have an interior node (not an end: those are the joints') at `u`.
+fn interior_node_at(u: f64, n: usize) -> bool {
+    let x = u * n as f64;
+    (x - x.round()).abs() < POINT_LOAD_SNAP * n as f64 && x.round() >= 1.0 && x.round() <= (n - 1) as f64
+}
+
 /// A displacement held during the initial static solve and released at `t = 0`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Hold {
@@ -203,13 +209,7 @@ impl Model {
 
     /// Whether every point load inside a link sits on a node of `n` subintervals.
     pub fn fits_point_loads(&self, n: usize) -> bool {
-        self.links.iter().flat_map(|l| &l.props.point_loads).all(|p| {
-            let x = p.u * n as f64;
-            // An interior node: the ends are the joints'.
-            (x - x.round()).abs() < POINT_LOAD_SNAP * n as f64
-                && x.round() >= 1.0
-                && x.round() <= (n - 1) as f64
-        })
+        self.links.iter().flat_map(|l| &l.props.point_loads).all(|p| interior_node_at(p.u, n))
     }
 
     /// The fewest subintervals, at least `n`, that put a node at every point load (a load at
@@ -220,9 +220,7 @@ impl Model {
         if let Some(k) = (n..=cap).find(|&k| self.fits_point_loads(k)) {
             return Ok(k);
         }
-        let fits = |u: f64| {
-            (1..=cap).any(|k| (u * k as f64 - (u * k as f64).round()).abs() < POINT_LOAD_SNAP * k as f64)
-        };
+        let fits = |u: f64| (1..=cap).any(|k| interior_node_at(u, k));
         let named = self.links.iter().flat_map(|l| l.props.point_loads.iter().map(move |p| (&l.name, p.u)));
         let (link, u) =
             named.clone().find(|&(_, u)| !fits(u)).or_else(|| named.last()).unwrap_or((&self.name, 0.0));
