@@ -14,6 +14,7 @@
 //! | joint equations (paper Table 1, Eq. 9): constraints, the joint set, the joint library | [`joints`] |
 //! | the `u` grid shared by statics and dynamics: link profiles, interpolation | [`grid`] |
 //! | static equilibrium | [`statics`] |
+//! | natural frequencies, mode shapes, the stability count | [`modes`] |
 //! | Newmark / generalized-α coefficients and fields | [`integrator`] |
 //! | time stepping: run state, step, start-up, recovery, diagnostics | [`stepping`] |
 //! | probes, energies, output columns, the recorder | [`observe`] |
@@ -41,6 +42,7 @@ pub mod integrator;
 pub mod joints;
 pub mod link;
 pub mod model;
+pub mod modes;
 pub mod observe;
 #[cfg(feature = "progress")]
 pub mod progress;

@@ -245,6 +245,11 @@ pub trait LinkSystem: OdeSystem + Send + Sync {
     /// Loads the history of a time step with coefficients `c` from the integrator's fields
     /// x, y and ψ on the half-step grid (a static link has no history and ignores it).
     fn load_history(&mut self, c: &StepCoefficients, x: &Field, y: &Field, psi: &Field);
+    /// Harmonic motion at `s = ω²` about the positions `x`, `y`, `ψ` on the half-step grid:
+    /// `ẍ = −s (x − x(u))`, likewise y and ψ, undamped. The march from the equilibrium then
+    /// stays on it, and the shooting Jacobian there is the linearised problem with harmonic
+    /// inertia ([`crate::modes`]). A static link has no inertia and ignores it.
+    fn load_harmonic(&mut self, s: f64, x: &[f64], y: &[f64], psi: &[f64]);
 }
 
 /// Builds the link ODE with exactly the terms in use: stretch and rotary inertia from `props`,
@@ -626,6 +631,22 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
             if RO {
                 t.rpsi[k] = psi.terms(k, c).0;
             }
+        }
+    }
+
+    fn load_harmonic(&mut self, s: f64, x: &[f64], y: &[f64], psi: &[f64]) {
+        if !DY {
+            return;
+        }
+        let t = &mut self.inertia;
+        (t.ca, t.cv, t.per_unit) = (-s, 0.0, (x.len() - 1) as f64);
+        let at_rest = |w: &[f64]| w.iter().map(|w| -s * w).collect::<Vec<_>>();
+        (t.rx, t.ry) = (at_rest(x), at_rest(y));
+        if RO {
+            t.rpsi = at_rest(psi);
+        }
+        if DA {
+            (t.sx, t.sy) = (vec![0.0; x.len()], vec![0.0; x.len()]);
         }
     }
 }

@@ -6,6 +6,9 @@ use std::io::{self, Write};
 use serde::Serialize;
 use serde::ser::SerializeMap;
 
+mod modes;
+
+pub use self::modes::{Mode, ModeKind, ModeShape, ModesResult};
 use crate::error::SimError;
 use crate::observe::energy::{DAMPING_COLUMN, Energy};
 

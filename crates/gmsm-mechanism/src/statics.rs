@@ -133,10 +133,11 @@ pub(crate) fn failure_hint(model: &Model, joints: &JointSet, e: &CoreError) -> S
     }
 }
 
-/// An equilibrium on its grid: what the observables read.
-struct Equilibrium {
-    grid: Grid,
-    profiles: Vec<LinkProfile>,
+/// An equilibrium on its grid: the unknowns, the links' states, what the observables read.
+pub(crate) struct Equilibrium {
+    pub grid: Grid,
+    pub mu: Vec<f64>,
+    pub profiles: Vec<LinkProfile>,
 }
 
 impl Configuration for Equilibrium {
@@ -153,30 +154,75 @@ impl Configuration for Equilibrium {
     }
 }
 
-/// A static solve of a static scene: the unknowns and the equilibrium's probe values.
-pub fn solve_static(model: &Model) -> Result<StaticResult, SimError> {
-    if model.analysis.dynamic {
-        return Err(SimError::Setup(format!("scene \"{}\" is dynamic: use Simulation", model.name)));
-    }
+/// The shooting grid of a static solve of `model`.
+pub(crate) fn static_grid(model: &Model) -> Result<Grid, SimError> {
     let n_sub = match model.analysis.subintervals {
         Subintervals::Count(n) => n,
         Subintervals::Auto => DEFAULT_STATIC_SUBINTERVALS,
     };
     let n_sub = model.subintervals_for(n_sub).map_err(SimError::Setup)?;
-    let grid = Grid::new(n_sub, model.analysis.step);
+    Ok(Grid::new(n_sub, model.analysis.step))
+}
+
+/// The static equilibrium of `model` with its holds, loads and gravity (of a dynamic scene too,
+/// at t = 0), with Newton's work and the joint set it satisfies. With `unstressed_if_balanced`
+/// the unstressed configuration is taken as it is when it already balances: an unloaded
+/// mechanism or a free body has a singular Jacobian there (a static run reports that as a
+/// mechanism; its modes are rigid-body modes).
+pub(crate) fn find_equilibrium(
+    model: &Model,
+    unstressed_if_balanced: bool,
+) -> Result<(Equilibrium, StaticWork, JointSet), SimError> {
+    let grid = static_grid(model)?;
     let links = static_links(model);
     // Held displacements are prescribed displacements in statics.
-    let joints = JointSet::held(model).map_err(SimError::Setup)?;
-    let start = Instant::now();
-    let failed = |source| SimError::Static { hint: failure_hint(model, &joints, &source), source };
-    let (mu, work) =
-        solve_with_continuation(model, &links, &mut joints.clone(), &grid, 0.0).map_err(failed)?;
+    let mut joints = JointSet::held(model).map_err(SimError::Setup)?;
+    let failed =
+        |joints: &JointSet, source| SimError::Static { hint: failure_hint(model, joints, &source), source };
+    let balanced = if unstressed_if_balanced {
+        unstressed_balances(model, &links, &mut joints, &grid)
+    } else {
+        Ok(None)
+    };
+    let (mu, work) = match balanced {
+        Ok(Some(mu)) => (mu, StaticWork::default()),
+        Ok(None) => solve_with_continuation(model, &links, &mut joints.clone(), &grid, 0.0)
+            .map_err(|e| failed(&joints, e))?,
+        Err(e) => return Err(failed(&joints, e)),
+    };
     let profiles = model.links.iter().map(|l| LinkProfile::zeros(l.props.dim(), grid.points())).collect();
-    let mut eq = Equilibrium { grid, profiles };
-    march_profiles(&links, &joints, &grid, &mu, eq.profiles.iter_mut()).map_err(failed)?;
+    let mut eq = Equilibrium { grid, mu, profiles };
+    march_profiles(&links, &joints, &grid, &eq.mu, eq.profiles.iter_mut()).map_err(|e| failed(&joints, e))?;
+    Ok((eq, work, joints))
+}
+
+/// The unstressed configuration's unknowns when its residual is within Newton's tolerance.
+fn unstressed_balances(
+    model: &Model,
+    links: &[Box<dyn LinkSystem>],
+    joints: &mut JointSet,
+    grid: &Grid,
+) -> Result<Option<Vec<f64>>, CoreError> {
+    use gmsm_core::NonlinearProblem;
+    joints.set_time(0.0, 1.0, &model.inputs);
+    let mu = initial_unknowns(model, grid.subintervals());
+    let mut problem = MultipleShooting::new(links, &*joints, grid.shooting)?;
+    let mut r = vec![0.0; mu.len()];
+    problem.residual(&mu, &mut r)?;
+    let tol = NewtonOptions::default().residual_tol;
+    let balanced = r.iter().enumerate().all(|(i, v)| (v / problem.residual_scale(i)).abs() <= tol);
+    Ok(balanced.then_some(mu))
+}
+
+/// A static solve of a static scene: the unknowns and the equilibrium's probe values.
+pub fn solve_static(model: &Model) -> Result<StaticResult, SimError> {
+    if model.analysis.dynamic {
+        return Err(SimError::Setup(format!("scene \"{}\" is dynamic: use Simulation", model.name)));
+    }
+    let start = Instant::now();
+    let (eq, work, _) = find_equilibrium(model, false)?;
     let probes = probe_columns(model).into_iter().zip(probe_values(model, &eq, 0.0)).collect();
     Ok(StaticResult {
-        unknowns: mu,
         probes,
         strain_energy: energy(model, &eq, 0.0, 0.0).strain,
         wall_time: start.elapsed().as_secs_f64(),
@@ -184,5 +230,6 @@ pub fn solve_static(model: &Model) -> Result<StaticResult, SimError> {
         reactions: reactions(model, &eq),
         newton_iterations: work.iterations,
         load_steps: work.load_steps,
+        unknowns: eq.mu,
     })
 }

@@ -131,6 +131,18 @@ impl JointSet {
         }
     }
 
+    /// Harmonic motion at `s = ω²` of the lumped coordinates about their values at the stacked
+    /// end states `q0`, `q1` (an equilibrium): `ẅ = −s (w − w₀)`, undamped (see
+    /// [`LinkSystem::load_harmonic`](crate::link::LinkSystem::load_harmonic)).
+    pub fn load_harmonic(&mut self, s: f64, q0: &[f64], q1: &[f64]) {
+        for k in 0..self.history.r.len() {
+            let w = self.coordinate(k, q0, q1);
+            let h = &mut self.history;
+            (h.last[k], h.r[k], h.s[k]) = (w, -s * w, 0.0);
+        }
+        (self.history.ca, self.history.cv) = (-s, 0.0);
+    }
+
     /// The equations.
     pub fn equations(&self) -> &[Equation] {
         &self.equations

@@ -1,0 +1,241 @@
+//! The mechanism linearised about an equilibrium with harmonic inertia, `δw e^{iωt}`: the
+//! inertia of every link and lumped body becomes `−s Aρ δx` (and `−s Iρ δψ`) with `s = ω²`,
+//! a linear boundary value problem in `u` whose shooting matrix `J(s)` is singular exactly
+//! at the eigenvalues `s`.
+//!
+//! Two views of it:
+//! - [`Linearised::secular`] and [`Linearised::null_vector`] work with `J(s)` itself, the
+//!   scene's own grid and RK4 step: the accurate one;
+//! - [`Linearised::pencil`] discretises the same problem by the trapezoidal rule on a coarser
+//!   sub-grid, which is affine in `s`: a generalized eigenproblem `K z = s M z` whose finite
+//!   eigenvalues approximate the low spectrum, none missed.
+
+use faer::Mat;
+use gmsm_core::{BoundaryConditions, Error as CoreError, LinearSolver, LinearSolverKind, MultipleShooting};
+use gmsm_core::{NonlinearProblem, OdeSystem};
+
+use crate::grid::{LinkProfile, march_profiles};
+use crate::joints::JointSet;
+use crate::link::{LinkSystem, PSI, X, Y, build_link};
+use crate::model::Model;
+use crate::statics::Equilibrium;
+
+/// A matrix in pattern form, as the shooting problem writes its Jacobian.
+pub(crate) struct PatternMatrix {
+    /// `(row, column)` of every value; duplicates are summed.
+    pub pattern: Vec<(usize, usize)>,
+    pub values: Vec<f64>,
+}
+
+impl PatternMatrix {
+    /// `A v`.
+    pub(crate) fn times(&self, v: &[f64]) -> Vec<f64> {
+        let mut out = vec![0.0; v.len()];
+        for (&(r, c), a) in self.pattern.iter().zip(&self.values) {
+            out[r] += a * v[c];
+        }
+        out
+    }
+}
+
+/// The linearised problem about one equilibrium.
+pub(crate) struct Linearised<'e> {
+    eq: &'e Equilibrium,
+    /// The links with inertia, their harmonic history loaded for the current shift.
+    links: Vec<Box<dyn LinkSystem>>,
+    joints: JointSet,
+    /// Stacked states at `u = 0` and `u = 1` of the equilibrium.
+    q0: Vec<f64>,
+    q1: Vec<f64>,
+    shift: f64,
+    /// The start of inverse iteration: a fixed direction nothing is orthogonal to.
+    probe: Vec<f64>,
+}
+
+/// Deterministic entries in [0.5, 1.5): a fixed direction nothing in the problem is orthogonal to.
+fn spread(len: usize, seed: u64) -> Vec<f64> {
+    let mut x = seed;
+    (0..len)
+        .map(|_| {
+            x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            0.5 + (x >> 11) as f64 / (1u64 << 53) as f64
+        })
+        .collect()
+}
+
+impl<'e> Linearised<'e> {
+    /// The linearisation of `model` about `eq`, whose joint set (holds and loads as in the
+    /// static solve) is `joints`.
+    pub(crate) fn new(model: &Model, eq: &'e Equilibrium, joints: JointSet) -> Self {
+        let links = model.links.iter().map(|l| build_link(l.props.clone(), true)).collect();
+        let stack =
+            |at_end: bool| eq.profiles.iter().flat_map(|p| p.end(at_end).to_vec()).collect::<Vec<_>>();
+        let len = eq.mu.len();
+        let mut me = Self {
+            eq,
+            links,
+            joints,
+            q0: stack(false),
+            q1: stack(true),
+            shift: f64::NAN,
+            probe: spread(len, 1),
+        };
+        me.set_shift(0.0);
+        me
+    }
+
+    /// Loads the harmonic history for `s = ω²` into links and joints.
+    fn set_shift(&mut self, s: f64) {
+        if s == self.shift {
+            return;
+        }
+        for (link, p) in self.links.iter_mut().zip(&self.eq.profiles) {
+            link.load_harmonic(s, &p.column(X), &p.column(Y), &p.column(PSI));
+        }
+        self.joints.load_harmonic(s, &self.q0, &self.q1);
+        self.shift = s;
+    }
+
+    /// The shooting matrix `J(s)` at the equilibrium: its pattern and values.
+    pub(crate) fn jacobian(&mut self, s: f64) -> Result<PatternMatrix, CoreError> {
+        self.set_shift(s);
+        let mut problem = MultipleShooting::new(&self.links, &self.joints, self.eq.grid.shooting)?;
+        let pattern = problem.jacobian_pattern();
+        let (mut r, mut jac) = (vec![0.0; problem.len()], vec![0.0; pattern.len()]);
+        problem.residual_and_jacobian(&self.eq.mu, &mut r, &mut jac)?;
+        Ok(PatternMatrix { pattern, values: jac })
+    }
+
+    /// The factorised shooting matrix `J(s)`; `Err` when it is singular.
+    fn factored(&mut self, s: f64) -> Result<LinearSolver, CoreError> {
+        let PatternMatrix { pattern, values: jac } = self.jacobian(s)?;
+        let block = self.links.iter().map(|l| l.dim()).sum();
+        let mut solver =
+            LinearSolver::with_blocks(LinearSolverKind::Auto, self.eq.mu.len(), &pattern, Some(block))?;
+        solver.factor(&jac)?;
+        Ok(solver)
+    }
+
+    /// An error when `J(s)` is singular at two unrelated trial values: then it is at every
+    /// `s`, and no frequency is defined (an inextensible link between fixed points carries an
+    /// indeterminate axial force).
+    pub(crate) fn check_regular(&mut self, s_ref: f64) -> Result<(), String> {
+        let singular =
+            |me: &mut Self, s: f64| matches!(me.factored(s), Err(CoreError::SingularJacobian { .. }));
+        if singular(self, 0.377 * s_ref) && singular(self, 2.71 * s_ref) {
+            return Err("the linearised problem is singular at every frequency: a static indeterminacy \
+                 the links cannot resolve, such as an inextensible link between two fixed points (its \
+                 axial force); give such links `axial = true`"
+                .into());
+        }
+        Ok(())
+    }
+
+    /// The null vector of `J(s)` near an eigenvalue `s`, by two steps of inverse iteration
+    /// (from a point a hair off `s`, where the factorisation exists), unit ∞-norm.
+    pub(crate) fn null_vector(&mut self, s: f64, scale: f64) -> Result<Vec<f64>, CoreError> {
+        let mut z = self.probe.clone();
+        let mut offset = 1e-12 * s.abs().max(scale);
+        let mut solver = loop {
+            match self.factored(s + offset) {
+                Ok(solver) => break solver,
+                Err(CoreError::SingularJacobian { .. }) if offset < 1e-6 * s.abs().max(scale) => {
+                    offset *= 10.0
+                }
+                Err(e) => return Err(e),
+            }
+        };
+        for _ in 0..2 {
+            solver.solve_in_place(&mut z)?;
+            let big = z.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            z.iter_mut().for_each(|v| *v /= big);
+        }
+        Ok(z)
+    }
+
+    /// The states `δq` along each link of the linearised solution from the unknowns' change
+    /// `z` at `s` (a mode shape when `z` is a null vector), by a central difference of two
+    /// marches: the march is the exact map the shooting matrix linearises.
+    pub(crate) fn mode_profiles(
+        &mut self,
+        s: f64,
+        z: &[f64],
+        unit: f64,
+    ) -> Result<Vec<LinkProfile>, CoreError> {
+        self.set_shift(s);
+        let eps = 1e-6 * unit;
+        let march = |sign: f64, links: &[Box<dyn LinkSystem>], joints: &JointSet| {
+            let mu: Vec<f64> = self.eq.mu.iter().zip(z).map(|(m, d)| m + sign * eps * d).collect();
+            let mut profiles: Vec<LinkProfile> =
+                self.eq.profiles.iter().map(|p| LinkProfile::zeros(p.n, p.points())).collect();
+            march_profiles(links, joints, &self.eq.grid, &mu, profiles.iter_mut()).map(|()| profiles)
+        };
+        let (plus, minus) = (march(1.0, &self.links, &self.joints)?, march(-1.0, &self.links, &self.joints)?);
+        Ok(plus
+            .into_iter()
+            .zip(minus)
+            .map(|(mut p, m)| {
+                p.q.iter_mut().zip(&m.q).for_each(|(a, b)| *a = (*a - b) / (2.0 * eps));
+                p.dq.iter_mut().zip(&m.dq).for_each(|(a, b)| *a = (*a - b) / (2.0 * eps));
+                p.left.clear();
+                p
+            })
+            .collect())
+    }
+
+    /// The trapezoidal pencil `(K, M)` on `intervals` equal intervals of `u` (a divisor of the
+    /// half-step grid's, and a multiple of the subintervals, so that every point is a grid
+    /// point and every shooting node, where a point load steps the state, a point): unknowns
+    /// `δq` at every point, rows the joint equations, then per interval
+    /// `δq_{p+1} − δq_p − h/2 (A_p δq_p + A_{p+1} δq_{p+1}) = 0` with `A = ∂f/∂q` at `s`.
+    /// Everything is affine in `s`, so `K + s D` with `D` the difference of the values at 1 and
+    /// 0, and the pencil is `K z = s M z`, `M = −D`.
+    pub(crate) fn pencil(&mut self, intervals: usize) -> (Mat<f64>, Mat<f64>) {
+        let n: usize = self.links.iter().map(|l| l.dim()).sum();
+        let size = (intervals + 1) * n;
+        let half_points = self.eq.profiles[0].points();
+        let stride = (half_points - 1) / intervals;
+        let h = 1.0 / intervals as f64;
+        let mut k = Mat::<f64>::zeros(size, size);
+        let mut m = Mat::<f64>::zeros(size, size);
+        let at_shift = |me: &mut Self, s: f64, out: &mut Mat<f64>| {
+            me.set_shift(s);
+            let pattern = me.joints.pattern();
+            let mut values = vec![0.0; pattern.len()];
+            me.joints.jacobian(&me.q0, &me.q1, &mut values);
+            for (&(r, c), v) in pattern.iter().zip(&values) {
+                let col = if c < n { c } else { intervals * n + c - n };
+                out[(r, col)] += v;
+            }
+            let mut offset = 0;
+            for (link, p) in me.links.iter().zip(&me.eq.profiles) {
+                let ni = link.dim();
+                let mut jac = vec![0.0; ni * ni];
+                for i in 0..intervals {
+                    let row = n + i * n + offset;
+                    for (side, point, sign) in [(0usize, i * stride, -1.0), (1, (i + 1) * stride, 1.0)] {
+                        let q = if side == 0 { p.at(point) } else { p.from_below(point).0 };
+                        link.jacobian(point as f64 / (half_points - 1) as f64, q, &mut jac);
+                        let col = (i + side) * n + offset;
+                        for a in 0..ni {
+                            out[(row + a, col + a)] += sign;
+                            for b in 0..ni {
+                                out[(row + a, col + b)] -= 0.5 * h * jac[a * ni + b];
+                            }
+                        }
+                    }
+                }
+                offset += ni;
+            }
+        };
+        at_shift(self, 0.0, &mut k);
+        at_shift(self, 1.0, &mut m);
+        // m holds K + D: M = −D = K − (K + D).
+        for j in 0..size {
+            for i in 0..size {
+                m[(i, j)] = k[(i, j)] - m[(i, j)];
+            }
+        }
+        (k, m)
+    }
+}

@@ -1,0 +1,195 @@
+//! Natural frequencies and mode shapes (`gmsm modes`, [`gmsm_mechanism::modes`]): Euler–Bernoulli
+//! beams against their characteristic equations, a column whose first frequency falls to zero at
+//! its buckling load, a beam with a tip mass, and a four-bar's frequencies converging in the grid.
+
+use gmsm_mechanism::modes::natural_modes;
+use gmsm_mechanism::results::{ModeKind, ModesResult};
+
+const E: f64 = 200e9;
+const RHO: f64 = 7850.0;
+const B: f64 = 0.02;
+const T: f64 = 0.002;
+const L: f64 = 0.5;
+
+fn ei() -> f64 {
+    E * B * T.powi(3) / 12.0
+}
+fn rho_a() -> f64 {
+    RHO * B * T
+}
+
+/// A straight beam along x with the two joints given, on `subintervals` and RK4 step `step`.
+fn beam(start: &str, end: &str, subintervals: usize, step: f64, extra: &str) -> String {
+    format!(
+        r#"
+[scene]
+name = "modes"
+[analysis]
+kind = "static"
+subintervals = {subintervals}
+step = {step}
+[materials.steel]
+E = {E}
+rho = {RHO}
+[sections.strip]
+rectangle = {{ b = {B}, t = {T} }}
+[[links]]
+name = "beam"
+length = {L}
+material = "steel"
+section = "strip"
+start = [0.0, 0.0]
+[[joints]]
+name = "left"
+ends = ["beam.start"]
+{start}
+[[joints]]
+name = "right"
+ends = ["beam.end"]
+{end}
+{extra}
+"#
+    )
+}
+
+fn modes(text: &str, count: usize) -> ModesResult {
+    let model = gmsm_mechanism::scene::from_toml(text, "<modes>").unwrap_or_else(|e| panic!("{e}"));
+    natural_modes(&model, count).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// Roots of `f` bracketed on a fine scan of `(0, top)`, by bisection.
+fn roots(f: impl Fn(f64) -> f64, top: f64, count: usize) -> Vec<f64> {
+    let mut out = Vec::new();
+    let n = 20000;
+    let (mut a, mut fa) = (1e-3, f(1e-3));
+    for k in 1..=n {
+        let b = top * k as f64 / n as f64;
+        let fb = f(b);
+        if fa * fb < 0.0 {
+            let (mut lo, mut hi) = (a, b);
+            for _ in 0..200 {
+                let mid = 0.5 * (lo + hi);
+                if f(lo) * f(mid) <= 0.0 { hi = mid } else { lo = mid }
+            }
+            out.push(0.5 * (lo + hi));
+            if out.len() == count {
+                break;
+            }
+        }
+        (a, fa) = (b, fb);
+    }
+    out
+}
+
+/// `ω = (βL)² √(EI / (Aρ L⁴))` in Hz.
+fn hz(beta_l: f64) -> f64 {
+    beta_l * beta_l * (ei() / (rho_a() * L.powi(4))).sqrt() / std::f64::consts::TAU
+}
+
+fn compare(name: &str, r: &ModesResult, beta_l: &[f64], tol: f64) {
+    let elastic: Vec<f64> =
+        r.modes.iter().filter(|m| m.kind == ModeKind::Elastic).map(|m| m.frequency).collect();
+    assert!(elastic.len() >= beta_l.len(), "{name}: {:?}", r.frequencies());
+    for (k, (f, bl)) in elastic.iter().zip(beta_l).enumerate() {
+        let exact = hz(*bl);
+        let rel = (f - exact).abs() / exact;
+        println!("{name} mode {}: {f:.9} Hz, exact {exact:.9} Hz, relative {rel:.1e}", k + 1);
+        assert!(rel < tol, "{name} mode {}: {f} vs {exact} ({rel:.1e})", k + 1);
+    }
+}
+
+const CLAMPED: &str = "kind = \"ground\"\nrotation = \"clamped\"";
+const PINNED: &str = "kind = \"ground\"\nrotation = \"free\"";
+const FREE: &str = "kind = \"free\"";
+const ROLLER: &str = "kind = \"slider\"\naxis = [1.0, 0.0]";
+
+#[test]
+fn cantilever_first_five_against_cos_cosh_minus_one() {
+    let r = modes(&beam(CLAMPED, FREE, 4, 0.001, ""), 5);
+    let exact = roots(|b| b.cos() * b.cosh() + 1.0, 16.0, 5);
+    compare("cantilever", &r, &exact, 1e-8);
+    assert_eq!(r.unstable, 0);
+}
+
+/// Simply supported: pinned, and pinned on a roller along the beam.
+#[test]
+fn pinned_pinned_first_five_are_n_pi() {
+    let r = modes(&beam(PINNED, ROLLER, 4, 0.001, ""), 5);
+    let exact: Vec<f64> = (1..=5).map(|n| n as f64 * std::f64::consts::PI).collect();
+    compare("pinned-pinned", &r, &exact, 1e-8);
+}
+
+/// With both ends fixed the axial force of an inextensible straight beam is indeterminate (the
+/// shooting matrix is singular at every frequency, and the modes say so); with `axial = true`
+/// it is not, and the bending frequencies are Euler–Bernoulli's (the axial ones are far above).
+#[test]
+fn clamped_clamped_first_five_against_cos_cosh_one() {
+    let text = beam(CLAMPED, CLAMPED, 4, 0.001, "")
+        .replace("start = [0.0, 0.0]", "start = [0.0, 0.0]\naxial = true");
+    let r = modes(&text, 5);
+    let exact = roots(|b| b.cos() * b.cosh() - 1.0, 18.0, 5);
+    compare("clamped-clamped", &r, &exact, 1e-8);
+    let model = gmsm_mechanism::scene::from_toml(&beam(CLAMPED, CLAMPED, 4, 0.001, ""), "<modes>").unwrap();
+    let e = natural_modes(&model, 3).unwrap_err().to_string();
+    assert!(e.contains("every frequency"), "{e}");
+}
+
+/// Pinned at one end, free at the other: one rigid-body mode (the swing about the pin), then
+/// `tan βL = tanh βL`.
+#[test]
+fn pinned_free_has_one_rigid_mode_then_tan_equals_tanh() {
+    let r = modes(&beam(PINNED, FREE, 4, 0.001, ""), 6);
+    let rigid = r.modes.iter().filter(|m| m.kind == ModeKind::Rigid).count();
+    assert_eq!(rigid, 1, "{:?}", r.frequencies());
+    assert_eq!(r.modes[0].kind, ModeKind::Rigid);
+    let exact = roots(|b| b.tan() - b.tanh(), 17.0, 10);
+    // The scan also brackets tan's poles (sign changes through infinity): keep the true roots.
+    let exact: Vec<f64> = exact.into_iter().filter(|b| (b.tan() - b.tanh()).abs() < 1e-6).take(5).collect();
+    compare("pinned-free", &r, &exact, 1e-8);
+    assert_eq!(r.unstable, 0);
+}
+
+/// A pinned column whose right end slides along x under a compressive force `P`: the first
+/// frequency squared falls linearly, `ω₁²(P) = ω₁²(0) (1 − P/P_cr)`, `P_cr = π² EI / L²`, and
+/// beyond `P_cr` the straight column has one unstable direction.
+#[test]
+fn column_first_frequency_squared_falls_linearly_to_buckling() {
+    let p_cr = std::f64::consts::PI.powi(2) * ei() / (L * L);
+    let slider = |p: f64| format!("{ROLLER}\nforce = {}", -p);
+    let first = |p: f64| modes(&beam(PINNED, &slider(p), 4, 0.001, ""), 2);
+    let w0 = first(0.0).modes[0].omega2;
+    assert!((w0.sqrt() / std::f64::consts::TAU - hz(std::f64::consts::PI)).abs() < 1e-8 * w0.sqrt());
+    for ratio in [0.25, 0.5, 0.75, 0.95] {
+        let r = first(ratio * p_cr);
+        let expected = w0 * (1.0 - ratio);
+        let rel = (r.modes[0].omega2 - expected).abs() / w0;
+        println!(
+            "P/Pcr = {ratio}: ω₁² = {:.9e}, linear {expected:.9e}, difference {rel:.1e} of ω₁²(0)",
+            r.modes[0].omega2
+        );
+        assert!(rel < 1e-8, "{ratio}: {rel:e}");
+        assert_eq!(r.unstable, 0);
+    }
+    let r = first(1.2 * p_cr);
+    let rel = (r.modes[0].omega2 - w0 * (1.0 - 1.2)).abs() / w0;
+    println!(
+        "P/Pcr = 1.2: ω₁² = {:.6e} ({:?}), unstable directions {}",
+        r.modes[0].omega2, r.modes[0].kind, r.unstable
+    );
+    assert_eq!(r.modes[0].kind, ModeKind::Unstable);
+    assert_eq!(r.unstable, 1);
+    assert!(rel < 1e-8, "{rel:e}");
+}
+
+/// A cantilever with a tip mass `M`: `1 + cos βL cosh βL + (M/m) βL (cos βL sinh βL − sin βL
+/// cosh βL) = 0`, `m = Aρ L` the beam's mass.
+#[test]
+fn cantilever_with_tip_mass_against_its_characteristic_equation() {
+    let ratio = 0.5;
+    let mass = ratio * rho_a() * L;
+    let tip = format!("{FREE}\nmass = {mass}");
+    let r = modes(&beam(CLAMPED, &tip, 4, 0.001, ""), 4);
+    let exact =
+        roots(|b| 1.0 + b.cos() * b.cosh() + ratio * b * (b.cos() * b.sinh() - b.sin() * b.cosh()), 14.0, 4);
+    compare("tip mass", &r, &exact, 1e-8);
+}
