@@ -18,7 +18,7 @@ use std::path::Path;
 use gmsm_mechanism::accuracy::ErrorEstimate;
 use gmsm_mechanism::builtin;
 use gmsm_mechanism::model::Model;
-use gmsm_mechanism::results::{RunResult, StaticResult};
+use gmsm_mechanism::results::{ModesResult, RunResult, StaticResult};
 use gmsm_mechanism::scene::{self, SceneError};
 use gmsm_mechanism::statics::solve_static;
 use gmsm_mechanism::stepping::{
@@ -166,6 +166,46 @@ pub fn static_summary(name: &str, r: &StaticResult) -> String {
 /// ends in `.json`; otherwise the outputs' CSV there and the deformed shapes' CSV beside it
 /// (`NAME.shape.csv` for `NAME.csv`). Returns the paths written.
 pub fn write_static(r: &StaticResult, path: &str) -> std::io::Result<Vec<String>> {
+    if path.ends_with(".json") {
+        std::fs::write(path, r.to_json())?;
+        return Ok(vec![path.to_string()]);
+    }
+    let shape = format!("{}.shape.csv", path.strip_suffix(".csv").unwrap_or(path));
+    std::fs::write(path, r.to_csv())?;
+    std::fs::write(&shape, r.shapes_csv())?;
+    Ok(vec![path.to_string(), shape])
+}
+
+/// The modes as a table: number, kind, ω², frequency; then the equilibrium's stability.
+pub fn modes_summary(r: &ModesResult) -> String {
+    let mut out = format!("{}: {} modes in {:.1} ms\n", r.scene, r.modes.len(), 1e3 * r.wall_time);
+    let _ =
+        writeln!(out, "  {:>4}  {:<9} {:>16} {:>16}", "mode", "kind", "omega^2 (1/s^2)", "frequency (Hz)");
+    for (i, m) in r.modes.iter().enumerate() {
+        let _ =
+            writeln!(out, "  {:>4}  {:<9} {:>16.9e} {:>16.9e}", i + 1, m.kind.name(), m.omega2, m.frequency);
+    }
+    let _ = match r.unstable {
+        0 => writeln!(out, "  equilibrium        stable (no direction with omega^2 < 0)"),
+        n => writeln!(
+            out,
+            "  equilibrium        UNSTABLE in {n} direction{} (omega^2 < 0; the frequency column shows minus the growth rate over 2 pi)",
+            if n == 1 { "" } else { "s" }
+        ),
+    };
+    if r.complex > 0 {
+        let _ = writeln!(
+            out,
+            "  warning: {} complex omega^2 (a non-conservative load: follower or pressure); they are not listed",
+            r.complex
+        );
+    }
+    out
+}
+
+/// Writes modes to `path`: JSON when it ends in `.json`, otherwise the table's CSV there and
+/// the shapes' CSV beside it (`NAME.shape.csv` for `NAME.csv`). Returns the paths written.
+pub fn write_modes(r: &ModesResult, path: &str) -> std::io::Result<Vec<String>> {
     if path.ends_with(".json") {
         std::fs::write(path, r.to_json())?;
         return Ok(vec![path.to_string()]);

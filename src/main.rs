@@ -7,6 +7,7 @@ use gmsm::mechanism::accuracy::{run_with_error_estimate, work_precision};
 use gmsm::mechanism::builtin;
 use gmsm::mechanism::joints::{JointSet, joint_equations};
 use gmsm::mechanism::model::{JointSpec, Model, Overrides, SpringEnd, Subintervals};
+use gmsm::mechanism::modes::natural_modes;
 use gmsm::mechanism::observe::{check_column, probe_columns};
 use gmsm::mechanism::progress::TerminalProgress;
 use gmsm::mechanism::scene::apply_overrides;
@@ -82,6 +83,25 @@ enum Command {
         #[arg(long, short)]
         output: Option<String>,
     },
+    /// Natural frequencies and mode shapes about the scene's static equilibrium (its loads,
+    /// holds and gravity applied), and how many directions that equilibrium is unstable in.
+    Modes {
+        /// Scene file or built-in name.
+        scene: String,
+        /// How many of the lowest modes.
+        #[arg(long, short, default_value_t = 6)]
+        count: usize,
+        /// Shooting subintervals N of the equilibrium and the modes.
+        #[arg(long)]
+        subintervals: Option<usize>,
+        /// RK4 step d in the arc-length parameter u (the frequencies converge as d⁴).
+        #[arg(long)]
+        step: Option<f64>,
+        /// Output: `.csv` (default `SCENE.modes.csv`, the shapes beside it in
+        /// `SCENE.modes.shape.csv`) or `.json`.
+        #[arg(long, short)]
+        output: Option<String>,
+    },
     /// Validate a scene and print its links, joints and equation counts.
     Check {
         /// Scene file or built-in name.
@@ -102,6 +122,9 @@ fn main() -> ExitCode {
             run(&scene, Overrides { t_end, dt, subintervals, step }, output, quiet, !no_estimate)
         }
         Command::Check { scene } => check(&scene),
+        Command::Modes { scene, count, subintervals, step, output } => {
+            modes(&scene, count, Overrides { subintervals, step, ..Default::default() }, output)
+        }
         Command::Precision { scene, probe, t_end, output } => precision(&scene, probe, t_end, output),
         Command::Scenes => {
             for name in builtin::names() {
@@ -210,6 +233,38 @@ fn write_or_fail(path: &str, text: &str, quiet: bool) -> ExitCode {
         Err(e) => {
             eprintln!("error: cannot write {path}: {e}");
             ExitCode::from(2)
+        }
+    }
+}
+
+/// Exit code 2: bad input; 1: the equilibrium or a frequency was not found.
+fn modes(scene: &str, count: usize, overrides: Overrides, output: Option<String>) -> ExitCode {
+    let mut model = match gmsm::load_scene(scene) {
+        Ok(m) => m,
+        Err(e) => return input_error(e),
+    };
+    if let Err(e) = apply_overrides(&mut model, &overrides, "command line") {
+        return input_error(e);
+    }
+    say!("{}", gmsm::warnings(&model));
+    let output = output.unwrap_or_else(|| format!("{}.modes.csv", model.name));
+    match natural_modes(&model, count) {
+        Ok(r) => {
+            say!("{}", gmsm::modes_summary(&r));
+            match gmsm::write_modes(&r, &output) {
+                Ok(paths) => {
+                    paths.iter().for_each(|p| sayln!("  wrote {p}"));
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: cannot write {output}: {e}");
+                    ExitCode::from(2)
+                }
+            }
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(1)
         }
     }
 }

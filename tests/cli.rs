@@ -164,3 +164,24 @@ fn the_run_summary_notes_an_rk4_step_too_coarse_for_the_stiffness() {
     let shipped = gmsm(&["run", "very_flexible_pendulum", "--t-end", "0.001", "--no-estimate", "-o", &csv]);
     assert!(!String::from_utf8_lossy(&shipped.stdout).contains("note: the RK4 step"));
 }
+
+#[test]
+fn modes_prints_the_table_and_writes_csv_and_json() {
+    let csv = tmp("guide.modes.csv");
+    let out = gmsm(&["modes", "compliant_guide", "--count", "3", "-o", &csv]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    for part in ["3 modes", "frequency (Hz)", "elastic", "stable"] {
+        assert!(stdout.contains(part), "summary lacks {part}: {stdout}");
+    }
+    let table = std::fs::read_to_string(&csv).unwrap();
+    assert!(table.starts_with("mode,omega2,frequency,kind\n1,"), "{table}");
+    assert_eq!(table.lines().count(), 4);
+    let shapes = std::fs::read_to_string(tmp("guide.modes.shape.csv")).unwrap();
+    assert!(shapes.starts_with("mode,link,u,dx,dy,dpsi\n1,left,"), "{}", &shapes[..80]);
+    let json = tmp("guide.modes.json");
+    assert!(gmsm(&["modes", "compliant_guide", "-c", "2", "-o", &json]).status.success());
+    let j = std::fs::read_to_string(&json).unwrap();
+    assert!(j.contains("\"unstable\":0") && j.contains("\"kind\":\"elastic\""), "{}", &j[..200]);
+    assert_eq!(gmsm(&["modes", "compliant_guide", "--count", "0"]).status.code(), Some(1));
+}

@@ -193,3 +193,32 @@ fn cantilever_with_tip_mass_against_its_characteristic_equation() {
         roots(|b| 1.0 + b.cos() * b.cosh() + ratio * b * (b.cos() * b.sinh() - b.sin() * b.cosh()), 14.0, 4);
     compare("tip mass", &r, &exact, 1e-8);
 }
+
+/// The shipped four-bar (two legs and a coupler, welded corners, clamped feet): its lowest
+/// frequencies do not depend on the number of subintervals and converge at fourth order in
+/// the RK4 step.
+#[test]
+fn four_bar_frequencies_converge_in_n_and_d() {
+    let at = |subintervals: usize, step: f64| {
+        let mut model = gmsm_mechanism::builtin::load("four_bar").unwrap();
+        model.analysis.subintervals = gmsm_mechanism::model::Subintervals::Count(subintervals);
+        model.analysis.step = step;
+        natural_modes(&model, 3).unwrap_or_else(|e| panic!("{e}")).frequencies()
+    };
+    let coarse = at(4, 0.02);
+    let half = at(4, 0.01);
+    let quarter = at(4, 0.005);
+    let more_n = at(8, 0.005);
+    for k in 0..3 {
+        let (d1, d2) = ((coarse[k] - half[k]).abs(), (half[k] - quarter[k]).abs());
+        let order = (d1 / d2).log2();
+        let n_change = (more_n[k] - quarter[k]).abs() / quarter[k];
+        println!(
+            "four-bar mode {}: {:.9} Hz (d = 0.005), changes {d1:.2e} and {d2:.2e} Hz as d halves (order {order:.2}), N 4 -> 8: {n_change:.1e}",
+            k + 1,
+            quarter[k]
+        );
+        assert!(order > 3.5, "mode {}: order {order}", k + 1);
+        assert!(n_change < 1e-9, "mode {}: {n_change:e}", k + 1);
+    }
+}

@@ -7,6 +7,8 @@ The Rust library does the work; this package re-exports its Python bindings:
 - :class:`Result` -- time series as numpy arrays (``res.t``, ``res["probe.quantity"]``, ``res.energy``);
 - :func:`solve_static` -- equilibrium of a static scene, a :class:`StaticResult` (outputs by name as
   for a dict, ``shape(link)`` with section forces, ``reactions``, ``to_json``);
+- :func:`modes` -- natural frequencies (Hz) and mode shapes about the static equilibrium, and
+  that equilibrium's count of unstable directions;
 - :func:`precision` -- a work-precision report (sweeps of dt, d and N against a fine reference);
 - :class:`SolverError` -- a run or solve that stopped (from ``Simulation(...)``, ``step``,
   ``run``, ``solve_static`` and ``precision`` alike), with ``.t``, ``.iterations``, ``.residual``,
@@ -26,6 +28,7 @@ from ._gmsm import (
     StaticResult,
     builtin_scenes,
     builtin_toml,
+    modes,
     precision,
     solve_static,
 )
@@ -38,6 +41,7 @@ __all__ = [
     "StaticResult",
     "builtin_scenes",
     "builtin_toml",
+    "modes",
     "precision",
     "solve_static",
 ]

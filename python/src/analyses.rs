@@ -1,6 +1,8 @@
-//! The module's analyses besides time stepping: a static solve, a work-precision report.
+//! The module's analyses besides time stepping: a static solve, natural modes, a work-precision
+//! report.
 
 use gmsm_mechanism::accuracy::{PrecisionError, work_precision};
+use gmsm_mechanism::modes::natural_modes;
 use gmsm_mechanism::observe::{check_column, probe_columns};
 use gmsm_mechanism::results::RunResult;
 use gmsm_mechanism::statics::solve_static as rust_static;
@@ -21,6 +23,23 @@ pub(crate) fn solve_static(py: Python<'_>, scene: &Scene) -> PyResult<PyStaticRe
     let r =
         py.detach(move || rust_static(&model)).map_err(|e| sim_error(py, e, RunResult::default(), None))?;
     Ok(PyStaticResult::new(r))
+}
+
+/// The `count` lowest natural modes about the scene's static equilibrium (loads, holds and
+/// gravity applied): `{"scene", "modes": [{"omega2", "frequency", "kind", "shapes": [{"link",
+/// "u", "dx", "dy", "dpsi"}]}], "frequencies", "unstable", "complex", "wall_time"}`. Frequencies
+/// in Hz (negative: an unstable direction's growth rate over 2π), `kind` "elastic", "rigid" or
+/// "unstable", `unstable` the equilibrium's count of unstable directions.
+#[pyfunction]
+#[pyo3(signature = (scene, count=6))]
+pub(crate) fn modes<'py>(py: Python<'py>, scene: &Scene, count: usize) -> PyResult<Bound<'py, PyDict>> {
+    let model = scene.model.clone();
+    let r = py
+        .detach(move || natural_modes(&model, count))
+        .map_err(|e| sim_error(py, e, RunResult::default(), None))?;
+    let d = pythonize(py, &r)?.cast_into::<PyDict>()?;
+    d.set_item("frequencies", r.frequencies())?;
+    Ok(d)
 }
 
 /// Work-precision report of a dynamic scene for one column (default: the first probe column):

@@ -27,17 +27,6 @@ pub(crate) struct PatternMatrix {
     pub values: Vec<f64>,
 }
 
-impl PatternMatrix {
-    /// `A v`.
-    pub(crate) fn times(&self, v: &[f64]) -> Vec<f64> {
-        let mut out = vec![0.0; v.len()];
-        for (&(r, c), a) in self.pattern.iter().zip(&self.values) {
-            out[r] += a * v[c];
-        }
-        out
-    }
-}
-
 /// The linearised problem about one equilibrium.
 pub(crate) struct Linearised<'e> {
     eq: &'e Equilibrium,
@@ -114,6 +103,47 @@ impl<'e> Linearised<'e> {
             LinearSolver::with_blocks(LinearSolverKind::Auto, self.eq.mu.len(), &pattern, Some(block))?;
         solver.factor(&jac)?;
         Ok(solver)
+    }
+
+    /// `det J(s)` as `(ln |det|, sign)`, from a dense LU (the shooting matrix has `N n`
+    /// rows: small). Continuous in `s`, without the poles of `J(s)⁻¹`, with a sign change at
+    /// every simple eigenvalue: what the polish brackets. A direction in which `J` is nearly
+    /// singular at every `s` (the nearly indeterminate axial force of a shallow arch between
+    /// clamps) only scales it.
+    pub(crate) fn log_det(&mut self, s: f64) -> Result<(f64, f64), CoreError> {
+        let jac = self.jacobian(s)?;
+        let m = self.eq.mu.len();
+        let mut a = Mat::<f64>::zeros(m, m);
+        for (&(r, c), v) in jac.pattern.iter().zip(&jac.values) {
+            a[(r, c)] += v;
+        }
+        let lu = a.partial_piv_lu();
+        let (mut log, mut sign) = (0.0, 1.0);
+        let u = lu.U();
+        for i in 0..m {
+            let d = u[(i, i)];
+            if d == 0.0 {
+                return Ok((f64::NEG_INFINITY, 0.0));
+            }
+            log += d.abs().ln();
+            sign *= d.signum();
+        }
+        // The permutation's parity, by its cycles.
+        let forward = lu.P().arrays().0;
+        let mut seen = vec![false; m];
+        for start in 0..m {
+            let mut k = start;
+            let mut length = 0;
+            while !seen[k] {
+                seen[k] = true;
+                k = forward[k];
+                length += 1;
+            }
+            if length % 2 == 0 && length > 0 {
+                sign = -sign;
+            }
+        }
+        Ok((log, sign))
     }
 
     /// An error when `J(s)` is singular at two unrelated trial values: then it is at every
@@ -234,6 +264,27 @@ impl<'e> Linearised<'e> {
         for j in 0..size {
             for i in 0..size {
                 m[(i, j)] = k[(i, j)] - m[(i, j)];
+            }
+        }
+        // Scaled as `R (K − s M) C` (the same eigenvalues): columns by the unknowns' typical
+        // magnitudes, rows to unit size. Forces, angles and positions differ by orders of
+        // magnitude, and unscaled the infinite eigenvalues' rounding reached the low spectrum.
+        let column_scale: Vec<f64> =
+            self.links.iter().flat_map(|l| (0..l.dim()).map(|c| l.typical_magnitude(c))).collect();
+        for j in 0..size {
+            let c = column_scale[j % n];
+            for i in 0..size {
+                k[(i, j)] *= c;
+                m[(i, j)] *= c;
+            }
+        }
+        for i in 0..size {
+            let r = (0..size).fold(0.0f64, |a, j| a.max(k[(i, j)].abs()).max(m[(i, j)].abs()));
+            if r > 0.0 {
+                for j in 0..size {
+                    k[(i, j)] /= r;
+                    m[(i, j)] /= r;
+                }
             }
         }
         (k, m)

@@ -5,9 +5,12 @@
 //! 1. **all of them, roughly**: the same linearised problem by the trapezoidal rule on a
 //!    coarser sub-grid is a linear pencil `K z = s M z`; its finite eigenvalues (dense QZ)
 //!    approximate the low spectrum with none missed, which a scan of `det J(s)` cannot promise;
-//! 2. **each one, accurately**: the secant method on `g(s) = 1 / (cᵀ J(s)⁻¹ b)`, zero at the
-//!    eigenvalues, with the scene's own grid and RK4 step (the accuracy of its statics), from
-//!    the pencil's estimate.
+//! 2. **each one, accurately**: a root of `det J(s)` bracketed near the pencil's estimate and
+//!    narrowed by regula falsi, with the scene's own grid and RK4 step (the accuracy of its
+//!    statics). An estimate near which `det J` keeps its sign is the pencil's artefact and is
+//!    dropped. (Newton on the bordered system `J(s) v = 0`, `cᵀv = 1` was tried first: on a
+//!    shallow arch its inverse-iteration start locked onto the nearly indeterminate axial force
+//!    and wandered off to another mode.)
 //!
 //! With the mass positive, the number of eigenvalues `s < 0` is the number of negative
 //! eigenvalues of the tangent stiffness (Sylvester's law of inertia): the equilibrium's
@@ -19,7 +22,6 @@ pub(crate) mod linearised;
 use std::time::Instant;
 
 use faer::Mat;
-use gmsm_core::{LinearSolver, LinearSolverKind};
 
 use self::linearised::Linearised;
 use crate::error::SimError;
@@ -83,7 +85,14 @@ fn pencil_spectrum(
             sigma = if sigma < 0.0 { sigma * 1.37 } else { sigma * 1.0137 + 0.1 * s_ref };
             continue; // σ hit an eigenvalue
         }
-        let theta = c.eigenvalues().map_err(|e| format!("the eigenvalue solver failed: {e:?}"))?;
+        // nalgebra's Schur iteration with a bound on its sweeps: faer's eigensolver (QZ and QR
+        // alike) did not terminate on some of these matrices (a swap in its early deflation).
+        let size = c.nrows();
+        let dense = nalgebra::DMatrix::from_fn(size, size, |i, j| c[(i, j)]);
+        let Some(schur) = nalgebra::linalg::Schur::try_new(dense, 1e-14, 200 * size) else {
+            return Err(format!("the eigenvalue iteration did not converge (shift {sigma:e} 1/s²)"));
+        };
+        let theta = schur.complex_eigenvalues();
         let big = theta.iter().fold(0.0f64, |a, t| a.max(t.norm()));
         let mut highest = f64::NEG_INFINITY;
         for t in theta.iter().filter(|t| t.norm() >= SLICE * big) {
@@ -108,49 +117,65 @@ fn pencil_spectrum(
     Ok((real, complex))
 }
 
-/// Refines the pencil's estimate `s0` to an eigenvalue of `J(s)` and its null vector, by
-/// Newton's method on `J(s) v = 0`, `cᵀ v = 1` (the bordered system, `J'(s) v` by a
-/// difference), from inverse iteration's `v` at `s0`: quadratic from any start closer to
-/// its eigenvalue than to the next, which the pencil's estimates are.
-fn polish(lin: &mut Linearised, s0: f64, s_ref: f64) -> Result<(f64, Vec<f64>), String> {
+/// Refines the pencil's estimate `s0` to an eigenvalue of `J(s)` within `(lo, hi)` (halfway to
+/// the neighbouring estimates), or `None` when `det J(s)` keeps its sign there: no simple
+/// eigenvalue of the scene's own discretisation is near, and the estimate was the pencil's
+/// artefact. A bracket is searched outward from `s0`, then narrowed by the Illinois variant of
+/// regula falsi on `det J(s) / |det J(s0)|`.
+fn polish(lin: &mut Linearised, s0: f64, lo: f64, hi: f64, s_ref: f64) -> Result<Option<f64>, String> {
     let floor = RIGID * s_ref;
     let fail = |e: gmsm_core::Error| format!("the linearised problem failed near ω² = {s0:e} 1/s²: {e}");
-    let mut v = lin.null_vector(s0, floor).map_err(fail)?;
-    let m = v.len();
-    let norm2: f64 = v.iter().map(|x| x * x).sum();
-    let c: Vec<f64> = v.iter().map(|x| x / norm2).collect();
-    let mut s = s0;
-    let mut solver: Option<LinearSolver> = None;
-    for _ in 0..30 {
-        let delta = 1e-7 * s.abs().max(floor);
-        let jac = lin.jacobian(s).map_err(fail)?;
-        let up = lin.jacobian(s + delta).map_err(fail)?;
-        let r = jac.times(&v);
-        let t: Vec<f64> = up.times(&v).iter().zip(&r).map(|(up, at)| (up - at) / delta).collect();
-        let mut bordered = jac.pattern.clone();
-        bordered.extend((0..m).map(|i| (i, m)));
-        bordered.extend((0..m).map(|j| (m, j)));
-        let mut values = jac.values;
-        values.extend(&t);
-        values.extend(&c);
-        let solver = match &mut solver {
-            Some(s) => s,
-            None => {
-                solver.insert(LinearSolver::new(LinearSolverKind::Sparse, m + 1, &bordered).map_err(fail)?)
+    let (log0, sign0) = lin.log_det(s0).map_err(fail)?;
+    if sign0 == 0.0 {
+        return Ok(Some(s0));
+    }
+    let mut f = |s: f64| -> Result<f64, String> {
+        let (log, sign) = lin.log_det(s).map_err(fail)?;
+        Ok(sign * (log - log0).exp())
+    };
+    // Outward from s0 on both sides, doubling, until the sign changes.
+    let mut bracket = None;
+    let mut step = 1e-5 * s0.abs().max(floor);
+    let f0 = sign0;
+    while bracket.is_none() {
+        let (a, b) = ((s0 - step).max(lo), (s0 + step).min(hi));
+        let (fa, fb) = (f(a)?, f(b)?);
+        if fb * f0 <= 0.0 {
+            bracket = Some((s0, f0, b, fb));
+        } else if fa * f0 <= 0.0 {
+            bracket = Some((a, fa, s0, f0));
+        } else if a <= lo && b >= hi {
+            return Ok(None);
+        }
+        step *= 4.0;
+    }
+    let (mut a, mut fa, mut b, mut fb) = bracket.expect("found");
+    let mut side = 0;
+    for _ in 0..200 {
+        if fb == 0.0 {
+            return Ok(Some(b));
+        }
+        if fa == 0.0 {
+            return Ok(Some(a));
+        }
+        let c = (a * fb - b * fa) / (fb - fa);
+        if (b - a).abs() <= 1e-14 * c.abs().max(floor) {
+            return Ok(Some(c));
+        }
+        let fc = f(c)?;
+        if fc * fb < 0.0 {
+            (a, fa) = (b, fb);
+            (b, fb) = (c, fc);
+            side = 0;
+        } else {
+            (b, fb) = (c, fc);
+            side += 1;
+            if side >= 2 {
+                fa *= 0.5; // Illinois: the stale end's weight halves
             }
-        };
-        solver.factor(&values).map_err(fail)?;
-        let mut rhs: Vec<f64> = r.iter().map(|x| -x).collect();
-        rhs.push(1.0 - c.iter().zip(&v).map(|(a, b)| a * b).sum::<f64>());
-        solver.solve_in_place(&mut rhs).map_err(fail)?;
-        let ds = rhs[m];
-        v.iter_mut().zip(&rhs).for_each(|(x, d)| *x += d);
-        s += ds;
-        if ds.abs() <= 1e-13 * s.abs().max(floor) {
-            return Ok((s, v));
         }
     }
-    Err(format!("the frequency near ω² = {s0:e} 1/s² did not converge"))
+    Ok(Some(0.5 * (a + b)))
 }
 
 /// The mode shape at `s`: every link's displacement at the RK4 grid points, scaled so that the
@@ -230,14 +255,22 @@ pub fn natural_modes(model: &Model, count: usize) -> Result<ModesResult, SimErro
     let intervals = pencil_intervals(&eq, n, 16 * (count + 4));
     let (estimates, complex) = pencil_spectrum(&mut lin, intervals, s_ref, count).map_err(SimError::Setup)?;
     let unstable_estimates = estimates.iter().filter(|&&s| s < -RIGID * s_ref).count();
-    let mut polished = Vec::new();
-    for &s0 in estimates.iter().take(count.max(unstable_estimates)) {
-        polished.push(if kind(s0, s_ref) == ModeKind::Rigid {
-            let fail = |e| SimError::Setup(format!("the rigid-body mode failed: {e}"));
-            (0.0, lin.null_vector(0.0, RIGID * s_ref).map_err(fail)?)
-        } else {
-            polish(&mut lin, s0, s_ref).map_err(SimError::Setup)?
-        });
+    let mut polished: Vec<(f64, Vec<f64>)> = Vec::new();
+    let wanted = count.max(unstable_estimates);
+    for (i, &s0) in estimates.iter().enumerate() {
+        if polished.len() >= wanted {
+            break;
+        }
+        let fail = |e| SimError::Setup(format!("the mode near ω² = {s0:e} 1/s² failed: {e}"));
+        if kind(s0, s_ref) == ModeKind::Rigid {
+            polished.push((0.0, lin.null_vector(0.0, RIGID * s_ref).map_err(fail)?));
+            continue;
+        }
+        let lo = if i > 0 { 0.5 * (estimates[i - 1] + s0) } else { s0 - 0.5 * s0.abs().max(s_ref) };
+        let hi = estimates.get(i + 1).map_or(s0 + 0.5 * s0.abs().max(s_ref), |next| 0.5 * (s0 + next));
+        if let Some(s) = polish(&mut lin, s0, lo, hi, s_ref).map_err(SimError::Setup)? {
+            polished.push((s, lin.null_vector(s, RIGID * s_ref).map_err(fail)?));
+        }
     }
     polished.sort_by(|a, b| a.0.total_cmp(&b.0));
     let unstable = polished.iter().filter(|(s, _)| kind(*s, s_ref) == ModeKind::Unstable).count();

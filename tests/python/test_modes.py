@@ -1,0 +1,49 @@
+"""gmsm.modes: natural frequencies about a static equilibrium, from Python."""
+
+import math
+
+import gmsm
+
+
+def test_cantilever_modes_from_python_match_the_closed_form():
+    toml = """
+[scene]
+name = "cantilever_modes"
+[analysis]
+kind = "static"
+subintervals = 4
+step = 0.002
+[materials.steel]
+E = 200e9
+rho = 7850.0
+[sections.strip]
+rectangle = { b = 0.02, t = 0.002 }
+[[links]]
+name = "beam"
+length = 0.5
+material = "steel"
+section = "strip"
+start = [0.0, 0.0]
+[[joints]]
+name = "root"
+kind = "ground"
+ends = ["beam.start"]
+rotation = "clamped"
+[[joints]]
+name = "tip"
+kind = "free"
+ends = ["beam.end"]
+"""
+    res = gmsm.modes(gmsm.Scene.from_toml(toml), 2)
+    ei = 200e9 * 0.02 * 0.002**3 / 12
+    rho_a = 7850.0 * 0.02 * 0.002
+    exact = 1.875104068711961**2 * math.sqrt(ei / (rho_a * 0.5**4)) / (2 * math.pi)
+    assert abs(res["frequencies"][0] - exact) < 1e-7 * exact
+    assert res["unstable"] == 0
+    mode = res["modes"][0]
+    assert mode["kind"] == "elastic"
+    shape = mode["shapes"][0]
+    assert shape["link"] == "beam" and len(shape["u"]) == len(shape["dy"])
+    # Scaled so that the largest displacement, or rotation times the link's length, is 1.
+    largest = max(max(map(abs, shape["dy"])), max(abs(0.5 * p) for p in shape["dpsi"]))
+    assert abs(largest - 1.0) < 1e-12
