@@ -159,6 +159,15 @@ pub fn static_summary(name: &str, r: &StaticResult) -> String {
         );
     }
     let _ = writeln!(out, "  strain energy      {:.6e} J", r.strain_energy);
+    let _ = match r.unstable {
+        Some(0) => writeln!(out, "  equilibrium        stable"),
+        Some(n) => writeln!(
+            out,
+            "  equilibrium        UNSTABLE in {n} direction{}: a load path (continuation) or a dynamic run finds the stable one",
+            if n == 1 { "" } else { "s" }
+        ),
+        None => writeln!(out, "  equilibrium        stability not determined"),
+    };
     out
 }
 

@@ -222,3 +222,18 @@ fn four_bar_frequencies_converge_in_n_and_d() {
         assert!(n_change < 1e-9, "mode {}: {n_change:e}", k + 1);
     }
 }
+
+/// The single static solve says when it lands on an unstable equilibrium: the straight column
+/// above its buckling load is one (Newton finds it from the straight start), below it is not.
+#[test]
+fn a_static_solve_reports_an_unstable_equilibrium() {
+    let p_cr = std::f64::consts::PI.powi(2) * ei() / (L * L);
+    let solve = |ratio: f64| {
+        let text = beam(PINNED, &format!("{ROLLER}\nforce = {}", -ratio * p_cr), 4, 0.002, "");
+        let model = gmsm_mechanism::scene::from_toml(&text, "<column>").unwrap();
+        gmsm_mechanism::statics::solve_static(&model).unwrap_or_else(|e| panic!("{e}")).unstable
+    };
+    assert_eq!(solve(0.9), Some(0));
+    assert_eq!(solve(1.1), Some(1));
+    assert_eq!(solve(4.5), Some(2), "past the second buckling load 4 P_cr");
+}

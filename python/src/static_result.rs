@@ -120,6 +120,12 @@ impl PyStaticResult {
         self.inner.load_steps
     }
 
+    /// The equilibrium's unstable directions (0: stable; None: not determined).
+    #[getter]
+    fn unstable(&self) -> Option<usize> {
+        self.inner.unstable
+    }
+
     /// Wall time, s.
     #[getter]
     fn wall_time(&self) -> f64 {

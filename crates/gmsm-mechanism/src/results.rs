@@ -79,6 +79,9 @@ pub struct StaticResult {
     pub newton_iterations: usize,
     /// Load steps of the continuation.
     pub load_steps: usize,
+    /// The equilibrium's unstable directions (eigenvalues `ω² < 0` of the linearised
+    /// mechanism, [`crate::modes`]): 0 stable; `None` when they could not be counted.
+    pub unstable: Option<usize>,
 }
 
 /// A link's deformed shape at the RK4 grid points (a point load's `u` twice: below, then above).
@@ -172,6 +175,7 @@ impl StaticResult {
             strain_energy: f64,
             newton_iterations: usize,
             load_steps: usize,
+            unstable: Option<usize>,
             wall_time: f64,
         }
         let outputs = self.outputs().into_iter().map(|(k, v)| (k, serde_json::json!(v))).collect();
@@ -182,6 +186,7 @@ impl StaticResult {
             strain_energy: self.strain_energy,
             newton_iterations: self.newton_iterations,
             load_steps: self.load_steps,
+            unstable: self.unstable,
             wall_time: self.wall_time,
         };
         let mut text = serde_json::to_string_pretty(&doc).expect("a static result serializes to JSON");

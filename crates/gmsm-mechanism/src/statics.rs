@@ -9,8 +9,9 @@ use gmsm_core::{Error as CoreError, MultipleShooting, Newton, NewtonOptions};
 use crate::error::SimError;
 use crate::grid::{Grid, LinkProfile, initial_unknowns, march_profiles};
 use crate::joints::{JointSet, moving_joints, rigid_mobility};
-use crate::link::{LinkSystem, build_link};
+use crate::link::{LinkProps, LinkSystem, build_link};
 use crate::model::{DEFAULT_STATIC_SUBINTERVALS, Model, Subintervals};
+use crate::modes::unstable_directions;
 use crate::observe::{
     Configuration, LinkVelocity, energy, link_shapes, probe_columns, probe_values, reactions,
 };
@@ -30,27 +31,27 @@ pub(crate) struct StaticWork {
     pub load_steps: usize,
 }
 
-/// The static links with their distributed loads and gravity scaled by `lambda` (a load step of
-/// the continuation), or `None` when there are none to scale.
-fn ramped_links(model: &Model, lambda: f64) -> Option<Vec<Box<dyn LinkSystem>>> {
-    let along = |p: &crate::link::LinkProps| {
-        p.load != [[0.0; 2]; 2] || p.gravity != [0.0; 2] || p.pressure != [0.0; 2]
+/// Every link's properties with its distributed loads, pressure and gravity scaled by `lambda`
+/// (a load step of the continuation, a point of a load path).
+pub(crate) fn ramped_props(model: &Model, lambda: f64) -> Vec<LinkProps> {
+    let scale = |v: [f64; 2]| [lambda * v[0], lambda * v[1]];
+    let ramp = |p: &LinkProps| LinkProps {
+        load: [scale(p.load[0]), scale(p.load[1])],
+        gravity: scale(p.gravity),
+        pressure: scale(p.pressure),
+        ..p.clone()
     };
+    model.links.iter().map(|l| ramp(&l.props)).collect()
+}
+
+/// The static links at load factor `lambda`, or `None` when they are those at 1 (λ = 1, or
+/// nothing along the links to scale).
+fn ramped_links(model: &Model, lambda: f64) -> Option<Vec<Box<dyn LinkSystem>>> {
+    let along = |p: &LinkProps| p.load != [[0.0; 2]; 2] || p.gravity != [0.0; 2] || p.pressure != [0.0; 2];
     if lambda == 1.0 || !model.links.iter().any(|l| along(&l.props)) {
         return None;
     }
-    let scale = |v: [f64; 2]| [lambda * v[0], lambda * v[1]];
-    let ramped = model.links.iter().map(|l| {
-        let p = &l.props;
-        let props = crate::link::LinkProps {
-            load: [scale(p.load[0]), scale(p.load[1])],
-            gravity: scale(p.gravity),
-            pressure: scale(p.pressure),
-            ..p.clone()
-        };
-        build_link(props, false)
-    });
-    Some(ramped.collect())
+    Some(ramped_props(model, lambda).into_iter().map(|p| build_link(p, false)).collect())
 }
 
 /// Solves statics with the given joint set at time `t` (for the inputs); on failure ramps the
@@ -220,16 +221,18 @@ pub fn solve_static(model: &Model) -> Result<StaticResult, SimError> {
         return Err(SimError::Setup(format!("scene \"{}\" is dynamic: use Simulation", model.name)));
     }
     let start = Instant::now();
-    let (eq, work, _) = find_equilibrium(model, false)?;
+    let (eq, work, joints) = find_equilibrium(model, false)?;
+    let unstable = unstable_directions(model, ramped_props(model, 1.0), &eq, joints);
     let probes = probe_columns(model).into_iter().zip(probe_values(model, &eq, 0.0)).collect();
     Ok(StaticResult {
         probes,
         strain_energy: energy(model, &eq, 0.0, 0.0).strain,
-        wall_time: start.elapsed().as_secs_f64(),
         shapes: link_shapes(model, &eq),
         reactions: reactions(model, &eq),
         newton_iterations: work.iterations,
         load_steps: work.load_steps,
+        unstable: unstable.ok(),
+        wall_time: start.elapsed().as_secs_f64(),
         unknowns: eq.mu,
     })
 }

@@ -16,7 +16,7 @@ use gmsm_core::{NonlinearProblem, OdeSystem};
 
 use crate::grid::{LinkProfile, march_profiles};
 use crate::joints::JointSet;
-use crate::link::{LinkSystem, PSI, X, Y, build_link};
+use crate::link::{LinkProps, LinkSystem, PSI, X, Y, build_link};
 use crate::model::Model;
 use crate::statics::Equilibrium;
 
@@ -56,7 +56,12 @@ impl<'e> Linearised<'e> {
     /// The linearisation of `model` about `eq`, whose joint set (holds and loads as in the
     /// static solve) is `joints`.
     pub(crate) fn new(model: &Model, eq: &'e Equilibrium, joints: JointSet) -> Self {
-        let links = model.links.iter().map(|l| build_link(l.props.clone(), true)).collect();
+        Self::with_props(model.links.iter().map(|l| l.props.clone()).collect(), eq, joints)
+    }
+
+    /// [`new`](Self::new) for links of properties `props` (a load step's, scaled).
+    pub(crate) fn with_props(props: Vec<LinkProps>, eq: &'e Equilibrium, joints: JointSet) -> Self {
+        let links = props.into_iter().map(|p| build_link(p, true)).collect();
         let stack =
             |at_end: bool| eq.profiles.iter().flat_map(|p| p.end(at_end).to_vec()).collect::<Vec<_>>();
         let len = eq.mu.len();

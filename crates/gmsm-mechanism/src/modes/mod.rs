@@ -25,6 +25,7 @@ use faer::Mat;
 
 use self::linearised::Linearised;
 use crate::error::SimError;
+use crate::joints::JointSet;
 use crate::model::Model;
 use crate::results::{Mode, ModeKind, ModeShape, ModesResult};
 use crate::statics::{Equilibrium, find_equilibrium};
@@ -239,6 +240,56 @@ fn kind(s: f64, s_ref: f64) -> ModeKind {
     }
 }
 
+/// The lowest `wanted` eigenvalues (and every unstable one) polished from the pencil's
+/// `estimates`, ascending, with their null vectors; artefacts dropped.
+fn polish_lowest(
+    lin: &mut Linearised,
+    estimates: &[f64],
+    wanted: usize,
+    s_ref: f64,
+) -> Result<Vec<(f64, Vec<f64>)>, SimError> {
+    let unstable_estimates = estimates.iter().filter(|&&s| s < -RIGID * s_ref).count();
+    let wanted = wanted.max(unstable_estimates);
+    let mut polished: Vec<(f64, Vec<f64>)> = Vec::new();
+    for (i, &s0) in estimates.iter().enumerate() {
+        if polished.len() >= wanted {
+            break;
+        }
+        let fail = |e| SimError::Setup(format!("the mode near ω² = {s0:e} 1/s² failed: {e}"));
+        if kind(s0, s_ref) == ModeKind::Rigid {
+            polished.push((0.0, lin.null_vector(0.0, RIGID * s_ref).map_err(fail)?));
+            continue;
+        }
+        let lo = if i > 0 { 0.5 * (estimates[i - 1] + s0) } else { s0 - 0.5 * s0.abs().max(s_ref) };
+        let hi = estimates.get(i + 1).map_or(s0 + 0.5 * s0.abs().max(s_ref), |next| 0.5 * (s0 + next));
+        if let Some(s) = polish(lin, s0, lo, hi, s_ref).map_err(SimError::Setup)? {
+            polished.push((s, lin.null_vector(s, RIGID * s_ref).map_err(fail)?));
+        }
+    }
+    polished.sort_by(|a, b| a.0.total_cmp(&b.0));
+    Ok(polished)
+}
+
+/// The number of unstable directions of the equilibrium `eq` (of links with properties
+/// `props`, joints `joints`): eigenvalues `ω² < 0`, from a coarse pencil and the polish of the
+/// lowest eigenvalues (a near-zero estimate's sign is the polished root's). `Err` says why it
+/// could not be counted.
+pub(crate) fn unstable_directions(
+    model: &Model,
+    props: Vec<crate::link::LinkProps>,
+    eq: &Equilibrium,
+    joints: JointSet,
+) -> Result<usize, String> {
+    let s_ref = scale(model);
+    let mut lin = Linearised::with_props(props, eq, joints);
+    // Fine enough to order the lowest few eigenvalues (at 8 intervals a column's third
+    // eigenvalue was bracketed for its second); the polish settles each sign.
+    let intervals = pencil_intervals(eq, model.state_dim(), 24);
+    let (estimates, _) = pencil_spectrum(&mut lin, intervals, s_ref, 1)?;
+    let polished = polish_lowest(&mut lin, &estimates, 1, s_ref).map_err(|e| e.to_string())?;
+    Ok(polished.iter().filter(|(s, _)| kind(*s, s_ref) == ModeKind::Unstable).count())
+}
+
 /// The `count` lowest modes of `model` about its static equilibrium (its loads, holds and
 /// gravity applied; the unstressed configuration when that already balances), with the
 /// equilibrium's unstable directions.
@@ -254,25 +305,7 @@ pub fn natural_modes(model: &Model, count: usize) -> Result<ModesResult, SimErro
     let n = model.state_dim();
     let intervals = pencil_intervals(&eq, n, 16 * (count + 4));
     let (estimates, complex) = pencil_spectrum(&mut lin, intervals, s_ref, count).map_err(SimError::Setup)?;
-    let unstable_estimates = estimates.iter().filter(|&&s| s < -RIGID * s_ref).count();
-    let mut polished: Vec<(f64, Vec<f64>)> = Vec::new();
-    let wanted = count.max(unstable_estimates);
-    for (i, &s0) in estimates.iter().enumerate() {
-        if polished.len() >= wanted {
-            break;
-        }
-        let fail = |e| SimError::Setup(format!("the mode near ω² = {s0:e} 1/s² failed: {e}"));
-        if kind(s0, s_ref) == ModeKind::Rigid {
-            polished.push((0.0, lin.null_vector(0.0, RIGID * s_ref).map_err(fail)?));
-            continue;
-        }
-        let lo = if i > 0 { 0.5 * (estimates[i - 1] + s0) } else { s0 - 0.5 * s0.abs().max(s_ref) };
-        let hi = estimates.get(i + 1).map_or(s0 + 0.5 * s0.abs().max(s_ref), |next| 0.5 * (s0 + next));
-        if let Some(s) = polish(&mut lin, s0, lo, hi, s_ref).map_err(SimError::Setup)? {
-            polished.push((s, lin.null_vector(s, RIGID * s_ref).map_err(fail)?));
-        }
-    }
-    polished.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let polished = polish_lowest(&mut lin, &estimates, count, s_ref)?;
     let unstable = polished.iter().filter(|(s, _)| kind(*s, s_ref) == ModeKind::Unstable).count();
     let mut modes = Vec::new();
     for (s, z) in polished.iter().take(count) {
