@@ -15,6 +15,7 @@
 //! | the `u` grid shared by statics and dynamics: link profiles, interpolation | [`grid`] |
 //! | static equilibrium | [`statics`] |
 //! | natural frequencies, mode shapes, the stability count | [`modes`] |
+//! | equilibrium paths by arclength continuation, limit and bifurcation points | [`path`] |
 //! | Newmark / generalized-α coefficients and fields | [`integrator`] |
 //! | time stepping: run state, step, start-up, recovery, diagnostics | [`stepping`] |
 //! | probes, energies, output columns, the recorder | [`observe`] |
@@ -44,6 +45,7 @@ pub mod link;
 pub mod model;
 pub mod modes;
 pub mod observe;
+pub mod path;
 #[cfg(feature = "progress")]
 pub mod progress;
 pub mod reference;

@@ -239,7 +239,7 @@ impl RunResult {
 }
 
 /// A number as every CSV of gmsm writes it: 13 significant digits.
-fn csv_number(v: f64) -> String {
+pub(crate) fn csv_number(v: f64) -> String {
     format!("{v:.12e}")
 }
 

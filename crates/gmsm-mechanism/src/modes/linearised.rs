@@ -27,6 +27,41 @@ pub(crate) struct PatternMatrix {
     pub values: Vec<f64>,
 }
 
+/// `det A` of the `m × m` matrix in pattern form as `(ln |det|, sign)` (sign 0 when singular),
+/// from a dense LU.
+pub(crate) fn log_det(m: usize, pattern: &[(usize, usize)], values: &[f64]) -> (f64, f64) {
+    let mut a = Mat::<f64>::zeros(m, m);
+    for (&(r, c), v) in pattern.iter().zip(values) {
+        a[(r, c)] += v;
+    }
+    let lu = a.partial_piv_lu();
+    let (mut log, mut sign) = (0.0, 1.0);
+    let u = lu.U();
+    for i in 0..m {
+        let d = u[(i, i)];
+        if d == 0.0 || !d.is_finite() {
+            return (f64::NEG_INFINITY, 0.0);
+        }
+        log += d.abs().ln();
+        sign *= d.signum();
+    }
+    // The permutation's parity, by its cycles.
+    let forward = lu.P().arrays().0;
+    let mut seen = vec![false; m];
+    for start in 0..m {
+        let (mut k, mut length) = (start, 0);
+        while !seen[k] {
+            seen[k] = true;
+            k = forward[k];
+            length += 1;
+        }
+        if length > 0 && length % 2 == 0 {
+            sign = -sign;
+        }
+    }
+    (log, sign)
+}
+
 /// The linearised problem about one equilibrium.
 pub(crate) struct Linearised<'e> {
     eq: &'e Equilibrium,
@@ -117,38 +152,7 @@ impl<'e> Linearised<'e> {
     /// clamps) only scales it.
     pub(crate) fn log_det(&mut self, s: f64) -> Result<(f64, f64), CoreError> {
         let jac = self.jacobian(s)?;
-        let m = self.eq.mu.len();
-        let mut a = Mat::<f64>::zeros(m, m);
-        for (&(r, c), v) in jac.pattern.iter().zip(&jac.values) {
-            a[(r, c)] += v;
-        }
-        let lu = a.partial_piv_lu();
-        let (mut log, mut sign) = (0.0, 1.0);
-        let u = lu.U();
-        for i in 0..m {
-            let d = u[(i, i)];
-            if d == 0.0 {
-                return Ok((f64::NEG_INFINITY, 0.0));
-            }
-            log += d.abs().ln();
-            sign *= d.signum();
-        }
-        // The permutation's parity, by its cycles.
-        let forward = lu.P().arrays().0;
-        let mut seen = vec![false; m];
-        for start in 0..m {
-            let mut k = start;
-            let mut length = 0;
-            while !seen[k] {
-                seen[k] = true;
-                k = forward[k];
-                length += 1;
-            }
-            if length % 2 == 0 && length > 0 {
-                sign = -sign;
-            }
-        }
-        Ok((log, sign))
+        Ok(log_det(self.eq.mu.len(), &jac.pattern, &jac.values))
     }
 
     /// An error when `J(s)` is singular at two unrelated trial values: then it is at every

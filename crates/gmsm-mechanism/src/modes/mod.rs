@@ -290,6 +290,13 @@ pub(crate) fn unstable_directions(
     Ok(polished.iter().filter(|(s, _)| kind(*s, s_ref) == ModeKind::Unstable).count())
 }
 
+/// `sign(det A) |det A|^(1/m)` of the `m × m` matrix in pattern form: continuous, of moderate
+/// size, zero where `A` is singular (a bifurcation along a path).
+pub(crate) fn signed_det(m: usize, pattern: &[(usize, usize)], values: &[f64]) -> f64 {
+    let (log, sign) = linearised::log_det(m, pattern, values);
+    sign * (log / m as f64).exp()
+}
+
 /// The `count` lowest modes of `model` about its static equilibrium (its loads, holds and
 /// gravity applied; the unstressed configuration when that already balances), with the
 /// equilibrium's unstable directions.

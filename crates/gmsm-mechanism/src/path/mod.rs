@@ -1,0 +1,587 @@
+//! Equilibrium paths: the static equilibria of a scene as its load factor `λ` goes from a
+//! start to an end value, by pseudo-arclength continuation, through limit points (snap-through
+//! in load, snap-back in displacement), with every point's stability.
+//!
+//! `λ` multiplies every load of the scene, as the static continuation does: joint forces and
+//! moments, followers, point loads, distributed loads, pressure, gravity, and held
+//! displacements (`[[initial.hold]]`: a path over a held displacement alone is displacement
+//! control). Each step predicts along the unit tangent `τ̂` (scaled unknowns, [`problem`]),
+//! corrects with Newton on the bordered system, and takes the new tangent from the same
+//! bordered matrix (`[J R_λ; τ̂ᵀ] τ = e`, which keeps its orientation). The step grows after
+//! an easy correction, shrinks after a hard one, and halves when the corrector fails or the
+//! tangent turns by more than [`MAX_TURN`]. Between two points where `dλ/ds` changes sign lies a
+//! limit point; where the unstable count changes without that, a bifurcation. Both are located
+//! by regula falsi on the step from the point before, and entered as points of their kind.
+
+pub(crate) mod problem;
+
+use std::time::Instant;
+
+use gmsm_core::NonlinearProblem;
+use gmsm_core::{
+    Error as CoreError, LinearSolver, LinearSolverKind, MultipleShooting, Newton, NewtonOptions,
+};
+use serde::Serialize;
+
+use self::problem::{PathProblem, links_at};
+use crate::error::SimError;
+use crate::grid::{LinkProfile, initial_unknowns, march_profiles};
+use crate::joints::JointSet;
+use crate::model::Model;
+use crate::modes::unstable_directions;
+use crate::observe::{energy, link_shapes, probe_columns, probe_values, reactions};
+use crate::results::StaticResult;
+use crate::statics::{Equilibrium, failure_hint, ramped_props, static_grid};
+
+/// Most the tangent may turn in one step, rad: more, and the corrector may have jumped to
+/// another branch.
+pub const MAX_TURN: f64 = 0.5;
+
+/// A path's settings (`[path]` in a static scene).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PathSettings {
+    /// Load factor at the start (default 0: unloaded).
+    pub from: f64,
+    /// Load factor at the end (default 1: the scene's loads).
+    pub to: f64,
+    /// First path step, as a fraction of the load range (default 0.05).
+    pub step: f64,
+    /// Largest path step, as a fraction of the load range (default 0.2).
+    pub max_step: f64,
+    /// Smallest path step before the path stops, likewise (default 1e-6).
+    pub min_step: f64,
+    /// Most points (default 500).
+    pub max_points: usize,
+    /// Stop when this output leaves `[min, max]` (a displacement bound).
+    pub stop: Option<PathStop>,
+    /// Count every point's unstable directions (default true).
+    pub stability: bool,
+}
+
+impl Default for PathSettings {
+    fn default() -> Self {
+        Self {
+            from: 0.0,
+            to: 1.0,
+            step: 0.05,
+            max_step: 0.2,
+            min_step: 1e-6,
+            max_points: 500,
+            stop: None,
+            stability: true,
+        }
+    }
+}
+
+/// A bound on one output that ends the path.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PathStop {
+    /// An output name (`probe.quantity`, `JOINT.Fx`, `energy.strain`).
+    pub output: String,
+    /// Lower bound.
+    pub min: f64,
+    /// Upper bound.
+    pub max: f64,
+}
+
+/// What a path point is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PointKind {
+    /// An ordinary point.
+    Regular,
+    /// A limit point: `dλ/ds = 0` (a load maximum or minimum).
+    Limit,
+    /// A bifurcation: the unstable count changes while `λ` goes on.
+    Bifurcation,
+    /// The first point.
+    Start,
+    /// The last point.
+    End,
+}
+
+impl PointKind {
+    /// Lower-case name, as the outputs write it.
+    pub fn name(self) -> &'static str {
+        match self {
+            PointKind::Regular => "regular",
+            PointKind::Limit => "limit",
+            PointKind::Bifurcation => "bifurcation",
+            PointKind::Start => "start",
+            PointKind::End => "end",
+        }
+    }
+}
+
+/// One equilibrium of the path.
+#[derive(Debug, Clone)]
+pub struct PathPoint {
+    /// The load factor.
+    pub lambda: f64,
+    /// What it is.
+    pub kind: PointKind,
+    /// Unstable directions (`None`: not counted).
+    pub unstable: Option<usize>,
+    /// `dλ/ds` of the unit tangent (scaled unknowns): its sign change marks a limit point.
+    pub slope: f64,
+    /// The equilibrium: outputs, shapes, reactions, strain energy.
+    pub equilibrium: StaticResult,
+}
+
+/// An equilibrium path.
+#[derive(Debug, Clone)]
+pub struct PathResult {
+    /// The scene's name.
+    pub scene: String,
+    /// In path order (a located limit or bifurcation point in its place).
+    pub points: Vec<PathPoint>,
+    /// Why it ended: the end value, the point count, the output bound, or a failure.
+    pub stop: String,
+    /// Newton iterations over the path.
+    pub newton_iterations: usize,
+    /// Wall time, s.
+    pub wall_time: f64,
+}
+
+impl PathResult {
+    /// The columns of [`to_csv`](Self::to_csv).
+    pub fn columns(&self) -> Vec<String> {
+        let mut c = vec!["lambda".to_string()];
+        if let Some(p) = self.points.first() {
+            c.extend(p.equilibrium.outputs().into_iter().map(|(k, _)| k));
+        }
+        c.extend(["unstable".to_string(), "kind".to_string()]);
+        c
+    }
+
+    /// The output `name` along the path.
+    pub fn column(&self, name: &str) -> Option<Vec<f64>> {
+        if name == "lambda" {
+            return Some(self.points.iter().map(|p| p.lambda).collect());
+        }
+        self.points
+            .iter()
+            .map(|p| p.equilibrium.outputs().into_iter().find(|(k, _)| k == name).map(|(_, v)| v))
+            .collect()
+    }
+
+    /// CSV: `lambda`, every output, `unstable` (empty when not counted), `kind`.
+    pub fn to_csv(&self) -> String {
+        let mut s = self.columns().join(",");
+        s.push('\n');
+        for p in &self.points {
+            let mut line = vec![crate::results::csv_number(p.lambda)];
+            line.extend(p.equilibrium.outputs().into_iter().map(|(_, v)| crate::results::csv_number(v)));
+            line.push(p.unstable.map_or(String::new(), |n| n.to_string()));
+            line.push(p.kind.name().to_string());
+            s.push_str(&line.join(","));
+            s.push('\n');
+        }
+        s
+    }
+
+    /// The deformed shapes of the start, limit, bifurcation and end points as CSV: `point`
+    /// (its row, from 0), then the columns of [`StaticResult::shapes_csv`].
+    pub fn shapes_csv(&self) -> String {
+        let mut s = String::from("point,link,u,x,y,psi,axial,shear,moment,stress\n");
+        for (i, p) in self.points.iter().enumerate().filter(|(_, p)| p.kind != PointKind::Regular) {
+            for line in p.equilibrium.shapes_csv().lines().skip(1) {
+                s.push_str(&format!("{i},{line}\n"));
+            }
+        }
+        s
+    }
+
+    /// JSON: `{"scene", "columns", "rows", "kinds", "unstable", "stop", "newton_iterations",
+    /// "wall_time"}`.
+    pub fn to_json(&self) -> String {
+        #[derive(Serialize)]
+        struct Doc<'a> {
+            scene: &'a str,
+            columns: Vec<String>,
+            rows: Vec<Vec<f64>>,
+            kinds: Vec<&'static str>,
+            unstable: Vec<Option<usize>>,
+            stop: &'a str,
+            newton_iterations: usize,
+            wall_time: f64,
+        }
+        let mut columns = self.columns();
+        columns.truncate(columns.len() - 2);
+        let rows = self
+            .points
+            .iter()
+            .map(|p| {
+                std::iter::once(p.lambda).chain(p.equilibrium.outputs().into_iter().map(|(_, v)| v)).collect()
+            })
+            .collect();
+        let doc = Doc {
+            scene: &self.scene,
+            columns,
+            rows,
+            kinds: self.points.iter().map(|p| p.kind.name()).collect(),
+            unstable: self.points.iter().map(|p| p.unstable).collect(),
+            stop: &self.stop,
+            newton_iterations: self.newton_iterations,
+            wall_time: self.wall_time,
+        };
+        let mut s = serde_json::to_string(&doc).expect("a path serializes to JSON");
+        s.push('\n');
+        s
+    }
+}
+
+/// A converged point in unknowns `z = (μ, λ)` with its unit tangent (scaled).
+struct Point {
+    z: Vec<f64>,
+    tangent: Vec<f64>,
+}
+
+/// The continuation's state: the bordered problem, Newton, the work done.
+struct Tracer<'m> {
+    model: &'m Model,
+    problem: PathProblem<'m>,
+    newton: Newton,
+    iterations: usize,
+    /// Newton iterations of the last step.
+    last: usize,
+}
+
+impl<'m> Tracer<'m> {
+    /// The unit tangent at the converged `z`, oriented by the problem's current tangent (or by
+    /// `dλ > 0` when that is `e_λ`).
+    fn tangent(&mut self, z: &[f64]) -> Result<Vec<f64>, CoreError> {
+        let n = self.problem.len();
+        let pattern = self.problem.jacobian_pattern();
+        let (mut r, mut jac) = (vec![0.0; n], vec![0.0; pattern.len()]);
+        self.problem.residual_and_jacobian(z, &mut r, &mut jac)?;
+        let mut solver = LinearSolver::new(LinearSolverKind::Auto, n, &pattern)?;
+        solver.factor(&jac)?;
+        let mut t = vec![0.0; n];
+        t[n - 1] = 1.0;
+        solver.solve_in_place(&mut t)?;
+        for (i, v) in t.iter_mut().enumerate() {
+            *v /= self.problem.scale(i);
+        }
+        let norm = t.iter().map(|v| v * v).sum::<f64>().sqrt();
+        t.iter_mut().for_each(|v| *v /= norm);
+        Ok(t)
+    }
+
+    /// Corrects the step `ds` from `from`: the new point and its tangent.
+    fn step(&mut self, from: &Point, ds: f64) -> Result<Point, CoreError> {
+        let n = self.problem.len();
+        self.problem.anchor.clone_from(&from.z);
+        self.problem.tangent.clone_from(&from.tangent);
+        self.problem.ds = ds;
+        let mut z: Vec<f64> =
+            (0..n).map(|i| from.z[i] + ds * from.tangent[i] * self.problem.scale(i)).collect();
+        let solved = self.newton.solve(&mut self.problem, &mut z);
+        self.last = match &solved {
+            Ok(s) => s.iterations,
+            Err(e) => e.not_converged().map_or(0, |nc| nc.iterations),
+        };
+        self.iterations += self.last;
+        solved?;
+        let tangent = self.tangent(&z)?;
+        Ok(Point { z, tangent })
+    }
+
+    /// The equilibrium at `z` as a static result, with its unstable count when asked.
+    fn equilibrium(
+        &mut self,
+        z: &[f64],
+        stability: bool,
+    ) -> Result<(StaticResult, Option<usize>), CoreError> {
+        let m = z.len() - 1;
+        let lambda = z[m];
+        let model = self.model;
+        let joints = self.problem.joints_at(lambda).clone();
+        let links = links_at(model, lambda);
+        let grid = static_grid(model).expect("checked at the start");
+        let profiles = model.links.iter().map(|l| LinkProfile::zeros(l.props.dim(), grid.points())).collect();
+        let mut eq = Equilibrium { grid, mu: z[..m].to_vec(), profiles };
+        march_profiles(&links, &joints, &grid, &eq.mu, eq.profiles.iter_mut())?;
+        let unstable = if stability {
+            unstable_directions(model, ramped_props(model, lambda), &eq, joints).ok()
+        } else {
+            None
+        };
+        let result = StaticResult {
+            probes: probe_columns(model).into_iter().zip(probe_values(model, &eq, 0.0)).collect(),
+            strain_energy: energy(model, &eq, 0.0, 0.0).strain,
+            shapes: link_shapes(model, &eq),
+            reactions: reactions(model, &eq),
+            newton_iterations: 0,
+            load_steps: 0,
+            unstable,
+            wall_time: 0.0,
+            unknowns: eq.mu,
+        };
+        Ok((result, unstable))
+    }
+
+    /// Newton at fixed `λ = lambda` from `z` (its μ), in place.
+    fn solve_at(&mut self, z: &mut [f64], lambda: f64) -> Result<(), CoreError> {
+        let m = z.len() - 1;
+        let joints = self.problem.joints_at(lambda).clone();
+        let links = links_at(self.model, lambda);
+        let grid = static_grid(self.model).expect("checked at the start");
+        let mut shooting = MultipleShooting::new(&links, &joints, grid.shooting)?;
+        let mut newton = Newton::new(NewtonOptions { max_iterations: 40, ..Default::default() })?;
+        self.iterations += newton.solve(&mut shooting, &mut z[..m])?.iterations;
+        z[m] = lambda;
+        Ok(())
+    }
+
+    /// Locates where `f` (of a point reached from `from` by the step `ds`) changes sign
+    /// between `from` (`f0`) and the point `ds` ahead (`f1`), by regula falsi on the step.
+    fn locate(
+        &mut self,
+        from: &Point,
+        ds: f64,
+        f0: f64,
+        f1: f64,
+        f: impl Fn(&mut Self, &Point) -> Result<f64, CoreError>,
+    ) -> Result<Point, CoreError> {
+        let (mut a, mut fa, mut b, mut fb) = (0.0, f0, ds, f1);
+        let mut best = None;
+        let mut side = 0;
+        for _ in 0..40 {
+            let c = (a * fb - b * fa) / (fb - fa);
+            let p = self.step(from, c)?;
+            let fc = f(self, &p)?;
+            let done = fc.abs() <= 1e-10 || (b - a).abs() <= 1e-9 * ds.abs();
+            best = Some(p);
+            if done {
+                break;
+            }
+            if fc * fb < 0.0 {
+                (a, fa) = (b, fb);
+                (b, fb) = (c, fc);
+                side = 0;
+            } else {
+                (b, fb) = (c, fc);
+                side += 1;
+                if side >= 2 {
+                    fa *= 0.5;
+                }
+            }
+        }
+        Ok(best.expect("at least one trial"))
+    }
+}
+
+/// The value of output `name` in `r`.
+fn output(r: &StaticResult, name: &str) -> Option<f64> {
+    r.outputs().into_iter().find(|(k, _)| k == name).map(|(_, v)| v)
+}
+
+/// The scene's load path with its settings `path` (its own `[path]`, or the defaults).
+pub fn trace_path(model: &Model, path: &PathSettings) -> Result<PathResult, SimError> {
+    if model.analysis.dynamic {
+        return Err(SimError::Setup(format!(
+            "scene \"{}\" is dynamic: a load path is of a static scene",
+            model.name
+        )));
+    }
+    if !(path.from.is_finite() && path.to.is_finite() && path.from != path.to) {
+        return Err(SimError::Setup(format!("[path] from = {} and to = {} must differ", path.from, path.to)));
+    }
+    if let Some(stop) = &path.stop {
+        let columns: Vec<String> = probe_columns(model);
+        let known = columns.contains(&stop.output)
+            || stop.output == "energy.strain"
+            || model
+                .joints
+                .iter()
+                .any(|j| ["Fx", "Fy", "M"].iter().any(|q| format!("{}.{q}", j.name) == stop.output));
+        if !known {
+            return Err(SimError::Setup(format!("[path] stop: no output \"{}\"", stop.output)));
+        }
+    }
+    let start = Instant::now();
+    let range = (path.to - path.from).abs();
+    let direction = (path.to - path.from).signum();
+    let grid = static_grid(model)?;
+    let joints = JointSet::held(model).map_err(SimError::Setup)?;
+    let failed =
+        |joints: &JointSet, source| SimError::Static { hint: failure_hint(model, joints, &source), source };
+    let problem = PathProblem::new(model, grid, joints.clone(), range).map_err(|e| failed(&joints, e))?;
+    let newton = Newton::new(NewtonOptions { max_iterations: 12, ..Default::default() })
+        .map_err(|e| failed(&joints, e))?;
+    let mut tracer = Tracer { model, problem, newton, iterations: 0, last: 0 };
+
+    // The first point: the equilibrium at `from` (the unstressed one at 0), by Newton at
+    // fixed λ; its tangent with dλ/ds of the path's direction.
+    let m = tracer.problem.len() - 1;
+    let mut mu = initial_unknowns(model, grid.subintervals());
+    {
+        let mut fixed = joints.clone();
+        fixed.set_time(0.0, path.from, &model.inputs);
+        let links = links_at(model, path.from);
+        let mut shooting =
+            MultipleShooting::new(&links, &fixed, grid.shooting).map_err(|e| failed(&joints, e))?;
+        let mut first =
+            Newton::new(NewtonOptions { max_iterations: 40, ..Default::default() }).expect("valid");
+        let s = first.solve(&mut shooting, &mut mu).map_err(|e| failed(&joints, e))?;
+        tracer.iterations += s.iterations;
+    }
+    let mut z = mu;
+    z.push(path.from);
+    tracer.problem.tangent = vec![0.0; m + 1];
+    tracer.problem.tangent[m] = direction;
+    tracer.problem.anchor.clone_from(&z);
+    let mut tangent = tracer.tangent(&z).map_err(|e| failed(&joints, e))?;
+    if tangent[m] * direction < 0.0 {
+        tangent.iter_mut().for_each(|v| *v = -*v);
+    }
+    let mut here = Point { z, tangent };
+    let (eq, unstable) = tracer.equilibrium(&here.z, path.stability).map_err(|e| failed(&joints, e))?;
+    let mut points = vec![PathPoint {
+        lambda: here.z[m],
+        kind: PointKind::Start,
+        unstable,
+        slope: here.tangent[m],
+        equilibrium: eq,
+    }];
+
+    let mut ds = path.step;
+    let stop;
+    loop {
+        if points.len() >= path.max_points {
+            stop = format!("the most points, {}", path.max_points);
+            break;
+        }
+        let next = match tracer.step(&here, ds) {
+            Ok(p) if dot(&p.tangent, &here.tangent) >= MAX_TURN.cos() => p,
+            outcome => {
+                ds *= 0.5;
+                if ds < path.min_step {
+                    let why = match outcome {
+                        Err(e) => e.to_string(),
+                        Ok(_) => "the tangent turned too sharply".into(),
+                    };
+                    stop = format!(
+                        "the corrector failed at λ = {:.6} with the path step at its minimum: {why}",
+                        here.z[m]
+                    );
+                    break;
+                }
+                continue;
+            }
+        };
+        let iterations = tracer.last;
+        let passed_end = (next.z[m] - path.to) * direction >= 0.0;
+        // A limit point between: dλ/ds changed sign.
+        if next.tangent[m] * here.tangent[m] < 0.0 && !passed_end {
+            let f = |_: &mut Tracer, p: &Point| Ok(p.tangent[m]);
+            if let Ok(limit) = tracer.locate(&here, ds, here.tangent[m], next.tangent[m], f) {
+                let (eq, unstable) =
+                    tracer.equilibrium(&limit.z, path.stability).map_err(|e| failed(&joints, e))?;
+                points.push(PathPoint {
+                    lambda: limit.z[m],
+                    kind: PointKind::Limit,
+                    unstable,
+                    slope: 0.0,
+                    equilibrium: eq,
+                });
+            }
+        }
+        if passed_end {
+            // The end value itself: regula falsi on λ − to along the last step.
+            let f = |_: &mut Tracer, p: &Point| Ok(p.z[m] - path.to);
+            let mut end = tracer
+                .locate(&here, ds, here.z[m] - path.to, next.z[m] - path.to, f)
+                .map_err(|e| failed(&joints, e))?;
+            // Then exactly at the end value (regula falsi stops within 1e-10 of it).
+            tracer.solve_at(&mut end.z, path.to).map_err(|e| failed(&joints, e))?;
+            let (eq, unstable) =
+                tracer.equilibrium(&end.z, path.stability).map_err(|e| failed(&joints, e))?;
+            points.push(PathPoint {
+                lambda: end.z[m],
+                kind: PointKind::End,
+                unstable,
+                slope: end.tangent[m],
+                equilibrium: eq,
+            });
+            stop = format!("the end value λ = {}", path.to);
+            break;
+        }
+        let (eq, unstable) = tracer.equilibrium(&next.z, path.stability).map_err(|e| failed(&joints, e))?;
+        let before = points.last().and_then(|p| p.unstable);
+        let is_limit_between = points.last().is_some_and(|p| p.kind == PointKind::Limit);
+        if let (Some(a), Some(b)) = (before, unstable) {
+            if a != b && !is_limit_between {
+                // A bifurcation between: locate it on det J of the statics at fixed λ.
+                if let Ok(p) = locate_bifurcation(&mut tracer, &here, ds) {
+                    let (beq, bu) =
+                        tracer.equilibrium(&p.z, path.stability).map_err(|e| failed(&joints, e))?;
+                    points.push(PathPoint {
+                        lambda: p.z[m],
+                        kind: PointKind::Bifurcation,
+                        unstable: bu,
+                        slope: p.tangent[m],
+                        equilibrium: beq,
+                    });
+                }
+            }
+        }
+        let bound = path.stop.as_ref().and_then(|s| {
+            let v = output(&eq, &s.output)?;
+            (!(s.min..=s.max).contains(&v))
+                .then(|| format!("{} = {v:e} left [{:e}, {:e}]", s.output, s.min, s.max))
+        });
+        points.push(PathPoint {
+            lambda: next.z[m],
+            kind: PointKind::Regular,
+            unstable,
+            slope: next.tangent[m],
+            equilibrium: eq,
+        });
+        here = next;
+        if let Some(why) = bound {
+            points.last_mut().expect("pushed").kind = PointKind::End;
+            stop = why;
+            break;
+        }
+        ds = if iterations <= 3 {
+            (ds * 1.5).min(path.max_step)
+        } else if iterations >= 7 {
+            ds * 0.6
+        } else {
+            ds
+        };
+    }
+    Ok(PathResult {
+        scene: model.name.clone(),
+        points,
+        stop,
+        newton_iterations: tracer.iterations,
+        wall_time: start.elapsed().as_secs_f64(),
+    })
+}
+
+/// Where `det J` of the statics changes sign along the step `ds` from `from`.
+fn locate_bifurcation(tracer: &mut Tracer, from: &Point, ds: f64) -> Result<Point, CoreError> {
+    let sign_det = |t: &mut Tracer, p: &Point| -> Result<f64, CoreError> {
+        let m = p.z.len() - 1;
+        let lambda = p.z[m];
+        let joints = t.problem.joints_at(lambda).clone();
+        let links = links_at(t.model, lambda);
+        let grid = static_grid(t.model).expect("checked");
+        let mut shooting = MultipleShooting::new(&links, &joints, grid.shooting)?;
+        let pattern = shooting.jacobian_pattern();
+        let (mut r, mut jac) = (vec![0.0; m], vec![0.0; pattern.len()]);
+        shooting.residual_and_jacobian(&p.z[..m], &mut r, &mut jac)?;
+        Ok(crate::modes::signed_det(m, &pattern, &jac))
+    };
+    let f0 = sign_det(tracer, from)?;
+    let end = tracer.step(from, ds)?;
+    let f1 = sign_det(tracer, &end)?;
+    tracer.locate(from, ds, f0, f1, sign_det)
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
