@@ -18,6 +18,7 @@ use std::path::Path;
 use gmsm_mechanism::accuracy::ErrorEstimate;
 use gmsm_mechanism::builtin;
 use gmsm_mechanism::model::Model;
+use gmsm_mechanism::path::{PathResult, PointKind};
 use gmsm_mechanism::results::{ModesResult, RunResult, StaticResult};
 use gmsm_mechanism::scene::{self, SceneError};
 use gmsm_mechanism::statics::solve_static;
@@ -215,6 +216,43 @@ pub fn modes_summary(r: &ModesResult) -> String {
 /// Writes modes to `path`: JSON when it ends in `.json`, otherwise the table's CSV there and
 /// the shapes' CSV beside it (`NAME.shape.csv` for `NAME.csv`). Returns the paths written.
 pub fn write_modes(r: &ModesResult, path: &str) -> std::io::Result<Vec<String>> {
+    if path.ends_with(".json") {
+        std::fs::write(path, r.to_json())?;
+        return Ok(vec![path.to_string()]);
+    }
+    let shape = format!("{}.shape.csv", path.strip_suffix(".csv").unwrap_or(path));
+    std::fs::write(path, r.to_csv())?;
+    std::fs::write(&shape, r.shapes_csv())?;
+    Ok(vec![path.to_string(), shape])
+}
+
+/// A path's summary: points, the limit and bifurcation points, why it ended.
+pub fn path_summary(r: &PathResult) -> String {
+    let mut out = format!(
+        "{}: {} path points in {:.1} ms, {} Newton iterations; ended at {}\n",
+        r.scene,
+        r.points.len(),
+        1e3 * r.wall_time,
+        r.newton_iterations,
+        r.stop
+    );
+    for (i, p) in r.points.iter().enumerate() {
+        if matches!(p.kind, PointKind::Limit | PointKind::Bifurcation | PointKind::End) {
+            let unstable = p.unstable.map_or("?".to_string(), |n| n.to_string());
+            let _ = writeln!(
+                out,
+                "  point {i:>4}  {:<12} lambda {:+.9e}  unstable {unstable}",
+                p.kind.name(),
+                p.lambda
+            );
+        }
+    }
+    out
+}
+
+/// Writes a path to `path`: JSON when it ends in `.json`, otherwise its rows' CSV there and the
+/// shapes of its start, limit, bifurcation and end points beside it (`NAME.shape.csv`).
+pub fn write_path(r: &PathResult, path: &str) -> std::io::Result<Vec<String>> {
     if path.ends_with(".json") {
         std::fs::write(path, r.to_json())?;
         return Ok(vec![path.to_string()]);

@@ -9,6 +9,7 @@ use gmsm::mechanism::joints::{JointSet, joint_equations};
 use gmsm::mechanism::model::{JointSpec, Model, Overrides, SpringEnd, Subintervals};
 use gmsm::mechanism::modes::natural_modes;
 use gmsm::mechanism::observe::{check_column, probe_columns};
+use gmsm::mechanism::path::trace_path;
 use gmsm::mechanism::progress::TerminalProgress;
 use gmsm::mechanism::scene::apply_overrides;
 use gmsm::mechanism::statics::solve_static;
@@ -102,6 +103,22 @@ enum Command {
         #[arg(long, short)]
         output: Option<String>,
     },
+    /// Trace the equilibrium path of a static scene as its load factor goes from `from` to `to`
+    /// (its `[path]` table, or 0 to 1), through limit points, with each point's stability.
+    Path {
+        /// Scene file or built-in name.
+        scene: String,
+        /// End value of the load factor (default: the scene's `[path] to`, or 1).
+        #[arg(long)]
+        to: Option<f64>,
+        /// Most points (default: the scene's, or 500).
+        #[arg(long)]
+        points: Option<usize>,
+        /// Output: `.csv` (default `SCENE.path.csv`, the shapes of the start, limit,
+        /// bifurcation and end points beside it in `SCENE.path.shape.csv`) or `.json`.
+        #[arg(long, short)]
+        output: Option<String>,
+    },
     /// Validate a scene and print its links, joints and equation counts.
     Check {
         /// Scene file or built-in name.
@@ -122,6 +139,7 @@ fn main() -> ExitCode {
             run(&scene, Overrides { t_end, dt, subintervals, step }, output, quiet, !no_estimate)
         }
         Command::Check { scene } => check(&scene),
+        Command::Path { scene, to, points, output } => path(&scene, to, points, output),
         Command::Modes { scene, count, subintervals, step, output } => {
             modes(&scene, count, Overrides { subintervals, step, ..Default::default() }, output)
         }
@@ -233,6 +251,43 @@ fn write_or_fail(path: &str, text: &str, quiet: bool) -> ExitCode {
         Err(e) => {
             eprintln!("error: cannot write {path}: {e}");
             ExitCode::from(2)
+        }
+    }
+}
+
+/// Exit code 2: bad input; 1: the first equilibrium was not found (a path that stops later
+/// writes what it traced and says why).
+fn path(scene: &str, to: Option<f64>, points: Option<usize>, output: Option<String>) -> ExitCode {
+    let model = match gmsm::load_scene(scene) {
+        Ok(m) => m,
+        Err(e) => return input_error(e),
+    };
+    let mut settings = model.path.clone().unwrap_or_default();
+    if let Some(to) = to {
+        settings.to = to;
+    }
+    if let Some(n) = points {
+        settings.max_points = n;
+    }
+    say!("{}", gmsm::warnings(&model));
+    let output = output.unwrap_or_else(|| format!("{}.path.csv", model.name));
+    match trace_path(&model, &settings) {
+        Ok(r) => {
+            say!("{}", gmsm::path_summary(&r));
+            match gmsm::write_path(&r, &output) {
+                Ok(paths) => {
+                    paths.iter().for_each(|p| sayln!("  wrote {p}"));
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: cannot write {output}: {e}");
+                    ExitCode::from(2)
+                }
+            }
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(1)
         }
     }
 }

@@ -185,3 +185,22 @@ fn modes_prints_the_table_and_writes_csv_and_json() {
     assert!(j.contains("\"unstable\":0") && j.contains("\"kind\":\"elastic\""), "{}", &j[..200]);
     assert_eq!(gmsm(&["modes", "compliant_guide", "--count", "0"]).status.code(), Some(1));
 }
+
+#[test]
+fn path_traces_a_static_scene_and_writes_its_rows() {
+    let csv = tmp("cantilever.path.csv");
+    let out = gmsm(&["path", "cantilever", "--to", "0.5", "-o", &csv]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("path points") && stdout.contains("end value"), "{stdout}");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert!(text.starts_with("lambda,"), "{}", &text[..60]);
+    let last = text.lines().last().unwrap();
+    assert!(last.starts_with("5.000000000000e-1,") && last.ends_with(",0,end"), "{last}");
+    let shapes = std::fs::read_to_string(tmp("cantilever.path.shape.csv")).unwrap();
+    assert!(shapes.starts_with("point,link,u,x,y,"));
+    // A dynamic scene has no load path.
+    let out = gmsm(&["path", "slider_crank"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("static scene"));
+}

@@ -1,6 +1,5 @@
 //! Equilibrium paths by arclength continuation ([`gmsm_mechanism::path`]): a cantilever's tip
-//! load path against the elastica on every point, and a bistable beam traced through both limit
-//! points to its second stable state.
+//! load path against the elastica on every point.
 
 use gmsm_mechanism::path::{PathResult, PathSettings, PointKind, trace_path};
 
@@ -120,4 +119,42 @@ fn cantilever_tip_load_path_lies_on_the_elastica_at_every_point() {
     assert_eq!(r.points.last().unwrap().kind, PointKind::End);
     assert!(lambda.len() > 10);
     assert!(worst < 1e-8, "{worst:e}");
+}
+
+/// `[path]` in a scene: its settings are read, and a bad one is a located error.
+#[test]
+fn path_table_is_read_and_checked() {
+    let with = |table: &str| format!("{}\n[path]\n{table}\n", cantilever(-300.0, 0.01));
+    let model = gmsm_mechanism::scene::from_toml(
+        &with("to = 3.0\nmax_points = 40\nstop = { output = \"tip.dy\", min = -0.1 }"),
+        "p.toml",
+    )
+    .unwrap();
+    let p = model.path.clone().unwrap();
+    assert_eq!((p.to, p.max_points), (3.0, 40));
+    assert_eq!(p.stop.as_ref().unwrap().max, f64::INFINITY);
+    let r = trace_path(&model, &p).unwrap();
+    assert!(r.stop.contains("tip.dy"), "{}", r.stop);
+    assert!(r.column("tip.dy").unwrap().last().unwrap() < &-0.1);
+    for (table, field) in [
+        ("to = 0.0", "to"),
+        ("step = -1.0", "step"),
+        ("max_points = 1", "max_points"),
+        ("stop = { output = \"tip.dy\" }", "stop"),
+        // Serde names the line (in [path]) and the keys it takes.
+        ("unknown = 1", "expected one of `from`, `to`"),
+    ] {
+        let e = gmsm_mechanism::scene::from_toml(&with(table), "p.toml").unwrap_err().to_string();
+        assert!(e.contains("p.toml") && e.contains(field), "{table}: {e}");
+    }
+    let e = trace_path(
+        &model,
+        &gmsm_mechanism::path::PathSettings {
+            stop: Some(gmsm_mechanism::path::PathStop { output: "nope.dy".into(), min: 0.0, max: 1.0 }),
+            ..Default::default()
+        },
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("nope.dy"), "{e}");
 }

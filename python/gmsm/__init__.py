@@ -9,6 +9,8 @@ The Rust library does the work; this package re-exports its Python bindings:
   for a dict, ``shape(link)`` with section forces, ``reactions``, ``to_json``);
 - :func:`modes` -- natural frequencies (Hz) and mode shapes about the static equilibrium, and
   that equilibrium's count of unstable directions;
+- :func:`path` -- the equilibrium path of a static scene by arclength continuation (through
+  limit points, each point's stability; ``gmsm.plot.path`` draws it);
 - :func:`precision` -- a work-precision report (sweeps of dt, d and N against a fine reference);
 - :class:`SolverError` -- a run or solve that stopped (from ``Simulation(...)``, ``step``,
   ``run``, ``solve_static`` and ``precision`` alike), with ``.t``, ``.iterations``, ``.residual``,
@@ -29,6 +31,7 @@ from ._gmsm import (
     builtin_scenes,
     builtin_toml,
     modes,
+    path,
     precision,
     solve_static,
 )
@@ -42,6 +45,7 @@ __all__ = [
     "builtin_scenes",
     "builtin_toml",
     "modes",
+    "path",
     "precision",
     "solve_static",
 ]

@@ -185,3 +185,38 @@ def work_precision(report, path: Optional[str] = None):
 
 
 __all__: Iterable[str] = ["time_series", "energies", "snapshots", "animate", "work_precision"]
+
+
+def path(res, x: str, y: str = "lambda", path: Optional[str] = None):
+    """An equilibrium path (:func:`gmsm.path`): ``y`` (default the load factor) against ``x``
+    (an output such as ``"tip.dy"``), stable parts solid, unstable parts dashed, limit points
+    as circles and bifurcations as diamonds."""
+    plt = _plt()
+    columns = res["columns"]
+    for name in (x, y):
+        if name not in columns:
+            raise KeyError(f"{name!r} is not a column of the path; columns: {', '.join(columns)}")
+    xs = [row[columns.index(x)] for row in res["rows"]]
+    ys = [row[columns.index(y)] for row in res["rows"]]
+    unstable = [u is not None and u > 0 for u in res["unstable"]]
+    fig, ax = plt.subplots(figsize=(7, 5))
+    start = 0
+    for k in range(1, len(xs) + 1):
+        if k == len(xs) or unstable[k] != unstable[start]:
+            stop = min(k + 1, len(xs))
+            style = "--" if unstable[start] else "-"
+            label = "unstable" if unstable[start] else "stable"
+            ax.plot(xs[start:stop], ys[start:stop], style, color="C0" if not unstable[start] else "C3", label=label)
+            start = k
+    for kind, marker in (("limit", "o"), ("bifurcation", "D")):
+        pts = [(a, b) for a, b, kd in zip(xs, ys, res["kinds"]) if kd == kind]
+        if pts:
+            ax.plot(*zip(*pts), marker, color="k", fillstyle="none", label=kind)
+    handles, labels = ax.get_legend_handles_labels()
+    unique = dict(zip(labels, handles))
+    ax.legend(unique.values(), unique.keys())
+    ax.set_xlabel(x)
+    ax.set_ylabel(y)
+    ax.set_title(f"{res['scene']}: equilibrium path")
+    ax.grid(True, alpha=0.3)
+    return _finish(fig, path)

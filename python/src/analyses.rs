@@ -4,6 +4,7 @@
 use gmsm_mechanism::accuracy::{PrecisionError, work_precision};
 use gmsm_mechanism::modes::natural_modes;
 use gmsm_mechanism::observe::{check_column, probe_columns};
+use gmsm_mechanism::path::trace_path;
 use gmsm_mechanism::results::RunResult;
 use gmsm_mechanism::statics::solve_static as rust_static;
 use pyo3::prelude::*;
@@ -40,6 +41,34 @@ pub(crate) fn modes<'py>(py: Python<'py>, scene: &Scene, count: usize) -> PyResu
     let d = pythonize(py, &r)?.cast_into::<PyDict>()?;
     d.set_item("frequencies", r.frequencies())?;
     Ok(d)
+}
+
+/// The equilibrium path of a static scene (its `[path]`, or the load factor from 0 to `to`):
+/// `{"scene", "columns", "rows", "kinds", "unstable", "stop", "newton_iterations",
+/// "wall_time"}`; `rows[i]` holds `lambda` then every output of point `i`, `kinds[i]` is
+/// "start", "regular", "limit", "bifurcation" or "end".
+#[pyfunction]
+#[pyo3(signature = (scene, to=None, max_points=None))]
+pub(crate) fn path<'py>(
+    py: Python<'py>,
+    scene: &Scene,
+    to: Option<f64>,
+    max_points: Option<usize>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let model = scene.model.clone();
+    let mut settings = model.path.clone().unwrap_or_default();
+    if let Some(to) = to {
+        settings.to = to;
+    }
+    if let Some(n) = max_points {
+        settings.max_points = n;
+    }
+    let r = py
+        .detach(move || trace_path(&model, &settings))
+        .map_err(|e| sim_error(py, e, RunResult::default(), None))?;
+    let doc: serde_json::Value =
+        serde_json::from_str(&r.to_json()).map_err(|e| value_error(e.to_string()))?;
+    Ok(pythonize(py, &doc)?)
 }
 
 /// Work-precision report of a dynamic scene for one column (default: the first probe column):

@@ -5,7 +5,7 @@
 //! | `Scene`, `builtin_scenes`, `builtin_toml` | `scene.rs` |
 //! | `Simulation` | `simulation.rs` |
 //! | `Result` | `result.rs` |
-//! | `solve_static`, `modes`, `precision` | `analyses.rs` |
+//! | `solve_static`, `modes`, `path`, `precision` | `analyses.rs` |
 //! | `StaticResult` | `static_result.rs` |
 //! | `SolverError` and the one conversion of every Rust failure to Python | `errors.rs` |
 //! | numpy conversion | `arrays.rs` |
@@ -34,6 +34,7 @@ fn _gmsm(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(analyses::solve_static, m)?)?;
     m.add_function(wrap_pyfunction!(analyses::precision, m)?)?;
     m.add_function(wrap_pyfunction!(analyses::modes, m)?)?;
+    m.add_function(wrap_pyfunction!(analyses::path, m)?)?;
     m.add("SolverError", m.py().get_type::<errors::SolverError>())?;
     Ok(())
 }

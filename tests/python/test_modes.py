@@ -47,3 +47,17 @@ ends = ["beam.end"]
     # Scaled so that the largest displacement, or rotation times the link's length, is 1.
     largest = max(max(map(abs, shape["dy"])), max(abs(0.5 * p) for p in shape["dpsi"]))
     assert abs(largest - 1.0) < 1e-12
+
+
+def test_a_load_path_from_python_ends_at_its_end_value_and_plots(tmp_path):
+    toml = gmsm.builtin_toml("cantilever")
+    scene = gmsm.Scene.from_toml(toml)
+    res = gmsm.path(scene, to=0.5, max_points=200)
+    assert res["kinds"][0] == "start" and res["kinds"][-1] == "end"
+    assert abs(res["rows"][-1][0] - 0.5) < 1e-12
+    assert all(u == 0 for u in res["unstable"])
+    from gmsm import plot
+
+    x = next(c for c in res["columns"] if c.endswith(".dy") or c.endswith(".y"))
+    plot.path(res, x=x, path=str(tmp_path / "path.png"))
+    assert (tmp_path / "path.png").stat().st_size > 1000

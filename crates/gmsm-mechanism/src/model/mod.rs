@@ -156,6 +156,8 @@ pub struct Model {
     pub initial_velocities: Vec<InitialVelocity>,
     /// Linear springs between link ends or to the ground.
     pub springs: Vec<LinearSpring>,
+    /// The load path of a static scene (`[path]`), when it names one.
+    pub path: Option<crate::path::PathSettings>,
     /// What looked like a unit mistake when the scene was read (`[table] field: what was likely
     /// meant`): warnings, for `gmsm check`, the run summary and Python.
     pub warnings: Vec<String>,

@@ -44,9 +44,11 @@ pub struct PathSettings {
     pub from: f64,
     /// Load factor at the end (default 1: the scene's loads).
     pub to: f64,
-    /// First path step, as a fraction of the load range (default 0.05).
+    /// First path step (default 0.05), in the arclength of scaled unknowns: each unknown in
+    /// its typical magnitude, `λ` in the load that moves them by one such unit at the start.
     pub step: f64,
-    /// Largest path step, as a fraction of the load range (default 0.2).
+    /// Largest path step, likewise (default 5; the step grows after easy corrections, shrinks
+    /// after hard ones and halves where the tangent turns by more than [`MAX_TURN`]).
     pub max_step: f64,
     /// Smallest path step before the path stops, likewise (default 1e-6).
     pub min_step: f64,
@@ -64,7 +66,7 @@ impl Default for PathSettings {
             from: 0.0,
             to: 1.0,
             step: 0.05,
-            max_step: 0.2,
+            max_step: 5.0,
             min_step: 1e-6,
             max_points: 500,
             stop: None,
@@ -433,6 +435,13 @@ pub fn trace_path(model: &Model, path: &PathSettings) -> Result<PathResult, SimE
     tracer.problem.tangent[m] = direction;
     tracer.problem.anchor.clone_from(&z);
     let mut tangent = tracer.tangent(&z).map_err(|e| failed(&joints, e))?;
+    // λ's scale: the load that moves the unknowns by one typical magnitude at the start, so
+    // that a path step weighs load and deformation alike whatever the load's units.
+    let response = (tangent[..m].iter().map(|v| v * v).sum::<f64>()).sqrt() / tangent[m].abs();
+    if response.is_finite() && response > 0.0 {
+        tracer.problem.range *= response;
+        tangent = tracer.tangent(&z).map_err(|e| failed(&joints, e))?;
+    }
     if tangent[m] * direction < 0.0 {
         tangent.iter_mut().for_each(|v| *v = -*v);
     }

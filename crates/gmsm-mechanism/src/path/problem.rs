@@ -1,7 +1,8 @@
 //! The corrector's system of pseudo-arclength continuation: the static shooting equations at
 //! load factor `λ`, `R(μ, λ) = 0`, bordered by the arclength condition
 //! `τ̂ · (ẑ − ẑ_k) = Δs` in scaled unknowns `ẑ = (μ_i / w_i, λ / Λ)`, where `w_i` are the
-//! scales Newton already measures the unknowns in and `Λ` the path's load range: unscaled, the
+//! scales Newton already measures the unknowns in and `Λ` the load factor's characteristic
+//! size (the load that moves the unknowns by one such scale at the start): unscaled, the
 //! forces (thousands of newtons) would swamp the positions (millimetres) in the step length.
 
 use gmsm_core::{Error as CoreError, MultipleShooting, NonlinearProblem};
@@ -27,8 +28,8 @@ pub(crate) struct PathProblem<'m> {
     /// Scales of the shooting unknowns and residual rows.
     w: Vec<f64>,
     row: Vec<f64>,
-    /// The load range `Λ`.
-    range: f64,
+    /// The load factor's scale `Λ` (see [`crate::path`]).
+    pub range: f64,
     /// The last point `z_k`, the unit tangent there in scaled unknowns, the step.
     pub anchor: Vec<f64>,
     pub tangent: Vec<f64>,

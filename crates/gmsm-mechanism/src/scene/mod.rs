@@ -25,6 +25,7 @@ mod inputs;
 mod joints;
 mod links;
 mod lumped;
+mod path;
 mod plausibility;
 mod probes;
 mod schema;
@@ -71,6 +72,7 @@ impl Validator<'_> {
         let initial_velocities = self.initial_velocities(&raw.initial.velocity, &links)?;
         let springs = self.springs(&raw.springs, &links)?;
         let probes = self.probes(&raw.probes, &links, &joints)?;
+        let path = raw.path.as_ref().map(|p| self.path(p, &analysis)).transpose()?;
         let mut model = Model {
             name: raw.scene.name.clone(),
             description: raw.scene.description.clone(),
@@ -83,6 +85,7 @@ impl Validator<'_> {
             holds,
             initial_velocities,
             springs,
+            path,
             warnings: Vec::new(),
         };
         self.topology(&model)?;

@@ -34,6 +34,31 @@ pub(super) struct SceneFile {
     pub(super) initial: InitialDef,
     #[serde(default)]
     pub(super) loads: Vec<PointLoadDef>,
+    #[serde(default)]
+    pub(super) path: Option<PathDef>,
+}
+
+/// `[path]`: the load path of a static scene.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct PathDef {
+    pub(super) from: Option<f64>,
+    pub(super) to: Option<f64>,
+    pub(super) step: Option<f64>,
+    pub(super) max_step: Option<f64>,
+    pub(super) min_step: Option<f64>,
+    pub(super) max_points: Option<usize>,
+    pub(super) stop: Option<PathStopDef>,
+    pub(super) stability: Option<bool>,
+}
+
+/// `[path] stop = { output, min, max }`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct PathStopDef {
+    pub(super) output: String,
+    pub(super) min: Option<f64>,
+    pub(super) max: Option<f64>,
 }
 
 /// `[[loads]]`: a dead point force and moment at `u` inside a link.

@@ -361,6 +361,11 @@ moment = -0.01
 name = "mid"
 at = { link = "wave", u = 0.5 }
 quantities = ["axial", "shear", "moment", "stress", "stress_left", "stress_right", "deflection"]
+[path]
+to = 1.0
+step = 0.1
+max_points = 4
+stop = { output = "mid.moment", min = -1e3, max = 1e3 }
 "#;
 
 #[test]
@@ -459,6 +464,16 @@ fn solve_briefly(mut m: Model) {
         if let Ok(r) = crate::statics::solve_static(&m) {
             assert!(r.probes.iter().all(|(_, v)| v.is_finite()), "{:?}", r.probes);
             assert!(r.unknowns.iter().all(|v| v.is_finite()));
+        }
+        // A scene with a path (the shapes scene's): a few of its points, and its lowest mode.
+        if let Some(p) = &m.path {
+            let p = crate::path::PathSettings { max_points: p.max_points.min(4), ..p.clone() };
+            if let Ok(r) = crate::path::trace_path(&m, &p) {
+                assert!(r.points.iter().all(|pt| pt.lambda.is_finite()), "non-finite load factor");
+            }
+            if let Ok(r) = crate::modes::natural_modes(&m, 1) {
+                assert!(r.modes.iter().all(|md| md.omega2.is_finite()), "non-finite frequency");
+            }
         }
         return;
     }
