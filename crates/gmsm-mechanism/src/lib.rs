@@ -13,7 +13,8 @@
 //! | a link's unstressed shape: natural curvature, its geometry | [`shape`] |
 //! | joint equations (paper Table 1, Eq. 9): constraints, the joint set, the joint library | [`joints`] |
 //! | the `u` grid shared by statics and dynamics: link profiles, interpolation | [`grid`] |
-//! | static equilibrium | [`statics`] |
+//! | finding a static equilibrium: direct, or by ramping the loads | [`equilibrium`] |
+//! | a static scene's solve and what it reports | [`statics`] |
 //! | natural frequencies, mode shapes, the stability count | [`modes`] |
 //! | equilibrium paths by arclength continuation, limit and bifurcation points | [`path`] |
 //! | Newmark / generalized-α coefficients and fields | [`integrator`] |
@@ -35,6 +36,7 @@
 
 pub mod accuracy;
 pub mod builtin;
+pub mod equilibrium;
 pub mod error;
 pub mod generate;
 pub mod grid;

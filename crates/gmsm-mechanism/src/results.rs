@@ -6,8 +6,10 @@ use std::io::{self, Write};
 use serde::Serialize;
 use serde::ser::SerializeMap;
 
+mod csv;
 mod modes;
 
+pub(crate) use self::csv::csv_number;
 pub use self::modes::{Mode, ModeKind, ModeShape, ModesResult};
 use crate::error::SimError;
 use crate::observe::energy::{DAMPING_COLUMN, Energy};
@@ -236,11 +238,6 @@ impl RunResult {
         }
         s
     }
-}
-
-/// A number as every CSV of gmsm writes it: 13 significant digits.
-pub(crate) fn csv_number(v: f64) -> String {
-    format!("{v:.12e}")
 }
 
 #[derive(Serialize)]

@@ -6,6 +6,7 @@
 
 pub mod analysis;
 pub mod joint;
+pub mod path;
 pub mod probe;
 
 use nalgebra::{Point2, Vector2};
@@ -19,6 +20,7 @@ pub use self::joint::{
     Body, EndRef, GroundRotation, JointKind, JointSpec, LinearSpring, Load, PlateRotation, SliderRotation,
     SpringEnd, TorsionSpring,
 };
+pub use self::path::{PathSettings, PathStop};
 pub use self::probe::{FrameTurn, Probe, ProbeFrame, ProbePoint, Quantity};
 use crate::inputs::Input;
 use crate::link::{LinkProps, PSI, X, Y};
@@ -157,7 +159,7 @@ pub struct Model {
     /// Linear springs between link ends or to the ground.
     pub springs: Vec<LinearSpring>,
     /// The load path of a static scene (`[path]`), when it names one.
-    pub path: Option<crate::path::PathSettings>,
+    pub path: Option<PathSettings>,
     /// What looked like a unit mistake when the scene was read (`[table] field: what was likely
     /// meant`): warnings, for `gmsm check`, the run summary and Python.
     pub warnings: Vec<String>,

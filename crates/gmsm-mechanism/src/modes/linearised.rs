@@ -14,11 +14,11 @@ use faer::Mat;
 use gmsm_core::{BoundaryConditions, Error as CoreError, LinearSolver, LinearSolverKind, MultipleShooting};
 use gmsm_core::{NonlinearProblem, OdeSystem};
 
+use crate::equilibrium::Equilibrium;
 use crate::grid::{LinkProfile, march_profiles};
 use crate::joints::JointSet;
 use crate::link::{LinkProps, LinkSystem, PSI, X, Y, build_link};
 use crate::model::Model;
-use crate::statics::Equilibrium;
 
 /// A matrix in pattern form, as the shooting problem writes its Jacobian.
 pub(crate) struct PatternMatrix {

@@ -24,11 +24,11 @@ use std::time::Instant;
 use faer::Mat;
 
 use self::linearised::Linearised;
+use crate::equilibrium::{Equilibrium, find_equilibrium};
 use crate::error::SimError;
 use crate::joints::JointSet;
 use crate::model::Model;
 use crate::results::{Mode, ModeKind, ModeShape, ModesResult};
-use crate::statics::{Equilibrium, find_equilibrium};
 
 /// `|s|` below this fraction of the structure's scale `EI / (Aρ L⁴)` is a rigid-body mode.
 pub const RIGID: f64 = 1e-6;

@@ -24,67 +24,19 @@ use gmsm_core::{
 use serde::Serialize;
 
 use self::problem::{PathProblem, links_at};
+use crate::equilibrium::{Equilibrium, failure_hint, ramped_props, static_grid};
 use crate::error::SimError;
 use crate::grid::{LinkProfile, initial_unknowns, march_profiles};
 use crate::joints::JointSet;
 use crate::model::Model;
+pub use crate::model::{PathSettings, PathStop};
 use crate::modes::unstable_directions;
 use crate::observe::{energy, link_shapes, probe_columns, probe_values, reactions};
 use crate::results::StaticResult;
-use crate::statics::{Equilibrium, failure_hint, ramped_props, static_grid};
 
 /// Most the tangent may turn in one step, rad: more, and the corrector may have jumped to
 /// another branch.
 pub const MAX_TURN: f64 = 0.5;
-
-/// A path's settings (`[path]` in a static scene).
-#[derive(Debug, Clone, PartialEq)]
-pub struct PathSettings {
-    /// Load factor at the start (default 0: unloaded).
-    pub from: f64,
-    /// Load factor at the end (default 1: the scene's loads).
-    pub to: f64,
-    /// First path step (default 0.05), in the arclength of scaled unknowns: each unknown in
-    /// its typical magnitude, `λ` in the load that moves them by one such unit at the start.
-    pub step: f64,
-    /// Largest path step, likewise (default 5; the step grows after easy corrections, shrinks
-    /// after hard ones and halves where the tangent turns by more than [`MAX_TURN`]).
-    pub max_step: f64,
-    /// Smallest path step before the path stops, likewise (default 1e-6).
-    pub min_step: f64,
-    /// Most points (default 500).
-    pub max_points: usize,
-    /// Stop when this output leaves `[min, max]` (a displacement bound).
-    pub stop: Option<PathStop>,
-    /// Count every point's unstable directions (default true).
-    pub stability: bool,
-}
-
-impl Default for PathSettings {
-    fn default() -> Self {
-        Self {
-            from: 0.0,
-            to: 1.0,
-            step: 0.05,
-            max_step: 5.0,
-            min_step: 1e-6,
-            max_points: 500,
-            stop: None,
-            stability: true,
-        }
-    }
-}
-
-/// A bound on one output that ends the path.
-#[derive(Debug, Clone, PartialEq)]
-pub struct PathStop {
-    /// An output name (`probe.quantity`, `JOINT.Fx`, `energy.strain`).
-    pub output: String,
-    /// Lower bound.
-    pub min: f64,
-    /// Upper bound.
-    pub max: f64,
-}
 
 /// What a path point is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]

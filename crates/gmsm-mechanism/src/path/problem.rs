@@ -7,11 +7,11 @@
 
 use gmsm_core::{Error as CoreError, MultipleShooting, NonlinearProblem};
 
+use crate::equilibrium::ramped_props;
 use crate::grid::Grid;
 use crate::joints::JointSet;
 use crate::link::{LinkSystem, build_link};
 use crate::model::Model;
-use crate::statics::ramped_props;
 
 /// The static links at load factor `lambda`.
 pub(crate) fn links_at(model: &Model, lambda: f64) -> Vec<Box<dyn LinkSystem>> {

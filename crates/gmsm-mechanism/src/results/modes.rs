@@ -2,7 +2,7 @@
 
 use serde::Serialize;
 
-use super::csv_number;
+use super::csv::csv_number;
 
 /// What an eigenvalue `ω²` of the linearised mechanism is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]

@@ -4,7 +4,7 @@ use super::check::Validator;
 use super::error::SceneError;
 use super::schema::PathDef;
 use crate::model::Analysis;
-use crate::path::{PathSettings, PathStop};
+use crate::model::{PathSettings, PathStop};
 
 impl Validator<'_> {
     /// The path's settings, each checked; defaults from [`PathSettings::default`].

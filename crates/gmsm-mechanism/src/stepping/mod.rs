@@ -57,6 +57,7 @@ pub use self::solver::{
 use self::solver::{dynamic_newton_options, rk4_step, subintervals_for, too_stiff_for};
 use self::state::RunState;
 use self::watch::Watch;
+use crate::equilibrium::static_links;
 use crate::error::SimError;
 use crate::grid::Grid;
 use crate::integrator::Scheme;
@@ -67,7 +68,6 @@ use crate::observe::{
     Energy, Recorder, damping_power, energy, generalized_loads, probe_columns, probe_values,
 };
 use crate::results::{RunFailure, RunResult, RunStats};
-use crate::statics::static_links;
 
 /// The time-discrete problem: the model, its integrator, and the link ODEs and joint
 /// equations that every step solves.

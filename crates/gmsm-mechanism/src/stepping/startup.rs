@@ -5,13 +5,13 @@ use super::Simulation;
 use super::solver::{MAX_SUBINTERVALS, auto_subintervals, stiffness_exponent, too_stiff_for};
 use super::state::LinkState;
 use super::velocities::{RigidVelocity, apply_velocities, initial_velocities, starts_moving};
+use crate::equilibrium::{failure_hint, solve_with_continuation, static_links};
 use crate::error::SimError;
 use crate::grid::{Grid, march_profiles, unknowns_from_profiles};
 use crate::integrator::{Field, Scheme};
 use crate::joints::JointSet;
 use crate::link::{PSI, X, Y};
 use crate::model::{GroundRotation, JointKind, Load, Subintervals};
-use crate::statics::{failure_hint, solve_with_continuation, static_links};
 
 /// `m` of the release sub-steps `Δt/2^m, Δt/2^m, …, Δt/2` (see [`Simulation::release`]).
 const RELEASE_SUBSTEPS: usize = 6;

@@ -1,0 +1,211 @@
+//! Finding a static equilibrium: the links without inertia, the joints with the holds in force,
+//! solved directly or, when that fails, by ramping the loads (held displacements included) from
+//! zero. What a static scene's solve ([`crate::statics`]), its modes ([`crate::modes`]) and its
+//! load path ([`crate::path`]) start from, and the resting start of a dynamic scene with holds.
+
+use gmsm_core::{Error as CoreError, MultipleShooting, Newton, NewtonOptions};
+
+use crate::error::SimError;
+use crate::grid::{Grid, LinkProfile, initial_unknowns, march_profiles};
+use crate::joints::{JointSet, moving_joints, rigid_mobility};
+use crate::link::{LinkProps, LinkSystem, build_link};
+use crate::model::{DEFAULT_STATIC_SUBINTERVALS, Model, Subintervals};
+use crate::observe::{Configuration, LinkVelocity};
+
+/// The links' ODEs without inertia.
+pub(crate) fn static_links(model: &Model) -> Vec<Box<dyn LinkSystem>> {
+    model.links.iter().map(|l| build_link(l.props.clone(), false)).collect()
+}
+
+/// Newton's work in a static solve.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct StaticWork {
+    /// Newton iterations, over every attempt.
+    pub iterations: usize,
+    /// Load steps that converged (1: the full load at once).
+    pub load_steps: usize,
+}
+
+/// Every link's properties with its distributed loads, pressure and gravity scaled by `lambda`
+/// (a load step of the continuation, a point of a load path).
+pub(crate) fn ramped_props(model: &Model, lambda: f64) -> Vec<LinkProps> {
+    let scale = |v: [f64; 2]| [lambda * v[0], lambda * v[1]];
+    let ramp = |p: &LinkProps| LinkProps {
+        load: [scale(p.load[0]), scale(p.load[1])],
+        gravity: scale(p.gravity),
+        pressure: scale(p.pressure),
+        ..p.clone()
+    };
+    model.links.iter().map(|l| ramp(&l.props)).collect()
+}
+
+/// The static links at load factor `lambda`, or `None` when they are those at 1 (λ = 1, or
+/// nothing along the links to scale).
+fn ramped_links(model: &Model, lambda: f64) -> Option<Vec<Box<dyn LinkSystem>>> {
+    let along = |p: &LinkProps| p.load != [[0.0; 2]; 2] || p.gravity != [0.0; 2] || p.pressure != [0.0; 2];
+    if lambda == 1.0 || !model.links.iter().any(|l| along(&l.props)) {
+        return None;
+    }
+    Some(ramped_props(model, lambda).into_iter().map(|p| build_link(p, false)).collect())
+}
+
+/// Solves statics with the given joint set at time `t` (for the inputs); on failure ramps the
+/// loads (held displacements, point loads, distributed loads and gravity included) from zero,
+/// halving the increment when a step fails. The error is the last failure.
+pub(crate) fn solve_with_continuation(
+    model: &Model,
+    links: &[Box<dyn LinkSystem>],
+    joints: &mut JointSet,
+    grid: &Grid,
+    t: f64,
+) -> Result<(Vec<f64>, StaticWork), CoreError> {
+    let mut newton = Newton::new(NewtonOptions { max_iterations: 40, ..Default::default() })?;
+    let mut mu = initial_unknowns(model, grid.subintervals());
+    let mut work = StaticWork::default();
+    let mut solve = |joints: &mut JointSet, lambda: f64, x: &mut Vec<f64>| -> Result<(), CoreError> {
+        joints.set_time(t, lambda, &model.inputs);
+        let ramped = ramped_links(model, lambda);
+        let mut problem = MultipleShooting::new(ramped.as_deref().unwrap_or(links), &*joints, grid.shooting)?;
+        let mut trial = x.clone();
+        let solved = newton.solve(&mut problem, &mut trial);
+        work.iterations += match &solved {
+            Ok(s) => s.iterations,
+            Err(e) => e.not_converged().map_or(0, |nc| nc.iterations),
+        };
+        solved?;
+        work.load_steps += 1;
+        *x = trial;
+        Ok(())
+    };
+    if solve(joints, 1.0, &mut mu).is_ok() {
+        return Ok((mu, work));
+    }
+    let (mut lambda, mut inc) = (0.0f64, 0.125f64);
+    while lambda < 1.0 {
+        let next = (lambda + inc).min(1.0);
+        match solve(joints, next, &mut mu) {
+            Ok(()) => {
+                lambda = next;
+                inc = (inc * 1.5).min(0.25);
+            }
+            Err(e) => {
+                inc *= 0.5;
+                if inc < 1.0 / 4096.0 {
+                    return Err(e);
+                }
+            }
+        }
+    }
+    Ok((mu, work))
+}
+
+/// What a static solve's failure means for the mechanism: a free motion nothing holds (with
+/// the joints it moves through), or equations that are dependent where they were solved.
+/// Empty, or starting with ". ".
+pub(crate) fn failure_hint(model: &Model, joints: &JointSet, e: &CoreError) -> String {
+    let singular = matches!(e, CoreError::SingularJacobian { .. });
+    let mobility = rigid_mobility(model, joints);
+    if mobility > 0 && (singular || e.not_converged().is_some()) {
+        let through = moving_joints(model);
+        let through =
+            if through.is_empty() { String::new() } else { format!(" through {}", through.join(", ")) };
+        format!(
+            ". The scene is a mechanism: taken as rigid links it has {mobility} free motion{}{through} (3 \
+             per link less the joints' position and angle conditions), and a static solve finds an \
+             equilibrium only where a load's stiffness holds each. Clamp the joint, hold a point with \
+             [[initial.hold]], or run the scene dynamically",
+            if mobility == 1 { "" } else { "s" }
+        )
+    } else if singular {
+        ". The joint equations are dependent in this configuration (links aligned at a dead point, \
+         or a joint condition that repeats another's)"
+            .into()
+    } else if !model.holds.is_empty() {
+        ". The held displacements may be out of the mechanism's reach (its links do not stretch that \
+         far) or need more load than the continuation could ramp in"
+            .into()
+    } else {
+        String::new()
+    }
+}
+
+/// An equilibrium on its grid: the unknowns, the links' states, what the observables read.
+pub(crate) struct Equilibrium {
+    pub grid: Grid,
+    pub mu: Vec<f64>,
+    pub profiles: Vec<LinkProfile>,
+}
+
+impl Configuration for Equilibrium {
+    fn profile(&self, link: usize) -> &LinkProfile {
+        &self.profiles[link]
+    }
+
+    fn velocity(&self, _link: usize) -> Option<LinkVelocity<'_>> {
+        None
+    }
+
+    fn grid_steps(&self) -> usize {
+        self.grid.steps()
+    }
+}
+
+/// The shooting grid of a static solve of `model`.
+pub(crate) fn static_grid(model: &Model) -> Result<Grid, SimError> {
+    let n_sub = match model.analysis.subintervals {
+        Subintervals::Count(n) => n,
+        Subintervals::Auto => DEFAULT_STATIC_SUBINTERVALS,
+    };
+    let n_sub = model.subintervals_for(n_sub).map_err(SimError::Setup)?;
+    Ok(Grid::new(n_sub, model.analysis.step))
+}
+
+/// The static equilibrium of `model` with its holds, loads and gravity (of a dynamic scene too,
+/// at t = 0), with Newton's work and the joint set it satisfies. With `unstressed_if_balanced`
+/// the unstressed configuration is taken as it is when it already balances: an unloaded
+/// mechanism or a free body has a singular Jacobian there (a static run reports that as a
+/// mechanism; its modes are rigid-body modes).
+pub(crate) fn find_equilibrium(
+    model: &Model,
+    unstressed_if_balanced: bool,
+) -> Result<(Equilibrium, StaticWork, JointSet), SimError> {
+    let grid = static_grid(model)?;
+    let links = static_links(model);
+    // Held displacements are prescribed displacements in statics.
+    let mut joints = JointSet::held(model).map_err(SimError::Setup)?;
+    let failed =
+        |joints: &JointSet, source| SimError::Static { hint: failure_hint(model, joints, &source), source };
+    let balanced = if unstressed_if_balanced {
+        unstressed_balances(model, &links, &mut joints, &grid)
+    } else {
+        Ok(None)
+    };
+    let (mu, work) = match balanced {
+        Ok(Some(mu)) => (mu, StaticWork::default()),
+        Ok(None) => solve_with_continuation(model, &links, &mut joints.clone(), &grid, 0.0)
+            .map_err(|e| failed(&joints, e))?,
+        Err(e) => return Err(failed(&joints, e)),
+    };
+    let profiles = model.links.iter().map(|l| LinkProfile::zeros(l.props.dim(), grid.points())).collect();
+    let mut eq = Equilibrium { grid, mu, profiles };
+    march_profiles(&links, &joints, &grid, &eq.mu, eq.profiles.iter_mut()).map_err(|e| failed(&joints, e))?;
+    Ok((eq, work, joints))
+}
+
+/// The unstressed configuration's unknowns when its residual is within Newton's tolerance.
+fn unstressed_balances(
+    model: &Model,
+    links: &[Box<dyn LinkSystem>],
+    joints: &mut JointSet,
+    grid: &Grid,
+) -> Result<Option<Vec<f64>>, CoreError> {
+    use gmsm_core::NonlinearProblem;
+    joints.set_time(0.0, 1.0, &model.inputs);
+    let mu = initial_unknowns(model, grid.subintervals());
+    let mut problem = MultipleShooting::new(links, &*joints, grid.shooting)?;
+    let mut r = vec![0.0; mu.len()];
+    problem.residual(&mu, &mut r)?;
+    let tol = NewtonOptions::default().residual_tol;
+    let balanced = r.iter().enumerate().all(|(i, v)| (v / problem.residual_scale(i)).abs() <= tol);
+    Ok(balanced.then_some(mu))
+}
