@@ -1,0 +1,97 @@
+"""Force-deflection curves and natural frequencies from Python: the figures of
+docs/paths-and-modes.md.
+
+    pip install "./python[plot]"
+    python examples/python/paths_and_modes.py docs/figures
+
+1. A cantilever's tip-load path from 0 to P L^2/EI = 10 (gmsm.path), against Bisshopp-Drucker's
+   end value.
+2. A pinned column on a roller under an axial force P: its first frequency squared against P
+   (gmsm.modes), a straight line to zero at the buckling load pi^2 EI/L^2, and the count of
+   unstable directions of the straight column beyond it.
+"""
+
+import math
+import sys
+
+import gmsm
+from gmsm import plot
+
+E, RHO, B, T, L = 200e9, 7850.0, 0.02, 0.002, 0.5
+EI = E * B * T**3 / 12
+
+BEAM = """
+[scene]
+name = "{name}"
+[analysis]
+kind = "static"
+subintervals = 4
+step = 0.0025
+[materials.steel]
+E = 200e9
+rho = 7850.0
+[sections.strip]
+rectangle = {{ b = 0.02, t = 0.002 }}
+[[links]]
+name = "beam"
+length = 0.5
+material = "steel"
+section = "strip"
+start = [0.0, 0.0]
+[[joints]]
+name = "left"
+kind = "ground"
+ends = ["beam.start"]
+rotation = "{root}"
+[[joints]]
+name = "right"
+ends = ["beam.end"]
+{end}
+[[probes]]
+name = "tip"
+at = "beam.end"
+quantities = ["dx", "dy"]
+"""
+
+
+def cantilever_path(out):
+    p = 10 * EI / L**2
+    scene = gmsm.Scene.from_toml(
+        BEAM.format(name="cantilever_path", root="clamped", end=f'kind = "free"\nforce = [0.0, {-p}]')
+        + "[path]\nto = 1.0\nmax_step = 0.5\n"
+    )
+    res = gmsm.path(scene)
+    dy = res["rows"][-1][res["columns"].index("tip.dy")]
+    print(f"cantilever: {len(res['rows'])} points, tip dy / L at P L^2/EI = 10: {-dy / L:.6f} (Bisshopp-Drucker 0.8106)")
+    plot.path(res, x="tip.dy", path=f"{out}/cantilever_path.png")
+
+
+def column_frequencies(out):
+    p_cr = math.pi**2 * EI / L**2
+    ratios = [0.0, 0.2, 0.4, 0.6, 0.8, 0.95, 1.05, 1.2]
+    first, unstable = [], []
+    for r in ratios:
+        end = f'kind = "slider"\naxis = [1.0, 0.0]\nforce = {-r * p_cr}'
+        res = gmsm.modes(gmsm.Scene.from_toml(BEAM.format(name="column", root="free", end=end)), 1)
+        first.append(res["modes"][0]["omega2"])
+        unstable.append(res["unstable"])
+    for r, w, u in zip(ratios, first, unstable):
+        print(f"column: P/Pcr = {r:4.2f}  omega1^2 = {w:+.6e} 1/s^2  unstable directions {u}")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 5))
+    ax.plot(ratios, [w / first[0] for w in first], "o-", label="gmsm modes")
+    ax.plot([0, 1.2], [1, -0.2], "k--", lw=0.8, label="1 - P/Pcr")
+    ax.axhline(0, color="grey", lw=0.5)
+    ax.set_xlabel("P / Pcr")
+    ax.set_ylabel("omega1^2 / omega1^2(0)")
+    ax.set_title("pinned column: first frequency squared under axial load")
+    ax.legend()
+    ax.grid(True, alpha=0.3)
+    fig.savefig(f"{out}/column_frequency.png", dpi=110)
+
+
+if __name__ == "__main__":
+    out = sys.argv[1] if len(sys.argv) > 1 else "."
+    cantilever_path(out)
+    column_frequencies(out)
