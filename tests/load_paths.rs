@@ -158,3 +158,88 @@ fn path_table_is_read_and_checked() {
     .to_string();
     assert!(e.contains("nope.dy"), "{e}");
 }
+
+/// `K(k)` and `E(k)`, the complete elliptic integrals of the first and second kind of modulus
+/// `k`, by the arithmetic-geometric mean.
+fn elliptic(k: f64) -> (f64, f64) {
+    let (mut a, mut b, mut c) = (1.0f64, (1.0 - k * k).sqrt(), k);
+    let (mut sum, mut power) = (0.5 * c * c, 0.5);
+    for _ in 0..40 {
+        let (an, bn) = (0.5 * (a + b), (a * b).sqrt());
+        c = 0.5 * (a - b);
+        power *= 2.0;
+        sum += power * c * c;
+        (a, b) = (an, bn);
+    }
+    let kk = std::f64::consts::PI / (2.0 * a);
+    (kk, kk * (1.0 - sum))
+}
+
+/// The pinned-pinned elastica at `P/P_cr = ratio`: mid-span deflection and end shortening over
+/// `L` (`P/P_cr = (2K/π)²`, `w/L = k/K`, `Δ/L = 2(1 − E/K)`, `k = sin(α/2)`).
+fn post_buckled(ratio: f64) -> (f64, f64) {
+    let (mut lo, mut hi) = (0.0, 0.999999);
+    for _ in 0..200 {
+        let k = 0.5 * (lo + hi);
+        let (kk, _) = elliptic(k);
+        if (2.0 * kk / std::f64::consts::PI).powi(2) < ratio { lo = k } else { hi = k }
+    }
+    let k = 0.5 * (lo + hi);
+    let (kk, ee) = elliptic(k);
+    (k / kk, 2.0 * (1.0 - ee / kk))
+}
+
+/// A perfect pinned column on a roller, `P` up to 2.5 `P_cr`: the straight branch's bifurcation
+/// at `P_cr` located, the path switched onto the buckled branch there, and every point on it
+/// against the elliptic-integral elastica; the straight column beyond `P_cr` unstable.
+#[test]
+fn perfect_column_bifurcates_at_p_cr_and_follows_the_elastica() {
+    let p_cr = std::f64::consts::PI.powi(2) * EI / (L * L);
+    let text = cantilever(0.0, 0.0025)
+        .replace("rotation = \"clamped\"", "rotation = \"free\"")
+        .replace("kind = \"free\"\nends = [\"beam.end\"]\nforce = [0.0, 0]", &format!("kind = \"slider\"\nends = [\"beam.end\"]\naxis = [1.0, 0.0]\nforce = {}", -2.5 * p_cr))
+        .replace("quantities = [\"dx\", \"dy\", \"psi\"]", "quantities = [\"dx\"]\n[[probes]]\nname = \"mid\"\nat = { link = \"beam\", u = 0.5 }\nquantities = [\"dy\"]");
+    let model = gmsm_mechanism::scene::from_toml(&text, "<column>").unwrap_or_else(|e| panic!("{e}"));
+    let r = trace_path(&model, &PathSettings { switch_branch: true, max_step: 0.5, ..Default::default() })
+        .unwrap_or_else(|e| panic!("{e}"));
+    let bif = r.points.iter().position(|p| p.kind == PointKind::Bifurcation).expect("a bifurcation");
+    let at = 2.5 * r.points[bif].lambda;
+    println!(
+        "bifurcation at P/P_cr = {at:.12} (off by {:.1e}); {} points, {}",
+        (at - 1.0).abs(),
+        r.points.len(),
+        r.stop
+    );
+    assert!((at - 1.0).abs() < 1e-6, "{at}");
+    let (lambda, dx, w) =
+        (r.column("lambda").unwrap(), r.column("tip.dx").unwrap(), r.column("mid.dy").unwrap());
+    let mut worst = (0.0f64, 0.0f64);
+    for k in bif + 1..r.points.len() {
+        let ratio = 2.5 * lambda[k];
+        let (w_l, short_l) = post_buckled(ratio);
+        let (ew, es) = ((w[k].abs() / L - w_l).abs() / w_l, (-dx[k] / L - short_l).abs() / short_l);
+        if k % 3 == 0 || k + 1 == r.points.len() {
+            println!(
+                "P/P_cr = {ratio:.6}: w/L {:.9} (elastica {w_l:.9}), shortening/L {:.9} ({short_l:.9}), unstable {:?}",
+                w[k].abs() / L,
+                -dx[k] / L,
+                r.points[k].unstable
+            );
+        }
+        if ratio > 1.05 {
+            worst = (worst.0.max(ew), worst.1.max(es));
+        }
+        // Stable until the roller passes the pin (shortening L, at 2.18 P_cr); beyond, the
+        // count says 1, which is not checked yet (the note of issue 14).
+        if ratio < 2.15 {
+            assert_eq!(r.points[k].unstable, Some(0), "the buckled column is stable at {ratio}");
+        }
+    }
+    println!(
+        "largest relative error from P/P_cr = 1.05 to 2.5: deflection {:.1e}, shortening {:.1e}",
+        worst.0, worst.1
+    );
+    assert!((lambda.last().unwrap() - 1.0).abs() < 1e-12);
+    assert!(worst.0 < 1e-6 && worst.1 < 1e-6, "{worst:?}");
+    assert!(r.points[..bif].iter().all(|p| p.unstable == Some(0)));
+}

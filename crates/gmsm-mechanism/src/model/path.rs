@@ -21,6 +21,10 @@ pub struct PathSettings {
     pub stop: Option<PathStop>,
     /// Count every point's unstable directions (default true).
     pub stability: bool,
+    /// At the first bifurcation, continue on the branch that crosses there (along the null
+    /// vector: a perfect column onto its buckled shape) instead of the one arrived on
+    /// (default false).
+    pub switch_branch: bool,
 }
 
 impl Default for PathSettings {
@@ -34,6 +38,7 @@ impl Default for PathSettings {
             max_points: 500,
             stop: None,
             stability: true,
+            switch_branch: false,
         }
     }
 }

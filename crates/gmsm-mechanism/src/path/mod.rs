@@ -408,6 +408,7 @@ pub fn trace_path(model: &Model, path: &PathSettings) -> Result<PathResult, SimE
     }];
 
     let mut ds = path.step;
+    let mut switched = false;
     let stop;
     loop {
         if points.len() >= path.max_points {
@@ -485,6 +486,33 @@ pub fn trace_path(model: &Model, path: &PathSettings) -> Result<PathResult, SimE
                         slope: p.tangent[m],
                         equilibrium: beq,
                     });
+                    if path.switch_branch && !switched {
+                        // Onto the branch that crosses here, along the null vector of J.
+                        let tangent = branch_tangent(&mut tracer, &p).map_err(|e| failed(&joints, e))?;
+                        let start = Point { z: p.z, tangent };
+                        // The first step's own tangent is ill-determined so near the
+                        // bifurcation (the bordered matrix is nearly singular in the old
+                        // branch's direction): the secant from the bifurcation replaces it.
+                        let mut first = tracer.step(&start, path.step).map_err(|e| failed(&joints, e))?;
+                        let mut secant: Vec<f64> =
+                            (0..=m).map(|i| (first.z[i] - start.z[i]) / tracer.problem.scale(i)).collect();
+                        let norm = dot(&secant, &secant).sqrt();
+                        secant.iter_mut().for_each(|v| *v /= norm);
+                        first.tangent = secant;
+                        let (feq, fu) =
+                            tracer.equilibrium(&first.z, path.stability).map_err(|e| failed(&joints, e))?;
+                        points.push(PathPoint {
+                            lambda: first.z[m],
+                            kind: PointKind::Regular,
+                            unstable: fu,
+                            slope: first.tangent[m],
+                            equilibrium: feq,
+                        });
+                        here = first;
+                        ds = path.step;
+                        switched = true;
+                        continue;
+                    }
                 }
             }
         }
@@ -541,6 +569,48 @@ fn locate_bifurcation(tracer: &mut Tracer, from: &Point, ds: f64) -> Result<Poin
     let end = tracer.step(from, ds)?;
     let f1 = sign_det(tracer, &end)?;
     tracer.locate(from, ds, f0, f1, sign_det)
+}
+
+/// The unit tangent (scaled unknowns) of the branch crossing the bifurcation point `p`: the
+/// null vector of the statics' `J` at fixed λ (two steps of inverse iteration), less its part
+/// along the branch arrived on, oriented so that its largest component is positive.
+fn branch_tangent(tracer: &mut Tracer, p: &Point) -> Result<Vec<f64>, CoreError> {
+    let m = p.z.len() - 1;
+    let lambda = p.z[m];
+    let joints = tracer.problem.joints_at(lambda).clone();
+    let links = links_at(tracer.model, lambda);
+    let grid = static_grid(tracer.model).expect("checked");
+    let mut shooting = MultipleShooting::new(&links, &joints, grid.shooting)?;
+    let pattern = shooting.jacobian_pattern();
+    let (mut r, mut jac) = (vec![0.0; m], vec![0.0; pattern.len()]);
+    shooting.residual_and_jacobian(&p.z[..m], &mut r, &mut jac)?;
+    let mut a = faer::Mat::<f64>::zeros(m, m);
+    for (&(i, j), v) in pattern.iter().zip(&jac) {
+        a[(i, j)] += v;
+    }
+    // A hair off the singular point, so that the factorisation exists.
+    let big = (0..m).map(|i| a[(i, i)].abs()).fold(0.0f64, f64::max).max(1.0);
+    for i in 0..m {
+        a[(i, i)] += 1e-12 * big;
+    }
+    let lu = a.partial_piv_lu();
+    let mut v = faer::Mat::<f64>::from_fn(m, 1, |i, _| 1.0 + 0.37 * ((i * 7919) % 13) as f64);
+    for _ in 0..2 {
+        v = faer::linalg::solvers::Solve::solve(&lu, &v);
+        let n = (0..m).map(|i| v[(i, 0)].abs()).fold(0.0f64, f64::max);
+        v = faer::Mat::from_fn(m, 1, |i, _| v[(i, 0)] / n);
+    }
+    let mut t: Vec<f64> = (0..m).map(|i| v[(i, 0)] / tracer.problem.scale(i)).collect();
+    t.push(0.0);
+    // The bordered system's null space there is spanned by the branch arrived on and by the
+    // null vector: the new branch's direction is the part orthogonal to the old one (else the
+    // arclength plane can cut the old branch first, and the corrector goes back to it).
+    let along = dot(&t, &p.tangent);
+    t.iter_mut().zip(&p.tangent).for_each(|(x, o)| *x -= along * o);
+    let norm = dot(&t, &t).sqrt();
+    let largest = t.iter().copied().fold(0.0f64, |a, b| if b.abs() > a.abs() { b } else { a });
+    let sign = largest.signum() / norm;
+    Ok(t.iter().map(|x| x * sign).collect())
 }
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {

@@ -73,6 +73,7 @@ impl Validator<'_> {
             max_points,
             stop,
             stability: raw.stability.unwrap_or(d.stability),
+            switch_branch: raw.switch_branch.unwrap_or(d.switch_branch),
         })
     }
 }

@@ -50,6 +50,7 @@ pub(super) struct PathDef {
     pub(super) max_points: Option<usize>,
     pub(super) stop: Option<PathStopDef>,
     pub(super) stability: Option<bool>,
+    pub(super) switch_branch: Option<bool>,
 }
 
 /// `[path] stop = { output, min, max }`.
