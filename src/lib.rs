@@ -176,13 +176,25 @@ pub fn static_summary(name: &str, r: &StaticResult) -> String {
 /// ends in `.json`; otherwise the outputs' CSV there and the deformed shapes' CSV beside it
 /// (`NAME.shape.csv` for `NAME.csv`). Returns the paths written.
 pub fn write_static(r: &StaticResult, path: &str) -> std::io::Result<Vec<String>> {
+    write_with_shapes(path, || r.to_json(), || r.to_csv(), || r.shapes_csv())
+}
+
+/// Writes JSON to `path` when it ends in `.json`; otherwise the CSV there and the shapes' CSV
+/// beside it (`NAME.shape.csv` for `NAME.csv`). Returns the paths written. What a static solve,
+/// the modes and a path write alike.
+fn write_with_shapes(
+    path: &str,
+    json: impl FnOnce() -> String,
+    csv: impl FnOnce() -> String,
+    shapes: impl FnOnce() -> String,
+) -> std::io::Result<Vec<String>> {
     if path.ends_with(".json") {
-        std::fs::write(path, r.to_json())?;
+        std::fs::write(path, json())?;
         return Ok(vec![path.to_string()]);
     }
     let shape = format!("{}.shape.csv", path.strip_suffix(".csv").unwrap_or(path));
-    std::fs::write(path, r.to_csv())?;
-    std::fs::write(&shape, r.shapes_csv())?;
+    std::fs::write(path, csv())?;
+    std::fs::write(&shape, shapes())?;
     Ok(vec![path.to_string(), shape])
 }
 
@@ -216,14 +228,7 @@ pub fn modes_summary(r: &ModesResult) -> String {
 /// Writes modes to `path`: JSON when it ends in `.json`, otherwise the table's CSV there and
 /// the shapes' CSV beside it (`NAME.shape.csv` for `NAME.csv`). Returns the paths written.
 pub fn write_modes(r: &ModesResult, path: &str) -> std::io::Result<Vec<String>> {
-    if path.ends_with(".json") {
-        std::fs::write(path, r.to_json())?;
-        return Ok(vec![path.to_string()]);
-    }
-    let shape = format!("{}.shape.csv", path.strip_suffix(".csv").unwrap_or(path));
-    std::fs::write(path, r.to_csv())?;
-    std::fs::write(&shape, r.shapes_csv())?;
-    Ok(vec![path.to_string(), shape])
+    write_with_shapes(path, || r.to_json(), || r.to_csv(), || r.shapes_csv())
 }
 
 /// A path's summary: points, the limit and bifurcation points, why it ended.
@@ -253,14 +258,7 @@ pub fn path_summary(r: &PathResult) -> String {
 /// Writes a path to `path`: JSON when it ends in `.json`, otherwise its rows' CSV there and the
 /// shapes of its start, limit, bifurcation and end points beside it (`NAME.shape.csv`).
 pub fn write_path(r: &PathResult, path: &str) -> std::io::Result<Vec<String>> {
-    if path.ends_with(".json") {
-        std::fs::write(path, r.to_json())?;
-        return Ok(vec![path.to_string()]);
-    }
-    let shape = format!("{}.shape.csv", path.strip_suffix(".csv").unwrap_or(path));
-    std::fs::write(path, r.to_csv())?;
-    std::fs::write(&shape, r.shapes_csv())?;
-    Ok(vec![path.to_string(), shape])
+    write_with_shapes(path, || r.to_json(), || r.to_csv(), || r.shapes_csv())
 }
 
 /// A run as the text of `path`: JSON when it ends in `.json`, CSV otherwise.

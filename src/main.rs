@@ -271,25 +271,7 @@ fn path(scene: &str, to: Option<f64>, points: Option<usize>, output: Option<Stri
     }
     say!("{}", gmsm::warnings(&model));
     let output = output.unwrap_or_else(|| format!("{}.path.csv", model.name));
-    match trace_path(&model, &settings) {
-        Ok(r) => {
-            say!("{}", gmsm::path_summary(&r));
-            match gmsm::write_path(&r, &output) {
-                Ok(paths) => {
-                    paths.iter().for_each(|p| sayln!("  wrote {p}"));
-                    ExitCode::SUCCESS
-                }
-                Err(e) => {
-                    eprintln!("error: cannot write {output}: {e}");
-                    ExitCode::from(2)
-                }
-            }
-        }
-        Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::from(1)
-        }
-    }
+    report(trace_path(&model, &settings), gmsm::path_summary, gmsm::write_path, &output)
 }
 
 /// Exit code 2: bad input; 1: the equilibrium or a frequency was not found.
@@ -303,23 +285,33 @@ fn modes(scene: &str, count: usize, overrides: Overrides, output: Option<String>
     }
     say!("{}", gmsm::warnings(&model));
     let output = output.unwrap_or_else(|| format!("{}.modes.csv", model.name));
-    match natural_modes(&model, count) {
-        Ok(r) => {
-            say!("{}", gmsm::modes_summary(&r));
-            match gmsm::write_modes(&r, &output) {
-                Ok(paths) => {
-                    paths.iter().for_each(|p| sayln!("  wrote {p}"));
-                    ExitCode::SUCCESS
-                }
-                Err(e) => {
-                    eprintln!("error: cannot write {output}: {e}");
-                    ExitCode::from(2)
-                }
-            }
-        }
+    report(natural_modes(&model, count), gmsm::modes_summary, gmsm::write_modes, &output)
+}
+
+/// Prints an analysis' summary and writes it to `output` (exit 2 when that fails), or prints
+/// its error (exit 1).
+fn report<R, E: std::fmt::Display>(
+    outcome: Result<R, E>,
+    summary: fn(&R) -> String,
+    write: fn(&R, &str) -> std::io::Result<Vec<String>>,
+    output: &str,
+) -> ExitCode {
+    let r = match outcome {
+        Ok(r) => r,
         Err(e) => {
             eprintln!("error: {e}");
-            ExitCode::from(1)
+            return ExitCode::from(1);
+        }
+    };
+    say!("{}", summary(&r));
+    match write(&r, output) {
+        Ok(paths) => {
+            paths.iter().for_each(|p| sayln!("  wrote {p}"));
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: cannot write {output}: {e}");
+            ExitCode::from(2)
         }
     }
 }

@@ -3,7 +3,7 @@
 
 use std::time::Instant;
 
-use crate::equilibrium::{find_equilibrium, ramped_props};
+use crate::equilibrium::{Equilibrium, find_equilibrium, ramped_props};
 use crate::error::SimError;
 use crate::model::Model;
 use crate::modes::unstable_directions;
@@ -17,17 +17,25 @@ pub fn solve_static(model: &Model) -> Result<StaticResult, SimError> {
     }
     let start = Instant::now();
     let (eq, work, joints) = find_equilibrium(model, false)?;
-    let unstable = unstable_directions(model, ramped_props(model, 1.0), &eq, joints);
-    let probes = probe_columns(model).into_iter().zip(probe_values(model, &eq, 0.0)).collect();
-    Ok(StaticResult {
-        probes,
+    let unstable = unstable_directions(model, ramped_props(model, 1.0), &eq, joints).ok();
+    let mut result = static_result(model, eq, unstable);
+    (result.newton_iterations, result.load_steps) = (work.iterations, work.load_steps);
+    result.wall_time = start.elapsed().as_secs_f64();
+    Ok(result)
+}
+
+/// What an equilibrium reads as a static result: probes, strain energy, shapes, reactions and
+/// the stability count given (Newton's work and the wall time left zero for the caller).
+pub(crate) fn static_result(model: &Model, eq: Equilibrium, unstable: Option<usize>) -> StaticResult {
+    StaticResult {
+        probes: probe_columns(model).into_iter().zip(probe_values(model, &eq, 0.0)).collect(),
         strain_energy: energy(model, &eq, 0.0, 0.0).strain,
         shapes: link_shapes(model, &eq),
         reactions: reactions(model, &eq),
-        newton_iterations: work.iterations,
-        load_steps: work.load_steps,
-        unstable: unstable.ok(),
-        wall_time: start.elapsed().as_secs_f64(),
+        newton_iterations: 0,
+        load_steps: 0,
+        unstable,
+        wall_time: 0.0,
         unknowns: eq.mu,
-    })
+    }
 }

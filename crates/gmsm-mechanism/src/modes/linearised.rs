@@ -29,11 +29,8 @@ pub(crate) struct PatternMatrix {
 
 /// `det A` of the `m × m` matrix in pattern form as `(ln |det|, sign)` (sign 0 when singular),
 /// from a dense LU.
-pub(crate) fn log_det(m: usize, pattern: &[(usize, usize)], values: &[f64]) -> (f64, f64) {
-    let mut a = Mat::<f64>::zeros(m, m);
-    for (&(r, c), v) in pattern.iter().zip(values) {
-        a[(r, c)] += v;
-    }
+pub(crate) fn log_det(m: usize, matrix: &PatternMatrix) -> (f64, f64) {
+    let a = matrix.dense(m);
     let lu = a.partial_piv_lu();
     let (mut log, mut sign) = (0.0, 1.0);
     let u = lu.U();
@@ -60,6 +57,17 @@ pub(crate) fn log_det(m: usize, pattern: &[(usize, usize)], values: &[f64]) -> (
         }
     }
     (log, sign)
+}
+
+impl PatternMatrix {
+    /// The `m × m` dense matrix (duplicates summed).
+    pub(crate) fn dense(&self, m: usize) -> Mat<f64> {
+        let mut a = Mat::<f64>::zeros(m, m);
+        for (&(r, c), v) in self.pattern.iter().zip(&self.values) {
+            a[(r, c)] += v;
+        }
+        a
+    }
 }
 
 /// The linearised problem about one equilibrium.
@@ -151,8 +159,7 @@ impl<'e> Linearised<'e> {
     /// singular at every `s` (the nearly indeterminate axial force of a shallow arch between
     /// clamps) only scales it.
     pub(crate) fn log_det(&mut self, s: f64) -> Result<(f64, f64), CoreError> {
-        let jac = self.jacobian(s)?;
-        Ok(log_det(self.eq.mu.len(), &jac.pattern, &jac.values))
+        Ok(log_det(self.eq.mu.len(), &self.jacobian(s)?))
     }
 
     /// An error when `J(s)` is singular at two unrelated trial values: then it is at every

@@ -292,8 +292,8 @@ pub(crate) fn unstable_directions(
 
 /// `sign(det A) |det A|^(1/m)` of the `m × m` matrix in pattern form: continuous, of moderate
 /// size, zero where `A` is singular (a bifurcation along a path).
-pub(crate) fn signed_det(m: usize, pattern: &[(usize, usize)], values: &[f64]) -> f64 {
-    let (log, sign) = linearised::log_det(m, pattern, values);
+pub(crate) fn signed_det(m: usize, matrix: &linearised::PatternMatrix) -> f64 {
+    let (log, sign) = linearised::log_det(m, matrix);
     sign * (log / m as f64).exp()
 }
 

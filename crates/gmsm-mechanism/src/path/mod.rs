@@ -26,13 +26,16 @@ use serde::Serialize;
 use self::problem::{PathProblem, links_at};
 use crate::equilibrium::{Equilibrium, failure_hint, ramped_props, static_grid};
 use crate::error::SimError;
+use crate::grid::Grid;
 use crate::grid::{LinkProfile, initial_unknowns, march_profiles};
 use crate::joints::JointSet;
 use crate::model::Model;
 pub use crate::model::{PathSettings, PathStop};
+use crate::modes::linearised::PatternMatrix;
 use crate::modes::unstable_directions;
-use crate::observe::{energy, link_shapes, probe_columns, probe_values, reactions};
+use crate::observe::probe_columns;
 use crate::results::StaticResult;
+use crate::statics::static_result;
 
 /// Most the tangent may turn in one step, rad: more, and the corrector may have jumped to
 /// another branch.
@@ -194,6 +197,7 @@ struct Point {
 /// The continuation's state: the bordered problem, Newton, the work done.
 struct Tracer<'m> {
     model: &'m Model,
+    grid: Grid,
     problem: PathProblem<'m>,
     newton: Newton,
     iterations: usize,
@@ -241,18 +245,21 @@ impl<'m> Tracer<'m> {
         Ok(Point { z, tangent })
     }
 
-    /// The equilibrium at `z` as a static result, with its unstable count when asked.
-    fn equilibrium(
+    /// The path point at `z`: its equilibrium as a static result, with its unstable count
+    /// when asked.
+    fn point(
         &mut self,
         z: &[f64],
+        kind: PointKind,
+        slope: f64,
         stability: bool,
-    ) -> Result<(StaticResult, Option<usize>), CoreError> {
+    ) -> Result<PathPoint, CoreError> {
         let m = z.len() - 1;
         let lambda = z[m];
         let model = self.model;
         let joints = self.problem.joints_at(lambda).clone();
         let links = links_at(model, lambda);
-        let grid = static_grid(model).expect("checked at the start");
+        let grid = self.grid;
         let profiles = model.links.iter().map(|l| LinkProfile::zeros(l.props.dim(), grid.points())).collect();
         let mut eq = Equilibrium { grid, mu: z[..m].to_vec(), profiles };
         march_profiles(&links, &joints, &grid, &eq.mu, eq.profiles.iter_mut())?;
@@ -261,18 +268,20 @@ impl<'m> Tracer<'m> {
         } else {
             None
         };
-        let result = StaticResult {
-            probes: probe_columns(model).into_iter().zip(probe_values(model, &eq, 0.0)).collect(),
-            strain_energy: energy(model, &eq, 0.0, 0.0).strain,
-            shapes: link_shapes(model, &eq),
-            reactions: reactions(model, &eq),
-            newton_iterations: 0,
-            load_steps: 0,
-            unstable,
-            wall_time: 0.0,
-            unknowns: eq.mu,
-        };
-        Ok((result, unstable))
+        let equilibrium = static_result(model, eq, unstable);
+        Ok(PathPoint { lambda, kind, unstable, slope, equilibrium })
+    }
+
+    /// The statics' shooting matrix `J` at fixed `λ` at `z`.
+    fn statics_jacobian(&mut self, z: &[f64]) -> Result<PatternMatrix, CoreError> {
+        let m = z.len() - 1;
+        let joints = self.problem.joints_at(z[m]).clone();
+        let links = links_at(self.model, z[m]);
+        let mut shooting = MultipleShooting::new(&links, &joints, self.grid.shooting)?;
+        let pattern = shooting.jacobian_pattern();
+        let (mut r, mut values) = (vec![0.0; m], vec![0.0; pattern.len()]);
+        shooting.residual_and_jacobian(&z[..m], &mut r, &mut values)?;
+        Ok(PatternMatrix { pattern, values })
     }
 
     /// Newton at fixed `λ = lambda` from `z` (its μ), in place.
@@ -280,8 +289,7 @@ impl<'m> Tracer<'m> {
         let m = z.len() - 1;
         let joints = self.problem.joints_at(lambda).clone();
         let links = links_at(self.model, lambda);
-        let grid = static_grid(self.model).expect("checked at the start");
-        let mut shooting = MultipleShooting::new(&links, &joints, grid.shooting)?;
+        let mut shooting = MultipleShooting::new(&links, &joints, self.grid.shooting)?;
         let mut newton = Newton::new(NewtonOptions { max_iterations: 40, ..Default::default() })?;
         self.iterations += newton.solve(&mut shooting, &mut z[..m])?.iterations;
         z[m] = lambda;
@@ -364,25 +372,14 @@ pub fn trace_path(model: &Model, path: &PathSettings) -> Result<PathResult, SimE
     let problem = PathProblem::new(model, grid, joints.clone(), range).map_err(|e| failed(&joints, e))?;
     let newton = Newton::new(NewtonOptions { max_iterations: 12, ..Default::default() })
         .map_err(|e| failed(&joints, e))?;
-    let mut tracer = Tracer { model, problem, newton, iterations: 0, last: 0 };
+    let mut tracer = Tracer { model, grid, problem, newton, iterations: 0, last: 0 };
 
     // The first point: the equilibrium at `from` (the unstressed one at 0), by Newton at
     // fixed λ; its tangent with dλ/ds of the path's direction.
     let m = tracer.problem.len() - 1;
-    let mut mu = initial_unknowns(model, grid.subintervals());
-    {
-        let mut fixed = joints.clone();
-        fixed.set_time(0.0, path.from, &model.inputs);
-        let links = links_at(model, path.from);
-        let mut shooting =
-            MultipleShooting::new(&links, &fixed, grid.shooting).map_err(|e| failed(&joints, e))?;
-        let mut first =
-            Newton::new(NewtonOptions { max_iterations: 40, ..Default::default() }).expect("valid");
-        let s = first.solve(&mut shooting, &mut mu).map_err(|e| failed(&joints, e))?;
-        tracer.iterations += s.iterations;
-    }
-    let mut z = mu;
+    let mut z = initial_unknowns(model, grid.subintervals());
     z.push(path.from);
+    tracer.solve_at(&mut z, path.from).map_err(|e| failed(&joints, e))?;
     tracer.problem.tangent = vec![0.0; m + 1];
     tracer.problem.tangent[m] = direction;
     tracer.problem.anchor.clone_from(&z);
@@ -398,14 +395,8 @@ pub fn trace_path(model: &Model, path: &PathSettings) -> Result<PathResult, SimE
         tangent.iter_mut().for_each(|v| *v = -*v);
     }
     let mut here = Point { z, tangent };
-    let (eq, unstable) = tracer.equilibrium(&here.z, path.stability).map_err(|e| failed(&joints, e))?;
-    let mut points = vec![PathPoint {
-        lambda: here.z[m],
-        kind: PointKind::Start,
-        unstable,
-        slope: here.tangent[m],
-        equilibrium: eq,
-    }];
+    let first = tracer.point(&here.z, PointKind::Start, here.tangent[m], path.stability);
+    let mut points = vec![first.map_err(|e| failed(&joints, e))?];
 
     let mut ds = path.step;
     let mut switched = false;
@@ -439,15 +430,8 @@ pub fn trace_path(model: &Model, path: &PathSettings) -> Result<PathResult, SimE
         if next.tangent[m] * here.tangent[m] < 0.0 && !passed_end {
             let f = |_: &mut Tracer, p: &Point| Ok(p.tangent[m]);
             if let Ok(limit) = tracer.locate(&here, ds, here.tangent[m], next.tangent[m], f) {
-                let (eq, unstable) =
-                    tracer.equilibrium(&limit.z, path.stability).map_err(|e| failed(&joints, e))?;
-                points.push(PathPoint {
-                    lambda: limit.z[m],
-                    kind: PointKind::Limit,
-                    unstable,
-                    slope: 0.0,
-                    equilibrium: eq,
-                });
+                let point = tracer.point(&limit.z, PointKind::Limit, 0.0, path.stability);
+                points.push(point.map_err(|e| failed(&joints, e))?);
             }
         }
         if passed_end {
@@ -458,34 +442,23 @@ pub fn trace_path(model: &Model, path: &PathSettings) -> Result<PathResult, SimE
                 .map_err(|e| failed(&joints, e))?;
             // Then exactly at the end value (regula falsi stops within 1e-10 of it).
             tracer.solve_at(&mut end.z, path.to).map_err(|e| failed(&joints, e))?;
-            let (eq, unstable) =
-                tracer.equilibrium(&end.z, path.stability).map_err(|e| failed(&joints, e))?;
-            points.push(PathPoint {
-                lambda: end.z[m],
-                kind: PointKind::End,
-                unstable,
-                slope: end.tangent[m],
-                equilibrium: eq,
-            });
+            let point = tracer.point(&end.z, PointKind::End, end.tangent[m], path.stability);
+            points.push(point.map_err(|e| failed(&joints, e))?);
             stop = format!("the end value λ = {}", path.to);
             break;
         }
-        let (eq, unstable) = tracer.equilibrium(&next.z, path.stability).map_err(|e| failed(&joints, e))?;
+        let point = tracer.point(&next.z, PointKind::Regular, next.tangent[m], path.stability);
+        let point = point.map_err(|e| failed(&joints, e))?;
+        let unstable = point.unstable;
         let before = points.last().and_then(|p| p.unstable);
         let is_limit_between = points.last().is_some_and(|p| p.kind == PointKind::Limit);
         if let (Some(a), Some(b)) = (before, unstable) {
             if a != b && !is_limit_between {
                 // A bifurcation between: locate it on det J of the statics at fixed λ.
                 if let Ok(p) = locate_bifurcation(&mut tracer, &here, ds) {
-                    let (beq, bu) =
-                        tracer.equilibrium(&p.z, path.stability).map_err(|e| failed(&joints, e))?;
-                    points.push(PathPoint {
-                        lambda: p.z[m],
-                        kind: PointKind::Bifurcation,
-                        unstable: bu,
-                        slope: p.tangent[m],
-                        equilibrium: beq,
-                    });
+                    let bifurcation =
+                        tracer.point(&p.z, PointKind::Bifurcation, p.tangent[m], path.stability);
+                    points.push(bifurcation.map_err(|e| failed(&joints, e))?);
                     if path.switch_branch && !switched {
                         // Onto the branch that crosses here, along the null vector of J.
                         let tangent = branch_tangent(&mut tracer, &p).map_err(|e| failed(&joints, e))?;
@@ -499,15 +472,9 @@ pub fn trace_path(model: &Model, path: &PathSettings) -> Result<PathResult, SimE
                         let norm = dot(&secant, &secant).sqrt();
                         secant.iter_mut().for_each(|v| *v /= norm);
                         first.tangent = secant;
-                        let (feq, fu) =
-                            tracer.equilibrium(&first.z, path.stability).map_err(|e| failed(&joints, e))?;
-                        points.push(PathPoint {
-                            lambda: first.z[m],
-                            kind: PointKind::Regular,
-                            unstable: fu,
-                            slope: first.tangent[m],
-                            equilibrium: feq,
-                        });
+                        let on_branch =
+                            tracer.point(&first.z, PointKind::Regular, first.tangent[m], path.stability);
+                        points.push(on_branch.map_err(|e| failed(&joints, e))?);
                         here = first;
                         ds = path.step;
                         switched = true;
@@ -517,17 +484,11 @@ pub fn trace_path(model: &Model, path: &PathSettings) -> Result<PathResult, SimE
             }
         }
         let bound = path.stop.as_ref().and_then(|s| {
-            let v = output(&eq, &s.output)?;
+            let v = output(&point.equilibrium, &s.output)?;
             (!(s.min..=s.max).contains(&v))
                 .then(|| format!("{} = {v:e} left [{:e}, {:e}]", s.output, s.min, s.max))
         });
-        points.push(PathPoint {
-            lambda: next.z[m],
-            kind: PointKind::Regular,
-            unstable,
-            slope: next.tangent[m],
-            equilibrium: eq,
-        });
+        points.push(point);
         here = next;
         if let Some(why) = bound {
             points.last_mut().expect("pushed").kind = PointKind::End;
@@ -554,16 +515,8 @@ pub fn trace_path(model: &Model, path: &PathSettings) -> Result<PathResult, SimE
 /// Where `det J` of the statics changes sign along the step `ds` from `from`.
 fn locate_bifurcation(tracer: &mut Tracer, from: &Point, ds: f64) -> Result<Point, CoreError> {
     let sign_det = |t: &mut Tracer, p: &Point| -> Result<f64, CoreError> {
-        let m = p.z.len() - 1;
-        let lambda = p.z[m];
-        let joints = t.problem.joints_at(lambda).clone();
-        let links = links_at(t.model, lambda);
-        let grid = static_grid(t.model).expect("checked");
-        let mut shooting = MultipleShooting::new(&links, &joints, grid.shooting)?;
-        let pattern = shooting.jacobian_pattern();
-        let (mut r, mut jac) = (vec![0.0; m], vec![0.0; pattern.len()]);
-        shooting.residual_and_jacobian(&p.z[..m], &mut r, &mut jac)?;
-        Ok(crate::modes::signed_det(m, &pattern, &jac))
+        let jac = t.statics_jacobian(&p.z)?;
+        Ok(crate::modes::signed_det(p.z.len() - 1, &jac))
     };
     let f0 = sign_det(tracer, from)?;
     let end = tracer.step(from, ds)?;
@@ -576,18 +529,7 @@ fn locate_bifurcation(tracer: &mut Tracer, from: &Point, ds: f64) -> Result<Poin
 /// along the branch arrived on, oriented so that its largest component is positive.
 fn branch_tangent(tracer: &mut Tracer, p: &Point) -> Result<Vec<f64>, CoreError> {
     let m = p.z.len() - 1;
-    let lambda = p.z[m];
-    let joints = tracer.problem.joints_at(lambda).clone();
-    let links = links_at(tracer.model, lambda);
-    let grid = static_grid(tracer.model).expect("checked");
-    let mut shooting = MultipleShooting::new(&links, &joints, grid.shooting)?;
-    let pattern = shooting.jacobian_pattern();
-    let (mut r, mut jac) = (vec![0.0; m], vec![0.0; pattern.len()]);
-    shooting.residual_and_jacobian(&p.z[..m], &mut r, &mut jac)?;
-    let mut a = faer::Mat::<f64>::zeros(m, m);
-    for (&(i, j), v) in pattern.iter().zip(&jac) {
-        a[(i, j)] += v;
-    }
+    let mut a = tracer.statics_jacobian(&p.z)?.dense(m);
     // A hair off the singular point, so that the factorisation exists.
     let big = (0..m).map(|i| a[(i, i)].abs()).fold(0.0f64, f64::max).max(1.0);
     for i in 0..m {
