@@ -167,7 +167,10 @@ pub fn static_summary(name: &str, r: &StaticResult) -> String {
             "  equilibrium        UNSTABLE in {n} direction{}: a load path (continuation) or a dynamic run finds the stable one",
             if n == 1 { "" } else { "s" }
         ),
-        None => writeln!(out, "  equilibrium        stability not determined"),
+        None => writeln!(
+            out,
+            "  equilibrium        stability not determined (or not asked: analysis.stability = false)"
+        ),
     };
     out
 }
@@ -243,13 +246,12 @@ pub fn path_summary(r: &PathResult) -> String {
     );
     for (i, p) in r.points.iter().enumerate() {
         if matches!(p.kind, PointKind::Limit | PointKind::Bifurcation | PointKind::End) {
-            let unstable = p.unstable.map_or("?".to_string(), |n| n.to_string());
-            let _ = writeln!(
-                out,
-                "  point {i:>4}  {:<12} lambda {:+.9e}  unstable {unstable}",
-                p.kind.name(),
-                p.lambda
-            );
+            // None: not counted ([path] stability = false) or not determined (see the docs).
+            let stability = p
+                .unstable
+                .map_or("stability not counted or not determined".to_string(), |n| format!("unstable {n}"));
+            let _ =
+                writeln!(out, "  point {i:>4}  {:<12} lambda {:+.9e}  {stability}", p.kind.name(), p.lambda);
         }
     }
     out

@@ -29,7 +29,7 @@ fn as_made_the_bistable_beam_is_unstressed_and_its_ends_are_level() {
     let unloaded = solve(&text.replace("force = [0.0, -1.0]", "force = [0.0, 0.0]"));
     let (strain, dy) = (unloaded.strain_energy, unloaded.probe("apex.dy").unwrap());
     // Unloaded it stays put, to Newton's tolerance (about 1e-10 of the span in positions).
-    eprintln!("unloaded: strain energy {strain:.1e} J, apex dy {dy:.1e} m (loaded: 4.6e-7 J, -9.1e-7 m)");
+    eprintln!("unloaded: strain energy {strain:.1e} J, apex dy {dy:.1e} m (loaded: 2.6e-6 J, -5.2e-6 m)");
     assert!(strain < 1e-15 && dy.abs() < 1e-9 * 0.04, "{strain} {dy}");
 }
 
@@ -58,8 +58,8 @@ fn one_curved_link_deflects_as_two_welded_at_the_apex() {
     let start = text.find("[[links]]").unwrap();
     let links_end = text.find("[[joints]]").unwrap();
     let links = format!(
-        "[[links]]\nname = \"beam\"\nlength = {:?}\nmaterial = \"spring_steel\"\nsection = \"blade\"\nstart = [0.0, 0.0]\n{first}\n\n\
-         [[links]]\nname = \"other\"\nlength = {:?}\nmaterial = \"spring_steel\"\nsection = \"blade\"\nstart = [{:?}, {:?}]\nangle = {:?}\n{second}\n\n",
+        "[[links]]\nname = \"beam\"\nlength = {:?}\nmaterial = \"spring_steel\"\nsection = \"blade\"\nstart = [0.0, 0.0]\naxial = true\n{first}\n\n\
+         [[links]]\nname = \"other\"\nlength = {:?}\nmaterial = \"spring_steel\"\nsection = \"blade\"\nstart = [{:?}, {:?}]\nangle = {:?}\naxial = true\n{second}\n\n",
         0.5 * l,
         0.5 * l,
         apex.x,

@@ -1,6 +1,8 @@
 //! Equilibrium paths by arclength continuation ([`gmsm_mechanism::path`]): a cantilever's tip
 //! load path against the elastica on every point.
 
+mod common;
+
 use gmsm_mechanism::path::{PathResult, PathSettings, PointKind, trace_path};
 
 const EI: f64 = 200e9 * 0.02 * 0.002 * 0.002 * 0.002 / 12.0;
@@ -242,4 +244,238 @@ fn perfect_column_bifurcates_at_p_cr_and_follows_the_elastica() {
     assert!((lambda.last().unwrap() - 1.0).abs() < 1e-12);
     assert!(worst.0 < 1e-6 && worst.1 < 1e-6, "{worst:?}");
     assert!(r.points[..bif].iter().all(|p| p.unstable == Some(0)));
+}
+
+/// The polynomial through `(x[i], y[i])` for `i` in `nodes`, at `at` (Lagrange's form).
+fn lagrange(x: &[f64], y: &[f64], nodes: &[usize], at: f64) -> f64 {
+    nodes
+        .iter()
+        .map(|&i| {
+            let basis: f64 =
+                nodes.iter().filter(|&&j| j != i).map(|&j| (at - x[j]) / (x[i] - x[j])).product();
+            y[i] * basis
+        })
+        .sum()
+}
+
+/// The indices of a path's limit points.
+fn limit_points(r: &PathResult) -> Vec<usize> {
+    (0..r.points.len()).filter(|&k| r.points[k].kind == PointKind::Limit).collect()
+}
+
+/// `∫ F dδ` over the points `(δ_k, F_k)` (δ rising), each interval by the cubic through it and
+/// its two neighbours (one-sided at the ends): fourth order on a smooth curve.
+fn work_along(delta: &[f64], force: &[f64]) -> Vec<f64> {
+    let n = delta.len();
+    let mut work = vec![0.0; n];
+    for k in 0..n - 1 {
+        let first = k.saturating_sub(1).min(n.saturating_sub(4));
+        let nodes: Vec<usize> = (first..(first + 4).min(n)).collect();
+        // Gauss-Legendre with 3 points on [δ_k, δ_k+1] of the Lagrange cubic (exact).
+        let (a, b) = (delta[k], delta[k + 1]);
+        let cubic = |x: f64| lagrange(delta, force, &nodes, x);
+        let (mid, half) = (0.5 * (a + b), 0.5 * (b - a));
+        let r = (0.6f64).sqrt();
+        let integral =
+            half * (5.0 * cubic(mid - r * half) + 8.0 * cubic(mid) + 5.0 * cubic(mid + r * half)) / 9.0;
+        work[k + 1] = work[k] + integral;
+    }
+    work
+}
+
+/// The shipped bistable beam (a cosine arch between clamps, Q = 3, stretching) under its apex
+/// load, along its `[path]`: from unloaded through the load maximum (snap-through) and the
+/// minimum to past the second stable state, continuously; a damped dynamic run under a load
+/// above the maximum snaps through and settles on the path's far branch; the strain energy
+/// along it equals the work of the load to 1e-6.
+#[test]
+fn bistable_beam_path_snaps_through_both_limit_points_and_its_energy_is_the_work_done() {
+    let text = gmsm_mechanism::builtin::text("bistable_beam").unwrap();
+    let model = gmsm_mechanism::scene::from_toml(text, "<bistable>").unwrap_or_else(|e| panic!("{e}"));
+    // Its [path] does not count stability (not reliable yet on this arch: docs/paths-and-modes.md).
+    let settings = model.path.clone().expect("a [path]");
+    let r = trace_path(&model, &settings).unwrap_or_else(|e| panic!("{e}"));
+    let (force, dy) = (r.column("lambda").unwrap(), r.column("apex.dy").unwrap());
+    let strain: Vec<f64> = r.points.iter().map(|p| p.equilibrium.strain_energy).collect();
+    let limits = limit_points(&r);
+    for &k in &limits {
+        eprintln!("limit point: F = {:+.6} N at apex dy = {:+.6e} m", force[k], dy[k]);
+    }
+    eprintln!(
+        "{} points, {} ({} Newton iterations, {:.2} s)",
+        r.points.len(),
+        r.stop,
+        r.newton_iterations,
+        r.wall_time
+    );
+    assert!(r.stop.starts_with("apex.dy"), "{}", r.stop);
+    assert_eq!(limits.len(), 2, "both limit points");
+    let (top, bottom) = (force[limits[0]], force[limits[1]]);
+    assert!(top > 50.0 && bottom < -15.0 && dy[limits[0]] > dy[limits[1]], "{top} {bottom}");
+    // Continuous: the apex goes down steadily, by at most a tenth of the rise a step.
+    let rise = 1.2e-3;
+    for k in 1..r.points.len() {
+        assert!(dy[k] <= dy[k - 1] + 1e-12 && dy[k - 1] - dy[k] < 0.1 * rise, "a jump at point {k}");
+    }
+    // The second stable state: where the force returns to zero after the minimum.
+    let k2 =
+        (limits[1]..r.points.len() - 1).find(|&k| force[k] <= 0.0 && force[k + 1] > 0.0).expect("a zero");
+    let second = dy[k2] + (dy[k2 + 1] - dy[k2]) * force[k2] / (force[k2] - force[k2 + 1]);
+    eprintln!("second stable state: apex dy = {second:.6e} m ({:.3} rises)", second / rise);
+    assert!((-2.0 * rise..-1.5 * rise).contains(&second), "{second}");
+    // The energy: on the regular points (a located point sits a hair from a neighbour).
+    let keep: Vec<usize> = (0..r.points.len())
+        .filter(|&k| matches!(r.points[k].kind, PointKind::Regular | PointKind::Start | PointKind::End))
+        .collect();
+    let delta: Vec<f64> = keep.iter().map(|&k| -dy[k]).collect();
+    let f: Vec<f64> = keep.iter().map(|&k| force[k]).collect();
+    let work = work_along(&delta, &f);
+    let scale = keep.iter().map(|&k| strain[k]).fold(0.0f64, f64::max);
+    let worst = keep.iter().zip(&work).map(|(&k, w)| (strain[k] - w).abs()).fold(0.0f64, f64::max) / scale;
+    eprintln!("strain energy against the work of the load: {worst:.1e} of the largest ({scale:.6e} J)");
+    assert!(worst < 1e-6, "{worst}");
+
+    // Under 60 N, above the maximum, a damped dynamic run from the unloaded beam snaps through
+    // and settles where the path's far branch carries 60 N (by the cubic through the four
+    // path points around it): the same equilibrium, reached through inertia.
+    let load = 60.0;
+    let far: Vec<usize> = keep.iter().copied().filter(|&k| k > limits[1]).collect();
+    let j = far.windows(2).position(|w| force[w[0]] <= load && force[w[1]] > load).expect("60 N beyond");
+    let nodes = &far[j - 1..j + 3];
+    let on_path = lagrange(&force, &dy, nodes, load);
+    let path_table = text.find("# stability = false").expect("the [path] comment");
+    let probes = text.find("[[probes]]").expect("probes");
+    let dynamic = format!("{}{}", &text[..path_table], &text[probes..])
+        .replace(
+            "kind = \"static\"\nsubintervals = 4",
+            "kind = \"dynamic\"\nt_end = 0.01\ndt = 1e-5\nintegrator = { kind = \"generalized_alpha\", rho_inf = 0.7 }",
+        )
+        .replace("axial = true\n", "axial = true\ndamping = [77.0, 77.0]     # N s/m^2: 0.3 of critical in the first mode\n")
+        .replace("force = [0.0, -1.0]", &format!("force = [0.0, {}]", -load));
+    let run =
+        common::run(gmsm_mechanism::scene::from_toml(&dynamic, "<snap>").unwrap_or_else(|e| panic!("{e}")));
+    let apex = common::col(&run, "apex.dy");
+    let settled = *apex.last().unwrap();
+    let lowest = apex.iter().fold(0.0f64, |a, &v| a.min(v));
+    let still = apex[apex.len() * 9 / 10..].iter().fold(0.0f64, |a, &v| a.max((v - settled).abs()));
+    eprintln!(
+        "dynamic snap under {load} N: apex down to {lowest:.6e} m, settled at {settled:.9e} m (last ms within {still:.1e}); the path: {on_path:.9e} m"
+    );
+    assert!(lowest < dy[limits[1]], "it snapped through");
+    assert!(still < 1e-10, "{still}");
+    assert!((settled - on_path).abs() < 1e-9, "{settled} vs {on_path}");
+}
+
+/// Lee's frame (SI): two members of 1.2 m, E = 7.2e9 Pa, A = 6 cm², I = 2 cm⁴ (EI = 144 N m²),
+/// stretching, pinned to the ground at the column's foot and at the beam's far end, welded at
+/// the corner; 1 kN (the unit of λ) down at 0.24 m from the corner.
+fn lee_frame(step: f64) -> String {
+    format!(
+        r#"
+[scene]
+name = "lee_frame"
+[analysis]
+kind = "static"
+subintervals = 10
+step = {step}
+[materials.m]
+E = 7.2e9
+rho = 7850.0
+[sections.s]
+A = 6e-4
+I = 2e-8
+[[links]]
+name = "column"
+length = 1.2
+material = "m"
+section = "s"
+start = [0.0, 0.0]
+angle_deg = 90.0
+axial = true
+[[links]]
+name = "beam"
+length = 1.2
+material = "m"
+section = "s"
+start = [0.0, 1.2]
+axial = true
+[[joints]]
+name = "foot"
+kind = "ground"
+ends = ["column.start"]
+rotation = "free"
+[[joints]]
+name = "corner"
+kind = "weld"
+ends = ["column.end", "beam.start"]
+[[joints]]
+name = "support"
+kind = "ground"
+ends = ["beam.end"]
+rotation = "free"
+[[loads]]
+name = "P"
+link = "beam"
+u = 0.2
+force = [0.0, -1000.0]
+[path]
+to = 2.0
+max_points = 400
+stability = false
+[[probes]]
+name = "load"
+at = {{ link = "beam", u = 0.2 }}
+quantities = ["dx", "dy"]
+"#
+    )
+}
+
+/// Lee's frame traced to the end without a jump: the load rises to its maximum (snap-through),
+/// the load point's deflection then turns back twice (snap-back) while the load falls to its
+/// minimum, and the load rises again past its first maximum to 2 kN; the maximum is the
+/// 1.85 kN (`P L²/EI = 18.5`) reported for this frame, converged in the RK4 step.
+#[test]
+fn lee_frame_is_traced_through_snap_through_and_snap_back() {
+    let along = |step: f64| {
+        let model =
+            gmsm_mechanism::scene::from_toml(&lee_frame(step), "<lee>").unwrap_or_else(|e| panic!("{e}"));
+        trace_path(&model, model.path.as_ref().expect("a [path]")).unwrap_or_else(|e| panic!("{e}"))
+    };
+    let r = along(0.0025);
+    let (p, dx, dy) =
+        (r.column("lambda").unwrap(), r.column("load.dx").unwrap(), r.column("load.dy").unwrap());
+    let limits = limit_points(&r);
+    for &k in &limits {
+        eprintln!("limit point: P = {:+.6} kN at the load point ({:+.4}, {:+.4}) m", p[k], dx[k], dy[k]);
+    }
+    eprintln!(
+        "{} points, {} ({} Newton iterations, {:.2} s)",
+        r.points.len(),
+        r.stop,
+        r.newton_iterations,
+        r.wall_time
+    );
+    assert!(r.stop.starts_with("the end value"), "{}", r.stop);
+    assert_eq!(limits.len(), 2, "the maximum and the minimum of the load");
+    let (top, bottom) = (p[limits[0]], p[limits[1]]);
+    assert!((top / 1.85 - 1.0).abs() < 0.01, "{top}");
+    assert!(bottom < 0.0, "{bottom}");
+    // Snap-back: between the two limit points the deflection -dy has a maximum, then a minimum.
+    let turns: Vec<usize> =
+        (limits[0] + 1..limits[1]).filter(|&k| (dy[k] - dy[k - 1]) * (dy[k + 1] - dy[k]) < 0.0).collect();
+    eprintln!(
+        "snap-back: the deflection turns at {:?} m",
+        turns.iter().map(|&k| format!("{:.4} (P = {:+.4} kN)", -dy[k], p[k])).collect::<Vec<_>>()
+    );
+    assert_eq!(turns.len(), 2, "{turns:?}");
+    // Without a jump: the load point moves at most a twelfth of a member a point.
+    for k in 1..r.points.len() {
+        let moved = (dx[k] - dx[k - 1]).hypot(dy[k] - dy[k - 1]);
+        assert!(moved < 0.1, "a jump of {moved} m at point {k}");
+    }
+    // The maximum is converged in the RK4 step.
+    let fine = along(0.00125);
+    let fine_top = fine.points[*limit_points(&fine).first().expect("a limit point")].lambda;
+    eprintln!("maximum at step 0.0025: {top:.10} kN, at 0.00125: {fine_top:.10} kN");
+    assert!((top - fine_top).abs() < 1e-6 * top, "{top} {fine_top}");
 }

@@ -236,4 +236,12 @@ fn a_static_solve_reports_an_unstable_equilibrium() {
     assert_eq!(solve(0.9), Some(0));
     assert_eq!(solve(1.1), Some(1));
     assert_eq!(solve(4.5), Some(2), "past the second buckling load 4 P_cr");
+    // `stability = false` skips the count; a value of the wrong type is a located error.
+    let text = beam(PINNED, &format!("{ROLLER}\nforce = {}", -1.1 * p_cr), 4, 0.002, "");
+    let unchecked = text.replacen("[analysis]", "[analysis]\nstability = false", 1);
+    let model = gmsm_mechanism::scene::from_toml(&unchecked, "<column>").unwrap();
+    assert_eq!(gmsm_mechanism::statics::solve_static(&model).unwrap().unstable, None);
+    let wrong = text.replacen("[analysis]", "[analysis]\nstability = 1", 1);
+    let e = gmsm_mechanism::scene::from_toml(&wrong, "col.toml").unwrap_err().to_string();
+    assert!(e.contains("col.toml") && e.contains("stability"), "{e}");
 }

@@ -156,6 +156,39 @@ fn a_point_load_at_u_0_3_bends_the_beam_as_two_welded_links_loaded_at_the_weld()
 }
 
 #[test]
+fn a_point_load_on_a_stretching_link_matches_the_welded_pair() {
+    // The axial strain steps by the load's tangential part, which turns with the link: with a
+    // large axial force (P_x = 30 EI/L^2, about 1e-4 strain) a step read in the wrong
+    // direction would show at 1e-6 m (the stretch itself moves the tip 6e-6 m).
+    let p = 3.0 * EI / (L * L);
+    let (force, moment) = ([10.0 * p, -p], -0.2 * p * L);
+    let kind = "kind = \"static\"\nsubintervals = 10";
+    let stretching =
+        |text: String| text.replace("section = \"strip\"\n", "section = \"strip\"\naxial = true\n");
+    let (one, e1) = statics(&stretching(one_link(kind, 0.3, force, moment)));
+    let (two, e2) = statics(&stretching(two_links(kind, 0.3, force, moment)));
+    let (rigid, _) = statics(&one_link(kind, 0.3, force, moment));
+    let off = (one("tip.x") - two("tip.x")).hypot(one("tip.y") - two("tip.y"));
+    let stretch = (one("tip.x") - rigid("tip.x")).hypot(one("tip.y") - rigid("tip.y"));
+    eprintln!(
+        "stretching, u = 0.3: tip ({:.10}, {:.10}) vs split ({:.10}, {:.10}): {off:.1e} m (stretch moves it {stretch:.2e} m); strain {e1:.10e} vs {e2:.10e} J",
+        one("tip.x"),
+        one("tip.y"),
+        two("tip.x"),
+        two("tip.y")
+    );
+    assert!(stretch > 3e-6, "the stretch shows: {stretch}");
+    assert!(off < 1e-10 * L, "{off}");
+    assert!((one("tip.psi") - two("tip.psi")).abs() < 1e-10);
+    // Simpson's rule on the two parts' grids: 1.2e-10 at step 0.002, falling as d^4.
+    assert!((e1 / e2 - 1.0).abs() < 1e-9, "{e1} {e2}");
+    // Below the load the axial force carries the load's tangential part as well.
+    let dn = one("above.axial") - one("below.axial");
+    let ds = one("above.shear") - one("below.shear");
+    assert!(((ds * ds + dn * dn).sqrt() - force[0].hypot(force[1])).abs() < 1e-5 * p, "{ds} {dn}");
+}
+
+#[test]
 fn small_point_loads_deflect_a_cantilever_as_the_linear_closed_forms() {
     let a = 0.4;
     let x = a * L;
@@ -227,7 +260,6 @@ fn point_load_mistakes_are_located() {
         ("link = \"beam\"\nu", "link = \"bean\"\nu", &["loads[0]", "link", "unknown link \"bean\""]),
         ("force = [0, -1]\nmoment = 0\n", "", &["loads[0]", "force", "or both"]),
         ("moment = 0\n", "moment = 1e300\n", &["loads[0]", "moment"]),
-        ("start = [0.0, 0.0]\n", "start = [0.0, 0.0]\naxial = true\n", &["loads[0]", "axial"]),
     ] {
         let text = base.replace(from, to);
         assert_ne!(text, base, "{from:?} not in the scene");

@@ -9,6 +9,8 @@ docs/paths-and-modes.md.
 2. A pinned column on a roller under an axial force P: its first frequency squared against P
    (gmsm.modes), a straight line to zero at the buckling load pi^2 EI/L^2, and the count of
    unstable directions of the straight column beyond it.
+3. The shipped bistable beam's force-deflection curve (its own [path]): through snap-through
+   at the load maximum, the minimum, and the second stable state where the force is zero again.
 """
 
 import math
@@ -91,7 +93,24 @@ def column_frequencies(out):
     fig.savefig(f"{out}/column_frequency.png", dpi=110)
 
 
+def bistable_curve(out):
+    res = gmsm.path(gmsm.Scene.builtin("bistable_beam"))
+    f, dy = res["columns"].index("lambda"), res["columns"].index("apex.dy")
+    limits = [(row[f], row[dy]) for row, kind in zip(res["rows"], res["kinds"]) if kind == "limit"]
+    for force, d in limits:
+        print(f"bistable beam: limit point F = {force:+.4f} N at apex dy = {d * 1e3:+.4f} mm")
+    rows = res["rows"]
+    second = next(
+        rows[k][dy] + (rows[k + 1][dy] - rows[k][dy]) * rows[k][f] / (rows[k][f] - rows[k + 1][f])
+        for k in range(len(rows) - 1)
+        if rows[k][dy] < limits[-1][1] and rows[k][f] <= 0 < rows[k + 1][f]
+    )
+    print(f"bistable beam: {len(rows)} points, second stable state at apex dy = {second * 1e3:.4f} mm")
+    plot.path(res, x="apex.dy", path=f"{out}/bistable_path.png")
+
+
 if __name__ == "__main__":
     out = sys.argv[1] if len(sys.argv) > 1 else "."
     cantilever_path(out)
     column_frequencies(out)
+    bistable_curve(out)

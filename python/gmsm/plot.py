@@ -189,8 +189,8 @@ __all__: Iterable[str] = ["time_series", "energies", "snapshots", "animate", "wo
 
 def path(res, x: str, y: str = "lambda", path: Optional[str] = None):
     """An equilibrium path (:func:`gmsm.path`): ``y`` (default the load factor) against ``x``
-    (an output such as ``"tip.dy"``), stable parts solid, unstable parts dashed, limit points
-    as circles and bifurcations as diamonds."""
+    (an output such as ``"tip.dy"``), stable parts solid, unstable parts dashed, parts whose
+    stability was not counted dotted, limit points as circles and bifurcations as diamonds."""
     plt = _plt()
     columns = res["columns"]
     for name in (x, y):
@@ -198,15 +198,20 @@ def path(res, x: str, y: str = "lambda", path: Optional[str] = None):
             raise KeyError(f"{name!r} is not a column of the path; columns: {', '.join(columns)}")
     xs = [row[columns.index(x)] for row in res["rows"]]
     ys = [row[columns.index(y)] for row in res["rows"]]
-    unstable = [u is not None and u > 0 for u in res["unstable"]]
+    # Stable (0) solid, unstable (> 0) dashed, not counted (None) dotted grey.
+    state = ["unknown" if u is None else ("unstable" if u > 0 else "stable") for u in res["unstable"]]
+    styles = {
+        "stable": ("-", "C0", "stable"),
+        "unstable": ("--", "C3", "unstable"),
+        "unknown": (":", "grey", "stability not counted"),
+    }
     fig, ax = plt.subplots(figsize=(7, 5))
     start = 0
     for k in range(1, len(xs) + 1):
-        if k == len(xs) or unstable[k] != unstable[start]:
+        if k == len(xs) or state[k] != state[start]:
             stop = min(k + 1, len(xs))
-            style = "--" if unstable[start] else "-"
-            label = "unstable" if unstable[start] else "stable"
-            ax.plot(xs[start:stop], ys[start:stop], style, color="C0" if not unstable[start] else "C3", label=label)
+            style, color, label = styles[state[start]]
+            ax.plot(xs[start:stop], ys[start:stop], style, color=color, label=label)
             start = k
     for kind, marker in (("limit", "o"), ("bifurcation", "D")):
         pts = [(a, b) for a, b, kd in zip(xs, ys, res["kinds"]) if kd == kind]

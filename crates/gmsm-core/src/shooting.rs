@@ -11,7 +11,9 @@
 //! ```
 //!
 //! with `J` the jumps the boundary conditions put at interior nodes
-//! ([`BoundaryConditions::jump`]: a point load's step in the internal force), usually none.
+//! ([`BoundaryConditions::jump`]: a point load's step in the internal force), usually none;
+//! a part of it may depend on the arriving state `q(u_{j+1}; μ_j)`
+//! ([`BoundaryConditions::state_jump`]).
 //!
 //! Each subinterval is marched on its own, so the Jacobian is block structured: identity blocks,
 //! the state-transition matrices `Φ_{j,i}` (block diagonal over systems, `n_i × n_i` each), and
@@ -68,6 +70,16 @@ pub trait BoundaryConditions {
     fn jump(&self, u: f64, jump: &mut [f64]) -> bool {
         let _ = (u, jump);
         false
+    }
+
+    /// The part of the jump at node `u` that depends on the state `q` arriving there: a point
+    /// load on a stretching link steps its axial strain by the load's component along the
+    /// tangent, which turns with the link. Adds that part to `jump` and pushes its derivative
+    /// `∂J/∂q` as `(row, column, value)`, row and column in the same system. Called on every
+    /// evaluation at each node where [`jump`](Self::jump) said there is one; the default adds
+    /// nothing.
+    fn state_jump(&self, u: f64, q: &[f64], jump: &mut [f64], derivative: &mut Vec<(usize, usize, f64)>) {
+        let _ = (u, q, jump, derivative);
     }
 }
 
@@ -154,6 +166,11 @@ pub struct MultipleShooting<'a, S, B: ?Sized> {
     grid_valid: bool,
     /// Jumps at the interior nodes `1..N` (`(N − 1) × n`), or empty when there are none.
     jumps: Vec<f64>,
+    /// The nodes `j` (of `1..N`) with a jump, and the last evaluation's state-dependent part
+    /// there: its value (`n` per node, in order) and its derivative's entries.
+    jump_nodes: Vec<usize>,
+    state_jumps: Vec<f64>,
+    jump_derivatives: Vec<Vec<(usize, usize, f64)>>,
 }
 
 impl<'a, S: OdeSystem, B: BoundaryConditions + ?Sized> MultipleShooting<'a, S, B> {
@@ -210,12 +227,14 @@ impl<'a, S: OdeSystem, B: BoundaryConditions + ?Sized> MultipleShooting<'a, S, B
             buffers;
         jumps.clear();
         jumps.resize(n * (options.subintervals - 1), 0.0);
-        let mut any = false;
+        let mut jump_nodes = Vec::new();
         for j in 1..options.subintervals {
             let u = j as f64 / options.subintervals as f64;
-            any |= bc.jump(u, &mut jumps[(j - 1) * n..j * n]);
+            if bc.jump(u, &mut jumps[(j - 1) * n..j * n]) {
+                jump_nodes.push(j);
+            }
         }
-        if !any {
+        if jump_nodes.is_empty() {
             jumps.clear();
         }
         bc_values.resize(bc_pattern.len(), 0.0);
@@ -244,6 +263,9 @@ impl<'a, S: OdeSystem, B: BoundaryConditions + ?Sized> MultipleShooting<'a, S, B
             grid_x,
             grid_valid: false,
             jumps,
+            state_jumps: vec![0.0; n * jump_nodes.len()],
+            jump_derivatives: vec![Vec::new(); jump_nodes.len()],
+            jump_nodes,
         })
     }
 
@@ -376,6 +398,45 @@ impl<'a, S: OdeSystem, B: BoundaryConditions + ?Sized> MultipleShooting<'a, S, B
                 }
             }
         }
+        for (p, &j) in self.jump_nodes.iter().enumerate() {
+            let u = j as f64 / big_n as f64;
+            let (state, derivative) =
+                (&mut self.state_jumps[p * n..(p + 1) * n], &mut self.jump_derivatives[p]);
+            state.fill(0.0);
+            derivative.clear();
+            let arriving = &self.q_end[(j - 1) * n..j * n];
+            self.bc.state_jump(u, arriving, state, derivative);
+            for k in 0..n {
+                r[j * n + k] -= state[k];
+            }
+        }
+    }
+
+    /// Adds `−(∂J/∂q) Φ` of the state-dependent jumps to the continuity blocks of `jac`
+    /// (the arriving state is `q(u_j; μ_{j−1})`, so the derivative reaches `μ_{j−1}` through
+    /// `Φ_{j−1}`, within the pattern's blocks).
+    fn add_jump_derivatives(&self, jac: &mut [f64]) -> Result<(), Error> {
+        let (n, per_sub) = (self.n, *self.phi_offsets.last().unwrap());
+        let boundary_entries = jac.len() - (self.subintervals() - 1) * (n + per_sub);
+        for (&j, derivative) in self.jump_nodes.iter().zip(&self.jump_derivatives) {
+            let block = boundary_entries + (j - 1) * (n + per_sub) + n;
+            let phi = &self.phi[(j - 1) * per_sub..j * per_sub];
+            for &(row, column, d) in derivative {
+                let ((i, a), (i_c, c)) = (self.owner(row), self.owner(column));
+                if i != i_c || row >= n || column >= n {
+                    return Err(Error::DimensionMismatch {
+                        what: "state jump derivative: row and column in one system",
+                        expected: i,
+                        found: i_c,
+                    });
+                }
+                let (m, o) = (self.offsets[i + 1] - self.offsets[i], self.phi_offsets[i]);
+                for b in 0..m {
+                    jac[block + o + a * m + b] -= d * phi[o + c * m + b];
+                }
+            }
+        }
+        Ok(())
     }
 
     /// The system that owns stacked-state index `c`, and the index within it.
@@ -457,7 +518,7 @@ impl<S: OdeSystem, B: BoundaryConditions + ?Sized> NonlinearProblem for Multiple
             }
         }
         debug_assert_eq!(v, jac.len());
-        Ok(())
+        self.add_jump_derivatives(jac)
     }
 
     fn residual_scale(&self, row: usize) -> f64 {
@@ -480,5 +541,88 @@ impl<S: OdeSystem, B: BoundaryConditions + ?Sized> NonlinearProblem for Multiple
 
     fn block_size(&self) -> Option<usize> {
         Some(self.n)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::FnSystem;
+
+    /// Two pendulum-like systems `(a, b)' = (b, −sin a)` with ends fixed, and at `u = 1/2`
+    /// a jump of the second state by `0.3 + 0.7 cos a` in each (a point load whose effect
+    /// turns with the state): the Jacobian the shooting assembles equals central differences
+    /// of its residual.
+    struct TurningJump;
+    impl BoundaryConditions for TurningJump {
+        fn len(&self) -> usize {
+            4
+        }
+        fn residual(&self, q0: &[f64], q1: &[f64], g: &mut [f64]) {
+            g[0] = q0[0] - 0.1;
+            g[1] = q1[0] - 0.4;
+            g[2] = q0[2] + 0.2;
+            g[3] = q1[2] - 0.3;
+        }
+        fn jump(&self, u: f64, jump: &mut [f64]) -> bool {
+            let here = (u - 0.5).abs() < 1e-12;
+            if here {
+                jump[1] = 0.3;
+                jump[3] = 0.3;
+            }
+            here
+        }
+        fn state_jump(
+            &self,
+            _u: f64,
+            q: &[f64],
+            jump: &mut [f64],
+            derivative: &mut Vec<(usize, usize, f64)>,
+        ) {
+            for s in [0, 2] {
+                jump[s + 1] += 0.7 * q[s].cos();
+                derivative.push((s + 1, s, -0.7 * q[s].sin()));
+            }
+        }
+    }
+
+    #[test]
+    fn state_dependent_jumps_enter_residual_and_jacobian() {
+        let pendulum = |_u: f64, q: &[f64], dq: &mut [f64]| {
+            dq[0] = q[1];
+            dq[1] = -q[0].sin();
+        };
+        let systems = [FnSystem::new(2, pendulum), FnSystem::new(2, pendulum)];
+        let options = ShootingOptions { subintervals: 4, max_step: 0.01 };
+        let mut problem = MultipleShooting::new(&systems, &TurningJump, options).unwrap();
+        let len = problem.len();
+        let x: Vec<f64> = (0..len).map(|i| 0.3 * (i as f64 * 0.7).sin()).collect();
+        let pattern = problem.jacobian_pattern();
+        let (mut r, mut jac) = (vec![0.0; len], vec![0.0; pattern.len()]);
+        problem.residual_and_jacobian(&x, &mut r, &mut jac).unwrap();
+        let mut dense = vec![0.0; len * len];
+        for (&(i, j), v) in pattern.iter().zip(&jac) {
+            dense[i * len + j] += v;
+        }
+        let h = 1e-6;
+        let (mut rp, mut rm) = (vec![0.0; len], vec![0.0; len]);
+        for j in 0..len {
+            let (mut up, mut down) = (x.clone(), x.clone());
+            up[j] += h;
+            down[j] -= h;
+            problem.residual(&up, &mut rp).unwrap();
+            problem.residual(&down, &mut rm).unwrap();
+            for i in 0..len {
+                let fd = (rp[i] - rm[i]) / (2.0 * h);
+                assert!((fd - dense[i * len + j]).abs() < 1e-8, "({i}, {j}): {fd} vs {}", dense[i * len + j]);
+            }
+        }
+        // The node u = 1/2 is the start of subinterval 2: its continuity rows carry the jump.
+        problem.residual(&x, &mut rp).unwrap();
+        let arriving = problem.march_all(&x, false).map(|_| problem.q_end[4..8].to_vec()).unwrap();
+        for s in [0, 2] {
+            let expected = x[8 + s + 1] - arriving[s + 1] - 0.3 - 0.7 * arriving[s].cos();
+            assert!((rp[8 + s + 1] - expected).abs() < 1e-14);
+        }
     }
 }

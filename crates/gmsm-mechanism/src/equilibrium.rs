@@ -8,7 +8,7 @@ use gmsm_core::{Error as CoreError, MultipleShooting, Newton, NewtonOptions};
 use crate::error::SimError;
 use crate::grid::{Grid, LinkProfile, initial_unknowns, march_profiles};
 use crate::joints::{JointSet, moving_joints, rigid_mobility};
-use crate::link::{LinkProps, LinkSystem, build_link};
+use crate::link::{LinkProps, LinkSystem, PointLoad, build_link};
 use crate::model::{DEFAULT_STATIC_SUBINTERVALS, Model, Subintervals};
 use crate::observe::{Configuration, LinkVelocity};
 
@@ -30,10 +30,17 @@ pub(crate) struct StaticWork {
 /// (a load step of the continuation, a point of a load path).
 pub(crate) fn ramped_props(model: &Model, lambda: f64) -> Vec<LinkProps> {
     let scale = |v: [f64; 2]| [lambda * v[0], lambda * v[1]];
+    // The point loads' jumps in the shooting come from the joint set (scaled by its own λ); the
+    // links carry them for the profiles, which rebuild the state below each load from them.
     let ramp = |p: &LinkProps| LinkProps {
         load: [scale(p.load[0]), scale(p.load[1])],
         gravity: scale(p.gravity),
         pressure: scale(p.pressure),
+        point_loads: p
+            .point_loads
+            .iter()
+            .map(|l| PointLoad { force: scale(l.force), moment: lambda * l.moment, ..*l })
+            .collect(),
         ..p.clone()
     };
     model.links.iter().map(|l| ramp(&l.props)).collect()

@@ -9,7 +9,7 @@
 use gmsm_core::{MultipleShooting, ShootingOptions, steps_for};
 
 use crate::joints::JointSet;
-use crate::link::LinkSystem;
+use crate::link::{LinkSystem, PSI};
 use crate::model::Model;
 
 /// The shooting grid: `N` subintervals of `m` RK4 steps of at most `d`.
@@ -163,10 +163,10 @@ pub fn fill_profiles<'a>(
             }
             // Every load at this point (they are sorted by u).
             let mut jump = vec![0.0; n];
-            for other in loads[i..].iter().take_while(|o| (o.u * (points - 1) as f64).round() as usize == g) {
-                link.props().add_jump(other, 1.0, &mut jump);
-            }
             let mut q = s.q[2 * g * n..(2 * g + 1) * n].to_vec();
+            for other in loads[i..].iter().take_while(|o| (o.u * (points - 1) as f64).round() as usize == g) {
+                link.props().add_jump_at(other, q[PSI], &mut jump);
+            }
             q.iter_mut().zip(&jump).for_each(|(v, j)| *v -= j);
             let mut dq = vec![0.0; n];
             link.rhs(load.u, &q, &mut dq);

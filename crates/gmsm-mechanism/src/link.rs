@@ -189,11 +189,34 @@ impl LinkProps {
         })
     }
 
-    /// Adds `lambda` times the step of the state across `load` (`q(u⁺) − q(u⁻)`) to `jump`.
+    /// Adds `lambda` times the part of the state's step across `load` (`q(u⁺) − q(u⁻)`) that
+    /// does not depend on the state: all of it but a stretching link's axial strain
+    /// ([`axial_strain_step`](Self::axial_strain_step)).
     pub fn add_jump(&self, load: &PointLoad, lambda: f64, jump: &mut [f64]) {
         jump[H] -= lambda * load.force[0];
         jump[NU] -= lambda * load.force[1];
         jump[DPSI] -= lambda * load.moment / self.moment_factor();
+    }
+
+    /// Adds the whole step across `load` where the tangent angle is `psi` to `jump`.
+    pub fn add_jump_at(&self, load: &PointLoad, psi: f64, jump: &mut [f64]) {
+        self.add_jump(load, 1.0, jump);
+        if self.stretch {
+            jump[DE] += self.axial_strain_step(load.force, psi).0;
+        }
+    }
+
+    /// The step of a stretching link's axial strain `e'` across a point force `force` where
+    /// the tangent angle is `ψ`, and its derivative in `ψ`: `e' = (L/EA) N` holds on both sides
+    /// (the axial relation at `u = 1`, carried along by the ODE), and the axial force
+    /// `N = h cos ψ + ν sin ψ` steps by minus the force's tangential part. Zero without stretch.
+    pub fn axial_strain_step(&self, force: [f64; 2], psi: f64) -> (f64, f64) {
+        if !self.stretch {
+            return (0.0, 0.0);
+        }
+        let (s, c) = psi.sin_cos();
+        let k = self.length / self.ea;
+        (-k * (force[0] * c + force[1] * s), k * (force[0] * s - force[1] * c))
     }
 
     /// State dimension: 8 with stretch, 6 without.

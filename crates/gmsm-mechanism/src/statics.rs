@@ -17,7 +17,11 @@ pub fn solve_static(model: &Model) -> Result<StaticResult, SimError> {
     }
     let start = Instant::now();
     let (eq, work, joints) = find_equilibrium(model, false)?;
-    let unstable = unstable_directions(model, ramped_props(model, 1.0), &eq, joints).ok();
+    let unstable = if model.analysis.stability {
+        unstable_directions(model, ramped_props(model, 1.0), &eq, joints).ok()
+    } else {
+        None
+    };
     let mut result = static_result(model, eq, unstable);
     (result.newton_iterations, result.load_steps) = (work.iterations, work.load_steps);
     result.wall_time = start.elapsed().as_secs_f64();

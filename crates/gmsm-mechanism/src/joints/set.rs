@@ -7,7 +7,7 @@ use super::constraint::{Constraint, columns_of, eval_constraint, get, scale_of};
 use super::lumped::{Lumped, SpringPart, Term};
 use crate::inputs::Input;
 use crate::integrator::{Field, StepCoefficients};
-use crate::link::{PSI, X, Y};
+use crate::link::{DE, LinkProps, PSI, X, Y};
 use crate::model::{Model, POINT_LOAD_SNAP};
 
 /// What the right-hand side of an equation follows in time.
@@ -71,7 +71,20 @@ pub struct JointSet {
     /// Point loads inside links: `(u, the state's step across it in the stacked state at unit
     /// load factor)`, and the load factor of the last [`Self::set_time`].
     point_loads: Vec<(f64, Vec<(usize, f64)>)>,
+    /// The point forces on stretching links, whose axial strain steps by an amount that turns
+    /// with the link ([`LinkProps::axial_strain_step`]).
+    axial_steps: Vec<AxialStep>,
     lambda: f64,
+}
+
+/// A point force on a stretching link: where, the link (and its offset in the stacked state),
+/// and the force at unit load factor.
+#[derive(Debug, Clone)]
+struct AxialStep {
+    u: f64,
+    offset: usize,
+    link: LinkProps,
+    force: [f64; 2],
 }
 
 /// The pattern columns of an equation: its constraint's and its terms' coordinates'.
@@ -97,7 +110,18 @@ impl JointSet {
         let k = lumped.coordinates.len();
         let history =
             CoordinateHistory { last: vec![0.0; k], r: vec![0.0; k], s: vec![0.0; k], ..Default::default() };
-        Self { n, equations, values, columns, ca: 0.0, lumped, history, point_loads: Vec::new(), lambda: 1.0 }
+        Self {
+            n,
+            equations,
+            values,
+            columns,
+            ca: 0.0,
+            lumped,
+            history,
+            point_loads: Vec::new(),
+            axial_steps: Vec::new(),
+            lambda: 1.0,
+        }
     }
 
     /// The point loads inside the links of `model` as jumps of the stacked state.
@@ -110,6 +134,10 @@ impl JointSet {
                 let entries =
                     jump.iter().enumerate().filter(|(_, v)| **v != 0.0).map(|(k, v)| (offsets[i] + k, *v));
                 self.point_loads.push((load.u, entries.collect()));
+                if l.props.stretch && load.force != [0.0; 2] {
+                    let (u, offset, force) = (load.u, offsets[i], load.force);
+                    self.axial_steps.push(AxialStep { u, offset, link: l.props.clone(), force });
+                }
             }
         }
         self
@@ -261,6 +289,15 @@ impl BoundaryConditions for JointSet {
             }
         }
         any
+    }
+
+    fn state_jump(&self, u: f64, q: &[f64], jump: &mut [f64], derivative: &mut Vec<(usize, usize, f64)>) {
+        for step in self.axial_steps.iter().filter(|s| (u - s.u).abs() < POINT_LOAD_SNAP) {
+            let (psi, de) = (step.offset + PSI, step.offset + DE);
+            let (value, slope) = step.link.axial_strain_step(step.force, q[psi]);
+            jump[de] += self.lambda * value;
+            derivative.push((de, psi, self.lambda * slope));
+        }
     }
 
     fn pattern(&self) -> Vec<(usize, usize)> {

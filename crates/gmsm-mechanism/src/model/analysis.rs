@@ -51,6 +51,9 @@ pub struct Analysis {
     /// Stop when the total energy grows by more than this fraction of the energy in play
     /// (0: never).
     pub energy_guard: f64,
+    /// Whether a static solve counts its equilibrium's unstable directions (a spectrum slice
+    /// of the linearised problem: 10-50 times the solve itself).
+    pub stability: bool,
 }
 
 /// The integrator of a scene that names none: generalized-α with `ρ∞ = 0.9`, which runs every

@@ -253,6 +253,21 @@ impl<'e> Linearised<'e> {
                 let col = if c < n { c } else { intervals * n + c - n };
                 out[(r, col)] += v;
             }
+            // A jump that turns with the state (a point force on a stretching link) makes
+            // the start of the interval after its node `(I + D) δq` of the arriving `δq`.
+            let turning: Vec<Vec<(usize, usize, f64)>> = (0..intervals)
+                .map(|i| {
+                    let point = i * stride;
+                    let mut derivative = Vec::new();
+                    if i > 0 {
+                        let arriving: Vec<f64> =
+                            me.eq.profiles.iter().flat_map(|p| p.from_below(point).0.to_vec()).collect();
+                        let u = point as f64 / (half_points - 1) as f64;
+                        me.joints.state_jump(u, &arriving, &mut vec![0.0; n], &mut derivative);
+                    }
+                    derivative
+                })
+                .collect();
             let mut offset = 0;
             for (link, p) in me.links.iter().zip(&me.eq.profiles) {
                 let ni = link.dim();
@@ -267,6 +282,17 @@ impl<'e> Linearised<'e> {
                             out[(row + a, col + a)] += sign;
                             for b in 0..ni {
                                 out[(row + a, col + b)] -= 0.5 * h * jac[a * ni + b];
+                            }
+                        }
+                        if side == 0 {
+                            let own = turning[i].iter().filter(|(r, _, _)| (offset..offset + ni).contains(r));
+                            for &(r, c, d) in own {
+                                let r = r - offset;
+                                for a in 0..ni {
+                                    let coefficient =
+                                        sign * f64::from(u8::from(a == r)) - 0.5 * h * jac[a * ni + r];
+                                    out[(row + a, i * n + c)] += coefficient * d;
+                                }
                             }
                         }
                     }

@@ -240,6 +240,12 @@ fn kind(s: f64, s_ref: f64) -> ModeKind {
     }
 }
 
+/// How far below the lowest estimate `s0` (the next one up `next`) its polish looks: as far as
+/// above it, since the coarse pencil's error can exceed the estimate itself when it is near zero.
+fn reach_below(s0: f64, next: Option<&f64>, s_ref: f64) -> f64 {
+    (0.5 * s0.abs().max(s_ref)).max(next.map_or(0.0, |n| 0.5 * (n - s0)))
+}
+
 /// The lowest `wanted` eigenvalues (and every unstable one) polished from the pencil's
 /// `estimates`, ascending, with their null vectors; artefacts dropped.
 fn polish_lowest(
@@ -260,8 +266,9 @@ fn polish_lowest(
             polished.push((0.0, lin.null_vector(0.0, RIGID * s_ref).map_err(fail)?));
             continue;
         }
-        let lo = if i > 0 { 0.5 * (estimates[i - 1] + s0) } else { s0 - 0.5 * s0.abs().max(s_ref) };
         let hi = estimates.get(i + 1).map_or(s0 + 0.5 * s0.abs().max(s_ref), |next| 0.5 * (s0 + next));
+        let lo =
+            if i > 0 { 0.5 * (estimates[i - 1] + s0) } else { s0 - reach_below(s0, estimates.get(1), s_ref) };
         if let Some(s) = polish(lin, s0, lo, hi, s_ref).map_err(SimError::Setup)? {
             polished.push((s, lin.null_vector(s, RIGID * s_ref).map_err(fail)?));
         }
@@ -287,7 +294,37 @@ pub(crate) fn unstable_directions(
     let intervals = pencil_intervals(eq, model.state_dim(), 24);
     let (estimates, _) = pencil_spectrum(&mut lin, intervals, s_ref, 1)?;
     let polished = polish_lowest(&mut lin, &estimates, 1, s_ref).map_err(|e| e.to_string())?;
-    Ok(polished.iter().filter(|(s, _)| kind(*s, s_ref) == ModeKind::Unstable).count())
+    let unstable = polished.iter().filter(|(s, _)| kind(*s, s_ref) == ModeKind::Unstable).count();
+    checked_count(&mut lin, &estimates, unstable, s_ref)
+}
+
+/// The unstable count checked against `det J(ω²)`, which changes sign at each simple
+/// eigenvalue: from below the whole spectrum found to the top of the unstable range,
+/// `−RIGID s_ref` (below any rigid mode), it must change sign an odd number of times for an
+/// odd count and an even number for an even one. When it does not (an eigenvalue polished
+/// onto the wrong side of zero, or dropped as an artefact because the coarse pencil put it
+/// too far off: seen on a shallow arch between clamps), the count is not reported.
+fn checked_count(
+    lin: &mut Linearised,
+    estimates: &[f64],
+    unstable: usize,
+    s_ref: f64,
+) -> Result<usize, String> {
+    let top = -RIGID * s_ref;
+    let lowest = estimates.first().copied().unwrap_or(0.0).min(top);
+    // Twice as far below as the polish of the lowest estimate looks.
+    let below = lowest - 2.0 * reach_below(lowest, estimates.get(1), s_ref);
+    let fail = |e: gmsm_core::Error| format!("the stability count's check failed: {e}");
+    let (_, at_top) = lin.log_det(top).map_err(fail)?;
+    let (_, at_below) = lin.log_det(below).map_err(fail)?;
+    let parity = if unstable % 2 == 0 { 1.0 } else { -1.0 };
+    if at_top * at_below == parity {
+        Ok(unstable)
+    } else {
+        Err(format!(
+            "{unstable} unstable directions found, but det J(ω²) changes sign the other way below zero: not determined"
+        ))
+    }
 }
 
 /// `sign(det A) |det A|^(1/m)` of the `m × m` matrix in pattern form: continuous, of moderate

@@ -313,7 +313,9 @@ impl<'m> Tracer<'m> {
             let c = (a * fb - b * fa) / (fb - fa);
             let p = self.step(from, c)?;
             let fc = f(self, &p)?;
-            let done = fc.abs() <= 1e-10 || (b - a).abs() <= 1e-9 * ds.abs();
+            // Relative to the ends' values: dλ/ds in scaled unknowns is small throughout when
+            // λ's scale is large (a path to 1e3 found a maximum 1.3e-5 short of it at 1e-10).
+            let done = fc.abs() <= 1e-10 * f0.abs().max(f1.abs()) || (b - a).abs() <= 1e-9 * ds.abs();
             best = Some(p);
             if done {
                 break;

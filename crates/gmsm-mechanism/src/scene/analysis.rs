@@ -72,6 +72,18 @@ impl Validator<'_> {
             None => DEFAULT_ENERGY_GUARD,
             Some(g) => rules::energy_guard(g).map_err(|e| self.setting(e))?,
         };
-        Ok(Analysis { dynamic, t_end, dt, integrator, subintervals, step, gravity, step_cuts, energy_guard })
+        let stability = a.stability.unwrap_or(true);
+        Ok(Analysis {
+            dynamic,
+            t_end,
+            dt,
+            integrator,
+            subintervals,
+            step,
+            gravity,
+            step_cuts,
+            energy_guard,
+            stability,
+        })
     }
 }

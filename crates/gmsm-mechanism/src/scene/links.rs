@@ -309,7 +309,7 @@ impl Validator<'_> {
     }
 
     /// `[[loads]]`: each a force and moment at `0 < u < 1` of a link, onto its props (by rising
-    /// `u`). A load at an end belongs on the joint there; a stretching link takes none yet.
+    /// `u`). A load at an end belongs on the joint there.
     pub(super) fn point_loads(
         &self,
         defs: &[PointLoadDef],
@@ -333,11 +333,6 @@ impl Validator<'_> {
                      joint there (force, moment)"
                 );
                 return Err(self.err(&t, "u", message));
-            }
-            if link.props.stretch {
-                let message = "a point load on a stretching link (axial = true) is not supported yet: split the \
-                               link there and load the joint";
-                return Err(self.err(&t, "link", message));
             }
             let [fx, fy] = d.force.map_or([0.0; 2], |f| f.0);
             let force =

@@ -106,6 +106,7 @@ pub(super) struct AnalysisDef {
     pub(super) gravity: Option<Planar<f64>>,
     pub(super) step_cuts: Option<i64>,
     pub(super) energy_guard: Option<f64>,
+    pub(super) stability: Option<bool>,
 }
 
 #[derive(Debug, Deserialize)]

@@ -288,6 +288,7 @@ name = "shapes"
 [analysis]
 kind = "static"
 subintervals = 2
+stability = true
 [materials.steel]
 E = 200e9
 rho = 7850.0
@@ -459,19 +460,27 @@ fn a_hold_on_a_grounded_end_is_rejected_at_load() {
 
 /// What a user gets from a scene that loaded: a static solve, or three time steps, must give
 /// finite numbers or a typed error, never a panic (checked by the fuzzer's `catch_unwind`).
-fn solve_briefly(mut m: Model) {
+fn solve_briefly(mut m: Model, thorough: bool) {
+    // A mutated step of 1e-6 makes the count's dozens of marches take half a minute.
+    let thorough = thorough && m.analysis.step >= 1e-4;
     if !m.analysis.dynamic {
+        // The stability count (10-50 times a solve) and the modes on the thorough solves only.
+        m.analysis.stability = thorough;
         if let Ok(r) = crate::statics::solve_static(&m) {
             assert!(r.probes.iter().all(|(_, v)| v.is_finite()), "{:?}", r.probes);
             assert!(r.unknowns.iter().all(|v| v.is_finite()));
         }
         // A scene with a path (the shapes scene's): a few of its points, and its lowest mode.
         if let Some(p) = &m.path {
-            let p = crate::path::PathSettings { max_points: p.max_points.min(4), ..p.clone() };
+            let p = crate::path::PathSettings {
+                max_points: p.max_points.min(4),
+                stability: p.stability && thorough,
+                ..p.clone()
+            };
             if let Ok(r) = crate::path::trace_path(&m, &p) {
                 assert!(r.points.iter().all(|pt| pt.lambda.is_finite()), "non-finite load factor");
             }
-            if let Ok(r) = crate::modes::natural_modes(&m, 1) {
+            if thorough && let Ok(r) = crate::modes::natural_modes(&m, 1) {
                 assert!(r.modes.iter().all(|md| md.omega2.is_finite()), "non-finite frequency");
             }
         }
@@ -581,12 +590,14 @@ fn fuzzed_scenes_never_panic() {
             let mut lines: Vec<String> = text.lines().map(String::from).collect();
             mutate(&mut lines, &mut next);
             let mutated = lines.join("\n");
+            // One in eight solves also counts stability and finds a mode (the slow part).
+            let thorough = next(8) == 0;
             let outcome = std::panic::catch_unwind(|| match from_toml(&mutated, "fuzz.toml") {
                 Ok(m) => {
                     let _ = crate::joints::JointSet::of(&m);
                     let counted = check_equation_counts(&m).map(|_| true);
                     if counted.is_ok() {
-                        solve_briefly(m);
+                        solve_briefly(m, thorough);
                     }
                     counted
                 }
