@@ -292,7 +292,6 @@ fn work_along(delta: &[f64], force: &[f64]) -> Vec<f64> {
 fn bistable_beam_path_snaps_through_both_limit_points_and_its_energy_is_the_work_done() {
     let text = gmsm_mechanism::builtin::text("bistable_beam").unwrap();
     let model = gmsm_mechanism::scene::from_toml(text, "<bistable>").unwrap_or_else(|e| panic!("{e}"));
-    // Its [path] does not count stability (not reliable yet on this arch: docs/paths-and-modes.md).
     let settings = model.path.clone().expect("a [path]");
     let r = trace_path(&model, &settings).unwrap_or_else(|e| panic!("{e}"));
     let (force, dy) = (r.column("lambda").unwrap(), r.column("apex.dy").unwrap());
@@ -316,6 +315,34 @@ fn bistable_beam_path_snaps_through_both_limit_points_and_its_energy_is_the_work
     let rise = 1.2e-3;
     for k in 1..r.points.len() {
         assert!(dy[k] <= dy[k - 1] + 1e-12 && dy[k - 1] - dy[k] < 0.1 * rise, "a jump at point {k}");
+    }
+    // Stability: stable at the start and on the far branch; the count of unstable directions
+    // changes by one at each limit point, and nowhere but at limit and bifurcation points.
+    let unstable: Vec<usize> = r.points.iter().map(|p| p.unstable.expect("counted")).collect();
+    let events: Vec<usize> = (0..r.points.len())
+        .filter(|&k| matches!(r.points[k].kind, PointKind::Limit | PointKind::Bifurcation))
+        .collect();
+    eprintln!(
+        "unstable count changes at: {}",
+        events
+            .iter()
+            .map(|&k| format!(
+                "{:?} {:+.4} N ({}->{})",
+                r.points[k].kind,
+                force[k],
+                unstable[k - 1],
+                unstable[k + 1]
+            ))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    assert_eq!((unstable[0], *unstable.last().unwrap()), (0, 0));
+    for &k in &limits {
+        assert_eq!(unstable[k - 1].abs_diff(unstable[k + 1]), 1, "the count switches at the limit point {k}");
+    }
+    for k in 1..r.points.len() {
+        let at_event = events.contains(&k) || events.contains(&(k - 1));
+        assert!(unstable[k] == unstable[k - 1] || at_event, "the count changes at point {k}, not an event");
     }
     // The second stable state: where the force returns to zero after the minimum.
     let k2 =
@@ -343,7 +370,7 @@ fn bistable_beam_path_snaps_through_both_limit_points_and_its_energy_is_the_work
     let j = far.windows(2).position(|w| force[w[0]] <= load && force[w[1]] > load).expect("60 N beyond");
     let nodes = &far[j - 1..j + 3];
     let on_path = lagrange(&force, &dy, nodes, load);
-    let path_table = text.find("# stability = false").expect("the [path] comment");
+    let path_table = text.find("# Every point's unstable count").expect("the [path] comment");
     let probes = text.find("[[probes]]").expect("probes");
     let dynamic = format!("{}{}", &text[..path_table], &text[probes..])
         .replace(

@@ -6,8 +6,8 @@
 //! Two views of it:
 //! - [`Linearised::secular`] and [`Linearised::null_vector`] work with `J(s)` itself, the
 //!   scene's own grid and RK4 step: the accurate one;
-//! - [`Linearised::pencil`] discretises the same problem by the trapezoidal rule on a coarser
-//!   sub-grid, which is affine in `s`: a generalized eigenproblem `K z = s M z` whose finite
+//! - [`Linearised::pencil`] discretises the same problem by three-point Lobatto collocation
+//!   on a coarser sub-grid, which is affine in `s`: a generalized eigenproblem `K z = s M z` whose finite
 //!   eigenvalues approximate the low spectrum, none missed.
 
 use faer::Mat;
@@ -229,19 +229,31 @@ impl<'e> Linearised<'e> {
             .collect())
     }
 
-    /// The trapezoidal pencil `(K, M)` on `intervals` equal intervals of `u` (a divisor of the
-    /// half-step grid's, and a multiple of the subintervals, so that every point is a grid
-    /// point and every shooting node, where a point load steps the state, a point): unknowns
-    /// `δq` at every point, rows the joint equations, then per interval
-    /// `δq_{p+1} − δq_p − h/2 (A_p δq_p + A_{p+1} δq_{p+1}) = 0` with `A = ∂f/∂q` at `s`.
-    /// Everything is affine in `s`, so `K + s D` with `D` the difference of the values at 1 and
-    /// 0, and the pencil is `K z = s M z`, `M = −D`.
+    /// The collocation pencil `(K, M)` on `intervals` equal intervals of `u` (a divisor of the
+    /// grid's steps, and a multiple of the subintervals, so that every end and midpoint is a
+    /// grid point and every shooting node, where a point load steps the state, an end):
+    /// unknowns `δq` at every end, then at every midpoint; rows the joint equations, then per
+    /// interval the two equations of Lobatto IIIA with three points (Simpson's rule and its
+    /// midpoint stage, `A = ∂f/∂q` at `s` at the start `a`, midpoint `m` and end `b`):
+    /// `δq_b − δq_a − h/6 (A_a δq_a + 4 A_m δq_m + A_b δq_b) = 0`,
+    /// `δq_m − δq_a − h/24 (5 A_a δq_a + 8 A_m δq_m − A_b δq_b) = 0`.
+    /// Fourth order in `h` (the trapezoidal rule this replaced, second order, put a bistable
+    /// beam's lowest eigenvalues off by a quarter of its first one at 24 intervals, which
+    /// muddled the stability count); A-stable like it, and still affine in `s`: `K + s D` with
+    /// `D` the difference of the values at 1 and 0, and the pencil is `K z = s M z`, `M = −D`.
     pub(crate) fn pencil(&mut self, intervals: usize) -> (Mat<f64>, Mat<f64>) {
         let n: usize = self.links.iter().map(|l| l.dim()).sum();
-        let size = (intervals + 1) * n;
+        let size = (2 * intervals + 1) * n;
         let half_points = self.eq.profiles[0].points();
         let stride = (half_points - 1) / intervals;
+        debug_assert!(stride % 2 == 0, "every interval's midpoint is a grid point");
         let h = 1.0 / intervals as f64;
+        let u_at = |point: usize| point as f64 / (half_points - 1) as f64;
+        // Per equation: (identity coefficient, weight of A) at the start, midpoint and end.
+        let rules: [[(f64, f64); 3]; 2] = [
+            [(-1.0, h / 6.0), (0.0, 4.0 * h / 6.0), (1.0, h / 6.0)],
+            [(-1.0, 5.0 * h / 24.0), (1.0, 8.0 * h / 24.0), (0.0, -h / 24.0)],
+        ];
         let mut k = Mat::<f64>::zeros(size, size);
         let mut m = Mat::<f64>::zeros(size, size);
         let at_shift = |me: &mut Self, s: f64, out: &mut Mat<f64>| {
@@ -262,8 +274,7 @@ impl<'e> Linearised<'e> {
                     if i > 0 {
                         let arriving: Vec<f64> =
                             me.eq.profiles.iter().flat_map(|p| p.from_below(point).0.to_vec()).collect();
-                        let u = point as f64 / (half_points - 1) as f64;
-                        me.joints.state_jump(u, &arriving, &mut vec![0.0; n], &mut derivative);
+                        me.joints.state_jump(u_at(point), &arriving, &mut vec![0.0; n], &mut derivative);
                     }
                     derivative
                 })
@@ -273,25 +284,31 @@ impl<'e> Linearised<'e> {
                 let ni = link.dim();
                 let mut jac = vec![0.0; ni * ni];
                 for i in 0..intervals {
-                    let row = n + i * n + offset;
-                    for (side, point, sign) in [(0usize, i * stride, -1.0), (1, (i + 1) * stride, 1.0)] {
-                        let q = if side == 0 { p.at(point) } else { p.from_below(point).0 };
-                        link.jacobian(point as f64 / (half_points - 1) as f64, q, &mut jac);
-                        let col = (i + side) * n + offset;
-                        for a in 0..ni {
-                            out[(row + a, col + a)] += sign;
-                            for b in 0..ni {
-                                out[(row + a, col + b)] -= 0.5 * h * jac[a * ni + b];
+                    let (a, mid, b) = (i * stride, i * stride + stride / 2, (i + 1) * stride);
+                    let columns = [i * n, (intervals + 1 + i) * n, (i + 1) * n];
+                    for (role, point) in [a, mid, b].into_iter().enumerate() {
+                        let q = if role == 2 { p.from_below(point).0 } else { p.at(point) };
+                        link.jacobian(u_at(point), q, &mut jac);
+                        for (e, rule) in rules.iter().enumerate() {
+                            let (identity, weight) = rule[role];
+                            let row = n + (2 * i + e) * n + offset;
+                            let col = columns[role] + offset;
+                            for x in 0..ni {
+                                out[(row + x, col + x)] += identity;
+                                for y in 0..ni {
+                                    out[(row + x, col + y)] -= weight * jac[x * ni + y];
+                                }
                             }
-                        }
-                        if side == 0 {
+                            if role != 0 {
+                                continue;
+                            }
                             let own = turning[i].iter().filter(|(r, _, _)| (offset..offset + ni).contains(r));
                             for &(r, c, d) in own {
                                 let r = r - offset;
-                                for a in 0..ni {
+                                for x in 0..ni {
                                     let coefficient =
-                                        sign * f64::from(u8::from(a == r)) - 0.5 * h * jac[a * ni + r];
-                                    out[(row + a, i * n + c)] += coefficient * d;
+                                        identity * f64::from(u8::from(x == r)) - weight * jac[x * ni + r];
+                                    out[(row + x, i * n + c)] += coefficient * d;
                                 }
                             }
                         }

@@ -2,8 +2,8 @@
 //!
 //! Linearised with harmonic inertia ([`linearised`]), the mechanism's shooting matrix `J(s)`
 //! is singular exactly at the eigenvalues `s = ω²`. They are found in two stages:
-//! 1. **all of them, roughly**: the same linearised problem by the trapezoidal rule on a
-//!    coarser sub-grid is a linear pencil `K z = s M z`; its finite eigenvalues (dense QZ)
+//! 1. **all of them, roughly**: the same linearised problem by three-point Lobatto
+//!    collocation (fourth order) on a coarser sub-grid is a linear pencil `K z = s M z`; its finite eigenvalues (dense QZ)
 //!    approximate the low spectrum with none missed, which a scan of `det J(s)` cannot promise;
 //! 2. **each one, accurately**: a root of `det J(s)` bracketed near the pencil's estimate and
 //!    narrowed by regula falsi, with the scene's own grid and RK4 step (the accuracy of its
@@ -36,7 +36,7 @@ pub const RIGID: f64 = 1e-6;
 /// The slice of the spectrum kept per shift: `|θ|` at least this fraction of the largest.
 const SLICE: f64 = 1e-5;
 
-/// Most unknowns of the trapezoidal pencil (the dense QZ grows as their cube).
+/// Most unknowns of the pencil (the dense eigensolver grows as their cube).
 const PENCIL_MAX: usize = 720;
 
 /// The structure's scale of `s = ω²`: the smallest `EI / (Aρ L⁴)` over the flexible links.
@@ -50,13 +50,19 @@ fn scale(model: &Model) -> f64 {
     if s.is_finite() { s } else { 1.0 }
 }
 
-/// Intervals of the pencil: a multiple of the subintervals that divides the half-step grid,
-/// as fine as [`PENCIL_MAX`] allows and no finer than `want`.
+/// Intervals of the pencil: a multiple of the subintervals that divides the grid's steps (so
+/// that the midpoints are grid points too), as fine as [`PENCIL_MAX`] allows and no finer
+/// than `want`.
 fn pencil_intervals(eq: &Equilibrium, n: usize, want: usize) -> usize {
     let (subs, half_steps) = (eq.grid.subintervals(), 2 * eq.grid.steps());
     let per_sub = half_steps / subs;
-    let limit = (PENCIL_MAX / n).saturating_sub(1).min(want).max(subs);
-    (1..=per_sub).filter(|k| per_sub % k == 0).map(|k| k * subs).filter(|&p| p <= limit).max().unwrap_or(subs)
+    let limit = ((PENCIL_MAX / n).saturating_sub(1) / 2).min(want).max(subs);
+    (1..=per_sub)
+        .filter(|k| per_sub % (2 * k) == 0)
+        .map(|k| k * subs)
+        .filter(|&p| p <= limit)
+        .max()
+        .unwrap_or(subs)
 }
 
 /// The pencil's real eigenvalues, ascending (at least `want` of them when it has them), and
@@ -278,9 +284,16 @@ fn polish_lowest(
 }
 
 /// The number of unstable directions of the equilibrium `eq` (of links with properties
-/// `props`, joints `joints`): eigenvalues `ω² < 0`, from a coarse pencil and the polish of the
-/// lowest eigenvalues (a near-zero estimate's sign is the polished root's). `Err` says why it
-/// could not be counted.
+/// `props`, joints `joints`): eigenvalues `ω² < 0`. The coarse pencil counts them, and
+/// `det J(ω²)` on the scene's own grid checks the count: it changes sign at each simple
+/// eigenvalue, so from below the whole spectrum found to the top of the unstable range,
+/// `−RIGID s_ref` (below any rigid mode), it changes sign as often as the count is odd. When
+/// it does not, one estimate sits on the wrong side of zero: the one nearest it (the pencil's
+/// error is absolute, about the same for all of the lowest modes, so it misplaces the one
+/// crossing zero, at a limit or bifurcation point). Polishing every negative estimate to a
+/// root of `det J` instead (each within halfway to its neighbours) lost eigenvalues where two
+/// crossed (a bistable beam's symmetric and asymmetric modes). `Err` says why it could not be
+/// counted.
 pub(crate) fn unstable_directions(
     model: &Model,
     props: Vec<crate::link::LinkProps>,
@@ -289,42 +302,36 @@ pub(crate) fn unstable_directions(
 ) -> Result<usize, String> {
     let s_ref = scale(model);
     let mut lin = Linearised::with_props(props, eq, joints);
-    // Fine enough to order the lowest few eigenvalues (at 8 intervals a column's third
-    // eigenvalue was bracketed for its second); the polish settles each sign.
-    let intervals = pencil_intervals(eq, model.state_dim(), 24);
+    // Fine enough to order the lowest few eigenvalues (at 8 trapezoidal intervals a column's
+    // third eigenvalue was bracketed for its second).
+    let intervals = pencil_intervals(eq, model.state_dim(), 16);
     let (estimates, _) = pencil_spectrum(&mut lin, intervals, s_ref, 1)?;
-    let polished = polish_lowest(&mut lin, &estimates, 1, s_ref).map_err(|e| e.to_string())?;
-    let unstable = polished.iter().filter(|(s, _)| kind(*s, s_ref) == ModeKind::Unstable).count();
-    checked_count(&mut lin, &estimates, unstable, s_ref)
+    let elastic: Vec<f64> =
+        estimates.iter().copied().filter(|&s| kind(s, s_ref) != ModeKind::Rigid).collect();
+    let counted = elastic.iter().filter(|&&s| s < 0.0).count();
+    if counted % 2 == odd_below_zero(&mut lin, &estimates, s_ref)? {
+        return Ok(counted);
+    }
+    match elastic.iter().min_by(|a, b| a.abs().total_cmp(&b.abs())) {
+        Some(&nearest) if nearest < 0.0 => Ok(counted - 1),
+        Some(_) => Ok(counted + 1),
+        None => {
+            Err("det J(ω²) changes sign below zero, but no eigenvalue was found there: not determined".into())
+        }
+    }
 }
 
-/// The unstable count checked against `det J(ω²)`, which changes sign at each simple
-/// eigenvalue: from below the whole spectrum found to the top of the unstable range,
-/// `−RIGID s_ref` (below any rigid mode), it must change sign an odd number of times for an
-/// odd count and an even number for an even one. When it does not (an eigenvalue polished
-/// onto the wrong side of zero, or dropped as an artefact because the coarse pencil put it
-/// too far off: seen on a shallow arch between clamps), the count is not reported.
-fn checked_count(
-    lin: &mut Linearised,
-    estimates: &[f64],
-    unstable: usize,
-    s_ref: f64,
-) -> Result<usize, String> {
+/// 1 when `det J(ω²)` changes sign between below the lowest of the pencil's `estimates` (twice
+/// as far below as the polish of the lowest looks) and `−RIGID s_ref`, else 0: the parity of
+/// the number of unstable eigenvalues.
+fn odd_below_zero(lin: &mut Linearised, estimates: &[f64], s_ref: f64) -> Result<usize, String> {
     let top = -RIGID * s_ref;
     let lowest = estimates.first().copied().unwrap_or(0.0).min(top);
-    // Twice as far below as the polish of the lowest estimate looks.
     let below = lowest - 2.0 * reach_below(lowest, estimates.get(1), s_ref);
     let fail = |e: gmsm_core::Error| format!("the stability count's check failed: {e}");
     let (_, at_top) = lin.log_det(top).map_err(fail)?;
     let (_, at_below) = lin.log_det(below).map_err(fail)?;
-    let parity = if unstable % 2 == 0 { 1.0 } else { -1.0 };
-    if at_top * at_below == parity {
-        Ok(unstable)
-    } else {
-        Err(format!(
-            "{unstable} unstable directions found, but det J(ω²) changes sign the other way below zero: not determined"
-        ))
-    }
+    Ok(usize::from(at_top * at_below < 0.0))
 }
 
 /// `sign(det A) |det A|^(1/m)` of the `m × m` matrix in pattern form: continuous, of moderate
@@ -347,7 +354,7 @@ pub fn natural_modes(model: &Model, count: usize) -> Result<ModesResult, SimErro
     let mut lin = Linearised::new(model, &eq, joints);
     lin.check_regular(s_ref).map_err(SimError::Setup)?;
     let n = model.state_dim();
-    let intervals = pencil_intervals(&eq, n, 16 * (count + 4));
+    let intervals = pencil_intervals(&eq, n, 8 * (count + 4));
     let (estimates, complex) = pencil_spectrum(&mut lin, intervals, s_ref, count).map_err(SimError::Setup)?;
     let polished = polish_lowest(&mut lin, &estimates, count, s_ref)?;
     let unstable = polished.iter().filter(|(s, _)| kind(*s, s_ref) == ModeKind::Unstable).count();

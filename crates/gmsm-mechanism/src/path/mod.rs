@@ -310,8 +310,22 @@ impl<'m> Tracer<'m> {
         let mut best = None;
         let mut side = 0;
         for _ in 0..40 {
-            let c = (a * fb - b * fa) / (fb - fa);
-            let p = self.step(from, c)?;
+            let mut c = (a * fb - b * fa) / (fb - fa);
+            // Right at a bifurcation the corrector does not converge (both branches cross
+            // there, its matrix is singular): a failed trial is retried halfway along the
+            // bracket, and when that fails too, the last converged trial, as close as the
+            // corrector gets, is the answer.
+            let p = match self.step(from, c) {
+                Ok(p) => p,
+                Err(e) => {
+                    c = 0.5 * (a + b);
+                    match (self.step(from, c), best) {
+                        (Ok(p), _) => p,
+                        (Err(_), Some(p)) => return Ok(p),
+                        (Err(_), None) => return Err(e),
+                    }
+                }
+            };
             let fc = f(self, &p)?;
             // Relative to the ends' values: dλ/ds in scaled unknowns is small throughout when
             // λ's scale is large (a path to 1e3 found a maximum 1.3e-5 short of it at 1e-10).
