@@ -149,6 +149,48 @@ fn pinned_free_has_one_rigid_mode_then_tan_equals_tanh() {
     assert_eq!(r.unstable, 0);
 }
 
+/// Free at both ends, a floating beam: three rigid-body modes (two translations and the
+/// rotation, at 0 Hz with independent shapes), then `cos βL cosh βL = 1` like clamped-clamped.
+/// A load it cannot balance has no equilibrium, and a dynamic floating scene is refused.
+#[test]
+fn free_free_has_three_rigid_modes_then_cos_cosh_one() {
+    let r = modes(&beam(FREE, FREE, 4, 0.001, ""), 8);
+    let rigid: Vec<_> = r.modes.iter().filter(|m| m.kind == ModeKind::Rigid).collect();
+    assert_eq!(rigid.len(), 3, "{:?}", r.frequencies());
+    assert!(r.modes[..3].iter().all(|m| m.kind == ModeKind::Rigid));
+    // Independent: the three shapes' (dx, dy, dpsi) at both ends span three dimensions.
+    let ends = |m: &gmsm_mechanism::results::Mode| {
+        let s = &m.shapes[0];
+        let last = s.u.len() - 1;
+        [s.dx[0], s.dy[0], s.dpsi[0] * L, s.dx[last], s.dy[last], s.dpsi[last] * L]
+    };
+    let v: Vec<[f64; 6]> = rigid.iter().map(|m| ends(m)).collect();
+    let gram = |i: usize, j: usize| (0..6).map(|k| v[i][k] * v[j][k]).sum::<f64>();
+    let g = [
+        [gram(0, 0), gram(0, 1), gram(0, 2)],
+        [gram(1, 0), gram(1, 1), gram(1, 2)],
+        [gram(2, 0), gram(2, 1), gram(2, 2)],
+    ];
+    let det = g[0][0] * (g[1][1] * g[2][2] - g[1][2] * g[2][1])
+        - g[0][1] * (g[1][0] * g[2][2] - g[1][2] * g[2][0])
+        + g[0][2] * (g[1][0] * g[2][1] - g[1][1] * g[2][0]);
+    let product = g[0][0] * g[1][1] * g[2][2];
+    println!("free-free rigid shapes: Gram determinant {:.3} of the diagonal's product", det / product);
+    assert!(det > 0.1 * product, "independent rigid shapes: {g:?}");
+    let exact = roots(|b| b.cos() * b.cosh() - 1.0, 18.0, 5);
+    compare("free-free", &r, &exact, 1e-8);
+    assert_eq!(r.unstable, 0);
+
+    let loaded = beam(FREE, &format!("{FREE}\nforce = [0.0, -1.0]"), 4, 0.001, "");
+    let model = gmsm_mechanism::scene::from_toml(&loaded, "<modes>").unwrap_or_else(|e| panic!("{e}"));
+    let e = natural_modes(&model, 3).unwrap_err().to_string();
+    assert!(e.contains("not connected to ground") && e.contains("do not balance"), "{e}");
+    let dynamic = beam(FREE, FREE, 4, 0.001, "")
+        .replace("kind = \"static\"", "kind = \"dynamic\"\nt_end = 0.1\ndt = 0.01");
+    let e = gmsm_mechanism::scene::from_toml(&dynamic, "<modes>").unwrap_err().to_string();
+    assert!(e.contains("not connected to ground"), "{e}");
+}
+
 /// A pinned column whose right end slides along x under a compressive force `P`: the first
 /// frequency squared falls linearly, `ω₁²(P) = ω₁²(0) (1 − P/P_cr)`, `P_cr = π² EI / L²`, and
 /// beyond `P_cr` the straight column has one unstable direction.

@@ -182,13 +182,21 @@ pub(crate) fn find_equilibrium(
     let mut joints = JointSet::held(model).map_err(SimError::Setup)?;
     let failed =
         |joints: &JointSet, source| SimError::Static { hint: failure_hint(model, joints, &source), source };
-    let balanced = if unstressed_if_balanced {
+    let floating = model.floating_links();
+    let balanced = if unstressed_if_balanced || !floating.is_empty() {
         unstressed_balances(model, &links, &mut joints, &grid)
     } else {
         Ok(None)
     };
     let (mu, work) = match balanced {
         Ok(Some(mu)) => (mu, StaticWork::default()),
+        Ok(None) if !floating.is_empty() => {
+            return Err(SimError::Setup(format!(
+                "links {floating:?} are not connected to ground and their loads do not balance: a \
+                 floating structure has a static equilibrium only unloaded (its modes: gmsm modes); \
+                 add a ground or slider joint"
+            )));
+        }
         Ok(None) => solve_with_continuation(model, &links, &mut joints.clone(), &grid, 0.0)
             .map_err(|e| failed(&joints, e))?,
         Err(e) => return Err(failed(&joints, e)),

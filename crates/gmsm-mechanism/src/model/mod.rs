@@ -180,6 +180,38 @@ impl Model {
         self.links.iter().map(|l| l.props.dim()).sum()
     }
 
+    /// The links of groups that no grounding joint (ground or slider) reaches, by union-find
+    /// over the links each joint joins: a floating structure.
+    pub fn floating_links(&self) -> Vec<&str> {
+        fn root(parent: &mut [usize], i: usize) -> usize {
+            let mut r = i;
+            while parent[r] != r {
+                r = parent[r];
+            }
+            parent[i] = r;
+            r
+        }
+        let mut parent: Vec<usize> = (0..self.links.len()).collect();
+        let mut grounded = vec![false; self.links.len()];
+        for j in &self.joints {
+            let first = j.ends[0].link;
+            for e in &j.ends[1..] {
+                let (a, b) = (root(&mut parent, first), root(&mut parent, e.link));
+                parent[a] = b;
+            }
+            grounded[first] |= j.kind.is_grounding();
+        }
+        let mut root_grounded = vec![false; self.links.len()];
+        for i in (0..self.links.len()).filter(|&i| grounded[i]) {
+            let r = root(&mut parent, i);
+            root_grounded[r] = true;
+        }
+        (0..self.links.len())
+            .filter(|&i| !root_grounded[root(&mut parent, i)])
+            .map(|i| self.links[i].name.as_str())
+            .collect()
+    }
+
     /// Whether any link or spring has viscous damping (its runs then record the energy
     /// dissipated).
     pub fn is_damped(&self) -> bool {

@@ -178,9 +178,23 @@ impl<'e> Linearised<'e> {
     }
 
     /// The null vector of `J(s)` near an eigenvalue `s`, by two steps of inverse iteration
-    /// (from a point a hair off `s`, where the factorisation exists), unit ∞-norm.
-    pub(crate) fn null_vector(&mut self, s: f64, scale: f64) -> Result<Vec<f64>, CoreError> {
+    /// (from a point a hair off `s`, where the factorisation exists), unit ∞-norm, and
+    /// orthogonal to `others` (the null vectors already found of a multiple eigenvalue: a
+    /// floating structure's three rigid-body motions).
+    pub(crate) fn null_vector(
+        &mut self,
+        s: f64,
+        scale: f64,
+        others: &[&[f64]],
+    ) -> Result<Vec<f64>, CoreError> {
+        let deflate = |z: &mut Vec<f64>| {
+            for o in others {
+                let along = dot(z, o) / dot(o, o);
+                z.iter_mut().zip(o.iter()).for_each(|(v, w)| *v -= along * w);
+            }
+        };
         let mut z = self.probe.clone();
+        deflate(&mut z);
         let mut offset = 1e-12 * s.abs().max(scale);
         let mut solver = loop {
             match self.factored(s + offset) {
@@ -193,6 +207,7 @@ impl<'e> Linearised<'e> {
         };
         for _ in 0..2 {
             solver.solve_in_place(&mut z)?;
+            deflate(&mut z);
             let big = z.iter().fold(0.0f64, |m, v| m.max(v.abs()));
             z.iter_mut().for_each(|v| *v /= big);
         }
@@ -348,4 +363,8 @@ impl<'e> Linearised<'e> {
         }
         (k, m)
     }
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }

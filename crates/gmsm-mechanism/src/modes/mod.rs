@@ -102,13 +102,18 @@ fn pencil_spectrum(
         let theta = schur.complex_eigenvalues();
         let big = theta.iter().fold(0.0f64, |a, t| a.max(t.norm()));
         let mut highest = f64::NEG_INFINITY;
+        // An eigenvalue found again by a later slice is one already in hand, but a multiple one
+        // (a floating structure's rigid motions at 0) counts as often as one slice finds it.
+        let mut claimed = vec![false; real.len()];
         for t in theta.iter().filter(|t| t.norm() >= SLICE * big) {
             let n2 = t.re * t.re + t.im * t.im;
             let (re, im) = (sigma + t.re / n2, -t.im / n2);
             if im.abs() <= 1e-6 * re.hypot(im) + 1e-9 * s_ref {
                 highest = highest.max(re);
-                if !real.iter().any(|r| (r - re).abs() <= 1e-7 * re.abs().max(s_ref)) {
-                    real.push(re);
+                let same = |r: &f64| (r - re).abs() <= 1e-7 * re.abs().max(s_ref);
+                match (0..claimed.len()).find(|&i| !claimed[i] && same(&real[i])) {
+                    Some(i) => claimed[i] = true,
+                    None => real.push(re),
                 }
             } else if pass == 0 {
                 complex += 1;
@@ -269,14 +274,17 @@ fn polish_lowest(
         }
         let fail = |e| SimError::Setup(format!("the mode near ω² = {s0:e} 1/s² failed: {e}"));
         if kind(s0, s_ref) == ModeKind::Rigid {
-            polished.push((0.0, lin.null_vector(0.0, RIGID * s_ref).map_err(fail)?));
+            let others: Vec<&[f64]> =
+                polished.iter().filter(|(s, _)| *s == 0.0).map(|(_, z)| z.as_slice()).collect();
+            let z = lin.null_vector(0.0, RIGID * s_ref, &others).map_err(fail)?;
+            polished.push((0.0, z));
             continue;
         }
         let hi = estimates.get(i + 1).map_or(s0 + 0.5 * s0.abs().max(s_ref), |next| 0.5 * (s0 + next));
         let lo =
             if i > 0 { 0.5 * (estimates[i - 1] + s0) } else { s0 - reach_below(s0, estimates.get(1), s_ref) };
         if let Some(s) = polish(lin, s0, lo, hi, s_ref).map_err(SimError::Setup)? {
-            polished.push((s, lin.null_vector(s, RIGID * s_ref).map_err(fail)?));
+            polished.push((s, lin.null_vector(s, RIGID * s_ref, &[]).map_err(fail)?));
         }
     }
     polished.sort_by(|a, b| a.0.total_cmp(&b.0));

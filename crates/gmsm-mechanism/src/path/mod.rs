@@ -363,6 +363,12 @@ pub fn trace_path(model: &Model, path: &PathSettings) -> Result<PathResult, SimE
             model.name
         )));
     }
+    let floating = model.floating_links();
+    if !floating.is_empty() {
+        return Err(SimError::Setup(format!(
+            "links {floating:?} are not connected to ground: a load path needs a ground or slider joint"
+        )));
+    }
     if !(path.from.is_finite() && path.to.is_finite() && path.from != path.to) {
         return Err(SimError::Setup(format!("[path] from = {} and to = {} must differ", path.from, path.to)));
     }

@@ -1,4 +1,4 @@
-//! The mechanism as a whole: every link reaches ground, every joint brings the equations its
+//! The mechanism as a whole: every link of a dynamic scene reaches ground, every joint brings the equations its
 //! ends need, and every hold replaces an equation that exists.
 
 use super::check::Validator;
@@ -8,8 +8,11 @@ use crate::model::Model;
 
 impl Validator<'_> {
     pub(super) fn topology(&self, m: &Model) -> Result<(), SceneError> {
-        let floating = floating_links(m);
-        if !floating.is_empty() {
+        // A static scene may float (a free-free beam for its modes): its equilibrium is then
+        // the unstressed shape, and loads that it cannot balance are refused when it is solved
+        // (`find_equilibrium`).
+        let floating = m.floating_links();
+        if !floating.is_empty() && m.analysis.dynamic {
             let message =
                 format!("links {floating:?} are not connected to ground (add a ground or slider joint)");
             return Err(self.err("joints", "kind", message));
@@ -20,43 +23,4 @@ impl Validator<'_> {
         }
         Ok(())
     }
-}
-
-/// The links of groups that no grounding joint (ground or slider) reaches: union-find over the
-/// links joined by each joint.
-fn floating_links(m: &Model) -> Vec<&str> {
-    fn find(p: &mut [usize], i: usize) -> usize {
-        let mut r = i;
-        while p[r] != r {
-            r = p[r];
-        }
-        p[i] = r;
-        r
-    }
-    let mut parent: Vec<usize> = (0..m.links.len()).collect();
-    let mut grounded = vec![false; m.links.len()];
-    for j in &m.joints {
-        let first = j.ends[0].link;
-        for e in &j.ends[1..] {
-            let (a, b) = (find(&mut parent, first), find(&mut parent, e.link));
-            parent[a] = b;
-        }
-        if j.kind.is_grounding() {
-            grounded[first] = true;
-        }
-    }
-    let mut root_grounded = vec![false; m.links.len()];
-    for i in 0..m.links.len() {
-        if grounded[i] {
-            let r = find(&mut parent, i);
-            root_grounded[r] = true;
-        }
-    }
-    (0..m.links.len())
-        .filter(|&i| {
-            let r = find(&mut parent, i);
-            !root_grounded[r]
-        })
-        .map(|i| m.links[i].name.as_str())
-        .collect()
 }
