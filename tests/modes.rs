@@ -184,7 +184,7 @@ fn free_free_has_three_rigid_modes_then_cos_cosh_one() {
     let loaded = beam(FREE, &format!("{FREE}\nforce = [0.0, -1.0]"), 4, 0.001, "");
     let model = gmsm_mechanism::scene::from_toml(&loaded, "<modes>").unwrap_or_else(|e| panic!("{e}"));
     let e = natural_modes(&model, 3).unwrap_err().to_string();
-    assert!(e.contains("not connected to ground") && e.contains("do not balance"), "{e}");
+    assert!(e.contains("not connected to ground") && e.contains("solved only unloaded"), "{e}");
     let dynamic = beam(FREE, FREE, 4, 0.001, "")
         .replace("kind = \"static\"", "kind = \"dynamic\"\nt_end = 0.1\ndt = 0.01");
     let e = gmsm_mechanism::scene::from_toml(&dynamic, "<modes>").unwrap_err().to_string();

@@ -192,9 +192,9 @@ pub(crate) fn find_equilibrium(
         Ok(Some(mu)) => (mu, StaticWork::default()),
         Ok(None) if !floating.is_empty() => {
             return Err(SimError::Setup(format!(
-                "links {floating:?} are not connected to ground and their loads do not balance: a \
-                 floating structure has a static equilibrium only unloaded (its modes: gmsm modes); \
-                 add a ground or slider joint"
+                "links {floating:?} are not connected to ground, and the scene's loads or holds move it \
+                 from its unstressed shape: a floating structure is solved only unloaded (for its modes: \
+                 gmsm modes); add a ground or slider joint"
             )));
         }
         Ok(None) => solve_with_continuation(model, &links, &mut joints.clone(), &grid, 0.0)

@@ -9,8 +9,8 @@ use super::lumped::{
 use super::set::{Equation, JointSet, Target};
 use crate::link::{DPSI, H, NU, PSI, X, Y};
 use crate::model::{
-    COINCIDENT, EndRef, GroundRotation, JointKind, Load, Model, PlateRotation, SliderRotation, SpringEnd,
-    length_scale, offsets_from_first,
+    COINCIDENT, EndRef, GroundRotation, Hold, JointKind, Load, Model, PlateRotation, SliderRotation,
+    SpringEnd, length_scale, offsets_from_first,
 };
 
 /// A joint whose equations do not match its link ends (only reachable for models edited in
@@ -433,41 +433,115 @@ impl JointSet {
         JointSet::new(model.state_dim(), eqs, lumped).with_point_loads(model)
     }
 
-    /// The joint set with the initial holds in force: each held displacement replaces the
-    /// force balance of the joint at that end in the same direction. An error names a hold
-    /// whose joint has no such balance (a ground joint fixes the end already).
+    /// The joint set with the initial holds in force, each held displacement by the joint at
+    /// that end: a free or point joint's force balance in that direction becomes the held
+    /// position; a slider's end moves along its guide, its force along the guide becoming the
+    /// held position; a ground joint's support moves (static scenes only: a dynamic run
+    /// releases its holds at `t = 0`, which a support cannot follow), every end with it. An
+    /// error says why a hold does not fit its joint.
     pub fn held(model: &Model) -> Result<Self, String> {
         let mut set = Self::of(model);
-        let offsets = model.offsets();
         for h in &model.holds {
             let j = model
                 .joints
                 .iter()
                 .position(|j| j.ends.contains(&h.end))
                 .ok_or_else(|| "held end is not attached to a joint".to_string())?;
-            let p0 = model.links[h.end.link].end_position(h.end.at_end);
-            for (delta, comp, pos, label) in [(h.dx, H, X, "held x"), (h.dy, NU, Y, "held y")] {
-                let Some(delta) = delta else { continue };
-                let is_balance = |e: &Equation| {
-                    e.joint == j
-                        && matches!(&e.constraint, Constraint::ForceSum { comp: c, .. } if *c == comp)
-                };
-                let k = set.equations().iter().position(is_balance).ok_or_else(|| {
-                    format!(
-                        "joint \"{}\" has no force balance along {} to replace with a held displacement",
-                        model.joints[j].name,
-                        if comp == H { "x" } else { "y" }
-                    )
-                })?;
-                let base = if comp == H { p0.x } else { p0.y };
-                let target = Target { base, scale: delta, input: None, from_start: false, is_load: true };
-                let held =
-                    Constraint::Component { end: slot(model, h.end, &offsets), comp: pos, factor: 1.0 };
-                set.set_target(k, target, held, label);
+            match &model.joints[j].kind {
+                JointKind::Slider { axis, .. } => hold_slider(&mut set, model, h, j, *axis)?,
+                JointKind::Ground { .. } => hold_support(&mut set, model, h, j)?,
+                _ => hold_balance(&mut set, model, h, j)?,
             }
         }
         Ok(set)
     }
+}
+
+/// A held displacement's target: from `base`, `delta` at unit load factor (it ramps with the
+/// loads, and a load path scales it).
+fn held_target(base: f64, delta: f64) -> Target {
+    Target { base, scale: delta, input: None, from_start: false, is_load: true }
+}
+
+/// Holds `h` on joint `j`'s end by replacing its force balance along each held direction.
+fn hold_balance(set: &mut JointSet, model: &Model, h: &Hold, j: usize) -> Result<(), String> {
+    let offsets = model.offsets();
+    let p0 = model.links[h.end.link].end_position(h.end.at_end);
+    for (delta, comp, pos, label) in [(h.dx, H, X, "held x"), (h.dy, NU, Y, "held y")] {
+        let Some(delta) = delta else { continue };
+        let is_balance = |e: &Equation| {
+            e.joint == j && matches!(&e.constraint, Constraint::ForceSum { comp: c, .. } if *c == comp)
+        };
+        let k = set.equations().iter().position(is_balance).ok_or_else(|| {
+            format!(
+                "joint \"{}\" has no force balance along {} to replace with a held displacement",
+                model.joints[j].name,
+                if comp == H { "x" } else { "y" }
+            )
+        })?;
+        let base = if comp == H { p0.x } else { p0.y };
+        let held = Constraint::Component { end: slot(model, h.end, &offsets), comp: pos, factor: 1.0 };
+        set.set_target(k, held_target(base, delta), held, label);
+    }
+    Ok(())
+}
+
+/// Holds a slider's end `h` along its guide `axis`: the force along the guide becomes the held
+/// coordinate (x, or y on a guide nearer the vertical; the end stays on the guide). A
+/// displacement across the guide is an error.
+fn hold_slider(
+    set: &mut JointSet,
+    model: &Model,
+    h: &Hold,
+    j: usize,
+    dir: nalgebra::Unit<nalgebra::Vector2<f64>>,
+) -> Result<(), String> {
+    let name = &model.joints[j].name;
+    let (dx, dy) = (h.dx.unwrap_or(0.0), h.dy.unwrap_or(0.0));
+    let across = (dx * dir.y - dy * dir.x).abs();
+    if across > 1e-9 * dx.hypot(dy) {
+        return Err(format!(
+            "the end of slider \"{name}\" moves along its guide, axis [{}, {}]: hold a displacement along \
+             it (given dx = {dx}, dy = {dy})",
+            dir.x, dir.y
+        ));
+    }
+    let offsets = model.offsets();
+    let p0 = model.links[h.end.link].end_position(h.end.at_end);
+    let (comp, base, delta, label) =
+        if dir.x.abs() >= dir.y.abs() { (X, p0.x, dx, "held x") } else { (Y, p0.y, dy, "held y") };
+    let is_along = |e: &Equation| e.joint == j && matches!(&e.constraint, Constraint::ForceAlong { .. });
+    let k = set.equations().iter().position(is_along).expect("a slider balances the force along its guide");
+    let held = Constraint::Component { end: slot(model, h.end, &offsets), comp, factor: 1.0 };
+    set.set_target(k, held_target(base, delta), held, label);
+    Ok(())
+}
+
+/// Moves ground joint `j`'s support by the hold `h` (a support settlement): every end's fixed
+/// position shifts with it.
+fn hold_support(set: &mut JointSet, model: &Model, h: &Hold, j: usize) -> Result<(), String> {
+    if model.analysis.dynamic {
+        return Err(format!(
+            "joint \"{}\" is a ground joint: holding it moves its support, which a dynamic run cannot \
+             release at t = 0; hold it in a static scene, or hold a free end",
+            model.joints[j].name
+        ));
+    }
+    for (delta, comp) in [(h.dx, X), (h.dy, Y)] {
+        let Some(delta) = delta else { continue };
+        let fixed: Vec<usize> = (0..set.equations().len())
+            .filter(|&k| {
+                let e = &set.equations()[k];
+                e.joint == j && matches!(&e.constraint, Constraint::Component { comp: c, .. } if *c == comp)
+            })
+            .collect();
+        for k in fixed {
+            let e = &set.equations()[k];
+            let (constraint, base, label) = (e.constraint.clone(), e.target.base, e.label);
+            set.set_target(k, held_target(base, delta), constraint, label);
+        }
+    }
+    Ok(())
 }
 
 /// Checks that every joint contributes as many equations as its link ends need (3 per end, 4

@@ -407,8 +407,11 @@ pub fn trace_path(model: &Model, path: &PathSettings) -> Result<PathResult, SimE
     tracer.problem.anchor.clone_from(&z);
     let mut tangent = tracer.tangent(&z).map_err(|e| failed(&joints, e))?;
     // λ's scale: the load that moves the unknowns by one typical magnitude at the start, so
-    // that a path step weighs load and deformation alike whatever the load's units.
+    // that a path step weighs load and deformation alike whatever the load's units; but no
+    // smaller than a twentieth of the range per longest step, else a path that hardly moves
+    // the unknowns (a hold of microns) would crawl to its end value.
     let response = (tangent[..m].iter().map(|v| v * v).sum::<f64>()).sqrt() / tangent[m].abs();
+    let response = response.max(1.0 / (20.0 * path.max_step));
     if response.is_finite() && response > 0.0 {
         tracer.problem.range *= response;
         tangent = tracer.tangent(&z).map_err(|e| failed(&joints, e))?;

@@ -369,6 +369,86 @@ max_points = 4
 stop = { output = "mid.moment", min = -1e3, max = 1e3 }
 "#;
 
+/// Holds on a slider (along its guide) and on a ground support (a settlement), along a path.
+const HELD: &str = r#"
+[scene]
+name = "held"
+[analysis]
+kind = "static"
+subintervals = 2
+step = 0.01
+[materials.steel]
+E = 200e9
+rho = 7850.0
+[sections.strip]
+rectangle = { b = 0.02, t = 0.002 }
+[[links]]
+name = "beam"
+length = 0.5
+material = "steel"
+section = "strip"
+start = [0.0, 0.0]
+axial = true
+[[joints]]
+name = "root"
+kind = "ground"
+ends = ["beam.start"]
+rotation = "clamped"
+[[joints]]
+name = "guide"
+kind = "slider"
+ends = ["beam.end"]
+axis = [0.0, 1.0]
+[[initial.hold]]
+at = "beam.end"
+dy = 0.002
+[[initial.hold]]
+at = "beam.start"
+dy = -0.0005
+[path]
+to = 1.0
+max_points = 4
+"#;
+
+/// A floating strip: a free-free beam, for its modes.
+const FLOATING: &str = r#"
+[scene]
+name = "floating"
+[analysis]
+kind = "static"
+subintervals = 2
+step = 0.01
+[materials.steel]
+E = 200e9
+rho = 7850.0
+[sections.strip]
+rectangle = { b = 0.02, t = 0.002 }
+[[links]]
+name = "float"
+length = 0.2
+material = "steel"
+section = "strip"
+start = [0.0, 1.0]
+[[joints]]
+name = "a"
+kind = "free"
+ends = ["float.start"]
+[[joints]]
+name = "b"
+kind = "free"
+ends = ["float.end"]
+"#;
+
+#[test]
+fn the_held_scene_loads_and_solves() {
+    let m = from_toml(HELD, "ok.toml").unwrap_or_else(|e| panic!("{e}"));
+    let r = crate::statics::solve_static(&m).unwrap_or_else(|e| panic!("{e}"));
+    assert!(r.unknowns.iter().all(|v| v.is_finite()));
+    let m = from_toml(FLOATING, "ok.toml").unwrap_or_else(|e| panic!("{e}"));
+    let r = crate::modes::natural_modes(&m, 4).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(r.modes.iter().filter(|m| m.kind == crate::results::ModeKind::Rigid).count(), 3);
+}
+
 #[test]
 fn the_shapes_scene_loads_and_solves() {
     let m = from_toml(SHAPES, "ok.toml").unwrap_or_else(|e| panic!("{e}"));
@@ -455,7 +535,7 @@ fn a_hold_on_a_grounded_end_is_rejected_at_load() {
     let text = builtin::text("four_bar")
         .unwrap()
         .replace("at = \"coupler.end\"            # J3", "at = \"left.start\"");
-    assert_mentions(&error_of(&text), &["initial.hold", "J1", "force balance"]);
+    assert_mentions(&error_of(&text), &["initial.hold", "J1", "support", "static scene"]);
 }
 
 /// What a user gets from a scene that loaded: a static solve, or three time steps, must give
@@ -584,6 +664,8 @@ fn fuzzed_scenes_never_panic() {
         ("bodies", bodies.as_str()),
         ("rigid_and_sampled", RIGID_AND_SAMPLED),
         ("shapes", SHAPES),
+        ("held", HELD),
+        ("floating", FLOATING),
     ]);
     for (name, text) in corpus {
         for _ in 0..rounds {
