@@ -506,3 +506,62 @@ fn lee_frame_is_traced_through_snap_through_and_snap_back() {
     eprintln!("maximum at step 0.0025: {top:.10} kN, at 0.00125: {fine_top:.10} kN");
     assert!((top - fine_top).abs() < 1e-6 * top, "{top} {fine_top}");
 }
+
+/// `[path] loads` names what `λ` scales; the rest is a preload at full value all along. The
+/// cantilever under its own weight (not named) and a tip force (named): at every point the
+/// path agrees with a direct static solve of the scene with the weight and `λ` times the tip
+/// force; at `λ = 0` it is the weight's own deflection. The same with a `[[loads]]` entry named
+/// and another not, and a name that is no load is a located error.
+#[test]
+fn a_path_scales_only_the_loads_it_names() {
+    let gravity =
+        |text: String| text.replace("kind = \"static\"", "kind = \"static\"\ngravity = [0.0, -9.81]");
+    let tip = -20.0;
+    let with_path = gravity(cantilever(tip, 0.0025)) + "[path]\nloads = [\"tip\"]\nstability = false\n";
+    let model = gmsm_mechanism::scene::from_toml(&with_path, "<preload>").unwrap_or_else(|e| panic!("{e}"));
+    let r = trace_path(&model, model.path.as_ref().unwrap()).unwrap_or_else(|e| panic!("{e}"));
+    let (lambda, dy) = (r.column("lambda").unwrap(), r.column("tip.dy").unwrap());
+    let direct = |force: f64| {
+        let m = gmsm_mechanism::scene::from_toml(&gravity(cantilever(force, 0.0025)), "<direct>").unwrap();
+        gmsm_mechanism::statics::solve_static(&m).unwrap().probe("tip.dy").unwrap()
+    };
+    let mut worst = 0.0f64;
+    for k in (0..r.points.len()).step_by(3).chain([r.points.len() - 1]) {
+        let d = direct(lambda[k] * tip);
+        worst = worst.max((dy[k] - d).abs());
+    }
+    println!(
+        "weight fixed, tip force scaled: {} points, tip dy at λ = 0 {:.9e} m, at 1 {:.9e} m; largest difference from direct solves {worst:.1e} m",
+        r.points.len(),
+        dy[0],
+        dy.last().unwrap()
+    );
+    assert!(dy[0] < -1e-3, "the weight acts at λ = 0: {}", dy[0]);
+    assert!(worst < 1e-9, "{worst:e}");
+
+    // Two point loads, one named.
+    let two = cantilever(0.0, 0.0025)
+        + "[[loads]]\nname = \"pre\"\nlink = \"beam\"\nu = 0.5\nforce = [0.0, -5.0]\n\
+           [[loads]]\nname = \"push\"\nlink = \"beam\"\nu = 0.75\nforce = [0.0, -3.0]\n\
+           [path]\nloads = [\"push\"]\nto = 2.0\nstability = false\n";
+    let model = gmsm_mechanism::scene::from_toml(&two, "<two>").unwrap_or_else(|e| panic!("{e}"));
+    let r = trace_path(&model, model.path.as_ref().unwrap()).unwrap_or_else(|e| panic!("{e}"));
+    let end = r.column("tip.dy").unwrap().last().copied().unwrap();
+    let doubled = two.replace("force = [0.0, -3.0]", "force = [0.0, -6.0]");
+    let doubled = &doubled[..doubled.find("[path]").unwrap()];
+    let m = gmsm_mechanism::scene::from_toml(doubled, "<doubled>").unwrap();
+    let d = gmsm_mechanism::statics::solve_static(&m).unwrap().probe("tip.dy").unwrap();
+    let start = r.column("tip.dy").unwrap()[0];
+    println!(
+        "point loads: tip dy at λ = 0 {start:.9e} m (the preload), at λ = 2 {end:.9e} m, direct {d:.9e} m"
+    );
+    assert!(start < -1e-3 && (end - d).abs() < 1e-9, "{start} {end} {d}");
+
+    for (names, says) in
+        [("[\"nothing\"]", "nothing is named"), ("[\"root\"]", "applies no force"), ("[]", "names no load")]
+    {
+        let bad = two.replace("loads = [\"push\"]", &format!("loads = {names}"));
+        let e = gmsm_mechanism::scene::from_toml(&bad, "<bad>").unwrap_err().to_string();
+        assert!(e.contains("path") && e.contains("loads") && e.contains(says), "{e}");
+    }
+}

@@ -26,20 +26,22 @@ pub(crate) struct StaticWork {
     pub load_steps: usize,
 }
 
-/// Every link's properties with its distributed loads, pressure and gravity scaled by `lambda`
-/// (a load step of the continuation, a point of a load path).
+/// Every link's properties with its distributed loads, pressure, gravity and point loads scaled
+/// by `lambda` (a load step of the continuation, a point of a load path), but those a load path
+/// keeps at full value ([`crate::link::Fixed`], [`PointLoad::fixed`]).
 pub(crate) fn ramped_props(model: &Model, lambda: f64) -> Vec<LinkProps> {
-    let scale = |v: [f64; 2]| [lambda * v[0], lambda * v[1]];
+    let factor = |fixed: bool| if fixed { 1.0 } else { lambda };
+    let scale = |v: [f64; 2], fixed: bool| [factor(fixed) * v[0], factor(fixed) * v[1]];
     // The point loads' jumps in the shooting come from the joint set (scaled by its own λ); the
     // links carry them for the profiles, which rebuild the state below each load from them.
     let ramp = |p: &LinkProps| LinkProps {
-        load: [scale(p.load[0]), scale(p.load[1])],
-        gravity: scale(p.gravity),
-        pressure: scale(p.pressure),
+        load: [scale(p.load[0], p.fixed.load), scale(p.load[1], p.fixed.load)],
+        gravity: scale(p.gravity, p.fixed.gravity),
+        pressure: scale(p.pressure, p.fixed.load),
         point_loads: p
             .point_loads
             .iter()
-            .map(|l| PointLoad { force: scale(l.force), moment: lambda * l.moment, ..*l })
+            .map(|l| PointLoad { force: scale(l.force, l.fixed), moment: factor(l.fixed) * l.moment, ..*l })
             .collect(),
         ..p.clone()
     };

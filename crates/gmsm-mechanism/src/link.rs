@@ -91,6 +91,18 @@ pub struct LinkProps {
     /// `rho_a`, `rho_i` and `fibre` are then the values at `u = 0`, and the `ψ'` slot holds
     /// `m L / EI(0)`.
     pub taper: Option<Taper>,
+    /// What of the link's own loads a load path leaves at full value ([`Fixed`]).
+    pub fixed: Fixed,
+}
+
+/// The loads of a link a load path's `λ` does not scale (`[path] loads` names the others):
+/// they act at full value all along the path, a preload.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Fixed {
+    /// The distributed load and the pressure.
+    pub load: bool,
+    /// Gravity.
+    pub gravity: bool,
 }
 
 /// A rectangle section whose width `b` and thickness `t` vary linearly from `u = 0` to `u = 1`:
@@ -139,6 +151,8 @@ pub struct PointLoad {
     pub force: [f64; 2],
     /// Moment, counter-clockwise, N m.
     pub moment: f64,
+    /// At full value all along a load path (not one `[path] loads` names).
+    pub fixed: bool,
 }
 
 /// What the outer-fibre stress `N/A ∓ m c/I` needs of a section.
@@ -697,6 +711,7 @@ mod tests {
             rotary_inertia: rotary,
             curvature: if stretch { Curvature::Polynomial(vec![0.5, -1.0]) } else { Curvature::Straight },
             fibre: None,
+            fixed: Default::default(),
             point_loads: Vec::new(),
             pressure: [0.4 * gravity, -0.2 * gravity],
             taper: (!stretch && gravity != 0.0 && damping != 0.0)

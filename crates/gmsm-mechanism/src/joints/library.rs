@@ -86,8 +86,13 @@ impl Builder<'_> {
                 ),
                 GroundRotation::Pinned => self.fix(s, DPSI, Target::constant(0.0), "no moment (pin)"),
                 GroundRotation::Angle(i) => {
-                    let target =
-                        Target { base: psi0, scale: 1.0, input: Some(i), from_start: true, is_load: false };
+                    let target = Target {
+                        base: psi0,
+                        scale: 1.0,
+                        input: Some(i),
+                        from_start: true,
+                        ..Default::default()
+                    };
                     self.fix(s, PSI, target, "angle input")
                 }
                 GroundRotation::Torque(_) if k > 0 => self.push(
@@ -429,7 +434,13 @@ impl JointSet {
     /// All joint equations of `model`.
     pub fn of(model: &Model) -> Self {
         let lumped = Lumped::of(model);
-        let eqs = (0..model.joints.len()).flat_map(|j| joint_equations_with(model, j, &lumped)).collect();
+        let eqs = (0..model.joints.len())
+            .flat_map(|j| {
+                let mut equations = joint_equations_with(model, j, &lumped);
+                equations.iter_mut().for_each(|e| e.target.fixed = model.joints[j].fixed_load);
+                equations
+            })
+            .collect();
         JointSet::new(model.state_dim(), eqs, lumped).with_point_loads(model)
     }
 
@@ -459,8 +470,8 @@ impl JointSet {
 
 /// A held displacement's target: from `base`, `delta` at unit load factor (it ramps with the
 /// loads, and a load path scales it).
-fn held_target(base: f64, delta: f64) -> Target {
-    Target { base, scale: delta, input: None, from_start: false, is_load: true }
+fn held_target(base: f64, delta: f64, h: &Hold) -> Target {
+    Target { base, scale: delta, input: None, from_start: false, is_load: true, fixed: h.fixed }
 }
 
 /// Holds `h` on joint `j`'s end by replacing its force balance along each held direction.
@@ -481,7 +492,7 @@ fn hold_balance(set: &mut JointSet, model: &Model, h: &Hold, j: usize) -> Result
         })?;
         let base = if comp == H { p0.x } else { p0.y };
         let held = Constraint::Component { end: slot(model, h.end, &offsets), comp: pos, factor: 1.0 };
-        set.set_target(k, held_target(base, delta), held, label);
+        set.set_target(k, held_target(base, delta, h), held, label);
     }
     Ok(())
 }
@@ -513,7 +524,7 @@ fn hold_slider(
     let is_along = |e: &Equation| e.joint == j && matches!(&e.constraint, Constraint::ForceAlong { .. });
     let k = set.equations().iter().position(is_along).expect("a slider balances the force along its guide");
     let held = Constraint::Component { end: slot(model, h.end, &offsets), comp, factor: 1.0 };
-    set.set_target(k, held_target(base, delta), held, label);
+    set.set_target(k, held_target(base, delta, h), held, label);
     Ok(())
 }
 
@@ -538,7 +549,7 @@ fn hold_support(set: &mut JointSet, model: &Model, h: &Hold, j: usize) -> Result
         for k in fixed {
             let e = &set.equations()[k];
             let (constraint, base, label) = (e.constraint.clone(), e.target.base, e.label);
-            set.set_target(k, held_target(base, delta), constraint, label);
+            set.set_target(k, held_target(base, delta, h), constraint, label);
         }
     }
     Ok(())

@@ -23,6 +23,8 @@ pub struct Target {
     pub from_start: bool,
     /// Scaled by the load factor in a continuation solve.
     pub is_load: bool,
+    /// A load that a load path keeps at full value (not named by `[path] loads`).
+    pub fixed: bool,
 }
 
 impl Target {
@@ -68,13 +70,22 @@ pub struct JointSet {
     ca: f64,
     lumped: Lumped,
     history: CoordinateHistory,
-    /// Point loads inside links: `(u, the state's step across it in the stacked state at unit
-    /// load factor)`, and the load factor of the last [`Self::set_time`].
-    point_loads: Vec<(f64, Vec<(usize, f64)>)>,
+    /// Point loads inside links, and the load factor of the last [`Self::set_time`].
+    point_loads: Vec<PointJump>,
     /// The point forces on stretching links, whose axial strain steps by an amount that turns
     /// with the link ([`LinkProps::axial_strain_step`]).
     axial_steps: Vec<AxialStep>,
     lambda: f64,
+}
+
+/// A point load inside a link as a jump of the stacked state: where, the state's step across
+/// it (stacked index, value at unit load factor), and whether a load path keeps it at full
+/// value.
+#[derive(Debug, Clone)]
+struct PointJump {
+    u: f64,
+    entries: Vec<(usize, f64)>,
+    fixed: bool,
 }
 
 /// A point force on a stretching link: where, the link (and its offset in the stacked state),
@@ -85,6 +96,7 @@ struct AxialStep {
     offset: usize,
     link: LinkProps,
     force: [f64; 2],
+    fixed: bool,
 }
 
 /// The pattern columns of an equation: its constraint's and its terms' coordinates'.
@@ -133,10 +145,10 @@ impl JointSet {
                 l.props.add_jump(load, 1.0, &mut jump);
                 let entries =
                     jump.iter().enumerate().filter(|(_, v)| **v != 0.0).map(|(k, v)| (offsets[i] + k, *v));
-                self.point_loads.push((load.u, entries.collect()));
+                self.point_loads.push(PointJump { u: load.u, entries: entries.collect(), fixed: load.fixed });
                 if l.props.stretch && load.force != [0.0; 2] {
-                    let (u, offset, force) = (load.u, offsets[i], load.force);
-                    self.axial_steps.push(AxialStep { u, offset, link: l.props.clone(), force });
+                    let (u, offset, force, fixed) = (load.u, offsets[i], load.force, load.fixed);
+                    self.axial_steps.push(AxialStep { u, offset, link: l.props.clone(), force, fixed });
                 }
             }
         }
@@ -185,7 +197,7 @@ impl JointSet {
                 Some(i) => inputs[i].value(t) - if tg.from_start { inputs[i].value(0.0) } else { 0.0 },
                 None => 1.0,
             };
-            let factor = if tg.is_load { lambda } else { 1.0 };
+            let factor = if tg.is_load && !tg.fixed { lambda } else { 1.0 };
             *v = tg.base + factor * tg.scale * driven;
         }
     }
@@ -206,9 +218,15 @@ impl JointSet {
         self.columns[index] = equation_columns(self.n, e, &self.lumped);
     }
 
+    /// The load factor of a load: `λ`, or 1 for one a load path keeps at full value.
+    fn factor(&self, fixed: bool) -> f64 {
+        if fixed { 1.0 } else { self.lambda }
+    }
+
     fn eval(&self, k: usize, q0: &[f64], q1: &[f64]) -> f64 {
         let e = &self.equations[k];
-        let terms: f64 = e.terms.iter().map(|t| self.term(t, q0, q1)).sum();
+        let factor = self.factor(e.target.fixed);
+        let terms: f64 = e.terms.iter().map(|t| self.term(t, q0, q1, factor)).sum();
         eval_constraint(&e.constraint, q0, q1) + terms - self.values[k]
     }
 
@@ -216,7 +234,8 @@ impl JointSet {
         self.lumped.coordinates[k].value(q0, q1, self.history.last[k])
     }
 
-    fn term(&self, t: &Term, q0: &[f64], q1: &[f64]) -> f64 {
+    /// Term `t`'s value; a follower force's scaled by `load_factor`.
+    fn term(&self, t: &Term, q0: &[f64], q1: &[f64], load_factor: f64) -> f64 {
         let h = &self.history;
         let acc = |k: usize| h.ca * self.coordinate(k, q0, q1) - h.r[k];
         match *t {
@@ -234,7 +253,7 @@ impl JointSet {
                 f.term(q0, q1, length, h.cv * length - h.s[f.coord])
             }
             Term::Follower { end, axis, tangential, normal } => {
-                -self.lambda * Term::follower_force(tangential, normal, get(&end, PSI, q0, q1))[axis]
+                -load_factor * Term::follower_force(tangential, normal, get(&end, PSI, q0, q1))[axis]
             }
         }
     }
@@ -280,10 +299,11 @@ impl BoundaryConditions for JointSet {
     /// The point loads at node `u` (the grid puts a node at each, [`Model::subintervals_for`]).
     fn jump(&self, u: f64, jump: &mut [f64]) -> bool {
         let mut any = false;
-        for (at, entries) in &self.point_loads {
-            if (u - at).abs() < POINT_LOAD_SNAP {
-                for &(k, v) in entries {
-                    jump[k] += self.lambda * v;
+        for p in &self.point_loads {
+            if (u - p.u).abs() < POINT_LOAD_SNAP {
+                let factor = self.factor(p.fixed);
+                for &(k, v) in &p.entries {
+                    jump[k] += factor * v;
                 }
                 any = true;
             }
@@ -295,8 +315,9 @@ impl BoundaryConditions for JointSet {
         for step in self.axial_steps.iter().filter(|s| (u - s.u).abs() < POINT_LOAD_SNAP) {
             let (psi, de) = (step.offset + PSI, step.offset + DE);
             let (value, slope) = step.link.axial_strain_step(step.force, q[psi]);
-            jump[de] += self.lambda * value;
-            derivative.push((de, psi, self.lambda * slope));
+            let factor = self.factor(step.fixed);
+            jump[de] += factor * value;
+            derivative.push((de, psi, factor * slope));
         }
     }
 

@@ -182,6 +182,9 @@ pub struct JointSpec {
     pub body: Option<Body>,
     /// A torsional spring at the joint.
     pub spring: Option<TorsionSpring>,
+    /// Its forces and moments act at full value all along a load path (not named by
+    /// `[path] loads`).
+    pub fixed_load: bool,
 }
 
 impl JointKind {

@@ -119,6 +119,8 @@ pub struct Hold {
     pub dx: Option<f64>,
     /// Prescribed y displacement.
     pub dy: Option<f64>,
+    /// At full value all along a load path (not named by `[path] loads`).
+    pub fixed: bool,
 }
 
 /// A link's rigid-body velocity at `t = 0`, as given (what is not given follows from the

@@ -5,7 +5,8 @@
 //! `λ` multiplies every load of the scene, as the static continuation does: joint forces and
 //! moments, followers, point loads, distributed loads, pressure, gravity, and held
 //! displacements (`[[initial.hold]]`: a path over a held displacement alone is displacement
-//! control). Each step predicts along the unit tangent `τ̂` (scaled unknowns, [`problem`]),
+//! control); with `[path] loads`, only those it names, the others held at full value (their
+//! `fixed` flags, set by the scene: [`crate::link::Fixed`]). Each step predicts along the unit tangent `τ̂` (scaled unknowns, [`problem`]),
 //! corrects with Newton on the bordered system, and takes the new tangent from the same
 //! bordered matrix (`[J R_λ; τ̂ᵀ] τ = e`, which keeps its orientation). The step grows after
 //! an easy correction, shrinks after a hard one, and halves when the corrector fails or the

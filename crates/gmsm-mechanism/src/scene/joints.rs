@@ -84,7 +84,7 @@ impl Validator<'_> {
                 JointDef::Plate(p) => self.plate(&cx, p)?,
             };
             let (body, spring) = self.lumped(&cx.table, &kind, &cx.ends, links, lumped)?;
-            out.push(JointSpec { name: head.name, kind, ends: cx.ends, body, spring });
+            out.push(JointSpec { name: head.name, kind, ends: cx.ends, body, spring, fixed_load: false });
         }
         for (li, l) in links.iter().enumerate() {
             for (at_end, word) in [(false, "start"), (true, "end")] {

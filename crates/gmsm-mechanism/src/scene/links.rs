@@ -81,6 +81,7 @@ impl Validator<'_> {
             curvature,
             fibre: None,
             point_loads: Vec::new(),
+            fixed: Default::default(),
             taper: None,
             pressure: self.pressure(t, l)?,
         };
@@ -309,11 +310,13 @@ impl Validator<'_> {
     }
 
     /// `[[loads]]`: each a force and moment at `0 < u < 1` of a link, onto its props (by rising
-    /// `u`). A load at an end belongs on the joint there.
+    /// `u`), fixed along a load path unless `path_loads` (`[path] loads`) names it. A load at
+    /// an end belongs on the joint there.
     pub(super) fn point_loads(
         &self,
         defs: &[PointLoadDef],
         links: &mut [LinkSpec],
+        path_loads: Option<&[String]>,
     ) -> Result<(), SceneError> {
         let mut names: Vec<&str> = Vec::new();
         for (i, d) in defs.iter().enumerate() {
@@ -342,7 +345,8 @@ impl Validator<'_> {
                 return Err(self.err(&t, "force", "give a force = [Fx, Fy] (N), a moment (N m), or both"));
             }
             let loads = &mut link.props.point_loads;
-            loads.push(PointLoad { u, force, moment });
+            let fixed = path_loads.is_some_and(|names| !names.contains(&d.name));
+            loads.push(PointLoad { u, force, moment, fixed });
             loads.sort_by(|a, b| a.u.total_cmp(&b.u));
         }
         Ok(())

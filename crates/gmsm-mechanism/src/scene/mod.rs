@@ -66,7 +66,8 @@ impl Validator<'_> {
         let inputs = self.inputs(&raw.inputs)?;
         let input_names: Vec<String> = raw.inputs.keys().cloned().collect();
         let mut links = self.links(&raw, &analysis)?;
-        self.point_loads(&raw.loads, &mut links)?;
+        let path_loads = raw.path.as_ref().and_then(|p| p.loads.as_deref());
+        self.point_loads(&raw.loads, &mut links, path_loads)?;
         let joints = self.joints(&raw.joints, &links, &input_names)?;
         let holds = self.holds(&raw.initial.hold, &links)?;
         let initial_velocities = self.initial_velocities(&raw.initial.velocity, &links)?;
@@ -88,6 +89,9 @@ impl Validator<'_> {
             path,
             warnings: Vec::new(),
         };
+        if let Some(names) = path_loads {
+            self.path_loads(names, &raw, &mut model)?;
+        }
         self.topology(&model)?;
         model.warnings = self.warnings(&raw, &model);
         Ok(model)

@@ -21,7 +21,7 @@ impl Validator<'_> {
                 }
                 let dx = h.dx.map(|v| self.finite(&t, "dx", v)).transpose()?;
                 let dy = h.dy.map(|v| self.finite(&t, "dy", v)).transpose()?;
-                Ok(Hold { end, dx, dy })
+                Ok(Hold { end, dx, dy, fixed: false })
             })
             .collect()
     }

@@ -51,6 +51,7 @@ pub(super) struct PathDef {
     pub(super) stop: Option<PathStopDef>,
     pub(super) stability: Option<bool>,
     pub(super) switch_branch: Option<bool>,
+    pub(super) loads: Option<Vec<String>>,
 }
 
 /// `[path] stop = { output, min, max }`.

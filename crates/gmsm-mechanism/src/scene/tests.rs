@@ -367,9 +367,11 @@ to = 1.0
 step = 0.1
 max_points = 4
 stop = { output = "mid.moment", min = -1e3, max = 1e3 }
+loads = ["press", "tip", "wave"]
 "#;
 
-/// Holds on a slider (along its guide) and on a ground support (a settlement), along a path.
+/// Holds on a slider (along its guide) and on a ground support (a settlement), along a path
+/// that scales the slider's alone.
 const HELD: &str = r#"
 [scene]
 name = "held"
@@ -408,6 +410,7 @@ dy = -0.0005
 [path]
 to = 1.0
 max_points = 4
+loads = ["beam.end"]
 "#;
 
 /// A floating strip: a free-free beam, for its modes.
