@@ -10,7 +10,10 @@ docs/paths-and-modes.md.
    (gmsm.modes), a straight line to zero at the buckling load pi^2 EI/L^2, and the count of
    unstable directions of the straight column beyond it.
 3. The shipped bistable beam's force-deflection curve (its own [path]): through snap-through
-   at the load maximum, the minimum, and the second stable state where the force is zero again.
+   at the load maximum, the minimum, and the second stable state where the force is zero again,
+   stable and unstable parts (the count of unstable directions) drawn differently.
+4. A perfect pinned column on a roller: its path through the bifurcation at the buckling load
+   onto the buckled branch ([path] switch_branch), against the elliptic-integral elastica.
 """
 
 import math
@@ -109,8 +112,42 @@ def bistable_curve(out):
     plot.path(res, x="apex.dy", path=f"{out}/bistable_path.png")
 
 
+def elliptic_k(k):
+    """The complete elliptic integral of the first kind K(k), by the arithmetic-geometric mean."""
+    a, b = 1.0, math.sqrt(1.0 - k * k)
+    while abs(a - b) > 1e-15 * a:
+        a, b = 0.5 * (a + b), math.sqrt(a * b)
+    return math.pi / (2.0 * a)
+
+
+def column_post_buckling(out):
+    p_cr = math.pi**2 * EI / L**2
+    end = f'kind = "slider"\naxis = [1.0, 0.0]\nforce = {-p_cr}'
+    text = BEAM.format(name="pinned_column", root="free", end=end) + (
+        '[[probes]]\nname = "mid"\nat = { link = "beam", u = 0.5 }\nquantities = ["dy"]\n'
+        "[path]\nto = 2.5\nmax_step = 0.5\nswitch_branch = true\n"
+    )
+    res = gmsm.path(gmsm.Scene.from_toml(text))
+    lam, mid = res["columns"].index("lambda"), res["columns"].index("mid.dy")
+    bif = next(row[lam] for row, kind in zip(res["rows"], res["kinds"]) if kind == "bifurcation")
+    print(f"column: bifurcation at P/Pcr = {bif:.10f}; {len(res['rows'])} points to P/Pcr = 2.5")
+    fig = plot.path(res, x="mid.dy")
+    # The elastica: P/Pcr = (2 K(k) / pi)^2, mid-span deflection w/L = k / K(k) (k = sin(alpha/2)).
+    sign = math.copysign(1.0, res["rows"][-1][mid])
+    ks = [0.001 * i for i in range(1, 999)]
+    ratios = [(2.0 * elliptic_k(k) / math.pi) ** 2 for k in ks]
+    keep = [(sign * L * k / elliptic_k(k), r) for k, r in zip(ks, ratios) if r <= 2.5]
+    ax = fig.axes[0]
+    ax.plot(*zip(*keep), "k:", lw=1.5, label="elastica (elliptic integrals)")
+    ax.legend()
+    ax.set_ylabel("P / Pcr")
+    ax.set_xlabel("mid-span deflection, m")
+    fig.savefig(f"{out}/column_post_buckling.png", dpi=120, bbox_inches="tight")
+
+
 if __name__ == "__main__":
     out = sys.argv[1] if len(sys.argv) > 1 else "."
     cantilever_path(out)
     column_frequencies(out)
     bistable_curve(out)
+    column_post_buckling(out)
