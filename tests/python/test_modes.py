@@ -61,3 +61,53 @@ def test_a_load_path_from_python_ends_at_its_end_value_and_plots(tmp_path):
     x = next(c for c in res["columns"] if c.endswith(".dy") or c.endswith(".y"))
     plot.path(res, x=x, path=str(tmp_path / "path.png"))
     assert (tmp_path / "path.png").stat().st_size > 1000
+
+
+FREE_FREE = """
+[scene]
+name = "free_free"
+[analysis]
+kind = "static"
+subintervals = 4
+step = 0.002
+[materials.steel]
+E = 200e9
+rho = 7850.0
+[sections.strip]
+rectangle = { b = 0.02, t = 0.002 }
+[[links]]
+name = "beam"
+length = 0.5
+material = "steel"
+section = "strip"
+start = [0.0, 0.0]
+[[joints]]
+name = "left"
+kind = "free"
+ends = ["beam.start"]
+[[joints]]
+name = "right"
+kind = "free"
+ends = ["beam.end"]
+"""
+
+
+def test_a_floating_beam_has_three_rigid_modes_then_free_free_frequencies():
+    res = gmsm.modes(gmsm.Scene.from_toml(FREE_FREE), 4)
+    kinds = [m["kind"] for m in res["modes"]]
+    assert kinds == ["rigid", "rigid", "rigid", "elastic"]
+    ei = 200e9 * 0.02 * 0.002**3 / 12
+    rho_a = 7850.0 * 0.02 * 0.002
+    exact = 4.730040744862704**2 * math.sqrt(ei / (rho_a * 0.5**4)) / (2 * math.pi)
+    assert abs(res["frequencies"][3] - exact) < 1e-7 * exact
+
+
+def test_a_path_scales_only_its_named_loads_from_python():
+    toml = FREE_FREE.replace('kind = "free"\nends = ["beam.start"]', 'kind = "ground"\nends = ["beam.start"]\nrotation = "clamped"')
+    toml = toml.replace('kind = "static"', 'kind = "static"\ngravity = [0.0, -9.81]')
+    toml += 'force = [0.0, -10.0]\n[[probes]]\nname = "tip"\nat = "beam.end"\nquantities = ["dy"]\n'
+    toml += '[path]\nloads = ["right"]\nstability = false\n'
+    res = gmsm.path(gmsm.Scene.from_toml(toml))
+    dy = [row[res["columns"].index("tip.dy")] for row in res["rows"]]
+    # The weight acts from the start; the tip force grows with the load factor.
+    assert dy[0] < -1e-3 and dy[-1] < dy[0]
