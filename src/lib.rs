@@ -33,16 +33,36 @@ pub fn range(v: &[f64]) -> (f64, f64) {
 
 /// A scene by file path, or by built-in name when no such file exists.
 pub fn load_scene(arg: &str) -> Result<Model, SceneError> {
-    if Path::new(arg).is_file() {
-        return scene::from_file(arg);
-    }
-    if builtin::text(arg).is_some() {
-        return builtin::load(arg);
-    }
-    Err(SceneError::Io {
-        file: arg.to_string(),
-        message: format!("no such file, and {}", builtin::not_found(arg)),
-    })
+    load_scene_with(arg, &[])
+}
+
+/// [`load_scene`] with the command line's `--set KEY=VALUE` overrides applied to its text
+/// ([`scene::overrides`]) before it is validated.
+pub fn load_scene_with(arg: &str, sets: &[String]) -> Result<Model, SceneError> {
+    let (text, origin) = if Path::new(arg).is_file() {
+        let text = std::fs::read_to_string(arg)
+            .map_err(|e| SceneError::Io { file: arg.to_string(), message: e.to_string() })?;
+        (text, arg.to_string())
+    } else if let Some(text) = builtin::text(arg) {
+        (text.to_string(), format!("builtin:{arg}"))
+    } else {
+        return Err(SceneError::Io {
+            file: arg.to_string(),
+            message: format!("no such file, and {}", builtin::not_found(arg)),
+        });
+    };
+    let values = sets
+        .iter()
+        .map(|s| {
+            scene::parse_assignment(s).map_err(|message| SceneError::Override {
+                file: origin.clone(),
+                path: s.clone(),
+                message,
+            })
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let text = if values.is_empty() { text } else { scene::with_values(&text, &origin, &values)? };
+    scene::from_toml(&text, &origin)
 }
 
 /// The scene's warnings (values that look like unit mistakes), one line each.

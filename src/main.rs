@@ -47,6 +47,10 @@ enum Command {
     Run {
         /// Scene file, or the name of a built-in scene (`gmsm scenes` lists them).
         scene: String,
+        /// Override a scene value by dotted path, `KEY=VALUE` (repeatable): `links.rod.length=0.45`,
+        /// `materials.aluminium.E=3e6`, `joints.J3.mass=0.1` (array tables by their `name`).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
         /// End time, s (default: the scene's `analysis.t_end`).
         #[arg(long)]
         t_end: Option<f64>,
@@ -74,6 +78,10 @@ enum Command {
     Precision {
         /// Scene file or built-in name.
         scene: String,
+        /// Override a scene value by dotted path, `KEY=VALUE` (repeatable): `links.rod.length=0.45`,
+        /// `materials.aluminium.E=3e6`, `joints.J3.mass=0.1` (array tables by their `name`).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
         /// The column to measure (default: the first probe column).
         #[arg(long)]
         probe: Option<String>,
@@ -89,6 +97,10 @@ enum Command {
     Modes {
         /// Scene file or built-in name.
         scene: String,
+        /// Override a scene value by dotted path, `KEY=VALUE` (repeatable): `links.rod.length=0.45`,
+        /// `materials.aluminium.E=3e6`, `joints.J3.mass=0.1` (array tables by their `name`).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
         /// How many of the lowest modes.
         #[arg(long, short, default_value_t = 6)]
         count: usize,
@@ -108,6 +120,10 @@ enum Command {
     Path {
         /// Scene file or built-in name.
         scene: String,
+        /// Override a scene value by dotted path, `KEY=VALUE` (repeatable): `links.rod.length=0.45`,
+        /// `materials.aluminium.E=3e6`, `joints.J3.mass=0.1` (array tables by their `name`).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
         /// End value of the load factor (default: the scene's `[path] to`, or 1).
         #[arg(long)]
         to: Option<f64>,
@@ -123,6 +139,10 @@ enum Command {
     Check {
         /// Scene file or built-in name.
         scene: String,
+        /// Override a scene value by dotted path, `KEY=VALUE` (repeatable): `links.rod.length=0.45`,
+        /// `materials.aluminium.E=3e6`, `joints.J3.mass=0.1` (array tables by their `name`).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
     },
     /// List the built-in scenes.
     Scenes,
@@ -135,15 +155,17 @@ enum Command {
 
 fn main() -> ExitCode {
     match Cli::parse().command {
-        Command::Run { scene, t_end, dt, subintervals, step, output, quiet, no_estimate } => {
-            run(&scene, Overrides { t_end, dt, subintervals, step }, output, quiet, !no_estimate)
+        Command::Run { scene, set, t_end, dt, subintervals, step, output, quiet, no_estimate } => {
+            run(&scene, &set, Overrides { t_end, dt, subintervals, step }, output, quiet, !no_estimate)
         }
-        Command::Check { scene } => check(&scene),
-        Command::Path { scene, to, points, output } => path(&scene, to, points, output),
-        Command::Modes { scene, count, subintervals, step, output } => {
-            modes(&scene, count, Overrides { subintervals, step, ..Default::default() }, output)
+        Command::Check { scene, set } => check(&scene, &set),
+        Command::Path { scene, set, to, points, output } => path(&scene, &set, to, points, output),
+        Command::Modes { scene, set, count, subintervals, step, output } => {
+            modes(&scene, &set, count, Overrides { subintervals, step, ..Default::default() }, output)
         }
-        Command::Precision { scene, probe, t_end, output } => precision(&scene, probe, t_end, output),
+        Command::Precision { scene, set, probe, t_end, output } => {
+            precision(&scene, &set, probe, t_end, output)
+        }
         Command::Scenes => {
             for name in builtin::names() {
                 let description = builtin::load(name).map(|m| m.description).unwrap_or_default();
@@ -162,8 +184,15 @@ fn main() -> ExitCode {
 }
 
 /// Exit code 2: bad input; 1: the solver stopped early (what was computed is written).
-fn run(scene: &str, overrides: Overrides, output: Option<String>, quiet: bool, estimate: bool) -> ExitCode {
-    let mut model = match gmsm::load_scene(scene) {
+fn run(
+    scene: &str,
+    set: &[String],
+    overrides: Overrides,
+    output: Option<String>,
+    quiet: bool,
+    estimate: bool,
+) -> ExitCode {
+    let mut model = match gmsm::load_scene_with(scene, set) {
         Ok(m) => m,
         Err(e) => return input_error(e),
     };
@@ -257,8 +286,14 @@ fn write_or_fail(path: &str, text: &str, quiet: bool) -> ExitCode {
 
 /// Exit code 2: bad input; 1: the first equilibrium was not found (a path that stops later
 /// writes what it traced and says why).
-fn path(scene: &str, to: Option<f64>, points: Option<usize>, output: Option<String>) -> ExitCode {
-    let model = match gmsm::load_scene(scene) {
+fn path(
+    scene: &str,
+    set: &[String],
+    to: Option<f64>,
+    points: Option<usize>,
+    output: Option<String>,
+) -> ExitCode {
+    let model = match gmsm::load_scene_with(scene, set) {
         Ok(m) => m,
         Err(e) => return input_error(e),
     };
@@ -275,8 +310,14 @@ fn path(scene: &str, to: Option<f64>, points: Option<usize>, output: Option<Stri
 }
 
 /// Exit code 2: bad input; 1: the equilibrium or a frequency was not found.
-fn modes(scene: &str, count: usize, overrides: Overrides, output: Option<String>) -> ExitCode {
-    let mut model = match gmsm::load_scene(scene) {
+fn modes(
+    scene: &str,
+    set: &[String],
+    count: usize,
+    overrides: Overrides,
+    output: Option<String>,
+) -> ExitCode {
+    let mut model = match gmsm::load_scene_with(scene, set) {
         Ok(m) => m,
         Err(e) => return input_error(e),
     };
@@ -321,8 +362,14 @@ fn input_error(e: impl std::fmt::Display) -> ExitCode {
     ExitCode::from(2)
 }
 
-fn precision(scene: &str, probe: Option<String>, t_end: Option<f64>, output: Option<String>) -> ExitCode {
-    let model = match gmsm::load_scene(scene) {
+fn precision(
+    scene: &str,
+    set: &[String],
+    probe: Option<String>,
+    t_end: Option<f64>,
+    output: Option<String>,
+) -> ExitCode {
+    let model = match gmsm::load_scene_with(scene, set) {
         Ok(m) => m,
         Err(e) => return input_error(e),
     };
@@ -345,8 +392,8 @@ fn precision(scene: &str, probe: Option<String>, t_end: Option<f64>, output: Opt
     }
 }
 
-fn check(scene: &str) -> ExitCode {
-    let model = match gmsm::load_scene(scene) {
+fn check(scene: &str, set: &[String]) -> ExitCode {
+    let model = match gmsm::load_scene_with(scene, set) {
         Ok(m) => m,
         Err(e) => return input_error(e),
     };

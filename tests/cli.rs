@@ -204,3 +204,40 @@ fn path_traces_a_static_scene_and_writes_its_rows() {
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("static scene"));
 }
+
+/// `--set KEY=VALUE` overrides a scene value by dotted path before it is validated: a changed
+/// stiffness changes the run; a path that names nothing, or a value out of range, exits 2 with
+/// the override named.
+#[test]
+fn set_overrides_scene_values_by_dotted_path() {
+    let (stiff, soft) = (tmp("stiff.csv"), tmp("soft.csv"));
+    for (e, file) in [("70e9", &stiff), ("7e9", &soft)] {
+        let set = format!("materials.aluminium.E={e}");
+        let out = gmsm(&[
+            "run",
+            "slider_crank",
+            "--set",
+            &set,
+            "--set",
+            "analysis.t_end=0.2",
+            "-q",
+            "--no-estimate",
+            "-o",
+            file,
+        ]);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    }
+    let last = |f: &str| std::fs::read_to_string(f).unwrap().lines().last().unwrap().to_string();
+    assert_eq!(std::fs::read_to_string(&stiff).unwrap().lines().count(), 42, "t_end = 0.2 s: 40 steps");
+    assert_ne!(last(&stiff), last(&soft), "a softer rod moves differently");
+    for (set, says) in [
+        ("links.shaft.length=0.3", "override `links.shaft.length`: no `links` entry named \"shaft\""),
+        ("materials.aluminium.E=-1", "E"),
+        ("analysis.t_end", "give KEY=VALUE"),
+    ] {
+        let out = gmsm(&["check", "slider_crank", "--set", set]);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{set}: {stderr}");
+        assert!(stderr.contains("builtin:slider_crank") && stderr.contains(says), "{set}: {stderr}");
+    }
+}

@@ -2,7 +2,8 @@
 
 The Rust library does the work; this package re-exports its Python bindings:
 
-- :class:`Scene` -- a validated scene (``Scene.from_toml``, ``Scene.builtin``, ``with_params``);
+- :class:`Scene` -- a validated scene (``Scene.from_toml``, ``Scene.builtin``, ``with_values`` by
+  dotted path, ``with_params``); it pickles as its TOML;
 - :class:`Simulation` -- time stepping (``step``, ``run``, ``state``, ``shape``, ``probes``, ``energy``);
 - :class:`Result` -- time series as numpy arrays (``res.t``, ``res["probe.quantity"]``, ``res.energy``);
 - :func:`solve_static` -- equilibrium of a static scene, a :class:`StaticResult` (outputs by name as

@@ -47,6 +47,18 @@ class Scene:
         (`smooth=True`: continuous speed and acceleration, continued along its end tangents),
         or piecewise linear and held constant outside (`smooth=False`)."""
         ...
+    def with_values(self, values: Dict[str, Any]) -> "Scene":
+        """A copy with scene values replaced by dotted path (``{"links.rod.length": 0.45,
+        "materials.aluminium.E": 3e6, "joints.J3.mass": 0.1, "analysis.dt": 0.0025}``; array
+        tables by their entries' ``name``), validated like a file: a path that names nothing or
+        a value of the wrong type is a ValueError saying where. Only on a scene read from TOML
+        (before ``with_params`` or ``with_input``)."""
+        ...
+    @property
+    def toml(self) -> Optional[str]:
+        """The scene's TOML (with ``with_values`` applied); None once changed in code. A
+        Scene pickles as it."""
+        ...
     @property
     def inputs(self) -> List[str]:
         """The names of the scene's inputs, for `with_input`."""

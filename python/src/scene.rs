@@ -5,7 +5,7 @@ use gmsm_mechanism::builtin;
 use gmsm_mechanism::inputs::Input;
 use gmsm_mechanism::model::{Model, Overrides, Subintervals};
 use gmsm_mechanism::observe::probe_columns;
-use gmsm_mechanism::scene::{apply_overrides, from_file, from_toml};
+use gmsm_mechanism::scene::{apply_overrides, from_file, from_toml, with_values};
 use pyo3::prelude::*;
 
 use crate::errors::value_error;
@@ -15,6 +15,22 @@ use crate::errors::value_error;
 #[derive(Clone)]
 pub struct Scene {
     pub(crate) model: Model,
+    /// The TOML it was read from and where from (a path, `<string>`, `builtin:NAME`), for
+    /// `with_values` and pickling; `None` once changed in code (`with_params`, `with_input`).
+    pub(crate) source: Option<(String, String)>,
+}
+
+impl Scene {
+    /// A scene read from `text` (from `origin`).
+    fn read(text: String, origin: String) -> PyResult<Self> {
+        let model = from_toml(&text, &origin).map_err(value_error)?;
+        Ok(Scene { model, source: Some((text, origin)) })
+    }
+
+    /// A scene changed in code: no TOML says what it is any more.
+    fn changed(model: Model) -> Self {
+        Scene { model, source: None }
+    }
 }
 
 #[pymethods]
@@ -23,21 +39,60 @@ impl Scene {
     #[staticmethod]
     fn from_toml(path_or_text: &str) -> PyResult<Self> {
         let one_line = !path_or_text.contains('\n');
-        let model = if one_line
-            && (std::path::Path::new(path_or_text).is_file() || path_or_text.ends_with(".toml"))
-        {
+        if one_line && (std::path::Path::new(path_or_text).is_file() || path_or_text.ends_with(".toml")) {
             // A path (a missing `*.toml` file is reported as such, not as bad TOML).
-            from_file(path_or_text)
-        } else {
-            from_toml(path_or_text, "<string>")
-        };
-        model.map(|model| Scene { model }).map_err(value_error)
+            let text = std::fs::read_to_string(path_or_text);
+            let Ok(text) = text else { return Err(value_error(from_file(path_or_text).unwrap_err())) };
+            return Scene::read(text, path_or_text.to_string());
+        }
+        Scene::read(path_or_text.to_string(), "<string>".to_string())
     }
 
     /// A shipped scene by name (see `gmsm.builtin_scenes()`).
     #[staticmethod]
     fn builtin(name: &str) -> PyResult<Self> {
-        builtin::load(name).map(|model| Scene { model }).map_err(value_error)
+        let text = builtin::text(name).ok_or_else(|| value_error(builtin::not_found(name)))?;
+        Scene::read(text.to_string(), format!("builtin:{name}"))
+    }
+
+    /// A copy with scene values replaced by dotted path: `{"materials.aluminium.E": 3e6,
+    /// "links.rod.length": 0.45, "joints.J3.mass": 0.1, "analysis.dt": 0.0025}` (array tables
+    /// by their entries' `name`). Validated like a file: a path that names nothing, or a value
+    /// of the wrong type or range, is a `ValueError` that says where.
+    fn with_values(&self, values: &Bound<'_, pyo3::types::PyDict>) -> PyResult<Self> {
+        let Some((text, origin)) = &self.source else {
+            return Err(value_error(
+                "with_values edits the scene's TOML, and this one was changed in code (with_params, \
+                 with_input): call with_values first",
+            ));
+        };
+        let mut pairs = Vec::new();
+        for (key, value) in values.iter() {
+            let key: String = key.extract()?;
+            let value = toml_value(&value).map_err(|m| value_error(format!("with_values[{key:?}]: {m}")))?;
+            pairs.push((key, value));
+        }
+        let edited = with_values(text, origin, &pairs).map_err(value_error)?;
+        Scene::read(edited, origin.clone())
+    }
+
+    /// The scene's TOML text (with any `with_values` applied), or `None` for a scene changed in
+    /// code.
+    #[getter]
+    fn toml(&self) -> Option<String> {
+        self.source.as_ref().map(|(text, _)| text.clone())
+    }
+
+    /// Pickled as its TOML text, so that it travels to worker processes (Dask, Ray).
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, (String,))> {
+        let me = slf.borrow();
+        let Some((text, _)) = &me.source else {
+            return Err(value_error(
+                "a scene changed in code (with_params, with_input) cannot be pickled: it pickles as its TOML",
+            ));
+        };
+        let from_toml = slf.get_type().getattr("from_toml")?;
+        Ok((from_toml, (text.clone(),)))
     }
 
     /// A copy with analysis settings replaced (`subintervals="auto"`, or 0, chooses
@@ -63,7 +118,7 @@ impl Scene {
         let mut model = self.model.clone();
         apply_overrides(&mut model, &Overrides { t_end, dt, subintervals, step }, "with_params")
             .map_err(value_error)?;
-        Ok(Scene { model })
+        Ok(Scene::changed(model))
     }
 
     /// A copy with the input `name` given as samples `(t, value)`: a natural cubic spline
@@ -76,7 +131,7 @@ impl Scene {
             .map_err(|e| value_error(format!("with_input(\"{name}\"): {}: {}", e.field, e.message)))?;
         let mut model = self.model.clone();
         model.replace_input(name, input).map_err(value_error)?;
-        Ok(Scene { model })
+        Ok(Scene::changed(model))
     }
 
     /// The names of the scene's inputs (`[inputs.NAME]`), for `with_input`.
@@ -184,4 +239,39 @@ pub(crate) fn builtin_scenes() -> Vec<String> {
 #[pyfunction]
 pub(crate) fn builtin_toml(name: &str) -> PyResult<String> {
     builtin::text(name).map(String::from).ok_or_else(|| value_error(builtin::not_found(name)))
+}
+
+/// A Python value as a TOML value: a bool, int, float, str, or a list or dict of them.
+fn toml_value(v: &Bound<'_, PyAny>) -> Result<toml_edit::Value, String> {
+    use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
+    if v.is_instance_of::<PyBool>() {
+        return Ok(toml_edit::Value::from(v.extract::<bool>().map_err(|e| e.to_string())?));
+    }
+    if v.is_instance_of::<PyInt>() {
+        return v.extract::<i64>().map(toml_edit::Value::from).map_err(|e| e.to_string());
+    }
+    if v.is_instance_of::<PyFloat>() {
+        return v.extract::<f64>().map(toml_edit::Value::from).map_err(|e| e.to_string());
+    }
+    if v.is_instance_of::<PyString>() {
+        return Ok(toml_edit::Value::from(v.extract::<String>().map_err(|e| e.to_string())?));
+    }
+    if v.is_instance_of::<PyList>() || v.is_instance_of::<PyTuple>() {
+        let mut array = toml_edit::Array::new();
+        for item in v.try_iter().map_err(|e| e.to_string())? {
+            array.push(toml_value(&item.map_err(|e| e.to_string())?)?);
+        }
+        return Ok(toml_edit::Value::Array(array));
+    }
+    if let Ok(d) = v.cast::<PyDict>() {
+        let mut table = toml_edit::InlineTable::new();
+        for (k, item) in d.iter() {
+            table.insert(&k.extract::<String>().map_err(|e| e.to_string())?, toml_value(&item)?);
+        }
+        return Ok(toml_edit::Value::InlineTable(table));
+    }
+    // numpy scalars and the like: as a float when they convert to one.
+    v.extract::<f64>().map(toml_edit::Value::from).map_err(|_| {
+        format!("a {} is not a scene value (give a number, str, bool, list or dict)", v.get_type())
+    })
 }

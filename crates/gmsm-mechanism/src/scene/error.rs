@@ -47,6 +47,16 @@ pub enum SceneError {
         /// The broken rule with the offending value.
         message: String,
     },
+    /// A parameter override (`--set`, `Scene.with_values`) whose path names nothing.
+    #[error("{file}: override `{path}`: {message}")]
+    Override {
+        /// The scene's path (or `<string>`).
+        file: String,
+        /// The dotted path, e.g. `links.rod.length`.
+        path: String,
+        /// What is wrong, with what is there.
+        message: String,
+    },
     /// A joint's equations do not match its link ends.
     #[error(
         "{file}: [joints \"{joint}\"] contributes {found} equations for its link ends, expected {expected} \

@@ -17,6 +17,7 @@
 //! | `[[probes]]`, `[[initial.hold]]`, `[[initial.velocity]]` | `probes.rs` |
 //! | the mechanism as a whole: grounded, equations that count | `topology.rs` |
 //! | values valid but implausible in SI (unit mistakes): warnings | `plausibility.rs` |
+//! | parameter overrides by dotted path (`links.rod.length = 0.45`) on the text | `overrides.rs` |
 
 mod analysis;
 mod check;
@@ -25,6 +26,7 @@ mod inputs;
 mod joints;
 mod links;
 mod lumped;
+pub mod overrides;
 mod path;
 mod plausibility;
 mod probes;
@@ -35,6 +37,7 @@ use std::path::Path;
 
 use self::check::Validator;
 pub use self::error::SceneError;
+pub use self::overrides::{parse_assignment, with_values};
 use self::schema::SceneFile;
 use crate::model::{Model, Overrides};
 
