@@ -2,7 +2,7 @@
 # Every check CI runs, in the order it runs them; any failure stops with a non-zero exit.
 #   1. formatting and lints (cargo fmt --check, clippy with warnings as errors, the source
 #      layout: no import cycle between files but the one kept on purpose)
-#   2. the Python wheel built into a fresh virtualenv (.venv) with its plotting extra
+#   2. the Python wheel built into a fresh virtualenv (.venv) with its plotting and Dask extras
 #   3. the Rust tests of the whole workspace (unit, integration, doc tests)
 #   4. every benchmark run once, shortened (GMSM_BENCH_QUICK): they still build and run
 #   5. the pytest suite (tests/python) against the installed wheel and the gmsm binary
@@ -21,7 +21,7 @@ python3 -m venv .venv
 # shellcheck disable=SC1091
 . .venv/bin/activate
 python -m pip install --quiet --upgrade pip
-python -m pip install --quiet "./python[plot]" pytest
+python -m pip install --quiet "./python[plot,dask]" pytest
 
 echo "== cargo test"
 cargo test --workspace --quiet

@@ -13,6 +13,9 @@ The Rust library does the work; this package re-exports its Python bindings:
 - :func:`path` -- the equilibrium path of a static scene by arclength continuation (through
   limit points, each point's stability; ``gmsm.plot.path`` draws it);
 - :func:`precision` -- a work-precision report (sweeps of dt, d and N against a fine reference);
+- :func:`sweep` -- a design study: the scene run for a grid or list of ``with_values`` cases on a
+  thread pool or any executor (Dask, Ray), one row of metrics per case in a pandas DataFrame
+  (needs pandas: ``pip install "gmsm[sweep]"``);
 - :class:`SolverError` -- a run or solve that stopped (from ``Simulation(...)``, ``step``,
   ``run``, ``solve_static`` and ``precision`` alike), with ``.t``, ``.iterations``, ``.residual``,
   what happened in ``.kind`` (and, for an instability, the check run's ``.verdict``:
@@ -36,6 +39,7 @@ from ._gmsm import (
     precision,
     solve_static,
 )
+from .sweep import sweep
 
 __all__ = [
     "Result",
@@ -49,4 +53,5 @@ __all__ = [
     "path",
     "precision",
     "solve_static",
+    "sweep",
 ]

@@ -1,0 +1,137 @@
+"""Design studies: a scene run for many cases of its values (``Scene.with_values`` paths), one
+row of summary metrics per case, on a thread pool or any ``concurrent.futures.Executor`` (a
+Dask ``distributed`` client's ``get_executor()``, Ray's); pandas comes with ``gmsm[sweep]``.
+
+Each case runs from the scene's TOML text (a Scene pickles as it), so a worker process on
+another machine rebuilds the same scene; rows are kept in case order, so the table is the same
+whatever the executor and the order the cases finish in (but for ``wall_time``).
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+import os
+import time
+import traceback
+from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Sequence
+
+__all__ = ["sweep", "cases_of", "run_case"]
+
+
+def cases_of(grid: Optional[Mapping[str, Sequence[Any]]] = None, cases: Optional[Iterable[Mapping[str, Any]]] = None) -> List[Dict[str, Any]]:
+    """The cases of a sweep: the cartesian product of ``grid`` (path -> values, the last path
+    varying fastest) or the given ``cases``, one dict of ``with_values`` overrides each."""
+    if (grid is None) == (cases is None):
+        raise ValueError("give either grid={path: values} or cases=[{path: value}, ...]")
+    if cases is not None:
+        out = [dict(c) for c in cases]
+    else:
+        keys = list(grid)
+        for k in keys:
+            if isinstance(grid[k], (str, bytes)) or not hasattr(grid[k], "__iter__"):
+                raise ValueError(f"grid[{k!r}] must be a list of values, got {grid[k]!r}")
+        out = [dict(zip(keys, combo)) for combo in itertools.product(*(list(grid[k]) for k in keys))]
+    if not out:
+        raise ValueError("the sweep has no case")
+    return out
+
+
+def _series_metrics(res) -> Dict[str, float]:
+    """min / max / final / RMS of every probe column, the energy drift and the Newton work."""
+    out: Dict[str, float] = {}
+    for col in res.columns:
+        if col == "t" or col.startswith("energy."):
+            continue
+        v = res[col]
+        out[f"{col}.min"] = float(v.min())
+        out[f"{col}.max"] = float(v.max())
+        out[f"{col}.final"] = float(v[-1])
+        out[f"{col}.rms"] = float(math.sqrt(float((v * v).mean())))
+    total = res.energy["total"]
+    out["energy.drift"] = float(total[-1] - total[0])
+    s = res.stats
+    out["newton.mean_iterations"] = float(s["mean_iterations"])
+    out["newton.max_iterations"] = float(s["max_iterations"])
+    out["steps"] = float(s["steps"])
+    estimate = s.get("error_estimate")
+    if estimate:
+        for col, e in estimate.items():
+            out[f"{col}.error"] = float(max(e.get("space_max", 0.0), 0.0) + max(e.get("time_max", 0.0), 0.0))
+    return out
+
+
+def run_case(toml: str, case: Mapping[str, Any], metrics: Optional[Mapping[str, Callable]] = None, estimate_error: bool = False, keep_series: bool = False) -> Dict[str, Any]:
+    """One case: the scene from ``toml`` with ``case`` applied, run (dynamic) or solved (static);
+    its row as a dict (``status`` "ok" or "failed" with a ``message``; the series under
+    ``"series"`` when kept). Module-level, so that it pickles to worker processes."""
+    import gmsm
+
+    row: Dict[str, Any] = {}
+    start = time.perf_counter()
+    try:
+        scene = gmsm.Scene.from_toml(toml).with_values(dict(case))
+        if scene.dynamic:
+            res = gmsm.Simulation(scene).run(progress=False, estimate_error=estimate_error)
+            row.update(_series_metrics(res))
+        else:
+            res = gmsm.solve_static(scene)
+            row.update({k: float(v) for k, v in res.items()})
+            row["newton.iterations"] = float(res.newton_iterations)
+        for name, f in (metrics or {}).items():
+            row[name] = f(res)
+        if keep_series and scene.dynamic:
+            row["series"] = {c: res[c].copy() for c in res.columns}
+        row["status"], row["message"] = "ok", ""
+    except Exception as e:  # noqa: BLE001 - a failed case is a row, and the sweep goes on
+        row["status"] = "failed"
+        row["message"] = f"{type(e).__name__}: {e}".strip() or traceback.format_exc(limit=1)
+    row["wall_time"] = time.perf_counter() - start
+    return row
+
+
+def sweep(
+    scene,
+    grid: Optional[Mapping[str, Sequence[Any]]] = None,
+    cases: Optional[Iterable[Mapping[str, Any]]] = None,
+    metrics: Optional[Mapping[str, Callable]] = None,
+    executor=None,
+    estimate_error: bool = False,
+    keep_series: bool = False,
+):
+    """Runs ``scene`` for every case and returns a pandas DataFrame, one row per case in case
+    order: the case's values (a column per path), then per probe column ``.min``, ``.max``,
+    ``.final``, ``.rms``, ``energy.drift``, Newton statistics, ``steps`` (a static scene: its
+    outputs and Newton iterations), ``COLUMN.error`` with ``estimate_error=True``, the user
+    ``metrics`` (name -> function of the result), ``status`` ("ok" / "failed"), ``message`` and
+    ``wall_time`` (s). A case that fails is a row with its status, and the sweep goes on.
+
+    ``executor``: None runs on a thread pool as wide as the machine's cores (the runs release
+    the GIL); any ``concurrent.futures.Executor`` is used as given: a Dask cluster through
+    ``distributed.Client(...).get_executor()``, Ray through ``ray.util.multiprocessing`` or its
+    executor. ``keep_series=True`` adds a ``series`` column (dict of numpy arrays per case).
+    """
+    try:
+        import pandas as pd
+    except ImportError as e:  # pragma: no cover - the extra says how
+        raise ImportError("gmsm.sweep needs pandas: pip install 'gmsm[sweep]'") from e
+    toml = scene.toml
+    if toml is None:
+        raise ValueError("sweep runs the scene from its TOML, and this one was changed in code (with_params, with_input): use with_values")
+    all_cases = cases_of(grid, cases)
+    scene.with_values(all_cases[0])  # a bad path fails here, before any run
+    own = executor is None
+    if own:
+        from concurrent.futures import ThreadPoolExecutor
+
+        executor = ThreadPoolExecutor(max_workers=os.cpu_count() or 1)
+    try:
+        futures = [executor.submit(run_case, toml, c, metrics, estimate_error, keep_series) for c in all_cases]
+        rows = [f.result() for f in futures]
+    finally:
+        if own:
+            executor.shutdown()
+    params = pd.DataFrame(all_cases)
+    results = pd.DataFrame(rows)
+    order = [c for c in results.columns if c not in ("status", "message", "wall_time")] + ["status", "message", "wall_time"]
+    return pd.concat([params, results[order]], axis=1)

@@ -1,0 +1,59 @@
+"""gmsm.sweep: a design study's rows equal single runs, a failing case is a row with its status,
+and the table is the same on a thread pool, a process pool and a Dask cluster."""
+
+import math
+from concurrent.futures import ProcessPoolExecutor
+
+import pytest
+
+import gmsm
+
+pd = pytest.importorskip("pandas", reason="gmsm.sweep needs pandas (gmsm[sweep])")
+
+GRID = {"materials.aluminium.E": [7e9, 70e9], "links.crank.damping": [[0.0, 0.0], [0.5, 0.5]]}
+
+
+def scene():
+    return gmsm.Scene.builtin("slider_crank").with_values({"analysis.t_end": 0.2})
+
+
+def without_wall_time(table):
+    return table.drop(columns=["wall_time"])
+
+
+def test_a_sweeps_rows_equal_single_runs():
+    table = gmsm.sweep(scene(), grid=GRID, metrics={"slider_travel": lambda r: float(r["slider.x"].max() - r["slider.x"].min())})
+    assert len(table) == 4 and list(table["status"]) == ["ok"] * 4
+    assert list(table.columns[:2]) == list(GRID)
+    for _, row in table.iterrows():
+        case = {k: row[k] for k in GRID}
+        single = gmsm.Simulation(scene().with_values(case)).run(progress=False, estimate_error=False)
+        x = single["slider.x"]
+        assert row["slider.x.max"] == x.max() and row["slider.x.final"] == x[-1]
+        assert row["slider.x.rms"] == pytest.approx(math.sqrt((x * x).mean()), rel=1e-15)
+        assert row["slider_travel"] == pytest.approx(x.max() - x.min(), rel=1e-15)
+        assert row["steps"] == single.stats["steps"] == 40
+
+
+def test_a_failing_case_is_a_row_with_its_status_and_the_sweep_goes_on():
+    table = gmsm.sweep(scene(), cases=[{"links.rod.length": 0.4}, {"links.rod.length": 0.3}, {"analysis.dt": 0.01}])
+    assert list(table["status"]) == ["ok", "failed", "ok"]
+    assert "pin" in table["message"][1] and table["message"][0] == ""
+    with pytest.raises(ValueError, match="no `links` entry"):
+        gmsm.sweep(scene(), cases=[{"links.shaft.length": 0.4}])
+
+
+def test_threads_and_processes_give_the_same_table():
+    threads = gmsm.sweep(scene(), grid=GRID)
+    with ProcessPoolExecutor(max_workers=2) as pool:
+        processes = gmsm.sweep(scene(), grid=GRID, executor=pool)
+    pd.testing.assert_frame_equal(without_wall_time(threads), without_wall_time(processes))
+
+
+def test_a_dask_local_cluster_gives_the_same_table():
+    distributed = pytest.importorskip("distributed", reason="the Dask test needs gmsm[dask]")
+    threads = gmsm.sweep(scene(), grid=GRID)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        with distributed.Client(cluster) as client:
+            on_dask = gmsm.sweep(scene(), grid=GRID, executor=client.get_executor())
+    pd.testing.assert_frame_equal(without_wall_time(threads), without_wall_time(on_dask))
