@@ -7,10 +7,12 @@
 //! - [`mechanism`] (`gmsm-mechanism`): the beam model, joints, scenes and time stepping.
 //!
 //! What the CLI and the examples share lives here: finding a scene by path or name, the run
-//! summary, and writing results.
+//! summary, and writing results; `gmsm sweep`'s cases and rows in [`sweep`].
 
 pub use gmsm_core as core;
 pub use gmsm_mechanism as mechanism;
+
+pub mod sweep;
 
 use std::fmt::Write as _;
 use std::path::Path;

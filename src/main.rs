@@ -135,6 +135,26 @@ enum Command {
         #[arg(long, short)]
         output: Option<String>,
     },
+    /// A design study: run the scene for the cartesian product of `--set` values, in-process on
+    /// `--jobs` threads; one CSV row per case (the values, per probe column min/max/final/RMS,
+    /// energy drift, Newton statistics, steps, status, message, wall time), in case order.
+    Sweep {
+        /// Scene file or built-in name.
+        scene: String,
+        /// A swept value (repeatable): `KEY=V1,V2,...`, `KEY=START:STOP:COUNT` (evenly
+        /// spaced), or `KEY=V` (held for every case).
+        #[arg(long = "set", value_name = "KEY=VALUES", required = true)]
+        set: Vec<String>,
+        /// Threads (default: the machine's cores).
+        #[arg(long, short)]
+        jobs: Option<usize>,
+        /// CSV output (default `SCENE.sweep.csv`).
+        #[arg(long, short)]
+        output: Option<String>,
+        /// No progress bar and no summary.
+        #[arg(long, short)]
+        quiet: bool,
+    },
     /// Validate a scene and print its links, joints and equation counts.
     Check {
         /// Scene file or built-in name.
@@ -159,6 +179,7 @@ fn main() -> ExitCode {
             run(&scene, &set, Overrides { t_end, dt, subintervals, step }, output, quiet, !no_estimate)
         }
         Command::Check { scene, set } => check(&scene, &set),
+        Command::Sweep { scene, set, jobs, output, quiet } => sweep(&scene, &set, jobs, output, quiet),
         Command::Path { scene, set, to, points, output } => path(&scene, &set, to, points, output),
         Command::Modes { scene, set, count, subintervals, step, output } => {
             modes(&scene, &set, count, Overrides { subintervals, step, ..Default::default() }, output)
@@ -390,6 +411,67 @@ fn precision(
             ExitCode::from(1)
         }
     }
+}
+
+/// Exit code 2: bad input (a path that names nothing fails before any case runs); 1: some
+/// case failed (its row says why; the others ran).
+fn sweep(scene: &str, set: &[String], jobs: Option<usize>, output: Option<String>, quiet: bool) -> ExitCode {
+    use rayon::prelude::*;
+    let axes: Result<Vec<_>, _> = set.iter().map(|a| gmsm::sweep::parse_axis(a)).collect();
+    let axes = match axes {
+        Ok(a) => a,
+        Err(e) => return input_error(format!("--set {e}")),
+    };
+    let cases = gmsm::sweep::cases(&axes);
+    // Every value of every axis loads (a bad path or value fails here, not in every case).
+    for axis in &axes {
+        for v in &axis.values {
+            if let Err(e) = gmsm::load_scene_with(scene, &[format!("{}={v}", axis.path)]) {
+                return input_error(e);
+            }
+        }
+    }
+    let threads = jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let pool = match rayon::ThreadPoolBuilder::new().num_threads(threads.max(1)).build() {
+        Ok(p) => p,
+        Err(e) => return input_error(format!("--jobs {threads}: {e}")),
+    };
+    let bar = if quiet {
+        indicatif::ProgressBar::hidden()
+    } else {
+        indicatif::ProgressBar::new(cases.len() as u64)
+    };
+    let start = std::time::Instant::now();
+    let rows: Vec<_> = pool.install(|| {
+        cases
+            .par_iter()
+            .map(|case| {
+                let row = gmsm::sweep::run_case(scene, case);
+                bar.inc(1);
+                row
+            })
+            .collect()
+    });
+    bar.finish_and_clear();
+    let wall = start.elapsed().as_secs_f64();
+    let name = scene.rsplit('/').next().unwrap_or(scene).trim_end_matches(".toml");
+    let path = output.unwrap_or_else(|| format!("{name}.sweep.csv"));
+    if let Err(e) = std::fs::write(&path, gmsm::sweep::to_csv(&rows)) {
+        return input_error(format!("cannot write {path}: {e}"));
+    }
+    let failed = rows.iter().filter(|r| r.status != "ok").count();
+    if !quiet {
+        sayln!(
+            "{name}: {} cases on {threads} threads in {wall:.2} s ({:.2} cases/s), {failed} failed",
+            rows.len(),
+            rows.len() as f64 / wall
+        );
+        for r in rows.iter().filter(|r| r.status != "ok").take(5) {
+            sayln!("  failed: {}: {}", r.case.join(" "), r.message);
+        }
+        sayln!("  wrote {path}");
+    }
+    if failed > 0 { ExitCode::from(1) } else { ExitCode::SUCCESS }
 }
 
 fn check(scene: &str, set: &[String]) -> ExitCode {

@@ -241,3 +241,82 @@ fn set_overrides_scene_values_by_dotted_path() {
         assert!(stderr.contains("builtin:slider_crank") && stderr.contains(says), "{set}: {stderr}");
     }
 }
+
+/// `gmsm sweep`: the cartesian product of `--set` values, a row per case in case order, each
+/// row's final slider position that of a single run with the same values; a case that fails is
+/// a row with its status (exit 1); a path that names nothing fails before any case (exit 2).
+#[test]
+fn sweep_runs_the_cartesian_product_and_rows_equal_single_runs() {
+    let csv = tmp("sweep.csv");
+    let out = gmsm(&[
+        "sweep",
+        "slider_crank",
+        "--set",
+        "analysis.t_end=0.1",
+        "--set",
+        "materials.aluminium.E=7e9:70e9:3",
+        "--set",
+        "links.crank.damping=[0.0, 0.0],[0.5, 0.5]",
+        "-j",
+        "2",
+        "-o",
+        &csv,
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("6 cases on 2 threads"));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 7);
+    let header: Vec<&str> = lines[0].split(',').collect();
+    assert_eq!(&header[..3], ["analysis.t_end", "materials.aluminium.E", "links.crank.damping"]);
+    let final_x = header.iter().position(|h| *h == "slider.x.final").expect("a summary column");
+    // Row 3 (from 0): E = 38.5e9 (second value), damping [0.5, 0.5] (second).
+    let single = tmp("single.csv");
+    let out = gmsm(&[
+        "run",
+        "slider_crank",
+        "--set",
+        "analysis.t_end=0.1",
+        "--set",
+        "materials.aluminium.E=38500000000.0",
+        "--set",
+        "links.crank.damping=[0.5, 0.5]",
+        "-q",
+        "--no-estimate",
+        "-o",
+        &single,
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let run = std::fs::read_to_string(&single).unwrap();
+    let x_end: f64 = run.lines().last().unwrap().split(',').nth(1).unwrap().parse().unwrap();
+    // The row's cells, split at the commas outside quotes.
+    let mut cells = vec![String::new()];
+    let mut quoted = false;
+    for c in lines[4].chars() {
+        match c {
+            '"' => quoted = !quoted,
+            ',' if !quoted => cells.push(String::new()),
+            _ => cells.last_mut().unwrap().push(c),
+        }
+    }
+    assert_eq!(cells.len(), header.len());
+    assert_eq!((cells[1].as_str(), cells[2].as_str()), ("38500000000.0", "[0.5, 0.5]"));
+    let swept: f64 = cells[final_x].parse().unwrap();
+    assert!((swept - x_end).abs() <= 1e-12 * x_end.abs(), "{swept} vs {x_end}");
+
+    let out = gmsm(&[
+        "sweep",
+        "slider_crank",
+        "--set",
+        "analysis.t_end=0.05",
+        "--set",
+        "analysis.dt=0.005,-1",
+        "-q",
+        "-o",
+        &csv,
+    ]);
+    assert_eq!(out.status.code(), Some(2), "a bad value fails before any case runs");
+    let out = gmsm(&["sweep", "slider_crank", "--set", "links.shaft.length=0.3,0.4", "-q", "-o", &csv]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no `links` entry named \"shaft\""));
+}

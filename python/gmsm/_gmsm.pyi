@@ -133,6 +133,11 @@ class Result:
         """kinetic, strain, potential, input_work, total; in a damped scene also damping (the
         energy dissipated since t = 0: total + damping is the balance)."""
         ...
+    def summary(self) -> Dict[str, float]:
+        """The run in a few numbers, a design study's row: per probe column ``COLUMN.min``,
+        ``.max``, ``.final``, ``.rms``; ``energy.drift``; ``newton.mean_iterations``,
+        ``newton.max_iterations``, ``steps``; with an error estimate ``COLUMN.error``."""
+        ...
     @property
     def stats(self) -> Dict[str, Any]:
         """Work and accuracy of the run: ``steps``, ``newton_iterations``, ``mean_iterations``,

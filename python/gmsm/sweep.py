@@ -10,7 +10,6 @@ whatever the executor and the order the cases finish in (but for ``wall_time``).
 from __future__ import annotations
 
 import itertools
-import math
 import os
 import time
 import traceback
@@ -37,30 +36,6 @@ def cases_of(grid: Optional[Mapping[str, Sequence[Any]]] = None, cases: Optional
     return out
 
 
-def _series_metrics(res) -> Dict[str, float]:
-    """min / max / final / RMS of every probe column, the energy drift and the Newton work."""
-    out: Dict[str, float] = {}
-    for col in res.columns:
-        if col == "t" or col.startswith("energy."):
-            continue
-        v = res[col]
-        out[f"{col}.min"] = float(v.min())
-        out[f"{col}.max"] = float(v.max())
-        out[f"{col}.final"] = float(v[-1])
-        out[f"{col}.rms"] = float(math.sqrt(float((v * v).mean())))
-    total = res.energy["total"]
-    out["energy.drift"] = float(total[-1] - total[0])
-    s = res.stats
-    out["newton.mean_iterations"] = float(s["mean_iterations"])
-    out["newton.max_iterations"] = float(s["max_iterations"])
-    out["steps"] = float(s["steps"])
-    estimate = s.get("error_estimate")
-    if estimate:
-        for col, e in estimate.items():
-            out[f"{col}.error"] = float(max(e.get("space_max", 0.0), 0.0) + max(e.get("time_max", 0.0), 0.0))
-    return out
-
-
 def run_case(toml: str, case: Mapping[str, Any], metrics: Optional[Mapping[str, Callable]] = None, estimate_error: bool = False, keep_series: bool = False) -> Dict[str, Any]:
     """One case: the scene from ``toml`` with ``case`` applied, run (dynamic) or solved (static);
     its row as a dict (``status`` "ok" or "failed" with a ``message``; the series under
@@ -73,7 +48,7 @@ def run_case(toml: str, case: Mapping[str, Any], metrics: Optional[Mapping[str, 
         scene = gmsm.Scene.from_toml(toml).with_values(dict(case))
         if scene.dynamic:
             res = gmsm.Simulation(scene).run(progress=False, estimate_error=estimate_error)
-            row.update(_series_metrics(res))
+            row.update(res.summary())
         else:
             res = gmsm.solve_static(scene)
             row.update({k: float(v) for k, v in res.items()})

@@ -87,6 +87,23 @@ impl PyRunResult {
         Ok(d)
     }
 
+    /// The run in a few numbers, a design study's row: per probe column ``COLUMN.min``,
+    /// ``.max``, ``.final``, ``.rms``; ``energy.drift``; ``newton.mean_iterations``,
+    /// ``newton.max_iterations``, ``steps``; with an error estimate ``COLUMN.error`` (its space
+    /// and time parts' maxima added). The same columns as ``gmsm sweep``'s.
+    fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for (k, v) in self.inner.summary() {
+            d.set_item(k, v)?;
+        }
+        if let Some(e) = &self.errors {
+            for (k, v) in e.summary() {
+                d.set_item(k, v)?;
+            }
+        }
+        Ok(d)
+    }
+
     /// Run statistics: steps, Newton iterations (total, mean, max), Jacobians, wall time, N.
     #[getter]
     fn stats<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {

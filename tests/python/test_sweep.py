@@ -57,3 +57,20 @@ def test_a_dask_local_cluster_gives_the_same_table():
         with distributed.Client(cluster) as client:
             on_dask = gmsm.sweep(scene(), grid=GRID, executor=client.get_executor())
     pd.testing.assert_frame_equal(without_wall_time(threads), without_wall_time(on_dask))
+
+
+def test_the_cli_sweep_gives_the_same_table(gmsm_bin, tmp_path):
+    import subprocess
+
+    out = tmp_path / "sweep.csv"
+    args = [gmsm_bin, "sweep", "slider_crank", "--set", "analysis.t_end=0.2", "--jobs", "2", "-q", "-o", str(out)]
+    args += ["--set", "materials.aluminium.E=7e9,70e9", "--set", "links.crank.damping=[0.0, 0.0],[0.5, 0.5]"]
+    subprocess.run(args, check=True)
+    cli = pd.read_csv(out)
+    py = gmsm.sweep(scene(), grid=GRID)
+    metrics = [c for c in py.columns if c not in GRID and c not in ("status", "message", "wall_time")]
+    assert [c for c in cli.columns if c in metrics] == metrics
+    for c in metrics:
+        # The CLI writes 13 significant digits.
+        assert list(cli[c]) == pytest.approx(list(py[c]), rel=1e-12, abs=1e-300), c
+    assert list(cli["status"]) == list(py["status"])

@@ -53,6 +53,21 @@ impl ErrorEstimate {
     pub fn column(&self, name: &str) -> Option<&ColumnError> {
         self.columns.iter().find(|c| c.column == name)
     }
+
+    /// A design study's error columns: `COLUMN.error`, the largest space error plus the largest
+    /// time error over the run, for every probe column with an estimate (a bound by the
+    /// triangle inequality: the two parts need not peak together).
+    pub fn summary(&self) -> Vec<(String, f64)> {
+        self.columns
+            .iter()
+            .filter(|c| !c.column.starts_with("energy."))
+            .filter(|c| c.space.is_some() || c.time.is_some())
+            .map(|c| {
+                let part = |p: Option<(f64, f64)>| p.map_or(0.0, |(largest, _)| largest);
+                (format!("{}.error", c.column), part(c.space) + part(c.time))
+            })
+            .collect()
+    }
 }
 
 /// Order of accuracy of an integrator.

@@ -9,7 +9,7 @@ use serde::ser::SerializeMap;
 mod csv;
 mod modes;
 
-pub(crate) use self::csv::csv_number;
+pub use self::csv::csv_number;
 pub use self::modes::{Mode, ModeKind, ModeShape, ModesResult};
 use crate::error::SimError;
 use crate::observe::energy::{DAMPING_COLUMN, Energy};
@@ -213,6 +213,36 @@ impl RunResult {
     pub fn column(&self, name: &str) -> Option<Vec<f64>> {
         let k = self.columns.iter().position(|c| c == name)?;
         Some(self.rows.iter().map(|r| r[k]).collect())
+    }
+
+    /// The run in a few numbers, a design study's row (`gmsm sweep`, Python `gmsm.sweep`): per
+    /// probe column `COLUMN.min`, `.max`, `.final` and `.rms`; `energy.drift` (the total
+    /// energy's change over the run); `newton.mean_iterations`, `newton.max_iterations` and
+    /// `steps`.
+    pub fn summary(&self) -> Vec<(String, f64)> {
+        let mut out = Vec::new();
+        for (k, name) in self.columns.iter().enumerate() {
+            if name == "t" || name.starts_with("energy.") || self.rows.is_empty() {
+                continue;
+            }
+            let v = || self.rows.iter().map(|r| r[k]);
+            let rms = (v().map(|x| x * x).sum::<f64>() / self.rows.len() as f64).sqrt();
+            out.push((format!("{name}.min"), v().fold(f64::INFINITY, f64::min)));
+            out.push((format!("{name}.max"), v().fold(f64::NEG_INFINITY, f64::max)));
+            out.push((format!("{name}.final"), self.rows.last().map_or(f64::NAN, |r| r[k])));
+            out.push((format!("{name}.rms"), rms));
+        }
+        let total = self.column("energy.total").unwrap_or_default();
+        let drift = match (total.first(), total.last()) {
+            (Some(a), Some(b)) => b - a,
+            _ => f64::NAN,
+        };
+        out.push(("energy.drift".into(), drift));
+        let s = &self.stats;
+        out.push(("newton.mean_iterations".into(), s.mean_iterations()));
+        out.push(("newton.max_iterations".into(), s.max_iterations as f64));
+        out.push(("steps".into(), s.steps as f64));
+        out
     }
 
     /// JSON text: `{"columns": [...], "data": {"t": [...], ...}, "stats": {...}}`, every

@@ -1,6 +1,6 @@
 //! How every CSV of gmsm writes a number.
 
 /// A number as every CSV of gmsm writes it: 13 significant digits.
-pub(crate) fn csv_number(v: f64) -> String {
+pub fn csv_number(v: f64) -> String {
     format!("{v:.12e}")
 }

@@ -1,0 +1,188 @@
+//! `gmsm sweep`: a scene run for the cartesian product of `--set` values, in-process on N
+//! threads (rayon), one row per case with the same columns as Python's `gmsm.sweep`: the case's
+//! values, the run's summary ([`RunResult::summary`]; a static scene's outputs), `status`,
+//! `message` and `wall_time`. Rows are in case order whatever the order the cases finish in.
+
+use std::time::Instant;
+
+use gmsm_mechanism::results::RunResult;
+use gmsm_mechanism::statics::solve_static;
+use gmsm_mechanism::stepping::Simulation;
+
+use crate::load_scene_with;
+
+/// One swept path and its values, as TOML value texts.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Axis {
+    /// The dotted path (`links.rod.length`).
+    pub path: String,
+    /// Its values, in order.
+    pub values: Vec<String>,
+}
+
+/// `KEY=V1,V2,...` (a list; commas inside brackets or quotes belong to a value),
+/// `KEY=START:STOP:COUNT` (`COUNT` evenly spaced values from `START` to `STOP`), or `KEY=V`.
+pub fn parse_axis(arg: &str) -> Result<Axis, String> {
+    let Some((path, rest)) = arg.split_once('=') else {
+        return Err(format!("`{arg}`: give KEY=V1,V2,... or KEY=START:STOP:COUNT"));
+    };
+    let (path, rest) = (path.trim().to_string(), rest.trim());
+    if path.is_empty() || rest.is_empty() {
+        return Err(format!("`{arg}`: give KEY=V1,V2,... or KEY=START:STOP:COUNT"));
+    }
+    let parts: Vec<&str> = rest.split(':').collect();
+    if parts.len() == 3 && !rest.contains(['[', '"', '\'']) {
+        let number = |s: &str| s.trim().parse::<f64>().ok().filter(|v| v.is_finite());
+        let (Some(a), Some(b), Ok(n)) =
+            (number(parts[0]), number(parts[1]), parts[2].trim().parse::<usize>())
+        else {
+            return Err(format!("`{arg}`: START:STOP:COUNT takes two finite numbers and a count"));
+        };
+        if n < 2 {
+            return Err(format!("`{arg}`: COUNT must be at least 2"));
+        }
+        let values = (0..n).map(|k| format!("{:?}", a + (b - a) * k as f64 / (n - 1) as f64)).collect();
+        return Ok(Axis { path, values });
+    }
+    Ok(Axis { path, values: split_top_level(rest) })
+}
+
+/// `rest` split at the commas outside brackets and quotes.
+fn split_top_level(rest: &str) -> Vec<String> {
+    let (mut out, mut current, mut depth, mut quote) = (Vec::new(), String::new(), 0i32, None);
+    for c in rest.chars() {
+        match (c, quote) {
+            ('"' | '\'', None) => quote = Some(c),
+            (q, Some(open)) if q == open => quote = None,
+            ('[' | '{', None) => depth += 1,
+            (']' | '}', None) => depth -= 1,
+            (',', None) if depth == 0 => {
+                out.push(current.trim().to_string());
+                current.clear();
+                continue;
+            }
+            _ => {}
+        }
+        current.push(c);
+    }
+    out.push(current.trim().to_string());
+    out
+}
+
+/// The cartesian product of `axes`, the last varying fastest: each case a list of `KEY=VALUE`.
+pub fn cases(axes: &[Axis]) -> Vec<Vec<String>> {
+    let mut out: Vec<Vec<String>> = vec![Vec::new()];
+    for axis in axes {
+        out = out
+            .into_iter()
+            .flat_map(|case| {
+                axis.values.iter().map(move |v| {
+                    let mut c = case.clone();
+                    c.push(format!("{}={v}", axis.path));
+                    c
+                })
+            })
+            .collect();
+    }
+    out
+}
+
+/// One case's row.
+#[derive(Debug, Clone)]
+pub struct Row {
+    /// The case's `KEY=VALUE` overrides.
+    pub case: Vec<String>,
+    /// Its metrics, in order.
+    pub values: Vec<(String, f64)>,
+    /// `ok` or `failed`.
+    pub status: &'static str,
+    /// Why it failed (empty when it did not).
+    pub message: String,
+    /// Wall time of the case, s.
+    pub wall_time: f64,
+}
+
+/// Runs `scene` with `case` applied: a dynamic scene to its `t_end` (no error estimate), a
+/// static one solved. A case that cannot be loaded or that stops is a `failed` row.
+pub fn run_case(scene: &str, case: &[String]) -> Row {
+    let start = Instant::now();
+    let outcome = load_scene_with(scene, case).map_err(|e| e.to_string()).and_then(|model| {
+        if model.analysis.dynamic {
+            let mut sim = Simulation::new(model).map_err(|e| e.to_string())?;
+            sim.run(None).map(|r: RunResult| r.summary()).map_err(|f| f.to_string())
+        } else {
+            let r = solve_static(&model).map_err(|e| e.to_string())?;
+            let mut values = r.outputs();
+            values.push(("newton.iterations".into(), r.newton_iterations as f64));
+            Ok(values)
+        }
+    });
+    let (values, status, message) = match outcome {
+        Ok(values) => (values, "ok", String::new()),
+        Err(message) => (Vec::new(), "failed", message),
+    };
+    Row { case: case.to_vec(), values, status, message, wall_time: start.elapsed().as_secs_f64() }
+}
+
+/// The rows as CSV: the swept paths, every metric any row has (first-seen order; empty where a
+/// row lacks it), `status`, `message` (quoted) and `wall_time`.
+pub fn to_csv(rows: &[Row]) -> String {
+    let paths: Vec<String> = rows
+        .first()
+        .map(|r| {
+            r.case.iter().map(|kv| kv.split_once('=').map_or(kv.clone(), |(k, _)| k.to_string())).collect()
+        })
+        .unwrap_or_default();
+    let mut metrics: Vec<String> = Vec::new();
+    for r in rows {
+        for (k, _) in &r.values {
+            if !metrics.contains(k) {
+                metrics.push(k.clone());
+            }
+        }
+    }
+    let quote = |s: &str| format!("\"{}\"", s.replace('"', "\"\""));
+    let mut out = paths
+        .iter()
+        .chain(&metrics)
+        .cloned()
+        .chain(["status", "message", "wall_time"].map(String::from))
+        .collect::<Vec<_>>()
+        .join(",");
+    out.push('\n');
+    for r in rows {
+        let mut cells: Vec<String> =
+            r.case.iter().map(|kv| kv.split_once('=').map_or(String::new(), |(_, v)| quote(v))).collect();
+        for m in &metrics {
+            cells.push(
+                r.values
+                    .iter()
+                    .find(|(k, _)| k == m)
+                    .map_or(String::new(), |(_, v)| gmsm_mechanism::results::csv_number(*v)),
+            );
+        }
+        cells.extend([r.status.to_string(), quote(&r.message), format!("{:.6}", r.wall_time)]);
+        out.push_str(&cells.join(","));
+        out.push('\n');
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn axes_read_lists_ranges_and_bracketed_values() {
+        let a = parse_axis("links.rod.length=0.3,0.4, 0.5").unwrap();
+        assert_eq!(a.values, ["0.3", "0.4", "0.5"]);
+        let r = parse_axis("materials.aluminium.E=1e9:3e9:3").unwrap();
+        assert_eq!(r.values, ["1000000000.0", "2000000000.0", "3000000000.0"]);
+        let v = parse_axis("links.crank.damping=[0.0, 0.0],[0.5, 0.5]").unwrap();
+        assert_eq!(v.values, ["[0.0, 0.0]", "[0.5, 0.5]"]);
+        assert!(parse_axis("x=1:2:1").is_err() && parse_axis("x").is_err() && parse_axis("x=a:b:3").is_err());
+        let c = cases(&[a, parse_axis("analysis.dt=0.01,0.02").unwrap()]);
+        assert_eq!(c.len(), 6);
+        assert_eq!(c[1], ["links.rod.length=0.3", "analysis.dt=0.02"]);
+    }
+}
