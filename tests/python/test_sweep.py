@@ -74,3 +74,21 @@ def test_the_cli_sweep_gives_the_same_table(gmsm_bin, tmp_path):
         # The CLI writes 13 significant digits.
         assert list(cli[c]) == pytest.approx(list(py[c]), rel=1e-12, abs=1e-300), c
     assert list(cli["status"]) == list(py["status"])
+
+
+def test_ray_gives_the_same_table():
+    ray = pytest.importorskip("ray", reason="Ray is not installed here (gmsm[ray]); the CI installs gmsm[dask] only")
+
+    class RayExecutor:
+        """The few lines docs/sweeps.md gives: submit() returning something with result()."""
+
+        def submit(self, fn, *args):
+            ref = ray.remote(fn).remote(*args)
+            return type("Future", (), {"result": lambda self: ray.get(ref)})()
+
+    ray.init(num_cpus=2, include_dashboard=False)
+    try:
+        on_ray = gmsm.sweep(scene(), grid=GRID, executor=RayExecutor())
+    finally:
+        ray.shutdown()
+    pd.testing.assert_frame_equal(without_wall_time(gmsm.sweep(scene(), grid=GRID)), without_wall_time(on_ray))
