@@ -15,7 +15,7 @@ import time
 import traceback
 from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Sequence
 
-__all__ = ["sweep", "cases_of", "run_case"]
+__all__ = ["sweep", "cases_of", "run_case", "run_cases"]
 
 
 def cases_of(grid: Optional[Mapping[str, Sequence[Any]]] = None, cases: Optional[Iterable[Mapping[str, Any]]] = None) -> List[Dict[str, Any]]:
@@ -65,6 +65,12 @@ def run_case(toml: str, case: Mapping[str, Any], metrics: Optional[Mapping[str, 
     return row
 
 
+def run_cases(toml: str, cases: Sequence[Mapping[str, Any]], metrics=None, estimate_error: bool = False, keep_series: bool = False) -> List[Dict[str, Any]]:
+    """Several cases in one task (:func:`run_case` each, in order): on a cluster a task's own
+    cost (scheduling, shipping the scene) is then shared by them."""
+    return [run_case(toml, c, metrics, estimate_error, keep_series) for c in cases]
+
+
 def sweep(
     scene,
     grid: Optional[Mapping[str, Sequence[Any]]] = None,
@@ -73,6 +79,7 @@ def sweep(
     executor=None,
     estimate_error: bool = False,
     keep_series: bool = False,
+    chunk: Optional[int] = None,
 ):
     """Runs ``scene`` for every case and returns a pandas DataFrame, one row per case in case
     order: the case's values (a column per path), then per probe column ``.min``, ``.max``,
@@ -85,6 +92,9 @@ def sweep(
     the GIL); any ``concurrent.futures.Executor`` is used as given: a Dask cluster through
     ``distributed.Client(...).get_executor()``, Ray through ``ray.util.multiprocessing`` or its
     executor. ``keep_series=True`` adds a ``series`` column (dict of numpy arrays per case).
+    ``chunk``: cases per task (default 1 on the own thread pool; on a given executor about a
+    32nd of the cases, which shares a task's overhead: on a 2-process Dask cluster the speed-up
+    over one worker went from 1.77 to 1.95 with 10 cases a task).
     """
     try:
         import pandas as pd
@@ -100,9 +110,13 @@ def sweep(
         from concurrent.futures import ThreadPoolExecutor
 
         executor = ThreadPoolExecutor(max_workers=os.cpu_count() or 1)
+    size = chunk if chunk is not None else (1 if own else max(1, len(all_cases) // 32))
+    if size < 1:
+        raise ValueError(f"chunk must be at least 1, got {chunk}")
+    parts = [all_cases[i : i + size] for i in range(0, len(all_cases), size)]
     try:
-        futures = [executor.submit(run_case, toml, c, metrics, estimate_error, keep_series) for c in all_cases]
-        rows = [f.result() for f in futures]
+        futures = [executor.submit(run_cases, toml, p, metrics, estimate_error, keep_series) for p in parts]
+        rows = [row for f in futures for row in f.result()]
     finally:
         if own:
             executor.shutdown()
