@@ -40,17 +40,13 @@ def main():
     except ImportError:
         distributed = None
     if distributed is not None:
-        clusters = {w: distributed.LocalCluster(n_workers=w, threads_per_worker=1, processes=True, dashboard_address=None) for w in (1, 2)}
-        clients = {w: distributed.Client(c) for w, c in clusters.items()}
-        for w, c in clients.items():  # warm: import gmsm in every worker
-            timed(scene, {"analysis.t_end": [0.01] * (2 * w)}, c.get_executor())
+        # One cluster at a time (an idle one's scheduler and nannies still take CPU), started
+        # and warmed (gmsm imported in every worker) outside the timing.
         for _ in range(args.repeat):
             for w in (1, 2):
-                rates.setdefault(("dask", w), []).append(timed(scene, grid, clients[w].get_executor()))
-        for c in clients.values():
-            c.close()
-        for c in clusters.values():
-            c.close()
+                with distributed.LocalCluster(n_workers=w, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=50) as cluster, distributed.Client(cluster) as client:
+                    timed(scene, {"analysis.t_end": [0.01] * (2 * w)}, client.get_executor())
+                    rates.setdefault(("dask", w), []).append(timed(scene, grid, client.get_executor()))
     print(f"{n} cases of the slider crank, 1.5 s each; best of {args.repeat}")
     print("| executor | 1 worker (cases/s) | 2 workers (cases/s) | speed-up |")
     print("|---|---|---|---|")
