@@ -36,10 +36,11 @@ def cases_of(grid: Optional[Mapping[str, Sequence[Any]]] = None, cases: Optional
     return out
 
 
-def run_case(toml: str, case: Mapping[str, Any], metrics: Optional[Mapping[str, Callable]] = None, estimate_error: bool = False, keep_series: bool = False) -> Dict[str, Any]:
+def run_case(toml: str, case: Mapping[str, Any], metrics: Optional[Mapping[str, Callable]] = None, estimate_error: bool = False, keep_series: bool = False, series_file: Optional[str] = None) -> Dict[str, Any]:
     """One case: the scene from ``toml`` with ``case`` applied, run (dynamic) or solved (static);
     its row as a dict (``status`` "ok" or "failed" with a ``message``; the series under
-    ``"series"`` when kept). Module-level, so that it pickles to worker processes."""
+    ``"series"`` when kept, and written to ``series_file`` as CSV when given). Module-level, so
+    that it pickles to worker processes."""
     import gmsm
 
     row: Dict[str, Any] = {}
@@ -57,6 +58,9 @@ def run_case(toml: str, case: Mapping[str, Any], metrics: Optional[Mapping[str, 
             row[name] = f(res)
         if keep_series and scene.dynamic:
             row["series"] = {c: res[c].copy() for c in res.columns}
+        if series_file is not None and scene.dynamic:
+            res.to_csv(series_file)
+            row["series_file"] = series_file
         row["status"], row["message"] = "ok", ""
     except Exception as e:  # noqa: BLE001 - a failed case is a row, and the sweep goes on
         row["status"] = "failed"
@@ -65,10 +69,11 @@ def run_case(toml: str, case: Mapping[str, Any], metrics: Optional[Mapping[str, 
     return row
 
 
-def run_cases(toml: str, cases: Sequence[Mapping[str, Any]], metrics=None, estimate_error: bool = False, keep_series: bool = False) -> List[Dict[str, Any]]:
+def run_cases(toml: str, cases: Sequence[Mapping[str, Any]], metrics=None, estimate_error: bool = False, keep_series: bool = False, series_files: Optional[Sequence[str]] = None) -> List[Dict[str, Any]]:
     """Several cases in one task (:func:`run_case` each, in order): on a cluster a task's own
     cost (scheduling, shipping the scene) is then shared by them."""
-    return [run_case(toml, c, metrics, estimate_error, keep_series) for c in cases]
+    files = list(series_files) if series_files is not None else [None] * len(cases)
+    return [run_case(toml, c, metrics, estimate_error, keep_series, f) for c, f in zip(cases, files)]
 
 
 def sweep(
@@ -80,6 +85,7 @@ def sweep(
     estimate_error: bool = False,
     keep_series: bool = False,
     chunk: Optional[int] = None,
+    series_dir: Optional[str] = None,
 ):
     """Runs ``scene`` for every case and returns a pandas DataFrame, one row per case in case
     order: the case's values (a column per path), then per probe column ``.min``, ``.max``,
@@ -91,7 +97,9 @@ def sweep(
     ``executor``: None runs on a thread pool as wide as the machine's cores (the runs release
     the GIL); any ``concurrent.futures.Executor`` is used as given: a Dask cluster through
     ``distributed.Client(...).get_executor()``, Ray through ``ray.util.multiprocessing`` or its
-    executor. ``keep_series=True`` adds a ``series`` column (dict of numpy arrays per case).
+    executor. ``keep_series=True`` adds a ``series`` column (dict of numpy arrays per case);
+    ``series_dir`` writes each case's series to ``series_dir/case_NNNN.csv`` (a
+    ``series_file`` column names it; on a cluster the directory must be one the workers share).
     ``chunk``: cases per task (default 1 on the own thread pool; on a given executor about a
     32nd of the cases, which shares a task's overhead: on a 2-process Dask cluster the speed-up
     over one worker went from 1.77 to 1.95 with 10 cases a task).
@@ -113,14 +121,20 @@ def sweep(
     size = chunk if chunk is not None else (1 if own else max(1, len(all_cases) // 32))
     if size < 1:
         raise ValueError(f"chunk must be at least 1, got {chunk}")
-    parts = [all_cases[i : i + size] for i in range(0, len(all_cases), size)]
+    files = None
+    if series_dir is not None:
+        os.makedirs(series_dir, exist_ok=True)
+        files = [os.path.join(series_dir, f"case_{k:04d}.csv") for k in range(len(all_cases))]
+    starts = range(0, len(all_cases), size)
+    parts = [(all_cases[i : i + size], files[i : i + size] if files else None) for i in starts]
     try:
-        futures = [executor.submit(run_cases, toml, p, metrics, estimate_error, keep_series) for p in parts]
+        futures = [executor.submit(run_cases, toml, p, metrics, estimate_error, keep_series, f) for p, f in parts]
         rows = [row for f in futures for row in f.result()]
     finally:
         if own:
             executor.shutdown()
     params = pd.DataFrame(all_cases)
     results = pd.DataFrame(rows)
-    order = [c for c in results.columns if c not in ("status", "message", "wall_time")] + ["status", "message", "wall_time"]
+    tail = ["status", "message", "wall_time"]
+    order = [c for c in results.columns if c not in tail] + tail
     return pd.concat([params, results[order]], axis=1)

@@ -92,3 +92,12 @@ def test_ray_gives_the_same_table():
     finally:
         ray.shutdown()
     pd.testing.assert_frame_equal(without_wall_time(gmsm.sweep(scene(), grid=GRID)), without_wall_time(on_ray))
+
+
+def test_series_are_kept_or_written_per_case(tmp_path):
+    table = gmsm.sweep(scene(), cases=[{"analysis.dt": 0.005}, {"analysis.dt": 0.01}], keep_series=True, series_dir=str(tmp_path / "runs"))
+    assert [len(s["t"]) for s in table["series"]] == [41, 21]
+    files = list(table["series_file"])
+    assert files == [str(tmp_path / "runs" / "case_0000.csv"), str(tmp_path / "runs" / "case_0001.csv")]
+    written = pd.read_csv(files[1])
+    assert list(written["slider.x"]) == pytest.approx(list(table["series"][1]["slider.x"]), rel=1e-12)
