@@ -42,11 +42,9 @@ pub fn load_scene(arg: &str) -> Result<Model, SceneError> {
 /// ([`scene::overrides`]) before it is validated.
 pub fn load_scene_with(arg: &str, sets: &[String]) -> Result<Model, SceneError> {
     let (text, origin) = if Path::new(arg).is_file() {
-        let text = std::fs::read_to_string(arg)
-            .map_err(|e| SceneError::Io { file: arg.to_string(), message: e.to_string() })?;
-        (text, arg.to_string())
+        (scene::read_file(arg)?, arg.to_string())
     } else if let Some(text) = builtin::text(arg) {
-        (text.to_string(), format!("builtin:{arg}"))
+        (text.to_string(), builtin::origin(arg))
     } else {
         return Err(SceneError::Io {
             file: arg.to_string(),

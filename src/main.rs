@@ -41,16 +41,29 @@ struct Cli {
     command: Command,
 }
 
+/// A scene and the values overridden in it, as every command that reads one takes them.
+#[derive(clap::Args)]
+struct SceneArg {
+    /// Scene file, or the name of a built-in scene (`gmsm scenes` lists them).
+    scene: String,
+    /// Override a scene value by dotted path, `KEY=VALUE` (repeatable): `links.rod.length=0.45`,
+    /// `materials.aluminium.E=3e6`, `joints.J3.mass=0.1` (array tables by their `name`).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
+}
+
+impl SceneArg {
+    fn load(&self) -> Result<Model, gmsm::mechanism::scene::SceneError> {
+        gmsm::load_scene_with(&self.scene, &self.set)
+    }
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Run a scene (a TOML path or a built-in name) and write its probes and energies.
     Run {
-        /// Scene file, or the name of a built-in scene (`gmsm scenes` lists them).
-        scene: String,
-        /// Override a scene value by dotted path, `KEY=VALUE` (repeatable): `links.rod.length=0.45`,
-        /// `materials.aluminium.E=3e6`, `joints.J3.mass=0.1` (array tables by their `name`).
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        set: Vec<String>,
+        #[command(flatten)]
+        scene: SceneArg,
         /// End time, s (default: the scene's `analysis.t_end`).
         #[arg(long)]
         t_end: Option<f64>,
@@ -76,12 +89,8 @@ enum Command {
     /// Work-precision report: sweep dt, the RK4 step and N; wall time and error against a fine
     /// reference (dt/4, d/2) for a probe column.
     Precision {
-        /// Scene file or built-in name.
-        scene: String,
-        /// Override a scene value by dotted path, `KEY=VALUE` (repeatable): `links.rod.length=0.45`,
-        /// `materials.aluminium.E=3e6`, `joints.J3.mass=0.1` (array tables by their `name`).
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        set: Vec<String>,
+        #[command(flatten)]
+        scene: SceneArg,
         /// The column to measure (default: the first probe column).
         #[arg(long)]
         probe: Option<String>,
@@ -95,12 +104,8 @@ enum Command {
     /// Natural frequencies and mode shapes about the scene's static equilibrium (its loads,
     /// holds and gravity applied), and how many directions that equilibrium is unstable in.
     Modes {
-        /// Scene file or built-in name.
-        scene: String,
-        /// Override a scene value by dotted path, `KEY=VALUE` (repeatable): `links.rod.length=0.45`,
-        /// `materials.aluminium.E=3e6`, `joints.J3.mass=0.1` (array tables by their `name`).
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        set: Vec<String>,
+        #[command(flatten)]
+        scene: SceneArg,
         /// How many of the lowest modes.
         #[arg(long, short, default_value_t = 6)]
         count: usize,
@@ -118,12 +123,8 @@ enum Command {
     /// Trace the equilibrium path of a static scene as its load factor goes from `from` to `to`
     /// (its `[path]` table, or 0 to 1), through limit points, with each point's stability.
     Path {
-        /// Scene file or built-in name.
-        scene: String,
-        /// Override a scene value by dotted path, `KEY=VALUE` (repeatable): `links.rod.length=0.45`,
-        /// `materials.aluminium.E=3e6`, `joints.J3.mass=0.1` (array tables by their `name`).
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        set: Vec<String>,
+        #[command(flatten)]
+        scene: SceneArg,
         /// End value of the load factor (default: the scene's `[path] to`, or 1).
         #[arg(long)]
         to: Option<f64>,
@@ -157,12 +158,8 @@ enum Command {
     },
     /// Validate a scene and print its links, joints and equation counts.
     Check {
-        /// Scene file or built-in name.
-        scene: String,
-        /// Override a scene value by dotted path, `KEY=VALUE` (repeatable): `links.rod.length=0.45`,
-        /// `materials.aluminium.E=3e6`, `joints.J3.mass=0.1` (array tables by their `name`).
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        set: Vec<String>,
+        #[command(flatten)]
+        scene: SceneArg,
     },
     /// List the built-in scenes.
     Scenes,
@@ -175,18 +172,16 @@ enum Command {
 
 fn main() -> ExitCode {
     match Cli::parse().command {
-        Command::Run { scene, set, t_end, dt, subintervals, step, output, quiet, no_estimate } => {
-            run(&scene, &set, Overrides { t_end, dt, subintervals, step }, output, quiet, !no_estimate)
+        Command::Run { scene, t_end, dt, subintervals, step, output, quiet, no_estimate } => {
+            run(&scene, Overrides { t_end, dt, subintervals, step }, output, quiet, !no_estimate)
         }
-        Command::Check { scene, set } => check(&scene, &set),
+        Command::Check { scene } => check(&scene),
         Command::Sweep { scene, set, jobs, output, quiet } => sweep(&scene, &set, jobs, output, quiet),
-        Command::Path { scene, set, to, points, output } => path(&scene, &set, to, points, output),
-        Command::Modes { scene, set, count, subintervals, step, output } => {
-            modes(&scene, &set, count, Overrides { subintervals, step, ..Default::default() }, output)
+        Command::Path { scene, to, points, output } => path(&scene, to, points, output),
+        Command::Modes { scene, count, subintervals, step, output } => {
+            modes(&scene, count, Overrides { subintervals, step, ..Default::default() }, output)
         }
-        Command::Precision { scene, set, probe, t_end, output } => {
-            precision(&scene, &set, probe, t_end, output)
-        }
+        Command::Precision { scene, probe, t_end, output } => precision(&scene, probe, t_end, output),
         Command::Scenes => {
             for name in builtin::names() {
                 let description = builtin::load(name).map(|m| m.description).unwrap_or_default();
@@ -206,14 +201,13 @@ fn main() -> ExitCode {
 
 /// Exit code 2: bad input; 1: the solver stopped early (what was computed is written).
 fn run(
-    scene: &str,
-    set: &[String],
+    scene: &SceneArg,
     overrides: Overrides,
     output: Option<String>,
     quiet: bool,
     estimate: bool,
 ) -> ExitCode {
-    let mut model = match gmsm::load_scene_with(scene, set) {
+    let mut model = match scene.load() {
         Ok(m) => m,
         Err(e) => return input_error(e),
     };
@@ -307,14 +301,8 @@ fn write_or_fail(path: &str, text: &str, quiet: bool) -> ExitCode {
 
 /// Exit code 2: bad input; 1: the first equilibrium was not found (a path that stops later
 /// writes what it traced and says why).
-fn path(
-    scene: &str,
-    set: &[String],
-    to: Option<f64>,
-    points: Option<usize>,
-    output: Option<String>,
-) -> ExitCode {
-    let model = match gmsm::load_scene_with(scene, set) {
+fn path(scene: &SceneArg, to: Option<f64>, points: Option<usize>, output: Option<String>) -> ExitCode {
+    let model = match scene.load() {
         Ok(m) => m,
         Err(e) => return input_error(e),
     };
@@ -331,14 +319,8 @@ fn path(
 }
 
 /// Exit code 2: bad input; 1: the equilibrium or a frequency was not found.
-fn modes(
-    scene: &str,
-    set: &[String],
-    count: usize,
-    overrides: Overrides,
-    output: Option<String>,
-) -> ExitCode {
-    let mut model = match gmsm::load_scene_with(scene, set) {
+fn modes(scene: &SceneArg, count: usize, overrides: Overrides, output: Option<String>) -> ExitCode {
+    let mut model = match scene.load() {
         Ok(m) => m,
         Err(e) => return input_error(e),
     };
@@ -384,13 +366,12 @@ fn input_error(e: impl std::fmt::Display) -> ExitCode {
 }
 
 fn precision(
-    scene: &str,
-    set: &[String],
+    scene: &SceneArg,
     probe: Option<String>,
     t_end: Option<f64>,
     output: Option<String>,
 ) -> ExitCode {
-    let model = match gmsm::load_scene_with(scene, set) {
+    let model = match scene.load() {
         Ok(m) => m,
         Err(e) => return input_error(e),
     };
@@ -474,8 +455,8 @@ fn sweep(scene: &str, set: &[String], jobs: Option<usize>, output: Option<String
     if failed > 0 { ExitCode::from(1) } else { ExitCode::SUCCESS }
 }
 
-fn check(scene: &str, set: &[String]) -> ExitCode {
-    let model = match gmsm::load_scene_with(scene, set) {
+fn check(scene: &SceneArg) -> ExitCode {
+    let model = match scene.load() {
         Ok(m) => m,
         Err(e) => return input_error(e),
     };

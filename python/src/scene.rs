@@ -5,7 +5,7 @@ use gmsm_mechanism::builtin;
 use gmsm_mechanism::inputs::Input;
 use gmsm_mechanism::model::{Model, Overrides, Subintervals};
 use gmsm_mechanism::observe::probe_columns;
-use gmsm_mechanism::scene::{apply_overrides, from_file, from_toml, with_values};
+use gmsm_mechanism::scene::{apply_overrides, from_toml, read_file, with_values};
 use pyo3::prelude::*;
 
 use crate::errors::value_error;
@@ -41,8 +41,7 @@ impl Scene {
         let one_line = !path_or_text.contains('\n');
         if one_line && (std::path::Path::new(path_or_text).is_file() || path_or_text.ends_with(".toml")) {
             // A path (a missing `*.toml` file is reported as such, not as bad TOML).
-            let text = std::fs::read_to_string(path_or_text);
-            let Ok(text) = text else { return Err(value_error(from_file(path_or_text).unwrap_err())) };
+            let text = read_file(path_or_text).map_err(value_error)?;
             return Scene::read(text, path_or_text.to_string());
         }
         Scene::read(path_or_text.to_string(), "<string>".to_string())
@@ -52,7 +51,7 @@ impl Scene {
     #[staticmethod]
     fn builtin(name: &str) -> PyResult<Self> {
         let text = builtin::text(name).ok_or_else(|| value_error(builtin::not_found(name)))?;
-        Scene::read(text.to_string(), format!("builtin:{name}"))
+        Scene::read(text.to_string(), builtin::origin(name))
     }
 
     /// A copy with scene values replaced by dotted path: `{"materials.aluminium.E": 3e6,

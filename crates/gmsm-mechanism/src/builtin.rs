@@ -37,15 +37,20 @@ pub fn not_found(name: &str) -> String {
     format!("no built-in scene \"{name}\" (built-in: {})", names().collect::<Vec<_>>().join(", "))
 }
 
+/// How messages name the shipped scene `name`: `builtin:NAME`.
+pub fn origin(name: &str) -> String {
+    format!("builtin:{name}")
+}
+
 /// A shipped scene, validated.
 pub fn load(name: &str) -> Result<Model, SceneError> {
     let text = text(name).ok_or_else(|| SceneError::Invalid {
-        file: format!("builtin:{name}"),
+        file: origin(name),
         table: "scene".into(),
         field: "name".into(),
         message: not_found(name),
     })?;
-    from_toml(text, &format!("builtin:{name}"))
+    from_toml(text, &origin(name))
 }
 
 #[cfg(test)]

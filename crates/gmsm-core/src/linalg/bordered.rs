@@ -192,7 +192,8 @@ impl BorderedLu {
     }
 }
 
-fn dot(a: &[f64], b: &[f64]) -> f64 {
+/// The dot product `Σ aᵢ bᵢ` of two vectors (of the shorter's length).
+pub fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 

@@ -20,6 +20,7 @@ mod sparse;
 
 use faer::Mat;
 
+pub use self::bordered::dot;
 pub use self::kind::{AUTO_BORDERED_MAX_BLOCK, AUTO_DENSE_MAX, LinearSolverKind};
 use self::{bordered::BorderedLu, dense::DenseLu, equilibrated::Equilibrated, sparse::SparseLu};
 use crate::error::{Error, singular};

@@ -11,6 +11,7 @@
 //!   eigenvalues approximate the low spectrum, none missed.
 
 use faer::Mat;
+use gmsm_core::linalg::dot;
 use gmsm_core::{BoundaryConditions, Error as CoreError, LinearSolver, LinearSolverKind, MultipleShooting};
 use gmsm_core::{NonlinearProblem, OdeSystem};
 
@@ -271,6 +272,21 @@ impl<'e> Linearised<'e> {
         ];
         let mut k = Mat::<f64>::zeros(size, size);
         let mut m = Mat::<f64>::zeros(size, size);
+        // A jump that turns with the state (a point force on a stretching link) makes the start
+        // of the interval after its node `(I + D) δq` of the arriving `δq`; `D` does not
+        // depend on `s`.
+        let turning: Vec<Vec<(usize, usize, f64)>> = (0..intervals)
+            .map(|i| {
+                let point = i * stride;
+                let mut derivative = Vec::new();
+                if i > 0 {
+                    let arriving: Vec<f64> =
+                        self.eq.profiles.iter().flat_map(|p| p.from_below(point).0.to_vec()).collect();
+                    self.joints.state_jump(u_at(point), &arriving, &mut vec![0.0; n], &mut derivative);
+                }
+                derivative
+            })
+            .collect();
         let at_shift = |me: &mut Self, s: f64, out: &mut Mat<f64>| {
             me.set_shift(s);
             let pattern = me.joints.pattern();
@@ -280,20 +296,6 @@ impl<'e> Linearised<'e> {
                 let col = if c < n { c } else { intervals * n + c - n };
                 out[(r, col)] += v;
             }
-            // A jump that turns with the state (a point force on a stretching link) makes
-            // the start of the interval after its node `(I + D) δq` of the arriving `δq`.
-            let turning: Vec<Vec<(usize, usize, f64)>> = (0..intervals)
-                .map(|i| {
-                    let point = i * stride;
-                    let mut derivative = Vec::new();
-                    if i > 0 {
-                        let arriving: Vec<f64> =
-                            me.eq.profiles.iter().flat_map(|p| p.from_below(point).0.to_vec()).collect();
-                        me.joints.state_jump(u_at(point), &arriving, &mut vec![0.0; n], &mut derivative);
-                    }
-                    derivative
-                })
-                .collect();
             let mut offset = 0;
             for (link, p) in me.links.iter().zip(&me.eq.profiles) {
                 let ni = link.dim();
@@ -363,8 +365,4 @@ impl<'e> Linearised<'e> {
         }
         (k, m)
     }
-}
-
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }

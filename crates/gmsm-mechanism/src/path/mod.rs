@@ -19,6 +19,7 @@ pub(crate) mod problem;
 use std::time::Instant;
 
 use gmsm_core::NonlinearProblem;
+use gmsm_core::linalg::dot;
 use gmsm_core::{
     Error as CoreError, LinearSolver, LinearSolverKind, MultipleShooting, Newton, NewtonOptions,
 };
@@ -579,8 +580,4 @@ fn branch_tangent(tracer: &mut Tracer, p: &Point) -> Result<Vec<f64>, CoreError>
     let largest = t.iter().copied().fold(0.0f64, |a, b| if b.abs() > a.abs() { b } else { a });
     let sign = largest.signum() / norm;
     Ok(t.iter().map(|x| x * sign).collect())
-}
-
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }

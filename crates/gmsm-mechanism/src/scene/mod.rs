@@ -44,10 +44,15 @@ use crate::model::{Model, Overrides};
 /// Reads and validates a scene file.
 pub fn from_file(path: impl AsRef<Path>) -> Result<Model, SceneError> {
     let path = path.as_ref();
-    let file = path.display().to_string();
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| SceneError::Io { file: file.clone(), message: e.to_string() })?;
-    from_toml(&text, &file)
+    from_toml(&read_file(path)?, &path.display().to_string())
+}
+
+/// A scene file's text, unread (for overrides of it); a file that cannot be read is
+/// [`SceneError::Io`].
+pub fn read_file(path: impl AsRef<Path>) -> Result<String, SceneError> {
+    let path = path.as_ref();
+    std::fs::read_to_string(path)
+        .map_err(|e| SceneError::Io { file: path.display().to_string(), message: e.to_string() })
 }
 
 /// Parses and validates scene text; `origin` names it in messages (a path or `<string>`).

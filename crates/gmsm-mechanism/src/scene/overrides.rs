@@ -63,9 +63,10 @@ fn set(table: &mut dyn TableLike, segments: &[&str], done: &str, value: Value) -
                 *old = keep_decor(old, like(old, value));
                 Ok(())
             }
-            Some(_) => {
-                Err(format!("`{here}` is a table, not a value: set one of its keys ({})", keys(table, key)))
-            }
+            Some(_) => Err(format!(
+                "`{here}` is a table, not a value: set one of its keys ({})",
+                keys_below(table, key)
+            )),
             None => {
                 table.insert(key, Item::Value(value));
                 Ok(())
@@ -121,9 +122,9 @@ fn keys_of(table: &dyn TableLike) -> Vec<String> {
     table.iter().map(|(k, _)| k.to_string()).collect()
 }
 
-/// The keys of `table` but `except`, for a message.
-fn keys(table: &dyn TableLike, except: &str) -> String {
-    let Some(Item::Table(t)) = table.get(except) else { return String::new() };
+/// The keys of the table under `key` in `table`, for a message.
+fn keys_below(table: &dyn TableLike, key: &str) -> String {
+    let Some(Item::Table(t)) = table.get(key) else { return String::new() };
     keys_of(t).join(", ")
 }
 
@@ -251,7 +252,7 @@ dx = 0.1
                     _ => {}
                 }
                 let value = parse_value(values[next(values.len())]);
-                let origin = format!("builtin:{name}");
+                let origin = crate::builtin::origin(name);
                 let outcome = std::panic::catch_unwind(|| {
                     with_values(text, &origin, &[(path.clone(), value.clone())])
                         .and_then(|t| crate::scene::from_toml(&t, &origin))
