@@ -82,7 +82,7 @@ enum Command {
         /// No summary and no progress bar.
         #[arg(long, short)]
         quiet: bool,
-        /// Skip the error estimate (two companion runs, with 2d and with 2dt, on other threads).
+        /// Skip the error estimate (companion runs with 2dt and with 2d and 2dt, on another thread).
         #[arg(long)]
         no_estimate: bool,
     },

@@ -105,8 +105,8 @@ impl PySimulation {
 
     /// Runs to `t_end` (the scene's when None) without holding the GIL. `progress` shows a bar on
     /// long runs in a terminal; `snapshot_every` records the deformed shape every that many steps;
-    /// `estimate_error` adds Richardson error estimates (companion runs with 2d and 2dt on other
-    /// threads) to `res.stats["error_estimate"]`. Raises `SolverError` (with `.partial`) when a
+    /// `estimate_error` adds Richardson error estimates (companion runs with 2dt and with 2d and 2dt
+    /// on another thread) to `res.stats["error_estimate"]`. Raises `SolverError` (with `.partial`) when a
     /// step fails.
     #[pyo3(signature = (t_end=None, progress=true, snapshot_every=None, snapshot_points=40, estimate_error=true))]
     fn run(

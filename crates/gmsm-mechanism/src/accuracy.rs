@@ -1,27 +1,40 @@
 //! How accurate is a run? A-posteriori error estimates by Richardson extrapolation.
 //!
-//! Next to the requested run, two companion runs repeat it with twice the RK4 step `d` (space)
-//! and with twice the time step `Δt` (time), each on its own thread, so on two cores the
-//! estimate costs little wall time. With method orders `p = 4` in space (RK4) and `p = 2` in
-//! time (Newmark 0.5/0.5 and generalized-α; 1 for damped Newmark), the error of the run in a
-//! column `c` at time `t` is estimated as
+//! Next to the requested run `(d, Δt)`, companion runs on another thread repeat it with twice
+//! the time step, `(d, 2Δt)`, and with twice both steps, `(2d, 2Δt)`. With method orders
+//! `p = 4` in space (RK4) and `p = 2` in time (Newmark 0.5/0.5 and generalized-α; 1 for damped
+//! Newmark), the errors of the run in a column `c` at time `t` are estimated as
 //!
 //! ```text
-//! e(t) ≈ |c_h(t) − c_2h(t)| / (2^p − 1)
+//! time:  e_t(t) ≈ |c(d, Δt) − c(d, 2Δt)| / (2^p − 1)
+//! space: e_s(t) ≈ G · |c(d, 2Δt) − c(2d, 2Δt)| / 15,   G = SPACE_ERROR_GROWTH_AT_HALF_DT = 4
 //! ```
 //!
-//! compared at the instants both runs share (every other row of the run for the time
-//! companion). Reported per column: the largest over time and the value at the end. The
-//! estimate is asymptotic: it is trustworthy when halving the step changes the answer by about
-//! the factor `2^p`, which holds on the shipped scenes (tests compare it with fine reference
-//! runs). A companion that fails (a doubled time step can be unstable) still gives the estimate
-//! over the span it covered, and the notes say so and why; a companion that failed at once
-//! gives none.
+//! compared at the instants the runs share (every other row of the run). The space difference
+//! is taken at `2Δt`, where both companions cost half as much as at `Δt`, and scaled to the
+//! run's `Δt` by `G`: the RK4 error of a step's u-march grows as `(λ h)⁴`, and the stiffness
+//! exponent's fourth power `λ⁴ ∝ c_a ∝ 1/Δt²` (see `stepping::solver`), so halving `Δt` makes
+//! the space error four times larger (measured: slider crank 3.9, spin-up 4.0, four-bar 5.6).
+//! Together the companions cost about what the run does, so on two cores (the run on one,
+//! the companions one after the other on the other) the estimate adds little wall time; with
+//! three cores or more the two companions run side by side.
+//!
+//! Reported per column: the largest over time and the value at the end. The estimate is
+//! asymptotic: it is trustworthy when halving the step changes the answer by about the factor
+//! `2^p`, which holds on the shipped scenes (tests compare it with fine reference runs). A
+//! companion that fails (a doubled time step can be unstable) still gives the estimate over the
+//! span it covered, and the notes say so and why. When the `2Δt` companion fails, the space
+//! estimate comes from a run `(2d, Δt)` against the run itself instead (`G = 1`), so it still
+//! covers the whole run.
 
 use crate::model::{Integrator, Model, STEP_RANGE, Subintervals};
 use crate::observe::check_column;
 use crate::results::{RunFailure, RunResult};
 use crate::stepping::Simulation;
+
+/// How much larger the space error of a run is than that of the same run with twice its time
+/// step (the module docs derive it; the factor of `|c(d, 2Δt) − c(2d, 2Δt)| / 15`).
+pub const SPACE_ERROR_GROWTH_AT_HALF_DT: f64 = 4.0;
 
 /// Estimated errors of one output column.
 #[derive(Debug, Clone, PartialEq)]
@@ -79,8 +92,8 @@ pub fn time_order(integrator: Integrator) -> u32 {
 }
 
 /// Runs `model` to `t_end` with `observe` after every step (as [`Simulation::run_with`]) and,
-/// on two other threads, the companion runs of the module docs. The run's own result is
-/// returned unchanged; the estimate is `None` only when the run itself failed.
+/// on other threads, the companion runs of the module docs. The run's own result is returned
+/// unchanged; the estimate is `None` only when the run itself failed.
 pub fn run_with_error_estimate(
     sim: &mut Simulation,
     t_end: Option<f64>,
@@ -88,81 +101,153 @@ pub fn run_with_error_estimate(
 ) -> (Result<RunResult, Box<RunFailure>>, Option<ErrorEstimate>) {
     let model = sim.model().clone();
     let t_end = t_end.unwrap_or(model.analysis.t_end);
-    let mut space_model = model.clone();
-    space_model.analysis.step = (2.0 * model.analysis.step).min(*STEP_RANGE.end());
-    let mut time_model = model.clone();
-    time_model.analysis.dt = 2.0 * model.analysis.dt;
-    // A failed companion keeps its rows: they still estimate the error up to its failure.
-    let companion = move |m: Model| -> Companion {
-        match Simulation::new(m) {
-            Err(e) => Companion { rows: None, failure: Some(e.to_string()) },
-            Ok(mut s) => match s.run(Some(t_end)) {
-                Ok(r) => Companion { rows: Some(r), failure: None },
-                Err(f) => Companion { rows: Some(f.partial), failure: Some(f.error.to_string()) },
-            },
-        }
-    };
-    let (main, space, time) = std::thread::scope(|scope| {
-        let space = scope.spawn(move || companion(space_model));
-        let time = scope.spawn(move || companion(time_model));
+    let side_by_side = std::thread::available_parallelism().is_ok_and(|n| n.get() >= 3);
+    let (main, companions) = std::thread::scope(|scope| {
+        let companions = scope.spawn(|| Companions::run(&model, t_end, side_by_side));
         let main = sim.run_with(Some(t_end), observe);
-        let join = |h: std::thread::ScopedJoinHandle<'_, Companion>| {
-            h.join().unwrap_or_else(|_| Companion { rows: None, failure: Some("it panicked".into()) })
-        };
-        (main, join(space), join(time))
+        let companions = companions.join().unwrap_or_else(|_| Companions::panicked());
+        (main, companions)
     });
     let Ok(run) = &main else { return (main, None) };
-    let order = time_order(model.analysis.integrator);
-    let mut estimate = ErrorEstimate { time_order: order, ..Default::default() };
-    // The companion's rows, or those it computed before failing (at least two), and up to when.
-    let mut usable = |c: Companion, what: &str, setting: &str| -> Option<(RunResult, Option<f64>)> {
-        match (c.rows, c.failure) {
-            (Some(r), None) => Some((r, None)),
-            (Some(r), Some(e)) if r.rows.len() >= 2 => {
-                let until = r.rows.last().map_or(0.0, |row| row[0]);
-                estimate.notes.push(format!(
-                    "{what} estimate only up to t = {until:.4} s: the run with {setting} failed: {e}"
-                ));
-                Some((r, Some(until)))
-            }
-            (_, e) => {
-                let e = e.unwrap_or_else(|| "no rows".into());
-                estimate.notes.push(format!("no {what} estimate: the run with {setting} failed: {e}"));
-                None
-            }
-        }
-    };
-    let space_run = usable(space, "space", "step 2d");
-    let time_run = usable(time, "time", "2 dt");
-    estimate.covered_until = (space_run.as_ref().and_then(|r| r.1), time_run.as_ref().and_then(|r| r.1));
-    let space_cmp = space_run.as_ref().map(|(r, _)| (r, 1, 15.0));
-    let time_cmp = time_run.as_ref().map(|(r, _)| (r, 2, f64::from(2u32.pow(order) - 1)));
-    for (k, name) in run.columns.iter().enumerate().skip(1) {
-        let compare = |c: Option<(&RunResult, usize, f64)>| {
-            let (other, stride, factor) = c?;
-            let j = other.columns.iter().position(|n| n == name)?;
-            let diffs: Vec<f64> = other
-                .rows
-                .iter()
-                .enumerate()
-                .filter_map(|(i, row)| run.rows.get(i * stride).map(|r| (r[k] - row[j]).abs() / factor))
-                .collect();
-            let last = *diffs.last()?;
-            Some((diffs.iter().fold(0.0f64, |m, v| m.max(*v)), last))
-        };
-        estimate.columns.push(ColumnError {
-            column: name.clone(),
-            space: compare(space_cmp),
-            time: compare(time_cmp),
-        });
-    }
+    let estimate = companions.estimate(run, time_order(model.analysis.integrator));
     (main, Some(estimate))
+}
+
+/// `model` with its steps scaled: `d · space`, `Δt · time`.
+fn scaled(model: &Model, space: f64, time: f64) -> Model {
+    let mut m = model.clone();
+    m.analysis.step = (space * model.analysis.step).min(*STEP_RANGE.end());
+    m.analysis.dt *= time;
+    m
 }
 
 /// A companion run: its rows (all of them, or those before it failed) and why it failed.
 struct Companion {
     rows: Option<RunResult>,
     failure: Option<String>,
+}
+
+impl Companion {
+    /// Runs `m` to `t_end`; a failed run keeps its rows, which still estimate the error up to
+    /// its failure.
+    fn run(m: Model, t_end: f64) -> Self {
+        match Simulation::new(m) {
+            Err(e) => Self { rows: None, failure: Some(e.to_string()) },
+            Ok(mut s) => match s.run(Some(t_end)) {
+                Ok(r) => Self { rows: Some(r), failure: None },
+                Err(f) => Self { rows: Some(f.partial), failure: Some(f.error.to_string()) },
+            },
+        }
+    }
+
+    fn panicked() -> Self {
+        Self { rows: None, failure: Some("it panicked".into()) }
+    }
+
+    fn through(&self) -> bool {
+        self.rows.is_some() && self.failure.is_none()
+    }
+}
+
+/// The companion runs: `(d, 2Δt)`, and `(2d, 2Δt)` — or `(2d, Δt)` when the former failed.
+struct Companions {
+    time: Companion,
+    space: Companion,
+    /// Whether `space` ran at `2Δt` (compared with `time`) or at `Δt` (with the run).
+    space_at_double_dt: bool,
+}
+
+impl Companions {
+    /// Runs them, one after the other or (`side_by_side`) the two at `2Δt` on two threads.
+    fn run(model: &Model, t_end: f64, side_by_side: bool) -> Self {
+        let at_double_dt = |space: f64| scaled(model, space, 2.0);
+        let (time, space) = if side_by_side {
+            std::thread::scope(|scope| {
+                let space = scope.spawn(|| Companion::run(at_double_dt(2.0), t_end));
+                let time = Companion::run(at_double_dt(1.0), t_end);
+                (time, Some(space.join().unwrap_or_else(|_| Companion::panicked())))
+            })
+        } else {
+            let time = Companion::run(at_double_dt(1.0), t_end);
+            // Without the whole 2Δt run the (2d, 2Δt) one would have nothing to compare with.
+            let space = time.through().then(|| Companion::run(at_double_dt(2.0), t_end));
+            (time, space)
+        };
+        match space {
+            Some(space) if time.through() => Self { time, space, space_at_double_dt: true },
+            _ => Self {
+                time,
+                space: Companion::run(scaled(model, 2.0, 1.0), t_end),
+                space_at_double_dt: false,
+            },
+        }
+    }
+
+    fn panicked() -> Self {
+        Self { time: Companion::panicked(), space: Companion::panicked(), space_at_double_dt: false }
+    }
+
+    /// The estimate of `run`'s errors, for an integrator of order `order`.
+    fn estimate(self, run: &RunResult, order: u32) -> ErrorEstimate {
+        let mut estimate = ErrorEstimate { time_order: order, ..Default::default() };
+        let space_setting = if self.space_at_double_dt { "step 2d and 2 dt" } else { "step 2d" };
+        let time_run = usable(self.time, &mut estimate.notes, "time", "2 dt");
+        let space_run = usable(self.space, &mut estimate.notes, "space", space_setting);
+        estimate.covered_until = (space_run.as_ref().and_then(|r| r.1), time_run.as_ref().and_then(|r| r.1));
+        let time_factor = f64::from(2u32.pow(order) - 1);
+        for name in run.columns.iter().skip(1) {
+            let time = time_run.as_ref().and_then(|(t, _)| compare(run, 2, t, name, time_factor));
+            let space = match (&space_run, &time_run) {
+                (Some((s, _)), Some((t, _))) if self.space_at_double_dt => {
+                    compare(t, 1, s, name, 15.0 / SPACE_ERROR_GROWTH_AT_HALF_DT)
+                }
+                (Some((s, _)), _) if !self.space_at_double_dt => compare(run, 1, s, name, 15.0),
+                _ => None,
+            };
+            estimate.columns.push(ColumnError { column: name.clone(), space, time });
+        }
+        estimate
+    }
+}
+
+/// A companion's rows, or those it computed before failing (at least two) and up to when; a
+/// note when it failed.
+fn usable(
+    c: Companion,
+    notes: &mut Vec<String>,
+    what: &str,
+    setting: &str,
+) -> Option<(RunResult, Option<f64>)> {
+    match (c.rows, c.failure) {
+        (Some(r), None) => Some((r, None)),
+        (Some(r), Some(e)) if r.rows.len() >= 2 => {
+            let until = r.rows.last().map_or(0.0, |row| row[0]);
+            notes.push(format!(
+                "{what} estimate only up to t = {until:.4} s: the run with {setting} failed: {e}"
+            ));
+            Some((r, Some(until)))
+        }
+        (_, e) => {
+            let e = e.unwrap_or_else(|| "no rows".into());
+            notes.push(format!("no {what} estimate: the run with {setting} failed: {e}"));
+            None
+        }
+    }
+}
+
+/// Largest and last `|a − b| / factor` of column `name` over the rows of `b`, with `a` sampled
+/// every `stride` rows (`b` has `stride` times `a`'s time step); `None` when a run lacks it.
+fn compare(a: &RunResult, stride: usize, b: &RunResult, name: &str, factor: f64) -> Option<(f64, f64)> {
+    let i = a.columns.iter().position(|n| n == name)?;
+    let j = b.columns.iter().position(|n| n == name)?;
+    let diffs: Vec<f64> = b
+        .rows
+        .iter()
+        .enumerate()
+        .filter_map(|(k, row)| a.rows.get(k * stride).map(|r| (r[i] - row[j]).abs() / factor))
+        .collect();
+    let last = *diffs.last()?;
+    Some((diffs.iter().fold(0.0f64, |m, v| m.max(*v)), last))
 }
 
 /// Why a work-precision report could not be made.
