@@ -72,17 +72,13 @@ pub fn warnings(model: &Model) -> String {
 
 /// A human summary of a dynamic run: steps, Newton work, wall time, energy drift, and the
 /// extremes of every probe column (`highlight` first when given).
-pub fn summary(name: &str, sim: &Simulation, res: &RunResult) -> String {
+pub fn summary(name: &str, dt: f64, t: f64, res: &RunResult) -> String {
     let s = &res.stats;
     let mut out = String::new();
     let _ = writeln!(
         out,
         "{name}: {} steps of {} s to t = {:.4} s, N = {} subintervals, {:.3} s wall",
-        s.steps,
-        sim.dt(),
-        sim.t(),
-        s.subintervals,
-        s.wall_time
+        s.steps, dt, t, s.subintervals, s.wall_time
     );
     let _ = writeln!(
         out,
@@ -306,7 +302,7 @@ pub fn run_scene(model: Model, csv: &str) -> Result<RunResult, Box<dyn std::erro
         Ok(r) => r.clone(),
         Err(f) => f.partial.clone(),
     };
-    print!("{}", summary(&name, &sim, &res));
+    print!("{}", summary(&name, sim.dt(), sim.t(), &res));
     std::fs::write(csv, result_text(&res, csv))?;
     println!("  wrote {csv}");
     match outcome {

@@ -3,7 +3,7 @@
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
-use gmsm::mechanism::accuracy::{run_with_error_estimate, work_precision};
+use gmsm::mechanism::accuracy::{run_to_tolerance, run_with_error_estimate, work_precision};
 use gmsm::mechanism::builtin;
 use gmsm::mechanism::joints::{JointSet, joint_equations};
 use gmsm::mechanism::model::{JointSpec, Model, Overrides, SpringEnd, Subintervals};
@@ -243,39 +243,61 @@ fn run(
             }
         };
     }
+    run_dynamic(model, &output, quiet, estimate)
+}
+
+/// A dynamic run: as given, or (`analysis.tolerance`) at the steps that meet the tolerance.
+fn run_dynamic(model: Model, output: &str, quiet: bool, estimate: bool) -> ExitCode {
     let name = model.name.clone();
-    let mut sim = match Simulation::new(model) {
-        Ok(s) => s,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(1);
-        }
-    };
     let mut progress = TerminalProgress::new(!quiet);
     let observe = |s: &Simulation, t_end: f64| progress.update(s.t(), t_end);
-    let (outcome, errors) = if estimate {
-        run_with_error_estimate(&mut sim, None, observe)
-    } else {
-        (sim.run_with(None, observe), None)
+    let (outcome, errors, target, dt) = match model.analysis.tolerance.clone() {
+        Some(tolerance) => {
+            let (outcome, errors, report) = run_to_tolerance(&model, &tolerance, None, observe);
+            let dt = report.chosen_attempt().map_or(model.analysis.dt, |a| a.dt);
+            (outcome, errors, Some(report), dt)
+        }
+        None => {
+            let mut sim = match Simulation::new(model) {
+                Ok(s) => s,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(1);
+                }
+            };
+            let (outcome, errors) = if estimate {
+                run_with_error_estimate(&mut sim, None, observe)
+            } else {
+                (sim.run_with(None, observe), None)
+            };
+            (outcome, errors, None, sim.dt())
+        }
     };
     progress.finish();
     let (res, failure) = match outcome {
         Ok(r) => (r, None),
         Err(f) => (f.partial.clone(), Some(f)),
     };
+    let t = res.rows.last().map_or(0.0, |r| r[0]);
     if !quiet {
-        say!("{}", gmsm::summary(&name, &sim, &res));
+        say!("{}", gmsm::summary(&name, dt, t, &res));
         if let Some(e) = &errors {
             say!("{}", gmsm::error_summary(e));
         }
+        if let Some(r) = &target {
+            sayln!("  {}", r.line());
+        }
     }
-    let written = write_or_fail(&output, &gmsm::result_text(&res, &output), quiet);
+    let mut text = gmsm::result_text(&res, output);
+    if let (Some(r), true) = (&target, output.ends_with(".json")) {
+        text = r.add_to_json(&text);
+    }
+    let written = write_or_fail(output, &text, quiet);
     match failure {
         Some(f) => {
             eprintln!("error: {}", f.error);
             eprintln!(
-                "stopped at t = {:.6} s after {} steps; {output} holds everything up to there",
-                sim.t(),
+                "stopped at t = {t:.6} s after {} steps; {output} holds everything up to there",
                 res.stats.steps
             );
             ExitCode::from(1)

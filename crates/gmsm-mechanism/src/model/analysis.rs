@@ -54,6 +54,19 @@ pub struct Analysis {
     /// Whether a static solve counts its equilibrium's unstable directions (a spectrum slice
     /// of the linearised problem: 10-50 times the solve itself).
     pub stability: bool,
+    /// A dynamic run that picks its own `dt`, `d` and `N` to meet this error (see
+    /// [`crate::accuracy::target`]); `None` runs the steps as given.
+    pub tolerance: Option<Tolerance>,
+}
+
+/// The error a run is to meet: the largest estimated error over the run (space plus time) of
+/// each column named, in the column's own units.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tolerance {
+    /// The error allowed, > 0.
+    pub value: f64,
+    /// The probe columns (`probe.quantity`) it applies to; empty: every probe column.
+    pub columns: Vec<String>,
 }
 
 /// The integrator of a scene that names none: generalized-α with `ρ∞ = 0.9`, which runs every
@@ -145,6 +158,15 @@ pub mod rules {
             Ok(g)
         } else {
             Err(broken("energy_guard", format!("must be non-negative and finite, got {g}")))
+        }
+    }
+
+    /// An error tolerance: positive and finite.
+    pub fn tolerance(v: f64) -> Result<f64, SettingError> {
+        if v.is_finite() && v > 0.0 {
+            Ok(v)
+        } else {
+            Err(broken("tolerance", format!("must be positive and finite, got {v}")))
         }
     }
 

@@ -14,7 +14,7 @@ use nalgebra::{Point2, Vector2};
 pub use self::analysis::{
     Analysis, DEFAULT_ENERGY_GUARD, DEFAULT_INTEGRATOR, DEFAULT_RHO_INF, DEFAULT_STATIC_SUBINTERVALS,
     DEFAULT_STEP, DEFAULT_STEP_CUTS, Integrator, MAX_STEP_CUTS, MAX_SUBINTERVALS, Overrides, STEP_RANGE,
-    SettingError, Subintervals, rules,
+    SettingError, Subintervals, Tolerance, rules,
 };
 pub use self::joint::{
     Body, EndRef, GroundRotation, JointKind, JointSpec, LinearSpring, Load, PlateRotation, SliderRotation,

@@ -6,8 +6,9 @@ use super::error::SceneError;
 use super::schema::{AnalysisDef, IntegratorDef, SubintervalsDef};
 use crate::model::{
     Analysis, DEFAULT_ENERGY_GUARD, DEFAULT_INTEGRATOR, DEFAULT_STATIC_SUBINTERVALS, DEFAULT_STEP,
-    DEFAULT_STEP_CUTS, Subintervals, rules,
+    DEFAULT_STEP_CUTS, Model, Subintervals, Tolerance, rules,
 };
+use crate::observe::probe_columns;
 
 impl Validator<'_> {
     pub(super) fn analysis(&self, a: &AnalysisDef) -> Result<Analysis, SceneError> {
@@ -73,6 +74,17 @@ impl Validator<'_> {
             Some(g) => rules::energy_guard(g).map_err(|e| self.setting(e))?,
         };
         let stability = a.stability.unwrap_or(true);
+        let tolerance = match (a.tolerance, &a.tolerance_on) {
+            (None, None) => None,
+            (None, Some(_)) => return Err(self.err(t, "tolerance_on", "needs `tolerance`")),
+            (Some(_), _) if !dynamic => {
+                return Err(self.err(t, "tolerance", "is for dynamic analyses (it picks dt, d and N)"));
+            }
+            (Some(v), on) => Some(Tolerance {
+                value: rules::tolerance(v).map_err(|e| self.setting(e))?,
+                columns: on.clone().unwrap_or_default(),
+            }),
+        };
         Ok(Analysis {
             dynamic,
             t_end,
@@ -84,6 +96,27 @@ impl Validator<'_> {
             step_cuts,
             energy_guard,
             stability,
+            tolerance,
         })
+    }
+
+    /// `tolerance_on` names probe columns of the scene.
+    pub(super) fn tolerance_columns(&self, model: &Model) -> Result<(), SceneError> {
+        let Some(tolerance) = &model.analysis.tolerance else { return Ok(()) };
+        let columns = probe_columns(model);
+        if columns.is_empty() {
+            return Err(self.err(
+                "analysis",
+                "tolerance",
+                "needs a probe to measure the error on ([[probes]])",
+            ));
+        }
+        for c in &tolerance.columns {
+            if !columns.contains(c) {
+                let msg = format!("no probe column \"{c}\"; probe columns: {}", columns.join(", "));
+                return Err(self.err("analysis", "tolerance_on", msg));
+            }
+        }
+        Ok(())
     }
 }

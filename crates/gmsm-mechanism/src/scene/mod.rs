@@ -101,6 +101,7 @@ impl Validator<'_> {
             self.path_loads(names, &raw, &mut model)?;
         }
         self.topology(&model)?;
+        self.tolerance_columns(&model)?;
         model.warnings = self.warnings(&raw, &model);
         Ok(model)
     }

@@ -108,6 +108,8 @@ pub(super) struct AnalysisDef {
     pub(super) step_cuts: Option<i64>,
     pub(super) energy_guard: Option<f64>,
     pub(super) stability: Option<bool>,
+    pub(super) tolerance: Option<f64>,
+    pub(super) tolerance_on: Option<Vec<String>>,
 }
 
 #[derive(Debug, Deserialize)]

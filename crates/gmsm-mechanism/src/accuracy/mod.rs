@@ -1,0 +1,13 @@
+//! How accurate is a run, and what does accuracy cost: the error estimate that comes with every
+//! run ([`estimate`]), runs that pick their own steps to meet a tolerance ([`target`]), and
+//! work-precision sweeps against a fine reference ([`precision`]).
+
+pub mod estimate;
+pub mod precision;
+pub mod target;
+
+pub use self::estimate::{
+    ColumnError, ErrorEstimate, SPACE_ERROR_GROWTH_AT_HALF_DT, run_with_error_estimate, time_order,
+};
+pub use self::precision::{PrecisionError, PrecisionPoint, PrecisionReport, work_precision};
+pub use self::target::{Attempt, ToleranceReport, run_to_tolerance};

@@ -1,0 +1,256 @@
+//! Runs that pick their own `dt`, `d` and `N` to meet an error tolerance (`analysis.tolerance`).
+//!
+//! The first attempt runs the scene's `dt` and `d` (with `N` automatic) and its error estimate
+//! ([`super::estimate`]). The estimate's own error model then sets the next attempt's steps:
+//!
+//! ```text
+//! time:  e_t ∝ Δt^p                 →  Δt' = Δt (θ_t tol / e_t)^{1/p}
+//! space: e_s ∝ d⁴ λ⁴ ∝ d⁴ / Δt²      →  d'  = d (θ_s tol / e_s')^{1/4},  e_s' = e_s (Δt / Δt')²
+//! ```
+//!
+//! with the shares `θ_t = 0.5`, `θ_s = 0.2` of the tolerance, so that the sum lands below it with
+//! room for the estimate's scatter. Each factor is kept within [1/8, 4] (time) and [1/4, 4]
+//! (space) per attempt, and `d` below the RK4 resolution of the step's stiffness (`λ d ≤ 0.5`,
+//! [`COARSE_LAMBDA_PER_RK4_STEP`]). An attempt whose estimate meets the tolerance ends the
+//! search unless it is more than ten times below it (work wasted): then a coarser attempt
+//! follows, and if that one misses, the finer one is the answer. At most four attempts; a
+//! failed attempt (a coarse step can be unstable) is retried with half its `Δt`.
+
+use std::time::Instant;
+
+use super::estimate::{ErrorEstimate, run_with_error_estimate, time_order};
+use crate::integrator::Scheme;
+use crate::model::{Model, Subintervals, Tolerance};
+use crate::observe::probe_columns;
+use crate::results::{RunFailure, RunResult};
+use crate::stepping::{COARSE_LAMBDA_PER_RK4_STEP, Simulation, stiffness_exponent};
+
+/// Share of the tolerance the next attempt aims its time error at.
+const TIME_SHARE: f64 = 0.5;
+/// Share of the tolerance the next attempt aims its space error at.
+const SPACE_SHARE: f64 = 0.2;
+/// An estimate more than this factor below the tolerance is needlessly accurate.
+const NEEDLESS: f64 = 10.0;
+/// Most runs a search makes.
+const MAX_ATTEMPTS: usize = 4;
+/// Largest RK4 step in `u` an attempt is given: at least four steps along a link.
+const MAX_STEP: f64 = 0.25;
+
+/// One run of the search.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Attempt {
+    /// Time step, s.
+    pub dt: f64,
+    /// RK4 step `d` in `u`.
+    pub step: f64,
+    /// Subintervals it ran with (automatic).
+    pub subintervals: usize,
+    /// Estimated time error: the largest over the run and the columns (NaN when it failed).
+    pub time_error: f64,
+    /// Estimated space error, likewise.
+    pub space_error: f64,
+    /// Wall time of the run with its estimate, s.
+    pub wall_time: f64,
+    /// Why it failed, if it did.
+    pub failure: Option<String>,
+}
+
+impl Attempt {
+    /// The estimated error, space plus time.
+    pub fn error(&self) -> f64 {
+        self.time_error + self.space_error
+    }
+}
+
+/// What a search for the tolerance did.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct ToleranceReport {
+    /// The error allowed.
+    pub tolerance: f64,
+    /// The columns it applies to.
+    pub columns: Vec<String>,
+    /// Every run, in order.
+    pub attempts: Vec<Attempt>,
+    /// Which attempt the result is (an index into `attempts`).
+    pub chosen: Option<usize>,
+    /// Whether the chosen attempt's estimate meets the tolerance.
+    pub met: bool,
+    /// Wall time of all attempts, s.
+    pub wall_time: f64,
+}
+
+impl ToleranceReport {
+    /// The attempt whose result is returned.
+    pub fn chosen_attempt(&self) -> Option<&Attempt> {
+        self.chosen.and_then(|k| self.attempts.get(k))
+    }
+
+    /// A run's JSON text (`RunResult::to_json`) with this report added under `tolerance`.
+    pub fn add_to_json(&self, json: &str) -> String {
+        match (serde_json::from_str::<serde_json::Value>(json), serde_json::to_value(self)) {
+            (Ok(serde_json::Value::Object(mut fields)), Ok(report)) => {
+                fields.insert("tolerance".into(), report);
+                serde_json::Value::Object(fields).to_string()
+            }
+            _ => json.to_string(),
+        }
+    }
+
+    /// One line for a run's summary.
+    pub fn line(&self) -> String {
+        let Some(a) = self.chosen_attempt() else {
+            return format!(
+                "tolerance {:.1e}: no run succeeded ({} attempts)",
+                self.tolerance,
+                self.attempts.len()
+            );
+        };
+        format!(
+            "tolerance {:.1e} on {}: {} with dt = {:.4e} s, d = {:.4e}, N = {}: estimated error {:.2e} \
+             (time {:.2e}, space {:.2e}); {} runs, {:.3} s in all",
+            self.tolerance,
+            self.columns.join(", "),
+            if self.met { "met" } else { "NOT met" },
+            a.dt,
+            a.step,
+            a.subintervals,
+            a.error(),
+            a.time_error,
+            a.space_error,
+            self.attempts.len(),
+            self.wall_time
+        )
+    }
+}
+
+/// Runs `model` to `t_end` at steps chosen to meet `tolerance` (module docs), with `observe`
+/// after every step of every attempt. Returns the chosen run, its estimate and the report.
+pub fn run_to_tolerance(
+    model: &Model,
+    tolerance: &Tolerance,
+    t_end: Option<f64>,
+    mut observe: impl FnMut(&Simulation, f64),
+) -> (Result<RunResult, Box<RunFailure>>, Option<ErrorEstimate>, ToleranceReport) {
+    let columns = if tolerance.columns.is_empty() { probe_columns(model) } else { tolerance.columns.clone() };
+    let mut report = ToleranceReport {
+        tolerance: tolerance.value,
+        columns,
+        attempts: Vec::new(),
+        chosen: None,
+        met: false,
+        wall_time: 0.0,
+    };
+    let order = time_order(model.analysis.integrator);
+    let mut m = model.clone();
+    m.analysis.subintervals = Subintervals::Auto;
+    m.analysis.tolerance = None;
+    // The run that met the tolerance at least cost, and the last that did not.
+    let mut best: Option<(RunResult, ErrorEstimate, usize)> = None;
+    let mut fallback = None;
+    let mut last_failure = None;
+    for k in 0..MAX_ATTEMPTS {
+        let start = Instant::now();
+        let (run, estimate) = match Simulation::new(m.clone()) {
+            Ok(mut sim) => run_with_error_estimate(&mut sim, t_end, &mut observe),
+            Err(error) => (Err(Box::new(RunFailure { error, partial: RunResult::default() })), None),
+        };
+        let wall_time = start.elapsed().as_secs_f64();
+        report.wall_time += wall_time;
+        let (dt, step) = (m.analysis.dt, m.analysis.step);
+        let (run, estimate) = match (run, estimate) {
+            (Ok(run), estimate) => (run, estimate.unwrap_or_default()),
+            (Err(failure), _) => {
+                report.attempts.push(Attempt {
+                    dt,
+                    step,
+                    subintervals: failure.partial.stats.subintervals,
+                    time_error: f64::NAN,
+                    space_error: f64::NAN,
+                    wall_time,
+                    failure: Some(failure.error.to_string()),
+                });
+                last_failure = Some(failure);
+                m.analysis.dt = dt / 2.0;
+                continue;
+            }
+        };
+        let (time_error, space_error) = worst(&estimate, &report.columns);
+        report.attempts.push(Attempt {
+            dt,
+            step,
+            subintervals: run.stats.subintervals,
+            time_error,
+            space_error,
+            wall_time,
+            failure: None,
+        });
+        let error = time_error + space_error;
+        if error <= tolerance.value {
+            best = Some((run, estimate, k));
+            if error >= tolerance.value / NEEDLESS {
+                break;
+            }
+        } else if best.is_some() || !error.is_finite() {
+            // Coarsened too far (the finer run stands), or no estimate to steer by.
+            fallback = Some((run, estimate, k));
+            break;
+        } else {
+            fallback = Some((run, estimate, k));
+        }
+        let (next_dt, next_step) = next_steps(&m, time_error, space_error, tolerance.value, order);
+        if next_dt == dt && next_step == step {
+            break; // the limits allow no other steps
+        }
+        m.analysis.dt = next_dt;
+        m.analysis.step = next_step;
+    }
+    match best.or(fallback) {
+        Some((run, estimate, k)) => {
+            report.chosen = Some(k);
+            report.met = report.attempts[k].error() <= tolerance.value;
+            (Ok(run), Some(estimate), report)
+        }
+        None => {
+            let failure = last_failure.unwrap_or_else(|| {
+                Box::new(RunFailure {
+                    error: crate::error::SimError::Setup("no attempt ran".into()),
+                    partial: RunResult::default(),
+                })
+            });
+            (Err(failure), None, report)
+        }
+    }
+}
+
+/// The largest estimated time and space errors over `columns` (NaN when a column has none).
+fn worst(estimate: &ErrorEstimate, columns: &[String]) -> (f64, f64) {
+    let mut out = (0.0f64, 0.0f64);
+    for c in columns {
+        let e = estimate.column(c);
+        let part = |p: Option<(f64, f64)>| p.map_or(f64::NAN, |(largest, _)| largest);
+        out.0 = out.0.max(part(e.and_then(|e| e.time)));
+        out.1 = out.1.max(part(e.and_then(|e| e.space)));
+        if e.is_none_or(|e| e.time.is_none() || e.space.is_none()) {
+            return (f64::NAN, f64::NAN);
+        }
+    }
+    out
+}
+
+/// The next attempt's `(Δt, d)` from this one's estimated errors (module docs).
+fn next_steps(m: &Model, time_error: f64, space_error: f64, tolerance: f64, order: u32) -> (f64, f64) {
+    let factor = |share: f64, error: f64, power: f64, lo: f64, hi: f64| {
+        if error > 0.0 { (share * tolerance / error).powf(1.0 / power).clamp(lo, hi) } else { hi }
+    };
+    let time = factor(TIME_SHARE, time_error, f64::from(order), 1.0 / 8.0, 4.0);
+    // A whole number of steps to the end, so every attempt and its companions share instants.
+    let t_end = m.analysis.t_end;
+    let dt = m.analysis.dt * time;
+    let dt = if t_end > 0.0 { t_end / (t_end / dt).ceil() } else { dt };
+    let space_error = space_error * (m.analysis.dt / dt).powi(2);
+    let lambda = stiffness_exponent(m, Scheme::of(m.analysis.integrator).ca(dt));
+    let resolved = if lambda > 0.0 { COARSE_LAMBDA_PER_RK4_STEP / lambda } else { MAX_STEP };
+    let step =
+        (m.analysis.step * factor(SPACE_SHARE, space_error, 4.0, 0.25, 4.0)).min(resolved).min(MAX_STEP);
+    (dt, step.max(*crate::model::STEP_RANGE.start()))
+}

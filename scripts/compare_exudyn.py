@@ -1,0 +1,286 @@
+#!/usr/bin/env python3
+"""gmsm against Exudyn at equal trajectory error: wall time of the solve against the largest
+error over the run of one output, each code against its own finest run.
+
+    python3 -m venv /tmp/exu && /tmp/exu/bin/pip install exudyn numpy matplotlib
+    cargo build --release --bin gmsm
+    /tmp/exu/bin/python scripts/compare_exudyn.py [--repeat 3] [--cases spin_up,slider_crank]
+                                                  [--plot docs/figures/compare_exudyn.png]
+
+Exudyn (https://github.com/jgerstmayr/EXUDYN, C++ core) is a tool here, never a dependency of
+gmsm. Models and settings of the peer, as a user of it would write them:
+- spin-up (Lan, Lee & Liou 2009 Example 2 Case 1, 0-15 s): ANCF Cable2D elements (axial and
+  bending, no rotary inertia, like gmsm's stretching link), the root node's position fixed and
+  its slope vector set to the hub direction (cos phi, sin phi) by two coordinate constraints
+  whose offsets a pre-step function sets once per step (an offset user function, called at every
+  Newton iteration, gave the same results to 2.5e-10 and was slower). Output: tip deflection in
+  the hub frame.
+- slider crank, aluminium (Example 3, 0-3 s): geometrically exact 2D beam elements (Simo-Reissner,
+  with shear stiffness 5/6 G A and rotary inertia rho I; gmsm's links are inextensible
+  Euler-Bernoulli), pins and the slider by coordinate constraints, the torque pulse set once per
+  step. Output: slider x.
+Both codes: generalized-alpha with rho_inf = 0.9 (Exudyn's default, gmsm's advice for these
+cases), fixed steps. Exudyn: sparse LU, its default modified Newton, relative tolerance 1e-8,
+absolute 1e-6 (1e-10 fails the first step of the spin-up, which starts from rest). gmsm: its
+release CLI, wall time of the solve as it reports it (no estimate). Exudyn: wall time of
+SolveDynamic. Model building and output writing are outside both.
+
+The runs are interleaved (each round runs every setting of both codes once), and each setting's
+best time over the rounds is kept, so the machine's drift hits both alike. The ratio column
+compares a gmsm run with Exudyn's curve (log-log interpolation) at the same error.
+"""
+
+import argparse
+import json
+import math
+import os
+import pathlib
+import subprocess
+import tempfile
+import time
+
+import numpy as np
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+
+
+# ---------------------------------------------------------------------------------------------
+# gmsm, through its CLI
+
+
+def gmsm_run(binary, scene, column, dt, d, n, t_end, out):
+    """`n`: the subintervals, or "auto"."""
+    n = f'"{n}"' if n == "auto" else n
+    args = [binary, "run", scene, "-q", "--no-estimate", "-o", out, "--set", f"analysis.t_end={t_end}",
+            "--set", f"analysis.dt={dt}", "--set", f"analysis.step={d}", "--set", f"analysis.subintervals={n}",
+            "--set", 'analysis.integrator={kind="generalized_alpha",rho_inf=0.9}']
+    subprocess.run(args, check=True, capture_output=True)
+    r = json.loads(pathlib.Path(out).read_text())
+    return np.array(r["data"]["t"]), np.array(r["data"][column]), r["stats"]["wall_time"]
+
+
+# ---------------------------------------------------------------------------------------------
+# Exudyn models
+
+
+def exudyn_settings(exu, dt, t_end):
+    s = exu.SimulationSettings()
+    s.timeIntegration.numberOfSteps = int(round(t_end / dt))
+    s.timeIntegration.endTime = t_end
+    s.timeIntegration.generalizedAlpha.spectralRadius = 0.9
+    s.timeIntegration.newton.relativeTolerance = 1e-8
+    s.timeIntegration.newton.absoluteTolerance = 1e-6
+    s.timeIntegration.adaptiveStep = False
+    s.timeIntegration.verboseMode = 0
+    s.solutionSettings.writeSolutionToFile = False
+    s.solutionSettings.sensorsWritePeriod = dt
+    s.linearSolverType = exu.LinearSolverType.EigenSparse
+    return s
+
+
+def spin_up_angle(t, ws=2.0, ts=15.0):
+    if t < ts:
+        return ws / ts * (t * t / 2 + (ts / (2 * math.pi)) ** 2 * (math.cos(2 * math.pi * t / ts) - 1))
+    return ws * (t - ts / 2)
+
+
+def exudyn_spin_up(elements, dt, t_end):
+    import exudyn as exu
+    from exudyn.itemInterface import Cable2D, CoordinateConstraint, MarkerNodeCoordinate, NodePointGround, SensorNode
+    from exudyn.beams import GenerateStraightLineANCFCable2D
+
+    L, E, rho, A, I = 8.0, 6.895e10, 2766.67, 7.299e-5, 8.214e-9
+    sc = exu.SystemContainer()
+    mbs = sc.AddSystem()
+    cable = Cable2D(physicsMassPerLength=rho * A, physicsBendingStiffness=E * I, physicsAxialStiffness=E * A)
+    nodes = GenerateStraightLineANCFCable2D(mbs, [0, 0, 0], [L, 0, 0], elements, cable, fixedConstraintsNode0=[1, 1, 0, 0])[0]
+    ground = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=mbs.AddNode(NodePointGround()), coordinate=0))
+    slope = []  # the root's slope coordinates (displacements from the reference slope (1, 0))
+    for k, value in ((2, lambda t: math.cos(spin_up_angle(t)) - 1.0), (3, lambda t: math.sin(spin_up_angle(t)))):
+        m = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=nodes[0], coordinate=k))
+        slope.append((mbs.AddObject(CoordinateConstraint(markerNumbers=[ground, m])), value))
+
+    def pre_step(mbs, t):
+        for c, value in slope:
+            mbs.SetObjectParameter(c, "offset", value(t))
+        return True
+
+    mbs.SetPreStepUserFunction(pre_step)
+    sensor = mbs.AddSensor(SensorNode(nodeNumber=nodes[-1], storeInternal=True, outputVariableType=exu.OutputVariableType.Position))
+    mbs.Assemble()
+    s = exudyn_settings(exu, dt, t_end)
+    start = time.perf_counter()
+    mbs.SolveDynamic(s)
+    wall = time.perf_counter() - start
+    d = mbs.GetSensorStoredData(sensor)
+    phi = np.array([spin_up_angle(t) for t in d[:, 0]])
+    return d[:, 0], -np.sin(phi) * d[:, 1] + np.cos(phi) * d[:, 2], wall
+
+
+def exudyn_slider_crank(elements, dt, t_end):
+    import exudyn as exu
+    from exudyn.itemInterface import (CoordinateConstraint, LoadCoordinate, MarkerNodeCoordinate, NodePointGround,
+                                      NodeRigidBody2D, ObjectBeamGeometricallyExact2D, SensorNode)
+
+    E, rho, A, I, nu = 70e9, 2710.0, 7.225e-5, 4.350e-10, 0.33
+    sc = exu.SystemContainer()
+    mbs = sc.AddSystem()
+    ground = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=mbs.AddNode(NodePointGround()), coordinate=0))
+
+    def link(start, angle, length):
+        c, s = math.cos(angle), math.sin(angle)
+        at = [k * length / elements for k in range(elements + 1)]
+        nodes = [mbs.AddNode(NodeRigidBody2D(referenceCoordinates=[start[0] + c * a, start[1] + s * a, angle])) for a in at]
+        for a, b in zip(nodes, nodes[1:]):
+            mbs.AddObject(ObjectBeamGeometricallyExact2D(
+                nodeNumbers=[a, b], physicsLength=length / elements, physicsMassPerLength=rho * A,
+                physicsCrossSectionInertia=rho * I, physicsBendingStiffness=E * I, physicsAxialStiffness=E * A,
+                physicsShearStiffness=5 / 6 * E / (2 * (1 + nu)) * A))
+        return nodes
+
+    crank = link((0.0, 0.0), 0.0, 0.2)
+    rod = link((0.6, 0.0), math.pi, 0.4)  # from the slider back to the crank pin, as gmsm's scene
+
+    def coordinate(node, k):
+        return mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node, coordinate=k))
+
+    for k in (0, 1):
+        mbs.AddObject(CoordinateConstraint(markerNumbers=[ground, coordinate(crank[0], k)]))
+        mbs.AddObject(CoordinateConstraint(markerNumbers=[coordinate(crank[-1], k), coordinate(rod[-1], k)]))
+    mbs.AddObject(CoordinateConstraint(markerNumbers=[ground, coordinate(rod[0], 1)]))
+    torque = mbs.AddLoad(LoadCoordinate(markerNumber=coordinate(crank[0], 2), load=0.0))
+
+    def pre_step(mbs, t):
+        mbs.SetLoadParameter(torque, "load", 0.01 * math.sin(math.pi * t / 1.2) if t < 1.2 else 0.0)
+        return True
+
+    mbs.SetPreStepUserFunction(pre_step)
+    sensor = mbs.AddSensor(SensorNode(nodeNumber=rod[0], storeInternal=True, outputVariableType=exu.OutputVariableType.Position))
+    mbs.Assemble()
+    s = exudyn_settings(exu, dt, t_end)
+    start = time.perf_counter()
+    mbs.SolveDynamic(s)
+    wall = time.perf_counter() - start
+    d = mbs.GetSensorStoredData(sensor)
+    return d[:, 0], d[:, 1], wall
+
+
+# ---------------------------------------------------------------------------------------------
+# The cases: settings from coarse to fine, and each code's reference (its finest run)
+
+CASES = {
+    "spin_up": dict(
+        title="spin-up Case 1, 0-15 s, tip deflection in the hub frame [m]",
+        t_end=15.0, column="tip.y_local",
+        gmsm=[(0.01, 0.02, "auto"), (0.01, 0.01, 20), (0.005, 0.01, 20), (0.005, 0.005, 20), (0.0025, 0.005, "auto")],
+        gmsm_ref=(0.000625, 0.00125, 20),
+        exudyn=exudyn_spin_up, exudyn_points=[(8, 0.01), (8, 0.005), (8, 0.0025), (16, 0.0025), (16, 0.00125)],
+        exudyn_ref=(32, 0.0003125), exudyn_label="ANCF Cable2D"),
+    "slider_crank": dict(
+        title="slider crank, aluminium, 0-3 s, slider x [m]",
+        t_end=3.0, column="slider.x",
+        gmsm=[(0.01, 0.05, "auto"), (0.005, 0.05, "auto"), (0.0025, 0.05, "auto"), (0.00125, 0.025, "auto"),
+              (0.000625, 0.025, "auto")],
+        gmsm_ref=(0.0003125, 0.01, 20),
+        exudyn=exudyn_slider_crank, exudyn_points=[(2, 0.004), (2, 0.002), (2, 0.001), (4, 0.0005), (4, 0.00025)],
+        exudyn_ref=(8, 0.0000625), exudyn_label="GE2D beam"),
+}
+
+
+def max_error(t, v, t_ref, v_ref):
+    """Largest |v - ref| at the run's instants (the reference's step divides the run's)."""
+    return float(np.max(np.abs(v - np.interp(t, t_ref, v_ref))))
+
+
+def equal_error_time(error, curve):
+    """Wall time of the other code at `error`, by log-log interpolation of its (error, time)
+    points; None outside their range."""
+    pts = sorted((e, w) for e, w in curve if e > 0)
+    for (e0, w0), (e1, w1) in zip(pts, pts[1:]):
+        if e0 <= error <= e1:
+            f = (math.log(error) - math.log(e0)) / (math.log(e1) - math.log(e0)) if e1 > e0 else 0.0
+            return math.exp(math.log(w0) + f * (math.log(w1) - math.log(w0)))
+    return None
+
+
+def compare(name, case, binary, repeat, tmp):
+    out = os.path.join(tmp, "run.json")
+    col, t_end = case["column"], case["t_end"]
+    t_g, v_g, _ = gmsm_run(binary, name, col, *case["gmsm_ref"], t_end, out)
+    t_e, v_e, _ = case["exudyn"](*case["exudyn_ref"], t_end)
+    gm = {p: [math.inf, None] for p in case["gmsm"]}
+    ex = {p: [math.inf, None] for p in case["exudyn_points"]}
+    for _ in range(repeat):
+        for k in range(max(len(gm), len(ex))):
+            if k < len(case["gmsm"]):
+                p = case["gmsm"][k]
+                t, v, w = gmsm_run(binary, name, col, *p, t_end, out)
+                gm[p] = [min(gm[p][0], w), max_error(t, v, t_g, v_g)]
+            if k < len(case["exudyn_points"]):
+                p = case["exudyn_points"][k]
+                t, v, w = case["exudyn"](*p, t_end)
+                ex[p] = [min(ex[p][0], w), max_error(t, v, t_e, v_e)]
+    # How far apart the two models are: the references against each other.
+    models_apart = max_error(t_g, v_g, t_e, v_e)
+    return gm, ex, models_apart
+
+
+def report(name, case, gm, ex, apart):
+    lines = [f"### {case['title']}", "",
+             f"References: gmsm dt = {case['gmsm_ref'][0]}, d = {case['gmsm_ref'][1]}, N = {case['gmsm_ref'][2]}; Exudyn {case['exudyn_ref'][0]} "
+             f"{case['exudyn_label']} elements, dt = {case['exudyn_ref'][1]}. The two references differ by at most "
+             f"{apart:.2e} (the models are not identical).", "",
+             "| code | settings | max error | wall [s] | Exudyn at equal error [s] | gmsm / Exudyn |", "|---|---|---|---|---|---|"]
+    curve = [(e, w) for w, e in ex.values()]
+    for (dt, d, n), (w, e) in gm.items():
+        other = equal_error_time(e, curve)
+        ratio = f"{w / other:.2f}" if other else "outside Exudyn's range"
+        at = f"{other:.3f}" if other else ""
+        lines.append(f"| gmsm | dt {dt}, d {d}, N {n} | {e:.2e} | {w:.3f} | {at} | {ratio} |")
+    for (n, dt), (w, e) in ex.items():
+        lines.append(f"| Exudyn | {n} {case['exudyn_label']}, dt {dt} | {e:.2e} | {w:.3f} | | |")
+    return "\n".join(lines) + "\n"
+
+
+def plot(results, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(1, len(results), figsize=(5.5 * len(results), 4.2), squeeze=False)
+    for ax, (name, case, gm, ex, _) in zip(axes[0], results):
+        for label, pts, style in (("gmsm", gm, "o-"), (f"Exudyn ({case['exudyn_label']})", ex, "s--")):
+            e = [v[1] for v in pts.values()]
+            w = [v[0] for v in pts.values()]
+            ax.loglog(e, w, style, label=label)
+        ax.set_xlabel("largest error over the run [m]")
+        ax.set_ylabel("wall time of the solve [s]")
+        ax.set_title(case["title"], fontsize=9)
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--repeat", type=int, default=3, help="rounds; each setting's best time is kept")
+    ap.add_argument("--cases", default=",".join(CASES), help="comma-separated: " + ", ".join(CASES))
+    ap.add_argument("--bin", default=str(ROOT / "target" / "release" / "gmsm"))
+    ap.add_argument("--plot", help="write the work-precision plot here (needs matplotlib)")
+    a = ap.parse_args()
+    import exudyn
+    print(f"Exudyn {exudyn.__version__}; gmsm {a.bin}\n")
+    results = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for name in a.cases.split(","):
+            case = CASES[name]
+            gm, ex, apart = compare(name, case, a.bin, a.repeat, tmp)
+            results.append((name, case, gm, ex, apart))
+            print(report(name, case, gm, ex, apart), flush=True)
+    if a.plot:
+        plot(results, a.plot)
+        print(f"wrote {a.plot}")
+
+
+if __name__ == "__main__":
+    main()

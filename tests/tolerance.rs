@@ -1,0 +1,83 @@
+//! Runs that pick their own steps (`analysis.tolerance`): the error they reach, measured against
+//! fine reference runs, is within the tolerance and not needlessly below it (within 10×).
+
+mod common;
+
+use common::{col, run, scene};
+use gmsm_mechanism::accuracy::run_to_tolerance;
+use gmsm_mechanism::model::{Model, Tolerance};
+use gmsm_mechanism::results::RunResult;
+use gmsm_mechanism::scene::from_toml;
+
+/// Largest |a − reference| of `column` over a's rows, the reference interpolated linearly in
+/// time (its step is a fraction of a's, and need not divide it).
+fn true_error(a: &RunResult, reference: &RunResult, column: &str) -> f64 {
+    let (ta, va) = (col(a, "t"), col(a, column));
+    let (tr, vr) = (col(reference, "t"), col(reference, column));
+    let at = |t: f64| {
+        let k = tr.partition_point(|&s| s < t).clamp(1, tr.len() - 1);
+        let f = (t - tr[k - 1]) / (tr[k] - tr[k - 1]);
+        vr[k - 1] + f * (vr[k] - vr[k - 1])
+    };
+    ta.iter().zip(&va).map(|(t, v)| (v - at(*t)).abs()).fold(0.0, f64::max)
+}
+
+fn check(model: Model, column: &str, tolerance: f64, reference: Model) {
+    let tol = Tolerance { value: tolerance, columns: vec![column.into()] };
+    let (res, _, report) = run_to_tolerance(&model, &tol, None, |_, _| {});
+    let res = res.unwrap();
+    let chosen = report.chosen_attempt().unwrap();
+    let error = true_error(&res, &run(reference), column);
+    eprintln!(
+        "{} {column}: tolerance {tolerance:.0e}: {} attempts, chose dt {:.3e} d {:.3e} N {}: estimated {:.2e}, true {:.2e}",
+        model.name,
+        report.attempts.len(),
+        chosen.dt,
+        chosen.step,
+        chosen.subintervals,
+        chosen.error(),
+        error
+    );
+    assert!(report.met, "{}", report.line());
+    assert!(error <= tolerance, "true error {error:.2e} above the tolerance {tolerance:.0e}");
+    assert!(
+        error >= tolerance / 10.0,
+        "true error {error:.2e} needlessly below the tolerance {tolerance:.0e}"
+    );
+}
+
+/// The model with steps `dt` and `d`.
+fn fine(mut m: Model, dt: f64, d: f64) -> Model {
+    m.analysis.dt = dt;
+    m.analysis.step = d;
+    m
+}
+
+#[test]
+fn slider_crank_meets_its_tolerance_without_overdoing_it() {
+    let m = scene("slider_crank", None, None);
+    check(m.clone(), "slider.x", 1e-4, fine(m, 0.000625, 0.01));
+}
+
+#[test]
+fn spin_up_meets_its_tolerance_without_overdoing_it() {
+    // The first 8 s, as the estimate's own test: the reference's undamped Newmark holds there.
+    let m = scene("spin_up", None, Some(8.0));
+    check(m.clone(), "tip.y_local", 1e-4, fine(m, 0.00125, 0.0025));
+}
+
+#[test]
+fn tolerance_settings_are_checked_where_they_are_written() {
+    let base =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/slider_crank.toml")).unwrap();
+    let with =
+        |extra: &str| from_toml(&base.replace("step = 0.005", &format!("step = 0.005\n{extra}")), "t.toml");
+    let err = |extra: &str| with(extra).unwrap_err().to_string();
+    assert!(with("tolerance = 1e-4").unwrap().analysis.tolerance.is_some());
+    let e = err("tolerance = -1.0");
+    assert!(e.contains("analysis") && e.contains("tolerance") && e.contains("positive"), "{e}");
+    let e = err("tolerance = 1e-4\ntolerance_on = [\"slider.z\"]");
+    assert!(e.contains("tolerance_on") && e.contains("slider.z") && e.contains("slider.x"), "{e}");
+    let e = err("tolerance_on = [\"slider.x\"]");
+    assert!(e.contains("tolerance_on") && e.contains("needs"), "{e}");
+}
