@@ -172,17 +172,19 @@ CASES = {
     "spin_up": dict(
         title="spin-up Case 1, 0-15 s, tip deflection in the hub frame [m]",
         t_end=15.0, column="tip.y_local",
-        gmsm=[(0.01, 0.02, "auto"), (0.01, 0.01, 20), (0.005, 0.01, 20), (0.005, 0.005, 20), (0.0025, 0.005, "auto")],
+        gmsm=[(0.02, 0.04, "auto"), (0.01, 0.02, "auto"), (0.01, 0.01, 20), (0.005, 0.01, 20), (0.005, 0.005, 20),
+              (0.0025, 0.005, "auto")],
         gmsm_ref=(0.000625, 0.00125, 20),
-        exudyn=exudyn_spin_up, exudyn_points=[(8, 0.01), (8, 0.005), (8, 0.0025), (16, 0.0025), (16, 0.00125)],
+        exudyn=exudyn_spin_up, exudyn_points=[(4, 0.02), (8, 0.02), (8, 0.01), (8, 0.005), (16, 0.0025), (16, 0.00125)],
         exudyn_ref=(32, 0.0003125), exudyn_label="ANCF Cable2D"),
     "slider_crank": dict(
         title="slider crank, aluminium, 0-3 s, slider x [m]",
         t_end=3.0, column="slider.x",
-        gmsm=[(0.01, 0.05, "auto"), (0.005, 0.05, "auto"), (0.0025, 0.05, "auto"), (0.00125, 0.025, "auto"),
+        gmsm=[(0.02, 0.05, "auto"), (0.01, 0.05, "auto"), (0.005, 0.05, "auto"), (0.0025, 0.05, "auto"), (0.00125, 0.025, "auto"),
               (0.000625, 0.025, "auto")],
         gmsm_ref=(0.0003125, 0.01, 20),
-        exudyn=exudyn_slider_crank, exudyn_points=[(2, 0.004), (2, 0.002), (2, 0.001), (4, 0.0005), (4, 0.00025)],
+        exudyn=exudyn_slider_crank,
+        exudyn_points=[(2, 0.01), (2, 0.008), (2, 0.004), (2, 0.002), (2, 0.001), (4, 0.0005), (4, 0.00025)],
         exudyn_ref=(8, 0.0000625), exudyn_label="GE2D beam"),
 }
 
@@ -193,12 +195,16 @@ def max_error(t, v, t_ref, v_ref):
 
 
 def equal_error_time(error, curve):
-    """Wall time of the other code at `error`, by log-log interpolation of its (error, time)
-    points; None outside their range."""
-    pts = sorted((e, w) for e, w in curve if e > 0)
-    for (e0, w0), (e1, w1) in zip(pts, pts[1:]):
+    """Wall time of the other code at `error`: log-log interpolation along the lower front of
+    its (error, time) points (a point costlier than a more accurate one is dropped); None
+    outside the front's range."""
+    front = []
+    for e, w in sorted(p for p in curve if p[0] > 0):
+        if not front or w < front[-1][1]:
+            front.append((e, w))
+    for (e0, w0), (e1, w1) in zip(front, front[1:]):
         if e0 <= error <= e1:
-            f = (math.log(error) - math.log(e0)) / (math.log(e1) - math.log(e0)) if e1 > e0 else 0.0
+            f = (math.log(error) - math.log(e0)) / (math.log(e1) - math.log(e0))
             return math.exp(math.log(w0) + f * (math.log(w1) - math.log(w0)))
     return None
 

@@ -253,9 +253,9 @@ fn run_dynamic(model: Model, output: &str, quiet: bool, estimate: bool) -> ExitC
     let observe = |s: &Simulation, t_end: f64| progress.update(s.t(), t_end);
     let (outcome, errors, target, dt) = match model.analysis.tolerance.clone() {
         Some(tolerance) => {
-            let (outcome, errors, report) = run_to_tolerance(&model, &tolerance, None, observe);
-            let dt = report.chosen_attempt().map_or(model.analysis.dt, |a| a.dt);
-            (outcome, errors, Some(report), dt)
+            let run = run_to_tolerance(&model, &tolerance, None, observe);
+            let dt = run.report.chosen_attempt().map_or(model.analysis.dt, |a| a.dt);
+            (run.outcome, run.estimate, Some(run.report), dt)
         }
         None => {
             let mut sim = match Simulation::new(model) {

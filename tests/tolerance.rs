@@ -24,8 +24,8 @@ fn true_error(a: &RunResult, reference: &RunResult, column: &str) -> f64 {
 
 fn check(model: Model, column: &str, tolerance: f64, reference: Model) {
     let tol = Tolerance { value: tolerance, columns: vec![column.into()] };
-    let (res, _, report) = run_to_tolerance(&model, &tol, None, |_, _| {});
-    let res = res.unwrap();
+    let targeted = run_to_tolerance(&model, &tol, None, |_, _| {});
+    let (res, report) = (targeted.outcome.unwrap(), targeted.report);
     let chosen = report.chosen_attempt().unwrap();
     let error = true_error(&res, &run(reference), column);
     eprintln!(

@@ -3,7 +3,7 @@
 //! It reads like a pandas `DataFrame`: `len()` is the number of rows (instants), while
 //! iteration, `keys()`, `in` and `[]` go by column name.
 
-use gmsm_mechanism::accuracy::ErrorEstimate;
+use gmsm_mechanism::accuracy::{ErrorEstimate, ToleranceReport};
 use gmsm_mechanism::results::RunResult;
 use numpy::PyArray1;
 use pyo3::exceptions::{PyKeyError, PyRuntimeError};
@@ -22,11 +22,18 @@ pub struct PyRunResult {
     inner: RunResult,
     snapshots: Vec<Snapshot>,
     errors: Option<ErrorEstimate>,
+    tolerance: Option<ToleranceReport>,
 }
 
 impl PyRunResult {
     pub(crate) fn new(inner: RunResult, snapshots: Vec<Snapshot>) -> Self {
-        Self { inner, snapshots, errors: None }
+        Self { inner, snapshots, errors: None, tolerance: None }
+    }
+
+    /// With the report of the tolerance search that chose its steps.
+    pub(crate) fn with_tolerance(mut self, report: Option<ToleranceReport>) -> Self {
+        self.tolerance = report;
+        self
     }
 
     pub(crate) fn with_estimate(mut self, errors: Option<ErrorEstimate>) -> Self {
@@ -127,6 +134,9 @@ impl PyRunResult {
             // When a companion failed part-way, its estimate covers t <= this only.
             d.set_item("space_estimate_until", e.covered_until.0)?;
             d.set_item("time_estimate_until", e.covered_until.1)?;
+        }
+        if let Some(r) = &self.tolerance {
+            d.set_item("tolerance", pythonize(py, r)?)?;
         }
         Ok(d)
     }

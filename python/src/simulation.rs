@@ -3,7 +3,7 @@
 
 use std::collections::BTreeMap;
 
-use gmsm_mechanism::accuracy::run_with_error_estimate;
+use gmsm_mechanism::accuracy::{run_to_tolerance, run_with_error_estimate};
 use gmsm_mechanism::link::{X, Y};
 use gmsm_mechanism::observe::{Recorder, energy_columns};
 use gmsm_mechanism::progress::TerminalProgress;
@@ -106,8 +106,10 @@ impl PySimulation {
     /// Runs to `t_end` (the scene's when None) without holding the GIL. `progress` shows a bar on
     /// long runs in a terminal; `snapshot_every` records the deformed shape every that many steps;
     /// `estimate_error` adds Richardson error estimates (companion runs with 2dt and with 2d and 2dt
-    /// on another thread) to `res.stats["error_estimate"]`. Raises `SolverError` (with `.partial`) when a
-    /// step fails.
+    /// on another thread) to `res.stats["error_estimate"]`. A scene with `analysis.tolerance`
+    /// picks its own dt, d and N (always with the estimate): the search is in
+    /// `res.stats["tolerance"]`, and the simulation is left at the end of the chosen run. Raises
+    /// `SolverError` (with `.partial`) when a step fails.
     #[pyo3(signature = (t_end=None, progress=true, snapshot_every=None, snapshot_points=40, estimate_error=true))]
     fn run(
         &mut self,
@@ -127,7 +129,7 @@ impl PySimulation {
             return Err(value_error("snapshot_every must be at least 1 and snapshot_points at least 2"));
         }
         let sim = &mut self.sim;
-        let (outcome, errors, snapshots) = py.detach(move || {
+        let (outcome, errors, snapshots, report) = py.detach(move || {
             let mut bar = TerminalProgress::new(progress);
             let mut snaps = Vec::new();
             let take =
@@ -136,23 +138,40 @@ impl PySimulation {
                 take(sim, &mut snaps);
             }
             let mut k = 0usize;
+            let mut last_t = sim.t();
             let observe = |s: &RustSimulation, end: f64| {
                 bar.update(s.t(), end);
+                if s.t() < last_t {
+                    // A tolerance search started its next attempt: its shapes replace these.
+                    snaps.clear();
+                    k = 0;
+                }
+                last_t = s.t();
                 k += 1;
                 if snapshot_every.is_some_and(|e| k % e == 0) {
                     take(s, &mut snaps);
                 }
             };
-            let (outcome, errors) = if estimate_error {
-                run_with_error_estimate(sim, t_end, observe)
-            } else {
-                (sim.run_with(t_end, observe), None)
+            let (outcome, errors, report) = match sim.model().analysis.tolerance.clone() {
+                Some(tolerance) => {
+                    let model = sim.model().clone();
+                    let run = run_to_tolerance(&model, &tolerance, t_end, observe);
+                    if let Some(chosen) = run.simulation {
+                        *sim = chosen;
+                    }
+                    (run.outcome, run.estimate, Some(run.report))
+                }
+                None if estimate_error => {
+                    let (outcome, errors) = run_with_error_estimate(sim, t_end, observe);
+                    (outcome, errors, None)
+                }
+                None => (sim.run_with(t_end, observe), None, None),
             };
             bar.finish();
-            (outcome, errors, snaps)
+            (outcome, errors, snaps, report)
         });
         match outcome {
-            Ok(inner) => Ok(PyRunResult::new(inner, snapshots).with_estimate(errors)),
+            Ok(inner) => Ok(PyRunResult::new(inner, snapshots).with_estimate(errors).with_tolerance(report)),
             Err(f) => Err(run_failure(py, *f, snapshots, None)),
         }
     }

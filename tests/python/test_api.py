@@ -136,3 +136,18 @@ def test_warnings_name_what_looks_like_a_unit_mistake():
     scene = gmsm.Scene.from_toml(text)
     (w,) = scene.warnings
     assert "materials.steel" in w and "E" in w and "Pa" in w
+
+
+def test_a_tolerance_picks_the_steps_and_reports_the_search():
+    scene = gmsm.Scene.builtin("slider_crank").with_values({"analysis.tolerance": 1e-4, "analysis.tolerance_on": ["slider.x"]})
+    sim = gmsm.Simulation(scene)
+    res = sim.run(progress=False)
+    report = res.stats["tolerance"]
+    chosen = report["attempts"][report["chosen"]]
+    assert report["met"] and report["columns"] == ["slider.x"]
+    assert 1e-5 <= chosen["time_error"] + chosen["space_error"] <= 1e-4
+    # The result is the chosen attempt's: its steps, and the simulation left at its end.
+    assert abs(res.t[1] - res.t[0] - chosen["dt"]) < 1e-12
+    assert abs(sim.t - 3.0) < 1e-9
+    est = res.stats["error_estimate"]["slider.x"]
+    assert est["time_max"] + est["space_max"] <= 1e-4

@@ -123,14 +123,26 @@ impl ToleranceReport {
     }
 }
 
+/// What [`run_to_tolerance`] returns.
+pub struct TargetedRun {
+    /// The chosen attempt's result (or the last failure, when none ran through).
+    pub outcome: Result<RunResult, Box<RunFailure>>,
+    /// Its error estimate.
+    pub estimate: Option<ErrorEstimate>,
+    /// The search.
+    pub report: ToleranceReport,
+    /// The chosen attempt's simulation, at its end.
+    pub simulation: Option<Simulation>,
+}
+
 /// Runs `model` to `t_end` at steps chosen to meet `tolerance` (module docs), with `observe`
-/// after every step of every attempt. Returns the chosen run, its estimate and the report.
+/// after every step of every attempt (each attempt starts again at t = 0).
 pub fn run_to_tolerance(
     model: &Model,
     tolerance: &Tolerance,
     t_end: Option<f64>,
     mut observe: impl FnMut(&Simulation, f64),
-) -> (Result<RunResult, Box<RunFailure>>, Option<ErrorEstimate>, ToleranceReport) {
+) -> TargetedRun {
     let columns = if tolerance.columns.is_empty() { probe_columns(model) } else { tolerance.columns.clone() };
     let mut report = ToleranceReport {
         tolerance: tolerance.value,
@@ -145,14 +157,17 @@ pub fn run_to_tolerance(
     m.analysis.subintervals = Subintervals::Auto;
     m.analysis.tolerance = None;
     // The run that met the tolerance at least cost, and the last that did not.
-    let mut best: Option<(RunResult, ErrorEstimate, usize)> = None;
+    let mut best: Option<(RunResult, ErrorEstimate, usize, Option<Simulation>)> = None;
     let mut fallback = None;
     let mut last_failure = None;
     for k in 0..MAX_ATTEMPTS {
         let start = Instant::now();
-        let (run, estimate) = match Simulation::new(m.clone()) {
-            Ok(mut sim) => run_with_error_estimate(&mut sim, t_end, &mut observe),
-            Err(error) => (Err(Box::new(RunFailure { error, partial: RunResult::default() })), None),
+        let (sim, run, estimate) = match Simulation::new(m.clone()) {
+            Ok(mut sim) => {
+                let (run, estimate) = run_with_error_estimate(&mut sim, t_end, &mut observe);
+                (Some(sim), run, estimate)
+            }
+            Err(error) => (None, Err(Box::new(RunFailure { error, partial: RunResult::default() })), None),
         };
         let wall_time = start.elapsed().as_secs_f64();
         report.wall_time += wall_time;
@@ -186,16 +201,16 @@ pub fn run_to_tolerance(
         });
         let error = time_error + space_error;
         if error <= tolerance.value {
-            best = Some((run, estimate, k));
+            best = Some((run, estimate, k, sim));
             if error >= tolerance.value / NEEDLESS {
                 break;
             }
         } else if best.is_some() || !error.is_finite() {
             // Coarsened too far (the finer run stands), or no estimate to steer by.
-            fallback = Some((run, estimate, k));
+            fallback = Some((run, estimate, k, sim));
             break;
         } else {
-            fallback = Some((run, estimate, k));
+            fallback = Some((run, estimate, k, sim));
         }
         let (next_dt, next_step) = next_steps(&m, time_error, space_error, tolerance.value, order);
         if next_dt == dt && next_step == step {
@@ -205,10 +220,10 @@ pub fn run_to_tolerance(
         m.analysis.step = next_step;
     }
     match best.or(fallback) {
-        Some((run, estimate, k)) => {
+        Some((run, estimate, k, simulation)) => {
             report.chosen = Some(k);
             report.met = report.attempts[k].error() <= tolerance.value;
-            (Ok(run), Some(estimate), report)
+            TargetedRun { outcome: Ok(run), estimate: Some(estimate), report, simulation }
         }
         None => {
             let failure = last_failure.unwrap_or_else(|| {
@@ -217,7 +232,7 @@ pub fn run_to_tolerance(
                     partial: RunResult::default(),
                 })
             });
-            (Err(failure), None, report)
+            TargetedRun { outcome: Err(failure), estimate: None, report, simulation: None }
         }
     }
 }

@@ -574,6 +574,14 @@ fn solve_briefly(mut m: Model, thorough: bool) {
         return;
     }
     m.analysis.t_end = t_end;
+    if let Some(tolerance) = m.analysis.tolerance.clone() {
+        // The search: every attempt a few steps long, any outcome but a panic or a NaN.
+        let run = crate::accuracy::run_to_tolerance(&m, &tolerance, Some(t_end), |_, _| {});
+        if let Ok(r) = run.outcome {
+            assert!(r.rows.iter().all(|row| row.iter().all(|v| v.is_finite())), "non-finite row");
+        }
+        return;
+    }
     let Ok(mut sim) = crate::stepping::Simulation::new(m) else { return };
     let rows = match sim.run(Some(t_end)) {
         Ok(r) => r.rows,
@@ -662,6 +670,8 @@ fn fuzzed_scenes_never_panic() {
     let (mut ok, mut rejected) = (0, 0);
     // The shipped scenes, and the keys no shipped scene uses yet.
     let (motion_inputs, bodies) = (crank_with_torque(MOTION_INPUTS), crank_with_bodies());
+    let tolerance = slider_crank()
+        .replace("step = 0.005", "step = 0.005\ntolerance = 1e-4\ntolerance_on = [\"slider.x\"]");
     let corpus = builtin::SCENES.iter().copied().chain([
         ("motion_inputs", motion_inputs.as_str()),
         ("bodies", bodies.as_str()),
@@ -669,6 +679,7 @@ fn fuzzed_scenes_never_panic() {
         ("shapes", SHAPES),
         ("held", HELD),
         ("floating", FLOATING),
+        ("tolerance", tolerance.as_str()),
     ]);
     for (name, text) in corpus {
         for _ in 0..rounds {
