@@ -1,18 +1,21 @@
 //! The pieces of a time step and whole runs at the paper's settings (N = 20, d = dt = 0.005):
 //! one RK4 subinterval march of a dynamic link, one shooting residual of the slider crank's
 //! time step, one Newmark step, and whole runs of the slider crank (3 s) and spin-up Case 1
-//! (15 s). Targets (issue 5, single-threaded on this 2-core machine): slider crank < 0.15 s,
-//! spin-up < 0.5 s.
+//! (15 s), each also with its error estimate and at the steps a tolerance of 1e-4 on its first
+//! probe column picks (issue 15). Targets (issue 5, single-threaded on this 2-core machine):
+//! slider crank < 0.15 s, spin-up < 0.5 s; the estimate at most 25 % more wall time.
 //!
 //! `GMSM_BENCH_QUICK=1 cargo bench --bench steps` runs shortened runs (0.3 s / 1.5 s simulated).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use gmsm_core::{MultipleShooting, NonlinearProblem, Rk4Workspace, ShootingOptions, Span, rk4_march};
+use gmsm_mechanism::accuracy::{run_to_tolerance, run_with_error_estimate};
 use gmsm_mechanism::builtin;
 use gmsm_mechanism::integrator::{Field, Scheme};
 use gmsm_mechanism::joints::JointSet;
 use gmsm_mechanism::link::{LinkSystem, PSI, X, Y, build_link};
-use gmsm_mechanism::model::Model;
+use gmsm_mechanism::model::{Model, Tolerance};
+use gmsm_mechanism::observe::probe_columns;
 use gmsm_mechanism::stepping::Simulation;
 use std::hint::black_box;
 
@@ -101,6 +104,22 @@ fn runs(c: &mut Criterion) {
             b.iter(|| {
                 let mut sim = Simulation::new(model.clone()).unwrap();
                 black_box(sim.run(Some(t_end)).unwrap().rows.len())
+            })
+        });
+        group.bench_function(format!("{name}_{t_end}s_with_estimate"), |b| {
+            b.iter(|| {
+                let mut sim = Simulation::new(model.clone()).unwrap();
+                black_box(run_with_error_estimate(&mut sim, Some(t_end), |_, _| {}).0.unwrap().rows.len())
+            })
+        });
+        let mut targeted = model.clone();
+        targeted.analysis.t_end = t_end;
+        let tolerance = Tolerance { value: 1e-4, columns: vec![probe_columns(&model)[0].clone()] };
+        group.bench_function(format!("{name}_{t_end}s_to_tolerance_1e-4"), |b| {
+            b.iter(|| {
+                black_box(
+                    run_to_tolerance(&targeted, &tolerance, None, |_, _| {}).outcome.unwrap().rows.len(),
+                )
             })
         });
     }

@@ -255,8 +255,9 @@ def plot(results, path):
     fig, axes = plt.subplots(1, len(results), figsize=(5.5 * len(results), 4.2), squeeze=False)
     for ax, (name, case, gm, ex, _) in zip(axes[0], results):
         for label, pts, style in (("gmsm", gm, "o-"), (f"Exudyn ({case['exudyn_label']})", ex, "s--")):
-            e = [v[1] for v in pts.values()]
-            w = [v[0] for v in pts.values()]
+            by_error = sorted((v[1], v[0]) for v in pts.values())
+            e = [p[0] for p in by_error]
+            w = [p[1] for p in by_error]
             ax.loglog(e, w, style, label=label)
         ax.set_xlabel("largest error over the run [m]")
         ax.set_ylabel("wall time of the solve [s]")

@@ -426,10 +426,16 @@ fn sweep(scene: &str, set: &[String], jobs: Option<usize>, output: Option<String
         Err(e) => return input_error(format!("--set {e}")),
     };
     let cases = gmsm::sweep::cases(&axes);
-    // Every value of every axis loads (a bad path or value fails here, not in every case).
-    for axis in &axes {
+    // Every value of every axis loads, beside the other axes' first values (a bad path or value
+    // fails here, not in every case; a key that needs another, as `tolerance_on` needs
+    // `tolerance`, is checked with it).
+    let first: Vec<String> =
+        axes.iter().map(|a| format!("{}={}", a.path, a.values.first().map_or("", String::as_str))).collect();
+    for (i, axis) in axes.iter().enumerate() {
         for v in &axis.values {
-            if let Err(e) = gmsm::load_scene_with(scene, &[format!("{}={v}", axis.path)]) {
+            let mut case = first.clone();
+            case[i] = format!("{}={v}", axis.path);
+            if let Err(e) = gmsm::load_scene_with(scene, &case) {
                 return input_error(e);
             }
         }

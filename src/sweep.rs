@@ -5,6 +5,7 @@
 
 use std::time::Instant;
 
+use gmsm_mechanism::accuracy::run_to_tolerance;
 use gmsm_mechanism::results::RunResult;
 use gmsm_mechanism::statics::solve_static;
 use gmsm_mechanism::stepping::Simulation;
@@ -102,12 +103,20 @@ pub struct Row {
     pub wall_time: f64,
 }
 
-/// Runs `scene` with `case` applied: a dynamic scene to its `t_end` (no error estimate), a
-/// static one solved. A case that cannot be loaded or that stops is a `failed` row.
+/// Runs `scene` with `case` applied: a dynamic scene to its `t_end` (no error estimate, unless
+/// it has `analysis.tolerance`: then at the steps that meet it, with the estimate's and the
+/// search's columns), a static one solved. A case that cannot be loaded or that stops is a
+/// `failed` row.
 pub fn run_case(scene: &str, case: &[String]) -> Row {
     let start = Instant::now();
     let outcome = load_scene_with(scene, case).map_err(|e| e.to_string()).and_then(|model| {
-        if model.analysis.dynamic {
+        if let Some(tolerance) = model.analysis.tolerance.clone() {
+            let run = run_to_tolerance(&model, &tolerance, None, |_, _| {});
+            let mut values = run.outcome.map_err(|f| f.to_string())?.summary();
+            values.extend(run.estimate.iter().flat_map(|e| e.summary()));
+            values.extend(run.report.summary());
+            Ok(values)
+        } else if model.analysis.dynamic {
             let mut sim = Simulation::new(model).map_err(|e| e.to_string())?;
             sim.run(None).map(|r: RunResult| r.summary()).map_err(|f| f.to_string())
         } else {

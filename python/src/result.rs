@@ -108,6 +108,9 @@ impl PyRunResult {
                 d.set_item(k, v)?;
             }
         }
+        for (k, v) in self.tolerance.iter().flat_map(ToleranceReport::summary) {
+            d.set_item(k, v)?;
+        }
         Ok(d)
     }
 

@@ -96,6 +96,20 @@ impl ToleranceReport {
         }
     }
 
+    /// A design study's columns: the steps chosen (`tolerance.dt`, `tolerance.step`,
+    /// `tolerance.subintervals`), `tolerance.met` (1 or 0) and `tolerance.runs`.
+    pub fn summary(&self) -> Vec<(String, f64)> {
+        let mut out = Vec::new();
+        if let Some(a) = self.chosen_attempt() {
+            out.push(("tolerance.dt".into(), a.dt));
+            out.push(("tolerance.step".into(), a.step));
+            out.push(("tolerance.subintervals".into(), a.subintervals as f64));
+        }
+        out.push(("tolerance.met".into(), if self.met { 1.0 } else { 0.0 }));
+        out.push(("tolerance.runs".into(), self.attempts.len() as f64));
+        out
+    }
+
     /// One line for a run's summary.
     pub fn line(&self) -> String {
         let Some(a) = self.chosen_attempt() else {
