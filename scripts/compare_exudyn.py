@@ -19,6 +19,15 @@ gmsm. Models and settings of the peer, as a user of it would write them:
   with shear stiffness 5/6 G A and rotary inertia rho I; gmsm's links are inextensible
   Euler-Bernoulli), pins and the slider by coordinate constraints, the torque pulse set once per
   step. Output: slider x.
+- four-bar (Example 4, the shipped scene's strips, 0-2 s): ANCF Cable2D elements; the clamps fix
+  the end nodes' positions and slopes; each rigid 90-degree bracket sets equal positions and
+  turns the slope by -90 degrees, by coordinate constraints. J3 is pushed 0.11 m in +x by a
+  constraint in ten static steps, then the constraint is switched off. Exudyn's full Newton
+  here. Its modified Newton stopped at t = 0.92 s with GE2D elements. GE2D elements converged
+  slowly on this case: the end value was 0.104, 0.0925 and 0.0882 m with 8, 16 and 32 elements
+  per link, against ANCF's 0.0869 and gmsm's 0.0868, and 64 failed. ANCF failed with 8
+  elements at dt = 0.005 and 0.0025 and with 16 at 0.0025, so those settings are left out.
+  Output: the coupler midpoint's x displacement.
 Both codes: generalized-alpha with rho_inf = 0.9 (Exudyn's default, gmsm's advice for these
 cases), fixed steps. Exudyn: sparse LU, its default modified Newton, relative tolerance 1e-8,
 absolute 1e-6 (1e-10 fails the first step of the spin-up, which starts from rest). gmsm: its
@@ -63,8 +72,9 @@ def gmsm_run(binary, scene, column, dt, d, n, t_end, out):
 # Exudyn models
 
 
-def exudyn_settings(exu, dt, t_end):
+def exudyn_settings(exu, dt, t_end, modified_newton=True):
     s = exu.SimulationSettings()
+    s.timeIntegration.newton.useModifiedNewton = modified_newton
     s.timeIntegration.numberOfSteps = int(round(t_end / dt))
     s.timeIntegration.endTime = t_end
     s.timeIntegration.generalizedAlpha.spectralRadius = 0.9
@@ -165,6 +175,59 @@ def exudyn_slider_crank(elements, dt, t_end):
     return d[:, 0], d[:, 1], wall
 
 
+def exudyn_four_bar(elements, dt, t_end, push=0.11, load_steps=10):
+    import exudyn as exu
+    from exudyn.itemInterface import Cable2D, CoordinateConstraint, MarkerNodeCoordinate, NodePointGround, SensorNode
+    from exudyn.beams import GenerateStraightLineANCFCable2D
+
+    E, rho = 206e9, 7850.0
+    sc = exu.SystemContainer()
+    mbs = sc.AddSystem()
+    ground = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=mbs.AddNode(NodePointGround()), coordinate=0))
+
+    def strip(b, h):
+        A, I = b * h, b * h ** 3 / 12
+        return Cable2D(physicsMassPerLength=rho * A, physicsBendingStiffness=E * I, physicsAxialStiffness=E * A)
+
+    clamp = [1, 1, 1, 1]
+    left = GenerateStraightLineANCFCable2D(mbs, [0, 0, 0], [0, 0.5, 0], elements, strip(0.025, 0.001), fixedConstraintsNode0=clamp)[0]
+    coupler = GenerateStraightLineANCFCable2D(mbs, [0, 0.5, 0], [0.4, 0.5, 0], elements, strip(0.025, 0.002))[0]
+    right = GenerateStraightLineANCFCable2D(mbs, [0.4, 0.5, 0], [0.4, 0, 0], elements, strip(0.025, 0.001), fixedConstraintsNode1=clamp)[0]
+
+    def coordinate(node, k):
+        return mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node, coordinate=k))
+
+    def bracket(a, b):
+        """Rigid 90-degree bracket: equal positions, and b's slope is a's turned by -90 degrees,
+        (x', y') -> (y', -x') (on the coordinates, which are displacements from the reference)."""
+        for k in (0, 1):
+            mbs.AddObject(CoordinateConstraint(markerNumbers=[coordinate(a, k), coordinate(b, k)]))
+        mbs.AddObject(CoordinateConstraint(markerNumbers=[coordinate(a, 3), coordinate(b, 2)]))
+        mbs.AddObject(CoordinateConstraint(markerNumbers=[coordinate(a, 2), coordinate(b, 3)], factorValue1=-1.0))
+
+    bracket(left[-1], coupler[0])
+    bracket(coupler[-1], right[0])
+    hold = mbs.AddObject(CoordinateConstraint(markerNumbers=[ground, coordinate(coupler[-1], 0)]))
+    sensor = mbs.AddSensor(SensorNode(nodeNumber=coupler[elements // 2], storeInternal=True,
+                                      outputVariableType=exu.OutputVariableType.Displacement))
+    mbs.Assemble()
+    static = exu.SimulationSettings()
+    static.staticSolver.newton.relativeTolerance = 1e-9
+    static.staticSolver.newton.absoluteTolerance = 1e-8
+    static.solutionSettings.writeSolutionToFile = False
+    static.staticSolver.verboseMode = 0
+    for k in range(1, load_steps + 1):  # J3 pushed 11 cm in +x in steps, then released
+        mbs.SetObjectParameter(hold, "offset", push * k / load_steps)
+        mbs.SolveStatic(static, updateInitialValues=True)
+    mbs.SetObjectParameter(hold, "activeConnector", False)
+    s = exudyn_settings(exu, dt, t_end, modified_newton=False)
+    start = time.perf_counter()
+    mbs.SolveDynamic(s)
+    wall = time.perf_counter() - start
+    d = mbs.GetSensorStoredData(sensor)
+    return d[:, 0], d[:, 1], wall
+
+
 # ---------------------------------------------------------------------------------------------
 # The cases: settings from coarse to fine, and each code's reference (its finest run)
 
@@ -186,6 +249,16 @@ CASES = {
         exudyn=exudyn_slider_crank,
         exudyn_points=[(2, 0.01), (2, 0.008), (2, 0.004), (2, 0.002), (2, 0.001), (4, 0.0005), (4, 0.00025)],
         exudyn_ref=(8, 0.0000625), exudyn_label="GE2D beam"),
+    "four_bar": dict(
+        title="four-bar released from an 11 cm push, 0-2 s, coupler midpoint dx [m]",
+        t_end=2.0, column="B.dx",
+        # N = 20 below dt = 0.005: with N automatic the released four-bar grows a 2-4 dt
+        # oscillation at dt <= 6.25e-4 (docs/benchmarks.md).
+        gmsm=[(0.01, 0.01, "auto"), (0.005, 0.01, "auto"), (0.005, 0.005, 20), (0.0025, 0.005, 20),
+              (0.00125, 0.0025, 20)],
+        gmsm_ref=(0.0003125, 0.00125, 20),
+        exudyn=exudyn_four_bar, exudyn_points=[(4, 0.0025), (8, 0.00125), (16, 0.00125), (32, 0.00125), (32, 0.000625)],
+        exudyn_ref=(32, 0.0003125), exudyn_label="ANCF Cable2D"),
 }
 
 

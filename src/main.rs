@@ -253,6 +253,11 @@ fn run_dynamic(model: Model, output: &str, quiet: bool, estimate: bool) -> ExitC
     let observe = |s: &Simulation, t_end: f64| progress.update(s.t(), t_end);
     let (outcome, errors, target, dt) = match model.analysis.tolerance.clone() {
         Some(tolerance) => {
+            if !estimate && !quiet {
+                sayln!(
+                    "  note: --no-estimate is ignored: a run to analysis.tolerance steers by its estimate"
+                );
+            }
             let run = run_to_tolerance(&model, &tolerance, None, observe);
             let dt = run.report.chosen_attempt().map_or(model.analysis.dt, |a| a.dt);
             (run.outcome, run.estimate, Some(run.report), dt)

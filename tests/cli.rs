@@ -320,3 +320,29 @@ fn sweep_runs_the_cartesian_product_and_rows_equal_single_runs() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("no `links` entry named \"shaft\""));
 }
+
+#[test]
+fn a_run_to_a_tolerance_reports_its_search_in_the_summary_and_the_json() {
+    let json = tmp("tol.json");
+    let tol = ["--set", "analysis.tolerance=1e-4", "--set", "analysis.tolerance_on=[\"slider.x\"]"];
+    let out = gmsm(&[&["run", "slider_crank", "-o", &json][..], &tol[..]].concat());
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("tolerance 1.0e-4 on slider.x: met with dt ="), "{stdout}");
+    let j = std::fs::read_to_string(&json).unwrap();
+    assert!(
+        j.contains("\"tolerance\":{") && j.contains("\"met\":true") && j.contains("\"attempts\":["),
+        "{j:.300}"
+    );
+    let out = gmsm(&[
+        "run",
+        "slider_crank",
+        "--set",
+        "analysis.tolerance=1e-4",
+        "--set",
+        "analysis.tolerance_on=[\"slider.z\"]",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("tolerance_on") && err.contains("slider.z") && err.contains("slider.x"), "{err}");
+}
