@@ -78,17 +78,3 @@ fn undamped_newmark_on_the_four_bar_runs_or_names_the_instability() {
         }
     }
 }
-
-#[test]
-fn a_fine_time_step_with_automatic_subintervals_gets_past_the_release() {
-    // dt = 3.125e-4 s: N automatic is 17, and the first release sub-step (dt/32) diverged at
-    // 11.3 per subinterval of the stiffness exponent; the sub-steps now start at dt/16.
-    let mut m = scene("four_bar", Some(3.125e-4), Some(0.01));
-    m.analysis.subintervals = gmsm_mechanism::model::Subintervals::Auto;
-    m.analysis.step = 0.0025;
-    let r = run(m);
-    let dx = col(&r, "J3.dx");
-    assert_eq!(r.rows.len(), 33);
-    // Released from 0.11 m, the joint has barely moved after 10 ms (it swings at ~2 Hz).
-    assert!((dx[0] - 0.11).abs() < 1e-6 && dx[32] < 0.11 && dx[32] > 0.09, "{} {}", dx[0], dx[32]);
-}

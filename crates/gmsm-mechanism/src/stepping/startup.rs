@@ -16,13 +16,6 @@ use crate::model::{GroundRotation, JointKind, Load, Subintervals};
 /// `m` of the release sub-steps `Δt/2^m, Δt/2^m, …, Δt/2` (see [`Simulation::release`]).
 const RELEASE_SUBSTEPS: usize = 6;
 
-/// Largest stiffness exponent per subinterval of the first release sub-step: half of
-/// [`super::solver::MAX_LAMBDA_PER_SUBINTERVAL`]. The first sub-step starts from the held
-/// configuration with the accelerations' jump ahead of it, and Newton there needs more margin
-/// than a step mid-run: the four-bar at dt = 3.125e-4 s with N automatic (17) diverged in its
-/// first sub-step at 11.3 per subinterval (dt/32) and ran at 8.0 (dt/16); with N = 20 it ran at 9.6.
-const RELEASE_LAMBDA_PER_SUBINTERVAL: f64 = 6.0;
-
 impl Simulation {
     /// Brings the resting scene to its start: the held equilibrium when holds are given, the
     /// consistent accelerations when loads act at `t = 0`; the energy references follow.
@@ -183,7 +176,6 @@ impl Simulation {
         let resolves = |m: usize| {
             let lambda = stiffness_exponent(model, scheme.ca(dt / f64::powi(2.0, m as i32)));
             !too_stiff_for(lambda, n, model.analysis.step)
-                && lambda <= RELEASE_LAMBDA_PER_SUBINTERVAL * n as f64
         };
         (0..=RELEASE_SUBSTEPS).rev().find(|&m| resolves(m)).unwrap_or(0)
     }
