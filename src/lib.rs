@@ -139,7 +139,7 @@ pub fn summary(name: &str, dt: f64, t: f64, res: &RunResult) -> String {
 /// The error estimate of a run, one line per probe column and for the total energy.
 pub fn error_summary(e: &ErrorEstimate) -> String {
     let mut out = format!(
-        "  error estimate (Richardson: 2d for space, 2dt for time, order {} in time)\n",
+        "  error estimate (Richardson: 2dt for time, order {} in time; 2d at 2dt for space, times 4)\n",
         e.time_order
     );
     let fmt = |v: Option<(f64, f64)>| v.map_or("n/a".to_string(), |(m, _)| format!("{m:.2e}"));

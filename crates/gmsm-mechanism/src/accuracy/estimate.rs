@@ -23,7 +23,7 @@
 //! asymptotic: it is trustworthy when halving the step changes the answer by about the factor
 //! `2^p`, which holds on the shipped scenes (tests compare it with fine reference runs). A
 //! companion that fails (a doubled time step can be unstable) still gives the estimate over the
-//! span it covered, and the notes say so and why. When the `2Δt` companion fails, the space
+//! span it covered, and the notes say so and why. When either `2Δt` companion fails, the space
 //! estimate comes from a run `(2d, Δt)` against the run itself instead (`G = 1`), so it still
 //! covers the whole run.
 
@@ -173,7 +173,10 @@ impl Companions {
             (time, space)
         };
         match space {
-            Some(space) if time.through() => Self { time, space, space_at_double_dt: true },
+            Some(space) if time.through() && space.through() => {
+                Self { time, space, space_at_double_dt: true }
+            }
+            // Either run at 2Δt stopped: the space part from (2d, Δt) against the run itself.
             _ => Self {
                 time,
                 space: Companion::run(scaled(model, 2.0, 1.0), t_end),

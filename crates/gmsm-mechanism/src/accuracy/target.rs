@@ -1,6 +1,7 @@
-//! Runs that pick their own `dt`, `d` and `N` to meet an error tolerance (`analysis.tolerance`).
+//! Runs that pick their own `dt` and `d` (and so `N`, when automatic or too few for the step's
+//! stiffness) to meet an error tolerance (`analysis.tolerance`).
 //!
-//! The first attempt runs the scene's `dt` and `d` (with `N` automatic) and its error estimate
+//! The first attempt runs the scene's `dt`, `d` and `N` and its error estimate
 //! ([`super::estimate`]). The estimate's own error model then sets the next attempt's steps:
 //!
 //! ```text
@@ -11,16 +12,16 @@
 //! with the shares `θ_t = 0.5`, `θ_s = 0.2` of the tolerance, so that the sum lands below it with
 //! room for the estimate's scatter. Each factor is kept within [1/8, 4] (time) and [1/4, 4]
 //! (space) per attempt, and `d` below the RK4 resolution of the step's stiffness (`λ d ≤ 0.5`,
-//! [`COARSE_LAMBDA_PER_RK4_STEP`]). An attempt whose estimate meets the tolerance ends the
-//! search unless it is more than ten times below it (work wasted): then a coarser attempt
-//! follows, and if that one misses, the finer one is the answer. At most four attempts; a
-//! failed attempt (a coarse step can be unstable) is retried with half its `Δt`.
+//! [`COARSE_LAMBDA_PER_RK4_STEP`]); `d` grows in one attempt at most. An attempt whose estimate
+//! meets the tolerance ends the search unless it is more than ten times below it (work wasted):
+//! then a coarser attempt follows, and if that one misses, the finer one is the answer. At most
+//! four attempts; a failed attempt (a coarse step can be unstable) is retried with half its `Δt`.
 
 use std::time::Instant;
 
 use super::estimate::{ErrorEstimate, run_with_error_estimate, time_order};
 use crate::integrator::Scheme;
-use crate::model::{Model, Subintervals, Tolerance};
+use crate::model::{Model, Tolerance};
 use crate::observe::probe_columns;
 use crate::results::{RunFailure, RunResult};
 use crate::stepping::{COARSE_LAMBDA_PER_RK4_STEP, Simulation, stiffness_exponent};
@@ -121,7 +122,7 @@ impl ToleranceReport {
         };
         format!(
             "tolerance {:.1e} on {}: {} with dt = {:.4e} s, d = {:.4e}, N = {}: estimated error {:.2e} \
-             (time {:.2e}, space {:.2e}); {} runs, {:.3} s in all",
+             (time {:.2e}, space {:.2e}); {} run{}, {:.3} s in all",
             self.tolerance,
             self.columns.join(", "),
             if self.met { "met" } else { "NOT met" },
@@ -132,6 +133,7 @@ impl ToleranceReport {
             a.time_error,
             a.space_error,
             self.attempts.len(),
+            if self.attempts.len() == 1 { "" } else { "s" },
             self.wall_time
         )
     }
@@ -167,13 +169,15 @@ pub fn run_to_tolerance(
         wall_time: 0.0,
     };
     let order = time_order(model.analysis.integrator);
+    // N as the scene gives it: automatic, or a count that a stiffer step raises (a released
+    // four-bar's start needs the paper's 20 where the automatic 5 fails).
     let mut m = model.clone();
-    m.analysis.subintervals = Subintervals::Auto;
     m.analysis.tolerance = None;
     // The run that met the tolerance at least cost, and the last that did not.
     let mut best: Option<(RunResult, ErrorEstimate, usize, Option<Simulation>)> = None;
     let mut fallback = None;
     let mut last_failure = None;
+    let mut d_grown = false;
     for k in 0..MAX_ATTEMPTS {
         let start = Instant::now();
         let (sim, run, estimate) = match Simulation::new(m.clone()) {
@@ -226,7 +230,13 @@ pub fn run_to_tolerance(
         } else {
             fallback = Some((run, estimate, k, sim));
         }
-        let (next_dt, next_step) = next_steps(&m, time_error, space_error, tolerance.value, order);
+        let (next_dt, mut next_step) = next_steps(&m, time_error, space_error, tolerance.value, order);
+        // `d` grows once at most: a coarser `d` after a miss has been seen to miss again (the
+        // space model `d⁴/Δt²` is asymptotic, and a large `d` leaves its range).
+        if next_step > step && d_grown {
+            next_step = step;
+        }
+        d_grown |= next_step > step;
         if next_dt == dt && next_step == step {
             break; // the limits allow no other steps
         }
