@@ -9,8 +9,9 @@
 //! space: e_s ∝ d⁴ λ⁴ ∝ d⁴ / Δt²      →  d'  = d (θ_s tol / e_s')^{1/4},  e_s' = e_s (Δt / Δt')²
 //! ```
 //!
-//! with the shares `θ_t = 0.5`, `θ_s = 0.2` of the tolerance, so that the sum lands below it with
-//! room for the estimate's scatter. Each factor is kept within [1/8, 4] (time) and [1/4, 4]
+//! with the shares `θ_t = 0.4`, `θ_s = 0.2` of the tolerance, so that the sum lands below it with
+//! room for the estimate's scatter (with 0.5 the four-bar at 1e-3 came out 2 % over, its estimate
+//! 1.5 times low). Each factor is kept within [1/8, 4] (time) and [1/4, 4]
 //! (space) per attempt, and `d` below the RK4 resolution of the step's stiffness (`λ d ≤ 0.5`,
 //! [`COARSE_LAMBDA_PER_RK4_STEP`]); `d` grows in one attempt at most. An attempt whose estimate
 //! meets the tolerance ends the search unless it is more than ten times below it (work wasted):
@@ -27,7 +28,7 @@ use crate::results::{RunFailure, RunResult};
 use crate::stepping::{COARSE_LAMBDA_PER_RK4_STEP, Simulation, stiffness_exponent};
 
 /// Share of the tolerance the next attempt aims its time error at.
-const TIME_SHARE: f64 = 0.5;
+const TIME_SHARE: f64 = 0.4;
 /// Share of the tolerance the next attempt aims its space error at.
 const SPACE_SHARE: f64 = 0.2;
 /// An estimate more than this factor below the tolerance is needlessly accurate.
