@@ -88,6 +88,32 @@ def exudyn_settings(exu, dt, t_end, modified_newton=True):
     return s
 
 
+def new_system(exu):
+    """A system, its container (which must outlive it) and a marker on a ground coordinate."""
+    from exudyn.itemInterface import MarkerNodeCoordinate, NodePointGround
+
+    sc = exu.SystemContainer()
+    mbs = sc.AddSystem()
+    ground = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=mbs.AddNode(NodePointGround()), coordinate=0))
+    return sc, mbs, ground
+
+
+def coordinate(mbs, node, k):
+    """A marker on coordinate `k` of `node`."""
+    from exudyn.itemInterface import MarkerNodeCoordinate
+
+    return mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node, coordinate=k))
+
+
+def solve_timed(exu, mbs, sensor, dt, t_end, modified_newton=True):
+    """Runs the assembled system; the sensor's rows (t, then its values) and SolveDynamic's wall time."""
+    s = exudyn_settings(exu, dt, t_end, modified_newton)
+    start = time.perf_counter()
+    mbs.SolveDynamic(s)
+    wall = time.perf_counter() - start
+    return mbs.GetSensorStoredData(sensor), wall
+
+
 def spin_up_angle(t, ws=2.0, ts=15.0):
     if t < ts:
         return ws / ts * (t * t / 2 + (ts / (2 * math.pi)) ** 2 * (math.cos(2 * math.pi * t / ts) - 1))
@@ -96,18 +122,16 @@ def spin_up_angle(t, ws=2.0, ts=15.0):
 
 def exudyn_spin_up(elements, dt, t_end):
     import exudyn as exu
-    from exudyn.itemInterface import Cable2D, CoordinateConstraint, MarkerNodeCoordinate, NodePointGround, SensorNode
+    from exudyn.itemInterface import Cable2D, CoordinateConstraint, SensorNode
     from exudyn.beams import GenerateStraightLineANCFCable2D
 
     L, E, rho, A, I = 8.0, 6.895e10, 2766.67, 7.299e-5, 8.214e-9
-    sc = exu.SystemContainer()
-    mbs = sc.AddSystem()
+    sc, mbs, ground = new_system(exu)
     cable = Cable2D(physicsMassPerLength=rho * A, physicsBendingStiffness=E * I, physicsAxialStiffness=E * A)
     nodes = GenerateStraightLineANCFCable2D(mbs, [0, 0, 0], [L, 0, 0], elements, cable, fixedConstraintsNode0=[1, 1, 0, 0])[0]
-    ground = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=mbs.AddNode(NodePointGround()), coordinate=0))
     slope = []  # the root's slope coordinates (displacements from the reference slope (1, 0))
     for k, value in ((2, lambda t: math.cos(spin_up_angle(t)) - 1.0), (3, lambda t: math.sin(spin_up_angle(t)))):
-        m = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=nodes[0], coordinate=k))
+        m = coordinate(mbs, nodes[0], k)
         slope.append((mbs.AddObject(CoordinateConstraint(markerNumbers=[ground, m])), value))
 
     def pre_step(mbs, t):
@@ -118,24 +142,18 @@ def exudyn_spin_up(elements, dt, t_end):
     mbs.SetPreStepUserFunction(pre_step)
     sensor = mbs.AddSensor(SensorNode(nodeNumber=nodes[-1], storeInternal=True, outputVariableType=exu.OutputVariableType.Position))
     mbs.Assemble()
-    s = exudyn_settings(exu, dt, t_end)
-    start = time.perf_counter()
-    mbs.SolveDynamic(s)
-    wall = time.perf_counter() - start
-    d = mbs.GetSensorStoredData(sensor)
+    d, wall = solve_timed(exu, mbs, sensor, dt, t_end)
     phi = np.array([spin_up_angle(t) for t in d[:, 0]])
     return d[:, 0], -np.sin(phi) * d[:, 1] + np.cos(phi) * d[:, 2], wall
 
 
 def exudyn_slider_crank(elements, dt, t_end):
     import exudyn as exu
-    from exudyn.itemInterface import (CoordinateConstraint, LoadCoordinate, MarkerNodeCoordinate, NodePointGround,
-                                      NodeRigidBody2D, ObjectBeamGeometricallyExact2D, SensorNode)
+    from exudyn.itemInterface import (CoordinateConstraint, LoadCoordinate, NodeRigidBody2D, ObjectBeamGeometricallyExact2D,
+                                      SensorNode)
 
     E, rho, A, I, nu = 70e9, 2710.0, 7.225e-5, 4.350e-10, 0.33
-    sc = exu.SystemContainer()
-    mbs = sc.AddSystem()
-    ground = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=mbs.AddNode(NodePointGround()), coordinate=0))
+    sc, mbs, ground = new_system(exu)
 
     def link(start, angle, length):
         c, s = math.cos(angle), math.sin(angle)
@@ -151,14 +169,11 @@ def exudyn_slider_crank(elements, dt, t_end):
     crank = link((0.0, 0.0), 0.0, 0.2)
     rod = link((0.6, 0.0), math.pi, 0.4)  # from the slider back to the crank pin, as gmsm's scene
 
-    def coordinate(node, k):
-        return mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node, coordinate=k))
-
     for k in (0, 1):
-        mbs.AddObject(CoordinateConstraint(markerNumbers=[ground, coordinate(crank[0], k)]))
-        mbs.AddObject(CoordinateConstraint(markerNumbers=[coordinate(crank[-1], k), coordinate(rod[-1], k)]))
-    mbs.AddObject(CoordinateConstraint(markerNumbers=[ground, coordinate(rod[0], 1)]))
-    torque = mbs.AddLoad(LoadCoordinate(markerNumber=coordinate(crank[0], 2), load=0.0))
+        mbs.AddObject(CoordinateConstraint(markerNumbers=[ground, coordinate(mbs, crank[0], k)]))
+        mbs.AddObject(CoordinateConstraint(markerNumbers=[coordinate(mbs, crank[-1], k), coordinate(mbs, rod[-1], k)]))
+    mbs.AddObject(CoordinateConstraint(markerNumbers=[ground, coordinate(mbs, rod[0], 1)]))
+    torque = mbs.AddLoad(LoadCoordinate(markerNumber=coordinate(mbs, crank[0], 2), load=0.0))
 
     def pre_step(mbs, t):
         mbs.SetLoadParameter(torque, "load", 0.01 * math.sin(math.pi * t / 1.2) if t < 1.2 else 0.0)
@@ -167,23 +182,17 @@ def exudyn_slider_crank(elements, dt, t_end):
     mbs.SetPreStepUserFunction(pre_step)
     sensor = mbs.AddSensor(SensorNode(nodeNumber=rod[0], storeInternal=True, outputVariableType=exu.OutputVariableType.Position))
     mbs.Assemble()
-    s = exudyn_settings(exu, dt, t_end)
-    start = time.perf_counter()
-    mbs.SolveDynamic(s)
-    wall = time.perf_counter() - start
-    d = mbs.GetSensorStoredData(sensor)
+    d, wall = solve_timed(exu, mbs, sensor, dt, t_end)
     return d[:, 0], d[:, 1], wall
 
 
 def exudyn_four_bar(elements, dt, t_end, push=0.11, load_steps=10):
     import exudyn as exu
-    from exudyn.itemInterface import Cable2D, CoordinateConstraint, MarkerNodeCoordinate, NodePointGround, SensorNode
+    from exudyn.itemInterface import Cable2D, CoordinateConstraint, SensorNode
     from exudyn.beams import GenerateStraightLineANCFCable2D
 
     E, rho = 206e9, 7850.0
-    sc = exu.SystemContainer()
-    mbs = sc.AddSystem()
-    ground = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=mbs.AddNode(NodePointGround()), coordinate=0))
+    sc, mbs, ground = new_system(exu)
 
     def strip(b, h):
         A, I = b * h, b * h ** 3 / 12
@@ -194,20 +203,17 @@ def exudyn_four_bar(elements, dt, t_end, push=0.11, load_steps=10):
     coupler = GenerateStraightLineANCFCable2D(mbs, [0, 0.5, 0], [0.4, 0.5, 0], elements, strip(0.025, 0.002))[0]
     right = GenerateStraightLineANCFCable2D(mbs, [0.4, 0.5, 0], [0.4, 0, 0], elements, strip(0.025, 0.001), fixedConstraintsNode1=clamp)[0]
 
-    def coordinate(node, k):
-        return mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node, coordinate=k))
-
     def bracket(a, b):
         """Rigid 90-degree bracket: equal positions, and b's slope is a's turned by -90 degrees,
         (x', y') -> (y', -x') (on the coordinates, which are displacements from the reference)."""
         for k in (0, 1):
-            mbs.AddObject(CoordinateConstraint(markerNumbers=[coordinate(a, k), coordinate(b, k)]))
-        mbs.AddObject(CoordinateConstraint(markerNumbers=[coordinate(a, 3), coordinate(b, 2)]))
-        mbs.AddObject(CoordinateConstraint(markerNumbers=[coordinate(a, 2), coordinate(b, 3)], factorValue1=-1.0))
+            mbs.AddObject(CoordinateConstraint(markerNumbers=[coordinate(mbs, a, k), coordinate(mbs, b, k)]))
+        mbs.AddObject(CoordinateConstraint(markerNumbers=[coordinate(mbs, a, 3), coordinate(mbs, b, 2)]))
+        mbs.AddObject(CoordinateConstraint(markerNumbers=[coordinate(mbs, a, 2), coordinate(mbs, b, 3)], factorValue1=-1.0))
 
     bracket(left[-1], coupler[0])
     bracket(coupler[-1], right[0])
-    hold = mbs.AddObject(CoordinateConstraint(markerNumbers=[ground, coordinate(coupler[-1], 0)]))
+    hold = mbs.AddObject(CoordinateConstraint(markerNumbers=[ground, coordinate(mbs, coupler[-1], 0)]))
     sensor = mbs.AddSensor(SensorNode(nodeNumber=coupler[elements // 2], storeInternal=True,
                                       outputVariableType=exu.OutputVariableType.Displacement))
     mbs.Assemble()
@@ -220,11 +226,7 @@ def exudyn_four_bar(elements, dt, t_end, push=0.11, load_steps=10):
         mbs.SetObjectParameter(hold, "offset", push * k / load_steps)
         mbs.SolveStatic(static, updateInitialValues=True)
     mbs.SetObjectParameter(hold, "activeConnector", False)
-    s = exudyn_settings(exu, dt, t_end, modified_newton=False)
-    start = time.perf_counter()
-    mbs.SolveDynamic(s)
-    wall = time.perf_counter() - start
-    d = mbs.GetSensorStoredData(sensor)
+    d, wall = solve_timed(exu, mbs, sensor, dt, t_end, modified_newton=False)
     return d[:, 0], d[:, 1], wall
 
 
