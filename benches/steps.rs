@@ -117,9 +117,8 @@ fn runs(c: &mut Criterion) {
         let tolerance = Tolerance { value: 1e-4, columns: vec![probe_columns(&model)[0].clone()] };
         group.bench_function(format!("{name}_{t_end}s_to_tolerance_1e-4"), |b| {
             b.iter(|| {
-                black_box(
-                    run_to_tolerance(&targeted, &tolerance, None, |_, _| {}).outcome.unwrap().rows.len(),
-                )
+                let mut sim = Simulation::new(targeted.clone()).unwrap();
+                black_box(run_to_tolerance(&mut sim, &tolerance, None, |_, _| {}).outcome.unwrap().rows.len())
             })
         });
     }

@@ -3,7 +3,7 @@
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
-use gmsm::mechanism::accuracy::{run_to_tolerance, run_with_error_estimate, work_precision};
+use gmsm::mechanism::accuracy::{AskedRun, run_as_asked, work_precision};
 use gmsm::mechanism::builtin;
 use gmsm::mechanism::joints::{JointSet, joint_equations};
 use gmsm::mechanism::model::{JointSpec, Model, Overrides, SpringEnd, Subintervals};
@@ -251,33 +251,19 @@ fn run_dynamic(model: Model, output: &str, quiet: bool, estimate: bool) -> ExitC
     let name = model.name.clone();
     let mut progress = TerminalProgress::new(!quiet);
     let observe = |s: &Simulation, t_end: f64| progress.update(s.t(), t_end);
-    let (outcome, errors, target, dt) = match model.analysis.tolerance.clone() {
-        Some(tolerance) => {
-            if !estimate && !quiet {
-                sayln!(
-                    "  note: --no-estimate is ignored: a run to analysis.tolerance steers by its estimate"
-                );
-            }
-            let run = run_to_tolerance(&model, &tolerance, None, observe);
-            let dt = run.report.chosen_attempt().map_or(model.analysis.dt, |a| a.dt);
-            (run.outcome, run.estimate, Some(run.report), dt)
-        }
-        None => {
-            let mut sim = match Simulation::new(model) {
-                Ok(s) => s,
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    return ExitCode::from(1);
-                }
-            };
-            let (outcome, errors) = if estimate {
-                run_with_error_estimate(&mut sim, None, observe)
-            } else {
-                (sim.run_with(None, observe), None)
-            };
-            (outcome, errors, None, sim.dt())
+    if model.analysis.tolerance.is_some() && !estimate && !quiet {
+        sayln!("  note: --no-estimate is ignored: a run to analysis.tolerance steers by its estimate");
+    }
+    let mut sim = match Simulation::new(model) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(1);
         }
     };
+    let AskedRun { outcome, estimate: errors, tolerance: target } =
+        run_as_asked(&mut sim, None, estimate, observe);
+    let dt = sim.dt();
     progress.finish();
     let (res, failure) = match outcome {
         Ok(r) => (r, None),

@@ -5,8 +5,7 @@
 
 use std::time::Instant;
 
-use gmsm_mechanism::accuracy::run_to_tolerance;
-use gmsm_mechanism::results::RunResult;
+use gmsm_mechanism::accuracy::run_as_asked;
 use gmsm_mechanism::statics::solve_static;
 use gmsm_mechanism::stepping::Simulation;
 
@@ -110,15 +109,13 @@ pub struct Row {
 pub fn run_case(scene: &str, case: &[String]) -> Row {
     let start = Instant::now();
     let outcome = load_scene_with(scene, case).map_err(|e| e.to_string()).and_then(|model| {
-        if let Some(tolerance) = model.analysis.tolerance.clone() {
-            let run = run_to_tolerance(&model, &tolerance, None, |_, _| {});
+        if model.analysis.dynamic {
+            let mut sim = Simulation::new(model).map_err(|e| e.to_string())?;
+            let run = run_as_asked(&mut sim, None, false, |_, _| {});
             let mut values = run.outcome.map_err(|f| f.to_string())?.summary();
             values.extend(run.estimate.iter().flat_map(|e| e.summary()));
-            values.extend(run.report.summary());
+            values.extend(run.tolerance.iter().flat_map(|r| r.summary()));
             Ok(values)
-        } else if model.analysis.dynamic {
-            let mut sim = Simulation::new(model).map_err(|e| e.to_string())?;
-            sim.run(None).map(|r: RunResult| r.summary()).map_err(|f| f.to_string())
         } else {
             let r = solve_static(&model).map_err(|e| e.to_string())?;
             let mut values = r.outputs();

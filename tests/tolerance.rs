@@ -8,6 +8,7 @@ use gmsm_mechanism::accuracy::run_to_tolerance;
 use gmsm_mechanism::model::{Model, Tolerance};
 use gmsm_mechanism::results::RunResult;
 use gmsm_mechanism::scene::from_toml;
+use gmsm_mechanism::stepping::Simulation;
 
 /// Largest |a − reference| of `column` over a's rows, the reference interpolated linearly in
 /// time (its step is a fraction of a's, and need not divide it).
@@ -24,7 +25,8 @@ fn true_error(a: &RunResult, reference: &RunResult, column: &str) -> f64 {
 
 fn check(model: Model, column: &str, tolerance: f64, reference: Model) {
     let tol = Tolerance { value: tolerance, columns: vec![column.into()] };
-    let targeted = run_to_tolerance(&model, &tol, None, |_, _| {});
+    let mut sim = Simulation::new(model.clone()).unwrap();
+    let targeted = run_to_tolerance(&mut sim, &tol, None, |_, _| {});
     let (res, report) = (targeted.outcome.unwrap(), targeted.report);
     let chosen = report.chosen_attempt().unwrap();
     let error = true_error(&res, &run(reference), column);

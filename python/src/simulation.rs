@@ -3,7 +3,7 @@
 
 use std::collections::BTreeMap;
 
-use gmsm_mechanism::accuracy::{run_to_tolerance, run_with_error_estimate};
+use gmsm_mechanism::accuracy::run_as_asked;
 use gmsm_mechanism::link::{X, Y};
 use gmsm_mechanism::observe::{Recorder, energy_columns};
 use gmsm_mechanism::progress::TerminalProgress;
@@ -152,21 +152,8 @@ impl PySimulation {
                     take(s, &mut snaps);
                 }
             };
-            let (outcome, errors, report) = match sim.model().analysis.tolerance.clone() {
-                Some(tolerance) => {
-                    let model = sim.model().clone();
-                    let run = run_to_tolerance(&model, &tolerance, t_end, observe);
-                    if let Some(chosen) = run.simulation {
-                        *sim = chosen;
-                    }
-                    (run.outcome, run.estimate, Some(run.report))
-                }
-                None if estimate_error => {
-                    let (outcome, errors) = run_with_error_estimate(sim, t_end, observe);
-                    (outcome, errors, None)
-                }
-                None => (sim.run_with(t_end, observe), None, None),
-            };
+            let run = run_as_asked(sim, t_end, estimate_error, observe);
+            let (outcome, errors, report) = (run.outcome, run.estimate, run.tolerance);
             bar.finish();
             (outcome, errors, snaps, report)
         });

@@ -10,4 +10,4 @@ pub use self::estimate::{
     ColumnError, ErrorEstimate, SPACE_ERROR_GROWTH_AT_HALF_DT, run_with_error_estimate, time_order,
 };
 pub use self::precision::{PrecisionError, PrecisionPoint, PrecisionReport, work_precision};
-pub use self::target::{Attempt, TargetedRun, ToleranceReport, run_to_tolerance};
+pub use self::target::{AskedRun, Attempt, TargetedRun, ToleranceReport, run_as_asked, run_to_tolerance};

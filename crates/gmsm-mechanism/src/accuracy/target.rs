@@ -148,18 +148,52 @@ pub struct TargetedRun {
     pub estimate: Option<ErrorEstimate>,
     /// The search.
     pub report: ToleranceReport,
-    /// The chosen attempt's simulation, at its end.
-    pub simulation: Option<Simulation>,
 }
 
-/// Runs `model` to `t_end` at steps chosen to meet `tolerance` (module docs), with `observe`
-/// after every step of every attempt (each attempt starts again at t = 0).
+/// What [`run_as_asked`] returns: the run, its estimate when one was made, and the search when
+/// the scene has a tolerance.
+pub struct AskedRun {
+    /// The run's result, or its failure.
+    pub outcome: Result<RunResult, Box<RunFailure>>,
+    /// Its error estimate.
+    pub estimate: Option<ErrorEstimate>,
+    /// The tolerance search, with `analysis.tolerance`.
+    pub tolerance: Option<ToleranceReport>,
+}
+
+/// Runs `sim` as its scene asks: to `analysis.tolerance` when it has one (always with the
+/// estimate, which steers the search), else with the error estimate when `estimate`, or alone.
+/// The one rule for the command line and Python.
+pub fn run_as_asked(
+    sim: &mut Simulation,
+    t_end: Option<f64>,
+    estimate: bool,
+    observe: impl FnMut(&Simulation, f64),
+) -> AskedRun {
+    match sim.model().analysis.tolerance.clone() {
+        Some(tolerance) => {
+            let run = run_to_tolerance(sim, &tolerance, t_end, observe);
+            AskedRun { outcome: run.outcome, estimate: run.estimate, tolerance: Some(run.report) }
+        }
+        None if estimate => {
+            let (outcome, estimate) = run_with_error_estimate(sim, t_end, observe);
+            AskedRun { outcome, estimate, tolerance: None }
+        }
+        None => AskedRun { outcome: sim.run_with(t_end, observe), estimate: None, tolerance: None },
+    }
+}
+
+/// Runs `sim`'s scene to `t_end` at steps chosen to meet `tolerance` (module docs), with
+/// `observe` after every step of every attempt (each attempt starts at t = 0). The first attempt
+/// is `sim` itself when it has not run yet; `sim` is left as the chosen attempt, at its end.
 pub fn run_to_tolerance(
-    model: &Model,
+    sim: &mut Simulation,
     tolerance: &Tolerance,
     t_end: Option<f64>,
     mut observe: impl FnMut(&Simulation, f64),
 ) -> TargetedRun {
+    let model = sim.model().clone();
+    let model = &model;
     let columns = if tolerance.columns.is_empty() { probe_columns(model) } else { tolerance.columns.clone() };
     let mut report = ToleranceReport {
         tolerance: tolerance.value,
@@ -174,20 +208,17 @@ pub fn run_to_tolerance(
     // four-bar's start needs the paper's 20 where the automatic 5 fails).
     let mut m = model.clone();
     m.analysis.tolerance = None;
-    // The run that met the tolerance at least cost, and the last that did not.
+    // The run that met the tolerance at least cost, and the last that did not; with the
+    // attempt's own simulation (None: the caller's `sim`).
     let mut best: Option<(RunResult, ErrorEstimate, usize, Option<Simulation>)> = None;
     let mut fallback = None;
     let mut last_failure = None;
     let mut d_grown = false;
     for k in 0..MAX_ATTEMPTS {
         let start = Instant::now();
-        let (sim, run, estimate) = match Simulation::new(m.clone()) {
-            Ok(mut sim) => {
-                let (run, estimate) = run_with_error_estimate(&mut sim, t_end, &mut observe);
-                (Some(sim), run, estimate)
-            }
-            Err(error) => (None, Err(Box::new(RunFailure { error, partial: RunResult::default() })), None),
-        };
+        // A fresh `sim` serves the first attempt, whose steps are the scene's.
+        let fresh = k == 0 && sim.stats().steps == 0;
+        let (own, run, estimate) = attempt(fresh.then_some(&mut *sim), &m, t_end, &mut observe);
         let wall_time = start.elapsed().as_secs_f64();
         report.wall_time += wall_time;
         let (dt, step) = (m.analysis.dt, m.analysis.step);
@@ -220,16 +251,16 @@ pub fn run_to_tolerance(
         });
         let error = time_error + space_error;
         if error <= tolerance.value {
-            best = Some((run, estimate, k, sim));
+            best = Some((run, estimate, k, own));
             if error >= tolerance.value / NEEDLESS {
                 break;
             }
         } else if best.is_some() || !error.is_finite() {
             // Coarsened too far (the finer run stands), or no estimate to steer by.
-            fallback = Some((run, estimate, k, sim));
+            fallback = Some((run, estimate, k, own));
             break;
         } else {
-            fallback = Some((run, estimate, k, sim));
+            fallback = Some((run, estimate, k, own));
         }
         let (next_dt, mut next_step) = next_steps(&m, time_error, space_error, tolerance.value, order);
         // `d` grows once at most: a coarser `d` after a miss has been seen to miss again (the
@@ -245,10 +276,13 @@ pub fn run_to_tolerance(
         m.analysis.step = next_step;
     }
     match best.or(fallback) {
-        Some((run, estimate, k, simulation)) => {
+        Some((run, estimate, k, own)) => {
             report.chosen = Some(k);
             report.met = report.attempts[k].error() <= tolerance.value;
-            TargetedRun { outcome: Ok(run), estimate: Some(estimate), report, simulation }
+            if let Some(own) = own {
+                *sim = own;
+            }
+            TargetedRun { outcome: Ok(run), estimate: Some(estimate), report }
         }
         None => {
             let failure = last_failure.unwrap_or_else(|| {
@@ -257,8 +291,29 @@ pub fn run_to_tolerance(
                     partial: RunResult::default(),
                 })
             });
-            TargetedRun { outcome: Err(failure), estimate: None, report, simulation: None }
+            TargetedRun { outcome: Err(failure), estimate: None, report }
         }
+    }
+}
+
+/// One attempt with its estimate: on `sim` when given, else on a new simulation of `m`, which is
+/// returned with the outcome.
+fn attempt(
+    sim: Option<&mut Simulation>,
+    m: &Model,
+    t_end: Option<f64>,
+    observe: impl FnMut(&Simulation, f64),
+) -> (Option<Simulation>, Result<RunResult, Box<RunFailure>>, Option<ErrorEstimate>) {
+    if let Some(sim) = sim {
+        let (run, estimate) = run_with_error_estimate(sim, t_end, observe);
+        return (None, run, estimate);
+    }
+    match Simulation::new(m.clone()) {
+        Ok(mut s) => {
+            let (run, estimate) = run_with_error_estimate(&mut s, t_end, observe);
+            (Some(s), run, estimate)
+        }
+        Err(error) => (None, Err(Box::new(RunFailure { error, partial: RunResult::default() })), None),
     }
 }
 

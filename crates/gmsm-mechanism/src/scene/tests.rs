@@ -576,7 +576,8 @@ fn solve_briefly(mut m: Model, thorough: bool) {
     m.analysis.t_end = t_end;
     if let Some(tolerance) = m.analysis.tolerance.clone() {
         // The search: every attempt a few steps long, any outcome but a panic or a NaN.
-        let run = crate::accuracy::run_to_tolerance(&m, &tolerance, Some(t_end), |_, _| {});
+        let Ok(mut sim) = crate::stepping::Simulation::new(m) else { return };
+        let run = crate::accuracy::run_to_tolerance(&mut sim, &tolerance, Some(t_end), |_, _| {});
         if let Ok(r) = run.outcome {
             assert!(r.rows.iter().all(|row| row.iter().all(|v| v.is_finite())), "non-finite row");
         }
