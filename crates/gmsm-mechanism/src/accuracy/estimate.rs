@@ -148,7 +148,8 @@ impl Companion {
     }
 }
 
-/// The companion runs: `(d, 2Δt)`, and `(2d, 2Δt)` — or `(2d, Δt)` when the former failed.
+/// The companion runs: `(d, 2Δt)` and `(2d, 2Δt)`, with `(2d, Δt)` for the space part when
+/// either of them stopped.
 struct Companions {
     time: Companion,
     space: Companion,
