@@ -94,8 +94,9 @@ pub(super) fn residual_tolerance(model: &Model, ca: f64) -> f64 {
     DYNAMIC_RESIDUAL_TOL.max(1e-3 * f64::EPSILON * lambda4)
 }
 
-/// Newton settings for time steps: full Newton within a step, the last factorisation reused
-/// for the first iteration of the next step.
+/// Newton settings for time steps: a fresh Jacobian at each step's predicted guess, kept for the
+/// step's further iterations while each contracts the residual tenfold (chord steps, a residual
+/// march each), rebuilt when one does not.
 ///
 /// The residual tolerance is on the scaled residual (forces against the inertial force scale
 /// of the step, positions against the link length). It is so small because the energy balance
@@ -106,13 +107,18 @@ pub(super) fn dynamic_newton_options() -> NewtonOptions {
         residual_tol: DYNAMIC_RESIDUAL_TOL,
         step_tol: 1e-14,
         max_iterations: 30,
-        // Measured on the shipped scenes: a fresh Jacobian per iteration, with the previous
-        // step's factorisation kept for each step's first iteration, needs ~2 iterations per
-        // step (slider crank 2.02, spin-up 1.95, four-bar 3.07) at the same wall time as modified
-        // Newton, which needed 3.4-6.3 (Reuse { max_age: 6, max_contraction: 0.25 }).
-        jacobian: JacobianUpdate::EveryIteration,
-        reuse_across_solves: true,
-        speculative_jacobian: true,
+        // Measured (`gmsm run --no-estimate`, interleaved, same results to 1e-10): the guess
+        // extrapolated from three steps is close enough that one Newton step from it usually
+        // converges. Per step that is one variational march and one residual march (slider
+        // crank dt 1.25e-3: 1.04 iterations, 654 right-hand sides per step, 0.16 → 0.12 s;
+        // spin-up dt 5e-3: 0.61 → 0.58 s, 0.79 → 0.70 s; four-bar even). The previous rule,
+        // the last step's factorisation for the first iteration and then a fresh Jacobian,
+        // took a residual march, a variational march and another residual march (957 per
+        // step on the slider crank). Reusing factorisations across steps (modified Newton)
+        // needed 3.4-6.3 iterations at no gain.
+        jacobian: JacobianUpdate::Reuse { max_age: 8, max_contraction: 0.1 },
+        reuse_across_solves: false,
+        speculative_jacobian: false,
         ..Default::default()
     }
 }
