@@ -17,7 +17,7 @@ pub mod sweep;
 use std::fmt::Write as _;
 use std::path::Path;
 
-use gmsm_mechanism::accuracy::ErrorEstimate;
+use gmsm_mechanism::accuracy::{ErrorEstimate, ToleranceReport};
 use gmsm_mechanism::builtin;
 use gmsm_mechanism::model::Model;
 use gmsm_mechanism::path::{PathResult, PointKind};
@@ -139,8 +139,9 @@ pub fn summary(name: &str, dt: f64, t: f64, res: &RunResult) -> String {
 /// The error estimate of a run, one line per probe column and for the total energy.
 pub fn error_summary(e: &ErrorEstimate) -> String {
     let mut out = format!(
-        "  error estimate (Richardson: 2dt for time, order {} in time; 2d at 2dt for space, times 4)\n",
-        e.time_order
+        "  error estimate (Richardson: 2dt for time, order {} in time; {})\n",
+        e.time_order,
+        e.space_from.describe()
     );
     let fmt = |v: Option<(f64, f64)>| v.map_or("n/a".to_string(), |(m, _)| format!("{m:.2e}"));
     let span = match e.covered_until {
@@ -281,7 +282,28 @@ pub fn write_path(r: &PathResult, path: &str) -> std::io::Result<Vec<String>> {
 
 /// A run as the text of `path`: JSON when it ends in `.json`, CSV otherwise.
 pub fn result_text(res: &RunResult, path: &str) -> String {
-    if path.ends_with(".json") { res.to_json() } else { res.to_csv() }
+    run_text(res, path, None, None)
+}
+
+/// [`result_text`] of a dynamic run with its error estimate and tolerance report, which a JSON
+/// output carries as `error_estimate` and `tolerance` (a CSV holds the columns only).
+pub fn run_text(
+    res: &RunResult,
+    path: &str,
+    estimate: Option<&ErrorEstimate>,
+    tolerance: Option<&ToleranceReport>,
+) -> String {
+    if !path.ends_with(".json") {
+        return res.to_csv();
+    }
+    let mut extra = serde_json::Map::new();
+    if let Some(e) = estimate {
+        extra.insert("error_estimate".into(), e.to_json_value());
+    }
+    if let Some(r) = tolerance {
+        extra.insert("tolerance".into(), r.to_json_value());
+    }
+    res.to_json_with(extra)
 }
 
 /// Runs `model` (statics or dynamics), prints the summary and writes every column to `csv`.

@@ -279,10 +279,7 @@ fn run_dynamic(model: Model, output: &str, quiet: bool, estimate: bool) -> ExitC
             sayln!("  {}", r.line());
         }
     }
-    let mut text = gmsm::result_text(&res, output);
-    if let (Some(r), true) = (&target, output.ends_with(".json")) {
-        text = r.add_to_json(&text);
-    }
+    let text = gmsm::run_text(&res, output, errors.as_ref(), target.as_ref());
     let written = write_or_fail(output, &text, quiet);
     match failure {
         Some(f) => {

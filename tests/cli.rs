@@ -36,6 +36,16 @@ fn run_writes_csv_and_json_and_prints_a_summary() {
         "{}",
         &j[..200.min(j.len())]
     );
+    // The JSON carries the error estimate the summary prints, per column; without the estimate
+    // it has none.
+    let doc: serde_json::Value = serde_json::from_str(&j).unwrap();
+    let e = &doc["error_estimate"];
+    assert!(e["columns"]["slider.x"]["time_max"].as_f64().unwrap() > 0.0, "{e}");
+    assert!(e["time_order"] == 2 && e["space_from"] == "2d_2dt" && e["time_until"].is_null(), "{e}");
+    let out = gmsm(&["run", "slider_crank", "--t-end", "0.05", "--no-estimate", "--quiet", "-o", &json]);
+    assert!(out.status.success());
+    let doc: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert!(doc.get("error_estimate").is_none() && doc.get("stats").is_some());
 }
 
 #[test]
@@ -329,11 +339,13 @@ fn a_run_to_a_tolerance_reports_its_search_in_the_summary_and_the_json() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(stdout.contains("tolerance 1.0e-4 on slider.x: met with dt ="), "{stdout}");
-    let j = std::fs::read_to_string(&json).unwrap();
-    assert!(
-        j.contains("\"tolerance\":{") && j.contains("\"met\":true") && j.contains("\"attempts\":["),
-        "{j:.300}"
-    );
+    let j: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let report = &j["tolerance"];
+    assert!(report["met"] == true && report["attempts"].is_array(), "{report}");
+    // The chosen attempt's estimate comes along, below the tolerance.
+    let e = &j["error_estimate"]["columns"]["slider.x"];
+    let total = e["space_max"].as_f64().unwrap() + e["time_max"].as_f64().unwrap();
+    assert!(total <= 1e-4, "{e}");
     let out = gmsm(&[
         "run",
         "slider_crank",

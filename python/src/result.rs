@@ -134,6 +134,7 @@ impl PyRunResult {
             d.set_item("error_estimate", est)?;
             d.set_item("error_notes", e.notes.clone())?;
             d.set_item("time_order", e.time_order)?;
+            d.set_item("space_from", e.space_from.key())?;
             // When a companion failed part-way, its estimate covers t <= this only.
             d.set_item("space_estimate_until", e.covered_until.0)?;
             d.set_item("time_estimate_until", e.covered_until.1)?;

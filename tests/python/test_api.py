@@ -64,7 +64,7 @@ def test_run_result_arrays_are_consistent():
     assert "slider.x" in res and "nope" not in res
     est = res.stats["error_estimate"]["slider.x"]
     assert est["time_max"] > est["space_max"] > 0, est
-    assert res.stats["time_order"] == 2
+    assert res.stats["time_order"] == 2 and res.stats["space_from"] == "2d_2dt"
     assert res.stats["time_estimate_until"] is None and res.stats["space_estimate_until"] is None
     quick = gmsm.Simulation(gmsm.Scene.builtin("slider_crank").with_params(t_end=0.05)).run(progress=False, estimate_error=False)
     assert "error_estimate" not in quick.stats

@@ -248,9 +248,15 @@ impl RunResult {
     /// JSON text: `{"columns": [...], "data": {"t": [...], ...}, "stats": {...}}`, every
     /// statistic included, non-finite values as `null`.
     pub fn to_json(&self) -> String {
+        self.to_json_with(serde_json::Map::new())
+    }
+
+    /// [`to_json`](Self::to_json) with more top-level entries after `stats` (the CLI adds the
+    /// run's `error_estimate` and `tolerance` report).
+    pub fn to_json_with(&self, extra: serde_json::Map<String, serde_json::Value>) -> String {
         let mut out = Vec::new();
         let mut ser = serde_json::Serializer::with_formatter(&mut out, Spaced);
-        let doc = Document { columns: &self.columns, data: Data(self), stats: &self.stats };
+        let doc = Document { columns: &self.columns, data: Data(self), stats: &self.stats, extra };
         // Writing to memory cannot fail, and every key is a string.
         doc.serialize(&mut ser).expect("a run serializes to JSON");
         out.push(b'\n');
@@ -275,6 +281,8 @@ struct Document<'a> {
     columns: &'a [String],
     data: Data<'a>,
     stats: &'a RunStats,
+    #[serde(flatten)]
+    extra: serde_json::Map<String, serde_json::Value>,
 }
 
 /// The columns of a run as a map from name to series.

@@ -46,6 +46,34 @@ pub struct ColumnError {
     pub time: Option<(f64, f64)>,
 }
 
+/// Which companion run the space estimate came from (module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SpaceCompanion {
+    /// `(2d, 2Δt)` against `(d, 2Δt)`, scaled by [`SPACE_ERROR_GROWTH_AT_HALF_DT`].
+    #[default]
+    AtDoubleDt,
+    /// `(2d, Δt)` against the run itself, when a `2Δt` companion stopped.
+    AtDt,
+}
+
+impl SpaceCompanion {
+    /// How the summary names it.
+    pub fn describe(self) -> &'static str {
+        match self {
+            SpaceCompanion::AtDoubleDt => "2d at 2dt for space, times 4",
+            SpaceCompanion::AtDt => "2d at dt for space",
+        }
+    }
+
+    /// Its key in the JSON output and in Python (`"2d_2dt"`, `"2d_dt"`).
+    pub fn key(self) -> &'static str {
+        match self {
+            SpaceCompanion::AtDoubleDt => "2d_2dt",
+            SpaceCompanion::AtDt => "2d_dt",
+        }
+    }
+}
+
 /// The estimates of a run.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct ErrorEstimate {
@@ -53,6 +81,8 @@ pub struct ErrorEstimate {
     pub columns: Vec<ColumnError>,
     /// Order assumed for the time integrator.
     pub time_order: u32,
+    /// The companion the space part came from.
+    pub space_from: SpaceCompanion,
     /// Why an estimate is missing or partial, if one is.
     pub notes: Vec<String>,
     /// When a companion failed part-way: the last time its estimate covers (space, time).
@@ -61,6 +91,35 @@ pub struct ErrorEstimate {
 }
 
 impl ErrorEstimate {
+    /// The estimate as a run's JSON output carries it (`error_estimate`): per column
+    /// `space_max`, `space_end`, `time_max`, `time_end` (null where there is none), then
+    /// `notes`, `time_order`, `space_from` and the `space_until` / `time_until` of a companion
+    /// that stopped part-way (Python's `res.stats` names the same `error_estimate`,
+    /// `error_notes`, `time_order`, `space_from`, `space_estimate_until`, `time_estimate_until`).
+    pub fn to_json_value(&self) -> serde_json::Value {
+        let columns: serde_json::Map<String, serde_json::Value> = self
+            .columns
+            .iter()
+            .map(|c| {
+                let part = |p: Option<(f64, f64)>| (p.map(|v| v.0), p.map(|v| v.1));
+                let ((space_max, space_end), (time_max, time_end)) = (part(c.space), part(c.time));
+                let entry = serde_json::json!({
+                    "space_max": space_max, "space_end": space_end,
+                    "time_max": time_max, "time_end": time_end,
+                });
+                (c.column.clone(), entry)
+            })
+            .collect();
+        serde_json::json!({
+            "columns": columns,
+            "notes": self.notes,
+            "time_order": self.time_order,
+            "space_from": self.space_from.key(),
+            "space_until": self.covered_until.0,
+            "time_until": self.covered_until.1,
+        })
+    }
+
     /// The estimate of one column.
     pub fn column(&self, name: &str) -> Option<&ColumnError> {
         self.columns.iter().find(|c| c.column == name)
@@ -192,7 +251,9 @@ impl Companions {
 
     /// The estimate of `run`'s errors, for an integrator of order `order`.
     fn estimate(self, run: &RunResult, order: u32) -> ErrorEstimate {
-        let mut estimate = ErrorEstimate { time_order: order, ..Default::default() };
+        let space_from =
+            if self.space_at_double_dt { SpaceCompanion::AtDoubleDt } else { SpaceCompanion::AtDt };
+        let mut estimate = ErrorEstimate { time_order: order, space_from, ..Default::default() };
         let space_setting = if self.space_at_double_dt { "step 2d and 2 dt" } else { "step 2d" };
         let time_run = usable(self.time, &mut estimate.notes, "time", "2 dt");
         let space_run = usable(self.space, &mut estimate.notes, "space", space_setting);

@@ -87,15 +87,9 @@ impl ToleranceReport {
         self.chosen.and_then(|k| self.attempts.get(k))
     }
 
-    /// A run's JSON text (`RunResult::to_json`) with this report added under `tolerance`.
-    pub fn add_to_json(&self, json: &str) -> String {
-        match (serde_json::from_str::<serde_json::Value>(json), serde_json::to_value(self)) {
-            (Ok(serde_json::Value::Object(mut fields)), Ok(report)) => {
-                fields.insert("tolerance".into(), report);
-                serde_json::Value::Object(fields).to_string()
-            }
-            _ => json.to_string(),
-        }
+    /// The report as a run's JSON output carries it (`tolerance`).
+    pub fn to_json_value(&self) -> serde_json::Value {
+        serde_json::to_value(self).unwrap_or(serde_json::Value::Null)
     }
 
     /// A design study's columns: the steps chosen (`tolerance.dt`, `tolerance.step`,
