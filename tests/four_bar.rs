@@ -4,7 +4,7 @@ mod common;
 
 use common::{col, run, scene};
 use gmsm_mechanism::error::SimError;
-use gmsm_mechanism::model::Integrator;
+use gmsm_mechanism::model::{Integrator, Subintervals};
 use gmsm_mechanism::stepping::Simulation;
 
 /// Mean period from the downward zero crossings of `v`.
@@ -77,4 +77,21 @@ fn undamped_newmark_on_the_four_bar_runs_or_names_the_instability() {
             assert!(f.error.to_string().contains("generalized_alpha"));
         }
     }
+}
+
+/// At dt = 6.25e-4 with N automatic (12) and d = 0.0025 the first release sub-step (dt/32)
+/// does not converge on 12 subintervals. It is recovered like any failed step, with more
+/// subintervals, and the run goes on with the energy it started with.
+#[test]
+fn a_release_sub_step_that_fails_is_recovered() {
+    let mut model = scene("four_bar", Some(6.25e-4), Some(0.02));
+    model.analysis.subintervals = Subintervals::Auto;
+    model.analysis.step = 0.0025;
+    model.analysis.integrator = Integrator::GeneralizedAlpha { rho_inf: 0.9 };
+    let r = run(model);
+    assert!(r.stats.refinements >= 1 && r.stats.subintervals > 12, "{:?}", r.stats);
+    let total = col(&r, "energy.total");
+    let strain0 = col(&r, "energy.strain")[0];
+    let drift = (total[total.len() - 1] - total[0]).abs() / strain0;
+    assert!(drift < 1e-4, "energy drift {drift:e} of the initial strain energy");
 }
