@@ -29,23 +29,33 @@ impl LinkState {
 /// The unknowns of the last steps, for the extrapolated guess of the next.
 #[derive(Debug, Clone, Default)]
 pub(super) struct Predictor {
-    /// The unknowns one and two steps ago.
+    /// The unknowns one, two and three steps ago.
     prev: Option<Vec<f64>>,
     prev2: Option<Vec<f64>>,
+    prev3: Option<Vec<f64>>,
 }
 
 impl Predictor {
-    /// The guess from the current unknowns `mu`: quadratic through the last three steps
-    /// (linear after one), so that the first Newton correction starts an order of Δt smaller.
+    /// The guess from the current unknowns `mu`: cubic through the last four steps (linear,
+    /// then quadratic while fewer are known), so that one Newton step from it usually meets
+    /// the tolerance. Measured against the quadratic guess (`gmsm run --no-estimate`): the
+    /// spin-up at dt = 0.005 took 1.00 Newton iterations per step instead of 1.66 and 1600
+    /// right-hand sides per step instead of 2125 (0.63 → 0.51 s), at dt = 0.0025 1.08 instead of
+    /// 1.71; the slider crank 1.00 instead of 1.04; the four-bar 5.5 instead of 5.3.
     pub(super) fn guess(&self, mu: &[f64]) -> Vec<f64> {
         let mut guess = mu.to_vec();
-        match (&self.prev, &self.prev2) {
-            (Some(p1), Some(p2)) => {
+        match (&self.prev, &self.prev2, &self.prev3) {
+            (Some(p1), Some(p2), Some(p3)) => {
+                for (((g, a), b), c) in guess.iter_mut().zip(p1).zip(p2).zip(p3) {
+                    *g = 4.0 * (*g + b) - 6.0 * a - c;
+                }
+            }
+            (Some(p1), Some(p2), None) => {
                 for ((g, a), b) in guess.iter_mut().zip(p1).zip(p2) {
                     *g = 3.0 * (*g - a) + b;
                 }
             }
-            (Some(p1), None) => {
+            (Some(p1), None, _) => {
                 for (g, a) in guess.iter_mut().zip(p1) {
                     *g = 2.0 * *g - a;
                 }
@@ -57,6 +67,7 @@ impl Predictor {
 
     /// After a step from the unknowns `old`.
     pub(super) fn push(&mut self, old: Vec<f64>) {
+        self.prev3 = self.prev2.take();
         self.prev2 = self.prev.take();
         self.prev = Some(old);
     }
@@ -67,11 +78,12 @@ impl Predictor {
     }
 
     /// The history at half the step, from unknowns `mu` with this history at the full step:
-    /// `μ(t − dt/2) = (3 μ(t) + 6 μ(t − dt) − μ(t − 2 dt)) / 8` (quadratic), `μ(t − dt)` as kept.
+    /// `μ(t − dt/2) = (3 μ(t) + 6 μ(t − dt) − μ(t − 2 dt)) / 8` (quadratic), `μ(t − dt)` as kept
+    /// (the guesses at half the step are quadratic until a third half step is known).
     pub(super) fn halved(&self, mu: &[f64]) -> Self {
         let (Some(p1), Some(p2)) = (&self.prev, &self.prev2) else { return Self::default() };
         let half = mu.iter().zip(p1).zip(p2).map(|((a, b), c)| (3.0 * a + 6.0 * b - c) / 8.0).collect();
-        Self { prev: Some(half), prev2: Some(p1.clone()) }
+        Self { prev: Some(half), prev2: Some(p1.clone()), prev3: None }
     }
 }
 
