@@ -238,11 +238,13 @@ fn a_very_soft_crank_balances_energy_until_it_stops_with_a_typed_error() {
 
 #[test]
 fn a_failure_that_moves_later_with_half_the_step_is_the_steps() {
-    // Undamped Newmark on the rubber crank at dt = 0.01 fails at 2.63 s; from its checkpoint at
-    // 2.25 s the check run with dt/2 fails three steps later, at 2.66 s, short of its end: the
-    // sawtooth was already under way at the checkpoint. That was the verdict "the mechanism",
-    // yet the scene's own dt = 0.005 runs to 3 s: the failure moves with the step.
-    let f = Simulation::new(scene("slider_crank_rubber", Some(0.01), None)).unwrap().run(None).unwrap_err();
+    // Undamped Newmark on the rubber crank at dt = 0.009 fails at 2.67 s; from its checkpoint at
+    // 2.25 s the check run with dt/2 fails later, at 2.90 s, short of its end: the sawtooth was
+    // already under way at the checkpoint. That was the verdict "the mechanism", yet the
+    // scene's own dt = 0.005 runs to 3 s: the failure moves with the step. (Where such a
+    // growing sawtooth ends depends on rounding: at dt = 0.01 the check run failed three steps
+    // later until the Newton iteration changed, and now fails at 2.61 s, sooner.)
+    let f = Simulation::new(scene("slider_crank_rubber", Some(0.009), None)).unwrap().run(None).unwrap_err();
     let SimError::Instability { t, check, .. } = &f.error else { panic!("{}", f.error) };
     assert!(matches!(check, Some(InstabilityCheck::Later { at, .. }) if at > t), "{check:?}");
     assert!(f.error.to_string().contains("fails later"), "{}", f.error);
