@@ -29,7 +29,10 @@ def test_the_very_flexible_pendulum_reports_its_stiffness():
     assert 800 < res.stats["stiffness_exponent"] < 900
     tip_y = res["tip.y"]
     t = res["t"]
-    assert np.allclose(tip_y, -0.5 * 9.81 * t**2, rtol=1e-9, atol=1e-15)  # free fall at first
+    # Free fall at first, to the accuracy of Newton's residual tolerance: at this stiffness it
+    # is set by rounding (1e-3 eps lambda^4 = 1.2e-7 scaled), and one Newton step from the
+    # extrapolated guess meets it (the tip within 3e-8 of the fall).
+    assert np.allclose(tip_y, -0.5 * 9.81 * t**2, rtol=1e-7, atol=1e-15)
 
 
 def test_with_params_overrides_without_editing_toml():
