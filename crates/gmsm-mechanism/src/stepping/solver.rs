@@ -107,15 +107,14 @@ pub(super) fn dynamic_newton_options() -> NewtonOptions {
         residual_tol: DYNAMIC_RESIDUAL_TOL,
         step_tol: 1e-14,
         max_iterations: 30,
-        // Measured (`gmsm run --no-estimate`, interleaved, same results to 1e-10): the guess
-        // extrapolated from three steps is close enough that one Newton step from it usually
-        // converges. Per step that is one variational march and one residual march (slider
-        // crank dt 1.25e-3: 1.04 iterations, 654 right-hand sides per step, 0.16 → 0.12 s;
-        // spin-up dt 5e-3: 0.61 → 0.58 s, 0.79 → 0.70 s; four-bar even). The previous rule,
-        // the last step's factorisation for the first iteration and then a fresh Jacobian,
-        // took a residual march, a variational march and another residual march (957 per
-        // step on the slider crank). Reusing factorisations across steps (modified Newton)
-        // needed 3.4-6.3 iterations at no gain.
+        // Measured (`gmsm run --no-estimate`; docs/benchmarks.md): from the cubic guess one
+        // Newton step usually meets the tolerance, one variational and one residual march per
+        // step (slider crank dt 1.25e-3: 1.00 iterations, 640 right-hand sides per step, 0.225 →
+        // 0.123 s; spin-up dt 0.005: 1.00, 1600, 0.61 → 0.51 s; four-bar even, five chord steps
+        // from its poorer guess). The previous rule, the last step's factorisation for the
+        // first iteration and then a fresh Jacobian, took two iterations and three marches.
+        // Reusing factorisations across steps (modified Newton) needed 3.4-6.3 iterations at no
+        // gain.
         jacobian: JacobianUpdate::Reuse { max_age: 8, max_contraction: 0.1 },
         reuse_across_solves: false,
         speculative_jacobian: false,
