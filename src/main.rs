@@ -155,6 +155,10 @@ enum Command {
         /// No progress bar and no summary.
         #[arg(long, short)]
         quiet: bool,
+        /// Each case with its error estimate (a `COLUMN.error` column per probe column; about
+        /// twice the work of a case).
+        #[arg(long)]
+        estimate: bool,
     },
     /// Validate a scene and print its links, joints and equation counts.
     Check {
@@ -176,7 +180,9 @@ fn main() -> ExitCode {
             run(&scene, Overrides { t_end, dt, subintervals, step }, output, quiet, !no_estimate)
         }
         Command::Check { scene } => check(&scene),
-        Command::Sweep { scene, set, jobs, output, quiet } => sweep(&scene, &set, jobs, output, quiet),
+        Command::Sweep { scene, set, jobs, output, quiet, estimate } => {
+            sweep(&scene, &set, SweepOptions { jobs, output, quiet, estimate })
+        }
         Command::Path { scene, to, points, output } => path(&scene, to, points, output),
         Command::Modes { scene, count, subintervals, step, output } => {
             modes(&scene, count, Overrides { subintervals, step, ..Default::default() }, output)
@@ -406,8 +412,17 @@ fn precision(
 
 /// Exit code 2: bad input (a path that names nothing fails before any case runs); 1: some
 /// case failed (its row says why; the others ran).
-fn sweep(scene: &str, set: &[String], jobs: Option<usize>, output: Option<String>, quiet: bool) -> ExitCode {
+/// `gmsm sweep`'s flags besides the scene and the axes.
+struct SweepOptions {
+    jobs: Option<usize>,
+    output: Option<String>,
+    quiet: bool,
+    estimate: bool,
+}
+
+fn sweep(scene: &str, set: &[String], options: SweepOptions) -> ExitCode {
     use rayon::prelude::*;
+    let SweepOptions { jobs, output, quiet, estimate } = options;
     let axes: Result<Vec<_>, _> = set.iter().map(|a| gmsm::sweep::parse_axis(a)).collect();
     let axes = match axes {
         Ok(a) => a,
@@ -443,7 +458,7 @@ fn sweep(scene: &str, set: &[String], jobs: Option<usize>, output: Option<String
         cases
             .par_iter()
             .map(|case| {
-                let row = gmsm::sweep::run_case(scene, case);
+                let row = gmsm::sweep::run_case(scene, case, estimate);
                 bar.inc(1);
                 row
             })

@@ -102,16 +102,16 @@ pub struct Row {
     pub wall_time: f64,
 }
 
-/// Runs `scene` with `case` applied: a dynamic scene to its `t_end` (no error estimate, unless
-/// it has `analysis.tolerance`: then at the steps that meet it, with the estimate's and the
-/// search's columns), a static one solved. A case that cannot be loaded or that stops is a
-/// `failed` row.
-pub fn run_case(scene: &str, case: &[String]) -> Row {
+/// Runs `scene` with `case` applied: a dynamic scene to its `t_end` (with the error estimate's
+/// `COLUMN.error` columns when `estimate`; with `analysis.tolerance` at the steps that meet it,
+/// with the estimate's and the search's columns), a static one solved. A case that cannot be
+/// loaded or that stops is a `failed` row.
+pub fn run_case(scene: &str, case: &[String], estimate: bool) -> Row {
     let start = Instant::now();
     let outcome = load_scene_with(scene, case).map_err(|e| e.to_string()).and_then(|model| {
         if model.analysis.dynamic {
             let mut sim = Simulation::new(model).map_err(|e| e.to_string())?;
-            let run = run_as_asked(&mut sim, None, false, |_, _| {});
+            let run = run_as_asked(&mut sim, None, estimate, |_, _| {});
             let mut values = run.outcome.map_err(|f| f.to_string())?.summary();
             values.extend(run.estimate.iter().flat_map(|e| e.summary()));
             values.extend(run.tolerance.iter().flat_map(|r| r.summary()));

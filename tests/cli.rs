@@ -313,6 +313,22 @@ fn sweep_runs_the_cartesian_product_and_rows_equal_single_runs() {
     assert_eq!((cells[1].as_str(), cells[2].as_str()), ("38500000000.0", "[0.5, 0.5]"));
     let swept: f64 = cells[final_x].parse().unwrap();
     assert!((swept - x_end).abs() <= 1e-12 * x_end.abs(), "{swept} vs {x_end}");
+    assert!(!header.contains(&"slider.x.error"), "no estimate unless asked");
+
+    // --estimate: each row gets the estimate's columns, the same as a single run's.
+    let out = gmsm(&["sweep", "slider_crank", "--set", "analysis.t_end=0.1", "--estimate", "-q", "-o", &csv]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let (header, row) = (text.lines().next().unwrap(), text.lines().nth(1).unwrap());
+    let k = header.split(',').position(|h| h == "slider.x.error").expect("an error column");
+    let swept_error: f64 = row.split(',').nth(k).unwrap().parse().unwrap();
+    let json = tmp("single.json");
+    let out = gmsm(&["run", "slider_crank", "--set", "analysis.t_end=0.1", "-q", "-o", &json]);
+    assert!(out.status.success());
+    let doc: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let e = &doc["error_estimate"]["columns"]["slider.x"];
+    let single_error = e["space_max"].as_f64().unwrap() + e["time_max"].as_f64().unwrap();
+    assert!((swept_error - single_error).abs() <= 1e-9 * single_error, "{swept_error} vs {single_error}");
 
     let out = gmsm(&[
         "sweep",
