@@ -12,6 +12,7 @@
 pub use gmsm_core as core;
 pub use gmsm_mechanism as mechanism;
 
+pub mod check;
 pub mod sweep;
 
 use std::fmt::Write as _;

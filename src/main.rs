@@ -5,8 +5,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use gmsm::mechanism::accuracy::{AskedRun, run_as_asked, work_precision};
 use gmsm::mechanism::builtin;
-use gmsm::mechanism::joints::{JointSet, joint_equations};
-use gmsm::mechanism::model::{JointSpec, Model, Overrides, SpringEnd, Subintervals};
+use gmsm::mechanism::model::{Model, Overrides};
 use gmsm::mechanism::modes::natural_modes;
 use gmsm::mechanism::observe::{check_column, probe_columns};
 use gmsm::mechanism::path::trace_path;
@@ -491,148 +490,8 @@ fn check(scene: &SceneArg) -> ExitCode {
         Ok(m) => m,
         Err(e) => return input_error(e),
     };
-    sayln!("{}: {}", model.name, model.description);
-    say!("{}", gmsm::warnings(&model));
-    let a = &model.analysis;
-    if a.dynamic {
-        sayln!(
-            "  dynamic: t_end = {} s, dt = {} s, {:?}, N = {:?}, d = {}",
-            a.t_end,
-            a.dt,
-            a.integrator,
-            a.subintervals,
-            a.step
-        );
-    } else {
-        let n = match a.subintervals {
-            Subintervals::Count(n) => n,
-            Subintervals::Auto => gmsm::mechanism::model::DEFAULT_STATIC_SUBINTERVALS,
-        };
-        let shown = match model.subintervals_for(n) {
-            Ok(k) if k != n => format!("{k} (raised from {n} for a node at every point load)"),
-            Ok(_) => n.to_string(),
-            Err(e) => format!("{n} ({e})"),
-        };
-        sayln!("  static: N = {shown}, d = {}", a.step);
-    }
-    print_links(&model);
-    sayln!("  joints:");
-    // The equations before t = 0 when holds replace some (a validated scene's holds fit).
-    let held = JointSet::held(&model).ok().filter(|_| !model.holds.is_empty());
-    let mut total = 0;
-    for (j, joint) in model.joints.iter().enumerate() {
-        let eqs = joint_equations(&model, j);
-        total += eqs.len();
-        let ends: Vec<String> = joint.ends.iter().map(|&e| model.end_name(e)).collect();
-        let before: Vec<&str> =
-            held.iter().flat_map(|h| h.equations()).filter(|e| e.joint == j).map(|e| e.label).collect();
-        let labels: Vec<String> = eqs
-            .iter()
-            .enumerate()
-            .map(|(k, e)| match before.get(k) {
-                Some(&b) if b != e.label => format!("{} (before t = 0: {b})", e.label),
-                _ => e.label.to_string(),
-            })
-            .collect();
-        sayln!("    {:<8} {} equations on {}: {}", joint.name, eqs.len(), ends.join(", "), labels.join("; "));
-        print_lumped(joint);
-    }
-    print_springs_and_velocities(&model);
-    let n = model.state_dim();
-    sayln!("  equations {total} = states {n} (per subinterval start); unknowns n x N = {n} x N");
+    say!("{}", gmsm::check::report(&model));
     ExitCode::SUCCESS
-}
-
-/// `gmsm check`'s lines of the links: stiffness and mass, or a rigid link's mass and inertia.
-fn print_links(model: &Model) {
-    sayln!("  links:");
-    for l in &model.links {
-        let p = &l.props;
-        if p.rigid {
-            let (m, l2) = (p.rho_a * p.length, p.length * p.length);
-            sayln!(
-                "    {:<12} L = {} m, rigid: m = {:.4e} kg, J about its centre = {:.4e} kg m², {} states",
-                l.name,
-                p.length,
-                m,
-                m * l2 / 12.0 + if p.rotary_inertia { p.rho_i * p.length } else { 0.0 },
-                p.dim()
-            );
-            continue;
-        }
-        sayln!(
-            "    {:<12} L = {} m, EI = {:.4e} N m², EA = {:.4e} N, rho A = {:.4e} kg/m, {} states",
-            l.name,
-            p.length,
-            p.ei,
-            p.ea,
-            p.rho_a,
-            p.dim()
-        );
-        if let Some(t) = p.taper {
-            sayln!(
-                "    {:<12} tapered: b {} -> {} m, t {} -> {} m (EI at the end {:.4e} N m²)",
-                "",
-                t.b[0],
-                t.b[1],
-                t.t[0],
-                t.t[1],
-                p.ei * t.inertia_ratio(1.0)
-            );
-        }
-        if !p.curvature.is_straight() {
-            let end = l.end_position(true);
-            sayln!(
-                "    {:<12} curved: turns {:+.4} rad (start to end), ends at ({:.6}, {:.6}) m at {:+.4} rad",
-                "",
-                l.end_angle(true) - l.angle,
-                end.x,
-                end.y,
-                l.end_angle(true)
-            );
-        }
-    }
-}
-
-/// `gmsm check`'s lines of a joint's body and torsional spring.
-fn print_lumped(joint: &JointSpec) {
-    if let Some(b) = joint.body {
-        let (gx, gy) = (b.center_of_mass.x, b.center_of_mass.y);
-        sayln!("             body: m = {} kg, J = {} kg m², centre at [{gx}, {gy}] m", b.mass, b.inertia);
-    }
-    if let Some(sp) = joint.spring {
-        sayln!(
-            "             torsional spring: k = {} N m/rad, c = {} N m s/rad, rest angle {} rad",
-            sp.stiffness,
-            sp.damping,
-            sp.rest_angle
-        );
-    }
-}
-
-/// `gmsm check`'s lines of the linear springs and the initial velocities.
-fn print_springs_and_velocities(model: &Model) {
-    for sp in &model.springs {
-        let to = match sp.to {
-            SpringEnd::End(e) => model.end_name(e),
-            SpringEnd::Anchor(p) => format!("the ground at [{}, {}]", p.x, p.y),
-        };
-        sayln!(
-            "  spring {}: {} to {to}, k = {} N/m, c = {} N s/m, rest length {} m (at assembly {:.6} m)",
-            sp.name,
-            model.end_name(sp.from),
-            sp.stiffness,
-            sp.damping,
-            sp.rest_length,
-            model.assembled_length(sp)
-        );
-    }
-    for v in &model.initial_velocities {
-        let omega = v.omega.map_or(String::new(), |w| format!(" omega = {w} rad/s"));
-        let speed =
-            v.velocity.map_or(String::new(), |u| format!(" velocity of its start = [{}, {}] m/s", u.x, u.y));
-        sayln!("  initial velocity of {}:{omega}{speed}", model.links[v.link].name);
-    }
 }
 
 /// A reader that stopped reading (a pipe into `head`) is not an error of the run: the rest of

@@ -1,0 +1,171 @@
+//! `gmsm check`'s report of a scene: the analysis settings, every link's stiffness and mass,
+//! every joint's equations (and those before a release), springs, initial velocities, and the
+//! count of equations against states.
+
+use std::fmt::Write as _;
+
+use gmsm_mechanism::joints::{JointSet, joint_equations};
+use gmsm_mechanism::model::{JointSpec, Model, SpringEnd, Subintervals};
+
+use crate::warnings;
+
+/// The report, as `gmsm check` prints it.
+pub fn report(model: &Model) -> String {
+    let mut text = String::new();
+    let out = &mut text;
+    let _ = writeln!(out, "{}: {}", model.name, model.description);
+    out.push_str(&warnings(model));
+    let a = &model.analysis;
+    if a.dynamic {
+        let _ = writeln!(
+            out,
+            "  dynamic: t_end = {} s, dt = {} s, {:?}, N = {:?}, d = {}",
+            a.t_end, a.dt, a.integrator, a.subintervals, a.step
+        );
+    } else {
+        let n = match a.subintervals {
+            Subintervals::Count(n) => n,
+            Subintervals::Auto => gmsm_mechanism::model::DEFAULT_STATIC_SUBINTERVALS,
+        };
+        let shown = match model.subintervals_for(n) {
+            Ok(k) if k != n => format!("{k} (raised from {n} for a node at every point load)"),
+            Ok(_) => n.to_string(),
+            Err(e) => format!("{n} ({e})"),
+        };
+        let _ = writeln!(out, "  static: N = {shown}, d = {}", a.step);
+    }
+    links(out, model);
+    let _ = writeln!(out, "  joints:");
+    // The equations before t = 0 when holds replace some (a validated scene's holds fit).
+    let held = JointSet::held(model).ok().filter(|_| !model.holds.is_empty());
+    let mut total = 0;
+    for (j, joint) in model.joints.iter().enumerate() {
+        let eqs = joint_equations(model, j);
+        total += eqs.len();
+        let ends: Vec<String> = joint.ends.iter().map(|&e| model.end_name(e)).collect();
+        let before: Vec<&str> =
+            held.iter().flat_map(|h| h.equations()).filter(|e| e.joint == j).map(|e| e.label).collect();
+        let labels: Vec<String> = eqs
+            .iter()
+            .enumerate()
+            .map(|(k, e)| match before.get(k) {
+                Some(&b) if b != e.label => format!("{} (before t = 0: {b})", e.label),
+                _ => e.label.to_string(),
+            })
+            .collect();
+        let _ = writeln!(
+            out,
+            "    {:<8} {} equations on {}: {}",
+            joint.name,
+            eqs.len(),
+            ends.join(", "),
+            labels.join("; ")
+        );
+        lumped(out, joint);
+    }
+    springs_and_velocities(out, model);
+    let n = model.state_dim();
+    let _ =
+        writeln!(out, "  equations {total} = states {n} (per subinterval start); unknowns n x N = {n} x N");
+    text
+}
+
+/// `gmsm check`'s lines of the links: stiffness and mass, or a rigid link's mass and inertia.
+fn links(out: &mut String, model: &Model) {
+    let _ = writeln!(out, "  links:");
+    for l in &model.links {
+        let p = &l.props;
+        if p.rigid {
+            let (m, l2) = (p.rho_a * p.length, p.length * p.length);
+            let _ = writeln!(
+                out,
+                "    {:<12} L = {} m, rigid: m = {:.4e} kg, J about its centre = {:.4e} kg m², {} states",
+                l.name,
+                p.length,
+                m,
+                m * l2 / 12.0 + if p.rotary_inertia { p.rho_i * p.length } else { 0.0 },
+                p.dim()
+            );
+            continue;
+        }
+        let _ = writeln!(
+            out,
+            "    {:<12} L = {} m, EI = {:.4e} N m², EA = {:.4e} N, rho A = {:.4e} kg/m, {} states",
+            l.name,
+            p.length,
+            p.ei,
+            p.ea,
+            p.rho_a,
+            p.dim()
+        );
+        if let Some(t) = p.taper {
+            let _ = writeln!(
+                out,
+                "    {:<12} tapered: b {} -> {} m, t {} -> {} m (EI at the end {:.4e} N m²)",
+                "",
+                t.b[0],
+                t.b[1],
+                t.t[0],
+                t.t[1],
+                p.ei * t.inertia_ratio(1.0)
+            );
+        }
+        if !p.curvature.is_straight() {
+            let end = l.end_position(true);
+            let _ = writeln!(
+                out,
+                "    {:<12} curved: turns {:+.4} rad (start to end), ends at ({:.6}, {:.6}) m at {:+.4} rad",
+                "",
+                l.end_angle(true) - l.angle,
+                end.x,
+                end.y,
+                l.end_angle(true)
+            );
+        }
+    }
+}
+
+/// `gmsm check`'s lines of a joint's body and torsional spring.
+fn lumped(out: &mut String, joint: &JointSpec) {
+    if let Some(b) = joint.body {
+        let (gx, gy) = (b.center_of_mass.x, b.center_of_mass.y);
+        let _ = writeln!(
+            out,
+            "             body: m = {} kg, J = {} kg m², centre at [{gx}, {gy}] m",
+            b.mass, b.inertia
+        );
+    }
+    if let Some(sp) = joint.spring {
+        let _ = writeln!(
+            out,
+            "             torsional spring: k = {} N m/rad, c = {} N m s/rad, rest angle {} rad",
+            sp.stiffness, sp.damping, sp.rest_angle
+        );
+    }
+}
+
+/// `gmsm check`'s lines of the linear springs and the initial velocities.
+fn springs_and_velocities(out: &mut String, model: &Model) {
+    for sp in &model.springs {
+        let to = match sp.to {
+            SpringEnd::End(e) => model.end_name(e),
+            SpringEnd::Anchor(p) => format!("the ground at [{}, {}]", p.x, p.y),
+        };
+        let _ = writeln!(
+            out,
+            "  spring {}: {} to {to}, k = {} N/m, c = {} N s/m, rest length {} m (at assembly {:.6} m)",
+            sp.name,
+            model.end_name(sp.from),
+            sp.stiffness,
+            sp.damping,
+            sp.rest_length,
+            model.assembled_length(sp)
+        );
+    }
+    for v in &model.initial_velocities {
+        let omega = v.omega.map_or(String::new(), |w| format!(" omega = {w} rad/s"));
+        let speed =
+            v.velocity.map_or(String::new(), |u| format!(" velocity of its start = [{}, {}] m/s", u.x, u.y));
+        let _ = writeln!(out, "  initial velocity of {}:{omega}{speed}", model.links[v.link].name);
+    }
+}
