@@ -153,6 +153,12 @@ pub fn error_summary(e: &ErrorEstimate) -> String {
         let _ =
             writeln!(out, "  {:<18} space {:>9}  time {:>9}  ({span})", c.column, fmt(c.space), fmt(c.time));
     }
+    if e.extrapolated {
+        let _ = writeln!(
+            out,
+            "  values extrapolated with the companion runs (analysis.extrapolate): the estimate above is the run's before extrapolation, a bound on theirs where it holds"
+        );
+    }
     for n in &e.notes {
         let _ = writeln!(out, "  note: {n}");
     }

@@ -259,6 +259,9 @@ fn run_dynamic(model: Model, output: &str, quiet: bool, estimate: bool) -> ExitC
     if model.analysis.tolerance.is_some() && !estimate && !quiet {
         sayln!("  note: --no-estimate is ignored: a run to analysis.tolerance steers by its estimate");
     }
+    if model.analysis.extrapolate && !estimate && !quiet {
+        sayln!("  note: --no-estimate is ignored: analysis.extrapolate needs the estimate's companion runs");
+    }
     let mut sim = match Simulation::new(model) {
         Ok(s) => s,
         Err(e) => {

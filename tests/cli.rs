@@ -374,3 +374,23 @@ fn a_run_to_a_tolerance_reports_its_search_in_the_summary_and_the_json() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("tolerance_on") && err.contains("slider.z") && err.contains("slider.x"), "{err}");
 }
+
+#[test]
+fn an_extrapolated_run_says_so_and_refuses_a_tolerance_beside_it() {
+    let json = tmp("x.json");
+    let set = ["--set", "analysis.extrapolate=true", "--t-end", "0.2"];
+    let out = gmsm(&[&["run", "slider_crank", "--no-estimate", "-o", &json][..], &set[..]].concat());
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.contains("--no-estimate is ignored") && stdout.contains("values extrapolated"),
+        "{stdout}"
+    );
+    let j: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert!(j["error_estimate"]["extrapolated"] == true, "{}", j["error_estimate"]);
+    assert_eq!(j["data"]["t"].as_array().unwrap().len(), 41, "every row of the run");
+    let out = gmsm(&[&["run", "slider_crank", "--set", "analysis.tolerance=1e-4"][..], &set[..]].concat());
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("[analysis]") && err.contains("extrapolate") && err.contains("tolerance"), "{err}");
+}

@@ -138,6 +138,8 @@ impl PyRunResult {
             // When a companion failed part-way, its estimate covers t <= this only.
             d.set_item("space_estimate_until", e.covered_until.0)?;
             d.set_item("time_estimate_until", e.covered_until.1)?;
+            // Whether the values are Richardson-extrapolated (analysis.extrapolate).
+            d.set_item("extrapolated", e.extrapolated)?;
         }
         if let Some(r) = &self.tolerance {
             d.set_item("tolerance", pythonize(py, r)?)?;

@@ -141,6 +141,20 @@ def test_warnings_name_what_looks_like_a_unit_mistake():
     assert "materials.steel" in w and "E" in w and "Pa" in w
 
 
+def test_extrapolated_values_are_closer_to_a_fine_run_than_the_run_itself():
+    base = gmsm.Scene.builtin("slider_crank").with_values({"analysis.t_end": 1.0, "analysis.step": 0.05, "analysis.subintervals": "auto"})
+    plain = gmsm.Simulation(base).run(progress=False, estimate_error=False)
+    # estimate_error=False does not stop it: the extrapolation is made of the estimate's runs.
+    x = gmsm.Simulation(base.with_values({"analysis.extrapolate": True})).run(progress=False, estimate_error=False)
+    assert x.stats["extrapolated"] and len(x["t"]) == len(plain["t"])
+    fine = gmsm.Simulation(base.with_values({"analysis.dt": 0.000625})).run(progress=False, estimate_error=False)
+    on_fine = lambda r: np.interp(r["t"], fine["t"], fine["slider.x"])
+    e_plain = np.max(np.abs(plain["slider.x"] - on_fine(plain)))
+    e_x = np.max(np.abs(x["slider.x"] - on_fine(x)))
+    # The fine run's own error is 1/64 of the plain run's: the extrapolated one lies below that.
+    assert e_x < e_plain / 30, (e_plain, e_x)
+
+
 def test_a_tolerance_picks_the_steps_and_reports_the_search():
     scene = gmsm.Scene.builtin("slider_crank").with_values({"analysis.tolerance": 1e-4, "analysis.tolerance_on": ["slider.x"]})
     sim = gmsm.Simulation(scene)

@@ -26,7 +26,11 @@
 //! span it covered, and the notes say so and why. When either `2Δt` companion fails, the space
 //! estimate comes from a run `(2d, Δt)` against the run itself instead (`G = 1`), so it still
 //! covers the whole run.
+//!
+//! With `analysis.extrapolate` the same three runs also correct the run's values
+//! ([`super::extrapolate`]); the estimate then stays that of the uncorrected run.
 
+use super::extrapolate::{CompanionRows, extrapolate};
 use crate::model::{Integrator, Model, STEP_RANGE};
 use crate::results::{RunFailure, RunResult};
 use crate::stepping::Simulation;
@@ -88,14 +92,18 @@ pub struct ErrorEstimate {
     /// When a companion failed part-way: the last time its estimate covers (space, time).
     /// Then "largest" means over `[0, that time]`, and "end" is the value there.
     pub covered_until: (Option<f64>, Option<f64>),
+    /// Whether the run's values were extrapolated with the companions (`analysis.extrapolate`;
+    /// when asked and not done, a note says why).
+    pub extrapolated: bool,
 }
 
 impl ErrorEstimate {
     /// The estimate as a run's JSON output carries it (`error_estimate`): per column
     /// `space_max`, `space_end`, `time_max`, `time_end` (null where there is none), then
-    /// `notes`, `time_order`, `space_from` and the `space_until` / `time_until` of a companion
-    /// that stopped part-way (Python's `res.stats` names the same `error_estimate`,
-    /// `error_notes`, `time_order`, `space_from`, `space_estimate_until`, `time_estimate_until`).
+    /// `notes`, `time_order`, `space_from`, the `space_until` / `time_until` of a companion
+    /// that stopped part-way, and `extrapolated` (Python's `res.stats` names the same
+    /// `error_estimate`, `error_notes`, `time_order`, `space_from`, `space_estimate_until`,
+    /// `time_estimate_until`, `extrapolated`).
     pub fn to_json_value(&self) -> serde_json::Value {
         let columns: serde_json::Map<String, serde_json::Value> = self
             .columns
@@ -117,6 +125,7 @@ impl ErrorEstimate {
             "space_from": self.space_from.key(),
             "space_until": self.covered_until.0,
             "time_until": self.covered_until.1,
+            "extrapolated": self.extrapolated,
         })
     }
 
@@ -151,7 +160,8 @@ pub fn time_order(integrator: Integrator) -> u32 {
 
 /// Runs `model` to `t_end` with `observe` after every step (as [`Simulation::run_with`]) and,
 /// on other threads, the companion runs of the module docs. The run's own result is returned
-/// unchanged; the estimate is `None` only when the run itself failed.
+/// unchanged, or extrapolated when the scene asks (`analysis.extrapolate`) and both
+/// companions ran through; the estimate is `None` only when the run itself failed.
 pub fn run_with_error_estimate(
     sim: &mut Simulation,
     t_end: Option<f64>,
@@ -166,9 +176,19 @@ pub fn run_with_error_estimate(
         let companions = companions.join().unwrap_or_else(|_| Companions::panicked());
         (main, companions)
     });
-    let Ok(run) = &main else { return (main, None) };
-    let estimate = companions.estimate(run, time_order(model.analysis.integrator));
-    (main, Some(estimate))
+    let Ok(mut run) = main else { return (main, None) };
+    let order = time_order(model.analysis.integrator);
+    let mut estimate = companions.estimate(&run, order);
+    if model.analysis.extrapolate {
+        match companions.extrapolate(&run, order, model.analysis.dt) {
+            Ok(x) => {
+                run = x;
+                estimate.extrapolated = true;
+            }
+            Err(why) => estimate.notes.push(format!("values not extrapolated: {why}")),
+        }
+    }
+    (Ok(run), Some(estimate))
 }
 
 /// `model` with its steps scaled: `d · space`, `Δt · time`.
@@ -249,14 +269,32 @@ impl Companions {
         Self { time: Companion::panicked(), space: Companion::panicked(), space_at_double_dt: false }
     }
 
+    /// `run`'s values extrapolated with both companions, when both ran through.
+    fn extrapolate(&self, run: &RunResult, order: u32, dt: f64) -> Result<RunResult, String> {
+        fn rows(c: &Companion) -> Result<&RunResult, String> {
+            match (&c.rows, &c.failure) {
+                (Some(r), None) => Ok(r),
+                (_, failure) => {
+                    Err(format!("a companion run stopped ({})", failure.as_deref().unwrap_or("no rows")))
+                }
+            }
+        }
+        let companions = CompanionRows {
+            time: rows(&self.time)?,
+            space: rows(&self.space)?,
+            space_at_double_dt: self.space_at_double_dt,
+        };
+        extrapolate(run, &companions, order, dt)
+    }
+
     /// The estimate of `run`'s errors, for an integrator of order `order`.
-    fn estimate(self, run: &RunResult, order: u32) -> ErrorEstimate {
+    fn estimate(&self, run: &RunResult, order: u32) -> ErrorEstimate {
         let space_from =
             if self.space_at_double_dt { SpaceCompanion::AtDoubleDt } else { SpaceCompanion::AtDt };
         let mut estimate = ErrorEstimate { time_order: order, space_from, ..Default::default() };
         let space_setting = if self.space_at_double_dt { "step 2d and 2 dt" } else { "step 2d" };
-        let time_run = usable(self.time, &mut estimate.notes, "time", "2 dt");
-        let space_run = usable(self.space, &mut estimate.notes, "space", space_setting);
+        let time_run = usable(&self.time, &mut estimate.notes, "time", "2 dt");
+        let space_run = usable(&self.space, &mut estimate.notes, "space", space_setting);
         estimate.covered_until = (space_run.as_ref().and_then(|r| r.1), time_run.as_ref().and_then(|r| r.1));
         let time_factor = f64::from(2u32.pow(order) - 1);
         for name in run.columns.iter().skip(1) {
@@ -276,13 +314,13 @@ impl Companions {
 
 /// A companion's rows, or those it computed before failing (at least two) and up to when; a
 /// note when it failed.
-fn usable(
-    c: Companion,
+fn usable<'a>(
+    c: &'a Companion,
     notes: &mut Vec<String>,
     what: &str,
     setting: &str,
-) -> Option<(RunResult, Option<f64>)> {
-    match (c.rows, c.failure) {
+) -> Option<(&'a RunResult, Option<f64>)> {
+    match (&c.rows, &c.failure) {
         (Some(r), None) => Some((r, None)),
         (Some(r), Some(e)) if r.rows.len() >= 2 => {
             let until = r.rows.last().map_or(0.0, |row| row[0]);
@@ -292,7 +330,7 @@ fn usable(
             Some((r, Some(until)))
         }
         (_, e) => {
-            let e = e.unwrap_or_else(|| "no rows".into());
+            let e = e.as_deref().unwrap_or("no rows");
             notes.push(format!("no {what} estimate: the run with {setting} failed: {e}"));
             None
         }

@@ -1,8 +1,9 @@
 //! How accurate is a run, and what does accuracy cost: the error estimate that comes with every
-//! run ([`estimate`]), runs that pick their own steps to meet a tolerance ([`target`]), and
+//! run ([`estimate`]), values extrapolated with the estimate's runs ([`extrapolate`]), runs that pick their own steps to meet a tolerance ([`target`]), and
 //! work-precision sweeps against a fine reference ([`precision`]).
 
 pub mod estimate;
+pub mod extrapolate;
 pub mod precision;
 pub mod target;
 

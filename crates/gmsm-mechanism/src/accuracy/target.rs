@@ -156,8 +156,9 @@ pub struct AskedRun {
 }
 
 /// Runs `sim` as its scene asks: to `analysis.tolerance` when it has one (always with the
-/// estimate, which steers the search), else with the error estimate when `estimate`, or alone.
-/// The one rule for the command line and Python.
+/// estimate, which steers the search), else with the error estimate when `estimate` or when the
+/// scene asks for extrapolated values (`analysis.extrapolate`, made from the estimate's runs),
+/// or alone. The one rule for the command line and Python.
 pub fn run_as_asked(
     sim: &mut Simulation,
     t_end: Option<f64>,
@@ -169,7 +170,7 @@ pub fn run_as_asked(
             let run = run_to_tolerance(sim, &tolerance, t_end, observe);
             AskedRun { outcome: run.outcome, estimate: run.estimate, tolerance: Some(run.report) }
         }
-        None if estimate => {
+        None if estimate || sim.model().analysis.extrapolate => {
             let (outcome, estimate) = run_with_error_estimate(sim, t_end, observe);
             AskedRun { outcome, estimate, tolerance: None }
         }

@@ -57,6 +57,9 @@ pub struct Analysis {
     /// A dynamic run that picks its own `dt`, `d` and `N` to meet this error (see
     /// [`crate::accuracy::target`]); `None` runs the steps as given.
     pub tolerance: Option<Tolerance>,
+    /// A dynamic run whose output columns are Richardson-extrapolated with its error estimate's
+    /// companion runs (see [`crate::accuracy::extrapolate`]).
+    pub extrapolate: bool,
 }
 
 /// The error a run is to meet: the largest estimated error over the run (space plus time) of

@@ -85,6 +85,21 @@ impl Validator<'_> {
                 columns: on.clone().unwrap_or_default(),
             }),
         };
+        let extrapolate = a.extrapolate.unwrap_or(false);
+        if extrapolate && !dynamic {
+            return Err(self.err(
+                t,
+                "extrapolate",
+                "is for dynamic analyses (it combines time-stepped runs)",
+            ));
+        }
+        if extrapolate && tolerance.is_some() {
+            return Err(self.err(
+                t,
+                "extrapolate",
+                "and `tolerance` do not go together: a run to a tolerance steers by the error of its own values, not of extrapolated ones",
+            ));
+        }
         Ok(Analysis {
             dynamic,
             t_end,
@@ -97,6 +112,7 @@ impl Validator<'_> {
             energy_guard,
             stability,
             tolerance,
+            extrapolate,
         })
     }
 

@@ -110,6 +110,7 @@ pub(super) struct AnalysisDef {
     pub(super) stability: Option<bool>,
     pub(super) tolerance: Option<f64>,
     pub(super) tolerance_on: Option<Vec<String>>,
+    pub(super) extrapolate: Option<bool>,
 }
 
 #[derive(Debug, Deserialize)]

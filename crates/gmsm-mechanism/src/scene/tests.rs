@@ -583,7 +583,16 @@ fn solve_briefly(mut m: Model, thorough: bool) {
         }
         return;
     }
+    let extrapolate = m.analysis.extrapolate;
     let Ok(mut sim) = crate::stepping::Simulation::new(m) else { return };
+    if extrapolate {
+        // The run, its companions and their extrapolation: finite values or a note.
+        let (run, _) = crate::accuracy::run_with_error_estimate(&mut sim, Some(t_end), |_, _| {});
+        if let Ok(r) = run {
+            assert!(r.rows.iter().all(|row| row.iter().all(|v| v.is_finite())), "non-finite row");
+        }
+        return;
+    }
     let rows = match sim.run(Some(t_end)) {
         Ok(r) => r.rows,
         Err(f) => f.partial.rows,
@@ -673,6 +682,7 @@ fn fuzzed_scenes_never_panic() {
     let (motion_inputs, bodies) = (crank_with_torque(MOTION_INPUTS), crank_with_bodies());
     let tolerance = slider_crank()
         .replace("step = 0.005", "step = 0.005\ntolerance = 1e-4\ntolerance_on = [\"slider.x\"]");
+    let extrapolated = slider_crank().replace("step = 0.005", "step = 0.005\nextrapolate = true");
     let corpus = builtin::SCENES.iter().copied().chain([
         ("motion_inputs", motion_inputs.as_str()),
         ("bodies", bodies.as_str()),
@@ -681,6 +691,7 @@ fn fuzzed_scenes_never_panic() {
         ("held", HELD),
         ("floating", FLOATING),
         ("tolerance", tolerance.as_str()),
+        ("extrapolated", extrapolated.as_str()),
     ]);
     for (name, text) in corpus {
         for _ in 0..rounds {
