@@ -283,6 +283,7 @@ impl Companions {
             time: rows(&self.time)?,
             space: rows(&self.space)?,
             space_at_double_dt: self.space_at_double_dt,
+            space_growth: SPACE_ERROR_GROWTH_AT_HALF_DT,
         };
         extrapolate(run, &companions, order, dt)
     }

@@ -10,10 +10,11 @@
 //! c(2d, 2Δt) = X + 2^p e + 2⁴ ·   s / G        (or c(2d, Δt) = X + e + 2⁴ s)
 //! ```
 //!
-//! with `p` the integrator's order and `G` = [`SPACE_ERROR_GROWTH_AT_HALF_DT`]. The estimate
-//! reports `|e|` and `|s|`; solved for `X` instead, the same three runs give values whose
-//! error is the model's remainder, the next terms of the expansions: on the shipped scenes
-//! 40 to 400 times below the run's own (docs/benchmarks.md). No run is added: an extrapolated
+//! with `p` the integrator's order and `G` the estimate's space error growth at half the time
+//! step ([`super::estimate::SPACE_ERROR_GROWTH_AT_HALF_DT`], passed in as `space_growth`).
+//! The estimate reports `|e|` and `|s|`; solved for `X` instead, the same three runs give
+//! values whose error is the model's remainder, the next terms of the expansions: on the
+//! spin-up and the slider crank 40 to 400 times below the run's own (docs/benchmarks.md). No run is added: an extrapolated
 //! run costs what a run with its estimate costs.
 //!
 //! The correction `X − c(d, Δt)` is known where all three runs have a row (every other row of
@@ -25,7 +26,6 @@
 //! holds, and is far above it where the runs are in their asymptotic range.
 //! Deformed-shape snapshots are not extrapolated.
 
-use super::estimate::SPACE_ERROR_GROWTH_AT_HALF_DT;
 use crate::results::RunResult;
 
 /// The companions of a run's estimate, as the extrapolation reads them.
@@ -35,6 +35,8 @@ pub(crate) struct CompanionRows<'a> {
     /// `(2d, 2Δt)`, or `(2d, Δt)` when `space_at_double_dt` is false.
     pub space: &'a RunResult,
     pub space_at_double_dt: bool,
+    /// `G` of the module docs.
+    pub space_growth: f64,
 }
 
 /// `run`'s rows with every column but `t` extrapolated (module docs), for an integrator of
@@ -69,7 +71,7 @@ pub(crate) fn extrapolate(
 fn corrections(run: &RunResult, c: &CompanionRows, order: u32, tol: f64) -> Vec<(f64, Vec<f64>)> {
     let p_factor = f64::from(2u32.pow(order));
     // The (d, 2Δt) run's space error is s / G whichever run the space pair is.
-    let g = SPACE_ERROR_GROWTH_AT_HALF_DT;
+    let g = c.space_growth;
     let (mut i, mut j) = (0, 0);
     let mut out = Vec::new();
     for x2 in &c.time.rows {
@@ -147,14 +149,14 @@ mod tests {
         let run = result(rows(dt, 1.0, 1.0));
         let time = result(rows(2.0 * dt, 4.0, 0.25));
         let space = result(rows(2.0 * dt, 4.0, 4.0));
-        let c = CompanionRows { time: &time, space: &space, space_at_double_dt: true };
+        let c = CompanionRows { time: &time, space: &space, space_at_double_dt: true, space_growth: 4.0 };
         let x = extrapolate(&run, &c, 2, dt).unwrap();
         for r in &x.rows {
             assert!((r[1] - exact(r[0])).abs() < 1e-12, "t = {}: {:e}", r[0], r[1] - exact(r[0]));
         }
         // The (2d, Δt) companion instead.
         let space = result(rows(dt, 1.0, 16.0));
-        let c = CompanionRows { time: &time, space: &space, space_at_double_dt: false };
+        let c = CompanionRows { time: &time, space: &space, space_at_double_dt: false, space_growth: 4.0 };
         let x = extrapolate(&run, &c, 2, dt).unwrap();
         assert!(x.rows.iter().all(|r| (r[1] - exact(r[0])).abs() < 1e-12));
     }
@@ -163,7 +165,7 @@ mod tests {
     fn runs_without_shared_instants_are_refused() {
         let run = result(vec![vec![0.0, 1.0], vec![0.1, 1.0]]);
         let other = result(vec![vec![0.05, 1.0], vec![0.25, 1.0]]);
-        let c = CompanionRows { time: &other, space: &other, space_at_double_dt: true };
+        let c = CompanionRows { time: &other, space: &other, space_at_double_dt: true, space_growth: 4.0 };
         assert!(extrapolate(&run, &c, 2, 0.1).is_err());
     }
 }
