@@ -31,8 +31,12 @@ gmsm. Models and settings of the peer, as a user of it would write them:
 Both codes: generalized-alpha with rho_inf = 0.9 (Exudyn's default, gmsm's advice for these
 cases), fixed steps. Exudyn: sparse LU, its default modified Newton, relative tolerance 1e-8,
 absolute 1e-6 (1e-10 fails the first step of the spin-up, which starts from rest). gmsm: its
-release CLI, wall time of the solve as it reports it (no estimate). Exudyn: wall time of
-SolveDynamic. Model building and output writing are outside both.
+release CLI, wall time of the solve as it reports it: plain runs with --no-estimate, and
+extrapolated runs (analysis.extrapolate: the run's values Richardson-extrapolated with its error
+estimate's companion runs at 2dt and at 2d, 2dt, which run on a second thread), whose wall time
+lasts until the companions are done and whose time "on one core" adds up all three runs.
+gmsm's references are extrapolated runs. Exudyn: wall time of SolveDynamic, single-threaded.
+Model building and output writing are outside both.
 
 The runs are interleaved (each round runs every setting of both codes once), and each setting's
 best time over the rounds is kept, so the machine's drift hits both alike. The ratio column
@@ -57,15 +61,25 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 # gmsm, through its CLI
 
 
-def gmsm_run(binary, scene, column, dt, d, n, t_end, out):
-    """`n`: the subintervals, or "auto"."""
+def gmsm_run(binary, scene, column, dt, d, n, extrapolated, t_end, out):
+    """`n`: the subintervals, or "auto". Returns the times, the column, the wall time of the
+    solve and its time on one core: the same for a plain run (`--no-estimate`); for an
+    extrapolated one (`analysis.extrapolate`, the run and its estimate's companions on a second
+    thread) the wall time until the companions are done, and the run's plus the companions'."""
     n = f'"{n}"' if n == "auto" else n
-    args = [binary, "run", scene, "-q", "--no-estimate", "-o", out, "--set", f"analysis.t_end={t_end}",
+    args = [binary, "run", scene, "-q", "-o", out, "--set", f"analysis.t_end={t_end}",
             "--set", f"analysis.dt={dt}", "--set", f"analysis.step={d}", "--set", f"analysis.subintervals={n}",
             "--set", 'analysis.integrator={kind="generalized_alpha",rho_inf=0.9}']
+    args += ["--set", "analysis.extrapolate=true"] if extrapolated else ["--no-estimate"]
     subprocess.run(args, check=True, capture_output=True)
     r = json.loads(pathlib.Path(out).read_text())
-    return np.array(r["data"]["t"]), np.array(r["data"][column]), r["stats"]["wall_time"]
+    wall = one_core = r["stats"]["wall_time"]
+    if extrapolated:
+        e = r["error_estimate"]
+        if not e["extrapolated"]:
+            raise RuntimeError(f"{scene} dt {dt} d {d}: not extrapolated: {e['notes']}")
+        wall, one_core = e["wall_time"], one_core + e["companions_wall_time"]
+    return np.array(r["data"]["t"]), np.array(r["data"][column]), wall, one_core
 
 
 # ---------------------------------------------------------------------------------------------
@@ -161,9 +175,9 @@ def exudyn_slider_crank(elements, dt, t_end):
         nodes = [mbs.AddNode(NodeRigidBody2D(referenceCoordinates=[start[0] + c * a, start[1] + s * a, angle])) for a in at]
         for a, b in zip(nodes, nodes[1:]):
             mbs.AddObject(ObjectBeamGeometricallyExact2D(
-                nodeNumbers=[a, b], physicsLength=length / elements, physicsMassPerLength=rho * A,
-                physicsCrossSectionInertia=rho * I, physicsBendingStiffness=E * I, physicsAxialStiffness=E * A,
-                physicsShearStiffness=5 / 6 * E / (2 * (1 + nu)) * A))
+                nodeNumbers=[a, b], length=length / elements, massPerLength=rho * A,
+                crossSectionInertia=rho * I, bendingStiffness=E * I, axialStiffness=E * A,
+                shearStiffness=5 / 6 * E / (2 * (1 + nu)) * A))
         return nodes
 
     crank = link((0.0, 0.0), 0.0, 0.2)
@@ -209,7 +223,7 @@ def exudyn_four_bar(elements, dt, t_end, push=0.11, load_steps=10):
         for k in (0, 1):
             mbs.AddObject(CoordinateConstraint(markerNumbers=[coordinate(mbs, a, k), coordinate(mbs, b, k)]))
         mbs.AddObject(CoordinateConstraint(markerNumbers=[coordinate(mbs, a, 3), coordinate(mbs, b, 2)]))
-        mbs.AddObject(CoordinateConstraint(markerNumbers=[coordinate(mbs, a, 2), coordinate(mbs, b, 3)], factorValue1=-1.0))
+        mbs.AddObject(CoordinateConstraint(markerNumbers=[coordinate(mbs, a, 2), coordinate(mbs, b, 3)], factor1=-1.0))
 
     bracket(left[-1], coupler[0])
     bracket(coupler[-1], right[0])
@@ -231,23 +245,28 @@ def exudyn_four_bar(elements, dt, t_end, push=0.11, load_steps=10):
 
 
 # ---------------------------------------------------------------------------------------------
-# The cases: settings from coarse to fine, and each code's reference (its finest run)
+# The cases: settings from coarse to fine, and each code's reference (its finest run). gmsm's
+# settings: (dt, d, N, extrapolated); its references are extrapolated runs.
 
+P, X = False, True
 CASES = {
     "spin_up": dict(
         title="spin-up Case 1, 0-15 s, tip deflection in the hub frame [m]",
         t_end=15.0, column="tip.y_local",
-        gmsm=[(0.02, 0.04, "auto"), (0.01, 0.02, "auto"), (0.01, 0.01, 20), (0.005, 0.01, 20), (0.005, 0.005, 20),
-              (0.0025, 0.005, "auto")],
-        gmsm_ref=(0.000625, 0.00125, 20),
+        gmsm=[(0.02, 0.04, "auto", P), (0.01, 0.02, "auto", P), (0.01, 0.01, 20, P), (0.005, 0.01, 20, P),
+              (0.005, 0.005, 20, P), (0.0025, 0.005, "auto", P),
+              (0.04, 0.04, "auto", X), (0.02, 0.04, "auto", X), (0.02, 0.02, "auto", X), (0.01, 0.01, "auto", X),
+              (0.005, 0.005, "auto", X)],
+        gmsm_ref=(0.000625, 0.00125, 20, X),
         exudyn=exudyn_spin_up, exudyn_points=[(4, 0.02), (8, 0.02), (8, 0.01), (8, 0.005), (16, 0.0025), (16, 0.00125)],
         exudyn_ref=(32, 0.0003125), exudyn_label="ANCF Cable2D"),
     "slider_crank": dict(
         title="slider crank, aluminium, 0-3 s, slider x [m]",
         t_end=3.0, column="slider.x",
-        gmsm=[(0.02, 0.05, "auto"), (0.01, 0.05, "auto"), (0.005, 0.05, "auto"), (0.0025, 0.05, "auto"), (0.00125, 0.025, "auto"),
-              (0.000625, 0.025, "auto")],
-        gmsm_ref=(0.0003125, 0.01, 20),
+        gmsm=[(0.02, 0.05, "auto", P), (0.01, 0.05, "auto", P), (0.005, 0.05, "auto", P), (0.0025, 0.05, "auto", P),
+              (0.00125, 0.025, "auto", P), (0.000625, 0.025, "auto", P),
+              (0.02, 0.05, "auto", X), (0.01, 0.05, "auto", X), (0.005, 0.05, "auto", X), (0.0025, 0.05, "auto", X)],
+        gmsm_ref=(0.0003125, 0.01, 20, X),
         exudyn=exudyn_slider_crank,
         exudyn_points=[(2, 0.01), (2, 0.008), (2, 0.004), (2, 0.002), (2, 0.001), (4, 0.0005), (4, 0.00025)],
         exudyn_ref=(8, 0.0000625), exudyn_label="GE2D beam"),
@@ -256,9 +275,9 @@ CASES = {
         t_end=2.0, column="B.dx",
         # N = 20 below dt = 0.005: with N automatic the released four-bar grows a 2-4 dt
         # oscillation at dt <= 6.25e-4 (docs/benchmarks.md).
-        gmsm=[(0.01, 0.01, "auto"), (0.005, 0.01, "auto"), (0.005, 0.005, 20), (0.0025, 0.005, 20),
-              (0.00125, 0.0025, 20)],
-        gmsm_ref=(0.0003125, 0.00125, 20),
+        gmsm=[(0.01, 0.01, "auto", P), (0.005, 0.01, "auto", P), (0.005, 0.005, 20, P), (0.0025, 0.005, 20, P),
+              (0.00125, 0.0025, 20, P), (0.005, 0.005, 20, X), (0.0025, 0.005, 20, X), (0.00125, 0.0025, 20, X)],
+        gmsm_ref=(0.0003125, 0.00125, 20, X),
         exudyn=exudyn_four_bar, exudyn_points=[(4, 0.0025), (8, 0.00125), (16, 0.00125), (32, 0.00125), (32, 0.000625)],
         exudyn_ref=(32, 0.0003125), exudyn_label="ANCF Cable2D"),
 }
@@ -287,16 +306,16 @@ def equal_error_time(error, curve):
 def compare(name, case, binary, repeat, tmp):
     out = os.path.join(tmp, "run.json")
     col, t_end = case["column"], case["t_end"]
-    t_g, v_g, _ = gmsm_run(binary, name, col, *case["gmsm_ref"], t_end, out)
+    t_g, v_g, _, _ = gmsm_run(binary, name, col, *case["gmsm_ref"], t_end, out)
     t_e, v_e, _ = case["exudyn"](*case["exudyn_ref"], t_end)
-    gm = {p: [math.inf, None] for p in case["gmsm"]}
+    gm = {p: [math.inf, None, math.inf] for p in case["gmsm"]}
     ex = {p: [math.inf, None] for p in case["exudyn_points"]}
     for _ in range(repeat):
         for k in range(max(len(gm), len(ex))):
             if k < len(case["gmsm"]):
                 p = case["gmsm"][k]
-                t, v, w = gmsm_run(binary, name, col, *p, t_end, out)
-                gm[p] = [min(gm[p][0], w), max_error(t, v, t_g, v_g)]
+                t, v, w, one = gmsm_run(binary, name, col, *p, t_end, out)
+                gm[p] = [min(gm[p][0], w), max_error(t, v, t_g, v_g), min(gm[p][2], one)]
             if k < len(case["exudyn_points"]):
                 p = case["exudyn_points"][k]
                 t, v, w = case["exudyn"](*p, t_end)
@@ -307,19 +326,22 @@ def compare(name, case, binary, repeat, tmp):
 
 
 def report(name, case, gm, ex, apart):
-    lines = [f"### {case['title']}", "",
-             f"References: gmsm dt = {case['gmsm_ref'][0]}, d = {case['gmsm_ref'][1]}, N = {case['gmsm_ref'][2]}; Exudyn {case['exudyn_ref'][0]} "
+    dt, d, n, _ = case["gmsm_ref"]
+    lines = [f"#### {case['title']}", "",
+             f"References: gmsm dt = {dt}, d = {d}, N = {n}, extrapolated; Exudyn {case['exudyn_ref'][0]} "
              f"{case['exudyn_label']} elements, dt = {case['exudyn_ref'][1]}. The two references differ by at most "
              f"{apart:.2e} (the models are not identical).", "",
-             "| code | settings | max error | wall [s] | Exudyn at equal error [s] | gmsm / Exudyn |", "|---|---|---|---|---|---|"]
+             "| code | settings | max error | wall [s] | on one core [s] | Exudyn at equal error [s] | gmsm / Exudyn, wall | on one core |",
+             "|---|---|---|---|---|---|---|---|"]
     curve = [(e, w) for w, e in ex.values()]
-    for (dt, d, n), (w, e) in gm.items():
+    for (dt, d, n, x), (w, e, one) in gm.items():
         other = equal_error_time(e, curve)
-        ratio = f"{w / other:.2f}" if other else "outside Exudyn's range"
+        ratio = f"{w / other:.2f} | {one / other:.2f}" if other else "outside Exudyn's range |"
         at = f"{other:.3f}" if other else ""
-        lines.append(f"| gmsm | dt {dt}, d {d}, N {n} | {e:.2e} | {w:.3f} | {at} | {ratio} |")
+        code = "gmsm, extrapolated" if x else "gmsm"
+        lines.append(f"| {code} | dt {dt}, d {d}, N {n} | {e:.2e} | {w:.3f} | {one:.3f} | {at} | {ratio} |")
     for (n, dt), (w, e) in ex.items():
-        lines.append(f"| Exudyn | {n} {case['exudyn_label']}, dt {dt} | {e:.2e} | {w:.3f} | | |")
+        lines.append(f"| Exudyn | {n} {case['exudyn_label']}, dt {dt} | {e:.2e} | {w:.3f} | {w:.3f} | | | |")
     return "\n".join(lines) + "\n"
 
 
@@ -329,11 +351,12 @@ def plot(results, path):
     import matplotlib.pyplot as plt
     fig, axes = plt.subplots(1, len(results), figsize=(5.5 * len(results), 4.2), squeeze=False)
     for ax, (name, case, gm, ex, _) in zip(axes[0], results):
-        for label, pts, style in (("gmsm", gm, "o-"), (f"Exudyn ({case['exudyn_label']})", ex, "s--")):
-            by_error = sorted((v[1], v[0]) for v in pts.values())
-            e = [p[0] for p in by_error]
-            w = [p[1] for p in by_error]
-            ax.loglog(e, w, style, label=label)
+        curves = (("gmsm", [(v[1], v[0]) for p, v in gm.items() if not p[3]], "o-"),
+                  ("gmsm, extrapolated (on one core)", [(v[1], v[2]) for p, v in gm.items() if p[3]], "^-"),
+                  (f"Exudyn ({case['exudyn_label']})", [(v[1], v[0]) for v in ex.values()], "s--"))
+        for label, pts, style in curves:
+            by_error = sorted(pts)
+            ax.loglog([p[0] for p in by_error], [p[1] for p in by_error], style, label=label)
         ax.set_xlabel("largest error over the run [m]")
         ax.set_ylabel("wall time of the solve [s]")
         ax.set_title(case["title"], fontsize=9)

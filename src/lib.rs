@@ -140,9 +140,11 @@ pub fn summary(name: &str, dt: f64, t: f64, res: &RunResult) -> String {
 /// The error estimate of a run, one line per probe column and for the total energy.
 pub fn error_summary(e: &ErrorEstimate) -> String {
     let mut out = format!(
-        "  error estimate (Richardson: 2dt for time, order {} in time; {})\n",
+        "  error estimate (Richardson: 2dt for time, order {} in time; {}; {:.3} s with the run, the companions' steps {:.3} s)\n",
         e.time_order,
-        e.space_from.describe()
+        e.space_from.describe(),
+        e.wall_time,
+        e.companions_wall_time
     );
     let fmt = |v: Option<(f64, f64)>| v.map_or("n/a".to_string(), |(m, _)| format!("{m:.2e}"));
     let span = match e.covered_until {

@@ -140,6 +140,9 @@ impl PyRunResult {
             d.set_item("time_estimate_until", e.covered_until.1)?;
             // Whether the values are Richardson-extrapolated (analysis.extrapolate).
             d.set_item("extrapolated", e.extrapolated)?;
+            // The run with its estimate from start to finish, and what the companions took.
+            d.set_item("estimate_wall_time", e.wall_time)?;
+            d.set_item("companions_wall_time", e.companions_wall_time)?;
         }
         if let Some(r) = &self.tolerance {
             d.set_item("tolerance", pythonize(py, r)?)?;

@@ -95,15 +95,22 @@ pub struct ErrorEstimate {
     /// Whether the run's values were extrapolated with the companions (`analysis.extrapolate`;
     /// when asked and not done, a note says why).
     pub extrapolated: bool,
+    /// Wall time of the run with its estimate, s: from its start until the companions are
+    /// done (they run beside it on other threads).
+    pub wall_time: f64,
+    /// The companions' own stepping times added up, s: with the run's `stats.wall_time`, what
+    /// the whole costs on one core.
+    pub companions_wall_time: f64,
 }
 
 impl ErrorEstimate {
     /// The estimate as a run's JSON output carries it (`error_estimate`): per column
     /// `space_max`, `space_end`, `time_max`, `time_end` (null where there is none), then
     /// `notes`, `time_order`, `space_from`, the `space_until` / `time_until` of a companion
-    /// that stopped part-way, and `extrapolated` (Python's `res.stats` names the same
-    /// `error_estimate`, `error_notes`, `time_order`, `space_from`, `space_estimate_until`,
-    /// `time_estimate_until`, `extrapolated`).
+    /// that stopped part-way, `extrapolated`, `wall_time` and `companions_wall_time` (Python's
+    /// `res.stats` names the same `error_estimate`, `error_notes`, `time_order`, `space_from`,
+    /// `space_estimate_until`, `time_estimate_until`, `extrapolated`, `estimate_wall_time`,
+    /// `companions_wall_time`).
     pub fn to_json_value(&self) -> serde_json::Value {
         let columns: serde_json::Map<String, serde_json::Value> = self
             .columns
@@ -126,6 +133,8 @@ impl ErrorEstimate {
             "space_until": self.covered_until.0,
             "time_until": self.covered_until.1,
             "extrapolated": self.extrapolated,
+            "wall_time": self.wall_time,
+            "companions_wall_time": self.companions_wall_time,
         })
     }
 
@@ -167,6 +176,7 @@ pub fn run_with_error_estimate(
     t_end: Option<f64>,
     observe: impl FnMut(&Simulation, f64),
 ) -> (Result<RunResult, Box<RunFailure>>, Option<ErrorEstimate>) {
+    let start = std::time::Instant::now();
     let model = sim.model().clone();
     let t_end = t_end.unwrap_or(model.analysis.t_end);
     let side_by_side = std::thread::available_parallelism().is_ok_and(|n| n.get() >= 3);
@@ -179,6 +189,10 @@ pub fn run_with_error_estimate(
     let Ok(mut run) = main else { return (main, None) };
     let order = time_order(model.analysis.integrator);
     let mut estimate = companions.estimate(&run, order);
+    estimate.companions_wall_time = [&companions.time, &companions.space]
+        .iter()
+        .filter_map(|c| c.rows.as_ref().map(|r| r.stats.wall_time))
+        .sum();
     if model.analysis.extrapolate {
         match companions.extrapolate(&run, order, model.analysis.dt) {
             Ok(x) => {
@@ -188,6 +202,7 @@ pub fn run_with_error_estimate(
             Err(why) => estimate.notes.push(format!("values not extrapolated: {why}")),
         }
     }
+    estimate.wall_time = start.elapsed().as_secs_f64();
     (Ok(run), Some(estimate))
 }
 
