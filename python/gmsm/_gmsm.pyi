@@ -147,8 +147,11 @@ class Result:
         (h in u; keep lambda h <= 0.3 on soft links), ``recoveries`` (failed steps redone) and
         ``refinements`` (of those, with more subintervals); with an error estimate also
         ``error_estimate`` (per column ``space_max``, ``space_end``, ``time_max``, ``time_end``),
-        ``error_notes``, ``time_order``, and ``space_estimate_until`` / ``time_estimate_until``
-        (set when a companion run failed part-way: the estimate covers t up to there)."""
+        ``error_notes``, ``time_order``, ``space_from``, ``space_estimate_until`` /
+        ``time_estimate_until`` (set when a companion run failed part-way: the estimate covers t
+        up to there), ``extrapolated`` (the values Richardson-extrapolated with the companions,
+        ``analysis.extrapolate``), ``estimate_wall_time`` (the run with its estimate, until the
+        companions are done) and ``companions_wall_time`` (their own stepping time)."""
         ...
     @property
     def snapshots(self) -> List[Tuple[float, Dict[str, Tuple[FloatArray, FloatArray]]]]: ...
