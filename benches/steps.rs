@@ -112,6 +112,14 @@ fn runs(c: &mut Criterion) {
                 black_box(run_with_error_estimate(&mut sim, Some(t_end), |_, _| {}).0.unwrap().rows.len())
             })
         });
+        let mut extrapolated = model.clone();
+        extrapolated.analysis.extrapolate = true;
+        group.bench_function(format!("{name}_{t_end}s_extrapolated"), |b| {
+            b.iter(|| {
+                let mut sim = Simulation::new(extrapolated.clone()).unwrap();
+                black_box(run_with_error_estimate(&mut sim, Some(t_end), |_, _| {}).0.unwrap().rows.len())
+            })
+        });
         let mut targeted = model.clone();
         targeted.analysis.t_end = t_end;
         let tolerance = Tolerance { value: 1e-4, columns: vec![probe_columns(&model)[0].clone()] };
