@@ -147,12 +147,14 @@ def test_extrapolated_values_are_closer_to_a_fine_run_than_the_run_itself():
     # estimate_error=False does not stop it: the extrapolation is made of the estimate's runs.
     x = gmsm.Simulation(base.with_values({"analysis.extrapolate": True})).run(progress=False, estimate_error=False)
     assert x.stats["extrapolated"] and len(x["t"]) == len(plain["t"])
-    fine = gmsm.Simulation(base.with_values({"analysis.dt": 0.000625})).run(progress=False, estimate_error=False)
+    # The reference at dt / 8 and d / 4 (at a fixed d the space error grows as 1/dt^2),
+    # extrapolated too.
+    fine = gmsm.Simulation(base.with_values({"analysis.dt": 0.000625, "analysis.step": 0.0125, "analysis.extrapolate": True})).run(progress=False)
     on_fine = lambda r: np.interp(r["t"], fine["t"], fine["slider.x"])
     e_plain = np.max(np.abs(plain["slider.x"] - on_fine(plain)))
     e_x = np.max(np.abs(x["slider.x"] - on_fine(x)))
-    # The fine run's own error is 1/64 of the plain run's: the extrapolated one lies below that.
-    assert e_x < e_plain / 30, (e_plain, e_x)
+    # Measured: 1.26e-5 and 7.6e-8.
+    assert e_plain > 1e-5 and e_x < e_plain / 100, (e_plain, e_x)
 
 
 def test_a_tolerance_picks_the_steps_and_reports_the_search():
