@@ -10,7 +10,12 @@
 //! space: e_s(t) ≈ G · |c(d, 2Δt) − c(2d, 2Δt)| / 15,   G = SPACE_ERROR_GROWTH_AT_HALF_DT = 4
 //! ```
 //!
-//! compared at the instants the runs share (every other row of the run). The space difference
+//! compared at the instants the runs share (every other row of the run). `15` is `2⁴ − 1` when
+//! `2d` doubles the RK4 step; the estimate takes `(h'/h)⁴ − 1` of the steps `h'`, `h` the two
+//! runs took (and `G (h/h_run)⁴` to the run), because a subinterval holds a whole number of RK4
+//! steps: with N = 20 and d = 0.02 the steps are 1/60 and, at 2d, 1/40 (growth 5.1, not 16).
+//! When `2d` leaves the step (nearly) as it was, there is no space estimate and a note says so.
+//! The space difference
 //! is taken at `2Δt`, where both companions cost half as much as at `Δt`, and scaled to the
 //! run's `Δt` by `G`: the RK4 error of a step's u-march grows as `(λ h)⁴`, and the stiffness
 //! exponent's fourth power `λ⁴ ∝ c_a ∝ 1/Δt²` (see `stepping::solver`), so halving `Δt` makes
@@ -30,7 +35,7 @@
 //! With `analysis.extrapolate` the same three runs also correct the run's values
 //! ([`super::extrapolate`]); the estimate then stays that of the uncorrected run.
 
-use super::extrapolate::{CompanionRows, extrapolate};
+use super::extrapolate::{CompanionRows, MIN_RK4_GROWTH, extrapolate, rk4_growth};
 use crate::model::{Integrator, Model, STEP_RANGE};
 use crate::results::{RunFailure, RunResult};
 use crate::stepping::Simulation;
@@ -313,15 +318,30 @@ impl Companions {
         let space_run = usable(&self.space, &mut estimate.notes, "space", space_setting);
         estimate.covered_until = (space_run.as_ref().and_then(|r| r.1), time_run.as_ref().and_then(|r| r.1));
         let time_factor = f64::from(2u32.pow(order) - 1);
+        // The space pair: the (2d) run against the run of its Δt, and the factor that turns
+        // their difference into the run's space error.
+        let pair = match (&space_run, &time_run) {
+            (Some((s, _)), Some((t, _))) if self.space_at_double_dt => Some((*t, *s, true)),
+            (Some((s, _)), _) if !self.space_at_double_dt => Some((run, *s, false)),
+            _ => None,
+        };
+        let space_factor = pair.and_then(|(fine, coarse, at_double_dt)| {
+            let growth = rk4_growth(fine, coarse);
+            if growth < MIN_RK4_GROWTH {
+                estimate.notes.push(format!(
+                    "no space estimate: the run with {space_setting} took RK4 steps of {:.4} in u against {:.4} (a subinterval of 1/N holds whole steps), too close to tell the error; a smaller analysis.step gives one",
+                    coarse.stats.rk4_step, fine.stats.rk4_step
+                ));
+                return None;
+            }
+            // At 2Δt: that run's space error, times G (h_run / h_fine)⁴ for the run's.
+            let to_run = if at_double_dt { SPACE_ERROR_GROWTH_AT_HALF_DT / rk4_growth(fine, run) } else { 1.0 };
+            Some((fine, coarse, (growth - 1.0) / to_run))
+        });
         for name in run.columns.iter().skip(1) {
             let time = time_run.as_ref().and_then(|(t, _)| compare(run, 2, t, name, time_factor));
-            let space = match (&space_run, &time_run) {
-                (Some((s, _)), Some((t, _))) if self.space_at_double_dt => {
-                    compare(t, 1, s, name, 15.0 / SPACE_ERROR_GROWTH_AT_HALF_DT)
-                }
-                (Some((s, _)), _) if !self.space_at_double_dt => compare(run, 1, s, name, 15.0),
-                _ => None,
-            };
+            let space =
+                space_factor.and_then(|(fine, coarse, factor)| compare(fine, 1, coarse, name, factor));
             estimate.columns.push(ColumnError { column: name.clone(), space, time });
         }
         estimate

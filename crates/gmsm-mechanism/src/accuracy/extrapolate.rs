@@ -10,6 +10,10 @@
 //! c(2d, 2Δt) = X + 2^p e + 2⁴ ·   s / G        (or c(2d, Δt) = X + e + 2⁴ s)
 //! ```
 //!
+//! where `2⁴` is, exactly, `(h' / h)⁴` of the RK4 steps `h'` and `h` the runs took: a
+//! subinterval holds a whole number of RK4 steps of at most `d`, so `2d` need not double the
+//! step (N = 4 and d = 0.05: h = 0.05, at 2d h = 1/12); likewise when N differs between runs.
+//!
 //! with `p` the integrator's order and `G` the estimate's space error growth at half the time
 //! step ([`super::estimate::SPACE_ERROR_GROWTH_AT_HALF_DT`], passed in as `space_growth`).
 //! The estimate reports `|e|` and `|s|`; solved for `X` instead, the same three runs give
@@ -51,6 +55,10 @@ pub(crate) fn extrapolate(
     if !same_columns(companions.time) || !same_columns(companions.space) {
         return Err("the companion runs record other columns".into());
     }
+    let pair = if companions.space_at_double_dt { companions.time } else { run };
+    if rk4_growth(pair, companions.space) < MIN_RK4_GROWTH {
+        return Err("the run with step 2d took nearly the RK4 steps of the run it pairs with".into());
+    }
     let corrections = corrections(run, companions, order, 1e-6 * dt);
     if corrections.len() < 2 {
         return Err("the runs share fewer than two instants".into());
@@ -66,12 +74,29 @@ pub(crate) fn extrapolate(
     Ok(out)
 }
 
+/// `(h_b / h_a)⁴`: how much larger run `b`'s RK4 error is than run `a`'s at the same `Δt`, with
+/// `h` the RK4 step each took (`d` or less: a subinterval of `1/N` holds a whole number of
+/// steps, so `2d` doubles the step only when it divides the subinterval; N = 4, d = 0.05:
+/// h = 0.05, and 1/12 at 2d).
+pub(crate) fn rk4_growth(a: &RunResult, b: &RunResult) -> f64 {
+    (b.stats.rk4_step / a.stats.rk4_step).powi(4)
+}
+
+/// Below this [`rk4_growth`] the space pair differs too little to estimate from (a `2d` that
+/// leaves one step per subinterval runs the same grid: growth 1).
+pub(crate) const MIN_RK4_GROWTH: f64 = 2.0;
+
 /// At each instant the three runs share: the time and the correction `X − c(d, Δt)` of every
 /// column (index 0, the time column, unused).
 fn corrections(run: &RunResult, c: &CompanionRows, order: u32, tol: f64) -> Vec<(f64, Vec<f64>)> {
     let p_factor = f64::from(2u32.pow(order));
-    // The (d, 2Δt) run's space error is s / G whichever run the space pair is.
-    let g = c.space_growth;
+    // Each run's space error as a multiple of the run's: (h / h_run)⁴, over G at 2Δt (h the
+    // RK4 step a run took, `d` or less: a subinterval holds a whole number of steps).
+    let share = |r: &RunResult, at_double_dt: bool| {
+        let g = if at_double_dt { c.space_growth } else { 1.0 };
+        (r.stats.rk4_step / run.stats.rk4_step).powi(4) / g
+    };
+    let (k2, k3) = (share(c.time, true), share(c.space, c.space_at_double_dt));
     let (mut i, mut j) = (0, 0);
     let mut out = Vec::new();
     for x2 in &c.time.rows {
@@ -80,9 +105,14 @@ fn corrections(run: &RunResult, c: &CompanionRows, order: u32, tol: f64) -> Vec<
         let Some(x3) = row_at(&c.space.rows, &mut j, t, tol) else { continue };
         let delta = (0..x1.len())
             .map(|k| {
-                // s from the space pair, then e from the time pair (module docs).
-                let s = if c.space_at_double_dt { g * (x3[k] - x2[k]) } else { x3[k] - x1[k] } / 15.0;
-                let e = (x2[k] - x1[k] - s * (1.0 / g - 1.0)) / (p_factor - 1.0);
+                // s from the space pair (the space run against the run of the same Δt), then e
+                // from the time pair (module docs).
+                let s = if c.space_at_double_dt {
+                    (x3[k] - x2[k]) / (k3 - k2)
+                } else {
+                    (x3[k] - x1[k]) / (k3 - 1.0)
+                };
+                let e = (x2[k] - x1[k] - s * (k2 - 1.0)) / (p_factor - 1.0);
                 -(e + s)
             })
             .collect();
@@ -127,7 +157,12 @@ mod tests {
     use super::*;
 
     fn result(rows: Vec<Vec<f64>>) -> RunResult {
-        RunResult { columns: vec!["t".into(), "a".into()], rows, stats: Default::default() }
+        result_at(rows, 0.01)
+    }
+
+    fn result_at(rows: Vec<Vec<f64>>, rk4_step: f64) -> RunResult {
+        let stats = crate::results::RunStats { rk4_step, ..Default::default() };
+        RunResult { columns: vec!["t".into(), "a".into()], rows, stats }
     }
 
     /// Runs whose errors follow the model exactly extrapolate to the exact values, on the
@@ -148,17 +183,22 @@ mod tests {
         };
         let run = result(rows(dt, 1.0, 1.0));
         let time = result(rows(2.0 * dt, 4.0, 0.25));
-        let space = result(rows(2.0 * dt, 4.0, 4.0));
-        let c = CompanionRows { time: &time, space: &space, space_at_double_dt: true, space_growth: 4.0 };
-        let x = extrapolate(&run, &c, 2, dt).unwrap();
-        for r in &x.rows {
-            assert!((r[1] - exact(r[0])).abs() < 1e-12, "t = {}: {:e}", r[0], r[1] - exact(r[0]));
+        // 2d doubling the RK4 step, and (five steps of a subinterval becoming three) not.
+        for h in [0.02, 0.01 * 5.0 / 3.0] {
+            let growth = (h / 0.01f64).powi(4);
+            let space = result_at(rows(2.0 * dt, 4.0, growth / 4.0), h);
+            let c = CompanionRows { time: &time, space: &space, space_at_double_dt: true, space_growth: 4.0 };
+            let x = extrapolate(&run, &c, 2, dt).unwrap();
+            for r in &x.rows {
+                assert!((r[1] - exact(r[0])).abs() < 1e-12, "t = {}: {:e}", r[0], r[1] - exact(r[0]));
+            }
+            // The (2d, Δt) companion instead.
+            let space = result_at(rows(dt, 1.0, growth), h);
+            let c =
+                CompanionRows { time: &time, space: &space, space_at_double_dt: false, space_growth: 4.0 };
+            let x = extrapolate(&run, &c, 2, dt).unwrap();
+            assert!(x.rows.iter().all(|r| (r[1] - exact(r[0])).abs() < 1e-12));
         }
-        // The (2d, Δt) companion instead.
-        let space = result(rows(dt, 1.0, 16.0));
-        let c = CompanionRows { time: &time, space: &space, space_at_double_dt: false, space_growth: 4.0 };
-        let x = extrapolate(&run, &c, 2, dt).unwrap();
-        assert!(x.rows.iter().all(|r| (r[1] - exact(r[0])).abs() < 1e-12));
     }
 
     #[test]
