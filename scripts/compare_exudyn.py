@@ -96,9 +96,9 @@ def exudyn_settings(exu, dt, t_end, modified_newton=True):
     s.timeIntegration.newton.absoluteTolerance = 1e-6
     s.timeIntegration.adaptiveStep = False
     s.timeIntegration.verboseMode = 0
-    s.solutionSettings.writeSolutionToFile = False
-    s.solutionSettings.sensorsWritePeriod = dt
-    s.linearSolverType = exu.LinearSolverType.EigenSparse
+    s.solution.file.write = False
+    s.solution.sensors.writePeriod = dt
+    s.linearSolver.solverType = exu.LinearSolverType.EigenSparse
     return s
 
 
@@ -137,12 +137,13 @@ def spin_up_angle(t, ws=2.0, ts=15.0):
 def exudyn_spin_up(elements, dt, t_end):
     import exudyn as exu
     from exudyn.itemInterface import Cable2D, CoordinateConstraint, SensorNode
-    from exudyn.beams import GenerateStraightLineANCFCable2D
+    from exudyn.beams import GenerateBeamElementsAlongLine
 
     L, E, rho, A, I = 8.0, 6.895e10, 2766.67, 7.299e-5, 8.214e-9
     sc, mbs, ground = new_system(exu)
     cable = Cable2D(physicsMassPerLength=rho * A, physicsBendingStiffness=E * I, physicsAxialStiffness=E * A)
-    nodes = GenerateStraightLineANCFCable2D(mbs, [0, 0, 0], [L, 0, 0], elements, cable, fixedConstraintsNode0=[1, 1, 0, 0])[0]
+    nodes = GenerateBeamElementsAlongLine(mbs, [0, 0, 0], [L, 0, 0], elements, cable,
+                                          groundConstraintsStart=[True, True, False, False])["nodes"]
     slope = []  # the root's slope coordinates (displacements from the reference slope (1, 0))
     for k, value in ((2, lambda t: math.cos(spin_up_angle(t)) - 1.0), (3, lambda t: math.sin(spin_up_angle(t)))):
         m = coordinate(mbs, nodes[0], k)
@@ -203,7 +204,7 @@ def exudyn_slider_crank(elements, dt, t_end):
 def exudyn_four_bar(elements, dt, t_end, push=0.11, load_steps=10):
     import exudyn as exu
     from exudyn.itemInterface import Cable2D, CoordinateConstraint, SensorNode
-    from exudyn.beams import GenerateStraightLineANCFCable2D
+    from exudyn.beams import GenerateBeamElementsAlongLine
 
     E, rho = 206e9, 7850.0
     sc, mbs, ground = new_system(exu)
@@ -212,10 +213,13 @@ def exudyn_four_bar(elements, dt, t_end, push=0.11, load_steps=10):
         A, I = b * h, b * h ** 3 / 12
         return Cable2D(physicsMassPerLength=rho * A, physicsBendingStiffness=E * I, physicsAxialStiffness=E * A)
 
-    clamp = [1, 1, 1, 1]
-    left = GenerateStraightLineANCFCable2D(mbs, [0, 0, 0], [0, 0.5, 0], elements, strip(0.025, 0.001), fixedConstraintsNode0=clamp)[0]
-    coupler = GenerateStraightLineANCFCable2D(mbs, [0, 0.5, 0], [0.4, 0.5, 0], elements, strip(0.025, 0.002))[0]
-    right = GenerateStraightLineANCFCable2D(mbs, [0.4, 0.5, 0], [0.4, 0, 0], elements, strip(0.025, 0.001), fixedConstraintsNode1=clamp)[0]
+    def line(start, end, section, **clamps):
+        return GenerateBeamElementsAlongLine(mbs, start, end, elements, section, **clamps)["nodes"]
+
+    clamp = [True] * 4
+    left = line([0, 0, 0], [0, 0.5, 0], strip(0.025, 0.001), groundConstraintsStart=clamp)
+    coupler = line([0, 0.5, 0], [0.4, 0.5, 0], strip(0.025, 0.002))
+    right = line([0.4, 0.5, 0], [0.4, 0, 0], strip(0.025, 0.001), groundConstraintsEnd=clamp)
 
     def bracket(a, b):
         """Rigid 90-degree bracket: equal positions, and b's slope is a's turned by -90 degrees,
@@ -234,7 +238,7 @@ def exudyn_four_bar(elements, dt, t_end, push=0.11, load_steps=10):
     static = exu.SimulationSettings()
     static.staticSolver.newton.relativeTolerance = 1e-9
     static.staticSolver.newton.absoluteTolerance = 1e-8
-    static.solutionSettings.writeSolutionToFile = False
+    static.solution.file.write = False
     static.staticSolver.verboseMode = 0
     for k in range(1, load_steps + 1):  # J3 pushed 11 cm in +x in steps, then released
         mbs.SetObjectParameter(hold, "offset", push * k / load_steps)
