@@ -399,6 +399,9 @@ fn precision(
     if let Err(e) = check_column(&model, &column) {
         return input_error(format!("--probe: {e}"));
     }
+    if model.analysis.extrapolate {
+        sayln!("  note: analysis.extrapolate is not applied here: the report measures plain runs");
+    }
     match work_precision(&model, &column, t_end) {
         Ok(report) => {
             say!("{}", report.table());
