@@ -152,13 +152,20 @@ pub fn error_summary(e: &ErrorEstimate) -> String {
         _ => "largest over the span each covers, see the notes",
     };
     for c in e.columns.iter().filter(|c| !c.column.starts_with("energy.") || c.column == "energy.total") {
-        let _ =
-            writeln!(out, "  {:<18} space {:>9}  time {:>9}  ({span})", c.column, fmt(c.space), fmt(c.time));
+        let extrapolated =
+            if e.extrapolated { format!("  extrapolated {:>9}", fmt(c.extrapolated)) } else { String::new() };
+        let _ = writeln!(
+            out,
+            "  {:<18} space {:>9}  time {:>9}{extrapolated}  ({span})",
+            c.column,
+            fmt(c.space),
+            fmt(c.time)
+        );
     }
     if e.extrapolated {
         let _ = writeln!(
             out,
-            "  values extrapolated with the companion runs (analysis.extrapolate): the estimate above is the run's before extrapolation, a bound on theirs where it holds"
+            "  values extrapolated with the companion runs (analysis.extrapolate): space and time are the run's errors before, extrapolated the values' own (from a run with 4 dt)"
         );
     }
     for n in &e.notes {

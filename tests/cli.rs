@@ -388,6 +388,9 @@ fn an_extrapolated_run_says_so_and_refuses_a_tolerance_beside_it() {
     );
     let j: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
     assert!(j["error_estimate"]["extrapolated"] == true, "{}", j["error_estimate"]);
+    // The extrapolated values' own error, from the (d, 4 dt) run, below the run's.
+    let c = &j["error_estimate"]["columns"]["slider.x"];
+    assert!(c["extrapolated_max"].as_f64().unwrap() < c["time_max"].as_f64().unwrap(), "{c}");
     assert_eq!(j["data"]["t"].as_array().unwrap().len(), 41, "every row of the run");
     let out = gmsm(&[&["run", "slider_crank", "--set", "analysis.tolerance=1e-4"][..], &set[..]].concat());
     assert_eq!(out.status.code(), Some(2));

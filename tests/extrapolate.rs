@@ -10,8 +10,8 @@ use gmsm_mechanism::model::{Integrator, Model, Subintervals};
 use gmsm_mechanism::results::RunResult;
 use gmsm_mechanism::stepping::Simulation;
 
-/// The run and its estimate of `column` (space plus time, largest over the run), extrapolated
-/// or not.
+/// The run and its estimate of `column`, largest over the run: space plus time, or for an
+/// extrapolated run the extrapolated values' own.
 fn run_estimated(model: &Model, column: &str, extrapolate: bool) -> (RunResult, f64) {
     let mut m = model.clone();
     m.analysis.extrapolate = extrapolate;
@@ -20,7 +20,9 @@ fn run_estimated(model: &Model, column: &str, extrapolate: bool) -> (RunResult, 
     let est = est.unwrap();
     assert_eq!(est.extrapolated, extrapolate, "{:?}", est.notes);
     let c = est.column(column).unwrap();
-    (res.unwrap(), c.space.unwrap().0 + c.time.unwrap().0)
+    let estimate =
+        if extrapolate { c.extrapolated.unwrap().0 } else { c.space.unwrap().0 + c.time.unwrap().0 };
+    (res.unwrap(), estimate)
 }
 
 /// Largest |a − reference| of `column` over `a`'s rows, the reference's rows at the same times
@@ -50,18 +52,21 @@ fn at(model: &Model, dt: f64, d: f64) -> Model {
 }
 
 /// The extrapolated run at (`dt`, `d`) against the plain one and an extrapolated reference at
-/// `dt / 8`, `d / 4`; returns (plain error, its estimate, extrapolated error).
+/// `dt / 8`, `d / 4`; returns (plain error, its estimate, extrapolated error), and checks the
+/// extrapolated values' estimate within a factor 3 of their error.
 fn check(model: &Model, column: &str, dt: f64, d: f64) -> (f64, f64, f64) {
     let (reference, _) = run_estimated(&at(model, dt / 8.0, d / 4.0), column, true);
     let (plain, estimate) = run_estimated(&at(model, dt, d), column, false);
-    let (extrapolated, _) = run_estimated(&at(model, dt, d), column, true);
+    let (extrapolated, x_estimate) = run_estimated(&at(model, dt, d), column, true);
     assert_eq!(extrapolated.rows.len(), plain.rows.len(), "every row of the run is kept");
     let (e_plain, e_x) = (error(&plain, &reference, column), error(&extrapolated, &reference, column));
     eprintln!(
-        "{} {column} at dt {dt}, d {d}: plain error {e_plain:.3e} (estimated {estimate:.3e}), extrapolated {e_x:.3e} ({:.0} times smaller)",
+        "{} {column} at dt {dt}, d {d}: plain error {e_plain:.3e} (estimated {estimate:.3e}), extrapolated {e_x:.3e} ({:.0} times smaller, estimated {x_estimate:.3e})",
         model.name,
         e_plain / e_x
     );
+    let ratio = x_estimate / e_x;
+    assert!((1.0 / 3.0..=3.0).contains(&ratio), "the extrapolated values' estimate is off by {ratio}");
     (e_plain, estimate, e_x)
 }
 

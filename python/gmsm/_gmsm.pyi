@@ -146,7 +146,8 @@ class Result:
         it was too few), ``stiffness_exponent`` (lambda of a time step's u-ODE) and ``rk4_step``
         (h in u; keep lambda h <= 0.3 on soft links), ``recoveries`` (failed steps redone) and
         ``refinements`` (of those, with more subintervals); with an error estimate also
-        ``error_estimate`` (per column ``space_max``, ``space_end``, ``time_max``, ``time_end``),
+        ``error_estimate`` (per column ``space_max``, ``space_end``, ``time_max``, ``time_end``,
+        and for extrapolated values their own ``extrapolated_max``, ``extrapolated_end``),
         ``error_notes``, ``time_order``, ``space_from``, ``space_estimate_until`` /
         ``time_estimate_until`` (set when a companion run failed part-way: the estimate covers t
         up to there), ``extrapolated`` (the values Richardson-extrapolated with the companions,

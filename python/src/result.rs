@@ -129,6 +129,8 @@ impl PyRunResult {
                 item.set_item("space_end", c.space.map(|v| v.1))?;
                 item.set_item("time_max", c.time.map(|v| v.0))?;
                 item.set_item("time_end", c.time.map(|v| v.1))?;
+                item.set_item("extrapolated_max", c.extrapolated.map(|v| v.0))?;
+                item.set_item("extrapolated_end", c.extrapolated.map(|v| v.1))?;
                 est.set_item(&c.column, item)?;
             }
             d.set_item("error_estimate", est)?;

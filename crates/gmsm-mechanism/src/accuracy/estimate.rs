@@ -35,7 +35,7 @@
 //! With `analysis.extrapolate` the same three runs also correct the run's values
 //! ([`super::extrapolate`]); the estimate then stays that of the uncorrected run.
 
-use super::extrapolate::{CompanionRows, MIN_RK4_GROWTH, extrapolate, rk4_growth};
+use super::extrapolate::{CompanionRows, Extrapolated, MIN_RK4_GROWTH, extrapolate, rk4_growth};
 use crate::model::{Integrator, Model, STEP_RANGE};
 use crate::results::{RunFailure, RunResult};
 use crate::stepping::Simulation;
@@ -53,6 +53,9 @@ pub struct ColumnError {
     pub space: Option<(f64, f64)>,
     /// Time-stepping error: largest over time, and at the end.
     pub time: Option<(f64, f64)>,
+    /// With `analysis.extrapolate`: the error of the extrapolated values, largest over time and
+    /// at the end (from a `(d, 4Δt)` run, see [`super::extrapolate`]).
+    pub extrapolated: Option<(f64, f64)>,
 }
 
 /// Which companion run the space estimate came from (module docs).
@@ -110,7 +113,8 @@ pub struct ErrorEstimate {
 
 impl ErrorEstimate {
     /// The estimate as a run's JSON output carries it (`error_estimate`): per column
-    /// `space_max`, `space_end`, `time_max`, `time_end` (null where there is none), then
+    /// `space_max`, `space_end`, `time_max`, `time_end`, `extrapolated_max`,
+    /// `extrapolated_end` (null where there is none), then
     /// `notes`, `time_order`, `space_from`, the `space_until` / `time_until` of a companion
     /// that stopped part-way, `extrapolated`, `wall_time` and `companions_wall_time` (Python's
     /// `res.stats` names the same `error_estimate`, `error_notes`, `time_order`, `space_from`,
@@ -123,9 +127,11 @@ impl ErrorEstimate {
             .map(|c| {
                 let part = |p: Option<(f64, f64)>| (p.map(|v| v.0), p.map(|v| v.1));
                 let ((space_max, space_end), (time_max, time_end)) = (part(c.space), part(c.time));
+                let (extrapolated_max, extrapolated_end) = part(c.extrapolated);
                 let entry = serde_json::json!({
                     "space_max": space_max, "space_end": space_end,
                     "time_max": time_max, "time_end": time_end,
+                    "extrapolated_max": extrapolated_max, "extrapolated_end": extrapolated_end,
                 });
                 (c.column.clone(), entry)
             })
@@ -194,15 +200,28 @@ pub fn run_with_error_estimate(
     let Ok(mut run) = main else { return (main, None) };
     let order = time_order(model.analysis.integrator);
     let mut estimate = companions.estimate(&run, order);
-    estimate.companions_wall_time = [&companions.time, &companions.space]
-        .iter()
-        .filter_map(|c| c.rows.as_ref().map(|r| r.stats.wall_time))
-        .sum();
+    estimate.companions_wall_time =
+        [Some(&companions.time), Some(&companions.space), companions.coarse.as_ref()]
+            .into_iter()
+            .flatten()
+            .filter_map(|c| c.rows.as_ref().map(|r| r.stats.wall_time))
+            .sum();
     if model.analysis.extrapolate {
         match companions.extrapolate(&run, order, model.analysis.dt) {
             Ok(x) => {
-                run = x;
+                run = x.result;
                 estimate.extrapolated = true;
+                match x.errors {
+                    Some(errors) => {
+                        for (c, e) in estimate.columns.iter_mut().zip(errors) {
+                            c.extrapolated = Some(e);
+                        }
+                    }
+                    None => estimate.notes.push(format!(
+                        "no estimate of the extrapolated values' error: the run with 4 dt {}",
+                        companions.coarse_failure()
+                    )),
+                }
             }
             Err(why) => estimate.notes.push(format!("values not extrapolated: {why}")),
         }
@@ -254,11 +273,22 @@ struct Companions {
     space: Companion,
     /// Whether `space` ran at `2Δt` (compared with `time`) or at `Δt` (with the run).
     space_at_double_dt: bool,
+    /// `(d, 4Δt)`, for extrapolated runs: the extrapolated values' own error.
+    coarse: Option<Companion>,
 }
 
 impl Companions {
-    /// Runs them, one after the other or (`side_by_side`) the two at `2Δt` on two threads.
+    /// Runs them, one after the other or (`side_by_side`) the two at `2Δt` on two threads, and
+    /// then, for an extrapolated run, `(d, 4Δt)` (a quarter of the run's work).
     fn run(model: &Model, t_end: f64, side_by_side: bool) -> Self {
+        let mut companions = Self::for_the_estimate(model, t_end, side_by_side);
+        if model.analysis.extrapolate {
+            companions.coarse = Some(Companion::run(scaled(model, 1.0, 4.0), t_end));
+        }
+        companions
+    }
+
+    fn for_the_estimate(model: &Model, t_end: f64, side_by_side: bool) -> Self {
         let at_double_dt = |space: f64| scaled(model, space, 2.0);
         let (time, space) = if side_by_side {
             std::thread::scope(|scope| {
@@ -274,23 +304,37 @@ impl Companions {
         };
         match space {
             Some(space) if time.through() && space.through() => {
-                Self { time, space, space_at_double_dt: true }
+                Self { time, space, space_at_double_dt: true, coarse: None }
             }
             // Either run at 2Δt stopped: the space part from (2d, Δt) against the run itself.
             _ => Self {
                 time,
                 space: Companion::run(scaled(model, 2.0, 1.0), t_end),
                 space_at_double_dt: false,
+                coarse: None,
             },
         }
     }
 
+    /// Why the `(d, 4Δt)` run gave no estimate.
+    fn coarse_failure(&self) -> String {
+        match self.coarse.as_ref().and_then(|c| c.failure.as_deref()) {
+            Some(why) => format!("failed: {why}"),
+            None => "shares no instants with the run".into(),
+        }
+    }
+
     fn panicked() -> Self {
-        Self { time: Companion::panicked(), space: Companion::panicked(), space_at_double_dt: false }
+        Self {
+            time: Companion::panicked(),
+            space: Companion::panicked(),
+            space_at_double_dt: false,
+            coarse: None,
+        }
     }
 
     /// `run`'s values extrapolated with both companions, when both ran through.
-    fn extrapolate(&self, run: &RunResult, order: u32, dt: f64) -> Result<RunResult, String> {
+    fn extrapolate(&self, run: &RunResult, order: u32, dt: f64) -> Result<Extrapolated, String> {
         fn rows(c: &Companion) -> Result<&RunResult, String> {
             match (&c.rows, &c.failure) {
                 (Some(r), None) => Ok(r),
@@ -304,6 +348,7 @@ impl Companions {
             space: rows(&self.space)?,
             space_at_double_dt: self.space_at_double_dt,
             space_growth: SPACE_ERROR_GROWTH_AT_HALF_DT,
+            coarse: self.coarse.as_ref().and_then(|c| rows(c).ok()),
         };
         extrapolate(run, &companions, order, dt)
     }
@@ -342,7 +387,7 @@ impl Companions {
             let time = time_run.as_ref().and_then(|(t, _)| compare(run, 2, t, name, time_factor));
             let space =
                 space_factor.and_then(|(fine, coarse, factor)| compare(fine, 1, coarse, name, factor));
-            estimate.columns.push(ColumnError { column: name.clone(), space, time });
+            estimate.columns.push(ColumnError { column: name.clone(), space, time, extrapolated: None });
         }
         estimate
     }

@@ -25,9 +25,11 @@
 //! the run); on the rows between, it is interpolated by the cubic through the four nearest
 //! (the correction is the error, as smooth in time as the motion the `2Δt` runs resolve).
 //!
-//! The reported estimate stays that of the run before extrapolation: the extrapolated values
-//! move from the run's by about that much, so it bounds their error where the estimate itself
-//! holds, and is far above it where the runs are in their asymptotic range.
+//! The reported space and time estimates stay those of the run before extrapolation. The
+//! extrapolated values' own error comes from one more run, `(d, 4Δt)` (a quarter of the run's
+//! work): extrapolated one level coarser (`2Δt` with `4Δt`, the same space part), the values
+//! differ from the run's by `2^q − 1` times the latter's error, `q = p + 1` the order of the
+//! remainder (`remainders`); the tests find it within a factor 3 of the true error.
 //! Deformed-shape snapshots are not extrapolated.
 
 use crate::results::RunResult;
@@ -41,6 +43,15 @@ pub(crate) struct CompanionRows<'a> {
     pub space_at_double_dt: bool,
     /// `G` of the module docs.
     pub space_growth: f64,
+    /// `(d, 4Δt)`, for the estimate of the extrapolated values' own error, when it ran through.
+    pub coarse: Option<&'a RunResult>,
+}
+
+/// An extrapolated run: its rows, and per column (after `t`) the estimated error of the
+/// extrapolated values, largest over the run and at the end, when the `(d, 4Δt)` run gave one.
+pub(crate) struct Extrapolated {
+    pub result: RunResult,
+    pub errors: Option<Vec<(f64, f64)>>,
 }
 
 /// `run`'s rows with every column but `t` extrapolated (module docs), for an integrator of
@@ -50,7 +61,7 @@ pub(crate) fn extrapolate(
     companions: &CompanionRows,
     order: u32,
     dt: f64,
-) -> Result<RunResult, String> {
+) -> Result<Extrapolated, String> {
     let same_columns = |r: &RunResult| r.columns == run.columns;
     if !same_columns(companions.time) || !same_columns(companions.space) {
         return Err("the companion runs record other columns".into());
@@ -59,7 +70,9 @@ pub(crate) fn extrapolate(
     if rk4_growth(pair, companions.space) < MIN_RK4_GROWTH {
         return Err("the run with step 2d took nearly the RK4 steps of the run it pairs with".into());
     }
-    let corrections = corrections(run, companions, order, 1e-6 * dt);
+    let model = ErrorModel::of(run, companions, order);
+    let tol = 1e-6 * dt;
+    let corrections = corrections(run, companions, &model, tol);
     if corrections.len() < 2 {
         return Err("the runs share fewer than two instants".into());
     }
@@ -71,7 +84,87 @@ pub(crate) fn extrapolate(
             *v += weights.iter().map(|&(i, w)| w * corrections[i].1[k]).sum::<f64>();
         }
     }
-    Ok(out)
+    let errors = companions.coarse.and_then(|coarse| remainders(run, companions, coarse, &model, tol));
+    Ok(Extrapolated { result: out, errors })
+}
+
+/// The error model's coefficients for these runs (module docs): each run's space error as a
+/// multiple of the run's, `(h / h_run)⁴` over `G` per doubling of `Δt` (`h` the RK4 step a run
+/// took, `d` or less: a subinterval holds a whole number of steps), and `2^p`.
+struct ErrorModel {
+    two_p: f64,
+    k2: f64,
+    k3: f64,
+    k4: f64,
+    space_at_double_dt: bool,
+}
+
+impl ErrorModel {
+    fn of(run: &RunResult, c: &CompanionRows, order: u32) -> Self {
+        let share = |r: &RunResult, doublings: i32| {
+            (r.stats.rk4_step / run.stats.rk4_step).powi(4) / c.space_growth.powi(doublings)
+        };
+        Self {
+            two_p: f64::from(2u32.pow(order)),
+            k2: share(c.time, 1),
+            k3: share(c.space, if c.space_at_double_dt { 1 } else { 0 }),
+            k4: c.coarse.map_or(f64::NAN, |r| share(r, 2)),
+            space_at_double_dt: c.space_at_double_dt,
+        }
+    }
+
+    /// The run's space error `s` from the space pair (the space run against the run of its Δt).
+    fn space(&self, x1: f64, x2: f64, x3: f64) -> f64 {
+        if self.space_at_double_dt { (x3 - x2) / (self.k3 - self.k2) } else { (x3 - x1) / (self.k3 - 1.0) }
+    }
+
+    /// `X − x1`: `s`, then the time error `e` from the time pair.
+    fn correction(&self, x1: f64, x2: f64, x3: f64) -> f64 {
+        let s = self.space(x1, x2, x3);
+        let e = (x2 - x1 - s * (self.k2 - 1.0)) / (self.two_p - 1.0);
+        -(e + s)
+    }
+
+    /// `X` from `(d, 2Δt)` and `(d, 4Δt)` instead, with the same `s`: an extrapolation one level
+    /// coarser, whose difference from the run's tells the latter's error.
+    fn coarse_value(&self, x1: f64, x2: f64, x3: f64, x4: f64) -> f64 {
+        let s = self.space(x1, x2, x3);
+        let e = (x4 - x2 - s * (self.k4 - self.k2)) / (self.two_p * self.two_p - self.two_p);
+        x2 - self.two_p * e - self.k2 * s
+    }
+}
+
+/// The extrapolated values' estimated error per column: the two extrapolations (`Δt` with
+/// `2Δt`, and `2Δt` with `4Δt`) differ by `(2^q − 1)` times the finer one's error when their
+/// remainder is of order `q = p + 1` (generalized-α; Newmark 0.5/0.5 is symmetric, `q = p + 2`,
+/// so this reads high there). Largest over the instants all four runs share, and at the last.
+/// Only the time remainder: the space extrapolation's is taken as smaller.
+fn remainders(
+    run: &RunResult,
+    c: &CompanionRows,
+    coarse: &RunResult,
+    model: &ErrorModel,
+    tol: f64,
+) -> Option<Vec<(f64, f64)>> {
+    if coarse.columns != run.columns {
+        return None;
+    }
+    let factor = 2.0 * model.two_p - 1.0;
+    let (mut i, mut j, mut k) = (0, 0, 0);
+    let mut out: Option<Vec<(f64, f64)>> = None;
+    for x4 in &coarse.rows {
+        let t = x4[0];
+        let Some(x1) = row_at(&run.rows, &mut i, t, tol) else { continue };
+        let Some(x2) = row_at(&c.time.rows, &mut j, t, tol) else { continue };
+        let Some(x3) = row_at(&c.space.rows, &mut k, t, tol) else { continue };
+        let worst = out.get_or_insert_with(|| vec![(0.0, 0.0); run.columns.len() - 1]);
+        for (col, w) in worst.iter_mut().enumerate().map(|(m, w)| (m + 1, w)) {
+            let fine = x1[col] + model.correction(x1[col], x2[col], x3[col]);
+            let diff = (model.coarse_value(x1[col], x2[col], x3[col], x4[col]) - fine).abs() / factor;
+            *w = (w.0.max(diff), diff);
+        }
+    }
+    out
 }
 
 /// `(h_b / h_a)⁴`: how much larger run `b`'s RK4 error is than run `a`'s at the same `Δt`, with
@@ -88,35 +181,14 @@ pub(crate) const MIN_RK4_GROWTH: f64 = 2.0;
 
 /// At each instant the three runs share: the time and the correction `X − c(d, Δt)` of every
 /// column (index 0, the time column, unused).
-fn corrections(run: &RunResult, c: &CompanionRows, order: u32, tol: f64) -> Vec<(f64, Vec<f64>)> {
-    let p_factor = f64::from(2u32.pow(order));
-    // Each run's space error as a multiple of the run's: (h / h_run)⁴, over G at 2Δt (h the
-    // RK4 step a run took, `d` or less: a subinterval holds a whole number of steps).
-    let share = |r: &RunResult, at_double_dt: bool| {
-        let g = if at_double_dt { c.space_growth } else { 1.0 };
-        (r.stats.rk4_step / run.stats.rk4_step).powi(4) / g
-    };
-    let (k2, k3) = (share(c.time, true), share(c.space, c.space_at_double_dt));
+fn corrections(run: &RunResult, c: &CompanionRows, model: &ErrorModel, tol: f64) -> Vec<(f64, Vec<f64>)> {
     let (mut i, mut j) = (0, 0);
     let mut out = Vec::new();
     for x2 in &c.time.rows {
         let t = x2[0];
         let Some(x1) = row_at(&run.rows, &mut i, t, tol) else { continue };
         let Some(x3) = row_at(&c.space.rows, &mut j, t, tol) else { continue };
-        let delta = (0..x1.len())
-            .map(|k| {
-                // s from the space pair (the space run against the run of the same Δt), then e
-                // from the time pair (module docs).
-                let s = if c.space_at_double_dt {
-                    (x3[k] - x2[k]) / (k3 - k2)
-                } else {
-                    (x3[k] - x1[k]) / (k3 - 1.0)
-                };
-                let e = (x2[k] - x1[k] - s * (k2 - 1.0)) / (p_factor - 1.0);
-                -(e + s)
-            })
-            .collect();
-        out.push((t, delta));
+        out.push((t, (0..x1.len()).map(|k| model.correction(x1[k], x2[k], x3[k])).collect()));
     }
     out
 }
@@ -187,16 +259,27 @@ mod tests {
         for h in [0.02, 0.01 * 5.0 / 3.0] {
             let growth = (h / 0.01f64).powi(4);
             let space = result_at(rows(2.0 * dt, 4.0, growth / 4.0), h);
-            let c = CompanionRows { time: &time, space: &space, space_at_double_dt: true, space_growth: 4.0 };
-            let x = extrapolate(&run, &c, 2, dt).unwrap();
+            let c = CompanionRows {
+                time: &time,
+                space: &space,
+                space_at_double_dt: true,
+                space_growth: 4.0,
+                coarse: None,
+            };
+            let x = extrapolate(&run, &c, 2, dt).unwrap().result;
             for r in &x.rows {
                 assert!((r[1] - exact(r[0])).abs() < 1e-12, "t = {}: {:e}", r[0], r[1] - exact(r[0]));
             }
             // The (2d, Δt) companion instead.
             let space = result_at(rows(dt, 1.0, growth), h);
-            let c =
-                CompanionRows { time: &time, space: &space, space_at_double_dt: false, space_growth: 4.0 };
-            let x = extrapolate(&run, &c, 2, dt).unwrap();
+            let c = CompanionRows {
+                time: &time,
+                space: &space,
+                space_at_double_dt: false,
+                space_growth: 4.0,
+                coarse: None,
+            };
+            let x = extrapolate(&run, &c, 2, dt).unwrap().result;
             assert!(x.rows.iter().all(|r| (r[1] - exact(r[0])).abs() < 1e-12));
         }
     }
@@ -205,7 +288,13 @@ mod tests {
     fn runs_without_shared_instants_are_refused() {
         let run = result(vec![vec![0.0, 1.0], vec![0.1, 1.0]]);
         let other = result(vec![vec![0.05, 1.0], vec![0.25, 1.0]]);
-        let c = CompanionRows { time: &other, space: &other, space_at_double_dt: true, space_growth: 4.0 };
+        let c = CompanionRows {
+            time: &other,
+            space: &other,
+            space_at_double_dt: true,
+            space_growth: 4.0,
+            coarse: None,
+        };
         assert!(extrapolate(&run, &c, 2, 0.1).is_err());
     }
 }
