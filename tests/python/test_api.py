@@ -155,6 +155,9 @@ def test_extrapolated_values_are_closer_to_a_fine_run_than_the_run_itself():
     e_x = np.max(np.abs(x["slider.x"] - on_fine(x)))
     # Measured: 1.26e-5 and 7.6e-8.
     assert e_plain > 1e-5 and e_x < e_plain / 100, (e_plain, e_x)
+    # The extrapolated values' own estimate (from a run with 4 dt), within a factor 3.
+    est = x.stats["error_estimate"]["slider.x"]["extrapolated_max"]
+    assert e_x / 3 < est < 3 * e_x, (est, e_x)
 
 
 def test_a_tolerance_picks_the_steps_and_reports_the_search():
