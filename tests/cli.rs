@@ -376,7 +376,7 @@ fn a_run_to_a_tolerance_reports_its_search_in_the_summary_and_the_json() {
 }
 
 #[test]
-fn an_extrapolated_run_says_so_and_refuses_a_tolerance_beside_it() {
+fn an_extrapolated_run_says_so_and_a_tolerance_steers_by_its_estimate() {
     let json = tmp("x.json");
     let set = ["--set", "analysis.extrapolate=true", "--t-end", "0.2"];
     let out = gmsm(&[&["run", "slider_crank", "--no-estimate", "-o", &json][..], &set[..]].concat());
@@ -392,8 +392,15 @@ fn an_extrapolated_run_says_so_and_refuses_a_tolerance_beside_it() {
     let c = &j["error_estimate"]["columns"]["slider.x"];
     assert!(c["extrapolated_max"].as_f64().unwrap() < c["time_max"].as_f64().unwrap(), "{c}");
     assert_eq!(j["data"]["t"].as_array().unwrap().len(), 41, "every row of the run");
-    let out = gmsm(&[&["run", "slider_crank", "--set", "analysis.tolerance=1e-4"][..], &set[..]].concat());
-    assert_eq!(out.status.code(), Some(2));
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("[analysis]") && err.contains("extrapolate") && err.contains("tolerance"), "{err}");
+    // With a tolerance the search steers by the extrapolated values' estimate.
+    let out = gmsm(
+        &[&["run", "slider_crank", "-o", &json, "--set", "analysis.tolerance=1e-5"][..], &set[..]].concat(),
+    );
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("tolerance 1.0e-5") && stdout.contains("of the extrapolated values"), "{stdout}");
+    let j: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let report = &j["tolerance"];
+    let chosen = &report["attempts"][report["chosen"].as_u64().unwrap() as usize];
+    assert!(chosen["extrapolated_error"].as_f64().unwrap() <= 0.5e-5, "{report}");
 }

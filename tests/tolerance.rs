@@ -4,8 +4,8 @@
 mod common;
 
 use common::{col, run, scene};
-use gmsm_mechanism::accuracy::run_to_tolerance;
-use gmsm_mechanism::model::{Model, Tolerance};
+use gmsm_mechanism::accuracy::{run_to_tolerance, run_with_error_estimate};
+use gmsm_mechanism::model::{Integrator, Model, Tolerance};
 use gmsm_mechanism::results::RunResult;
 use gmsm_mechanism::scene::from_toml;
 use gmsm_mechanism::stepping::Simulation;
@@ -24,12 +24,17 @@ fn true_error(a: &RunResult, reference: &RunResult, column: &str) -> f64 {
 }
 
 fn check(model: Model, column: &str, tolerance: f64, reference: Model) {
+    check_against(model, column, tolerance, &run(reference));
+}
+
+/// As [`check`], against a reference run already made.
+fn check_against(model: Model, column: &str, tolerance: f64, reference: &RunResult) {
     let tol = Tolerance { value: tolerance, columns: vec![column.into()] };
     let mut sim = Simulation::new(model.clone()).unwrap();
     let targeted = run_to_tolerance(&mut sim, &tol, None, |_, _| {});
     let (res, report) = (targeted.outcome.unwrap(), targeted.report);
     let chosen = report.chosen_attempt().unwrap();
-    let error = true_error(&res, &run(reference), column);
+    let error = true_error(&res, reference, column);
     eprintln!(
         "{} {column}: tolerance {tolerance:.0e}: {} attempts, chose dt {:.3e} d {:.3e} N {}: estimated {:.2e}, true {:.2e}",
         model.name,
@@ -66,6 +71,31 @@ fn spin_up_meets_its_tolerance_without_overdoing_it() {
     // The first 8 s, as the estimate's own test: the reference's undamped Newmark holds there.
     let m = scene("spin_up", None, Some(8.0));
     check(m.clone(), "tip.y_local", 1e-4, fine(m, 0.00125, 0.0025));
+}
+
+/// An extrapolated reference run (its error far below the runs'; `analysis.extrapolate`).
+fn extrapolated(mut m: Model) -> RunResult {
+    m.analysis.extrapolate = true;
+    let mut sim = Simulation::new(m).unwrap();
+    let (res, est) = run_with_error_estimate(&mut sim, None, |_, _| {});
+    assert!(est.unwrap().extrapolated);
+    res.unwrap()
+}
+
+/// With `analysis.extrapolate` the search steers by the extrapolated values' own estimate: a
+/// tolerance a hundred times finer than the plain runs' above, in a few coarse runs.
+#[test]
+fn extrapolated_runs_meet_a_fine_tolerance_without_overdoing_it() {
+    // The spin-up (its first 8 s, generalized-α 0.9). The slider crank's torque pulse ends with
+    // a kink at 1.2 s; inside a step (all but the steps it falls on) it puts an error there that
+    // is not the smooth expansion the extrapolation removes (over 0-3 s: 2.2e-8 at dt = 0.0025,
+    // 9.7e-7 at 0.002465), so a search on it lands near the tolerance or past it by chance.
+    let mut m = scene("spin_up", None, Some(8.0));
+    m.analysis.integrator = Integrator::GeneralizedAlpha { rho_inf: 0.9 };
+    m.analysis.extrapolate = true;
+    let reference = extrapolated(fine(m.clone(), 0.000625, 0.00125));
+    check_against(m.clone(), "tip.y_local", 1e-5, &reference);
+    check_against(m, "tip.y_local", 1e-6, &reference);
 }
 
 #[test]

@@ -71,8 +71,8 @@ pub(crate) fn extrapolate(
         return Err("the run with step 2d took nearly the RK4 steps of the run it pairs with".into());
     }
     let model = ErrorModel::of(run, companions, order);
-    let tol = 1e-6 * dt;
-    let corrections = corrections(run, companions, &model, tol);
+    let grid = Grid { dt, tol: 1e-6 * dt };
+    let corrections = corrections(run, companions, &model, grid);
     if corrections.len() < 2 {
         return Err("the runs share fewer than two instants".into());
     }
@@ -84,7 +84,7 @@ pub(crate) fn extrapolate(
             *v += weights.iter().map(|&(i, w)| w * corrections[i].1[k]).sum::<f64>();
         }
     }
-    let errors = companions.coarse.and_then(|coarse| remainders(run, companions, coarse, &model, tol));
+    let errors = companions.coarse.and_then(|coarse| remainders(run, companions, coarse, &model, grid));
     Ok(Extrapolated { result: out, errors })
 }
 
@@ -144,7 +144,7 @@ fn remainders(
     c: &CompanionRows,
     coarse: &RunResult,
     model: &ErrorModel,
-    tol: f64,
+    grid: Grid,
 ) -> Option<Vec<(f64, f64)>> {
     if coarse.columns != run.columns {
         return None;
@@ -152,7 +152,8 @@ fn remainders(
     let factor = 2.0 * model.two_p - 1.0;
     let (mut i, mut j, mut k) = (0, 0, 0);
     let mut out: Option<Vec<(f64, f64)>> = None;
-    for x4 in &coarse.rows {
+    let tol = grid.tol;
+    for x4 in coarse.rows.iter().filter(|r| grid.on(r[0], 4.0)) {
         let t = x4[0];
         let Some(x1) = row_at(&run.rows, &mut i, t, tol) else { continue };
         let Some(x2) = row_at(&c.time.rows, &mut j, t, tol) else { continue };
@@ -181,16 +182,33 @@ pub(crate) const MIN_RK4_GROWTH: f64 = 2.0;
 
 /// At each instant the three runs share: the time and the correction `X − c(d, Δt)` of every
 /// column (index 0, the time column, unused).
-fn corrections(run: &RunResult, c: &CompanionRows, model: &ErrorModel, tol: f64) -> Vec<(f64, Vec<f64>)> {
-    let (mut i, mut j) = (0, 0);
+fn corrections(run: &RunResult, c: &CompanionRows, model: &ErrorModel, grid: Grid) -> Vec<(f64, Vec<f64>)> {
+    let (mut i, mut j, tol) = (0, 0, grid.tol);
     let mut out = Vec::new();
-    for x2 in &c.time.rows {
+    for x2 in c.time.rows.iter().filter(|r| grid.on(r[0], 2.0)) {
         let t = x2[0];
         let Some(x1) = row_at(&run.rows, &mut i, t, tol) else { continue };
         let Some(x3) = row_at(&c.space.rows, &mut j, t, tol) else { continue };
         out.push((t, (0..x1.len()).map(|k| model.correction(x1[k], x2[k], x3[k])).collect()));
     }
     out
+}
+
+/// The run's time grid, to tell the companions' regular rows from a last, shorter step's.
+#[derive(Clone, Copy)]
+struct Grid {
+    dt: f64,
+    tol: f64,
+}
+
+impl Grid {
+    /// Whether `t` is a whole number of steps `multiple · Δt` from the start: a companion whose
+    /// steps do not divide the run's end takes a shorter last one, and the error model does not
+    /// hold at its end (the run's own last row then gets the interpolated correction).
+    fn on(self, t: f64, multiple: f64) -> bool {
+        let steps = t / (multiple * self.dt);
+        (steps - steps.round()).abs() * multiple * self.dt <= self.tol
+    }
 }
 
 /// The row of `rows` at time `t` (within `tol`), searching on from `*from` (times ascend).

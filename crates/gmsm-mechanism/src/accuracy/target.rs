@@ -17,6 +17,14 @@
 //! meets the tolerance ends the search unless it is more than ten times below it (work wasted):
 //! then a coarser attempt follows, and if that one misses, the finer one is the answer. At most
 //! four attempts; a failed attempt (a coarse step can be unstable) is retried with half its `Δt`.
+//!
+//! With `analysis.extrapolate` every attempt is extrapolated ([`super::extrapolate`]) and the
+//! search steers by the extrapolated values' own estimate `e_x`, one order above the run's in
+//! both steps: `Δt' = Δt (θ_x tol / e_x)^{1/(p+1)}` with `θ_x = 0.25`; an attempt meets the
+//! tolerance when `e_x ≤ tol / 2` (that estimate scatters more, see `EXTRAPOLATED_ALLOWED`), and
+//! is needlessly accurate below `tol / 10` as any. `d` is set so that the run's own space error
+//! stays at `θ_s / θ_t` of its time error at `Δt'` (the model above) and below `tol`, within the
+//! same limits.
 
 use std::time::Instant;
 
@@ -31,6 +39,12 @@ use crate::stepping::{COARSE_LAMBDA_PER_RK4_STEP, Simulation, stiffness_exponent
 const TIME_SHARE: f64 = 0.4;
 /// Share of the tolerance the next attempt aims its space error at.
 const SPACE_SHARE: f64 = 0.2;
+/// Share of the tolerance the next extrapolated attempt aims its values' error at.
+const EXTRAPOLATED_SHARE: f64 = 0.25;
+/// An extrapolated attempt meets the tolerance when its values' estimate is within this
+/// fraction of it: that estimate reads 0.4-2 times the true error in the tests (against 0.5-1.5
+/// for the run's own), and lower where the `4Δt` run is far from its asymptotic range.
+const EXTRAPOLATED_ALLOWED: f64 = 0.5;
 /// An estimate more than this factor below the tolerance is needlessly accurate.
 const NEEDLESS: f64 = 10.0;
 /// Most runs a search makes.
@@ -51,6 +65,9 @@ pub struct Attempt {
     pub time_error: f64,
     /// Estimated space error, likewise.
     pub space_error: f64,
+    /// With `analysis.extrapolate`: the extrapolated values' estimated error, likewise (NaN when
+    /// the run with 4Δt gave none); the search steers by it instead of the two above.
+    pub extrapolated_error: Option<f64>,
     /// Wall time of the run with its estimate, s.
     pub wall_time: f64,
     /// Why it failed, if it did.
@@ -58,9 +75,9 @@ pub struct Attempt {
 }
 
 impl Attempt {
-    /// The estimated error, space plus time.
+    /// The estimated error: space plus time, or the extrapolated values' own.
     pub fn error(&self) -> f64 {
-        self.time_error + self.space_error
+        self.extrapolated_error.unwrap_or(self.time_error + self.space_error)
     }
 }
 
@@ -115,9 +132,16 @@ impl ToleranceReport {
                 self.attempts.len()
             );
         };
+        let parts = match a.extrapolated_error {
+            Some(_) => format!(
+                "of the extrapolated values; the run's own: time {:.2e}, space {:.2e}",
+                a.time_error, a.space_error
+            ),
+            None => format!("time {:.2e}, space {:.2e}", a.time_error, a.space_error),
+        };
         format!(
             "tolerance {:.1e} on {}: {} with dt = {:.4e} s, d = {:.4e}, N = {}: estimated error {:.2e} \
-             (time {:.2e}, space {:.2e}); {} run{}, {:.3} s in all",
+             ({parts}); {} run{}, {:.3} s in all",
             self.tolerance,
             self.columns.join(", "),
             if self.met { "met" } else { "NOT met" },
@@ -125,8 +149,6 @@ impl ToleranceReport {
             a.step,
             a.subintervals,
             a.error(),
-            a.time_error,
-            a.space_error,
             self.attempts.len(),
             if self.attempts.len() == 1 { "" } else { "s" },
             self.wall_time
@@ -199,6 +221,10 @@ pub fn run_to_tolerance(
         wall_time: 0.0,
     };
     let order = time_order(model.analysis.integrator);
+    // With `analysis.extrapolate` every attempt is extrapolated, and steered by its values' own
+    // estimate.
+    let extrapolated = model.analysis.extrapolate;
+    let allowed = if extrapolated { EXTRAPOLATED_ALLOWED * tolerance.value } else { tolerance.value };
     // N as the scene gives it: automatic, or a count that a stiffer step raises (a released
     // four-bar's start needs the paper's 20 where the automatic 5 fails).
     let mut m = model.clone();
@@ -226,6 +252,7 @@ pub fn run_to_tolerance(
                     subintervals: failure.partial.stats.subintervals,
                     time_error: f64::NAN,
                     space_error: f64::NAN,
+                    extrapolated_error: extrapolated.then_some(f64::NAN),
                     wall_time,
                     failure: Some(failure.error.to_string()),
                 });
@@ -235,17 +262,20 @@ pub fn run_to_tolerance(
             }
         };
         let (time_error, space_error) = worst(&estimate, &report.columns);
-        report.attempts.push(Attempt {
+        let extrapolated_error = extrapolated.then(|| worst_extrapolated(&estimate, &report.columns));
+        let attempt = Attempt {
             dt,
             step,
             subintervals: run.stats.subintervals,
             time_error,
             space_error,
+            extrapolated_error,
             wall_time,
             failure: None,
-        });
-        let error = time_error + space_error;
-        if error <= tolerance.value {
+        };
+        let error = attempt.error();
+        report.attempts.push(attempt);
+        if error <= allowed {
             best = Some((run, estimate, k, own));
             if error >= tolerance.value / NEEDLESS {
                 break;
@@ -257,7 +287,12 @@ pub fn run_to_tolerance(
         } else {
             fallback = Some((run, estimate, k, own));
         }
-        let (next_dt, mut next_step) = next_steps(&m, time_error, space_error, tolerance.value, order);
+        let (next_dt, mut next_step) = match extrapolated_error {
+            Some(error) => {
+                next_steps_extrapolated(&m, (error, time_error, space_error), tolerance.value, order)
+            }
+            None => next_steps(&m, time_error, space_error, tolerance.value, order),
+        };
         // `d` grows once at most: a coarser `d` after a miss has been seen to miss again (the
         // space model `d⁴/Δt²` is asymptotic, and a large `d` leaves its range).
         if next_step > step && d_grown {
@@ -273,7 +308,7 @@ pub fn run_to_tolerance(
     match best.or(fallback) {
         Some((run, estimate, k, own)) => {
             report.chosen = Some(k);
-            report.met = report.attempts[k].error() <= tolerance.value;
+            report.met = report.attempts[k].error() <= allowed;
             if let Some(own) = own {
                 *sim = own;
             }
@@ -325,6 +360,47 @@ fn worst(estimate: &ErrorEstimate, columns: &[String]) -> (f64, f64) {
         }
     }
     out
+}
+
+/// The largest estimated error of the extrapolated values over `columns` (NaN when a column has
+/// none).
+fn worst_extrapolated(estimate: &ErrorEstimate, columns: &[String]) -> f64 {
+    let mut out = 0.0f64;
+    for c in columns {
+        match estimate.column(c).and_then(|e| e.extrapolated) {
+            Some((largest, _)) => out = out.max(largest),
+            None => return f64::NAN,
+        }
+    }
+    out
+}
+
+/// The next extrapolated attempt's `(Δt, d)` (module docs): `Δt` from the extrapolated values'
+/// error, one order above the run's, and `d` so that the run's own space error stays at
+/// [`SPACE_SHARE`] / [`TIME_SHARE`] of its time error at the new `Δt`, and below the tolerance
+/// (a `d` the time error hides is wasted; a space error above the tolerance leaves a remainder
+/// the estimate does not see).
+fn next_steps_extrapolated(m: &Model, errors: (f64, f64, f64), tolerance: f64, order: u32) -> (f64, f64) {
+    let (extrapolated, time_error, space_error) = errors;
+    let time = if extrapolated > 0.0 {
+        (EXTRAPOLATED_SHARE * tolerance / extrapolated).powf(1.0 / f64::from(order + 1)).clamp(1.0 / 8.0, 4.0)
+    } else {
+        4.0
+    };
+    let t_end = m.analysis.t_end;
+    let dt = m.analysis.dt * time;
+    let dt = if t_end > 0.0 { t_end / (t_end / dt).ceil() } else { dt };
+    let ratio = dt / m.analysis.dt;
+    let (time_error, space_error) = (time_error * ratio.powi(order as i32), space_error / (ratio * ratio));
+    // The extrapolation leaves a space remainder its estimate does not see (about a tenth of the
+    // run's space error measured): that error is kept below the tolerance too.
+    let space_target = (SPACE_SHARE / TIME_SHARE * time_error).min(tolerance);
+    let space =
+        if space_error > 0.0 { (space_target / space_error).powf(0.25).clamp(0.25, 4.0) } else { 4.0 };
+    let lambda = stiffness_exponent(m, Scheme::of(m.analysis.integrator).ca(dt));
+    let resolved = if lambda > 0.0 { COARSE_LAMBDA_PER_RK4_STEP / lambda } else { MAX_STEP };
+    let step = (m.analysis.step * space).min(resolved).min(MAX_STEP);
+    (dt, step.max(*crate::model::STEP_RANGE.start()))
 }
 
 /// The next attempt's `(Δt, d)` from this one's estimated errors (module docs).

@@ -93,13 +93,6 @@ impl Validator<'_> {
                 "is for dynamic analyses (it combines time-stepped runs)",
             ));
         }
-        if extrapolate && tolerance.is_some() {
-            return Err(self.err(
-                t,
-                "extrapolate",
-                "and `tolerance` do not go together: a run to a tolerance steers by the error of its own values, not of extrapolated ones",
-            ));
-        }
         Ok(Analysis {
             dynamic,
             t_end,

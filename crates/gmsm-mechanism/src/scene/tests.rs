@@ -683,6 +683,7 @@ fn fuzzed_scenes_never_panic() {
     let tolerance = slider_crank()
         .replace("step = 0.005", "step = 0.005\ntolerance = 1e-4\ntolerance_on = [\"slider.x\"]");
     let extrapolated = slider_crank().replace("step = 0.005", "step = 0.005\nextrapolate = true");
+    let extrapolated_to = extrapolated.replace("extrapolate = true", "extrapolate = true\ntolerance = 1e-6");
     let corpus = builtin::SCENES.iter().copied().chain([
         ("motion_inputs", motion_inputs.as_str()),
         ("bodies", bodies.as_str()),
@@ -692,6 +693,7 @@ fn fuzzed_scenes_never_panic() {
         ("floating", FLOATING),
         ("tolerance", tolerance.as_str()),
         ("extrapolated", extrapolated.as_str()),
+        ("extrapolated_to_tolerance", extrapolated_to.as_str()),
     ]);
     for (name, text) in corpus {
         for _ in 0..rounds {
