@@ -10,7 +10,8 @@ run three ways:
 2. extrapolated (analysis.extrapolate = true): the same three runs, their values combined into
    Richardson-extrapolated ones instead of an error;
 3. a fine reference (dt / 8, d / 4, extrapolated too), to measure both against.
-It prints each run's largest tip-deflection error over the run, the estimate, and the times.
+It prints each run's largest tip-deflection error over the run, the estimates (the run's own,
+and the extrapolated values', from one more companion run at 4 dt), and the times.
 """
 
 import numpy as np
@@ -45,6 +46,8 @@ def main():
         s = res.stats
         print(f"  {name:<18} error {error(res):.2e} m   {s['estimate_wall_time']:.3f} s with its estimate "
               f"({s['wall_time']:.3f} s the run, {s['companions_wall_time']:.3f} s the companions)")
+    x_est = extrapolated.stats["error_estimate"][COLUMN]["extrapolated_max"]
+    print(f"  estimated error of the extrapolated values {x_est:.2e} m (from one more run with 4 dt)")
     print(f"  extrapolated: {extrapolated.stats['extrapolated']}")
 
 
