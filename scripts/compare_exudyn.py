@@ -278,9 +278,11 @@ CASES = {
         title="four-bar released from an 11 cm push, 0-2 s, coupler midpoint dx [m]",
         t_end=2.0, column="B.dx",
         # N = 20 below dt = 0.005: with N automatic the released four-bar grows a 2-4 dt
-        # oscillation at dt <= 6.25e-4 (docs/benchmarks.md).
+        # oscillation at dt <= 6.25e-4 (docs/benchmarks.md). d = 0.005 holds down to dt = 0.0008
+        # (at 6.25e-4 its RK4 step is too coarse for the step's stiffness and the run fails).
         gmsm=[(0.01, 0.01, "auto", P), (0.005, 0.01, "auto", P), (0.005, 0.005, 20, P), (0.0025, 0.005, 20, P),
-              (0.00125, 0.0025, 20, P), (0.005, 0.005, 20, X), (0.0025, 0.005, 20, X), (0.00125, 0.0025, 20, X)],
+              (0.00125, 0.0025, 20, P), (0.001, 0.005, 20, P), (0.0008, 0.005, 20, P),
+              (0.005, 0.005, 20, X), (0.0025, 0.005, 20, X), (0.00125, 0.0025, 20, X)],
         gmsm_ref=(0.0003125, 0.00125, 20, X),
         exudyn=exudyn_four_bar, exudyn_points=[(4, 0.0025), (8, 0.00125), (16, 0.00125), (32, 0.00125), (32, 0.000625)],
         exudyn_ref=(32, 0.0003125), exudyn_label="ANCF Cable2D"),
