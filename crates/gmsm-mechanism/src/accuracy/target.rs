@@ -375,6 +375,33 @@ fn worst_extrapolated(estimate: &ErrorEstimate, columns: &[String]) -> f64 {
     out
 }
 
+/// The factor `(share · tol / error)^{1/power}` a step is scaled by, within `[lo, hi]` (`hi`
+/// when there is no error to steer by).
+fn factor(share: f64, tolerance: f64, error: f64, power: f64, (lo, hi): (f64, f64)) -> f64 {
+    if error > 0.0 { (share * tolerance / error).powf(1.0 / power).clamp(lo, hi) } else { hi }
+}
+
+/// `Δt` times `time`, rounded to a whole number of steps to the end, so that every attempt and
+/// its companions share instants.
+fn whole_steps(m: &Model, time: f64) -> f64 {
+    let (t_end, dt) = (m.analysis.t_end, m.analysis.dt * time);
+    if t_end > 0.0 { t_end / (t_end / dt).ceil() } else { dt }
+}
+
+/// `d` times `space`, within the RK4 resolution of the stiffness at `dt` and the step limits.
+fn resolved_step(m: &Model, dt: f64, space: f64) -> f64 {
+    let lambda = stiffness_exponent(m, Scheme::of(m.analysis.integrator).ca(dt));
+    let resolved = if lambda > 0.0 { COARSE_LAMBDA_PER_RK4_STEP / lambda } else { MAX_STEP };
+    (m.analysis.step * space).min(resolved).min(MAX_STEP).max(*crate::model::STEP_RANGE.start())
+}
+
+/// The next attempt's `(Δt, d)` from this one's estimated errors (module docs).
+fn next_steps(m: &Model, time_error: f64, space_error: f64, tolerance: f64, order: u32) -> (f64, f64) {
+    let dt = whole_steps(m, factor(TIME_SHARE, tolerance, time_error, f64::from(order), (1.0 / 8.0, 4.0)));
+    let space_error = space_error * (m.analysis.dt / dt).powi(2);
+    (dt, resolved_step(m, dt, factor(SPACE_SHARE, tolerance, space_error, 4.0, (0.25, 4.0))))
+}
+
 /// The next extrapolated attempt's `(Δt, d)` (module docs): `Δt` from the extrapolated values'
 /// error, one order above the run's, and `d` so that the run's own space error stays at
 /// [`SPACE_SHARE`] / [`TIME_SHARE`] of its time error at the new `Δt`, and below the tolerance
@@ -382,41 +409,12 @@ fn worst_extrapolated(estimate: &ErrorEstimate, columns: &[String]) -> f64 {
 /// the estimate does not see).
 fn next_steps_extrapolated(m: &Model, errors: (f64, f64, f64), tolerance: f64, order: u32) -> (f64, f64) {
     let (extrapolated, time_error, space_error) = errors;
-    let time = if extrapolated > 0.0 {
-        (EXTRAPOLATED_SHARE * tolerance / extrapolated).powf(1.0 / f64::from(order + 1)).clamp(1.0 / 8.0, 4.0)
-    } else {
-        4.0
-    };
-    let t_end = m.analysis.t_end;
-    let dt = m.analysis.dt * time;
-    let dt = if t_end > 0.0 { t_end / (t_end / dt).ceil() } else { dt };
+    let power = f64::from(order + 1);
+    let dt = whole_steps(m, factor(EXTRAPOLATED_SHARE, tolerance, extrapolated, power, (1.0 / 8.0, 4.0)));
     let ratio = dt / m.analysis.dt;
     let (time_error, space_error) = (time_error * ratio.powi(order as i32), space_error / (ratio * ratio));
     // The extrapolation leaves a space remainder its estimate does not see (about a tenth of the
     // run's space error measured): that error is kept below the tolerance too.
     let space_target = (SPACE_SHARE / TIME_SHARE * time_error).min(tolerance);
-    let space =
-        if space_error > 0.0 { (space_target / space_error).powf(0.25).clamp(0.25, 4.0) } else { 4.0 };
-    let lambda = stiffness_exponent(m, Scheme::of(m.analysis.integrator).ca(dt));
-    let resolved = if lambda > 0.0 { COARSE_LAMBDA_PER_RK4_STEP / lambda } else { MAX_STEP };
-    let step = (m.analysis.step * space).min(resolved).min(MAX_STEP);
-    (dt, step.max(*crate::model::STEP_RANGE.start()))
-}
-
-/// The next attempt's `(Δt, d)` from this one's estimated errors (module docs).
-fn next_steps(m: &Model, time_error: f64, space_error: f64, tolerance: f64, order: u32) -> (f64, f64) {
-    let factor = |share: f64, error: f64, power: f64, lo: f64, hi: f64| {
-        if error > 0.0 { (share * tolerance / error).powf(1.0 / power).clamp(lo, hi) } else { hi }
-    };
-    let time = factor(TIME_SHARE, time_error, f64::from(order), 1.0 / 8.0, 4.0);
-    // A whole number of steps to the end, so every attempt and its companions share instants.
-    let t_end = m.analysis.t_end;
-    let dt = m.analysis.dt * time;
-    let dt = if t_end > 0.0 { t_end / (t_end / dt).ceil() } else { dt };
-    let space_error = space_error * (m.analysis.dt / dt).powi(2);
-    let lambda = stiffness_exponent(m, Scheme::of(m.analysis.integrator).ca(dt));
-    let resolved = if lambda > 0.0 { COARSE_LAMBDA_PER_RK4_STEP / lambda } else { MAX_STEP };
-    let step =
-        (m.analysis.step * factor(SPACE_SHARE, space_error, 4.0, 0.25, 4.0)).min(resolved).min(MAX_STEP);
-    (dt, step.max(*crate::model::STEP_RANGE.start()))
+    (dt, resolved_step(m, dt, factor(1.0, space_target, space_error, 4.0, (0.25, 4.0))))
 }
