@@ -35,7 +35,9 @@
 //! With `analysis.extrapolate` the same three runs also correct the run's values
 //! ([`super::extrapolate`]); the estimate then stays that of the uncorrected run.
 
-use super::extrapolate::{CompanionRows, Extrapolated, MIN_RK4_GROWTH, extrapolate, rk4_growth};
+use super::extrapolate::{
+    CompanionRows, Extrapolated, MIN_RK4_GROWTH, extrapolate, rk4_growth, space_divisor,
+};
 use crate::model::{Integrator, Model, STEP_RANGE};
 use crate::results::{RunFailure, RunResult};
 use crate::stepping::Simulation;
@@ -379,9 +381,8 @@ impl Companions {
                 ));
                 return None;
             }
-            // At 2Δt: that run's space error, times G (h_run / h_fine)⁴ for the run's.
-            let to_run = if at_double_dt { SPACE_ERROR_GROWTH_AT_HALF_DT / rk4_growth(fine, run) } else { 1.0 };
-            Some((fine, coarse, (growth - 1.0) / to_run))
+            let divisor = space_divisor(run, fine, coarse, at_double_dt, SPACE_ERROR_GROWTH_AT_HALF_DT);
+            Some((fine, coarse, divisor))
         });
         for name in run.columns.iter().skip(1) {
             let time = time_run.as_ref().and_then(|(t, _)| compare(run, 2, t, name, time_factor));

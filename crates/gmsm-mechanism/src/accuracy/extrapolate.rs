@@ -89,33 +89,32 @@ pub(crate) fn extrapolate(
 }
 
 /// The error model's coefficients for these runs (module docs): each run's space error as a
-/// multiple of the run's, `(h / h_run)⁴` over `G` per doubling of `Δt` (`h` the RK4 step a run
-/// took, `d` or less: a subinterval holds a whole number of steps), and `2^p`.
+/// multiple of the run's ([`space_share`]), and `2^p`.
 struct ErrorModel {
     two_p: f64,
     k2: f64,
-    k3: f64,
     k4: f64,
+    /// [`space_divisor`] of the space pair.
+    space_divisor: f64,
     space_at_double_dt: bool,
 }
 
 impl ErrorModel {
     fn of(run: &RunResult, c: &CompanionRows, order: u32) -> Self {
-        let share = |r: &RunResult, doublings: i32| {
-            (r.stats.rk4_step / run.stats.rk4_step).powi(4) / c.space_growth.powi(doublings)
-        };
+        let g = c.space_growth;
+        let pair = if c.space_at_double_dt { c.time } else { run };
         Self {
             two_p: f64::from(2u32.pow(order)),
-            k2: share(c.time, 1),
-            k3: share(c.space, if c.space_at_double_dt { 1 } else { 0 }),
-            k4: c.coarse.map_or(f64::NAN, |r| share(r, 2)),
+            k2: space_share(run, c.time, 1, g),
+            k4: c.coarse.map_or(f64::NAN, |r| space_share(run, r, 2, g)),
+            space_divisor: space_divisor(run, pair, c.space, c.space_at_double_dt, g),
             space_at_double_dt: c.space_at_double_dt,
         }
     }
 
     /// The run's space error `s` from the space pair (the space run against the run of its Δt).
     fn space(&self, x1: f64, x2: f64, x3: f64) -> f64 {
-        if self.space_at_double_dt { (x3 - x2) / (self.k3 - self.k2) } else { (x3 - x1) / (self.k3 - 1.0) }
+        (x3 - if self.space_at_double_dt { x2 } else { x1 }) / self.space_divisor
     }
 
     /// `X − x1`: `s`, then the time error `e` from the time pair.
@@ -174,6 +173,28 @@ fn remainders(
 /// h = 0.05, and 1/12 at 2d).
 pub(crate) fn rk4_growth(a: &RunResult, b: &RunResult) -> f64 {
     (b.stats.rk4_step / a.stats.rk4_step).powi(4)
+}
+
+/// Run `r`'s space error as a multiple of `run`'s: `(h_r / h_run)⁴ / G^doublings`, with
+/// `doublings` of `Δt` between them (the space error at a fixed RK4 step falls `G` times per
+/// doubling of `Δt`, module docs).
+fn space_share(run: &RunResult, r: &RunResult, doublings: i32, g: f64) -> f64 {
+    rk4_growth(run, r) / g.powi(doublings)
+}
+
+/// What the space pair's difference `c(space) − c(pair)` is divided by to give `run`'s space
+/// error: the two runs' [`space_share`]s apart, `pair` the `(d, 2Δt)` run (`at_double_dt`) or
+/// the run itself. With steps that double, `15 / G` and `15`. The one formula of the estimate
+/// and the extrapolation.
+pub(crate) fn space_divisor(
+    run: &RunResult,
+    pair: &RunResult,
+    space: &RunResult,
+    at_double_dt: bool,
+    g: f64,
+) -> f64 {
+    let doublings = if at_double_dt { 1 } else { 0 };
+    space_share(run, space, doublings, g) - space_share(run, pair, doublings, g)
 }
 
 /// Below this [`rk4_growth`] the space pair differs too little to estimate from (a `2d` that
