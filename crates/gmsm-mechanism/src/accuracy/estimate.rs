@@ -202,12 +202,7 @@ pub fn run_with_error_estimate(
     let Ok(mut run) = main else { return (main, None) };
     let order = time_order(model.analysis.integrator);
     let mut estimate = companions.estimate(&run, order);
-    estimate.companions_wall_time =
-        [Some(&companions.time), Some(&companions.space), companions.coarse.as_ref()]
-            .into_iter()
-            .flatten()
-            .filter_map(|c| c.rows.as_ref().map(|r| r.stats.wall_time))
-            .sum();
+    estimate.companions_wall_time = companions.wall_time();
     if model.analysis.extrapolate {
         match companions.extrapolate(&run, order, model.analysis.dt) {
             Ok(x) => {
@@ -264,7 +259,17 @@ impl Companion {
     }
 
     fn through(&self) -> bool {
-        self.rows.is_some() && self.failure.is_none()
+        self.whole().is_ok()
+    }
+
+    /// Its rows when it ran through, else why not.
+    fn whole(&self) -> Result<&RunResult, String> {
+        match (&self.rows, &self.failure) {
+            (Some(r), None) => Ok(r),
+            (_, failure) => {
+                Err(format!("a companion run stopped ({})", failure.as_deref().unwrap_or("no rows")))
+            }
+        }
     }
 }
 
@@ -318,6 +323,15 @@ impl Companions {
         }
     }
 
+    /// Their stepping times added up, s (of the rows each computed).
+    fn wall_time(&self) -> f64 {
+        [Some(&self.time), Some(&self.space), self.coarse.as_ref()]
+            .into_iter()
+            .flatten()
+            .filter_map(|c| c.rows.as_ref().map(|r| r.stats.wall_time))
+            .sum()
+    }
+
     /// Why the `(d, 4Δt)` run gave no estimate.
     fn coarse_failure(&self) -> String {
         match self.coarse.as_ref().and_then(|c| c.failure.as_deref()) {
@@ -337,20 +351,12 @@ impl Companions {
 
     /// `run`'s values extrapolated with both companions, when both ran through.
     fn extrapolate(&self, run: &RunResult, order: u32, dt: f64) -> Result<Extrapolated, String> {
-        fn rows(c: &Companion) -> Result<&RunResult, String> {
-            match (&c.rows, &c.failure) {
-                (Some(r), None) => Ok(r),
-                (_, failure) => {
-                    Err(format!("a companion run stopped ({})", failure.as_deref().unwrap_or("no rows")))
-                }
-            }
-        }
         let companions = CompanionRows {
-            time: rows(&self.time)?,
-            space: rows(&self.space)?,
+            time: self.time.whole()?,
+            space: self.space.whole()?,
             space_at_double_dt: self.space_at_double_dt,
             space_growth: SPACE_ERROR_GROWTH_AT_HALF_DT,
-            coarse: self.coarse.as_ref().and_then(|c| rows(c).ok()),
+            coarse: self.coarse.as_ref().and_then(|c| c.whole().ok()),
         };
         extrapolate(run, &companions, order, dt)
     }

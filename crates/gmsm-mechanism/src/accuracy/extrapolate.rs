@@ -10,16 +10,15 @@
 //! c(2d, 2Δt) = X + 2^p e + 2⁴ ·   s / G        (or c(2d, Δt) = X + e + 2⁴ s)
 //! ```
 //!
-//! where `2⁴` is, exactly, `(h' / h)⁴` of the RK4 steps `h'` and `h` the runs took: a
-//! subinterval holds a whole number of RK4 steps of at most `d`, so `2d` need not double the
-//! step (N = 4 and d = 0.05: h = 0.05, at 2d h = 1/12); likewise when N differs between runs.
-//!
 //! with `p` the integrator's order and `G` the estimate's space error growth at half the time
-//! step ([`super::estimate::SPACE_ERROR_GROWTH_AT_HALF_DT`], passed in as `space_growth`).
-//! The estimate reports `|e|` and `|s|`; solved for `X` instead, the same three runs give
-//! values whose error is the model's remainder, the next terms of the expansions: on the
-//! spin-up and the slider crank 40 to 400 times below the run's own (docs/benchmarks.md). No run is added: an extrapolated
-//! run costs what a run with its estimate costs.
+//! step ([`super::estimate::SPACE_ERROR_GROWTH_AT_HALF_DT`], passed in as `space_growth`). The
+//! `2⁴` is, exactly, `(h' / h)⁴` of the RK4 steps `h'` and `h` the runs took: a subinterval
+//! holds a whole number of RK4 steps of at most `d`, so `2d` need not double the step (N = 4 and
+//! d = 0.05: h = 0.05, at 2d h = 1/12); likewise when N differs between runs. The estimate
+//! reports `|e|` and `|s|`; solved for `X` instead, the same three runs give values whose error
+//! is the model's remainder, the next terms of the expansions: on the spin-up and the slider
+//! crank 40 to 400 times below the run's own (docs/benchmarks.md). The values need no run
+//! beyond the estimate's; their own error needs one more, below.
 //!
 //! The correction `X − c(d, Δt)` is known where all three runs have a row (every other row of
 //! the run); on the rows between, it is interpolated by the cubic through the four nearest

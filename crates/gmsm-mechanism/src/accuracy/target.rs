@@ -28,7 +28,7 @@
 
 use std::time::Instant;
 
-use super::estimate::{ErrorEstimate, run_with_error_estimate, time_order};
+use super::estimate::{ColumnError, ErrorEstimate, run_with_error_estimate, time_order};
 use crate::integrator::Scheme;
 use crate::model::{Model, Tolerance};
 use crate::observe::probe_columns;
@@ -262,7 +262,8 @@ pub fn run_to_tolerance(
             }
         };
         let (time_error, space_error) = worst(&estimate, &report.columns);
-        let extrapolated_error = extrapolated.then(|| worst_extrapolated(&estimate, &report.columns));
+        let extrapolated_error =
+            extrapolated.then(|| largest(&estimate, &report.columns, |e| e.extrapolated));
         let attempt = Attempt {
             dt,
             step,
@@ -349,25 +350,20 @@ fn attempt(
 
 /// The largest estimated time and space errors over `columns` (NaN when a column has none).
 fn worst(estimate: &ErrorEstimate, columns: &[String]) -> (f64, f64) {
-    let mut out = (0.0f64, 0.0f64);
-    for c in columns {
-        let e = estimate.column(c);
-        let part = |p: Option<(f64, f64)>| p.map_or(f64::NAN, |(largest, _)| largest);
-        out.0 = out.0.max(part(e.and_then(|e| e.time)));
-        out.1 = out.1.max(part(e.and_then(|e| e.space)));
-        if e.is_none_or(|e| e.time.is_none() || e.space.is_none()) {
-            return (f64::NAN, f64::NAN);
-        }
-    }
-    out
+    let (time, space) = (largest(estimate, columns, |e| e.time), largest(estimate, columns, |e| e.space));
+    if time.is_nan() || space.is_nan() { (f64::NAN, f64::NAN) } else { (time, space) }
 }
 
-/// The largest estimated error of the extrapolated values over `columns` (NaN when a column has
-/// none).
-fn worst_extrapolated(estimate: &ErrorEstimate, columns: &[String]) -> f64 {
+/// The largest over `columns` of one part of their estimates (`part`: time, space or the
+/// extrapolated values'); NaN when a column has none.
+fn largest(
+    estimate: &ErrorEstimate,
+    columns: &[String],
+    part: fn(&ColumnError) -> Option<(f64, f64)>,
+) -> f64 {
     let mut out = 0.0f64;
     for c in columns {
-        match estimate.column(c).and_then(|e| e.extrapolated) {
+        match estimate.column(c).and_then(part) {
             Some((largest, _)) => out = out.max(largest),
             None => return f64::NAN,
         }
