@@ -80,18 +80,58 @@ fn undamped_newmark_on_the_four_bar_runs_or_names_the_instability() {
 }
 
 /// At dt = 6.25e-4 with N automatic (12) and d = 0.0025 the first release sub-step (dt/32)
-/// does not converge on 12 subintervals. It is recovered like any failed step, with more
-/// subintervals, and the run goes on with the energy it started with.
+/// did not converge on 12 subintervals while the start-up ran on the scene's RK4 grid, and was
+/// recovered with more (N = 68 from then on). On the start-up's own finer grid it converges
+/// there, and the run keeps its 12 subintervals and the energy it started with. (A sub-step
+/// that fails is still recovered like any step: the release takes its sub-steps through the
+/// same `advance` as every step.)
 #[test]
-fn a_release_sub_step_that_fails_is_recovered() {
+fn the_release_at_a_fine_step_on_automatic_subintervals_keeps_its_grid_and_energy() {
     let mut model = scene("four_bar", Some(6.25e-4), Some(0.02));
     model.analysis.subintervals = Subintervals::Auto;
     model.analysis.step = 0.0025;
     model.analysis.integrator = Integrator::GeneralizedAlpha { rho_inf: 0.9 };
     let r = run(model);
-    assert!(r.stats.refinements >= 1 && r.stats.subintervals > 12, "{:?}", r.stats);
     let total = col(&r, "energy.total");
     let strain0 = col(&r, "energy.strain")[0];
     let drift = (total[total.len() - 1] - total[0]).abs() / strain0;
+    eprintln!(
+        "N {} ({} refinements), energy drift {drift:.2e} of the initial strain energy",
+        r.stats.subintervals, r.stats.refinements
+    );
+    assert_eq!((r.stats.refinements, r.stats.subintervals), (0, 12), "{:?}", r.stats);
     assert!(drift < 1e-4, "energy drift {drift:e} of the initial strain energy");
+}
+
+/// The released four-bar over its first 0.02 s at dt = 3.125e-4 on RK4 steps d = 0.005 and
+/// 0.0025 against d = 3.125e-4. The start's short steps (the pre-step Δt/512 that gives the
+/// initial accelerations, the release sub-steps from Δt/32) are solved on grids that resolve
+/// them as the run's grid resolves Δt, so the start adds nothing to the space error. When they
+/// ran on the run's grid, d = 0.0025 was off by 5.7e-5 m after 0.01 s, and at d ≤ 0.00125 the
+/// pre-step met its tolerance at rest and left the initial accelerations zero (the first step
+/// then differed by 8.2e-8 m between the two sides of d = 0.002).
+#[test]
+fn the_released_start_is_resolved_as_finely_as_the_run() {
+    let at = |d: f64| {
+        let mut model = scene("four_bar", Some(3.125e-4), Some(0.02));
+        model.analysis.step = d;
+        model.analysis.integrator = Integrator::GeneralizedAlpha { rho_inf: 0.9 };
+        let r = run(model);
+        (col(&r, "J3.dx"), col(&r, "B.dx"))
+    };
+    let (j_ref, b_ref) = at(3.125e-4);
+    let apart: Vec<f64> = [0.005, 0.0025]
+        .into_iter()
+        .map(|d| {
+            let (j, b) = at(d);
+            let first = (j[1] - j_ref[1]).abs();
+            let apart = b.iter().zip(&b_ref).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+            eprintln!("d = {d}: J3 after the first step {first:.1e} m from d = 3.125e-4, B over 0.02 s {apart:.1e} m");
+            assert!(first < 1e-10, "{first}");
+            apart
+        })
+        .collect();
+    // The run's own space error, falling as d^4: 1.1e-7 and 6.3e-9 m measured.
+    assert!(apart[0] < 3e-7 && apart[1] < 2e-8, "{apart:?}");
+    assert!(apart[0] / apart[1] > 8.0, "{apart:?}");
 }

@@ -213,18 +213,28 @@ fn a_point_load_in_a_dynamic_run_matches_the_welded_pair() {
     let p = 0.5 * EI / (L * L);
     let kind = "t_end = 0.05\ndt = 0.0005\nsubintervals = 10";
     let run = |text: &str| common::run(gmsm_mechanism::scene::from_toml(text, "<point>").unwrap());
-    let (one, two) = (run(&one_link(kind, 0.3, [0.0, -p], 0.0)), run(&two_links(kind, 0.3, [0.0, -p], 0.0)));
-    let (y1, y2) = (common::col(&one, "tip.y"), common::col(&two, "tip.y"));
-    let apart = y1.iter().zip(&y2).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
-    let swing = y1.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    let (e1, e2) = (common::col(&one, "energy.total"), common::col(&two, "energy.total"));
-    let drift = e1.iter().fold(0.0f64, |m, v| m.max((v - e1[0]).abs()));
-    eprintln!(
-        "dynamic: tip y apart {apart:.1e} m of a {swing:.3e} m swing; energy total drift {drift:.1e} J (pair {:.1e} J)",
-        e2.iter().fold(0.0f64, |m, v| m.max((v - e2[0]).abs()))
-    );
-    // Apart by the dynamic Newton tolerance (the static solves agree to 1e-13 m).
-    assert!(apart < 1e-7 * swing, "{apart}");
+    // The two grids differ (the pair's links are 0.15 and 0.35 m on the same step in u), so
+    // the runs are apart by the space error: measured 1.4e-8 m at step 0.002, 8.6e-10 at
+    // 0.001 and 6.5e-11 at 0.0005, falling as d^4.
+    let apart_at = |step: &str| {
+        let on = |text: String| text.replace("step = 0.002", &format!("step = {step}"));
+        let one = run(&on(one_link(kind, 0.3, [0.0, -p], 0.0)));
+        let two = run(&on(two_links(kind, 0.3, [0.0, -p], 0.0)));
+        let (y1, y2) = (common::col(&one, "tip.y"), common::col(&two, "tip.y"));
+        let apart = y1.iter().zip(&y2).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        let swing = y1.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let (e1, e2) = (common::col(&one, "energy.total"), common::col(&two, "energy.total"));
+        let drift = |e: &[f64]| e.iter().fold(0.0f64, |m, v| m.max((v - e[0]).abs()));
+        eprintln!(
+            "dynamic, step {step}: tip y apart {apart:.1e} m of a {swing:.3e} m swing; energy total drift {:.1e} J (pair {:.1e} J)",
+            drift(&e1),
+            drift(&e2)
+        );
+        (apart, swing)
+    };
+    let ((coarse, swing), (fine, _)) = (apart_at("0.002"), apart_at("0.001"));
+    assert!(coarse < 1e-6 * swing && fine < 1e-7 * swing, "{coarse} {fine}");
+    assert!(coarse / fine > 8.0, "apart by the space error, falling as d^4: {coarse} -> {fine}");
 }
 
 #[test]

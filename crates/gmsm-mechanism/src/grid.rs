@@ -42,6 +42,31 @@ impl Grid {
     pub fn points(&self) -> usize {
         2 * self.steps() + 1
     }
+
+    /// The RK4 step in `u`, `1 / (N m)`.
+    pub fn rk4_step(&self) -> f64 {
+        1.0 / self.steps() as f64
+    }
+
+    /// The same `N` with every RK4 step cut into `k`: this grid's half-step points are the
+    /// finer one's every `k`-th, so a state on it comes back exactly by
+    /// [`LinkProfile::subsampled`].
+    pub fn refined(&self, k: usize) -> Self {
+        Self::of_steps(self.subintervals(), self.steps_per_sub * k)
+    }
+
+    /// The same `N` with every `f` RK4 steps made one (`f` divides `m`): the inverse of
+    /// [`refined`](Self::refined).
+    pub fn coarsened(&self, f: usize) -> Self {
+        debug_assert_eq!(self.steps_per_sub % f, 0);
+        Self::of_steps(self.subintervals(), self.steps_per_sub / f)
+    }
+
+    /// `N` subintervals of exactly `m` RK4 steps.
+    fn of_steps(subintervals: usize, m: usize) -> Self {
+        let max_step = 1.0 / (subintervals * m) as f64;
+        Self { shooting: ShootingOptions { subintervals, max_step }, steps_per_sub: m }
+    }
 }
 
 /// One link's state on the half-step grid.
@@ -99,6 +124,15 @@ impl LinkProfile {
             statics.rhs(k as f64 / per_unit, &q[k * n..(k + 1) * n], &mut dq[k * n..(k + 1) * n]);
         }
         Self { n, q, dq, left: Vec::new() }
+    }
+
+    /// The profile on the grid `f` times coarser (its RK4 steps `f` of this one's, the same `N`):
+    /// every `f`-th half-grid point, which is exact there ([`Grid::refined`]).
+    pub fn subsampled(&self, f: usize) -> Self {
+        let n = self.n;
+        let rows = |v: &[f64]| v.chunks_exact(n).step_by(f).flatten().copied().collect();
+        let left = self.left.iter().map(|(k, q, dq)| (k / f, q.clone(), dq.clone())).collect();
+        Self { n, q: rows(&self.q), dq: rows(&self.dq), left }
     }
 
     /// The state and its derivative at half-grid point `k` as the interval below it ends:

@@ -64,6 +64,13 @@ impl Field {
         Self { w, v: vec![0.0; n], a: vec![0.0; n], acc: vec![0.0; n] }
     }
 
+    /// Every `f`-th point: the field on the grid `f` times coarser
+    /// ([`Grid::refined`](crate::grid::Grid::refined)).
+    pub fn subsampled(&self, f: usize) -> Self {
+        let every = |v: &[f64]| v.iter().step_by(f).copied().collect();
+        Self { w: every(&self.w), v: every(&self.v), a: every(&self.a), acc: every(&self.acc) }
+    }
+
     /// `(r, s)` at point `k`: `ẅ = c_a w − r`, `ẇ = c_v w − s`.
     #[inline]
     pub fn terms(&self, k: usize, c: &StepCoefficients) -> (f64, f64) {

@@ -33,6 +33,7 @@ pub(super) struct ConvergenceTest {
     stagnation_tol: f64,
     divergence_factor: f64,
     max_iterations: usize,
+    min_iterations: usize,
 }
 
 impl ConvergenceTest {
@@ -43,6 +44,7 @@ impl ConvergenceTest {
             stagnation_tol: o.stagnation_tol,
             divergence_factor: o.divergence_factor,
             max_iterations: o.max_iterations,
+            min_iterations: o.min_iterations,
         }
     }
 
@@ -53,7 +55,7 @@ impl ConvergenceTest {
 
     /// Before a step, at residual `norm` after `iterations` steps.
     pub(super) fn before_step(&self, norm: f64, iterations: usize) -> Verdict {
-        if self.residual_met(norm) {
+        if self.residual_met(norm) && iterations >= self.min_iterations {
             Verdict::Converged
         } else if iterations >= self.max_iterations {
             Verdict::Failed(Failure::MaxIterations)

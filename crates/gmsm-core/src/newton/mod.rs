@@ -193,7 +193,7 @@ impl Newton {
             if let Some(end) = self.conclude(verdict, problem, x, stats, norm, rhs_start) {
                 return end;
             }
-            if test.residual_met(norm) {
+            if test.residual_met(norm) && stats.iterations >= opts.min_iterations {
                 continue; // reported at the top of the loop, without a useless Jacobian
             }
             self.jac_age += 1;

@@ -41,6 +41,11 @@ pub struct NewtonOptions {
     pub step_tol: f64,
     /// Most Newton steps per solve. Default 50.
     pub max_iterations: usize,
+    /// Fewest Newton steps per solve, taken even from a guess that meets the tolerance.
+    /// Default 0. A scaled tolerance can exceed the whole change a problem asks for: a time
+    /// step of `τ = 6e-7 s` after a release (forces against the inertial scale `ρA L c_a`,
+    /// `c_a = 5e12 s⁻²`) accepted the state at rest without a step.
+    pub min_iterations: usize,
     /// Backtracking (halving) line search on the residual norm. Default on. Off: every finite
     /// full step is taken.
     pub line_search: bool,
@@ -74,6 +79,7 @@ impl Default for NewtonOptions {
             residual_tol: 1e-10,
             step_tol: 1e-12,
             max_iterations: 50,
+            min_iterations: 0,
             line_search: true,
             min_step_length: 1.0 / 1024.0,
             divergence_factor: 1e8,
@@ -105,6 +111,15 @@ impl NewtonOptions {
             return Err(Error::InvalidOption {
                 field: "min_step_length",
                 reason: format!("must be at most 1, got {}", self.min_step_length),
+            });
+        }
+        if self.min_iterations > self.max_iterations {
+            return Err(Error::InvalidOption {
+                field: "min_iterations",
+                reason: format!(
+                    "must be at most max_iterations ({}), got {}",
+                    self.max_iterations, self.min_iterations
+                ),
             });
         }
         if self.max_iterations == 0 {

@@ -149,3 +149,23 @@ fn options_are_validated() {
         Newton::new(NewtonOptions::default()).unwrap().solve(&mut Rosen { calls: 0 }, &mut x).unwrap_err();
     assert!(matches!(err, Error::DimensionMismatch { expected: 2, found: 3, .. }));
 }
+
+#[test]
+fn min_iterations_steps_from_a_guess_that_already_meets_the_tolerance() {
+    // The guess is 1e-11 off the root: within the default tolerance, so no step is taken,
+    // unless one is asked for; that step lands on the root to rounding.
+    let guess = [1.0 + 1e-12, 1.0 + 2e-12];
+    let solve = |min_iterations: usize| {
+        let mut newton = Newton::new(NewtonOptions { min_iterations, ..Default::default() }).unwrap();
+        let mut x = guess;
+        let s = newton.solve(&mut Rosen { calls: 0 }, &mut x).unwrap();
+        (s.iterations, x)
+    };
+    let (none, x0) = solve(0);
+    assert_eq!((none, x0), (0, guess));
+    let (one, x1) = solve(1);
+    assert_eq!(one, 1);
+    assert!((x1[0] - 1.0).abs() < 1e-15 && (x1[1] - 1.0).abs() < 1e-15, "{x1:?}");
+    let bad = NewtonOptions { min_iterations: 60, ..Default::default() };
+    assert!(Newton::new(bad).is_err());
+}

@@ -122,6 +122,19 @@ impl Simulation {
         };
         let check = if self.watch.checking { None } else { self.check_run(t) };
         let hint = match &check {
+            // An integrator that damps nothing lets the oscillation grow at any step (the
+            // four-bar under undamped Newmark fails at 0.665 s with dt and dt/2 alike, and runs
+            // with generalized-α): the same time does not single out the mechanism there.
+            Some(InstabilityCheck::SameTime { from, at })
+                if damps_nothing(self.problem.model.analysis.integrator) =>
+            {
+                format!(
+                    "A check run from t = {from:.4} s with dt/2 fails at t = {at:.4} s as well. That \
+                     does not single out the mechanism here: this integrator damps nothing, and the \
+                     oscillation grows at any step. {hint}; if a damped run fails at the same time, \
+                     the mechanism reached a state the model cannot follow"
+                )
+            }
             Some(InstabilityCheck::SameTime { from, at }) => format!(
                 "A check run from t = {from:.4} s with dt/2 fails at t = {at:.4} s as well: the failure \
                  does not move with the time step, so most likely the mechanism reached a state the \
@@ -201,6 +214,14 @@ pub fn energy_guard_floor(model: &Model) -> f64 {
 }
 
 /// What to change when the integrator let a high-frequency oscillation grow.
+/// Undamped Newmark (`a1 = 0.5`) or generalized-α with `ρ∞ = 1`: no numerical damping at all.
+fn damps_nothing(integrator: Integrator) -> bool {
+    match integrator {
+        Integrator::Newmark { a1, .. } => a1 <= 0.5,
+        Integrator::GeneralizedAlpha { rho_inf } => rho_inf >= 1.0,
+    }
+}
+
 fn instability_hint(integrator: Integrator) -> String {
     match integrator {
         Integrator::Newmark { a1, .. } if a1 <= 0.5 => {

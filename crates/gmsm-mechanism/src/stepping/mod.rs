@@ -87,6 +87,9 @@ pub struct Simulation {
     /// Storage handed from each step's shooting problem to the next.
     buffers: ShootingBuffers,
     state: RunState,
+    /// While a released start runs on a finer grid ([`startup`]): the scene's grid, which the
+    /// release's last sub-step hands the state back to.
+    scene_grid: Option<Grid>,
     watch: Watch,
     stats: RunStats,
 }
@@ -96,6 +99,7 @@ impl Simulation {
     /// accelerations when loads act at `t = 0`.
     pub fn new(model: Model) -> Result<Self, SimError> {
         let mut sim = Self::at_rest(model)?;
+        sim.refine_for_release();
         sim.start()?;
         Ok(sim)
     }
@@ -141,6 +145,7 @@ impl Simulation {
             newton,
             buffers: ShootingBuffers::default(),
             state,
+            scene_grid: None,
             watch: Watch::default(),
             stats,
         };

@@ -107,6 +107,9 @@ pub(super) fn dynamic_newton_options() -> NewtonOptions {
         residual_tol: DYNAMIC_RESIDUAL_TOL,
         step_tol: 1e-14,
         max_iterations: 30,
+        // At least one step: the start-up's pre-step (`τ = Δt/512`) after a release met the
+        // rounding-level tolerance at rest, which left the initial accelerations zero.
+        min_iterations: 1,
         // Measured (`gmsm run --no-estimate`; docs/benchmarks.md): from the cubic guess one
         // Newton step usually meets the tolerance, one variational and one residual march per
         // step (slider crank dt 1.25e-3: 1.00 iterations, 640 right-hand sides per step, 0.225 →

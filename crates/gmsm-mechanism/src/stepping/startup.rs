@@ -1,9 +1,22 @@
 //! Start-up: the static equilibrium with the holds in force, consistent initial accelerations
 //! when loads act at `t = 0`, and the release sub-steps of the first step.
+//!
+//! # Resolved as finely as the run
+//! The short steps of the start (the pre-step `τ = Δt/512`, the first release sub-steps
+//! `Δt/64`) are far stiffer than the run's: the bending exponent grows as `h^{-1/2}`, so on the
+//! scene's RK4 grid their `λ h` is 8–23 times the run's, and RK4's error in `u` grows as
+//! `(λ h)⁴`. That error is made once but stays in the motion: on the released four-bar at
+//! dt = 3.125e-4 and d = 0.0025, a start on the scene's grid put the coupler 1.1e-4 m off over
+//! the first 0.02 s (against d = 3.125e-4), where the run's own space error is 6.3e-9 m
+//! (tests/four_bar.rs; at d = 0.005 and dt = 6.25e-4 the run failed). So both run on grids
+//! that resolve their stiffness as the scene's grid resolves the run's steps
+//! ([`Simulation::resolving_step`]): the pre-step on its copy's own grid, and a released start
+//! (static solve, pre-step and sub-steps) on the scene's grid refined `k` times, which the
+//! last sub-step subsamples back (exact: the coarse points are among the fine ones).
 
 use super::Simulation;
 use super::solver::{MAX_SUBINTERVALS, auto_subintervals, stiffness_exponent, too_stiff_for};
-use super::state::LinkState;
+use super::state::{LinkState, RunState};
 use super::velocities::{RigidVelocity, apply_velocities, initial_velocities, starts_moving};
 use crate::equilibrium::{failure_hint, solve_with_continuation, static_links};
 use crate::error::SimError;
@@ -15,6 +28,15 @@ use crate::model::{GroundRotation, JointKind, Load, Subintervals};
 
 /// `m` of the release sub-steps `Δt/2^m, Δt/2^m, …, Δt/2` (see [`Simulation::release`]).
 const RELEASE_SUBSTEPS: usize = 6;
+
+/// Most times finer than the scene's a released start's grid is made (module docs). The first
+/// sub-step's bending exponent is 8 times the run's; an axial one grows as `1/h`, 64 times,
+/// which on a soft stretching link would make the start cost more than many run steps.
+const MAX_RELEASE_REFINEMENT: usize = 16;
+
+/// Most times finer than the grid in force the pre-step's grid is made (the bending exponent of
+/// `τ = Δt/512` is 23 times the run's).
+const MAX_PRE_STEP_REFINEMENT: f64 = 32.0;
 
 impl Simulation {
     /// Brings the resting scene to its start: the held equilibrium when holds are given, the
@@ -94,7 +116,8 @@ impl Simulation {
         let tau = self.pre_step_length(pre);
         // The pre-step's u-ODE is stiffer (c_a ∝ 1/τ²): solve it on a shooting grid of its own.
         let n_sub = auto_subintervals(&self.problem.model, pre.ca(tau)).max(self.state.grid.subintervals());
-        let mut copy = self.at_rest_copy(n_sub)?;
+        let step = self.resolving_step(pre.ca(tau)).max(self.state.grid.rk4_step() / MAX_PRE_STEP_REFINEMENT);
+        let mut copy = self.at_rest_copy(n_sub, step)?;
         if let Some(z) = z {
             let Simulation { problem, state, .. } = &mut copy;
             apply_velocities(&problem.model, &problem.joints, state, z);
@@ -121,10 +144,55 @@ impl Simulation {
         tau
     }
 
-    /// A copy of this simulation's current (resting) configuration on another shooting grid.
-    fn at_rest_copy(&self, n_sub: usize) -> Result<Simulation, SimError> {
+    /// The RK4 step in `u` that resolves a step of stiffness `ca` as finely as the scene's grid
+    /// resolves the run's steps: `λ(ca) h = λ(c_a(Δt)) h_run` (module docs), never coarser than
+    /// `h_run`.
+    fn resolving_step(&self, ca: f64) -> f64 {
+        let (model, scheme) = (&self.problem.model, self.problem.scheme);
+        let run = stiffness_exponent(model, scheme.ca(self.problem.dt));
+        let lambda = stiffness_exponent(model, ca);
+        let h_run = self.stats.rk4_step;
+        if lambda > run && run > 0.0 { h_run * run / lambda } else { h_run }
+    }
+
+    /// Puts a released start (holds given) on the scene's grid refined so that the first
+    /// release sub-step is resolved as finely as the run's steps (module docs), by a power of
+    /// two up to [`MAX_RELEASE_REFINEMENT`]; [`release`](Self::release) hands the state back.
+    pub(super) fn refine_for_release(&mut self) {
+        let model = &self.problem.model;
+        if model.holds.is_empty() {
+            return;
+        }
+        let (dt, scheme) = (self.problem.dt, self.problem.scheme);
+        let first = dt / f64::powi(2.0, self.release_substeps(dt, scheme) as i32);
+        let wanted = self.stats.rk4_step / self.resolving_step(scheme.ca(first));
+        let k = ((wanted - 1e-9).ceil().max(1.0) as usize).next_power_of_two().min(MAX_RELEASE_REFINEMENT);
+        if k > 1 {
+            let grid = self.state.grid;
+            self.state = RunState::at_rest(model, grid.refined(k), &static_links(model));
+            self.scene_grid = Some(grid);
+        }
+    }
+
+    /// Back from a released start's finer grid onto the scene's: every `k`-th point. A recovery
+    /// in the sub-steps may have raised `N` (on the same RK4 grid): then onto that `N` with
+    /// the coarsest RK4 grid that the finer one subsamples to.
+    fn back_on_scene_grid(&mut self) {
+        let Some(scene) = self.scene_grid.take() else { return };
+        let fine = self.state.grid;
+        let k = fine.steps() / scene.steps();
+        let f = (1..=k).rev().find(|f| k % f == 0 && fine.steps_per_sub % f == 0).unwrap_or(1);
+        self.state.coarsen(fine.coarsened(f), f);
+        self.stats.rk4_step = self.state.grid.rk4_step();
+        self.buffers = Default::default();
+    }
+
+    /// A copy of this simulation's current (resting) configuration on another shooting grid,
+    /// of `n_sub` subintervals and RK4 steps of at most `step`.
+    fn at_rest_copy(&self, n_sub: usize, step: f64) -> Result<Simulation, SimError> {
         let mut model = self.problem.model.clone();
         model.analysis.subintervals = Subintervals::Count(n_sub);
+        model.analysis.step = step;
         let mut other = Simulation::at_rest(model)?;
         let steps_self = self.grid_steps();
         for (li, s) in self.state.links.iter().enumerate() {
@@ -182,10 +250,10 @@ impl Simulation {
 
     /// The first step after a release (held displacements let go at `t = 0`), as growing
     /// sub-steps `Δt/2^m, Δt/2^m, Δt/2^(m−1), …, Δt/2`: the accelerations jump at the released
-    /// joints, and a full first step would smear that jump over `Δt`. A sub-step that fails is
-    /// recovered like any step (more subintervals, or halves): the four-bar at dt = 6.25e-4 with
-    /// N automatic (12) failed its first sub-step and stopped; recovered (N = 68 from then on)
-    /// it runs with its energy balanced to 4.8e-5.
+    /// joints, and a full first step would smear that jump over `Δt`. They run on the finer
+    /// grid of [`refine_for_release`](Self::refine_for_release) when it was made, and the state
+    /// goes back to the scene's grid after the last. A sub-step that fails is recovered like any
+    /// step (more subintervals, or halves).
     pub(super) fn release(&mut self, dt: f64, scheme: Scheme) -> Result<(), SimError> {
         let m = self.release_substeps(dt, scheme);
         let mut sizes = vec![dt / f64::powi(2.0, m as i32)];
@@ -194,6 +262,7 @@ impl Simulation {
             self.newton.forget_jacobian();
             self.advance(h, scheme, 0)
         });
+        self.back_on_scene_grid();
         self.restart_after_substeps();
         r
     }

@@ -144,6 +144,18 @@ impl RunState {
         state
     }
 
+    /// Onto `grid`, `f` times coarser than the grid in force with the same `N`
+    /// ([`Grid::refined`]): every `f`-th half-grid point of the profiles and the fields, exact
+    /// there. The unknowns, the states at the subinterval starts, stay as they are.
+    pub(super) fn coarsen(&mut self, grid: Grid, f: usize) {
+        debug_assert_eq!(grid.refined(f).steps(), self.grid.steps());
+        for s in &mut self.links {
+            s.profile = s.profile.subsampled(f);
+            (s.x, s.y, s.psi) = (s.x.subsampled(f), s.y.subsampled(f), s.psi.subsampled(f));
+        }
+        self.grid = grid;
+    }
+
     /// The lumped coordinates at rest where the links are now.
     pub(super) fn lumped_at_rest(&mut self, lumped: &Lumped) {
         let (q0, q1) = self.boundary_states(self.links.len());
