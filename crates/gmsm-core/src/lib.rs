@@ -71,7 +71,7 @@ pub mod stats;
 pub use error::{Error, Failure, NotConverged};
 pub use linalg::{AUTO_BORDERED_MAX_BLOCK, AUTO_DENSE_MAX, LinearSolver, LinearSolverKind};
 pub use march::{March, Rk4Workspace, Span, rk4, rk4_march, rk4_march_variational, steps_for};
-pub use newton::{JacobianUpdate, Newton, NewtonOptions, NonlinearProblem};
+pub use newton::{JacobianUpdate, Newton, NewtonOptions, NonlinearProblem, RelativeTolerance};
 pub use ode::{FnSystem, FnSystemWithJacobian, OdeSystem, TangentProduct, finite_difference_jacobian};
 pub use shooting::{
     BoundaryConditions, MultipleShooting, ShootingBuffers, ShootingOptions,

@@ -1,7 +1,7 @@
 //! When a Newton iterate is a solution and when the iteration has failed: the tests of the
 //! module docs ([`super`]), each in one place.
 
-use super::options::NewtonOptions;
+use super::options::{NewtonOptions, RelativeTolerance};
 use crate::error::Failure;
 
 /// What the test says of the iteration.
@@ -29,6 +29,7 @@ pub(super) struct Correction {
 #[derive(Debug, Clone, Copy)]
 pub(super) struct ConvergenceTest {
     residual_tol: f64,
+    relative_tol: Option<RelativeTolerance>,
     step_tol: f64,
     stagnation_tol: f64,
     divergence_factor: f64,
@@ -40,12 +41,22 @@ impl ConvergenceTest {
     pub(super) fn new(o: &NewtonOptions) -> Self {
         Self {
             residual_tol: o.residual_tol,
+            relative_tol: o.relative_tol,
             step_tol: o.step_tol,
             stagnation_tol: o.stagnation_tol,
             divergence_factor: o.divergence_factor,
             max_iterations: o.max_iterations,
             min_iterations: o.min_iterations,
         }
+    }
+
+    /// The tolerance for a solve whose guess has the scaled residual `norm0`: the absolute one,
+    /// or the relative one when that is looser.
+    pub(super) fn for_guess(mut self, norm0: f64) -> Self {
+        if let Some(r) = self.relative_tol {
+            self.residual_tol = self.residual_tol.max((r.fraction * norm0).min(r.at_most));
+        }
+        self
     }
 
     /// Whether the scaled residual norm meets the tolerance.

@@ -7,7 +7,9 @@
 //! # Convergence
 //! An iterate is accepted when the scaled residual's ∞-norm `max_i |r_i| / s_i` (with `s_i`
 //! from [`NonlinearProblem::residual_scale`]) is at most
-//! [`residual_tol`](NewtonOptions::residual_tol), or when the Newton correction is negligible:
+//! [`residual_tol`](NewtonOptions::residual_tol) (or the looser
+//! [`relative_tol`](NewtonOptions::relative_tol) of a poor guess), or when the Newton correction
+//! is negligible:
 //! `|Δx_i| ≤ step_tol · (|x_i| + s_i)` for every unknown, with `s_i` the problem's
 //! [`unknown_scale`](NonlinearProblem::unknown_scale). The second test ends the iteration when
 //! the residual has reached its rounding floor (large forces carry rounding far above an
@@ -30,7 +32,7 @@ mod line_search;
 mod options;
 mod problem;
 
-pub use self::options::{JacobianUpdate, NewtonOptions};
+pub use self::options::{JacobianUpdate, NewtonOptions, RelativeTolerance};
 pub use self::problem::NonlinearProblem;
 use self::{
     convergence::{ConvergenceTest, Verdict},
@@ -138,6 +140,7 @@ impl Newton {
             SolveStats { linear_solver: self.solver.as_ref().map(|s| s.kind()), ..Default::default() };
         let (mut norm, mut fresh) = self.start(problem, x, &mut stats)?;
         let norm0 = norm;
+        let test = test.for_guess(norm0);
 
         loop {
             let verdict = test.before_step(norm, stats.iterations);

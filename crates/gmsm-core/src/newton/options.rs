@@ -32,11 +32,26 @@ impl JacobianUpdate {
     }
 }
 
+/// A tolerance relative to the guess: the scaled residual may end at `fraction` of the
+/// guess's, but never above `at_most` (the absolute [`residual_tol`](NewtonOptions::residual_tol)
+/// still suffices when it is the larger).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RelativeTolerance {
+    /// Of the guess's scaled residual.
+    pub fraction: f64,
+    /// The most this tolerance can be.
+    pub at_most: f64,
+}
+
 /// Newton settings. `Default` gives the documented values.
 #[derive(Debug, Clone, PartialEq)]
 pub struct NewtonOptions {
     /// Tolerance on the scaled residual's ∞-norm. Default `1e-10`.
     pub residual_tol: f64,
+    /// A looser tolerance for a poor guess: the residual reduced by a fraction of the guess's
+    /// (an inexact Newton criterion; time steps tie it to how far their guess is off). Default
+    /// none.
+    pub relative_tol: Option<RelativeTolerance>,
     /// Relative step tolerance (see the module docs). Default `1e-12`.
     pub step_tol: f64,
     /// Most Newton steps per solve. Default 50.
@@ -77,6 +92,7 @@ impl Default for NewtonOptions {
     fn default() -> Self {
         Self {
             residual_tol: 1e-10,
+            relative_tol: None,
             step_tol: 1e-12,
             max_iterations: 50,
             min_iterations: 0,
@@ -107,6 +123,10 @@ impl NewtonOptions {
         positive("min_step_length", self.min_step_length)?;
         positive("divergence_factor", self.divergence_factor)?;
         positive("stagnation_tol", self.stagnation_tol)?;
+        if let Some(r) = self.relative_tol {
+            positive("relative_tol.fraction", r.fraction)?;
+            positive("relative_tol.at_most", r.at_most)?;
+        }
         if self.min_step_length > 1.0 {
             return Err(Error::InvalidOption {
                 field: "min_step_length",

@@ -169,3 +169,46 @@ fn min_iterations_steps_from_a_guess_that_already_meets_the_tolerance() {
     let bad = NewtonOptions { min_iterations: 60, ..Default::default() };
     assert!(Newton::new(bad).is_err());
 }
+
+/// `F(x) = x³`: Newton converges only linearly to the triple root (`x` by 2/3, `F` by 8/27 a step).
+struct Cube;
+impl NonlinearProblem for Cube {
+    fn len(&self) -> usize {
+        1
+    }
+    fn jacobian_pattern(&self) -> Vec<(usize, usize)> {
+        vec![(0, 0)]
+    }
+    fn residual(&mut self, x: &[f64], r: &mut [f64]) -> Result<(), Error> {
+        r[0] = x[0].powi(3);
+        Ok(())
+    }
+    fn residual_and_jacobian(&mut self, x: &[f64], r: &mut [f64], j: &mut [f64]) -> Result<(), Error> {
+        self.residual(x, r)?;
+        j[0] = 3.0 * x[0] * x[0];
+        Ok(())
+    }
+    fn rhs_evaluations(&self) -> u64 {
+        0
+    }
+}
+
+#[test]
+fn a_relative_tolerance_stops_a_poor_guess_sooner_but_never_above_its_cap() {
+    let solve = |relative_tol: Option<RelativeTolerance>| {
+        let opts =
+            NewtonOptions { residual_tol: 1e-15, step_tol: 1e-300, relative_tol, ..Default::default() };
+        let mut x = [1.0];
+        let s = Newton::new(opts).unwrap().solve(&mut Cube, &mut x).unwrap();
+        (s.iterations, s.residual)
+    };
+    let (tight, r_tight) = solve(None);
+    let (loose, r_loose) = solve(Some(RelativeTolerance { fraction: 1e-3, at_most: 1.0 }));
+    let (capped, r_capped) = solve(Some(RelativeTolerance { fraction: 1e-3, at_most: 1e-9 }));
+    eprintln!(
+        "x^3 from 1: {tight} steps to {r_tight:.1e}, relative {loose} to {r_loose:.1e}, capped {capped} to {r_capped:.1e}"
+    );
+    // 8/27 a step: 29 steps to 1e-15, 6 to 1e-3 of the guess's 1, 18 to the cap 1e-9.
+    assert_eq!((tight, loose, capped), (29, 6, 18));
+    assert!(r_tight <= 1e-15 && r_loose <= 1e-3 && r_capped <= 1e-9);
+}

@@ -1,7 +1,7 @@
 //! How a time step is discretised in `u` and solved: the stiffness of the time-discrete u-ODE,
 //! the automatic number of subintervals it asks for, and Newton's settings for a step.
 
-use gmsm_core::{JacobianUpdate, NewtonOptions, steps_for};
+use gmsm_core::{JacobianUpdate, NewtonOptions, RelativeTolerance, steps_for};
 
 use crate::link::LinkProps;
 use crate::model::Model;
@@ -83,6 +83,16 @@ pub(super) fn subintervals_for(lambda: f64) -> usize {
 /// Scaled residual tolerance of a time step (see [`dynamic_newton_options`]).
 const DYNAMIC_RESIDUAL_TOL: f64 = 1e-13;
 
+/// A time step whose guess is far off may stop at this fraction of the guess's residual (at
+/// most 1e-8): its error is then a millionth of the guess's, far below the step's truncation
+/// error. The released four-bar's guesses are off by 1e-2 (the fast modes the release excites;
+/// every predictor order did alike), and from there five chord steps reached 1e-13. Measured
+/// (`gmsm run four_bar --no-estimate`, generalized-α 0.9): dt 0.00125, d 0.01: 4.66 → 2.99
+/// iterations per step, 0.67 → 0.51 s; dt 6.25e-4, d 0.005: 3.69 → 2.17, 1.86 → 1.40 s; the
+/// coupler's path the same to 7e-8 m and the energy drift to 0.5 %. The spin-up's and the slider
+/// crank's guesses are off by 1e-9 or less, where the absolute tolerance decides.
+const RELATIVE_RESIDUAL_TOL: f64 = 1e-6;
+
 /// Residual tolerance of a time step: [`DYNAMIC_RESIDUAL_TOL`], or the rounding level when
 /// larger. Forces carry rounding of order `ε c_a Aρ L²|x|` (the inertia term is `c_a` times an
 /// absolute position), and through `ψ'' ∝ L²/EI · force` angles and curvatures inherit it as
@@ -106,6 +116,7 @@ pub(super) fn dynamic_newton_options() -> NewtonOptions {
     NewtonOptions {
         residual_tol: DYNAMIC_RESIDUAL_TOL,
         step_tol: 1e-14,
+        relative_tol: Some(RelativeTolerance { fraction: RELATIVE_RESIDUAL_TOL, at_most: 1e-8 }),
         max_iterations: 30,
         // At least one step: the start-up's pre-step (`τ = Δt/512`) after a release met the
         // rounding-level tolerance at rest, which left the initial accelerations zero.
