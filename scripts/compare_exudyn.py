@@ -277,15 +277,19 @@ CASES = {
     "four_bar": dict(
         title="four-bar released from an 11 cm push, 0-2 s, coupler midpoint dx [m]",
         t_end=2.0, column="B.dx",
-        # N = 20 below dt = 0.005: with N automatic the released four-bar grows a 2-4 dt
-        # oscillation at dt <= 6.25e-4 (docs/benchmarks.md). d = 0.005 holds down to dt = 0.0008
-        # (at 6.25e-4 its RK4 step is too coarse for the step's stiffness and the run fails).
-        gmsm=[(0.01, 0.01, "auto", P), (0.005, 0.01, "auto", P), (0.005, 0.005, 20, P), (0.0025, 0.005, 20, P),
-              (0.00125, 0.0025, 20, P), (0.001, 0.005, 20, P), (0.0008, 0.005, 20, P),
-              (0.005, 0.005, 20, X), (0.0025, 0.005, 20, X), (0.00125, 0.0025, 20, X)],
-        gmsm_ref=(0.0003125, 0.00125, 20, X),
-        exudyn=exudyn_four_bar, exudyn_points=[(4, 0.0025), (8, 0.00125), (16, 0.00125), (32, 0.00125), (32, 0.000625)],
-        exudyn_ref=(32, 0.0003125), exudyn_label="ANCF Cable2D"),
+        # Since the start-up runs on grids as fine as the run's (docs/benchmarks.md), d = 0.01
+        # holds down to dt = 0.00125 and 0.005 to 4e-4; below, the space error (growing as
+        # d^4/dt^2) needs d = 0.0025. Extrapolation gains little here: the release excites a
+        # 22.5 Hz mode whose phase error at 2 dt is not yet asymptotic.
+        gmsm=[(0.01, 0.01, "auto", P), (0.005, 0.01, "auto", P), (0.0025, 0.01, 20, P), (0.00125, 0.01, 20, P),
+              (0.000625, 0.01, "auto", P), (0.0005, 0.005, "auto", P), (0.0004, 0.005, "auto", P),
+              (0.0003125, 0.0025, 20, P),
+              (0.005, 0.005, 20, X), (0.00125, 0.01, 20, X), (0.000625, 0.005, 20, X)],
+        gmsm_ref=(0.00015625, 0.0025, 20, X),
+        exudyn=exudyn_four_bar,
+        exudyn_points=[(4, 0.0025), (8, 0.00125), (16, 0.00125), (32, 0.00125), (32, 0.000625), (32, 0.0003125),
+                       (64, 0.0003125)],
+        exudyn_ref=(64, 0.00015625), exudyn_label="ANCF Cable2D"),
 }
 
 

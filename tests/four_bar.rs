@@ -135,3 +135,19 @@ fn the_released_start_is_resolved_as_finely_as_the_run() {
     assert!(apart[0] < 3e-7 && apart[1] < 2e-8, "{apart:?}");
     assert!(apart[0] / apart[1] > 8.0, "{apart:?}");
 }
+
+/// While the released start runs on its finer grid, the simulation shows the scene's: the
+/// state along a link at `t = 0` has the points it has after the first step (Python's
+/// `Simulation.state`), and they are grid values of the finer grid.
+#[test]
+fn the_start_on_a_finer_grid_shows_the_scenes_grid() {
+    let mut sim = Simulation::new(scene("four_bar", None, None)).unwrap();
+    let steps = sim.grid_steps();
+    let u = 7.0 / steps as f64;
+    let at_rest = sim.state_at(0, u);
+    sim.step().unwrap();
+    assert_eq!(sim.grid_steps(), steps);
+    assert_eq!(steps, 20 * 10, "the scene's N 20 and d 0.005");
+    // At rest the leg's x at u is the held equilibrium's, bent towards the push.
+    assert!(at_rest[4] > 0.0 && at_rest[4] < 0.11, "{at_rest:?}");
+}

@@ -172,7 +172,7 @@ impl Simulation {
         model.analysis.dt = 0.5 * self.problem.dt;
         model.analysis.subintervals = Subintervals::Count(cp.grid.subintervals());
         let mut sim = Simulation::at_rest(model).ok()?;
-        if sim.grid_steps() != self.grid_steps() {
+        if sim.state.grid.steps() != self.state.grid.steps() {
             return None; // N was raised for the half step: the checkpoint's grid does not fit
         }
         sim.watch.checking = true;

@@ -190,14 +190,15 @@ impl Simulation {
     }
 
     /// RK4 steps over a link (`N × steps per subinterval`): [`state_at`](Self::state_at) at
-    /// `u = k / grid_steps()` is a grid value, not an interpolant.
+    /// `u = k / grid_steps()` is a grid value, not an interpolant. The scene's grid, also while
+    /// a released start runs on a finer one (whose points include these).
     pub fn grid_steps(&self) -> usize {
-        self.state.grid.steps()
+        self.scene_grid.unwrap_or(self.state.grid).steps()
     }
 
     /// The state of link `link` at `u`, interpolated (cubic Hermite) from the grid.
     pub fn state_at(&self, link: usize, u: f64) -> Vec<f64> {
-        self.state.links[link].profile.interpolate(u, self.grid_steps())
+        self.state.links[link].profile.interpolate(u, self.state.grid.steps())
     }
 
     /// Probe values now, as `(column name, value)` in scene order.

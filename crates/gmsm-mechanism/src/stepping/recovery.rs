@@ -47,7 +47,7 @@ impl Simulation {
     /// history, the profiles and the link terms carry over untouched: the smallest such
     /// `N' ≥ max(2N, automatic N for a step h)`, at most [`MAX_SUBINTERVALS`]. `false` when there is none.
     pub(super) fn refine_subintervals(&mut self, h: f64, scheme: Scheme) -> bool {
-        let total = self.grid_steps();
+        let total = self.state.grid.steps();
         let (old, d) = (self.state.grid.subintervals(), self.state.grid.shooting.max_step);
         let want = (2 * old).max(auto_subintervals(&self.problem.model, scheme.ca(h)));
         let Some(new) = (want..=total.min(MAX_SUBINTERVALS))

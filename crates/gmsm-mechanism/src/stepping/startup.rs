@@ -194,7 +194,7 @@ impl Simulation {
         model.analysis.subintervals = Subintervals::Count(n_sub);
         model.analysis.step = step;
         let mut other = Simulation::at_rest(model)?;
-        let steps_self = self.grid_steps();
+        let steps_self = self.state.grid.steps();
         for (li, s) in self.state.links.iter().enumerate() {
             let o = &mut other.state.links[li];
             let (n, points) = (s.profile.n, o.x.w.len());
