@@ -279,17 +279,19 @@ CASES = {
         t_end=2.0, column="B.dx",
         # Since the start-up runs on grids as fine as the run's (docs/benchmarks.md), d = 0.01
         # holds down to dt = 0.00125 and 0.005 to 4e-4; below, the space error (growing as
-        # d^4/dt^2) needs d = 0.0025. Extrapolation gains little here: the release excites a
+        # d^4/dt^2) needs d = 0.0035 and less. Extrapolation gains little here: the release excites a
         # 22.5 Hz mode whose phase error at 2 dt is not yet asymptotic.
         gmsm=[(0.01, 0.01, "auto", P), (0.005, 0.01, "auto", P), (0.0025, 0.01, 20, P), (0.00125, 0.01, 20, P),
               (0.000625, 0.01, "auto", P), (0.0005, 0.005, "auto", P), (0.0004, 0.005, "auto", P),
-              (0.0003125, 0.0025, 20, P),
+              (0.0003125, 0.0035, "auto", P), (0.0003125, 0.0025, 20, P),
               (0.005, 0.005, 20, X), (0.00125, 0.01, 20, X), (0.000625, 0.005, 20, X)],
         gmsm_ref=(0.00015625, 0.0025, 20, X),
         exudyn=exudyn_four_bar,
-        exudyn_points=[(4, 0.0025), (8, 0.00125), (16, 0.00125), (32, 0.00125), (32, 0.000625), (32, 0.0003125),
-                       (64, 0.0003125)],
-        exudyn_ref=(64, 0.00015625), exudyn_label="ANCF Cable2D"),
+        # Exudyn's reference: 64 elements at dt = 1.5625e-4 stop (SolveDynamic terminated); at
+        # 32 its own error is about 2e-5 (1.1e-5 from halving dt, 1.6e-5 against 64 elements
+        # at dt = 3.125e-4), so errors below 5e-5 are past what it resolves.
+        exudyn_points=[(4, 0.0025), (8, 0.00125), (16, 0.00125), (32, 0.00125), (32, 0.000625), (32, 0.0003125)],
+        exudyn_ref=(32, 0.00015625), exudyn_label="ANCF Cable2D"),
 }
 
 
