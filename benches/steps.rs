@@ -96,9 +96,12 @@ fn runs(c: &mut Criterion) {
     let quick = std::env::var("GMSM_BENCH_QUICK").is_ok();
     let mut group = c.benchmark_group("runs");
     group.sample_size(10);
-    for (name, t_end) in
-        [("slider_crank", if quick { 0.3 } else { 3.0 }), ("spin_up", if quick { 1.5 } else { 15.0 })]
-    {
+    // The four-bar has no run to a tolerance here: 1e-4 on it takes seconds a run.
+    for (name, t_end, to_tolerance) in [
+        ("slider_crank", if quick { 0.3 } else { 3.0 }, true),
+        ("spin_up", if quick { 1.5 } else { 15.0 }, true),
+        ("four_bar", if quick { 0.2 } else { 2.0 }, false),
+    ] {
         let model = builtin::load(name).unwrap();
         group.bench_function(format!("{name}_{t_end}s"), |b| {
             b.iter(|| {
@@ -120,6 +123,9 @@ fn runs(c: &mut Criterion) {
                 black_box(run_with_error_estimate(&mut sim, Some(t_end), |_, _| {}).0.unwrap().rows.len())
             })
         });
+        if !to_tolerance {
+            continue;
+        }
         let mut targeted = model.clone();
         targeted.analysis.t_end = t_end;
         let tolerance = Tolerance { value: 1e-4, columns: vec![probe_columns(&model)[0].clone()] };

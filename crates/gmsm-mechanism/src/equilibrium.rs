@@ -58,18 +58,23 @@ fn ramped_links(model: &Model, lambda: f64) -> Option<Vec<Box<dyn LinkSystem>>> 
     Some(ramped_props(model, lambda).into_iter().map(|p| build_link(p, false)).collect())
 }
 
-/// Solves statics with the given joint set at time `t` (for the inputs); on failure ramps the
-/// loads (held displacements, point loads, distributed loads and gravity included) from zero,
-/// halving the increment when a step fails. The error is the last failure.
+/// Solves statics with the given joint set at time `t` (for the inputs), from `guess` (the
+/// unknowns of a nearby solution; the straight configuration when none, or when Newton fails
+/// from it); on failure ramps the loads (held displacements, point loads, distributed loads and
+/// gravity included) from zero, halving the increment when a step fails. The error is the last
+/// failure.
 pub(crate) fn solve_with_continuation(
     model: &Model,
     links: &[Box<dyn LinkSystem>],
     joints: &mut JointSet,
     grid: &Grid,
     t: f64,
+    guess: Option<Vec<f64>>,
 ) -> Result<(Vec<f64>, StaticWork), CoreError> {
     let mut newton = Newton::new(NewtonOptions { max_iterations: 40, ..Default::default() })?;
-    let mut mu = initial_unknowns(model, grid.subintervals());
+    let straight = || initial_unknowns(model, grid.subintervals());
+    let guessed = guess.is_some();
+    let mut mu = guess.unwrap_or_else(straight);
     let mut work = StaticWork::default();
     let mut solve = |joints: &mut JointSet, lambda: f64, x: &mut Vec<f64>| -> Result<(), CoreError> {
         joints.set_time(t, lambda, &model.inputs);
@@ -88,6 +93,12 @@ pub(crate) fn solve_with_continuation(
     };
     if solve(joints, 1.0, &mut mu).is_ok() {
         return Ok((mu, work));
+    }
+    if guessed {
+        mu = straight();
+        if solve(joints, 1.0, &mut mu).is_ok() {
+            return Ok((mu, work));
+        }
     }
     let (mut lambda, mut inc) = (0.0f64, 0.125f64);
     while lambda < 1.0 {
@@ -199,7 +210,7 @@ pub(crate) fn find_equilibrium(
                  gmsm modes); add a ground or slider joint"
             )));
         }
-        Ok(None) => solve_with_continuation(model, &links, &mut joints.clone(), &grid, 0.0)
+        Ok(None) => solve_with_continuation(model, &links, &mut joints.clone(), &grid, 0.0, None)
             .map_err(|e| failed(&joints, e))?,
         Err(e) => return Err(failed(&joints, e)),
     };

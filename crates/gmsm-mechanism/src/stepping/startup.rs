@@ -96,8 +96,20 @@ impl Simulation {
         let held = JointSet::held(model).map_err(SimError::Setup)?;
         let statics = static_links(model);
         let grid = self.state.grid;
-        let (mu, _) = solve_with_continuation(model, &statics, &mut held.clone(), &grid, 0.0)
-            .map_err(|source| SimError::Start { hint: failure_hint(model, &held, &source), source })?;
+        let failed = |source| SimError::Start { hint: failure_hint(model, &held, &source), source };
+        // On a released start's finer grid, from the scene grid's equilibrium (the unknowns,
+        // states at the same subinterval starts, carry over): a Newton step or two instead of
+        // the whole solve on the finer grid.
+        let guess = match self.scene_grid {
+            Some(scene) => Some(
+                solve_with_continuation(model, &statics, &mut held.clone(), &scene, 0.0, None)
+                    .map_err(failed)?
+                    .0,
+            ),
+            None => None,
+        };
+        let (mu, _) =
+            solve_with_continuation(model, &statics, &mut held.clone(), &grid, 0.0, guess).map_err(failed)?;
         let joints = &self.problem.joints;
         march_profiles(&statics, joints, &grid, &mu, self.state.profiles_mut())
             .map_err(|source| SimError::StepFailed { t: self.state.t, step: self.state.step, source })?;
@@ -164,13 +176,33 @@ impl Simulation {
             return;
         }
         let (dt, scheme) = (self.problem.dt, self.problem.scheme);
-        let first = dt / f64::powi(2.0, self.release_substeps(dt, scheme) as i32);
-        let wanted = self.stats.rk4_step / self.resolving_step(scheme.ca(first));
-        let k = ((wanted - 1e-9).ceil().max(1.0) as usize).next_power_of_two().min(MAX_RELEASE_REFINEMENT);
+        let k = self.refinement_for(dt / f64::powi(2.0, self.release_substeps(dt, scheme) as i32));
         if k > 1 {
             let grid = self.state.grid;
             self.state = RunState::at_rest(model, grid.refined(k), &static_links(model));
             self.scene_grid = Some(grid);
+        }
+    }
+
+    /// How many times finer than the scene's a release sub-step of length `h` wants its grid:
+    /// the power of two that brings its `λ h` to the run's, at most [`MAX_RELEASE_REFINEMENT`].
+    fn refinement_for(&self, h: f64) -> usize {
+        let wanted = self.stats.rk4_step / self.resolving_step(self.problem.scheme.ca(h));
+        ((wanted - 1e-9).ceil().max(1.0) as usize).next_power_of_two().min(MAX_RELEASE_REFINEMENT)
+    }
+
+    /// Before a release sub-step of length `h`: onto the coarsest grid that still resolves it
+    /// (the sub-steps double, so it halves: on the four-bar 8, 8, 4, 4, 2, 2 times the scene's,
+    /// 28 sub-step grids of the scene's size where all on the first one's took 48). Every such
+    /// grid subsamples the one before exactly.
+    fn coarsen_for_substep(&mut self, h: f64) {
+        let Some(scene) = self.scene_grid else { return };
+        let fine = self.state.grid;
+        let k = fine.steps() / scene.steps();
+        let f = k / self.refinement_for(h).min(k);
+        if f > 1 && fine.steps_per_sub % f == 0 {
+            self.state.coarsen(fine.coarsened(f), f);
+            self.buffers = Default::default();
         }
     }
 
@@ -259,6 +291,7 @@ impl Simulation {
         let mut sizes = vec![dt / f64::powi(2.0, m as i32)];
         sizes.extend((1..=m).rev().map(|k| dt / f64::powi(2.0, k as i32)));
         let r = sizes.iter().try_for_each(|&h| {
+            self.coarsen_for_substep(h);
             self.newton.forget_jacobian();
             self.advance(h, scheme, 0)
         });
