@@ -287,11 +287,12 @@ CASES = {
               (0.005, 0.005, 20, X), (0.00125, 0.01, 20, X), (0.000625, 0.005, 20, X)],
         gmsm_ref=(0.00015625, 0.0025, 20, X),
         exudyn=exudyn_four_bar,
-        # Exudyn's reference: 64 elements at dt = 1.5625e-4 stop (SolveDynamic terminated); at
-        # 32 its own error is about 2e-5 (1.1e-5 from halving dt, 1.6e-5 against 64 elements
-        # at dt = 3.125e-4), so errors below 5e-5 are past what it resolves.
+        # Exudyn's reference: 64 elements stop (SolveDynamic terminated) at dt = 1.5625e-4 and
+        # 2e-4; 48 run through. Its own error is about 1e-5 to 2e-5 (halving dt at 32 elements
+        # moves the run by 3.4e-5, going from 32 to 48 elements at dt = 1.5625e-4 by 1.5e-5),
+        # so errors below 3e-5 are past what it resolves.
         exudyn_points=[(4, 0.0025), (8, 0.00125), (16, 0.00125), (32, 0.00125), (32, 0.000625), (32, 0.0003125)],
-        exudyn_ref=(32, 0.00015625), exudyn_label="ANCF Cable2D"),
+        exudyn_ref=(48, 0.00015625), exudyn_label="ANCF Cable2D"),
 }
 
 

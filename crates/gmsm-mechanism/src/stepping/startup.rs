@@ -11,8 +11,10 @@
 //! (tests/four_bar.rs; at d = 0.005 and dt = 6.25e-4 the run failed). So both run on grids
 //! that resolve their stiffness as the scene's grid resolves the run's steps
 //! ([`Simulation::resolving_step`]): the pre-step on its copy's own grid, and a released start
-//! (static solve, pre-step and sub-steps) on the scene's grid refined `k` times, which the
-//! last sub-step subsamples back (exact: the coarse points are among the fine ones).
+//! (static solve, pre-step and sub-steps) on the scene's grid refined `k` times, coarsened as
+//! the sub-steps grow and handed back to the scene's grid after the last (exact: the coarse
+//! points are among the fine ones). The held equilibrium is solved on the scene's grid first
+//! and polished on the finer one.
 
 use super::Simulation;
 use super::solver::{MAX_SUBINTERVALS, auto_subintervals, stiffness_exponent, too_stiff_for};
