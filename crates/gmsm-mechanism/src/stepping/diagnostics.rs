@@ -213,7 +213,6 @@ pub fn energy_guard_floor(model: &Model) -> f64 {
     1e-6 * model.links.iter().map(|l| l.props.ei / l.props.length).fold(f64::INFINITY, f64::min)
 }
 
-/// What to change when the integrator let a high-frequency oscillation grow.
 /// Undamped Newmark (`a1 = 0.5`) or generalized-α with `ρ∞ = 1`: no numerical damping at all.
 fn damps_nothing(integrator: Integrator) -> bool {
     match integrator {
@@ -222,6 +221,7 @@ fn damps_nothing(integrator: Integrator) -> bool {
     }
 }
 
+/// What to change when the integrator let a high-frequency oscillation grow.
 fn instability_hint(integrator: Integrator) -> String {
     match integrator {
         Integrator::Newmark { a1, .. } if a1 <= 0.5 => {

@@ -198,27 +198,29 @@ impl Simulation {
     /// 28 sub-step grids of the scene's size where all on the first one's took 48). Every such
     /// grid subsamples the one before exactly.
     fn coarsen_for_substep(&mut self, h: f64) {
-        let Some(scene) = self.scene_grid else { return };
-        let fine = self.state.grid;
-        let k = fine.steps() / scene.steps();
-        let f = k / self.refinement_for(h).min(k);
-        if f > 1 && fine.steps_per_sub % f == 0 {
-            self.state.coarsen(fine.coarsened(f), f);
-            self.buffers = Default::default();
+        if let Some(scene) = self.scene_grid {
+            self.coarsen_towards(scene, self.refinement_for(h));
         }
     }
 
-    /// Back from a released start's finer grid onto the scene's: every `k`-th point. A recovery
-    /// in the sub-steps may have raised `N` (on the same RK4 grid): then onto that `N` with
-    /// the coarsest RK4 grid that the finer one subsamples to.
+    /// Back from a released start's finer grid onto the scene's: every `k`-th point.
     fn back_on_scene_grid(&mut self) {
         let Some(scene) = self.scene_grid.take() else { return };
-        let fine = self.state.grid;
-        let k = fine.steps() / scene.steps();
-        let f = (1..=k).rev().find(|f| k % f == 0 && fine.steps_per_sub % f == 0).unwrap_or(1);
-        self.state.coarsen(fine.coarsened(f), f);
+        self.coarsen_towards(scene, 1);
         self.stats.rk4_step = self.state.grid.rk4_step();
-        self.buffers = Default::default();
+    }
+
+    /// From the finer grid in force onto the one `refinement` times finer than `scene`. A
+    /// recovery in the sub-steps may have raised `N` (on the same RK4 grid): then onto that `N`
+    /// with the coarsest RK4 grid on the way that the finer one subsamples to.
+    fn coarsen_towards(&mut self, scene: Grid, refinement: usize) {
+        let fine = self.state.grid;
+        let ratio = fine.steps() / scene.steps() / refinement.max(1);
+        let f = (1..=ratio).rev().find(|f| ratio % f == 0 && fine.steps_per_sub % f == 0).unwrap_or(1);
+        if f > 1 {
+            self.state.coarsen(fine.coarsened(f), f);
+            self.buffers = Default::default();
+        }
     }
 
     /// A copy of this simulation's current (resting) configuration on another shooting grid,
