@@ -116,7 +116,7 @@ fn runs(c: &mut Criterion) {
             })
         });
         let mut extrapolated = model.clone();
-        extrapolated.analysis.extrapolate = true;
+        extrapolated.analysis.extrapolate = gmsm_mechanism::model::Extrapolation::TimeAndSpace;
         group.bench_function(format!("{name}_{t_end}s_extrapolated"), |b| {
             b.iter(|| {
                 let mut sim = Simulation::new(extrapolated.clone()).unwrap();

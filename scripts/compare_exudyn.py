@@ -34,7 +34,9 @@ absolute 1e-6 (1e-10 fails the first step of the spin-up, which starts from rest
 release CLI, wall time of the solve as it reports it: plain runs with --no-estimate, and
 extrapolated runs (analysis.extrapolate: the run's values Richardson-extrapolated with its error
 estimate's companion runs at 2dt and at 2d, 2dt, which run on a second thread), whose wall time
-lasts until the companions are done and whose time "on one core" adds up all three runs.
+lasts until the companions are done and whose time "on one core" adds up all three runs; and
+runs extrapolated in space only (analysis.extrapolate = "space": companions at 2d and at 2dt,
+one after the other on a second thread; wall time and time on one core likewise).
 gmsm's references are extrapolated runs. Exudyn: wall time of SolveDynamic, single-threaded.
 Model building and output writing are outside both.
 
@@ -62,15 +64,17 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 
 def gmsm_run(binary, scene, column, dt, d, n, extrapolated, t_end, out):
-    """`n`: the subintervals, or "auto". Returns the times, the column, the wall time of the
-    solve and its time on one core: the same for a plain run (`--no-estimate`); for an
-    extrapolated one (`analysis.extrapolate`, the run and its estimate's companions on a second
-    thread) the wall time until the companions are done, and the run's plus the companions'."""
+    """`n`: the subintervals, or "auto"; `extrapolated`: P, X or S (below). Returns the times,
+    the column, the wall time of the solve and its time on one core: the same for a plain run
+    (`--no-estimate`); for an extrapolated one (`analysis.extrapolate`, the run and its
+    companions on a second thread) the wall time until the companions are done, and the run's
+    plus the companions'."""
     n = f'"{n}"' if n == "auto" else n
     args = [binary, "run", scene, "-q", "-o", out, "--set", f"analysis.t_end={t_end}",
             "--set", f"analysis.dt={dt}", "--set", f"analysis.step={d}", "--set", f"analysis.subintervals={n}",
             "--set", 'analysis.integrator={kind="generalized_alpha",rho_inf=0.9}']
-    args += ["--set", "analysis.extrapolate=true"] if extrapolated else ["--no-estimate"]
+    args += {P: ["--no-estimate"], X: ["--set", "analysis.extrapolate=true"],
+             S: ["--set", 'analysis.extrapolate="space"']}[extrapolated]
     subprocess.run(args, check=True, capture_output=True)
     r = json.loads(pathlib.Path(out).read_text())
     wall = one_core = r["stats"]["wall_time"]
@@ -252,7 +256,8 @@ def exudyn_four_bar(elements, dt, t_end, push=0.11, load_steps=10):
 # The cases: settings from coarse to fine, and each code's reference (its finest run). gmsm's
 # settings: (dt, d, N, extrapolated); its references are extrapolated runs.
 
-P, X = False, True
+P, X, S = False, True, "space"  # plain, extrapolated, extrapolated in space only
+LABELS = {P: "gmsm", X: "gmsm, extrapolated", S: "gmsm, extrapolated in space"}
 CASES = {
     "spin_up": dict(
         title="spin-up Case 1, 0-15 s, tip deflection in the hub frame [m]",
@@ -284,15 +289,26 @@ CASES = {
         gmsm=[(0.01, 0.01, "auto", P), (0.005, 0.01, "auto", P), (0.0025, 0.01, 20, P), (0.00125, 0.01, 20, P),
               (0.000625, 0.01, "auto", P), (0.0005, 0.005, "auto", P), (0.0004, 0.005, "auto", P),
               (0.0003125, 0.0035, "auto", P), (0.0003125, 0.0025, 20, P),
-              (0.005, 0.005, 20, X), (0.00125, 0.01, 20, X), (0.000625, 0.005, 20, X)],
-        gmsm_ref=(0.00015625, 0.0025, 20, X),
+              (0.005, 0.005, 20, X), (0.00125, 0.01, 20, X), (0.000625, 0.005, 20, X),
+              # Extrapolated in space only, at d with 2d within the RK4 resolution of the step
+              # (lambda h <= 0.5 at 2d: d <= 0.0076 at dt = 3.125e-4, 0.0109 at 6.25e-4), and
+              # finer as dt shrinks: what is left of the space error grows as lambda h |s|
+              # (d = 0.005 at dt = 1.5625e-4: 8.9e-5, estimated 7.2e-5; d = 0.0025: 9.1e-6).
+              (0.00125, 0.014, 20, S), (0.000625, 0.01, "auto", S), (0.0004, 0.006, "auto", S),
+              (0.0003125, 0.006, "auto", S), (0.0003125, 0.005, "auto", S), (0.00025, 0.005, "auto", S),
+              (0.0002, 0.003, "auto", S), (0.00015625, 0.0025, "auto", S)],
+        # Extrapolated in space (its own estimate 3.7e-6); the extrapolated dt = 1.5625e-4,
+        # d = 0.0025 run it replaced was 7.1e-6 from it.
+        gmsm_ref=(0.000078125, 0.00125, "auto", S),
         exudyn=exudyn_four_bar,
-        # Exudyn's reference: 64 elements stop (SolveDynamic terminated) at dt = 1.5625e-4 and
-        # 2e-4; 48 run through. Its own error is about 1e-5 to 2e-5 (halving dt at 32 elements
-        # moves the run by 3.4e-5, going from 32 to 48 elements at dt = 1.5625e-4 by 1.5e-5),
-        # so errors below 3e-5 are past what it resolves.
-        exudyn_points=[(4, 0.0025), (8, 0.00125), (16, 0.00125), (32, 0.00125), (32, 0.000625), (32, 0.0003125)],
-        exudyn_ref=(48, 0.00015625), exudyn_label="ANCF Cable2D"),
+        # Exudyn's reference: 64 elements stop (SolveDynamic terminated) at dt = 2e-4, 1.5625e-4
+        # and 7.8125e-5; 48 run through. Its own error: halving dt from 1.5625e-4 moves the
+        # 48-element run by 1.06e-5 (so about 3e-6 of time error left at 7.8125e-5); at
+        # dt = 1.5625e-4, 24 and 32 elements are 8.8e-5 and 1.5e-5 from 48, an order near 6,
+        # which leaves 48 elements about 1.5e-6 (4e-6 at order 4).
+        exudyn_points=[(4, 0.0025), (8, 0.00125), (16, 0.00125), (32, 0.00125), (32, 0.000625), (32, 0.0003125),
+                       (48, 0.0003125), (48, 0.00015625)],
+        exudyn_ref=(48, 0.000078125), exudyn_label="ANCF Cable2D"),
 }
 
 
@@ -339,9 +355,10 @@ def compare(name, case, binary, repeat, tmp):
 
 
 def report(name, case, gm, ex, apart):
-    dt, d, n, _ = case["gmsm_ref"]
+    dt, d, n, x = case["gmsm_ref"]
+    how = "extrapolated in space" if x == S else "extrapolated"
     lines = [f"#### {case['title']}", "",
-             f"References: gmsm dt = {dt}, d = {d}, N = {n}, extrapolated; Exudyn {case['exudyn_ref'][0]} "
+             f"References: gmsm dt = {dt}, d = {d}, N = {n}, {how}; Exudyn {case['exudyn_ref'][0]} "
              f"{case['exudyn_label']} elements, dt = {case['exudyn_ref'][1]}. The two references differ by at most "
              f"{apart:.2e} (the models are not identical).", "",
              "| code | settings | max error | wall [s] | on one core [s] | Exudyn at equal error [s] | gmsm / Exudyn, wall | on one core |",
@@ -351,7 +368,7 @@ def report(name, case, gm, ex, apart):
         other = equal_error_time(e, curve)
         ratio = f"{w / other:.2f} | {one / other:.2f}" if other else "outside Exudyn's range |"
         at = f"{other:.3f}" if other else ""
-        code = "gmsm, extrapolated" if x else "gmsm"
+        code = LABELS[x]
         lines.append(f"| {code} | dt {dt}, d {d}, N {n} | {e:.2e} | {w:.3f} | {one:.3f} | {at} | {ratio} |")
     for (n, dt), (w, e) in ex.items():
         lines.append(f"| Exudyn | {n} {case['exudyn_label']}, dt {dt} | {e:.2e} | {w:.3f} | {w:.3f} | | | |")
@@ -364,17 +381,21 @@ def plot(results, path):
     import matplotlib.pyplot as plt
     fig, axes = plt.subplots(1, len(results), figsize=(5.5 * len(results), 4.2), squeeze=False)
     for ax, (name, case, gm, ex, _) in zip(axes[0], results):
-        curves = (("gmsm", [(v[1], v[0]) for p, v in gm.items() if not p[3]], "o-"),
-                  ("gmsm, extrapolated (on one core)", [(v[1], v[2]) for p, v in gm.items() if p[3]], "^-"),
+        curves = (("gmsm", [(v[1], v[0]) for p, v in gm.items() if p[3] is P], "o-"),
+                  ("gmsm, extrapolated (on one core)", [(v[1], v[2]) for p, v in gm.items() if p[3] is X], "^-"),
+                  ("gmsm, extrapolated in space (wall, companions on a 2nd core)",
+                   [(v[1], v[0]) for p, v in gm.items() if p[3] == S], "v-"),
                   (f"Exudyn ({case['exudyn_label']})", [(v[1], v[0]) for v in ex.values()], "s--"))
         for label, pts, style in curves:
+            if not pts:
+                continue
             by_error = sorted(pts)
             ax.loglog([p[0] for p in by_error], [p[1] for p in by_error], style, label=label)
         ax.set_xlabel("largest error over the run [m]")
         ax.set_ylabel("wall time of the solve [s]")
         ax.set_title(case["title"], fontsize=9)
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend()
+        ax.legend(fontsize=7, loc="best")
     fig.tight_layout()
     fig.savefig(path, dpi=120)
 

@@ -20,7 +20,7 @@ use std::path::Path;
 
 use gmsm_mechanism::accuracy::{ErrorEstimate, ToleranceReport};
 use gmsm_mechanism::builtin;
-use gmsm_mechanism::model::Model;
+use gmsm_mechanism::model::{Extrapolation, Model};
 use gmsm_mechanism::path::{PathResult, PointKind};
 use gmsm_mechanism::results::{ModesResult, RunResult, StaticResult};
 use gmsm_mechanism::scene::{self, SceneError};
@@ -163,9 +163,13 @@ pub fn error_summary(e: &ErrorEstimate) -> String {
         );
     }
     if e.extrapolated {
+        let (out_of, from) = match e.extrapolation {
+            Extrapolation::Space => ("their space error", "the time error left, from the run with 2 dt"),
+            _ => ("their time and space errors", "from a run with 4 dt"),
+        };
         let _ = writeln!(
             out,
-            "  values extrapolated with the companion runs (analysis.extrapolate): space and time are the run's errors before, extrapolated the values' own (from a run with 4 dt)"
+            "  values extrapolated out of {out_of} with the companion runs (analysis.extrapolate): space and time are the run's errors before, extrapolated the values' own ({from})"
         );
     }
     for n in &e.notes {

@@ -259,7 +259,7 @@ fn run_dynamic(model: Model, output: &str, quiet: bool, estimate: bool) -> ExitC
     if model.analysis.tolerance.is_some() && !estimate && !quiet {
         sayln!("  note: --no-estimate is ignored: a run to analysis.tolerance steers by its estimate");
     }
-    if model.analysis.extrapolate && !estimate && !quiet {
+    if model.analysis.extrapolate.is_on() && !estimate && !quiet {
         sayln!("  note: --no-estimate is ignored: analysis.extrapolate needs the estimate's companion runs");
     }
     let mut sim = match Simulation::new(model) {
@@ -399,7 +399,7 @@ fn precision(
     if let Err(e) = check_column(&model, &column) {
         return input_error(format!("--probe: {e}"));
     }
-    if model.analysis.extrapolate {
+    if model.analysis.extrapolate.is_on() {
         sayln!("  note: analysis.extrapolate is not applied here: the report measures plain runs");
     }
     match work_precision(&model, &column, t_end) {

@@ -404,3 +404,24 @@ fn an_extrapolated_run_says_so_and_a_tolerance_steers_by_its_estimate() {
     let chosen = &report["attempts"][report["chosen"].as_u64().unwrap() as usize];
     assert!(chosen["extrapolated_error"].as_f64().unwrap() <= 0.5e-5, "{report}");
 }
+
+#[test]
+fn a_run_extrapolated_in_space_says_so_and_a_wrong_value_is_named() {
+    let json = tmp("xs.json");
+    let args = ["run", "four_bar", "-o", &json, "--t-end", "0.05", "--dt", "0.00125", "--step", "0.01"];
+    let out = gmsm(&[&args[..], &["--set", "analysis.extrapolate=space"][..]].concat());
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("values extrapolated out of their space error"), "{stdout}");
+    let j: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let e = &j["error_estimate"];
+    assert!(e["extrapolated"] == true && e["extrapolation"] == "space" && e["space_from"] == "2d_dt", "{e}");
+    // What is left is the run's time error (and a remainder of higher order in space).
+    let c = &e["columns"]["B.dx"];
+    let (left, time) = (c["extrapolated_max"].as_f64().unwrap(), c["time_max"].as_f64().unwrap());
+    assert!(left > 0.5 * time && left < 2.0 * time, "{c}");
+    let out = gmsm(&[&args[..], &["--set", "analysis.extrapolate=time"][..]].concat());
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("[analysis] extrapolate") && err.contains("\"space\""), "{err}");
+}

@@ -5,7 +5,7 @@ mod common;
 
 use common::{col, run, scene};
 use gmsm_mechanism::accuracy::{run_to_tolerance, run_with_error_estimate};
-use gmsm_mechanism::model::{Integrator, Model, Tolerance};
+use gmsm_mechanism::model::{Extrapolation, Integrator, Model, Tolerance};
 use gmsm_mechanism::results::RunResult;
 use gmsm_mechanism::scene::from_toml;
 use gmsm_mechanism::stepping::Simulation;
@@ -75,7 +75,7 @@ fn spin_up_meets_its_tolerance_without_overdoing_it() {
 
 /// An extrapolated reference run (its error far below the runs'; `analysis.extrapolate`).
 fn extrapolated(mut m: Model) -> RunResult {
-    m.analysis.extrapolate = true;
+    m.analysis.extrapolate = Extrapolation::TimeAndSpace;
     let mut sim = Simulation::new(m).unwrap();
     let (res, est) = run_with_error_estimate(&mut sim, None, |_, _| {});
     assert!(est.unwrap().extrapolated);
@@ -92,10 +92,25 @@ fn extrapolated_runs_meet_a_fine_tolerance_without_overdoing_it() {
     // 9.7e-7 at 0.002465), so a search on it lands near the tolerance or past it by chance.
     let mut m = scene("spin_up", None, Some(8.0));
     m.analysis.integrator = Integrator::GeneralizedAlpha { rho_inf: 0.9 };
-    m.analysis.extrapolate = true;
+    m.analysis.extrapolate = Extrapolation::TimeAndSpace;
     let reference = extrapolated(fine(m.clone(), 0.000625, 0.00125));
     check_against(m.clone(), "tip.y_local", 1e-5, &reference);
     check_against(m, "tip.y_local", 1e-6, &reference);
+}
+
+/// Extrapolated in space only (`extrapolate = "space"`), the search steers by the error left,
+/// the run's time error: on the released four-bar (0-0.5 s), whose time error extrapolation
+/// cannot take out, against a reference at dt = 7.8125e-5 extrapolated in space too.
+#[test]
+fn runs_extrapolated_in_space_meet_their_tolerance_without_overdoing_it() {
+    let mut m = scene("four_bar", None, Some(0.5));
+    m.analysis.extrapolate = Extrapolation::Space;
+    let mut reference = fine(m.clone(), 7.8125e-5, 0.0025);
+    reference.analysis.extrapolate = Extrapolation::Space;
+    let mut sim = Simulation::new(reference).unwrap();
+    let (reference, est) = run_with_error_estimate(&mut sim, None, |_, _| {});
+    assert!(est.unwrap().extrapolated);
+    check_against(m, "B.dx", 1e-4, &reference.unwrap());
 }
 
 #[test]

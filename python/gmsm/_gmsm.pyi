@@ -151,7 +151,8 @@ class Result:
         ``error_notes``, ``time_order``, ``space_from``, ``space_estimate_until`` /
         ``time_estimate_until`` (set when a companion run failed part-way: the estimate covers t
         up to there), ``extrapolated`` (the values Richardson-extrapolated with the companions,
-        ``analysis.extrapolate``), ``estimate_wall_time`` (the run with its estimate, until the
+        ``analysis.extrapolate``), ``extrapolation`` (out of which errors: ``"time_and_space"``,
+        ``"space"``, or ``"off"``), ``estimate_wall_time`` (the run with its estimate, until the
         companions are done) and ``companions_wall_time`` (their own stepping time)."""
         ...
     @property

@@ -142,6 +142,8 @@ impl PyRunResult {
             d.set_item("time_estimate_until", e.covered_until.1)?;
             // Whether the values are Richardson-extrapolated (analysis.extrapolate).
             d.set_item("extrapolated", e.extrapolated)?;
+            // Out of which errors: "time_and_space", "space", or "off" when not extrapolated.
+            d.set_item("extrapolation", e.extrapolation.key())?;
             // The run with its estimate from start to finish, and what the companions took.
             d.set_item("estimate_wall_time", e.wall_time)?;
             d.set_item("companions_wall_time", e.companions_wall_time)?;

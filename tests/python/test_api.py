@@ -160,6 +160,22 @@ def test_extrapolated_values_are_closer_to_a_fine_run_than_the_run_itself():
     assert e_x / 3 < est < 3 * e_x, (est, e_x)
 
 
+def test_values_extrapolated_in_space_only_lose_their_space_error():
+    # The released four-bar, whose time error extrapolation cannot take out (docs/benchmarks.md).
+    base = gmsm.Scene.builtin("four_bar").with_values({"analysis.t_end": 0.2, "analysis.dt": 0.000625, "analysis.step": 0.01})
+    plain = gmsm.Simulation(base).run(progress=False, estimate_error=False)
+    x = gmsm.Simulation(base.with_values({"analysis.extrapolate": "space"})).run(progress=False)
+    assert x.stats["extrapolated"] and x.stats["extrapolation"] == "space" and len(x["t"]) == len(plain["t"])
+    # At the same dt and d / 8 the runs differ by their space errors alone.
+    fine = gmsm.Simulation(base.with_values({"analysis.step": 0.00125})).run(progress=False, estimate_error=False)
+    space_plain = np.max(np.abs(plain["B.dx"] - fine["B.dx"]))
+    space_x = np.max(np.abs(x["B.dx"] - fine["B.dx"]))
+    assert space_x < space_plain / 3, (space_plain, space_x)
+    # What is left is estimated as the run's time error and a space remainder.
+    est = x.stats["error_estimate"]["B.dx"]
+    assert est["time_max"] <= est["extrapolated_max"] <= est["time_max"] + est["space_max"], est
+
+
 def test_a_tolerance_picks_the_steps_and_reports_the_search():
     scene = gmsm.Scene.builtin("slider_crank").with_values({"analysis.tolerance": 1e-4, "analysis.tolerance_on": ["slider.x"]})
     sim = gmsm.Simulation(scene)

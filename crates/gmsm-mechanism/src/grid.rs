@@ -63,7 +63,7 @@ impl Grid {
     }
 
     /// `N` subintervals of exactly `m` RK4 steps.
-    fn of_steps(subintervals: usize, m: usize) -> Self {
+    pub fn of_steps(subintervals: usize, m: usize) -> Self {
         let max_step = 1.0 / (subintervals * m) as f64;
         Self { shooting: ShootingOptions { subintervals, max_step }, steps_per_sub: m }
     }

@@ -33,12 +33,14 @@
 //! covers the whole run.
 //!
 //! With `analysis.extrapolate` the same three runs also correct the run's values
-//! ([`super::extrapolate`]); the estimate then stays that of the uncorrected run.
+//! ([`super::extrapolate`]); the estimate then stays that of the uncorrected run. Extrapolated
+//! in space only (`extrapolate = "space"`) the companions are `(2d, Δt)` and `(d, 2Δt)`, one
+//! after the other: the space estimate then comes from the first against the run (`G = 1`).
 
 use super::extrapolate::{
-    CompanionRows, Extrapolated, MIN_RK4_GROWTH, extrapolate, rk4_growth, space_divisor,
+    CompanionRows, Extrapolated, MIN_RK4_GROWTH, extrapolate, extrapolate_space, rk4_growth, space_divisor,
 };
-use crate::model::{Integrator, Model, STEP_RANGE};
+use crate::model::{Extrapolation, Integrator, Model, STEP_RANGE};
 use crate::results::{RunFailure, RunResult};
 use crate::stepping::Simulation;
 
@@ -105,6 +107,8 @@ pub struct ErrorEstimate {
     /// Whether the run's values were extrapolated with the companions (`analysis.extrapolate`;
     /// when asked and not done, a note says why).
     pub extrapolated: bool,
+    /// Out of which errors, when they were ([`Extrapolation::Off`] when not).
+    pub extrapolation: Extrapolation,
     /// Wall time of the run with its estimate, s: from its start until the companions are
     /// done (they run beside it on other threads).
     pub wall_time: f64,
@@ -146,6 +150,7 @@ impl ErrorEstimate {
             "space_until": self.covered_until.0,
             "time_until": self.covered_until.1,
             "extrapolated": self.extrapolated,
+            "extrapolation": self.extrapolation.key(),
             "wall_time": self.wall_time,
             "companions_wall_time": self.companions_wall_time,
         })
@@ -203,11 +208,13 @@ pub fn run_with_error_estimate(
     let order = time_order(model.analysis.integrator);
     let mut estimate = companions.estimate(&run, order);
     estimate.companions_wall_time = companions.wall_time();
-    if model.analysis.extrapolate {
-        match companions.extrapolate(&run, order, model.analysis.dt) {
+    let asked = model.analysis.extrapolate;
+    if asked.is_on() {
+        match companions.extrapolate(&run, asked, order, model.analysis.dt) {
             Ok(x) => {
                 run = x.result;
                 estimate.extrapolated = true;
+                estimate.extrapolation = asked;
                 match x.errors {
                     Some(errors) => {
                         for (c, e) in estimate.columns.iter_mut().zip(errors) {
@@ -215,8 +222,8 @@ pub fn run_with_error_estimate(
                         }
                     }
                     None => estimate.notes.push(format!(
-                        "no estimate of the extrapolated values' error: the run with 4 dt {}",
-                        companions.coarse_failure()
+                        "no estimate of the extrapolated values' error: the run with {}",
+                        companions.error_run_failure(asked)
                     )),
                 }
             }
@@ -286,13 +293,35 @@ struct Companions {
 
 impl Companions {
     /// Runs them, one after the other or (`side_by_side`) the two at `2Δt` on two threads, and
-    /// then, for an extrapolated run, `(d, 4Δt)` (a quarter of the run's work).
+    /// then, for an extrapolated run, `(d, 4Δt)` (a quarter of the run's work). A run
+    /// extrapolated in space only has `(2d, Δt)` and `(d, 2Δt)` instead.
     fn run(model: &Model, t_end: f64, side_by_side: bool) -> Self {
-        let mut companions = Self::for_the_estimate(model, t_end, side_by_side);
-        if model.analysis.extrapolate {
-            companions.coarse = Some(Companion::run(scaled(model, 1.0, 4.0), t_end));
+        match model.analysis.extrapolate {
+            Extrapolation::Space => Self::for_space_extrapolation(model, t_end, side_by_side),
+            Extrapolation::TimeAndSpace => {
+                let mut companions = Self::for_the_estimate(model, t_end, side_by_side);
+                companions.coarse = Some(Companion::run(scaled(model, 1.0, 4.0), t_end));
+                companions
+            }
+            Extrapolation::Off => Self::for_the_estimate(model, t_end, side_by_side),
         }
-        companions
+    }
+
+    /// `(2d, Δt)`, which takes the space error out, then (or beside it) `(d, 2Δt)`, which
+    /// estimates the time error left; the space estimate from the first against the run.
+    fn for_space_extrapolation(model: &Model, t_end: f64, side_by_side: bool) -> Self {
+        let space_run = || Companion::run(scaled(model, 2.0, 1.0), t_end);
+        let time_run = || Companion::run(scaled(model, 1.0, 2.0), t_end);
+        let (space, time) = if side_by_side {
+            std::thread::scope(|scope| {
+                let time = scope.spawn(time_run);
+                let space = space_run();
+                (space, time.join().unwrap_or_else(|_| Companion::panicked()))
+            })
+        } else {
+            (space_run(), time_run())
+        };
+        Self { time, space, space_at_double_dt: false, coarse: None }
     }
 
     fn for_the_estimate(model: &Model, t_end: f64, side_by_side: bool) -> Self {
@@ -332,11 +361,16 @@ impl Companions {
             .sum()
     }
 
-    /// Why the `(d, 4Δt)` run gave no estimate.
-    fn coarse_failure(&self) -> String {
-        match self.coarse.as_ref().and_then(|c| c.failure.as_deref()) {
-            Some(why) => format!("failed: {why}"),
-            None => "shares no instants with the run".into(),
+    /// Which run gives the extrapolated values' error (`4 dt`, or `2 dt` in space only), and why
+    /// it gave none.
+    fn error_run_failure(&self, asked: Extrapolation) -> String {
+        let (setting, run) = match asked {
+            Extrapolation::Space => ("2 dt", Some(&self.time)),
+            _ => ("4 dt", self.coarse.as_ref()),
+        };
+        match run.and_then(|c| c.failure.as_deref()) {
+            Some(why) => format!("{setting} failed: {why}"),
+            None => format!("{setting} shares no instants with the run"),
         }
     }
 
@@ -349,8 +383,20 @@ impl Companions {
         }
     }
 
-    /// `run`'s values extrapolated with both companions, when both ran through.
-    fn extrapolate(&self, run: &RunResult, order: u32, dt: f64) -> Result<Extrapolated, String> {
+    /// `run`'s values extrapolated as `asked`: with both companions, when both ran through; in
+    /// space only, with the `(2d, Δt)` one.
+    fn extrapolate(
+        &self,
+        run: &RunResult,
+        asked: Extrapolation,
+        order: u32,
+        dt: f64,
+    ) -> Result<Extrapolated, String> {
+        if asked == Extrapolation::Space {
+            let time = self.time.whole().ok();
+            let g = SPACE_ERROR_GROWTH_AT_HALF_DT;
+            return extrapolate_space(run, self.space.whole()?, time, g, order, dt);
+        }
         let companions = CompanionRows {
             time: self.time.whole()?,
             space: self.space.whole()?,

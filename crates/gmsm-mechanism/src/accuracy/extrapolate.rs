@@ -1,5 +1,6 @@
 //! Richardson extrapolation: a run's output columns corrected by the companion runs of its
-//! error estimate (`analysis.extrapolate = true`).
+//! error estimate (`analysis.extrapolate = true`), or of their space error alone
+//! (`analysis.extrapolate = "space"`, [`extrapolate_space`]).
 //!
 //! The estimate ([`super::estimate`]) models a column's value at a time `t` of the three runs
 //! as the exact value `X` plus the run's time error `e` and space error `s`:
@@ -32,6 +33,7 @@
 //! Deformed-shape snapshots are not extrapolated.
 
 use crate::results::RunResult;
+use crate::stepping::COARSE_LAMBDA_PER_RK4_STEP;
 
 /// The companions of a run's estimate, as the extrapolation reads them.
 pub(crate) struct CompanionRows<'a> {
@@ -75,6 +77,103 @@ pub(crate) fn extrapolate(
     if corrections.len() < 2 {
         return Err("the runs share fewer than two instants".into());
     }
+    let errors = companions.coarse.and_then(|coarse| remainders(run, companions, coarse, &model, grid));
+    Ok(Extrapolated { result: corrected(run, &corrections), errors })
+}
+
+/// `run`'s rows with the space error taken out (`extrapolate = "space"`): the first and second
+/// lines of the module docs' model with the `(2d, Δt)` companion `space`,
+///
+/// ```text
+/// X + e = c(d, Δt) − s,   s = (c(2d, Δt) − c(d, Δt)) / ((h'/h)⁴ − 1)
+/// ```
+///
+/// at every row the two runs share (all of them, both being at `Δt`). What is left is the run's
+/// time error `e` (and the space remainder, of higher order): estimated from the `(d, 2Δt)`
+/// companion `time` with the same `s` taken out of it (the second line, `space_growth` its
+/// `G`), per column largest over the instants the three share and at the last; none without
+/// that run.
+pub(crate) fn extrapolate_space(
+    run: &RunResult,
+    space: &RunResult,
+    time: Option<&RunResult>,
+    space_growth: f64,
+    order: u32,
+    dt: f64,
+) -> Result<Extrapolated, String> {
+    if space.columns != run.columns {
+        return Err("the companion run records other columns".into());
+    }
+    if rk4_growth(run, space) < MIN_RK4_GROWTH {
+        return Err("the run with step 2d took nearly the RK4 steps of the run".into());
+    }
+    // Past this the 2d run's space error no longer grows as h⁴: on the released four-bar at
+    // Δt = 3.125e-4 (λ = 32.8), d = 0.01 (λ h = 0.66 at 2d) the values came out 6.4e-4 off, as
+    // the run's own 6.6e-4, against an estimate of 1.9e-4; d = 0.007 (0.46) halved the error.
+    let lambda_h = space.stats.stiffness_per_rk4_step();
+    if lambda_h > COARSE_LAMBDA_PER_RK4_STEP {
+        return Err(format!(
+            "the run with step 2d resolves the time step's stiffness too coarsely for its space error to fall as h^4 (lambda h = {lambda_h:.2} > {COARSE_LAMBDA_PER_RK4_STEP}); a smaller analysis.step lets it"
+        ));
+    }
+    let time = time.filter(|t| t.columns == run.columns);
+    let model = ErrorModel {
+        two_p: f64::from(2u32.pow(order)),
+        k2: time.map_or(f64::NAN, |t| space_share(run, t, 1, space_growth)),
+        k4: f64::NAN,
+        space_divisor: space_divisor(run, run, space, false, space_growth),
+        space_at_double_dt: false,
+    };
+    let grid = Grid { dt, tol: 1e-6 * dt };
+    let (mut i, tol) = (0, grid.tol);
+    let corrections: Vec<(f64, Vec<f64>)> = space
+        .rows
+        .iter()
+        .filter(|r| grid.on(r[0], 1.0))
+        .filter_map(|x3| {
+            let x1 = row_at(&run.rows, &mut i, x3[0], tol)?;
+            Some((x3[0], (0..x1.len()).map(|k| -model.space(x1[k], f64::NAN, x3[k])).collect()))
+        })
+        .collect();
+    if corrections.len() < 2 {
+        return Err("the runs share fewer than two instants".into());
+    }
+    let errors = time.and_then(|time| time_left(run, space, time, &model, grid));
+    Ok(Extrapolated { result: corrected(run, &corrections), errors })
+}
+
+/// The space-extrapolated values' error per column (largest over the instants `run`, `space` and
+/// `time` share, and at the last; `None` when they share none): the run's time error `e`, plus
+/// the space remainder taken as `λ h |s|`, `λ h` the run's. The remainder's leading term is one
+/// order of `λ h` above the term taken out; on the released four-bar at Δt = 6.25e-4
+/// (`λ h` = 0.23 at d = 0.01) the space error went from 2.8e-5 to 6.3e-6, 0.23 of it.
+fn time_left(
+    run: &RunResult,
+    space: &RunResult,
+    time: &RunResult,
+    model: &ErrorModel,
+    grid: Grid,
+) -> Option<Vec<(f64, f64)>> {
+    let (mut i, mut k, tol) = (0, 0, grid.tol);
+    let lambda_h = run.stats.stiffness_per_rk4_step();
+    let mut out: Option<Vec<(f64, f64)>> = None;
+    for x2 in time.rows.iter().filter(|r| grid.on(r[0], 2.0)) {
+        let t = x2[0];
+        let Some(x1) = row_at(&run.rows, &mut i, t, tol) else { continue };
+        let Some(x3) = row_at(&space.rows, &mut k, t, tol) else { continue };
+        let worst = out.get_or_insert_with(|| vec![(0.0, 0.0); run.columns.len() - 1]);
+        for (col, w) in worst.iter_mut().enumerate().map(|(m, w)| (m + 1, w)) {
+            let (e, s) = (model.time(x1[col], x2[col], x3[col]), model.space(x1[col], x2[col], x3[col]));
+            let left = e.abs() + lambda_h * s.abs();
+            *w = (w.0.max(left), left);
+        }
+    }
+    out
+}
+
+/// `run` with `corrections` (at their times) added to every column but `t`; on rows between
+/// their times, the cubic through the four nearest.
+fn corrected(run: &RunResult, corrections: &[(f64, Vec<f64>)]) -> RunResult {
     let times: Vec<f64> = corrections.iter().map(|(t, _)| *t).collect();
     let mut out = run.clone();
     for row in &mut out.rows {
@@ -83,8 +182,7 @@ pub(crate) fn extrapolate(
             *v += weights.iter().map(|&(i, w)| w * corrections[i].1[k]).sum::<f64>();
         }
     }
-    let errors = companions.coarse.and_then(|coarse| remainders(run, companions, coarse, &model, grid));
-    Ok(Extrapolated { result: out, errors })
+    out
 }
 
 /// The error model's coefficients for these runs (module docs): each run's space error as a
@@ -116,11 +214,15 @@ impl ErrorModel {
         (x3 - if self.space_at_double_dt { x2 } else { x1 }) / self.space_divisor
     }
 
-    /// `X − x1`: `s`, then the time error `e` from the time pair.
-    fn correction(&self, x1: f64, x2: f64, x3: f64) -> f64 {
+    /// The run's time error `e` from the time pair, its space error taken out of it.
+    fn time(&self, x1: f64, x2: f64, x3: f64) -> f64 {
         let s = self.space(x1, x2, x3);
-        let e = (x2 - x1 - s * (self.k2 - 1.0)) / (self.two_p - 1.0);
-        -(e + s)
+        (x2 - x1 - s * (self.k2 - 1.0)) / (self.two_p - 1.0)
+    }
+
+    /// `X − x1`: `−(e + s)`.
+    fn correction(&self, x1: f64, x2: f64, x3: f64) -> f64 {
+        -(self.time(x1, x2, x3) + self.space(x1, x2, x3))
     }
 
     /// `X` from `(d, 2Δt)` and `(d, 4Δt)` instead, with the same `s`: an extrapolation one level
@@ -275,22 +377,32 @@ mod tests {
         RunResult { columns: vec!["t".into(), "a".into()], rows, stats }
     }
 
+    fn exact(t: f64) -> f64 {
+        (3.0 * t).sin()
+    }
+
+    /// A run's time and space errors as functions of time.
+    type Errors = (fn(f64) -> f64, fn(f64) -> f64);
+
+    /// A run's rows every `step` over [0, 1]: the exact value plus `time_f` times the time
+    /// error `e` and `space_f` times the space error `s`.
+    fn model_rows((e, s): Errors, step: f64, time_f: f64, space_f: f64) -> Vec<Vec<f64>> {
+        let n = (1.0 / step).round() as usize;
+        (0..=n)
+            .map(|k| {
+                let t = k as f64 * step;
+                vec![t, exact(t) + time_f * e(t) + space_f * s(t)]
+            })
+            .collect()
+    }
+
     /// Runs whose errors follow the model exactly extrapolate to the exact values, on the
     /// shared rows and (a cubic in time) on the rows between.
     #[test]
     fn errors_that_follow_the_model_are_removed() {
-        let exact = |t: f64| (3.0 * t).sin();
-        let (e, s) = (|t: f64| 1e-3 * t * t * t, |t: f64| 2e-4 * (1.0 - t));
+        let (e, s): Errors = (|t| 1e-3 * t * t * t, |t| 2e-4 * (1.0 - t));
         let dt = 0.1;
-        let rows = |step: f64, time_f: f64, space_f: f64| {
-            let n = (1.0 / step).round() as usize;
-            (0..=n)
-                .map(|k| {
-                    let t = k as f64 * step;
-                    vec![t, exact(t) + time_f * e(t) + space_f * s(t)]
-                })
-                .collect::<Vec<_>>()
-        };
+        let rows = |step: f64, time_f: f64, space_f: f64| model_rows((e, s), step, time_f, space_f);
         let run = result(rows(dt, 1.0, 1.0));
         let time = result(rows(2.0 * dt, 4.0, 0.25));
         // 2d doubling the RK4 step, and (five steps of a subinterval becoming three) not.
@@ -320,6 +432,41 @@ mod tests {
             let x = extrapolate(&run, &c, 2, dt).unwrap().result;
             assert!(x.rows.iter().all(|r| (r[1] - exact(r[0])).abs() < 1e-12));
         }
+    }
+
+    /// Space-only: a space error that follows the model is removed on every row, and what is
+    /// left is the time error, estimated (with the `λ h |s|` remainder) from the `2Δt` run.
+    #[test]
+    fn a_space_error_that_follows_the_model_is_removed_and_the_time_error_told() {
+        let (e, s): Errors = (|t| 1e-3 * t * t, |t| 2e-4 * (1.0 + t));
+        let rows = |step: f64, time_f: f64, space_f: f64| model_rows((e, s), step, time_f, space_f);
+        let (dt, lambda) = (0.1, 10.0);
+        let with_lambda = |mut r: RunResult| {
+            r.stats.stiffness_exponent = lambda;
+            r
+        };
+        let run = with_lambda(result(rows(dt, 1.0, 1.0)));
+        let space = with_lambda(result_at(rows(dt, 1.0, 16.0), 0.02));
+        let time = with_lambda(result(rows(2.0 * dt, 4.0, 0.25)));
+        let x = extrapolate_space(&run, &space, Some(&time), 4.0, 2, dt).unwrap();
+        for r in &x.result.rows {
+            assert!((r[1] - exact(r[0]) - e(r[0])).abs() < 1e-12, "t = {}", r[0]);
+        }
+        let (largest, end) = x.errors.unwrap()[0];
+        let told = e(1.0) + lambda * 0.01 * s(1.0);
+        assert!((largest - told).abs() < 1e-12 && (end - told).abs() < 1e-12, "{largest} {end} {told}");
+        // Without the 2Δt run, no estimate; at 2d past the RK4 resolution, no extrapolation.
+        assert!(extrapolate_space(&run, &space, None, 4.0, 2, dt).unwrap().errors.is_none());
+        let coarse = RunResult {
+            stats: crate::results::RunStats { stiffness_exponent: 30.0, ..space.stats.clone() },
+            ..space.clone()
+        };
+        assert!(
+            extrapolate_space(&run, &coarse, Some(&time), 4.0, 2, dt)
+                .err()
+                .unwrap()
+                .contains("lambda h = 0.60")
+        );
     }
 
     #[test]

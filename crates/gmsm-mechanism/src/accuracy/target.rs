@@ -25,12 +25,19 @@
 //! is needlessly accurate below `tol / 10` as any. `d` is set so that the run's own space error
 //! stays at `θ_s / θ_t` of its time error at `Δt'` (the model above) and below `tol`, within the
 //! same limits.
+//!
+//! With `analysis.extrapolate = "space"` what is left is the run's time error (and a space
+//! remainder of higher order), estimated as reliably as the run's own: an attempt meets the
+//! tolerance when that estimate does, `Δt` aims it at `θ = 0.6` of the tolerance, and `d` keeps
+//! the run's own space error below the tolerance and `2d` within the RK4 resolution of the
+//! step's stiffness. An attempt whose values could not be extrapolated steers by its own
+//! estimate.
 
 use std::time::Instant;
 
 use super::estimate::{ColumnError, ErrorEstimate, run_with_error_estimate, time_order};
 use crate::integrator::Scheme;
-use crate::model::{Model, Tolerance};
+use crate::model::{Extrapolation, Model, Tolerance};
 use crate::observe::probe_columns;
 use crate::results::{RunFailure, RunResult};
 use crate::stepping::{COARSE_LAMBDA_PER_RK4_STEP, Simulation, stiffness_exponent};
@@ -41,6 +48,9 @@ const TIME_SHARE: f64 = 0.4;
 const SPACE_SHARE: f64 = 0.2;
 /// Share of the tolerance the next extrapolated attempt aims its values' error at.
 const EXTRAPOLATED_SHARE: f64 = 0.25;
+/// Share of the tolerance the next attempt extrapolated in space only aims its time error at
+/// (the space error left is of higher order).
+const SPACE_EXTRAPOLATED_SHARE: f64 = 0.6;
 /// An extrapolated attempt meets the tolerance when its values' estimate is within this
 /// fraction of it: that estimate reads 0.4-2 times the true error in the tests (against 0.5-1.5
 /// for the run's own), and lower where the `4Δt` run is far from its asymptotic range.
@@ -75,6 +85,20 @@ pub struct Attempt {
 }
 
 impl Attempt {
+    /// An attempt of `m`'s steps that failed, after `wall_time` s.
+    fn failed(m: &Model, failure: &RunFailure, wall_time: f64) -> Self {
+        Self {
+            dt: m.analysis.dt,
+            step: m.analysis.step,
+            subintervals: failure.partial.stats.subintervals,
+            time_error: f64::NAN,
+            space_error: f64::NAN,
+            extrapolated_error: m.analysis.extrapolate.is_on().then_some(f64::NAN),
+            wall_time,
+            failure: Some(failure.error.to_string()),
+        }
+    }
+
     /// The estimated error: space plus time, or the extrapolated values' own.
     pub fn error(&self) -> f64 {
         self.extrapolated_error.unwrap_or(self.time_error + self.space_error)
@@ -192,7 +216,7 @@ pub fn run_as_asked(
             let run = run_to_tolerance(sim, &tolerance, t_end, observe);
             AskedRun { outcome: run.outcome, estimate: run.estimate, tolerance: Some(run.report) }
         }
-        None if estimate || sim.model().analysis.extrapolate => {
+        None if estimate || sim.model().analysis.extrapolate.is_on() => {
             let (outcome, estimate) = run_with_error_estimate(sim, t_end, observe);
             AskedRun { outcome, estimate, tolerance: None }
         }
@@ -220,11 +244,10 @@ pub fn run_to_tolerance(
         met: false,
         wall_time: 0.0,
     };
-    let order = time_order(model.analysis.integrator);
     // With `analysis.extrapolate` every attempt is extrapolated, and steered by its values' own
     // estimate.
-    let extrapolated = model.analysis.extrapolate;
-    let allowed = if extrapolated { EXTRAPOLATED_ALLOWED * tolerance.value } else { tolerance.value };
+    let mode = model.analysis.extrapolate;
+    let allowed = allowed_error(mode, tolerance.value);
     // N as the scene gives it: automatic, or a count that a stiffer step raises (a released
     // four-bar's start needs the paper's 20 where the automatic 5 fails).
     let mut m = model.clone();
@@ -246,24 +269,14 @@ pub fn run_to_tolerance(
         let (run, estimate) = match (run, estimate) {
             (Ok(run), estimate) => (run, estimate.unwrap_or_default()),
             (Err(failure), _) => {
-                report.attempts.push(Attempt {
-                    dt,
-                    step,
-                    subintervals: failure.partial.stats.subintervals,
-                    time_error: f64::NAN,
-                    space_error: f64::NAN,
-                    extrapolated_error: extrapolated.then_some(f64::NAN),
-                    wall_time,
-                    failure: Some(failure.error.to_string()),
-                });
+                report.attempts.push(Attempt::failed(&m, &failure, wall_time));
                 last_failure = Some(failure);
                 m.analysis.dt = dt / 2.0;
                 continue;
             }
         };
         let (time_error, space_error) = worst(&estimate, &report.columns);
-        let extrapolated_error =
-            extrapolated.then(|| largest(&estimate, &report.columns, |e| e.extrapolated));
+        let extrapolated_error = extrapolated_error(mode, &estimate, &report.columns);
         let attempt = Attempt {
             dt,
             step,
@@ -275,6 +288,7 @@ pub fn run_to_tolerance(
             failure: None,
         };
         let error = attempt.error();
+        let next = next_attempt_steps(&m, &attempt, tolerance.value);
         report.attempts.push(attempt);
         if error <= allowed {
             best = Some((run, estimate, k, own));
@@ -288,12 +302,7 @@ pub fn run_to_tolerance(
         } else {
             fallback = Some((run, estimate, k, own));
         }
-        let (next_dt, mut next_step) = match extrapolated_error {
-            Some(error) => {
-                next_steps_extrapolated(&m, (error, time_error, space_error), tolerance.value, order)
-            }
-            None => next_steps(&m, time_error, space_error, tolerance.value, order),
-        };
+        let (next_dt, mut next_step) = next;
         // `d` grows once at most: a coarser `d` after a miss has been seen to miss again (the
         // space model `d⁴/Δt²` is asymptotic, and a large `d` leaves its range).
         if next_step > step && d_grown {
@@ -306,24 +315,64 @@ pub fn run_to_tolerance(
         m.analysis.dt = next_dt;
         m.analysis.step = next_step;
     }
-    match best.or(fallback) {
-        Some((run, estimate, k, own)) => {
-            report.chosen = Some(k);
-            report.met = report.attempts[k].error() <= allowed;
-            if let Some(own) = own {
-                *sim = own;
-            }
-            TargetedRun { outcome: Ok(run), estimate: Some(estimate), report }
+    chosen(sim, report, best.or(fallback), last_failure, allowed)
+}
+
+/// A found attempt in the run's result: the caller's `sim` left as that attempt (its own
+/// simulation, when it was not `sim`); without one, the last failure.
+fn chosen(
+    sim: &mut Simulation,
+    mut report: ToleranceReport,
+    found: Option<(RunResult, ErrorEstimate, usize, Option<Simulation>)>,
+    last_failure: Option<Box<RunFailure>>,
+    allowed: f64,
+) -> TargetedRun {
+    let Some((run, estimate, k, own)) = found else {
+        let failure = last_failure.unwrap_or_else(|| {
+            Box::new(RunFailure {
+                error: crate::error::SimError::Setup("no attempt ran".into()),
+                partial: RunResult::default(),
+            })
+        });
+        return TargetedRun { outcome: Err(failure), estimate: None, report };
+    };
+    report.chosen = Some(k);
+    report.met = report.attempts[k].error() <= allowed;
+    if let Some(own) = own {
+        *sim = own;
+    }
+    TargetedRun { outcome: Ok(run), estimate: Some(estimate), report }
+}
+
+/// The estimate an attempt meets the tolerance by: the run's own (time plus space), or the
+/// extrapolated values', within [`EXTRAPOLATED_ALLOWED`] of it when extrapolated in both
+/// steps; extrapolated in space only, what is left is the run's time error, estimated as
+/// reliably as the run's own.
+fn allowed_error(mode: Extrapolation, tolerance: f64) -> f64 {
+    if mode == Extrapolation::TimeAndSpace { EXTRAPOLATED_ALLOWED * tolerance } else { tolerance }
+}
+
+/// An extrapolated attempt's estimate of its values' error over `columns` (`None` when not
+/// extrapolated). Values left as run (a note says why) have the run's own estimate, space plus
+/// time: in space only, their `d` was too coarse to extrapolate, and the next attempt's is not.
+fn extrapolated_error(mode: Extrapolation, estimate: &ErrorEstimate, columns: &[String]) -> Option<f64> {
+    mode.is_on()
+        .then(|| largest(estimate, columns, |e| e.extrapolated))
+        .filter(|e| mode != Extrapolation::Space || estimate.extrapolated && e.is_finite())
+}
+
+/// The next attempt's `(Δt, d)` from this one's estimates, by how the scene extrapolates.
+fn next_attempt_steps(m: &Model, a: &Attempt, tolerance: f64) -> (f64, f64) {
+    let order = time_order(m.analysis.integrator);
+    let (time, space) = (a.time_error, a.space_error);
+    match (m.analysis.extrapolate, a.extrapolated_error) {
+        (Extrapolation::TimeAndSpace, Some(error)) => {
+            next_steps_extrapolated(m, (error, time, space), tolerance, order)
         }
-        None => {
-            let failure = last_failure.unwrap_or_else(|| {
-                Box::new(RunFailure {
-                    error: crate::error::SimError::Setup("no attempt ran".into()),
-                    partial: RunResult::default(),
-                })
-            });
-            TargetedRun { outcome: Err(failure), estimate: None, report }
+        (Extrapolation::Space, left) => {
+            next_steps_space_extrapolated(m, left.unwrap_or(time), space, tolerance, order)
         }
+        _ => next_steps(m, time, space, tolerance, order),
     }
 }
 
@@ -386,9 +435,15 @@ fn whole_steps(m: &Model, time: f64) -> f64 {
 
 /// `d` times `space`, within the RK4 resolution of the stiffness at `dt` and the step limits.
 fn resolved_step(m: &Model, dt: f64, space: f64) -> f64 {
+    (m.analysis.step * space).min(resolution_limit(m, dt)).max(*crate::model::STEP_RANGE.start())
+}
+
+/// The largest `d` that resolves the stiffness at `dt` (`λ d ≤` [`COARSE_LAMBDA_PER_RK4_STEP`]),
+/// at most [`MAX_STEP`].
+fn resolution_limit(m: &Model, dt: f64) -> f64 {
     let lambda = stiffness_exponent(m, Scheme::of(m.analysis.integrator).ca(dt));
     let resolved = if lambda > 0.0 { COARSE_LAMBDA_PER_RK4_STEP / lambda } else { MAX_STEP };
-    (m.analysis.step * space).min(resolved).min(MAX_STEP).max(*crate::model::STEP_RANGE.start())
+    resolved.min(MAX_STEP)
 }
 
 /// The next attempt's `(Δt, d)` from this one's estimated errors (module docs).
@@ -413,4 +468,23 @@ fn next_steps_extrapolated(m: &Model, errors: (f64, f64, f64), tolerance: f64, o
     // run's space error measured): that error is kept below the tolerance too.
     let space_target = (SPACE_SHARE / TIME_SHARE * time_error).min(tolerance);
     (dt, resolved_step(m, dt, factor(1.0, space_target, space_error, 4.0, (0.25, 4.0))))
+}
+
+/// The next attempt's `(Δt, d)` when extrapolated in space only (module docs): `Δt` from the
+/// error left, the run's time error, as [`next_steps`] does; `d` so that the run's own space
+/// error, which the extrapolation takes out to a remainder of higher order, stays below the
+/// tolerance at the new `Δt`, and so that `2d` still resolves the step's stiffness (else the
+/// values are not extrapolated).
+fn next_steps_space_extrapolated(
+    m: &Model,
+    time_error: f64,
+    space_error: f64,
+    tolerance: f64,
+    order: u32,
+) -> (f64, f64) {
+    let power = f64::from(order);
+    let dt = whole_steps(m, factor(SPACE_EXTRAPOLATED_SHARE, tolerance, time_error, power, (1.0 / 8.0, 4.0)));
+    let space_error = space_error * (m.analysis.dt / dt).powi(2);
+    let step = resolved_step(m, dt, factor(1.0, tolerance, space_error, 4.0, (0.25, 4.0)));
+    (dt, step.min(resolution_limit(m, dt) / 2.0).max(*crate::model::STEP_RANGE.start()))
 }

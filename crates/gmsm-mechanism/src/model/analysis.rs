@@ -29,6 +29,39 @@ pub enum Subintervals {
     Auto,
 }
 
+/// Which errors a dynamic run's output columns are Richardson-extrapolated out of, with its
+/// error estimate's companion runs (see [`crate::accuracy::extrapolate`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Extrapolation {
+    /// The run's own values (`extrapolate = false`).
+    #[default]
+    Off,
+    /// Both the time and the space error (`extrapolate = true`), from the companions `(d, 2Δt)`
+    /// and `(2d, 2Δt)`, with `(d, 4Δt)` for the extrapolated values' error.
+    TimeAndSpace,
+    /// The space error only (`extrapolate = "space"`), from a companion `(2d, Δt)`: for motion
+    /// whose time error is not yet in its asymptotic range (a release that rings fast modes),
+    /// where the time correction would not hold. The time companion `(d, 2Δt)` then estimates
+    /// the error left.
+    Space,
+}
+
+impl Extrapolation {
+    /// Whether the values are extrapolated at all.
+    pub fn is_on(self) -> bool {
+        self != Extrapolation::Off
+    }
+
+    /// Its key in the JSON output and in Python (`"off"`, `"time_and_space"`, `"space"`).
+    pub fn key(self) -> &'static str {
+        match self {
+            Extrapolation::Off => "off",
+            Extrapolation::TimeAndSpace => "time_and_space",
+            Extrapolation::Space => "space",
+        }
+    }
+}
+
 /// Analysis settings.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Analysis {
@@ -57,9 +90,9 @@ pub struct Analysis {
     /// A dynamic run that picks its own `dt`, `d` and `N` to meet this error (see
     /// [`crate::accuracy::target`]); `None` runs the steps as given.
     pub tolerance: Option<Tolerance>,
-    /// A dynamic run whose output columns are Richardson-extrapolated with its error estimate's
-    /// companion runs (see [`crate::accuracy::extrapolate`]).
-    pub extrapolate: bool,
+    /// Whether and how a dynamic run's output columns are Richardson-extrapolated with its error
+    /// estimate's companion runs.
+    pub extrapolate: Extrapolation,
 }
 
 /// The error a run is to meet: the largest estimated error over the run (space plus time) of

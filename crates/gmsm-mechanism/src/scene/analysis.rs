@@ -3,10 +3,10 @@
 
 use super::check::Validator;
 use super::error::SceneError;
-use super::schema::{AnalysisDef, IntegratorDef, SubintervalsDef};
+use super::schema::{AnalysisDef, ExtrapolateDef, IntegratorDef, SubintervalsDef};
 use crate::model::{
     Analysis, DEFAULT_ENERGY_GUARD, DEFAULT_INTEGRATOR, DEFAULT_STATIC_SUBINTERVALS, DEFAULT_STEP,
-    DEFAULT_STEP_CUTS, Model, Subintervals, Tolerance, rules,
+    DEFAULT_STEP_CUTS, Extrapolation, Model, Subintervals, Tolerance, rules,
 };
 use crate::observe::probe_columns;
 
@@ -74,25 +74,8 @@ impl Validator<'_> {
             Some(g) => rules::energy_guard(g).map_err(|e| self.setting(e))?,
         };
         let stability = a.stability.unwrap_or(true);
-        let tolerance = match (a.tolerance, &a.tolerance_on) {
-            (None, None) => None,
-            (None, Some(_)) => return Err(self.err(t, "tolerance_on", "needs `tolerance`")),
-            (Some(_), _) if !dynamic => {
-                return Err(self.err(t, "tolerance", "is for dynamic analyses (it picks dt, d and N)"));
-            }
-            (Some(v), on) => Some(Tolerance {
-                value: rules::tolerance(v).map_err(|e| self.setting(e))?,
-                columns: on.clone().unwrap_or_default(),
-            }),
-        };
-        let extrapolate = a.extrapolate.unwrap_or(false);
-        if extrapolate && !dynamic {
-            return Err(self.err(
-                t,
-                "extrapolate",
-                "is for dynamic analyses (it combines time-stepped runs)",
-            ));
-        }
+        let tolerance = self.tolerance(a, dynamic)?;
+        let extrapolate = self.extrapolation(a.extrapolate.as_ref(), dynamic)?;
         Ok(Analysis {
             dynamic,
             t_end,
@@ -107,6 +90,45 @@ impl Validator<'_> {
             tolerance,
             extrapolate,
         })
+    }
+
+    /// `tolerance` and the columns it is on (`tolerance_on`), in a dynamic analysis only.
+    fn tolerance(&self, a: &AnalysisDef, dynamic: bool) -> Result<Option<Tolerance>, SceneError> {
+        let t = "analysis";
+        match (a.tolerance, &a.tolerance_on) {
+            (None, None) => Ok(None),
+            (None, Some(_)) => Err(self.err(t, "tolerance_on", "needs `tolerance`")),
+            (Some(_), _) if !dynamic => {
+                Err(self.err(t, "tolerance", "is for dynamic analyses (it picks dt, d and N)"))
+            }
+            (Some(v), on) => Ok(Some(Tolerance {
+                value: rules::tolerance(v).map_err(|e| self.setting(e))?,
+                columns: on.clone().unwrap_or_default(),
+            })),
+        }
+    }
+
+    /// `extrapolate = true | false | "space"`, in a dynamic analysis only.
+    fn extrapolation(
+        &self,
+        given: Option<&ExtrapolateDef>,
+        dynamic: bool,
+    ) -> Result<Extrapolation, SceneError> {
+        let t = "analysis";
+        let extrapolation = match given {
+            None | Some(ExtrapolateDef::Flag(false)) => Extrapolation::Off,
+            Some(ExtrapolateDef::Flag(true)) => Extrapolation::TimeAndSpace,
+            Some(ExtrapolateDef::Word(w)) if w == "space" => Extrapolation::Space,
+            Some(ExtrapolateDef::Word(w)) => {
+                let message = format!("must be true, false or \"space\", got \"{w}\"");
+                return Err(self.err(t, "extrapolate", message));
+            }
+        };
+        if extrapolation.is_on() && !dynamic {
+            let message = "is for dynamic analyses (it combines time-stepped runs)";
+            return Err(self.err(t, "extrapolate", message));
+        }
+        Ok(extrapolation)
     }
 
     /// `tolerance_on` names probe columns of the scene.

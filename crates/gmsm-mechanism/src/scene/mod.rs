@@ -114,4 +114,6 @@ pub fn apply_overrides(model: &mut Model, o: &Overrides, origin: &str) -> Result
 }
 
 #[cfg(test)]
+mod fuzz;
+#[cfg(test)]
 mod tests;

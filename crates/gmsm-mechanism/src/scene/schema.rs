@@ -110,7 +110,7 @@ pub(super) struct AnalysisDef {
     pub(super) stability: Option<bool>,
     pub(super) tolerance: Option<f64>,
     pub(super) tolerance_on: Option<Vec<String>>,
-    pub(super) extrapolate: Option<bool>,
+    pub(super) extrapolate: Option<ExtrapolateDef>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -134,6 +134,33 @@ pub(super) fn half() -> f64 {
 
 fn default_rho_inf() -> f64 {
     DEFAULT_RHO_INF
+}
+
+/// `extrapolate = true | false | "space"`; a value of another type is refused with what is
+/// expected (an untagged enum would only say that no variant matched).
+#[derive(Debug)]
+pub(super) enum ExtrapolateDef {
+    Flag(bool),
+    Word(String),
+}
+
+impl<'de> Deserialize<'de> for ExtrapolateDef {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct Expected;
+        impl serde::de::Visitor<'_> for Expected {
+            type Value = ExtrapolateDef;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("true, false or \"space\"")
+            }
+            fn visit_bool<E>(self, v: bool) -> Result<ExtrapolateDef, E> {
+                Ok(ExtrapolateDef::Flag(v))
+            }
+            fn visit_str<E>(self, v: &str) -> Result<ExtrapolateDef, E> {
+                Ok(ExtrapolateDef::Word(v.to_owned()))
+            }
+        }
+        deserializer.deserialize_any(Expected)
+    }
 }
 
 #[derive(Debug, Deserialize)]

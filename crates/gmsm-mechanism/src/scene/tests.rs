@@ -5,9 +5,9 @@ use super::{from_file, from_toml};
 use crate::builtin;
 use crate::inputs::Input;
 use crate::joints::check_equation_counts;
-use crate::model::{JointKind, Load, Model};
+use crate::model::{JointKind, Load};
 
-fn slider_crank() -> String {
+pub(super) fn slider_crank() -> String {
     builtin::text("slider_crank").unwrap().to_string()
 }
 
@@ -162,12 +162,12 @@ fn over_and_under_constrained_joints_are_named() {
 /// The slider crank with its torque `M` replaced by `definition` (TOML lines of `[inputs.M]`
 /// and any further input tables).
 /// `[inputs.M]` as a sum of every motion input kind (a torque small enough for the crank).
-const MOTION_INPUTS: &str = "[inputs.M]\nkind = \"sum\"\nof = [\"pulse\", \"move\", \"motor\"]\n\n\
+pub(super) const MOTION_INPUTS: &str = "[inputs.M]\nkind = \"sum\"\nof = [\"pulse\", \"move\", \"motor\"]\n\n\
     [inputs.pulse]\nkind = \"expression\"\nvalue = \"0.01 * sin(pi * t / 1.2) * (t < 1.2)\"\n\n\
     [inputs.move]\nkind = \"cycloidal\"\namplitude = 0.002\nduration = 0.5\nstart = 0.1\n\n\
     [inputs.motor]\nkind = \"ramp\"\nrate = 0.001\nstart = 1.0\n";
 
-fn crank_with_torque(definition: &str) -> String {
+pub(super) fn crank_with_torque(definition: &str) -> String {
     let text = builtin::text("slider_crank").unwrap();
     let old = "[inputs.M]\nkind = \"sine_pulse\"\namplitude = 0.01\nhalf_period = 1.2\nuntil = 1.2\n";
     assert!(text.contains(old));
@@ -200,7 +200,7 @@ fn motion_input_kinds_load_and_their_mistakes_are_located() {
 
 /// The slider crank with a body or spring at every joint: hub inertia and a spring to ground,
 /// a pin with a mass and a spring between its ends, a slider block.
-fn crank_with_bodies() -> String {
+pub(super) fn crank_with_bodies() -> String {
     slider_crank()
         .replace("rotation = { torque = \"M\" }", "rotation = { torque = \"M\" }\ninertia = 1e-4\nspring = { stiffness = 0.01, damping = 1e-4 }")
         .replace(
@@ -212,7 +212,7 @@ fn crank_with_bodies() -> String {
 
 /// Keys no shipped scene uses: a rigid link given its mass and inertia, an initial velocity,
 /// a spline torque.
-const RIGID_AND_SAMPLED: &str = r#"
+pub(super) const RIGID_AND_SAMPLED: &str = r#"
 [scene]
 name = "rigid_and_sampled"
 [analysis]
@@ -282,7 +282,7 @@ quantities = ["x", "y", "deflection"]
 
 /// Shapes and section forces: an arc welded to a link of polynomial curvature and one of a
 /// curvature table, a section given with its outer fibre, stress probes.
-const SHAPES: &str = r#"
+pub(super) const SHAPES: &str = r#"
 [scene]
 name = "shapes"
 [analysis]
@@ -372,7 +372,7 @@ loads = ["press", "tip", "wave"]
 
 /// Holds on a slider (along its guide) and on a ground support (a settlement), along a path
 /// that scales the slider's alone.
-const HELD: &str = r#"
+pub(super) const HELD: &str = r#"
 [scene]
 name = "held"
 [analysis]
@@ -414,7 +414,7 @@ loads = ["beam.end"]
 "#;
 
 /// A floating strip: a free-free beam, for its modes.
-const FLOATING: &str = r#"
+pub(super) const FLOATING: &str = r#"
 [scene]
 name = "floating"
 [analysis]
@@ -539,194 +539,6 @@ fn a_hold_on_a_grounded_end_is_rejected_at_load() {
         .unwrap()
         .replace("at = \"coupler.end\"            # J3", "at = \"left.start\"");
     assert_mentions(&error_of(&text), &["initial.hold", "J1", "support", "static scene"]);
-}
-
-/// What a user gets from a scene that loaded: a static solve, or three time steps, must give
-/// finite numbers or a typed error, never a panic (checked by the fuzzer's `catch_unwind`).
-fn solve_briefly(mut m: Model, thorough: bool) {
-    // A mutated step of 1e-6 makes the count's dozens of marches take half a minute.
-    let thorough = thorough && m.analysis.step >= 1e-4;
-    if !m.analysis.dynamic {
-        // The stability count (10-50 times a solve) and the modes on the thorough solves only.
-        m.analysis.stability = thorough;
-        if let Ok(r) = crate::statics::solve_static(&m) {
-            assert!(r.probes.iter().all(|(_, v)| v.is_finite()), "{:?}", r.probes);
-            assert!(r.unknowns.iter().all(|v| v.is_finite()));
-        }
-        // A scene with a path (the shapes scene's): a few of its points, and its lowest mode.
-        if let Some(p) = &m.path {
-            let p = crate::path::PathSettings {
-                max_points: p.max_points.min(4),
-                stability: p.stability && thorough,
-                ..p.clone()
-            };
-            if let Ok(r) = crate::path::trace_path(&m, &p) {
-                assert!(r.points.iter().all(|pt| pt.lambda.is_finite()), "non-finite load factor");
-            }
-            if thorough && let Ok(r) = crate::modes::natural_modes(&m, 1) {
-                assert!(r.modes.iter().all(|md| md.omega2.is_finite()), "non-finite frequency");
-            }
-        }
-        return;
-    }
-    let t_end = 3.0 * m.analysis.dt;
-    if !(t_end.is_finite() && t_end > 0.0) {
-        return;
-    }
-    m.analysis.t_end = t_end;
-    if let Some(tolerance) = m.analysis.tolerance.clone() {
-        // The search: every attempt a few steps long, any outcome but a panic or a NaN.
-        let Ok(mut sim) = crate::stepping::Simulation::new(m) else { return };
-        let run = crate::accuracy::run_to_tolerance(&mut sim, &tolerance, Some(t_end), |_, _| {});
-        if let Ok(r) = run.outcome {
-            assert!(r.rows.iter().all(|row| row.iter().all(|v| v.is_finite())), "non-finite row");
-        }
-        return;
-    }
-    let extrapolate = m.analysis.extrapolate;
-    let Ok(mut sim) = crate::stepping::Simulation::new(m) else { return };
-    if extrapolate {
-        // The run, its companions and their extrapolation: finite values or a note.
-        let (run, _) = crate::accuracy::run_with_error_estimate(&mut sim, Some(t_end), |_, _| {});
-        if let Ok(r) = run {
-            assert!(r.rows.iter().all(|row| row.iter().all(|v| v.is_finite())), "non-finite row");
-        }
-        return;
-    }
-    let rows = match sim.run(Some(t_end)) {
-        Ok(r) => r.rows,
-        Err(f) => f.partial.rows,
-    };
-    for row in rows {
-        assert!(row.iter().all(|v| v.is_finite()), "non-finite result row {row:?}");
-    }
-}
-
-/// One to three mutations of a scene's lines (see [`fuzzed_scenes_never_panic`]), drawn by
-/// `next(n)` (a number below `n`).
-fn mutate(lines: &mut Vec<String>, next: &mut impl FnMut(usize) -> usize) {
-    let specials =
-        ["-1.0", "0.0", "-0.0", "nan", "inf", "-inf", "1e308", "1e-308", "\"x\"", "[]", "{}", "true"];
-    for _ in 0..1 + next(3) {
-        let i = next(lines.len());
-        match next(8) {
-            0 => {
-                lines.remove(i);
-            }
-            1 => {
-                let l = lines[i].clone();
-                lines.insert(i, l);
-            }
-            2 => {
-                let j = next(lines.len());
-                lines.swap(i, j);
-            }
-            3 => {
-                if let Some((k, _)) = lines[i].split_once(" = ") {
-                    lines[i] = format!("{k} = {}", specials[next(specials.len())]);
-                }
-            }
-            4 => {
-                let cut = next(lines[i].len() + 1);
-                lines[i].truncate(cut);
-            }
-            5 => lines.insert(i, format!("bogus_{} = 1", next(100))),
-            // A vector of the wrong length: an entry more (a 3D habit) or one less.
-            6 => {
-                if let (Some(open), Some(close)) = (lines[i].find('['), lines[i].rfind(']')) {
-                    lines[i] = if next(2) == 0 {
-                        format!("{}, 0.0{}", &lines[i][..close], &lines[i][close..])
-                    } else {
-                        let inner = &lines[i][open + 1..close];
-                        let kept = inner.rsplit_once(',').map_or("", |(a, _)| a);
-                        format!("{}{kept}{}", &lines[i][..=open], &lines[i][close..])
-                    };
-                }
-            }
-            // A number in the wrong unit: a thousand times too large or too small.
-            _ => {
-                if let Some((k, v)) = lines[i].split_once(" = ") {
-                    if let Ok(x) = v.split('#').next().unwrap_or("").trim().parse::<f64>() {
-                        let factor = [1e3, 1e-3, 1e6, 1e-6][next(4)];
-                        lines[i] = format!("{k} = {:e}", x * factor);
-                    }
-                }
-            }
-        }
-        if lines.is_empty() {
-            break;
-        }
-    }
-}
-
-/// A small deterministic mutation fuzzer: shipped scenes with lines deleted, duplicated,
-/// swapped or truncated, numbers replaced by extreme values or scaled as by a unit mistake, and
-/// vectors given an entry more or less. Every outcome must be a model
-/// or a located error, and every model must solve briefly ([`solve_briefly`]) to finite numbers
-/// or a typed error; a panic fails the test. `cargo test -p gmsm-mechanism fuzz` runs 400
-/// mutations per scene; `GMSM_FUZZ_ROUNDS=100000` a longer campaign, and `GMSM_FUZZ_SEED=K`
-/// (K = 1, 2, …) another sequence of mutations, so that a campaign can run on every core.
-#[test]
-fn fuzzed_scenes_never_panic() {
-    let rounds: usize = std::env::var("GMSM_FUZZ_ROUNDS").ok().and_then(|s| s.parse().ok()).unwrap_or(400);
-    let seed: u64 = std::env::var("GMSM_FUZZ_SEED").ok().and_then(|s| s.parse().ok()).unwrap_or(0);
-    let mut state: u64 = (0x9e37_79b9_7f4a_7c15 ^ seed.wrapping_mul(0xd1b5_4a32_d192_ed03)) | 1;
-    let mut next = move |n: usize| {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        (state % n.max(1) as u64) as usize
-    };
-    let (mut ok, mut rejected) = (0, 0);
-    // The shipped scenes, and the keys no shipped scene uses yet.
-    let (motion_inputs, bodies) = (crank_with_torque(MOTION_INPUTS), crank_with_bodies());
-    let tolerance = slider_crank()
-        .replace("step = 0.005", "step = 0.005\ntolerance = 1e-4\ntolerance_on = [\"slider.x\"]");
-    let extrapolated = slider_crank().replace("step = 0.005", "step = 0.005\nextrapolate = true");
-    let extrapolated_to = extrapolated.replace("extrapolate = true", "extrapolate = true\ntolerance = 1e-6");
-    let corpus = builtin::SCENES.iter().copied().chain([
-        ("motion_inputs", motion_inputs.as_str()),
-        ("bodies", bodies.as_str()),
-        ("rigid_and_sampled", RIGID_AND_SAMPLED),
-        ("shapes", SHAPES),
-        ("held", HELD),
-        ("floating", FLOATING),
-        ("tolerance", tolerance.as_str()),
-        ("extrapolated", extrapolated.as_str()),
-        ("extrapolated_to_tolerance", extrapolated_to.as_str()),
-    ]);
-    for (name, text) in corpus {
-        for _ in 0..rounds {
-            let mut lines: Vec<String> = text.lines().map(String::from).collect();
-            mutate(&mut lines, &mut next);
-            let mutated = lines.join("\n");
-            // One in eight solves also counts stability and finds a mode (the slow part).
-            let thorough = next(8) == 0;
-            let outcome = std::panic::catch_unwind(|| match from_toml(&mutated, "fuzz.toml") {
-                Ok(m) => {
-                    let _ = crate::joints::JointSet::of(&m);
-                    let counted = check_equation_counts(&m).map(|_| true);
-                    if counted.is_ok() {
-                        solve_briefly(m, thorough);
-                    }
-                    counted
-                }
-                Err(e) => {
-                    assert!(e.to_string().starts_with("fuzz.toml: "), "unlocated error: {e}");
-                    Ok(false)
-                }
-            });
-            match outcome {
-                Ok(Ok(true)) => ok += 1,
-                Ok(_) => rejected += 1,
-                Err(_) => panic!("scene {name} mutated into a panic:\n{mutated}"),
-            }
-        }
-    }
-    eprintln!(
-        "fuzz (seed {seed}): {ok} mutated scenes loaded, {rejected} rejected with located errors, no panic"
-    );
-    assert!(ok > 0 && rejected > 0, "ok {ok}, rejected {rejected}");
 }
 
 #[test]

@@ -54,7 +54,7 @@ pub use self::solver::{
     COARSE_LAMBDA_PER_RK4_STEP, MAX_LAMBDA_PER_RK4_STEP, MAX_LAMBDA_PER_SUBINTERVAL, MAX_SUBINTERVALS,
     auto_subintervals, stiffness_exponent,
 };
-use self::solver::{dynamic_newton_options, rk4_step, subintervals_for, too_stiff_for};
+use self::solver::{dynamic_newton_options, subintervals_for, too_stiff_for};
 use self::state::RunState;
 use self::watch::Watch;
 use crate::equilibrium::static_links;
@@ -136,7 +136,7 @@ impl Simulation {
             subintervals: n_sub,
             subintervals_raised_from: raised_from,
             stiffness_exponent: lambda,
-            rk4_step: rk4_step(n_sub, model.analysis.step),
+            rk4_step: grid.rk4_step(),
             ..Default::default()
         };
         let joints = JointSet::of(&model);

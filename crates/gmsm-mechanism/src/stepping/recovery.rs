@@ -55,15 +55,21 @@ impl Simulation {
         else {
             return false;
         };
-        let grid = Grid::new(new, d);
+        self.adopt_subintervals(Grid::new(new, d));
+        true
+    }
+
+    /// Onto `grid`, another `N` on the RK4 points the profiles hold: the unknowns taken anew
+    /// from the profiles at its subinterval starts.
+    pub(super) fn adopt_subintervals(&mut self, grid: Grid) {
+        debug_assert_eq!(grid.steps(), self.state.grid.steps());
         self.state.grid = grid;
-        self.stats.subintervals = new;
+        self.stats.subintervals = grid.subintervals();
         let profiles = self.state.links.iter().map(|s| &s.profile);
         self.state.mu = unknowns_from_profiles(&self.problem.model, profiles, &grid);
         // The extrapolation history and the instability signal are per node: start them again.
         self.restart_after_substeps();
         self.watch.forget_signal();
-        true
     }
 
     /// A halved step stiffens the u-ODE (`λ ∝ Δt^{-1/2}`): cut only while the subintervals

@@ -211,16 +211,34 @@ impl Simulation {
     }
 
     /// From the finer grid in force onto the one `refinement` times finer than `scene`. A
-    /// recovery in the sub-steps may have raised `N` (on the same RK4 grid): then onto that `N`
-    /// with the coarsest RK4 grid on the way that the finer one subsamples to.
+    /// recovery in the sub-steps may have raised `N` (on the same RK4 grid), and its
+    /// subintervals need not hold a whole number of the coarser grid's steps: then onto the
+    /// coarser RK4 grid with the most subintervals, at most the raised `N`, that hold whole
+    /// steps of it. Without that the run went on on the sub-steps' grid: the four-bar at
+    /// dt = 7.8125e-5, d = 0.00125, N automatic (33, 25 steps each) kept N = 200 of 33 steps,
+    /// 8 times the scene's RK4 steps, and took 12 times as long.
     fn coarsen_towards(&mut self, scene: Grid, refinement: usize) {
         let fine = self.state.grid;
-        let ratio = fine.steps() / scene.steps() / refinement.max(1);
+        let target = scene.steps() * refinement.max(1);
+        let ratio = fine.steps() / target;
         let f = (1..=ratio).rev().find(|f| ratio % f == 0 && fine.steps_per_sub % f == 0).unwrap_or(1);
-        if f > 1 {
-            self.state.coarsen(fine.coarsened(f), f);
-            self.buffers = Default::default();
+        if f == ratio || fine.subintervals() <= scene.subintervals() {
+            if f > 1 {
+                self.state.coarsen(fine.coarsened(f), f);
+                self.buffers = Default::default();
+            }
+            return;
         }
+        let model = &self.problem.model;
+        let n = (scene.subintervals()..=fine.subintervals())
+            .rev()
+            .find(|&k| target % k == 0 && model.fits_point_loads(k))
+            .unwrap_or(scene.subintervals());
+        // Every `ratio`-th point, then the subintervals on them.
+        let grid = Grid::of_steps(n, target / n);
+        self.state.coarsen(grid, ratio);
+        self.adopt_subintervals(grid);
+        self.buffers = Default::default();
     }
 
     /// A copy of this simulation's current (resting) configuration on another shooting grid,

@@ -144,9 +144,10 @@ impl RunState {
         state
     }
 
-    /// Onto `grid`, `f` times coarser than the grid in force with the same `N`
-    /// ([`Grid::refined`]): every `f`-th half-grid point of the profiles and the fields, exact
-    /// there. The unknowns, the states at the subinterval starts, stay as they are.
+    /// Onto `grid`, whose RK4 points are every `f`-th of the grid in force ([`Grid::refined`]):
+    /// every `f`-th half-grid point of the profiles and the fields, exact there. The unknowns,
+    /// the states at the subinterval starts, stay as they are: right for the same `N`; for
+    /// another, `Simulation::adopt_subintervals` (recovery.rs) takes them anew.
     pub(super) fn coarsen(&mut self, grid: Grid, f: usize) {
         debug_assert_eq!(grid.refined(f).steps(), self.grid.steps());
         for s in &mut self.links {
