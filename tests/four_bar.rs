@@ -107,12 +107,15 @@ fn the_release_at_a_fine_step_on_automatic_subintervals_keeps_its_grid_and_energ
 /// still put back on the scene's RK4 steps. At dt = 7.8125e-5, d = 0.00125, N automatic (33
 /// subintervals of 25 steps) the recovery raised N to 200, whose 33 steps each the scene's
 /// grid did not divide, and the run went on on the sub-steps' grid (8 times the scene's steps,
-/// 12 times the time): now N = 165 of 5 steps, the scene's 825.
+/// 12 times the time); the hand-back then gave N = 165 of 5 steps, the scene's 825. Since chord
+/// steps are kept while they cut the residual threefold (`CHORD_CONTRACTION`), that case's
+/// sub-steps converge without a recovery; at d = 0.001 (33 subintervals of 31 steps) one still
+/// recovers, and the run goes on with N = 93 of 11 steps, the scene's 1023.
 #[test]
 fn a_recovery_in_the_release_still_hands_the_run_the_scenes_rk4_steps() {
     let mut model = scene("four_bar", Some(7.8125e-5), Some(0.002));
     model.analysis.subintervals = Subintervals::Auto;
-    model.analysis.step = 0.00125;
+    model.analysis.step = 0.001;
     model.analysis.integrator = Integrator::GeneralizedAlpha { rho_inf: 0.9 };
     let r = run(model);
     eprintln!(
@@ -120,8 +123,8 @@ fn a_recovery_in_the_release_still_hands_the_run_the_scenes_rk4_steps() {
         r.stats.subintervals, r.stats.rk4_step, r.stats.recoveries
     );
     assert!(r.stats.recoveries >= 1, "the case recovers a sub-step: {:?}", r.stats);
-    assert!((r.stats.rk4_step * 825.0 - 1.0).abs() < 1e-9, "{:?}", r.stats);
-    assert!(r.stats.subintervals > 33 && 825 % r.stats.subintervals == 0, "{:?}", r.stats);
+    assert!((r.stats.rk4_step * 1023.0 - 1.0).abs() < 1e-9, "{:?}", r.stats);
+    assert!(r.stats.subintervals > 33 && 1023 % r.stats.subintervals == 0, "{:?}", r.stats);
 }
 
 /// The released four-bar over its first 0.02 s at dt = 3.125e-4 on RK4 steps d = 0.005 and

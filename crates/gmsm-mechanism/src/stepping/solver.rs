@@ -93,6 +93,17 @@ const DYNAMIC_RESIDUAL_TOL: f64 = 1e-13;
 /// crank's guesses are off by 1e-9 or less, where the absolute tolerance decides.
 const RELATIVE_RESIDUAL_TOL: f64 = 1e-6;
 
+/// A chord step (the step's Jacobian kept) must cut the residual at least this much, or the
+/// Jacobian is rebuilt. A rebuild costs a variational march, about four residual marches on the
+/// four-bar, so a chord step that divides the residual by 3 or more is the cheaper way on. Only
+/// steps from a poor guess reach a second iteration: the released four-bar's (guesses 1e-2 off).
+/// Measured with callgrind (`gmsm run four_bar --no-estimate`, instructions), 0.1 → 0.3: at dt
+/// 0.005 4.01 → 4.04 iterations per step, 419 → 406 Jacobians, 2.756e9 → 2.732e9; at dt 0.01
+/// (the estimate's companions) 3.93 → 5.21 iterations, 338 → 220 Jacobians, 1.793e9 → 1.688e9,
+/// and 1.159e9 → 1.056e9 at d 0.01; the coupler's path the same to the printed 7 digits. The
+/// spin-up and the slider crank, one iteration per step, are untouched.
+const CHORD_CONTRACTION: f64 = 0.3;
+
 /// Residual tolerance of a time step: [`DYNAMIC_RESIDUAL_TOL`], or the rounding level when
 /// larger. Forces carry rounding of order `ε c_a Aρ L²|x|` (the inertia term is `c_a` times an
 /// absolute position), and through `ψ'' ∝ L²/EI · force` angles and curvatures inherit it as
@@ -105,8 +116,8 @@ pub(super) fn residual_tolerance(model: &Model, ca: f64) -> f64 {
 }
 
 /// Newton settings for time steps: a fresh Jacobian at each step's predicted guess, kept for the
-/// step's further iterations while each contracts the residual tenfold (chord steps, a residual
-/// march each), rebuilt when one does not.
+/// step's further iterations while each contracts the residual threefold (chord steps, a
+/// residual march each; [`CHORD_CONTRACTION`]), rebuilt when one does not.
 ///
 /// The residual tolerance is on the scaled residual (forces against the inertial force scale
 /// of the step, positions against the link length). It is so small because the energy balance
@@ -129,7 +140,7 @@ pub(super) fn dynamic_newton_options() -> NewtonOptions {
         // first iteration and then a fresh Jacobian, took two iterations and three marches.
         // Reusing factorisations across steps (modified Newton) needed 3.4-6.3 iterations at no
         // gain.
-        jacobian: JacobianUpdate::Reuse { max_age: 8, max_contraction: 0.1 },
+        jacobian: JacobianUpdate::Reuse { max_age: 8, max_contraction: CHORD_CONTRACTION },
         reuse_across_solves: false,
         speculative_jacobian: false,
         ..Default::default()
