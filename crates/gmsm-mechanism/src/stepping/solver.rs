@@ -116,8 +116,8 @@ pub(super) fn residual_tolerance(model: &Model, ca: f64) -> f64 {
 }
 
 /// Newton settings for time steps: a fresh Jacobian at each step's predicted guess, kept for the
-/// step's further iterations while each contracts the residual threefold (chord steps, a
-/// residual march each; [`CHORD_CONTRACTION`]), rebuilt when one does not.
+/// step's further iterations while each contracts the residual by [`CHORD_CONTRACTION`] (chord
+/// steps, a residual march each), rebuilt when one does not.
 ///
 /// The residual tolerance is on the scaled residual (forces against the inertial force scale
 /// of the step, positions against the link length). It is so small because the energy balance
