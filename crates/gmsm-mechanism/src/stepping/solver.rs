@@ -100,7 +100,7 @@ const RELATIVE_RESIDUAL_TOL: f64 = 1e-6;
 /// Measured with callgrind (`gmsm run four_bar --no-estimate`, instructions), 0.1 → 0.3: at dt
 /// 0.005 4.01 → 4.04 iterations per step, 419 → 406 Jacobians, 2.756e9 → 2.732e9; at dt 0.01
 /// (the estimate's companions) 3.93 → 5.21 iterations, 338 → 220 Jacobians, 1.793e9 → 1.688e9,
-/// and 1.159e9 → 1.056e9 at d 0.01; the coupler's path the same to the printed 7 digits. The
+/// and 1.159e9 → 1.056e9 at d 0.01; the coupler's path the same to 2e-10 m (B.dy's maximum). The
 /// spin-up and the slider crank, one iteration per step, are untouched.
 const CHORD_CONTRACTION: f64 = 0.3;
 
