@@ -3,7 +3,7 @@
 //! `time ∝ ℓ^a` and `time ∝ N^b` (least squares in log-log). Plain timing, not criterion: each
 //! point is the best of three short runs.
 //!
-//! `cargo bench --bench scaling`; `GMSM_BENCH_QUICK=1` (CI, through `cargo test --benches`)
+//! `cargo bench --bench scaling`; `GMSM_BENCH_QUICK=1` (CI, with the tests under cargo-nextest)
 //! runs a few small points only, to show the bench still works.
 
 use std::time::Instant;
@@ -41,7 +41,24 @@ fn exponent(points: &[(f64, f64)]) -> f64 {
     cov / var
 }
 
+/// Answers a test runner's `--list` as a harness with one test, `scaling`, would (cargo-nextest
+/// lists every binary it runs this way; criterion's benches answer it themselves). Any other
+/// invocation runs the table.
+fn listed_only() -> bool {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    if !args.iter().any(|a| a == "--list") {
+        return false;
+    }
+    if !args.iter().any(|a| a == "--ignored") {
+        println!("scaling: test");
+    }
+    true
+}
+
 fn main() {
+    if listed_only() {
+        return;
+    }
     let mut by_links = Vec::new();
     println!("links  N   ms/step");
     let (link_counts, subinterval_counts): (&[usize], &[usize]) =

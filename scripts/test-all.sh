@@ -1,43 +1,71 @@
 #!/usr/bin/env bash
 # Every check CI runs, in the order it runs them; any failure stops with a non-zero exit.
 #   1. formatting and lints (cargo fmt --check, clippy with warnings as errors, the source
-#      layout: no import cycle between files but the one kept on purpose)
-#   2. the Python wheel built into a fresh virtualenv (.venv) with its plotting and Dask extras
-#   3. the Rust tests of the whole workspace (unit, integration, doc tests; with cargo-nextest
-#      when it is installed)
-#   4. every benchmark run once, shortened (GMSM_BENCH_QUICK): they still build and run
-#   5. the pytest suite (tests/python) against the installed wheel and the gmsm binary
+#      layout: scripts/check_layout.py)
+#   2. the Rust tests of the whole workspace: unit, integration (one binary, tests/suite), every
+#      benchmark once in a shortened form (GMSM_BENCH_QUICK), then the doc tests
+#   3. the Python module built from the same build (maturin develop, dev profile, into the
+#      virtualenv .venv with its plotting and Dask extras), and the pytest suite (tests/python)
+#      against it and the gmsm binary of step 2
+#
+# One build: every cargo command here selects the whole workspace with its tests, so that the
+# features resolve alike and the numeric stack (faer, nalgebra, gmsm-core, gmsm-mechanism) is
+# compiled once, and the wheel's build reuses it (only pyo3 and the bindings are compiled for
+# it; the script fails if gmsm-mechanism is compiled again). The release wheel, an abi3 wheel
+# for any CPython >= 3.9, is built by scripts/build-wheel.sh, not here.
+#
+# Each phase prints its wall time (`phase ... s`), for the suite's budget (15 minutes on 2 cores
+# from a fresh clone; docs/benchmarks.md has the measurements).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-echo "== cargo fmt --check"
+phase_start=$SECONDS
+phase() {
+    if [ -n "${phase_name:-}" ]; then
+        echo "phase $phase_name: $((SECONDS - phase_start)) s"
+    fi
+    phase_name=$1
+    phase_start=$SECONDS
+    [ "$1" = end ] || echo "== $1"
+}
+
+phase "cargo fmt --check"
 cargo fmt --all --check
-echo "== cargo clippy"
+phase "cargo clippy"
 cargo clippy --workspace --all-targets --quiet -- -D warnings
-echo "== source layout"
+phase "source layout"
 python3 scripts/check_layout.py
 
-echo "== python wheel into .venv"
+phase "cargo test"
+# cargo-nextest, where installed, schedules the tests of all binaries on both cores together
+# (cargo test runs one binary at a time, and a binary's one long test leaves a core idle). It
+# runs no doc tests. Examples are not linked here: clippy has checked them.
+targets=(--workspace --tests --benches)
+if cargo nextest --version >/dev/null 2>&1; then
+    GMSM_BENCH_QUICK=1 cargo nextest run "${targets[@]}" --cargo-quiet --status-level fail --final-status-level slow
+else
+    GMSM_BENCH_QUICK=1 cargo test "${targets[@]}" --quiet
+fi
+cargo test --workspace --doc --quiet
+
+phase "python module into .venv"
 python3 -m venv .venv
 # shellcheck disable=SC1091
 . .venv/bin/activate
-python -m pip install --quiet --upgrade pip
-python -m pip install --quiet "./python[plot,dask]" pytest
-
-echo "== cargo test"
-# cargo-nextest, where installed, schedules the tests of all binaries on both cores together
-# (cargo test runs one binary at a time, and a binary's one long test leaves a core idle):
-# 385 s against 444 s for the same tests on 2 cores (2026-12-21). It runs no doc tests.
-if cargo nextest --version >/dev/null 2>&1; then
-    cargo nextest run --workspace --cargo-quiet --status-level fail --final-status-level fail
-    cargo test --workspace --doc --quiet
-else
-    cargo test --workspace --quiet
+python -m pip install --quiet "maturin>=1.9,<2" pytest
+# The extras' packages (matplotlib, Dask) come from python/pyproject.toml.
+log=$(mktemp)
+if ! maturin develop --manifest-path python/Cargo.toml --extras plot,dask >"$log" 2>&1; then
+    cat "$log" >&2
+    exit 1
 fi
+grep -v "^ *Compiling" "$log" || true
+if grep -q "Compiling gmsm-mechanism" "$log"; then
+    echo "error: the Python module's build compiled gmsm-mechanism again: its features differ from the test build's (cargo tree -e features)" >&2
+    exit 1
+fi
+rm -f "$log"
 
-echo "== benchmarks, once each and shortened"
-GMSM_BENCH_QUICK=1 cargo test --benches --quiet
-
-echo "== pytest"
-cargo build --quiet --bin gmsm
+phase "pytest"
 GMSM_BIN="$PWD/target/debug/gmsm" MPLBACKEND=Agg python -m pytest -q tests/python
+phase end

@@ -72,7 +72,7 @@ fn solve_briefly(mut m: Model, thorough: bool) {
     }
 }
 
-/// One to three mutations of a scene's lines (see [`fuzzed_scenes_never_panic`]), drawn by
+/// One to three mutations of a scene's lines (see [`fuzz`]), drawn by
 /// `next(n)` (a number below `n`).
 fn mutate(lines: &mut Vec<String>, next: &mut impl FnMut(usize) -> usize) {
     let specials =
@@ -131,22 +131,26 @@ fn mutate(lines: &mut Vec<String>, next: &mut impl FnMut(usize) -> usize) {
 
 /// A small deterministic mutation fuzzer: shipped scenes with lines deleted, duplicated,
 /// swapped or truncated, numbers replaced by extreme values or scaled as by a unit mistake, and
-/// vectors given an entry more or less. Every outcome must be a model
-/// or a located error, and every model must solve briefly ([`solve_briefly`]) to finite numbers
-/// or a typed error; a panic fails the test. `cargo test -p gmsm-mechanism fuzz` runs 400
-/// mutations per scene; `GMSM_FUZZ_ROUNDS=100000` a longer campaign, and `GMSM_FUZZ_SEED=K`
-/// (K = 1, 2, …) another sequence of mutations, so that a campaign can run on every core.
-#[test]
-fn fuzzed_scenes_never_panic() {
+/// vectors given an entry more or less. Every outcome must be a model or a located error, and
+/// every model must solve briefly ([`solve_briefly`]) to finite numbers or a typed error; a
+/// panic fails the test.
+///
+/// `cargo test -p gmsm-mechanism fuzz` runs 400 mutations per scene, in [`PARTS`] tests of a
+/// quarter each (each its own sequence of mutations, so that a test runner spreads them over
+/// the cores); `GMSM_FUZZ_ROUNDS=100000` a longer campaign, and `GMSM_FUZZ_SEED=K` (K = 1, 2, …)
+/// other sequences, so that a campaign can also run in several processes.
+fn fuzz(part: u64) {
     let rounds: usize = std::env::var("GMSM_FUZZ_ROUNDS").ok().and_then(|s| s.parse().ok()).unwrap_or(400);
     let seed: u64 = std::env::var("GMSM_FUZZ_SEED").ok().and_then(|s| s.parse().ok()).unwrap_or(0);
-    let mut state: u64 = (0x9e37_79b9_7f4a_7c15 ^ seed.wrapping_mul(0xd1b5_4a32_d192_ed03)) | 1;
+    let stream = seed.wrapping_mul(PARTS).wrapping_add(part);
+    let mut state: u64 = (0x9e37_79b9_7f4a_7c15 ^ stream.wrapping_mul(0xd1b5_4a32_d192_ed03)) | 1;
     let mut next = move |n: usize| {
         state ^= state << 13;
         state ^= state >> 7;
         state ^= state << 17;
         (state % n.max(1) as u64) as usize
     };
+    let rounds = rounds.div_ceil(PARTS as usize);
     let (mut ok, mut rejected) = (0, 0);
     // The shipped scenes, and the keys no shipped scene uses yet.
     let (motion_inputs, bodies) = (crank_with_torque(MOTION_INPUTS), crank_with_bodies());
@@ -198,7 +202,30 @@ fn fuzzed_scenes_never_panic() {
         }
     }
     eprintln!(
-        "fuzz (seed {seed}): {ok} mutated scenes loaded, {rejected} rejected with located errors, no panic"
+        "fuzz (seed {seed}, part {part} of {PARTS}): {ok} mutated scenes loaded, {rejected} rejected with located errors, no panic"
     );
     assert!(ok > 0 && rejected > 0, "ok {ok}, rejected {rejected}");
+}
+
+/// How many tests share the fuzzer's rounds.
+const PARTS: u64 = 4;
+
+#[test]
+fn fuzzed_scenes_never_panic_part_0() {
+    fuzz(0);
+}
+
+#[test]
+fn fuzzed_scenes_never_panic_part_1() {
+    fuzz(1);
+}
+
+#[test]
+fn fuzzed_scenes_never_panic_part_2() {
+    fuzz(2);
+}
+
+#[test]
+fn fuzzed_scenes_never_panic_part_3() {
+    fuzz(3);
 }

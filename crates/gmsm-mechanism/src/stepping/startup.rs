@@ -8,7 +8,7 @@
 //! `(λ h)⁴`. That error is made once but stays in the motion: on the released four-bar at
 //! dt = 3.125e-4 and d = 0.0025, a start on the scene's grid put the coupler 1.1e-4 m off over
 //! the first 0.02 s (against d = 3.125e-4), where the run's own space error is 6.3e-9 m
-//! (tests/four_bar.rs; at d = 0.005 and dt = 6.25e-4 the run failed). So both run on grids
+//! (tests/suite/four_bar.rs; at d = 0.005 and dt = 6.25e-4 the run failed). So both run on grids
 //! that resolve their stiffness as the scene's grid resolves the run's steps
 //! ([`Simulation::resolving_step`]): the pre-step on its copy's own grid, and a released start
 //! (static solve, pre-step and sub-steps) on the scene's grid refined `k` times, coarsened as

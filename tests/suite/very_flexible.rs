@@ -4,7 +4,7 @@
 //! at τ = dt/512 no grid resolves it). Run here at the cheaper settings its scene file names
 //! (dt = 1e-3, step = 1e-3); the convergence study over 0-2 s is in docs/benchmarks.md.
 
-mod common;
+use crate::common;
 
 use common::{col, run, scene};
 use gmsm_mechanism::model::Subintervals;

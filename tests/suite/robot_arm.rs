@@ -3,7 +3,7 @@
 //! arm clamped at the held hub) against the Euler–Bernoulli frequency equations of each, and
 //! the energy audit with the hub's and the payload's inertia.
 
-mod common;
+use crate::common;
 
 use std::f64::consts::PI;
 

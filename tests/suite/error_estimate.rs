@@ -1,6 +1,6 @@
 //! The a-posteriori error estimates against the true errors measured with fine reference runs.
 
-mod common;
+use crate::common;
 
 use common::{col, run, scene};
 use gmsm_mechanism::accuracy::run_with_error_estimate;

@@ -2,7 +2,7 @@
 //! integrated rigid-body ODE of the same mechanism, and the elastic crank made 1e6 times
 //! stiffer against the rigid one.
 
-mod common;
+use crate::common;
 
 use std::f64::consts::PI;
 

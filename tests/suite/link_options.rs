@@ -1,7 +1,7 @@
 //! Optional link terms in dynamics: rotary inertia keeps the energy balance (its kinetic energy
 //! is counted), viscous damping dissipates energy monotonically once the input stops.
 
-mod common;
+use crate::common;
 
 use common::{col, run};
 use gmsm_mechanism::model::Model;

@@ -2,7 +2,7 @@
 //! (frequency `(k L² / I_O)^(1/2)`, and with a damper the logarithmic decrement), and a slider
 //! block on a spring along its guide (`(k / m)^(1/2)`), with their energy audits.
 
-mod common;
+use crate::common;
 
 use std::f64::consts::PI;
 

@@ -1,6 +1,6 @@
 //! Motion inputs: each kind drives a run as its closed form says.
 
-mod common;
+use crate::common;
 
 use common::{col, run};
 use gmsm_mechanism::builtin;

@@ -1,6 +1,6 @@
 //! Paper Example 4: the spring-steel four-bar released from an 11 cm push (generalized-α).
 
-mod common;
+use crate::common;
 
 use common::{col, run, scene};
 use gmsm_mechanism::error::SimError;

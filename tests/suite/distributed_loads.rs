@@ -2,7 +2,7 @@
 //! against `q L⁴ / 8EI` in the linear limit, a linearly varying one against its closed form, and
 //! a load of `ρA g` per length against gravity itself.
 
-mod common;
+use crate::common;
 
 /// A steel strip cantilever 0.5 m x 20 x 2 mm along +x, with `extra` keys on its link, static.
 fn cantilever(extra: &str) -> String {

@@ -1,7 +1,7 @@
 //! Runs that pick their own steps (`analysis.tolerance`): the error they reach, measured against
 //! fine reference runs, is within the tolerance and not needlessly below it (within 10×).
 
-mod common;
+use crate::common;
 
 use common::{col, run, scene};
 use gmsm_mechanism::accuracy::{run_to_tolerance, run_with_error_estimate};

@@ -2,7 +2,7 @@
 //! flexible slider crank benchmark) starts with the velocity field its joints imply, and links
 //! given a velocity in `[[initial.velocity]]` start with it.
 
-mod common;
+use crate::common;
 
 use std::f64::consts::PI;
 

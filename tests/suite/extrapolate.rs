@@ -2,7 +2,7 @@
 //! extrapolated values are many times more accurate than the run's own, their error is below
 //! the run's estimate, and the estimate's runs are all it takes.
 
-mod common;
+use crate::common;
 
 use common::{col, scene};
 use gmsm_mechanism::accuracy::run_with_error_estimate;

@@ -1,6 +1,6 @@
 //! Paper Example 3: the elastic slider crank, against energy balance and a rigid-body model.
 
-mod common;
+use crate::common;
 
 use common::{col, rigid_slider_crank, run, scene};
 

@@ -4,7 +4,7 @@
 //! along it against `N/A - M c / I` of the local section, and the energy balance of a tapered
 //! pendulum swinging under gravity.
 
-mod common;
+use crate::common;
 
 const E: f64 = 200e9;
 const L: f64 = 0.5;

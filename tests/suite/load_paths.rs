@@ -1,7 +1,7 @@
 //! Equilibrium paths by arclength continuation ([`gmsm_mechanism::path`]): a cantilever's tip
 //! load path against the elastica on every point.
 
-mod common;
+use crate::common;
 
 use gmsm_mechanism::path::{PathResult, PathSettings, PointKind, trace_path};
 

@@ -1,6 +1,6 @@
 //! Paper Example 2: the spin-up beam (n = 8, axial stretch), Cases 1 and 2.
 
-mod common;
+use crate::common;
 
 use common::{col, run, scene};
 

@@ -2,7 +2,7 @@
 //! rest, swings like a rigid uniform rod. Gravity acts at t = 0, so this also checks the
 //! consistent start (zero initial accelerations would lag by about Δt/2, a first-order error).
 
-mod common;
+use crate::common;
 
 use gmsm_mechanism::stepping::Simulation;
 

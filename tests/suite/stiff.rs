@@ -1,7 +1,7 @@
 //! Stiff and extreme cases: each passes its physics check or stops with a typed error that
 //! names what happened; none panics or returns NaN.
 
-mod common;
+use crate::common;
 
 use common::{assert_finite, col, rigid_slider_crank, run, scene};
 use gmsm_mechanism::error::{InstabilityCheck, SimError};

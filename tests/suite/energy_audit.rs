@@ -2,7 +2,7 @@
 //! moves through the mechanism (not against rounding), the energy dissipated by damping as its
 //! own column so that the balance closes, and an energy guard that one stiff link cannot blind.
 
-mod common;
+use crate::common;
 
 use common::{col, run, scene};
 use gmsm_mechanism::scene::from_toml;

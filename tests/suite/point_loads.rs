@@ -3,7 +3,7 @@
 //! into the nonlinear range, statics and dynamics), the linear cantilever's closed forms, and
 //! the step in the section forces read on either side.
 
-mod common;
+use crate::common;
 
 const EI: f64 = 200e9 * 0.02 * 0.002 * 0.002 * 0.002 / 12.0;
 const L: f64 = 0.5;

@@ -3,7 +3,7 @@
 //! the horizontal), a stiff bar on a torsional spring, a cantilever with a tip mass (the
 //! Euler–Bernoulli frequency equation), and the energy audit of each.
 
-mod common;
+use crate::common;
 
 use std::f64::consts::PI;
 

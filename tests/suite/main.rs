@@ -1,0 +1,37 @@
+//! The integration tests, in one binary: each file a module (one link and one compile of the
+//! shared helpers in `common.rs`, where a binary per file linked the library 32 times).
+
+mod common;
+
+mod bistable_beam;
+mod bodies;
+mod cli;
+mod compliant_guide;
+mod curved_links;
+mod distributed_loads;
+mod elastica;
+mod energy_audit;
+mod error_estimate;
+mod extrapolate;
+mod follower;
+mod four_bar;
+mod holds;
+mod initial_velocity;
+mod inputs;
+mod link_options;
+mod load_paths;
+mod modes;
+mod pendulum;
+mod point_loads;
+mod rigid;
+mod robot_arm;
+mod section_forces;
+mod slider_crank;
+mod spin_up;
+mod springs;
+mod statics;
+mod stiff;
+mod tapered;
+mod timoshenko;
+mod tolerance;
+mod very_flexible;
