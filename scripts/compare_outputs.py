@@ -7,18 +7,23 @@ Builds `gmsm` at REV (in a git worktree under target/compare/, with its own targ
 and from the working tree (target/release/gmsm), then runs both on every built-in scene with
 the scene's own settings, and on a few edited scenes that reach the paths the shipped ones do
 not (a run that stops with an instability and its check run, N raised at the start, a static
-scene with a held end and an axial pull). For each case it compares:
+scene with a held end and an axial pull); each static scene also through `gmsm modes` and
+`gmsm path`, and a few runs to a JSON output (with their error estimate). For each case it
+compares:
 
-- the CSV: same header, same number of rows, every value equal to `rel` relative to the largest
-  magnitude in its column (so that a column that is 0 up to rounding compares as such);
+- every CSV written (a static solve's, modes' and path's shapes beside it too): same header,
+  same number of rows, every value equal to `rel` relative to the largest magnitude in its
+  column (so that a column that is 0 up to rounding compares as such); text cells exactly;
+- the JSON: the same keys and strings, every number equal to `rel` relative to the largest
+  magnitude of its array (or itself), wall times left out;
 - the exit code and the error message;
 - the printed summary, with wall times blanked.
 
-Exit code 0 when every case agrees. A structural change (issue 10) must leave all of it
-unchanged; the JSON output is not compared (its writer changed on purpose).
+Exit code 0 when every case agrees. A structural change must leave all of it unchanged.
 """
 
 import argparse
+import json
 import os
 import pathlib
 import re
@@ -89,38 +94,94 @@ def build_new() -> pathlib.Path:
 def read_csv(path: pathlib.Path):
     lines = path.read_text().splitlines()
     header = lines[0].split(",")
-    rows = [[float(v) for v in line.split(",")] for line in lines[1:]]
-    return header, rows
+    return header, [line.split(",") for line in lines[1:]]
+
+
+def number(cell: str):
+    try:
+        return float(cell)
+    except ValueError:
+        return None
 
 
 def compare_csv(a: pathlib.Path, b: pathlib.Path, rel: float):
     """(problems, largest relative difference)."""
     (ha, ra), (hb, rb) = read_csv(a), read_csv(b)
     if ha != hb:
-        return [f"headers differ: {ha} vs {hb}"], float("inf")
+        return [f"{a.name}: headers differ: {ha} vs {hb}"], float("inf")
     if len(ra) != len(rb):
-        return [f"{len(ra)} rows vs {len(rb)}"], float("inf")
+        return [f"{a.name}: {len(ra)} rows vs {len(rb)}"], float("inf")
     problems, worst = [], 0.0
     for k, name in enumerate(ha):
-        scale = max([abs(r[k]) for r in ra] + [abs(r[k]) for r in rb] + [1e-300])
-        diff = max((abs(x[k] - y[k]) for x, y in zip(ra, rb)), default=0.0) / scale
+        ca, cb = [r[k] if k < len(r) else "" for r in ra], [r[k] if k < len(r) else "" for r in rb]
+        na, nb = [number(x) for x in ca], [number(x) for x in cb]
+        if any((x is None) != (y is None) for x, y in zip(na, nb)) or any(
+            x is None and p != q for x, p, q in zip(na, ca, cb)
+        ):
+            problems.append(f"{a.name}: column {name}: text cells differ")
+            continue
+        pairs = [(x, y) for x, y in zip(na, nb) if x is not None]
+        scale = max([abs(x) for x, _ in pairs] + [abs(y) for _, y in pairs] + [1e-300])
+        diff = max((abs(x - y) for x, y in pairs), default=0.0) / scale
         worst = max(worst, diff)
         if diff > rel:
-            problems.append(f"column {name}: relative difference {diff:.3e}")
+            problems.append(f"{a.name}: column {name}: relative difference {diff:.3e}")
     return problems, worst
+
+
+def compare_json(a, b, rel: float, where: str = ""):
+    """(problems, largest relative difference) of two parsed JSON documents."""
+    if isinstance(a, dict) and isinstance(b, dict):
+        if set(a) != set(b):
+            return [f"{where}: keys differ: {sorted(set(a) ^ set(b))}"], float("inf")
+        problems, worst = [], 0.0
+        for k in a:
+            if "wall_time" in k:
+                continue
+            p, w = compare_json(a[k], b[k], rel, f"{where}.{k}")
+            problems, worst = problems + p, max(worst, w)
+        return problems, worst
+    if isinstance(a, list) and isinstance(b, list):
+        if len(a) != len(b):
+            return [f"{where}: {len(a)} entries vs {len(b)}"], float("inf")
+        nums = [x for x in a + b if isinstance(x, (int, float)) and not isinstance(x, bool)]
+        if len(nums) == len(a) + len(b):
+            scale = max([abs(x) for x in nums] + [1e-300])
+            diff = max((abs(x - y) for x, y in zip(a, b)), default=0.0) / scale
+            return ([f"{where}: relative difference {diff:.3e}"] if diff > rel else []), diff
+        problems, worst = [], 0.0
+        for i, (x, y) in enumerate(zip(a, b)):
+            p, w = compare_json(x, y, rel, f"{where}[{i}]")
+            problems, worst = problems + p, max(worst, w)
+        return problems, worst
+    if isinstance(a, (int, float)) and isinstance(b, (int, float)) and not isinstance(a, bool):
+        diff = abs(a - b) / max(abs(a), abs(b), 1e-300)
+        return ([f"{where}: {a} vs {b}"] if diff > rel else []), diff
+    return ([] if a == b else [f"{where}: {a!r} vs {b!r}"]), 0.0
 
 
 def summary_text(s: str) -> str:
     s = re.sub(r"[0-9.]+ s wall", "<wall>", s)
+    s = re.sub(r"[0-9.]+ s with the run, the companions' steps [0-9.]+ s", "<wall>", s)
     s = re.sub(r"in [0-9.]+ ms", "in <wall>", s)
     return "\n".join(line for line in s.splitlines() if "wrote" not in line)
 
 
+# Runs written as JSON too (with the error estimate that only the JSON carries).
+JSON_RUNS = [("slider_crank", ["--t-end", "0.5"]), ("spin_up", ["--t-end", "2"]), ("four_bar", ["--t-end", "0.3"])]
+
+
 def cases(base_bin: pathlib.Path, work: pathlib.Path):
+    """(case name, gmsm arguments before --output, output file name)."""
     # `gmsm scenes` prints "name  description" per line.
     scenes = [line.split()[0] for line in run([str(base_bin), "scenes"]).stdout.splitlines() if line.strip()]
     for name in scenes:
-        yield name, name, []
+        yield name, ["run", name], f"{name}.csv"
+        if 'kind = "static"' in run([str(base_bin), "show", name]).stdout:
+            yield f"{name}_modes", ["modes", name, "--count", "4"], f"{name}.modes.csv"
+            yield f"{name}_path", ["path", name], f"{name}.path.csv"
+    for name, args in JSON_RUNS:
+        yield f"{name}_json", ["run", name, *args], f"{name}.json"
     for case, scene, edits, args in EDITED:
         text = run([str(base_bin), "show", scene]).stdout
         for old, new in edits:
@@ -129,7 +190,7 @@ def cases(base_bin: pathlib.Path, work: pathlib.Path):
             text = text.replace(old, new)
         path = work / f"{case}.toml"
         path.write_text(text)
-        yield case, str(path), args
+        yield case, ["run", str(path), *args], f"{case}.csv"
 
 
 def main() -> int:
@@ -138,18 +199,19 @@ def main() -> int:
     p.add_argument("--rel", type=float, default=1e-12, help="relative tolerance (default 1e-12)")
     a = p.parse_args()
     base_bin, new_bin = build_base(a.base), build_new()
+    a_rel = a.rel
     failed = 0
     with tempfile.TemporaryDirectory() as tmp:
         work = pathlib.Path(tmp)
-        for case, scene, args in cases(base_bin, work):
+        for case, args, output in cases(base_bin, work):
             out = {}
             for which, binary in (("base", base_bin), ("new", new_bin)):
                 # The same relative output name for both, so that messages naming it agree.
-                (work / which).mkdir(exist_ok=True)
-                csv = work / which / f"{case}.csv"
-                r = run([str(binary), "run", scene, *args, "--output", csv.name], cwd=work / which)
-                out[which] = (r, csv)
-            (rb, cb), (rn, cn) = out["base"], out["new"]
+                folder = work / which / case
+                folder.mkdir(parents=True, exist_ok=True)
+                r = run([str(binary), *args, "--output", output], cwd=folder)
+                out[which] = (r, folder)
+            (rb, fb), (rn, fn) = out["base"], out["new"]
             problems = []
             if rb.returncode != rn.returncode:
                 problems.append(f"exit code {rb.returncode} vs {rn.returncode}")
@@ -157,13 +219,20 @@ def main() -> int:
                 problems.append(f"stderr differs:\n--- base\n{rb.stderr}\n--- new\n{rn.stderr}")
             if summary_text(rb.stdout) != summary_text(rn.stdout):
                 problems.append(f"summary differs:\n--- base\n{rb.stdout}\n--- new\n{rn.stdout}")
-            worst = float("nan")
-            if cb.exists() and cn.exists():
-                csv_problems, worst = compare_csv(cb, cn, a.rel)
-                problems += csv_problems
-            elif cb.exists() != cn.exists():
-                problems.append("only one build wrote a CSV")
-            rows = len(cb.read_text().splitlines()) - 1 if cb.exists() else 0
+            written_b = sorted(p.name for p in fb.iterdir())
+            written_n = sorted(p.name for p in fn.iterdir())
+            if written_b != written_n:
+                problems.append(f"files written differ: {written_b} vs {written_n}")
+            worst, rows = 0.0, 0
+            for name in set(written_b) & set(written_n):
+                base_file, new_file = fb / name, fn / name
+                if name.endswith(".json"):
+                    p, w = compare_json(json.loads(base_file.read_text()), json.loads(new_file.read_text()), a_rel)
+                else:
+                    p, w = compare_csv(base_file, new_file, a_rel)
+                    rows = max(rows, len(base_file.read_text().splitlines()) - 1)
+                problems += p
+                worst = max(worst, w)
             status = "same" if not problems else "DIFFERENT"
             print(f"{case:<32} exit {rb.returncode}  {rows:>5} rows  largest relative difference {worst:.1e}  {status}")
             for pr in problems:

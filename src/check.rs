@@ -27,7 +27,7 @@ pub fn report(model: &Model) -> String {
             Subintervals::Count(n) => n,
             Subintervals::Auto => gmsm_mechanism::model::DEFAULT_STATIC_SUBINTERVALS,
         };
-        let shown = match model.subintervals_for(n) {
+        let shown = match model.subintervals_fitting_loads(n) {
             Ok(k) if k != n => format!("{k} (raised from {n} for a node at every point load)"),
             Ok(_) => n.to_string(),
             Err(e) => format!("{n} ({e})"),

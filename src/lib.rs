@@ -18,11 +18,11 @@ pub mod sweep;
 use std::fmt::Write as _;
 use std::path::Path;
 
-use gmsm_mechanism::accuracy::{ErrorEstimate, ToleranceReport};
 use gmsm_mechanism::builtin;
 use gmsm_mechanism::model::{Extrapolation, Model};
-use gmsm_mechanism::path::{PathResult, PointKind};
-use gmsm_mechanism::results::{ModesResult, RunResult, StaticResult};
+use gmsm_mechanism::results::{
+    ErrorEstimate, ModesResult, PathResult, PointKind, RunResult, StaticResult, write_run, write_static,
+};
 use gmsm_mechanism::scene::{self, SceneError};
 use gmsm_mechanism::statics::solve_static;
 use gmsm_mechanism::stepping::{
@@ -34,13 +34,8 @@ pub fn range(v: &[f64]) -> (f64, f64) {
     v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(*x), b.max(*x)))
 }
 
-/// A scene by file path, or by built-in name when no such file exists.
-pub fn load_scene(arg: &str) -> Result<Model, SceneError> {
-    load_scene_with(arg, &[])
-}
-
-/// [`load_scene`] with the command line's `--set KEY=VALUE` overrides applied to its text
-/// ([`scene::overrides`]) before it is validated.
+/// A scene by file path, or by built-in name when no such file exists, with the command line's
+/// `--set KEY=VALUE` overrides applied to its text ([`scene::overrides`]) before it is validated.
 pub fn load_scene_with(arg: &str, sets: &[String]) -> Result<Model, SceneError> {
     let (text, origin) = if Path::new(arg).is_file() {
         (scene::read_file(arg)?, arg.to_string())
@@ -212,32 +207,6 @@ pub fn static_summary(name: &str, r: &StaticResult) -> String {
     out
 }
 
-/// Writes a static result to `path`: JSON (outputs, reactions, shapes, Newton's work) when it
-/// ends in `.json`; otherwise the outputs' CSV there and the deformed shapes' CSV beside it
-/// (`NAME.shape.csv` for `NAME.csv`). Returns the paths written.
-pub fn write_static(r: &StaticResult, path: &str) -> std::io::Result<Vec<String>> {
-    write_with_shapes(path, || r.to_json(), || r.to_csv(), || r.shapes_csv())
-}
-
-/// Writes JSON to `path` when it ends in `.json`; otherwise the CSV there and the shapes' CSV
-/// beside it (`NAME.shape.csv` for `NAME.csv`). Returns the paths written. What a static solve,
-/// the modes and a path write alike.
-fn write_with_shapes(
-    path: &str,
-    json: impl FnOnce() -> String,
-    csv: impl FnOnce() -> String,
-    shapes: impl FnOnce() -> String,
-) -> std::io::Result<Vec<String>> {
-    if path.ends_with(".json") {
-        std::fs::write(path, json())?;
-        return Ok(vec![path.to_string()]);
-    }
-    let shape = format!("{}.shape.csv", path.strip_suffix(".csv").unwrap_or(path));
-    std::fs::write(path, csv())?;
-    std::fs::write(&shape, shapes())?;
-    Ok(vec![path.to_string(), shape])
-}
-
 /// The modes as a table: number, kind, ω², frequency; then the equilibrium's stability.
 pub fn modes_summary(r: &ModesResult) -> String {
     let mut out = format!("{}: {} modes in {:.1} ms\n", r.scene, r.modes.len(), 1e3 * r.wall_time);
@@ -265,12 +234,6 @@ pub fn modes_summary(r: &ModesResult) -> String {
     out
 }
 
-/// Writes modes to `path`: JSON when it ends in `.json`, otherwise the table's CSV there and
-/// the shapes' CSV beside it (`NAME.shape.csv` for `NAME.csv`). Returns the paths written.
-pub fn write_modes(r: &ModesResult, path: &str) -> std::io::Result<Vec<String>> {
-    write_with_shapes(path, || r.to_json(), || r.to_csv(), || r.shapes_csv())
-}
-
 /// A path's summary: points, the limit and bifurcation points, why it ended.
 pub fn path_summary(r: &PathResult) -> String {
     let mut out = format!(
@@ -294,38 +257,6 @@ pub fn path_summary(r: &PathResult) -> String {
     out
 }
 
-/// Writes a path to `path`: JSON when it ends in `.json`, otherwise its rows' CSV there and the
-/// shapes of its start, limit, bifurcation and end points beside it (`NAME.shape.csv`).
-pub fn write_path(r: &PathResult, path: &str) -> std::io::Result<Vec<String>> {
-    write_with_shapes(path, || r.to_json(), || r.to_csv(), || r.shapes_csv())
-}
-
-/// A run as the text of `path`: JSON when it ends in `.json`, CSV otherwise.
-pub fn result_text(res: &RunResult, path: &str) -> String {
-    run_text(res, path, None, None)
-}
-
-/// [`result_text`] of a dynamic run with its error estimate and tolerance report, which a JSON
-/// output carries as `error_estimate` and `tolerance` (a CSV holds the columns only).
-pub fn run_text(
-    res: &RunResult,
-    path: &str,
-    estimate: Option<&ErrorEstimate>,
-    tolerance: Option<&ToleranceReport>,
-) -> String {
-    if !path.ends_with(".json") {
-        return res.to_csv();
-    }
-    let mut extra = serde_json::Map::new();
-    if let Some(e) = estimate {
-        extra.insert("error_estimate".into(), e.to_json_value());
-    }
-    if let Some(r) = tolerance {
-        extra.insert("tolerance".into(), r.to_json_value());
-    }
-    res.to_json_with(extra)
-}
-
 /// Runs `model` (statics or dynamics), prints the summary and writes every column to `csv`.
 /// A run that stops early prints where and why, writes what it computed, and returns the error.
 pub fn run_scene(model: Model, csv: &str) -> Result<RunResult, Box<dyn std::error::Error>> {
@@ -345,7 +276,7 @@ pub fn run_scene(model: Model, csv: &str) -> Result<RunResult, Box<dyn std::erro
         Err(f) => f.partial.clone(),
     };
     print!("{}", summary(&name, sim.dt(), sim.t(), &res));
-    std::fs::write(csv, result_text(&res, csv))?;
+    write_run(&res, csv, None, None)?;
     println!("  wrote {csv}");
     match outcome {
         Ok(r) => Ok(r),

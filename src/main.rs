@@ -5,11 +5,12 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use gmsm::mechanism::accuracy::{AskedRun, run_as_asked, work_precision};
 use gmsm::mechanism::builtin;
-use gmsm::mechanism::model::{Model, Overrides};
+use gmsm::mechanism::model::{Model, Overrides, Subintervals};
 use gmsm::mechanism::modes::natural_modes;
 use gmsm::mechanism::observe::{check_column, probe_columns};
 use gmsm::mechanism::path::trace_path;
 use gmsm::mechanism::progress::TerminalProgress;
+use gmsm::mechanism::results;
 use gmsm::mechanism::scene::apply_overrides;
 use gmsm::mechanism::statics::solve_static;
 use gmsm::mechanism::stepping::Simulation;
@@ -175,15 +176,20 @@ enum Command {
 
 fn main() -> ExitCode {
     match Cli::parse().command {
-        Command::Run { scene, t_end, dt, subintervals, step, output, quiet, no_estimate } => {
-            run(&scene, Overrides { t_end, dt, subintervals, step }, output, quiet, !no_estimate)
-        }
+        Command::Run { scene, t_end, dt, subintervals, step, output, quiet, no_estimate } => run(
+            &scene,
+            Overrides { t_end, dt, subintervals: subintervals.map(count_or_auto), step },
+            output,
+            quiet,
+            !no_estimate,
+        ),
         Command::Check { scene } => check(&scene),
         Command::Sweep { scene, set, jobs, output, quiet, estimate } => {
             sweep(&scene, &set, SweepOptions { jobs, output, quiet, estimate })
         }
         Command::Path { scene, to, points, output } => path(&scene, to, points, output),
         Command::Modes { scene, count, subintervals, step, output } => {
+            let subintervals = subintervals.map(count_or_auto);
             modes(&scene, count, Overrides { subintervals, step, ..Default::default() }, output)
         }
         Command::Precision { scene, probe, t_end, output } => precision(&scene, probe, t_end, output),
@@ -229,7 +235,7 @@ fn run(
                 if !quiet {
                     say!("{}", gmsm::static_summary(&model.name, &r));
                 }
-                match gmsm::write_static(&r, &output) {
+                match results::write_static(&r, &output) {
                     Ok(paths) => {
                         if !quiet {
                             paths.iter().for_each(|p| sayln!("  wrote {p}"));
@@ -287,7 +293,7 @@ fn run_dynamic(model: Model, output: &str, quiet: bool, estimate: bool) -> ExitC
             sayln!("  {}", r.line());
         }
     }
-    let text = gmsm::run_text(&res, output, errors.as_ref(), target.as_ref());
+    let text = results::run_text(&res, output, errors.as_ref(), target.as_ref());
     let written = write_or_fail(output, &text, quiet);
     match failure {
         Some(f) => {
@@ -331,9 +337,13 @@ fn path(scene: &SceneArg, to: Option<f64>, points: Option<usize>, output: Option
     if let Some(n) = points {
         settings.max_points = n;
     }
+    let settings = match settings.checked() {
+        Ok(s) => s,
+        Err(e) => return input_error(gmsm::mechanism::scene::SceneError::setting("command line", e)),
+    };
     say!("{}", gmsm::warnings(&model));
     let output = output.unwrap_or_else(|| format!("{}.path.csv", model.name));
-    report(trace_path(&model, &settings), gmsm::path_summary, gmsm::write_path, &output)
+    report(trace_path(&model, &settings), gmsm::path_summary, results::write_path, &output)
 }
 
 /// Exit code 2: bad input; 1: the equilibrium or a frequency was not found.
@@ -347,7 +357,7 @@ fn modes(scene: &SceneArg, count: usize, overrides: Overrides, output: Option<St
     }
     say!("{}", gmsm::warnings(&model));
     let output = output.unwrap_or_else(|| format!("{}.modes.csv", model.name));
-    report(natural_modes(&model, count), gmsm::modes_summary, gmsm::write_modes, &output)
+    report(natural_modes(&model, count), gmsm::modes_summary, results::write_modes, &output)
 }
 
 /// Prints an analysis' summary and writes it to `output` (exit 2 when that fails), or prints
@@ -376,6 +386,11 @@ fn report<R, E: std::fmt::Display>(
             ExitCode::from(2)
         }
     }
+}
+
+/// `--subintervals N`: 0 is automatic.
+fn count_or_auto(n: usize) -> Subintervals {
+    if n == 0 { Subintervals::Auto } else { Subintervals::Count(n) }
 }
 
 fn input_error(e: impl std::fmt::Display) -> ExitCode {

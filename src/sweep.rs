@@ -1,11 +1,12 @@
 //! `gmsm sweep`: a scene run for the cartesian product of `--set` values, in-process on N
 //! threads (rayon), one row per case with the same columns as Python's `gmsm.sweep`: the case's
-//! values, the run's summary ([`RunResult::summary`]; a static scene's outputs), `status`,
-//! `message` and `wall_time`. Rows are in case order whatever the order the cases finish in.
+//! values, its metrics ([`run_metrics`], [`static_metrics`]), `status`, `message` and
+//! `wall_time`. Rows are in case order whatever the order the cases finish in.
 
 use std::time::Instant;
 
 use gmsm_mechanism::accuracy::run_as_asked;
+use gmsm_mechanism::results::{run_metrics, static_metrics};
 use gmsm_mechanism::statics::solve_static;
 use gmsm_mechanism::stepping::Simulation;
 
@@ -112,15 +113,10 @@ pub fn run_case(scene: &str, case: &[String], estimate: bool) -> Row {
         if model.analysis.dynamic {
             let mut sim = Simulation::new(model).map_err(|e| e.to_string())?;
             let run = run_as_asked(&mut sim, None, estimate, |_, _| {});
-            let mut values = run.outcome.map_err(|f| f.to_string())?.summary();
-            values.extend(run.estimate.iter().flat_map(|e| e.summary()));
-            values.extend(run.tolerance.iter().flat_map(|r| r.summary()));
-            Ok(values)
+            let res = run.outcome.map_err(|f| f.to_string())?;
+            Ok(run_metrics(&res, run.estimate.as_ref(), run.tolerance.as_ref()))
         } else {
-            let r = solve_static(&model).map_err(|e| e.to_string())?;
-            let mut values = r.outputs();
-            values.push(("newton.iterations".into(), r.newton_iterations as f64));
-            Ok(values)
+            Ok(static_metrics(&solve_static(&model).map_err(|e| e.to_string())?))
         }
     });
     let (values, status, message) = match outcome {

@@ -39,16 +39,16 @@ def main():
     def error(res):
         return float(np.max(np.abs(res[COLUMN] - np.interp(res["t"], fine["t"], fine[COLUMN]))))
 
-    est = plain.stats["error_estimate"][COLUMN]
+    est = plain.stats["error_estimate"]["columns"][COLUMN]
     print(f"spin-up 0-15 s, {COLUMN}, dt = {dt} s, d = {d}")
     print(f"  estimated error of the run        {est['space_max'] + est['time_max']:.2e} m")
     for name, res in (("plain run", plain), ("extrapolated run", extrapolated)):
-        s = res.stats
-        print(f"  {name:<18} error {error(res):.2e} m   {s['estimate_wall_time']:.3f} s with its estimate "
-              f"({s['wall_time']:.3f} s the run, {s['companions_wall_time']:.3f} s the companions)")
-    x_est = extrapolated.stats["error_estimate"][COLUMN]["extrapolated_max"]
+        s, e = res.stats, res.stats["error_estimate"]
+        print(f"  {name:<18} error {error(res):.2e} m   {e['wall_time']:.3f} s with its estimate "
+              f"({s['wall_time']:.3f} s the run, {e['companions_wall_time']:.3f} s the companions)")
+    x_est = extrapolated.stats["error_estimate"]["columns"][COLUMN]["extrapolated_max"]
     print(f"  estimated error of the extrapolated values {x_est:.2e} m (from one more run with 4 dt)")
-    print(f"  extrapolated: {extrapolated.stats['extrapolated']}")
+    print(f"  extrapolated: {extrapolated.stats['error_estimate']['extrapolated']}")
 
 
 if __name__ == "__main__":

@@ -94,6 +94,9 @@ class StaticResult:
 
     def keys(self) -> List[str]: ...
     def items(self) -> List[Tuple[str, float]]: ...
+    def summary(self) -> Dict[str, float]:
+        """The outputs and ``newton.iterations``: a design study's row, as ``gmsm sweep``'s."""
+        ...
     def __iter__(self) -> Iterator[str]: ...
     def __getitem__(self, key: str, /) -> float: ...
     def __contains__(self, key: str, /) -> bool: ...
@@ -146,14 +149,15 @@ class Result:
         it was too few), ``stiffness_exponent`` (lambda of a time step's u-ODE) and ``rk4_step``
         (h in u; keep lambda h <= 0.3 on soft links), ``recoveries`` (failed steps redone) and
         ``refinements`` (of those, with more subintervals); with an error estimate also
-        ``error_estimate`` (per column ``space_max``, ``space_end``, ``time_max``, ``time_end``,
-        and for extrapolated values their own ``extrapolated_max``, ``extrapolated_end``),
-        ``error_notes``, ``time_order``, ``space_from``, ``space_estimate_until`` /
-        ``time_estimate_until`` (set when a companion run failed part-way: the estimate covers t
-        up to there), ``extrapolated`` (the values Richardson-extrapolated with the companions,
-        ``analysis.extrapolate``), ``extrapolation`` (out of which errors: ``"time_and_space"``,
-        ``"space"``, or ``"off"``), ``estimate_wall_time`` (the run with its estimate, until the
-        companions are done) and ``companions_wall_time`` (their own stepping time)."""
+        ``error_estimate``, the object a run's JSON output carries by that name: ``columns``
+        (per column ``space_max``, ``space_end``, ``time_max``, ``time_end``, and for
+        extrapolated values their own ``extrapolated_max``, ``extrapolated_end``), ``notes``,
+        ``time_order``, ``space_from``, ``space_until`` / ``time_until`` (set when a companion
+        run failed part-way: the estimate covers t up to there), ``extrapolated`` (the values
+        Richardson-extrapolated with the companions, ``analysis.extrapolate``),
+        ``extrapolation`` (out of which errors: ``"time_and_space"``, ``"space"``, or
+        ``"off"``), ``wall_time`` (the run with its estimate, until the companions are done)
+        and ``companions_wall_time`` (their own stepping time)."""
         ...
     @property
     def snapshots(self) -> List[Tuple[float, Dict[str, Tuple[FloatArray, FloatArray]]]]: ...

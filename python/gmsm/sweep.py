@@ -49,11 +49,9 @@ def run_case(toml: str, case: Mapping[str, Any], metrics: Optional[Mapping[str, 
         scene = gmsm.Scene.from_toml(toml).with_values(dict(case))
         if scene.dynamic:
             res = gmsm.Simulation(scene).run(progress=False, estimate_error=estimate_error)
-            row.update(res.summary())
         else:
             res = gmsm.solve_static(scene)
-            row.update({k: float(v) for k, v in res.items()})
-            row["newton.iterations"] = float(res.newton_iterations)
+        row.update(res.summary())
         for name, f in (metrics or {}).items():
             row[name] = f(res)
         if keep_series and scene.dynamic:

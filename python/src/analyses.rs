@@ -6,6 +6,7 @@ use gmsm_mechanism::modes::natural_modes;
 use gmsm_mechanism::observe::{check_column, probe_columns};
 use gmsm_mechanism::path::trace_path;
 use gmsm_mechanism::results::RunResult;
+use gmsm_mechanism::scene::SceneError;
 use gmsm_mechanism::statics::solve_static as rust_static;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -63,6 +64,8 @@ pub(crate) fn path<'py>(
     if let Some(n) = max_points {
         settings.max_points = n;
     }
+    let settings =
+        settings.checked().map_err(|e| value_error(SceneError::setting("path()", e).to_string()))?;
     let r = py
         .detach(move || trace_path(&model, &settings))
         .map_err(|e| sim_error(py, e, RunResult::default(), None))?;

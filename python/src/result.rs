@@ -3,8 +3,7 @@
 //! It reads like a pandas `DataFrame`: `len()` is the number of rows (instants), while
 //! iteration, `keys()`, `in` and `[]` go by column name.
 
-use gmsm_mechanism::accuracy::{ErrorEstimate, ToleranceReport};
-use gmsm_mechanism::results::RunResult;
+use gmsm_mechanism::results::{ErrorEstimate, RunResult, ToleranceReport, run_metrics, write_csv};
 use numpy::PyArray1;
 use pyo3::exceptions::{PyKeyError, PyRuntimeError};
 use pyo3::prelude::*;
@@ -100,15 +99,7 @@ impl PyRunResult {
     /// and time parts' maxima added). The same columns as ``gmsm sweep``'s.
     fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
-        for (k, v) in self.inner.summary() {
-            d.set_item(k, v)?;
-        }
-        if let Some(e) = &self.errors {
-            for (k, v) in e.summary() {
-                d.set_item(k, v)?;
-            }
-        }
-        for (k, v) in self.tolerance.iter().flat_map(ToleranceReport::summary) {
+        for (k, v) in run_metrics(&self.inner, self.errors.as_ref(), self.tolerance.as_ref()) {
             d.set_item(k, v)?;
         }
         Ok(d)
@@ -122,31 +113,8 @@ impl PyRunResult {
         let d = pythonize(py, s)?.cast_into::<PyDict>()?;
         d.set_item("mean_iterations", s.mean_iterations())?;
         if let Some(e) = &self.errors {
-            let est = PyDict::new(py);
-            for c in &e.columns {
-                let item = PyDict::new(py);
-                item.set_item("space_max", c.space.map(|v| v.0))?;
-                item.set_item("space_end", c.space.map(|v| v.1))?;
-                item.set_item("time_max", c.time.map(|v| v.0))?;
-                item.set_item("time_end", c.time.map(|v| v.1))?;
-                item.set_item("extrapolated_max", c.extrapolated.map(|v| v.0))?;
-                item.set_item("extrapolated_end", c.extrapolated.map(|v| v.1))?;
-                est.set_item(&c.column, item)?;
-            }
-            d.set_item("error_estimate", est)?;
-            d.set_item("error_notes", e.notes.clone())?;
-            d.set_item("time_order", e.time_order)?;
-            d.set_item("space_from", e.space_from.key())?;
-            // When a companion failed part-way, its estimate covers t <= this only.
-            d.set_item("space_estimate_until", e.covered_until.0)?;
-            d.set_item("time_estimate_until", e.covered_until.1)?;
-            // Whether the values are Richardson-extrapolated (analysis.extrapolate).
-            d.set_item("extrapolated", e.extrapolated)?;
-            // Out of which errors: "time_and_space", "space", or "off" when not extrapolated.
-            d.set_item("extrapolation", e.extrapolation.key())?;
-            // The run with its estimate from start to finish, and what the companions took.
-            d.set_item("estimate_wall_time", e.wall_time)?;
-            d.set_item("companions_wall_time", e.companions_wall_time)?;
+            // The object a run's JSON output carries as `error_estimate`, by the same names.
+            d.set_item("error_estimate", pythonize(py, &e.to_json_value())?)?;
         }
         if let Some(r) = &self.tolerance {
             d.set_item("tolerance", pythonize(py, r)?)?;
@@ -171,8 +139,7 @@ impl PyRunResult {
 
     /// Writes the CSV (header `t`, probe columns, `energy.*`).
     fn to_csv(&self, path: &str) -> PyResult<()> {
-        std::fs::write(path, self.inner.to_csv())
-            .map_err(|e| PyRuntimeError::new_err(format!("cannot write {path}: {e}")))
+        write_csv(&self.inner, path).map_err(|e| PyRuntimeError::new_err(format!("cannot write {path}: {e}")))
     }
 
     fn __repr__(&self) -> String {

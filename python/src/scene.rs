@@ -3,7 +3,7 @@
 
 use gmsm_mechanism::builtin;
 use gmsm_mechanism::inputs::Input;
-use gmsm_mechanism::model::{Model, Overrides, Subintervals};
+use gmsm_mechanism::model::{Model, Overrides, Subintervals, rules};
 use gmsm_mechanism::observe::probe_columns;
 use gmsm_mechanism::scene::{apply_overrides, from_toml, read_file, with_values};
 use pyo3::prelude::*;
@@ -106,12 +106,10 @@ impl Scene {
     ) -> PyResult<Self> {
         let subintervals = match subintervals {
             None => None,
-            Some(SubintervalsArg::Count(n)) => Some(n),
-            Some(SubintervalsArg::Word(w)) if w == "auto" => Some(0),
+            Some(SubintervalsArg::Count(0)) => Some(Subintervals::Auto),
+            Some(SubintervalsArg::Count(n)) => Some(Subintervals::Count(n)),
             Some(SubintervalsArg::Word(w)) => {
-                return Err(value_error(format!(
-                    "subintervals must be a whole number or \"auto\", got {w:?}"
-                )));
+                Some(rules::subintervals_word(&w).map_err(|e| value_error(e.to_string()))?)
             }
         };
         let mut model = self.model.clone();

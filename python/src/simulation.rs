@@ -5,6 +5,7 @@ use std::collections::BTreeMap;
 
 use gmsm_mechanism::accuracy::run_as_asked;
 use gmsm_mechanism::link::{X, Y};
+use gmsm_mechanism::model::rules;
 use gmsm_mechanism::observe::{Recorder, energy_columns};
 use gmsm_mechanism::progress::TerminalProgress;
 use gmsm_mechanism::stepping::Simulation as RustSimulation;
@@ -121,9 +122,7 @@ impl PySimulation {
         estimate_error: bool,
     ) -> PyResult<PyRunResult> {
         if let Some(t) = t_end {
-            if !(t.is_finite() && t >= 0.0) {
-                return Err(value_error(format!("t_end must be non-negative and finite, got {t}")));
-            }
+            rules::t_end(t).map_err(|e| value_error(format!("t_end={t}: {e}")))?;
         }
         if snapshot_every == Some(0) || snapshot_points < 2 {
             return Err(value_error("snapshot_every must be at least 1 and snapshot_points at least 2"));

@@ -1,7 +1,7 @@
 //! `StaticResult`: a static equilibrium, read like a mapping of its labelled outputs (probe
 //! values, `JOINT.Fx` / `.Fy` / `.M` reactions, `energy.strain`) with the deformed shapes.
 
-use gmsm_mechanism::results::StaticResult;
+use gmsm_mechanism::results::{StaticResult, static_metrics};
 use pyo3::exceptions::PyKeyError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyIterator, PyList};
@@ -32,6 +32,16 @@ impl PyStaticResult {
     /// `(name, value)` pairs, as for a dict.
     fn items(&self) -> Vec<(String, f64)> {
         self.outputs.clone()
+    }
+
+    /// The solve in a few numbers, a design study's row: the outputs and
+    /// `newton.iterations`. The same columns as ``gmsm sweep``'s.
+    fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for (k, v) in static_metrics(&self.inner) {
+            d.set_item(k, v)?;
+        }
+        Ok(d)
     }
 
     fn __iter__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyIterator>> {

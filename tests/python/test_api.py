@@ -65,10 +65,11 @@ def test_run_result_arrays_are_consistent():
     assert all(v.shape == res.t.shape for v in res.energy.values())
     assert res.stats["steps"] == 40 and res.stats["mean_iterations"] > 0 and res.stats["wall_time"] > 0
     assert "slider.x" in res and "nope" not in res
-    est = res.stats["error_estimate"]["slider.x"]
+    e = res.stats["error_estimate"]
+    est = e["columns"]["slider.x"]
     assert est["time_max"] > est["space_max"] > 0, est
-    assert res.stats["time_order"] == 2 and res.stats["space_from"] == "2d_2dt"
-    assert res.stats["time_estimate_until"] is None and res.stats["space_estimate_until"] is None
+    assert e["time_order"] == 2 and e["space_from"] == "2d_2dt"
+    assert e["time_until"] is None and e["space_until"] is None
     quick = gmsm.Simulation(gmsm.Scene.builtin("slider_crank").with_params(t_end=0.05)).run(progress=False, estimate_error=False)
     assert "error_estimate" not in quick.stats
     with pytest.raises(KeyError):
@@ -146,7 +147,7 @@ def test_extrapolated_values_are_closer_to_a_fine_run_than_the_run_itself():
     plain = gmsm.Simulation(base).run(progress=False, estimate_error=False)
     # estimate_error=False does not stop it: the extrapolation is made of the estimate's runs.
     x = gmsm.Simulation(base.with_values({"analysis.extrapolate": True})).run(progress=False, estimate_error=False)
-    assert x.stats["extrapolated"] and len(x["t"]) == len(plain["t"])
+    assert x.stats["error_estimate"]["extrapolated"] and len(x["t"]) == len(plain["t"])
     # The reference at dt / 8 and d / 4 (at a fixed d the space error grows as 1/dt^2),
     # extrapolated too.
     fine = gmsm.Simulation(base.with_values({"analysis.dt": 0.000625, "analysis.step": 0.0125, "analysis.extrapolate": True})).run(progress=False)
@@ -156,7 +157,7 @@ def test_extrapolated_values_are_closer_to_a_fine_run_than_the_run_itself():
     # Measured: 1.26e-5 and 7.6e-8.
     assert e_plain > 1e-5 and e_x < e_plain / 100, (e_plain, e_x)
     # The extrapolated values' own estimate (from a run with 4 dt), within a factor 3.
-    est = x.stats["error_estimate"]["slider.x"]["extrapolated_max"]
+    est = x.stats["error_estimate"]["columns"]["slider.x"]["extrapolated_max"]
     assert e_x / 3 < est < 3 * e_x, (est, e_x)
 
 
@@ -165,14 +166,14 @@ def test_values_extrapolated_in_space_only_lose_their_space_error():
     base = gmsm.Scene.builtin("four_bar").with_values({"analysis.t_end": 0.2, "analysis.dt": 0.000625, "analysis.step": 0.01})
     plain = gmsm.Simulation(base).run(progress=False, estimate_error=False)
     x = gmsm.Simulation(base.with_values({"analysis.extrapolate": "space"})).run(progress=False)
-    assert x.stats["extrapolated"] and x.stats["extrapolation"] == "space" and len(x["t"]) == len(plain["t"])
+    assert x.stats["error_estimate"]["extrapolated"] and x.stats["error_estimate"]["extrapolation"] == "space" and len(x["t"]) == len(plain["t"])
     # At the same dt and d / 8 the runs differ by their space errors alone.
     fine = gmsm.Simulation(base.with_values({"analysis.step": 0.00125})).run(progress=False, estimate_error=False)
     space_plain = np.max(np.abs(plain["B.dx"] - fine["B.dx"]))
     space_x = np.max(np.abs(x["B.dx"] - fine["B.dx"]))
     assert space_x < space_plain / 3, (space_plain, space_x)
     # What is left is estimated as the run's time error and a space remainder.
-    est = x.stats["error_estimate"]["B.dx"]
+    est = x.stats["error_estimate"]["columns"]["B.dx"]
     assert est["time_max"] <= est["extrapolated_max"] <= est["time_max"] + est["space_max"], est
 
 
@@ -187,5 +188,5 @@ def test_a_tolerance_picks_the_steps_and_reports_the_search():
     # The result is the chosen attempt's: its steps, and the simulation left at its end.
     assert abs(res.t[1] - res.t[0] - chosen["dt"]) < 1e-12
     assert abs(sim.t - 3.0) < 1e-9
-    est = res.stats["error_estimate"]["slider.x"]
+    est = res.stats["error_estimate"]["columns"]["slider.x"]
     assert est["time_max"] + est["space_max"] <= 1e-4

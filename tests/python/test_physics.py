@@ -1,6 +1,7 @@
 """The Rust tests' physics checks, through the Python API, and agreement with the CLI."""
 
 import csv
+import json
 import subprocess
 
 import numpy as np
@@ -39,3 +40,27 @@ def test_cli_and_python_give_the_same_numbers(tmp_path, gmsm_bin):
     assert header == res.columns
     for k, c in enumerate(header):
         np.testing.assert_allclose(data[:, k], res[c], rtol=1e-10, atol=1e-14, err_msg=c)
+
+
+def test_the_error_estimate_has_the_same_names_and_numbers_in_json_and_python(tmp_path, gmsm_bin):
+    # One name for each quantity: a run's JSON output and Python's res.stats["error_estimate"]
+    # are the same object (wall times aside, which differ between runs).
+    out = tmp_path / "out.json"
+    subprocess.run([gmsm_bin, "run", "slider_crank", "--t-end", "0.3", "--output", str(out), "--quiet"], check=True)
+    with open(out) as f:
+        cli = json.load(f)["error_estimate"]
+    py = gmsm.Simulation(gmsm.Scene.builtin("slider_crank").with_params(t_end=0.3)).run(progress=False).stats["error_estimate"]
+
+    def same(a, b, where):
+        if isinstance(a, dict):
+            assert isinstance(b, dict) and set(a) == set(b), (where, a, b)
+            for k in a:
+                if "wall_time" not in k:
+                    same(a[k], b[k], f"{where}.{k}")
+        elif isinstance(a, float):
+            assert b == pytest.approx(a, rel=1e-10, abs=1e-300), where
+        else:
+            assert a == b, where
+
+    same(cli, py, "error_estimate")
+    assert set(cli["columns"]["slider.x"]) == {"space_max", "space_end", "time_max", "time_end", "extrapolated_max", "extrapolated_end"}

@@ -3,7 +3,9 @@
 
 use crate::common;
 
-use gmsm_mechanism::path::{PathResult, PathSettings, PointKind, trace_path};
+use gmsm_mechanism::model::PathSettings;
+use gmsm_mechanism::path::trace_path;
+use gmsm_mechanism::results::{PathResult, PointKind};
 
 const EI: f64 = 200e9 * 0.02 * 0.002 * 0.002 * 0.002 / 12.0;
 const L: f64 = 0.5;
@@ -151,8 +153,8 @@ fn path_table_is_read_and_checked() {
     }
     let e = trace_path(
         &model,
-        &gmsm_mechanism::path::PathSettings {
-            stop: Some(gmsm_mechanism::path::PathStop { output: "nope.dy".into(), min: 0.0, max: 1.0 }),
+        &gmsm_mechanism::model::PathSettings {
+            stop: Some(gmsm_mechanism::model::PathStop { output: "nope.dy".into(), min: 0.0, max: 1.0 }),
             ..Default::default()
         },
     )

@@ -245,8 +245,8 @@ fn the_grid_puts_a_node_at_every_point_load() {
         "<n>",
     )
     .unwrap();
-    assert_eq!(model.subintervals_for(4), Ok(10));
-    assert_eq!(model.subintervals_for(20), Ok(20));
+    assert_eq!(model.subintervals_fitting_loads(4), Ok(10));
+    assert_eq!(model.subintervals_fitting_loads(20), Ok(20));
     let odd = gmsm_mechanism::scene::from_toml(
         &one_link("kind = \"static\"\nsubintervals = 4", 0.123456789, [0.0, -1.0], 0.0),
         "<n>",

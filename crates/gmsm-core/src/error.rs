@@ -45,6 +45,10 @@ pub enum Error {
         /// The size given.
         found: usize,
     },
+    /// A dense factorisation found the matrix without the property it needs (a metric that is
+    /// not positive definite, an SVD that did not converge).
+    #[error("{0}")]
+    Factorisation(String),
     /// An option or parameter is outside its valid range.
     #[error("invalid option `{field}`: {reason}")]
     InvalidOption {

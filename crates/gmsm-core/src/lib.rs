@@ -17,7 +17,8 @@
 //! | RK4 and RK4 with variational equations (`Φ = ∂q(u1)/∂q(u0)`) | [`march`] |
 //! | boundary conditions and the shooting residual/Jacobian | [`shooting`] |
 //! | Newton (`newton/`: the loop, its options, convergence test and line search) | [`newton`] |
-//! | dense, sparse and block-structured LU behind one interface | [`linalg`] (`linalg/`: one file per backend) |
+//! | dense, sparse and block-structured LU behind one interface; every dense factorisation | [`linalg`] (`linalg/`: one file per backend) |
+//! | a bracketed scalar root (Illinois regula falsi) | [`roots`] |
 //! | work counts of marches and solves | [`stats`] |
 //! | the error type | [`error`] |
 //!
@@ -65,6 +66,7 @@ pub mod linalg;
 pub mod march;
 pub mod newton;
 pub mod ode;
+pub mod roots;
 pub mod shooting;
 pub mod stats;
 
@@ -73,6 +75,7 @@ pub use linalg::{AUTO_BORDERED_MAX_BLOCK, AUTO_DENSE_MAX, LinearSolver, LinearSo
 pub use march::{March, Rk4Workspace, Span, rk4, rk4_march, rk4_march_variational, steps_for};
 pub use newton::{JacobianUpdate, Newton, NewtonOptions, NonlinearProblem, RelativeTolerance};
 pub use ode::{FnSystem, FnSystemWithJacobian, OdeSystem, TangentProduct, finite_difference_jacobian};
+pub use roots::Illinois;
 pub use shooting::{
     BoundaryConditions, MultipleShooting, ShootingBuffers, ShootingOptions,
     finite_difference_boundary_jacobian,

@@ -176,7 +176,7 @@ pub(crate) fn static_grid(model: &Model) -> Result<Grid, SimError> {
         Subintervals::Count(n) => n,
         Subintervals::Auto => DEFAULT_STATIC_SUBINTERVALS,
     };
-    let n_sub = model.subintervals_for(n_sub).map_err(SimError::Setup)?;
+    let n_sub = model.subintervals_fitting_loads(n_sub).map_err(SimError::Setup)?;
     Ok(Grid::new(n_sub, model.analysis.step))
 }
 

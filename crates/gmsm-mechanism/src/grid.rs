@@ -5,12 +5,40 @@
 //! points for `N` subintervals of `m` RK4 steps): the grid points as marched, their derivatives
 //! `f(u, q)`, and the half points by cubic Hermite interpolation, which is what the time
 //! stepper's history needs (see [`crate::stepping`]) and what probes interpolate between.
+//! Integrals along a link (energies, a pressure's work, a curved link's mass) are by Simpson's
+//! rule on such a grid: [`simpson`], [`simpson_weight`].
 
 use gmsm_core::{MultipleShooting, ShootingOptions, steps_for};
 
 use crate::joints::JointSet;
 use crate::link::{LinkSystem, PSI};
 use crate::model::Model;
+
+/// Simpson's rule over `u ∈ [0, 1]` on `points` equally spaced points (an odd number, as the
+/// half-step grid has), panel by panel: `Σ w_k f(k)` with the weights of [`simpson_weight`].
+pub fn simpson(points: usize, f: &dyn Fn(usize) -> f64) -> f64 {
+    let h = 1.0 / ((points - 1) / 2) as f64;
+    (0..(points - 1) / 2).map(|g| h / 6.0 * (f(2 * g) + 4.0 * f(2 * g + 1) + f(2 * g + 2))).sum::<f64>()
+}
+
+/// Simpson's weight of point `k` of `points` equally spaced points over `u ∈ [0, 1]`
+/// (`points` odd): `1, 4, 2, 4, …, 4, 1` over `3 (points − 1)`.
+pub fn simpson_weight(k: usize, points: usize) -> f64 {
+    let w = if k == 0 || k == points - 1 {
+        1.0
+    } else if k % 2 == 1 {
+        4.0
+    } else {
+        2.0
+    };
+    w / (3 * (points - 1)) as f64
+}
+
+/// The point of a grid of `points` equally spaced points over `u ∈ [0, 1]` nearest to `u`: where
+/// a point load at `u` acts (the model puts a grid point there, `Model::subintervals_fitting_loads`).
+pub fn nearest_point(u: f64, points: usize) -> usize {
+    (u * (points - 1) as f64).round() as usize
+}
 
 /// The shooting grid: `N` subintervals of `m` RK4 steps of at most `d`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -190,15 +218,15 @@ pub fn fill_profiles<'a>(
         s.left.clear();
         let loads = &link.props().point_loads;
         for (i, load) in loads.iter().enumerate() {
-            let g = (load.u * (points - 1) as f64).round() as usize;
-            // Only at an interior point (the model's N puts a node there, Model::subintervals_for).
+            let g = nearest_point(load.u, points);
+            // Only at an interior point (the model's N puts a node there, Model::subintervals_fitting_loads).
             if g == 0 || g >= points - 1 || s.left.last().is_some_and(|(at, _, _)| *at == 2 * g) {
                 continue;
             }
             // Every load at this point (they are sorted by u).
             let mut jump = vec![0.0; n];
             let mut q = s.q[2 * g * n..(2 * g + 1) * n].to_vec();
-            for other in loads[i..].iter().take_while(|o| (o.u * (points - 1) as f64).round() as usize == g) {
+            for other in loads[i..].iter().take_while(|o| nearest_point(o.u, points) == g) {
                 link.props().add_jump_at(other, q[PSI], &mut jump);
             }
             q.iter_mut().zip(&jump).for_each(|(v, j)| *v -= j);
@@ -206,18 +234,20 @@ pub fn fill_profiles<'a>(
             link.rhs(load.u, &q, &mut dq);
             s.left.push((2 * g, q, dq));
         }
+        // The cubic Hermite interpolant at the middle of [a, b]:
+        // (q_a + q_b) / 2 + h (q'_a − q'_b) / 8.
+        let midpoint = |qa: f64, dqa: f64, qb: f64, dqb: f64| 0.5 * (qa + qb) + h / 8.0 * (dqa - dqb);
         for g in 0..points - 1 {
             let (a, b, mid) = (2 * g, 2 * g + 2, 2 * g + 1);
             for c in 0..n {
-                s.q[mid * n + c] =
-                    0.5 * (s.q[a * n + c] + s.q[b * n + c]) + h / 8.0 * (s.dq[a * n + c] - s.dq[b * n + c]);
+                s.q[mid * n + c] = midpoint(s.q[a * n + c], s.dq[a * n + c], s.q[b * n + c], s.dq[b * n + c]);
             }
         }
         // Below a point load, from the limit there.
         for (b, qb, dqb) in &s.left {
             let (a, mid) = (b - 2, b - 1);
             for c in 0..n {
-                s.q[mid * n + c] = 0.5 * (s.q[a * n + c] + qb[c]) + h / 8.0 * (s.dq[a * n + c] - dqb[c]);
+                s.q[mid * n + c] = midpoint(s.q[a * n + c], s.dq[a * n + c], qb[c], dqb[c]);
             }
         }
         o += n;

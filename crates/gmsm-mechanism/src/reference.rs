@@ -173,19 +173,13 @@ mod tests {
         let (mut f, mut e) = (0.0, 0.0);
         for i in 0..=n {
             let t = i as f64 * h;
-            let w = if i == 0 || i == n {
-                1.0
-            } else if i % 2 == 1 {
-                4.0
-            } else {
-                2.0
-            };
+            let w = phi * crate::grid::simpson_weight(i, n + 1);
             let d = (1.0 - m * t.sin().powi(2)).sqrt();
             f += w / d;
             e += w * d;
         }
-        assert!((elliptic_f(phi, m) - f * h / 3.0).abs() < 1e-13);
-        assert!((elliptic_e(phi, m) - e * h / 3.0).abs() < 1e-13);
+        assert!((elliptic_f(phi, m) - f).abs() < 1e-13);
+        assert!((elliptic_e(phi, m) - e).abs() < 1e-13);
     }
 
     #[test]

@@ -1,19 +1,94 @@
-//! The dense backend: faer's partially pivoted LU of the full matrix, for small systems.
+//! Dense factorisations: the partially pivoted LU of a whole matrix (faer), and the least-norm
+//! solution of an underdetermined system in a metric (nalgebra's Cholesky and SVD).
+//!
+//! [`DenseLu`] is the dense backend of the pattern-based [`LinearSolver`](super::LinearSolver),
+//! and the analyses that work with whole matrices use it directly (a determinant's sign for the
+//! modes' and the path's root finding, shift-and-invert for the modes' pencil, inverse
+//! iteration for a branch's tangent): every dense factorisation in gmsm is this one.
 
-use faer::Mat;
-use faer::linalg::solvers::PartialPivLu;
-use faer::prelude::*;
+use faer::linalg::solvers::{PartialPivLu, Solve};
+use faer::{Mat, MatMut, MatRef};
+use nalgebra::{DMatrix, DVector};
 
 use super::equilibrated::Equilibrated;
 use crate::error::{Error, singular};
 
-/// A dense matrix and its factorisation.
-pub(super) struct DenseLu {
-    a: Mat<f64>,
-    lu: Option<PartialPivLu<f64>>,
+/// The LU factorisation `P A = L U` of a square matrix, with partial pivoting.
+pub struct DenseLu {
+    lu: PartialPivLu<f64>,
 }
 
 impl DenseLu {
+    /// Factors the square matrix `a`. A zero or non-finite pivot is not an error here:
+    /// [`log_det`](Self::log_det) reports it as a zero sign, and [`pivot_range`](Self::pivot_range)
+    /// lets a caller apply its own singularity test.
+    pub fn new(a: MatRef<'_, f64>) -> Self {
+        Self { lu: a.partial_piv_lu() }
+    }
+
+    /// Size of the matrix.
+    pub fn size(&self) -> usize {
+        self.lu.U().nrows()
+    }
+
+    /// The smallest and the largest `|pivot|` (the diagonal of `U`).
+    pub fn pivot_range(&self) -> (f64, f64) {
+        let u = self.lu.U();
+        (0..u.nrows())
+            .map(|i| u[(i, i)].abs())
+            .fold((f64::INFINITY, 0.0f64), |(lo, hi), d| (lo.min(d), hi.max(d)))
+    }
+
+    /// `det A` as `(ln |det A|, sign)`: no overflow for large matrices; the sign is 0 (and the
+    /// logarithm −∞) when a pivot is zero or not finite.
+    pub fn log_det(&self) -> (f64, f64) {
+        let u = self.lu.U();
+        let n = u.nrows();
+        let (mut log, mut sign) = (0.0, 1.0);
+        for i in 0..n {
+            let d = u[(i, i)];
+            if d == 0.0 || !d.is_finite() {
+                return (f64::NEG_INFINITY, 0.0);
+            }
+            log += d.abs().ln();
+            sign *= d.signum();
+        }
+        // The permutation's parity, by its cycles.
+        let forward = self.lu.P().arrays().0;
+        let mut seen = vec![false; n];
+        for start in 0..n {
+            let (mut k, mut length) = (start, 0);
+            while !seen[k] {
+                seen[k] = true;
+                k = forward[k];
+                length += 1;
+            }
+            if length > 0 && length % 2 == 0 {
+                sign = -sign;
+            }
+        }
+        (log, sign)
+    }
+
+    /// Solves `A X = B` in place (`B` has one column per right-hand side).
+    pub fn solve_in_place(&self, rhs: MatMut<'_, f64>) {
+        self.lu.solve_in_place(rhs);
+    }
+
+    /// `A⁻¹ B`.
+    pub fn solve(&self, rhs: MatRef<'_, f64>) -> Mat<f64> {
+        self.lu.solve(rhs)
+    }
+}
+
+/// The dense backend of [`LinearSolver`](super::LinearSolver): the matrix scattered from its
+/// pattern, and its factorisation.
+pub(super) struct DenseBackend {
+    a: Mat<f64>,
+    lu: Option<DenseLu>,
+}
+
+impl DenseBackend {
     pub(super) fn new(n: usize) -> Self {
         Self { a: Mat::zeros(n, n), lu: None }
     }
@@ -25,27 +100,20 @@ impl DenseLu {
         for ((r, c), v) in m.entries() {
             self.a.col_as_slice_mut(c)[r] += v;
         }
-        let f = self.a.partial_piv_lu();
-        let u = f.U();
-        let n = self.a.nrows();
-        let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
-        for i in 0..n {
-            let d = u[(i, i)].abs();
-            lo = lo.min(d);
-            hi = hi.max(d);
-        }
+        let lu = DenseLu::new(self.a.as_ref());
+        let (lo, hi) = lu.pivot_range();
         // `lo` is NaN-free here (values were checked finite); a zero pivot fails the test.
-        if n > 0 && lo <= hi * f64::EPSILON {
+        if self.a.nrows() > 0 && lo <= hi * f64::EPSILON {
             return Err(singular(format!(
                 "dense LU pivot ratio {:.1e} (smallest {lo:.1e}, largest {hi:.1e})",
                 lo / hi
             )));
         }
-        self.lu = Some(f);
+        self.lu = Some(lu);
         Ok(())
     }
 
-    pub(super) fn solve(&self, rhs: faer::MatMut<'_, f64>) -> Result<(), Error> {
+    pub(super) fn solve(&self, rhs: MatMut<'_, f64>) -> Result<(), Error> {
         match &self.lu {
             Some(lu) => {
                 lu.solve_in_place(rhs);
@@ -54,4 +122,37 @@ impl DenseLu {
             None => Err(singular("no dense factorisation held".into())),
         }
     }
+}
+
+/// The solution `z` of `A z = b` of least `zᵀ M z` (`M` symmetric positive definite): the
+/// system's least-squares solution where it is inconsistent, its least-norm one in the metric
+/// of `M` where it leaves directions free. By the Cholesky factor `M = L Lᵀ` and the SVD of
+/// `A L⁻ᵀ`, singular values below `1e-10` of the largest taken as zero. The systems are small
+/// (three unknowns a link: the initial velocities' rigid motions) and nalgebra's SVD serves them
+/// (it gave these results before this function was the one place for them).
+///
+/// Fails when `M` is not positive definite or the SVD does not converge. A caller checks
+/// `A z − b` for a system that must be consistent.
+pub fn least_norm_solution(
+    a: MatRef<'_, f64>,
+    b: &[f64],
+    metric: MatRef<'_, f64>,
+) -> Result<Vec<f64>, Error> {
+    let (rows, n) = (a.nrows(), metric.nrows());
+    if a.ncols() != n || b.len() != rows {
+        return Err(Error::DimensionMismatch { what: "least-norm system", expected: n, found: a.ncols() });
+    }
+    let a = DMatrix::from_fn(rows, n, |r, c| a[(r, c)]);
+    let b = DVector::from_column_slice(b);
+    let m = DMatrix::from_fn(n, n, |r, c| metric[(r, c)]);
+    let factorisation = |what: &str| Error::Factorisation(what.to_string());
+    let chol = m.cholesky().ok_or_else(|| factorisation("the metric is not positive definite"))?;
+    // z = L⁻ᵀ y with y the least-norm solution of (A L⁻ᵀ) y = b.
+    let l_inv_t =
+        chol.l().transpose().try_inverse().ok_or_else(|| factorisation("the metric is singular"))?;
+    let scaled = &a * &l_inv_t;
+    let svd = scaled.svd(true, true);
+    let tol = 1e-10 * svd.singular_values.max();
+    let y = svd.solve(&b, tol).map_err(|e| Error::Factorisation(format!("the SVD solve failed: {e}")))?;
+    Ok((&l_inv_t * y).iter().copied().collect())
 }

@@ -1,4 +1,5 @@
-//! Dense, sparse and block-structured LU behind one interface.
+//! Dense, sparse and block-structured LU behind one interface; every dense factorisation of
+//! gmsm ([`DenseLu`], [`least_norm_solution`]).
 //!
 //! A Jacobian is handed over as a fixed *pattern* of `(row, column)` positions (duplicates
 //! allowed: they are summed) and, per factorisation, the values in pattern order. The dense
@@ -16,13 +17,16 @@ mod bordered;
 mod dense;
 mod equilibrated;
 pub(crate) mod kind;
+mod pattern;
 mod sparse;
 
 use faer::Mat;
 
 pub use self::bordered::dot;
+pub use self::dense::{DenseLu, least_norm_solution};
 pub use self::kind::{AUTO_BORDERED_MAX_BLOCK, AUTO_DENSE_MAX, LinearSolverKind};
-use self::{bordered::BorderedLu, dense::DenseLu, equilibrated::Equilibrated, sparse::SparseLu};
+pub use self::pattern::PatternMatrix;
+use self::{bordered::BorderedLu, dense::DenseBackend, equilibrated::Equilibrated, sparse::SparseLu};
 use crate::error::{Error, singular};
 
 /// An LU factorisation of a square matrix with a fixed pattern.
@@ -36,7 +40,7 @@ pub struct LinearSolver {
 }
 
 enum Backend {
-    Dense(Box<DenseLu>),
+    Dense(Box<DenseBackend>),
     Sparse(Box<SparseLu>),
     Bordered(Box<BorderedLu>),
 }
@@ -83,7 +87,7 @@ impl LinearSolver {
             .and_then(|b| BorderedLu::new(b, n / b, pattern));
         let backend = match (block_lu, kind.without_blocks(n)) {
             (Some(b), _) => Backend::Bordered(Box::new(b)),
-            (None, LinearSolverKind::Dense) => Backend::Dense(Box::new(DenseLu::new(n))),
+            (None, LinearSolverKind::Dense) => Backend::Dense(Box::new(DenseBackend::new(n))),
             (None, _) => Backend::Sparse(Box::new(SparseLu::new(n, pattern)?)),
         };
         Ok(Self {
@@ -113,11 +117,6 @@ impl LinearSolver {
     /// `true` once a factorisation is held.
     pub fn is_factored(&self) -> bool {
         self.factored
-    }
-
-    /// Forgets the factorisation (the next solve needs a new [`factor`](Self::factor)).
-    pub fn invalidate(&mut self) {
-        self.factored = false;
     }
 
     /// Factors the matrix whose values, in pattern order, are `values`.

@@ -21,11 +21,9 @@
 //! # Jacobian reuse
 //! With [`JacobianUpdate::Reuse`] the factorisation is kept while each step still contracts
 //! the residual by [`max_contraction`](JacobianUpdate::Reuse::max_contraction) and is younger
-//! than `max_age` steps (modified Newton, the cheap cousin of the paper's Broyden updates).
-//! With [`reuse_across_solves`](NewtonOptions::reuse_across_solves) the factorisation also
-//! survives from one solve to the next, so a sequence of nearby problems (time steps) often
-//! needs no Jacobian at all. A stale Jacobian never causes a failure by itself: when the line
-//! search finds no decrease with it, a fresh one is built before giving up.
+//! than `max_age` steps (modified Newton, the cheap cousin of the paper's Broyden updates). Each
+//! solve starts from a fresh Jacobian. A stale Jacobian never causes a failure by itself: when
+//! the line search finds no decrease with it, a fresh one is built before giving up.
 
 mod convergence;
 mod line_search;
@@ -113,13 +111,6 @@ impl Newton {
         Ok(())
     }
 
-    /// Drops any kept factorisation (e.g. after the problem changed abruptly).
-    pub fn forget_jacobian(&mut self) {
-        if let Some(s) = &mut self.solver {
-            s.invalidate();
-        }
-    }
-
     /// Solves `F(x) = 0` in place from the guess in `x`.
     ///
     /// On failure `x` holds the last iterate, which is also inside the error.
@@ -138,7 +129,9 @@ impl Newton {
         let (test, line_search) = (ConvergenceTest::new(&opts), LineSearch::new(&opts));
         let mut stats =
             SolveStats { linear_solver: self.solver.as_ref().map(|s| s.kind()), ..Default::default() };
-        let (mut norm, mut fresh) = self.start(problem, x, &mut stats)?;
+        self.refresh(problem, x, &mut stats)?;
+        check_residual(&self.r)?;
+        let (mut norm, mut fresh) = (inf_norm(&self.r, &self.inv_scale), true);
         let norm0 = norm;
         let test = test.for_guess(norm0);
 
@@ -156,19 +149,9 @@ impl Newton {
                 continue;
             }
             let correction = test.correction(&self.dx, x, |i| problem.unknown_scale(i));
-            // A kept factorisation's full step usually gets close without converging: its
-            // trial then also evaluates the Jacobian that the next iteration needs.
-            let speculate =
-                !fresh && opts.speculative_jacobian && opts.jacobian == JacobianUpdate::EveryIteration;
-            let mut jacobian_at_trial = false;
             let trial = |lambda: f64| {
-                jacobian_at_trial = speculate && lambda == 1.0;
-                if jacobian_at_trial {
-                    stats.jacobian_evaluations += 1;
-                } else {
-                    stats.residual_evaluations += 1;
-                }
-                self.trial(problem, x, lambda, jacobian_at_trial)
+                stats.residual_evaluations += 1;
+                self.trial(problem, x, lambda)
             };
             let accepted = line_search.search(norm, correction.negligible, trial, &mut stats.backtracks)?;
             let Some(trial) = accepted else {
@@ -201,52 +184,25 @@ impl Newton {
             }
             self.jac_age += 1;
             fresh = opts.jacobian.rebuild_after(self.jac_age, contraction);
-            if fresh && jacobian_at_trial {
-                self.factor(&mut stats)?;
-            } else if fresh {
+            if fresh {
                 self.refresh(problem, x, &mut stats)?;
                 norm = inf_norm(&self.r, &self.inv_scale);
             }
         }
     }
 
-    /// The residual at the guess: with a fresh Jacobian, or alone when a kept factorisation
-    /// will serve the first step. Returns its scaled norm and whether the Jacobian is fresh.
-    fn start<P: NonlinearProblem + ?Sized>(
-        &mut self,
-        problem: &mut P,
-        x: &[f64],
-        stats: &mut SolveStats,
-    ) -> Result<(f64, bool), Error> {
-        let keep = self.options.reuse_across_solves && self.solver.as_ref().is_some_and(|s| s.is_factored());
-        if keep {
-            problem.residual(x, &mut self.r)?;
-            stats.residual_evaluations += 1;
-        } else {
-            self.refresh(problem, x, stats)?;
-        }
-        check_residual(&self.r)?;
-        Ok((inf_norm(&self.r, &self.inv_scale), !keep))
-    }
-
     /// The scaled residual norm at `x + λ Δx` (∞ where it is not finite), the residual into
-    /// `r_try` and, `with_jacobian`, the Jacobian into `jac`.
+    /// `r_try`.
     fn trial<P: NonlinearProblem + ?Sized>(
         &mut self,
         problem: &mut P,
         x: &[f64],
         lambda: f64,
-        with_jacobian: bool,
     ) -> Result<f64, Error> {
         for i in 0..x.len() {
             self.x_try[i] = x[i] + lambda * self.dx[i];
         }
-        let evaluated = if with_jacobian {
-            problem.residual_and_jacobian(&self.x_try, &mut self.r_try, &mut self.jac)
-        } else {
-            problem.residual(&self.x_try, &mut self.r_try)
-        };
-        match evaluated {
+        match problem.residual(&self.x_try, &mut self.r_try) {
             Ok(()) => Ok(nan_is_infinite(inf_norm(&self.r_try, &self.inv_scale))),
             Err(Error::NonFinite { .. }) | Err(Error::NonFiniteValue { .. }) => Ok(f64::INFINITY),
             Err(e) => Err(e),

@@ -70,22 +70,12 @@ pub struct NewtonOptions {
     pub divergence_factor: f64,
     /// Jacobian rebuild policy. Default [`JacobianUpdate::EveryIteration`].
     pub jacobian: JacobianUpdate,
-    /// Keep the factorisation from the previous solve as the starting Jacobian. Default off.
-    pub reuse_across_solves: bool,
     /// Stagnation: when no step length decreases the residual even with a fresh Jacobian, but
     /// the full Newton correction is below this (relative, as `step_tol`), the iterate is at the
     /// accuracy rounding allows and is accepted. Default `1e-9`.
     pub stagnation_tol: f64,
     /// Dense, sparse, or chosen by size. Default [`LinearSolverKind::Auto`].
     pub linear_solver: LinearSolverKind,
-    /// When a direction came from a kept factorisation (see
-    /// [`reuse_across_solves`](Self::reuse_across_solves)), evaluate the full-step trial with
-    /// its Jacobian. If the trial is accepted but not converged (the usual case in time
-    /// stepping: the kept Jacobian's step gets close, a fresh one finishes), the fresh Jacobian
-    /// is then already there and the residual pass that would precede it is saved; when the
-    /// trial converges or is rejected, the Jacobian was spent for nothing. Only with
-    /// [`JacobianUpdate::EveryIteration`]. Default off.
-    pub speculative_jacobian: bool,
 }
 
 impl Default for NewtonOptions {
@@ -100,10 +90,8 @@ impl Default for NewtonOptions {
             min_step_length: 1.0 / 1024.0,
             divergence_factor: 1e8,
             jacobian: JacobianUpdate::EveryIteration,
-            reuse_across_solves: false,
             stagnation_tol: 1e-9,
             linear_solver: LinearSolverKind::Auto,
-            speculative_jacobian: false,
         }
     }
 }

@@ -43,41 +43,20 @@ fn full_newton_converges_and_counts_work() {
 }
 
 #[test]
-fn reuse_across_solves_skips_the_jacobian_for_a_nearby_problem() {
+fn chord_steps_keep_the_jacobian_within_a_solve_and_each_solve_starts_fresh() {
     let opts = NewtonOptions {
         jacobian: JacobianUpdate::Reuse { max_age: 20, max_contraction: 0.9 },
-        reuse_across_solves: true,
         ..Default::default()
     };
     let mut newton = Newton::new(opts).unwrap();
     let mut x = [0.9, 0.8];
     let first = newton.solve(&mut Rosen { calls: 0 }, &mut x).unwrap();
-    assert!(first.jacobian_evaluations >= 1);
+    assert!(first.jacobian_evaluations < first.iterations, "{first:?}");
+    // The next solve, however near, builds its own Jacobian first.
     let mut y = [x[0] + 1e-4, x[1]];
     let second = newton.solve(&mut Rosen { calls: 0 }, &mut y).unwrap();
-    assert_eq!(second.jacobian_evaluations, 0, "{second:?}");
+    assert!(second.jacobian_evaluations >= 1, "{second:?}");
     assert!((y[0] - 1.0).abs() < 1e-9);
-}
-
-#[test]
-fn speculative_jacobian_saves_the_residual_pass_before_a_fresh_jacobian() {
-    let run = |speculative_jacobian: bool| {
-        let opts = NewtonOptions { reuse_across_solves: true, speculative_jacobian, ..Default::default() };
-        let mut newton = Newton::new(opts).unwrap();
-        newton.solve(&mut Rosen { calls: 0 }, &mut [0.9, 0.8]).unwrap();
-        let mut y = [1.05, 1.12];
-        let stats = newton.solve(&mut Rosen { calls: 0 }, &mut y).unwrap();
-        (y, stats)
-    };
-    let ((plain_x, plain), (spec_x, spec)) = (run(false), run(true));
-    assert!((plain_x[0] - spec_x[0]).abs() < 1e-12 && (plain_x[1] - spec_x[1]).abs() < 1e-12);
-    assert_eq!(plain.iterations, spec.iterations, "{plain:?} vs {spec:?}");
-    assert!(spec.residual_evaluations < plain.residual_evaluations, "{plain:?} vs {spec:?}");
-    assert!(
-        spec.residual_evaluations + spec.jacobian_evaluations
-            < plain.residual_evaluations + plain.jacobian_evaluations,
-        "{plain:?} vs {spec:?}"
-    );
 }
 
 #[test]

@@ -72,7 +72,7 @@ pub(crate) fn extrapolate(
         return Err("the run with step 2d took nearly the RK4 steps of the run it pairs with".into());
     }
     let model = ErrorModel::of(run, companions, order);
-    let grid = Grid { dt, tol: 1e-6 * dt };
+    let grid = TimeGrid { dt, tol: 1e-6 * dt };
     let corrections = corrections(run, companions, &model, grid);
     if corrections.len() < 2 {
         return Err("the runs share fewer than two instants".into());
@@ -124,7 +124,7 @@ pub(crate) fn extrapolate_space(
         space_divisor: space_divisor(run, run, space, false, space_growth),
         space_at_double_dt: false,
     };
-    let grid = Grid { dt, tol: 1e-6 * dt };
+    let grid = TimeGrid { dt, tol: 1e-6 * dt };
     let (mut i, tol) = (0, grid.tol);
     let corrections: Vec<(f64, Vec<f64>)> = space
         .rows
@@ -152,7 +152,7 @@ fn time_left(
     space: &RunResult,
     time: &RunResult,
     model: &ErrorModel,
-    grid: Grid,
+    grid: TimeGrid,
 ) -> Option<Vec<(f64, f64)>> {
     let (mut i, mut k, tol) = (0, 0, grid.tol);
     let lambda_h = run.stats.stiffness_per_rk4_step();
@@ -244,7 +244,7 @@ fn remainders(
     c: &CompanionRows,
     coarse: &RunResult,
     model: &ErrorModel,
-    grid: Grid,
+    grid: TimeGrid,
 ) -> Option<Vec<(f64, f64)>> {
     if coarse.columns != run.columns {
         return None;
@@ -304,7 +304,12 @@ pub(crate) const MIN_RK4_GROWTH: f64 = 2.0;
 
 /// At each instant the three runs share: the time and the correction `X − c(d, Δt)` of every
 /// column (index 0, the time column, unused).
-fn corrections(run: &RunResult, c: &CompanionRows, model: &ErrorModel, grid: Grid) -> Vec<(f64, Vec<f64>)> {
+fn corrections(
+    run: &RunResult,
+    c: &CompanionRows,
+    model: &ErrorModel,
+    grid: TimeGrid,
+) -> Vec<(f64, Vec<f64>)> {
     let (mut i, mut j, tol) = (0, 0, grid.tol);
     let mut out = Vec::new();
     for x2 in c.time.rows.iter().filter(|r| grid.on(r[0], 2.0)) {
@@ -318,12 +323,12 @@ fn corrections(run: &RunResult, c: &CompanionRows, model: &ErrorModel, grid: Gri
 
 /// The run's time grid, to tell the companions' regular rows from a last, shorter step's.
 #[derive(Clone, Copy)]
-struct Grid {
+struct TimeGrid {
     dt: f64,
     tol: f64,
 }
 
-impl Grid {
+impl TimeGrid {
     /// Whether `t` is a whole number of steps `multiple · Δt` from the start: a companion whose
     /// steps do not divide the run's end takes a shorter last one, and the error model does not
     /// hold at its end (the run's own last row then gets the interpolated correction).

@@ -7,9 +7,6 @@ pub mod extrapolate;
 pub mod precision;
 pub mod target;
 
-pub use self::estimate::{
-    ColumnError, ErrorEstimate, SPACE_ERROR_GROWTH_AT_HALF_DT, SpaceCompanion, run_with_error_estimate,
-    time_order,
-};
-pub use self::precision::{PrecisionError, PrecisionPoint, PrecisionReport, work_precision};
-pub use self::target::{AskedRun, Attempt, TargetedRun, ToleranceReport, run_as_asked, run_to_tolerance};
+pub use self::estimate::{SPACE_ERROR_GROWTH_AT_HALF_DT, run_with_error_estimate, time_order};
+pub use self::precision::{PrecisionError, work_precision};
+pub use self::target::{AskedRun, TargetedRun, run_as_asked, run_to_tolerance};

@@ -296,7 +296,7 @@ impl BoundaryConditions for JointSet {
         }
     }
 
-    /// The point loads at node `u` (the grid puts a node at each, [`Model::subintervals_for`]).
+    /// The point loads at node `u` (the grid puts a node at each, [`Model::subintervals_fitting_loads`]).
     fn jump(&self, u: f64, jump: &mut [f64]) -> bool {
         let mut any = false;
         for p in &self.point_loads {

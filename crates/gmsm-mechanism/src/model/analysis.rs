@@ -112,6 +112,11 @@ pub struct Tolerance {
 pub const DEFAULT_INTEGRATOR: Integrator = Integrator::GeneralizedAlpha { rho_inf: DEFAULT_RHO_INF };
 /// `ρ∞` of generalized-α when a scene gives none.
 pub const DEFAULT_RHO_INF: f64 = 0.9;
+/// Newmark's `(a1, a2)` when a scene names Newmark without them: the paper's average
+/// acceleration.
+pub const DEFAULT_NEWMARK: (f64, f64) = (0.5, 0.5);
+/// Whether a static solve counts its equilibrium's unstable directions when a scene does not say.
+pub const DEFAULT_STABILITY: bool = true;
 /// The paper's RK4 step in `u`.
 pub const DEFAULT_STEP: f64 = 0.005;
 /// The RK4 steps accepted: down to a million steps per link.
@@ -130,14 +135,22 @@ pub const DEFAULT_ENERGY_GUARD: f64 = 0.02;
 /// A setting that breaks its rule.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SettingError {
-    /// The key in `[analysis]`, e.g. `dt` or `integrator.a1`.
+    /// The table it is in: `analysis` or `path`.
+    pub table: &'static str,
+    /// The key in the table, e.g. `dt` or `integrator.a1`.
     pub field: String,
     /// The rule, with the offending value.
     pub message: String,
 }
 
+impl std::fmt::Display for SettingError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}.{}: {}", self.table, self.field, self.message)
+    }
+}
+
 fn broken(field: &str, message: String) -> SettingError {
-    SettingError { field: field.into(), message }
+    SettingError { table: "analysis", field: field.into(), message }
 }
 
 /// The rule of each setting: the value accepted, or what is wrong with it.
@@ -177,6 +190,14 @@ pub mod rules {
         match usize::try_from(n) {
             Ok(n) if (1..=MAX_SUBINTERVALS).contains(&n) => Ok(Subintervals::Count(n)),
             _ => Err(broken("subintervals", format!("must be between 1 and {MAX_SUBINTERVALS}, got {n}"))),
+        }
+    }
+
+    /// Subintervals given as a word: `"auto"` (chosen from the step's stiffness) is the one.
+    pub fn subintervals_word(w: &str) -> Result<Subintervals, SettingError> {
+        match w {
+            "auto" => Ok(Subintervals::Auto),
+            _ => Err(broken("subintervals", format!("must be a whole number or \"auto\", got \"{w}\""))),
         }
     }
 
@@ -235,8 +256,8 @@ pub struct Overrides {
     pub t_end: Option<f64>,
     /// Time step, s.
     pub dt: Option<f64>,
-    /// Shooting subintervals (0 means "auto").
-    pub subintervals: Option<usize>,
+    /// Shooting subintervals (the count is checked by [`rules::subintervals`]).
+    pub subintervals: Option<Subintervals>,
     /// RK4 step in `u`.
     pub step: Option<f64>,
 }
@@ -248,7 +269,7 @@ impl Overrides {
         for (field, given) in [("t_end", self.t_end.is_some()), ("dt", self.dt.is_some())] {
             if given && !a.dynamic {
                 let message = "does not apply to a static analysis (analysis.kind = \"static\")".into();
-                return Err(SettingError { field: field.into(), message });
+                return Err(broken(field, message));
             }
         }
         let mut out = a.clone();
@@ -260,8 +281,8 @@ impl Overrides {
         }
         if let Some(n) = self.subintervals {
             out.subintervals = match n {
-                0 => Subintervals::Auto,
-                n => rules::subintervals(i64::try_from(n).unwrap_or(i64::MAX))?,
+                Subintervals::Auto => Subintervals::Auto,
+                Subintervals::Count(n) => rules::subintervals(i64::try_from(n).unwrap_or(i64::MAX))?,
             };
         }
         if let Some(d) = self.step {

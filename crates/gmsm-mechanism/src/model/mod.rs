@@ -12,9 +12,9 @@ pub mod probe;
 use nalgebra::{Point2, Vector2};
 
 pub use self::analysis::{
-    Analysis, DEFAULT_ENERGY_GUARD, DEFAULT_INTEGRATOR, DEFAULT_RHO_INF, DEFAULT_STATIC_SUBINTERVALS,
-    DEFAULT_STEP, DEFAULT_STEP_CUTS, Extrapolation, Integrator, MAX_STEP_CUTS, MAX_SUBINTERVALS, Overrides,
-    STEP_RANGE, SettingError, Subintervals, Tolerance, rules,
+    Analysis, DEFAULT_ENERGY_GUARD, DEFAULT_INTEGRATOR, DEFAULT_NEWMARK, DEFAULT_RHO_INF, DEFAULT_STABILITY,
+    DEFAULT_STATIC_SUBINTERVALS, DEFAULT_STEP, DEFAULT_STEP_CUTS, Extrapolation, Integrator, MAX_STEP_CUTS,
+    MAX_SUBINTERVALS, Overrides, STEP_RANGE, SettingError, Subintervals, Tolerance, rules,
 };
 pub use self::joint::{
     Body, EndRef, GroundRotation, JointKind, JointSpec, LinearSpring, Load, PlateRotation, SliderRotation,
@@ -253,7 +253,7 @@ impl Model {
     /// The fewest subintervals, at least `n`, that put a node at every point load (a load at
     /// `u = 0.3` needs a multiple of 10), searched up to `max(n, 1000)`. The error names a load
     /// no such `N` fits.
-    pub fn subintervals_for(&self, n: usize) -> Result<usize, String> {
+    pub fn subintervals_fitting_loads(&self, n: usize) -> Result<usize, String> {
         let cap = n.max(1000);
         if let Some(k) = (n..=cap).find(|&k| self.fits_point_loads(k)) {
             return Ok(k);

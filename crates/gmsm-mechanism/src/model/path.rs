@@ -1,4 +1,8 @@
-//! A static scene's load path settings (`[path]`); the continuation is [`crate::path`].
+//! A static scene's load path settings (`[path]`) with their defaults and rules, which the
+//! scene parser, the command line and Python all check against; the continuation is
+//! [`crate::path`].
+
+use super::analysis::SettingError;
 
 /// A path's settings (`[path]` in a static scene).
 #[derive(Debug, Clone, PartialEq)]
@@ -40,6 +44,45 @@ impl Default for PathSettings {
             stability: true,
             switch_branch: false,
         }
+    }
+}
+
+impl PathSettings {
+    /// The settings, if every rule holds: `from` and `to` finite and different, the steps
+    /// positive with `min_step <= step <= max_step`, at least two points, a stop bound with
+    /// `min < max`.
+    pub fn checked(self) -> Result<Self, SettingError> {
+        let broken =
+            |field: &str, message: String| SettingError { table: "path", field: field.into(), message };
+        for (field, v) in [("from", self.from), ("to", self.to)] {
+            if !v.is_finite() {
+                return Err(broken(field, format!("must be finite, got {v}")));
+            }
+        }
+        if self.from == self.to {
+            return Err(broken("to", format!("must differ from `from` ({})", self.from)));
+        }
+        for (field, v) in [("step", self.step), ("max_step", self.max_step), ("min_step", self.min_step)] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(broken(field, format!("must be > 0, got {v}")));
+            }
+        }
+        if !(self.min_step <= self.step && self.step <= self.max_step) {
+            let (lo, step, hi) = (self.min_step, self.step, self.max_step);
+            return Err(broken(
+                "step",
+                format!("needs min_step <= step <= max_step, got {lo}, {step}, {hi}"),
+            ));
+        }
+        if self.max_points < 2 {
+            return Err(broken("max_points", format!("must be at least 2, got {}", self.max_points)));
+        }
+        if let Some(s) = &self.stop {
+            if s.min.is_nan() || s.max.is_nan() || s.min >= s.max {
+                return Err(broken("stop", "give min < max (or one of them) for the output's bound".into()));
+            }
+        }
+        Ok(self)
     }
 }
 

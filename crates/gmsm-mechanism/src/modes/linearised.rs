@@ -11,7 +11,7 @@
 //!   eigenvalues approximate the low spectrum, none missed.
 
 use faer::Mat;
-use gmsm_core::linalg::dot;
+use gmsm_core::linalg::{DenseLu, PatternMatrix, dot};
 use gmsm_core::{BoundaryConditions, Error as CoreError, LinearSolver, LinearSolverKind, MultipleShooting};
 use gmsm_core::{NonlinearProblem, OdeSystem};
 
@@ -21,54 +21,10 @@ use crate::joints::JointSet;
 use crate::link::{LinkProps, LinkSystem, PSI, X, Y, build_link};
 use crate::model::Model;
 
-/// A matrix in pattern form, as the shooting problem writes its Jacobian.
-pub(crate) struct PatternMatrix {
-    /// `(row, column)` of every value; duplicates are summed.
-    pub pattern: Vec<(usize, usize)>,
-    pub values: Vec<f64>,
-}
-
 /// `det A` of the `m × m` matrix in pattern form as `(ln |det|, sign)` (sign 0 when singular),
 /// from a dense LU.
 pub(crate) fn log_det(m: usize, matrix: &PatternMatrix) -> (f64, f64) {
-    let a = matrix.dense(m);
-    let lu = a.partial_piv_lu();
-    let (mut log, mut sign) = (0.0, 1.0);
-    let u = lu.U();
-    for i in 0..m {
-        let d = u[(i, i)];
-        if d == 0.0 || !d.is_finite() {
-            return (f64::NEG_INFINITY, 0.0);
-        }
-        log += d.abs().ln();
-        sign *= d.signum();
-    }
-    // The permutation's parity, by its cycles.
-    let forward = lu.P().arrays().0;
-    let mut seen = vec![false; m];
-    for start in 0..m {
-        let (mut k, mut length) = (start, 0);
-        while !seen[k] {
-            seen[k] = true;
-            k = forward[k];
-            length += 1;
-        }
-        if length > 0 && length % 2 == 0 {
-            sign = -sign;
-        }
-    }
-    (log, sign)
-}
-
-impl PatternMatrix {
-    /// The `m × m` dense matrix (duplicates summed).
-    pub(crate) fn dense(&self, m: usize) -> Mat<f64> {
-        let mut a = Mat::<f64>::zeros(m, m);
-        for (&(r, c), v) in self.pattern.iter().zip(&self.values) {
-            a[(r, c)] += v;
-        }
-        a
-    }
+    DenseLu::new(matrix.dense(m).as_ref()).log_det()
 }
 
 /// The linearised problem about one equilibrium.

@@ -22,6 +22,8 @@ pub(crate) mod linearised;
 use std::time::Instant;
 
 use faer::Mat;
+use gmsm_core::Illinois;
+use gmsm_core::linalg::{DenseLu, PatternMatrix};
 
 use self::linearised::Linearised;
 use crate::equilibrium::{Equilibrium, find_equilibrium};
@@ -81,13 +83,12 @@ fn pencil_spectrum(
     s_ref: f64,
     want: usize,
 ) -> Result<(Vec<f64>, usize), String> {
-    use faer::linalg::solvers::Solve;
     let (k, m): (Mat<f64>, Mat<f64>) = lin.pencil(intervals);
     let mut sigma = -0.61803 * s_ref;
     let (mut real, mut complex) = (Vec::<f64>::new(), 0);
     for pass in 0..12 {
         let shifted = &k - sigma * &m;
-        let c = shifted.partial_piv_lu().solve(&m);
+        let c = DenseLu::new(shifted.as_ref()).solve(m.as_ref());
         if !c.col_iter().all(|col| col.iter().all(|v| v.is_finite())) {
             sigma = if sigma < 0.0 { sigma * 1.37 } else { sigma * 1.0137 + 0.1 * s_ref };
             continue; // σ hit an eigenvalue
@@ -146,48 +147,36 @@ fn polish(lin: &mut Linearised, s0: f64, lo: f64, hi: f64, s_ref: f64) -> Result
         Ok(sign * (log - log0).exp())
     };
     // Outward from s0 on both sides, doubling, until the sign changes.
-    let mut bracket = None;
+    let mut found = None;
     let mut step = 1e-5 * s0.abs().max(floor);
     let f0 = sign0;
-    while bracket.is_none() {
+    while found.is_none() {
         let (a, b) = ((s0 - step).max(lo), (s0 + step).min(hi));
         let (fa, fb) = (f(a)?, f(b)?);
         if fb * f0 <= 0.0 {
-            bracket = Some((s0, f0, b, fb));
+            found = Some(Illinois::new(s0, f0, b, fb));
         } else if fa * f0 <= 0.0 {
-            bracket = Some((a, fa, s0, f0));
+            found = Some(Illinois::new(a, fa, s0, f0));
         } else if a <= lo && b >= hi {
             return Ok(None);
         }
         step *= 4.0;
     }
-    let (mut a, mut fa, mut b, mut fb) = bracket.expect("found");
-    let mut side = 0;
+    let mut bracket = found.expect("found");
     for _ in 0..200 {
-        if fb == 0.0 {
-            return Ok(Some(b));
+        if bracket.fb == 0.0 {
+            return Ok(Some(bracket.b));
         }
-        if fa == 0.0 {
-            return Ok(Some(a));
+        if bracket.fa == 0.0 {
+            return Ok(Some(bracket.a));
         }
-        let c = (a * fb - b * fa) / (fb - fa);
-        if (b - a).abs() <= 1e-14 * c.abs().max(floor) {
+        let c = bracket.trial();
+        if bracket.width() <= 1e-14 * c.abs().max(floor) {
             return Ok(Some(c));
         }
-        let fc = f(c)?;
-        if fc * fb < 0.0 {
-            (a, fa) = (b, fb);
-            (b, fb) = (c, fc);
-            side = 0;
-        } else {
-            (b, fb) = (c, fc);
-            side += 1;
-            if side >= 2 {
-                fa *= 0.5; // Illinois: the stale end's weight halves
-            }
-        }
+        bracket.update(c, f(c)?);
     }
-    Ok(Some(0.5 * (a + b)))
+    Ok(Some(bracket.midpoint()))
 }
 
 /// The mode shape at `s`: every link's displacement at the RK4 grid points, scaled so that the
@@ -344,7 +333,7 @@ fn odd_below_zero(lin: &mut Linearised, estimates: &[f64], s_ref: f64) -> Result
 
 /// `sign(det A) |det A|^(1/m)` of the `m × m` matrix in pattern form: continuous, of moderate
 /// size, zero where `A` is singular (a bifurcation along a path).
-pub(crate) fn signed_det(m: usize, matrix: &linearised::PatternMatrix) -> f64 {
+pub(crate) fn signed_det(m: usize, matrix: &PatternMatrix) -> f64 {
     let (log, sign) = linearised::log_det(m, matrix);
     sign * (log / m as f64).exp()
 }

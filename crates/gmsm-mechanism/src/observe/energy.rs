@@ -2,24 +2,37 @@
 //! half-step grid, and the generalized (force, displacement) pairs whose work the inputs do.
 
 use super::configuration::Configuration;
+use crate::grid::{nearest_point, simpson, simpson_weight};
 use crate::joints::{Lumped, Term};
 use crate::link::{DE, DPSI, PSI, X, Y};
 use crate::model::{EndRef, GroundRotation, JointKind, Load, Model};
 
-/// The energy columns of every run, `energy.NAME`, in output order: [`Energy::values`] gives
-/// them in this order. A damped scene adds [`DAMPING_COLUMN`] after them.
-pub const ENERGY_COLUMNS: [&str; 5] = ["kinetic", "strain", "potential", "input_work", "total"];
+/// Where an energy column's value lives in an [`Energy`].
+type Field = fn(&mut Energy) -> &mut f64;
+
+/// The energy columns of every run, `energy.NAME`, in output order, with the field each
+/// holds; a damped scene adds [`DAMPING_COLUMN`] after them. The one place of the names and
+/// their order: [`energy_columns`], [`Energy::values`] and [`Energy::reader`] read it.
+const COLUMNS: [(&str, Field); 5] = [
+    ("kinetic", |e| &mut e.kinetic),
+    ("strain", |e| &mut e.strain),
+    ("potential", |e| &mut e.potential),
+    ("input_work", |e| &mut e.input_work),
+    ("total", |e| &mut e.total),
+];
 
 /// The column of the energy dissipated by viscous damping since `t = 0`, in damped scenes.
 pub const DAMPING_COLUMN: &str = "damping";
 
+/// The energy columns and their fields, the damping column last when `damped`.
+fn columns(damped: bool) -> impl Iterator<Item = (&'static str, Field)> {
+    let damping: (&str, Field) = (DAMPING_COLUMN, |e| &mut e.dissipated);
+    COLUMNS.into_iter().chain(damped.then_some(damping))
+}
+
 /// The energy columns of `model`'s runs, in output order.
 pub fn energy_columns(model: &Model) -> Vec<&'static str> {
-    let mut columns = ENERGY_COLUMNS.to_vec();
-    if model.is_damped() {
-        columns.push(DAMPING_COLUMN);
-    }
-    columns
+    columns(model.is_damped()).map(|(name, _)| name).collect()
 }
 
 /// Energies at one instant, J.
@@ -43,11 +56,29 @@ pub struct Energy {
 impl Energy {
     /// The values in the order of [`energy_columns`]: the damping column when `damped`.
     pub fn values(&self, damped: bool) -> Vec<f64> {
-        let mut v = vec![self.kinetic, self.strain, self.potential, self.input_work, self.total];
-        if damped {
-            v.push(self.dissipated);
+        let mut e = *self;
+        columns(damped).map(|(_, field)| *field(&mut e)).collect()
+    }
+
+    /// How to read energies off rows of output columns, `index(name)` the position of
+    /// `energy.NAME`: `None` when a column is missing, but for the damping column, which reads
+    /// as 0 when absent (an undamped scene's).
+    pub fn reader(index: impl Fn(&str) -> Option<usize>) -> Option<impl Fn(&[f64]) -> Energy> {
+        let mut at = Vec::new();
+        for (name, field) in columns(true) {
+            match index(name) {
+                Some(k) => at.push((k, field)),
+                None if name == DAMPING_COLUMN => {}
+                None => return None,
+            }
         }
-        v
+        Some(move |row: &[f64]| {
+            let mut e = Energy::default();
+            for (k, field) in &at {
+                *field(&mut e) = row[*k];
+            }
+            e
+        })
     }
 
     /// `total + dissipated`: constant for an exact solution, damped or not. What it loses or
@@ -117,12 +148,6 @@ fn lumped_energy(model: &Model, config: &impl Configuration) -> Energy {
     e
 }
 
-/// Simpson's rule over `u ∈ [0, 1]` on the half-step grid of `points` points.
-fn simpson(points: usize, f: &dyn Fn(usize) -> f64) -> f64 {
-    let h = 1.0 / ((points - 1) / 2) as f64;
-    (0..(points - 1) / 2).map(|g| h / 6.0 * (f(2 * g) + 4.0 * f(2 * g + 1) + f(2 * g + 2))).sum::<f64>()
-}
-
 /// The energies of a configuration that has received `input_work` and dissipated `dissipated`
 /// by damping since `t = 0`.
 pub fn energy(model: &Model, config: &impl Configuration, input_work: f64, dissipated: f64) -> Energy {
@@ -164,7 +189,7 @@ pub fn energy(model: &Model, config: &impl Configuration, input_work: f64, dissi
             });
         for load in &p.point_loads {
             // Dead, hence conservative: the potential is minus the work, −(F · r + M ψ) at u.
-            let k = (load.u * (points - 1) as f64).round() as usize;
+            let k = nearest_point(load.u, points);
             let q = &s.q[k * n..(k + 1) * n];
             e.potential -= load.force[0] * q[X] + load.force[1] * q[Y] + load.moment * q[PSI];
         }
@@ -204,19 +229,11 @@ pub fn generalized_loads(model: &Model, config: &impl Configuration, t: f64) -> 
     for (i, spec) in model.links.iter().enumerate().filter(|(_, s)| s.props.pressure != [0.0; 2]) {
         let (p, s) = (&spec.props, config.profile(i));
         let (n, points) = (s.n, s.points());
-        let panels = (points - 1) / 2;
         for k in 0..points {
-            let weight = if k == 0 || k == points - 1 {
-                1.0
-            } else if k % 2 == 1 {
-                4.0
-            } else {
-                2.0
-            };
             let u = k as f64 / (points - 1) as f64;
             let q = &s.q[k * n..(k + 1) * n];
             let pn = p.pressure[0] + (p.pressure[1] - p.pressure[0]) * u;
-            let w = p.length * weight / (6.0 * panels as f64) * pn;
+            let w = p.length * simpson_weight(k, points) * pn;
             out.push((-w * q[PSI].sin(), q[X]));
             out.push((w * q[PSI].cos(), q[Y]));
         }

@@ -18,177 +18,26 @@ pub(crate) mod problem;
 
 use std::time::Instant;
 
-use gmsm_core::NonlinearProblem;
-use gmsm_core::linalg::dot;
-use gmsm_core::{
-    Error as CoreError, LinearSolver, LinearSolverKind, MultipleShooting, Newton, NewtonOptions,
-};
-use serde::Serialize;
-
 use self::problem::{PathProblem, links_at};
 use crate::equilibrium::{Equilibrium, failure_hint, ramped_props, static_grid};
 use crate::error::SimError;
 use crate::grid::Grid;
 use crate::grid::{LinkProfile, initial_unknowns, march_profiles};
 use crate::joints::JointSet;
-use crate::model::Model;
-pub use crate::model::{PathSettings, PathStop};
-use crate::modes::linearised::PatternMatrix;
+use crate::model::{Model, PathSettings};
 use crate::modes::unstable_directions;
 use crate::observe::probe_columns;
-use crate::results::StaticResult;
+use crate::results::{PathPoint, PathResult, PointKind, StaticResult};
 use crate::statics::static_result;
+use gmsm_core::NonlinearProblem;
+use gmsm_core::linalg::{DenseLu, PatternMatrix, dot};
+use gmsm_core::{
+    Error as CoreError, Illinois, LinearSolver, LinearSolverKind, MultipleShooting, Newton, NewtonOptions,
+};
 
 /// Most the tangent may turn in one step, rad: more, and the corrector may have jumped to
 /// another branch.
 pub const MAX_TURN: f64 = 0.5;
-
-/// What a path point is.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum PointKind {
-    /// An ordinary point.
-    Regular,
-    /// A limit point: `dλ/ds = 0` (a load maximum or minimum).
-    Limit,
-    /// A bifurcation: the unstable count changes while `λ` goes on.
-    Bifurcation,
-    /// The first point.
-    Start,
-    /// The last point.
-    End,
-}
-
-impl PointKind {
-    /// Lower-case name, as the outputs write it.
-    pub fn name(self) -> &'static str {
-        match self {
-            PointKind::Regular => "regular",
-            PointKind::Limit => "limit",
-            PointKind::Bifurcation => "bifurcation",
-            PointKind::Start => "start",
-            PointKind::End => "end",
-        }
-    }
-}
-
-/// One equilibrium of the path.
-#[derive(Debug, Clone)]
-pub struct PathPoint {
-    /// The load factor.
-    pub lambda: f64,
-    /// What it is.
-    pub kind: PointKind,
-    /// Unstable directions (`None`: not counted).
-    pub unstable: Option<usize>,
-    /// `dλ/ds` of the unit tangent (scaled unknowns): its sign change marks a limit point.
-    pub slope: f64,
-    /// The equilibrium: outputs, shapes, reactions, strain energy.
-    pub equilibrium: StaticResult,
-}
-
-/// An equilibrium path.
-#[derive(Debug, Clone)]
-pub struct PathResult {
-    /// The scene's name.
-    pub scene: String,
-    /// In path order (a located limit or bifurcation point in its place).
-    pub points: Vec<PathPoint>,
-    /// Why it ended: the end value, the point count, the output bound, or a failure.
-    pub stop: String,
-    /// Newton iterations over the path.
-    pub newton_iterations: usize,
-    /// Wall time, s.
-    pub wall_time: f64,
-}
-
-impl PathResult {
-    /// The columns of [`to_csv`](Self::to_csv).
-    pub fn columns(&self) -> Vec<String> {
-        let mut c = vec!["lambda".to_string()];
-        if let Some(p) = self.points.first() {
-            c.extend(p.equilibrium.outputs().into_iter().map(|(k, _)| k));
-        }
-        c.extend(["unstable".to_string(), "kind".to_string()]);
-        c
-    }
-
-    /// The output `name` along the path.
-    pub fn column(&self, name: &str) -> Option<Vec<f64>> {
-        if name == "lambda" {
-            return Some(self.points.iter().map(|p| p.lambda).collect());
-        }
-        self.points
-            .iter()
-            .map(|p| p.equilibrium.outputs().into_iter().find(|(k, _)| k == name).map(|(_, v)| v))
-            .collect()
-    }
-
-    /// CSV: `lambda`, every output, `unstable` (empty when not counted), `kind`.
-    pub fn to_csv(&self) -> String {
-        let mut s = self.columns().join(",");
-        s.push('\n');
-        for p in &self.points {
-            let mut line = vec![crate::results::csv_number(p.lambda)];
-            line.extend(p.equilibrium.outputs().into_iter().map(|(_, v)| crate::results::csv_number(v)));
-            line.push(p.unstable.map_or(String::new(), |n| n.to_string()));
-            line.push(p.kind.name().to_string());
-            s.push_str(&line.join(","));
-            s.push('\n');
-        }
-        s
-    }
-
-    /// The deformed shapes of the start, limit, bifurcation and end points as CSV: `point`
-    /// (its row, from 0), then the columns of [`StaticResult::shapes_csv`].
-    pub fn shapes_csv(&self) -> String {
-        let mut s = String::from("point,link,u,x,y,psi,axial,shear,moment,stress\n");
-        for (i, p) in self.points.iter().enumerate().filter(|(_, p)| p.kind != PointKind::Regular) {
-            for line in p.equilibrium.shapes_csv().lines().skip(1) {
-                s.push_str(&format!("{i},{line}\n"));
-            }
-        }
-        s
-    }
-
-    /// JSON: `{"scene", "columns", "rows", "kinds", "unstable", "stop", "newton_iterations",
-    /// "wall_time"}`.
-    pub fn to_json(&self) -> String {
-        #[derive(Serialize)]
-        struct Doc<'a> {
-            scene: &'a str,
-            columns: Vec<String>,
-            rows: Vec<Vec<f64>>,
-            kinds: Vec<&'static str>,
-            unstable: Vec<Option<usize>>,
-            stop: &'a str,
-            newton_iterations: usize,
-            wall_time: f64,
-        }
-        let mut columns = self.columns();
-        columns.truncate(columns.len() - 2);
-        let rows = self
-            .points
-            .iter()
-            .map(|p| {
-                std::iter::once(p.lambda).chain(p.equilibrium.outputs().into_iter().map(|(_, v)| v)).collect()
-            })
-            .collect();
-        let doc = Doc {
-            scene: &self.scene,
-            columns,
-            rows,
-            kinds: self.points.iter().map(|p| p.kind.name()).collect(),
-            unstable: self.points.iter().map(|p| p.unstable).collect(),
-            stop: &self.stop,
-            newton_iterations: self.newton_iterations,
-            wall_time: self.wall_time,
-        };
-        let mut s = serde_json::to_string(&doc).expect("a path serializes to JSON");
-        s.push('\n');
-        s
-    }
-}
 
 /// A converged point in unknowns `z = (μ, λ)` with its unit tangent (scaled).
 struct Point {
@@ -308,11 +157,10 @@ impl<'m> Tracer<'m> {
         f1: f64,
         f: impl Fn(&mut Self, &Point) -> Result<f64, CoreError>,
     ) -> Result<Point, CoreError> {
-        let (mut a, mut fa, mut b, mut fb) = (0.0, f0, ds, f1);
+        let mut bracket = Illinois::new(0.0, f0, ds, f1);
         let mut best = None;
-        let mut side = 0;
         for _ in 0..40 {
-            let mut c = (a * fb - b * fa) / (fb - fa);
+            let mut c = bracket.trial();
             // Right at a bifurcation the corrector does not converge (both branches cross
             // there, its matrix is singular): a failed trial is retried halfway along the
             // bracket, and when that fails too, the last converged trial, as close as the
@@ -320,7 +168,7 @@ impl<'m> Tracer<'m> {
             let p = match self.step(from, c) {
                 Ok(p) => p,
                 Err(e) => {
-                    c = 0.5 * (a + b);
+                    c = bracket.midpoint();
                     match (self.step(from, c), best) {
                         (Ok(p), _) => p,
                         (Err(_), Some(p)) => return Ok(p),
@@ -331,22 +179,12 @@ impl<'m> Tracer<'m> {
             let fc = f(self, &p)?;
             // Relative to the ends' values: dλ/ds in scaled unknowns is small throughout when
             // λ's scale is large (a path to 1e3 found a maximum 1.3e-5 short of it at 1e-10).
-            let done = fc.abs() <= 1e-10 * f0.abs().max(f1.abs()) || (b - a).abs() <= 1e-9 * ds.abs();
+            let done = fc.abs() <= 1e-10 * f0.abs().max(f1.abs()) || bracket.width() <= 1e-9 * ds.abs();
             best = Some(p);
             if done {
                 break;
             }
-            if fc * fb < 0.0 {
-                (a, fa) = (b, fb);
-                (b, fb) = (c, fc);
-                side = 0;
-            } else {
-                (b, fb) = (c, fc);
-                side += 1;
-                if side >= 2 {
-                    fa *= 0.5;
-                }
-            }
+            bracket.update(c, fc);
         }
         Ok(best.expect("at least one trial"))
     }
@@ -371,9 +209,7 @@ pub fn trace_path(model: &Model, path: &PathSettings) -> Result<PathResult, SimE
             "links {floating:?} are not connected to ground: a load path needs a ground or slider joint"
         )));
     }
-    if !(path.from.is_finite() && path.to.is_finite() && path.from != path.to) {
-        return Err(SimError::Setup(format!("[path] from = {} and to = {} must differ", path.from, path.to)));
-    }
+    let path = &path.clone().checked().map_err(|e| SimError::Setup(e.to_string()))?;
     if let Some(stop) = &path.stop {
         let columns: Vec<String> = probe_columns(model);
         let known = columns.contains(&stop.output)
@@ -562,10 +398,10 @@ fn branch_tangent(tracer: &mut Tracer, p: &Point) -> Result<Vec<f64>, CoreError>
     for i in 0..m {
         a[(i, i)] += 1e-12 * big;
     }
-    let lu = a.partial_piv_lu();
+    let lu = DenseLu::new(a.as_ref());
     let mut v = faer::Mat::<f64>::from_fn(m, 1, |i, _| 1.0 + 0.37 * ((i * 7919) % 13) as f64);
     for _ in 0..2 {
-        v = faer::linalg::solvers::Solve::solve(&lu, &v);
+        v = lu.solve(v.as_ref());
         let n = (0..m).map(|i| v[(i, 0)].abs()).fold(0.0f64, f64::max);
         v = faer::Mat::from_fn(m, 1, |i, _| v[(i, 0)] / n);
     }

@@ -5,8 +5,9 @@ use super::check::Validator;
 use super::error::SceneError;
 use super::schema::{AnalysisDef, ExtrapolateDef, IntegratorDef, SubintervalsDef};
 use crate::model::{
-    Analysis, DEFAULT_ENERGY_GUARD, DEFAULT_INTEGRATOR, DEFAULT_STATIC_SUBINTERVALS, DEFAULT_STEP,
-    DEFAULT_STEP_CUTS, Extrapolation, Model, Subintervals, Tolerance, rules,
+    Analysis, DEFAULT_ENERGY_GUARD, DEFAULT_INTEGRATOR, DEFAULT_NEWMARK, DEFAULT_RHO_INF, DEFAULT_STABILITY,
+    DEFAULT_STATIC_SUBINTERVALS, DEFAULT_STEP, DEFAULT_STEP_CUTS, Extrapolation, Model, Subintervals,
+    Tolerance, rules,
 };
 use crate::observe::probe_columns;
 
@@ -38,24 +39,18 @@ impl Validator<'_> {
         let integrator = match &a.integrator {
             None => DEFAULT_INTEGRATOR,
             Some(IntegratorDef::Newmark { a1, a2 }) => {
-                rules::newmark(*a1, *a2).map_err(|e| self.setting(e))?
+                let (a1, a2) = (a1.unwrap_or(DEFAULT_NEWMARK.0), a2.unwrap_or(DEFAULT_NEWMARK.1));
+                rules::newmark(a1, a2).map_err(|e| self.setting(e))?
             }
             Some(IntegratorDef::GeneralizedAlpha { rho_inf }) => {
-                rules::generalized_alpha(*rho_inf).map_err(|e| self.setting(e))?
+                rules::generalized_alpha(rho_inf.unwrap_or(DEFAULT_RHO_INF)).map_err(|e| self.setting(e))?
             }
         };
         let subintervals = match &a.subintervals {
             None if dynamic => Subintervals::Auto,
             None => Subintervals::Count(DEFAULT_STATIC_SUBINTERVALS),
             Some(SubintervalsDef::Count(n)) => rules::subintervals(*n).map_err(|e| self.setting(e))?,
-            Some(SubintervalsDef::Word(w)) if w == "auto" => Subintervals::Auto,
-            Some(SubintervalsDef::Word(w)) => {
-                return Err(self.err(
-                    t,
-                    "subintervals",
-                    format!("must be a whole number or \"auto\", got \"{w}\""),
-                ));
-            }
+            Some(SubintervalsDef::Word(w)) => rules::subintervals_word(w).map_err(|e| self.setting(e))?,
         };
         let step = match a.step {
             Some(v) => rules::step(v).map_err(|e| self.setting(e))?,
@@ -73,7 +68,7 @@ impl Validator<'_> {
             None => DEFAULT_ENERGY_GUARD,
             Some(g) => rules::energy_guard(g).map_err(|e| self.setting(e))?,
         };
-        let stability = a.stability.unwrap_or(true);
+        let stability = a.stability.unwrap_or(DEFAULT_STABILITY);
         let tolerance = self.tolerance(a, dynamic)?;
         let extrapolate = self.extrapolation(a.extrapolate.as_ref(), dynamic)?;
         Ok(Analysis {

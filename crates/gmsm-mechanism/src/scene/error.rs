@@ -77,14 +77,9 @@ pub enum SceneError {
 }
 
 impl SceneError {
-    /// An analysis setting of `origin` (a file, `command line`) that breaks its rule.
+    /// An analysis or path setting of `origin` (a file, `command line`) that breaks its rule.
     pub fn setting(origin: &str, e: SettingError) -> Self {
-        SceneError::Invalid {
-            file: origin.into(),
-            table: "analysis".into(),
-            field: e.field,
-            message: e.message,
-        }
+        SceneError::Invalid { file: origin.into(), table: e.table.into(), field: e.field, message: e.message }
     }
 
     /// A joint of `origin` whose equations do not match its ends.

@@ -25,7 +25,7 @@ fn solve_briefly(mut m: Model, thorough: bool) {
         }
         // A scene with a path (the shapes scene's): a few of its points, and its lowest mode.
         if let Some(p) = &m.path {
-            let p = crate::path::PathSettings {
+            let p = crate::model::PathSettings {
                 max_points: p.max_points.min(4),
                 stability: p.stability && thorough,
                 ..p.clone()

@@ -5,11 +5,12 @@ use super::check::Validator;
 use super::error::SceneError;
 use super::schema::{PathDef, SceneFile};
 use crate::link::Fixed;
-use crate::model::{Analysis, EndRef, GroundRotation, JointKind, Load, Model};
+use crate::model::{Analysis, GroundRotation, JointKind, Load, Model};
 use crate::model::{PathSettings, PathStop};
 
 impl Validator<'_> {
-    /// The path's settings, each checked; defaults from [`PathSettings::default`].
+    /// The path's settings, defaults from [`PathSettings::default`], checked by
+    /// [`PathSettings::checked`].
     pub(super) fn path(&self, raw: &PathDef, analysis: &Analysis) -> Result<PathSettings, SceneError> {
         let t = "path";
         if analysis.dynamic {
@@ -20,63 +21,29 @@ impl Validator<'_> {
             ));
         }
         let d = PathSettings::default();
-        let finite = |field: &str, v: Option<f64>, default: f64| match v {
-            Some(v) if !v.is_finite() => Err(self.err(t, field, format!("must be finite, got {v}"))),
-            Some(v) => Ok(v),
-            None => Ok(default),
-        };
-        let positive = |field: &str, v: Option<f64>, default: f64| match v {
-            Some(v) if !(v.is_finite() && v > 0.0) => {
-                Err(self.err(t, field, format!("must be > 0, got {v}")))
-            }
-            Some(v) => Ok(v),
-            None => Ok(default),
-        };
-        let (from, to) = (finite("from", raw.from, d.from)?, finite("to", raw.to, d.to)?);
-        if from == to {
-            return Err(self.err(t, "to", format!("must differ from `from` ({from})")));
-        }
-        let (step, max_step, min_step) = (
-            positive("step", raw.step, d.step)?,
-            positive("max_step", raw.max_step, d.max_step)?,
-            positive("min_step", raw.min_step, d.min_step)?,
-        );
-        if !(min_step <= step && step <= max_step) {
-            return Err(self.err(
-                t,
-                "step",
-                format!("needs min_step <= step <= max_step, got {min_step}, {step}, {max_step}"),
-            ));
-        }
-        let max_points = raw.max_points.unwrap_or(d.max_points);
-        if max_points < 2 {
-            return Err(self.err(t, "max_points", format!("must be at least 2, got {max_points}")));
-        }
         let stop = match &raw.stop {
             None => None,
-            Some(s) => {
-                let (min, max) = (s.min.unwrap_or(f64::NEG_INFINITY), s.max.unwrap_or(f64::INFINITY));
-                if s.min.is_none() && s.max.is_none() || min >= max || min.is_nan() || max.is_nan() {
-                    return Err(self.err(
-                        t,
-                        "stop",
-                        "give min < max (or one of them) for the output's bound",
-                    ));
-                }
-                Some(PathStop { output: s.output.clone(), min, max })
+            Some(s) if s.min.is_none() && s.max.is_none() => {
+                return Err(self.err(t, "stop", "give min < max (or one of them) for the output's bound"));
             }
+            Some(s) => Some(PathStop {
+                output: s.output.clone(),
+                min: s.min.unwrap_or(f64::NEG_INFINITY),
+                max: s.max.unwrap_or(f64::INFINITY),
+            }),
         };
-        Ok(PathSettings {
-            from,
-            to,
-            step,
-            max_step,
-            min_step,
-            max_points,
+        let settings = PathSettings {
+            from: raw.from.unwrap_or(d.from),
+            to: raw.to.unwrap_or(d.to),
+            step: raw.step.unwrap_or(d.step),
+            max_step: raw.max_step.unwrap_or(d.max_step),
+            min_step: raw.min_step.unwrap_or(d.min_step),
+            max_points: raw.max_points.unwrap_or(d.max_points),
             stop,
             stability: raw.stability.unwrap_or(d.stability),
             switch_branch: raw.switch_branch.unwrap_or(d.switch_branch),
-        })
+        };
+        settings.checked().map_err(|e| self.setting(e))
     }
 }
 
@@ -94,9 +61,6 @@ impl Validator<'_> {
         if names.is_empty() {
             return Err(self.err("path", "loads", "names no load: leave it out to scale every load"));
         }
-        let end_name = |model: &Model, e: &EndRef| {
-            format!("{}.{}", model.links[e.link].name, if e.at_end { "end" } else { "start" })
-        };
         for name in names {
             let point_load = raw.loads.iter().any(|l| &l.name == name);
             let link = model.links.iter().find(|l| &l.name == name);
@@ -104,7 +68,7 @@ impl Validator<'_> {
                 link.is_some_and(|l| l.props.load != [[0.0; 2]; 2] || l.props.pressure != [0.0; 2]);
             let joint = model.joints.iter().find(|j| &j.name == name);
             let joint_loaded = joint.is_some_and(|j| carries_load(&j.kind));
-            let hold = model.holds.iter().any(|h| &end_name(model, &h.end) == name);
+            let hold = model.holds.iter().any(|h| &model.end_name(h.end) == name);
             let gravity = name == "gravity" && model.analysis.gravity != [0.0; 2];
             if !(point_load || link_loaded || joint_loaded || hold || gravity) {
                 let why = if link.is_some() {
@@ -135,7 +99,7 @@ impl Validator<'_> {
         for j in &mut model.joints {
             j.fixed_load = !named(&j.name);
         }
-        let held: Vec<String> = model.holds.iter().map(|h| end_name(model, &h.end)).collect();
+        let held: Vec<String> = model.holds.iter().map(|h| model.end_name(h.end)).collect();
         for (h, end) in model.holds.iter_mut().zip(held) {
             h.fixed = !named(&end);
         }

@@ -7,8 +7,6 @@ use std::collections::BTreeMap;
 use serde::Deserialize;
 use toml::{Spanned, Table, Value};
 
-use crate::model::DEFAULT_RHO_INF;
-
 /// A whole scene file.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -116,24 +114,8 @@ pub(super) struct AnalysisDef {
 #[derive(Debug, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub(super) enum IntegratorDef {
-    Newmark {
-        #[serde(default = "half")]
-        a1: f64,
-        #[serde(default = "half")]
-        a2: f64,
-    },
-    GeneralizedAlpha {
-        #[serde(default = "default_rho_inf")]
-        rho_inf: f64,
-    },
-}
-
-pub(super) fn half() -> f64 {
-    0.5
-}
-
-fn default_rho_inf() -> f64 {
-    DEFAULT_RHO_INF
+    Newmark { a1: Option<f64>, a2: Option<f64> },
+    GeneralizedAlpha { rho_inf: Option<f64> },
 }
 
 /// `extrapolate = true | false | "space"`; a value of another type is refused with what is

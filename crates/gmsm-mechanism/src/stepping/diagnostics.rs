@@ -3,7 +3,7 @@
 //! verdict, and the naming of too few subintervals.
 
 use super::Simulation;
-use super::solver::{stiffness_exponent, subintervals_for};
+use super::solver::{auto_subintervals_for, stiffness_exponent};
 use super::state::RunState;
 use super::watch::kinematic_name;
 use crate::error::{InstabilityCheck, SimError};
@@ -62,7 +62,7 @@ impl Simulation {
         let e = self.classify_instability(e);
         let SimError::StepFailed { t, step, source } = e else { return e };
         let lambda = stiffness_exponent(&self.problem.model, self.problem.scheme.ca(self.problem.dt));
-        let needed = subintervals_for(lambda);
+        let needed = auto_subintervals_for(lambda);
         let subintervals = self.state.grid.subintervals();
         if subintervals < needed {
             return SimError::TooFewSubintervals { t, step, subintervals, needed, lambda, source };

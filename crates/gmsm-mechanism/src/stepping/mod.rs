@@ -51,10 +51,10 @@ use std::time::Instant;
 use gmsm_core::{Newton, ShootingBuffers};
 
 pub use self::solver::{
-    COARSE_LAMBDA_PER_RK4_STEP, MAX_LAMBDA_PER_RK4_STEP, MAX_LAMBDA_PER_SUBINTERVAL, MAX_SUBINTERVALS,
+    COARSE_LAMBDA_PER_RK4_STEP, MAX_AUTO_SUBINTERVALS, MAX_LAMBDA_PER_RK4_STEP, MAX_LAMBDA_PER_SUBINTERVAL,
     auto_subintervals, stiffness_exponent,
 };
-use self::solver::{dynamic_newton_options, subintervals_for, too_stiff_for};
+use self::solver::{auto_subintervals_for, dynamic_newton_options, too_stiff_for};
 use self::state::RunState;
 use self::watch::Watch;
 use crate::equilibrium::static_links;
@@ -115,19 +115,18 @@ impl Simulation {
                 model.name
             )));
         }
-        rules::step(model.analysis.step)
-            .map_err(|e| SimError::Setup(format!("analysis.{}: {}", e.field, e.message)))?;
+        rules::step(model.analysis.step).map_err(|e| SimError::Setup(e.to_string()))?;
         let scheme = Scheme::of(model.analysis.integrator);
         let dt = model.analysis.dt;
         let lambda = stiffness_exponent(&model, scheme.ca(dt));
-        let automatic = subintervals_for(lambda);
+        let automatic = auto_subintervals_for(lambda);
         let (n_sub, raised_from) = match model.analysis.subintervals {
             // Too few to be accurate even where Newton converges: raised, and reported.
             Subintervals::Count(n) if too_stiff_for(lambda, n, model.analysis.step) => (automatic, Some(n)),
             Subintervals::Count(n) => (n, None),
             Subintervals::Auto => (automatic, None),
         };
-        let n_sub = model.subintervals_for(n_sub).map_err(SimError::Setup)?;
+        let n_sub = model.subintervals_fitting_loads(n_sub).map_err(SimError::Setup)?;
         let grid = Grid::new(n_sub, model.analysis.step);
         let state = RunState::at_rest(&model, grid, &static_links(&model));
         let links = model.links.iter().map(|l| build_link(l.props.clone(), true)).collect();

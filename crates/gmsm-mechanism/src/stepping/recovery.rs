@@ -4,7 +4,7 @@
 use gmsm_core::{Error as CoreError, steps_for};
 
 use super::Simulation;
-use super::solver::{MAX_SUBINTERVALS, auto_subintervals};
+use super::solver::{MAX_AUTO_SUBINTERVALS, auto_subintervals};
 use crate::error::SimError;
 use crate::grid::{Grid, unknowns_from_profiles};
 use crate::integrator::Scheme;
@@ -45,12 +45,12 @@ impl Simulation {
 
     /// Raises `N` on the same RK4 grid (`N' m' = N m` RK4 steps per link), so that the
     /// history, the profiles and the link terms carry over untouched: the smallest such
-    /// `N' ≥ max(2N, automatic N for a step h)`, at most [`MAX_SUBINTERVALS`]. `false` when there is none.
+    /// `N' ≥ max(2N, automatic N for a step h)`, at most [`MAX_AUTO_SUBINTERVALS`]. `false` when there is none.
     pub(super) fn refine_subintervals(&mut self, h: f64, scheme: Scheme) -> bool {
         let total = self.state.grid.steps();
         let (old, d) = (self.state.grid.subintervals(), self.state.grid.shooting.max_step);
         let want = (2 * old).max(auto_subintervals(&self.problem.model, scheme.ca(h)));
-        let Some(new) = (want..=total.min(MAX_SUBINTERVALS))
+        let Some(new) = (want..=total.min(MAX_AUTO_SUBINTERVALS))
             .find(|&k| k * steps_for(1.0 / k as f64, d) == total && self.problem.model.fits_point_loads(k))
         else {
             return false;
@@ -79,10 +79,8 @@ impl Simulation {
         auto_subintervals(&self.problem.model, scheme.ca(0.5 * h)) <= 4 * self.state.grid.subintervals()
     }
 
-    /// After steps of another length: the extrapolation history and the kept factorisation
-    /// no longer fit the next step.
+    /// After steps of another length: the extrapolation history no longer fits the next step.
     pub(super) fn restart_after_substeps(&mut self) {
-        self.newton.forget_jacobian();
         self.state.predictor.clear();
     }
 }

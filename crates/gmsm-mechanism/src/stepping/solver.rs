@@ -1,8 +1,9 @@
 //! How a time step is discretised in `u` and solved: the stiffness of the time-discrete u-ODE,
 //! the automatic number of subintervals it asks for, and Newton's settings for a step.
 
-use gmsm_core::{JacobianUpdate, NewtonOptions, RelativeTolerance, steps_for};
+use gmsm_core::{JacobianUpdate, NewtonOptions, RelativeTolerance};
 
+use crate::grid::Grid;
 use crate::link::LinkProps;
 use crate::model::Model;
 
@@ -49,13 +50,8 @@ pub const MAX_LAMBDA_PER_RK4_STEP: f64 = 2.5;
 /// than [`MAX_LAMBDA_PER_SUBINTERVAL`] per subinterval, or an RK4 step (`d`, or the subinterval
 /// when shorter) past [`MAX_LAMBDA_PER_RK4_STEP`].
 pub(super) fn too_stiff_for(lambda: f64, n: usize, d: f64) -> bool {
-    lambda > MAX_LAMBDA_PER_SUBINTERVAL * n as f64 || lambda * rk4_step(n, d) > MAX_LAMBDA_PER_RK4_STEP
-}
-
-/// The RK4 step in `u` of a grid of `n` subintervals and largest step `d`.
-pub(super) fn rk4_step(n: usize, d: f64) -> f64 {
-    let span = 1.0 / n as f64;
-    span / steps_for(span, d) as f64
+    lambda > MAX_LAMBDA_PER_SUBINTERVAL * n as f64
+        || lambda * Grid::new(n, d).rk4_step() > MAX_LAMBDA_PER_RK4_STEP
 }
 
 /// `λ h` above which a run's summary warns that the RK4 step resolves the step's stiffness
@@ -68,16 +64,16 @@ pub const COARSE_LAMBDA_PER_RK4_STEP: f64 = 0.5;
 
 /// Most subintervals per link that a step is given, automatically or by a recovery: beyond it
 /// the shooting matrix grows past what a step's Newton solve costs at the shipped scenes' speed.
-pub const MAX_SUBINTERVALS: usize = 400;
+pub const MAX_AUTO_SUBINTERVALS: usize = 400;
 
-/// The automatic number of subintervals: `max(4, ⌈λ/2⌉)`, at most [`MAX_SUBINTERVALS`].
+/// The automatic number of subintervals: `max(4, ⌈λ/2⌉)`, at most [`MAX_AUTO_SUBINTERVALS`].
 pub fn auto_subintervals(model: &Model, ca: f64) -> usize {
-    subintervals_for(stiffness_exponent(model, ca))
+    auto_subintervals_for(stiffness_exponent(model, ca))
 }
 
 /// [`auto_subintervals`] for a known `λ`.
-pub(super) fn subintervals_for(lambda: f64) -> usize {
-    ((lambda / 2.0).ceil() as usize).clamp(4, MAX_SUBINTERVALS)
+pub(super) fn auto_subintervals_for(lambda: f64) -> usize {
+    ((lambda / 2.0).ceil() as usize).clamp(4, MAX_AUTO_SUBINTERVALS)
 }
 
 /// Scaled residual tolerance of a time step (see [`dynamic_newton_options`]).
@@ -141,8 +137,6 @@ pub(super) fn dynamic_newton_options() -> NewtonOptions {
         // Reusing factorisations across steps (modified Newton) needed 3.4-6.3 iterations at no
         // gain.
         jacobian: JacobianUpdate::Reuse { max_age: 8, max_contraction: CHORD_CONTRACTION },
-        reuse_across_solves: false,
-        speculative_jacobian: false,
         ..Default::default()
     }
 }

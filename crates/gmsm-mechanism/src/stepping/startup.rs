@@ -17,7 +17,7 @@
 //! and polished on the finer one.
 
 use super::Simulation;
-use super::solver::{MAX_SUBINTERVALS, auto_subintervals, stiffness_exponent, too_stiff_for};
+use super::solver::{MAX_AUTO_SUBINTERVALS, auto_subintervals, stiffness_exponent, too_stiff_for};
 use super::state::{LinkState, RunState};
 use super::velocities::{RigidVelocity, apply_velocities, initial_velocities, starts_moving};
 use crate::equilibrium::{failure_hint, solve_with_continuation, static_links};
@@ -144,13 +144,13 @@ impl Simulation {
 
     /// The pre-step's length: shorter than the first release sub-step, `Δt/2^(m+3)`, so that the
     /// start it gives is resolved, but no shorter than the u-ODE allows. Its stiffness exponent
-    /// grows as `τ^(-1/2)`, and past `λ = 2·MAX_SUBINTERVALS` no grid resolves it (the
+    /// grows as `τ^(-1/2)`, and past `λ = 2·MAX_AUTO_SUBINTERVALS` no grid resolves it (the
     /// Berzeri–Shabana pendulum, `EI/(ρA L⁴) = 4e-4 s⁻²`: `λ = 5900` at `τ = 2e-6 s`, a singular
     /// shooting matrix). So `τ` doubles until `λ` fits, at most to `Δt`: the accelerations are then
     /// averages over a longer first interval, still consistent with the loads at `t = 0`.
     fn pre_step_length(&self, pre: Scheme) -> f64 {
         let dt = self.problem.dt;
-        let resolvable = 2.0 * MAX_SUBINTERVALS as f64;
+        let resolvable = 2.0 * MAX_AUTO_SUBINTERVALS as f64;
         let mut tau = dt / f64::powi(2.0, RELEASE_SUBSTEPS as i32 + 3);
         while tau < dt && stiffness_exponent(&self.problem.model, pre.ca(tau)) > resolvable {
             tau *= 2.0;
@@ -314,7 +314,6 @@ impl Simulation {
         sizes.extend((1..=m).rev().map(|k| dt / f64::powi(2.0, k as i32)));
         let r = sizes.iter().try_for_each(|&h| {
             self.coarsen_for_substep(h);
-            self.newton.forget_jacobian();
             self.advance(h, scheme, 0)
         });
         self.back_on_scene_grid();

@@ -10,10 +10,13 @@
 //! rigid-body mass matrices), by the SVD of the constraints in the metric of `M`. Velocities given
 //! that contradict the joints are an error.
 
-use nalgebra::{DMatrix, DVector, Matrix3};
+use faer::Mat;
+use gmsm_core::linalg::least_norm_solution;
+use nalgebra::Matrix3;
 
 use super::state::RunState;
 use crate::error::SimError;
+use crate::grid::simpson;
 use crate::joints::{Equation, JointSet, eval_constraint, is_kinematic};
 use crate::link::{PSI, X, Y};
 use crate::model::Model;
@@ -65,18 +68,7 @@ fn link_mass_matrix(model: &Model, q0: &[f64], q1: &[f64], i: usize) -> Matrix3<
         let points = 129;
         let u = |k: usize| k as f64 / (points - 1) as f64;
         let r = |k: usize| spec.position(u(k)) - spec.start;
-        let weight = |k: usize| {
-            if k == 0 || k == points - 1 {
-                1.0
-            } else if k % 2 == 1 {
-                4.0
-            } else {
-                2.0
-            }
-        };
-        let simpson = |f: &dyn Fn(usize) -> f64| {
-            (0..points).map(|k| weight(k) * f(k)).sum::<f64>() / (3.0 * (points - 1) as f64)
-        };
+        let simpson = |f: &dyn Fn(usize) -> f64| simpson(points, f);
         // Mass and rotary inertia per length relative to u = 0.
         let (fa, fi) = (|k: usize| p.section_ratios(u(k)).0, |k: usize| p.section_ratios(u(k)).1);
         let per_length = p.rho_a * p.length;
@@ -137,23 +129,23 @@ pub(super) fn initial_velocities(
             pick(2, w);
         }
     }
-    let a = DMatrix::from_fn(rows.len(), unknowns, |r, c| rows[r].0[c]);
-    let b = DVector::from_iterator(rows.len(), rows.iter().map(|r| r.1));
-    let mut m = DMatrix::<f64>::zeros(unknowns, unknowns);
+    let a = Mat::from_fn(rows.len(), unknowns, |r, c| rows[r].0[c]);
+    let b: Vec<f64> = rows.iter().map(|r| r.1).collect();
+    let mut m = Mat::<f64>::zeros(unknowns, unknowns);
     for i in 0..model.links.len() {
-        m.view_mut((3 * i, 3 * i), (3, 3)).copy_from(&link_mass_matrix(model, &q0, &q1, i));
+        let mi = link_mass_matrix(model, &q0, &q1, i);
+        for (r, c) in (0..3).flat_map(|r| (0..3).map(move |c| (r, c))) {
+            m[(3 * i + r, 3 * i + c)] = mi[(r, c)];
+        }
     }
     let setup = |message: String| SimError::Setup(format!("initial velocities: {message}"));
-    let chol = m.cholesky().ok_or_else(|| setup("the links' mass matrix is not positive".into()))?;
-    // z = L⁻ᵀ y with y the least-norm solution of (A L⁻ᵀ) y = b.
-    let l_inv_t = chol.l().transpose().try_inverse().ok_or_else(|| setup("singular mass matrix".into()))?;
-    let scaled = &a * &l_inv_t;
-    let svd = scaled.clone().svd(true, true);
-    let tol = 1e-10 * svd.singular_values.max();
-    let y = svd.solve(&b, tol).map_err(|e| setup(e.to_string()))?;
-    let z = &l_inv_t * y;
-    let misfit = (&a * &z - &b).amax();
-    if misfit > 1e-8 * (1.0 + b.amax()) {
+    let z = least_norm_solution(a.as_ref(), &b, m.as_ref())
+        .map_err(|e| setup(format!("the links' rigid-body mass matrix as the metric: {e}")))?;
+    let misfit = (0..rows.len())
+        .map(|r| (rows[r].0.iter().zip(&z).map(|(a, z)| a * z).sum::<f64>() - b[r]).abs())
+        .fold(0.0f64, f64::max);
+    let b_max = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if misfit > 1e-8 * (1.0 + b_max) {
         return Err(setup(format!(
             "the velocities given contradict the joints (a joint condition is violated at a rate of {misfit:.3e}): \
              give fewer of them, or ones the joints allow"

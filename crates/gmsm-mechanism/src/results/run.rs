@@ -1,16 +1,12 @@
-//! What a run or a static solve returns: time series with statistics, the partial result of a
-//! run that stopped, static equilibria; and how each is written (CSV, JSON).
+//! A run's result: time series with statistics, the partial result of a run that stopped, the
+//! energy audit; and how it is written (CSV, JSON).
 
 use std::io::{self, Write};
 
 use serde::Serialize;
 use serde::ser::SerializeMap;
 
-mod csv;
-mod modes;
-
-pub use self::csv::csv_number;
-pub use self::modes::{Mode, ModeKind, ModeShape, ModesResult};
+use super::csv::csv_number;
 use crate::error::SimError;
 use crate::observe::energy::{DAMPING_COLUMN, Energy};
 
@@ -58,142 +54,6 @@ impl RunStats {
     /// Mean Newton iterations per step.
     pub fn mean_iterations(&self) -> f64 {
         self.newton_iterations as f64 / self.steps.max(1) as f64
-    }
-}
-
-/// The result of a static solve.
-#[derive(Debug, Clone)]
-pub struct StaticResult {
-    /// Converged shooting unknowns.
-    pub unknowns: Vec<f64>,
-    /// Probe values (`probe.quantity`, value).
-    pub probes: Vec<(String, f64)>,
-    /// Strain energy, J.
-    pub strain_energy: f64,
-    /// Wall time, s.
-    pub wall_time: f64,
-    /// Every link's deformed shape and section forces along it.
-    pub shapes: Vec<LinkShape>,
-    /// What each ground joint and slider exerts on the links.
-    pub reactions: Vec<Reaction>,
-    /// Newton's work: iterations summed over the load steps, and the load steps (1 when the
-    /// full load converged at once).
-    pub newton_iterations: usize,
-    /// Load steps of the continuation.
-    pub load_steps: usize,
-    /// The equilibrium's unstable directions (eigenvalues `ω² < 0` of the linearised
-    /// mechanism, [`crate::modes`]): 0 stable; `None` when they could not be counted.
-    pub unstable: Option<usize>,
-}
-
-/// A link's deformed shape at the RK4 grid points (a point load's `u` twice: below, then above).
-#[derive(Debug, Clone, Default, PartialEq, Serialize)]
-pub struct LinkShape {
-    /// The link's name.
-    pub link: String,
-    /// Arc-length parameter.
-    pub u: Vec<f64>,
-    /// Position, m.
-    pub x: Vec<f64>,
-    /// .
-    pub y: Vec<f64>,
-    /// Tangent angle, rad.
-    pub psi: Vec<f64>,
-    /// Axial force, N (tension positive).
-    pub axial: Vec<f64>,
-    /// Shear force along the left normal, N.
-    pub shear: Vec<f64>,
-    /// Bending moment, N m (counter-clockwise).
-    pub moment: Vec<f64>,
-    /// The larger outer-fibre stress magnitude, Pa (empty when the section has no fibre).
-    pub stress: Vec<f64>,
-    /// The unstressed position at the same `u`, m: the undeformed link to draw beside it.
-    pub x0: Vec<f64>,
-    /// .
-    pub y0: Vec<f64>,
-}
-
-/// The force and moment a ground joint or slider exerts on the link ends it holds.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Reaction {
-    /// The joint's name.
-    pub joint: String,
-    /// `[F_x, F_y]`, N.
-    pub force: [f64; 2],
-    /// `M`, N m (counter-clockwise).
-    pub moment: f64,
-}
-
-impl StaticResult {
-    /// A probe value by column name.
-    pub fn probe(&self, name: &str) -> Option<f64> {
-        self.probes.iter().find(|(n, _)| n == name).map(|(_, v)| *v)
-    }
-
-    /// The labelled scalar outputs: the probe columns, then `JOINT.Fx`, `JOINT.Fy`, `JOINT.M`
-    /// of every reaction, then `energy.strain`.
-    pub fn outputs(&self) -> Vec<(String, f64)> {
-        let mut out = self.probes.clone();
-        for r in &self.reactions {
-            out.push((format!("{}.Fx", r.joint), r.force[0]));
-            out.push((format!("{}.Fy", r.joint), r.force[1]));
-            out.push((format!("{}.M", r.joint), r.moment));
-        }
-        out.push(("energy.strain".into(), self.strain_energy));
-        out
-    }
-
-    /// CSV text: the labelled outputs ([`Self::outputs`]) as columns, then one row of values.
-    pub fn to_csv(&self) -> String {
-        let outputs = self.outputs();
-        let header: Vec<&str> = outputs.iter().map(|(k, _)| k.as_str()).collect();
-        let values: Vec<String> = outputs.iter().map(|(_, v)| csv_number(*v)).collect();
-        format!("{}\n{}\n", header.join(","), values.join(","))
-    }
-
-    /// The deformed shapes as CSV: `link,u,x,y,psi,axial,shear,moment,stress` (stress empty
-    /// where the section has no outer fibre), one line per point.
-    pub fn shapes_csv(&self) -> String {
-        let mut s = String::from("link,u,x,y,psi,axial,shear,moment,stress\n");
-        for l in &self.shapes {
-            for k in 0..l.u.len() {
-                let values = [l.u[k], l.x[k], l.y[k], l.psi[k], l.axial[k], l.shear[k], l.moment[k]];
-                let line: Vec<String> = values.iter().map(|v| csv_number(*v)).collect();
-                let stress = l.stress.get(k).map_or(String::new(), |v| csv_number(*v));
-                s.push_str(&format!("{},{},{stress}\n", l.link, line.join(",")));
-            }
-        }
-        s
-    }
-
-    /// JSON: `{"outputs": {name: value}, "reactions": [...], "shapes": [...], "strain_energy",
-    /// "newton_iterations", "load_steps", "wall_time"}`.
-    pub fn to_json(&self) -> String {
-        #[derive(Serialize)]
-        struct Doc<'a> {
-            outputs: serde_json::Map<String, serde_json::Value>,
-            reactions: &'a [Reaction],
-            shapes: &'a [LinkShape],
-            strain_energy: f64,
-            newton_iterations: usize,
-            load_steps: usize,
-            unstable: Option<usize>,
-            wall_time: f64,
-        }
-        let outputs = self.outputs().into_iter().map(|(k, v)| (k, serde_json::json!(v))).collect();
-        let doc = Doc {
-            outputs,
-            reactions: &self.reactions,
-            shapes: &self.shapes,
-            strain_energy: self.strain_energy,
-            newton_iterations: self.newton_iterations,
-            load_steps: self.load_steps,
-            unstable: self.unstable,
-            wall_time: self.wall_time,
-        };
-        let mut text = serde_json::to_string_pretty(&doc).expect("a static result serializes to JSON");
-        text.push('\n');
-        text
     }
 }
 
@@ -347,18 +207,8 @@ impl RunResult {
     /// The energies of every row, from the `energy.*` columns.
     pub fn energies(&self) -> Option<Vec<Energy>> {
         let col = |name: &str| self.columns.iter().position(|c| c.strip_prefix("energy.") == Some(name));
-        let (k, s, p, w, t) =
-            (col("kinetic")?, col("strain")?, col("potential")?, col("input_work")?, col("total")?);
-        let d = col(DAMPING_COLUMN);
-        let energy = |r: &Vec<f64>| Energy {
-            kinetic: r[k],
-            strain: r[s],
-            potential: r[p],
-            input_work: r[w],
-            dissipated: d.map_or(0.0, |d| r[d]),
-            total: r[t],
-        };
-        Some(self.rows.iter().map(energy).collect())
+        let read = Energy::reader(col)?;
+        Some(self.rows.iter().map(|r| read(r)).collect())
     }
 
     /// The drift of the energy balance over the run, against the energy in play.

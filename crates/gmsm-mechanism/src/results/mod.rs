@@ -1,0 +1,39 @@
+//! What every analysis returns, and how it is written: this module owns every output format.
+//!
+//! | result | file |
+//! |---|---|
+//! | a run: time series, statistics, a stopped run's partial result, the energy audit | `run.rs` |
+//! | a static solve: outputs, shapes and section forces, reactions | `statics.rs` |
+//! | natural modes and their shapes | `modes.rs` |
+//! | an equilibrium path and its points | `path.rs` |
+//! | a run's error estimate | `estimate.rs` |
+//! | what a run to a tolerance reports | `tolerance.rs` |
+//! | a work-precision report | `precision.rs` |
+//! | how every CSV writes a number | `csv.rs` |
+//! | which files a result goes to, by the output path's extension | `files.rs` |
+//! | a design study's row of metrics for a case | `metrics.rs` |
+//!
+//! The computations that make them live elsewhere (`statics`, `stepping`, `modes`, `path`,
+//! `accuracy`); a result type here knows how it is written, and nothing about how it was made.
+
+mod csv;
+mod estimate;
+mod files;
+mod metrics;
+mod modes;
+mod path;
+mod precision;
+mod run;
+mod statics;
+mod tolerance;
+
+pub use self::csv::csv_number;
+pub use self::estimate::{ColumnError, ErrorEstimate, SpaceCompanion};
+pub use self::files::{run_text, write_csv, write_modes, write_path, write_run, write_static};
+pub use self::metrics::{run_metrics, static_metrics};
+pub use self::modes::{Mode, ModeKind, ModeShape, ModesResult};
+pub use self::path::{PathPoint, PathResult, PointKind};
+pub use self::precision::{PrecisionPoint, PrecisionReport};
+pub use self::run::{EnergyDrift, RunFailure, RunResult, RunStats};
+pub use self::statics::{LinkShape, Reaction, StaticResult};
+pub use self::tolerance::{Attempt, ToleranceReport};
