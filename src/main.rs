@@ -11,7 +11,7 @@ use gmsm::mechanism::observe::{check_column, probe_columns};
 use gmsm::mechanism::path::trace_path;
 use gmsm::mechanism::progress::TerminalProgress;
 use gmsm::mechanism::results;
-use gmsm::mechanism::scene::apply_overrides;
+use gmsm::mechanism::scene::{SceneError, apply_overrides};
 use gmsm::mechanism::statics::solve_static;
 use gmsm::mechanism::stepping::Simulation;
 
@@ -174,16 +174,82 @@ enum Command {
     },
 }
 
+/// Why a command did not succeed. Every command returns it with `?`; [`CliError::exit_code`] is
+/// the one mapping to exit codes, and `main` the one place it is printed.
+#[derive(Debug, thiserror::Error)]
+enum CliError {
+    /// Bad input: a scene, an override, a flag, a probe name (exit 2).
+    #[error("{0}")]
+    Input(String),
+    /// An output that could not be written (exit 2).
+    #[error("cannot write {path}: {source}")]
+    Write {
+        /// The output path.
+        path: String,
+        /// What the system said.
+        source: std::io::Error,
+    },
+    /// A solve or run that stopped, with what became of its output (exit 1).
+    #[error("{0}")]
+    Solver(String),
+    /// Cases of a sweep that failed; the others ran, and every row says why (exit 1).
+    #[error("{failed} of {cases} cases failed (their rows say why)")]
+    CasesFailed {
+        /// Cases that failed.
+        failed: usize,
+        /// Cases run.
+        cases: usize,
+    },
+}
+
+impl CliError {
+    /// 2 for bad input and unwritable outputs, 1 for a solver that stopped.
+    fn exit_code(&self) -> ExitCode {
+        match self {
+            CliError::Input(_) | CliError::Write { .. } => ExitCode::from(2),
+            CliError::Solver(_) | CliError::CasesFailed { .. } => ExitCode::from(1),
+        }
+    }
+
+    fn input(e: impl std::fmt::Display) -> Self {
+        CliError::Input(e.to_string())
+    }
+
+    fn solver(e: impl std::fmt::Display) -> Self {
+        CliError::Solver(e.to_string())
+    }
+
+    fn write(path: &str) -> impl FnOnce(std::io::Error) -> Self + '_ {
+        move |source| CliError::Write { path: path.to_string(), source }
+    }
+}
+
+impl From<SceneError> for CliError {
+    fn from(e: SceneError) -> Self {
+        CliError::input(e)
+    }
+}
+
 fn main() -> ExitCode {
-    match Cli::parse().command {
-        Command::Run { scene, t_end, dt, subintervals, step, output, quiet, no_estimate } => run(
-            &scene,
-            Overrides { t_end, dt, subintervals: subintervals.map(count_or_auto), step },
-            output,
-            quiet,
-            !no_estimate,
-        ),
-        Command::Check { scene } => check(&scene),
+    match execute(Cli::parse().command) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            e.exit_code()
+        }
+    }
+}
+
+fn execute(command: Command) -> Result<(), CliError> {
+    match command {
+        Command::Run { scene, t_end, dt, subintervals, step, output, quiet, no_estimate } => {
+            let overrides = Overrides { t_end, dt, subintervals: subintervals.map(count_or_auto), step };
+            run(&scene, overrides, output, quiet, !no_estimate)
+        }
+        Command::Check { scene } => {
+            say!("{}", gmsm::check::report(&scene.load()?));
+            Ok(())
+        }
         Command::Sweep { scene, set, jobs, output, quiet, estimate } => {
             sweep(&scene, &set, SweepOptions { jobs, output, quiet, estimate })
         }
@@ -198,67 +264,57 @@ fn main() -> ExitCode {
                 let description = builtin::load(name).map(|m| m.description).unwrap_or_default();
                 sayln!("{name:<22} {description}");
             }
-            ExitCode::SUCCESS
+            Ok(())
         }
-        Command::Show { name } => match builtin::text(&name) {
-            Some(text) => {
-                say!("{text}");
-                ExitCode::SUCCESS
-            }
-            None => input_error(builtin::not_found(&name)),
-        },
+        Command::Show { name } => {
+            let text = builtin::text(&name).ok_or_else(|| CliError::input(builtin::not_found(&name)))?;
+            say!("{text}");
+            Ok(())
+        }
     }
 }
 
-/// Exit code 2: bad input; 1: the solver stopped early (what was computed is written).
+/// A scene with the command line's analysis overrides applied.
+fn load_with(scene: &SceneArg, overrides: &Overrides) -> Result<Model, CliError> {
+    let mut model = scene.load()?;
+    apply_overrides(&mut model, overrides, "command line")?;
+    Ok(model)
+}
+
+/// Prints the paths written, unless quiet.
+fn wrote(paths: &[String], quiet: bool) {
+    if !quiet {
+        paths.iter().for_each(|p| sayln!("  wrote {p}"));
+    }
+}
+
+/// A static or dynamic run of the scene, written to `output`.
 fn run(
     scene: &SceneArg,
     overrides: Overrides,
     output: Option<String>,
     quiet: bool,
     estimate: bool,
-) -> ExitCode {
-    let mut model = match scene.load() {
-        Ok(m) => m,
-        Err(e) => return input_error(e),
-    };
-    if let Err(e) = apply_overrides(&mut model, &overrides, "command line") {
-        return input_error(e);
-    }
+) -> Result<(), CliError> {
+    let model = load_with(scene, &overrides)?;
     let output = output.unwrap_or_else(|| format!("{}.csv", model.name));
     if !quiet {
         say!("{}", gmsm::warnings(&model));
     }
-    if !model.analysis.dynamic {
-        return match solve_static(&model) {
-            Ok(r) => {
-                if !quiet {
-                    say!("{}", gmsm::static_summary(&model.name, &r));
-                }
-                match results::write_static(&r, &output) {
-                    Ok(paths) => {
-                        if !quiet {
-                            paths.iter().for_each(|p| sayln!("  wrote {p}"));
-                        }
-                        ExitCode::SUCCESS
-                    }
-                    Err(e) => {
-                        eprintln!("error: cannot write {output}: {e}");
-                        ExitCode::from(2)
-                    }
-                }
-            }
-            Err(e) => {
-                eprintln!("error: {e}");
-                ExitCode::from(1)
-            }
-        };
+    if model.analysis.dynamic {
+        return run_dynamic(model, &output, quiet, estimate);
     }
-    run_dynamic(model, &output, quiet, estimate)
+    let r = solve_static(&model).map_err(CliError::solver)?;
+    if !quiet {
+        say!("{}", gmsm::static_summary(&model.name, &r));
+    }
+    wrote(&results::write_static(&r, &output).map_err(CliError::write(&output))?, quiet);
+    Ok(())
 }
 
 /// A dynamic run: as given, or (`analysis.tolerance`) at the steps that meet the tolerance.
-fn run_dynamic(model: Model, output: &str, quiet: bool, estimate: bool) -> ExitCode {
+/// A run that stops writes what it computed, and the error says so.
+fn run_dynamic(model: Model, output: &str, quiet: bool, estimate: bool) -> Result<(), CliError> {
     let name = model.name.clone();
     let mut progress = TerminalProgress::new(!quiet);
     let observe = |s: &Simulation, t_end: f64| progress.update(s.t(), t_end);
@@ -268,13 +324,7 @@ fn run_dynamic(model: Model, output: &str, quiet: bool, estimate: bool) -> ExitC
     if model.analysis.extrapolate.is_on() && !estimate && !quiet {
         sayln!("  note: --no-estimate is ignored: analysis.extrapolate needs the estimate's companion runs");
     }
-    let mut sim = match Simulation::new(model) {
-        Ok(s) => s,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(1);
-        }
-    };
+    let mut sim = Simulation::new(model).map_err(CliError::solver)?;
     let AskedRun { outcome, estimate: errors, tolerance: target } =
         run_as_asked(&mut sim, None, estimate, observe);
     let dt = sim.dt();
@@ -293,43 +343,31 @@ fn run_dynamic(model: Model, output: &str, quiet: bool, estimate: bool) -> ExitC
             sayln!("  {}", r.line());
         }
     }
-    let text = results::run_text(&res, output, errors.as_ref(), target.as_ref());
-    let written = write_or_fail(output, &text, quiet);
-    match failure {
-        Some(f) => {
-            eprintln!("error: {}", f.error);
-            eprintln!(
-                "stopped at t = {t:.6} s after {} steps; {output} holds everything up to there",
-                res.stats.steps
-            );
-            ExitCode::from(1)
-        }
-        None => written,
+    let written = results::write_run(&res, output, errors.as_ref(), target.as_ref());
+    if written.is_ok() {
+        wrote(&[output.to_string()], quiet);
+    }
+    match (failure, written) {
+        (None, written) => written.map_err(CliError::write(output)),
+        (Some(f), Ok(())) => Err(CliError::Solver(format!(
+            "{}\nstopped at t = {t:.6} s after {} steps; {output} holds everything up to there",
+            f.error, res.stats.steps
+        ))),
+        (Some(f), Err(e)) => Err(CliError::Solver(format!(
+            "{}\nstopped at t = {t:.6} s after {} steps; the steps computed could not be written: cannot write {output}: {e}",
+            f.error, res.stats.steps
+        ))),
     }
 }
 
-fn write_or_fail(path: &str, text: &str, quiet: bool) -> ExitCode {
-    match std::fs::write(path, text) {
-        Ok(()) => {
-            if !quiet {
-                sayln!("  wrote {path}");
-            }
-            ExitCode::SUCCESS
-        }
-        Err(e) => {
-            eprintln!("error: cannot write {path}: {e}");
-            ExitCode::from(2)
-        }
-    }
-}
-
-/// Exit code 2: bad input; 1: the first equilibrium was not found (a path that stops later
-/// writes what it traced and says why).
-fn path(scene: &SceneArg, to: Option<f64>, points: Option<usize>, output: Option<String>) -> ExitCode {
-    let model = match scene.load() {
-        Ok(m) => m,
-        Err(e) => return input_error(e),
-    };
+/// The load path of a static scene (its `[path]`, with `--to` and `--points`).
+fn path(
+    scene: &SceneArg,
+    to: Option<f64>,
+    points: Option<usize>,
+    output: Option<String>,
+) -> Result<(), CliError> {
+    let model = scene.load()?;
     let mut settings = model.path.clone().unwrap_or_default();
     if let Some(to) = to {
         settings.to = to;
@@ -337,55 +375,29 @@ fn path(scene: &SceneArg, to: Option<f64>, points: Option<usize>, output: Option
     if let Some(n) = points {
         settings.max_points = n;
     }
-    let settings = match settings.checked() {
-        Ok(s) => s,
-        Err(e) => return input_error(gmsm::mechanism::scene::SceneError::setting("command line", e)),
-    };
+    let settings = settings.checked().map_err(|e| SceneError::setting("command line", e))?;
     say!("{}", gmsm::warnings(&model));
     let output = output.unwrap_or_else(|| format!("{}.path.csv", model.name));
-    report(trace_path(&model, &settings), gmsm::path_summary, results::write_path, &output)
+    let r = trace_path(&model, &settings).map_err(CliError::solver)?;
+    say!("{}", gmsm::path_summary(&r));
+    wrote(&results::write_path(&r, &output).map_err(CliError::write(&output))?, false);
+    Ok(())
 }
 
-/// Exit code 2: bad input; 1: the equilibrium or a frequency was not found.
-fn modes(scene: &SceneArg, count: usize, overrides: Overrides, output: Option<String>) -> ExitCode {
-    let mut model = match scene.load() {
-        Ok(m) => m,
-        Err(e) => return input_error(e),
-    };
-    if let Err(e) = apply_overrides(&mut model, &overrides, "command line") {
-        return input_error(e);
-    }
+/// The lowest natural modes about the scene's static equilibrium.
+fn modes(
+    scene: &SceneArg,
+    count: usize,
+    overrides: Overrides,
+    output: Option<String>,
+) -> Result<(), CliError> {
+    let model = load_with(scene, &overrides)?;
     say!("{}", gmsm::warnings(&model));
     let output = output.unwrap_or_else(|| format!("{}.modes.csv", model.name));
-    report(natural_modes(&model, count), gmsm::modes_summary, results::write_modes, &output)
-}
-
-/// Prints an analysis' summary and writes it to `output` (exit 2 when that fails), or prints
-/// its error (exit 1).
-fn report<R, E: std::fmt::Display>(
-    outcome: Result<R, E>,
-    summary: fn(&R) -> String,
-    write: fn(&R, &str) -> std::io::Result<Vec<String>>,
-    output: &str,
-) -> ExitCode {
-    let r = match outcome {
-        Ok(r) => r,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(1);
-        }
-    };
-    say!("{}", summary(&r));
-    match write(&r, output) {
-        Ok(paths) => {
-            paths.iter().for_each(|p| sayln!("  wrote {p}"));
-            ExitCode::SUCCESS
-        }
-        Err(e) => {
-            eprintln!("error: cannot write {output}: {e}");
-            ExitCode::from(2)
-        }
-    }
+    let r = natural_modes(&model, count).map_err(CliError::solver)?;
+    say!("{}", gmsm::modes_summary(&r));
+    wrote(&results::write_modes(&r, &output).map_err(CliError::write(&output))?, false);
+    Ok(())
 }
 
 /// `--subintervals N`: 0 is automatic.
@@ -393,45 +405,29 @@ fn count_or_auto(n: usize) -> Subintervals {
     if n == 0 { Subintervals::Auto } else { Subintervals::Count(n) }
 }
 
-fn input_error(e: impl std::fmt::Display) -> ExitCode {
-    eprintln!("error: {e}");
-    ExitCode::from(2)
-}
-
+/// A work-precision report for one probe column.
 fn precision(
     scene: &SceneArg,
     probe: Option<String>,
     t_end: Option<f64>,
     output: Option<String>,
-) -> ExitCode {
-    let model = match scene.load() {
-        Ok(m) => m,
-        Err(e) => return input_error(e),
-    };
-    let Some(column) = probe.or_else(|| probe_columns(&model).into_iter().next()) else {
-        return input_error("the scene has no probes; give --probe energy.total or add a [[probes]] table");
-    };
-    if let Err(e) = check_column(&model, &column) {
-        return input_error(format!("--probe: {e}"));
-    }
+) -> Result<(), CliError> {
+    let model = scene.load()?;
+    let column = probe.or_else(|| probe_columns(&model).into_iter().next()).ok_or_else(|| {
+        CliError::input("the scene has no probes; give --probe energy.total or add a [[probes]] table")
+    })?;
+    check_column(&model, &column).map_err(|e| CliError::Input(format!("--probe: {e}")))?;
     if model.analysis.extrapolate.is_on() {
         sayln!("  note: analysis.extrapolate is not applied here: the report measures plain runs");
     }
-    match work_precision(&model, &column, t_end) {
-        Ok(report) => {
-            say!("{}", report.table());
-            let path = output.unwrap_or_else(|| format!("{}-precision.csv", model.name));
-            write_or_fail(&path, &report.to_csv(), false)
-        }
-        Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::from(1)
-        }
-    }
+    let report = work_precision(&model, &column, t_end).map_err(CliError::solver)?;
+    say!("{}", report.table());
+    let path = output.unwrap_or_else(|| format!("{}-precision.csv", model.name));
+    results::write_text(&path, &report.to_csv()).map_err(CliError::write(&path))?;
+    wrote(&[path], false);
+    Ok(())
 }
 
-/// Exit code 2: bad input (a path that names nothing fails before any case runs); 1: some
-/// case failed (its row says why; the others ran).
 /// `gmsm sweep`'s flags besides the scene and the axes.
 struct SweepOptions {
     jobs: Option<usize>,
@@ -440,14 +436,16 @@ struct SweepOptions {
     estimate: bool,
 }
 
-fn sweep(scene: &str, set: &[String], options: SweepOptions) -> ExitCode {
+/// A design study. Bad input (a path that names nothing, a bad value) fails before any case
+/// runs; a case that fails is a row that says why, and the others run.
+fn sweep(scene: &str, set: &[String], options: SweepOptions) -> Result<(), CliError> {
     use rayon::prelude::*;
     let SweepOptions { jobs, output, quiet, estimate } = options;
-    let axes: Result<Vec<_>, _> = set.iter().map(|a| gmsm::sweep::parse_axis(a)).collect();
-    let axes = match axes {
-        Ok(a) => a,
-        Err(e) => return input_error(format!("--set {e}")),
-    };
+    let axes: Vec<_> = set
+        .iter()
+        .map(|a| gmsm::sweep::parse_axis(a))
+        .collect::<Result<_, _>>()
+        .map_err(|e| CliError::Input(format!("--set {e}")))?;
     let cases = gmsm::sweep::cases(&axes);
     // Every value of every axis loads, beside the other axes' first values (a bad path or value
     // fails here, not in every case; a key that needs another, as `tolerance_on` needs
@@ -458,16 +456,14 @@ fn sweep(scene: &str, set: &[String], options: SweepOptions) -> ExitCode {
         for v in &axis.values {
             let mut case = first.clone();
             case[i] = format!("{}={v}", axis.path);
-            if let Err(e) = gmsm::load_scene_with(scene, &case) {
-                return input_error(e);
-            }
+            gmsm::load_scene_with(scene, &case)?;
         }
     }
     let threads = jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    let pool = match rayon::ThreadPoolBuilder::new().num_threads(threads.max(1)).build() {
-        Ok(p) => p,
-        Err(e) => return input_error(format!("--jobs {threads}: {e}")),
-    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.max(1))
+        .build()
+        .map_err(|e| CliError::Input(format!("--jobs {threads}: {e}")))?;
     let bar = if quiet {
         indicatif::ProgressBar::hidden()
     } else {
@@ -488,9 +484,7 @@ fn sweep(scene: &str, set: &[String], options: SweepOptions) -> ExitCode {
     let wall = start.elapsed().as_secs_f64();
     let name = scene.rsplit('/').next().unwrap_or(scene).trim_end_matches(".toml");
     let path = output.unwrap_or_else(|| format!("{name}.sweep.csv"));
-    if let Err(e) = std::fs::write(&path, gmsm::sweep::to_csv(&rows)) {
-        return input_error(format!("cannot write {path}: {e}"));
-    }
+    results::write_text(&path, &gmsm::sweep::to_csv(&rows)).map_err(CliError::write(&path))?;
     let failed = rows.iter().filter(|r| r.status != "ok").count();
     if !quiet {
         sayln!(
@@ -503,16 +497,7 @@ fn sweep(scene: &str, set: &[String], options: SweepOptions) -> ExitCode {
         }
         sayln!("  wrote {path}");
     }
-    if failed > 0 { ExitCode::from(1) } else { ExitCode::SUCCESS }
-}
-
-fn check(scene: &SceneArg) -> ExitCode {
-    let model = match scene.load() {
-        Ok(m) => m,
-        Err(e) => return input_error(e),
-    };
-    say!("{}", gmsm::check::report(&model));
-    ExitCode::SUCCESS
+    if failed > 0 { Err(CliError::CasesFailed { failed, cases: rows.len() }) } else { Ok(()) }
 }
 
 /// A reader that stopped reading (a pipe into `head`) is not an error of the run: the rest of

@@ -96,6 +96,29 @@ fn a_solver_failure_exits_1_and_keeps_the_steps_computed() {
     );
     let rows = std::fs::read_to_string(&csv).unwrap().lines().count();
     assert!(rows > 50, "partial result has {rows} lines");
+    // When the output cannot be written either, the message says so instead of pointing to it.
+    let out = gmsm(&["run", &path, "--quiet", "--no-estimate", "--output", "no_such_dir/partial.csv"]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("could not be written") && !err.contains("holds everything"), "{err}");
+}
+
+#[test]
+fn exit_codes_name_bad_input_an_unwritable_output_and_failed_cases() {
+    let no_dir = "no_such_dir/out.csv";
+    let out = gmsm(&["run", "cantilever", "--output", no_dir]);
+    assert_eq!(out.status.code(), Some(2), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("cannot write no_such_dir/out.csv"));
+    let out = gmsm(&["path", "cantilever", "--to", "0"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("[path] to: must differ from `from`"));
+    // The rubber crank under undamped Newmark runs 0.1 s and fails near 3.4 s (an instability).
+    let csv = tmp("failing_sweep.csv");
+    let out = gmsm(&["sweep", "slider_crank_rubber", "--set", "analysis.t_end=0.1,4.0", "-q", "-o", &csv]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("1 of 2 cases failed"));
+    let table = std::fs::read_to_string(&csv).unwrap();
+    assert!(table.contains(",ok,") && table.contains(",failed,"), "{table}");
 }
 
 #[test]

@@ -100,3 +100,88 @@ pub fn rk4_step(f: &impl Fn(f64, [f64; 2]) -> [f64; 2], t: f64, z: [f64; 2], h: 
     }
     out
 }
+
+/// `EI` of the tests' usual strip: steel (E = 200 GPa), 20 × 2 mm, N m².
+pub const STEEL_STRIP_EI: f64 = 200e9 * 0.02 * 0.002 * 0.002 * 0.002 / 12.0;
+
+/// A one-link cantilever as the tests write it: a link along +x from the origin, clamped at the
+/// joint `root`, with a free joint `tip` at its end; by default the 0.5 m steel strip
+/// 20 × 2 mm ([`STEEL_STRIP_EI`]) of a static scene on 2 subintervals. Each test sets what it
+/// changes; [`toml`](Self::toml) writes the scene.
+pub struct Cantilever<'a> {
+    /// `[scene] name`.
+    pub name: &'a str,
+    /// The lines of `[analysis]`.
+    pub analysis: String,
+    /// `E`, Pa, and `rho`, kg/m³, of `[materials.steel]`.
+    pub material: (f64, f64),
+    /// The lines of `[sections.strip]`.
+    pub section: String,
+    /// The link's name and length, m.
+    pub link: (&'a str, f64),
+    /// More keys of the link (a shape, a load, `axial`).
+    pub link_keys: String,
+    /// More keys of the tip joint (its loads, a mass).
+    pub tip_keys: String,
+    /// Tables after the joints (probes, loads, holds).
+    pub tables: String,
+}
+
+impl Default for Cantilever<'_> {
+    fn default() -> Self {
+        Self {
+            name: "cantilever",
+            analysis: "kind = \"static\"\nsubintervals = 2".into(),
+            material: (200e9, 7850.0),
+            section: "rectangle = { b = 0.02, t = 0.002 }".into(),
+            link: ("beam", 0.5),
+            link_keys: String::new(),
+            tip_keys: String::new(),
+            tables: String::new(),
+        }
+    }
+}
+
+impl Cantilever<'_> {
+    /// The scene's TOML.
+    pub fn toml(&self) -> String {
+        let ((e, rho), (link, length)) = (self.material, self.link);
+        format!(
+            r#"
+[scene]
+name = "{name}"
+[analysis]
+{analysis}
+[materials.steel]
+E = {e:e}
+rho = {rho:?}
+[sections.strip]
+{section}
+[[links]]
+name = "{link}"
+length = {length:?}
+material = "steel"
+section = "strip"
+start = [0.0, 0.0]
+{link_keys}
+[[joints]]
+name = "root"
+kind = "ground"
+ends = ["{link}.start"]
+rotation = "clamped"
+[[joints]]
+name = "tip"
+kind = "free"
+ends = ["{link}.end"]
+{tip_keys}
+{tables}
+"#,
+            name = self.name,
+            analysis = self.analysis,
+            section = self.section,
+            link_keys = self.link_keys,
+            tip_keys = self.tip_keys,
+            tables = self.tables,
+        )
+    }
+}

@@ -6,52 +6,29 @@
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
-/// Steel strip 20 x 2 mm: EI.
-const EI: f64 = 200e9 * 0.02 * 0.002 * 0.002 * 0.002 / 12.0;
+use crate::common::{Cantilever, STEEL_STRIP_EI as EI};
 
 /// A cantilever from the origin along +x, curving left with `shape` keys, a tip `load` (free
 /// joint keys), static with RK4 step `step`.
 fn curved(length: f64, shape: &str, load: &str, step: f64) -> String {
-    format!(
-        r#"
-[scene]
-name = "curved_cantilever"
-[analysis]
-kind = "static"
-subintervals = 2
-step = {step}
-[materials.steel]
-E = 200e9
-rho = 7850.0
-[sections.strip]
-rectangle = {{ b = 0.02, t = 0.002 }}
-[[links]]
-name = "beam"
-length = {length}
-material = "steel"
-section = "strip"
-start = [0.0, 0.0]
-{shape}
-[[joints]]
-name = "root"
-kind = "ground"
-ends = ["beam.start"]
-rotation = "clamped"
-[[joints]]
-name = "tip"
-kind = "free"
-ends = ["beam.end"]
-{load}
-[[probes]]
+    Cantilever {
+        name: "curved_cantilever",
+        analysis: format!("kind = \"static\"\nsubintervals = 2\nstep = {step}"),
+        link: ("beam", length),
+        link_keys: shape.into(),
+        tip_keys: load.into(),
+        tables: r#"[[probes]]
 name = "tip"
 at = "beam.end"
 quantities = ["x", "y", "psi", "dx", "dy", "h", "nu", "moment"]
 [[probes]]
 name = "mid"
-at = {{ link = "beam", u = 0.5 }}
-quantities = ["x", "y", "moment"]
-"#
-    )
+at = { link = "beam", u = 0.5 }
+quantities = ["x", "y", "moment"]"#
+            .into(),
+        ..Default::default()
+    }
+    .toml()
 }
 
 /// Probe values of a static solve by name.

@@ -4,42 +4,21 @@
 
 use crate::common;
 
+use common::Cantilever;
+
 /// A steel strip cantilever 0.5 m x 20 x 2 mm along +x, with `extra` keys on its link, static.
 fn cantilever(extra: &str) -> String {
-    format!(
-        r#"
-[scene]
-name = "loaded_cantilever"
-[analysis]
-kind = "static"
-subintervals = 2
-[materials.steel]
-E = 200e9
-rho = 7850.0
-[sections.strip]
-rectangle = {{ b = 0.02, t = 0.002 }}
-[[links]]
-name = "beam"
-length = 0.5
-material = "steel"
-section = "strip"
-start = [0.0, 0.0]
-{extra}
-[[joints]]
-name = "root"
-kind = "ground"
-ends = ["beam.start"]
-rotation = "clamped"
-[[joints]]
-name = "tip"
-kind = "free"
-ends = ["beam.end"]
-[[probes]]
+    Cantilever {
+        name: "loaded_cantilever",
+        link_keys: extra.into(),
+        tables: r#"[[probes]]
 name = "tip"
 at = "beam.end"
-quantities = ["dy", "psi"]
-"#
-    )
+quantities = ["dy", "psi"]"#
+            .into(),
+        ..Default::default()
+    }
+    .toml()
 }
 
 fn tip(text: &str) -> (f64, f64, f64) {

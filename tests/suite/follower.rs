@@ -3,45 +3,24 @@
 //! single shooting on the tip angle, its small-load limit the dead load's, and the convergence
 //! of the tip in the RK4 step.
 
-const EI: f64 = 200e9 * 0.02 * 0.002 * 0.002 * 0.002 / 12.0;
+use crate::common::{Cantilever, STEEL_STRIP_EI as EI};
+
 const L: f64 = 0.5;
 
 fn cantilever(tip: &str, step: f64) -> String {
-    format!(
-        r#"
-[scene]
-name = "follower"
-[analysis]
-kind = "static"
-subintervals = 4
-step = {step}
-[materials.steel]
-E = 200e9
-rho = 7850.0
-[sections.strip]
-rectangle = {{ b = 0.02, t = 0.002 }}
-[[links]]
-name = "beam"
-length = {L}
-material = "steel"
-section = "strip"
-start = [0.0, 0.0]
-[[joints]]
-name = "root"
-kind = "ground"
-ends = ["beam.start"]
-rotation = "clamped"
-[[joints]]
-name = "tip"
-kind = "free"
-ends = ["beam.end"]
-{tip}
-[[probes]]
+    Cantilever {
+        name: "follower",
+        analysis: format!("kind = \"static\"\nsubintervals = 4\nstep = {step}"),
+        link: ("beam", L),
+        tip_keys: tip.into(),
+        tables: r#"[[probes]]
 name = "tip"
 at = "beam.end"
-quantities = ["x", "y", "psi", "dy", "axial", "shear"]
-"#
-    )
+quantities = ["x", "y", "psi", "dy", "axial", "shear"]"#
+            .into(),
+        ..Default::default()
+    }
+    .toml()
 }
 
 fn solve(text: &str) -> impl Fn(&str) -> f64 + use<> {

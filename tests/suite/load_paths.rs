@@ -3,49 +3,27 @@
 
 use crate::common;
 
+use common::{Cantilever, STEEL_STRIP_EI as EI};
 use gmsm_mechanism::model::PathSettings;
 use gmsm_mechanism::path::trace_path;
 use gmsm_mechanism::results::{PathResult, PointKind};
 
-const EI: f64 = 200e9 * 0.02 * 0.002 * 0.002 * 0.002 / 12.0;
 const L: f64 = 0.5;
 
 fn cantilever(force: f64, step: f64) -> String {
-    format!(
-        r#"
-[scene]
-name = "tip_path"
-[analysis]
-kind = "static"
-subintervals = 4
-step = {step}
-[materials.steel]
-E = 200e9
-rho = 7850.0
-[sections.strip]
-rectangle = {{ b = 0.02, t = 0.002 }}
-[[links]]
-name = "beam"
-length = {L}
-material = "steel"
-section = "strip"
-start = [0.0, 0.0]
-[[joints]]
-name = "root"
-kind = "ground"
-ends = ["beam.start"]
-rotation = "clamped"
-[[joints]]
-name = "tip"
-kind = "free"
-ends = ["beam.end"]
-force = [0.0, {force}]
-[[probes]]
+    Cantilever {
+        name: "tip_path",
+        analysis: format!("kind = \"static\"\nsubintervals = 4\nstep = {step}"),
+        link: ("beam", L),
+        tip_keys: format!("force = [0.0, {force}]"),
+        tables: r#"[[probes]]
 name = "tip"
 at = "beam.end"
-quantities = ["dx", "dy", "psi"]
-"#
-    )
+quantities = ["dx", "dy", "psi"]"#
+            .into(),
+        ..Default::default()
+    }
+    .toml()
 }
 
 fn trace(text: &str, settings: &PathSettings) -> PathResult {

@@ -5,7 +5,8 @@
 
 use crate::common;
 
-const EI: f64 = 200e9 * 0.02 * 0.002 * 0.002 * 0.002 / 12.0;
+use common::{Cantilever, STEEL_STRIP_EI as EI};
+
 const L: f64 = 0.5;
 
 fn header(kind: &str) -> String {
@@ -34,25 +35,12 @@ quantities = ["x", "y", "psi"]
 
 /// One link with the load at `a` (a fraction of `L`).
 fn one_link(kind: &str, a: f64, force: [f64; 2], moment: f64) -> String {
-    header(kind)
-        + &format!(
-            r#"
-[[links]]
-name = "beam"
-length = {L}
-material = "steel"
-section = "strip"
-start = [0.0, 0.0]
-[[joints]]
-name = "root"
-kind = "ground"
-ends = ["beam.start"]
-rotation = "clamped"
-[[joints]]
-name = "tip"
-kind = "free"
-ends = ["beam.end"]
-[[loads]]
+    Cantilever {
+        name: "point_loaded",
+        analysis: format!("{kind}\nstep = 0.002"),
+        link: ("beam", L),
+        tables: format!(
+            r#"[[loads]]
 name = "press"
 link = "beam"
 u = {a}
@@ -66,12 +54,14 @@ quantities = ["shear", "moment", "axial"]
 name = "above"
 at = {{ link = "beam", u = {a} }}
 quantities = ["shear", "moment", "axial"]
-"#,
+{TAIL}"#,
             force[0],
             force[1],
             a - 1e-7
-        )
-        + TAIL
+        ),
+        ..Default::default()
+    }
+    .toml()
 }
 
 /// The same beam as two links welded at `a L`, the load on the weld.

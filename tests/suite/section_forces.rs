@@ -2,6 +2,8 @@
 //! bent far by a tip force and moment, against the statics of the part beyond each point, done
 //! by hand from the deformed shape; the outer-fibre stress against `N/A ∓ M c/I`.
 
+use crate::common::Cantilever;
+
 /// Steel strip 20 x 2 mm.
 const E: f64 = 200e9;
 const B: f64 = 0.02;
@@ -10,48 +12,23 @@ const T: f64 = 0.002;
 fn scene(extra_probes: &str) -> String {
     let ei = E * B * T.powi(3) / 12.0;
     let (l, f) = (0.5, ei / 0.25);
-    format!(
-        r#"
-[scene]
-name = "section_forces"
-[analysis]
-kind = "static"
-subintervals = 4
-step = 0.005
-[materials.steel]
-E = {E}
-rho = 7850.0
-[sections.strip]
-rectangle = {{ b = {B}, t = {T} }}
-[[links]]
-name = "beam"
-length = {l}
-material = "steel"
-section = "strip"
-start = [0.0, 0.0]
-angle_deg = 30.0
-axial = true
-[[joints]]
-name = "root"
-kind = "ground"
-ends = ["beam.start"]
-rotation = "clamped"
-[[joints]]
-name = "tip"
-kind = "free"
-ends = ["beam.end"]
-force = [{fx}, {fy}]
-moment = {m}
-[[probes]]
+    Cantilever {
+        name: "section_forces",
+        analysis: "kind = \"static\"\nsubintervals = 4\nstep = 0.005".into(),
+        material: (E, 7850.0),
+        section: format!("rectangle = {{ b = {B}, t = {T} }}"),
+        link: ("beam", l),
+        link_keys: "angle_deg = 30.0\naxial = true".into(),
+        tip_keys: format!("force = [{}, {}]\nmoment = {}", 0.7 * f, -1.5 * f, 0.2 * f * l),
+        tables: format!(
+            r#"[[probes]]
 name = "tip"
 at = "beam.end"
 quantities = ["x", "y", "axial", "shear", "moment"]
-{extra_probes}
-"#,
-        fx = 0.7 * f,
-        fy = -1.5 * f,
-        m = 0.2 * f * l,
-    )
+{extra_probes}"#
+        ),
+    }
+    .toml()
 }
 
 #[test]

@@ -20,6 +20,7 @@
 //! | dense, sparse and block-structured LU behind one interface; every dense factorisation | [`linalg`] (`linalg/`: one file per backend) |
 //! | a bracketed scalar root (Illinois regula falsi) | [`roots`] |
 //! | work counts of marches and solves | [`stats`] |
+//! | an analytic Jacobian checked against finite differences, for implementors' tests | [`testing`] |
 //! | the error type | [`error`] |
 //!
 //! ## Example: a linear BVP solved in one Newton step
@@ -69,6 +70,7 @@ pub mod ode;
 pub mod roots;
 pub mod shooting;
 pub mod stats;
+pub mod testing;
 
 pub use error::{Error, Failure, NotConverged};
 pub use linalg::{AUTO_BORDERED_MAX_BLOCK, AUTO_DENSE_MAX, LinearSolver, LinearSolverKind};

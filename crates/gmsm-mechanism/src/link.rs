@@ -693,7 +693,7 @@ mod tests {
     use super::*;
     use crate::integrator::Scheme;
     use crate::model::Integrator;
-    use gmsm_core::finite_difference_jacobian;
+    use gmsm_core::testing::check_jacobian;
 
     fn props(stretch: bool, rotary: bool, damping: f64, gravity: f64) -> LinkProps {
         // A rigid link for the inextensible variants with gravity, so that both kinds are checked.
@@ -740,9 +740,11 @@ mod tests {
                             let n = link.dim();
                             let q: Vec<f64> =
                                 [0.7, -0.3, 12.0, -4.0, 0.2, 0.1, 1e-5, 2e-5].into_iter().take(n).collect();
-                            let (mut a, mut f) = (vec![0.0; n * n], vec![0.0; n * n]);
+                            let mut a = vec![0.0; n * n];
                             link.jacobian(0.3, &q, &mut a);
-                            finite_difference_jacobian(&link, 0.3, &q, &mut f);
+                            check_jacobian(&link, 0.3, &q, 1e-6).unwrap_or_else(|e| {
+                                panic!("S{stretch} R{rotary} D{damping} G{gravity} Y{dynamic}: {e}")
+                            });
                             let (mut dq, mut dq2, mut a2) = (vec![0.0; n], vec![0.0; n], vec![0.0; n * n]);
                             link.rhs(0.3, &q, &mut dq);
                             link.rhs_and_jacobian(0.3, &q, &mut dq2, &mut a2);
@@ -760,22 +762,6 @@ mod tests {
                                     let t = tangent[i * n + j];
                                     assert!((t - dense).abs() <= 1e-12 * (1.0 + dense.abs()), "J·Φ[{i},{j}]");
                                 }
-                            }
-                            for i in 0..n * n {
-                                // Forward differences round to about eps |f_i| / h_j: large in
-                                // the inertial rows of a time step.
-                                let (row, col) = (i / n, i % n);
-                                let h = f64::EPSILON.sqrt() * q[col].abs().max(link.typical_magnitude(col));
-                                let tol = 1e-6 * (1.0 + a[i].abs()) + 4.0 * f64::EPSILON * dq[row].abs() / h;
-                                assert!(
-                                    (a[i] - f[i]).abs() < tol,
-                                    "S{stretch} R{rotary} D{damping} G{gravity} Y{dynamic}: \
-                                     J[{},{}] = {} vs {}",
-                                    i / n,
-                                    i % n,
-                                    a[i],
-                                    f[i]
-                                );
                             }
                         }
                     }

@@ -142,23 +142,13 @@ impl BoundaryConditions for Elastica {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use gmsm_core::{finite_difference_boundary_jacobian, finite_difference_jacobian};
-
-    fn assert_close(a: &[f64], b: &[f64], tol: f64) {
-        for (x, y) in a.iter().zip(b) {
-            assert!((x - y).abs() <= tol * (1.0 + x.abs()), "{a:?}\n{b:?}");
-        }
-    }
+    use gmsm_core::testing::{check_boundary_jacobian, check_jacobian};
 
     #[test]
     fn analytic_jacobians_match_finite_differences() {
         let e = Elastica { fx: -1.3, fy: 4.0, moment: 0.2, finite_difference: false };
         let q = [0.8, -0.4, 0.3, 0.2];
-        let (mut a, mut f) = ([0.0; 16], [0.0; 16]);
-        OdeSystem::jacobian(&e, 0.3, &q, &mut a);
-        finite_difference_jacobian(&e, 0.3, &q, &mut f);
-        assert_close(&a, &f, 1e-6);
-
+        check_jacobian(&e, 0.3, &q, 1e-6).unwrap();
         let t = Timoshenko(TimoshenkoCantilever {
             length: 1.5,
             ei: 2.0,
@@ -166,17 +156,10 @@ mod tests {
             distributed_load: 1.0,
             tip_force: 2.0,
         });
-        OdeSystem::jacobian(&t, 0.3, &q, &mut a);
-        finite_difference_jacobian(&t, 0.3, &q, &mut f);
-        assert_close(&a, &f, 1e-6);
-
+        check_jacobian(&t, 0.3, &q, 1e-6).unwrap();
         let q1 = [0.1, 0.2, 0.3, 0.4];
         for bc in [&e as &dyn BoundaryConditions, &t] {
-            let p = bc.pattern();
-            let (mut a, mut f) = (vec![0.0; p.len()], vec![0.0; p.len()]);
-            bc.jacobian(&q, &q1, &mut a);
-            finite_difference_boundary_jacobian(bc, &q, &q1, &p, &mut f);
-            assert_close(&a, &f, 1e-6);
+            check_boundary_jacobian(bc, &q, &q1, 1e-6).unwrap();
         }
     }
 }

@@ -1,6 +1,7 @@
 //! Which files a result goes to, chosen by the output path as the command line and Python name
 //! it: JSON when the path ends in `.json`; otherwise CSV there, and for a result with shapes (a
-//! static solve, the modes, a path) their CSV beside it, `NAME.shape.csv` for `NAME.csv`.
+//! static solve, the modes, a path) their CSV beside it, `NAME.shape.csv` for `NAME.csv`. Every
+//! output file of gmsm is written by [`write_text`].
 
 use super::estimate::ErrorEstimate;
 use super::modes::ModesResult;
@@ -8,6 +9,11 @@ use super::path::PathResult;
 use super::run::RunResult;
 use super::statics::StaticResult;
 use super::tolerance::ToleranceReport;
+
+/// Writes `text` to the file `path`: the one place every output file is written.
+pub fn write_text(path: &str, text: &str) -> std::io::Result<()> {
+    std::fs::write(path, text)
+}
 
 /// Writes JSON to `path` when it ends in `.json`; otherwise the CSV there and the shapes' CSV
 /// beside it. Returns the paths written.
@@ -18,12 +24,12 @@ fn write_with_shapes(
     shapes: impl FnOnce() -> String,
 ) -> std::io::Result<Vec<String>> {
     if path.ends_with(".json") {
-        std::fs::write(path, json())?;
+        write_text(path, &json())?;
         return Ok(vec![path.to_string()]);
     }
     let shape = format!("{}.shape.csv", path.strip_suffix(".csv").unwrap_or(path));
-    std::fs::write(path, csv())?;
-    std::fs::write(&shape, shapes())?;
+    write_text(path, &csv())?;
+    write_text(&shape, &shapes())?;
     Ok(vec![path.to_string(), shape])
 }
 
@@ -73,11 +79,11 @@ pub fn write_run(
     estimate: Option<&ErrorEstimate>,
     tolerance: Option<&ToleranceReport>,
 ) -> std::io::Result<()> {
-    std::fs::write(path, run_text(res, path, estimate, tolerance))
+    write_text(path, &run_text(res, path, estimate, tolerance))
 }
 
 /// Writes a dynamic run's columns to `path` as CSV, whatever its extension (Python's
 /// `Result.to_csv`).
 pub fn write_csv(res: &RunResult, path: &str) -> std::io::Result<()> {
-    std::fs::write(path, res.to_csv())
+    write_text(path, &res.to_csv())
 }

@@ -29,7 +29,7 @@ mod tolerance;
 
 pub use self::csv::csv_number;
 pub use self::estimate::{ColumnError, ErrorEstimate, SpaceCompanion};
-pub use self::files::{run_text, write_csv, write_modes, write_path, write_run, write_static};
+pub use self::files::{run_text, write_csv, write_modes, write_path, write_run, write_static, write_text};
 pub use self::metrics::{run_metrics, static_metrics};
 pub use self::modes::{Mode, ModeKind, ModeShape, ModesResult};
 pub use self::path::{PathPoint, PathResult, PointKind};
