@@ -6,6 +6,9 @@
 - import cycles between source files (a file's `crate::`, `super::` and `self::` paths are its
   edges; test code is left out): every cycle is an error, except those listed in ALLOWED_CYCLES
   with the reason they are kept;
+- a child module that imports from its parent (`mod.rs`, or the crate root `lib.rs`): an error.
+  A parent uses its children; children implement and read, and share through siblings. Test
+  modules (`tests.rs`, and files declared after `#[cfg(test)]`) may use their parent;
 - files longer than ~600 lines and functions longer than ~80 (the guide of issue 10): reported,
   and errors only with --strict.
 
@@ -96,6 +99,28 @@ def edges_of(file: pathlib.Path, root: pathlib.Path):
     return out
 
 
+def test_only(file: pathlib.Path) -> bool:
+    """A test module: `tests.rs`, or declared after `#[cfg(test)]` in its parent."""
+    if file.name == "tests.rs":
+        return True
+    for parent in (file.parent / "mod.rs", file.parent / "lib.rs", file.parent.with_suffix(".rs")):
+        if parent.exists() and parent != file:
+            if re.search(r"#\[cfg\(test\)\]\s*(pub(\([^)]*\))?\s+)?mod\s+" + re.escape(file.stem) + r"\s*;", parent.read_text()):
+                return True
+    return False
+
+
+def parent_of(file: pathlib.Path, root: pathlib.Path):
+    """The file that declares `file`'s module: its folder's `mod.rs`, the crate root, or the
+    folder's own `NAME.rs`."""
+    if file.name in ("mod.rs", "lib.rs", "main.rs"):
+        return None
+    for cand in (file.parent / "mod.rs",) + ((root / "lib.rs",) if file.parent == root else (file.parent.with_suffix(".rs"),)):
+        if cand.exists():
+            return cand
+    return None
+
+
 def sccs(graph):
     index, low, stack, on, result, counter = {}, {}, [], set(), [], [0]
 
@@ -166,6 +191,12 @@ def main() -> int:
                 notes.append(f"kept cycle {sorted(rel)}: {ALLOWED_CYCLES[rel]}")
             else:
                 errors.append(f"import cycle: {sorted(rel)}")
+        for f in files:
+            parent = parent_of(f, root)
+            if parent is not None and not test_only(f) and parent in graph.get(f, ()):
+                errors.append(
+                    f"{f.relative_to(ROOT)} imports from its parent {parent.relative_to(ROOT)}: share through a sibling file"
+                )
         for f in files:
             n = len(f.read_text().splitlines())
             rel = f.relative_to(ROOT)

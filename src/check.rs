@@ -7,7 +7,7 @@ use std::fmt::Write as _;
 use gmsm_mechanism::joints::{JointSet, joint_equations};
 use gmsm_mechanism::model::{JointSpec, Model, SpringEnd, Subintervals};
 
-use crate::warnings;
+use crate::report::warnings;
 
 /// The report, as `gmsm check` prints it.
 pub fn report(model: &Model) -> String {

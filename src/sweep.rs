@@ -10,7 +10,7 @@ use gmsm_mechanism::results::{run_metrics, static_metrics};
 use gmsm_mechanism::statics::solve_static;
 use gmsm_mechanism::stepping::Simulation;
 
-use crate::load_scene_with;
+use crate::scene_arg::load_scene_with;
 
 /// One swept path and its values, as TOML value texts.
 #[derive(Debug, Clone, PartialEq)]

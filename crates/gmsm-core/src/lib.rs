@@ -11,17 +11,11 @@
 //! residuals to zero with Newton. It knows nothing about beams; `gmsm-mechanism` builds the
 //! planar-link equations on top of it.
 //!
-//! | piece | where |
-//! |---|---|
-//! | the ODE trait `q' = f(u, q)`, closure wrapper | [`ode`] |
-//! | RK4 and RK4 with variational equations (`Φ = ∂q(u1)/∂q(u0)`) | [`march`] |
-//! | boundary conditions and the shooting residual/Jacobian | [`shooting`] |
-//! | Newton (`newton/`: the loop, its options, convergence test and line search) | [`newton`] |
-//! | dense, sparse and block-structured LU behind one interface; every dense factorisation | [`linalg`] (`linalg/`: one file per backend) |
-//! | a bracketed scalar root (Illinois regula falsi) | [`roots`] |
-//! | work counts of marches and solves | [`stats`] |
-//! | an analytic Jacobian checked against finite differences, for implementors' tests | [`testing`] |
-//! | the error type | [`error`] |
+//! The main types: [`OdeSystem`] (the right-hand side), [`MultipleShooting`] (the shooting
+//! problem of a set of systems and their [`BoundaryConditions`]), [`Newton`] with its
+//! [`NewtonOptions`], and [`LinearSolver`] (dense, sparse or block LU behind one interface). The
+//! modules below each say in a line what they hold; `docs/architecture.md` in the repository
+//! maps every job to its file.
 //!
 //! ## Example: a linear BVP solved in one Newton step
 //!

@@ -4,26 +4,10 @@
 //! a geometrically exact beam on arc length `u ∈ [0, 1]`, every time step a two-point boundary
 //! value problem in `u` solved by multiple shooting.
 //!
-//! | piece | module |
-//! |---|---|
-//! | a validated mechanism: links, joints, probes, analysis settings with their defaults and ranges | [`model`] |
-//! | TOML scenes: schema and validation per table | [`scene`] (format: `docs/scene-format.md`) |
-//! | shipped scenes | [`builtin`] |
-//! | the link ODE (paper Eq. 8), analytic Jacobian, its history terms | [`link`] |
-//! | a link's unstressed shape: natural curvature, its geometry | [`shape`] |
-//! | joint equations (paper Table 1, Eq. 9): constraints, the joint set, the joint library | [`joints`] |
-//! | the `u` grid shared by statics and dynamics: link profiles, interpolation | [`grid`] |
-//! | finding a static equilibrium: direct, or by ramping the loads | [`equilibrium`] |
-//! | a static scene's solve and what it reports | [`statics`] |
-//! | natural frequencies, mode shapes, the stability count | [`modes`] |
-//! | equilibrium paths by arclength continuation, limit and bifurcation points | [`path`] |
-//! | Newmark / generalized-α coefficients and fields | [`integrator`] |
-//! | time stepping: run state, step, start-up, recovery, diagnostics | [`stepping`] |
-//! | probes, energies, output columns, the recorder | [`observe`] |
-//! | what runs return, CSV and JSON | [`results`], failures in [`error`] |
-//! | error estimates and work-precision sweeps | [`accuracy`] |
-//! | input time functions | [`inputs`] |
-//! | closed forms and small validation problems | [`reference`](mod@reference), [`samples`] |
+//! The modules below each say in a line what they hold: a scene ([`scene`]) becomes a
+//! [`model::Model`]; [`statics`], [`modes`], [`path`] and [`stepping::Simulation`] solve it;
+//! [`accuracy`] says how accurate a run is; [`results`] holds what they return and writes it.
+//! `docs/architecture.md` in the repository maps every job to its file.
 //!
 //! ```
 //! use gmsm_mechanism::{builtin, stepping::Simulation};

@@ -2,7 +2,7 @@
 //! growing oscillation of period 2–4 Δt) and the check run that gives an instability its
 //! verdict, and the naming of too few subintervals.
 
-use super::Simulation;
+use super::simulation::Simulation;
 use super::solver::{auto_subintervals_for, stiffness_exponent};
 use super::state::RunState;
 use super::watch::kinematic_name;
@@ -179,8 +179,7 @@ impl Simulation {
         // The checkpoint at the half step: twice the steps, the predictor's history halved.
         let grid = sim.state.grid;
         let predictor = cp.predictor.halved(&cp.mu);
-        sim.state = RunState { grid, step: 2 * cp.step, predictor, ..cp.clone() };
-        sim.stats.steps = sim.state.step;
+        sim.set_state(RunState { grid, step: 2 * cp.step, predictor, ..cp.clone() });
         // As far past the failure as the checkpoint lies before it: a failure that does not move
         // with dt (the mechanism's) shows up there even when dt/2 shifts it by a few steps, and
         // only a run that gets that far earns the verdict "too coarse".

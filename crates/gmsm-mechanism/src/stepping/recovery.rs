@@ -3,7 +3,7 @@
 
 use gmsm_core::{Error as CoreError, steps_for};
 
-use super::Simulation;
+use super::simulation::Simulation;
 use super::solver::{MAX_AUTO_SUBINTERVALS, auto_subintervals};
 use crate::error::SimError;
 use crate::grid::{Grid, unknowns_from_profiles};
@@ -25,14 +25,14 @@ impl Simulation {
             Err(e @ SimError::StepFailed { .. }) if depth < self.problem.model.analysis.step_cuts => {
                 let too_stiff = !self.can_cut(h, scheme) || stiffness_symptom(&e);
                 if too_stiff && self.refine_subintervals(h, scheme) {
-                    self.stats.recoveries += 1;
-                    self.stats.refinements += 1;
+                    self.stepper.stats.recoveries += 1;
+                    self.stepper.stats.refinements += 1;
                     return self.advance(h, scheme, depth + 1);
                 }
                 if !self.can_cut(h, scheme) {
                     return Err(e);
                 }
-                self.stats.recoveries += 1;
+                self.stepper.stats.recoveries += 1;
                 self.restart_after_substeps();
                 self.advance(0.5 * h, scheme, depth + 1)?;
                 self.advance(0.5 * h, scheme, depth + 1)?;
@@ -64,7 +64,7 @@ impl Simulation {
     pub(super) fn adopt_subintervals(&mut self, grid: Grid) {
         debug_assert_eq!(grid.steps(), self.state.grid.steps());
         self.state.grid = grid;
-        self.stats.subintervals = grid.subintervals();
+        self.stepper.stats.subintervals = grid.subintervals();
         let profiles = self.state.links.iter().map(|s| &s.profile);
         self.state.mu = unknowns_from_profiles(&self.problem.model, profiles, &grid);
         // The extrapolation history and the instability signal are per node: start them again.

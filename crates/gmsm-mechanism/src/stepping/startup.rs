@@ -16,7 +16,7 @@
 //! points are among the fine ones). The held equilibrium is solved on the scene's grid first
 //! and polished on the finer one.
 
-use super::Simulation;
+use super::simulation::Simulation;
 use super::solver::{MAX_AUTO_SUBINTERVALS, auto_subintervals, stiffness_exponent, too_stiff_for};
 use super::state::{LinkState, RunState};
 use super::velocities::{RigidVelocity, apply_velocities, initial_velocities, starts_moving};
@@ -102,7 +102,7 @@ impl Simulation {
         // On a released start's finer grid, from the scene grid's equilibrium (the unknowns,
         // states at the same subinterval starts, carry over): a Newton step or two instead of
         // the whole solve on the finer grid.
-        let guess = match self.scene_grid {
+        let guess = match self.state.scene_grid {
             Some(scene) => Some(
                 solve_with_continuation(model, &statics, &mut held.clone(), &scene, 0.0, None)
                     .map_err(failed)?
@@ -165,7 +165,7 @@ impl Simulation {
         let (model, scheme) = (&self.problem.model, self.problem.scheme);
         let run = stiffness_exponent(model, scheme.ca(self.problem.dt));
         let lambda = stiffness_exponent(model, ca);
-        let h_run = self.stats.rk4_step;
+        let h_run = self.stepper.stats.rk4_step;
         if lambda > run && run > 0.0 { h_run * run / lambda } else { h_run }
     }
 
@@ -182,14 +182,14 @@ impl Simulation {
         if k > 1 {
             let grid = self.state.grid;
             self.state = RunState::at_rest(model, grid.refined(k), &static_links(model));
-            self.scene_grid = Some(grid);
+            self.state.scene_grid = Some(grid);
         }
     }
 
     /// How many times finer than the scene's a release sub-step of length `h` wants its grid:
     /// the power of two that brings its `λ h` to the run's, at most [`MAX_RELEASE_REFINEMENT`].
     fn refinement_for(&self, h: f64) -> usize {
-        let wanted = self.stats.rk4_step / self.resolving_step(self.problem.scheme.ca(h));
+        let wanted = self.stepper.stats.rk4_step / self.resolving_step(self.problem.scheme.ca(h));
         ((wanted - 1e-9).ceil().max(1.0) as usize).next_power_of_two().min(MAX_RELEASE_REFINEMENT)
     }
 
@@ -198,16 +198,16 @@ impl Simulation {
     /// 28 sub-step grids of the scene's size where all on the first one's took 48). Every such
     /// grid subsamples the one before exactly.
     fn coarsen_for_substep(&mut self, h: f64) {
-        if let Some(scene) = self.scene_grid {
+        if let Some(scene) = self.state.scene_grid {
             self.coarsen_towards(scene, self.refinement_for(h));
         }
     }
 
     /// Back from a released start's finer grid onto the scene's: every `k`-th point.
     fn back_on_scene_grid(&mut self) {
-        let Some(scene) = self.scene_grid.take() else { return };
+        let Some(scene) = self.state.scene_grid.take() else { return };
         self.coarsen_towards(scene, 1);
-        self.stats.rk4_step = self.state.grid.rk4_step();
+        self.stepper.stats.rk4_step = self.state.grid.rk4_step();
     }
 
     /// From the finer grid in force onto the one `refinement` times finer than `scene`. A
@@ -225,7 +225,7 @@ impl Simulation {
         if f == ratio || fine.subintervals() <= scene.subintervals() {
             if f > 1 {
                 self.state.coarsen(fine.coarsened(f), f);
-                self.buffers = Default::default();
+                self.stepper.buffers = Default::default();
             }
             return;
         }
@@ -238,7 +238,7 @@ impl Simulation {
         let grid = Grid::of_steps(n, target / n);
         self.state.coarsen(grid, ratio);
         self.adopt_subintervals(grid);
-        self.buffers = Default::default();
+        self.stepper.buffers = Default::default();
     }
 
     /// A copy of this simulation's current (resting) configuration on another shooting grid,

@@ -87,15 +87,22 @@ impl Predictor {
     }
 }
 
-/// Everything that evolves during a run.
+/// Everything that evolves during a run: a checkpoint ([`Simulation::checkpoint`]) is a clone,
+/// and [`Simulation::set_state`] goes back to it.
+///
+/// [`Simulation::checkpoint`]: super::Simulation::checkpoint
+/// [`Simulation::set_state`]: super::Simulation::set_state
 #[derive(Debug, Clone)]
-pub(super) struct RunState {
+pub struct RunState {
     /// Time.
     pub(super) t: f64,
     /// Steps taken (sub-steps of a release or a recovery count as their one step).
     pub(super) step: usize,
     /// The shooting grid in force (recovery may raise `N`).
     pub(super) grid: Grid,
+    /// While a released start runs on a finer grid (`startup.rs`): the scene's grid, which the
+    /// release's last sub-step hands the state back to.
+    pub(super) scene_grid: Option<Grid>,
     pub(super) links: Vec<LinkState>,
     /// The integrator history of each lumped coordinate (a body's centre of mass and rotation, a
     /// spring's relative angle), one point each.
@@ -128,6 +135,7 @@ impl RunState {
             t: 0.0,
             step: 0,
             grid,
+            scene_grid: None,
             links,
             lumped: Vec::new(),
             mu: initial_unknowns(model, grid.subintervals()),

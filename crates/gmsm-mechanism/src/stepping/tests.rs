@@ -5,7 +5,8 @@ use gmsm_core::Error as CoreError;
 
 use super::*;
 use crate::builtin;
-use crate::model::Integrator;
+use crate::error::SimError;
+use crate::model::{Integrator, Subintervals};
 
 #[test]
 fn a_failure_with_fewer_subintervals_than_the_automatic_choice_says_which_to_use() {
@@ -14,7 +15,7 @@ fn a_failure_with_fewer_subintervals_than_the_automatic_choice_says_which_to_use
     model.analysis.dt = 1e-4;
     model.analysis.subintervals = Subintervals::Count(14); // λ / N = 11: kept
     let sim = Simulation::new(model).unwrap();
-    assert_eq!(sim.stats.subintervals_raised_from, None);
+    assert_eq!(sim.stepper.stats.subintervals_raised_from, None);
     let source = CoreError::InvalidOption { field: "x", reason: "a stand-in failure".into() };
     let named = sim.classify_failure(SimError::StepFailed { t: 0.1, step: 1000, source });
     let SimError::TooFewSubintervals { subintervals, needed, .. } = &named else { panic!("{named}") };

@@ -49,6 +49,11 @@ impl Watch {
         self.checkpoints.iter().flatten().next()
     }
 
+    /// Forgets everything but whether this is a check run: the run goes on from another state.
+    pub(super) fn forget(&mut self) {
+        *self = Self { checking: self.checking, ..Self::default() };
+    }
+
     /// The signal is per node: a new layout of the unknowns starts it again.
     pub(super) fn forget_signal(&mut self) {
         self.signal.clear();

@@ -1,0 +1,211 @@
+//! What the command line and the examples print: the summaries of a run, its error estimate, a
+//! static solve, the modes and a path, and a scene's warnings.
+
+use std::fmt::Write as _;
+
+use gmsm_mechanism::model::{Extrapolation, Model};
+use gmsm_mechanism::results::{ErrorEstimate, ModesResult, PathResult, PointKind, RunResult, StaticResult};
+use gmsm_mechanism::stepping::{
+    COARSE_LAMBDA_PER_RK4_STEP, MAX_LAMBDA_PER_RK4_STEP, MAX_LAMBDA_PER_SUBINTERVAL,
+};
+
+/// Smallest and largest value of a series.
+pub fn range(v: &[f64]) -> (f64, f64) {
+    v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(*x), b.max(*x)))
+}
+
+/// The scene's warnings (values that look like unit mistakes), one line each.
+pub fn warnings(model: &Model) -> String {
+    model.warnings.iter().map(|w| format!("  warning: {w}\n")).collect()
+}
+
+/// A human summary of a dynamic run: steps, Newton work, wall time, energy drift, and the
+/// extremes of every probe column (`highlight` first when given).
+pub fn summary(name: &str, dt: f64, t: f64, res: &RunResult) -> String {
+    let s = &res.stats;
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "{name}: {} steps of {} s to t = {:.4} s, N = {} subintervals, {:.3} s wall",
+        s.steps, dt, t, s.subintervals, s.wall_time
+    );
+    let _ = writeln!(
+        out,
+        "  Newton iterations  {:.2} per step on average, {} at most ({} Jacobians)",
+        s.mean_iterations(),
+        s.max_iterations,
+        s.jacobian_evaluations
+    );
+    if let Some(n) = s.subintervals_raised_from {
+        let _ = writeln!(
+            out,
+            "  subintervals       raised from the scene's {n} to {} (the step's stiffness exponent may be at most {} per subinterval and {} per RK4 step)",
+            s.subintervals, MAX_LAMBDA_PER_SUBINTERVAL, MAX_LAMBDA_PER_RK4_STEP
+        );
+    }
+    if s.stiffness_per_rk4_step() > COARSE_LAMBDA_PER_RK4_STEP {
+        let _ = writeln!(
+            out,
+            "  note: the RK4 step resolves the time step's stiffness coarsely (lambda h = {:.2}, lambda = {:.0}): long runs of soft links stay stable with lambda h <= 0.3, analysis.step <= {:.1e}",
+            s.stiffness_per_rk4_step(),
+            s.stiffness_exponent,
+            0.3 / s.stiffness_exponent
+        );
+    }
+    if s.recoveries > 0 {
+        let halved = s.recoveries - s.refinements;
+        let _ = write!(
+            out,
+            "  recoveries         {} failed steps redone: {halved} with halved steps",
+            s.recoveries
+        );
+        let _ =
+            writeln!(out, ", {} with more subintervals (N = {} from then on)", s.refinements, s.subintervals);
+    }
+    if let Some(e) = res.energy_drift() {
+        let drift = e.drift;
+        let _ = match e.relative() {
+            Some(rel) => writeln!(
+                out,
+                "  energy drift       {drift:+.3e} J ({rel:+.2e} of the {:.4e} J in play)",
+                e.in_play
+            ),
+            None => writeln!(out, "  energy drift       {drift:+.3e} J (no energy in play)"),
+        };
+        if let Some(d) = e.dissipated {
+            let _ = writeln!(out, "  damping            {d:.4e} J dissipated (in the balance)");
+        }
+    }
+    for c in res.columns.iter().skip(1).filter(|c| !c.starts_with("energy.")) {
+        if let Some(v) = res.column(c) {
+            let (lo, hi) = range(&v);
+            let _ = writeln!(out, "  {c:<18} min {lo:+.6e}  max {hi:+.6e}");
+        }
+    }
+    out
+}
+
+/// The error estimate of a run, one line per probe column and for the total energy.
+pub fn error_summary(e: &ErrorEstimate) -> String {
+    let mut out = format!(
+        "  error estimate (Richardson: 2dt for time, order {} in time; {}; {:.3} s with the run, the companions' steps {:.3} s)\n",
+        e.time_order,
+        e.space_from.describe(),
+        e.wall_time,
+        e.companions_wall_time
+    );
+    let fmt = |v: Option<(f64, f64)>| v.map_or("n/a".to_string(), |(m, _)| format!("{m:.2e}"));
+    let span = match e.covered_until {
+        (None, None) => "largest over the run",
+        _ => "largest over the span each covers, see the notes",
+    };
+    for c in e.columns.iter().filter(|c| !c.column.starts_with("energy.") || c.column == "energy.total") {
+        let extrapolated =
+            if e.extrapolated { format!("  extrapolated {:>9}", fmt(c.extrapolated)) } else { String::new() };
+        let _ = writeln!(
+            out,
+            "  {:<18} space {:>9}  time {:>9}{extrapolated}  ({span})",
+            c.column,
+            fmt(c.space),
+            fmt(c.time)
+        );
+    }
+    if e.extrapolated {
+        let (out_of, from) = match e.extrapolation {
+            Extrapolation::Space => ("their space error", "the time error left, from the run with 2 dt"),
+            _ => ("their time and space errors", "from a run with 4 dt"),
+        };
+        let _ = writeln!(
+            out,
+            "  values extrapolated out of {out_of} with the companion runs (analysis.extrapolate): space and time are the run's errors before, extrapolated the values' own ({from})"
+        );
+    }
+    for n in &e.notes {
+        let _ = writeln!(out, "  note: {n}");
+    }
+    out
+}
+
+/// A human summary of a static solve.
+pub fn static_summary(name: &str, r: &StaticResult) -> String {
+    let steps = if r.load_steps > 1 { format!(" in {} load steps", r.load_steps) } else { String::new() };
+    let mut out = format!(
+        "{name}: static equilibrium in {:.2} ms, {} Newton iterations{steps}\n",
+        1e3 * r.wall_time,
+        r.newton_iterations
+    );
+    for (k, v) in &r.probes {
+        let _ = writeln!(out, "  {k:<18} {v:+.9e}");
+    }
+    for re in &r.reactions {
+        let _ = writeln!(
+            out,
+            "  reaction {:<9} Fx {:+.6e} N  Fy {:+.6e} N  M {:+.6e} N m",
+            re.joint, re.force[0], re.force[1], re.moment
+        );
+    }
+    let _ = writeln!(out, "  strain energy      {:.6e} J", r.strain_energy);
+    let _ = match r.unstable {
+        Some(0) => writeln!(out, "  equilibrium        stable"),
+        Some(n) => writeln!(
+            out,
+            "  equilibrium        UNSTABLE in {n} direction{}: a load path (continuation) or a dynamic run finds the stable one",
+            if n == 1 { "" } else { "s" }
+        ),
+        None => writeln!(
+            out,
+            "  equilibrium        stability not determined (or not asked: analysis.stability = false)"
+        ),
+    };
+    out
+}
+
+/// The modes as a table: number, kind, ω², frequency; then the equilibrium's stability.
+pub fn modes_summary(r: &ModesResult) -> String {
+    let mut out = format!("{}: {} modes in {:.1} ms\n", r.scene, r.modes.len(), 1e3 * r.wall_time);
+    let _ =
+        writeln!(out, "  {:>4}  {:<9} {:>16} {:>16}", "mode", "kind", "omega^2 (1/s^2)", "frequency (Hz)");
+    for (i, m) in r.modes.iter().enumerate() {
+        let _ =
+            writeln!(out, "  {:>4}  {:<9} {:>16.9e} {:>16.9e}", i + 1, m.kind.name(), m.omega2, m.frequency);
+    }
+    let _ = match r.unstable {
+        0 => writeln!(out, "  equilibrium        stable (no direction with omega^2 < 0)"),
+        n => writeln!(
+            out,
+            "  equilibrium        UNSTABLE in {n} direction{} (omega^2 < 0; the frequency column shows minus the growth rate over 2 pi)",
+            if n == 1 { "" } else { "s" }
+        ),
+    };
+    if r.complex > 0 {
+        let _ = writeln!(
+            out,
+            "  warning: {} complex omega^2 (a non-conservative load: follower or pressure); they are not listed",
+            r.complex
+        );
+    }
+    out
+}
+
+/// A path's summary: points, the limit and bifurcation points, why it ended.
+pub fn path_summary(r: &PathResult) -> String {
+    let mut out = format!(
+        "{}: {} path points in {:.1} ms, {} Newton iterations; ended at {}\n",
+        r.scene,
+        r.points.len(),
+        1e3 * r.wall_time,
+        r.newton_iterations,
+        r.stop
+    );
+    for (i, p) in r.points.iter().enumerate() {
+        if matches!(p.kind, PointKind::Limit | PointKind::Bifurcation | PointKind::End) {
+            // None: not counted ([path] stability = false) or not determined (see the docs).
+            let stability = p
+                .unstable
+                .map_or("stability not counted or not determined".to_string(), |n| format!("unstable {n}"));
+            let _ =
+                writeln!(out, "  point {i:>4}  {:<12} lambda {:+.9e}  {stability}", p.kind.name(), p.lambda);
+        }
+    }
+    out
+}
