@@ -187,56 +187,12 @@ impl<'a, S: OdeSystem, B: BoundaryConditions + ?Sized> MultipleShooting<'a, S, B
         options: ShootingOptions,
         buffers: ShootingBuffers,
     ) -> Result<Self, Error> {
-        if options.subintervals == 0 {
-            return Err(Error::InvalidOption {
-                field: "subintervals",
-                reason: "must be at least 1, got 0".into(),
-            });
-        }
-        crate::march::check_step(0.0, 1.0 / options.subintervals as f64, options.max_step)?;
-        if systems.is_empty() {
-            return Err(Error::DimensionMismatch { what: "number of systems", expected: 1, found: 0 });
-        }
-        let mut offsets = vec![0];
-        let mut phi_offsets = vec![0];
-        for s in systems {
-            offsets.push(offsets.last().unwrap() + s.dim());
-            phi_offsets.push(phi_offsets.last().unwrap() + s.dim() * s.dim());
-        }
+        let Layout { offsets, phi_offsets, bc_pattern } = checked_layout(systems, bc, &options)?;
         let n = *offsets.last().unwrap();
-        if n == 0 {
-            return Err(Error::DimensionMismatch { what: "stacked state dimension", expected: 1, found: 0 });
-        }
-        if bc.len() != n {
-            return Err(Error::DimensionMismatch {
-                what: "boundary conditions (equations vs stacked states)",
-                expected: n,
-                found: bc.len(),
-            });
-        }
-        let bc_pattern = bc.pattern();
-        if let Some(&(r, c)) = bc_pattern.iter().find(|&&(r, c)| r >= n || c >= 2 * n) {
-            return Err(Error::DimensionMismatch {
-                what: "boundary Jacobian pattern entry",
-                expected: 2 * n,
-                found: r.max(c),
-            });
-        }
         let per_sub = *phi_offsets.last().unwrap();
         let ShootingBuffers { mut bc_values, mut phi, mut q_end, mut g, ws, mut grid, mut grid_x, mut jumps } =
             buffers;
-        jumps.clear();
-        jumps.resize(n * (options.subintervals - 1), 0.0);
-        let mut jump_nodes = Vec::new();
-        for j in 1..options.subintervals {
-            let u = j as f64 / options.subintervals as f64;
-            if bc.jump(u, &mut jumps[(j - 1) * n..j * n]) {
-                jump_nodes.push(j);
-            }
-        }
-        if jump_nodes.is_empty() {
-            jumps.clear();
-        }
+        let jump_nodes = jumps_at_nodes(bc, n, options.subintervals, &mut jumps);
         bc_values.resize(bc_pattern.len(), 0.0);
         phi.resize(per_sub * options.subintervals, 0.0);
         q_end.resize(n * options.subintervals, 0.0);
@@ -542,6 +498,83 @@ impl<S: OdeSystem, B: BoundaryConditions + ?Sized> NonlinearProblem for Multiple
     fn block_size(&self) -> Option<usize> {
         Some(self.n)
     }
+}
+
+/// The stacked layout of a shooting problem's systems under its boundary conditions.
+struct Layout {
+    /// Where each system's state starts in the stacked state (and, last, its size).
+    offsets: Vec<usize>,
+    /// Where each system's state-transition block starts in a subinterval's.
+    phi_offsets: Vec<usize>,
+    /// The boundary Jacobian's pattern.
+    bc_pattern: Vec<(usize, usize)>,
+}
+
+/// The layout of `systems` under `bc`, its sizes checked against each other and `options`.
+fn checked_layout<S: OdeSystem, B: BoundaryConditions + ?Sized>(
+    systems: &[S],
+    bc: &B,
+    options: &ShootingOptions,
+) -> Result<Layout, Error> {
+    if options.subintervals == 0 {
+        return Err(Error::InvalidOption {
+            field: "subintervals",
+            reason: "must be at least 1, got 0".into(),
+        });
+    }
+    crate::march::check_step(0.0, 1.0 / options.subintervals as f64, options.max_step)?;
+    if systems.is_empty() {
+        return Err(Error::DimensionMismatch { what: "number of systems", expected: 1, found: 0 });
+    }
+    let mut offsets = vec![0];
+    let mut phi_offsets = vec![0];
+    for s in systems {
+        offsets.push(offsets.last().unwrap() + s.dim());
+        phi_offsets.push(phi_offsets.last().unwrap() + s.dim() * s.dim());
+    }
+    let n = *offsets.last().unwrap();
+    if n == 0 {
+        return Err(Error::DimensionMismatch { what: "stacked state dimension", expected: 1, found: 0 });
+    }
+    if bc.len() != n {
+        return Err(Error::DimensionMismatch {
+            what: "boundary conditions (equations vs stacked states)",
+            expected: n,
+            found: bc.len(),
+        });
+    }
+    let bc_pattern = bc.pattern();
+    if let Some(&(r, c)) = bc_pattern.iter().find(|&&(r, c)| r >= n || c >= 2 * n) {
+        return Err(Error::DimensionMismatch {
+            what: "boundary Jacobian pattern entry",
+            expected: 2 * n,
+            found: r.max(c),
+        });
+    }
+    Ok(Layout { offsets, phi_offsets, bc_pattern })
+}
+
+/// The interior nodes (of `subintervals`) where `bc` makes the state jump, with the jumps at
+/// every interior node in `jumps` (emptied when there is none).
+fn jumps_at_nodes<B: BoundaryConditions + ?Sized>(
+    bc: &B,
+    n: usize,
+    subintervals: usize,
+    jumps: &mut Vec<f64>,
+) -> Vec<usize> {
+    jumps.clear();
+    jumps.resize(n * (subintervals - 1), 0.0);
+    let mut jump_nodes = Vec::new();
+    for j in 1..subintervals {
+        let u = j as f64 / subintervals as f64;
+        if bc.jump(u, &mut jumps[(j - 1) * n..j * n]) {
+            jump_nodes.push(j);
+        }
+    }
+    if jump_nodes.is_empty() {
+        jumps.clear();
+    }
+    jump_nodes
 }
 
 #[cfg(test)]

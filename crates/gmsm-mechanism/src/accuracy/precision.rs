@@ -82,15 +82,7 @@ pub fn work_precision(
                     failure: None,
                 }
             }
-            Err(f) => PrecisionPoint {
-                knob,
-                value,
-                wall_time: f64::NAN,
-                max_error: f64::NAN,
-                end_error: f64::NAN,
-                mean_iterations: f64::NAN,
-                failure: Some(f.error.to_string()),
-            },
+            Err(f) => PrecisionPoint::failed(knob, value, f.error.to_string()),
         };
         points.push(p);
     };

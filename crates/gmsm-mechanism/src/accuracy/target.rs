@@ -157,18 +157,7 @@ pub fn run_to_tolerance(
                 continue;
             }
         };
-        let (time_error, space_error) = worst(&estimate, &report.columns);
-        let extrapolated_error = extrapolated_error(mode, &estimate, &report.columns);
-        let attempt = Attempt {
-            dt,
-            step,
-            subintervals: run.stats.subintervals,
-            time_error,
-            space_error,
-            extrapolated_error,
-            wall_time,
-            failure: None,
-        };
+        let attempt = measured(&m, &run, &estimate, &report.columns, wall_time);
         let error = attempt.error();
         let next = next_attempt_steps(&m, &attempt, tolerance.value);
         report.attempts.push(attempt);
@@ -198,6 +187,28 @@ pub fn run_to_tolerance(
         m.analysis.step = next_step;
     }
     chosen(sim, report, best.or(fallback), last_failure, allowed)
+}
+
+/// The attempt of `m`'s steps that ran through as `run` with `estimate`: its estimated errors
+/// over `columns` (and its extrapolated values', with `analysis.extrapolate`).
+fn measured(
+    m: &Model,
+    run: &RunResult,
+    estimate: &ErrorEstimate,
+    columns: &[String],
+    wall_time: f64,
+) -> Attempt {
+    let (time_error, space_error) = worst(estimate, columns);
+    Attempt {
+        dt: m.analysis.dt,
+        step: m.analysis.step,
+        subintervals: run.stats.subintervals,
+        time_error,
+        space_error,
+        extrapolated_error: extrapolated_error(m.analysis.extrapolate, estimate, columns),
+        wall_time,
+        failure: None,
+    }
 }
 
 /// A found attempt in the run's result: the caller's `sim` left as that attempt (its own

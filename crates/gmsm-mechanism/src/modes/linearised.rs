@@ -220,105 +220,162 @@ impl<'e> Linearised<'e> {
         let stride = (half_points - 1) / intervals;
         debug_assert!(stride % 2 == 0, "every interval's midpoint is a grid point");
         let h = 1.0 / intervals as f64;
-        let u_at = |point: usize| point as f64 / (half_points - 1) as f64;
-        // Per equation: (identity coefficient, weight of A) at the start, midpoint and end.
-        let rules: [[(f64, f64); 3]; 2] = [
-            [(-1.0, h / 6.0), (0.0, 4.0 * h / 6.0), (1.0, h / 6.0)],
-            [(-1.0, 5.0 * h / 24.0), (1.0, 8.0 * h / 24.0), (0.0, -h / 24.0)],
-        ];
+        let grid = PencilGrid {
+            intervals,
+            stride,
+            n,
+            half_points,
+            rules: [
+                [(-1.0, h / 6.0), (0.0, 4.0 * h / 6.0), (1.0, h / 6.0)],
+                [(-1.0, 5.0 * h / 24.0), (1.0, 8.0 * h / 24.0), (0.0, -h / 24.0)],
+            ],
+        };
+        let turning = self.turning_jumps(&grid);
         let mut k = Mat::<f64>::zeros(size, size);
         let mut m = Mat::<f64>::zeros(size, size);
-        // A jump that turns with the state (a point force on a stretching link) makes the start
-        // of the interval after its node `(I + D) δq` of the arriving `δq`; `D` does not
-        // depend on `s`.
-        let turning: Vec<Vec<(usize, usize, f64)>> = (0..intervals)
-            .map(|i| {
-                let point = i * stride;
-                let mut derivative = Vec::new();
-                if i > 0 {
-                    let arriving: Vec<f64> =
-                        self.eq.profiles.iter().flat_map(|p| p.from_below(point).0.to_vec()).collect();
-                    self.joints.state_jump(u_at(point), &arriving, &mut vec![0.0; n], &mut derivative);
-                }
-                derivative
-            })
-            .collect();
-        let at_shift = |me: &mut Self, s: f64, out: &mut Mat<f64>| {
-            me.set_shift(s);
-            let pattern = me.joints.pattern();
-            let mut values = vec![0.0; pattern.len()];
-            me.joints.jacobian(&me.q0, &me.q1, &mut values);
-            for (&(r, c), v) in pattern.iter().zip(&values) {
-                let col = if c < n { c } else { intervals * n + c - n };
-                out[(r, col)] += v;
-            }
-            let mut offset = 0;
-            for (link, p) in me.links.iter().zip(&me.eq.profiles) {
-                let ni = link.dim();
-                let mut jac = vec![0.0; ni * ni];
-                for i in 0..intervals {
-                    let (a, mid, b) = (i * stride, i * stride + stride / 2, (i + 1) * stride);
-                    let columns = [i * n, (intervals + 1 + i) * n, (i + 1) * n];
-                    for (role, point) in [a, mid, b].into_iter().enumerate() {
-                        let q = if role == 2 { p.from_below(point).0 } else { p.at(point) };
-                        link.jacobian(u_at(point), q, &mut jac);
-                        for (e, rule) in rules.iter().enumerate() {
-                            let (identity, weight) = rule[role];
-                            let row = n + (2 * i + e) * n + offset;
-                            let col = columns[role] + offset;
-                            for x in 0..ni {
-                                out[(row + x, col + x)] += identity;
-                                for y in 0..ni {
-                                    out[(row + x, col + y)] -= weight * jac[x * ni + y];
-                                }
-                            }
-                            if role != 0 {
-                                continue;
-                            }
-                            let own = turning[i].iter().filter(|(r, _, _)| (offset..offset + ni).contains(r));
-                            for &(r, c, d) in own {
-                                let r = r - offset;
-                                for x in 0..ni {
-                                    let coefficient =
-                                        identity * f64::from(u8::from(x == r)) - weight * jac[x * ni + r];
-                                    out[(row + x, i * n + c)] += coefficient * d;
-                                }
-                            }
-                        }
-                    }
-                }
-                offset += ni;
-            }
-        };
-        at_shift(self, 0.0, &mut k);
-        at_shift(self, 1.0, &mut m);
+        self.pencil_at_shift(0.0, &grid, &turning, &mut k);
+        self.pencil_at_shift(1.0, &grid, &turning, &mut m);
         // m holds K + D: M = −D = K − (K + D).
         for j in 0..size {
             for i in 0..size {
                 m[(i, j)] = k[(i, j)] - m[(i, j)];
             }
         }
-        // Scaled as `R (K − s M) C` (the same eigenvalues): columns by the unknowns' typical
-        // magnitudes, rows to unit size. Forces, angles and positions differ by orders of
-        // magnitude, and unscaled the infinite eigenvalues' rounding reached the low spectrum.
         let column_scale: Vec<f64> =
             self.links.iter().flat_map(|l| (0..l.dim()).map(|c| l.typical_magnitude(c))).collect();
-        for j in 0..size {
-            let c = column_scale[j % n];
-            for i in 0..size {
-                k[(i, j)] *= c;
-                m[(i, j)] *= c;
-            }
+        scale_pencil(&mut k, &mut m, &column_scale);
+        (k, m)
+    }
+
+    /// Per interval, the derivative of the state jump at its start node (empty for the first,
+    /// and where nothing there turns with the state): a point force on a stretching link makes
+    /// the start of the interval after its node `(I + D) δq` of the arriving `δq`; `D` does not
+    /// depend on `s`.
+    fn turning_jumps(&mut self, grid: &PencilGrid) -> Vec<Vec<(usize, usize, f64)>> {
+        (0..grid.intervals)
+            .map(|i| {
+                let point = i * grid.stride;
+                let mut derivative = Vec::new();
+                if i > 0 {
+                    let arriving: Vec<f64> =
+                        self.eq.profiles.iter().flat_map(|p| p.from_below(point).0.to_vec()).collect();
+                    let u = grid.u_at(point);
+                    self.joints.state_jump(u, &arriving, &mut vec![0.0; grid.n], &mut derivative);
+                }
+                derivative
+            })
+            .collect()
+    }
+
+    /// Adds the pencil's matrix at shift `s`, `K + s D`, to `out`: the joint equations in the
+    /// first rows, then every link's collocation equations.
+    fn pencil_at_shift(
+        &mut self,
+        s: f64,
+        grid: &PencilGrid,
+        turning: &[Vec<(usize, usize, f64)>],
+        out: &mut Mat<f64>,
+    ) {
+        let (n, intervals) = (grid.n, grid.intervals);
+        self.set_shift(s);
+        let pattern = self.joints.pattern();
+        let mut values = vec![0.0; pattern.len()];
+        self.joints.jacobian(&self.q0, &self.q1, &mut values);
+        for (&(r, c), v) in pattern.iter().zip(&values) {
+            let col = if c < n { c } else { intervals * n + c - n };
+            out[(r, col)] += v;
         }
-        for i in 0..size {
-            let r = (0..size).fold(0.0f64, |a, j| a.max(k[(i, j)].abs()).max(m[(i, j)].abs()));
-            if r > 0.0 {
-                for j in 0..size {
-                    k[(i, j)] /= r;
-                    m[(i, j)] /= r;
+        let mut offset = 0;
+        for (link, p) in self.links.iter().zip(&self.eq.profiles) {
+            collocate_link(link.as_ref(), p, offset, grid, turning, out);
+            offset += link.dim();
+        }
+    }
+}
+
+/// The collocation pencil's layout: `intervals` intervals of `stride` half-grid points each,
+/// `n` stacked states, and the two Lobatto IIIA equations as (identity coefficient, weight of
+/// `A`) at an interval's start, midpoint and end.
+struct PencilGrid {
+    intervals: usize,
+    stride: usize,
+    n: usize,
+    half_points: usize,
+    rules: [[(f64, f64); 3]; 2],
+}
+
+impl PencilGrid {
+    /// `u` of half-grid point `point`.
+    fn u_at(&self, point: usize) -> f64 {
+        point as f64 / (self.half_points - 1) as f64
+    }
+}
+
+/// Adds one link's collocation equations (at offset `offset` in the stacked state) to `out`.
+fn collocate_link(
+    link: &dyn LinkSystem,
+    p: &LinkProfile,
+    offset: usize,
+    grid: &PencilGrid,
+    turning: &[Vec<(usize, usize, f64)>],
+    out: &mut Mat<f64>,
+) {
+    let (n, intervals, stride) = (grid.n, grid.intervals, grid.stride);
+    let ni = link.dim();
+    let mut jac = vec![0.0; ni * ni];
+    for i in 0..intervals {
+        let (a, mid, b) = (i * stride, i * stride + stride / 2, (i + 1) * stride);
+        let columns = [i * n, (intervals + 1 + i) * n, (i + 1) * n];
+        for (role, point) in [a, mid, b].into_iter().enumerate() {
+            let q = if role == 2 { p.from_below(point).0 } else { p.at(point) };
+            link.jacobian(grid.u_at(point), q, &mut jac);
+            for (e, rule) in grid.rules.iter().enumerate() {
+                let (identity, weight) = rule[role];
+                let row = n + (2 * i + e) * n + offset;
+                let col = columns[role] + offset;
+                for x in 0..ni {
+                    out[(row + x, col + x)] += identity;
+                    for y in 0..ni {
+                        out[(row + x, col + y)] -= weight * jac[x * ni + y];
+                    }
+                }
+                if role == 0 {
+                    let own = turning[i].iter().filter(|(r, _, _)| (offset..offset + ni).contains(r));
+                    for &(r, c, d) in own {
+                        let r = r - offset;
+                        for x in 0..ni {
+                            let coefficient =
+                                identity * f64::from(u8::from(x == r)) - weight * jac[x * ni + r];
+                            out[(row + x, i * n + c)] += coefficient * d;
+                        }
+                    }
                 }
             }
         }
-        (k, m)
+    }
+}
+
+/// Scales the pencil as `R (K − s M) C` (the same eigenvalues): columns by the unknowns'
+/// typical magnitudes (`column_scale`, per stacked state), rows to unit size. Forces, angles and
+/// positions differ by orders of magnitude, and unscaled the infinite eigenvalues' rounding
+/// reached the low spectrum.
+fn scale_pencil(k: &mut Mat<f64>, m: &mut Mat<f64>, column_scale: &[f64]) {
+    let size = k.nrows();
+    let n = column_scale.len();
+    for j in 0..size {
+        let c = column_scale[j % n];
+        for i in 0..size {
+            k[(i, j)] *= c;
+            m[(i, j)] *= c;
+        }
+    }
+    for i in 0..size {
+        let r = (0..size).fold(0.0f64, |a, j| a.max(k[(i, j)].abs()).max(m[(i, j)].abs()));
+        if r > 0.0 {
+            for j in 0..size {
+                k[(i, j)] /= r;
+                m[(i, j)] /= r;
+            }
+        }
     }
 }

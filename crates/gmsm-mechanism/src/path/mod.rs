@@ -197,6 +197,30 @@ fn output(r: &StaticResult, name: &str) -> Option<f64> {
 
 /// The scene's load path with its settings `path` (its own `[path]`, or the defaults).
 pub fn trace_path(model: &Model, path: &PathSettings) -> Result<PathResult, SimError> {
+    let path = &checked_settings(model, path)?;
+    let start = Instant::now();
+    let grid = static_grid(model)?;
+    let joints = JointSet::held(model).map_err(SimError::Setup)?;
+    let failed =
+        |joints: &JointSet, source| SimError::Static { hint: failure_hint(model, joints, &source), source };
+    let range = (path.to - path.from).abs();
+    let problem = PathProblem::new(model, grid, joints.clone(), range).map_err(|e| failed(&joints, e))?;
+    let newton = Newton::new(NewtonOptions { max_iterations: 12, ..Default::default() })
+        .map_err(|e| failed(&joints, e))?;
+    let mut tracer = Tracer { model, grid, problem, newton, iterations: 0, last: 0 };
+    let (points, stop) = tracer.trace(path).map_err(|e| failed(&joints, e))?;
+    Ok(PathResult {
+        scene: model.name.clone(),
+        points,
+        stop,
+        newton_iterations: tracer.iterations,
+        wall_time: start.elapsed().as_secs_f64(),
+    })
+}
+
+/// The settings by their rules, for a static scene held to ground whose stop bound names an
+/// output it has.
+fn checked_settings(model: &Model, path: &PathSettings) -> Result<PathSettings, SimError> {
     if model.analysis.dynamic {
         return Err(SimError::Setup(format!(
             "scene \"{}\" is dynamic: a load path is of a static scene",
@@ -209,7 +233,7 @@ pub fn trace_path(model: &Model, path: &PathSettings) -> Result<PathResult, SimE
             "links {floating:?} are not connected to ground: a load path needs a ground or slider joint"
         )));
     }
-    let path = &path.clone().checked().map_err(|e| SimError::Setup(e.to_string()))?;
+    let path = path.clone().checked().map_err(|e| SimError::Setup(e.to_string()))?;
     if let Some(stop) = &path.stop {
         let columns: Vec<String> = probe_columns(model);
         let known = columns.contains(&stop.output)
@@ -222,157 +246,178 @@ pub fn trace_path(model: &Model, path: &PathSettings) -> Result<PathResult, SimE
             return Err(SimError::Setup(format!("[path] stop: no output \"{}\"", stop.output)));
         }
     }
-    let start = Instant::now();
-    let range = (path.to - path.from).abs();
-    let direction = (path.to - path.from).signum();
-    let grid = static_grid(model)?;
-    let joints = JointSet::held(model).map_err(SimError::Setup)?;
-    let failed =
-        |joints: &JointSet, source| SimError::Static { hint: failure_hint(model, joints, &source), source };
-    let problem = PathProblem::new(model, grid, joints.clone(), range).map_err(|e| failed(&joints, e))?;
-    let newton = Newton::new(NewtonOptions { max_iterations: 12, ..Default::default() })
-        .map_err(|e| failed(&joints, e))?;
-    let mut tracer = Tracer { model, grid, problem, newton, iterations: 0, last: 0 };
+    Ok(path)
+}
 
-    // The first point: the equilibrium at `from` (the unstressed one at 0), by Newton at
-    // fixed λ; its tangent with dλ/ds of the path's direction.
-    let m = tracer.problem.len() - 1;
-    let mut z = initial_unknowns(model, grid.subintervals());
-    z.push(path.from);
-    tracer.solve_at(&mut z, path.from).map_err(|e| failed(&joints, e))?;
-    tracer.problem.tangent = vec![0.0; m + 1];
-    tracer.problem.tangent[m] = direction;
-    tracer.problem.anchor.clone_from(&z);
-    let mut tangent = tracer.tangent(&z).map_err(|e| failed(&joints, e))?;
-    // λ's scale: the load that moves the unknowns by one typical magnitude at the start, so
-    // that a path step weighs load and deformation alike whatever the load's units; but no
-    // smaller than a twentieth of the range per longest step, else a path that hardly moves
-    // the unknowns (a hold of microns) would crawl to its end value.
-    let response = (tangent[..m].iter().map(|v| v * v).sum::<f64>()).sqrt() / tangent[m].abs();
-    let response = response.max(1.0 / (20.0 * path.max_step));
-    if response.is_finite() && response > 0.0 {
-        tracer.problem.range *= response;
-        tangent = tracer.tangent(&z).map_err(|e| failed(&joints, e))?;
+/// The next path step after a correction that took `iterations`: longer after an easy one
+/// (up to `max_step`), shorter after a hard one.
+fn next_step(ds: f64, iterations: usize, max_step: f64) -> f64 {
+    if iterations <= 3 {
+        (ds * 1.5).min(max_step)
+    } else if iterations >= 7 {
+        ds * 0.6
+    } else {
+        ds
     }
-    if tangent[m] * direction < 0.0 {
-        tangent.iter_mut().for_each(|v| *v = -*v);
-    }
-    let mut here = Point { z, tangent };
-    let first = tracer.point(&here.z, PointKind::Start, here.tangent[m], path.stability);
-    let mut points = vec![first.map_err(|e| failed(&joints, e))?];
+}
 
-    let mut ds = path.step;
-    let mut switched = false;
-    let stop;
-    loop {
-        if points.len() >= path.max_points {
-            stop = format!("the most points, {}", path.max_points);
-            break;
-        }
-        let next = match tracer.step(&here, ds) {
-            Ok(p) if dot(&p.tangent, &here.tangent) >= MAX_TURN.cos() => p,
-            outcome => {
-                ds *= 0.5;
-                if ds < path.min_step {
-                    let why = match outcome {
-                        Err(e) => e.to_string(),
-                        Ok(_) => "the tangent turned too sharply".into(),
-                    };
-                    stop = format!(
-                        "the corrector failed at λ = {:.6} with the path step at its minimum: {why}",
-                        here.z[m]
-                    );
-                    break;
+impl Tracer<'_> {
+    /// The whole path: its points in order and why it ended.
+    fn trace(&mut self, path: &PathSettings) -> Result<(Vec<PathPoint>, String), CoreError> {
+        let m = self.problem.len() - 1;
+        let direction = (path.to - path.from).signum();
+        let mut here = self.first(path, direction)?;
+        let mut points = vec![self.point(&here.z, PointKind::Start, here.tangent[m], path.stability)?];
+        let mut ds = path.step;
+        let mut switched = false;
+        loop {
+            if points.len() >= path.max_points {
+                return Ok((points, format!("the most points, {}", path.max_points)));
+            }
+            let next = match self.step(&here, ds) {
+                Ok(p) if dot(&p.tangent, &here.tangent) >= MAX_TURN.cos() => p,
+                outcome => {
+                    ds *= 0.5;
+                    if ds < path.min_step {
+                        let why = match outcome {
+                            Err(e) => e.to_string(),
+                            Ok(_) => "the tangent turned too sharply".into(),
+                        };
+                        let stop = format!(
+                            "the corrector failed at λ = {:.6} with the path step at its minimum: {why}",
+                            here.z[m]
+                        );
+                        return Ok((points, stop));
+                    }
+                    continue;
                 }
+            };
+            let iterations = self.last;
+            let passed_end = (next.z[m] - path.to) * direction >= 0.0;
+            // A limit point between: dλ/ds changed sign.
+            if next.tangent[m] * here.tangent[m] < 0.0 && !passed_end {
+                let f = |_: &mut Tracer, p: &Point| Ok(p.tangent[m]);
+                if let Ok(limit) = self.locate(&here, ds, here.tangent[m], next.tangent[m], f) {
+                    points.push(self.point(&limit.z, PointKind::Limit, 0.0, path.stability)?);
+                }
+            }
+            if passed_end {
+                points.push(self.end_point(&here, ds, &next, path)?);
+                return Ok((points, format!("the end value λ = {}", path.to)));
+            }
+            let point = self.point(&next.z, PointKind::Regular, next.tangent[m], path.stability)?;
+            if let Some(first) = self.bifurcation_between(&here, ds, &point, &mut points, path, !switched)? {
+                here = first;
+                ds = path.step;
+                switched = true;
                 continue;
             }
-        };
-        let iterations = tracer.last;
-        let passed_end = (next.z[m] - path.to) * direction >= 0.0;
-        // A limit point between: dλ/ds changed sign.
-        if next.tangent[m] * here.tangent[m] < 0.0 && !passed_end {
-            let f = |_: &mut Tracer, p: &Point| Ok(p.tangent[m]);
-            if let Ok(limit) = tracer.locate(&here, ds, here.tangent[m], next.tangent[m], f) {
-                let point = tracer.point(&limit.z, PointKind::Limit, 0.0, path.stability);
-                points.push(point.map_err(|e| failed(&joints, e))?);
+            let bound = path.stop.as_ref().and_then(|s| {
+                let v = output(&point.equilibrium, &s.output)?;
+                (!(s.min..=s.max).contains(&v))
+                    .then(|| format!("{} = {v:e} left [{:e}, {:e}]", s.output, s.min, s.max))
+            });
+            points.push(point);
+            here = next;
+            if let Some(why) = bound {
+                points.last_mut().expect("pushed").kind = PointKind::End;
+                return Ok((points, why));
             }
+            ds = next_step(ds, iterations, path.max_step);
         }
-        if passed_end {
-            // The end value itself: regula falsi on λ − to along the last step.
-            let f = |_: &mut Tracer, p: &Point| Ok(p.z[m] - path.to);
-            let mut end = tracer
-                .locate(&here, ds, here.z[m] - path.to, next.z[m] - path.to, f)
-                .map_err(|e| failed(&joints, e))?;
-            // Then exactly at the end value (regula falsi stops within 1e-10 of it).
-            tracer.solve_at(&mut end.z, path.to).map_err(|e| failed(&joints, e))?;
-            let point = tracer.point(&end.z, PointKind::End, end.tangent[m], path.stability);
-            points.push(point.map_err(|e| failed(&joints, e))?);
-            stop = format!("the end value λ = {}", path.to);
-            break;
-        }
-        let point = tracer.point(&next.z, PointKind::Regular, next.tangent[m], path.stability);
-        let point = point.map_err(|e| failed(&joints, e))?;
-        let unstable = point.unstable;
+    }
+
+    /// Where the unstable count changes from the last of `points` to `point` (reached by the
+    /// step `ds` from `here`) without a limit point between: the bifurcation, located on
+    /// `det J` of the statics at fixed λ, joins `points`. With `[path] switch_branch` and
+    /// `may_switch`, the path goes on on the branch that crosses there: its first point joins
+    /// `points` too, and is returned.
+    fn bifurcation_between(
+        &mut self,
+        here: &Point,
+        ds: f64,
+        point: &PathPoint,
+        points: &mut Vec<PathPoint>,
+        path: &PathSettings,
+        may_switch: bool,
+    ) -> Result<Option<Point>, CoreError> {
+        let m = self.problem.len() - 1;
         let before = points.last().and_then(|p| p.unstable);
         let is_limit_between = points.last().is_some_and(|p| p.kind == PointKind::Limit);
-        if let (Some(a), Some(b)) = (before, unstable) {
-            if a != b && !is_limit_between {
-                // A bifurcation between: locate it on det J of the statics at fixed λ.
-                if let Ok(p) = locate_bifurcation(&mut tracer, &here, ds) {
-                    let bifurcation =
-                        tracer.point(&p.z, PointKind::Bifurcation, p.tangent[m], path.stability);
-                    points.push(bifurcation.map_err(|e| failed(&joints, e))?);
-                    if path.switch_branch && !switched {
-                        // Onto the branch that crosses here, along the null vector of J.
-                        let tangent = branch_tangent(&mut tracer, &p).map_err(|e| failed(&joints, e))?;
-                        let start = Point { z: p.z, tangent };
-                        // The first step's own tangent is ill-determined so near the
-                        // bifurcation (the bordered matrix is nearly singular in the old
-                        // branch's direction): the secant from the bifurcation replaces it.
-                        let mut first = tracer.step(&start, path.step).map_err(|e| failed(&joints, e))?;
-                        let mut secant: Vec<f64> =
-                            (0..=m).map(|i| (first.z[i] - start.z[i]) / tracer.problem.scale(i)).collect();
-                        let norm = dot(&secant, &secant).sqrt();
-                        secant.iter_mut().for_each(|v| *v /= norm);
-                        first.tangent = secant;
-                        let on_branch =
-                            tracer.point(&first.z, PointKind::Regular, first.tangent[m], path.stability);
-                        points.push(on_branch.map_err(|e| failed(&joints, e))?);
-                        here = first;
-                        ds = path.step;
-                        switched = true;
-                        continue;
-                    }
-                }
-            }
+        let (Some(a), Some(b)) = (before, point.unstable) else { return Ok(None) };
+        if a == b || is_limit_between {
+            return Ok(None);
         }
-        let bound = path.stop.as_ref().and_then(|s| {
-            let v = output(&point.equilibrium, &s.output)?;
-            (!(s.min..=s.max).contains(&v))
-                .then(|| format!("{} = {v:e} left [{:e}, {:e}]", s.output, s.min, s.max))
-        });
-        points.push(point);
-        here = next;
-        if let Some(why) = bound {
-            points.last_mut().expect("pushed").kind = PointKind::End;
-            stop = why;
-            break;
+        let Ok(p) = locate_bifurcation(self, here, ds) else { return Ok(None) };
+        points.push(self.point(&p.z, PointKind::Bifurcation, p.tangent[m], path.stability)?);
+        if !(path.switch_branch && may_switch) {
+            return Ok(None);
         }
-        ds = if iterations <= 3 {
-            (ds * 1.5).min(path.max_step)
-        } else if iterations >= 7 {
-            ds * 0.6
-        } else {
-            ds
-        };
+        let first = self.onto_crossing_branch(p, path)?;
+        points.push(self.point(&first.z, PointKind::Regular, first.tangent[m], path.stability)?);
+        Ok(Some(first))
     }
-    Ok(PathResult {
-        scene: model.name.clone(),
-        points,
-        stop,
-        newton_iterations: tracer.iterations,
-        wall_time: start.elapsed().as_secs_f64(),
-    })
+
+    /// The first point: the equilibrium at `from` (the unstressed one at 0), by Newton at fixed
+    /// λ, with its tangent of the path's `direction` in λ, after λ's scale is set.
+    fn first(&mut self, path: &PathSettings, direction: f64) -> Result<Point, CoreError> {
+        let m = self.problem.len() - 1;
+        let mut z = initial_unknowns(self.model, self.grid.subintervals());
+        z.push(path.from);
+        self.solve_at(&mut z, path.from)?;
+        self.problem.tangent = vec![0.0; m + 1];
+        self.problem.tangent[m] = direction;
+        self.problem.anchor.clone_from(&z);
+        let mut tangent = self.tangent(&z)?;
+        // λ's scale: the load that moves the unknowns by one typical magnitude at the start, so
+        // that a path step weighs load and deformation alike whatever the load's units; but no
+        // smaller than a twentieth of the range per longest step, else a path that hardly moves
+        // the unknowns (a hold of microns) would crawl to its end value.
+        let response = (tangent[..m].iter().map(|v| v * v).sum::<f64>()).sqrt() / tangent[m].abs();
+        let response = response.max(1.0 / (20.0 * path.max_step));
+        if response.is_finite() && response > 0.0 {
+            self.problem.range *= response;
+            tangent = self.tangent(&z)?;
+        }
+        if tangent[m] * direction < 0.0 {
+            tangent.iter_mut().for_each(|v| *v = -*v);
+        }
+        Ok(Point { z, tangent })
+    }
+
+    /// The end value itself, between `here` and `next` (the step `ds` that passed it): regula
+    /// falsi on `λ − to` along the step, then exactly at `to` (regula falsi stops within 1e-10).
+    fn end_point(
+        &mut self,
+        here: &Point,
+        ds: f64,
+        next: &Point,
+        path: &PathSettings,
+    ) -> Result<PathPoint, CoreError> {
+        let m = self.problem.len() - 1;
+        let f = |_: &mut Tracer, p: &Point| Ok(p.z[m] - path.to);
+        let mut end = self.locate(here, ds, here.z[m] - path.to, next.z[m] - path.to, f)?;
+        self.solve_at(&mut end.z, path.to)?;
+        self.point(&end.z, PointKind::End, end.tangent[m], path.stability)
+    }
+
+    /// From the bifurcation point `p` onto the branch that crosses there, along the null vector
+    /// of `J`: the first point on it, with the secant from `p` as its tangent.
+    fn onto_crossing_branch(&mut self, p: Point, path: &PathSettings) -> Result<Point, CoreError> {
+        let m = self.problem.len() - 1;
+        let tangent = branch_tangent(self, &p)?;
+        let start = Point { z: p.z, tangent };
+        // The first step's own tangent is ill-determined so near the bifurcation (the bordered
+        // matrix is nearly singular in the old branch's direction): the secant from the
+        // bifurcation replaces it.
+        let mut first = self.step(&start, path.step)?;
+        let mut secant: Vec<f64> =
+            (0..=m).map(|i| (first.z[i] - start.z[i]) / self.problem.scale(i)).collect();
+        let norm = dot(&secant, &secant).sqrt();
+        secant.iter_mut().for_each(|v| *v /= norm);
+        first.tangent = secant;
+        Ok(first)
+    }
 }
 
 /// Where `det J` of the statics changes sign along the step `ds` from `from`.

@@ -20,6 +20,21 @@ pub struct PrecisionPoint {
     pub failure: Option<String>,
 }
 
+impl PrecisionPoint {
+    /// A setting whose run failed with `failure`: its figures NaN.
+    pub(crate) fn failed(knob: &'static str, value: f64, failure: String) -> Self {
+        Self {
+            knob,
+            value,
+            wall_time: f64::NAN,
+            max_error: f64::NAN,
+            end_error: f64::NAN,
+            mean_iterations: f64::NAN,
+            failure: Some(failure),
+        }
+    }
+}
+
 /// A work-precision report for one probe column.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct PrecisionReport {

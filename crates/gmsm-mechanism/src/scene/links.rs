@@ -5,7 +5,7 @@ use nalgebra::Point2;
 
 use super::check::Validator;
 use super::error::SceneError;
-use super::schema::{CurvatureDef, LinkDef, Planar, PointLoadDef, SceneFile};
+use super::schema::{CurvatureDef, CurvatureTableDef, LinkDef, Planar, PointLoadDef, SceneFile};
 use crate::link::{Fibre, LinkProps, PointLoad, Taper};
 use crate::model::{Analysis, LinkSpec};
 use crate::shape::Curvature;
@@ -193,17 +193,7 @@ impl Validator<'_> {
             let message = format!("give one of {} to shape the link, not several", given.join(", "));
             return Err(self.err(t, given[1], message));
         }
-        // At most 160 turns along the link, as for angles.
-        let turn = |field: &str, kappa: f64| -> Result<f64, SceneError> {
-            if (kappa * length).abs() > MAX_ANGLE {
-                let message = format!(
-                    "turns the link by {:e} rad (at most {MAX_ANGLE:e}); check the units",
-                    kappa * length
-                );
-                return Err(self.err(t, field, message));
-            }
-            Ok(kappa)
-        };
+        let turn = |field: &str, kappa: f64| self.within_turns(t, field, kappa, length);
         if let Some(r) = l.radius {
             let r = self.finite(t, "radius", r)?;
             if r == 0.0 {
@@ -239,35 +229,52 @@ impl Validator<'_> {
                     Curvature::Polynomial(c.clone())
                 })
             }
-            (None, Some(table)) => {
-                let field = "curvature_table";
-                let (u, k) = (&table.u, &table.value);
-                if u.len() < 2 || u.len() != k.len() {
-                    let message = format!(
-                        "u and value need the same length, at least 2 (got {} and {})",
-                        u.len(),
-                        k.len()
-                    );
-                    return Err(self.err(t, field, message));
-                }
-                if u[0] != 0.0
-                    || u[u.len() - 1] != 1.0
-                    || u.iter().any(|x| !x.is_finite())
-                    || u.windows(2).any(|w| w[1] <= w[0])
-                {
-                    let message = "u must rise strictly from 0 to 1 (the link's arc-length coordinate)";
-                    return Err(self.err(t, &format!("{field}.u"), message));
-                }
-                for (i, &ki) in k.iter().enumerate() {
-                    turn(
-                        &format!("{field}.value[{i}]"),
-                        self.finite(t, &format!("{field}.value[{i}]"), ki)?,
-                    )?;
-                }
-                Ok(Curvature::Table { u: u.clone(), kappa: k.clone() })
-            }
+            (None, Some(table)) => self.curvature_table(t, table, length),
             (None, None) => Ok(Curvature::Straight),
         }
+    }
+
+    /// A curvature `kappa` of the link `t` of `length`, if it turns the link by at most 160
+    /// turns ([`MAX_ANGLE`], as for angles).
+    fn within_turns(&self, t: &str, field: &str, kappa: f64, length: f64) -> Result<f64, SceneError> {
+        if (kappa * length).abs() > MAX_ANGLE {
+            let message = format!(
+                "turns the link by {:e} rad (at most {MAX_ANGLE:e}); check the units",
+                kappa * length
+            );
+            return Err(self.err(t, field, message));
+        }
+        Ok(kappa)
+    }
+
+    /// `curvature_table = { u = [...], value = [...] }`: `u` rising strictly from 0 to 1, a
+    /// finite curvature at each, linear between them.
+    fn curvature_table(
+        &self,
+        t: &str,
+        table: &CurvatureTableDef,
+        length: f64,
+    ) -> Result<Curvature, SceneError> {
+        let field = "curvature_table";
+        let (u, k) = (&table.u, &table.value);
+        if u.len() < 2 || u.len() != k.len() {
+            let message =
+                format!("u and value need the same length, at least 2 (got {} and {})", u.len(), k.len());
+            return Err(self.err(t, field, message));
+        }
+        if u[0] != 0.0
+            || u[u.len() - 1] != 1.0
+            || u.iter().any(|x| !x.is_finite())
+            || u.windows(2).any(|w| w[1] <= w[0])
+        {
+            let message = "u must rise strictly from 0 to 1 (the link's arc-length coordinate)";
+            return Err(self.err(t, &format!("{field}.u"), message));
+        }
+        for (i, &ki) in k.iter().enumerate() {
+            let at = format!("{field}.value[{i}]");
+            self.within_turns(t, &at, self.finite(t, &at, ki)?, length)?;
+        }
+        Ok(Curvature::Table { u: u.clone(), kappa: k.clone() })
     }
 
     /// A linear taper from the rectangle `section` at `u = 0` to the rectangle `end` at `u = 1`.
