@@ -484,7 +484,7 @@ fn sweep(scene: &str, set: &[String], options: SweepOptions) -> Result<(), CliEr
     let wall = start.elapsed().as_secs_f64();
     let name = scene.rsplit('/').next().unwrap_or(scene).trim_end_matches(".toml");
     let path = output.unwrap_or_else(|| format!("{name}.sweep.csv"));
-    results::write_text(&path, &gmsm::sweep::to_csv(&rows)).map_err(CliError::write(&path))?;
+    results::write_text(&path, &results::sweep_csv(&rows)).map_err(CliError::write(&path))?;
     let failed = rows.iter().filter(|r| r.status != "ok").count();
     if !quiet {
         sayln!(

@@ -6,7 +6,7 @@
 use std::time::Instant;
 
 use gmsm_mechanism::accuracy::run_as_asked;
-use gmsm_mechanism::results::{run_metrics, static_metrics};
+use gmsm_mechanism::results::{SweepRow, run_metrics, static_metrics};
 use gmsm_mechanism::statics::solve_static;
 use gmsm_mechanism::stepping::Simulation;
 
@@ -88,26 +88,11 @@ pub fn cases(axes: &[Axis]) -> Vec<Vec<String>> {
     out
 }
 
-/// One case's row.
-#[derive(Debug, Clone)]
-pub struct Row {
-    /// The case's `KEY=VALUE` overrides.
-    pub case: Vec<String>,
-    /// Its metrics, in order.
-    pub values: Vec<(String, f64)>,
-    /// `ok` or `failed`.
-    pub status: &'static str,
-    /// Why it failed (empty when it did not).
-    pub message: String,
-    /// Wall time of the case, s.
-    pub wall_time: f64,
-}
-
 /// Runs `scene` with `case` applied: a dynamic scene to its `t_end` (with the error estimate's
 /// `COLUMN.error` columns when `estimate`; with `analysis.tolerance` at the steps that meet it,
 /// with the estimate's and the search's columns), a static one solved. A case that cannot be
 /// loaded or that stops is a `failed` row.
-pub fn run_case(scene: &str, case: &[String], estimate: bool) -> Row {
+pub fn run_case(scene: &str, case: &[String], estimate: bool) -> SweepRow {
     let start = Instant::now();
     let outcome = load_scene_with(scene, case).map_err(|e| e.to_string()).and_then(|model| {
         if model.analysis.dynamic {
@@ -123,51 +108,7 @@ pub fn run_case(scene: &str, case: &[String], estimate: bool) -> Row {
         Ok(values) => (values, "ok", String::new()),
         Err(message) => (Vec::new(), "failed", message),
     };
-    Row { case: case.to_vec(), values, status, message, wall_time: start.elapsed().as_secs_f64() }
-}
-
-/// The rows as CSV: the swept paths, every metric any row has (first-seen order; empty where a
-/// row lacks it), `status`, `message` (quoted) and `wall_time`.
-pub fn to_csv(rows: &[Row]) -> String {
-    let paths: Vec<String> = rows
-        .first()
-        .map(|r| {
-            r.case.iter().map(|kv| kv.split_once('=').map_or(kv.clone(), |(k, _)| k.to_string())).collect()
-        })
-        .unwrap_or_default();
-    let mut metrics: Vec<String> = Vec::new();
-    for r in rows {
-        for (k, _) in &r.values {
-            if !metrics.contains(k) {
-                metrics.push(k.clone());
-            }
-        }
-    }
-    let quote = |s: &str| format!("\"{}\"", s.replace('"', "\"\""));
-    let mut out = paths
-        .iter()
-        .chain(&metrics)
-        .cloned()
-        .chain(["status", "message", "wall_time"].map(String::from))
-        .collect::<Vec<_>>()
-        .join(",");
-    out.push('\n');
-    for r in rows {
-        let mut cells: Vec<String> =
-            r.case.iter().map(|kv| kv.split_once('=').map_or(String::new(), |(_, v)| quote(v))).collect();
-        for m in &metrics {
-            cells.push(
-                r.values
-                    .iter()
-                    .find(|(k, _)| k == m)
-                    .map_or(String::new(), |(_, v)| gmsm_mechanism::results::csv_number(*v)),
-            );
-        }
-        cells.extend([r.status.to_string(), quote(&r.message), format!("{:.6}", r.wall_time)]);
-        out.push_str(&cells.join(","));
-        out.push('\n');
-    }
-    out
+    SweepRow { case: case.to_vec(), values, status, message, wall_time: start.elapsed().as_secs_f64() }
 }
 
 #[cfg(test)]

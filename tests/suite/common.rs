@@ -88,17 +88,34 @@ pub fn rigid_slider_crank(
     out
 }
 
-/// One classical RK4 step of a two-state system `z' = f(t, z)`.
-pub fn rk4_step(f: &impl Fn(f64, [f64; 2]) -> [f64; 2], t: f64, z: [f64; 2], h: f64) -> [f64; 2] {
+/// One classical RK4 step of `z' = f(t, z)`: the tests' own references (a rigid slider crank,
+/// elastica marched along arc length) take their fine steps with it.
+pub fn rk4_step<const N: usize>(
+    f: &impl Fn(f64, [f64; N]) -> [f64; N],
+    t: f64,
+    z: [f64; N],
+    h: f64,
+) -> [f64; N] {
+    let add = |a: [f64; N], b: [f64; N], s: f64| std::array::from_fn(|i| a[i] + s * b[i]);
     let k1 = f(t, z);
-    let k2 = f(t + 0.5 * h, [z[0] + 0.5 * h * k1[0], z[1] + 0.5 * h * k1[1]]);
-    let k3 = f(t + 0.5 * h, [z[0] + 0.5 * h * k2[0], z[1] + 0.5 * h * k2[1]]);
-    let k4 = f(t + h, [z[0] + h * k3[0], z[1] + h * k3[1]]);
-    let mut out = z;
-    for i in 0..2 {
-        out[i] += h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+    let k2 = f(t + 0.5 * h, add(z, k1, 0.5 * h));
+    let k3 = f(t + 0.5 * h, add(z, k2, 0.5 * h));
+    let k4 = f(t + h, add(z, k3, h));
+    std::array::from_fn(|i| z[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]))
+}
+
+/// `steps` RK4 steps of `h` of `z' = f(t, z)` from `z` at `t`: the state at `t + steps h`.
+pub fn rk4_march<const N: usize>(
+    f: impl Fn(f64, [f64; N]) -> [f64; N],
+    t: f64,
+    mut z: [f64; N],
+    h: f64,
+    steps: usize,
+) -> [f64; N] {
+    for k in 0..steps {
+        z = rk4_step(&f, t + k as f64 * h, z, h);
     }
-    out
+    z
 }
 
 /// `EI` of the tests' usual strip: steel (E = 200 GPa), 20 × 2 mm, N m².

@@ -4,7 +4,7 @@
 
 use crate::common;
 
-use common::Cantilever;
+use common::{Cantilever, rk4_march};
 
 /// A steel strip cantilever 0.5 m x 20 x 2 mm along +x, with `extra` keys on its link, static.
 fn cantilever(extra: &str) -> String {
@@ -102,20 +102,7 @@ fn self_weight_elastica(q: f64, ei: f64, l: f64) -> (f64, f64, f64) {
         let h = -l / steps as f64;
         // (ψ, ψ', x, y) with x, y relative to the tip, at arc length s.
         let rate = |s: f64, z: [f64; 4]| [z[1], q * (l - s) * z[0].cos() / ei, z[0].cos(), z[0].sin()];
-        let (mut s, mut z) = (l, [tip, 0.0, 0.0, 0.0]);
-        let add = |a: [f64; 4], b: [f64; 4], k: f64| {
-            [a[0] + k * b[0], a[1] + k * b[1], a[2] + k * b[2], a[3] + k * b[3]]
-        };
-        for _ in 0..steps {
-            let k1 = rate(s, z);
-            let k2 = rate(s + 0.5 * h, add(z, k1, 0.5 * h));
-            let k3 = rate(s + 0.5 * h, add(z, k2, 0.5 * h));
-            let k4 = rate(s + h, add(z, k3, h));
-            for i in 0..4 {
-                z[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-            }
-            s += h;
-        }
+        let z = rk4_march(rate, l, [tip, 0.0, 0.0, 0.0], h, steps);
         (z[0], -z[2], -z[3])
     };
     // The root angle as a function of the tip angle changes sign between a level tip and one
@@ -168,21 +155,11 @@ fn pressure_elastica(p: f64, ei: f64, l: f64) -> (f64, f64, f64) {
         let steps = 4000;
         let h = -l / steps as f64;
         // (ψ, ψ', h, ν, x, y) from the tip.
-        let rate = |z: [f64; 6]| {
+        let rate = |_: f64, z: [f64; 6]| {
             let (s, c) = z[0].sin_cos();
             [z[1], -(z[3] * c - z[2] * s) / ei, p * s, -p * c, c, s]
         };
-        let mut z = [tip, 0.0, 0.0, 0.0, 0.0, 0.0];
-        let add = |a: [f64; 6], b: [f64; 6], k: f64| std::array::from_fn::<f64, 6, _>(|i| a[i] + k * b[i]);
-        for _ in 0..steps {
-            let k1 = rate(z);
-            let k2 = rate(add(z, k1, 0.5 * h));
-            let k3 = rate(add(z, k2, 0.5 * h));
-            let k4 = rate(add(z, k3, h));
-            for i in 0..6 {
-                z[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-            }
-        }
+        let z = rk4_march(rate, 0.0, [tip, 0.0, 0.0, 0.0, 0.0, 0.0], h, steps);
         (z[0], -z[4], -z[5])
     };
     let (mut a, mut b) = (0.0, 3.0);

@@ -3,7 +3,7 @@
 //! single shooting on the tip angle, its small-load limit the dead load's, and the convergence
 //! of the tip in the RK4 step.
 
-use crate::common::{Cantilever, STEEL_STRIP_EI as EI};
+use crate::common::{Cantilever, STEEL_STRIP_EI as EI, rk4_march};
 
 const L: f64 = 0.5;
 
@@ -37,20 +37,9 @@ fn march_from_tip(tip: f64, f: [f64; 2]) -> (f64, f64, f64) {
     let steps = 4000;
     let h = -L / steps as f64;
     // State (ψ, κ, x, y) from the tip, x and y relative to it.
-    let rate = |z: [f64; 4]| [z[1], -(f[1] * z[0].cos() - f[0] * z[0].sin()) / EI, z[0].cos(), z[0].sin()];
-    let mut z = [tip, 0.0, 0.0, 0.0];
-    for _ in 0..steps {
-        let add = |a: [f64; 4], b: [f64; 4], s: f64| {
-            [a[0] + s * b[0], a[1] + s * b[1], a[2] + s * b[2], a[3] + s * b[3]]
-        };
-        let k1 = rate(z);
-        let k2 = rate(add(z, k1, 0.5 * h));
-        let k3 = rate(add(z, k2, 0.5 * h));
-        let k4 = rate(add(z, k3, h));
-        for i in 0..4 {
-            z[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-        }
-    }
+    let rate =
+        |_: f64, z: [f64; 4]| [z[1], -(f[1] * z[0].cos() - f[0] * z[0].sin()) / EI, z[0].cos(), z[0].sin()];
+    let z = rk4_march(rate, 0.0, [tip, 0.0, 0.0, 0.0], h, steps);
     // z[2], z[3]: root minus tip.
     (z[0], -z[2], -z[3])
 }

@@ -3,7 +3,7 @@
 
 use crate::common;
 
-use common::{Cantilever, STEEL_STRIP_EI as EI};
+use common::{Cantilever, STEEL_STRIP_EI as EI, rk4_march};
 use gmsm_mechanism::model::PathSettings;
 use gmsm_mechanism::path::trace_path;
 use gmsm_mechanism::results::{PathResult, PointKind};
@@ -38,21 +38,8 @@ fn elastica(f: f64, guess: f64) -> (f64, f64, f64) {
     let march = |kappa0: f64| {
         let steps = 4000;
         let h = L / steps as f64;
-        let rate = |z: [f64; 4]| [z[1], -f * z[0].cos() / EI, z[0].cos(), z[0].sin()];
-        let mut z = [0.0, kappa0, 0.0, 0.0];
-        for _ in 0..steps {
-            let add = |a: [f64; 4], b: [f64; 4], s: f64| {
-                [a[0] + s * b[0], a[1] + s * b[1], a[2] + s * b[2], a[3] + s * b[3]]
-            };
-            let k1 = rate(z);
-            let k2 = rate(add(z, k1, 0.5 * h));
-            let k3 = rate(add(z, k2, 0.5 * h));
-            let k4 = rate(add(z, k3, h));
-            for i in 0..4 {
-                z[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-            }
-        }
-        z
+        let rate = |_: f64, z: [f64; 4]| [z[1], -f * z[0].cos() / EI, z[0].cos(), z[0].sin()];
+        rk4_march(rate, 0.0, [0.0, kappa0, 0.0, 0.0], h, steps)
     };
     // The tip is moment-free: ψ'(L) = 0; secant on the root curvature from `guess` (the
     // previous load's: far from it the secant can land on another elastica).

@@ -12,6 +12,7 @@
 //! | how every CSV writes a number | `csv.rs` |
 //! | which files a result goes to, by the output path's extension | `files.rs` |
 //! | a design study's row of metrics for a case | `metrics.rs` |
+//! | a design study's table (`gmsm sweep`) and its CSV | `sweep.rs` |
 //!
 //! The computations that make them live elsewhere (`statics`, `stepping`, `modes`, `path`,
 //! `accuracy`); a result type here knows how it is written, and nothing about how it was made.
@@ -25,6 +26,7 @@ mod path;
 mod precision;
 mod run;
 mod statics;
+mod sweep;
 mod tolerance;
 
 pub use self::csv::csv_number;
@@ -36,4 +38,5 @@ pub use self::path::{PathPoint, PathResult, PointKind};
 pub use self::precision::{PrecisionPoint, PrecisionReport};
 pub use self::run::{EnergyDrift, RunFailure, RunResult, RunStats};
 pub use self::statics::{LinkShape, Reaction, StaticResult};
+pub use self::sweep::{SweepRow, sweep_csv};
 pub use self::tolerance::{Attempt, ToleranceReport};
