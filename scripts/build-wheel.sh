@@ -40,7 +40,7 @@ scene = gmsm.Scene.builtin("spin_up").with_params(t_end=0.5)
 res = gmsm.Simulation(scene).run(progress=False)
 assert len(res.t) == 101, len(res.t)
 tip = res["tip.y_local"]
-assert abs(tip).max() > 1e-3, tip
-print(f"gmsm from {gmsm.__file__}: spin-up 0-0.5 s in 100 steps, tip deflection {tip.min():.4f} m")
+assert tip.min() < -1e-4, tip.min()  # the beam lags behind the spinning hub
+print(f"gmsm from {gmsm.__file__}: spin-up 0-0.5 s in 100 steps, tip deflection {tip.min():.3e} m")
 EOF
 echo "wheel: $root/$wheel ($(du -h "$root/$wheel" | cut -f1))"
