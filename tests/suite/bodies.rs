@@ -45,45 +45,17 @@ fn energy_balance(r: &RunResult) -> f64 {
 /// A stiff steel rod 0.5 m, 20 x 20 mm, pinned at the origin at `angle`, with `tip` mass and
 /// inertia at its free end, under gravity.
 fn tip_mass_pendulum(angle: f64, dt: f64, t_end: f64) -> String {
-    format!(
-        r#"
-[scene]
-name = "tip_mass_pendulum"
-[analysis]
-t_end = {t_end}
-dt = {dt}
-integrator = {{ kind = "generalized_alpha", rho_inf = 0.9 }}
-subintervals = 10
-gravity = [0.0, -9.81]
-[materials.steel]
-E = 200e9
-rho = 7850.0
-[sections.rod]
-rectangle = {{ b = 0.02, t = 0.02 }}
-[[links]]
-name = "rod"
-length = 0.5
-material = "steel"
-section = "rod"
-start = [0.0, 0.0]
-angle = {angle}
-[[joints]]
-name = "pivot"
-kind = "ground"
-ends = ["rod.start"]
-rotation = "free"
-[[joints]]
-name = "tip"
-kind = "free"
-ends = ["rod.end"]
-mass = 3.0
-inertia = 0.001
-[[probes]]
-name = "root"
-at = "rod.start"
-quantities = ["psi"]
-"#
-    )
+    let analysis = format!(
+        "t_end = {t_end}\ndt = {dt}\nintegrator = {{ kind = \"generalized_alpha\", rho_inf = 0.9 }}\n\
+         subintervals = 10\ngravity = [0.0, -9.81]"
+    );
+    common::OneLink {
+        link_keys: format!("angle = {angle}"),
+        tip_keys: "mass = 3.0\ninertia = 0.001".into(),
+        tables: "[[probes]]\nname = \"root\"\nat = \"rod.start\"\nquantities = [\"psi\"]".into(),
+        ..common::OneLink::pendulum("tip_mass_pendulum", analysis)
+    }
+    .toml()
 }
 
 #[test]
@@ -275,7 +247,7 @@ name = "tip"
 at = "strip.end"
 quantities = ["y"]
 "#;
-    let (ei, rho_a, l) = (200e9 * 0.02 * 0.002f64.powi(3) / 12.0, 7850.0 * 0.02 * 0.002, 0.5f64);
+    let (ei, rho_a, l) = (common::rectangle_ei(200e9, 0.02, 0.002), 7850.0 * 0.02 * 0.002, 0.5f64);
     let beta = tip_mass_beta(0.314 / (rho_a * l));
     let exact = 2.0 * PI / (beta * beta * (ei / (rho_a * l.powi(4))).sqrt());
     let r = run(text);
@@ -333,7 +305,7 @@ fn a_stiff_slider_crank_with_a_slider_block_follows_the_rigid_crank_with_second_
 /// ones slow the static solve: 0.06 s at 1e3, 0.5 s at 1e4, 38 s at 1e6.)
 fn cantilever_or_prbm(f: f64, prbm: bool) -> String {
     let (l, gamma, k_theta) = (0.5, 0.85, 2.65);
-    let ei = 200e9 * 0.02 * 0.001f64.powi(3) / 12.0;
+    let ei = common::rectangle_ei(200e9, 0.02, 0.001);
     let links = if prbm {
         format!(
             r#"
@@ -417,7 +389,7 @@ fn a_cantilever_flexure_agrees_with_its_pseudo_rigid_body_model_on_a_pin_spring(
     // few per cent of the deflection (with K_theta = 2.65 it is stiffer than the beam at small
     // loads: 3 gamma / K_theta = 0.962 of the linear deflection).
     let (l, gamma) = (0.5, 0.85);
-    let ei = 200e9 * 0.02 * 0.001f64.powi(3) / 12.0;
+    let ei = common::rectangle_ei(200e9, 0.02, 0.001);
     let k = gamma * 2.65 * ei / l;
     for load in [0.5, 1.5, 3.0] {
         let f = load * ei / (l * l);

@@ -118,22 +118,30 @@ pub fn rk4_march<const N: usize>(
     z
 }
 
+/// `EI` of a rectangle `b` wide and `t` thick in the plane of bending, of modulus `e`, N m².
+pub fn rectangle_ei(e: f64, b: f64, t: f64) -> f64 {
+    e * b * t.powi(3) / 12.0
+}
+
 /// `EI` of the tests' usual strip: steel (E = 200 GPa), 20 × 2 mm, N m².
 pub const STEEL_STRIP_EI: f64 = 200e9 * 0.02 * 0.002 * 0.002 * 0.002 / 12.0;
 
-/// A one-link cantilever as the tests write it: a link along +x from the origin, clamped at the
-/// joint `root`, with a free joint `tip` at its end; by default the 0.5 m steel strip
-/// 20 × 2 mm ([`STEEL_STRIP_EI`]) of a static scene on 2 subintervals. Each test sets what it
-/// changes; [`toml`](Self::toml) writes the scene.
-pub struct Cantilever<'a> {
+/// A one-link scene as the tests write it: a link along +x from the origin, held at its start
+/// by a ground joint, with a free joint `tip` at its end. By default a cantilever: the 0.5 m
+/// steel strip 20 × 2 mm ([`STEEL_STRIP_EI`]) clamped at `root`, static on 2 subintervals;
+/// [`pendulum`](Self::pendulum) is the other common one. Each test sets what it changes;
+/// [`toml`](Self::toml) writes the scene.
+pub struct OneLink<'a> {
     /// `[scene] name`.
     pub name: &'a str,
     /// The lines of `[analysis]`.
     pub analysis: String,
-    /// `E`, Pa, and `rho`, kg/m³, of `[materials.steel]`.
+    /// `E`, Pa, and `rho`, kg/m³, of the material `steel`.
     pub material: (f64, f64),
-    /// The lines of `[sections.strip]`.
-    pub section: String,
+    /// The section's name and the lines of its table.
+    pub section: (&'a str, String),
+    /// The ground joint at the link's start: its name and `rotation`.
+    pub root: (&'a str, &'a str),
     /// The link's name and length, m.
     pub link: (&'a str, f64),
     /// More keys of the link (a shape, a load, `axial`).
@@ -144,13 +152,14 @@ pub struct Cantilever<'a> {
     pub tables: String,
 }
 
-impl Default for Cantilever<'_> {
+impl Default for OneLink<'_> {
     fn default() -> Self {
         Self {
             name: "cantilever",
             analysis: "kind = \"static\"\nsubintervals = 2".into(),
             material: (200e9, 7850.0),
-            section: "rectangle = { b = 0.02, t = 0.002 }".into(),
+            section: ("strip", "rectangle = { b = 0.02, t = 0.002 }".into()),
+            root: ("root", "clamped"),
             link: ("beam", 0.5),
             link_keys: String::new(),
             tip_keys: String::new(),
@@ -159,10 +168,24 @@ impl Default for Cantilever<'_> {
     }
 }
 
-impl Cantilever<'_> {
+impl<'a> OneLink<'a> {
+    /// A stiff steel rod of 0.5 m, 20 × 20 mm, pinned at the origin (`pivot`, rotation free),
+    /// in a dynamic scene whose `[analysis]` is `analysis`.
+    pub fn pendulum(name: &'a str, analysis: String) -> Self {
+        Self {
+            name,
+            analysis,
+            section: ("rod", "rectangle = { b = 0.02, t = 0.02 }".into()),
+            root: ("pivot", "free"),
+            link: ("rod", 0.5),
+            ..Default::default()
+        }
+    }
+
     /// The scene's TOML.
     pub fn toml(&self) -> String {
         let ((e, rho), (link, length)) = (self.material, self.link);
+        let ((section, section_keys), (root, rotation)) = (&self.section, self.root);
         format!(
             r#"
 [scene]
@@ -172,20 +195,20 @@ name = "{name}"
 [materials.steel]
 E = {e:e}
 rho = {rho:?}
-[sections.strip]
-{section}
+[sections.{section}]
+{section_keys}
 [[links]]
 name = "{link}"
 length = {length:?}
 material = "steel"
-section = "strip"
+section = "{section}"
 start = [0.0, 0.0]
 {link_keys}
 [[joints]]
-name = "root"
+name = "{root}"
 kind = "ground"
 ends = ["{link}.start"]
-rotation = "clamped"
+rotation = "{rotation}"
 [[joints]]
 name = "tip"
 kind = "free"
@@ -195,7 +218,6 @@ ends = ["{link}.end"]
 "#,
             name = self.name,
             analysis = self.analysis,
-            section = self.section,
             link_keys = self.link_keys,
             tip_keys = self.tip_keys,
             tables = self.tables,

@@ -6,12 +6,12 @@
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
-use crate::common::{Cantilever, STEEL_STRIP_EI as EI};
+use crate::common::{OneLink, STEEL_STRIP_EI as EI};
 
 /// A cantilever from the origin along +x, curving left with `shape` keys, a tip `load` (free
 /// joint keys), static with RK4 step `step`.
 fn curved(length: f64, shape: &str, load: &str, step: f64) -> String {
-    Cantilever {
+    OneLink {
         name: "curved_cantilever",
         analysis: format!("kind = \"static\"\nsubintervals = 2\nstep = {step}"),
         link: ("beam", length),

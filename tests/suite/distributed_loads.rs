@@ -4,11 +4,11 @@
 
 use crate::common;
 
-use common::{Cantilever, rk4_march};
+use common::{OneLink, rectangle_ei, rk4_march};
 
 /// A steel strip cantilever 0.5 m x 20 x 2 mm along +x, with `extra` keys on its link, static.
 fn cantilever(extra: &str) -> String {
-    Cantilever {
+    OneLink {
         name: "loaded_cantilever",
         link_keys: extra.into(),
         tables: r#"[[probes]]
@@ -30,7 +30,7 @@ fn tip(text: &str) -> (f64, f64, f64) {
 
 #[test]
 fn a_uniform_load_bends_a_cantilever_by_q_l4_over_8_ei_in_the_linear_limit() {
-    let (ei, l) = (200e9 * 0.02 * 0.002f64.powi(3) / 12.0, 0.5f64);
+    let (ei, l) = (rectangle_ei(200e9, 0.02, 0.002), 0.5f64);
     // q L^3 / EI = 1e-4: the nonlinear terms are of order 1e-8 of the deflection.
     let q = 1e-4 * ei / l.powi(3);
     let (dy, psi, strain) = tip(&cantilever(&format!("load = [0.0, {}]", -q)));
@@ -49,7 +49,7 @@ fn a_uniform_load_bends_a_cantilever_by_q_l4_over_8_ei_in_the_linear_limit() {
 #[test]
 fn a_linearly_varying_load_bends_a_cantilever_by_its_closed_form() {
     // q(u) = q0 (1 - u), largest at the root: tip deflection q0 L^4 / 30 EI.
-    let (ei, l) = (200e9 * 0.02 * 0.002f64.powi(3) / 12.0, 0.5f64);
+    let (ei, l) = (rectangle_ei(200e9, 0.02, 0.002), 0.5f64);
     let q = 1e-4 * ei / l.powi(3);
     let (dy, _, _) = tip(&cantilever(&format!("load = [0.0, {}]\nload_end = [0.0, 0.0]", -q)));
     let exact = -q * l.powi(4) / (30.0 * ei);
@@ -123,7 +123,7 @@ fn self_weight_elastica(q: f64, ei: f64, l: f64) -> (f64, f64, f64) {
 
 #[test]
 fn a_large_uniform_load_bends_a_cantilever_as_the_self_weight_elastica() {
-    let (ei, l) = (200e9 * 0.02 * 0.002f64.powi(3) / 12.0, 0.5f64);
+    let (ei, l) = (rectangle_ei(200e9, 0.02, 0.002), 0.5f64);
     for ratio in [3.0, 10.0, 100.0] {
         let q = ratio * ei / l.powi(3);
         let text = cantilever(&format!("load = [0.0, {}]", -q))
@@ -178,7 +178,7 @@ fn pressure_elastica(p: f64, ei: f64, l: f64) -> (f64, f64, f64) {
 
 #[test]
 fn a_pressure_turns_with_the_link_as_the_shooting_reference_says() {
-    let (ei, l) = (200e9 * 0.02 * 0.002f64.powi(3) / 12.0, 0.5f64);
+    let (ei, l) = (rectangle_ei(200e9, 0.02, 0.002), 0.5f64);
     let solve = |p: f64| {
         let text = cantilever(&format!("pressure = {p}"))
             .replace("quantities = [\"dy\", \"psi\"]", "quantities = [\"x\", \"y\", \"dy\", \"psi\"]")
@@ -211,7 +211,7 @@ fn a_pressure_turns_with_the_link_as_the_shooting_reference_says() {
 
 #[test]
 fn a_suddenly_applied_pressure_keeps_the_energy_balance_with_its_work() {
-    let (ei, l) = (200e9 * 0.02 * 0.002f64.powi(3) / 12.0, 0.5f64);
+    let (ei, l) = (rectangle_ei(200e9, 0.02, 0.002), 0.5f64);
     let p = 1.0 * ei / l.powi(3);
     let text = cantilever(&format!("pressure = {p}"))
         .replace("kind = \"static\"\nsubintervals = 2", "t_end = 0.2\ndt = 0.0005\nsubintervals = 10");

@@ -3,12 +3,12 @@
 //! single shooting on the tip angle, its small-load limit the dead load's, and the convergence
 //! of the tip in the RK4 step.
 
-use crate::common::{Cantilever, STEEL_STRIP_EI as EI, rk4_march};
+use crate::common::{OneLink, STEEL_STRIP_EI as EI, rk4_march};
 
 const L: f64 = 0.5;
 
 fn cantilever(tip: &str, step: f64) -> String {
-    Cantilever {
+    OneLink {
         name: "follower",
         analysis: format!("kind = \"static\"\nsubintervals = 4\nstep = {step}"),
         link: ("beam", L),

@@ -16,7 +16,7 @@ const T: f64 = 0.002;
 const L: f64 = 0.5;
 
 fn ei() -> f64 {
-    E * B * T.powi(3) / 12.0
+    crate::common::rectangle_ei(E, B, T)
 }
 
 /// A stretching strip from the origin along x, clamped at its start, its end on the joint

@@ -50,42 +50,14 @@ fn a_crank_at_constant_speed_starts_with_the_velocities_its_joints_imply_and_bal
 /// A stiff steel rod 0.5 m pinned at the origin, no gravity, given `extra` initial velocity
 /// tables.
 fn spinning_rod(extra: &str) -> String {
-    format!(
-        r#"
-[scene]
-name = "spinning_rod"
-[analysis]
-t_end = 0.5
-dt = 1e-3
-integrator = {{ kind = "generalized_alpha", rho_inf = 0.9 }}
-[materials.steel]
-E = 200e9
-rho = 7850.0
-[sections.rod]
-rectangle = {{ b = 0.02, t = 0.02 }}
-[[links]]
-name = "rod"
-length = 0.5
-material = "steel"
-section = "rod"
-start = [0.0, 0.0]
-[[joints]]
-name = "pivot"
-kind = "ground"
-ends = ["rod.start"]
-rotation = "free"
-[[joints]]
-name = "tip"
-kind = "free"
-ends = ["rod.end"]
-mass = 0.5
-[[probes]]
-name = "root"
-at = "rod.start"
-quantities = ["psi"]
-{extra}
-"#
-    )
+    let analysis =
+        "t_end = 0.5\ndt = 1e-3\nintegrator = { kind = \"generalized_alpha\", rho_inf = 0.9 }".into();
+    common::OneLink {
+        tip_keys: "mass = 0.5".into(),
+        tables: format!("[[probes]]\nname = \"root\"\nat = \"rod.start\"\nquantities = [\"psi\"]\n{extra}"),
+        ..common::OneLink::pendulum("spinning_rod", analysis)
+    }
+    .toml()
 }
 
 #[test]

@@ -3,7 +3,7 @@
 
 use crate::common;
 
-use common::{Cantilever, STEEL_STRIP_EI as EI, rk4_march};
+use common::{OneLink, STEEL_STRIP_EI as EI, rk4_march};
 use gmsm_mechanism::model::PathSettings;
 use gmsm_mechanism::path::trace_path;
 use gmsm_mechanism::results::{PathResult, PointKind};
@@ -11,7 +11,7 @@ use gmsm_mechanism::results::{PathResult, PointKind};
 const L: f64 = 0.5;
 
 fn cantilever(force: f64, step: f64) -> String {
-    Cantilever {
+    OneLink {
         name: "tip_path",
         analysis: format!("kind = \"static\"\nsubintervals = 4\nstep = {step}"),
         link: ("beam", L),

@@ -12,7 +12,7 @@ const T: f64 = 0.002;
 const L: f64 = 0.5;
 
 fn ei() -> f64 {
-    E * B * T.powi(3) / 12.0
+    crate::common::rectangle_ei(E, B, T)
 }
 fn rho_a() -> f64 {
     RHO * B * T

@@ -4,45 +4,20 @@
 
 use crate::common;
 
+use common::OneLink;
+
 use gmsm_mechanism::stepping::Simulation;
 
 fn scene(dt: f64) -> String {
-    format!(
-        r#"
-[scene]
-name = "pendulum"
-[analysis]
-t_end = 0.3
-dt = {dt}
-integrator = {{ kind = "generalized_alpha", rho_inf = 0.9 }}
-subintervals = 10
-gravity = [0.0, -9.81]
-[materials.steel]
-E = 200e9
-rho = 7850.0
-[sections.rod]
-rectangle = {{ b = 0.02, t = 0.02 }}
-[[links]]
-name = "rod"
-length = 0.5
-material = "steel"
-section = "rod"
-start = [0.0, 0.0]
-[[joints]]
-name = "pivot"
-kind = "ground"
-ends = ["rod.start"]
-rotation = "free"
-[[joints]]
-name = "tip"
-kind = "free"
-ends = ["rod.end"]
-[[probes]]
-name = "root"
-at = "rod.start"
-quantities = ["psi"]
-"#
-    )
+    let analysis = format!(
+        "t_end = 0.3\ndt = {dt}\nintegrator = {{ kind = \"generalized_alpha\", rho_inf = 0.9 }}\n\
+         subintervals = 10\ngravity = [0.0, -9.81]"
+    );
+    OneLink {
+        tables: "[[probes]]\nname = \"root\"\nat = \"rod.start\"\nquantities = [\"psi\"]".into(),
+        ..OneLink::pendulum("pendulum", analysis)
+    }
+    .toml()
 }
 
 /// Rigid uniform rod: θ̈ = −(3g / 2L) cos θ, θ from the horizontal, RK4 with tiny steps.

@@ -5,7 +5,7 @@
 
 use crate::common;
 
-use common::{Cantilever, STEEL_STRIP_EI as EI};
+use common::{OneLink, STEEL_STRIP_EI as EI};
 
 const L: f64 = 0.5;
 
@@ -35,7 +35,7 @@ quantities = ["x", "y", "psi"]
 
 /// One link with the load at `a` (a fraction of `L`).
 fn one_link(kind: &str, a: f64, force: [f64; 2], moment: f64) -> String {
-    Cantilever {
+    OneLink {
         name: "point_loaded",
         analysis: format!("{kind}\nstep = 0.002"),
         link: ("beam", L),

@@ -2,7 +2,7 @@
 //! bent far by a tip force and moment, against the statics of the part beyond each point, done
 //! by hand from the deformed shape; the outer-fibre stress against `N/A ∓ M c/I`.
 
-use crate::common::Cantilever;
+use crate::common::OneLink;
 
 /// Steel strip 20 x 2 mm.
 const E: f64 = 200e9;
@@ -10,13 +10,13 @@ const B: f64 = 0.02;
 const T: f64 = 0.002;
 
 fn scene(extra_probes: &str) -> String {
-    let ei = E * B * T.powi(3) / 12.0;
+    let ei = crate::common::rectangle_ei(E, B, T);
     let (l, f) = (0.5, ei / 0.25);
-    Cantilever {
+    OneLink {
         name: "section_forces",
         analysis: "kind = \"static\"\nsubintervals = 4\nstep = 0.005".into(),
         material: (E, 7850.0),
-        section: format!("rectangle = {{ b = {B}, t = {T} }}"),
+        section: ("strip", format!("rectangle = {{ b = {B}, t = {T} }}")),
         link: ("beam", l),
         link_keys: "angle_deg = 30.0\naxial = true".into(),
         tip_keys: format!("force = [{}, {}]\nmoment = {}", 0.7 * f, -1.5 * f, 0.2 * f * l),
@@ -27,6 +27,7 @@ at = "beam.end"
 quantities = ["x", "y", "axial", "shear", "moment"]
 {extra_probes}"#
         ),
+        ..Default::default()
     }
     .toml()
 }
@@ -44,7 +45,7 @@ fn section_forces_along_a_bent_cantilever_balance_the_load_beyond_each_point() {
     let model = gmsm_mechanism::scene::from_toml(&text, "<section>").unwrap_or_else(|e| panic!("{e}"));
     let r = gmsm_mechanism::statics::solve_static(&model).unwrap_or_else(|e| panic!("{e}"));
     let get = |name: &str| r.probes.iter().find(|(n, _)| n == name).unwrap_or_else(|| panic!("{name}")).1;
-    let ei = E * B * T.powi(3) / 12.0;
+    let ei = crate::common::rectangle_ei(E, B, T);
     let (fx, fy, m) = (0.7 * ei / 0.25, -1.5 * ei / 0.25, 0.2 * ei / 0.25 * 0.5);
     let (xt, yt) = (get("tip.x"), get("tip.y"));
     let (area, inertia) = (B * T, B * T.powi(3) / 12.0);
