@@ -1,0 +1,56 @@
+//! What the shooting solver and the time stepper see of a link: the [`LinkSystem`] trait, and
+//! the history terms a time step loads into it.
+
+use gmsm_core::OdeSystem;
+
+use super::props::LinkProps;
+use crate::integrator::{Field, StepCoefficients};
+/// History terms of one time step on the half-step grid (`2 m N + 1` points for `N`
+/// subintervals of `m` RK4 steps): `ẍ = c_a x − rx[k]`, `ẋ = c_v x − sx[k]`, likewise y and ψ.
+/// Only the link writes them ([`LinkSystem::load_history`]), and only those its terms use.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct InertiaTerms {
+    /// Acceleration coefficient `c_a` (∝ 1/Δt²).
+    pub(super) ca: f64,
+    /// Velocity coefficient `c_v` (∝ 1/Δt).
+    pub(super) cv: f64,
+    /// Grid points per unit `u` (`2 m N`): point `k` sits at `u = k / per_unit`.
+    pub(super) per_unit: f64,
+    /// `r_x` per grid point.
+    pub(super) rx: Vec<f64>,
+    /// `r_y` per grid point.
+    pub(super) ry: Vec<f64>,
+    /// `r_ψ` per grid point (rotary inertia only).
+    pub(super) rpsi: Vec<f64>,
+    /// `s_x` per grid point (damping only).
+    pub(super) sx: Vec<f64>,
+    /// `s_y` per grid point (damping only).
+    pub(super) sy: Vec<f64>,
+}
+
+impl InertiaTerms {
+    /// Index of the grid point at `u` (the marcher only evaluates there).
+    #[inline]
+    pub(super) fn index(&self, u: f64) -> usize {
+        let x = u * self.per_unit;
+        debug_assert!((x - x.round()).abs() < 1e-6, "u = {u} is off the history grid");
+        // Truncation of x + ½ rounds (u ≥ 0); `f64::round` is a library call on baseline x86-64.
+        ((x + 0.5).max(0.0) as usize).min(self.rx.len().saturating_sub(1))
+    }
+}
+
+/// A link's ODE as the shooting solver sees it, with access to its history terms.
+pub trait LinkSystem: OdeSystem + Send + Sync {
+    /// The link's properties.
+    fn props(&self) -> &LinkProps;
+    /// The history terms, `None` for a static link.
+    fn inertia(&self) -> Option<&InertiaTerms>;
+    /// Loads the history of a time step with coefficients `c` from the integrator's fields
+    /// x, y and ψ on the half-step grid (a static link has no history and ignores it).
+    fn load_history(&mut self, c: &StepCoefficients, x: &Field, y: &Field, psi: &Field);
+    /// Harmonic motion at `s = ω²` about the positions `x`, `y`, `ψ` on the half-step grid:
+    /// `ẍ = −s (x − x(u))`, likewise y and ψ, undamped. The march from the equilibrium then
+    /// stays on it, and the shooting Jacobian there is the linearised problem with harmonic
+    /// inertia ([`crate::modes`]). A static link has no inertia and ignores it.
+    fn load_harmonic(&mut self, s: f64, x: &[f64], y: &[f64], psi: &[f64]);
+}
