@@ -92,7 +92,9 @@ def build_new() -> pathlib.Path:
 
 
 def read_csv(path: pathlib.Path):
-    lines = path.read_text().splitlines()
+    # Comment lines (`# gmsm: finished at ...`, how a run ended; base builds before them wrote none)
+    # are not compared.
+    lines = [line for line in path.read_text().splitlines() if not line.startswith("#")]
     header = lines[0].split(",")
     return header, [line.split(",") for line in lines[1:]]
 
@@ -132,6 +134,8 @@ def compare_csv(a: pathlib.Path, b: pathlib.Path, rel: float):
 def compare_json(a, b, rel: float, where: str = ""):
     """(problems, largest relative difference) of two parsed JSON documents."""
     if isinstance(a, dict) and isinstance(b, dict):
+        # `ended` (how a run ended) is new in the JSON of later builds.
+        a, b = ({k: v for k, v in d.items() if k != "ended"} for d in (a, b))
         if set(a) != set(b):
             return [f"{where}: keys differ: {sorted(set(a) ^ set(b))}"], float("inf")
         problems, worst = [], 0.0

@@ -5,12 +5,13 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use gmsm::mechanism::accuracy::{AskedRun, run_as_asked, work_precision};
 use gmsm::mechanism::builtin;
+use gmsm::mechanism::error::SimError;
 use gmsm::mechanism::model::{Model, Overrides, Subintervals};
 use gmsm::mechanism::modes::natural_modes;
 use gmsm::mechanism::observe::{check_column, probe_columns};
 use gmsm::mechanism::path::trace_path;
 use gmsm::mechanism::progress::TerminalProgress;
-use gmsm::mechanism::results;
+use gmsm::mechanism::results::{self, OutputError, OutputFile, RunOutput, ShapedOutput};
 use gmsm::mechanism::scene::{SceneError, apply_overrides};
 use gmsm::mechanism::statics::solve_static;
 use gmsm::mechanism::stepping::Simulation;
@@ -182,13 +183,8 @@ enum CliError {
     #[error("{0}")]
     Input(String),
     /// An output that could not be written (exit 2).
-    #[error("cannot write {path}: {source}")]
-    Write {
-        /// The output path.
-        path: String,
-        /// What the system said.
-        source: std::io::Error,
-    },
+    #[error(transparent)]
+    Write(#[from] OutputError),
     /// A solve or run that stopped, with what became of its output (exit 1).
     #[error("{0}")]
     Solver(String),
@@ -206,7 +202,7 @@ impl CliError {
     /// 2 for bad input and unwritable outputs, 1 for a solver that stopped.
     fn exit_code(&self) -> ExitCode {
         match self {
-            CliError::Input(_) | CliError::Write { .. } => ExitCode::from(2),
+            CliError::Input(_) | CliError::Write(_) => ExitCode::from(2),
             CliError::Solver(_) | CliError::CasesFailed { .. } => ExitCode::from(1),
         }
     }
@@ -217,10 +213,6 @@ impl CliError {
 
     fn solver(e: impl std::fmt::Display) -> Self {
         CliError::Solver(e.to_string())
-    }
-
-    fn write(path: &str) -> impl FnOnce(std::io::Error) -> Self + '_ {
-        move |source| CliError::Write { path: path.to_string(), source }
     }
 }
 
@@ -302,29 +294,41 @@ fn run(
         say!("{}", gmsm::warnings(&model));
     }
     if model.analysis.dynamic {
-        return run_dynamic(model, &output, quiet, estimate);
+        return run_dynamic(model, RunOutput::create(&output)?, quiet, estimate);
     }
-    let r = solve_static(&model).map_err(CliError::solver)?;
+    let (r, out) = solved(solve_static(&model), ShapedOutput::create(&output)?)?;
     if !quiet {
         say!("{}", gmsm::static_summary(&model.name, &r));
     }
-    wrote(&results::write_static(&r, &output).map_err(CliError::write(&output))?, quiet);
+    wrote(&out.commit(&r)?, quiet);
     Ok(())
 }
 
 /// A dynamic run: as given, or (`analysis.tolerance`) at the steps that meet the tolerance.
-/// A run that stops writes what it computed, and the error says so.
-fn run_dynamic(model: Model, output: &str, quiet: bool, estimate: bool) -> Result<(), CliError> {
+/// Its rows stream into `out` as they are computed; a run that stops writes what it computed,
+/// and the error says what is on disk.
+fn run_dynamic(model: Model, mut out: RunOutput, quiet: bool, estimate: bool) -> Result<(), CliError> {
     let name = model.name.clone();
     let mut progress = TerminalProgress::new(!quiet);
-    let observe = |s: &Simulation, t_end: f64| progress.update(s.t(), t_end);
     if model.analysis.tolerance.is_some() && !estimate && !quiet {
         sayln!("  note: --no-estimate is ignored: a run to analysis.tolerance steers by its estimate");
     }
     if model.analysis.extrapolate.is_on() && !estimate && !quiet {
         sayln!("  note: --no-estimate is ignored: analysis.extrapolate needs the estimate's companion runs");
     }
-    let mut sim = Simulation::new(model).map_err(CliError::solver)?;
+    let mut sim = match Simulation::new(model) {
+        Ok(sim) => sim,
+        Err(e) => {
+            out.discard();
+            return Err(CliError::solver(e));
+        }
+    };
+    let columns = sim.current_row().columns;
+    out.stream(&columns, &sim.current_row().rows[0]);
+    let observe = |s: &Simulation, t_end: f64| {
+        progress.update(s.t(), t_end);
+        out.stream(&columns, &s.current_row().rows[0]);
+    };
     let AskedRun { outcome, estimate: errors, tolerance: target } =
         run_as_asked(&mut sim, None, estimate, observe);
     let dt = sim.dt();
@@ -343,19 +347,28 @@ fn run_dynamic(model: Model, output: &str, quiet: bool, estimate: bool) -> Resul
             sayln!("  {}", r.line());
         }
     }
-    let written = results::write_run(&res, output, errors.as_ref(), target.as_ref());
-    if written.is_ok() {
-        wrote(&[output.to_string()], quiet);
+    let steps = res.stats.steps;
+    let ending = match &failure {
+        None => format!("finished at t = {t:.6} s after {steps} steps"),
+        Some(f) => format!("stopped at t = {t:.6} s after {steps} steps: {}", f.error),
+    };
+    let path = out.path().to_string();
+    let written = out.commit(&res, errors.as_ref(), target.as_ref(), &ending);
+    if let Ok(done) = &written {
+        wrote(std::slice::from_ref(&path), quiet);
+        if done.replaced_another && !quiet {
+            sayln!("  note: another run wrote {path} while this one ran; this run's result replaced it");
+        }
     }
     match (failure, written) {
-        (None, written) => written.map_err(CliError::write(output)),
-        (Some(f), Ok(())) => Err(CliError::Solver(format!(
-            "{}\nstopped at t = {t:.6} s after {} steps; {output} holds everything up to there",
-            f.error, res.stats.steps
+        (None, written) => written.map(|_| ()).map_err(CliError::from),
+        (Some(f), Ok(_)) => Err(CliError::Solver(format!(
+            "{}\nstopped at t = {t:.6} s after {steps} steps; {path} holds everything up to there",
+            f.error
         ))),
         (Some(f), Err(e)) => Err(CliError::Solver(format!(
-            "{}\nstopped at t = {t:.6} s after {} steps; the steps computed could not be written: cannot write {output}: {e}",
-            f.error, res.stats.steps
+            "{}\nstopped at t = {t:.6} s after {steps} steps; the steps computed could not be written: {e}",
+            f.error
         ))),
     }
 }
@@ -378,9 +391,10 @@ fn path(
     let settings = settings.checked().map_err(|e| SceneError::setting("command line", e))?;
     say!("{}", gmsm::warnings(&model));
     let output = output.unwrap_or_else(|| format!("{}.path.csv", model.name));
-    let r = trace_path(&model, &settings).map_err(CliError::solver)?;
-    say!("{}", gmsm::path_summary(&r));
-    wrote(&results::write_path(&r, &output).map_err(CliError::write(&output))?, false);
+    let out = ShapedOutput::create(&output)?;
+    let r = solved(trace_path(&model, &settings), out)?;
+    say!("{}", gmsm::path_summary(&r.0));
+    wrote(&r.1.commit(&r.0)?, false);
     Ok(())
 }
 
@@ -394,10 +408,22 @@ fn modes(
     let model = load_with(scene, &overrides)?;
     say!("{}", gmsm::warnings(&model));
     let output = output.unwrap_or_else(|| format!("{}.modes.csv", model.name));
-    let r = natural_modes(&model, count).map_err(CliError::solver)?;
-    say!("{}", gmsm::modes_summary(&r));
-    wrote(&results::write_modes(&r, &output).map_err(CliError::write(&output))?, false);
+    let out = ShapedOutput::create(&output)?;
+    let r = solved(natural_modes(&model, count), out)?;
+    say!("{}", gmsm::modes_summary(&r.0));
+    wrote(&r.1.commit(&r.0)?, false);
     Ok(())
+}
+
+/// The result of a solve with its opened output, or the solver's error with the output removed.
+fn solved<R>(outcome: Result<R, SimError>, out: ShapedOutput) -> Result<(R, ShapedOutput), CliError> {
+    match outcome {
+        Ok(r) => Ok((r, out)),
+        Err(e) => {
+            out.discard();
+            Err(CliError::solver(e))
+        }
+    }
 }
 
 /// `--subintervals N`: 0 is automatic.
@@ -420,10 +446,17 @@ fn precision(
     if model.analysis.extrapolate.is_on() {
         sayln!("  note: analysis.extrapolate is not applied here: the report measures plain runs");
     }
-    let report = work_precision(&model, &column, t_end).map_err(CliError::solver)?;
-    say!("{}", report.table());
     let path = output.unwrap_or_else(|| format!("{}-precision.csv", model.name));
-    results::write_text(&path, &report.to_csv()).map_err(CliError::write(&path))?;
+    let out = OutputFile::create(&path)?;
+    let report = match work_precision(&model, &column, t_end) {
+        Ok(r) => r,
+        Err(e) => {
+            out.discard();
+            return Err(CliError::solver(e));
+        }
+    };
+    say!("{}", report.table());
+    out.commit(&report.to_csv())?;
     wrote(&[path], false);
     Ok(())
 }
@@ -459,6 +492,9 @@ fn sweep(scene: &str, set: &[String], options: SweepOptions) -> Result<(), CliEr
             gmsm::load_scene_with(scene, &case)?;
         }
     }
+    let name = scene.rsplit('/').next().unwrap_or(scene).trim_end_matches(".toml");
+    let path = output.unwrap_or_else(|| format!("{name}.sweep.csv"));
+    let out = OutputFile::create(&path)?;
     let threads = jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads.max(1))
@@ -482,9 +518,7 @@ fn sweep(scene: &str, set: &[String], options: SweepOptions) -> Result<(), CliEr
     });
     bar.finish_and_clear();
     let wall = start.elapsed().as_secs_f64();
-    let name = scene.rsplit('/').next().unwrap_or(scene).trim_end_matches(".toml");
-    let path = output.unwrap_or_else(|| format!("{name}.sweep.csv"));
-    results::write_text(&path, &results::sweep_csv(&rows)).map_err(CliError::write(&path))?;
+    out.commit(&results::sweep_csv(&rows))?;
     let failed = rows.iter().filter(|r| r.status != "ok").count();
     if !quiet {
         sayln!(

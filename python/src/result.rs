@@ -5,7 +5,7 @@
 
 use gmsm_mechanism::results::{ErrorEstimate, RunResult, ToleranceReport, run_metrics, write_csv};
 use numpy::PyArray1;
-use pyo3::exceptions::{PyKeyError, PyRuntimeError};
+use pyo3::exceptions::{PyKeyError, PyOSError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyIterator, PyList};
 use pythonize::pythonize;
@@ -139,7 +139,7 @@ impl PyRunResult {
 
     /// Writes the CSV (header `t`, probe columns, `energy.*`).
     fn to_csv(&self, path: &str) -> PyResult<()> {
-        write_csv(&self.inner, path).map_err(|e| PyRuntimeError::new_err(format!("cannot write {path}: {e}")))
+        write_csv(&self.inner, path).map_err(|e| PyOSError::new_err(e.to_string()))
     }
 
     fn __repr__(&self) -> String {

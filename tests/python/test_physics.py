@@ -34,7 +34,7 @@ def test_cli_and_python_give_the_same_numbers(tmp_path, gmsm_bin):
     out = tmp_path / "out.csv"
     subprocess.run([gmsm_bin, "run", "slider_crank", "--output", str(out), "--quiet"], check=True)
     with open(out) as f:
-        rows = list(csv.reader(f))
+        rows = list(csv.reader(line for line in f if not line.startswith("#")))
     header, data = rows[0], np.array(rows[1:], dtype=float)
     res = gmsm.Simulation(gmsm.Scene.builtin("slider_crank")).run(progress=False)
     assert header == res.columns

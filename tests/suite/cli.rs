@@ -2,6 +2,8 @@
 
 use std::process::Command;
 
+use crate::common::csv_lines;
+
 fn gmsm(args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_gmsm")).args(args).output().expect("run gmsm")
 }
@@ -25,7 +27,9 @@ fn run_writes_csv_and_json_and_prints_a_summary() {
     let header = text.lines().next().unwrap();
     assert!(header.starts_with("t,slider.x,slider.y,crank.psi"), "{header}");
     assert!(header.ends_with("energy.kinetic,energy.strain,energy.potential,energy.input_work,energy.total"));
-    assert_eq!(text.lines().count(), 42);
+    // The header, 41 rows, and how the run ended.
+    assert_eq!(text.lines().count(), 43);
+    assert_eq!(text.lines().last(), Some("# gmsm: finished at t = 0.200000 s after 40 steps"));
     let json = tmp("sc.json");
     let out = gmsm(&["run", "slider_crank", "--t-end", "0.05", "--dt", "0.0025", "--quiet", "-o", &json]);
     assert!(out.status.success());
@@ -46,6 +50,7 @@ fn run_writes_csv_and_json_and_prints_a_summary() {
     assert!(out.status.success());
     let doc: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
     assert!(doc.get("error_estimate").is_none() && doc.get("stats").is_some());
+    assert_eq!(doc["ended"], "finished at t = 0.050000 s after 10 steps");
 }
 
 #[test]
@@ -96,11 +101,17 @@ fn a_solver_failure_exits_1_and_keeps_the_steps_computed() {
     );
     let rows = std::fs::read_to_string(&csv).unwrap().lines().count();
     assert!(rows > 50, "partial result has {rows} lines");
-    // When the output cannot be written either, the message says so instead of pointing to it.
+    // The file ends with how the run ended.
+    let last = std::fs::read_to_string(&csv).unwrap().lines().last().unwrap().to_string();
+    assert!(last.starts_with("# gmsm: stopped at t = "), "{last}");
+    // An output that cannot be written is found before the run, which does not start.
     let out = gmsm(&["run", &path, "--quiet", "--no-estimate", "--output", "no_such_dir/partial.csv"]);
-    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("could not be written") && !err.contains("holds everything"), "{err}");
+    assert!(
+        err.contains("cannot write no_such_dir/partial.csv: the directory no_such_dir does not exist"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -136,7 +147,9 @@ fn a_closed_stdout_is_not_a_panic_and_the_file_is_still_written() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "{stderr}");
     assert!(!stderr.contains("panicked"), "{stderr}");
-    assert_eq!(std::fs::read_to_string(&csv).unwrap().lines().count(), 12);
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert_eq!(text.lines().filter(|l| !l.starts_with('#')).count(), 12, "{text}");
+    assert!(text.ends_with("# gmsm: finished at t = 0.050000 s after 10 steps\n"), "{text}");
 }
 
 #[test]
@@ -260,8 +273,9 @@ fn set_overrides_scene_values_by_dotted_path() {
         ]);
         assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     }
-    let last = |f: &str| std::fs::read_to_string(f).unwrap().lines().last().unwrap().to_string();
-    assert_eq!(std::fs::read_to_string(&stiff).unwrap().lines().count(), 42, "t_end = 0.2 s: 40 steps");
+    let read = |f: &str| std::fs::read_to_string(f).unwrap();
+    let last = |f: &str| csv_lines(&read(f)).last().unwrap().to_string();
+    assert_eq!(csv_lines(&read(&stiff)).len(), 42, "t_end = 0.2 s: 40 steps");
     assert_ne!(last(&stiff), last(&soft), "a softer rod moves differently");
     for (set, says) in [
         ("links.shaft.length=0.3", "override `links.shaft.length`: no `links` entry named \"shaft\""),
@@ -321,7 +335,7 @@ fn sweep_runs_the_cartesian_product_and_rows_equal_single_runs() {
     ]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let run = std::fs::read_to_string(&single).unwrap();
-    let x_end: f64 = run.lines().last().unwrap().split(',').nth(1).unwrap().parse().unwrap();
+    let x_end: f64 = csv_lines(&run).last().unwrap().split(',').nth(1).unwrap().parse().unwrap();
     // The row's cells, split at the commas outside quotes.
     let mut cells = vec![String::new()];
     let mut quoted = false;

@@ -224,3 +224,8 @@ ends = ["{link}.end"]
         )
     }
 }
+
+/// The lines of a CSV output without its comment lines (`# gmsm: ...`, how the run ended).
+pub fn csv_lines(text: &str) -> Vec<&str> {
+    text.lines().filter(|l| !l.starts_with('#')).collect()
+}

@@ -11,6 +11,7 @@
 //! | a work-precision report | `precision.rs` |
 //! | how every CSV writes a number | `csv.rs` |
 //! | which files a result goes to, by the output path's extension | `files.rs` |
+//! | an output written whole or not at all, streamed while a run goes | `output.rs` |
 //! | a design study's row of metrics for a case | `metrics.rs` |
 //! | a design study's table (`gmsm sweep`) and its CSV | `sweep.rs` |
 //!
@@ -22,6 +23,7 @@ mod estimate;
 mod files;
 mod metrics;
 mod modes;
+mod output;
 mod path;
 mod precision;
 mod run;
@@ -31,9 +33,13 @@ mod tolerance;
 
 pub use self::csv::csv_number;
 pub use self::estimate::{ColumnError, ErrorEstimate, SpaceCompanion};
-pub use self::files::{run_text, write_csv, write_modes, write_path, write_run, write_static, write_text};
+pub use self::files::{
+    RunOutput, Shaped, ShapedOutput, run_text, write_csv, write_modes, write_path, write_run, write_static,
+    write_text,
+};
 pub use self::metrics::{run_metrics, static_metrics};
 pub use self::modes::{Mode, ModeKind, ModeShape, ModesResult};
+pub use self::output::{Committed, OutputError, OutputFile, write_atomically};
 pub use self::path::{PathPoint, PathResult, PointKind};
 pub use self::precision::{PrecisionPoint, PrecisionReport};
 pub use self::run::{EnergyDrift, RunFailure, RunResult, RunStats};
