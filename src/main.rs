@@ -6,6 +6,7 @@ use clap::{Parser, Subcommand};
 use gmsm::mechanism::accuracy::{AskedRun, run_as_asked, work_precision};
 use gmsm::mechanism::builtin;
 use gmsm::mechanism::error::SimError;
+use gmsm::mechanism::interrupt;
 use gmsm::mechanism::model::{Model, Overrides, Subintervals};
 use gmsm::mechanism::modes::natural_modes;
 use gmsm::mechanism::observe::{check_column, probe_columns};
@@ -188,6 +189,15 @@ enum CliError {
     /// A solve or run that stopped, with what became of its output (exit 1).
     #[error("{0}")]
     Solver(String),
+    /// A signal stopped the work after a whole step; what was computed is written (exit
+    /// 128 + the signal: 130 for SIGINT, 143 for SIGTERM).
+    #[error("{message}")]
+    Interrupted {
+        /// What stopped, and what is on disk.
+        message: String,
+        /// The signal.
+        signal: i32,
+    },
     /// Cases of a sweep that failed; the others ran, and every row says why (exit 1).
     #[error("{failed} of {cases} cases failed (their rows say why)")]
     CasesFailed {
@@ -204,6 +214,7 @@ impl CliError {
         match self {
             CliError::Input(_) | CliError::Write(_) => ExitCode::from(2),
             CliError::Solver(_) | CliError::CasesFailed { .. } => ExitCode::from(1),
+            CliError::Interrupted { signal, .. } => ExitCode::from(u8::try_from(128 + signal).unwrap_or(1)),
         }
     }
 
@@ -222,7 +233,31 @@ impl From<SceneError> for CliError {
     }
 }
 
+/// SIGINT and SIGTERM ask the work to stop after its current step ([`interrupt`]); a second
+/// one stops at once. A write past a file-size limit fails with an error instead of killing the
+/// process (SIGXFSZ is caught).
+fn watch_signals() {
+    use signal_hook::consts::{SIGINT, SIGTERM, SIGXFSZ};
+    let _ =
+        signal_hook::flag::register(SIGXFSZ, std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false)));
+    let Ok(mut signals) = signal_hook::iterator::Signals::new([SIGINT, SIGTERM]) else { return };
+    std::thread::spawn(move || {
+        for signal in signals.forever() {
+            if interrupt::requested().is_some() {
+                eprintln!("\n{}: stopping at once", interrupt::name(signal));
+                std::process::exit(128 + signal);
+            }
+            interrupt::request(signal);
+            eprintln!(
+                "\n{}: stopping after the current step (send it again to stop at once)",
+                interrupt::name(signal)
+            );
+        }
+    });
+}
+
 fn main() -> ExitCode {
+    watch_signals();
     match execute(Cli::parse().command) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
@@ -350,6 +385,9 @@ fn run_dynamic(model: Model, mut out: RunOutput, quiet: bool, estimate: bool) ->
     let steps = res.stats.steps;
     let ending = match &failure {
         None => format!("finished at t = {t:.6} s after {steps} steps"),
+        Some(f) if matches!(f.error, SimError::Interrupted { .. }) => {
+            format!("{} after {steps} steps", f.error)
+        }
         Some(f) => format!("stopped at t = {t:.6} s after {steps} steps: {}", f.error),
     };
     let path = out.path().to_string();
@@ -360,17 +398,16 @@ fn run_dynamic(model: Model, mut out: RunOutput, quiet: bool, estimate: bool) ->
             sayln!("  note: another run wrote {path} while this one ran; this run's result replaced it");
         }
     }
-    match (failure, written) {
-        (None, written) => written.map(|_| ()).map_err(CliError::from),
-        (Some(f), Ok(_)) => Err(CliError::Solver(format!(
-            "{}\nstopped at t = {t:.6} s after {steps} steps; {path} holds everything up to there",
-            f.error
-        ))),
-        (Some(f), Err(e)) => Err(CliError::Solver(format!(
-            "{}\nstopped at t = {t:.6} s after {steps} steps; the steps computed could not be written: {e}",
-            f.error
-        ))),
-    }
+    let Some(f) = failure else { return written.map(|_| ()).map_err(CliError::from) };
+    let on_disk = match written {
+        Ok(_) => format!("{path} holds everything up to there"),
+        Err(e) => format!("the steps computed could not be written: {e}"),
+    };
+    let message = format!("{}\nstopped at t = {t:.6} s after {steps} steps; {on_disk}", f.error);
+    Err(match f.error {
+        SimError::Interrupted { signal, .. } => CliError::Interrupted { message, signal },
+        _ => CliError::Solver(message),
+    })
 }
 
 /// The load path of a static scene (its `[path]`, with `--to` and `--points`).

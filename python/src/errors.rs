@@ -5,7 +5,7 @@
 
 use gmsm_mechanism::error::{InstabilityCheck, SimError};
 use gmsm_mechanism::results::{RunFailure, RunResult};
-use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::exceptions::{PyKeyboardInterrupt, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 
 use crate::result::{PyRunResult, Snapshot};
@@ -31,6 +31,7 @@ fn kind(e: &SimError) -> &'static str {
         SimError::EnergyGrowth { .. } => "energy_growth",
         SimError::Static { .. } | SimError::Start { .. } => "static_failed",
         SimError::Setup(_) => "setup",
+        SimError::Interrupted { .. } => "interrupted",
     }
 }
 
@@ -80,7 +81,11 @@ fn solver_error(
         } => Some("time_step"),
         _ => None,
     };
-    let err = SolverError::new_err(message);
+    // A Ctrl-C is Python's own KeyboardInterrupt, with the same attributes.
+    let err = match e {
+        SimError::Interrupted { .. } => PyKeyboardInterrupt::new_err(message),
+        _ => SolverError::new_err(message),
+    };
     let set = || -> PyResult<()> {
         let value = err.value(py);
         value.setattr("t", e.time().or(at))?;

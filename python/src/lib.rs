@@ -36,5 +36,7 @@ fn _gmsm(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(analyses::modes, m)?)?;
     m.add_function(wrap_pyfunction!(analyses::path, m)?)?;
     m.add("SolverError", m.py().get_type::<errors::SolverError>())?;
+    m.add_function(wrap_pyfunction!(simulation::_interrupt, m)?)?;
+    m.add_function(wrap_pyfunction!(simulation::_clear_interrupt, m)?)?;
     Ok(())
 }

@@ -3,7 +3,11 @@
 
 use std::collections::BTreeMap;
 
+use std::time::{Duration, Instant};
+
 use gmsm_mechanism::accuracy::run_as_asked;
+use gmsm_mechanism::error::SimError;
+use gmsm_mechanism::interrupt;
 use gmsm_mechanism::link::{X, Y};
 use gmsm_mechanism::model::rules;
 use gmsm_mechanism::observe::{Recorder, energy_columns};
@@ -19,6 +23,9 @@ use crate::result::{PyRunResult, Snapshot};
 use crate::scene::Scene;
 
 /// A time-stepping simulation of a dynamic scene.
+/// How often a run looks for a Ctrl-C: often enough to stop within a second.
+const CHECK_SIGNALS_EVERY: Duration = Duration::from_millis(100);
+
 #[pyclass(name = "Simulation", module = "gmsm")]
 pub struct PySimulation {
     sim: RustSimulation,
@@ -138,8 +145,17 @@ impl PySimulation {
             }
             let mut k = 0usize;
             let mut last_t = sim.t();
+            let mut signals_checked = Instant::now();
             let observe = |s: &RustSimulation, end: f64| {
                 bar.update(s.t(), end);
+                // Ctrl-C: Python's handler runs here (on the main thread), and the run stops
+                // after this step with its rows, raised as KeyboardInterrupt below.
+                if signals_checked.elapsed() >= CHECK_SIGNALS_EVERY {
+                    signals_checked = Instant::now();
+                    if Python::attach(|py| py.check_signals()).is_err() {
+                        interrupt::request(interrupt::SIGINT);
+                    }
+                }
                 if s.t() < last_t {
                     // A tolerance search started its next attempt: its shapes replace these.
                     snaps.clear();
@@ -158,7 +174,13 @@ impl PySimulation {
         });
         match outcome {
             Ok(inner) => Ok(PyRunResult::new(inner, snapshots).with_estimate(errors).with_tolerance(report)),
-            Err(f) => Err(run_failure(py, *f, snapshots, None)),
+            Err(f) => {
+                if matches!(f.error, SimError::Interrupted { .. }) {
+                    // Delivered: the next run is not interrupted by it.
+                    interrupt::clear();
+                }
+                Err(run_failure(py, *f, snapshots, None))
+            }
         }
     }
 
@@ -180,4 +202,17 @@ fn snapshot(s: &RustSimulation, points: usize) -> Snapshot {
         })
         .collect();
     (s.t(), links)
+}
+
+/// Asks every run of the process to stop after its current step (what a Ctrl-C does):
+/// `gmsm.sweep` calls it when interrupted, so that the cases running on its threads stop.
+#[pyfunction]
+pub(crate) fn _interrupt() {
+    interrupt::request(interrupt::SIGINT);
+}
+
+/// Forgets a request to stop ([`_interrupt`]), once it has been delivered.
+#[pyfunction]
+pub(crate) fn _clear_interrupt() {
+    interrupt::clear();
 }

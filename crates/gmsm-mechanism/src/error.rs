@@ -100,6 +100,14 @@ pub enum SimError {
     /// Settings that cannot be run.
     #[error("{0}")]
     Setup(String),
+    /// A signal asked the run to stop ([`crate::interrupt`]); it stopped after a whole step.
+    #[error("interrupted by {} at t = {t:.6} s", crate::interrupt::name(*signal))]
+    Interrupted {
+        /// Time of the last step taken.
+        t: f64,
+        /// The signal (2 for SIGINT and Python's Ctrl-C, 15 for SIGTERM).
+        signal: i32,
+    },
 }
 
 impl SimError {
@@ -109,7 +117,8 @@ impl SimError {
             SimError::StepFailed { t, .. }
             | SimError::TooFewSubintervals { t, .. }
             | SimError::Instability { t, .. }
-            | SimError::EnergyGrowth { t, .. } => Some(*t),
+            | SimError::EnergyGrowth { t, .. }
+            | SimError::Interrupted { t, .. } => Some(*t),
             SimError::Static { .. } | SimError::Start { .. } | SimError::Setup(_) => None,
         }
     }

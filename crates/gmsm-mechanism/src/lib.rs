@@ -26,6 +26,7 @@ pub mod generate;
 pub mod grid;
 pub mod inputs;
 pub mod integrator;
+pub mod interrupt;
 pub mod joints;
 pub mod link;
 pub mod model;

@@ -80,9 +80,18 @@ impl OutputFile {
         if !dir.is_dir() {
             return Err(fail(format!("the directory {} does not exist", dir.display())));
         }
-        let (file, temp) = tempfile::Builder::new()
-            .prefix(&format!(".{name}."))
-            .suffix(".partial")
+        let prefix = format!(".{name}.");
+        let mut builder = tempfile::Builder::new();
+        builder.prefix(&prefix).suffix(".partial");
+        // The output keeps its permissions; a new one gets a file's usual (tempfile's own are
+        // the owner's only).
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            let mode = std::fs::metadata(&target).map(|m| m.permissions().mode()).unwrap_or(0o644);
+            builder.permissions(std::fs::Permissions::from_mode(mode));
+        }
+        let (file, temp) = builder
             .tempfile_in(&dir)
             .and_then(|t| t.keep().map_err(|e| e.error))
             .map_err(|e| fail(format!("cannot create a file in {}: {e}", dir.display())))?;

@@ -179,6 +179,12 @@ impl Simulation {
         let start = Instant::now();
         let steps = ((t_end - self.state.t) / self.problem.dt - 1e-9).ceil().max(0.0) as usize;
         for _ in 0..steps {
+            if let Some(signal) = crate::interrupt::requested() {
+                self.stepper.stats.wall_time += start.elapsed().as_secs_f64();
+                let partial = rec.finish(self.stepper.stats.clone());
+                let error = SimError::Interrupted { t: self.state.t, signal };
+                return Err(Box::new(RunFailure { error, partial }));
+            }
             if let Err(error) = self.step() {
                 self.stepper.stats.wall_time += start.elapsed().as_secs_f64();
                 let partial = rec.finish(self.stepper.stats.clone());

@@ -1,0 +1,43 @@
+"""Ctrl-C in a run: it stops within a second, after a whole step, as a KeyboardInterrupt that
+carries every row computed (`.partial`), and the next run is not interrupted."""
+
+import signal
+import subprocess
+import sys
+import time
+
+SCRIPT = r"""
+import sys, time
+import gmsm
+sim = gmsm.Simulation(gmsm.Scene.builtin("four_bar").with_params(t_end=600.0))
+print("running", flush=True)
+try:
+    sim.run(progress=False, estimate_error=False)
+except KeyboardInterrupt as e:
+    rows = len(e.partial.t)
+    assert rows == len(e.partial["B.dx"]) and e.kind == "interrupted" and e.t > 0, e
+    nxt = gmsm.Simulation(gmsm.Scene.builtin("slider_crank").with_params(t_end=0.05)).run(progress=False)
+    print(f"interrupted with {rows} rows; the next run has {len(nxt.t)}", flush=True)
+    sys.exit(0)
+sys.exit("the run was not interrupted")
+"""
+
+
+def test_ctrl_c_stops_a_run_within_a_second_and_keeps_its_rows():
+    # A child that takes Ctrl-C as an interactive Python does (a test runner may ignore it).
+    child = subprocess.Popen(
+        [sys.executable, "-c", SCRIPT],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
+    assert child.stdout.readline().strip() == "running"
+    time.sleep(1.0)
+    sent = time.time()
+    child.send_signal(signal.SIGINT)
+    out, _ = child.communicate(timeout=60)
+    assert child.returncode == 0, out
+    assert time.time() - sent < 2.0, out
+    assert "interrupted with" in out and "the next run has 11" in out, out
+    assert int(out.split("interrupted with ")[1].split()[0]) > 10, out
