@@ -23,4 +23,4 @@ pub use self::examples::run_scene;
 pub use self::report::{
     error_summary, modes_summary, path_summary, range, static_summary, summary, warnings,
 };
-pub use self::scene_arg::load_scene_with;
+pub use self::scene_arg::{load_scene_with, scene_text};

@@ -161,6 +161,10 @@ enum Command {
         /// twice the work of a case).
         #[arg(long)]
         estimate: bool,
+        /// Go on with an interrupted sweep: the cases its journal (`OUTPUT.journal`) holds are
+        /// not run again, and their rows join the new ones.
+        #[arg(long)]
+        resume: bool,
     },
     /// Validate a scene and print its links, joints and equation counts.
     Check {
@@ -243,8 +247,11 @@ fn watch_signals() {
     let Ok(mut signals) = signal_hook::iterator::Signals::new([SIGINT, SIGTERM]) else { return };
     std::thread::spawn(move || {
         for signal in signals.forever() {
-            if interrupt::requested().is_some() {
-                eprintln!("\n{}: stopping at once", interrupt::name(signal));
+            if interrupt::requested().is_some() || !interrupt::stops_between_steps() {
+                // Nothing to keep part way (a static solve), or asked twice: the rows streamed
+                // so far stay in their `.partial` files, the empty ones go.
+                results::remove_empty_temporaries();
+                eprintln!("\n{}: stopped at once", interrupt::name(signal));
                 std::process::exit(128 + signal);
             }
             interrupt::request(signal);
@@ -277,8 +284,8 @@ fn execute(command: Command) -> Result<(), CliError> {
             say!("{}", gmsm::check::report(&scene.load()?));
             Ok(())
         }
-        Command::Sweep { scene, set, jobs, output, quiet, estimate } => {
-            sweep(&scene, &set, SweepOptions { jobs, output, quiet, estimate })
+        Command::Sweep { scene, set, jobs, output, quiet, estimate, resume } => {
+            sweep(&scene, &set, SweepOptions { jobs, output, quiet, estimate, resume })
         }
         Command::Path { scene, to, points, output } => path(&scene, to, points, output),
         Command::Modes { scene, count, subintervals, step, output } => {
@@ -364,8 +371,10 @@ fn run_dynamic(model: Model, mut out: RunOutput, quiet: bool, estimate: bool) ->
         progress.update(s.t(), t_end);
         out.stream(&columns, &s.current_row().rows[0]);
     };
+    let stepping = interrupt::StopsBetweenSteps::begin();
     let AskedRun { outcome, estimate: errors, tolerance: target } =
         run_as_asked(&mut sim, None, estimate, observe);
+    drop(stepping);
     let dt = sim.dt();
     progress.finish();
     let (res, failure) = match outcome {
@@ -429,10 +438,22 @@ fn path(
     say!("{}", gmsm::warnings(&model));
     let output = output.unwrap_or_else(|| format!("{}.path.csv", model.name));
     let out = ShapedOutput::create(&output)?;
+    let tracing = interrupt::StopsBetweenSteps::begin();
     let r = solved(trace_path(&model, &settings), out)?;
+    drop(tracing);
     say!("{}", gmsm::path_summary(&r.0));
     wrote(&r.1.commit(&r.0)?, false);
-    Ok(())
+    match interrupt::requested() {
+        Some(signal) => Err(CliError::Interrupted {
+            message: format!(
+                "interrupted by {}: the path's {} points so far are written",
+                interrupt::name(signal),
+                r.0.points.len()
+            ),
+            signal,
+        }),
+        None => Ok(()),
+    }
 }
 
 /// The lowest natural modes about the scene's static equilibrium.
@@ -504,13 +525,17 @@ struct SweepOptions {
     output: Option<String>,
     quiet: bool,
     estimate: bool,
+    resume: bool,
 }
 
 /// A design study. Bad input (a path that names nothing, a bad value) fails before any case
-/// runs; a case that fails is a row that says why, and the others run.
+/// runs; a case that fails is a row that says why, and the others run. Each finished case goes
+/// to the journal at once; a Ctrl-C starts no new case, lets the running ones stop after their
+/// step and writes the finished rows; `--resume` runs only the cases the journal lacks.
 fn sweep(scene: &str, set: &[String], options: SweepOptions) -> Result<(), CliError> {
+    use gmsm::sweep::journal::{Journal, SweepId};
     use rayon::prelude::*;
-    let SweepOptions { jobs, output, quiet, estimate } = options;
+    let SweepOptions { jobs, output, quiet, estimate, resume } = options;
     let axes: Vec<_> = set
         .iter()
         .map(|a| gmsm::sweep::parse_axis(a))
@@ -532,43 +557,116 @@ fn sweep(scene: &str, set: &[String], options: SweepOptions) -> Result<(), CliEr
     let name = scene.rsplit('/').next().unwrap_or(scene).trim_end_matches(".toml");
     let path = output.unwrap_or_else(|| format!("{name}.sweep.csv"));
     let out = OutputFile::create(&path)?;
+    let id = SweepId { scene: gmsm::scene_text(scene)?.0, set: set.to_vec(), estimate };
+    let journal_path = Journal::path_for(&path);
+    let (finished, journal) = sweep_journal(&journal_path, &id, resume, quiet)?;
     let threads = jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads.max(1))
         .build()
         .map_err(|e| CliError::Input(format!("--jobs {threads}: {e}")))?;
-    let bar = if quiet {
-        indicatif::ProgressBar::hidden()
-    } else {
-        indicatif::ProgressBar::new(cases.len() as u64)
-    };
+    let to_run = cases.iter().filter(|c| !finished.contains_key(*c)).count();
+    let bar =
+        if quiet { indicatif::ProgressBar::hidden() } else { indicatif::ProgressBar::new(to_run as u64) };
+    let journal_error = std::sync::Mutex::new(None);
     let start = std::time::Instant::now();
-    let rows: Vec<_> = pool.install(|| {
+    let stepping = interrupt::StopsBetweenSteps::begin();
+    let rows: Vec<Option<_>> = pool.install(|| {
         cases
             .par_iter()
             .map(|case| {
-                let row = gmsm::sweep::run_case(scene, case, estimate);
+                if let Some(row) = finished.get(case) {
+                    return Some(row.clone());
+                }
+                let row = gmsm::sweep::run_case(scene, case, estimate)?;
+                if let Err(e) = journal.record(&row) {
+                    journal_error.lock().unwrap_or_else(|p| p.into_inner()).get_or_insert(e);
+                }
                 bar.inc(1);
-                row
+                Some(row)
             })
             .collect()
     });
+    drop(stepping);
     bar.finish_and_clear();
     let wall = start.elapsed().as_secs_f64();
-    out.commit(&results::sweep_csv(&rows))?;
+    let rows: Vec<_> = rows.into_iter().flatten().collect();
     let failed = rows.iter().filter(|r| r.status != "ok").count();
-    if !quiet {
-        sayln!(
-            "{name}: {} cases on {threads} threads in {wall:.2} s ({:.2} cases/s), {failed} failed",
+    let remaining = cases.len() - rows.len();
+    let signal = interrupt::requested().filter(|_| remaining > 0);
+    let ending = match signal {
+        None => format!("finished: {} cases, {failed} failed", rows.len()),
+        Some(s) => format!(
+            "interrupted by {} after {} of {} cases ({failed} failed); gmsm sweep ... --resume runs the other {remaining}",
+            interrupt::name(s),
             rows.len(),
-            rows.len() as f64 / wall
+            cases.len()
+        ),
+    };
+    let mut text = results::sweep_csv(&rows);
+    text.push_str(&format!("# gmsm: {ending}\n"));
+    out.commit(&text)?;
+    let journal_error = journal_error.into_inner().unwrap_or_else(|p| p.into_inner());
+    if signal.is_none() {
+        journal.remove();
+    }
+    if !quiet {
+        let resumed = cases.len() - to_run;
+        let ran = rows.len() - resumed;
+        sayln!(
+            "{name}: {ran} cases on {threads} threads in {wall:.2} s ({:.2} cases/s), {failed} failed",
+            ran as f64 / wall
         );
+        if resumed > 0 {
+            sayln!("  {resumed} cases were done already ({journal_path})");
+        }
         for r in rows.iter().filter(|r| r.status != "ok").take(5) {
             sayln!("  failed: {}: {}", r.case.join(" "), r.message);
         }
         sayln!("  wrote {path}");
     }
+    if let Some(e) = &journal_error {
+        eprintln!("warning: {e}; the rows are in {path}, but an interrupted sweep could not resume from it");
+    }
+    if let Some(signal) = signal {
+        let message = format!(
+            "{ending}\n{path} holds the {} finished cases; {journal_path} keeps them for --resume",
+            rows.len()
+        );
+        return Err(CliError::Interrupted { message, signal });
+    }
     if failed > 0 { Err(CliError::CasesFailed { failed, cases: rows.len() }) } else { Ok(()) }
+}
+
+/// The finished cases of an earlier run of the sweep `id` (with `resume`) and its journal,
+/// open for the new ones. Without `resume` an unfinished sweep's journal is never overwritten.
+fn sweep_journal(
+    path: &str,
+    id: &gmsm::sweep::journal::SweepId,
+    resume: bool,
+    quiet: bool,
+) -> Result<(gmsm::sweep::journal::Finished, gmsm::sweep::journal::Journal), CliError> {
+    use gmsm::sweep::journal::{Finished, Journal};
+    let exists = std::path::Path::new(path).exists();
+    let finished = match (resume, exists) {
+        (true, true) => Journal::read(path, id).map_err(CliError::Input)?,
+        (true, false) => {
+            if !quiet {
+                sayln!("  note: --resume: no journal {path}, so every case runs");
+            }
+            Finished::new()
+        }
+        (false, true) => {
+            let done = Journal::read(path, id).map_or(0, |f| f.len());
+            return Err(CliError::Input(format!(
+                "{path} holds {done} finished cases of an unfinished sweep: add --resume to go on \
+                 with it, or remove it to start again"
+            )));
+        }
+        (false, false) => Finished::new(),
+    };
+    let journal = Journal::open(path, id, resume && exists).map_err(CliError::Input)?;
+    Ok((finished, journal))
 }
 
 /// A reader that stopped reading (a pipe into `head`) is not an error of the run: the rest of

@@ -101,6 +101,12 @@ def sweep(
     ``chunk``: cases per task (default 1 on the own thread pool; on a given executor about a
     32nd of the cases, which shares a task's overhead: on a 2-process Dask cluster the speed-up
     over one worker went from 1.77 to 1.95 with 10 cases a task).
+
+    Nothing finished is lost: a task whose future fails (a lost worker) is submitted once more,
+    then its cases are ``failed`` rows that say why. Ctrl-C stops within about a second (runs on
+    this process stop after their step, pending tasks are cancelled) and raises
+    KeyboardInterrupt whose ``.partial`` is the table of the cases finished, indexed by case
+    number.
     """
     try:
         import pandas as pd
@@ -123,16 +129,96 @@ def sweep(
     if series_dir is not None:
         os.makedirs(series_dir, exist_ok=True)
         files = [os.path.join(series_dir, f"case_{k:04d}.csv") for k in range(len(all_cases))]
-    starts = range(0, len(all_cases), size)
+    starts = list(range(0, len(all_cases), size))
     parts = [(all_cases[i : i + size], files[i : i + size] if files else None) for i in starts]
+    done: Dict[int, List[Dict[str, Any]]] = {}
     try:
-        futures = [executor.submit(run_cases, toml, p, metrics, estimate_error, keep_series, f) for p, f in parts]
-        rows = [row for f in futures for row in f.result()]
+        done = _run_parts(executor, toml, parts, metrics, estimate_error, keep_series)
+    except KeyboardInterrupt as e:
+        finished = getattr(e, "finished", {})
+        numbers = [starts[k] + j for k in sorted(finished) for j in range(len(finished[k]))]
+        rows = [row for k in sorted(finished) for row in finished[k]]
+        partial = _frame(pd, [all_cases[n] for n in numbers], rows, numbers)
+        err = KeyboardInterrupt(f"sweep interrupted: {len(rows)} of {len(all_cases)} cases finished (in .partial)")
+        err.partial = partial
+        raise err from None
     finally:
         if own:
-            executor.shutdown()
-    params = pd.DataFrame(all_cases)
-    results = pd.DataFrame(rows)
-    tail = ["status", "message", "wall_time"]
+            executor.shutdown(wait=False, cancel_futures=True)
+    rows = [row for k in range(len(parts)) for row in done[k]]
+    return _frame(pd, all_cases, rows, range(len(all_cases)))
+
+
+def _frame(pd, cases, rows, numbers):
+    """The table: the cases' values, then their rows' columns with status, message and wall time
+    last; indexed by case number."""
+    params = pd.DataFrame(list(cases), index=list(numbers))
+    results = pd.DataFrame(rows, index=list(numbers))
+    tail = [c for c in ("status", "message", "wall_time") if c in results.columns]
     order = [c for c in results.columns if c not in tail] + tail
     return pd.concat([params, results[order]], axis=1)
+
+
+def _lost(part, error):
+    """The rows of a task whose future failed twice (a lost worker, a task that could not be
+    shipped): each case ``failed`` with what the executor said."""
+    message = f"lost: {type(error).__name__}: {error}".strip()
+    return [{"status": "failed", "message": message, "wall_time": float("nan")} for _ in part[0]]
+
+
+def _run_parts(executor, toml, parts, metrics, estimate_error, keep_series):
+    """Every part's rows by part number. A future that fails (a lost worker) is submitted once
+    more, then becomes rows that say why; the sweep goes on. On Ctrl-C the cases running on this
+    process stop after their step, pending tasks are cancelled, and KeyboardInterrupt is raised
+    with ``.finished``, the parts done so far."""
+    from concurrent.futures import FIRST_COMPLETED, Future, wait
+
+    from . import _gmsm
+
+    def submit(k):
+        p, f = parts[k]
+        return executor.submit(run_cases, toml, p, metrics, estimate_error, keep_series, f)
+
+    pending = {submit(k): k for k in range(len(parts))}
+    done: Dict[int, List[Dict[str, Any]]] = {}
+    retried = set()
+
+    def collect(futures):
+        for f in futures:
+            k = pending.pop(f)
+            try:
+                done[k] = f.result()
+            except KeyboardInterrupt:
+                raise
+            except BaseException as error:  # noqa: BLE001 - a lost task is a row, not the end
+                if k in retried:
+                    done[k] = _lost(parts[k], error)
+                else:
+                    retried.add(k)
+                    pending[submit(k)] = k
+
+    try:
+        while pending:
+            if all(isinstance(f, Future) for f in pending):
+                finished, _ = wait(list(pending), timeout=0.2, return_when=FIRST_COMPLETED)
+            else:
+                # An executor of its own kind (anything whose futures have result()): in order.
+                finished = [next(iter(pending))]
+            collect(finished)
+    except KeyboardInterrupt as e:
+        # The runs on this process's threads stop after their step; the rest never start.
+        _gmsm._interrupt()
+        try:
+            for f in list(pending):
+                getattr(f, "cancel", lambda: None)()
+            real = [f for f in pending if isinstance(f, Future)]
+            finished, _ = wait(real, timeout=1.0) if real else ([], [])
+            for f in finished:
+                k = pending.pop(f)
+                if not f.cancelled() and f.exception() is None:
+                    done[k] = f.result()
+        finally:
+            _gmsm._clear_interrupt()
+        e.finished = done
+        raise
+    return done

@@ -2,7 +2,6 @@
 //! with progress, snapshots of the deformed shape and error estimates.
 
 use std::collections::BTreeMap;
-
 use std::time::{Duration, Instant};
 
 use gmsm_mechanism::accuracy::run_as_asked;
@@ -22,9 +21,10 @@ use crate::errors::{run_failure, sim_error, value_error};
 use crate::result::{PyRunResult, Snapshot};
 use crate::scene::Scene;
 
-/// A time-stepping simulation of a dynamic scene.
 /// How often a run looks for a Ctrl-C: often enough to stop within a second.
 const CHECK_SIGNALS_EVERY: Duration = Duration::from_millis(100);
+
+/// A time-stepping simulation of a dynamic scene.
 
 #[pyclass(name = "Simulation", module = "gmsm")]
 pub struct PySimulation {

@@ -41,3 +41,43 @@ def test_ctrl_c_stops_a_run_within_a_second_and_keeps_its_rows():
     assert time.time() - sent < 2.0, out
     assert "interrupted with" in out and "the next run has 11" in out, out
     assert int(out.split("interrupted with ")[1].split()[0]) > 10, out
+
+
+SWEEP = r"""
+import sys
+import gmsm
+scene = gmsm.Scene.builtin("slider_crank")
+cases = [{"materials.aluminium.E": 50e9 + 1e9 * k} for k in range(60)]
+print("running", flush=True)
+try:
+    gmsm.sweep(scene, cases=cases)
+except KeyboardInterrupt as e:
+    p = e.partial
+    assert 0 < len(p) < 60 and set(p["status"]) == {"ok"}, p
+    for n, row in p.iterrows():
+        assert row["materials.aluminium.E"] == cases[n]["materials.aluminium.E"]
+    one = gmsm.sweep(scene, cases=[cases[p.index[0]]])
+    assert one["slider.x.final"][0] == p["slider.x.final"].iloc[0]
+    print(f"interrupted with {len(p)} cases", flush=True)
+    sys.exit(0)
+sys.exit("the sweep was not interrupted")
+"""
+
+
+def test_ctrl_c_stops_a_sweep_within_a_second_and_keeps_the_finished_cases():
+    child = subprocess.Popen(
+        [sys.executable, "-c", SWEEP],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
+    assert child.stdout.readline().strip() == "running"
+    time.sleep(2.0)
+    sent = time.time()
+    child.send_signal(signal.SIGINT)
+    out = child.stdout.readline()
+    assert time.time() - sent < 2.0, out
+    child.communicate(timeout=120)
+    assert child.returncode == 0, out
+    assert "interrupted with" in out, out

@@ -66,7 +66,7 @@ def test_the_cli_sweep_gives_the_same_table(gmsm_bin, tmp_path):
     args = [gmsm_bin, "sweep", "slider_crank", "--set", "analysis.t_end=0.2", "--jobs", "2", "-q", "-o", str(out)]
     args += ["--set", "materials.aluminium.E=7e9,70e9", "--set", "links.crank.damping=[0.0, 0.0],[0.5, 0.5]"]
     subprocess.run(args, check=True)
-    cli = pd.read_csv(out)
+    cli = pd.read_csv(out, comment="#")  # its last line says how the sweep ended
     py = gmsm.sweep(scene(), grid=GRID)
     metrics = [c for c in py.columns if c not in GRID and c not in ("status", "message", "wall_time")]
     assert [c for c in cli.columns if c in metrics] == metrics
@@ -101,3 +101,36 @@ def test_series_are_kept_or_written_per_case(tmp_path):
     assert files == [str(tmp_path / "runs" / "case_0000.csv"), str(tmp_path / "runs" / "case_0001.csv")]
     written = pd.read_csv(files[1])
     assert list(written["slider.x"]) == pytest.approx(list(table["series"][1]["slider.x"]), rel=1e-12)
+
+
+class FlakyExecutor:
+    """An executor whose futures fail as a lost worker's do: the first `lose` submits of each
+    listed case number fail before running."""
+
+    def __init__(self, lose):
+        from concurrent.futures import ThreadPoolExecutor
+
+        self.pool, self.lose, self.submits = ThreadPoolExecutor(max_workers=2), dict(lose), []
+
+    def submit(self, fn, toml, cases, *args):
+        from concurrent.futures import Future
+
+        key = repr(cases)
+        self.submits.append(key)
+        if self.submits.count(key) <= self.lose.get(key, 0):
+            f = Future()
+            f.set_exception(ConnectionError("worker lost"))
+            return f
+        return self.pool.submit(fn, toml, cases, *args)
+
+
+def test_a_lost_future_is_retried_once_then_a_row_that_says_so():
+    cases = [{"analysis.dt": 0.01}, {"analysis.dt": 0.005}, {"analysis.dt": 0.0025}]
+    key = lambda k: repr([cases[k]])  # noqa: E731 - one case a task (chunk=1)
+    flaky = FlakyExecutor({key(0): 1, key(2): 5})
+    table = gmsm.sweep(scene(), cases=cases, executor=flaky, chunk=1)
+    assert list(table["status"]) == ["ok", "ok", "failed"]
+    assert table["message"][2] == "lost: ConnectionError: worker lost"
+    assert flaky.submits.count(key(0)) == 2 and flaky.submits.count(key(2)) == 2
+    alone = gmsm.sweep(scene(), cases=cases[:1])
+    assert table["slider.x.final"][0] == alone["slider.x.final"][0]

@@ -4,11 +4,11 @@ use std::process::Command;
 
 use crate::common::csv_lines;
 
-fn gmsm(args: &[&str]) -> std::process::Output {
+pub(crate) fn gmsm(args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_gmsm")).args(args).output().expect("run gmsm")
 }
 
-fn tmp(name: &str) -> String {
+pub(crate) fn tmp(name: &str) -> String {
     let dir = std::env::temp_dir().join(format!("gmsm-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     dir.join(name).to_string_lossy().into_owned()
@@ -312,8 +312,9 @@ fn sweep_runs_the_cartesian_product_and_rows_equal_single_runs() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     assert!(String::from_utf8_lossy(&out.stdout).contains("6 cases on 2 threads"));
     let text = std::fs::read_to_string(&csv).unwrap();
-    let lines: Vec<&str> = text.lines().collect();
+    let lines = csv_lines(&text);
     assert_eq!(lines.len(), 7);
+    assert_eq!(text.lines().last(), Some("# gmsm: finished: 6 cases, 0 failed"));
     let header: Vec<&str> = lines[0].split(',').collect();
     assert_eq!(&header[..3], ["analysis.t_end", "materials.aluminium.E", "links.crank.damping"]);
     let final_x = header.iter().position(|h| *h == "slider.x.final").expect("a summary column");
@@ -461,71 +462,4 @@ fn a_run_extrapolated_in_space_says_so_and_a_wrong_value_is_named() {
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("[analysis] extrapolate") && err.contains("\"space\""), "{err}");
-}
-
-/// A long run in the background writing `csv`, and its rows so far: waits until the temporary
-/// file beside `csv` holds at least `rows` lines.
-#[cfg(unix)]
-#[allow(clippy::zombie_processes)] // the child is returned, and the caller waits on it
-fn long_run_with_rows(csv: &str, rows: usize) -> std::process::Child {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_gmsm"))
-        .args(["run", "four_bar", "--t-end", "600", "--no-estimate", "-q", "-o", csv])
-        .stdout(std::process::Stdio::null())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .expect("run gmsm");
-    let path = std::path::Path::new(csv);
-    let (dir, name) = (path.parent().unwrap(), path.file_name().unwrap().to_string_lossy().to_string());
-    let start = std::time::Instant::now();
-    loop {
-        let partial = std::fs::read_dir(dir).unwrap().flatten().find(|e| {
-            let n = e.file_name().to_string_lossy().to_string();
-            n.starts_with(&format!(".{name}.")) && n.ends_with(".partial")
-        });
-        let lines =
-            partial.map_or(0, |e| std::fs::read_to_string(e.path()).unwrap_or_default().lines().count());
-        if lines >= rows {
-            return child;
-        }
-        if start.elapsed().as_secs() > 60 {
-            let _ = child.kill();
-            let _ = child.wait();
-            panic!("no rows streamed after 60 s");
-        }
-        std::thread::sleep(std::time::Duration::from_millis(50));
-    }
-}
-
-#[cfg(unix)]
-fn signal(child: &std::process::Child, name: &str) {
-    let ok = Command::new("kill").args([&format!("-{name}"), &child.id().to_string()]).status().unwrap();
-    assert!(ok.success());
-}
-
-/// SIGINT and SIGTERM stop a run after its current step: exit 130 and 143, and the output holds
-/// every step computed, ending with a line that says so. SIGKILL cannot be caught: the rows
-/// streamed so far are in the temporary file beside the output, which is never half written.
-#[cfg(unix)]
-#[test]
-fn an_interrupted_run_keeps_its_rows_and_says_so() {
-    for (name, code) in [("INT", 130), ("TERM", 143)] {
-        let csv = tmp(&format!("interrupted_{name}.csv"));
-        let child = long_run_with_rows(&csv, 100);
-        signal(&child, name);
-        let out = child.wait_with_output().unwrap();
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(code), "{err}");
-        assert!(err.contains("holds everything up to there"), "{err}");
-        let text = std::fs::read_to_string(&csv).unwrap();
-        let rows = csv_lines(&text);
-        assert!(rows.len() > 100, "{} rows", rows.len());
-        assert!(rows[1..].iter().all(|r| r.split(',').all(|v| v.parse::<f64>().is_ok())), "every row whole");
-        let last = text.lines().last().unwrap();
-        assert!(last.starts_with(&format!("# gmsm: interrupted by SIG{name}")), "{last}");
-    }
-    let csv = tmp("killed.csv");
-    let mut child = long_run_with_rows(&csv, 100);
-    signal(&child, "KILL");
-    let _ = child.wait();
-    assert!(!std::path::Path::new(&csv).exists(), "the output is never half written");
 }

@@ -21,6 +21,7 @@ mod inputs;
 mod link_options;
 mod load_paths;
 mod modes;
+mod nothing_lost;
 mod pendulum;
 mod point_loads;
 mod rigid;

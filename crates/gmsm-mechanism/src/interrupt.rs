@@ -4,10 +4,13 @@
 //! error estimate's companions and a tolerance search's attempts stop with it, and a load path
 //! between its points.
 
-use std::sync::atomic::{AtomicI32, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicI32, Ordering};
 
 /// The signal that asked to stop, 0 when none did.
 static REQUESTED: AtomicI32 = AtomicI32::new(0);
+
+/// Work is in progress that stops by itself at a request, after a whole step.
+static STOPS_BETWEEN_STEPS: AtomicBool = AtomicBool::new(false);
 
 /// SIGINT's number, what Python's Ctrl-C is reported as.
 pub const SIGINT: i32 = 2;
@@ -38,5 +41,31 @@ pub fn name(signal: i32) -> String {
         SIGINT => "SIGINT (Ctrl-C)".into(),
         SIGTERM => "SIGTERM".into(),
         s => format!("signal {s}"),
+    }
+}
+
+/// Whether the work in progress stops by itself at a request ([`StopsBetweenSteps`]): when it
+/// does not (a static solve, the modes: nothing to keep part way), a signal stops the process
+/// at once.
+pub fn stops_between_steps() -> bool {
+    STOPS_BETWEEN_STEPS.load(Ordering::SeqCst)
+}
+
+/// While it lives, the work in progress stops by itself at a request: a dynamic run, a load
+/// path, a sweep.
+#[derive(Debug)]
+pub struct StopsBetweenSteps(());
+
+impl StopsBetweenSteps {
+    /// Says that the work from now on stops between its steps.
+    pub fn begin() -> Self {
+        STOPS_BETWEEN_STEPS.store(true, Ordering::SeqCst);
+        Self(())
+    }
+}
+
+impl Drop for StopsBetweenSteps {
+    fn drop(&mut self) {
+        STOPS_BETWEEN_STEPS.store(false, Ordering::SeqCst);
     }
 }

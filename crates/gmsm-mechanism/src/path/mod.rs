@@ -271,6 +271,9 @@ impl Tracer<'_> {
         let mut ds = path.step;
         let mut switched = false;
         loop {
+            if let Some(signal) = crate::interrupt::requested() {
+                return Ok((points, format!("a {} that interrupted it", crate::interrupt::name(signal))));
+            }
             if points.len() >= path.max_points {
                 return Ok((points, format!("the most points, {}", path.max_points)));
             }

@@ -39,7 +39,7 @@ pub use self::files::{
 };
 pub use self::metrics::{run_metrics, static_metrics};
 pub use self::modes::{Mode, ModeKind, ModeShape, ModesResult};
-pub use self::output::{Committed, OutputError, OutputFile, write_atomically};
+pub use self::output::{Committed, OutputError, OutputFile, remove_empty_temporaries, write_atomically};
 pub use self::path::{PathPoint, PathResult, PointKind};
 pub use self::precision::{PrecisionPoint, PrecisionReport};
 pub use self::run::{EnergyDrift, RunFailure, RunResult, RunStats};

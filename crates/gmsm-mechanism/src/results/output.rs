@@ -13,7 +13,29 @@
 use std::fs::File;
 use std::io::{self, Seek, Write};
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 use std::time::{Duration, Instant, SystemTime};
+
+/// The temporary files that hold nothing worth keeping yet (no row streamed into them): a
+/// process that must stop at once removes them ([`remove_empty_temporaries`]).
+static EMPTY_TEMPORARIES: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+/// Forgets `temp` as an empty temporary file (it holds rows now, or it is gone).
+fn forget_empty(temp: &Path) {
+    if let Ok(mut list) = EMPTY_TEMPORARIES.lock() {
+        list.retain(|p| p != temp);
+    }
+}
+
+/// Removes every temporary file that holds nothing yet, for a process about to exit without
+/// its destructors (a second Ctrl-C); those with streamed rows stay, as `.NAME.XXXXXX.partial`.
+pub fn remove_empty_temporaries() {
+    if let Ok(mut list) = EMPTY_TEMPORARIES.lock() {
+        for p in list.drain(..) {
+            let _ = std::fs::remove_file(p);
+        }
+    }
+}
 
 /// Streamed text reaches the disk at least this often.
 const FLUSH_EVERY: Duration = Duration::from_secs(1);
@@ -51,6 +73,8 @@ pub struct OutputFile {
     broken: Option<io::Error>,
     /// Renamed into place, or removed: nothing left to clean up.
     done: bool,
+    /// Rows were streamed into the temporary file: it is worth keeping if the process dies.
+    streamed: bool,
 }
 
 impl Drop for OutputFile {
@@ -58,6 +82,7 @@ impl Drop for OutputFile {
         if !self.done {
             let _ = std::fs::remove_file(&self.temp);
         }
+        forget_empty(&self.temp);
     }
 }
 
@@ -96,6 +121,9 @@ impl OutputFile {
             .and_then(|t| t.keep().map_err(|e| e.error))
             .map_err(|e| fail(format!("cannot create a file in {}: {e}", dir.display())))?;
         let before = std::fs::metadata(&target).and_then(|m| m.modified()).ok();
+        if let Ok(mut list) = EMPTY_TEMPORARIES.lock() {
+            list.push(temp.clone());
+        }
         Ok(Self {
             path: path.to_string(),
             target,
@@ -105,6 +133,7 @@ impl OutputFile {
             before,
             broken: None,
             done: false,
+            streamed: false,
         })
     }
 
@@ -124,6 +153,10 @@ impl OutputFile {
     pub fn append(&mut self, text: &str) {
         if self.broken.is_some() {
             return;
+        }
+        if !self.streamed {
+            self.streamed = true;
+            forget_empty(&self.temp);
         }
         let mut write = || -> io::Result<()> {
             self.file.write_all(text.as_bytes())?;

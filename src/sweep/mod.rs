@@ -1,11 +1,16 @@
 //! `gmsm sweep`: a scene run for the cartesian product of `--set` values, in-process on N
 //! threads (rayon), one row per case with the same columns as Python's `gmsm.sweep`: the case's
 //! values, its metrics ([`run_metrics`], [`static_metrics`]), `status`, `message` and
-//! `wall_time`. Rows are in case order whatever the order the cases finish in.
+//! `wall_time`. Rows are in case order whatever the order the cases finish in. Each finished
+//! case is kept at once in the sweep's [`journal`], so that an interrupted sweep resumes.
+
+pub mod journal;
 
 use std::time::Instant;
 
 use gmsm_mechanism::accuracy::run_as_asked;
+use gmsm_mechanism::error::SimError;
+use gmsm_mechanism::interrupt;
 use gmsm_mechanism::results::{SweepRow, run_metrics, static_metrics};
 use gmsm_mechanism::statics::solve_static;
 use gmsm_mechanism::stepping::Simulation;
@@ -91,24 +96,32 @@ pub fn cases(axes: &[Axis]) -> Vec<Vec<String>> {
 /// Runs `scene` with `case` applied: a dynamic scene to its `t_end` (with the error estimate's
 /// `COLUMN.error` columns when `estimate`; with `analysis.tolerance` at the steps that meet it,
 /// with the estimate's and the search's columns), a static one solved. A case that cannot be
-/// loaded or that stops is a `failed` row.
-pub fn run_case(scene: &str, case: &[String], estimate: bool) -> SweepRow {
+/// loaded or that stops is a `failed` row. `None`: a Ctrl-C stopped the sweep before the case
+/// started or during its run, and it has no row.
+pub fn run_case(scene: &str, case: &[String], estimate: bool) -> Option<SweepRow> {
+    if interrupt::requested().is_some() {
+        return None;
+    }
     let start = Instant::now();
-    let outcome = load_scene_with(scene, case).map_err(|e| e.to_string()).and_then(|model| {
+    let outcome = load_scene_with(scene, case).map_err(|e| Some(e.to_string())).and_then(|model| {
         if model.analysis.dynamic {
-            let mut sim = Simulation::new(model).map_err(|e| e.to_string())?;
+            let mut sim = Simulation::new(model).map_err(|e| Some(e.to_string()))?;
             let run = run_as_asked(&mut sim, None, estimate, |_, _| {});
-            let res = run.outcome.map_err(|f| f.to_string())?;
+            let res = run.outcome.map_err(|f| match f.error {
+                SimError::Interrupted { .. } => None,
+                _ => Some(f.to_string()),
+            })?;
             Ok(run_metrics(&res, run.estimate.as_ref(), run.tolerance.as_ref()))
         } else {
-            Ok(static_metrics(&solve_static(&model).map_err(|e| e.to_string())?))
+            Ok(static_metrics(&solve_static(&model).map_err(|e| Some(e.to_string()))?))
         }
     });
     let (values, status, message) = match outcome {
         Ok(values) => (values, "ok", String::new()),
-        Err(message) => (Vec::new(), "failed", message),
+        Err(Some(message)) => (Vec::new(), "failed", message),
+        Err(None) => return None,
     };
-    SweepRow { case: case.to_vec(), values, status, message, wall_time: start.elapsed().as_secs_f64() }
+    Some(SweepRow { case: case.to_vec(), values, status, message, wall_time: start.elapsed().as_secs_f64() })
 }
 
 #[cfg(test)]
