@@ -219,12 +219,14 @@ def main() -> int:
             problems = []
             if rb.returncode != rn.returncode:
                 problems.append(f"exit code {rb.returncode} vs {rn.returncode}")
+            # Later builds name the checkpoint a stopped run leaves (and write it).
+            rn.stderr = re.sub(r"; (`--resume \S+` goes on from there|the state there is in \S+)", "", rn.stderr)
             if rb.stderr != rn.stderr:
                 problems.append(f"stderr differs:\n--- base\n{rb.stderr}\n--- new\n{rn.stderr}")
             if summary_text(rb.stdout) != summary_text(rn.stdout):
                 problems.append(f"summary differs:\n--- base\n{rb.stdout}\n--- new\n{rn.stdout}")
             written_b = sorted(p.name for p in fb.iterdir())
-            written_n = sorted(p.name for p in fn.iterdir())
+            written_n = sorted(p.name for p in fn.iterdir() if not p.name.endswith(".checkpoint"))
             if written_b != written_n:
                 problems.append(f"files written differ: {written_b} vs {written_n}")
             worst, rows = 0.0, 0

@@ -8,12 +8,14 @@
 //!
 //! What the CLI and the examples share lives here, a file each: finding a scene by path or name
 //! (`scene_arg.rs`), the summaries they print (`report.rs`), the examples' run (`examples.rs`),
-//! `gmsm check`'s report ([`check`]) and `gmsm sweep`'s cases and rows ([`sweep`]).
+//! `gmsm check`'s report ([`check`]), a run's checkpoint file ([`checkpoints`]) and `gmsm sweep`'s
+//! cases and rows ([`sweep`]).
 
 pub use gmsm_core as core;
 pub use gmsm_mechanism as mechanism;
 
 pub mod check;
+pub mod checkpoints;
 mod examples;
 mod report;
 mod scene_arg;

@@ -87,6 +87,15 @@ enum Command {
         /// Skip the error estimate (companion runs with 2dt and with 2d and 2dt, on another thread).
         #[arg(long)]
         no_estimate: bool,
+        /// Go on with a run from its checkpoint (`OUTPUT.checkpoint`, written beside the output
+        /// while it ran and when it stopped): the same scene and settings (only `--t-end` may
+        /// change); the output gets every row, as if the run had never stopped.
+        #[arg(long, value_name = "CHECKPOINT")]
+        resume: Option<String>,
+        /// Seconds of wall time between checkpoints (0: only when the run is interrupted or
+        /// fails).
+        #[arg(long, value_name = "SECONDS", default_value_t = gmsm::checkpoints::DEFAULT_EVERY)]
+        checkpoint_every: f64,
     },
     /// Work-precision report: sweep dt, the RK4 step and N; wall time and error against a fine
     /// reference (dt/4, d/2) for a probe column.
@@ -276,9 +285,21 @@ fn main() -> ExitCode {
 
 fn execute(command: Command) -> Result<(), CliError> {
     match command {
-        Command::Run { scene, t_end, dt, subintervals, step, output, quiet, no_estimate } => {
+        Command::Run {
+            scene,
+            t_end,
+            dt,
+            subintervals,
+            step,
+            output,
+            quiet,
+            no_estimate,
+            resume,
+            checkpoint_every,
+        } => {
             let overrides = Overrides { t_end, dt, subintervals: subintervals.map(count_or_auto), step };
-            run(&scene, overrides, output, quiet, !no_estimate)
+            let options = RunOptions { quiet, estimate: !no_estimate, resume, checkpoint_every };
+            run(&scene, overrides, output, options)
         }
         Command::Check { scene } => {
             say!("{}", gmsm::check::report(&scene.load()?));
@@ -322,21 +343,41 @@ fn wrote(paths: &[String], quiet: bool) {
     }
 }
 
+/// `gmsm run`'s flags besides the scene, its overrides and the output.
+struct RunOptions {
+    quiet: bool,
+    estimate: bool,
+    resume: Option<String>,
+    checkpoint_every: f64,
+}
+
 /// A static or dynamic run of the scene, written to `output`.
 fn run(
     scene: &SceneArg,
     overrides: Overrides,
     output: Option<String>,
-    quiet: bool,
-    estimate: bool,
+    options: RunOptions,
 ) -> Result<(), CliError> {
+    let quiet = options.quiet;
     let model = load_with(scene, &overrides)?;
     let output = output.unwrap_or_else(|| format!("{}.csv", model.name));
     if !quiet {
         say!("{}", gmsm::warnings(&model));
     }
+    if options.checkpoint_every.is_nan() || options.checkpoint_every < 0.0 {
+        return Err(CliError::input(format!(
+            "--checkpoint-every {}: give the seconds between checkpoints, 0 for none",
+            options.checkpoint_every
+        )));
+    }
     if model.analysis.dynamic {
-        return run_dynamic(model, RunOutput::create(&output)?, quiet, estimate);
+        return run_dynamic(model, RunOutput::create(&output)?, options);
+    }
+    if options.resume.is_some() {
+        return Err(CliError::input(format!(
+            "--resume: scene \"{}\" is static; only a dynamic run resumes",
+            model.name
+        )));
     }
     let (r, out) = solved(solve_static(&model), ShapedOutput::create(&output)?)?;
     if !quiet {
@@ -349,7 +390,8 @@ fn run(
 /// A dynamic run: as given, or (`analysis.tolerance`) at the steps that meet the tolerance.
 /// Its rows stream into `out` as they are computed; a run that stops writes what it computed,
 /// and the error says what is on disk.
-fn run_dynamic(model: Model, mut out: RunOutput, quiet: bool, estimate: bool) -> Result<(), CliError> {
+fn run_dynamic(model: Model, mut out: RunOutput, options: RunOptions) -> Result<(), CliError> {
+    let RunOptions { quiet, estimate, resume, checkpoint_every } = options;
     let name = model.name.clone();
     let mut progress = TerminalProgress::new(!quiet);
     if model.analysis.tolerance.is_some() && !estimate && !quiet {
@@ -358,18 +400,24 @@ fn run_dynamic(model: Model, mut out: RunOutput, quiet: bool, estimate: bool) ->
     if model.analysis.extrapolate.is_on() && !estimate && !quiet {
         sayln!("  note: --no-estimate is ignored: analysis.extrapolate needs the estimate's companion runs");
     }
-    let mut sim = match Simulation::new(model) {
-        Ok(sim) => sim,
-        Err(e) => {
-            out.discard();
-            return Err(CliError::solver(e));
-        }
-    };
+    // A run to a tolerance makes attempts from t = 0: it neither checkpoints nor resumes.
+    let searching = model.analysis.tolerance.is_some();
+    let (mut sim, earlier) = start_or_resume(model, resume.as_deref(), quiet)?;
     let columns = sim.current_row().columns;
-    out.stream(&columns, &sim.current_row().rows[0]);
+    if earlier.is_empty() {
+        out.stream(&columns, &sim.current_row().rows[0]);
+    }
+    for row in &earlier {
+        out.stream(&columns, row);
+    }
+    let mut checkpoint =
+        gmsm::checkpoints::CheckpointFile::beside(out.path(), if searching { 0.0 } else { checkpoint_every });
     let observe = |s: &Simulation, t_end: f64| {
         progress.update(s.t(), t_end);
         out.stream(&columns, &s.current_row().rows[0]);
+        if !searching {
+            checkpoint.maybe_write(s);
+        }
     };
     let stepping = interrupt::StopsBetweenSteps::begin();
     let AskedRun { outcome, estimate: errors, tolerance: target } =
@@ -407,16 +455,55 @@ fn run_dynamic(model: Model, mut out: RunOutput, quiet: bool, estimate: bool) ->
             sayln!("  note: another run wrote {path} while this one ran; this run's result replaced it");
         }
     }
-    let Some(f) = failure else { return written.map(|_| ()).map_err(CliError::from) };
+    let Some(f) = failure else {
+        checkpoint.remove();
+        return written.map(|_| ()).map_err(CliError::from);
+    };
     let on_disk = match written {
         Ok(_) => format!("{path} holds everything up to there"),
         Err(e) => format!("the steps computed could not be written: {e}"),
     };
-    let message = format!("{}\nstopped at t = {t:.6} s after {steps} steps; {on_disk}", f.error);
+    let interrupted = matches!(f.error, SimError::Interrupted { .. });
+    let resumable = if searching {
+        String::new()
+    } else if !checkpoint.write_at_stop(&sim, &f.partial) {
+        format!("; no checkpoint: {}", checkpoint.failure().unwrap_or_default())
+    } else if interrupted {
+        format!("; `--resume {}` goes on from there", checkpoint.path())
+    } else {
+        // The same settings would meet the same failure: the checkpoint is the state to look at.
+        format!("; the state there is in {}", checkpoint.path())
+    };
+    let message = format!("{}\nstopped at t = {t:.6} s after {steps} steps; {on_disk}{resumable}", f.error);
     Err(match f.error {
         SimError::Interrupted { signal, .. } => CliError::Interrupted { message, signal },
         _ => CliError::Solver(message),
     })
+}
+
+/// The simulation a run starts from: new, or (`resume`) at a checkpoint, with the rows it
+/// carries (the caller's output, dropped on an error, leaves nothing).
+fn start_or_resume(
+    model: Model,
+    resume: Option<&str>,
+    quiet: bool,
+) -> Result<(Simulation, Vec<Vec<f64>>), CliError> {
+    let Some(path) = resume else {
+        return Simulation::new(model).map(|sim| (sim, Vec::new())).map_err(CliError::solver);
+    };
+    if model.analysis.tolerance.is_some() {
+        return Err(CliError::input(
+            "--resume: a run to analysis.tolerance makes its attempts from t = 0, and cannot resume",
+        ));
+    }
+    let checkpoint = gmsm::checkpoints::read(path).map_err(CliError::Input)?;
+    let earlier = checkpoint.rows().rows.clone();
+    if !quiet {
+        sayln!("  resuming at t = {:.6} s after {} steps ({path})", checkpoint.t(), checkpoint.steps());
+    }
+    let sim = Simulation::resume(model, checkpoint)
+        .map_err(|e| CliError::Input(format!("--resume {path}: {e}")))?;
+    Ok((sim, earlier))
 }
 
 /// The load path of a static scene (its `[path]`, with `--to` and `--points`).

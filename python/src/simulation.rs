@@ -11,10 +11,11 @@ use gmsm_mechanism::link::{X, Y};
 use gmsm_mechanism::model::rules;
 use gmsm_mechanism::observe::{Recorder, energy_columns};
 use gmsm_mechanism::progress::TerminalProgress;
-use gmsm_mechanism::stepping::Simulation as RustSimulation;
+use gmsm_mechanism::results::RunResult;
+use gmsm_mechanism::stepping::{Checkpoint, Simulation as RustSimulation};
 use pyo3::exceptions::PyKeyError;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyBytes, PyDict};
 
 use crate::arrays::profile_dict;
 use crate::errors::{run_failure, sim_error, value_error};
@@ -24,11 +25,17 @@ use crate::scene::Scene;
 /// How often a run looks for a Ctrl-C: often enough to stop within a second.
 const CHECK_SIGNALS_EVERY: Duration = Duration::from_millis(100);
 
-/// A time-stepping simulation of a dynamic scene.
+/// What pickles a simulation: `Simulation.resume` and its arguments.
+type Reduced<'py> = (Bound<'py, PyAny>, (Scene, Bound<'py, PyBytes>));
 
+/// A time-stepping simulation of a dynamic scene.
 #[pyclass(name = "Simulation", module = "gmsm")]
 pub struct PySimulation {
     sim: RustSimulation,
+    /// The scene's TOML text and origin, for pickling (`None`: changed in code).
+    source: Option<(String, String)>,
+    /// The rows of the last run, which a checkpoint taken where it ended carries.
+    last_rows: Option<RunResult>,
 }
 
 /// The states along link `link` at `n` equally spaced `u`.
@@ -62,7 +69,41 @@ impl PySimulation {
         let empty = Recorder::new(&model).finish(Default::default());
         let sim =
             py.detach(move || RustSimulation::new(model)).map_err(|e| sim_error(py, e, empty, Some(0.0)))?;
-        Ok(Self { sim })
+        Ok(Self { sim, source: scene.source.clone(), last_rows: None })
+    }
+
+    /// The simulation now as bytes: its run state, statistics and the rows of the last run
+    /// when it ended here (after a KeyboardInterrupt or a `SolverError` too). The bytes keep
+    /// every value exactly; `Simulation.resume(scene, checkpoint)` goes on from them.
+    fn checkpoint<'py>(&self, py: Python<'py>) -> Bound<'py, PyBytes> {
+        let here = |r: &&RunResult| r.rows.last().is_some_and(|row| row[0] == self.sim.t());
+        let rows = self.last_rows.as_ref().filter(here).cloned().unwrap_or_else(|| self.sim.current_row());
+        PyBytes::new(py, &self.sim.checkpoint_with(&rows).to_bytes())
+    }
+
+    /// The simulation of `scene` at `checkpoint` (from `checkpoint()`): its next `run()` goes on
+    /// from there, and its result starts with the rows the checkpoint carries, as if the run
+    /// had never stopped. Raises ValueError for a checkpoint of another scene or other settings
+    /// (only `t_end` may differ) or bytes that are no checkpoint.
+    #[staticmethod]
+    fn resume(scene: &Scene, checkpoint: &[u8]) -> PyResult<Self> {
+        let c = Checkpoint::from_bytes(checkpoint, "checkpoint").map_err(value_error)?;
+        let sim = RustSimulation::resume(scene.model.clone(), c).map_err(value_error)?;
+        Ok(Self { sim, source: scene.source.clone(), last_rows: None })
+    }
+
+    /// Pickled as its scene's TOML and its checkpoint: it travels to worker processes and to
+    /// disk, and goes on where it was.
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Reduced<'py>> {
+        let me = slf.borrow();
+        let Some(source) = me.source.clone() else {
+            return Err(value_error(
+                "a simulation of a scene changed in code (with_params, with_input) cannot be pickled: \
+                 it pickles as its scene's TOML",
+            ));
+        };
+        let scene = Scene { model: me.sim.model().clone(), source: Some(source) };
+        Ok((slf.get_type().getattr("resume")?, (scene, me.checkpoint(slf.py()))))
     }
 
     /// Current time, s.
@@ -173,8 +214,14 @@ impl PySimulation {
             (outcome, errors, snaps, report)
         });
         match outcome {
-            Ok(inner) => Ok(PyRunResult::new(inner, snapshots).with_estimate(errors).with_tolerance(report)),
+            Ok(inner) => {
+                // Extrapolated rows are not the run's own: a checkpoint carries the state alone.
+                let extrapolated = errors.as_ref().is_some_and(|e| e.extrapolated);
+                self.last_rows = (!extrapolated).then(|| inner.clone());
+                Ok(PyRunResult::new(inner, snapshots).with_estimate(errors).with_tolerance(report))
+            }
             Err(f) => {
+                self.last_rows = Some(f.partial.clone());
                 if matches!(f.error, SimError::Interrupted { .. }) {
                     // Delivered: the next run is not interrupted by it.
                     interrupt::clear();

@@ -36,6 +36,52 @@ fn an_interrupted_run_keeps_its_rows_and_says_so() {
     assert!(!std::path::Path::new(&csv).exists(), "the output is never half written");
 }
 
+/// A run interrupted by SIGINT leaves a checkpoint beside its output; `--resume` goes on from
+/// it, and the output is then the uninterrupted run's byte for byte (its error estimate and
+/// its summary line included) and the checkpoint goes. A checkpoint of other settings, or a
+/// file that is none, is refused with exit 2 before anything runs.
+#[cfg(unix)]
+#[test]
+fn an_interrupted_run_resumes_to_the_uninterrupted_output() {
+    let csv = tmp("resumed.csv");
+    let checkpoint = format!("{csv}.checkpoint");
+    let child = run_with_rows(&["--t-end", "4", "-o", &csv], 50);
+    signal(&child, "INT");
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{err}");
+    assert!(err.contains(&format!("`--resume {checkpoint}` goes on from there")), "{err}");
+
+    let other = gmsm(&[
+        "run",
+        "four_bar",
+        "--t-end",
+        "4",
+        "--dt",
+        "0.004",
+        "-q",
+        "-o",
+        &csv,
+        "--resume",
+        &checkpoint,
+    ]);
+    assert_eq!(other.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&other.stderr).contains("another scene or other settings"));
+    let garbage = tmp("garbage.checkpoint");
+    std::fs::write(&garbage, "t,x\n0,1\n").unwrap();
+    let none = gmsm(&["run", "four_bar", "-q", "-o", &tmp("never.csv"), "--resume", &garbage]);
+    assert_eq!(none.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&none.stderr).contains("not a gmsm checkpoint"));
+
+    let resumed = gmsm(&["run", "four_bar", "--t-end", "4", "-q", "-o", &csv, "--resume", &checkpoint]);
+    assert!(resumed.status.success(), "{}", String::from_utf8_lossy(&resumed.stderr));
+    assert!(!Path::new(&checkpoint).exists(), "a finished run needs no checkpoint");
+    let whole = tmp("not_resumed.csv");
+    assert!(gmsm(&["run", "four_bar", "--t-end", "4", "-q", "-o", &whole]).status.success());
+    let (a, b) = (std::fs::read_to_string(&csv).unwrap(), std::fs::read_to_string(&whole).unwrap());
+    assert!(a == b, "the resumed output differs from the uninterrupted one");
+}
+
 /// A sweep stopped by SIGINT writes the cases finished (ending with a line that says how many
 /// remain) and keeps its journal; `--resume` runs only the others, and the table is the
 /// uninterrupted sweep's (but for wall times). Resuming another sweep is refused, and a new
@@ -127,8 +173,16 @@ fn wait_for_lines(child: &Child, matches: impl Fn(&str) -> bool, dir: &Path, lin
 /// least `rows` lines.
 #[cfg(unix)]
 fn long_run_with_rows(csv: &str, rows: usize) -> Child {
-    let args = ["run", "four_bar", "--t-end", "600", "--no-estimate", "-q", "-o", csv];
-    let child = spawn(&args.map(String::from));
+    run_with_rows(&["--t-end", "600", "--no-estimate", "-o", csv], rows)
+}
+
+/// `gmsm run four_bar -q ARGS` in the background (`-o` among them), once the temporary file
+/// beside its output holds at least `rows` lines.
+#[cfg(unix)]
+fn run_with_rows(args: &[&str], rows: usize) -> Child {
+    let csv = args[args.iter().position(|a| *a == "-o").expect("-o") + 1];
+    let args: Vec<String> = ["run", "four_bar", "-q"].iter().chain(args).map(|s| s.to_string()).collect();
+    let child = spawn(&args);
     let path = Path::new(csv);
     let name = path.file_name().unwrap().to_string_lossy().to_string();
     let partial = |n: &str| n.starts_with(&format!(".{name}.")) && n.ends_with(".partial");
@@ -140,4 +194,45 @@ fn long_run_with_rows(csv: &str, rows: usize) -> Child {
 fn signal(child: &Child, name: &str) {
     let ok = Command::new("kill").args([&format!("-{name}"), &child.id().to_string()]).status().unwrap();
     assert!(ok.success());
+}
+
+/// A run resumed from a checkpoint (written to bytes and read back) records the rows of the
+/// run that never stopped, bit for bit, with the same statistics: a release with its sub-steps
+/// (the four-bar), Newmark (the slider crank), axial stretch (the very flexible pendulum). A
+/// checkpoint of another scene is refused; only the end time may change.
+#[test]
+fn a_resumed_run_records_the_uninterrupted_rows_bit_for_bit() {
+    use gmsm_mechanism::stepping::{Checkpoint, Simulation};
+    for (name, t_stop, t_end) in
+        [("four_bar", 0.003, 0.02), ("slider_crank", 0.4, 0.8), ("very_flexible_pendulum", 0.05, 0.1)]
+    {
+        let model = crate::common::scene(name, None, None);
+        let whole = Simulation::new(model.clone()).unwrap().run(Some(t_end)).unwrap();
+        let mut first = Simulation::new(model.clone()).unwrap();
+        let part = first.run(Some(t_stop)).unwrap();
+        let bytes = first.checkpoint_with(&part).to_bytes();
+        let checkpoint = Checkpoint::from_bytes(&bytes, "test").unwrap();
+        assert_eq!(checkpoint.t(), part.rows.last().unwrap()[0]);
+        let mut resumed = Simulation::resume(model.clone(), checkpoint).unwrap();
+        let rest = resumed.run(Some(t_end)).unwrap();
+        assert_eq!(rest.columns, whole.columns);
+        assert_eq!(rest.rows.len(), whole.rows.len(), "{name}");
+        for (a, b) in rest.rows.iter().zip(&whole.rows) {
+            let same = a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits());
+            assert!(same, "{name}: t = {}: {a:?} vs {b:?}", b[0]);
+        }
+        let (r, w) = (&rest.stats, &whole.stats);
+        assert_eq!(
+            (r.steps, r.newton_iterations, r.rhs_evaluations),
+            (w.steps, w.newton_iterations, w.rhs_evaluations)
+        );
+
+        let mut other = model.clone();
+        other.analysis.dt *= 0.5;
+        let refused =
+            Simulation::resume(other, Checkpoint::from_bytes(&bytes, "test").unwrap()).err().unwrap();
+        assert!(refused.to_string().contains("another scene or other settings"), "{refused}");
+    }
+    let cut = Checkpoint::from_bytes(b"\x93garbage", "cp.bin").unwrap_err().to_string();
+    assert!(cut.starts_with("cp.bin: not a gmsm checkpoint"), "{cut}");
 }

@@ -41,7 +41,7 @@ pub fn nearest_point(u: f64, points: usize) -> usize {
 }
 
 /// The shooting grid: `N` subintervals of `m` RK4 steps of at most `d`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Grid {
     /// `N` and `d`, as the shooting solver takes them.
     pub shooting: ShootingOptions,
@@ -98,7 +98,7 @@ impl Grid {
 }
 
 /// One link's state on the half-step grid.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize)]
 pub struct LinkProfile {
     /// State dimension.
     pub n: usize,

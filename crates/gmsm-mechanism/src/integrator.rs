@@ -45,7 +45,7 @@ impl Scheme {
 
 /// Position, velocity, acceleration-like and true acceleration of one field (x, y or ψ of a
 /// link) at every point of the half-step grid.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize)]
 pub struct Field {
     /// Position `w`.
     pub w: Vec<f64>,

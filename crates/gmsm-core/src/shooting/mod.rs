@@ -115,7 +115,7 @@ pub fn finite_difference_boundary_jacobian<B: BoundaryConditions + ?Sized>(
 }
 
 /// Shooting settings.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ShootingOptions {
     /// Number of equal subintervals `N` (1 = single shooting). Default 1.
     pub subintervals: usize,

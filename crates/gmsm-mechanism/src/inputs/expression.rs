@@ -35,14 +35,21 @@ impl MakeOperators<f64> for Operators {
     }
 }
 
-/// A parsed expression in `t`; compares equal by its text.
-#[derive(Clone, Debug)]
+/// A parsed expression in `t`; compares equal by its text, and shows as its text (exmex's
+/// own form holds its operators' function pointers, which differ from process to process).
+#[derive(Clone)]
 pub struct Expression {
     text: String,
     /// Boxed: exmex keeps its operators inline (about 20 kB).
     parsed: Box<FlatEx<f64, Operators>>,
     /// Whether `t` occurs (exmex lists the variables in use; a constant has none).
     uses_t: bool,
+}
+
+impl std::fmt::Debug for Expression {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_tuple("Expression").field(&self.text).finish()
+    }
 }
 
 impl PartialEq for Expression {

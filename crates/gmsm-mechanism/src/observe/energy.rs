@@ -36,7 +36,7 @@ pub fn energy_columns(model: &Model) -> Vec<&'static str> {
 }
 
 /// Energies at one instant, J.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Energy {
     /// Kinetic.
     pub kinetic: f64,

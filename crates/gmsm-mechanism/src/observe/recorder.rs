@@ -28,6 +28,16 @@ impl Recorder {
         self.result.rows.push(row);
     }
 
+    /// Goes on with `earlier`, the rows of a run before it was checkpointed.
+    pub fn continuing(model: &Model, earlier: RunResult) -> Self {
+        Self { result: earlier, damped: model.is_damped() }
+    }
+
+    /// The rows so far (for a checkpoint), the statistics left as they were.
+    pub fn so_far(&self) -> RunResult {
+        self.result.clone()
+    }
+
     /// The rows so far with `stats`; the recorder starts empty again.
     pub fn finish(&mut self, stats: RunStats) -> RunResult {
         let mut r = std::mem::take(&mut self.result);

@@ -174,12 +174,17 @@ impl OutputFile {
     /// Replaces everything streamed so far by `text` (a tolerance search's next attempt starts
     /// again; the final text of a run).
     pub fn rewrite(&mut self, text: &str) -> io::Result<()> {
+        self.rewrite_bytes(text.as_bytes())
+    }
+
+    /// [`rewrite`](Self::rewrite) with bytes.
+    fn rewrite_bytes(&mut self, bytes: &[u8]) -> io::Result<()> {
         self.file.flush()?;
         let file = self.file.get_mut();
         file.set_len(0)?;
         file.rewind()?;
         self.broken = None;
-        self.file.write_all(text.as_bytes())?;
+        self.file.write_all(bytes)?;
         self.file.flush()?;
         self.last_flush = Instant::now();
         Ok(())
@@ -187,8 +192,13 @@ impl OutputFile {
 
     /// Writes `text` as the whole output and renames it into place. On failure the output's
     /// previous content is untouched, the temporary file is removed, and the error says so.
-    pub fn commit(mut self, text: &str) -> Result<Committed, OutputError> {
-        let written = self.rewrite(text).and_then(|()| self.file.get_ref().sync_all());
+    pub fn commit(self, text: &str) -> Result<Committed, OutputError> {
+        self.commit_bytes(text.as_bytes())
+    }
+
+    /// [`commit`](Self::commit) with bytes (a checkpoint).
+    pub fn commit_bytes(mut self, bytes: &[u8]) -> Result<Committed, OutputError> {
+        let written = self.rewrite_bytes(bytes).and_then(|()| self.file.get_ref().sync_all());
         if let Err(e) = written {
             return Err(self.abandon(e));
         }

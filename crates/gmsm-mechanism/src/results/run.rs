@@ -11,7 +11,7 @@ use crate::error::SimError;
 use crate::observe::energy::{DAMPING_COLUMN, Energy};
 
 /// Statistics of a run.
-#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, serde::Deserialize)]
 pub struct RunStats {
     /// Time steps taken.
     pub steps: usize,
@@ -58,7 +58,7 @@ impl RunStats {
 }
 
 /// Time series of a run: one row per recorded instant (the start included).
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize)]
 pub struct RunResult {
     /// Column names: `t`, probe columns, `energy.*`.
     pub columns: Vec<String>,

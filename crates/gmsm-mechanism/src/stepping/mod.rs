@@ -47,6 +47,7 @@
 //! | what the diagnostics remember between steps (signal, checkpoints) | `watch.rs` |
 //! | stiffness, automatic `N`, Newton settings of a step | `solver.rs` |
 
+mod checkpoint;
 pub mod diagnostics;
 mod problem;
 mod recovery;
@@ -58,6 +59,7 @@ mod stepper;
 mod velocities;
 mod watch;
 
+pub use self::checkpoint::{Checkpoint, fingerprint};
 pub use self::simulation::Simulation;
 pub use self::solver::{
     COARSE_LAMBDA_PER_RK4_STEP, MAX_AUTO_SUBINTERVALS, MAX_LAMBDA_PER_RK4_STEP, MAX_LAMBDA_PER_SUBINTERVAL,

@@ -27,6 +27,11 @@ pub struct Simulation {
     pub(super) stepper: Stepper,
     pub(super) state: RunState,
     pub(super) watch: Watch,
+    /// The rows of the run going on ([`run_with`](Self::run_with)), for its checkpoints.
+    pub(super) recording: Option<Recorder>,
+    /// The rows recorded before a checkpoint this simulation resumed from: its next run goes
+    /// on with them.
+    pub(super) resumed_rows: Option<RunResult>,
 }
 
 impl Simulation {
@@ -73,7 +78,8 @@ impl Simulation {
             ..Default::default()
         };
         let stepper = Stepper { newton, buffers: ShootingBuffers::default(), stats };
-        let mut sim = Self { problem, stepper, state, watch: Watch::default() };
+        let mut sim =
+            Self { problem, stepper, state, watch: Watch::default(), recording: None, resumed_rows: None };
         sim.reset_energy_reference();
         Ok(sim)
     }
@@ -174,27 +180,38 @@ impl Simulation {
         mut observe: impl FnMut(&Simulation, f64),
     ) -> Result<RunResult, Box<RunFailure>> {
         let t_end = t_end.unwrap_or(self.problem.model.analysis.t_end);
-        let mut rec = Recorder::new(&self.problem.model);
-        self.record(&mut rec);
+        let model = &self.problem.model;
+        self.recording = Some(match self.resumed_rows.take() {
+            // The checkpoint's rows end with the state's.
+            Some(earlier) => Recorder::continuing(model, earlier),
+            None => {
+                let mut rec = Recorder::new(model);
+                self.record(&mut rec);
+                rec
+            }
+        });
         let start = Instant::now();
         let steps = ((t_end - self.state.t) / self.problem.dt - 1e-9).ceil().max(0.0) as usize;
+        let mut failure = None;
         for _ in 0..steps {
             if let Some(signal) = crate::interrupt::requested() {
-                self.stepper.stats.wall_time += start.elapsed().as_secs_f64();
-                let partial = rec.finish(self.stepper.stats.clone());
-                let error = SimError::Interrupted { t: self.state.t, signal };
-                return Err(Box::new(RunFailure { error, partial }));
+                failure = Some(SimError::Interrupted { t: self.state.t, signal });
+                break;
             }
             if let Err(error) = self.step() {
-                self.stepper.stats.wall_time += start.elapsed().as_secs_f64();
-                let partial = rec.finish(self.stepper.stats.clone());
-                return Err(Box::new(RunFailure { error, partial }));
+                failure = Some(error);
+                break;
             }
-            self.record(&mut rec);
+            let ((t, probes), energy) = (self.row_now(), self.state.energy);
+            self.recording.as_mut().expect("recording").record(t, probes, &energy);
             observe(self, t_end);
         }
         self.stepper.stats.wall_time += start.elapsed().as_secs_f64();
-        Ok(rec.finish(self.stepper.stats.clone()))
+        let rows = self.recording.take().expect("recording").finish(self.stepper.stats.clone());
+        match failure {
+            None => Ok(rows),
+            Some(error) => Err(Box::new(RunFailure { error, partial: rows })),
+        }
     }
 
     /// The current state as a one-row result (the row a run would record now).
@@ -232,7 +249,12 @@ impl Simulation {
     }
 
     fn record(&self, rec: &mut Recorder) {
-        let probes = probe_values(&self.problem.model, &self.state, self.state.t);
-        rec.record(self.state.t, probes, &self.state.energy);
+        let (t, probes) = self.row_now();
+        rec.record(t, probes, &self.state.energy);
+    }
+
+    /// The time and probe values now (the energies are the state's).
+    fn row_now(&self) -> (f64, Vec<f64>) {
+        (self.state.t, probe_values(&self.problem.model, &self.state, self.state.t))
     }
 }

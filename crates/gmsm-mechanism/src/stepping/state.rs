@@ -10,7 +10,7 @@ use crate::model::Model;
 use crate::observe::{Configuration, Energy, LinkVelocity};
 
 /// One link: its state along `u`, and per field x, y, ψ the integrator's history.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub(super) struct LinkState {
     pub(super) profile: LinkProfile,
     pub(super) x: Field,
@@ -27,7 +27,7 @@ impl LinkState {
 }
 
 /// The unknowns of the last steps, for the extrapolated guess of the next.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize)]
 pub(super) struct Predictor {
     /// The unknowns one, two and three steps ago.
     prev: Option<Vec<f64>>,
@@ -92,7 +92,7 @@ impl Predictor {
 ///
 /// [`Simulation::checkpoint`]: super::Simulation::checkpoint
 /// [`Simulation::set_state`]: super::Simulation::set_state
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct RunState {
     /// Time.
     pub(super) t: f64,

@@ -13,7 +13,7 @@ const CHECKPOINT_EVERY: usize = 25;
 const SIGNAL_STEPS: usize = 16;
 
 /// The watchers' memory (not part of the run state: a check run starts with none).
-#[derive(Debug, Default)]
+#[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize)]
 pub(super) struct Watch {
     /// The kinematic unknowns of the last full steps (the instability signal).
     signal: Vec<Vec<f64>>,
@@ -22,6 +22,7 @@ pub(super) struct Watch {
     /// The two latest checkpoints (older first), for the check run after an instability.
     checkpoints: [Option<RunState>; 2],
     /// A check run itself: takes no checkpoints and makes no check runs.
+    #[serde(skip)]
     pub(super) checking: bool,
 }
 
