@@ -154,7 +154,8 @@ pub fn static_summary(name: &str, r: &StaticResult) -> String {
         ),
         None => writeln!(
             out,
-            "  equilibrium        stability not determined (or not asked: analysis.stability = false)"
+            "  equilibrium        stability not counted: {}",
+            r.stability_note.as_deref().unwrap_or("not determined")
         ),
     };
     out

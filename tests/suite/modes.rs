@@ -287,3 +287,27 @@ fn a_static_solve_reports_an_unstable_equilibrium() {
     let e = gmsm_mechanism::scene::from_toml(&wrong, "col.toml").unwrap_err().to_string();
     assert!(e.contains("col.toml") && e.contains("stability"), "{e}");
 }
+
+/// Many subintervals: the pencil's size stays bounded (N = 300 counted in well under a second;
+/// its pencil was 3606 unknowns, over a minute of dense Schur), and past the dense
+/// determinant's bound the static solve still solves, says why stability is not counted, and
+/// the modes are refused with the figure and the key.
+#[test]
+fn many_subintervals_keep_the_stability_count_bounded_or_say_why_not() {
+    use gmsm_mechanism::model::Subintervals;
+    use gmsm_mechanism::statics::solve_static;
+    let mut m = gmsm_mechanism::builtin::load("cantilever").unwrap();
+    let reference = solve_static(&m).unwrap();
+    m.analysis.subintervals = Subintervals::Count(300);
+    let r = solve_static(&m).unwrap();
+    assert_eq!(r.unstable, Some(0));
+    let tip = |r: &gmsm_mechanism::results::StaticResult| r.probes[0].1;
+    assert!((tip(&r) - tip(&reference)).abs() < 1e-9, "{} vs {}", tip(&r), tip(&reference));
+    m.analysis.subintervals = Subintervals::Count(2000);
+    let r = solve_static(&m).unwrap();
+    assert_eq!(r.unstable, None);
+    let why = r.stability_note.unwrap();
+    assert!(why.contains("12000 x 12000") && why.contains("analysis.subintervals to 666"), "{why}");
+    let refused = natural_modes(&m, 3).unwrap_err().to_string();
+    assert!(refused.contains("analysis.subintervals"), "{refused}");
+}

@@ -18,9 +18,9 @@ pub fn solve_static(model: &Model) -> Result<StaticResult, SimError> {
     let start = Instant::now();
     let (eq, work, joints) = find_equilibrium(model, false)?;
     let unstable = if model.analysis.stability {
-        unstable_directions(model, ramped_props(model, 1.0), &eq, joints).ok()
+        unstable_directions(model, ramped_props(model, 1.0), &eq, joints)
     } else {
-        None
+        Err(NOT_ASKED.into())
     };
     let mut result = static_result(model, eq, unstable);
     (result.newton_iterations, result.load_steps) = (work.iterations, work.load_steps);
@@ -28,9 +28,17 @@ pub fn solve_static(model: &Model) -> Result<StaticResult, SimError> {
     Ok(result)
 }
 
+/// Why a static result has no stability count when none was asked.
+pub(crate) const NOT_ASKED: &str = "not asked (analysis.stability = false)";
+
 /// What an equilibrium reads as a static result: probes, strain energy, shapes, reactions and
-/// the stability count given (Newton's work and the wall time left zero for the caller).
-pub(crate) fn static_result(model: &Model, eq: Equilibrium, unstable: Option<usize>) -> StaticResult {
+/// the stability count given, or why there is none (Newton's work and the wall time left zero
+/// for the caller).
+pub(crate) fn static_result(model: &Model, eq: Equilibrium, unstable: Result<usize, String>) -> StaticResult {
+    let (unstable, stability_note) = match unstable {
+        Ok(n) => (Some(n), None),
+        Err(why) => (None, Some(why)),
+    };
     StaticResult {
         probes: probe_columns(model).into_iter().zip(probe_values(model, &eq, 0.0)).collect(),
         strain_energy: energy(model, &eq, 0.0, 0.0).strain,
@@ -39,6 +47,7 @@ pub(crate) fn static_result(model: &Model, eq: Equilibrium, unstable: Option<usi
         newton_iterations: 0,
         load_steps: 0,
         unstable,
+        stability_note,
         wall_time: 0.0,
         unknowns: eq.mu,
     }

@@ -54,17 +54,48 @@ fn scale(model: &Model) -> f64 {
 
 /// Intervals of the pencil: a multiple of the subintervals that divides the grid's steps (so
 /// that the midpoints are grid points too), as fine as [`PENCIL_MAX`] allows and no finer
-/// than `want`.
+/// than `want`. With more subintervals than [`PENCIL_MAX`] allows, a divisor of the steps below the
+/// bound whose nodes hold every point where a state jumps (a point load's node), so that the
+/// pencil's size, and its cube's cost, stay bounded whatever `N`.
 fn pencil_intervals(eq: &Equilibrium, n: usize, want: usize) -> usize {
     let (subs, half_steps) = (eq.grid.subintervals(), 2 * eq.grid.steps());
     let per_sub = half_steps / subs;
-    let limit = ((PENCIL_MAX / n).saturating_sub(1) / 2).min(want).max(subs);
+    let limit = ((PENCIL_MAX / n).saturating_sub(1) / 2).min(want).max(1);
+    if (2 * subs + 1) * n > PENCIL_MAX {
+        let jumps: Vec<usize> = eq.profiles.iter().flat_map(|p| p.left.iter().map(|(k, _, _)| *k)).collect();
+        let fits = |p: usize| half_steps % (2 * p) == 0 && jumps.iter().all(|k| k % (half_steps / p) == 0);
+        if let Some(p) = (1..=limit).rev().find(|&p| fits(p)) {
+            return p;
+        }
+    }
     (1..=per_sub)
         .filter(|k| per_sub % (2 * k) == 0)
         .map(|k| k * subs)
-        .filter(|&p| p <= limit)
+        .filter(|&p| p <= limit.max(subs))
         .max()
         .unwrap_or(subs)
+}
+
+/// Most unknowns of the linearised problem `J(ω²)` whose determinant is taken (dense LU: its
+/// memory grows as their square, its work as their cube).
+pub const DENSE_DET_MAX: usize = 4000;
+
+/// An error when `J(ω²)` of `eq` is too large to factorise densely, saying what to lower.
+fn dense_fits(eq: &Equilibrium, what: &str) -> Result<(), String> {
+    let m = eq.mu.len();
+    if m <= DENSE_DET_MAX {
+        return Ok(());
+    }
+    let subs = eq.grid.subintervals();
+    let most = (DENSE_DET_MAX * subs / m).max(1);
+    Err(format!(
+        "{what}: the linearised problem would be a dense {m} x {m} matrix ({subs} subintervals x {} \
+         unknowns each; about {:.1} GB and {:.0e} operations to factorise), and at most \
+         {DENSE_DET_MAX} unknowns are taken: lower analysis.subintervals to {most} or fewer",
+        m / subs,
+        (m * m * 8) as f64 / 1e9,
+        (m as f64).powi(3) / 1.5
+    ))
 }
 
 /// The pencil's real eigenvalues, ascending (at least `want` of them when it has them), and
@@ -297,6 +328,7 @@ pub(crate) fn unstable_directions(
     eq: &Equilibrium,
     joints: JointSet,
 ) -> Result<usize, String> {
+    dense_fits(eq, "the stability count")?;
     let s_ref = scale(model);
     let mut lin = Linearised::with_props(props, eq, joints);
     // Fine enough to order the lowest few eigenvalues (at 8 trapezoidal intervals a column's
@@ -347,6 +379,7 @@ pub fn natural_modes(model: &Model, count: usize) -> Result<ModesResult, SimErro
     }
     let start = Instant::now();
     let (eq, _, joints) = find_equilibrium(model, true)?;
+    dense_fits(&eq, "the modes").map_err(SimError::Setup)?;
     let s_ref = scale(model);
     let mut lin = Linearised::new(model, &eq, joints);
     lin.check_regular(s_ref).map_err(SimError::Setup)?;

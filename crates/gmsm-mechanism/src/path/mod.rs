@@ -115,11 +115,12 @@ impl<'m> Tracer<'m> {
         let mut eq = Equilibrium { grid, mu: z[..m].to_vec(), profiles };
         march_profiles(&links, &joints, &grid, &eq.mu, eq.profiles.iter_mut())?;
         let unstable = if stability {
-            unstable_directions(model, ramped_props(model, lambda), &eq, joints).ok()
+            unstable_directions(model, ramped_props(model, lambda), &eq, joints)
         } else {
-            None
+            Err(crate::statics::NOT_ASKED.into())
         };
         let equilibrium = static_result(model, eq, unstable);
+        let unstable = equilibrium.unstable;
         Ok(PathPoint { lambda, kind, unstable, slope, equilibrium })
     }
 

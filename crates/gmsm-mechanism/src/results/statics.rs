@@ -28,6 +28,9 @@ pub struct StaticResult {
     /// The equilibrium's unstable directions (eigenvalues `ω² < 0` of the linearised
     /// mechanism, [`crate::modes`]): 0 stable; `None` when they could not be counted.
     pub unstable: Option<usize>,
+    /// Why `unstable` is `None`: not asked (`analysis.stability = false`), too large to count,
+    /// or the count failed.
+    pub stability_note: Option<String>,
 }
 
 /// A link's deformed shape at the RK4 grid points (a point load's `u` twice: below, then above).
@@ -122,6 +125,8 @@ impl StaticResult {
             newton_iterations: usize,
             load_steps: usize,
             unstable: Option<usize>,
+            #[serde(skip_serializing_if = "Option::is_none")]
+            stability_note: Option<&'a str>,
             wall_time: f64,
         }
         let outputs = self.outputs().into_iter().map(|(k, v)| (k, serde_json::json!(v))).collect();
@@ -133,6 +138,7 @@ impl StaticResult {
             newton_iterations: self.newton_iterations,
             load_steps: self.load_steps,
             unstable: self.unstable,
+            stability_note: self.stability_note.as_deref(),
             wall_time: self.wall_time,
         };
         let mut text = serde_json::to_string_pretty(&doc).expect("a static result serializes to JSON");
