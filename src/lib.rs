@@ -25,4 +25,4 @@ pub use self::examples::run_scene;
 pub use self::report::{
     error_summary, modes_summary, path_summary, range, static_summary, summary, warnings,
 };
-pub use self::scene_arg::{load_scene_with, scene_text};
+pub use self::scene_arg::{load_scene_with, output_stem, scene_text};

@@ -3,7 +3,7 @@
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
-use gmsm::mechanism::accuracy::{AskedRun, run_as_asked, work_precision};
+use gmsm::mechanism::accuracy::{AskedRun, PrecisionError, run_as_asked, work_precision};
 use gmsm::mechanism::builtin;
 use gmsm::mechanism::error::SimError;
 use gmsm::mechanism::interrupt;
@@ -25,6 +25,15 @@ macro_rules! say {
         if let Err(e) = write!(std::io::stdout().lock(), $($arg)*) {
             stdout_failed(e);
         }
+    }};
+}
+
+/// `eprintln!` that never panics: a message that cannot reach stderr (a full device, a
+/// closed pipe) is dropped, and the exit code still says how the command ended.
+macro_rules! tell {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr().lock(), $($arg)*);
     }};
 }
 
@@ -235,8 +244,13 @@ impl CliError {
         CliError::Input(e.to_string())
     }
 
-    fn solver(e: impl std::fmt::Display) -> Self {
-        CliError::Solver(e.to_string())
+    /// A solver's error: settings that cannot be run (a limit, a value only the solve can
+    /// check) are bad input (exit 2), the rest a solve that stopped (exit 1).
+    fn solver(e: SimError) -> Self {
+        match e {
+            SimError::Setup(message) => CliError::Input(message),
+            e => CliError::Solver(e.to_string()),
+        }
     }
 }
 
@@ -260,11 +274,11 @@ fn watch_signals() {
                 // Nothing to keep part way (a static solve), or asked twice: the rows streamed
                 // so far stay in their `.partial` files, the empty ones go.
                 results::remove_empty_temporaries();
-                eprintln!("\n{}: stopped at once", interrupt::name(signal));
+                tell!("\n{}: stopped at once", interrupt::name(signal));
                 std::process::exit(128 + signal);
             }
             interrupt::request(signal);
-            eprintln!(
+            tell!(
                 "\n{}: stopping after the current step (send it again to stop at once)",
                 interrupt::name(signal)
             );
@@ -277,7 +291,7 @@ fn main() -> ExitCode {
     match execute(Cli::parse().command) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e}");
+            tell!("error: {e}");
             e.exit_code()
         }
     }
@@ -360,7 +374,7 @@ fn run(
 ) -> Result<(), CliError> {
     let quiet = options.quiet;
     let model = load_with(scene, &overrides)?;
-    let output = output.unwrap_or_else(|| format!("{}.csv", model.name));
+    let output = output.unwrap_or_else(|| format!("{}.csv", gmsm::output_stem(&scene.scene)));
     if !quiet {
         say!("{}", gmsm::warnings(&model));
     }
@@ -523,7 +537,7 @@ fn path(
     }
     let settings = settings.checked().map_err(|e| SceneError::setting("command line", e))?;
     say!("{}", gmsm::warnings(&model));
-    let output = output.unwrap_or_else(|| format!("{}.path.csv", model.name));
+    let output = output.unwrap_or_else(|| format!("{}.path.csv", gmsm::output_stem(&scene.scene)));
     let out = ShapedOutput::create(&output)?;
     let tracing = interrupt::StopsBetweenSteps::begin();
     let r = solved(trace_path(&model, &settings), out)?;
@@ -552,12 +566,18 @@ fn modes(
 ) -> Result<(), CliError> {
     let model = load_with(scene, &overrides)?;
     say!("{}", gmsm::warnings(&model));
-    let output = output.unwrap_or_else(|| format!("{}.modes.csv", model.name));
+    let output = output.unwrap_or_else(|| format!("{}.modes.csv", gmsm::output_stem(&scene.scene)));
     let out = ShapedOutput::create(&output)?;
     let r = solved(natural_modes(&model, count), out)?;
     say!("{}", gmsm::modes_summary(&r.0));
     wrote(&r.1.commit(&r.0)?, false);
-    Ok(())
+    match &r.0.stopped {
+        Some(why) => Err(CliError::Solver(format!(
+            "{why}\n{output} holds the {} lowest of the {count} modes asked",
+            r.0.modes.len()
+        ))),
+        None => Ok(()),
+    }
 }
 
 /// The result of a solve with its opened output, or the solver's error with the output removed.
@@ -591,13 +611,19 @@ fn precision(
     if model.analysis.extrapolate.is_on() {
         sayln!("  note: analysis.extrapolate is not applied here: the report measures plain runs");
     }
-    let path = output.unwrap_or_else(|| format!("{}-precision.csv", model.name));
+    let path = output.unwrap_or_else(|| format!("{}-precision.csv", gmsm::output_stem(&scene.scene)));
     let out = OutputFile::create(&path)?;
     let report = match work_precision(&model, &column, t_end) {
         Ok(r) => r,
         Err(e) => {
             out.discard();
-            return Err(CliError::solver(e));
+            return Err(match e {
+                PrecisionError::Column(m) => CliError::Input(m),
+                PrecisionError::Reference { failure, .. } if matches!(failure.error, SimError::Setup(_)) => {
+                    CliError::solver(failure.error)
+                }
+                e => CliError::Solver(e.to_string()),
+            });
         }
     };
     say!("{}", report.table());
@@ -628,6 +654,7 @@ fn sweep(scene: &str, set: &[String], options: SweepOptions) -> Result<(), CliEr
         .map(|a| gmsm::sweep::parse_axis(a))
         .collect::<Result<_, _>>()
         .map_err(|e| CliError::Input(format!("--set {e}")))?;
+    gmsm::sweep::case_count(&axes).map_err(|e| CliError::Input(format!("--set: {e}")))?;
     let cases = gmsm::sweep::cases(&axes);
     // Every value of every axis loads, beside the other axes' first values (a bad path or value
     // fails here, not in every case; a key that needs another, as `tolerance_on` needs
@@ -641,7 +668,7 @@ fn sweep(scene: &str, set: &[String], options: SweepOptions) -> Result<(), CliEr
             gmsm::load_scene_with(scene, &case)?;
         }
     }
-    let name = scene.rsplit('/').next().unwrap_or(scene).trim_end_matches(".toml");
+    let name = gmsm::output_stem(scene);
     let path = output.unwrap_or_else(|| format!("{name}.sweep.csv"));
     let out = OutputFile::create(&path)?;
     let id = SweepId { scene: gmsm::scene_text(scene)?.0, set: set.to_vec(), estimate };
@@ -713,7 +740,7 @@ fn sweep(scene: &str, set: &[String], options: SweepOptions) -> Result<(), CliEr
         sayln!("  wrote {path}");
     }
     if let Some(e) = &journal_error {
-        eprintln!("warning: {e}; the rows are in {path}, but an interrupted sweep could not resume from it");
+        tell!("warning: {e}; the rows are in {path}, but an interrupted sweep could not resume from it");
     }
     if let Some(signal) = signal {
         let message = format!(
@@ -764,6 +791,6 @@ fn stdout_failed(e: std::io::Error) {
     if e.kind() != std::io::ErrorKind::BrokenPipe
         && !REPORTED.swap(true, std::sync::atomic::Ordering::Relaxed)
     {
-        eprintln!("error: cannot write to standard output: {e}");
+        tell!("error: cannot write to standard output: {e}");
     }
 }

@@ -17,6 +17,9 @@ from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Seque
 
 __all__ = ["sweep", "cases_of", "run_case", "run_cases"]
 
+#: Most cases a sweep runs (as ``gmsm sweep``): a larger grid is refused before it is built.
+MAX_CASES = 1_000_000
+
 
 def cases_of(grid: Optional[Mapping[str, Sequence[Any]]] = None, cases: Optional[Iterable[Mapping[str, Any]]] = None) -> List[Dict[str, Any]]:
     """The cases of a sweep: the cartesian product of ``grid`` (path -> values, the last path
@@ -30,7 +33,14 @@ def cases_of(grid: Optional[Mapping[str, Sequence[Any]]] = None, cases: Optional
         for k in keys:
             if isinstance(grid[k], (str, bytes)) or not hasattr(grid[k], "__iter__"):
                 raise ValueError(f"grid[{k!r}] must be a list of values, got {grid[k]!r}")
-        out = [dict(zip(keys, combo)) for combo in itertools.product(*(list(grid[k]) for k in keys))]
+        values = [list(grid[k]) for k in keys]
+        count = 1
+        for v in values:
+            count *= len(v)
+        if count > MAX_CASES:
+            sizes = " x ".join(str(len(v)) for v in values)
+            raise ValueError(f"{sizes} values make more than {MAX_CASES} cases, the most a sweep runs: sweep fewer values, or split the study")
+        out = [dict(zip(keys, combo)) for combo in itertools.product(*values)]
     if not out:
         raise ValueError("the sweep has no case")
     return out

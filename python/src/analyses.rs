@@ -39,6 +39,13 @@ pub(crate) fn modes<'py>(py: Python<'py>, scene: &Scene, count: usize) -> PyResu
     let r = py
         .detach(move || natural_modes(&model, count))
         .map_err(|e| sim_error(py, e, RunResult::default(), None))?;
+    if let Some(why) = &r.stopped {
+        // The modes below are good and returned; that fewer came back than asked is said.
+        let message =
+            std::ffi::CString::new(format!("{why}: the {} lowest modes are returned", r.modes.len()))
+                .unwrap_or_default();
+        PyErr::warn(py, &py.get_type::<pyo3::exceptions::PyRuntimeWarning>(), &message, 1)?;
+    }
     let d = pythonize(py, &r)?.cast_into::<PyDict>()?;
     d.set_item("frequencies", r.frequencies())?;
     Ok(d)

@@ -17,6 +17,10 @@ use gmsm_mechanism::stepping::Simulation;
 
 use crate::scene_arg::load_scene_with;
 
+/// Most cases a sweep runs (a row each, kept in memory): a COUNT of 1e12 or three axes of 1000
+/// values are refused before anything is built.
+pub const MAX_CASES: usize = 1_000_000;
+
 /// One swept path and its values, as TOML value texts.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Axis {
@@ -47,6 +51,9 @@ pub fn parse_axis(arg: &str) -> Result<Axis, String> {
         if n < 2 {
             return Err(format!("`{arg}`: COUNT must be at least 2"));
         }
+        if n > MAX_CASES {
+            return Err(format!("`{arg}`: COUNT {n} is more than a sweep's {MAX_CASES} cases"));
+        }
         let values = (0..n).map(|k| format!("{:?}", a + (b - a) * k as f64 / (n - 1) as f64)).collect();
         return Ok(Axis { path, values });
     }
@@ -73,6 +80,20 @@ fn split_top_level(rest: &str) -> Vec<String> {
     }
     out.push(current.trim().to_string());
     out
+}
+
+/// The number of cases of `axes`, or why there are too many ([`MAX_CASES`]).
+pub fn case_count(axes: &[Axis]) -> Result<usize, String> {
+    let sizes: Vec<String> = axes.iter().map(|a| a.values.len().to_string()).collect();
+    axes.iter().try_fold(1usize, |n, a| n.checked_mul(a.values.len()).filter(|&n| n <= MAX_CASES)).ok_or_else(
+        || {
+            format!(
+                "{} values make more than {MAX_CASES} cases, the most a sweep runs: sweep fewer values, \
+                 or split the study into sweeps",
+                sizes.join(" x ")
+            )
+        },
+    )
 }
 
 /// The cartesian product of `axes`, the last varying fastest: each case a list of `KEY=VALUE`.
@@ -137,6 +158,10 @@ mod tests {
         let v = parse_axis("links.crank.damping=[0.0, 0.0],[0.5, 0.5]").unwrap();
         assert_eq!(v.values, ["[0.0, 0.0]", "[0.5, 0.5]"]);
         assert!(parse_axis("x=1:2:1").is_err() && parse_axis("x").is_err() && parse_axis("x=a:b:3").is_err());
+        assert!(parse_axis("x=1:2:1000000000000").unwrap_err().contains("more than a sweep's 1000000 cases"));
+        let thousand = parse_axis("x=1:2:1000").unwrap();
+        let e = case_count(&[thousand.clone(), thousand.clone(), thousand]).unwrap_err();
+        assert!(e.starts_with("1000 x 1000 x 1000 values make more than 1000000 cases"), "{e}");
         let c = cases(&[a, parse_axis("analysis.dt=0.01,0.02").unwrap()]);
         assert_eq!(c.len(), 6);
         assert_eq!(c[1], ["links.rod.length=0.3", "analysis.dt=0.02"]);

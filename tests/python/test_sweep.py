@@ -134,3 +134,9 @@ def test_a_lost_future_is_retried_once_then_a_row_that_says_so():
     assert flaky.submits.count(key(0)) == 2 and flaky.submits.count(key(2)) == 2
     alone = gmsm.sweep(scene(), cases=cases[:1])
     assert table["slider.x.final"][0] == alone["slider.x.final"][0]
+
+
+def test_a_grid_of_too_many_cases_is_refused_before_it_is_built():
+    axis = [float(k) for k in range(1000)]
+    with pytest.raises(ValueError, match="1000 x 1000 x 1000 values make more than 1000000 cases"):
+        gmsm.sweep(scene(), grid={"analysis.dt": axis, "analysis.t_end": axis, "analysis.step": axis})

@@ -229,7 +229,8 @@ fn modes_prints_the_table_and_writes_csv_and_json() {
     assert!(gmsm(&["modes", "compliant_guide", "-c", "2", "-o", &json]).status.success());
     let j = std::fs::read_to_string(&json).unwrap();
     assert!(j.contains("\"unstable\":0") && j.contains("\"kind\":\"elastic\""), "{}", &j[..200]);
-    assert_eq!(gmsm(&["modes", "compliant_guide", "--count", "0"]).status.code(), Some(1));
+    // Bad input, as on every command.
+    assert_eq!(gmsm(&["modes", "compliant_guide", "--count", "0"]).status.code(), Some(2));
 }
 
 #[test]
@@ -245,9 +246,9 @@ fn path_traces_a_static_scene_and_writes_its_rows() {
     assert!(last.starts_with("5.000000000000e-1,") && last.ends_with(",0,end"), "{last}");
     let shapes = std::fs::read_to_string(tmp("cantilever.path.shape.csv")).unwrap();
     assert!(shapes.starts_with("point,link,u,x,y,"));
-    // A dynamic scene has no load path.
+    // A dynamic scene has no load path: bad input.
     let out = gmsm(&["path", "slider_crank"]);
-    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("static scene"));
 }
 

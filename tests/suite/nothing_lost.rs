@@ -236,3 +236,83 @@ fn a_resumed_run_records_the_uninterrupted_rows_bit_for_bit() {
     let cut = Checkpoint::from_bytes(b"\x93garbage", "cp.bin").unwrap_err().to_string();
     assert!(cut.starts_with("cp.bin: not a gmsm checkpoint"), "{cut}");
 }
+
+/// Legal input taken to where the work would crash, hang or take the machine's memory is
+/// refused before any work (exit 2), with the figure and the key that lowers it; misleading
+/// messages say what happened.
+#[test]
+fn absurd_input_is_refused_at_once_and_says_what_to_change() {
+    let refused = |args: &[&str], says: &str| {
+        let start = Instant::now();
+        let out = gmsm(args);
+        let err = String::from_utf8_lossy(&out.stderr).to_string();
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(says), "{args:?}: {err}");
+        assert!(start.elapsed() < Duration::from_secs(20), "{args:?} took {:?}", start.elapsed());
+    };
+    let out = tmp("absurd.csv");
+    refused(&["run", "four_bar", "--dt", "5e-324", "-o", &out], "below the smallest time step, 1e-12 s");
+    refused(&["run", "four_bar", "--dt", "1e-11", "-o", &out], "give dt = 2.0e-9 s or more");
+    refused(&["precision", "four_bar", "--t-end", "NaN", "-o", &out], "t_end");
+    refused(&["sweep", "four_bar", "--set", "analysis.dt=1:2:1000000000000", "-o", &out], "more than a sweep's");
+    let axis = "analysis.step=0.01:0.02:1000";
+    refused(&["sweep", "four_bar", "--set", axis, "--set", axis, "--set", axis, "-o", &out], "1000 x 1000 x 1000");
+    refused(&["check", &std::env::temp_dir().display().to_string()], "it is a directory");
+    if gmsm_mechanism::limits::memory_available().is_some_and(|free| free < 3e10) {
+        refused(&["run", "four_bar", "--step", "1e-6", "-o", &out], "analysis.step = 1e-6");
+    }
+    assert!(!Path::new(&out).exists(), "nothing ran, nothing written");
+
+    // A name that would break the CSV header is refused where it is written.
+    let text = String::from_utf8(gmsm(&["show", "slider_crank"]).stdout).unwrap();
+    let evil = tmp("evil.toml");
+    std::fs::write(&evil, text.replace("name = \"slider\"", "name = \"tip,evil\"")).unwrap();
+    refused(&["check", &evil], "[probes[0] \"tip,evil\"] name");
+
+    // Too many modes: those found are written, and the failure of the next is said (exit 1).
+    let modes = tmp("twenty.modes.csv");
+    let out = gmsm(&["modes", "cantilever", "--count", "20", "-o", &modes]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    if !out.status.success() {
+        assert_eq!(out.status.code(), Some(1), "{err}");
+        assert!(err.contains("lowest of the 20 modes asked"), "{err}");
+    }
+    assert!(csv_lines(&std::fs::read_to_string(&modes).unwrap()).len() > 10);
+}
+
+/// The default output is named by the scene file, in the working folder: a shared scene whose
+/// `[scene] name` is a path cannot write outside it.
+#[test]
+fn the_default_output_stays_in_the_working_folder() {
+    let dir = std::env::temp_dir().join(format!("gmsm-default-output-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("work")).unwrap();
+    let text = String::from_utf8(gmsm(&["show", "slider_crank"]).stdout).unwrap();
+    let scene = dir.join("shared.toml");
+    std::fs::write(&scene, text.replace("name = \"slider_crank\"", "name = \"../escaped\"")).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_gmsm"))
+        .args(["run", &scene.display().to_string(), "--t-end", "0.02", "-q"])
+        .current_dir(dir.join("work"))
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(dir.join("work/shared.csv").exists());
+    assert!(!dir.join("escaped.csv").exists());
+}
+
+/// An input that is not a number part way through the run (an expression undefined there)
+/// stops the run before that step with a message naming the input, not the integrator; the
+/// rows before are kept.
+#[test]
+fn an_input_that_turns_nan_is_named() {
+    let text = String::from_utf8(gmsm(&["show", "robot_arm_payload"]).stdout).unwrap();
+    let scene = tmp("nan_input.toml");
+    let edited = text.replace("value = \"0.5 * sin(2 * pi * t) * (t < 1)\"", "value = \"0.5 * sqrt(0.1 - t)\"");
+    assert_ne!(edited, text);
+    std::fs::write(&scene, edited).unwrap();
+    let csv = tmp("nan_input.csv");
+    let out = gmsm(&["run", &scene, "--t-end", "0.3", "-q", "-o", &csv]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("input \"torque\" is NaN at t = 0.1") && !err.contains("generalized_alpha"), "{err}");
+    assert!(csv_lines(&std::fs::read_to_string(&csv).unwrap()).len() > 40);
+}

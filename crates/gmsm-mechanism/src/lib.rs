@@ -28,6 +28,7 @@ pub mod inputs;
 pub mod integrator;
 pub mod interrupt;
 pub mod joints;
+pub mod limits;
 pub mod link;
 pub mod model;
 pub mod modes;

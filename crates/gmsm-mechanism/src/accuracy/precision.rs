@@ -1,7 +1,7 @@
 //! Work-precision reports: what accuracy each setting of `dt`, `d` and `N` buys, and at what
 //! cost, against a fine reference run.
 
-use crate::model::{Model, STEP_RANGE, Subintervals};
+use crate::model::{Model, STEP_RANGE, Subintervals, rules};
 use crate::observe::check_column;
 use crate::results::{PrecisionPoint, PrecisionReport, RunFailure, RunResult};
 use crate::stepping::Simulation;
@@ -9,7 +9,8 @@ use crate::stepping::Simulation;
 /// Why a work-precision report could not be made.
 #[derive(Debug, Clone, thiserror::Error)]
 pub enum PrecisionError {
-    /// The column is not one of the run's (the message lists them).
+    /// Bad input: the column is not one of the run's (the message lists them), or `t_end` is
+    /// out of range.
     #[error("{0}")]
     Column(String),
     /// The reference run, or the run that checks it, failed.
@@ -32,6 +33,9 @@ pub fn work_precision(
     t_end: Option<f64>,
 ) -> Result<PrecisionReport, PrecisionError> {
     check_column(model, column).map_err(PrecisionError::Column)?;
+    if let Some(t) = t_end {
+        rules::t_end(t).map_err(|e| PrecisionError::Column(e.to_string()))?;
+    }
     let t_end = t_end.unwrap_or(model.analysis.t_end);
     let (dt, d) = (model.analysis.dt, model.analysis.step);
     let run = |m: Model| -> Result<RunResult, Box<RunFailure>> {

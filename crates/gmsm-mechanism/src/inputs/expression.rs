@@ -67,8 +67,8 @@ impl Expression {
                  write -(x^2) or 0 - x^2"
             ));
         }
-        let parsed =
-            FlatEx::<f64, Operators>::parse(text).map_err(|e| format!("cannot parse \"{text}\": {e}"))?;
+        let parsed = FlatEx::<f64, Operators>::parse(&plain_numbers(text))
+            .map_err(|e| format!("cannot parse \"{text}\": {e}"))?;
         let names = parsed.var_names();
         if let Some(other) = names.iter().find(|n| n.as_str() != "t") {
             return Err(format!(
@@ -94,6 +94,52 @@ impl Expression {
         let args: &[f64] = if self.uses_t { &[t] } else { &[] };
         self.parsed.eval(args).unwrap_or(f64::NAN)
     }
+}
+
+/// `text` with every number in exponent form (`1e-2`, `2.5E3`) written out in decimals, which
+/// exmex's literals do not include (it read `1e-2` as `1e` minus 2, and failed on the count of
+/// its operators).
+fn plain_numbers(text: &str) -> String {
+    let chars: Vec<char> = text.chars().collect();
+    let mut out = String::with_capacity(text.len());
+    let mut i = 0;
+    while i < chars.len() {
+        let starts_number = (chars[i].is_ascii_digit()
+            || (chars[i] == '.' && chars.get(i + 1).is_some_and(char::is_ascii_digit)))
+            && !(i > 0 && (chars[i - 1].is_ascii_alphanumeric() || chars[i - 1] == '_'));
+        if !starts_number {
+            out.push(chars[i]);
+            i += 1;
+            continue;
+        }
+        let mut j = i;
+        while j < chars.len() && (chars[j].is_ascii_digit() || chars[j] == '.') {
+            j += 1;
+        }
+        let mut k = j;
+        if k < chars.len() && matches!(chars[k], 'e' | 'E') {
+            k += 1;
+            if k < chars.len() && matches!(chars[k], '+' | '-') {
+                k += 1;
+            }
+        }
+        let digits = k;
+        while k < chars.len() && chars[k].is_ascii_digit() {
+            k += 1;
+        }
+        let token: String = chars[i..k].iter().collect();
+        match token.parse::<f64>() {
+            Ok(v) if k > digits => {
+                out.push_str(&format!("{v}"));
+                i = k;
+            }
+            _ => {
+                out.extend(&chars[i..j]);
+                i = j;
+            }
+        }
+    }
+    out
 }
 
 /// The character index of a unary minus followed by an operand and then `^`, if any: `-t^2`,
@@ -131,6 +177,17 @@ mod tests {
 
     fn at(text: &str, t: f64) -> f64 {
         Expression::parse(text).unwrap_or_else(|e| panic!("{e}")).value(t)
+    }
+
+    #[test]
+    fn numbers_in_exponent_form_are_numbers() {
+        assert_eq!(at("1e-2", 0.0), 0.01);
+        assert_eq!(at("2.5E3 * t", 2.0), 5000.0);
+        assert_eq!(at("1e+2 - 3e2 + .5e1", 0.0), -195.0);
+        assert_eq!(at("exp(1e-3 * t)", 1000.0), std::f64::consts::E);
+        assert_eq!(at("1e-300 * 1e300", 0.0), 1.0);
+        assert_eq!(Expression::parse("1e-2").unwrap().text(), "1e-2");
+        assert!(Expression::parse("1e").is_err());
     }
 
     #[test]

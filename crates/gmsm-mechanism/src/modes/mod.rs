@@ -277,38 +277,62 @@ fn reach_below(s0: f64, next: Option<&f64>, s_ref: f64) -> f64 {
     (0.5 * s0.abs().max(s_ref)).max(next.map_or(0.0, |n| 0.5 * (n - s0)))
 }
 
+/// An eigenvalue `ω²` and its null vector.
+type Polished = (f64, Vec<f64>);
+
 /// The lowest `wanted` eigenvalues (and every unstable one) polished from the pencil's
-/// `estimates`, ascending, with their null vectors; artefacts dropped.
+/// `estimates`, ascending, with their null vectors; artefacts dropped. When one fails past the
+/// unstable ones, those below it and why it failed.
 fn polish_lowest(
     lin: &mut Linearised,
     estimates: &[f64],
     wanted: usize,
     s_ref: f64,
-) -> Result<Vec<(f64, Vec<f64>)>, SimError> {
+) -> Result<(Vec<Polished>, Option<String>), SimError> {
     let unstable_estimates = estimates.iter().filter(|&&s| s < -RIGID * s_ref).count();
     let wanted = wanted.max(unstable_estimates);
-    let mut polished: Vec<(f64, Vec<f64>)> = Vec::new();
+    let mut polished: Vec<Polished> = Vec::new();
+    let mut stopped = None;
     for (i, &s0) in estimates.iter().enumerate() {
         if polished.len() >= wanted {
             break;
         }
-        let fail = |e| SimError::Setup(format!("the mode near ω² = {s0:e} 1/s² failed: {e}"));
-        if kind(s0, s_ref) == ModeKind::Rigid {
-            let others: Vec<&[f64]> =
-                polished.iter().filter(|(s, _)| *s == 0.0).map(|(_, z)| z.as_slice()).collect();
-            let z = lin.null_vector(0.0, RIGID * s_ref, &others).map_err(fail)?;
-            polished.push((0.0, z));
-            continue;
-        }
-        let hi = estimates.get(i + 1).map_or(s0 + 0.5 * s0.abs().max(s_ref), |next| 0.5 * (s0 + next));
-        let lo =
-            if i > 0 { 0.5 * (estimates[i - 1] + s0) } else { s0 - reach_below(s0, estimates.get(1), s_ref) };
-        if let Some(s) = polish(lin, s0, lo, hi, s_ref).map_err(SimError::Setup)? {
-            polished.push((s, lin.null_vector(s, RIGID * s_ref, &[]).map_err(fail)?));
+        match polish_one(lin, estimates, i, &polished, s_ref) {
+            Ok(Some(found)) => polished.push(found),
+            Ok(None) => {}
+            // The modes below stay good: they are kept, and the failure is said.
+            Err(why) if polished.len() > unstable_estimates => {
+                stopped = Some(format!("the mode near ω² = {s0:e} 1/s² failed: {why}"));
+                break;
+            }
+            Err(why) => return Err(SimError::Setup(format!("the mode near ω² = {s0:e} 1/s² failed: {why}"))),
         }
     }
     polished.sort_by(|a, b| a.0.total_cmp(&b.0));
-    Ok(polished)
+    Ok((polished, stopped))
+}
+
+/// The eigenvalue and null vector near the pencil's `estimates[i]` (`polished`: those found
+/// below it), `None` when it is the pencil's artefact.
+fn polish_one(
+    lin: &mut Linearised,
+    estimates: &[f64],
+    i: usize,
+    polished: &[(f64, Vec<f64>)],
+    s_ref: f64,
+) -> Result<Option<(f64, Vec<f64>)>, String> {
+    let s0 = estimates[i];
+    if kind(s0, s_ref) == ModeKind::Rigid {
+        let others: Vec<&[f64]> =
+            polished.iter().filter(|(s, _)| *s == 0.0).map(|(_, z)| z.as_slice()).collect();
+        let z = lin.null_vector(0.0, RIGID * s_ref, &others).map_err(|e| e.to_string())?;
+        return Ok(Some((0.0, z)));
+    }
+    let hi = estimates.get(i + 1).map_or(s0 + 0.5 * s0.abs().max(s_ref), |next| 0.5 * (s0 + next));
+    let lo =
+        if i > 0 { 0.5 * (estimates[i - 1] + s0) } else { s0 - reach_below(s0, estimates.get(1), s_ref) };
+    let Some(s) = polish(lin, s0, lo, hi, s_ref)? else { return Ok(None) };
+    Ok(Some((s, lin.null_vector(s, RIGID * s_ref, &[]).map_err(|e| e.to_string())?)))
 }
 
 /// The number of unstable directions of the equilibrium `eq` (of links with properties
@@ -386,7 +410,7 @@ pub fn natural_modes(model: &Model, count: usize) -> Result<ModesResult, SimErro
     let n = model.state_dim();
     let intervals = pencil_intervals(&eq, n, 8 * (count + 4));
     let (estimates, complex) = pencil_spectrum(&mut lin, intervals, s_ref, count).map_err(SimError::Setup)?;
-    let polished = polish_lowest(&mut lin, &estimates, count, s_ref)?;
+    let (polished, stopped) = polish_lowest(&mut lin, &estimates, count, s_ref)?;
     let unstable = polished.iter().filter(|(s, _)| kind(*s, s_ref) == ModeKind::Unstable).count();
     let mut modes = Vec::new();
     for (s, z) in polished.iter().take(count) {
@@ -399,6 +423,7 @@ pub fn natural_modes(model: &Model, count: usize) -> Result<ModesResult, SimErro
         modes,
         unstable,
         complex,
+        stopped,
         wall_time: start.elapsed().as_secs_f64(),
     })
 }

@@ -69,6 +69,10 @@ pub struct ModesResult {
     pub unstable: usize,
     /// Complex eigenvalues `ω²` (of non-conservative loads: followers, pressure), counted apart.
     pub complex: usize,
+    /// Why fewer modes than asked are here: the next one's solve failed (the ones below it are
+    /// good).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stopped: Option<String>,
     /// Wall time, s (the equilibrium's solve included).
     pub wall_time: f64,
 }

@@ -26,6 +26,23 @@ impl Validator<'_> {
         }
     }
 
+    /// A link, joint or probe name, which heads output columns (`NAME.quantity`) and names
+    /// overrides (`links.NAME.length`): non-empty, without `.`, `,`, quotes, `#`, control
+    /// characters (a newline) or spaces at its ends, so that every CSV header stays one field
+    /// per column.
+    pub(super) fn column_name(&self, table: &str, name: &str) -> Result<(), SceneError> {
+        let bad = name.chars().find(|c| matches!(c, '.' | ',' | '"' | '\'' | '#') || c.is_control());
+        if name.trim().is_empty() || name.trim() != name || bad.is_some() {
+            let got = bad.map_or(String::new(), |c| format!(" (it has {c:?})"));
+            return Err(self.err(
+                table,
+                "name",
+                format!("must be non-empty, without spaces at its ends, and free of . , \" ' # and control characters{got}"),
+            ));
+        }
+        Ok(())
+    }
+
     /// A setting of `[analysis]` that breaks its rule.
     pub(super) fn setting(&self, e: SettingError) -> SceneError {
         SceneError::setting(self.file, e)

@@ -42,6 +42,7 @@ impl Validator<'_> {
             let t = name.map_or(format!("joints[{i}]"), |n| format!("joints[{i}] \"{n}\""));
             let (head, lumped, kind) =
                 parse_joint(def.get_ref().clone()).map_err(|e| self.joint_schema(&t, def.span().start, e))?;
+            self.column_name(&t, &head.name)?;
             if out.iter().any(|o| o.name == head.name) {
                 return Err(self.err(&t, "name", format!("duplicate joint name \"{}\"", head.name)));
             }

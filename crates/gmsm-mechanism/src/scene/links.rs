@@ -23,9 +23,7 @@ impl Validator<'_> {
         let mut out: Vec<LinkSpec> = Vec::new();
         for (i, l) in raw.links.iter().enumerate() {
             let t = format!("links[{i}] \"{}\"", l.name);
-            if l.name.is_empty() || l.name.contains('.') {
-                return Err(self.err(&t, "name", "must be non-empty and contain no '.'"));
-            }
+            self.column_name(&t, &l.name)?;
             if out.iter().any(|o| o.name == l.name) {
                 return Err(self.err(&t, "name", format!("duplicate link name \"{}\"", l.name)));
             }

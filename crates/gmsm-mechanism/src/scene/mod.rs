@@ -47,12 +47,31 @@ pub fn from_file(path: impl AsRef<Path>) -> Result<Model, SceneError> {
     from_toml(&read_file(path)?, &path.display().to_string())
 }
 
-/// A scene file's text, unread (for overrides of it); a file that cannot be read is
-/// [`SceneError::Io`].
+/// The largest scene file read, bytes: a table input of a few hundred thousand points fits,
+/// and a 95 MB file no longer takes gigabytes to check.
+pub const MAX_SCENE_BYTES: u64 = 16 << 20;
+
+/// A scene file's text, unread (for overrides of it): a file, or anything that reads as one (a
+/// pipe, `/dev/stdin`). A directory, a file past [`MAX_SCENE_BYTES`] or one that is not UTF-8
+/// is [`SceneError::Io`], saying which.
 pub fn read_file(path: impl AsRef<Path>) -> Result<String, SceneError> {
+    use std::io::Read;
     let path = path.as_ref();
-    std::fs::read_to_string(path)
-        .map_err(|e| SceneError::Io { file: path.display().to_string(), message: e.to_string() })
+    let fail = |message: String| SceneError::Io { file: path.display().to_string(), message };
+    if path.is_dir() {
+        return Err(fail("it is a directory: give a scene file (.toml)".into()));
+    }
+    let file = std::fs::File::open(path).map_err(|e| fail(e.to_string()))?;
+    let mut bytes = Vec::new();
+    file.take(MAX_SCENE_BYTES + 1).read_to_end(&mut bytes).map_err(|e| fail(e.to_string()))?;
+    if bytes.len() as u64 > MAX_SCENE_BYTES {
+        return Err(fail(format!(
+            "more than {} MB: a scene file is at most that (a table input needs fewer points, or \
+             an expression)",
+            MAX_SCENE_BYTES >> 20
+        )));
+    }
+    String::from_utf8(bytes).map_err(|e| fail(format!("not UTF-8 text: {e}")))
 }
 
 /// Parses and validates scene text; `origin` names it in messages (a path or `<string>`).

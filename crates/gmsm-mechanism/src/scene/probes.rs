@@ -70,9 +70,13 @@ impl Validator<'_> {
         let mut out: Vec<Probe> = Vec::new();
         for (i, p) in defs.iter().enumerate() {
             let t = format!("probes[{i}] \"{}\"", p.name);
-            if p.name.is_empty() || p.name.contains('.') || p.name == "energy" || p.name == "t" {
-                let message = "must be non-empty, contain no '.', and not be \"t\" or \"energy\"";
-                return Err(self.err(&t, "name", message));
+            self.column_name(&t, &p.name)?;
+            if p.name == "energy" || p.name == "t" {
+                return Err(self.err(
+                    &t,
+                    "name",
+                    "must not be \"t\" or \"energy\" (the columns of time and energies)",
+                ));
             }
             if out.iter().any(|o| o.name == p.name) {
                 return Err(self.err(&t, "name", format!("duplicate probe name \"{}\"", p.name)));

@@ -124,7 +124,7 @@ impl Simulation {
                 checkpoint.scene
             )));
         }
-        let mut sim = Self::at_rest(model)?;
+        let mut sim = Self::sized(model, true)?;
         let Checkpoint { state, stats, watch, rows, .. } = checkpoint;
         sim.set_state(state);
         sim.stepper.stats = stats;

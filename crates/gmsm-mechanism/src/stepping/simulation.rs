@@ -38,7 +38,7 @@ impl Simulation {
     /// Prepares a dynamic run: initial static solve when holds are given, consistent initial
     /// accelerations when loads act at `t = 0`.
     pub fn new(model: Model) -> Result<Self, SimError> {
-        let mut sim = Self::at_rest(model)?;
+        let mut sim = Self::sized(model, true)?;
         sim.refine_for_release();
         sim.start()?;
         Ok(sim)
@@ -49,6 +49,13 @@ impl Simulation {
     /// automatic one when the step's stiffness is more than [`MAX_LAMBDA_PER_SUBINTERVAL`] per
     /// subinterval or [`MAX_LAMBDA_PER_RK4_STEP`] per RK4 step.
     pub(super) fn at_rest(model: Model) -> Result<Self, SimError> {
+        Self::sized(model, false)
+    }
+
+    /// [`at_rest`](Self::at_rest); with `check_memory`, refused before anything is allocated when
+    /// the run would not fit in the memory free ([`crate::limits`]). The start-up's and the
+    /// checks' copies on other grids are not checked: the estimate bounds the whole run's peak.
+    pub(super) fn sized(model: Model, check_memory: bool) -> Result<Self, SimError> {
         if !model.analysis.dynamic {
             return Err(SimError::Setup(format!(
                 "scene \"{}\" is static (analysis.kind = \"static\"): use solve_static",
@@ -56,6 +63,7 @@ impl Simulation {
             )));
         }
         rules::step(model.analysis.step).map_err(|e| SimError::Setup(e.to_string()))?;
+        crate::limits::check_steps(&model).map_err(SimError::Setup)?;
         let problem = Problem::new(model);
         let (model, scheme) = (&problem.model, problem.scheme);
         let lambda = stiffness_exponent(model, scheme.ca(problem.dt));
@@ -67,6 +75,9 @@ impl Simulation {
             Subintervals::Auto => (automatic, None),
         };
         let n_sub = model.subintervals_fitting_loads(n_sub).map_err(SimError::Setup)?;
+        if check_memory {
+            crate::limits::check_memory(model, n_sub).map_err(SimError::Setup)?;
+        }
         let grid = Grid::new(n_sub, model.analysis.step);
         let state = RunState::at_rest(model, grid, &static_links(model));
         let newton = Newton::new(dynamic_newton_options()).map_err(|e| SimError::Setup(e.to_string()))?;
@@ -144,6 +155,7 @@ impl Simulation {
     /// growing sub-steps (see `startup.rs`); a failed step is redone as `recovery.rs` allows, and
     /// a failure that remains is named by the [`diagnostics`](super::diagnostics).
     pub fn step(&mut self) -> Result<f64, SimError> {
+        self.check_inputs_at(self.state.t + self.problem.dt)?;
         let (dt, scheme) = (self.problem.dt, self.problem.scheme);
         let (t0, step0, steps0) = (self.state.t, self.state.step, self.stepper.stats.steps);
         let result = if self.state.step == 0 && !self.problem.model.holds.is_empty() {
@@ -212,6 +224,24 @@ impl Simulation {
             None => Ok(rows),
             Some(error) => Err(Box::new(RunFailure { error, partial: rows })),
         }
+    }
+
+    /// An error naming the input that is not a number at `t` (an expression undefined there,
+    /// such as `sqrt(1 - t)` after 1 s): the step is not taken, and the failure is the input's,
+    /// not the integrator's or the mechanism's.
+    fn check_inputs_at(&self, t: f64) -> Result<(), SimError> {
+        let model = &self.problem.model;
+        for (input, name) in model.inputs.iter().zip(&model.input_names) {
+            let v = input.value(t);
+            if !v.is_finite() {
+                return Err(SimError::Setup(format!(
+                    "input \"{name}\" is {v} at t = {t:.6} s, the end of the next step: give an input \
+                     defined over the whole run (to t_end = {} s)",
+                    model.analysis.t_end
+                )));
+            }
+        }
+        Ok(())
     }
 
     /// The current state as a one-row result (the row a run would record now).

@@ -246,7 +246,9 @@ impl Simulation {
     fn at_rest_copy(&self, n_sub: usize, step: f64) -> Result<Simulation, SimError> {
         let mut model = self.problem.model.clone();
         model.analysis.subintervals = Subintervals::Count(n_sub);
-        model.analysis.step = step;
+        // A finer step than the scene's is the start-up's own choice: never below the smallest
+        // step a scene may give (else the user would read of a step they never gave).
+        model.analysis.step = step.max(*crate::model::STEP_RANGE.start());
         let mut other = Simulation::at_rest(model)?;
         let steps_self = self.state.grid.steps();
         for (li, s) in self.state.links.iter().enumerate() {
