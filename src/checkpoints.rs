@@ -26,7 +26,8 @@ impl CheckpointFile {
     /// The checkpoint of the run writing `output`, every `every` seconds (0: only at an
     /// interrupt or a failure).
     pub fn beside(output: &str, every: f64) -> Self {
-        let every = (every > 0.0 && every.is_finite()).then(|| Duration::from_secs_f64(every));
+        // Past what a Duration holds (1e22 s): never, as 0 is.
+        let every = (every > 0.0).then(|| Duration::try_from_secs_f64(every).ok()).flatten();
         Self { path: format!("{output}.checkpoint"), every, last: Instant::now(), failed: None }
     }
 

@@ -632,6 +632,10 @@ fn precision(
     Ok(())
 }
 
+/// Most threads of a sweep: more only spend memory and start-up (100000 took over a minute to
+/// spawn).
+const MAX_JOBS: usize = 1024;
+
 /// `gmsm sweep`'s flags besides the scene and the axes.
 struct SweepOptions {
     jobs: Option<usize>,
@@ -674,9 +678,15 @@ fn sweep(scene: &str, set: &[String], options: SweepOptions) -> Result<(), CliEr
     let id = SweepId { scene: gmsm::scene_text(scene)?.0, set: set.to_vec(), estimate };
     let journal_path = Journal::path_for(&path);
     let (finished, journal) = sweep_journal(&journal_path, &id, resume, quiet)?;
-    let threads = jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let threads = jobs.unwrap_or(cores);
+    if threads == 0 || threads > MAX_JOBS {
+        return Err(CliError::Input(format!(
+            "--jobs {threads}: give 1 to {MAX_JOBS} threads (this machine has {cores} cores)"
+        )));
+    }
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads.max(1))
+        .num_threads(threads)
         .build()
         .map_err(|e| CliError::Input(format!("--jobs {threads}: {e}")))?;
     let to_run = cases.iter().filter(|c| !finished.contains_key(*c)).count();

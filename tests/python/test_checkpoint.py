@@ -2,15 +2,12 @@
 stopped, its rows bit for bit those of the run that did not stop."""
 
 import pickle
-import signal
-import subprocess
-import sys
-import time
 
 import numpy as np
 import pytest
 
 import gmsm
+from conftest import interrupted
 
 
 def scene():
@@ -61,16 +58,6 @@ print(f"resumed after {rows} rows to {len(rest.t)}", flush=True)
 
 
 def test_a_run_interrupted_by_ctrl_c_resumes_from_its_checkpoint():
-    child = subprocess.Popen(
-        [sys.executable, "-c", INTERRUPTED],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.STDOUT,
-        text=True,
-        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
-    )
-    assert child.stdout.readline().strip() == "running"
-    time.sleep(0.5)
-    child.send_signal(signal.SIGINT)
-    out, _ = child.communicate(timeout=120)
-    assert child.returncode == 0, out
+    out, code, _ = interrupted(INTERRUPTED, after=0.5)
+    assert code == 0, out
     assert "resumed after" in out and "to 2001" in out, out

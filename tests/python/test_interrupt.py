@@ -1,10 +1,7 @@
 """Ctrl-C in a run: it stops within a second, after a whole step, as a KeyboardInterrupt that
 carries every row computed (`.partial`), and the next run is not interrupted."""
 
-import signal
-import subprocess
-import sys
-import time
+from conftest import interrupted
 
 SCRIPT = r"""
 import sys, time
@@ -24,24 +21,10 @@ sys.exit("the run was not interrupted")
 
 
 def test_ctrl_c_stops_a_run_within_a_second_and_keeps_its_rows():
-    # A child that takes Ctrl-C as an interactive Python does (a test runner may ignore it).
-    child = subprocess.Popen(
-        [sys.executable, "-c", SCRIPT],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.STDOUT,
-        text=True,
-        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
-    )
-    assert child.stdout.readline().strip() == "running"
-    time.sleep(1.0)
-    sent = time.time()
-    child.send_signal(signal.SIGINT)
-    out, _ = child.communicate(timeout=60)
-    assert child.returncode == 0, out
-    assert time.time() - sent < 2.0, out
+    out, code, answered = interrupted(SCRIPT, after=1.0)
+    assert code == 0 and answered < 2.0, out
     assert "interrupted with" in out and "the next run has 11" in out, out
     assert int(out.split("interrupted with ")[1].split()[0]) > 10, out
-
 
 SWEEP = r"""
 import sys
@@ -65,19 +48,6 @@ sys.exit("the sweep was not interrupted")
 
 
 def test_ctrl_c_stops_a_sweep_within_a_second_and_keeps_the_finished_cases():
-    child = subprocess.Popen(
-        [sys.executable, "-c", SWEEP],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.STDOUT,
-        text=True,
-        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
-    )
-    assert child.stdout.readline().strip() == "running"
-    time.sleep(2.0)
-    sent = time.time()
-    child.send_signal(signal.SIGINT)
-    out = child.stdout.readline()
-    assert time.time() - sent < 2.0, out
-    child.communicate(timeout=120)
-    assert child.returncode == 0, out
+    out, code, answered = interrupted(SWEEP, after=2.0)
+    assert code == 0 and answered < 2.0, out
     assert "interrupted with" in out, out

@@ -6,6 +6,7 @@ mod common;
 mod bistable_beam;
 mod bodies;
 mod cli;
+mod cli_fuzz;
 mod compliant_guide;
 mod curved_links;
 mod distributed_loads;

@@ -82,6 +82,42 @@ fn an_interrupted_run_resumes_to_the_uninterrupted_output() {
     assert!(a == b, "the resumed output differs from the uninterrupted one");
 }
 
+/// A run killed outright (SIGKILL: nothing to catch) still has the checkpoint it wrote last
+/// (`--checkpoint-every`), and `--resume` goes on from it to the uninterrupted output.
+#[cfg(unix)]
+#[test]
+fn a_killed_run_resumes_from_its_last_periodic_checkpoint() {
+    let csv = tmp("killed_resumed.csv");
+    let checkpoint = format!("{csv}.checkpoint");
+    let _ = std::fs::remove_file(&checkpoint);
+    let args = ["--t-end", "6", "--no-estimate", "--checkpoint-every", "0.2", "-o", &csv];
+    let child = run_with_rows(&args, 20);
+    let start = Instant::now();
+    while !Path::new(&checkpoint).exists() {
+        assert!(start.elapsed() < Duration::from_secs(60), "no checkpoint after 60 s");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    signal(&child, "KILL");
+    let _ = child.wait_with_output();
+    assert!(!Path::new(&csv).exists(), "the output is never half written");
+    let resumed = gmsm(&[
+        "run",
+        "four_bar",
+        "-q",
+        "--t-end",
+        "6",
+        "--no-estimate",
+        "-o",
+        &csv,
+        "--resume",
+        &checkpoint,
+    ]);
+    assert!(resumed.status.success(), "{}", String::from_utf8_lossy(&resumed.stderr));
+    let whole = tmp("never_killed.csv");
+    assert!(gmsm(&["run", "four_bar", "-q", "--t-end", "6", "--no-estimate", "-o", &whole]).status.success());
+    assert!(std::fs::read(&csv).unwrap() == std::fs::read(&whole).unwrap(), "the resumed output differs");
+}
+
 /// A sweep stopped by SIGINT writes the cases finished (ending with a line that says how many
 /// remain) and keeps its journal; `--resume` runs only the others, and the table is the
 /// uninterrupted sweep's (but for wall times). Resuming another sweep is refused, and a new
@@ -254,9 +290,15 @@ fn absurd_input_is_refused_at_once_and_says_what_to_change() {
     refused(&["run", "four_bar", "--dt", "5e-324", "-o", &out], "below the smallest time step, 1e-12 s");
     refused(&["run", "four_bar", "--dt", "1e-11", "-o", &out], "give dt = 2.0e-9 s or more");
     refused(&["precision", "four_bar", "--t-end", "NaN", "-o", &out], "t_end");
-    refused(&["sweep", "four_bar", "--set", "analysis.dt=1:2:1000000000000", "-o", &out], "more than a sweep's");
+    refused(
+        &["sweep", "four_bar", "--set", "analysis.dt=1:2:1000000000000", "-o", &out],
+        "more than a sweep's",
+    );
     let axis = "analysis.step=0.01:0.02:1000";
-    refused(&["sweep", "four_bar", "--set", axis, "--set", axis, "--set", axis, "-o", &out], "1000 x 1000 x 1000");
+    refused(
+        &["sweep", "four_bar", "--set", axis, "--set", axis, "--set", axis, "-o", &out],
+        "1000 x 1000 x 1000",
+    );
     refused(&["check", &std::env::temp_dir().display().to_string()], "it is a directory");
     if gmsm_mechanism::limits::memory_available().is_some_and(|free| free < 3e10) {
         refused(&["run", "four_bar", "--step", "1e-6", "-o", &out], "analysis.step = 1e-6");
@@ -306,13 +348,17 @@ fn the_default_output_stays_in_the_working_folder() {
 fn an_input_that_turns_nan_is_named() {
     let text = String::from_utf8(gmsm(&["show", "robot_arm_payload"]).stdout).unwrap();
     let scene = tmp("nan_input.toml");
-    let edited = text.replace("value = \"0.5 * sin(2 * pi * t) * (t < 1)\"", "value = \"0.5 * sqrt(0.1 - t)\"");
+    let edited =
+        text.replace("value = \"0.5 * sin(2 * pi * t) * (t < 1)\"", "value = \"0.5 * sqrt(0.1 - t)\"");
     assert_ne!(edited, text);
     std::fs::write(&scene, edited).unwrap();
     let csv = tmp("nan_input.csv");
     let out = gmsm(&["run", &scene, "--t-end", "0.3", "-q", "-o", &csv]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{err}");
-    assert!(err.contains("input \"torque\" is NaN at t = 0.1") && !err.contains("generalized_alpha"), "{err}");
+    assert!(
+        err.contains("input \"torque\" is NaN at t = 0.1") && !err.contains("generalized_alpha"),
+        "{err}"
+    );
     assert!(csv_lines(&std::fs::read_to_string(&csv).unwrap()).len() > 40);
 }

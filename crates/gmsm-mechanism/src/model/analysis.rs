@@ -121,6 +121,9 @@ pub const DEFAULT_STABILITY: bool = true;
 pub const DEFAULT_STEP: f64 = 0.005;
 /// The RK4 steps accepted: down to a million steps per link.
 pub const STEP_RANGE: RangeInclusive<f64> = 1e-6..=1.0;
+
+/// The smallest `analysis.tolerance`.
+pub const MIN_TOLERANCE: f64 = 1e-12;
 /// Subintervals of a static analysis when a scene gives none.
 pub const DEFAULT_STATIC_SUBINTERVALS: usize = 2;
 /// Most subintervals accepted.
@@ -220,11 +223,20 @@ pub mod rules {
 
     /// An error tolerance: positive and finite.
     pub fn tolerance(v: f64) -> Result<f64, SettingError> {
-        if v.is_finite() && v > 0.0 {
-            Ok(v)
-        } else {
-            Err(broken("tolerance", format!("must be positive and finite, got {v}")))
+        if !(v.is_finite() && v > 0.0) {
+            return Err(broken("tolerance", format!("must be positive and finite, got {v}")));
         }
+        if v < MIN_TOLERANCE {
+            // A search for 5e-324 ran attempts of ever finer steps for as long as it was let.
+            return Err(broken(
+                "tolerance",
+                format!(
+                    "{v:e} is below {MIN_TOLERANCE:e}, what a run's double-precision arithmetic resolves \
+                     (Newton's tolerance and the march's rounding): give {MIN_TOLERANCE:e} or more"
+                ),
+            ));
+        }
+        Ok(v)
     }
 
     /// Newmark: `a1 ≥ 0.5` (unconditionally stable, at most first-order damping), `a2 > 0`.
