@@ -158,16 +158,36 @@ fn post_buckled(ratio: f64) -> (f64, f64) {
     (k / kk, 2.0 * (1.0 - ee / kk))
 }
 
+/// A pinned column on a roller: the test strip pinned at the origin, its end on a roller along
+/// x pushed by `push` N (negative: compression), static on 4 subintervals at `d = 0.0025`, with
+/// probes `tip.dx`, `mid.dy` and `root.psi`, and `tables` (loads, `[path]`).
+fn column(push: f64, tables: &str) -> String {
+    OneLink {
+        name: "column",
+        analysis: "kind = \"static\"\nsubintervals = 4\nstep = 0.0025".into(),
+        root: ("root", "free"),
+        link: ("beam", L),
+        tables: format!(
+            "[[probes]]\nname = \"tip\"\nat = \"beam.end\"\nquantities = [\"dx\"]\n\
+             [[probes]]\nname = \"mid\"\nat = {{ link = \"beam\", u = 0.5 }}\nquantities = [\"dy\"]\n\
+             [[probes]]\nname = \"root\"\nat = \"beam.start\"\nquantities = [\"psi\"]\n{tables}"
+        ),
+        ..Default::default()
+    }
+    .toml()
+    .replace(
+        "kind = \"free\"\nends = [\"beam.end\"]",
+        &format!("kind = \"slider\"\nends = [\"beam.end\"]\naxis = [1.0, 0.0]\nforce = {push:?}"),
+    )
+}
+
 /// A perfect pinned column on a roller, `P` up to 2.5 `P_cr`: the straight branch's bifurcation
 /// at `P_cr` located, the path switched onto the buckled branch there, and every point on it
 /// against the elliptic-integral elastica; the straight column beyond `P_cr` unstable.
 #[test]
 fn perfect_column_bifurcates_at_p_cr_and_follows_the_elastica() {
     let p_cr = std::f64::consts::PI.powi(2) * EI / (L * L);
-    let text = cantilever(0.0, 0.0025)
-        .replace("rotation = \"clamped\"", "rotation = \"free\"")
-        .replace("kind = \"free\"\nends = [\"beam.end\"]\nforce = [0.0, 0]", &format!("kind = \"slider\"\nends = [\"beam.end\"]\naxis = [1.0, 0.0]\nforce = {}", -2.5 * p_cr))
-        .replace("quantities = [\"dx\", \"dy\", \"psi\"]", "quantities = [\"dx\"]\n[[probes]]\nname = \"mid\"\nat = { link = \"beam\", u = 0.5 }\nquantities = [\"dy\"]");
+    let text = column(-2.5 * p_cr, "");
     let model = gmsm_mechanism::scene::from_toml(&text, "<column>").unwrap_or_else(|e| panic!("{e}"));
     let r = trace_path(&model, &PathSettings { switch_branch: true, max_step: 0.5, ..Default::default() })
         .unwrap_or_else(|e| panic!("{e}"));
@@ -211,6 +231,103 @@ fn perfect_column_bifurcates_at_p_cr_and_follows_the_elastica() {
     assert!((lambda.last().unwrap() - 1.0).abs() < 1e-12);
     assert!(worst.0 < 1e-6 && worst.1 < 1e-6, "{worst:?}");
     assert!(r.points[..bif].iter().all(|p| p.unstable == Some(0)));
+}
+
+/// The imperfect pinned column: on a roller under `p` (N, compression) with a lateral force `q`
+/// (N, up) at mid-span, inextensible. By symmetry the half from the pin (moment-free, angle
+/// `psi0`) to mid-span (level tangent) carries the pin's reaction `(p, −q/2)`, so that
+/// `EI ψ' = −p y − (q/2) x`; marched by RK4. Returns ψ, x and y at mid-span.
+fn half_column(p: f64, q: f64, psi0: f64) -> [f64; 3] {
+    let rate = |_: f64, z: [f64; 3]| [z[2].cos(), z[2].sin(), (-p * z[1] - 0.5 * q * z[0]) / EI];
+    let steps = 1000;
+    let z = rk4_march(rate, 0.0, [0.0, 0.0, psi0], 0.5 * L / steps as f64, steps);
+    [z[2], z[0], z[1]]
+}
+
+/// The root of `f` between `a` and `b` (of opposite signs), by bisection.
+fn bisect(f: impl Fn(f64) -> f64, (mut a, mut b): (f64, f64)) -> f64 {
+    let fa = f(a);
+    for _ in 0..60 {
+        let c = 0.5 * (a + b);
+        if f(c) * fa > 0.0 { a = c } else { b = c }
+    }
+    0.5 * (a + b)
+}
+
+/// The imperfect column's equilibrium branch from unloaded, as `(psi0, p)` pairs: continued in
+/// the pin angle, which grows along it (the load does not: it levels off near `P_cr`), from
+/// its value under `q` alone to `p_max`.
+fn imperfect_branch(q: f64, p_max: f64) -> Vec<(f64, f64)> {
+    let start = q * L * L / (16.0 * EI);
+    let mut branch = vec![(start, 0.0)];
+    let mut psi0 = start;
+    while branch.last().unwrap().1 < p_max {
+        psi0 = if psi0 < 0.05 { psi0 * 1.05 } else { psi0 + 0.01 };
+        let p0 = branch.last().unwrap().1;
+        // At a fixed pin angle the mid-span angle falls as the load grows.
+        let p = bisect(|p| half_column(p, q, psi0)[0], (p0, 2.0 * p0 + 50.0));
+        branch.push((psi0, p));
+    }
+    branch
+}
+
+/// A pinned column on a roller with a small lateral force at mid-span held at full value, its
+/// axial load the path's (`[path] loads`), at the default path steps, for imperfections of
+/// 1e-3, 1e-2 and 0.1 N (1e-5 to 1e-3 of `P_cr`): the path stays on the imperfect column's
+/// one stable branch up to 4 `P_cr` (every point against the imperfect elastica above), with
+/// no bifurcation near `P_cr`. It once jumped there to the nearly straight, unstable branch,
+/// labelling a bifurcation at 1.002 `P_cr`. The one event is where the roller passes the pin
+/// (the shortening is the length): there `J` is singular on the path, as for the perfect
+/// column, and beyond it the count is 1.
+#[test]
+fn imperfect_column_stays_on_its_branch_at_the_default_steps() {
+    let p_cr = std::f64::consts::PI.powi(2) * EI / (L * L);
+    for q in [1e-3, 1e-2, 0.1] {
+        let nudge = format!(
+            "[[loads]]\nname = \"nudge\"\nlink = \"beam\"\nu = 0.5\nforce = [0.0, {q:?}]\n[path]\nloads = [\"tip\"]\n"
+        );
+        let model = gmsm_mechanism::scene::from_toml(&column(-4.0 * p_cr, &nudge), "<imperfect>").unwrap();
+        let r = trace_path(&model, model.path.as_ref().unwrap()).unwrap_or_else(|e| panic!("{e}"));
+        let branch = imperfect_branch(q, 4.05 * p_cr);
+        let (lambda, w, dx) =
+            (r.column("lambda").unwrap(), r.column("mid.dy").unwrap(), r.column("tip.dx").unwrap());
+        let mut worst = 0.0f64;
+        for k in 0..r.points.len() {
+            let p = 4.0 * p_cr * lambda[k];
+            let j = branch.iter().position(|b| b.1 >= p).expect("within the branch");
+            let bracket = (branch[j.saturating_sub(1)].0, branch[j].0);
+            let psi0 = if j == 0 { branch[0].0 } else { bisect(|s| half_column(p, q, s)[0], bracket) };
+            let [_, x, y] = half_column(p, q, psi0);
+            worst = worst.max((w[k] - y).abs()).max((dx[k] - (2.0 * x - L)).abs());
+        }
+        let events: Vec<String> = r
+            .points
+            .iter()
+            .zip(&dx)
+            .filter(|(p, _)| p.kind != PointKind::Regular)
+            .map(|(p, dx)| {
+                format!("{:?} at P/P_cr {:.6} (shortening/L {:.6})", p.kind, 4.0 * p.lambda, -dx / L)
+            })
+            .collect();
+        println!(
+            "q = {q:e} N: {} points, mid-span at 4 P_cr {:.6} L; largest difference from the imperfect elastica {worst:.1e} m; {events:?}",
+            r.points.len(),
+            w.last().unwrap() / L
+        );
+        assert!(r.stop.starts_with("the end value"), "{}", r.stop);
+        // Largest next to P_cr, where the deflection changes 1e4 times faster than the load.
+        assert!(worst < 2e-8, "{worst:e}");
+        for (p, dx) in r.points.iter().zip(&dx) {
+            match p.kind {
+                PointKind::Limit => panic!("a limit point at λ = {}", p.lambda),
+                PointKind::Bifurcation => {
+                    assert!((-dx / L - 1.0).abs() < 1e-3, "a bifurcation at {}", 4.0 * p.lambda)
+                }
+                _ if -dx / L < 0.999 => assert_eq!(p.unstable, Some(0), "stable at {}", 4.0 * p.lambda),
+                _ => {}
+            }
+        }
+    }
 }
 
 /// The polynomial through `(x[i], y[i])` for `i` in `nodes`, at `at` (Lagrange's form).

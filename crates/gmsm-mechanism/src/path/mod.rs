@@ -6,13 +6,22 @@
 //! moments, followers, point loads, distributed loads, pressure, gravity, and held
 //! displacements (`[[initial.hold]]`: a path over a held displacement alone is displacement
 //! control); with `[path] loads`, only those it names, the others held at full value (their
-//! `fixed` flags, set by the scene: [`crate::link::Fixed`]). Each step predicts along the unit tangent `τ̂` (scaled unknowns, [`problem`]),
-//! corrects with Newton on the bordered system, and takes the new tangent from the same
-//! bordered matrix (`[J R_λ; τ̂ᵀ] τ = e`, which keeps its orientation). The step grows after
-//! an easy correction, shrinks after a hard one, and halves when the corrector fails or the
-//! tangent turns by more than [`MAX_TURN`]. Between two points where `dλ/ds` changes sign lies a
-//! limit point; where the unstable count changes without that, a bifurcation. Both are located
-//! by regula falsi on the step from the point before, and entered as points of their kind.
+//! `fixed` flags, set by the scene: [`crate::link::Fixed`]). Each step predicts along the unit
+//! tangent `τ̂` (scaled unknowns, [`problem`]), corrects with Newton on the bordered system, and
+//! takes the new tangent from the same bordered matrix (`[J R_λ; τ̂ᵀ] τ = e`, which keeps its
+//! orientation). The step grows after an easy correction, shrinks after a hard one, and halves
+//! when the corrector fails or the tangent turns by more than [`MAX_TURN`]. Between two points
+//! where `dλ/ds` changes sign lies a limit point; where the unstable count changes without
+//! that, a bifurcation. Both are located by regula falsi on the step from the point before,
+//! and entered as points of their kind.
+//!
+//! A step can also land on another branch: near `P_cr` an imperfect column's branch turns
+//! within a small fraction of a step, and the corrector found the nearly straight, unstable
+//! branch beyond it, as close in scaled unknowns as the turn. Its tangent had not turned and the
+//! corrector had not moved far; what gives it away is that `dλ/ds` or the count changed sign
+//! where the path has no singular point. So a located limit or bifurcation point must be one
+//! (`J`'s smallest singular value a thousandth of the step start's, [`SINGULAR`]), and a step
+//! across which the sign changes at none is rejected and retried shorter.
 
 pub(crate) mod problem;
 
@@ -38,6 +47,15 @@ use gmsm_core::{
 /// Most the tangent may turn in one step, rad: more, and the corrector may have jumped to
 /// another branch.
 pub const MAX_TURN: f64 = 0.5;
+
+/// A bracket of an event along a step this narrow, relative to the step, has located it even
+/// when the corrector fails inside it (a bifurcation point's matrix is singular).
+const NARROW: f64 = 1e-4;
+
+/// A located limit or bifurcation point is one where `J`'s smallest singular value has fallen
+/// to this fraction of its value at the step's start or below; a sign change of `dλ/ds` or of
+/// `det J` located where it stays larger is a jump of the corrector to another branch.
+const SINGULAR: f64 = 1e-3;
 
 /// A converged point in unknowns `z = (μ, λ)` with its unit tangent (scaled).
 struct Point {
@@ -154,8 +172,7 @@ impl<'m> Tracer<'m> {
         &mut self,
         from: &Point,
         ds: f64,
-        f0: f64,
-        f1: f64,
+        (f0, f1): (f64, f64),
         f: impl Fn(&mut Self, &Point) -> Result<f64, CoreError>,
     ) -> Result<Point, CoreError> {
         let mut bracket = Illinois::new(0.0, f0, ds, f1);
@@ -165,15 +182,17 @@ impl<'m> Tracer<'m> {
             // Right at a bifurcation the corrector does not converge (both branches cross
             // there, its matrix is singular): a failed trial is retried halfway along the
             // bracket, and when that fails too, the last converged trial, as close as the
-            // corrector gets, is the answer.
+            // corrector gets, is the answer if the bracket is already narrow. A wide one has
+            // located nothing: where a branch turns sharply inside the step (an imperfect
+            // column near P_cr), the corrector fails on the turn.
             let p = match self.step(from, c) {
                 Ok(p) => p,
-                Err(e) => {
+                Err(_) => {
                     c = bracket.midpoint();
                     match (self.step(from, c), best) {
                         (Ok(p), _) => p,
-                        (Err(_), Some(p)) => return Ok(p),
-                        (Err(_), None) => return Err(e),
+                        (Err(_), Some(p)) if bracket.width() <= NARROW * ds.abs() => return Ok(p),
+                        (Err(e), _) => return Err(e),
                     }
                 }
             };
@@ -188,6 +207,40 @@ impl<'m> Tracer<'m> {
             bracket.update(c, fc);
         }
         Ok(best.expect("at least one trial"))
+    }
+
+    /// An estimate of the smallest singular value of the statics' `J` at `z` (rows and
+    /// unknowns in their scales): `1/|J⁻¹v|` for a fixed unit `v`, from above and within the
+    /// factor `v`'s share of the left singular vector. Zero at a limit or bifurcation point, and
+    /// not small at a point where a sign change was located only because the corrector jumped
+    /// to another branch there. (Inverse iteration does not converge to `σ_min` here: the
+    /// left and right null vectors of a shooting matrix can be nearly orthogonal, and the
+    /// perfect column's second step gave 0.66 where the first gave 2e-12.)
+    fn smallest_singular_value(&mut self, z: &[f64]) -> Result<f64, CoreError> {
+        let m = z.len() - 1;
+        let mut jac = self.statics_jacobian(z)?;
+        for (v, &(i, j)) in jac.values.iter_mut().zip(&jac.pattern) {
+            *v *= self.problem.scale(j) / self.problem.residual_scale(i);
+        }
+        let mut solver = LinearSolver::new(LinearSolverKind::Auto, m, &jac.pattern)?;
+        if solver.factor(&jac.values).is_err() {
+            return Ok(0.0);
+        }
+        let mut v: Vec<f64> = (0..m).map(|i| 1.0 + 0.37 * ((i * 7919) % 13) as f64).collect();
+        let norm = dot(&v, &v).sqrt();
+        v.iter_mut().for_each(|x| *x /= norm);
+        if solver.solve_in_place(&mut v).is_err() {
+            return Ok(0.0);
+        }
+        Ok(1.0 / dot(&v, &v).sqrt())
+    }
+
+    /// Whether `located`, where a sign change along the step from `from` was narrowed down,
+    /// is a singular point of the path: its `J`'s smallest singular value [`SINGULAR`] times
+    /// `from`'s or less.
+    fn is_singular(&mut self, from: &Point, located: &Point) -> Result<bool, CoreError> {
+        let reference = self.smallest_singular_value(&from.z)?;
+        Ok(self.smallest_singular_value(&located.z)? <= SINGULAR * reference)
     }
 }
 
@@ -262,6 +315,28 @@ fn next_step(ds: f64, iterations: usize, max_step: f64) -> f64 {
     }
 }
 
+/// What a corrected step came to.
+enum Advance {
+    /// The step left the path or could not be followed: why (it is retried shorter).
+    Rejected(String),
+    /// The path ends here: why.
+    Ended(String),
+    /// It goes on from this point after a correction that took this many iterations.
+    On(Point, usize),
+    /// It switched onto the branch crossing a bifurcation: its first point.
+    Switched(Point),
+}
+
+/// Whether the unstable count changed along a step, and where.
+enum Crossing {
+    /// It did not (or the counts are not known).
+    None,
+    /// At this point, where `det J` crosses zero on the path.
+    At(Point),
+    /// Nowhere on the path: why.
+    Unlocated(String),
+}
+
 impl Tracer<'_> {
     /// The whole path: its points in order and why it ended.
     fn trace(&mut self, path: &PathSettings) -> Result<(Vec<PathPoint>, String), CoreError> {
@@ -278,88 +353,152 @@ impl Tracer<'_> {
             if points.len() >= path.max_points {
                 return Ok((points, format!("the most points, {}", path.max_points)));
             }
-            let next = match self.step(&here, ds) {
-                Ok(p) if dot(&p.tangent, &here.tangent) >= MAX_TURN.cos() => p,
-                outcome => {
+            let advance = match self.step(&here, ds) {
+                Ok(next) => match self.left_path(&here, &next) {
+                    Some(why) => Advance::Rejected(why),
+                    None => self.advance(&here, ds, next, &mut points, path, !switched)?,
+                },
+                Err(e) => Advance::Rejected(e.to_string()),
+            };
+            match advance {
+                Advance::Rejected(why) => {
                     ds *= 0.5;
                     if ds < path.min_step {
-                        let why = match outcome {
-                            Err(e) => e.to_string(),
-                            Ok(_) => "the tangent turned too sharply".into(),
-                        };
                         let stop = format!(
                             "the corrector failed at λ = {:.6} with the path step at its minimum: {why}",
                             here.z[m]
                         );
                         return Ok((points, stop));
                     }
-                    continue;
                 }
-            };
-            let iterations = self.last;
-            let passed_end = (next.z[m] - path.to) * direction >= 0.0;
-            // A limit point between: dλ/ds changed sign.
-            if next.tangent[m] * here.tangent[m] < 0.0 && !passed_end {
-                let f = |_: &mut Tracer, p: &Point| Ok(p.tangent[m]);
-                if let Ok(limit) = self.locate(&here, ds, here.tangent[m], next.tangent[m], f) {
-                    points.push(self.point(&limit.z, PointKind::Limit, 0.0, path.stability)?);
+                Advance::Ended(why) => return Ok((points, why)),
+                Advance::On(next, iterations) => {
+                    here = next;
+                    ds = next_step(ds, iterations, path.max_step);
+                }
+                Advance::Switched(first) => {
+                    here = first;
+                    ds = path.step;
+                    switched = true;
                 }
             }
-            if passed_end {
-                points.push(self.end_point(&here, ds, &next, path)?);
-                return Ok((points, format!("the end value λ = {}", path.to)));
-            }
-            let point = self.point(&next.z, PointKind::Regular, next.tangent[m], path.stability)?;
-            if let Some(first) = self.bifurcation_between(&here, ds, &point, &mut points, path, !switched)? {
-                here = first;
-                ds = path.step;
-                switched = true;
-                continue;
-            }
-            let bound = path.stop.as_ref().and_then(|s| {
-                let v = output(&point.equilibrium, &s.output)?;
-                (!(s.min..=s.max).contains(&v))
-                    .then(|| format!("{} = {v:e} left [{:e}, {:e}]", s.output, s.min, s.max))
-            });
-            points.push(point);
-            here = next;
-            if let Some(why) = bound {
-                points.last_mut().expect("pushed").kind = PointKind::End;
-                return Ok((points, why));
-            }
-            ds = next_step(ds, iterations, path.max_step);
         }
     }
 
-    /// Where the unstable count changes from the last of `points` to `point` (reached by the
-    /// step `ds` from `here`) without a limit point between: the bifurcation, located on
-    /// `det J` of the statics at fixed λ, joins `points`. With `[path] switch_branch` and
-    /// `may_switch`, the path goes on on the branch that crosses there: its first point joins
-    /// `points` too, and is returned.
+    /// Why the corrected point `next`, the step `ds` from `here`, is not on `here`'s branch,
+    /// if its tangent turned by more than [`MAX_TURN`]. (The corrector's distance from the
+    /// predictor tells nothing more: an imperfect column's jump to the nearly straight branch
+    /// moved the point by 0.01-0.4 of the step, as on the path itself, and next to a
+    /// bifurcation, where the tangent is ill-determined, a point on the path moved by up to 38
+    /// times a step of 1e-6.)
+    fn left_path(&self, here: &Point, next: &Point) -> Option<String> {
+        (dot(&next.tangent, &here.tangent) < MAX_TURN.cos()).then(|| "the tangent turned too sharply".into())
+    }
+
+    /// The path from `here` to `next`, the step `ds` ahead: the points it adds to `points` (a
+    /// limit point, a bifurcation, the end value, `next` itself) and how it goes on. A step
+    /// across which `dλ/ds` or the unstable count changes sign where no point of the path
+    /// makes it change (the corrector jumped to another branch) is rejected.
+    fn advance(
+        &mut self,
+        here: &Point,
+        ds: f64,
+        next: Point,
+        points: &mut Vec<PathPoint>,
+        path: &PathSettings,
+        may_switch: bool,
+    ) -> Result<Advance, CoreError> {
+        let m = self.problem.len() - 1;
+        let iterations = self.last;
+        let passed_end = (next.z[m] - path.to) * (path.to - path.from).signum() >= 0.0;
+        // A limit point between: dλ/ds changed sign.
+        let mut limit = None;
+        if next.tangent[m] * here.tangent[m] < 0.0 && !passed_end {
+            let f = |_: &mut Tracer, p: &Point| Ok(p.tangent[m]);
+            let located = self.locate(here, ds, (here.tangent[m], next.tangent[m]), f);
+            match located {
+                Ok(p) if self.is_singular(here, &p)? => {
+                    limit = Some(self.point(&p.z, PointKind::Limit, 0.0, path.stability)?);
+                }
+                Ok(_) => {
+                    return Ok(Advance::Rejected("dλ/ds changed sign by a jump to another branch".into()));
+                }
+                Err(e) => {
+                    return Ok(Advance::Rejected(format!(
+                        "dλ/ds changed sign at no located limit point ({e})"
+                    )));
+                }
+            }
+        }
+        if passed_end {
+            points.push(self.end_point(here, ds, &next, path)?);
+            return Ok(Advance::Ended(format!("the end value λ = {}", path.to)));
+        }
+        let point = self.point(&next.z, PointKind::Regular, next.tangent[m], path.stability)?;
+        let before = limit.as_ref().or(points.last()).and_then(|p| p.unstable);
+        let crossing = match (before, point.unstable) {
+            (Some(a), Some(b)) if a != b && limit.is_none() => {
+                self.bifurcation_between(here, ds, &next, (a, b))
+            }
+            _ => Crossing::None,
+        };
+        points.extend(limit);
+        match crossing {
+            Crossing::Unlocated(why) => return Ok(Advance::Rejected(why)),
+            Crossing::At(p) => {
+                points.push(self.point(&p.z, PointKind::Bifurcation, p.tangent[m], path.stability)?);
+                if path.switch_branch && may_switch {
+                    let first = self.onto_crossing_branch(p, path)?;
+                    points.push(self.point(
+                        &first.z,
+                        PointKind::Regular,
+                        first.tangent[m],
+                        path.stability,
+                    )?);
+                    return Ok(Advance::Switched(first));
+                }
+            }
+            Crossing::None => {}
+        }
+        let bound = path.stop.as_ref().and_then(|s| {
+            let v = output(&point.equilibrium, &s.output)?;
+            (!(s.min..=s.max).contains(&v))
+                .then(|| format!("{} = {v:e} left [{:e}, {:e}]", s.output, s.min, s.max))
+        });
+        points.push(point);
+        if let Some(why) = bound {
+            points.last_mut().expect("pushed").kind = PointKind::End;
+            return Ok(Advance::Ended(why));
+        }
+        Ok(Advance::On(next, iterations))
+    }
+
+    /// Where the unstable count, `a` at `here` and `b` at `next` (the step `ds` ahead), changes
+    /// on the path between: the bifurcation, located on `det J` of the statics at fixed λ.
     fn bifurcation_between(
         &mut self,
         here: &Point,
         ds: f64,
-        point: &PathPoint,
-        points: &mut Vec<PathPoint>,
-        path: &PathSettings,
-        may_switch: bool,
-    ) -> Result<Option<Point>, CoreError> {
-        let m = self.problem.len() - 1;
-        let before = points.last().and_then(|p| p.unstable);
-        let is_limit_between = points.last().is_some_and(|p| p.kind == PointKind::Limit);
-        let (Some(a), Some(b)) = (before, point.unstable) else { return Ok(None) };
-        if a == b || is_limit_between {
-            return Ok(None);
+        next: &Point,
+        (a, b): (usize, usize),
+    ) -> Crossing {
+        let sign_det = |t: &mut Tracer, p: &Point| -> Result<f64, CoreError> {
+            let jac = t.statics_jacobian(&p.z)?;
+            Ok(crate::modes::signed_det(p.z.len() - 1, &jac))
+        };
+        let unlocated = |why: String| {
+            Crossing::Unlocated(format!(
+                "the unstable count changed from {a} to {b} at no point of the path ({why})"
+            ))
+        };
+        let located = sign_det(self, here)
+            .and_then(|f0| Ok((f0, sign_det(self, next)?)))
+            .and_then(|f| self.locate(here, ds, f, sign_det));
+        match located.and_then(|p| Ok((self.is_singular(here, &p)?, p))) {
+            Ok((true, p)) => Crossing::At(p),
+            Ok((false, _)) => unlocated("the step jumped to another branch".into()),
+            Err(e) => unlocated(e.to_string()),
         }
-        let Ok(p) = locate_bifurcation(self, here, ds) else { return Ok(None) };
-        points.push(self.point(&p.z, PointKind::Bifurcation, p.tangent[m], path.stability)?);
-        if !(path.switch_branch && may_switch) {
-            return Ok(None);
-        }
-        let first = self.onto_crossing_branch(p, path)?;
-        points.push(self.point(&first.z, PointKind::Regular, first.tangent[m], path.stability)?);
-        Ok(Some(first))
     }
 
     /// The first point: the equilibrium at `from` (the unstressed one at 0), by Newton at fixed
@@ -400,7 +539,7 @@ impl Tracer<'_> {
     ) -> Result<PathPoint, CoreError> {
         let m = self.problem.len() - 1;
         let f = |_: &mut Tracer, p: &Point| Ok(p.z[m] - path.to);
-        let mut end = self.locate(here, ds, here.z[m] - path.to, next.z[m] - path.to, f)?;
+        let mut end = self.locate(here, ds, (here.z[m] - path.to, next.z[m] - path.to), f)?;
         self.solve_at(&mut end.z, path.to)?;
         self.point(&end.z, PointKind::End, end.tangent[m], path.stability)
     }
@@ -422,18 +561,6 @@ impl Tracer<'_> {
         first.tangent = secant;
         Ok(first)
     }
-}
-
-/// Where `det J` of the statics changes sign along the step `ds` from `from`.
-fn locate_bifurcation(tracer: &mut Tracer, from: &Point, ds: f64) -> Result<Point, CoreError> {
-    let sign_det = |t: &mut Tracer, p: &Point| -> Result<f64, CoreError> {
-        let jac = t.statics_jacobian(&p.z)?;
-        Ok(crate::modes::signed_det(p.z.len() - 1, &jac))
-    };
-    let f0 = sign_det(tracer, from)?;
-    let end = tracer.step(from, ds)?;
-    let f1 = sign_det(tracer, &end)?;
-    tracer.locate(from, ds, f0, f1, sign_det)
 }
 
 /// The unit tangent (scaled unknowns) of the branch crossing the bifurcation point `p`: the
