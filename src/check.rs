@@ -5,7 +5,7 @@
 use std::fmt::Write as _;
 
 use gmsm_mechanism::joints::{JointSet, joint_equations};
-use gmsm_mechanism::model::{JointSpec, Model, SpringEnd, Subintervals};
+use gmsm_mechanism::model::{DEFAULT_STEP, JointSpec, Model, STEP_PER_LINK_TIME, SpringEnd, Subintervals};
 
 use crate::report::warnings;
 
@@ -17,9 +17,15 @@ pub fn report(model: &Model) -> String {
     out.push_str(&warnings(model));
     let a = &model.analysis;
     if a.dynamic {
+        let follows = match a.step_follows_dt {
+            Some(omega) => format!(
+                " (no analysis.step: it follows dt, {STEP_PER_LINK_TIME} x dt x {omega:.4} 1/s, the fastest link's sqrt(EI / (rho A L^4)), at most {DEFAULT_STEP})"
+            ),
+            None => String::new(),
+        };
         let _ = writeln!(
             out,
-            "  dynamic: t_end = {} s, dt = {} s, {:?}, N = {:?}, d = {}",
+            "  dynamic: t_end = {} s, dt = {} s, {:?}, N = {:?}, d = {}{follows}",
             a.t_end, a.dt, a.integrator, a.subintervals, a.step
         );
     } else {

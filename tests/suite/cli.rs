@@ -464,3 +464,34 @@ fn a_run_extrapolated_in_space_says_so_and_a_wrong_value_is_named() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("[analysis] extrapolate") && err.contains("\"space\""), "{err}");
 }
+
+/// A sweep over one entry of a vector (`joints.tip.force.1`, the tip force's y): each row is the
+/// run with that whole vector; case values and counts are plain CSV cells (no quotes, no
+/// exponent), a vector's cell quoted.
+#[test]
+fn a_sweep_ranges_one_entry_of_a_vector() {
+    let csv = tmp("vector_sweep.csv");
+    let out = gmsm(&["sweep", "cantilever", "--set", "joints.tip.force.1=-1:-3:2", "-q", "-o", &csv]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let lines = csv_lines(&text);
+    let header: Vec<&str> = lines[0].split(',').collect();
+    let (dy, iterations) = (
+        header.iter().position(|h| *h == "tip.dy").unwrap(),
+        header.iter().position(|h| *h == "newton.iterations").unwrap(),
+    );
+    let row: Vec<&str> = lines[2].split(',').collect();
+    assert_eq!((header[0], row[0]), ("joints.tip.force.1", "-3.0"), "{text}");
+    assert!(row[iterations].parse::<u32>().is_ok(), "a count: {}", row[iterations]);
+    let single = tmp("vector_single.csv");
+    let out = gmsm(&["run", "cantilever", "--set", "joints.tip.force=[0.0, -3.0]", "-q", "-o", &single]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let run = std::fs::read_to_string(&single).unwrap();
+    let run_header: Vec<&str> = csv_lines(&run)[0].split(',').collect();
+    let k = run_header.iter().position(|h| *h == "tip.dy").unwrap();
+    let direct = csv_lines(&run)[1].split(',').nth(k).unwrap().to_string();
+    assert_eq!(row[dy], direct);
+    let out = gmsm(&["sweep", "cantilever", "--set", "joints.tip.force.2=1.0", "-q", "-o", &csv]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("an array of 2 entries"));
+}

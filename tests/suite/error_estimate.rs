@@ -77,3 +77,26 @@ fn a_failed_companion_still_estimates_the_span_it_covered() {
     let (max, _) = est.column("slider.x").unwrap().time.unwrap();
     assert!(max.is_finite() && max > 0.0 && max < 1e-2, "{max}");
 }
+
+/// A run whose space error exceeds its time error says so, with the step that would bring it
+/// to half: the hub move at dt = 5e-4, 0-1.5 s, with the step 0.005 given (the tip 3.7e-6 m in
+/// space against 7.4e-7 in time); the suggested step, or none given (it then follows dt),
+/// leaves no such note.
+#[test]
+fn a_space_error_larger_than_the_time_error_gets_a_note() {
+    let notes = |step: Option<f64>| {
+        let mut m = scene("robot_arm_payload_move", None, Some(1.5));
+        let o = gmsm_mechanism::model::Overrides { dt: Some(5e-4), step, ..Default::default() };
+        gmsm_mechanism::scene::apply_overrides(&mut m, &o, "test").unwrap();
+        let (res, est) = run_with_error_estimate(&mut Simulation::new(m).unwrap(), None, |_, _| {});
+        res.unwrap();
+        est.unwrap().notes.into_iter().filter(|n| n.contains("space error exceeds")).collect::<Vec<_>>()
+    };
+    let given = notes(Some(0.005));
+    eprintln!("{given:?}");
+    assert_eq!(given.len(), 1, "{given:?}");
+    let suggested: f64 =
+        given[0].split("analysis.step = ").nth(1).unwrap().split(' ').next().unwrap().parse().unwrap();
+    assert!(suggested < 0.004, "{suggested}");
+    assert!(notes(Some(suggested)).is_empty() && notes(None).is_empty());
+}

@@ -124,3 +124,36 @@ fn after_a_rest_to_rest_move_the_held_arm_vibrates_at_the_clamped_tip_mass_frequ
     );
     assert!((period / exact - 1.0).abs() < 2e-3, "period {period} vs {exact}");
 }
+
+/// The hub move over 0-0.4 s, its scene giving no `analysis.step`: with the step following
+/// `dt` (the CLI's `--dt`, an override), each halving of `dt` cuts the tip's error about
+/// fourfold; at the fixed step 0.005 the halving from 1e-3 to 5e-4 made it larger, the space
+/// error (growing as d⁴/Δt²) taking over. The reference: the runs at 5e-4 and 2.5e-4 with the
+/// step following, Richardson-extrapolated (both errors then fall as Δt²).
+#[test]
+fn a_smaller_dt_is_more_accurate_when_the_step_follows_it() {
+    let run = |dt: f64, step: Option<f64>| {
+        let mut m = common::scene("robot_arm_payload_move", None, Some(0.4));
+        let o = gmsm_mechanism::model::Overrides { dt: Some(dt), step, ..Default::default() };
+        gmsm_mechanism::scene::apply_overrides(&mut m, &o, "test").unwrap();
+        let r = common::run(m);
+        let t = common::col(&r, "t");
+        let y = common::col(&r, "tip.y_local");
+        (t, y)
+    };
+    let (t_ref, coarse) = run(5e-4, None);
+    let (_, fine) = run(2.5e-4, None);
+    let reference: Vec<f64> =
+        coarse.iter().zip(fine.iter().step_by(2)).map(|(c, f)| f + (f - c) / 3.0).collect();
+    let error = |(t, y): (Vec<f64>, Vec<f64>)| {
+        let every = ((t[1] - t[0]) / (t_ref[1] - t_ref[0])).round() as usize;
+        y.iter().zip(reference.iter().step_by(every)).map(|(a, b)| (a - b).abs()).fold(0.0f64, f64::max)
+    };
+    let following: Vec<f64> = [2e-3, 1e-3, 5e-4].iter().map(|&dt| error(run(dt, None))).collect();
+    let fixed: Vec<f64> = [1e-3, 5e-4].iter().map(|&dt| error(run(dt, Some(0.005)))).collect();
+    eprintln!(
+        "tip deflection error at dt = 2e-3, 1e-3, 5e-4 with the step following dt: {following:?}; at the fixed step 0.005, dt = 1e-3, 5e-4: {fixed:?}"
+    );
+    assert!(following[0] > 3.0 * following[1] && following[1] > 3.0 * following[2], "{following:?}");
+    assert!(fixed[1] > fixed[0], "the fixed step's error grew as dt halved: {fixed:?}");
+}

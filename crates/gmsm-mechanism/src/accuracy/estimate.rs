@@ -78,6 +78,7 @@ pub fn run_with_error_estimate(
     let Ok(mut run) = main else { return (main, None) };
     let order = time_order(model.analysis.integrator);
     let mut estimate = companions.estimate(&run, order);
+    estimate.notes.extend(space_dominates(&estimate, &model, &run));
     estimate.companions_wall_time = companions.wall_time();
     let asked = model.analysis.extrapolate;
     if asked.is_on() {
@@ -103,6 +104,42 @@ pub fn run_with_error_estimate(
     }
     estimate.wall_time = start.elapsed().as_secs_f64();
     (Ok(run), Some(estimate))
+}
+
+/// A note when the space error of a probe column exceeds its time error: a smaller `dt` alone
+/// then makes the run less accurate (the space error grows as `d⁴/Δt²`, see
+/// [`crate::model::STEP_PER_LINK_TIME`]); it names the step that brings the space error to half
+/// the time error in every such column (`d (e_t / 2 e_s)^{1/4}`).
+fn space_dominates(estimate: &ErrorEstimate, model: &Model, run: &RunResult) -> Option<String> {
+    let probes: Vec<(&str, f64, f64)> = estimate
+        .columns
+        .iter()
+        .filter(|c| !c.column.starts_with("energy."))
+        .filter_map(|c| Some((c.column.as_str(), c.space?.0, c.time?.0)))
+        .collect();
+    // Errors a millionth of the run's largest, or 1e-12 of its largest value, are rounding (a
+    // slider's coordinate across its guide: 3e-20 against 2e-20 on the slider crank; a tip
+    // 1.2e-9 m off an 8 m arm: 3.7e-16 against 6.8e-17).
+    let largest_value = probes
+        .iter()
+        .filter_map(|p| run.column(p.0))
+        .flat_map(|v| v.into_iter().map(f64::abs))
+        .fold(0.0, f64::max);
+    let floor = (1e-6 * probes.iter().map(|p| p.2).fold(0.0, f64::max)).max(1e-12 * largest_value);
+    let over: Vec<(&str, f64, f64)> =
+        probes.into_iter().filter(|&(_, space, time)| space > time && space > floor).collect();
+    let &(worst, space, time) =
+        over.iter().max_by(|a, b| (a.1 / a.2.max(1e-300)).total_cmp(&(b.1 / b.2.max(1e-300))))?;
+    let d = model.analysis.step;
+    let finer = over.iter().map(|&(_, s, t)| d * (0.5 * t / s).powf(0.25)).fold(d, f64::min);
+    let others = match over.len() - 1 {
+        0 => String::new(),
+        n => format!(" and {n} more column{}", if n == 1 { "" } else { "s" }),
+    };
+    let origin = if model.analysis.step_follows_dt.is_some() { "followed dt" } else { "was given" };
+    Some(format!(
+        "the space error exceeds the time error in {worst} ({space:.2e} against {time:.2e}){others}: a smaller dt alone would make them less accurate (the space error grows as d^4/dt^2); the step {d} {origin}, analysis.step = {finer:.2e} brings the space error to half the time error"
+    ))
 }
 
 /// `model` with its steps scaled: `d · space`, `Δt · time`.

@@ -77,6 +77,10 @@ pub struct Analysis {
     pub subintervals: Subintervals,
     /// RK4 step in u.
     pub step: f64,
+    /// When the scene gives no `step` (dynamic): the links' fastest bending rate
+    /// `max √(EI / (ρA L⁴))`, 1/s, by which the step follows `dt` ([`step_following_dt`]), here
+    /// and under every override of `dt` that gives no step.
+    pub step_follows_dt: Option<f64>,
     /// Gravity, m/s².
     pub gravity: [f64; 2],
     /// How often a failed time step may be halved before the run stops (0: never).
@@ -119,6 +123,33 @@ pub const DEFAULT_NEWMARK: (f64, f64) = (0.5, 0.5);
 pub const DEFAULT_STABILITY: bool = true;
 /// The paper's RK4 step in `u`.
 pub const DEFAULT_STEP: f64 = 0.005;
+/// The RK4 step per `dt · √(EI / (ρA L⁴))` of the fastest link when a dynamic scene gives no
+/// step ([`step_following_dt`]).
+///
+/// Why the step follows `dt`: a time step's u-ODE has the bending exponent
+/// `λ⁴ = ρA L⁴ c_a / EI ∝ 1 / (ω_L Δt)²` (`ω_L = √(EI / (ρA L⁴))`), and RK4's space error grows
+/// as `(λ d)⁴ ∝ d⁴ / (ω_L Δt)²` while the time error falls as `Δt²`: at a fixed `d` a smaller
+/// `Δt` alone makes a run less accurate once the space error dominates (the robot arm's hub
+/// move at `d = 0.005`: the tip 2.5e-5 m off at `Δt = 2e-3`, 6.9e-6 at 1e-3, 4.4e-6 at 5e-4).
+/// The ratio of the two is `C (d / (ω_L Δt))⁴`; `C` depends on the motion, from 1e-3 (a
+/// released strip pendulum, whose error is its swing's) to about 2 (the four-bar, its coupler
+/// the fastest link, 0-0.5 s). This factor keeps the space error within half the time error
+/// at `C = 2`; the note of [`crate::accuracy::estimate`] says when a run's estimate finds it
+/// larger anyway.
+pub const STEP_PER_LINK_TIME: f64 = 0.7;
+
+/// The RK4 step of a dynamic scene that gives none, at the time step `dt` for the links'
+/// fastest bending rate `omega` (1/s; 0 when every link is rigid): proportional to `dt`
+/// ([`STEP_PER_LINK_TIME`]), never coarser than [`DEFAULT_STEP`] (the shipped scenes that give
+/// no step keep it at their `dt`) nor finer than the smallest accepted.
+pub fn step_following_dt(dt: f64, omega: f64) -> f64 {
+    if omega > 0.0 {
+        (STEP_PER_LINK_TIME * omega * dt).clamp(*STEP_RANGE.start(), DEFAULT_STEP)
+    } else {
+        DEFAULT_STEP
+    }
+}
+
 /// The RK4 steps accepted: down to a million steps per link.
 pub const STEP_RANGE: RangeInclusive<f64> = 1e-6..=1.0;
 
@@ -297,8 +328,13 @@ impl Overrides {
                 Subintervals::Count(n) => rules::subintervals(i64::try_from(n).unwrap_or(i64::MAX))?,
             };
         }
-        if let Some(d) = self.step {
-            out.step = rules::step(d)?;
+        match (self.step, out.step_follows_dt) {
+            (Some(d), _) => {
+                out.step = rules::step(d)?;
+                out.step_follows_dt = None;
+            }
+            (None, Some(omega)) => out.step = step_following_dt(out.dt, omega),
+            (None, None) => {}
         }
         *a = out;
         Ok(())

@@ -78,6 +78,7 @@ impl Validator<'_> {
             integrator,
             subintervals,
             step,
+            step_follows_dt: None,
             gravity,
             step_cuts,
             energy_guard,

@@ -39,7 +39,7 @@ use self::check::Validator;
 pub use self::error::SceneError;
 pub use self::overrides::{parse_assignment, with_values};
 use self::schema::SceneFile;
-use crate::model::{Model, Overrides};
+use crate::model::{Model, Overrides, step_following_dt};
 
 /// Reads and validates a scene file.
 pub fn from_file(path: impl AsRef<Path>) -> Result<Model, SceneError> {
@@ -89,10 +89,19 @@ impl Validator<'_> {
         if raw.scene.name.trim().is_empty() {
             return Err(self.err("scene", "name", "must not be empty"));
         }
-        let analysis = self.analysis(&raw.analysis)?;
+        let mut analysis = self.analysis(&raw.analysis)?;
         let inputs = self.inputs(&raw.inputs)?;
         let input_names: Vec<String> = raw.inputs.keys().cloned().collect();
         let mut links = self.links(&raw, &analysis)?;
+        if analysis.dynamic && raw.analysis.step.is_none() {
+            let omega = links
+                .iter()
+                .filter(|l| !l.props.rigid)
+                .map(|l| (l.props.ei / (l.props.rho_a * l.props.length.powi(4))).sqrt())
+                .fold(0.0, f64::max);
+            analysis.step = step_following_dt(analysis.dt, omega);
+            analysis.step_follows_dt = Some(omega);
+        }
         let path_loads = raw.path.as_ref().and_then(|p| p.loads.as_deref());
         self.point_loads(&raw.loads, &mut links, path_loads)?;
         let joints = self.joints(&raw.joints, &links, &input_names)?;

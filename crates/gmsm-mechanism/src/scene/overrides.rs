@@ -94,12 +94,34 @@ fn set(table: &mut dyn TableLike, segments: &[&str], done: &str, value: Value) -
             }
             set(entry, rest, &format!("{here}.{which}"), value)
         }
+        Some(Item::Value(Value::Array(array))) => set_entry(array, rest, &here, value),
         Some(item) => match item.as_table_like_mut() {
             Some(inner) => set(inner, rest, &here, value),
             None => {
                 Err(format!("`{here}` is a value, not a table: `{here}.{}` names nothing", rest.join(".")))
             }
         },
+    }
+}
+
+/// Sets the entry `rest[0]` (an index from 0) of the array at `here` to `value`: one component
+/// of a vector (`joints.tip.force.1`, a sweep's axis over a force's y).
+fn set_entry(array: &mut toml_edit::Array, rest: &[&str], here: &str, value: Value) -> Result<(), String> {
+    let n = array.len();
+    let index = rest[0].parse::<usize>().ok().filter(|&i| i < n);
+    match (index, rest.len()) {
+        (Some(i), 1) => {
+            let old = array.get(i).expect("in range");
+            let new = keep_decor(old, like(old, value));
+            array.replace(i, new);
+            Ok(())
+        }
+        (Some(i), _) => Err(format!("`{here}.{i}` is a value: `{here}.{}` names nothing", rest.join("."))),
+        (None, _) => Err(format!(
+            "`{here}` is an array of {n} entries: `{here}.{}` names none (give an index from 0 to {})",
+            rest[0],
+            n.saturating_sub(1)
+        )),
     }
 }
 
@@ -147,6 +169,7 @@ rectangle = { b = 0.01, t = 0.002 }
 [[links]]
 name = "crank"
 length = 0.15
+start = [0.0, 0.0]
 [[links]]
 name = "rod"
 length = 0.3    # m
@@ -168,6 +191,8 @@ dx = 0.1
             ("sections.bar.rectangle.t", "0.003"),
             ("links.rod.length", "0.45"),
             ("links.0.length", "0.2"),
+            ("links.crank.start.1", "0.25"),
+            ("sections.bar.rectangle.b", "0.02"),
             ("initial.hold.0.dx", "0.05"),
             ("analysis.t_end", "2.0"),
         ])
@@ -178,6 +203,7 @@ dx = 0.1
             "t = 0.003",
             "length = 0.45    # m",
             "length = 0.2",
+            "start = [0.0, 0.25]",
             "dx = 0.05",
             "t_end = 2.0",
         ] {
@@ -193,6 +219,9 @@ dx = 0.1
             ("links.arm.length", "entries: crank, rod"),
             ("materials.steel.E", "`materials` has: aluminium"),
             ("analysis.dt.x", "is a value"),
+            ("links.crank.start.2", "an array of 2 entries"),
+            ("links.crank.start.y", "give an index from 0 to 1"),
+            ("links.crank.start.0.x", "is a value"),
             ("links.rod", "is an entry"),
             ("materials", "is a table"),
             ("geometry.x", "top-level tables"),

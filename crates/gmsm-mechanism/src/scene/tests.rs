@@ -594,3 +594,29 @@ fn values_that_look_like_unit_mistakes_warn_and_name_the_field_and_the_likely_in
         assert_mentions(&all, &parts);
     }
 }
+
+/// A dynamic scene that gives no `step` has one that follows `dt`, here and under an override
+/// of `dt`; a step given by the scene or the override stays as given.
+#[test]
+fn the_step_follows_dt_when_no_step_is_given() {
+    use crate::model::{DEFAULT_STEP, Overrides, STEP_PER_LINK_TIME};
+    let arm = from_toml(builtin::text("robot_arm_payload_move").unwrap(), "<arm>").unwrap();
+    // Aluminium 1 m x 50 x 3 mm: EI = 7.875 N m², rho A = 0.405 kg/m.
+    let omega = (7.875f64 / 0.405).sqrt();
+    let follows = arm.analysis.step_follows_dt.expect("the scene gives no step");
+    assert!((follows - omega).abs() < 1e-12 * omega, "{follows}");
+    assert_eq!(arm.analysis.step, DEFAULT_STEP, "at its own dt the step is the default");
+    let with = |m: &crate::model::Model, dt: f64, step: Option<f64>| {
+        let mut m = m.clone();
+        let o = Overrides { dt: Some(dt), step, ..Default::default() };
+        super::apply_overrides(&mut m, &o, "test").unwrap();
+        m.analysis
+    };
+    let a = with(&arm, 5e-4, None);
+    assert!((a.step - STEP_PER_LINK_TIME * omega * 5e-4).abs() < 1e-15, "{}", a.step);
+    let a = with(&arm, 5e-4, Some(0.004));
+    assert_eq!((a.step, a.step_follows_dt), (0.004, None));
+    let four_bar = from_toml(builtin::text("four_bar").unwrap(), "<four_bar>").unwrap();
+    assert_eq!(four_bar.analysis.step_follows_dt, None);
+    assert_eq!(with(&four_bar, 1e-4, None).step, four_bar.analysis.step);
+}
