@@ -106,16 +106,20 @@ def number(cell: str):
         return None
 
 
-def compare_csv(a: pathlib.Path, b: pathlib.Path, rel: float):
-    """(problems, largest relative difference)."""
+def compare_csv(a: pathlib.Path, b: pathlib.Path, rel: float, added: set):
+    """(problems, largest relative difference). Columns the new build adds (every base column
+    still there, in its order) go into `added` and are not compared."""
     (ha, ra), (hb, rb) = read_csv(a), read_csv(b)
-    if ha != hb:
+    extra = [h for h in hb if h not in ha]
+    if [h for h in hb if h in ha] != ha:
         return [f"{a.name}: headers differ: {ha} vs {hb}"], float("inf")
+    added.update(extra)
     if len(ra) != len(rb):
         return [f"{a.name}: {len(ra)} rows vs {len(rb)}"], float("inf")
     problems, worst = [], 0.0
     for k, name in enumerate(ha):
-        ca, cb = [r[k] if k < len(r) else "" for r in ra], [r[k] if k < len(r) else "" for r in rb]
+        j = hb.index(name)
+        ca, cb = [r[k] if k < len(r) else "" for r in ra], [r[j] if j < len(r) else "" for r in rb]
         na, nb = [number(x) for x in ca], [number(x) for x in cb]
         if any((x is None) != (y is None) for x, y in zip(na, nb)) or any(
             x is None and p != q for x, p, q in zip(na, ca, cb)
@@ -131,18 +135,24 @@ def compare_csv(a: pathlib.Path, b: pathlib.Path, rel: float):
     return problems, worst
 
 
-def compare_json(a, b, rel: float, where: str = ""):
-    """(problems, largest relative difference) of two parsed JSON documents."""
+def strip_columns(text: str, columns: set) -> str:
+    """`text` without the lines that start with one of `columns` (after indentation)."""
+    return "\n".join(l for l in text.splitlines() if not (l.split() and l.split()[0] in columns))
+
+
+def compare_json(a, b, rel: float, where: str = "", added: set = frozenset()):
+    """(problems, largest relative difference) of two parsed JSON documents; the keys in `added`
+    (columns the new build adds) are not compared."""
     if isinstance(a, dict) and isinstance(b, dict):
         # `ended` (how a run ended) is new in the JSON of later builds.
-        a, b = ({k: v for k, v in d.items() if k != "ended"} for d in (a, b))
+        a, b = ({k: v for k, v in d.items() if k != "ended" and k not in added} for d in (a, b))
         if set(a) != set(b):
             return [f"{where}: keys differ: {sorted(set(a) ^ set(b))}"], float("inf")
         problems, worst = [], 0.0
         for k in a:
             if "wall_time" in k:
                 continue
-            p, w = compare_json(a[k], b[k], rel, f"{where}.{k}")
+            p, w = compare_json(a[k], b[k], rel, f"{where}.{k}", added)
             problems, worst = problems + p, max(worst, w)
         return problems, worst
     if isinstance(a, list) and isinstance(b, list):
@@ -155,7 +165,7 @@ def compare_json(a, b, rel: float, where: str = ""):
             return ([f"{where}: relative difference {diff:.3e}"] if diff > rel else []), diff
         problems, worst = [], 0.0
         for i, (x, y) in enumerate(zip(a, b)):
-            p, w = compare_json(x, y, rel, f"{where}[{i}]")
+            p, w = compare_json(x, y, rel, f"{where}[{i}]", added)
             problems, worst = problems + p, max(worst, w)
         return problems, worst
     if isinstance(a, (int, float)) and isinstance(b, (int, float)) and not isinstance(a, bool):
@@ -220,29 +230,45 @@ def main() -> int:
             if rb.returncode != rn.returncode:
                 problems.append(f"exit code {rb.returncode} vs {rn.returncode}")
             # Later builds name the checkpoint a stopped run leaves (and write it).
-            rn.stderr = re.sub(r"; (`--resume \S+` goes on from there|the state there is in \S+)", "", rn.stderr)
+            clause = r"; (`--resume \S+` goes on from there|the state there is in \S+)"
+            rb.stderr, rn.stderr = (re.sub(clause, "", r.stderr) for r in (rb, rn))
             if rb.stderr != rn.stderr:
                 problems.append(f"stderr differs:\n--- base\n{rb.stderr}\n--- new\n{rn.stderr}")
             if summary_text(rb.stdout) != summary_text(rn.stdout):
                 problems.append(f"summary differs:\n--- base\n{rb.stdout}\n--- new\n{rn.stdout}")
-            written_b = sorted(p.name for p in fb.iterdir())
+            written_b = sorted(p.name for p in fb.iterdir() if not p.name.endswith(".checkpoint"))
             written_n = sorted(p.name for p in fn.iterdir() if not p.name.endswith(".checkpoint"))
             if written_b != written_n:
                 problems.append(f"files written differ: {written_b} vs {written_n}")
-            worst, rows = 0.0, 0
-            for name in set(written_b) & set(written_n):
+            worst, rows, added = 0.0, 0, set()
+            for name in sorted(set(written_b) & set(written_n), key=lambda n: n.endswith(".json")):
                 base_file, new_file = fb / name, fn / name
                 if name.endswith(".json"):
-                    p, w = compare_json(json.loads(base_file.read_text()), json.loads(new_file.read_text()), a_rel)
+                    jb, jn = json.loads(base_file.read_text()), json.loads(new_file.read_text())
+                    # A run's document lists its columns: those the new build adds are not compared.
+                    if isinstance(jb, dict) and isinstance(jn, dict) and isinstance(jb.get("columns"), list):
+                        added.update(c for c in jn.get("columns", []) if c not in jb["columns"])
+                        jn["columns"] = [c for c in jn["columns"] if c not in added]
+                    p, w = compare_json(jb, jn, a_rel, added=added)
                 else:
-                    p, w = compare_csv(base_file, new_file, a_rel)
+                    p, w = compare_csv(base_file, new_file, a_rel, added)
                     rows = max(rows, len(base_file.read_text().splitlines()) - 1)
                 problems += p
                 worst = max(worst, w)
+            # The summary's lines of an added column (`  NAME  min ...`, `  NAME  space ...`) are new.
+            if added:
+                problems = [
+                    p
+                    for p in problems
+                    if not p.startswith("summary differs")
+                    or summary_text(strip_columns(rb.stdout, added)) != summary_text(strip_columns(rn.stdout, added))
+                ]
             status = "same" if not problems else "DIFFERENT"
             print(f"{case:<32} exit {rb.returncode}  {rows:>5} rows  largest relative difference {worst:.1e}  {status}")
             for pr in problems:
                 print(f"    {pr}")
+            if added:
+                print(f"    columns added: {', '.join(sorted(added))}")
             failed += bool(problems)
     print(f"{failed} case(s) differ" if failed else "every case agrees")
     return 1 if failed else 0

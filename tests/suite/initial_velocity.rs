@@ -23,8 +23,10 @@ fn a_crank_at_constant_speed_starts_with_the_velocities_its_joints_imply_and_bal
     let closed = 0.5 * m_crank * r_c * r_c / 3.0 * omega * omega
         + 0.5 * m_rod * l * l / 3.0 * (omega * r_c / l).powi(2);
     let input = work.iter().fold(0.0f64, |m, w| m.max(w.abs()));
-    // Over the run (its end) and the largest departure along the way, which is the time error
-    // of the rod's vibration: 1.27e-4 at dt = 1e-4, about 4 times less at dt = 5e-5.
+    // Over the run (its end) and the largest departure along the way: the time error, 1.1e-4 and
+    // 2.4e-4 at dt = 1e-4. Its largest part is the velocities' own: the crank, which the drive
+    // turns, starts on the integrator's smooth solution (smooth_start.rs), whose velocities are
+    // (omega dt)^2 / 12 low, so its kinetic energy reads 3.7e-5 of 74.7 J low from the first step.
     let balance = (total.last().unwrap() - total[0]).abs() / input;
     let departure = total.iter().map(|e| (e - total[0]).abs()).fold(0.0, f64::max) / input;
     let crank = common::col(&r, "crank.psi");
@@ -40,9 +42,15 @@ fn a_crank_at_constant_speed_starts_with_the_velocities_its_joints_imply_and_bal
         r.stats.mean_iterations()
     );
     assert!((kinetic[0] / closed - 1.0).abs() < 1e-9, "{} vs {closed}", kinetic[0]);
-    assert!(balance < 1e-4, "energy balance {balance}");
-    assert!(departure < 2e-4, "energy departure {departure}");
+    assert!(balance < 2e-4, "energy balance {balance}");
+    assert!(departure < 3e-4, "energy departure {departure}");
     assert!(speed < 1e-9);
+    // Second order: a quarter of it at half the step.
+    let r = common::run(common::scene("flexible_slider_crank", Some(5e-5), None));
+    let total = common::col(&r, "energy.total");
+    let finer = total.iter().map(|e| (e - total[0]).abs()).fold(0.0, f64::max) / input;
+    eprintln!("at dt = 5e-5: the largest departure {finer:.2e}");
+    assert!(departure / finer > 3.0, "{departure} then {finer}");
     // The rod bends a few millimetres, not centimetres: no start-up jolt.
     assert!(deflection > 1e-3 && deflection < 1e-2, "{deflection}");
 }

@@ -25,6 +25,7 @@ mod modes;
 mod nothing_lost;
 mod pendulum;
 mod point_loads;
+mod reactions;
 mod rigid;
 mod robot_arm;
 mod section_forces;

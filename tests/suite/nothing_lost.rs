@@ -362,3 +362,37 @@ fn an_input_that_turns_nan_is_named() {
     );
     assert!(csv_lines(&std::fs::read_to_string(&csv).unwrap()).len() > 40);
 }
+
+/// A write that fails part way (here the file-size limit, as a full disk would) leaves the
+/// previous output as it was and no temporary beside it, and the message says so; stderr on a
+/// full device is no panic.
+#[cfg(unix)]
+#[test]
+fn a_write_that_fails_part_way_leaves_the_previous_output() {
+    let dir = Path::new(&tmp("file-size-limit")).to_path_buf();
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("out.csv");
+    std::fs::write(&out, "previous content\n").unwrap();
+    // One kilobyte: the four-bar's rows pass it in the first tenth of a second.
+    let script = format!(
+        "ulimit -f 1; exec '{}' run four_bar --t-end 0.1 -o '{}'",
+        env!("CARGO_BIN_EXE_gmsm"),
+        out.display()
+    );
+    let run = Command::new("sh").args(["-c", &script]).output().unwrap();
+    let err = String::from_utf8_lossy(&run.stderr);
+    assert_eq!(run.status.code(), Some(2), "{err}");
+    assert!(err.contains("File too large") && err.contains("previous content is untouched"), "{err}");
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), "previous content\n");
+    let left: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert_eq!(left.len(), 1, "left beside the output: {left:?}");
+    let full = std::fs::File::create("/dev/full");
+    if let Ok(full) = full {
+        let status = Command::new(env!("CARGO_BIN_EXE_gmsm"))
+            .args(["check", "four_bar"])
+            .stderr(full)
+            .status()
+            .unwrap();
+        assert!(matches!(status.code(), Some(0..=2)), "{status:?}");
+    }
+}

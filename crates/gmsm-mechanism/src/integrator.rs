@@ -41,6 +41,23 @@ impl Scheme {
     pub fn cv(&self, dt: f64) -> f64 {
         self.gamma / (self.beta * dt)
     }
+
+    /// `(p, q)` of the smooth solution of steps `h` through a smooth motion `w(t)` whose
+    /// positions the constraints fix: `ẇ_n = ẇ(t_n) + p h² w⃛(t_n)`, `a_n = ẅ(t_n) + q h w⃛(t_n)`
+    /// (and `ẅ_n = ẅ(t_n)`), each to one order higher. Substituting these into the position and
+    /// velocity updates and expanding in `h` gives `p + q/2 + β = 1/6` and `q + γ = 1/2`: Newmark
+    /// 0.5/0.5 `(−1/12, 0)`, generalized-α `q = αm − αf` (Arnold and Brüls' `a_n ≈ ẅ(t_n + Δα h)`).
+    ///
+    /// A history that starts off this solution, the exact `(ẇ, ẅ)` at `t = 0` or the smooth
+    /// solution of another step length, excites the oscillation of period `2h` that the
+    /// constraints leave the scheme: its roots are `−ρ∞` twice, so the error in the accelerations,
+    /// `O(h w⃛)` at the first step, grows as `n (−ρ∞)ⁿ`; for Newmark (`ρ∞ = 1`) linearly for ever.
+    /// The positions stay right, the forces that hold them (a drive's torque, a joint's reaction)
+    /// do not (tests/suite/reactions.rs measures both starts against the rigid-body ODE).
+    pub fn smooth_offsets(&self) -> (f64, f64) {
+        let q = 0.5 - self.gamma;
+        (1.0 / 6.0 - self.beta - 0.5 * q, q)
+    }
 }
 
 /// Position, velocity, acceleration-like and true acceleration of one field (x, y or ψ of a

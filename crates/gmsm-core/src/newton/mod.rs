@@ -111,6 +111,18 @@ impl Newton {
         Ok(())
     }
 
+    /// Changes the relative tolerance (`None`: converge to the residual tolerance whatever the
+    /// first residual). A step whose result is read to more digits than its residual's, such as
+    /// a start-up's pre-step whose accelerations are its displacement less `τ v` over `τ²`,
+    /// uses this.
+    pub fn set_relative_tol(&mut self, tol: Option<RelativeTolerance>) -> Result<(), Error> {
+        let mut o = self.options.clone();
+        o.relative_tol = tol;
+        o.validate()?;
+        self.options = o;
+        Ok(())
+    }
+
     /// Solves `F(x) = 0` in place from the guess in `x`.
     ///
     /// On failure `x` holds the last iterate, which is also inside the error.

@@ -23,4 +23,4 @@ pub use self::configuration::{Configuration, LinkVelocity};
 pub use self::energy::{DAMPING_COLUMN, Energy, damping_power, energy, energy_columns, generalized_loads};
 pub use self::probes::probe_values;
 pub use self::recorder::Recorder;
-pub use self::shape::{link_shapes, reactions};
+pub use self::shape::{link_shapes, reaction_columns, reaction_values, reactions};

@@ -1,5 +1,6 @@
 //! The deformed shape of every link and the reactions at the ground: what a static solve
-//! reports besides its probes.
+//! reports besides its probes, and a dynamic run as columns (a driven joint's moment is the
+//! drive's torque).
 
 use super::configuration::Configuration;
 use crate::link::{PSI, X, Y};
@@ -49,10 +50,7 @@ pub fn link_shapes(model: &Model, config: &impl Configuration) -> Vec<LinkShape>
 /// What each ground joint and slider exerts on the link ends it holds: `Σ s (h, ν)` and
 /// `Σ s m` (a torque drive's or a spring's moment included), in the global frame.
 pub fn reactions(model: &Model, config: &impl Configuration) -> Vec<Reaction> {
-    model
-        .joints
-        .iter()
-        .filter(|j| matches!(j.kind, JointKind::Ground { .. } | JointKind::Slider { .. }))
+    supports(model)
         .map(|j| {
             let mut r = Reaction { joint: j.name.clone(), force: [0.0; 2], moment: 0.0 };
             for e in &j.ends {
@@ -67,4 +65,40 @@ pub fn reactions(model: &Model, config: &impl Configuration) -> Vec<Reaction> {
             r
         })
         .collect()
+}
+
+/// Whether joint `j` of `model` can exert a moment on the ends it holds: clamped, driven or
+/// torqued ground joints, clamped sliders, and any joint with a torsional spring.
+fn takes_moment(j: &crate::model::JointSpec) -> bool {
+    use crate::model::{GroundRotation, SliderRotation};
+    j.spring.is_some()
+        || match &j.kind {
+            JointKind::Ground { rotation, .. } => *rotation != GroundRotation::Pinned,
+            JointKind::Slider { rotation, .. } => *rotation == SliderRotation::Clamped,
+            _ => false,
+        }
+}
+
+/// A dynamic run's reaction columns, in joint order: `JOINT.Fx`, `JOINT.Fy` of every ground
+/// joint and slider ([`reactions`]), and `JOINT.M` of those that take a moment.
+pub fn reaction_columns(model: &Model) -> Vec<String> {
+    supports(model)
+        .flat_map(|j| {
+            let m = takes_moment(j).then(|| format!("{}.M", j.name));
+            [format!("{}.Fx", j.name), format!("{}.Fy", j.name)].into_iter().chain(m)
+        })
+        .collect()
+}
+
+/// The values of [`reaction_columns`] in `config`.
+pub fn reaction_values(model: &Model, config: &impl Configuration) -> Vec<f64> {
+    supports(model)
+        .zip(reactions(model, config))
+        .flat_map(|(j, r)| [r.force[0], r.force[1]].into_iter().chain(takes_moment(j).then_some(r.moment)))
+        .collect()
+}
+
+/// The joints that [`reactions`] reports, in its order.
+fn supports(model: &Model) -> impl Iterator<Item = &crate::model::JointSpec> {
+    model.joints.iter().filter(|j| matches!(j.kind, JointKind::Ground { .. } | JointKind::Slider { .. }))
 }

@@ -52,6 +52,7 @@ pub mod diagnostics;
 mod problem;
 mod recovery;
 mod simulation;
+mod smooth_start;
 mod solver;
 mod startup;
 mod state;

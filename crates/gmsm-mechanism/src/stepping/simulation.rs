@@ -16,7 +16,7 @@ use crate::grid::Grid;
 use crate::integrator::Scheme;
 use crate::model::{Model, Subintervals, rules};
 use crate::observe::{
-    Energy, Recorder, damping_power, energy, generalized_loads, probe_columns, probe_values,
+    Energy, Recorder, damping_power, energy, generalized_loads, probe_columns, probe_values, reaction_values,
 };
 use crate::results::{RunFailure, RunResult, RunStats};
 
@@ -283,8 +283,11 @@ impl Simulation {
         rec.record(t, probes, &self.state.energy);
     }
 
-    /// The time and probe values now (the energies are the state's).
+    /// The time, the probe values and the reactions now (the energies are the state's).
     fn row_now(&self) -> (f64, Vec<f64>) {
-        (self.state.t, probe_values(&self.problem.model, &self.state, self.state.t))
+        let model = &self.problem.model;
+        let mut values = probe_values(model, &self.state, self.state.t);
+        values.extend(reaction_values(model, &self.state));
+        (self.state.t, values)
     }
 }

@@ -31,6 +31,17 @@ use crate::model::{GroundRotation, JointKind, Load, Subintervals};
 /// `m` of the release sub-steps `Δt/2^m, Δt/2^m, …, Δt/2` (see [`Simulation::release`]).
 const RELEASE_SUBSTEPS: usize = 6;
 
+/// How far the accelerations of pre-steps `τ` and `2τ` may be apart, relative to their size,
+/// for a start to count as smooth ([`Simulation::smooth_over`]): a resolved motion changes its
+/// accelerations over `τ = Δt/16` by about `ωτ/3`, a fraction of a per cent.
+const SMOOTH_START: f64 = 0.02;
+
+/// `Δt / τ` of a smooth start's pre-steps ([`Simulation::consistent_start`]). Their
+/// accelerations carry Newton's tolerance as `2 δx / τ²` and their extrapolation's error grows
+/// as `τ²`; measured on a rigid slider crank driven at 150 rad/s (Newmark 0.5/0.5, dt 5e-5 to
+/// 2e-4, tests/suite/reactions.rs), 16 is where the crank torque's error is least.
+const SMOOTH_PRE_STEPS: usize = 16;
+
 /// Most times finer than the scene's a released start's grid is made (module docs). The first
 /// sub-step's bending exponent is 8 times the run's; an axial one grows as `1/h`, 64 times,
 /// which on a soft stretching link would make the start cost more than many run steps.
@@ -55,10 +66,17 @@ impl Simulation {
             None
         };
         // A mechanism that starts moving has centripetal accelerations at t = 0.
-        if self.loads_at_start() || velocities.is_some() {
-            self.consistent_start(velocities.as_deref())?;
-        }
+        let jerk = if self.loads_at_start() || velocities.is_some() {
+            self.consistent_start(velocities.as_deref())?
+        } else {
+            None
+        };
+        // The energies at t = 0 are the exact velocities'; the history then moves onto the
+        // integrator's smooth solution, an O(Δt²) change of the velocities.
         self.reset_energy_reference();
+        if let Some(jerk) = jerk {
+            self.smooth_start(&jerk)?;
+        }
         Ok(())
     }
 
@@ -124,22 +142,97 @@ impl Simulation {
     }
 
     /// Replaces the zero initial accelerations by those of a short pre-step (module docs), from
-    /// the initial velocities `z` when the mechanism starts moving.
-    fn consistent_start(&mut self, z: Option<&[RigidVelocity]>) -> Result<(), SimError> {
+    /// the initial velocities `z` when the mechanism starts moving. Without holds the motion is
+    /// smooth at `t = 0`, and the start is made second order: the accelerations extrapolated
+    /// from pre-steps `τ` and `2τ` (`2 a(τ) − a(2τ)`; the jerk's steps amplify an error `δ` in
+    /// them to `9δ/Δt` in the jerk), and the jerk that puts the history on the integrator's
+    /// smooth solution (smooth_start.rs), applied after the energy references.
+    fn consistent_start(&mut self, z: Option<&[RigidVelocity]>) -> Result<Option<Vec<Vec<f64>>>, SimError> {
         let pre = Scheme { alpha_m: 0.0, alpha_f: 0.0, gamma: 1.0, beta: 0.5 };
         let tau = self.pre_step_length(pre);
         // The pre-step's u-ODE is stiffer (c_a ∝ 1/τ²): solve it on a shooting grid of its own.
         let n_sub = auto_subintervals(&self.problem.model, pre.ca(tau)).max(self.state.grid.subintervals());
         let step = self.resolving_step(pre.ca(tau)).max(self.state.grid.rk4_step() / MAX_PRE_STEP_REFINEMENT);
+        let pre_step = |this: &Self, tau: f64| {
+            this.trial_step(n_sub, step, tau, pre, z)
+                .map(|copy| this.sampled(&copy, |f| &f.acc))
+                .map_err(|e| SimError::Setup(format!("consistent start (pre-step {tau:.1e} s): {e}")))
+        };
+        if self.problem.model.holds.is_empty() {
+            // Longer pre-steps, whose accelerations carry Newton's tolerance as `2 δx / τ²`, and
+            // their extrapolation, when the motion is smooth over them.
+            let long = tau.max(self.problem.dt / SMOOTH_PRE_STEPS as f64);
+            let (once, twice) = (pre_step(self, long)?, pre_step(self, 2.0 * long)?);
+            if self.smooth_over(&once, &twice) {
+                let acc =
+                    once.iter().zip(&twice).map(|(a, b)| a.iter().zip(b).map(|(a, b)| 2.0 * a - b).collect());
+                self.set_accelerations(acc.collect());
+                return self.initial_jerk(z).map(Some);
+            }
+        }
+        let acc = pre_step(self, tau)?;
+        self.set_accelerations(acc);
+        Ok(None)
+    }
+
+    /// Whether the accelerations `once` and `twice` of pre-steps `τ` and `2τ` (every link's x, y
+    /// and ψ, as [`history_arrays`](Self::history_arrays)) differ by less than [`SMOOTH_START`]
+    /// of their size on each link: a sudden load that rings the links (a cantilever loaded at
+    /// `t = 0`) is not smooth on that scale. The scale of a link's ψ is at least that of its
+    /// x and y over its length, so that a field at rest is judged by its link's motion.
+    fn smooth_over(&self, once: &[Vec<f64>], twice: &[Vec<f64>]) -> bool {
+        let largest = |v: &[f64]| v.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let apart = |k: usize| {
+            let diff: Vec<f64> = once[k].iter().zip(&twice[k]).map(|(a, b)| a - b).collect();
+            largest(&diff)
+        };
+        self.problem.model.links.iter().enumerate().all(|(i, link)| {
+            let xy = largest(&once[3 * i]).max(largest(&once[3 * i + 1]));
+            let psi = largest(&once[3 * i + 2]).max(xy / link.props.length);
+            apart(3 * i).max(apart(3 * i + 1)) <= SMOOTH_START * xy && apart(3 * i + 2) <= SMOOTH_START * psi
+        })
+    }
+
+    /// The accelerations at `t = 0` (and `a` with them) from arrays in the order of
+    /// [`history_arrays`](Self::history_arrays).
+    fn set_accelerations(&mut self, acc: Vec<Vec<f64>>) {
+        let links = self.state.links.iter_mut().flat_map(|s| [&mut s.x, &mut s.y, &mut s.psi]);
+        for (f, acc) in links.chain(self.state.lumped.iter_mut()).zip(acc) {
+            f.a.clone_from(&acc);
+            f.acc = acc;
+        }
+    }
+
+    /// A copy of the resting start on a grid of `n_sub` subintervals and RK4 steps of at most
+    /// `step`, given the velocities `z` and this simulation's accelerations, after one step `tau`
+    /// of `scheme`.
+    pub(super) fn trial_step(
+        &self,
+        n_sub: usize,
+        step: f64,
+        tau: f64,
+        scheme: Scheme,
+        z: Option<&[RigidVelocity]>,
+    ) -> Result<Simulation, SimError> {
         let mut copy = self.at_rest_copy(n_sub, step)?;
         if let Some(z) = z {
             let Simulation { problem, state, .. } = &mut copy;
             apply_velocities(&problem.model, &problem.joints, state, z);
         }
-        copy.take_step(tau, pre)
-            .map_err(|e| SimError::Setup(format!("consistent start (pre-step {tau:.1e} s): {e}")))?;
-        self.adopt_initial_accelerations(&copy);
-        Ok(())
+        let acc = copy.sampled(self, |f| &f.acc);
+        copy.set_accelerations(acc);
+        // Its accelerations are `2 (x − x₀ − τ v₀) / τ²` (or six times that): the relative
+        // tolerance of a time step, a millionth of the first residual `τ v₀`, left 30 % of them
+        // at τ = 1.6e-6 s on a crank at 150 rad/s.
+        copy.stepper.newton.set_relative_tol(None).map_err(|e| SimError::Setup(e.to_string()))?;
+        copy.take_step(tau, scheme)?;
+        Ok(copy)
+    }
+
+    /// One history array of every field: the links' x, y, ψ, then the lumped coordinates.
+    pub(super) fn history_arrays(&self, of: fn(&Field) -> &Vec<f64>) -> Vec<Vec<f64>> {
+        let links = self.state.links.iter().flat_map(|s| [&s.x, &s.y, &s.psi]);
+        links.chain(&self.state.lumped).map(|f| of(f).clone()).collect()
     }
 
     /// The pre-step's length: shorter than the first release sub-step, `Δt/2^(m+3)`, so that the
@@ -268,27 +361,29 @@ impl Simulation {
         Ok(other)
     }
 
-    fn adopt_initial_accelerations(&mut self, pre: &Simulation) {
-        for (s, p) in self.state.lumped.iter_mut().zip(&pre.state.lumped) {
-            (s.a[0], s.acc[0]) = (p.acc[0], p.acc[0]);
-        }
-        for (s, p) in self.state.links.iter_mut().zip(&pre.state.links) {
-            let (per_self, per_pre) = ((s.x.w.len() - 1) as f64, (p.x.w.len() - 1) as f64);
-            for k in 0..s.x.w.len() {
-                // The pre-step's acceleration field sampled at this grid (linear: it is smooth).
-                let kp = k as f64 / per_self * per_pre;
-                let k0 = (kp.floor() as usize).min(p.x.w.len() - 1);
-                let k1 = (k0 + 1).min(p.x.w.len() - 1);
-                let w = kp - k0 as f64;
-                let lerp = |f: &Field| (1.0 - w) * f.acc[k0] + w * f.acc[k1];
-                for (field, value) in
-                    [(&mut s.x, lerp(&p.x)), (&mut s.y, lerp(&p.y)), (&mut s.psi, lerp(&p.psi))]
-                {
-                    field.a[k] = value;
-                    field.acc[k] = value;
-                }
+    /// One history array of `other`'s fields on this simulation's grid, in the order of
+    /// [`history_arrays`](Self::history_arrays) (linear in `u`: the fields sampled are smooth).
+    pub(super) fn sampled(&self, other: &Simulation, of: fn(&Field) -> &Vec<f64>) -> Vec<Vec<f64>> {
+        let mut out = Vec::new();
+        for (s, p) in self.state.links.iter().zip(&other.state.links) {
+            for source in [&p.x, &p.y, &p.psi] {
+                let (values, n) = (of(source), s.x.w.len());
+                let m = values.len();
+                out.push(
+                    (0..n)
+                        .map(|k| {
+                            let kp = k as f64 / (n - 1) as f64 * (m - 1) as f64;
+                            let k0 = (kp.floor() as usize).min(m - 1);
+                            let k1 = (k0 + 1).min(m - 1);
+                            let w = kp - k0 as f64;
+                            (1.0 - w) * values[k0] + w * values[k1]
+                        })
+                        .collect(),
+                );
             }
         }
+        out.extend(other.state.lumped.iter().map(|f| of(f).clone()));
+        out
     }
 
     /// `m` of the release sub-steps: [`RELEASE_SUBSTEPS`], or fewer when the run's grid cannot

@@ -12,11 +12,11 @@
 
 use faer::Mat;
 use gmsm_core::linalg::least_norm_solution;
-use nalgebra::Matrix3;
+use nalgebra::{Matrix3, Vector3};
 
 use super::state::RunState;
 use crate::error::SimError;
-use crate::grid::simpson;
+use crate::grid::{simpson, simpson_weight};
 use crate::joints::{Equation, JointSet, eval_constraint, is_kinematic};
 use crate::link::{PSI, X, Y};
 use crate::model::Model;
@@ -91,30 +91,7 @@ pub(super) fn initial_velocities(
     let (q0, q1) = state.boundary_states(model.links.len());
     let unknowns = 3 * model.links.len();
     // Each row: a linear functional of z and its value.
-    let mut rows: Vec<(Vec<f64>, f64)> = Vec::new();
-    let unit = |k: usize| {
-        let mut z = vec![[0.0; 3]; model.links.len()];
-        z[k / 3][k % 3] = 1.0;
-        boundary_velocities(model, &q0, &q1, &z)
-    };
-    let basis: Vec<(Vec<f64>, Vec<f64>)> = (0..unknowns).map(unit).collect();
-    for e in joints.equations().iter().filter(|e| is_kinematic(&e.constraint)) {
-        // The directional derivative of the constraint along each unit motion.
-        let row = basis
-            .iter()
-            .map(|(d0, d1)| {
-                let h = 1e-7 * (1.0 + q0.iter().chain(&q1).fold(0.0f64, |m, v| m.max(v.abs())));
-                let shifted = |s: f64| {
-                    let a: Vec<f64> = q0.iter().zip(d0).map(|(q, d)| q + s * h * d).collect();
-                    let b: Vec<f64> = q1.iter().zip(d1).map(|(q, d)| q + s * h * d).collect();
-                    eval_constraint(&e.constraint, &a, &b)
-                };
-                (shifted(1.0) - shifted(-1.0)) / (2.0 * h)
-            })
-            .collect();
-        let rate = e.target.input.map_or(0.0, |i| e.target.scale * model.inputs[i].initial_rate());
-        rows.push((row, rate));
-    }
+    let mut rows = kinematic_rows(model, joints, &q0, &q1, true);
     for given in &model.initial_velocities {
         let mut pick = |k: usize, value: f64| {
             let mut row = vec![0.0; unknowns];
@@ -131,13 +108,9 @@ pub(super) fn initial_velocities(
     }
     let a = Mat::from_fn(rows.len(), unknowns, |r, c| rows[r].0[c]);
     let b: Vec<f64> = rows.iter().map(|r| r.1).collect();
-    let mut m = Mat::<f64>::zeros(unknowns, unknowns);
-    for i in 0..model.links.len() {
-        let mi = link_mass_matrix(model, &q0, &q1, i);
-        for (r, c) in (0..3).flat_map(|r| (0..3).map(move |c| (r, c))) {
-            m[(3 * i + r, 3 * i + c)] = mi[(r, c)];
-        }
-    }
+    let m = block_diagonal(
+        &(0..model.links.len()).map(|i| link_mass_matrix(model, &q0, &q1, i)).collect::<Vec<_>>(),
+    );
     let setup = |message: String| SimError::Setup(format!("initial velocities: {message}"));
     let z = least_norm_solution(a.as_ref(), &b, m.as_ref())
         .map_err(|e| setup(format!("the links' rigid-body mass matrix as the metric: {e}")))?;
@@ -157,7 +130,6 @@ pub(super) fn initial_velocities(
 /// Gives the run state's history the velocities `z`: every point of every link, and every
 /// lumped coordinate (by its derivative along the motion).
 pub(super) fn apply_velocities(model: &Model, joints: &JointSet, state: &mut RunState, z: &[RigidVelocity]) {
-    let (q0, q1) = state.boundary_states(model.links.len());
     for (s, &[vx, vy, w]) in state.links.iter_mut().zip(z) {
         let (x0, y0) = (s.x.w[0], s.y.w[0]);
         for k in 0..s.x.w.len() {
@@ -166,9 +138,149 @@ pub(super) fn apply_velocities(model: &Model, joints: &JointSet, state: &mut Run
             s.psi.v[k] = w;
         }
     }
-    if state.lumped.is_empty() {
-        return;
+    let rates = lumped_rates(model, joints, state, z);
+    for (f, r) in state.lumped.iter_mut().zip(rates) {
+        f.v[0] = r;
     }
+}
+
+/// The time derivative of every position and angle condition of the joints as a row in `z`
+/// (module docs), with its value: an angle input's rate at `t = 0` when `rates`, else 0.
+fn kinematic_rows(
+    model: &Model,
+    joints: &JointSet,
+    q0: &[f64],
+    q1: &[f64],
+    rates: bool,
+) -> Vec<(Vec<f64>, f64)> {
+    let unit = |k: usize| {
+        let mut z = vec![[0.0; 3]; model.links.len()];
+        z[k / 3][k % 3] = 1.0;
+        boundary_velocities(model, q0, q1, &z)
+    };
+    let basis: Vec<(Vec<f64>, Vec<f64>)> = (0..3 * model.links.len()).map(unit).collect();
+    let h = 1e-7 * (1.0 + q0.iter().chain(q1).fold(0.0f64, |m, v| m.max(v.abs())));
+    joints
+        .equations()
+        .iter()
+        .filter(|e| is_kinematic(&e.constraint))
+        .map(|e| {
+            // The directional derivative of the constraint along each unit motion.
+            let row = basis
+                .iter()
+                .map(|(d0, d1)| {
+                    let shifted = |s: f64| {
+                        let a: Vec<f64> = q0.iter().zip(d0).map(|(q, d)| q + s * h * d).collect();
+                        let b: Vec<f64> = q1.iter().zip(d1).map(|(q, d)| q + s * h * d).collect();
+                        eval_constraint(&e.constraint, &a, &b)
+                    };
+                    (shifted(1.0) - shifted(-1.0)) / (2.0 * h)
+                })
+                .collect();
+            let rate = match e.target.input {
+                Some(i) if rates => e.target.scale * model.inputs[i].initial_rate(),
+                _ => 0.0,
+            };
+            (row, rate)
+        })
+        .collect()
+}
+
+/// The 3 × 3 blocks on the diagonal of one matrix.
+fn block_diagonal(blocks: &[Matrix3<f64>]) -> Mat<f64> {
+    let mut m = Mat::<f64>::zeros(3 * blocks.len(), 3 * blocks.len());
+    for (i, b) in blocks.iter().enumerate() {
+        for (r, c) in (0..3).flat_map(|r| (0..3).map(move |c| (r, c))) {
+            m[(3 * i + r, 3 * i + c)] = b[(r, c)];
+        }
+    }
+    m
+}
+
+/// The part of a history offset `d` (the jerk of `Simulation::initial_jerk`: the links' x, y,
+/// ψ arrays on the half-step grid, then one per lumped coordinate) that the constraints act on
+/// (smooth_start.rs), in the same layout. Per link the best rigid fit of `d` in the metric of the
+/// link's kinetic energy (one quadrature for the fit and the metric, so that an offset that is a
+/// rigid motion is fitted whole); the fits projected in that metric onto the rigid motions that
+/// keep every joint condition with the inputs held are free. What remains of a rigid link's
+/// offset is constrained, and a lumped coordinate's offset less its rate along the free motion.
+/// An elastic link's is taken as free whole: the dynamics decide its bending, and which part of
+/// its motion its ends and its inextensibility fix is not a rigid fit's to say (a cantilever's
+/// ringing has a rigid fit, yet the clamp fixes every rigid motion).
+pub(super) fn constrained_part(
+    model: &Model,
+    joints: &JointSet,
+    state: &RunState,
+    d: &[Vec<f64>],
+) -> Result<Vec<Vec<f64>>, SimError> {
+    let (q0, q1) = state.boundary_states(model.links.len());
+    let mut blocks = Vec::new();
+    let mut fit = Vec::new();
+    for (i, s) in state.links.iter().enumerate() {
+        let p = &model.links[i].props;
+        let (x0, y0, n) = (s.x.w[0], s.y.w[0], s.x.w.len());
+        let (mut m, mut momentum) = (Matrix3::<f64>::zeros(), Vector3::<f64>::zeros());
+        for k in 0..n {
+            let u = k as f64 / (n - 1) as f64;
+            let (fa, fi) = p.section_ratios(u);
+            let w = simpson_weight(k, n) * p.length;
+            let (mass, rot) = (w * p.rho_a * fa, if p.rotary_inertia { w * p.rho_i * fi } else { 0.0 });
+            // The rigid field at the point per unit of (v0x, v0y, ω): x, y, then ψ.
+            let g = [
+                Vector3::new(1.0, 0.0, -(s.y.w[k] - y0)),
+                Vector3::new(0.0, 1.0, s.x.w[k] - x0),
+                Vector3::new(0.0, 0.0, 1.0),
+            ];
+            for (f, (g, weight)) in g.iter().zip([mass, mass, rot]).enumerate() {
+                m += weight * g * g.transpose();
+                momentum += weight * g * d[3 * i + f][k];
+            }
+        }
+        fit.extend(m.try_inverse().map_or(Vector3::zeros(), |inv| inv * momentum).iter().copied());
+        blocks.push(m);
+    }
+    let rows = kinematic_rows(model, joints, &q0, &q1, false);
+    let free: Vec<f64> = if rows.is_empty() {
+        fit.clone()
+    } else {
+        let a = Mat::from_fn(rows.len(), fit.len(), |r, c| rows[r].0[c]);
+        let violation: Vec<f64> =
+            rows.iter().map(|(row, _)| row.iter().zip(&fit).map(|(a, z)| a * z).sum()).collect();
+        let correction = least_norm_solution(a.as_ref(), &violation, block_diagonal(&blocks).as_ref())
+            .map_err(|e| SimError::Setup(format!("smooth start: the free motions' projection: {e}")))?;
+        fit.iter().zip(&correction).map(|(f, c)| f - c).collect()
+    };
+    let rigid = |z: &[f64], s: &super::state::LinkState, k: usize| -> [f64; 3] {
+        let (rx, ry) = (s.x.w[k] - s.x.w[0], s.y.w[k] - s.y.w[0]);
+        [z[0] - z[2] * ry, z[1] + z[2] * rx, z[2]]
+    };
+    let mut out = Vec::with_capacity(d.len());
+    for (i, s) in state.links.iter().enumerate() {
+        let (fit, free) = (&fit[3 * i..3 * i + 3], &free[3 * i..3 * i + 3]);
+        for f in 0..3 {
+            out.push(
+                (0..s.x.w.len())
+                    .map(|k| {
+                        let whole =
+                            if model.links[i].props.rigid { d[3 * i + f][k] } else { rigid(fit, s, k)[f] };
+                        whole - rigid(free, s, k)[f]
+                    })
+                    .collect(),
+            );
+        }
+    }
+    let free: Vec<RigidVelocity> = free.chunks(3).map(|c| [c[0], c[1], c[2]]).collect();
+    let rates = lumped_rates(model, joints, state, &free);
+    out.extend(d[3 * model.links.len()..].iter().zip(rates).map(|(d, r)| vec![d[0] - r]));
+    Ok(out)
+}
+
+/// Every lumped coordinate's rate along the links' rigid motion `z` (by central differences).
+fn lumped_rates(model: &Model, joints: &JointSet, state: &RunState, z: &[RigidVelocity]) -> Vec<f64> {
+    if state.lumped.is_empty() {
+        return Vec::new();
+    }
+    let (q0, q1) = state.boundary_states(model.links.len());
     let (d0, d1) = boundary_velocities(model, &q0, &q1, z);
     let h = 1e-7;
     let near: Vec<f64> = state.lumped.iter().map(|f| f.w[0]).collect();
@@ -178,9 +290,7 @@ pub(super) fn apply_velocities(model: &Model, joints: &JointSet, state: &mut Run
         joints.lumped().values(&a, &b, &near)
     };
     let (plus, minus) = (at(1.0), at(-1.0));
-    for (k, f) in state.lumped.iter_mut().enumerate() {
-        f.v[0] = (plus[k] - minus[k]) / (2.0 * h);
-    }
+    plus.iter().zip(&minus).map(|(p, m)| (p - m) / (2.0 * h)).collect()
 }
 
 #[cfg(test)]
