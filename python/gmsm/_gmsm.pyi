@@ -51,13 +51,14 @@ class Scene:
         """A copy with scene values replaced by dotted path (``{"links.rod.length": 0.45,
         "materials.aluminium.E": 3e6, "joints.J3.mass": 0.1, "analysis.dt": 0.0025}``; array
         tables by their entries' ``name``), validated like a file: a path that names nothing or
-        a value of the wrong type is a ValueError saying where. Only on a scene read from TOML
-        (before ``with_params`` or ``with_input``)."""
+        a value of the wrong type is a ValueError saying where. It composes with ``with_params``
+        and ``with_input`` in any order: they are written into the TOML too."""
         ...
     @property
     def toml(self) -> Optional[str]:
-        """The scene's TOML (with ``with_values`` applied); None once changed in code. A
-        Scene pickles as it."""
+        """The scene's TOML, with every ``with_values``, ``with_params`` and ``with_input``
+        applied (a sampled input as a ``spline`` or ``table`` input). A Scene pickles as it, and
+        ``gmsm.sweep`` runs it."""
         ...
     @property
     def inputs(self) -> List[str]:

@@ -122,9 +122,7 @@ def sweep(
         import pandas as pd
     except ImportError as e:  # pragma: no cover - the extra says how
         raise ImportError("gmsm.sweep needs pandas: pip install 'gmsm[sweep]'") from e
-    toml = scene.toml
-    if toml is None:
-        raise ValueError("sweep runs the scene from its TOML, and this one was changed in code (with_params, with_input): use with_values")
+    toml = scene.toml  # with every with_params and with_input written into it
     all_cases = cases_of(grid, cases)
     scene.with_values(all_cases[0])  # a bad path fails here, before any run
     own = executor is None

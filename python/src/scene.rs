@@ -5,7 +5,7 @@ use gmsm_mechanism::builtin;
 use gmsm_mechanism::inputs::Input;
 use gmsm_mechanism::model::{Model, Overrides, Subintervals, rules};
 use gmsm_mechanism::observe::probe_columns;
-use gmsm_mechanism::scene::{apply_overrides, from_toml, read_file, with_values};
+use gmsm_mechanism::scene::{apply_overrides, from_toml, read_file, with_input_samples, with_values};
 use pyo3::prelude::*;
 
 use crate::errors::value_error;
@@ -15,8 +15,10 @@ use crate::errors::value_error;
 #[derive(Clone)]
 pub struct Scene {
     pub(crate) model: Model,
-    /// The TOML it was read from and where from (a path, `<string>`, `builtin:NAME`), for
-    /// `with_values` and pickling; `None` once changed in code (`with_params`, `with_input`).
+    /// The TOML it was read from and where from (a path, `<string>`, `builtin:NAME`), with
+    /// every change made in code written into it (`with_params`, `with_input`), for
+    /// `with_values`, sweeps and pickling. `Option` for a simulation's scene, which is always
+    /// one read this way.
     pub(crate) source: Option<(String, String)>,
 }
 
@@ -27,9 +29,18 @@ impl Scene {
         Ok(Scene { model, source: Some((text, origin)) })
     }
 
-    /// A scene changed in code: no TOML says what it is any more.
-    fn changed(model: Model) -> Self {
-        Scene { model, source: None }
+    /// The scene as `edit` rewrites its TOML, once `checked` (the same change made on the
+    /// model, whose errors say it in the caller's words) has passed.
+    fn changed(
+        &self,
+        checked: PyResult<Model>,
+        edit: impl FnOnce(&str, &str) -> Result<String, gmsm_mechanism::scene::SceneError>,
+    ) -> PyResult<Self> {
+        let model = checked?;
+        let Some((text, origin)) = &self.source else {
+            return Ok(Scene { model, source: None });
+        };
+        Scene::read(edit(text, origin).map_err(value_error)?, origin.clone())
     }
 }
 
@@ -60,10 +71,7 @@ impl Scene {
     /// of the wrong type or range, is a `ValueError` that says where.
     fn with_values(&self, values: &Bound<'_, pyo3::types::PyDict>) -> PyResult<Self> {
         let Some((text, origin)) = &self.source else {
-            return Err(value_error(
-                "with_values edits the scene's TOML, and this one was changed in code (with_params, \
-                 with_input): call with_values first",
-            ));
+            return Err(value_error("with_values edits the scene's TOML, and this one has none"));
         };
         let mut pairs = Vec::new();
         for (key, value) in values.iter() {
@@ -75,8 +83,7 @@ impl Scene {
         Scene::read(edited, origin.clone())
     }
 
-    /// The scene's TOML text (with any `with_values` applied), or `None` for a scene changed in
-    /// code.
+    /// The scene's TOML text, with every `with_values`, `with_params` and `with_input` applied.
     #[getter]
     fn toml(&self) -> Option<String> {
         self.source.as_ref().map(|(text, _)| text.clone())
@@ -86,9 +93,7 @@ impl Scene {
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, (String,))> {
         let me = slf.borrow();
         let Some((text, _)) = &me.source else {
-            return Err(value_error(
-                "a scene changed in code (with_params, with_input) cannot be pickled: it pickles as its TOML",
-            ));
+            return Err(value_error("a scene without its TOML cannot be pickled: it pickles as its TOML"));
         };
         let from_toml = slf.get_type().getattr("from_toml")?;
         Ok((from_toml, (text.clone(),)))
@@ -113,9 +118,22 @@ impl Scene {
             }
         };
         let mut model = self.model.clone();
-        apply_overrides(&mut model, &Overrides { t_end, dt, subintervals, step }, "with_params")
-            .map_err(value_error)?;
-        Ok(Scene::changed(model))
+        let checked =
+            apply_overrides(&mut model, &Overrides { t_end, dt, subintervals, step }, "with_params")
+                .map_err(value_error)
+                .map(|()| model);
+        let mut pairs: Vec<(String, toml_edit::Value)> = Vec::new();
+        for (key, v) in [("t_end", t_end), ("dt", dt), ("step", step)] {
+            if let Some(v) = v {
+                pairs.push((format!("analysis.{key}"), v.into()));
+            }
+        }
+        match subintervals {
+            Some(Subintervals::Auto) => pairs.push(("analysis.subintervals".into(), "auto".into())),
+            Some(Subintervals::Count(n)) => pairs.push(("analysis.subintervals".into(), (n as i64).into())),
+            None => {}
+        }
+        self.changed(checked, |text, origin| with_values(text, origin, &pairs))
     }
 
     /// A copy with the input `name` given as samples `(t, value)`: a natural cubic spline
@@ -124,11 +142,14 @@ impl Scene {
     /// (`smooth=False`, a scene's `table`). Every joint that refers to the input follows it.
     #[pyo3(signature = (name, t, value, *, smooth=true))]
     fn with_input(&self, name: &str, t: Vec<f64>, value: Vec<f64>, smooth: bool) -> PyResult<Self> {
-        let input = Input::from_samples(&t, &value, smooth)
-            .map_err(|e| value_error(format!("with_input(\"{name}\"): {}: {}", e.field, e.message)))?;
-        let mut model = self.model.clone();
-        model.replace_input(name, input).map_err(value_error)?;
-        Ok(Scene::changed(model))
+        let checked = Input::from_samples(&t, &value, smooth)
+            .map_err(|e| value_error(format!("with_input(\"{name}\"): {}: {}", e.field, e.message)))
+            .and_then(|input| {
+                let mut model = self.model.clone();
+                model.replace_input(name, input).map_err(value_error)?;
+                Ok(model)
+            });
+        self.changed(checked, |text, origin| with_input_samples(text, origin, name, smooth, &t, &value))
     }
 
     /// The names of the scene's inputs (`[inputs.NAME]`), for `with_input`.

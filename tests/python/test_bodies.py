@@ -44,3 +44,15 @@ def test_sampled_input_mistakes_are_value_errors_that_say_what_is_wrong():
         scene.with_input("move", [0.0, 1.0], [0.0])
     with pytest.raises(ValueError, match="two samples"):
         scene.with_input("move", [0.0], [0.0])
+
+
+def test_a_scene_given_a_sampled_input_in_code_is_its_toml_and_sweeps():
+    scene = gmsm.Scene.builtin("robot_arm_payload_move").with_params(t_end=0.3)
+    t = np.linspace(0.0, 1.0, 11)
+    sampled = scene.with_input("move", t, 0.5 * t * t)
+    assert 'kind = "spline"' in sampled.toml and sampled.t_end == 0.3
+    direct = gmsm.Simulation(sampled).run(progress=False, estimate_error=False)
+    again = gmsm.Simulation(gmsm.Scene.from_toml(sampled.toml)).run(progress=False, estimate_error=False)
+    assert np.array_equal(direct["tip.y_local"], again["tip.y_local"])
+    table = gmsm.sweep(sampled, grid={"analysis.dt": [0.002, 0.004]})
+    assert len(table) == 2

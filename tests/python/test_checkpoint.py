@@ -34,8 +34,8 @@ def test_a_checkpoint_of_other_settings_or_no_checkpoint_is_refused():
         gmsm.Simulation.resume(other, sim.checkpoint())
     with pytest.raises(ValueError, match="not a gmsm checkpoint"):
         gmsm.Simulation.resume(scene(), b"t,x\n0,1\n")
-    with pytest.raises(ValueError, match="cannot be pickled"):
-        pickle.dumps(gmsm.Simulation(scene().with_params(t_end=0.1)))
+    # A scene changed in code is its TOML too: its simulation pickles.
+    assert pickle.loads(pickle.dumps(gmsm.Simulation(scene().with_params(t_end=0.1)))) is not None
 
 
 INTERRUPTED = r"""

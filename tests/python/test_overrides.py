@@ -41,13 +41,15 @@ def test_a_bad_override_is_a_value_error_that_says_where():
         with pytest.raises(ValueError) as e:
             scene.with_values(values)
         assert says in str(e.value), (values, str(e.value))
-    with pytest.raises(ValueError, match="call with_values first"):
-        scene.with_params(dt=0.001).with_values({"analysis.t_end": 1.0})
+    # Changes made in code are written into the TOML: with_values composes with them.
+    both = scene.with_params(dt=0.001).with_values({"analysis.t_end": 1.0})
+    assert (both.dt, both.t_end) == (0.001, 1.0) and "dt = 0.001" in both.toml
 
 
 def test_a_scene_pickles_as_its_toml():
     scene = gmsm.Scene.builtin("slider_crank").with_values({"analysis.t_end": 0.1})
     back = pickle.loads(pickle.dumps(scene))
     assert back.toml == scene.toml and back.t_end == 0.1
-    with pytest.raises(ValueError, match="cannot be pickled"):
-        pickle.dumps(scene.with_params(dt=0.001))
+    changed = scene.with_params(dt=0.001, subintervals="auto")
+    back = pickle.loads(pickle.dumps(changed))
+    assert (back.dt, back.subintervals, back.t_end) == (0.001, "auto", 0.1)

@@ -86,6 +86,24 @@ fn an_end_moment_of_two_pi_rolls_the_link_into_a_circle() {
     assert!(x.abs() < 1e-8 && y.abs() < 1e-8);
 }
 
+/// The `deflection` probe at mid-span of a link bent into an arc of angle `θ` by an end moment:
+/// the sagitta `(1 − cos θ/2) L/θ` to the right of the chord, from a half turn to past a full
+/// one, where the ends meet (the chord has no direction there; it was 5 % off).
+#[test]
+fn the_deflection_of_a_link_curled_until_its_ends_meet_is_its_sagitta() {
+    use std::f64::consts::PI;
+    for theta in [PI, 1.5 * PI, 1.98 * PI, 2.0 * PI, 2.4 * PI] {
+        let text = one_link("[0.0, 0.0]", &(theta * 0.01).to_string(), false).replace(
+            "[[probes]]\nname = \"tip\"",
+            "[[probes]]\nname = \"mid\"\nat = { link = \"bar\", u = 0.5 }\nquantities = [\"deflection\"]\n[[probes]]\nname = \"tip\"",
+        );
+        let r = solve_static(&from_toml(&text, "<arc>").unwrap()).unwrap();
+        let (got, sagitta) = (r.probe("mid.deflection").unwrap(), (1.0 - (theta / 2.0).cos()) / theta);
+        eprintln!("arc of {:.2} pi: mid-span deflection {got:.9} against -{sagitta:.9}", theta / PI);
+        assert!((got + sagitta).abs() < 1e-8, "{got} vs -{sagitta}");
+    }
+}
+
 #[test]
 fn axial_tip_force_stretches_by_f_l_over_ea() {
     // EA = 1e3 N: a 2 N pull stretches the 1 m bar by 2 mm, and the tip moves with it.

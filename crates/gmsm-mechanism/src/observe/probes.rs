@@ -52,10 +52,9 @@ pub fn probe_values(model: &Model, config: &impl Configuration, t: f64) -> Vec<f
                 }
                 Quantity::Deflection => {
                     let profile = config.profile(p.point.link);
-                    let (a, b) = (profile.end(false), profile.end(true));
-                    let chord = Vector2::new(b[X] - a[X], b[Y] - a[Y]);
+                    let a = profile.end(false);
                     let from_start = Vector2::new(q[X] - a[X], q[Y] - a[Y]);
-                    let deflection = chord.perp(&from_start) / chord.norm().max(f64::MIN_POSITIVE);
+                    let deflection = deflection_line(profile, spec.props.length).perp(&from_start);
                     // A curved link's unstressed rise above its chord is shape, not deflection.
                     if spec.props.curvature.is_straight() {
                         deflection
@@ -67,6 +66,33 @@ pub fn probe_values(model: &Model, config: &impl Configuration, t: f64) -> Vec<f
         }
     }
     out
+}
+
+/// Below this many link lengths apart, a link's ends no longer define the `deflection` probe's
+/// line alone ([`deflection_line`]); below a tenth of it not at all.
+const CHORD_DEFINES_LINE: f64 = 0.1;
+
+/// The unit direction of the line through a link's start that `deflection` measures from: the
+/// chord from its start to its end, turned end for end where it points against the link's mean
+/// tangent `t̄ = (cos ψ̄, sin ψ̄)`, `ψ̄ = ∫ψ du` (a link curled past a half turn keeps its left
+/// side), and blended into `t̄` as the ends come within [`CHORD_DEFINES_LINE`] of a length of
+/// each other (where they meet the chord has no direction; the mean tangent always has one).
+fn deflection_line(profile: &crate::grid::LinkProfile, length: f64) -> Vector2<f64> {
+    let (a, b) = (profile.end(false), profile.end(true));
+    let chord = Vector2::new(b[X] - a[X], b[Y] - a[Y]);
+    let psi = profile.column(PSI);
+    let mean = crate::grid::simpson(psi.len(), &|k| psi[k]);
+    let tangent = Vector2::new(mean.cos(), mean.sin());
+    let along = if chord.dot(&tangent) < 0.0 { -chord } else { chord };
+    let apart = chord.norm() / length;
+    let full = CHORD_DEFINES_LINE;
+    if apart >= full {
+        return along / chord.norm();
+    }
+    let w = ((apart - 0.1 * full) / (0.9 * full)).clamp(0.0, 1.0);
+    let w = w * w * (3.0 - 2.0 * w);
+    let blended = w * along / chord.norm().max(f64::MIN_POSITIVE) + (1.0 - w) * tangent;
+    blended / blended.norm().max(f64::MIN_POSITIVE)
 }
 
 /// How far `u` of `spec`'s unstressed shape lies off the line through its ends (left positive).

@@ -37,7 +37,7 @@ use std::path::Path;
 
 use self::check::Validator;
 pub use self::error::SceneError;
-pub use self::overrides::{parse_assignment, with_values};
+pub use self::overrides::{parse_assignment, with_input_samples, with_values};
 use self::schema::SceneFile;
 use crate::model::{Model, Overrides, step_following_dt};
 

@@ -31,6 +31,36 @@ pub fn with_values(text: &str, origin: &str, values: &[(String, Value)]) -> Resu
     Ok(doc.to_string())
 }
 
+/// `text` with the input `[inputs.NAME]` replaced by samples: a `spline` through them
+/// (`smooth`) or a `table`, the scene's own kinds, so that a scene given sampled inputs in code
+/// still is its TOML (pickled, swept, edited by `with_values`). The samples are checked when the
+/// text is read.
+pub fn with_input_samples(
+    text: &str,
+    origin: &str,
+    name: &str,
+    smooth: bool,
+    t: &[f64],
+    value: &[f64],
+) -> Result<String, SceneError> {
+    let mut doc: DocumentMut = text.parse().map_err(|e: toml_edit::TomlError| SceneError::Parse {
+        file: origin.into(),
+        message: e.to_string(),
+    })?;
+    let path = format!("inputs.{name}");
+    let inputs = doc.get_mut("inputs").and_then(Item::as_table_like_mut);
+    let Some(inputs) = inputs.filter(|i| i.contains_key(name)) else {
+        return Err(failed(origin, &path, format!("the scene has no input \"{name}\"")));
+    };
+    let numbers = |v: &[f64]| Item::Value(Value::Array(v.iter().copied().collect()));
+    let mut table = toml_edit::Table::new();
+    table.insert("kind", Item::Value(Value::from(if smooth { "spline" } else { "table" })));
+    table.insert("t", numbers(t));
+    table.insert("value", numbers(value));
+    inputs.insert(name, Item::Table(table));
+    Ok(doc.to_string())
+}
+
 /// A `KEY=VALUE` assignment (the command line's `--set`): the value as TOML (`0.45`,
 /// `"steel"`, `[0.0, 1.0]`, `true`), or a bare word taken as a string (`steel`).
 pub fn parse_assignment(arg: &str) -> Result<(String, Value), String> {

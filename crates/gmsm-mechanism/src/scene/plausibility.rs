@@ -1,6 +1,7 @@
 //! Values that are valid but implausible in SI units, nearly always unit mistakes: a link of
 //! 500 m (meant mm), `angle = 90` (meant degrees), E of 70 (meant GPa). They are warnings, not
-//! errors: each names the table and field and says what was likely meant.
+//! errors: each names the table and field and says what was likely meant. A scene in numbers
+//! without units (`[scene] units = "none"`) skips the SI scales.
 //!
 //! The bounds hold every real solid and planar mechanism, from foams and gels to tungsten, from a
 //! micro-flexure to a crane boom, and no shipped or documented scene crosses them.
@@ -8,7 +9,7 @@
 use std::f64::consts::TAU;
 
 use super::check::Validator;
-use super::schema::{LinkDef, MaterialDef, SceneFile};
+use super::schema::{LinkDef, MaterialDef, SceneFile, Units};
 use crate::model::{LinkSpec, Model};
 
 /// Link lengths, m: 10 µm to 100 m.
@@ -29,15 +30,19 @@ impl Validator<'_> {
     /// The warnings of a scene that validated into `model`.
     pub(super) fn warnings(&self, raw: &SceneFile, model: &Model) -> Vec<String> {
         let mut out = Vec::new();
+        // Numbers without units have no SI scale to check; angles and slenderness still apply.
+        let si = raw.scene.units == Units::Si;
         for (i, (l, spec)) in raw.links.iter().zip(&model.links).enumerate() {
-            link_warnings(&mut out, raw, i, l, spec);
+            link_warnings(&mut out, raw, i, l, spec, si);
         }
-        for (name, m) in &raw.materials {
-            material_warnings(&mut out, name, m);
+        if si {
+            for (name, m) in &raw.materials {
+                material_warnings(&mut out, name, m);
+            }
         }
         let g = model.analysis.gravity;
         let magnitude = g[0].hypot(g[1]);
-        if magnitude > 0.0 && !(GRAVITY.0..=GRAVITY.1).contains(&magnitude) {
+        if si && magnitude > 0.0 && !(GRAVITY.0..=GRAVITY.1).contains(&magnitude) {
             out.push(warning(
                 "analysis",
                 "gravity",
@@ -53,9 +58,9 @@ impl Validator<'_> {
 
 /// A link's warnings: a length in other units, an angle in degrees, a section too thick to be
 /// slender.
-fn link_warnings(out: &mut Vec<String>, raw: &SceneFile, i: usize, l: &LinkDef, spec: &LinkSpec) {
+fn link_warnings(out: &mut Vec<String>, raw: &SceneFile, i: usize, l: &LinkDef, spec: &LinkSpec, si: bool) {
     let t = format!("links[{i}] \"{}\"", l.name);
-    if !(LENGTH.0..=LENGTH.1).contains(&l.length) {
+    if si && !(LENGTH.0..=LENGTH.1).contains(&l.length) {
         let meant = if l.length > LENGTH.1 { "a length in mm given as m?" } else { "a length in µm?" };
         out.push(warning(
             &t,

@@ -91,6 +91,18 @@ pub(super) struct SceneMeta {
     pub(super) name: String,
     #[serde(default)]
     pub(super) description: String,
+    #[serde(default)]
+    pub(super) units: Units,
+}
+
+/// What the scene's numbers are in: SI (checked for the unit mistakes of
+/// `plausibility.rs`), or consistent numbers without units (`E = 1`, `L = 1`: not checked).
+#[derive(Debug, Default, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub(super) enum Units {
+    #[default]
+    Si,
+    None,
 }
 
 #[derive(Debug, Default, Deserialize)]

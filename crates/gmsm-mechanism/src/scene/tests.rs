@@ -592,7 +592,14 @@ fn values_that_look_like_unit_mistakes_warn_and_name_the_field_and_the_likely_in
         let all = m.warnings.join("\n");
         assert_eq!(m.warnings.len(), 1, "{all}");
         assert_mentions(&all, &parts);
+        // In numbers without units only the angle and the slenderness are checked.
+        let unit_free = text.replacen("[scene]", "[scene]\nunits = \"none\"", 1);
+        let m = from_toml(&unit_free, "units.toml").unwrap_or_else(|e| panic!("{e}"));
+        let expected = usize::from(parts[1] == "angle" || parts[1] == "section");
+        assert_eq!(m.warnings.len(), expected, "units = none, {from} -> {to}: {:?}", m.warnings);
     }
+    let wrong = cantilever.replacen("[scene]", "[scene]\nunits = \"cm\"", 1);
+    assert_mentions(&from_toml(&wrong, "units.toml").unwrap_err().to_string(), &["units", "si", "none"]);
 }
 
 /// A dynamic scene that gives no `step` has one that follows `dt`, here and under an override
