@@ -164,6 +164,7 @@ pub fn static_summary(name: &str, r: &StaticResult) -> String {
 /// The modes as a table: number, kind, ω², frequency; then the equilibrium's stability.
 pub fn modes_summary(r: &ModesResult) -> String {
     let mut out = format!("{}: {} modes in {:.1} ms\n", r.scene, r.modes.len(), 1e3 * r.wall_time);
+    let _ = writeln!(out, "  about              {}", r.linearised_about);
     let _ =
         writeln!(out, "  {:>4}  {:<9} {:>16} {:>16}", "mode", "kind", "omega^2 (1/s^2)", "frequency (Hz)");
     for (i, m) in r.modes.iter().enumerate() {
@@ -184,6 +185,9 @@ pub fn modes_summary(r: &ModesResult) -> String {
             "  warning: {} complex omega^2 (a non-conservative load: follower or pressure); they are not listed",
             r.complex
         );
+    }
+    for note in &r.notes {
+        let _ = writeln!(out, "  note: {note}");
     }
     out
 }

@@ -29,7 +29,8 @@ pub(crate) fn solve_static(py: Python<'_>, scene: &Scene) -> PyResult<PyStaticRe
 
 /// The `count` lowest natural modes about the scene's static equilibrium (loads, holds and
 /// gravity applied): `{"scene", "modes": [{"omega2", "frequency", "kind", "shapes": [{"link",
-/// "u", "dx", "dy", "dpsi"}]}], "frequencies", "unstable", "complex", "wall_time"}`. Frequencies
+/// "u", "dx", "dy", "dpsi"}]}], "frequencies", "unstable", "complex", "linearised_about",
+/// "notes" (when there are any), "wall_time"}`. Frequencies
 /// in Hz (negative: an unstable direction's growth rate over 2π), `kind` "elastic", "rigid" or
 /// "unstable", `unstable` the equilibrium's count of unstable directions.
 #[pyfunction]

@@ -100,6 +100,9 @@ def test_a_floating_beam_has_three_rigid_modes_then_free_free_frequencies():
     rho_a = 7850.0 * 0.02 * 0.002
     exact = 4.730040744862704**2 * math.sqrt(ei / (rho_a * 0.5**4)) / (2 * math.pi)
     assert abs(res["frequencies"][3] - exact) < 1e-7 * exact
+    assert res["linearised_about"].startswith("the static equilibrium at t = 0") and "notes" not in res
+    spinning = gmsm.modes(gmsm.Scene.builtin("spin_up"), 1)
+    assert any("about rest" in n for n in spinning["notes"])
 
 
 def test_a_path_scales_only_its_named_loads_from_python():

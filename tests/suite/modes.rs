@@ -311,3 +311,54 @@ fn many_subintervals_keep_the_stability_count_bounded_or_say_why_not() {
     let refused = natural_modes(&m, 3).unwrap_err().to_string();
     assert!(refused.contains("analysis.subintervals"), "{refused}");
 }
+
+/// A stiff bar hanging from a pin swings at `ω² = 3g/2L` (a uniform bar's pendulum): a rigid
+/// motion restored by gravity, labelled "rigid", not "elastic"; its bending modes are elastic.
+/// What the modes are about is stated, and a scene whose drive turns its hub says that its
+/// modes about rest are not those of the rotation.
+#[test]
+fn a_pendulum_swing_is_a_rigid_mode_and_a_spinning_scene_says_its_modes_are_about_rest() {
+    let text = r#"
+[scene]
+name = "hanging"
+[analysis]
+kind = "static"
+gravity = [0.0, -9.81]
+[materials.steel]
+E = 200e9
+rho = 7850.0
+[sections.bar]
+rectangle = { b = 0.02, t = 0.01 }
+[[links]]
+name = "bar"
+length = 0.5
+material = "steel"
+section = "bar"
+start = [0.0, 0.0]
+angle = -1.5707963267948966
+[[joints]]
+name = "pivot"
+kind = "ground"
+ends = ["bar.start"]
+rotation = "free"
+[[joints]]
+name = "tip"
+kind = "free"
+ends = ["bar.end"]
+"#;
+    let r = natural_modes(&gmsm_mechanism::scene::from_toml(text, "<hanging>").unwrap(), 3).unwrap();
+    let swing = 3.0 * 9.81 / (2.0 * 0.5);
+    eprintln!("hanging bar: {:?}", r.modes.iter().map(|m| (m.omega2, m.kind)).collect::<Vec<_>>());
+    assert_eq!(r.modes[0].kind, ModeKind::Rigid);
+    assert!((r.modes[0].omega2 / swing - 1.0).abs() < 1e-4, "{} vs {swing}", r.modes[0].omega2);
+    assert!(r.modes[1..].iter().all(|m| m.kind == ModeKind::Elastic));
+    assert!(r.linearised_about.contains("static equilibrium at t = 0") && r.notes.is_empty());
+    let spin = natural_modes(&gmsm_mechanism::builtin::load("spin_up").unwrap(), 2).unwrap();
+    assert!(
+        spin.notes.iter().any(|n| n.contains("input \"phi\"") && n.contains("about rest")),
+        "{:?}",
+        spin.notes
+    );
+    let held = natural_modes(&gmsm_mechanism::builtin::load("four_bar").unwrap(), 1).unwrap();
+    assert!(held.linearised_about.contains("holds"), "{}", held.linearised_about);
+}

@@ -416,7 +416,11 @@ pub fn natural_modes(model: &Model, count: usize) -> Result<ModesResult, SimErro
     for (s, z) in polished.iter().take(count) {
         let shapes = shape(model, &mut lin, &eq, *s, z).map_err(SimError::Setup)?;
         let frequency = s.signum() * s.abs().sqrt() / std::f64::consts::TAU;
-        modes.push(Mode { omega2: *s, frequency, kind: kind(*s, s_ref), shapes });
+        let kind = match kind(*s, s_ref) {
+            ModeKind::Elastic if elastic_share(model, &shapes, *s) < RIGID_MOTION => ModeKind::Rigid,
+            k => k,
+        };
+        modes.push(Mode { omega2: *s, frequency, kind, shapes });
     }
     Ok(ModesResult {
         scene: model.name.clone(),
@@ -424,6 +428,75 @@ pub fn natural_modes(model: &Model, count: usize) -> Result<ModesResult, SimErro
         unstable,
         complex,
         stopped,
+        linearised_about: about(model),
+        notes: moving_notes(model),
         wall_time: start.elapsed().as_secs_f64(),
     })
+}
+
+/// A mode whose links' strain energy is below this share of its energy `½ ω² Σ ∫ Aρ |δr|²` is
+/// a rigid motion of its links, restored by gravity, loads or springs ([`ModeKind::Rigid`]).
+const RIGID_MOTION: f64 = 1e-3;
+
+/// The share of a mode's energy (`ω²` times its kinetic energy per unit frequency squared,
+/// `½ Σ ∫ Aρ |δr|² L du`) that its elastic links' bending holds, `½ Σ ∫ EI δψ'² / L du`
+/// (`δψ'` per unit `u` from the shape's grid by central differences).
+fn elastic_share(model: &Model, shapes: &[ModeShape], s: f64) -> f64 {
+    let (mut strain, mut inertia) = (0.0, 0.0);
+    for (sh, l) in shapes.iter().zip(&model.links) {
+        let (p, n) = (&l.props, sh.u.len());
+        if n < 3 {
+            continue;
+        }
+        let h = 1.0 / (n - 1) as f64;
+        for k in 0..n {
+            let w = if k == 0 || k == n - 1 { 0.5 * h } else { h };
+            inertia += 0.5 * w * p.rho_a * p.length * (sh.dx[k].powi(2) + sh.dy[k].powi(2));
+            if !p.rigid {
+                let (a, b) = (k.saturating_sub(1), (k + 1).min(n - 1));
+                let curvature = (sh.dpsi[b] - sh.dpsi[a]) / ((b - a) as f64 * h);
+                strain += 0.5 * w * p.ei / p.length * curvature * curvature;
+            }
+        }
+    }
+    if s <= 0.0 || inertia <= 0.0 { 1.0 } else { strain / (s * inertia) }
+}
+
+/// What the modes are about: the static equilibrium at `t = 0`.
+fn about(model: &Model) -> String {
+    let what = if model.holds.is_empty() { "loads and gravity" } else { "loads, gravity and holds" };
+    format!("the static equilibrium at t = 0 ({what} applied; inertia of any motion not)")
+}
+
+/// A note for each input that drives a joint's angle and moves: the modes about rest are not
+/// those of that motion (a spinning hub stiffens its beam).
+fn moving_notes(model: &Model) -> Vec<String> {
+    use crate::model::{GroundRotation, JointKind};
+    let t_end = model.analysis.t_end;
+    let drives = |i: usize| {
+        model
+            .joints
+            .iter()
+            .any(|j| matches!(j.kind, JointKind::Ground { rotation: GroundRotation::Angle(k), .. } if k == i))
+    };
+    model
+        .inputs
+        .iter()
+        .zip(&model.input_names)
+        .enumerate()
+        .filter(|(i, _)| drives(*i))
+        .filter_map(|(_, (input, name))| {
+            let rate = (input.value(t_end) - input.value((t_end - 1e-3 * t_end.max(1e-9)).max(0.0)))
+                / (1e-3 * t_end.max(1e-9));
+            let moves = input.initial_rate() != 0.0 || rate.abs() > 1e-9;
+            (moves && t_end > 0.0).then(|| {
+                format!(
+                    "input \"{name}\" moves the scene (rate {:.4} at t = 0, {rate:.4} at t_end = {t_end}): these modes \
+                     are about rest, not about that motion; a spinning hub stiffens its links (centrifugal \
+                     tension), so its modes in steady rotation are higher, which gmsm modes does not compute yet",
+                    input.initial_rate()
+                )
+            })
+        })
+        .collect()
 }

@@ -10,7 +10,10 @@ use super::csv::csv_number;
 pub enum ModeKind {
     /// A vibration, `ω² > 0`.
     Elastic,
-    /// A motion without stiffness, `ω² = 0`: a free body's, a mechanism's free motion.
+    /// The links move as rigid bodies: without stiffness (`ω² = 0`: a free body's, a
+    /// mechanism's free motion), or restored by gravity, loads or springs and not by the links'
+    /// elasticity (a pendulum's swing: its links' strain energy under a thousandth of the
+    /// mode's).
     Rigid,
     /// `ω² < 0`: a direction in which the equilibrium is unstable.
     Unstable,
@@ -73,6 +76,12 @@ pub struct ModesResult {
     /// good).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub stopped: Option<String>,
+    /// The state the modes are about, in words.
+    pub linearised_about: String,
+    /// What a reader of these modes must know: a scene that moves, whose modes about rest are
+    /// not those of its motion.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub notes: Vec<String>,
     /// Wall time, s (the equilibrium's solve included).
     pub wall_time: f64,
 }
