@@ -4,6 +4,11 @@
 //! - [`elastica_tip_force`]: the inextensible cantilever under a dead tip force perpendicular
 //!   to its undeformed axis, in Bisshopp and Drucker's elliptic-integral form (Q. Appl. Math. 3
 //!   (1945) 272), evaluated with Carlson's symmetric integrals to full double precision.
+//! - [`rotating_beam::rotating_cantilever_frequencies`]: a uniform cantilever spinning about its
+//!   root, its in-plane (lead-lag) or out-of-plane (flap) modes, by an independent shooting
+//!   solve of the classic stiffened-beam equation.
+
+pub mod rotating_beam;
 
 use std::f64::consts::FRAC_PI_2;
 

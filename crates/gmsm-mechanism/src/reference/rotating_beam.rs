@@ -1,0 +1,106 @@
+//! The natural frequencies of a uniform Euler–Bernoulli cantilever spinning at `Ω` about an
+//! axis through its root, in the frame that turns with it: the textbook equation
+//!
+//! `EI w'''' − (T w')' = ρA (ω² + c Ω²) w`,  `T(x) = ρA Ω² (L² − x²) / 2`,
+//!
+//! with `c = 1` for motion in the plane of rotation (lead-lag: the centrifugal force softens as
+//! well as its tension stiffens) and `c = 0` out of it (flap). It leaves out the Coriolis
+//! coupling of axial and transverse motion, and the axial stretch. Solved independently of the
+//! crate's shooting machinery: the state `(w, w', EI w'', (EI w'')' − T w')` marched by RK4 from
+//! the clamped root with the two free root values as unit vectors, `det` of the tip's moment and
+//! shear (both zero at a free tip) as the characteristic function of `ω²`, scanned and bisected.
+//! The validation target of modes about steady rotation.
+
+/// Motion in the plane of rotation (what a planar scene models) or out of it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Plane {
+    /// In the plane of rotation: `c = 1`.
+    LeadLag,
+    /// Out of it: `c = 0`.
+    Flap,
+}
+
+/// RK4 steps along the beam: fourth order, the frequencies to about 1e-12 relative.
+const STEPS: usize = 2000;
+
+/// `det` of the tip's `(EI w'', shear)` from the root's two unit starts, at `ω²` (per unit
+/// `EI = ρA = L = 1`, speed `lambda = Ω √(ρA L⁴ / EI)`).
+fn tip_determinant(omega2: f64, lambda: f64, plane: Plane) -> f64 {
+    let c = if plane == Plane::LeadLag { 1.0 } else { 0.0 };
+    let rhs = |x: f64, y: [f64; 4]| {
+        let tension = 0.5 * lambda * lambda * (1.0 - x * x);
+        [y[1], y[2], y[3] + tension * y[1], (omega2 + c * lambda * lambda) * y[0]]
+    };
+    let tip = |start: [f64; 4]| {
+        let (mut y, h) = (start, 1.0 / STEPS as f64);
+        for k in 0..STEPS {
+            let x = k as f64 * h;
+            let add = |a: [f64; 4], b: [f64; 4], s: f64| {
+                [a[0] + s * b[0], a[1] + s * b[1], a[2] + s * b[2], a[3] + s * b[3]]
+            };
+            let k1 = rhs(x, y);
+            let k2 = rhs(x + 0.5 * h, add(y, k1, 0.5 * h));
+            let k3 = rhs(x + 0.5 * h, add(y, k2, 0.5 * h));
+            let k4 = rhs(x + h, add(y, k3, h));
+            for i in 0..4 {
+                y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+            }
+        }
+        y
+    };
+    let (a, b) = (tip([0.0, 0.0, 1.0, 0.0]), tip([0.0, 0.0, 0.0, 1.0]));
+    a[2] * b[3] - a[3] * b[2]
+}
+
+/// The `count` lowest dimensionless frequencies `ω √(ρA L⁴ / EI)` of the cantilever spinning at
+/// the dimensionless speed `lambda = Ω √(ρA L⁴ / EI)`, in the rotating frame.
+pub fn rotating_cantilever_frequencies(lambda: f64, plane: Plane, count: usize) -> Vec<f64> {
+    let det = |omega: f64| tip_determinant(omega * omega, lambda, plane);
+    let mut out = Vec::new();
+    // ω upwards in steps of 0.02 (neighbouring modes are at least about 2 apart), each sign
+    // change bisected to rounding.
+    let (mut w, mut f) = (1e-3, det(1e-3));
+    while out.len() < count {
+        let next = w + 0.02;
+        let g = det(next);
+        if f.signum() != g.signum() {
+            let (mut lo, mut hi, mut flo) = (w, next, f);
+            while hi - lo > 1e-14 * hi {
+                let mid = 0.5 * (lo + hi);
+                let fm = det(mid);
+                if fm.signum() == flo.signum() {
+                    (lo, flo) = (mid, fm);
+                } else {
+                    hi = mid;
+                }
+            }
+            out.push(0.5 * (lo + hi));
+        }
+        (w, f) = (next, g);
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// At rest: the cantilever's `(β L)²` (1.8751², 4.6941², 7.8548²). Spinning, flap: Wright,
+    /// Smith, Thresher and Wang's table (J. Appl. Mech. 49 (1982)), 3.6816 at `λ = 1`, 4.1373
+    /// at 2, 4.7973 at 3; lead-lag is flap with `ω²` lowered by `λ²` exactly (the two equations
+    /// differ by that term alone).
+    #[test]
+    fn at_rest_the_cantilever_and_spinning_the_published_flap_frequencies() {
+        let rest = rotating_cantilever_frequencies(0.0, Plane::Flap, 3);
+        for (got, beta) in rest.iter().zip([1.875104068711961, 4.694091132974175, 7.854757438237613]) {
+            assert!((got / (beta * beta) - 1.0).abs() < 1e-10, "{got} vs {}", beta * beta);
+        }
+        for (lambda, published) in [(1.0, 3.6816), (2.0, 4.1373), (3.0, 4.7973)] {
+            let flap = rotating_cantilever_frequencies(lambda, Plane::Flap, 1)[0];
+            let lag = rotating_cantilever_frequencies(lambda, Plane::LeadLag, 1)[0];
+            eprintln!("lambda {lambda}: flap {flap:.6} (published {published}), lead-lag {lag:.6}");
+            assert!((flap - published).abs() < 1e-4, "{flap} vs {published}");
+            assert!((lag * lag + lambda * lambda - flap * flap).abs() < 1e-8 * flap * flap);
+        }
+    }
+}
