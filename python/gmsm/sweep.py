@@ -96,7 +96,7 @@ def sweep(
     series_dir: Optional[str] = None,
 ):
     """Runs ``scene`` for every case and returns a pandas DataFrame, one row per case in case
-    order: the case's values (a column per path), then per probe column ``.min``, ``.max``,
+    order: the case's values (a column per path), then per probe and reaction column ``.min``, ``.max``,
     ``.final``, ``.rms``, ``energy.drift``, Newton statistics, ``steps`` (a static scene: its
     outputs and Newton iterations), ``COLUMN.error`` with ``estimate_error=True``, the user
     ``metrics`` (name -> function of the result), ``status`` ("ok" / "failed"), ``message`` and
