@@ -103,4 +103,20 @@ mod tests {
             assert!((lag * lag + lambda * lambda - flap * flap).abs() < 1e-8 * flap * flap);
         }
     }
+
+    /// The paper's spin-up beams at their final speeds (docs/paths-and-modes.md): the first
+    /// in-plane frequency in rotation against the one at rest, 4.1 % and 15.9 % above it.
+    #[test]
+    fn the_spin_up_beams_are_stiffer_spinning() {
+        for (rho_a, ei, l, speed, above) in [
+            (2766.67 * 7.299e-5, 6.895e10 * 8.214e-9, 8.0, 2.0, 0.041),
+            (3000.0 * 4e-4, 7e10 * 1.997e-7, 10.0, 6.0, 0.159),
+        ] {
+            let scale = f64::sqrt(rho_a * l * l * l * l / ei);
+            let rest = rotating_cantilever_frequencies(0.0, Plane::LeadLag, 1)[0] / scale;
+            let spinning = rotating_cantilever_frequencies(speed * scale, Plane::LeadLag, 1)[0] / scale;
+            eprintln!("at {speed} rad/s: {spinning:.4} rad/s spinning, {rest:.4} at rest");
+            assert!((1.0 - rest / spinning - above).abs() < 1e-3, "{rest} vs {spinning}");
+        }
+    }
 }
