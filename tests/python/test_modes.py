@@ -102,7 +102,7 @@ def test_a_floating_beam_has_three_rigid_modes_then_free_free_frequencies():
     assert abs(res["frequencies"][3] - exact) < 1e-7 * exact
     assert res["linearised_about"].startswith("the static equilibrium at t = 0") and "notes" not in res
     spinning = gmsm.modes(gmsm.Scene.builtin("spin_up"), 1)
-    assert any("about rest" in n for n in spinning["notes"])
+    assert spinning["linearised_about"].startswith("the steady rotation at 2.000000 rad/s")
 
 
 def test_a_path_scales_only_its_named_loads_from_python():

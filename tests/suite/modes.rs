@@ -314,8 +314,8 @@ fn many_subintervals_keep_the_stability_count_bounded_or_say_why_not() {
 
 /// A stiff bar hanging from a pin swings at `ω² = 3g/2L` (a uniform bar's pendulum): a rigid
 /// motion restored by gravity, labelled "rigid", not "elastic"; its bending modes are elastic.
-/// What the modes are about is stated, and a scene whose drive turns its hub says that its
-/// modes about rest are not those of the rotation.
+/// What the modes are about is stated, and a scene whose drive ends turning steadily is
+/// linearised about that rotation.
 #[test]
 fn a_pendulum_swing_is_a_rigid_mode_and_a_spinning_scene_says_its_modes_are_about_rest() {
     let text = r#"
@@ -354,11 +354,41 @@ ends = ["bar.end"]
     assert!(r.modes[1..].iter().all(|m| m.kind == ModeKind::Elastic));
     assert!(r.linearised_about.contains("static equilibrium at t = 0") && r.notes.is_empty());
     let spin = natural_modes(&gmsm_mechanism::builtin::load("spin_up").unwrap(), 2).unwrap();
-    assert!(
-        spin.notes.iter().any(|n| n.contains("input \"phi\"") && n.contains("about rest")),
-        "{:?}",
-        spin.notes
-    );
+    assert!(spin.linearised_about.contains("steady rotation at 2.000000 rad/s"), "{}", spin.linearised_about);
     let held = natural_modes(&gmsm_mechanism::builtin::load("four_bar").unwrap(), 1).unwrap();
     assert!(held.linearised_about.contains("holds"), "{}", held.linearised_about);
+}
+
+/// Modes about a steady rotation: the spin-up beam (the paper's Case 1 section) turned at a
+/// constant speed from t = 0, its in-plane frequencies in the turning frame against the
+/// textbook stiffened cantilever solved independently (`reference::rotating_beam`) at three
+/// speeds; a drive still accelerating at t_end has no steady state and is refused.
+#[test]
+fn a_spinning_beams_modes_are_the_stiffened_cantilevers() {
+    use gmsm_mechanism::reference::rotating_beam::{Plane, rotating_cantilever_frequencies};
+    let base = gmsm_mechanism::builtin::text("spin_up").unwrap();
+    let (rho_a, ei, l) = (2766.67 * 7.299e-5, 6.895e10 * 8.214e-9, 8.0f64);
+    let scale = f64::sqrt(rho_a * l.powi(4) / ei);
+    for speed in [0.5, 2.0, 6.0] {
+        let start = base.find("[inputs.phi]").unwrap();
+        let end = start + base[start..].find("\n\n").unwrap();
+        let text = format!("{}[inputs.phi]\nkind = \"ramp\"\nrate = {speed}{}", &base[..start], &base[end..]);
+        // Inextensible, as the textbook equation is (with stretch the two part by 2e-5 at 6 rad/s).
+        let text = text
+            .replace("axial = true", "axial = false")
+            .replace("\"x_local\", \"y_local\", \"e\"", "\"x_local\", \"y_local\"");
+        let r = natural_modes(&gmsm_mechanism::scene::from_toml(&text, "<spinning>").unwrap(), 3).unwrap();
+        let reference = rotating_cantilever_frequencies(speed * scale, Plane::LeadLag, 3);
+        for (m, w) in r.modes.iter().zip(&reference) {
+            let exact = w / scale;
+            let got = m.omega2.sqrt();
+            eprintln!("at {speed} rad/s: {got:.6} rad/s against {exact:.6} ({:+.1e})", got / exact - 1.0);
+            assert!((got / exact - 1.0).abs() < 1e-5, "{got} vs {exact}");
+        }
+        assert!(r.linearised_about.contains("steady rotation"), "{}", r.linearised_about);
+    }
+    let accelerating = base.replace("t_end = 20.0", "t_end = 10.0");
+    let e =
+        natural_modes(&gmsm_mechanism::scene::from_toml(&accelerating, "<spin-up>").unwrap(), 2).unwrap_err();
+    assert!(e.to_string().contains("still changes speed"), "{e}");
 }

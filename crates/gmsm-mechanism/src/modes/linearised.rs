@@ -37,6 +37,9 @@ pub(crate) struct Linearised<'e> {
     q0: Vec<f64>,
     q1: Vec<f64>,
     shift: f64,
+    /// A steady rotation's `Ω²` and hub (rotation.rs): the translational inertia is that of
+    /// `s + Ω²` about the centrifugal equilibrium.
+    spin: Option<(f64, [f64; 2])>,
     /// The start of inverse iteration: a fixed direction nothing is orthogonal to.
     probe: Vec<f64>,
 }
@@ -62,20 +65,27 @@ impl<'e> Linearised<'e> {
     /// [`new`](Self::new) for links of properties `props` (a load step's, scaled).
     pub(crate) fn with_props(props: Vec<LinkProps>, eq: &'e Equilibrium, joints: JointSet) -> Self {
         let links = props.into_iter().map(|p| build_link(p, true)).collect();
-        let stack =
-            |at_end: bool| eq.profiles.iter().flat_map(|p| p.end(at_end).to_vec()).collect::<Vec<_>>();
+        let (q0, q1) = Self::stacked_ends(eq);
         let len = eq.mu.len();
-        let mut me = Self {
-            eq,
-            links,
-            joints,
-            q0: stack(false),
-            q1: stack(true),
-            shift: f64::NAN,
-            probe: spread(len, 1),
-        };
+        let mut me = Self { eq, links, joints, q0, q1, shift: f64::NAN, spin: None, probe: spread(len, 1) };
         me.set_shift(0.0);
         me
+    }
+
+    /// The same about a steady rotation at `speed` about `hub`, `eq` its equilibrium in the
+    /// turning frame (rotation.rs).
+    pub(crate) fn spinning(mut self, speed: f64, hub: [f64; 2]) -> Self {
+        self.spin = Some((speed * speed, hub));
+        self.shift = f64::NAN;
+        self.set_shift(0.0);
+        self
+    }
+
+    /// The equilibrium's stacked states at `u = 0` and `u = 1`.
+    pub(crate) fn stacked_ends(eq: &Equilibrium) -> (Vec<f64>, Vec<f64>) {
+        let stack =
+            |at_end: bool| eq.profiles.iter().flat_map(|p| p.end(at_end).to_vec()).collect::<Vec<_>>();
+        (stack(false), stack(true))
     }
 
     /// Loads the harmonic history for `s = ω²` into links and joints.
@@ -83,10 +93,29 @@ impl<'e> Linearised<'e> {
         if s == self.shift {
             return;
         }
+        let Some((omega2, hub)) = self.spin else {
+            for (link, p) in self.links.iter_mut().zip(&self.eq.profiles) {
+                link.load_harmonic(s, &p.column(X), &p.column(Y), &p.column(PSI));
+            }
+            self.joints.load_harmonic(s, &self.q0, &self.q1);
+            self.shift = s;
+            return;
+        };
+        // Coefficient −(s + Ω²) about (s x_eq + Ω² x_hub) / (s + Ω²): reference −s x_eq − Ω² x_hub.
+        let total = s + omega2;
+        let total = if total == 0.0 { f64::MIN_POSITIVE.sqrt() } else { total };
         for (link, p) in self.links.iter_mut().zip(&self.eq.profiles) {
-            link.load_harmonic(s, &p.column(X), &p.column(Y), &p.column(PSI));
+            let about = |w: Vec<f64>, centre: f64| {
+                w.iter().map(|w| (s * w + omega2 * centre) / total).collect::<Vec<_>>()
+            };
+            link.load_harmonic(
+                total,
+                &about(p.column(X), hub[0]),
+                &about(p.column(Y), hub[1]),
+                &p.column(PSI),
+            );
         }
-        self.joints.load_harmonic(s, &self.q0, &self.q1);
+        self.joints.load_harmonic(total, &self.q0, &self.q1);
         self.shift = s;
     }
 

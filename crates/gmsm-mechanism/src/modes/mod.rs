@@ -18,6 +18,7 @@
 //! rigid-body motions (a free body, a mechanism's free motion).
 
 pub(crate) mod linearised;
+mod rotation;
 
 use std::time::Instant;
 
@@ -402,10 +403,18 @@ pub fn natural_modes(model: &Model, count: usize) -> Result<ModesResult, SimErro
         return Err(SimError::Setup("ask for at least one mode".into()));
     }
     let start = Instant::now();
-    let (eq, _, joints) = find_equilibrium(model, true)?;
-    dense_fits(&eq, "the modes").map_err(SimError::Setup)?;
+    let spin = rotation::steady_spin(model).map_err(SimError::Setup)?;
+    let (rest, _, joints) = find_equilibrium(model, true)?;
+    dense_fits(&rest, "the modes").map_err(SimError::Setup)?;
+    let eq = match &spin {
+        Some(spin) => rotation::rotating_equilibrium(model, &rest, &joints, spin)?,
+        None => rest,
+    };
     let s_ref = scale(model);
     let mut lin = Linearised::new(model, &eq, joints);
+    if let Some(spin) = &spin {
+        lin = lin.spinning(spin.speed, spin.hub);
+    }
     lin.check_regular(s_ref).map_err(SimError::Setup)?;
     let n = model.state_dim();
     let intervals = pencil_intervals(&eq, n, 8 * (count + 4));
@@ -428,8 +437,8 @@ pub fn natural_modes(model: &Model, count: usize) -> Result<ModesResult, SimErro
         unstable,
         complex,
         stopped,
-        linearised_about: about(model),
-        notes: moving_notes(model),
+        linearised_about: about(model, spin.as_ref()),
+        notes: if spin.is_some() { spin_notes(model) } else { moving_notes(model) },
         wall_time: start.elapsed().as_secs_f64(),
     })
 }
@@ -462,14 +471,38 @@ fn elastic_share(model: &Model, shapes: &[ModeShape], s: f64) -> f64 {
     if s <= 0.0 || inertia <= 0.0 { 1.0 } else { strain / (s * inertia) }
 }
 
-/// What the modes are about: the static equilibrium at `t = 0`.
-fn about(model: &Model) -> String {
+/// What the modes are about: the static equilibrium at `t = 0`, or the steady rotation.
+fn about(model: &Model, spin: Option<&rotation::Spin>) -> String {
     let what = if model.holds.is_empty() { "loads and gravity" } else { "loads, gravity and holds" };
-    format!("the static equilibrium at t = 0 ({what} applied; inertia of any motion not)")
+    match spin {
+        Some(s) => format!(
+            "the steady rotation at {:.6} rad/s (input \"{}\" at t_end = {} s) about ({}, {}), in the turning \
+             frame: the centrifugal equilibrium ({what} applied), frequencies as seen turning with the hub",
+            s.speed, s.input, model.analysis.t_end, s.hub[0], s.hub[1]
+        ),
+        None => format!("the static equilibrium at t = 0 ({what} applied; inertia of any motion not)"),
+    }
 }
 
-/// A note for each input that drives a joint's angle and moves: the modes about rest are not
-/// those of that motion (a spinning hub stiffens its beam).
+/// What modes about a steady rotation leave out: the Coriolis force, where it could matter.
+fn spin_notes(model: &Model) -> Vec<String> {
+    let coupled: Vec<&str> = model
+        .links
+        .iter()
+        .filter(|l| l.props.stretch || !l.props.curvature.is_straight())
+        .map(|l| l.name.as_str())
+        .collect();
+    if coupled.is_empty() {
+        return Vec::new();
+    }
+    vec![format!(
+        "the Coriolis force is left out: on links {coupled:?} (stretching or curved) it couples axial and \
+         transverse motion, which these frequencies do not count"
+    )]
+}
+
+/// A note for each input that drives a joint's angle and is moving at `t = 0` or `t_end` without
+/// a steady rotation to linearise about: the modes about rest are not those of that motion.
 fn moving_notes(model: &Model) -> Vec<String> {
     use crate::model::{GroundRotation, JointKind};
     let t_end = model.analysis.t_end;
@@ -492,8 +525,8 @@ fn moving_notes(model: &Model) -> Vec<String> {
             (moves && t_end > 0.0).then(|| {
                 format!(
                     "input \"{name}\" moves the scene (rate {:.4} at t = 0, {rate:.4} at t_end = {t_end}): these modes \
-                     are about rest, not about that motion; a spinning hub stiffens its links (centrifugal \
-                     tension), so its modes in steady rotation are higher, which gmsm modes does not compute yet",
+                     are about rest, not about that motion (a drive that ends turning at a constant speed is \
+                     linearised about that rotation)",
                     input.initial_rate()
                 )
             })

@@ -1,0 +1,110 @@
+//! Modes about a steady rotation: a scene whose angle drive ends turning at a constant speed
+//! `Ω` (a blade on a hub) vibrates, in the frame that turns with the hub, about the equilibrium
+//! of its centrifugal load `Aρ Ω² (r − r_hub)`, and each perturbation `δr` feels
+//! `Aρ (ω² + Ω²) δr` (the centrifugal force softens as well as its tension stiffens). Both
+//! enter through the harmonic inertia of [`Linearised`](super::linearised::Linearised): a
+//! link's translational inertia coefficient is `−(s + Ω²)` with its reference
+//! `(s x_eq + Ω² x_hub) / (s + Ω²)`, so that at the equilibrium the inertia term is the
+//! centrifugal load and its perturbation is `−Aρ (s + Ω²) δx`.
+//!
+//! Left out: the Coriolis force `2Ω × δṙ`, whose harmonic part is imaginary. On straight
+//! inextensible links it acts along the links, where the axial motion is of second order, and
+//! changes no frequency to first order; on stretching or curved links it couples axial and
+//! transverse motion and is not counted here (the output says so). Links with rotary inertia
+//! and lumped bodies or springs are refused for now.
+
+use super::linearised::Linearised;
+use crate::equilibrium::Equilibrium;
+use crate::error::SimError;
+use crate::grid::{LinkProfile, march_profiles};
+use crate::joints::JointSet;
+use crate::link::build_link;
+use crate::model::{GroundRotation, JointKind, Model};
+use gmsm_core::{MultipleShooting, Newton, NewtonOptions};
+
+/// A steady rotation about a hub.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Spin {
+    /// `Ω`, rad/s.
+    pub speed: f64,
+    /// The hub's ground point.
+    pub hub: [f64; 2],
+    /// The input that turns it.
+    pub input: String,
+}
+
+/// The steady rotation the scene's angle drive ends in: `None` when no drive moves or the
+/// drive ends at rest; an error naming the input when it still accelerates at `t_end` (no
+/// steady state to linearise about) or the scene holds what these modes cannot count yet.
+pub(crate) fn steady_spin(model: &Model) -> Result<Option<Spin>, String> {
+    let t_end = model.analysis.t_end;
+    let mut spins = Vec::new();
+    for j in &model.joints {
+        let JointKind::Ground { at, rotation: GroundRotation::Angle(i) } = j.kind else { continue };
+        let (input, name) = (&model.inputs[i], &model.input_names[i]);
+        if t_end <= 0.0 {
+            continue;
+        }
+        let h = 1e-4 * t_end;
+        let rate = |t: f64| (input.value(t + 0.5 * h) - input.value(t - 0.5 * h)) / h;
+        let (end, before) = (rate(t_end - h), rate(t_end - 2.0 * h));
+        if end.abs() <= 1e-9 && before.abs() <= 1e-9 {
+            continue;
+        }
+        if (end - before).abs() > 1e-6 * end.abs().max(1e-9) {
+            return Err(format!(
+                "input \"{name}\" still changes speed at t_end = {t_end} s ({before:.6} then {end:.6} rad/s): \
+                 there is no steady rotation to linearise about; give a t_end where it turns at a constant speed"
+            ));
+        }
+        spins.push(Spin { speed: end, hub: [at.x, at.y], input: name.clone() });
+    }
+    if spins.len() > 1 {
+        return Err("more than one drive turns at t_end: modes about a steady rotation take one hub".into());
+    }
+    let Some(spin) = spins.pop() else { return Ok(None) };
+    if let Some(l) = model.links.iter().find(|l| l.props.rotary_inertia) {
+        return Err(format!(
+            "link \"{}\" keeps rotary inertia: modes about a steady rotation do not count it yet",
+            l.name
+        ));
+    }
+    if model.joints.iter().any(|j| j.body.is_some() || j.spring.is_some()) || !model.springs.is_empty() {
+        return Err("lumped bodies and springs: modes about a steady rotation do not count them yet".into());
+    }
+    Ok(Some(spin))
+}
+
+/// The equilibrium in the frame that turns with the hub: the links under their centrifugal
+/// load, by Newton from the equilibrium at rest `eq`.
+pub(crate) fn rotating_equilibrium(
+    model: &Model,
+    eq: &Equilibrium,
+    joints: &JointSet,
+    spin: &Spin,
+) -> Result<Equilibrium, SimError> {
+    let omega2 = spin.speed * spin.speed;
+    let failed = |e: gmsm_core::Error| {
+        SimError::Setup(format!(
+            "the equilibrium turning at {} rad/s (input \"{}\"): {e}",
+            spin.speed, spin.input
+        ))
+    };
+    let mut links: Vec<_> = model.links.iter().map(|l| build_link(l.props.clone(), true)).collect();
+    for (link, p) in links.iter_mut().zip(&eq.profiles) {
+        let n = p.points();
+        link.load_harmonic(omega2, &vec![spin.hub[0]; n], &vec![spin.hub[1]; n], &p.column(crate::link::PSI));
+    }
+    let mut joints = joints.clone();
+    let (q0, q1) = Linearised::stacked_ends(eq);
+    joints.load_harmonic(omega2, &q0, &q1);
+    let mut mu = eq.mu.clone();
+    let mut newton =
+        Newton::new(NewtonOptions { max_iterations: 40, ..Default::default() }).map_err(failed)?;
+    let mut problem = MultipleShooting::new(&links, &joints, eq.grid.shooting).map_err(failed)?;
+    newton.solve(&mut problem, &mut mu).map_err(failed)?;
+    let mut profiles: Vec<LinkProfile> =
+        model.links.iter().map(|l| LinkProfile::zeros(l.props.dim(), eq.grid.points())).collect();
+    march_profiles(&links, &joints, &eq.grid, &mu, profiles.iter_mut()).map_err(failed)?;
+    Ok(Equilibrium { grid: eq.grid, mu, profiles })
+}
