@@ -504,32 +504,17 @@ fn spin_notes(model: &Model) -> Vec<String> {
 /// A note for each input that drives a joint's angle and is moving at `t = 0` or `t_end` without
 /// a steady rotation to linearise about: the modes about rest are not those of that motion.
 fn moving_notes(model: &Model) -> Vec<String> {
-    use crate::model::{GroundRotation, JointKind};
     let t_end = model.analysis.t_end;
-    let drives = |i: usize| {
-        model
-            .joints
-            .iter()
-            .any(|j| matches!(j.kind, JointKind::Ground { rotation: GroundRotation::Angle(k), .. } if k == i))
-    };
-    model
-        .inputs
-        .iter()
-        .zip(&model.input_names)
-        .enumerate()
-        .filter(|(i, _)| drives(*i))
-        .filter_map(|(_, (input, name))| {
-            let rate = (input.value(t_end) - input.value((t_end - 1e-3 * t_end.max(1e-9)).max(0.0)))
-                / (1e-3 * t_end.max(1e-9));
-            let moves = input.initial_rate() != 0.0 || rate.abs() > 1e-9;
-            (moves && t_end > 0.0).then(|| {
-                format!(
-                    "input \"{name}\" moves the scene (rate {:.4} at t = 0, {rate:.4} at t_end = {t_end}): these modes \
-                     are about rest, not about that motion (a drive that ends turning at a constant speed is \
-                     linearised about that rotation)",
-                    input.initial_rate()
-                )
-            })
+    rotation::drives(model)
+        .into_iter()
+        .filter(|d| d.start != 0.0 || d.end.abs() > 1e-9)
+        .map(|d| {
+            format!(
+                "input \"{}\" moves the scene (rate {:.4} at t = 0, {:.4} at t_end = {t_end}): these modes \
+                 are about rest, not about that motion (a drive that ends turning at a constant speed is \
+                 linearised about that rotation)",
+                d.name, d.start, d.end
+            )
         })
         .collect()
 }

@@ -33,21 +33,50 @@ pub(crate) struct Spin {
     pub input: String,
 }
 
+/// An angle-driven ground joint's drive: its input, hub and rates.
+pub(crate) struct Drive<'m> {
+    /// The input's name.
+    pub name: &'m str,
+    /// The joint's ground point.
+    pub hub: [f64; 2],
+    /// The rate at `t = 0`, and by central differences just before `t_end` and a step before.
+    pub start: f64,
+    pub end: f64,
+    pub before: f64,
+}
+
+/// Every angle drive of a dynamic scene (none when `t_end` is 0).
+pub(crate) fn drives(model: &Model) -> Vec<Drive<'_>> {
+    let t_end = model.analysis.t_end;
+    if t_end <= 0.0 {
+        return Vec::new();
+    }
+    let h = 1e-4 * t_end;
+    model
+        .joints
+        .iter()
+        .filter_map(|j| {
+            let JointKind::Ground { at, rotation: GroundRotation::Angle(i) } = j.kind else { return None };
+            let input = &model.inputs[i];
+            let rate = |t: f64| (input.value(t + 0.5 * h) - input.value(t - 0.5 * h)) / h;
+            Some(Drive {
+                name: &model.input_names[i],
+                hub: [at.x, at.y],
+                start: input.initial_rate(),
+                end: rate(t_end - h),
+                before: rate(t_end - 2.0 * h),
+            })
+        })
+        .collect()
+}
+
 /// The steady rotation the scene's angle drive ends in: `None` when no drive moves or the
 /// drive ends at rest; an error naming the input when it still accelerates at `t_end` (no
 /// steady state to linearise about) or the scene holds what these modes cannot count yet.
 pub(crate) fn steady_spin(model: &Model) -> Result<Option<Spin>, String> {
     let t_end = model.analysis.t_end;
     let mut spins = Vec::new();
-    for j in &model.joints {
-        let JointKind::Ground { at, rotation: GroundRotation::Angle(i) } = j.kind else { continue };
-        let (input, name) = (&model.inputs[i], &model.input_names[i]);
-        if t_end <= 0.0 {
-            continue;
-        }
-        let h = 1e-4 * t_end;
-        let rate = |t: f64| (input.value(t + 0.5 * h) - input.value(t - 0.5 * h)) / h;
-        let (end, before) = (rate(t_end - h), rate(t_end - 2.0 * h));
+    for Drive { name, hub, end, before, .. } in drives(model) {
         if end.abs() <= 1e-9 && before.abs() <= 1e-9 {
             continue;
         }
@@ -57,7 +86,7 @@ pub(crate) fn steady_spin(model: &Model) -> Result<Option<Spin>, String> {
                  there is no steady rotation to linearise about; give a t_end where it turns at a constant speed"
             ));
         }
-        spins.push(Spin { speed: end, hub: [at.x, at.y], input: name.clone() });
+        spins.push(Spin { speed: end, hub, input: name.to_string() });
     }
     if spins.len() > 1 {
         return Err("more than one drive turns at t_end: modes about a steady rotation take one hub".into());

@@ -73,8 +73,7 @@ impl Simulation {
         let h = self.problem.dt;
         let (p, q) = self.problem.scheme.smooth_offsets();
         let constrained = constrained_part(&self.problem.model, &self.problem.joints, &self.state, jerk)?;
-        let links = self.state.links.iter_mut().flat_map(|s| [&mut s.x, &mut s.y, &mut s.psi]);
-        for (f, j) in links.chain(self.state.lumped.iter_mut()).zip(&constrained) {
+        for (f, j) in self.state.fields_mut().zip(&constrained) {
             for ((v, a), j) in f.v.iter_mut().zip(&mut f.a).zip(j) {
                 *v += p * h * h * j;
                 *a += q * h * j;

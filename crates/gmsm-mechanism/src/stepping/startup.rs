@@ -196,8 +196,7 @@ impl Simulation {
     /// The accelerations at `t = 0` (and `a` with them) from arrays in the order of
     /// [`history_arrays`](Self::history_arrays).
     fn set_accelerations(&mut self, acc: Vec<Vec<f64>>) {
-        let links = self.state.links.iter_mut().flat_map(|s| [&mut s.x, &mut s.y, &mut s.psi]);
-        for (f, acc) in links.chain(self.state.lumped.iter_mut()).zip(acc) {
+        for (f, acc) in self.state.fields_mut().zip(acc) {
             f.a.clone_from(&acc);
             f.acc = acc;
         }
@@ -231,8 +230,7 @@ impl Simulation {
 
     /// One history array of every field: the links' x, y, ψ, then the lumped coordinates.
     pub(super) fn history_arrays(&self, of: fn(&Field) -> &Vec<f64>) -> Vec<Vec<f64>> {
-        let links = self.state.links.iter().flat_map(|s| [&s.x, &s.y, &s.psi]);
-        links.chain(&self.state.lumped).map(|f| of(f).clone()).collect()
+        self.state.fields().map(|f| of(f).clone()).collect()
     }
 
     /// The pre-step's length: shorter than the first release sub-step, `Δt/2^(m+3)`, so that the

@@ -171,6 +171,17 @@ impl RunState {
         self.lumped = lumped.values(&q0, &q1, &[]).into_iter().map(|w| Field::at_rest(vec![w])).collect();
     }
 
+    /// Every history field: each link's x, y and ψ, then the lumped coordinates (the order of
+    /// the start-up's history arrays).
+    pub(super) fn fields(&self) -> impl Iterator<Item = &Field> {
+        self.links.iter().flat_map(|s| [&s.x, &s.y, &s.psi]).chain(&self.lumped)
+    }
+
+    /// [`fields`](Self::fields), to change.
+    pub(super) fn fields_mut(&mut self) -> impl Iterator<Item = &mut Field> {
+        self.links.iter_mut().flat_map(|s| [&mut s.x, &mut s.y, &mut s.psi]).chain(self.lumped.iter_mut())
+    }
+
     /// The profiles, in link order.
     pub(super) fn profiles_mut(&mut self) -> impl Iterator<Item = &mut LinkProfile> {
         self.links.iter_mut().map(|s| &mut s.profile)
