@@ -392,3 +392,44 @@ fn a_spinning_beams_modes_are_the_stiffened_cantilevers() {
         natural_modes(&gmsm_mechanism::scene::from_toml(&accelerating, "<spin-up>").unwrap(), 2).unwrap_err();
     assert!(e.to_string().contains("still changes speed"), "{e}");
 }
+
+/// The Coriolis force in modes about a steady rotation: the spin-up beam made soft in stretch
+/// (`I` raised so that `EA L²/EI = 60`, its first axial frequency about 3.4 times its first
+/// in-plane one), turned at `λ = Ω √(ρA L⁴/EI) = 1` and 3, with rotary inertia and without:
+/// its lowest two frequencies (an in-plane and an axial one) against the extensible beam solved
+/// independently with the Coriolis force (`reference::rotating_beam`), which lowers the first
+/// by 1.3 % and 11 % (without it they would be that far off).
+#[test]
+fn a_spinning_beam_soft_in_stretch_feels_the_coriolis_force() {
+    use gmsm_mechanism::reference::rotating_beam::{Extensible, rotating_extensible_frequencies};
+    let base = gmsm_mechanism::builtin::text("spin_up").unwrap();
+    let alpha = 60.0;
+    let (rho_a, e, area, l) = (2766.67 * 7.299e-5, 6.895e10, 7.299e-5, 8.0f64);
+    let inertia = area * l * l / alpha;
+    let scale = f64::sqrt(rho_a * l.powi(4) / (e * inertia));
+    for (lambda, rotary_inertia) in [(1.0, false), (3.0, false), (3.0, true)] {
+        let speed = lambda / scale;
+        let start = base.find("[inputs.phi]").unwrap();
+        let end = start + base[start..].find("\n\n").unwrap();
+        let mut text =
+            format!("{}[inputs.phi]\nkind = \"ramp\"\nrate = {speed}{}", &base[..start], &base[end..])
+                .replace("I = 8.214e-9", &format!("I = {inertia:e}"));
+        if rotary_inertia {
+            text = text.replace("axial = true", "axial = true\nrotary_inertia = true");
+        }
+        let r = natural_modes(&gmsm_mechanism::scene::from_toml(&text, "<soft>").unwrap(), 2).unwrap();
+        let beam = Extensible { lambda, alpha, coriolis: true, rotary_inertia };
+        let with = rotating_extensible_frequencies(beam, 2);
+        let without = rotating_extensible_frequencies(Extensible { coriolis: false, ..beam }, 1)[0];
+        for (m, w) in r.modes.iter().zip(&with) {
+            let (got, exact) = (m.omega2.sqrt() * scale, *w);
+            eprintln!(
+                "lambda {lambda}, rotary inertia {rotary_inertia}: {got:.8} against {exact:.8} ({:+.1e}); \
+                 without the Coriolis force {without:.6}",
+                got / exact - 1.0
+            );
+            assert!((got / exact - 1.0).abs() < 1e-8, "{got} vs {exact}");
+        }
+        assert!(r.notes.iter().any(|n| n.contains("Coriolis force is counted")), "{:?}", r.notes);
+    }
+}

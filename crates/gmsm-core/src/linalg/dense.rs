@@ -53,19 +53,8 @@ impl DenseLu {
             log += d.abs().ln();
             sign *= d.signum();
         }
-        // The permutation's parity, by its cycles.
-        let forward = self.lu.P().arrays().0;
-        let mut seen = vec![false; n];
-        for start in 0..n {
-            let (mut k, mut length) = (start, 0);
-            while !seen[k] {
-                seen[k] = true;
-                k = forward[k];
-                length += 1;
-            }
-            if length > 0 && length % 2 == 0 {
-                sign = -sign;
-            }
+        if permutation_is_odd(self.lu.P().arrays().0) {
+            sign = -sign;
         }
         (log, sign)
     }
@@ -79,6 +68,50 @@ impl DenseLu {
     pub fn solve(&self, rhs: MatRef<'_, f64>) -> Mat<f64> {
         self.lu.solve(rhs)
     }
+}
+
+/// `det (A + i B)` of a square complex matrix given by its real and imaginary parts, as
+/// `(ln |det|, arg det)` (partially pivoted LU; `ln |det| = −∞` when a pivot is zero or not
+/// finite). For the modes about a steady rotation, whose Coriolis force makes the harmonic
+/// problem complex: its determinant's zeros are the frequencies.
+pub fn complex_log_det(re: MatRef<'_, f64>, im: MatRef<'_, f64>) -> (f64, f64) {
+    let n = re.nrows();
+    let a = Mat::<faer::c64>::from_fn(n, n, |i, j| faer::c64::new(re[(i, j)], im[(i, j)]));
+    let lu = a.partial_piv_lu();
+    let u = lu.U();
+    let (mut log, mut arg) = (0.0, 0.0);
+    for i in 0..n {
+        let d = u[(i, i)];
+        let size = d.norm();
+        if size == 0.0 || !size.is_finite() {
+            return (f64::NEG_INFINITY, 0.0);
+        }
+        log += size.ln();
+        arg += d.im.atan2(d.re);
+    }
+    if permutation_is_odd(lu.P().arrays().0) {
+        arg += std::f64::consts::PI;
+    }
+    (log, arg.rem_euclid(std::f64::consts::TAU))
+}
+
+/// Whether the permutation `forward` is odd, by its cycles.
+fn permutation_is_odd(forward: &[usize]) -> bool {
+    let n = forward.len();
+    let mut seen = vec![false; n];
+    let mut odd = false;
+    for start in 0..n {
+        let (mut k, mut length) = (start, 0);
+        while !seen[k] {
+            seen[k] = true;
+            k = forward[k];
+            length += 1;
+        }
+        if length > 0 && length % 2 == 0 {
+            odd = !odd;
+        }
+    }
+    odd
 }
 
 /// The dense backend of [`LinearSolver`](super::LinearSolver): the matrix scattered from its
@@ -155,4 +188,23 @@ pub fn least_norm_solution(
     let tol = 1e-10 * svd.singular_values.max();
     let y = svd.solve(&b, tol).map_err(|e| Error::Factorisation(format!("the SVD solve failed: {e}")))?;
     Ok((&l_inv_t * y).iter().copied().collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `det [[1, i], [2i, 3]] = 3 + 2` and `det [[0, 1 + i], [2, 1]] = −2 − 2i` (a row swap).
+    #[test]
+    fn a_complex_determinant_has_its_modulus_and_argument() {
+        for (re, im, det) in [
+            ([[1.0, 0.0], [0.0, 3.0]], [[0.0, 1.0], [2.0, 0.0]], (5.0f64, 0.0f64)),
+            ([[0.0, 1.0], [2.0, 1.0]], [[0.0, 1.0], [0.0, 0.0]], (-2.0, -2.0)),
+        ] {
+            let (re, im) = (Mat::from_fn(2, 2, |i, j| re[i][j]), Mat::from_fn(2, 2, |i, j| im[i][j]));
+            let (log, arg) = complex_log_det(re.as_ref(), im.as_ref());
+            let (x, y) = (log.exp() * arg.cos(), log.exp() * arg.sin());
+            assert!((x - det.0).abs() < 1e-14 && (y - det.1).abs() < 1e-14, "{x} + {y} i vs {det:?}");
+        }
+    }
 }

@@ -23,7 +23,7 @@ mod sparse;
 use faer::Mat;
 
 pub use self::bordered::dot;
-pub use self::dense::{DenseLu, least_norm_solution};
+pub use self::dense::{DenseLu, complex_log_det, least_norm_solution};
 pub use self::kind::{AUTO_BORDERED_MAX_BLOCK, AUTO_DENSE_MAX, LinearSolverKind};
 pub use self::pattern::PatternMatrix;
 use self::{bordered::BorderedLu, dense::DenseBackend, equilibrated::Equilibrated, sparse::SparseLu};

@@ -75,6 +75,15 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
         p0 + (p1 - p0) * u
     }
 
+    /// `Aρ(u)`.
+    #[inline(always)]
+    fn rho_a(&self, u: f64) -> f64 {
+        match self.props.taper {
+            None => self.props.rho_a,
+            Some(t) => self.props.rho_a * t.area_ratio(u),
+        }
+    }
+
     /// `Iρ(u)`.
     #[inline(always)]
     fn rho_i(&self, u: f64) -> f64 {
@@ -91,10 +100,7 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
         let l = p.length;
         let (mut dh, mut dnu) = (0.0, 0.0);
         let mut dstiff = 0.0;
-        let rho_a = match p.taper {
-            None => p.rho_a,
-            Some(t) => p.rho_a * t.area_ratio(u),
-        };
+        let rho_a = self.rho_a(u);
         if DY {
             let t = &self.inertia;
             let k = t.index(u);
@@ -130,7 +136,7 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
         if RO {
             let t = &self.inertia;
             let k = t.index(u);
-            curv += self.rho_i(u) * (t.ca * q[PSI] - t.rpsi[k]);
+            curv += self.rho_i(u) * (t.ca_psi * q[PSI] - t.rpsi[k]);
         }
         let (dh, dnu, _) = self.force_rates(u, q, s, c);
         dq[PSI] = self.slope_at(u) * q[DPSI];
@@ -167,7 +173,7 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
         }
         let mut d_curv_dpsi = sf * (nu * s + h * c);
         if RO {
-            d_curv_dpsi += self.rho_i(u) * self.inertia.ca;
+            d_curv_dpsi += self.rho_i(u) * self.inertia.ca_psi;
         }
         let mut t = Tangent {
             psi_slope: self.slope_at(u),
@@ -368,7 +374,7 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
         }
         let t = &mut self.inertia;
         let points = x.w.len();
-        (t.ca, t.cv, t.per_unit) = (c.ca, c.cv, (points - 1) as f64);
+        (t.ca, t.ca_psi, t.cv, t.per_unit) = (c.ca, c.ca, c.cv, (points - 1) as f64);
         for (v, used) in
             [(&mut t.rx, true), (&mut t.ry, true), (&mut t.rpsi, RO), (&mut t.sx, DA), (&mut t.sy, DA)]
         {
@@ -389,19 +395,35 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
         }
     }
 
-    fn load_harmonic(&mut self, s: f64, x: &[f64], y: &[f64], psi: &[f64]) {
+    fn load_harmonic(&mut self, s: f64, s_rotary: f64, x: &[f64], y: &[f64], psi: &[f64]) {
         if !DY {
             return;
         }
         let t = &mut self.inertia;
-        (t.ca, t.cv, t.per_unit) = (-s, 0.0, (x.len() - 1) as f64);
-        let at_rest = |w: &[f64]| w.iter().map(|w| -s * w).collect::<Vec<_>>();
-        (t.rx, t.ry) = (at_rest(x), at_rest(y));
+        (t.ca, t.ca_psi, t.cv, t.per_unit) = (-s, -s_rotary, 0.0, (x.len() - 1) as f64);
+        let about = |w: &[f64], s: f64| w.iter().map(|w| -s * w).collect::<Vec<_>>();
+        (t.rx, t.ry) = (about(x, s), about(y, s));
         if RO {
-            t.rpsi = at_rest(psi);
+            t.rpsi = about(psi, s_rotary);
         }
         if DA {
             (t.sx, t.sy) = (vec![0.0; x.len()], vec![0.0; x.len()]);
+        }
+    }
+
+    fn acceleration_gain(&self, u: f64, q: &[f64], gain: &mut [[f64; 2]]) {
+        gain.fill([0.0; 2]);
+        if !DY {
+            return;
+        }
+        // h' and ν' hold L Aρ ẍ and L Aρ ÿ (force_rates); with stretch e'' holds their
+        // component along the tangent.
+        let m = self.props.length * self.rho_a(u);
+        gain[H][0] = m;
+        gain[NU][1] = m;
+        if ST {
+            let (s, c) = libm::sincos(q[PSI]);
+            gain[DE] = [self.l_ea * c * m, self.l_ea * s * m];
         }
     }
 }

@@ -12,6 +12,9 @@ use crate::integrator::{Field, StepCoefficients};
 pub struct InertiaTerms {
     /// Acceleration coefficient `c_a` (∝ 1/Δt²).
     pub(super) ca: f64,
+    /// The rotary inertia's `c_a`: `ca` in a time step; apart about a steady rotation, where
+    /// the translation feels the centrifugal force and the section's turning does not.
+    pub(super) ca_psi: f64,
     /// Velocity coefficient `c_v` (∝ 1/Δt).
     pub(super) cv: f64,
     /// Grid points per unit `u` (`2 m N`): point `k` sits at `u = k / per_unit`.
@@ -48,9 +51,14 @@ pub trait LinkSystem: OdeSystem + Send + Sync {
     /// Loads the history of a time step with coefficients `c` from the integrator's fields
     /// x, y and ψ on the half-step grid (a static link has no history and ignores it).
     fn load_history(&mut self, c: &StepCoefficients, x: &Field, y: &Field, psi: &Field);
-    /// Harmonic motion at `s = ω²` about the positions `x`, `y`, `ψ` on the half-step grid:
-    /// `ẍ = −s (x − x(u))`, likewise y and ψ, undamped. The march from the equilibrium then
-    /// stays on it, and the shooting Jacobian there is the linearised problem with harmonic
-    /// inertia ([`crate::modes`]). A static link has no inertia and ignores it.
-    fn load_harmonic(&mut self, s: f64, x: &[f64], y: &[f64], psi: &[f64]);
+    /// Harmonic motion about the positions `x`, `y`, `ψ` on the half-step grid: `ẍ = −s (x −
+    /// x(u))`, likewise y, and `ψ̈ = −s_rotary (ψ − ψ(u))`, undamped (`s = s_rotary = ω²` about
+    /// an equilibrium at rest). The march from the equilibrium then stays on it, and the
+    /// shooting Jacobian there is the linearised problem with harmonic inertia
+    /// ([`crate::modes`]). A static link has no inertia and ignores it.
+    fn load_harmonic(&mut self, s: f64, s_rotary: f64, x: &[f64], y: &[f64], psi: &[f64]);
+    /// `∂q'/∂a` at `(u, q)` for an acceleration `a = (a_x, a_y)` added to the link's material
+    /// at `u` (row `i` of `gain` is state `i`'s rate per unit `a_x` and `a_y`): how the Coriolis
+    /// force enters the modes about a steady rotation (modes/coriolis.rs). Zero without inertia.
+    fn acceleration_gain(&self, u: f64, q: &[f64], gain: &mut [[f64; 2]]);
 }

@@ -11,12 +11,13 @@
 //!   eigenvalues approximate the low spectrum, none missed.
 
 use faer::Mat;
-use gmsm_core::linalg::{DenseLu, PatternMatrix, dot};
+use gmsm_core::linalg::{DenseLu, PatternMatrix, complex_log_det, dot};
 use gmsm_core::{BoundaryConditions, Error as CoreError, LinearSolver, LinearSolverKind, MultipleShooting};
 use gmsm_core::{NonlinearProblem, OdeSystem};
 
+use super::coriolis::{DoubledJoints, Layout, Pair, complex_matrix};
 use crate::equilibrium::Equilibrium;
-use crate::grid::{LinkProfile, march_profiles};
+use crate::grid::{LinkProfile, fill_profiles, march_profiles};
 use crate::joints::JointSet;
 use crate::link::{LinkProps, LinkSystem, PSI, X, Y, build_link};
 use crate::model::Model;
@@ -40,7 +41,22 @@ pub(crate) struct Linearised<'e> {
     /// A steady rotation's `Ω²` and hub (rotation.rs): the translational inertia is that of
     /// `s + Ω²` about the centrifugal equilibrium.
     spin: Option<(f64, [f64; 2])>,
+    /// About a steady rotation, the problem with the Coriolis force (coriolis.rs): every link
+    /// as the real and imaginary parts of a complex amplitude. The collocation pencil (its
+    /// estimates) leaves the force out; `J(s)`, its determinant and null vectors count it.
+    coriolis: Option<Coriolis>,
     /// The start of inverse iteration: a fixed direction nothing is orthogonal to.
+    probe: Vec<f64>,
+}
+
+/// The doubled problem of the Coriolis force.
+struct Coriolis {
+    /// `Ω`.
+    speed: f64,
+    pairs: Vec<Pair>,
+    layout: Layout,
+    /// The equilibrium's doubled unknowns.
+    mu: Vec<f64>,
     probe: Vec<f64>,
 }
 
@@ -67,7 +83,17 @@ impl<'e> Linearised<'e> {
         let links = props.into_iter().map(|p| build_link(p, true)).collect();
         let (q0, q1) = Self::stacked_ends(eq);
         let len = eq.mu.len();
-        let mut me = Self { eq, links, joints, q0, q1, shift: f64::NAN, spin: None, probe: spread(len, 1) };
+        let mut me = Self {
+            eq,
+            links,
+            joints,
+            q0,
+            q1,
+            shift: f64::NAN,
+            spin: None,
+            coriolis: None,
+            probe: spread(len, 1),
+        };
         me.set_shift(0.0);
         me
     }
@@ -76,6 +102,19 @@ impl<'e> Linearised<'e> {
     /// turning frame (rotation.rs).
     pub(crate) fn spinning(mut self, speed: f64, hub: [f64; 2]) -> Self {
         self.spin = Some((speed * speed, hub));
+        let layout = Layout::new(self.links.iter().map(|l| l.dim()));
+        let pairs = self
+            .links
+            .iter()
+            .zip(&self.eq.profiles)
+            .map(|(l, p)| {
+                let copy = || build_link(l.props().clone(), true);
+                Pair::new(copy(), copy(), p.column(X), p.column(Y))
+            })
+            .collect();
+        let mu = layout.doubled(&self.eq.mu);
+        let probe = spread(mu.len(), 1);
+        self.coriolis = Some(Coriolis { speed, pairs, layout, mu, probe });
         self.shift = f64::NAN;
         self.set_shift(0.0);
         self
@@ -95,57 +134,90 @@ impl<'e> Linearised<'e> {
         }
         let Some((omega2, hub)) = self.spin else {
             for (link, p) in self.links.iter_mut().zip(&self.eq.profiles) {
-                link.load_harmonic(s, &p.column(X), &p.column(Y), &p.column(PSI));
+                link.load_harmonic(s, s, &p.column(X), &p.column(Y), &p.column(PSI));
             }
             self.joints.load_harmonic(s, &self.q0, &self.q1);
             self.shift = s;
             return;
         };
-        // Coefficient −(s + Ω²) about (s x_eq + Ω² x_hub) / (s + Ω²): reference −s x_eq − Ω² x_hub.
+        // Coefficient −(s + Ω²) about (s x_eq + Ω² x_hub) / (s + Ω²): reference −s x_eq − Ω² x_hub;
+        // the sections' turning feels no centrifugal force (−s about ψ_eq).
         let total = s + omega2;
         let total = if total == 0.0 { f64::MIN_POSITIVE.sqrt() } else { total };
-        for (link, p) in self.links.iter_mut().zip(&self.eq.profiles) {
+        for (i, (link, p)) in self.links.iter_mut().zip(&self.eq.profiles).enumerate() {
             let about = |w: Vec<f64>, centre: f64| {
                 w.iter().map(|w| (s * w + omega2 * centre) / total).collect::<Vec<_>>()
             };
-            link.load_harmonic(
-                total,
-                &about(p.column(X), hub[0]),
-                &about(p.column(Y), hub[1]),
-                &p.column(PSI),
-            );
+            let (x, y, psi) = (about(p.column(X), hub[0]), about(p.column(Y), hub[1]), p.column(PSI));
+            link.load_harmonic(total, s, &x, &y, &psi);
+            if let Some(c) = &mut self.coriolis {
+                let pair = &mut c.pairs[i];
+                pair.a.load_harmonic(total, s, &x, &y, &psi);
+                pair.b.load_harmonic(total, s, &x, &y, &psi);
+                pair.gain = 2.0 * c.speed * s.max(0.0).sqrt();
+            }
         }
         self.joints.load_harmonic(total, &self.q0, &self.q1);
         self.shift = s;
     }
 
-    /// The shooting matrix `J(s)` at the equilibrium: its pattern and values.
+    /// The number of unknowns of `J(s)`: doubled with the Coriolis force.
+    fn size(&self) -> usize {
+        self.coriolis.as_ref().map_or(self.eq.mu.len(), |c| c.mu.len())
+    }
+
+    /// The shooting matrix `J(s)` at the equilibrium: its pattern and values (doubled with the
+    /// Coriolis force).
     pub(crate) fn jacobian(&mut self, s: f64) -> Result<PatternMatrix, CoreError> {
         self.set_shift(s);
-        let mut problem = MultipleShooting::new(&self.links, &self.joints, self.eq.grid.shooting)?;
-        let pattern = problem.jacobian_pattern();
-        let (mut r, mut jac) = (vec![0.0; problem.len()], vec![0.0; pattern.len()]);
-        problem.residual_and_jacobian(&self.eq.mu, &mut r, &mut jac)?;
-        Ok(PatternMatrix { pattern, values: jac })
+        let shooting = self.eq.grid.shooting;
+        fn evaluate<S: OdeSystem, B: BoundaryConditions>(
+            mut problem: MultipleShooting<'_, S, B>,
+            mu: &[f64],
+        ) -> Result<PatternMatrix, CoreError> {
+            let pattern = problem.jacobian_pattern();
+            let (mut r, mut jac) = (vec![0.0; problem.len()], vec![0.0; pattern.len()]);
+            problem.residual_and_jacobian(mu, &mut r, &mut jac)?;
+            Ok(PatternMatrix { pattern, values: jac })
+        }
+        match &self.coriolis {
+            None => evaluate(MultipleShooting::new(&self.links, &self.joints, shooting)?, &self.eq.mu),
+            Some(c) => {
+                let joints = DoubledJoints::new(&self.joints, &c.layout);
+                evaluate(MultipleShooting::new(&c.pairs, &joints, shooting)?, &c.mu)
+            }
+        }
     }
 
     /// The factorised shooting matrix `J(s)`; `Err` when it is singular.
     fn factored(&mut self, s: f64) -> Result<LinearSolver, CoreError> {
         let PatternMatrix { pattern, values: jac } = self.jacobian(s)?;
-        let block = self.links.iter().map(|l| l.dim()).sum();
+        let per_node = self.size() / self.eq.grid.subintervals();
         let mut solver =
-            LinearSolver::with_blocks(LinearSolverKind::Auto, self.eq.mu.len(), &pattern, Some(block))?;
+            LinearSolver::with_blocks(LinearSolverKind::Auto, self.size(), &pattern, Some(per_node))?;
         solver.factor(&jac)?;
         Ok(solver)
     }
 
-    /// `det J(s)` as `(ln |det|, sign)`, from a dense LU (the shooting matrix has `N n`
-    /// rows: small). Continuous in `s`, without the poles of `J(s)⁻¹`, with a sign change at
-    /// every simple eigenvalue: what the polish brackets. A direction in which `J` is nearly
-    /// singular at every `s` (the nearly indeterminate axial force of a shallow arch between
-    /// clamps) only scales it.
+    /// `det J(s)` as `(ln |det|, arg det)` (the argument 0 or π but with the Coriolis force),
+    /// from a dense LU (the shooting matrix has `N n` rows: small); `ln |det| = −∞` where it is
+    /// singular. Continuous in `s`, without the poles of `J(s)⁻¹`, through zero at every simple
+    /// eigenvalue (a sign change, or with the Coriolis force a turn of the argument by π): what
+    /// the polish brackets. A direction in which `J` is nearly singular at every `s` (the
+    /// nearly indeterminate axial force of a shallow arch between clamps) only scales it.
     pub(crate) fn log_det(&mut self, s: f64) -> Result<(f64, f64), CoreError> {
-        Ok(log_det(self.eq.mu.len(), &self.jacobian(s)?))
+        let m = self.eq.mu.len();
+        let jac = self.jacobian(s)?;
+        Ok(match &self.coriolis {
+            None => {
+                let (log, sign) = log_det(m, &jac);
+                (log, if sign < 0.0 { std::f64::consts::PI } else { 0.0 })
+            }
+            Some(c) => {
+                let (re, im) = complex_matrix(&c.layout, m, &jac);
+                complex_log_det(re.as_ref(), im.as_ref())
+            }
+        })
     }
 
     /// An error when `J(s)` is singular at two unrelated trial values: then it is at every
@@ -179,7 +251,7 @@ impl<'e> Linearised<'e> {
                 z.iter_mut().zip(o.iter()).for_each(|(v, w)| *v -= along * w);
             }
         };
-        let mut z = self.probe.clone();
+        let mut z = self.coriolis.as_ref().map_or(&self.probe, |c| &c.probe).clone();
         deflate(&mut z);
         let mut offset = 1e-12 * s.abs().max(scale);
         let mut solver = loop {
@@ -211,21 +283,58 @@ impl<'e> Linearised<'e> {
     ) -> Result<Vec<LinkProfile>, CoreError> {
         self.set_shift(s);
         let eps = 1e-6 * unit;
-        let march = |sign: f64, links: &[Box<dyn LinkSystem>], joints: &JointSet| {
-            let mu: Vec<f64> = self.eq.mu.iter().zip(z).map(|(m, d)| m + sign * eps * d).collect();
-            let mut profiles: Vec<LinkProfile> =
-                self.eq.profiles.iter().map(|p| LinkProfile::zeros(p.n, p.points())).collect();
-            march_profiles(links, joints, &self.eq.grid, &mu, profiles.iter_mut()).map(|()| profiles)
+        let difference = |plus: Vec<LinkProfile>, minus: Vec<LinkProfile>| -> Vec<LinkProfile> {
+            plus.into_iter()
+                .zip(minus)
+                .map(|(mut p, m)| {
+                    p.q.iter_mut().zip(&m.q).for_each(|(a, b)| *a = (*a - b) / (2.0 * eps));
+                    p.dq.iter_mut().zip(&m.dq).for_each(|(a, b)| *a = (*a - b) / (2.0 * eps));
+                    p.left.clear();
+                    p
+                })
+                .collect()
         };
-        let (plus, minus) = (march(1.0, &self.links, &self.joints)?, march(-1.0, &self.links, &self.joints)?);
-        Ok(plus
-            .into_iter()
-            .zip(minus)
-            .map(|(mut p, m)| {
-                p.q.iter_mut().zip(&m.q).for_each(|(a, b)| *a = (*a - b) / (2.0 * eps));
-                p.dq.iter_mut().zip(&m.dq).for_each(|(a, b)| *a = (*a - b) / (2.0 * eps));
-                p.left.clear();
-                p
+        let zeros =
+            || self.eq.profiles.iter().map(|p| LinkProfile::zeros(p.n, p.points())).collect::<Vec<_>>();
+        let Some(c) = &self.coriolis else {
+            let march = |sign: f64| {
+                let mu: Vec<f64> = self.eq.mu.iter().zip(z).map(|(m, d)| m + sign * eps * d).collect();
+                let mut profiles = zeros();
+                march_profiles(&self.links, &self.joints, &self.eq.grid, &mu, profiles.iter_mut())
+                    .map(|()| profiles)
+            };
+            return Ok(difference(march(1.0)?, march(-1.0)?));
+        };
+        // Both parts' profiles from one doubled march each way, then the real motion at the
+        // phase where the displacement is largest.
+        let joints = DoubledJoints::new(&self.joints, &c.layout);
+        let mut problem = MultipleShooting::new(&c.pairs, &joints, self.eq.grid.shooting)?;
+        let mut parts = |sign: f64| -> Result<[Vec<LinkProfile>; 2], CoreError> {
+            let mu: Vec<f64> = c.mu.iter().zip(z).map(|(m, d)| m + sign * eps * d).collect();
+            let (a, b) = c.layout.split(problem.profile_states(&mu)?);
+            Ok([a, b].map(|states| {
+                let mut profiles = zeros();
+                fill_profiles(profiles.iter_mut(), &self.links, &states);
+                profiles
+            }))
+        };
+        let ([pa, pb], [ma, mb]) = (parts(1.0)?, parts(-1.0)?);
+        let (a, b) = (difference(pa, ma), difference(pb, mb));
+        let (mut aa, mut bb, mut ab) = (0.0, 0.0, 0.0);
+        for (pa, pb) in a.iter().zip(&b) {
+            for (qa, qb) in pa.q.chunks_exact(pa.n).zip(pb.q.chunks_exact(pb.n)) {
+                for k in [X, Y] {
+                    (aa, bb, ab) = (aa + qa[k] * qa[k], bb + qb[k] * qb[k], ab + qa[k] * qb[k]);
+                }
+            }
+        }
+        let (sin, cos) = (0.5 * (2.0 * ab).atan2(aa - bb)).sin_cos();
+        Ok(a.into_iter()
+            .zip(&b)
+            .map(|(mut pa, pb)| {
+                pa.q.iter_mut().zip(&pb.q).for_each(|(x, y)| *x = cos * *x + sin * y);
+                pa.dq.iter_mut().zip(&pb.dq).for_each(|(x, y)| *x = cos * *x + sin * y);
+                pa
             })
             .collect())
     }

@@ -17,6 +17,7 @@
 //! unstable directions. Eigenvalues `|s|` below [`RIGID`] of the structure's own scale are
 //! rigid-body motions (a free body, a mechanism's free motion).
 
+mod coriolis;
 pub(crate) mod linearised;
 mod rotation;
 
@@ -170,18 +171,20 @@ fn pencil_spectrum(
 fn polish(lin: &mut Linearised, s0: f64, lo: f64, hi: f64, s_ref: f64) -> Result<Option<f64>, String> {
     let floor = RIGID * s_ref;
     let fail = |e: gmsm_core::Error| format!("the linearised problem failed near ω² = {s0:e} 1/s²: {e}");
-    let (log0, sign0) = lin.log_det(s0).map_err(fail)?;
-    if sign0 == 0.0 {
+    let (log0, phase0) = lin.log_det(s0).map_err(fail)?;
+    if log0 == f64::NEG_INFINITY {
         return Ok(Some(s0));
     }
+    // det J(s) / det J(s0), projected on the real axis: positive at s0, and negative past a
+    // simple root (det J's argument turns by π there).
     let mut f = |s: f64| -> Result<f64, String> {
-        let (log, sign) = lin.log_det(s).map_err(fail)?;
-        Ok(sign * (log - log0).exp())
+        let (log, phase) = lin.log_det(s).map_err(fail)?;
+        Ok((log - log0).exp() * (phase - phase0).cos())
     };
     // Outward from s0 on both sides, doubling, until the sign changes.
     let mut found = None;
     let mut step = 1e-5 * s0.abs().max(floor);
-    let f0 = sign0;
+    let f0 = 1.0;
     while found.is_none() {
         let (a, b) = ((s0 - step).max(lo), (s0 + step).min(hi));
         let (fa, fb) = (f(a)?, f(b)?);
@@ -385,7 +388,7 @@ fn odd_below_zero(lin: &mut Linearised, estimates: &[f64], s_ref: f64) -> Result
     let fail = |e: gmsm_core::Error| format!("the stability count's check failed: {e}");
     let (_, at_top) = lin.log_det(top).map_err(fail)?;
     let (_, at_below) = lin.log_det(below).map_err(fail)?;
-    Ok(usize::from(at_top * at_below < 0.0))
+    Ok(usize::from((at_top - at_below).cos() < 0.0))
 }
 
 /// `sign(det A) |det A|^(1/m)` of the `m × m` matrix in pattern form: continuous, of moderate
@@ -438,7 +441,7 @@ pub fn natural_modes(model: &Model, count: usize) -> Result<ModesResult, SimErro
         complex,
         stopped,
         linearised_about: about(model, spin.as_ref()),
-        notes: if spin.is_some() { spin_notes(model) } else { moving_notes(model) },
+        notes: if spin.is_some() { spin_notes() } else { moving_notes(model) },
         wall_time: start.elapsed().as_secs_f64(),
     })
 }
@@ -484,21 +487,14 @@ fn about(model: &Model, spin: Option<&rotation::Spin>) -> String {
     }
 }
 
-/// What modes about a steady rotation leave out: the Coriolis force, where it could matter.
-fn spin_notes(model: &Model) -> Vec<String> {
-    let coupled: Vec<&str> = model
-        .links
-        .iter()
-        .filter(|l| l.props.stretch || !l.props.curvature.is_straight())
-        .map(|l| l.name.as_str())
-        .collect();
-    if coupled.is_empty() {
-        return Vec::new();
-    }
-    vec![format!(
-        "the Coriolis force is left out: on links {coupled:?} (stretching or curved) it couples axial and \
-         transverse motion, which these frequencies do not count"
-    )]
+/// How to read modes about a steady rotation: the Coriolis force moves a mode's points on
+/// ellipses, and the shape reported is one instant of that motion.
+fn spin_notes() -> Vec<String> {
+    vec![
+        "the Coriolis force is counted: a mode's points move on ellipses, and its shape is the \
+          displacement at the instant it is largest"
+            .into(),
+    ]
 }
 
 /// A note for each input that drives a joint's angle and is moving at `t = 0` or `t_end` without

@@ -7,11 +7,9 @@
 //! `(s x_eq + Ω² x_hub) / (s + Ω²)`, so that at the equilibrium the inertia term is the
 //! centrifugal load and its perturbation is `−Aρ (s + Ω²) δx`.
 //!
-//! Left out: the Coriolis force `2Ω × δṙ`, whose harmonic part is imaginary. On straight
-//! inextensible links it acts along the links, where the axial motion is of second order, and
-//! changes no frequency to first order; on stretching or curved links it couples axial and
-//! transverse motion and is not counted here (the output says so). Links with rotary inertia
-//! and lumped bodies or springs are refused for now.
+//! The sections' turning feels no centrifugal force: rotary inertia keeps `−s`. The Coriolis
+//! force `2Ω × δṙ` is counted by the linearised problem itself (coriolis.rs). Lumped bodies
+//! and springs are refused for now.
 
 use super::linearised::Linearised;
 use crate::equilibrium::Equilibrium;
@@ -92,12 +90,6 @@ pub(crate) fn steady_spin(model: &Model) -> Result<Option<Spin>, String> {
         return Err("more than one drive turns at t_end: modes about a steady rotation take one hub".into());
     }
     let Some(spin) = spins.pop() else { return Ok(None) };
-    if let Some(l) = model.links.iter().find(|l| l.props.rotary_inertia) {
-        return Err(format!(
-            "link \"{}\" keeps rotary inertia: modes about a steady rotation do not count it yet",
-            l.name
-        ));
-    }
     if model.joints.iter().any(|j| j.body.is_some() || j.spring.is_some()) || !model.springs.is_empty() {
         return Err("lumped bodies and springs: modes about a steady rotation do not count them yet".into());
     }
@@ -122,7 +114,13 @@ pub(crate) fn rotating_equilibrium(
     let mut links: Vec<_> = model.links.iter().map(|l| build_link(l.props.clone(), true)).collect();
     for (link, p) in links.iter_mut().zip(&eq.profiles) {
         let n = p.points();
-        link.load_harmonic(omega2, &vec![spin.hub[0]; n], &vec![spin.hub[1]; n], &p.column(crate::link::PSI));
+        link.load_harmonic(
+            omega2,
+            0.0,
+            &vec![spin.hub[0]; n],
+            &vec![spin.hub[1]; n],
+            &p.column(crate::link::PSI),
+        );
     }
     let mut joints = joints.clone();
     let (q0, q1) = Linearised::stacked_ends(eq);

@@ -10,6 +10,10 @@
 //! the clamped root with the two free root values as unit vectors, `det` of the tip's moment and
 //! shear (both zero at a free tip) as the characteristic function of `ω²`, scanned and bisected.
 //! The validation target of modes about steady rotation.
+//!
+//! [`rotating_extensible_frequencies`] adds what the textbook leaves out, for the geometrically
+//! exact extensible beam that a planar link with `axial = true` is: the stretch of the
+//! centrifugal equilibrium, and the Coriolis force that couples axial and in-plane motion.
 
 /// Motion in the plane of rotation (what a planar scene models) or out of it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -55,10 +59,85 @@ fn tip_determinant(omega2: f64, lambda: f64, plane: Plane) -> f64 {
 /// The `count` lowest dimensionless frequencies `ω √(ρA L⁴ / EI)` of the cantilever spinning at
 /// the dimensionless speed `lambda = Ω √(ρA L⁴ / EI)`, in the rotating frame.
 pub fn rotating_cantilever_frequencies(lambda: f64, plane: Plane, count: usize) -> Vec<f64> {
-    let det = |omega: f64| tip_determinant(omega * omega, lambda, plane);
+    bisect_roots(|omega: f64| tip_determinant(omega * omega, lambda, plane), count)
+}
+
+/// An extensible cantilever spinning about its root, uniform and of one material (so that its
+/// sections' `Iρ / (Aρ L²)` is `EI / (EA L²)`), per unit `EI = ρA = L = 1`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Extensible {
+    /// The speed `Ω √(ρA L⁴ / EI)`.
+    pub lambda: f64,
+    /// The axial stiffness `EA L² / EI`.
+    pub alpha: f64,
+    /// Whether the Coriolis force is counted.
+    pub coriolis: bool,
+    /// Whether the sections' rotary inertia `Iρ ψ̈` is.
+    pub rotary_inertia: bool,
+}
+
+/// The `count` lowest dimensionless in-plane frequencies `ω √(ρA L⁴ / EI)` of `beam` in the
+/// rotating frame.
+///
+/// The beam: `x' = (1 + ε) cos ψ`, `y' = (1 + ε) sin ψ`, `EA ε = h cos ψ + ν sin ψ`,
+/// `EI ψ'' = −(1 + ε)(ν cos ψ − h sin ψ)`, `(h, ν)' = ρA a` (per unit length at rest, `a` the
+/// absolute acceleration). Its equilibrium turning about its root is straight, with
+/// `N = EA (cos k s / cos k − 1)`, `k = Ω √(ρA / EA) L` (per unit `L`). About it, with `δx`
+/// real and `δy = i Y`, `δν = i V`, `δψ = i P` (the Coriolis force puts the two motions a
+/// quarter period apart), the perturbation obeys the real system
+///
+/// `δx' = δh / EA`, `δh' = −ρA (ω² + Ω²) δx + 2 ρA ω Ω Y`,
+/// `Y' = (1 + ε) P`, `V' = −ρA (ω² + Ω²) Y + 2 ρA ω Ω δx`, `EI P'' = −(1 + ε)(V − N P) − Iρ ω² P`
+/// (the sections' turning feels no centrifugal force),
+///
+/// clamped at the root (`δx = Y = P = 0`) and free at the tip (`δh = V = P' = 0`): the root's
+/// three free values as unit vectors, RK4, and the tip's 3 × 3 determinant bisected in `ω`.
+pub fn rotating_extensible_frequencies(beam: Extensible, count: usize) -> Vec<f64> {
+    let Extensible { lambda, alpha, coriolis, rotary_inertia } = beam;
+    let k = lambda / alpha.sqrt();
+    let coupling = if coriolis { 2.0 * lambda } else { 0.0 };
+    let rho_i = if rotary_inertia { 1.0 / alpha } else { 0.0 };
+    let det = |omega: f64| {
+        let inertia = omega * omega + lambda * lambda;
+        let rhs = |s: f64, y: [f64; 6]| {
+            let strain = (k * s).cos() / k.cos() - 1.0;
+            let tension = alpha * strain;
+            let [dx, dh, yy, v, p, q] = y;
+            [
+                dh / alpha,
+                -inertia * dx + coupling * omega * yy,
+                (1.0 + strain) * p,
+                -inertia * yy + coupling * omega * dx,
+                q,
+                -(1.0 + strain) * (v - tension * p) - rho_i * omega * omega * p,
+            ]
+        };
+        let tip = |start: [f64; 6]| {
+            let (mut y, h) = (start, 1.0 / STEPS as f64);
+            let add =
+                |a: [f64; 6], b: [f64; 6], f: f64| std::array::from_fn::<f64, 6, _>(|i| a[i] + f * b[i]);
+            for step in 0..STEPS {
+                let s = step as f64 * h;
+                let k1 = rhs(s, y);
+                let k2 = rhs(s + 0.5 * h, add(y, k1, 0.5 * h));
+                let k3 = rhs(s + 0.5 * h, add(y, k2, 0.5 * h));
+                let k4 = rhs(s + h, add(y, k3, h));
+                y = std::array::from_fn(|i| y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
+            }
+            [y[1], y[3], y[5]]
+        };
+        let unit = |i: usize| std::array::from_fn::<f64, 6, _>(|j| f64::from(u8::from(j == i)));
+        let (a, b, c) = (tip(unit(1)), tip(unit(3)), tip(unit(5)));
+        a[0] * (b[1] * c[2] - b[2] * c[1]) - b[0] * (a[1] * c[2] - a[2] * c[1])
+            + c[0] * (a[1] * b[2] - a[2] * b[1])
+    };
+    bisect_roots(det, count)
+}
+
+/// The `count` lowest roots `ω > 0` of `det`, scanned in steps of 0.02 and bisected to rounding
+/// (neighbouring modes are at least about 2 apart).
+fn bisect_roots(det: impl Fn(f64) -> f64, count: usize) -> Vec<f64> {
     let mut out = Vec::new();
-    // ω upwards in steps of 0.02 (neighbouring modes are at least about 2 apart), each sign
-    // change bisected to rounding.
     let (mut w, mut f) = (1e-3, det(1e-3));
     while out.len() < count {
         let next = w + 0.02;
@@ -117,6 +196,30 @@ mod tests {
             let spinning = rotating_cantilever_frequencies(speed * scale, Plane::LeadLag, 1)[0] / scale;
             eprintln!("at {speed} rad/s: {spinning:.4} rad/s spinning, {rest:.4} at rest");
             assert!((1.0 - rest / spinning - above).abs() < 1e-3, "{rest} vs {spinning}");
+        }
+    }
+
+    /// Nearly inextensible (`EA L²/EI = 1e8`), the extensible beam is the textbook's, with the
+    /// Coriolis force or without; soft in stretch, the Coriolis force lowers the first in-plane
+    /// frequency (it couples it to the axial motion above).
+    #[test]
+    fn a_stiff_extensible_beam_is_the_textbooks_and_a_soft_one_feels_the_coriolis_force() {
+        for lambda in [1.0, 3.0] {
+            let textbook = rotating_cantilever_frequencies(lambda, Plane::LeadLag, 2);
+            for coriolis in [false, true] {
+                let beam = Extensible { lambda, alpha: 1e8, coriolis, rotary_inertia: false };
+                let stiff = rotating_extensible_frequencies(beam, 2);
+                for (a, b) in stiff.iter().zip(&textbook) {
+                    assert!((a / b - 1.0).abs() < 1e-6, "{a} vs {b}");
+                }
+            }
+            let soft = Extensible { lambda, alpha: 60.0, coriolis: true, rotary_inertia: false };
+            let with = rotating_extensible_frequencies(soft, 1)[0];
+            let without = rotating_extensible_frequencies(Extensible { coriolis: false, ..soft }, 1)[0];
+            eprintln!(
+                "lambda {lambda}, EA L^2/EI = 60: {with:.6} with the Coriolis force, {without:.6} without"
+            );
+            assert!(with < without);
         }
     }
 }
