@@ -398,7 +398,9 @@ fn a_spinning_beams_modes_are_the_stiffened_cantilevers() {
 /// in-plane one), turned at `λ = Ω √(ρA L⁴/EI) = 1` and 3, with rotary inertia and without:
 /// its lowest two frequencies (an in-plane and an axial one) against the extensible beam solved
 /// independently with the Coriolis force (`reference::rotating_beam`), which lowers the first
-/// by 1.3 % and 11 % (without it they would be that far off).
+/// by 1.3 % and 11 % (without it they would be that far off). A run of the same beam spun up
+/// in 0.05 s to λ = 3 rings at 40.726 Hz (zero crossings of the tip's hub-frame deflection,
+/// 0.1-0.6 s, dt 1e-4), the modes' 40.743 Hz; 45.76 Hz without the Coriolis force.
 #[test]
 fn a_spinning_beam_soft_in_stretch_feels_the_coriolis_force() {
     use gmsm_mechanism::reference::rotating_beam::{Extensible, rotating_extensible_frequencies};
@@ -431,5 +433,44 @@ fn a_spinning_beam_soft_in_stretch_feels_the_coriolis_force() {
             assert!((got / exact - 1.0).abs() < 1e-8, "{got} vs {exact}");
         }
         assert!(r.notes.iter().any(|n| n.contains("Coriolis force is counted")), "{:?}", r.notes);
+        // The axial mode holds its energy in extension: elastic, not a rigid motion.
+        assert!(r.modes.iter().all(|m| m.kind == ModeKind::Elastic), "{:?}", r.modes[1].kind);
     }
+}
+
+/// The same soft beam spun up in 0.05 s to `λ = 3` (a `spin_up` input), then ringing: its tip's
+/// deflection in the hub frame crosses zero, 0.1-0.6 s at dt 1e-4, at the modes' first
+/// frequency about the steady rotation (40.726 Hz against 40.743: the run's amplitude, 4 % of
+/// the length, and its dt); without the Coriolis force the modes would say 45.76 Hz.
+#[test]
+fn a_spun_up_beam_rings_at_its_modes_about_the_rotation() {
+    let base = gmsm_mechanism::builtin::text("spin_up").unwrap();
+    let (area, l) = (7.299e-5, 8.0f64);
+    let speed = 241.7;
+    let text = base
+        .replace("I = 8.214e-9", &format!("I = {:e}", area * l * l / 60.0))
+        .replace("integrator = { kind = \"newmark\", a1 = 0.5, a2 = 0.5 }", "")
+        .replace("t_end = 20.0", "t_end = 0.6")
+        .replace("dt = 0.005", "dt = 1e-4")
+        .replace("omega = 2.0", &format!("omega = {speed}"))
+        .replace("ramp_time = 15.0", "ramp_time = 0.05");
+    let model = gmsm_mechanism::scene::from_toml(&text, "<soft spin-up>").unwrap();
+    let modes = natural_modes(&model, 1).unwrap();
+    let expected = modes.modes[0].frequency;
+    let run = gmsm_mechanism::stepping::Simulation::new(model).unwrap().run(None).unwrap();
+    let (t, y) = (run.column("t").unwrap(), run.column("tip.y_local").unwrap());
+    let ringing: Vec<(f64, f64)> =
+        t.iter().copied().zip(y.iter().copied()).filter(|(t, _)| *t > 0.1).collect();
+    let mean = ringing.iter().map(|(_, y)| y).sum::<f64>() / ringing.len() as f64;
+    let crossings: Vec<f64> = ringing
+        .windows(2)
+        .filter(|w| (w[0].1 - mean) * (w[1].1 - mean) < 0.0)
+        .map(|w| w[0].0 - (w[0].1 - mean) * (w[1].0 - w[0].0) / (w[1].1 - w[0].1))
+        .collect();
+    let rung = (crossings.len() - 1) as f64 / (2.0 * (crossings.last().unwrap() - crossings[0]));
+    eprintln!(
+        "the run rings at {rung:.4} Hz, the modes say {expected:.4} Hz ({} crossings)",
+        crossings.len()
+    );
+    assert!((rung / expected - 1.0).abs() < 1e-3, "{rung} vs {expected}");
 }

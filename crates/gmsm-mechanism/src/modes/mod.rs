@@ -215,17 +215,19 @@ fn polish(lin: &mut Linearised, s0: f64, lo: f64, hi: f64, s_ref: f64) -> Result
 }
 
 /// The mode shape at `s`: every link's displacement at the RK4 grid points, scaled so that the
-/// largest displacement (or rotation times the link's length) is 1 and positive.
+/// largest displacement (or rotation times the link's length) is 1 and positive; and the share
+/// of its energy its links' strain holds ([`elastic_share`]).
 fn shape(
     model: &Model,
     lin: &mut Linearised,
     eq: &Equilibrium,
     s: f64,
     z: &[f64],
-) -> Result<Vec<ModeShape>, String> {
+) -> Result<(Vec<ModeShape>, f64), String> {
     let fail = |e: gmsm_core::Error| format!("the mode shape at ω² = {s:e} 1/s² failed: {e}");
     let unit = crate::model::length_scale(&model.links);
     let profiles = lin.mode_profiles(s, z, unit).map_err(fail)?;
+    let share = elastic_share(model, &profiles, s);
     let steps = eq.grid.steps();
     let mut shapes: Vec<ModeShape> = model
         .links
@@ -261,7 +263,7 @@ fn shape(
             }
         }
     }
-    Ok(shapes)
+    Ok((shapes, share))
 }
 
 /// The kind of an eigenvalue `s` on the structure's scale.
@@ -426,10 +428,10 @@ pub fn natural_modes(model: &Model, count: usize) -> Result<ModesResult, SimErro
     let unstable = polished.iter().filter(|(s, _)| kind(*s, s_ref) == ModeKind::Unstable).count();
     let mut modes = Vec::new();
     for (s, z) in polished.iter().take(count) {
-        let shapes = shape(model, &mut lin, &eq, *s, z).map_err(SimError::Setup)?;
+        let (shapes, share) = shape(model, &mut lin, &eq, *s, z).map_err(SimError::Setup)?;
         let frequency = s.signum() * s.abs().sqrt() / std::f64::consts::TAU;
         let kind = match kind(*s, s_ref) {
-            ModeKind::Elastic if elastic_share(model, &shapes, *s) < RIGID_MOTION => ModeKind::Rigid,
+            ModeKind::Elastic if share < RIGID_MOTION => ModeKind::Rigid,
             k => k,
         };
         modes.push(Mode { omega2: *s, frequency, kind, shapes });
@@ -451,23 +453,31 @@ pub fn natural_modes(model: &Model, count: usize) -> Result<ModesResult, SimErro
 const RIGID_MOTION: f64 = 1e-3;
 
 /// The share of a mode's energy (`ω²` times its kinetic energy per unit frequency squared,
-/// `½ Σ ∫ Aρ |δr|² L du`) that its elastic links' bending holds, `½ Σ ∫ EI δψ'² / L du`
-/// (`δψ'` per unit `u` from the shape's grid by central differences).
-fn elastic_share(model: &Model, shapes: &[ModeShape], s: f64) -> f64 {
+/// `½ Σ ∫ Aρ |δr|² L du`) that its elastic links' strain holds: bending `½ Σ ∫ EI δψ'² / L du`
+/// (`δψ'` per unit `u` from the grid by central differences) and, with stretch, extension
+/// `½ Σ ∫ EA δe'² / L du` (an axial mode holds its energy there alone). From the mode's states
+/// `profiles` along each link, at the full grid points.
+fn elastic_share(model: &Model, profiles: &[crate::grid::LinkProfile], s: f64) -> f64 {
+    use crate::link::{DE, PSI, X, Y};
     let (mut strain, mut inertia) = (0.0, 0.0);
-    for (sh, l) in shapes.iter().zip(&model.links) {
-        let (p, n) = (&l.props, sh.u.len());
+    for (p, l) in profiles.iter().zip(&model.links) {
+        let (props, n) = (&l.props, p.points().div_ceil(2));
         if n < 3 {
             continue;
         }
+        let at = |k: usize| p.at(2 * k);
         let h = 1.0 / (n - 1) as f64;
         for k in 0..n {
             let w = if k == 0 || k == n - 1 { 0.5 * h } else { h };
-            inertia += 0.5 * w * p.rho_a * p.length * (sh.dx[k].powi(2) + sh.dy[k].powi(2));
-            if !p.rigid {
+            let q = at(k);
+            inertia += 0.5 * w * props.rho_a * props.length * (q[X].powi(2) + q[Y].powi(2));
+            if !props.rigid {
                 let (a, b) = (k.saturating_sub(1), (k + 1).min(n - 1));
-                let curvature = (sh.dpsi[b] - sh.dpsi[a]) / ((b - a) as f64 * h);
-                strain += 0.5 * w * p.ei / p.length * curvature * curvature;
+                let curvature = (at(b)[PSI] - at(a)[PSI]) / ((b - a) as f64 * h);
+                strain += 0.5 * w * props.ei / props.length * curvature * curvature;
+                if props.stretch {
+                    strain += 0.5 * w * props.ea / props.length * q[DE].powi(2);
+                }
             }
         }
     }
