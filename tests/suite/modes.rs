@@ -395,7 +395,8 @@ fn a_spinning_beams_modes_are_the_stiffened_cantilevers() {
 
 /// The Coriolis force in modes about a steady rotation: the spin-up beam made soft in stretch
 /// (`I` raised so that `EA L²/EI = 60`, its first axial frequency about 3.4 times its first
-/// in-plane one), turned at `λ = Ω √(ρA L⁴/EI) = 1` and 3, with rotary inertia and without:
+/// in-plane one), turned at `λ = Ω √(ρA L⁴/EI) = 1` and 3, with rotary inertia and without,
+/// and at 2 with a tip mass of half the beam's:
 /// its lowest two frequencies (an in-plane and an axial one) against the extensible beam solved
 /// independently with the Coriolis force (`reference::rotating_beam`), which lowers the first
 /// by 1.3 % and 11 % (without it they would be that far off). A run of the same beam spun up
@@ -409,7 +410,10 @@ fn a_spinning_beam_soft_in_stretch_feels_the_coriolis_force() {
     let (rho_a, e, area, l) = (2766.67 * 7.299e-5, 6.895e10, 7.299e-5, 8.0f64);
     let inertia = area * l * l / alpha;
     let scale = f64::sqrt(rho_a * l.powi(4) / (e * inertia));
-    for (lambda, rotary_inertia) in [(1.0, false), (3.0, false), (3.0, true)] {
+    // The tip mass as a share of the beam's.
+    for (lambda, rotary_inertia, tip_mass) in
+        [(1.0, false, 0.0), (3.0, false, 0.0), (3.0, true, 0.0), (2.0, false, 0.5)]
+    {
         let speed = lambda / scale;
         let start = base.find("[inputs.phi]").unwrap();
         let end = start + base[start..].find("\n\n").unwrap();
@@ -419,14 +423,19 @@ fn a_spinning_beam_soft_in_stretch_feels_the_coriolis_force() {
         if rotary_inertia {
             text = text.replace("axial = true", "axial = true\nrotary_inertia = true");
         }
+        if tip_mass > 0.0 {
+            let tip = "ends = [\"beam.end\"]";
+            text = text.replacen(tip, &format!("{tip}\nmass = {}", tip_mass * rho_a * l), 1);
+            assert!(text.contains("mass = "));
+        }
         let r = natural_modes(&gmsm_mechanism::scene::from_toml(&text, "<soft>").unwrap(), 2).unwrap();
-        let beam = Extensible { lambda, alpha, coriolis: true, rotary_inertia };
+        let beam = Extensible { lambda, alpha, coriolis: true, rotary_inertia, tip_mass };
         let with = rotating_extensible_frequencies(beam, 2);
         let without = rotating_extensible_frequencies(Extensible { coriolis: false, ..beam }, 1)[0];
         for (m, w) in r.modes.iter().zip(&with) {
             let (got, exact) = (m.omega2.sqrt() * scale, *w);
             eprintln!(
-                "lambda {lambda}, rotary inertia {rotary_inertia}: {got:.8} against {exact:.8} ({:+.1e}); \
+                "lambda {lambda}, rotary inertia {rotary_inertia}, tip mass {tip_mass}: {got:.8} against {exact:.8} ({:+.1e}); \
                  without the Coriolis force {without:.6}",
                 got / exact - 1.0
             );

@@ -4,7 +4,7 @@
 use gmsm_core::BoundaryConditions;
 
 use super::constraint::{Constraint, columns_of, eval_constraint, get, scale_of};
-use super::lumped::{Lumped, SpringPart, Term};
+use super::lumped::{Coordinate, Lumped, SpringPart, Term};
 use crate::inputs::Input;
 use crate::integrator::{Field, StepCoefficients};
 use crate::link::{DE, LinkProps, PSI, X, Y};
@@ -53,7 +53,9 @@ pub struct Equation {
 /// r`, `ẇ = c_v w − s`, and the last value of each (zero, and no history, in statics).
 #[derive(Debug, Clone, Default)]
 struct CoordinateHistory {
-    ca: f64,
+    /// `c_a` per coordinate: one value in a time step; about a steady rotation a point's
+    /// differs from an angle's (the centrifugal force).
+    ca: Vec<f64>,
     cv: f64,
     r: Vec<f64>,
     s: Vec<f64>,
@@ -120,8 +122,13 @@ impl JointSet {
         let columns = equations.iter().map(|e| equation_columns(n, e, &lumped)).collect();
         let values = equations.iter().map(|e| e.target.base).collect();
         let k = lumped.coordinates.len();
-        let history =
-            CoordinateHistory { last: vec![0.0; k], r: vec![0.0; k], s: vec![0.0; k], ..Default::default() };
+        let history = CoordinateHistory {
+            last: vec![0.0; k],
+            r: vec![0.0; k],
+            s: vec![0.0; k],
+            ca: vec![0.0; k],
+            cv: 0.0,
+        };
         Self {
             n,
             equations,
@@ -164,7 +171,8 @@ impl JointSet {
     /// coordinate, as the run keeps them.
     pub fn load_history(&mut self, c: &StepCoefficients, fields: &[Field]) {
         let h = &mut self.history;
-        (h.ca, h.cv) = (c.ca, c.cv);
+        h.ca.fill(c.ca);
+        h.cv = c.cv;
         for (k, f) in fields.iter().enumerate() {
             (h.r[k], h.s[k]) = f.terms(0, c);
             h.last[k] = f.w[0];
@@ -175,12 +183,48 @@ impl JointSet {
     /// end states `q0`, `q1` (an equilibrium): `ẅ = −s (w − w₀)`, undamped (see
     /// [`LinkSystem::load_harmonic`](crate::link::LinkSystem::load_harmonic)).
     pub fn load_harmonic(&mut self, s: f64, q0: &[f64], q1: &[f64]) {
+        self.load_spinning(s, 0.0, [0.0; 2], q0, q1);
+    }
+
+    /// [`load_harmonic`](Self::load_harmonic) about a steady rotation at `Ω² = omega2` about
+    /// `hub` (modes/rotation.rs): a body point's coordinate feels `−(s + Ω²)` about
+    /// `(s w₀ + Ω² hub) / (s + Ω²)` (its centrifugal load at the equilibrium), an angle `−s`.
+    pub fn load_spinning(&mut self, s: f64, omega2: f64, hub: [f64; 2], q0: &[f64], q1: &[f64]) {
         for k in 0..self.history.r.len() {
             let w = self.coordinate(k, q0, q1);
             let h = &mut self.history;
-            (h.last[k], h.r[k], h.s[k]) = (w, -s * w, 0.0);
+            let (ca, r) = match self.lumped.coordinates[k] {
+                Coordinate::Point { axis, .. } => (-(s + omega2), -(s * w + omega2 * hub[axis])),
+                _ => (-s, -s * w),
+            };
+            (h.last[k], h.ca[k], h.r[k], h.s[k]) = (w, ca, r, 0.0);
         }
-        (self.history.ca, self.history.cv) = (-s, 0.0);
+        self.history.cv = 0.0;
+    }
+
+    /// The lumped coordinates' values at `q0`, `q1`.
+    pub(crate) fn coordinate_values(&self, q0: &[f64], q1: &[f64]) -> Vec<f64> {
+        (0..self.history.r.len()).map(|k| self.coordinate(k, q0, q1)).collect()
+    }
+
+    /// The lumped coordinates' values when the harmonic history was loaded (an equilibrium's).
+    pub(crate) fn loaded_coordinates(&self) -> &[f64] {
+        &self.history.last
+    }
+
+    /// Equation `k`'s pattern columns.
+    pub(crate) fn equation_columns(&self, k: usize) -> &[usize] {
+        &self.columns[k]
+    }
+
+    /// The lumped coordinates equation `k`'s terms read.
+    pub(crate) fn equation_coordinates(&self, k: usize) -> Vec<usize> {
+        self.equations[k].terms.iter().flat_map(|t| t.coordinates()).collect()
+    }
+
+    /// The pattern columns of lumped coordinate `c`.
+    pub(crate) fn coordinate_columns(&self, c: usize) -> Vec<usize> {
+        self.lumped.coordinates[c].columns(self.n)
     }
 
     /// The equations.
@@ -224,9 +268,15 @@ impl JointSet {
     }
 
     fn eval(&self, k: usize, q0: &[f64], q1: &[f64]) -> f64 {
+        self.eval_with(k, q0, q1, None)
+    }
+
+    /// Equation `k`'s residual with `added[c]` added to the acceleration of every lumped
+    /// coordinate `c` (the Coriolis force on bodies in the modes about a steady rotation).
+    pub(crate) fn eval_with(&self, k: usize, q0: &[f64], q1: &[f64], added: Option<&[f64]>) -> f64 {
         let e = &self.equations[k];
         let factor = self.factor(e.target.fixed);
-        let terms: f64 = e.terms.iter().map(|t| self.term(t, q0, q1, factor)).sum();
+        let terms: f64 = e.terms.iter().map(|t| self.term(t, q0, q1, factor, added)).sum();
         eval_constraint(&e.constraint, q0, q1) + terms - self.values[k]
     }
 
@@ -235,9 +285,9 @@ impl JointSet {
     }
 
     /// Term `t`'s value; a follower force's scaled by `load_factor`.
-    fn term(&self, t: &Term, q0: &[f64], q1: &[f64], load_factor: f64) -> f64 {
+    fn term(&self, t: &Term, q0: &[f64], q1: &[f64], load_factor: f64, added: Option<&[f64]>) -> f64 {
         let h = &self.history;
-        let acc = |k: usize| h.ca * self.coordinate(k, q0, q1) - h.r[k];
+        let acc = |k: usize| h.ca[k] * self.coordinate(k, q0, q1) - h.r[k] + added.map_or(0.0, |a| a[k]);
         match *t {
             Term::Acceleration { coord, coef } => coef * acc(coord),
             Term::Velocity { coord, coef } => coef * (h.cv * self.coordinate(coord, q0, q1) - h.s[coord]),
@@ -264,12 +314,12 @@ impl JointSet {
         let h = &self.history;
         let unit = |k: usize| self.lumped.coordinates[k].unit();
         match *t {
-            Term::Acceleration { coord, coef } => coef.abs() * h.ca * unit(coord),
+            Term::Acceleration { coord, coef } => coef.abs() * h.ca[coord].abs() * unit(coord),
             Term::Velocity { coord, coef } => coef.abs() * h.cv * unit(coord),
             Term::Displacement { coord, coef, .. } => coef.abs() * unit(coord),
-            Term::BodyMoment { reference, mass, gravity, .. } => {
+            Term::BodyMoment { x, reference, mass, gravity, .. } => {
                 let l = reference.length;
-                mass * l * (h.ca * l).max(gravity[0].hypot(gravity[1]))
+                mass * l * (h.ca[x].abs() * l).max(gravity[0].hypot(gravity[1]))
             }
             Term::Follower { tangential, normal, .. } => tangential.hypot(normal),
             Term::LinearSpring(f) => {

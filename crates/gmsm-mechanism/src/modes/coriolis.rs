@@ -15,7 +15,7 @@
 //! a straight inextensible link in its centrifugal equilibrium the coupling acts along the
 //! link and changes no frequency to first order; on stretching, curved or bent links it does.
 //!
-//! Counted for the links' distributed mass. For `ω² ≤ 0` (an unstable or rigid direction) it is
+//! Counted for the links' distributed mass and the lumped bodies' centres of mass. For `ω² ≤ 0` (an unstable or rigid direction) it is
 //! left out: the count of unstable directions is that of the stiffness in the turning frame.
 
 use faer::Mat;
@@ -204,15 +204,86 @@ impl Layout {
 }
 
 /// The joint equations twice, once on the real parts and once on the imaginary parts: rows
-/// `0..n` the first, `n..2n` the second.
+/// `0..n` the first, `n..2n` the second. A lumped body's centre of mass feels the Coriolis
+/// acceleration of the other part's displacement, as the links' material does ([`Pair`]).
 pub(crate) struct DoubledJoints<'j> {
     joints: &'j JointSet,
     layout: &'j Layout,
+    /// `2 ω Ω`.
+    gain: f64,
+    /// Per lumped coordinate, the other axis of the same body point and the sign of its
+    /// coupling (`+1` for x, whose Coriolis acceleration in the real part is `+g δb_y`).
+    partners: Vec<Option<(usize, f64)>>,
+    /// The lumped coordinates at the equilibrium.
+    at_rest: Vec<f64>,
+    /// Per equation its plain columns, and the other part's columns its Coriolis terms read.
+    cross: Vec<Vec<usize>>,
 }
 
 impl<'j> DoubledJoints<'j> {
-    pub(crate) fn new(joints: &'j JointSet, layout: &'j Layout) -> Self {
-        Self { joints, layout }
+    /// The doubled `joints` (their harmonic history loaded about the equilibrium) for the
+    /// Coriolis gain `2 ω Ω`.
+    pub(crate) fn new(joints: &'j JointSet, layout: &'j Layout, gain: f64) -> Self {
+        let count = joints.loaded_coordinates().len();
+        let mut partners = vec![None; count];
+        for b in &joints.lumped().bodies {
+            partners[b.x] = Some((b.y, 1.0));
+            partners[b.y] = Some((b.x, -1.0));
+        }
+        let cross = (0..layout.n)
+            .map(|k| {
+                let mut c: Vec<usize> = joints
+                    .equation_coordinates(k)
+                    .into_iter()
+                    .filter_map(|c| partners[c])
+                    .flat_map(|(p, _)| joints.coordinate_columns(p))
+                    .collect();
+                c.sort_unstable();
+                c.dedup();
+                c
+            })
+            .collect();
+        Self { joints, layout, gain, partners, at_rest: joints.loaded_coordinates().to_vec(), cross }
+    }
+
+    /// The acceleration the Coriolis force adds to each lumped coordinate of one part, from
+    /// the other part's coordinates `other` (the real part's `−g ẑ × δb`, the imaginary part's
+    /// `+g ẑ × δa`); `None` without bodies or gain.
+    fn added(&self, imaginary: bool, other: &[f64]) -> Option<Vec<f64>> {
+        if self.gain == 0.0 || self.partners.iter().all(Option::is_none) {
+            return None;
+        }
+        let sign = if imaginary { -self.gain } else { self.gain };
+        Some(
+            self.partners
+                .iter()
+                .map(|p| p.map_or(0.0, |(c, s)| sign * s * (other[c] - self.at_rest[c])))
+                .collect(),
+        )
+    }
+
+    /// Equation `k` of one part at doubled end states `q0`, `q1`.
+    fn eval(&self, imaginary: bool, k: usize, q0: &[f64], q1: &[f64]) -> f64 {
+        let (p0, p1) = (self.layout.gather(q0, imaginary), self.layout.gather(q1, imaginary));
+        let (o0, o1) = (self.layout.gather(q0, !imaginary), self.layout.gather(q1, !imaginary));
+        let added = self.added(imaginary, &self.joints.coordinate_values(&o0, &o1));
+        self.joints.eval_with(k, &p0, &p1, added.as_deref())
+    }
+
+    /// Equation `k`'s doubled columns in one part: its own, then the other part's it reads.
+    fn columns(&self, imaginary: bool, k: usize) -> Vec<usize> {
+        let n = self.layout.n;
+        let (own, other) = if imaginary {
+            (&self.layout.b_of, &self.layout.a_of)
+        } else {
+            (&self.layout.a_of, &self.layout.b_of)
+        };
+        let map = |of: &[usize], c: usize| (c / n) * 2 * n + of[c % n];
+        let mut out: Vec<usize> = self.joints.equation_columns(k).iter().map(|&c| map(own, c)).collect();
+        out.extend(self.cross[k].iter().map(|&c| map(other, c)));
+        out.sort_unstable();
+        out.dedup();
+        out
     }
 }
 
@@ -222,29 +293,38 @@ impl BoundaryConditions for DoubledJoints<'_> {
     }
 
     fn residual(&self, q0: &[f64], q1: &[f64], g: &mut [f64]) {
-        let (ga, gb) = g.split_at_mut(self.layout.n);
-        for (imaginary, g) in [(false, ga), (true, gb)] {
-            let (p0, p1) = (self.layout.gather(q0, imaginary), self.layout.gather(q1, imaginary));
-            self.joints.residual(&p0, &p1, g);
+        let n = self.layout.n;
+        for (row, v) in g.iter_mut().enumerate() {
+            *v = self.eval(row >= n, row % n, q0, q1);
         }
     }
 
     fn pattern(&self) -> Vec<(usize, usize)> {
-        let (n, l) = (self.layout.n, self.layout);
-        let plain = self.joints.pattern();
-        let map = |of: &[usize], rows: usize| {
-            plain.iter().map(move |&(r, c)| (rows + r, (c / n) * 2 * n + of[c % n])).collect::<Vec<_>>()
-        };
-        let mut out = map(&l.a_of, 0);
-        out.extend(map(&l.b_of, n));
-        out
+        let n = self.layout.n;
+        (0..2 * n)
+            .flat_map(|row| self.columns(row >= n, row % n).into_iter().map(move |c| (row, c)))
+            .collect()
     }
 
+    /// Central differences equation by equation over its few columns, as the plain joint set's.
     fn jacobian(&self, q0: &[f64], q1: &[f64], values: &mut [f64]) {
-        let (va, vb) = values.split_at_mut(values.len() / 2);
-        for (imaginary, v) in [(false, va), (true, vb)] {
-            let (p0, p1) = (self.layout.gather(q0, imaginary), self.layout.gather(q1, imaginary));
-            self.joints.jacobian(&p0, &p1, v);
+        let (n, size) = (self.layout.n, 2 * self.layout.n);
+        let mut q = [q0.to_vec(), q1.to_vec()];
+        let mut v = 0;
+        for row in 0..size {
+            let (imaginary, k) = (row >= n, row % n);
+            for c in self.columns(imaginary, k) {
+                let (side, i) = (c / size, c % size);
+                let base = q[side][i];
+                let h = f64::EPSILON.cbrt() * base.abs().max(1.0);
+                q[side][i] = base + h;
+                let fp = self.eval(imaginary, k, &q[0], &q[1]);
+                q[side][i] = base - h;
+                let fm = self.eval(imaginary, k, &q[0], &q[1]);
+                q[side][i] = base;
+                values[v] = (fp - fm) / (2.0 * h);
+                v += 1;
+            }
         }
     }
 

@@ -60,6 +60,13 @@ struct Coriolis {
     probe: Vec<f64>,
 }
 
+impl Coriolis {
+    /// `2 ω Ω` at `s = ω²` (none for `s ≤ 0`).
+    fn gain(&self, s: f64) -> f64 {
+        2.0 * self.speed * s.max(0.0).sqrt()
+    }
+}
+
 /// Deterministic entries in [0.5, 1.5): a fixed direction nothing in the problem is orthogonal to.
 fn spread(len: usize, seed: u64) -> Vec<f64> {
     let mut x = seed;
@@ -151,13 +158,14 @@ impl<'e> Linearised<'e> {
             let (x, y, psi) = (about(p.column(X), hub[0]), about(p.column(Y), hub[1]), p.column(PSI));
             link.load_harmonic(total, s, &x, &y, &psi);
             if let Some(c) = &mut self.coriolis {
+                let gain = c.gain(s);
                 let pair = &mut c.pairs[i];
                 pair.a.load_harmonic(total, s, &x, &y, &psi);
                 pair.b.load_harmonic(total, s, &x, &y, &psi);
-                pair.gain = 2.0 * c.speed * s.max(0.0).sqrt();
+                pair.gain = gain;
             }
         }
-        self.joints.load_harmonic(total, &self.q0, &self.q1);
+        self.joints.load_spinning(s, omega2, hub, &self.q0, &self.q1);
         self.shift = s;
     }
 
@@ -183,7 +191,7 @@ impl<'e> Linearised<'e> {
         match &self.coriolis {
             None => evaluate(MultipleShooting::new(&self.links, &self.joints, shooting)?, &self.eq.mu),
             Some(c) => {
-                let joints = DoubledJoints::new(&self.joints, &c.layout);
+                let joints = DoubledJoints::new(&self.joints, &c.layout, c.gain(s));
                 evaluate(MultipleShooting::new(&c.pairs, &joints, shooting)?, &c.mu)
             }
         }
@@ -307,7 +315,7 @@ impl<'e> Linearised<'e> {
         };
         // Both parts' profiles from one doubled march each way, then the real motion at the
         // phase where the displacement is largest.
-        let joints = DoubledJoints::new(&self.joints, &c.layout);
+        let joints = DoubledJoints::new(&self.joints, &c.layout, c.gain(s));
         let mut problem = MultipleShooting::new(&c.pairs, &joints, self.eq.grid.shooting)?;
         let mut parts = |sign: f64| -> Result<[Vec<LinkProfile>; 2], CoreError> {
             let mu: Vec<f64> = c.mu.iter().zip(z).map(|(m, d)| m + sign * eps * d).collect();

@@ -8,8 +8,9 @@
 //! centrifugal load and its perturbation is `−Aρ (s + Ω²) δx`.
 //!
 //! The sections' turning feels no centrifugal force: rotary inertia keeps `−s`. The Coriolis
-//! force `2Ω × δṙ` is counted by the linearised problem itself (coriolis.rs). Lumped bodies
-//! and springs are refused for now.
+//! force `2Ω × δṙ` is counted by the linearised problem itself (coriolis.rs). A lumped body's
+//! centre of mass is loaded like the links' material, its rotation like their sections'.
+//! Springs are refused for now.
 
 use super::linearised::Linearised;
 use crate::equilibrium::Equilibrium;
@@ -90,8 +91,12 @@ pub(crate) fn steady_spin(model: &Model) -> Result<Option<Spin>, String> {
         return Err("more than one drive turns at t_end: modes about a steady rotation take one hub".into());
     }
     let Some(spin) = spins.pop() else { return Ok(None) };
-    if model.joints.iter().any(|j| j.body.is_some() || j.spring.is_some()) || !model.springs.is_empty() {
-        return Err("lumped bodies and springs: modes about a steady rotation do not count them yet".into());
+    if model.joints.iter().any(|j| j.spring.is_some()) || !model.springs.is_empty() {
+        return Err(
+            "springs: modes about a steady rotation do not count them yet (a spring to the ground does \
+                    not turn with the hub)"
+                .into(),
+        );
     }
     Ok(Some(spin))
 }
@@ -124,7 +129,7 @@ pub(crate) fn rotating_equilibrium(
     }
     let mut joints = joints.clone();
     let (q0, q1) = Linearised::stacked_ends(eq);
-    joints.load_harmonic(omega2, &q0, &q1);
+    joints.load_spinning(0.0, omega2, spin.hub, &q0, &q1);
     let mut mu = eq.mu.clone();
     let mut newton =
         Newton::new(NewtonOptions { max_iterations: 40, ..Default::default() }).map_err(failed)?;

@@ -74,6 +74,8 @@ pub struct Extensible {
     pub coriolis: bool,
     /// Whether the sections' rotary inertia `Iρ ψ̈` is.
     pub rotary_inertia: bool,
+    /// A point mass at the tip, `M / (ρA L)`.
+    pub tip_mass: f64,
 }
 
 /// The `count` lowest dimensionless in-plane frequencies `ω √(ρA L⁴ / EI)` of `beam` in the
@@ -90,17 +92,22 @@ pub struct Extensible {
 /// `Y' = (1 + ε) P`, `V' = −ρA (ω² + Ω²) Y + 2 ρA ω Ω δx`, `EI P'' = −(1 + ε)(V − N P) − Iρ ω² P`
 /// (the sections' turning feels no centrifugal force),
 ///
-/// clamped at the root (`δx = Y = P = 0`) and free at the tip (`δh = V = P' = 0`): the root's
-/// three free values as unit vectors, RK4, and the tip's 3 × 3 determinant bisected in `ω`.
+/// clamped at the root (`δx = Y = P = 0`) and free at the tip but for its mass `M`, which the
+/// tip's force accelerates (`n(L) = −M a`): `δh = M (ω² + Ω²) δx − 2 M ω Ω Y`,
+/// `V = M (ω² + Ω²) Y − 2 M ω Ω δx`, `P' = 0`. With it the equilibrium is `x = A sin k s`,
+/// `N = EA (A k cos k s − 1)`, `A = EA / (EA k cos k − M Ω² L sin k)` (per unit `L`). The
+/// root's three free values as unit vectors, RK4, and the tip's 3 × 3 determinant bisected in
+/// `ω`.
 pub fn rotating_extensible_frequencies(beam: Extensible, count: usize) -> Vec<f64> {
-    let Extensible { lambda, alpha, coriolis, rotary_inertia } = beam;
+    let Extensible { lambda, alpha, coriolis, rotary_inertia, tip_mass } = beam;
     let k = lambda / alpha.sqrt();
+    let amplitude = alpha / (alpha * k * k.cos() - tip_mass * lambda * lambda * k.sin());
     let coupling = if coriolis { 2.0 * lambda } else { 0.0 };
     let rho_i = if rotary_inertia { 1.0 / alpha } else { 0.0 };
     let det = |omega: f64| {
         let inertia = omega * omega + lambda * lambda;
         let rhs = |s: f64, y: [f64; 6]| {
-            let strain = (k * s).cos() / k.cos() - 1.0;
+            let strain = amplitude * k * (k * s).cos() - 1.0;
             let tension = alpha * strain;
             let [dx, dh, yy, v, p, q] = y;
             [
@@ -124,7 +131,12 @@ pub fn rotating_extensible_frequencies(beam: Extensible, count: usize) -> Vec<f6
                 let k4 = rhs(s + h, add(y, k3, h));
                 y = std::array::from_fn(|i| y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
             }
-            [y[1], y[3], y[5]]
+            let [dx, dh, yy, v, _, q] = y;
+            [
+                dh - tip_mass * (inertia * dx - coupling * omega * yy),
+                v - tip_mass * (inertia * yy - coupling * omega * dx),
+                q,
+            ]
         };
         let unit = |i: usize| std::array::from_fn::<f64, 6, _>(|j| f64::from(u8::from(j == i)));
         let (a, b, c) = (tip(unit(1)), tip(unit(3)), tip(unit(5)));
@@ -207,13 +219,14 @@ mod tests {
         for lambda in [1.0, 3.0] {
             let textbook = rotating_cantilever_frequencies(lambda, Plane::LeadLag, 2);
             for coriolis in [false, true] {
-                let beam = Extensible { lambda, alpha: 1e8, coriolis, rotary_inertia: false };
+                let beam = Extensible { lambda, alpha: 1e8, coriolis, rotary_inertia: false, tip_mass: 0.0 };
                 let stiff = rotating_extensible_frequencies(beam, 2);
                 for (a, b) in stiff.iter().zip(&textbook) {
                     assert!((a / b - 1.0).abs() < 1e-6, "{a} vs {b}");
                 }
             }
-            let soft = Extensible { lambda, alpha: 60.0, coriolis: true, rotary_inertia: false };
+            let soft =
+                Extensible { lambda, alpha: 60.0, coriolis: true, rotary_inertia: false, tip_mass: 0.0 };
             let with = rotating_extensible_frequencies(soft, 1)[0];
             let without = rotating_extensible_frequencies(Extensible { coriolis: false, ..soft }, 1)[0];
             eprintln!(
