@@ -483,3 +483,82 @@ fn a_spun_up_beam_rings_at_its_modes_about_the_rotation() {
     );
     assert!((rung / expected - 1.0).abs() < 1e-3, "{rung} vs {expected}");
 }
+
+/// A spring between links turns with them: the spin-up beam cut at mid-span into two links
+/// pinned with a torsional spring, turned at 2 rad/s (inextensible), has the whole beam's first
+/// frequency (the textbook stiffened cantilever's) as the spring stiffens, and a lower one with a
+/// soft spring; a spring to the ground does not turn with the hub and is refused, named.
+#[test]
+fn a_spring_between_spinning_links_counts_and_one_to_the_ground_is_refused() {
+    use gmsm_mechanism::reference::rotating_beam::{Plane, rotating_cantilever_frequencies};
+    let (rho_a, ei, l) = (2766.67 * 7.299e-5, 6.895e10 * 8.214e-9, 8.0f64);
+    let scale = f64::sqrt(rho_a * l.powi(4) / ei);
+    let whole = rotating_cantilever_frequencies(2.0 * scale, Plane::LeadLag, 1)[0] / scale;
+    let scene = |stiffness: f64| {
+        format!(
+            r#"
+[scene]
+name = "hinged blade"
+[analysis]
+kind = "dynamic"
+t_end = 1.0
+dt = 0.01
+[materials.beam]
+E = 6.895e10
+rho = 2766.67
+[sections.beam]
+A = 7.299e-5
+I = 8.214e-9
+[[links]]
+name = "inner"
+length = 4.0
+material = "beam"
+section = "beam"
+start = [0.0, 0.0]
+angle = 0.0
+[[links]]
+name = "outer"
+length = 4.0
+material = "beam"
+section = "beam"
+start = [4.0, 0.0]
+angle = 0.0
+[[joints]]
+name = "hub"
+kind = "ground"
+ends = ["inner.start"]
+rotation = {{ angle = "phi" }}
+[[joints]]
+name = "mid"
+kind = "pin"
+ends = ["inner.end", "outer.start"]
+spring = {{ stiffness = {stiffness} }}
+[[joints]]
+name = "tip"
+kind = "free"
+ends = ["outer.end"]
+[inputs.phi]
+kind = "ramp"
+rate = 2.0
+"#
+        )
+    };
+    let first = |text: &str| {
+        let r = natural_modes(&gmsm_mechanism::scene::from_toml(text, "<hinged>").unwrap(), 1).unwrap();
+        r.modes[0].omega2.sqrt()
+    };
+    let stiff = first(&scene(1e8));
+    let soft = first(&scene(10.0));
+    eprintln!(
+        "hinged blade at 2 rad/s: {stiff:.8} rad/s with a stiff spring, {soft:.6} with a soft one; whole {whole:.8}"
+    );
+    assert!((stiff / whole - 1.0).abs() < 1e-5, "{stiff} vs {whole}");
+    assert!(soft < 0.9 * whole, "{soft} vs {whole}");
+    let grounded = format!(
+        "{}\n[[springs]]\nname = \"tether\"\nfrom = \"outer.end\"\nanchor = [8.0, -1.0]\nstiffness = 5.0\n",
+        scene(1e8)
+    );
+    let e = natural_modes(&gmsm_mechanism::scene::from_toml(&grounded, "<grounded>").unwrap(), 1);
+    let e = e.map(|_| ()).unwrap_err().to_string();
+    assert!(e.contains("spring \"tether\"") && e.contains("anchored to the ground"), "{e}");
+}

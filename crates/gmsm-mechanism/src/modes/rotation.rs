@@ -10,7 +10,7 @@
 //! The sections' turning feels no centrifugal force: rotary inertia keeps `−s`. The Coriolis
 //! force `2Ω × δṙ` is counted by the linearised problem itself (coriolis.rs). A lumped body's
 //! centre of mass is loaded like the links' material, its rotation like their sections'.
-//! Springs are refused for now.
+//! A spring between links turns with them; one to the ground is refused (no steady state).
 
 use super::linearised::Linearised;
 use crate::equilibrium::Equilibrium;
@@ -91,12 +91,22 @@ pub(crate) fn steady_spin(model: &Model) -> Result<Option<Spin>, String> {
         return Err("more than one drive turns at t_end: modes about a steady rotation take one hub".into());
     }
     let Some(spin) = spins.pop() else { return Ok(None) };
-    if model.joints.iter().any(|j| j.spring.is_some()) || !model.springs.is_empty() {
-        return Err(
-            "springs: modes about a steady rotation do not count them yet (a spring to the ground does \
-                    not turn with the hub)"
-                .into(),
-        );
+    // A spring between two links turns with them; one to the ground does not.
+    let grounded =
+        |j: &&crate::model::JointSpec| j.spring.is_some() && (j.kind.is_grounding() || j.ends.len() < 2);
+    if let Some(j) = model.joints.iter().find(grounded) {
+        return Err(format!(
+            "joint \"{}\" holds a torsional spring against the ground, which does not turn with the hub: \
+             there is no steady rotation to linearise about",
+            j.name
+        ));
+    }
+    if let Some(s) = model.springs.iter().find(|s| matches!(s.to, crate::model::SpringEnd::Anchor(_))) {
+        return Err(format!(
+            "spring \"{}\" is anchored to the ground, which does not turn with the hub: there is no steady \
+             rotation to linearise about",
+            s.name
+        ));
     }
     Ok(Some(spin))
 }
