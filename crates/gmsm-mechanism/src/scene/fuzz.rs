@@ -13,7 +13,14 @@ use crate::model::Model;
 
 /// What a user gets from a scene that loaded: a static solve, or three time steps, must give
 /// finite numbers or a typed error, never a panic (checked by the fuzzer's `catch_unwind`).
-fn solve_briefly(mut m: Model, thorough: bool) {
+fn solve_briefly(mut m: Model, thorough: bool, modes: bool) {
+    // A scene turning steadily: its modes about the rotation (with the Coriolis force).
+    if modes
+        && thorough
+        && let Ok(r) = crate::modes::natural_modes(&m, 1)
+    {
+        assert!(r.modes.iter().all(|md| md.omega2.is_finite()), "non-finite frequency");
+    }
     // A mutated step of 1e-6 makes the count's dozens of marches take half a minute.
     let thorough = thorough && m.analysis.step >= 1e-4;
     if !m.analysis.dynamic {
@@ -160,6 +167,22 @@ fn fuzz(part: u64) {
     let extrapolated_to = extrapolated.replace("extrapolate = true", "extrapolate = true\ntolerance = 1e-6");
     let space_extrapolated = extrapolated.replace("extrapolate = true", "extrapolate = \"space\"");
     let space_extrapolated_to = extrapolated_to.replace("extrapolate = true", "extrapolate = \"space\"");
+    // In numbers without units (`[scene] units`), and a blade turning steadily with a tip mass.
+    let unit_free = builtin::text("cantilever")
+        .expect("shipped")
+        .replace("[scene]", "[scene]\nunits = \"none\"")
+        .replace("E = 200e9", "E = 1.0")
+        .replace("rho = 7850.0", "rho = 1.0")
+        .replace("rectangle = { b = 0.02, t = 0.001 }", "A = 1.0\nI = 1.0")
+        .replace("length = 0.5", "length = 1.0")
+        .replace("force = [0.0, 13.333333333333334]", "force = [0.0, 10.0]");
+    let spinning = builtin::text("spin_up")
+        .expect("shipped")
+        .replace("kind = \"spin_up\"\nomega = 2.0\nramp_time = 15.0", "kind = \"ramp\"\nrate = 2.0")
+        .replacen("ends = [\"beam.end\"]", "ends = [\"beam.end\"]\nmass = 0.5", 1);
+    let unmutated = |text: &str| from_toml(text, "corpus.toml").expect("the corpus loads");
+    assert!(unmutated(&unit_free).warnings.is_empty() && unmutated(&spinning).inputs.len() == 1);
+    assert!(spinning.contains("rate = 2.0") && spinning.contains("mass = 0.5"));
     let corpus = builtin::SCENES.iter().copied().chain([
         ("motion_inputs", motion_inputs.as_str()),
         ("bodies", bodies.as_str()),
@@ -172,6 +195,8 @@ fn fuzz(part: u64) {
         ("extrapolated_to_tolerance", extrapolated_to.as_str()),
         ("space_extrapolated", space_extrapolated.as_str()),
         ("space_extrapolated_to_tolerance", space_extrapolated_to.as_str()),
+        ("unit_free", unit_free.as_str()),
+        ("spinning", spinning.as_str()),
     ]);
     for (name, text) in corpus {
         for _ in 0..rounds {
@@ -185,7 +210,7 @@ fn fuzz(part: u64) {
                     let _ = crate::joints::JointSet::of(&m);
                     let counted = check_equation_counts(&m).map(|_| true);
                     if counted.is_ok() {
-                        solve_briefly(m, thorough);
+                        solve_briefly(m, thorough, name == "spinning");
                     }
                     counted
                 }
