@@ -29,9 +29,22 @@ fn warning(table: &str, field: &str, message: String) -> String {
 impl Validator<'_> {
     /// The warnings of a scene that validated into `model`.
     pub(super) fn warnings(&self, raw: &SceneFile, model: &Model) -> Vec<String> {
+        let si = raw.scene.units == Units::Si;
+        let mut out = self.warnings_in(raw, model, si);
+        // The last scale warning says how to skip them all, for numbers without units on purpose.
+        let kept = if si { self.warnings_in(raw, model, false) } else { out.clone() };
+        if let Some(w) = out.iter_mut().rev().find(|w| !kept.contains(w)) {
+            w.push_str(
+                " (numbers without units on purpose? `units = \"none\"` in [scene] skips these checks)",
+            );
+        }
+        out
+    }
+
+    /// The warnings with the SI scale checks (`si`) or without.
+    fn warnings_in(&self, raw: &SceneFile, model: &Model, si: bool) -> Vec<String> {
         let mut out = Vec::new();
         // Numbers without units have no SI scale to check; angles and slenderness still apply.
-        let si = raw.scene.units == Units::Si;
         for (i, (l, spec)) in raw.links.iter().zip(&model.links).enumerate() {
             link_warnings(&mut out, raw, i, l, spec, si);
         }

@@ -592,6 +592,9 @@ fn values_that_look_like_unit_mistakes_warn_and_name_the_field_and_the_likely_in
         let all = m.warnings.join("\n");
         assert_eq!(m.warnings.len(), 1, "{all}");
         assert_mentions(&all, &parts);
+        // A scale warning says how to skip the scale checks; an angle or a thick section not.
+        let scale = parts[1] != "angle" && parts[1] != "section";
+        assert_eq!(all.contains("units = \"none\""), scale, "{all}");
         // In numbers without units only the angle and the slenderness are checked.
         let unit_free = text.replacen("[scene]", "[scene]\nunits = \"none\"", 1);
         let m = from_toml(&unit_free, "units.toml").unwrap_or_else(|e| panic!("{e}"));
