@@ -361,15 +361,16 @@ ends = ["bar.end"]
 
 /// Modes about a steady rotation: the spin-up beam (the paper's Case 1 section) turned at a
 /// constant speed from t = 0, its in-plane frequencies in the turning frame against the
-/// textbook stiffened cantilever solved independently (`reference::rotating_beam`) at three
-/// speeds; a drive still accelerating at t_end has no steady state and is refused.
+/// textbook stiffened cantilever solved independently (`reference::rotating_beam`) at four
+/// speeds, the last (100 rad/s, `λ = 121`) one where the tension needs five times the scene's
+/// subintervals; a drive still accelerating at t_end has no steady state and is refused.
 #[test]
 fn a_spinning_beams_modes_are_the_stiffened_cantilevers() {
     use gmsm_mechanism::reference::rotating_beam::{Plane, rotating_cantilever_frequencies};
     let base = gmsm_mechanism::builtin::text("spin_up").unwrap();
     let (rho_a, ei, l) = (2766.67 * 7.299e-5, 6.895e10 * 8.214e-9, 8.0f64);
     let scale = f64::sqrt(rho_a * l.powi(4) / ei);
-    for speed in [0.5, 2.0, 6.0] {
+    for speed in [0.5, 2.0, 6.0, 100.0] {
         let start = base.find("[inputs.phi]").unwrap();
         let end = start + base[start..].find("\n\n").unwrap();
         let text = format!("{}[inputs.phi]\nkind = \"ramp\"\nrate = {speed}{}", &base[..start], &base[end..]);
@@ -386,6 +387,8 @@ fn a_spinning_beams_modes_are_the_stiffened_cantilevers() {
             assert!((got / exact - 1.0).abs() < 1e-5, "{got} vs {exact}");
         }
         assert!(r.linearised_about.contains("steady rotation"), "{}", r.linearised_about);
+        // At 100 rad/s the tension restores more than the stiffness: a string's modes, elastic.
+        assert!(r.modes.iter().all(|m| m.kind == ModeKind::Elastic), "{speed} rad/s: {:?}", r.modes[0].kind);
     }
     let accelerating = base.replace("t_end = 20.0", "t_end = 10.0");
     let e =

@@ -18,6 +18,7 @@ mod dense;
 mod equilibrated;
 pub(crate) mod kind;
 mod pattern;
+mod shooting_det;
 mod sparse;
 
 use faer::Mat;
@@ -26,6 +27,7 @@ pub use self::bordered::dot;
 pub use self::dense::{DenseLu, complex_log_det, least_norm_solution};
 pub use self::kind::{AUTO_BORDERED_MAX_BLOCK, AUTO_DENSE_MAX, LinearSolverKind};
 pub use self::pattern::PatternMatrix;
+pub use self::shooting_det::shooting_log_det;
 use self::{bordered::BorderedLu, dense::DenseBackend, equilibrated::Equilibrated, sparse::SparseLu};
 use crate::error::{Error, singular};
 

@@ -18,7 +18,7 @@
 //! Counted for the links' distributed mass and the lumped bodies' centres of mass. For `ω² ≤ 0` (an unstable or rigid direction) it is
 //! left out: the count of unstable directions is that of the stiffness in the turning frame.
 
-use faer::Mat;
+use faer::c64;
 use gmsm_core::linalg::PatternMatrix;
 use gmsm_core::{BoundaryConditions, OdeSystem};
 
@@ -356,10 +356,10 @@ impl BoundaryConditions for DoubledJoints<'_> {
     }
 }
 
-/// `A + i B`, dense, from the doubled shooting matrix `[[A, −B], [B, A]]` (its real parts'
-/// columns: `A` in the real parts' rows, `B` in the imaginary parts'). `m` is the plain number
-/// of unknowns.
-pub(crate) fn complex_matrix(layout: &Layout, m: usize, doubled: &PatternMatrix) -> (Mat<f64>, Mat<f64>) {
+/// The entries of `A + i B` from the doubled shooting matrix `[[A, −B], [B, A]]` (its real
+/// parts' columns: `A` in the real parts' rows, `B` in the imaginary parts'), in the plain
+/// shooting matrix's rows and columns.
+pub(crate) fn complex_entries(layout: &Layout, doubled: &PatternMatrix) -> Vec<(usize, usize, c64)> {
     let n = layout.n;
     let plain_of = layout.plain_of();
     // Rows 0..2n are the joint equations (real parts', then imaginary parts'); the rest follow
@@ -377,17 +377,14 @@ pub(crate) fn complex_matrix(layout: &Layout, m: usize, doubled: &PatternMatrix)
         let (p, imaginary) = plain_of[c % (2 * n)];
         ((c / (2 * n)) * n + p, imaginary)
     };
-    let (mut re, mut im) = (Mat::<f64>::zeros(m, m), Mat::<f64>::zeros(m, m));
-    for (&(r, c), &v) in doubled.pattern.iter().zip(&doubled.values) {
-        let ((pr, row_imaginary), (pc, column_imaginary)) = (row(r), column(c));
-        if column_imaginary {
-            continue;
-        }
-        if row_imaginary {
-            im[(pr, pc)] += v;
-        } else {
-            re[(pr, pc)] += v;
-        }
-    }
-    (re, im)
+    doubled
+        .pattern
+        .iter()
+        .zip(&doubled.values)
+        .filter_map(|(&(r, c), &v)| {
+            let ((pr, row_imaginary), (pc, column_imaginary)) = (row(r), column(c));
+            let value = if row_imaginary { c64::new(0.0, v) } else { c64::new(v, 0.0) };
+            (!column_imaginary).then_some((pr, pc, value))
+        })
+        .collect()
 }

@@ -11,11 +11,12 @@
 //!   eigenvalues approximate the low spectrum, none missed.
 
 use faer::Mat;
-use gmsm_core::linalg::{DenseLu, PatternMatrix, complex_log_det, dot};
+use faer::c64;
+use gmsm_core::linalg::{DenseLu, PatternMatrix, dot, shooting_log_det};
 use gmsm_core::{BoundaryConditions, Error as CoreError, LinearSolver, LinearSolverKind, MultipleShooting};
 use gmsm_core::{NonlinearProblem, OdeSystem};
 
-use super::coriolis::{DoubledJoints, Layout, Pair, complex_matrix};
+use super::coriolis::{DoubledJoints, Layout, Pair, complex_entries};
 use crate::equilibrium::Equilibrium;
 use crate::grid::{LinkProfile, fill_profiles, march_profiles};
 use crate::joints::JointSet;
@@ -208,23 +209,21 @@ impl<'e> Linearised<'e> {
     }
 
     /// `det J(s)` as `(ln |det|, arg det)` (the argument 0 or π but with the Coriolis force),
-    /// from a dense LU (the shooting matrix has `N n` rows: small); `ln |det| = −∞` where it is
+    /// by block elimination (`O(N n³)`, [`shooting_log_det`]); `ln |det| = −∞` where it is
     /// singular. Continuous in `s`, without the poles of `J(s)⁻¹`, through zero at every simple
     /// eigenvalue (a sign change, or with the Coriolis force a turn of the argument by π): what
     /// the polish brackets. A direction in which `J` is nearly singular at every `s` (the
     /// nearly indeterminate axial force of a shallow arch between clamps) only scales it.
     pub(crate) fn log_det(&mut self, s: f64) -> Result<(f64, f64), CoreError> {
-        let m = self.eq.mu.len();
+        let (n, subintervals) = (self.eq.mu.len() / self.eq.grid.subintervals(), self.eq.grid.subintervals());
         let jac = self.jacobian(s)?;
         Ok(match &self.coriolis {
             None => {
-                let (log, sign) = log_det(m, &jac);
-                (log, if sign < 0.0 { std::f64::consts::PI } else { 0.0 })
+                let entries =
+                    jac.pattern.iter().zip(&jac.values).map(|(&(r, c), &v)| (r, c, c64::new(v, 0.0)));
+                shooting_log_det(n, subintervals, entries)
             }
-            Some(c) => {
-                let (re, im) = complex_matrix(&c.layout, m, &jac);
-                complex_log_det(re.as_ref(), im.as_ref())
-            }
+            Some(c) => shooting_log_det(n, subintervals, complex_entries(&c.layout, &jac)),
         })
     }
 

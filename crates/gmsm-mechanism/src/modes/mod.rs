@@ -215,19 +215,19 @@ fn polish(lin: &mut Linearised, s0: f64, lo: f64, hi: f64, s_ref: f64) -> Result
 }
 
 /// The mode shape at `s`: every link's displacement at the RK4 grid points, scaled so that the
-/// largest displacement (or rotation times the link's length) is 1 and positive; and the share
-/// of its energy its links' strain holds ([`elastic_share`]).
+/// largest displacement (or rotation times the link's length) is 1 and positive; and whether
+/// it is a rigid motion of its links ([`rigid_motion`]).
 fn shape(
     model: &Model,
     lin: &mut Linearised,
     eq: &Equilibrium,
     s: f64,
     z: &[f64],
-) -> Result<(Vec<ModeShape>, f64), String> {
+) -> Result<(Vec<ModeShape>, bool), String> {
     let fail = |e: gmsm_core::Error| format!("the mode shape at ω² = {s:e} 1/s² failed: {e}");
     let unit = crate::model::length_scale(&model.links);
     let profiles = lin.mode_profiles(s, z, unit).map_err(fail)?;
-    let share = elastic_share(model, &profiles, s);
+    let rigid = rigid_motion(model, &profiles, s);
     let steps = eq.grid.steps();
     let mut shapes: Vec<ModeShape> = model
         .links
@@ -263,7 +263,7 @@ fn shape(
             }
         }
     }
-    Ok((shapes, share))
+    Ok((shapes, rigid))
 }
 
 /// The kind of an eigenvalue `s` on the structure's scale.
@@ -412,7 +412,12 @@ pub fn natural_modes(model: &Model, count: usize) -> Result<ModesResult, SimErro
     let (rest, _, joints) = find_equilibrium(model, true)?;
     dense_fits(&rest, "the modes").map_err(SimError::Setup)?;
     let eq = match &spin {
-        Some(spin) => rotation::rotating_equilibrium(model, &rest, &joints, spin)?,
+        Some(spin) => {
+            let turning = rotation::rotating_equilibrium(model, &rest, &joints, spin)?;
+            dense_fits(&turning, "the modes about the rotation (its tension needs more subintervals)")
+                .map_err(SimError::Setup)?;
+            turning
+        }
         None => rest,
     };
     let s_ref = scale(model);
@@ -428,10 +433,10 @@ pub fn natural_modes(model: &Model, count: usize) -> Result<ModesResult, SimErro
     let unstable = polished.iter().filter(|(s, _)| kind(*s, s_ref) == ModeKind::Unstable).count();
     let mut modes = Vec::new();
     for (s, z) in polished.iter().take(count) {
-        let (shapes, share) = shape(model, &mut lin, &eq, *s, z).map_err(SimError::Setup)?;
+        let (shapes, rigid) = shape(model, &mut lin, &eq, *s, z).map_err(SimError::Setup)?;
         let frequency = s.signum() * s.abs().sqrt() / std::f64::consts::TAU;
         let kind = match kind(*s, s_ref) {
-            ModeKind::Elastic if share < RIGID_MOTION => ModeKind::Rigid,
+            ModeKind::Elastic if rigid => ModeKind::Rigid,
             k => k,
         };
         modes.push(Mode { omega2: *s, frequency, kind, shapes });
@@ -451,6 +456,29 @@ pub fn natural_modes(model: &Model, count: usize) -> Result<ModesResult, SimErro
 /// A mode whose links' strain energy is below this share of its energy `½ ω² Σ ∫ Aρ |δr|²` is
 /// a rigid motion of its links, restored by gravity, loads or springs ([`ModeKind::Rigid`]).
 const RIGID_MOTION: f64 = 1e-3;
+
+/// Most bending in a rigid motion: a flexible link's `δψ` varies along it by less than this share
+/// of the mode's largest displacement over the link's length.
+const RIGID_BENDING: f64 = 0.05;
+
+/// Whether a mode (its states `profiles`) moves its links as rigid bodies: their strain holds
+/// less than [`RIGID_MOTION`] of its energy ([`elastic_share`]), and they hardly bend
+/// ([`RIGID_BENDING`]). The second tells a string's vibration (a blade at a speed where its
+/// tension, not its stiffness, restores it, or a cable) from a pendulum's swing: both store
+/// little strain energy, but only the swing keeps each link straight.
+fn rigid_motion(model: &Model, profiles: &[crate::grid::LinkProfile], s: f64) -> bool {
+    use crate::link::{PSI, X, Y};
+    if elastic_share(model, profiles, s) >= RIGID_MOTION {
+        return false;
+    }
+    let largest =
+        profiles.iter().flat_map(|p| p.q.chunks_exact(p.n).map(|q| q[X].hypot(q[Y]))).fold(0.0f64, f64::max);
+    profiles.iter().zip(&model.links).filter(|(_, l)| !l.props.rigid).all(|(p, l)| {
+        let (lo, hi) =
+            p.column(PSI).iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
+        (hi - lo) * l.props.length <= RIGID_BENDING * largest
+    })
+}
 
 /// The share of a mode's energy (`ω²` times its kinetic energy per unit frequency squared,
 /// `½ Σ ∫ Aρ |δr|² L du`) that its elastic links' strain holds: bending `½ Σ ∫ EI δψ'² / L du`

@@ -112,7 +112,8 @@ pub(crate) fn steady_spin(model: &Model) -> Result<Option<Spin>, String> {
 }
 
 /// The equilibrium in the frame that turns with the hub: the links under their centrifugal
-/// load, by Newton from the equilibrium at rest `eq`.
+/// load, by Newton from the equilibrium at rest `eq`; where that fails (a load far beyond what
+/// one Newton solve from rest reaches), in steps of `Ω²` (4, 16, then 64 of them).
 pub(crate) fn rotating_equilibrium(
     model: &Model,
     eq: &Equilibrium,
@@ -126,27 +127,69 @@ pub(crate) fn rotating_equilibrium(
             spin.speed, spin.input
         ))
     };
-    let mut links: Vec<_> = model.links.iter().map(|l| build_link(l.props.clone(), true)).collect();
-    for (link, p) in links.iter_mut().zip(&eq.profiles) {
-        let n = p.points();
-        link.load_harmonic(
-            omega2,
-            0.0,
-            &vec![spin.hub[0]; n],
-            &vec![spin.hub[1]; n],
-            &p.column(crate::link::PSI),
-        );
-    }
-    let mut joints = joints.clone();
+    let grid = tension_grid(model, eq, spin);
+    let start = crate::grid::unknowns_from_profiles(model, eq.profiles.iter(), &grid);
     let (q0, q1) = Linearised::stacked_ends(eq);
-    joints.load_spinning(0.0, omega2, spin.hub, &q0, &q1);
-    let mut mu = eq.mu.clone();
-    let mut newton =
-        Newton::new(NewtonOptions { max_iterations: 40, ..Default::default() }).map_err(failed)?;
-    let mut problem = MultipleShooting::new(&links, &joints, eq.grid.shooting).map_err(failed)?;
-    newton.solve(&mut problem, &mut mu).map_err(failed)?;
+    // The links and joints under the centrifugal load of `w2`.
+    let loaded = |w2: f64| {
+        let mut links: Vec<_> = model.links.iter().map(|l| build_link(l.props.clone(), true)).collect();
+        for (link, p) in links.iter_mut().zip(&eq.profiles) {
+            let n = p.points();
+            let (x, y) = (vec![spin.hub[0]; n], vec![spin.hub[1]; n]);
+            link.load_harmonic(w2, 0.0, &x, &y, &p.column(crate::link::PSI));
+        }
+        let mut joints = joints.clone();
+        joints.load_spinning(0.0, w2, spin.hub, &q0, &q1);
+        (links, joints)
+    };
+    let solve = |w2: f64, mu: &mut Vec<f64>| -> Result<(), gmsm_core::Error> {
+        let (links, joints) = loaded(w2);
+        let mut newton = Newton::new(NewtonOptions { max_iterations: 40, ..Default::default() })?;
+        let mut problem = MultipleShooting::new(&links, &joints, grid.shooting)?;
+        newton.solve(&mut problem, mu).map(|_| ())
+    };
+    let mut mu = start.clone();
+    if let Err(direct) = solve(omega2, &mut mu) {
+        let stepped = [4, 16, 64].into_iter().find_map(|count| {
+            let mut mu = start.clone();
+            (1..=count).try_for_each(|i| solve(omega2 * i as f64 / count as f64, &mut mu)).ok().map(|()| mu)
+        });
+        mu = stepped.ok_or_else(|| failed(direct))?;
+    }
+    let (links, joints) = loaded(omega2);
     let mut profiles: Vec<LinkProfile> =
-        model.links.iter().map(|l| LinkProfile::zeros(l.props.dim(), eq.grid.points())).collect();
-    march_profiles(&links, &joints, &eq.grid, &mu, profiles.iter_mut()).map_err(failed)?;
-    Ok(Equilibrium { grid: eq.grid, mu, profiles })
+        model.links.iter().map(|l| LinkProfile::zeros(l.props.dim(), grid.points())).collect();
+    march_profiles(&links, &joints, &grid, &mu, profiles.iter_mut()).map_err(failed)?;
+    Ok(Equilibrium { grid, mu, profiles })
+}
+
+/// The grid of the rest equilibrium `eq` with as many subintervals as the centrifugal tension
+/// needs (the same RK4 steps; every old node still one, so point loads stay on nodes). The
+/// tension `T` makes a flexible link's u-ODE grow as `exp(L √(T/EI) u)` (the boundary layer
+/// where its bending meets the tension), which the rest's subintervals may not split: the
+/// rotating equilibrium's Newton then fails (a curved blade at 300 rad/s did). `T` is bounded by
+/// the whole mechanism's mass at its largest radius, and that `λ` sets `N` as in a time step.
+fn tension_grid(model: &Model, eq: &Equilibrium, spin: &Spin) -> crate::grid::Grid {
+    let radius = eq
+        .profiles
+        .iter()
+        .flat_map(|p| p.column(crate::link::X).into_iter().zip(p.column(crate::link::Y)))
+        .map(|(x, y)| (x - spin.hub[0]).hypot(y - spin.hub[1]))
+        .fold(0.0, f64::max);
+    let mass: f64 = model.links.iter().map(|l| l.props.rho_a * l.props.length).sum::<f64>()
+        + model.joints.iter().filter_map(|j| j.body.as_ref()).map(|b| b.mass).sum::<f64>();
+    let tension = mass * spin.speed * spin.speed * radius;
+    let lambda = model
+        .links
+        .iter()
+        .filter(|l| !l.props.rigid)
+        .map(|l| l.props.length * (tension / l.props.ei).sqrt())
+        .fold(0.0, f64::max);
+    let wanted = crate::stepping::auto_subintervals_for(lambda);
+    let (n, m) = (eq.grid.subintervals(), eq.grid.steps_per_sub);
+    match (1..=m).find(|k| m % k == 0 && n * k >= wanted) {
+        _ if wanted <= n => eq.grid,
+        Some(k) => crate::grid::Grid::of_steps(n * k, m / k),
+        None => crate::grid::Grid::of_steps(n * m, 1),
+    }
 }

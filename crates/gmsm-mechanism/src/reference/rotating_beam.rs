@@ -28,33 +28,64 @@ pub enum Plane {
 const STEPS: usize = 2000;
 
 /// `det` of the tip's `(EI w'', shear)` from the root's two unit starts, at `ω²` (per unit
-/// `EI = ρA = L = 1`, speed `lambda = Ω √(ρA L⁴ / EI)`).
+/// `EI = ρA = L = 1`, speed `lambda = Ω √(ρA L⁴ / EI)`), up to a positive factor.
 fn tip_determinant(omega2: f64, lambda: f64, plane: Plane) -> f64 {
     let c = if plane == Plane::LeadLag { 1.0 } else { 0.0 };
     let rhs = |x: f64, y: [f64; 4]| {
         let tension = 0.5 * lambda * lambda * (1.0 - x * x);
         [y[1], y[2], y[3] + tension * y[1], (omega2 + c * lambda * lambda) * y[0]]
     };
-    let tip = |start: [f64; 4]| {
-        let (mut y, h) = (start, 1.0 / STEPS as f64);
-        for k in 0..STEPS {
-            let x = k as f64 * h;
-            let add = |a: [f64; 4], b: [f64; 4], s: f64| {
-                [a[0] + s * b[0], a[1] + s * b[1], a[2] + s * b[2], a[3] + s * b[3]]
-            };
-            let k1 = rhs(x, y);
-            let k2 = rhs(x + 0.5 * h, add(y, k1, 0.5 * h));
-            let k3 = rhs(x + 0.5 * h, add(y, k2, 0.5 * h));
-            let k4 = rhs(x + h, add(y, k3, h));
-            for i in 0..4 {
-                y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    tip_determinant_sign(rhs, [[0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]], |y| [y[2], y[3]])
+}
+
+/// `det [tip(y_1) … tip(y_K)]` of the solutions `y_k` from `starts` at the tip, up to a positive
+/// factor: marched by RK4 in [`STEPS`] steps and made orthonormal (Gram–Schmidt, which keeps
+/// their span and the determinant's sign) every [`REORTHONORMALISE`] steps. A fast spin's
+/// tension makes the solutions grow as `exp(λ u)`, and without it they become parallel to
+/// rounding (at `λ = 120` single shooting found a root at 0.2 where the first is 16).
+fn tip_determinant_sign<const S: usize, const K: usize>(
+    rhs: impl Fn(f64, [f64; S]) -> [f64; S],
+    starts: [[f64; S]; K],
+    tip: impl Fn(&[f64; S]) -> [f64; K],
+) -> f64 {
+    let h = 1.0 / STEPS as f64;
+    let add = |a: [f64; S], b: [f64; S], f: f64| std::array::from_fn::<f64, S, _>(|i| a[i] + f * b[i]);
+    let mut ys = starts;
+    for step in 0..STEPS {
+        let x = step as f64 * h;
+        for y in &mut ys {
+            let k1 = rhs(x, *y);
+            let k2 = rhs(x + 0.5 * h, add(*y, k1, 0.5 * h));
+            let k3 = rhs(x + 0.5 * h, add(*y, k2, 0.5 * h));
+            let k4 = rhs(x + h, add(*y, k3, h));
+            *y = std::array::from_fn(|i| y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
+        }
+        if (step + 1) % REORTHONORMALISE == 0 {
+            for k in 0..K {
+                for j in 0..k {
+                    let along: f64 = (0..S).map(|i| ys[k][i] * ys[j][i]).sum();
+                    ys[k] = add(ys[k], ys[j], -along);
+                }
+                let size = ys[k].iter().map(|v| v * v).sum::<f64>().sqrt();
+                ys[k].iter_mut().for_each(|v| *v /= size);
             }
         }
-        y
-    };
-    let (a, b) = (tip([0.0, 0.0, 1.0, 0.0]), tip([0.0, 0.0, 0.0, 1.0]));
-    a[2] * b[3] - a[3] * b[2]
+    }
+    let m: Vec<[f64; K]> = ys.iter().map(&tip).collect();
+    // m[k] is column k; the determinant of a 2 × 2 or 3 × 3.
+    match K {
+        2 => m[0][0] * m[1][1] - m[1][0] * m[0][1],
+        3 => {
+            let (a, b, c) = (m[0], m[1], m[2]);
+            a[0] * (b[1] * c[2] - b[2] * c[1]) - b[0] * (a[1] * c[2] - a[2] * c[1])
+                + c[0] * (a[1] * b[2] - a[2] * b[1])
+        }
+        _ => unreachable!("two or three free root values"),
+    }
 }
+
+/// RK4 steps between two Gram–Schmidt passes of [`tip_determinant_sign`].
+const REORTHONORMALISE: usize = 20;
 
 /// The `count` lowest dimensionless frequencies `ω √(ρA L⁴ / EI)` of the cantilever spinning at
 /// the dimensionless speed `lambda = Ω √(ρA L⁴ / EI)`, in the rotating frame.
@@ -119,29 +150,15 @@ pub fn rotating_extensible_frequencies(beam: Extensible, count: usize) -> Vec<f6
                 -(1.0 + strain) * (v - tension * p) - rho_i * omega * omega * p,
             ]
         };
-        let tip = |start: [f64; 6]| {
-            let (mut y, h) = (start, 1.0 / STEPS as f64);
-            let add =
-                |a: [f64; 6], b: [f64; 6], f: f64| std::array::from_fn::<f64, 6, _>(|i| a[i] + f * b[i]);
-            for step in 0..STEPS {
-                let s = step as f64 * h;
-                let k1 = rhs(s, y);
-                let k2 = rhs(s + 0.5 * h, add(y, k1, 0.5 * h));
-                let k3 = rhs(s + 0.5 * h, add(y, k2, 0.5 * h));
-                let k4 = rhs(s + h, add(y, k3, h));
-                y = std::array::from_fn(|i| y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
-            }
-            let [dx, dh, yy, v, _, q] = y;
+        let unit = |i: usize| std::array::from_fn::<f64, 6, _>(|j| f64::from(u8::from(j == i)));
+        tip_determinant_sign(rhs, [unit(1), unit(3), unit(5)], |y| {
+            let [dx, dh, yy, v, _, q] = *y;
             [
                 dh - tip_mass * (inertia * dx - coupling * omega * yy),
                 v - tip_mass * (inertia * yy - coupling * omega * dx),
                 q,
             ]
-        };
-        let unit = |i: usize| std::array::from_fn::<f64, 6, _>(|j| f64::from(u8::from(j == i)));
-        let (a, b, c) = (tip(unit(1)), tip(unit(3)), tip(unit(5)));
-        a[0] * (b[1] * c[2] - b[2] * c[1]) - b[0] * (a[1] * c[2] - a[2] * c[1])
-            + c[0] * (a[1] * b[2] - a[2] * b[1])
+        })
     };
     bisect_roots(det, count)
 }

@@ -72,7 +72,7 @@ pub fn auto_subintervals(model: &Model, ca: f64) -> usize {
 }
 
 /// [`auto_subintervals`] for a known `λ`.
-pub(super) fn auto_subintervals_for(lambda: f64) -> usize {
+pub fn auto_subintervals_for(lambda: f64) -> usize {
     ((lambda / 2.0).ceil() as usize).clamp(4, MAX_AUTO_SUBINTERVALS)
 }
 
