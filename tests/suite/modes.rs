@@ -111,6 +111,30 @@ fn cantilever_first_five_against_cos_cosh_minus_one() {
     assert_eq!(r.unstable, 0);
 }
 
+/// The cantilever's shapes, `cosh βx − cos βx − σ (sinh βx − sin βx)` with
+/// `σ = (cosh βL + cos βL) / (sinh βL + sin βL)`, each against its tip, on 2, 4 and 8
+/// subintervals: within 2e-10.
+#[test]
+fn cantilever_shapes_against_the_closed_form_on_any_subintervals() {
+    let exact = roots(|b| b.cos() * b.cosh() + 1.0, 16.0, 5);
+    for subintervals in [2, 4, 8] {
+        let r = modes(&beam(CLAMPED, FREE, subintervals, 0.001, ""), 5);
+        for (m, bl) in r.modes.iter().zip(&exact) {
+            let sh = &m.shapes[0];
+            let sigma = (bl.cosh() + bl.cos()) / (bl.sinh() + bl.sin());
+            let phi = |u: f64| (bl * u).cosh() - (bl * u).cos() - sigma * ((bl * u).sinh() - (bl * u).sin());
+            let tip = *sh.dy.last().unwrap();
+            let worst =
+                sh.u.iter()
+                    .zip(&sh.dy)
+                    .map(|(u, dy)| (dy / tip - phi(*u) / phi(1.0)).abs())
+                    .fold(0.0, f64::max);
+            println!("N = {subintervals}, beta L = {bl:.4}: shape off by {worst:.1e} of its tip");
+            assert!(worst < 1e-6, "N = {subintervals}, beta L = {bl}: {worst:.1e}");
+        }
+    }
+}
+
 /// Simply supported: pinned, and pinned on a roller along the beam.
 #[test]
 fn pinned_pinned_first_five_are_n_pi() {

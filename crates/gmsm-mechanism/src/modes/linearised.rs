@@ -50,6 +50,11 @@ pub(crate) struct Linearised<'e> {
     probe: Vec<f64>,
 }
 
+/// The largest change of an unknown, relative to its typical size, in the central difference
+/// of a mode's profile ([`Linearised::mode_profiles`]): its truncation error grows as its
+/// square, its rounding error as its inverse.
+const RELATIVE_STEP: f64 = 1e-5;
+
 /// The doubled problem of the Coriolis force.
 struct Coriolis {
     /// `Ω`.
@@ -198,6 +203,15 @@ impl<'e> Linearised<'e> {
         }
     }
 
+    /// The typical size of each unknown (its state's, node after node).
+    fn typical_unknowns(&self) -> Vec<f64> {
+        let per_node: Vec<f64> = match &self.coriolis {
+            None => self.links.iter().flat_map(|l| (0..l.dim()).map(|i| l.typical_magnitude(i))).collect(),
+            Some(c) => c.pairs.iter().flat_map(|p| (0..p.dim()).map(|i| p.typical_magnitude(i))).collect(),
+        };
+        (0..self.size()).map(|j| per_node[j % per_node.len()]).collect()
+    }
+
     /// The factorised shooting matrix `J(s)`; `Err` when it is singular.
     fn factored(&mut self, s: f64) -> Result<LinearSolver, CoreError> {
         let PatternMatrix { pattern, values: jac } = self.jacobian(s)?;
@@ -289,7 +303,13 @@ impl<'e> Linearised<'e> {
         unit: f64,
     ) -> Result<Vec<LinkProfile>, CoreError> {
         self.set_shift(s);
-        let eps = 1e-6 * unit;
+        // Each unknown moved by at most RELATIVE_STEP of its typical size (a force's, a
+        // position's): measured in mixed units, a mode whose largest entry is a force moved the
+        // positions so little that rounding showed in the shape.
+        let typical = self.typical_unknowns();
+        let largest =
+            z.iter().zip(&typical).map(|(v, t)| v.abs() / t.max(f64::MIN_POSITIVE)).fold(0.0f64, f64::max);
+        let eps = if largest > 0.0 { RELATIVE_STEP / largest } else { 1e-6 * unit };
         let difference = |plus: Vec<LinkProfile>, minus: Vec<LinkProfile>| -> Vec<LinkProfile> {
             plus.into_iter()
                 .zip(minus)
