@@ -244,17 +244,15 @@ fn shape(
             }
         })
         .collect();
-    let (mut big, mut sign) = (0.0f64, 1.0);
-    for (sh, l) in shapes.iter().zip(&model.links) {
-        let length = l.props.length;
-        for k in 0..sh.u.len() {
-            for v in [sh.dx[k], sh.dy[k], sh.dpsi[k] * length] {
-                if v.abs() > big {
-                    (big, sign) = (v.abs(), v.signum());
-                }
-            }
-        }
-    }
+    // The sign from the first entry within 1e-6 of the largest: a symmetric shape's two
+    // largest entries tie, and the larger by rounding flipped its sign from build to build.
+    let entries = || {
+        shapes.iter().zip(&model.links).flat_map(|(sh, l)| {
+            (0..sh.u.len()).flat_map(move |k| [sh.dx[k], sh.dy[k], sh.dpsi[k] * l.props.length])
+        })
+    };
+    let big = entries().fold(0.0f64, |m, v| m.max(v.abs()));
+    let sign = entries().find(|v| v.abs() >= (1.0 - 1e-6) * big).map_or(1.0, f64::signum);
     if big > 0.0 {
         let f = sign / big;
         for sh in &mut shapes {
