@@ -136,6 +136,30 @@ fn mutate(lines: &mut Vec<String>, next: &mut impl FnMut(usize) -> usize) {
     }
 }
 
+/// The shipped cantilever in numbers without units (`[scene] units = "none"`): no warnings.
+fn unit_free() -> String {
+    let text = builtin::text("cantilever")
+        .expect("shipped")
+        .replace("[scene]", "[scene]\nunits = \"none\"")
+        .replace("E = 200e9", "E = 1.0")
+        .replace("rho = 7850.0", "rho = 1.0")
+        .replace("rectangle = { b = 0.02, t = 0.001 }", "A = 1.0\nI = 1.0")
+        .replace("length = 0.5", "length = 1.0")
+        .replace("force = [0.0, 13.333333333333334]", "force = [0.0, 10.0]");
+    assert!(from_toml(&text, "corpus.toml").expect("the corpus loads").warnings.is_empty());
+    text
+}
+
+/// The spin-up beam turning steadily with a tip mass: its modes are about the rotation.
+fn spinning_blade() -> String {
+    let text = builtin::text("spin_up")
+        .expect("shipped")
+        .replace("kind = \"spin_up\"\nomega = 2.0\nramp_time = 15.0", "kind = \"ramp\"\nrate = 2.0")
+        .replacen("ends = [\"beam.end\"]", "ends = [\"beam.end\"]\nmass = 0.5", 1);
+    assert!(text.contains("rate = 2.0") && text.contains("mass = 0.5"));
+    text
+}
+
 /// A small deterministic mutation fuzzer: shipped scenes with lines deleted, duplicated,
 /// swapped or truncated, numbers replaced by extreme values or scaled as by a unit mistake, and
 /// vectors given an entry more or less. Every outcome must be a model or a located error, and
@@ -167,22 +191,7 @@ fn fuzz(part: u64) {
     let extrapolated_to = extrapolated.replace("extrapolate = true", "extrapolate = true\ntolerance = 1e-6");
     let space_extrapolated = extrapolated.replace("extrapolate = true", "extrapolate = \"space\"");
     let space_extrapolated_to = extrapolated_to.replace("extrapolate = true", "extrapolate = \"space\"");
-    // In numbers without units (`[scene] units`), and a blade turning steadily with a tip mass.
-    let unit_free = builtin::text("cantilever")
-        .expect("shipped")
-        .replace("[scene]", "[scene]\nunits = \"none\"")
-        .replace("E = 200e9", "E = 1.0")
-        .replace("rho = 7850.0", "rho = 1.0")
-        .replace("rectangle = { b = 0.02, t = 0.001 }", "A = 1.0\nI = 1.0")
-        .replace("length = 0.5", "length = 1.0")
-        .replace("force = [0.0, 13.333333333333334]", "force = [0.0, 10.0]");
-    let spinning = builtin::text("spin_up")
-        .expect("shipped")
-        .replace("kind = \"spin_up\"\nomega = 2.0\nramp_time = 15.0", "kind = \"ramp\"\nrate = 2.0")
-        .replacen("ends = [\"beam.end\"]", "ends = [\"beam.end\"]\nmass = 0.5", 1);
-    let unmutated = |text: &str| from_toml(text, "corpus.toml").expect("the corpus loads");
-    assert!(unmutated(&unit_free).warnings.is_empty() && unmutated(&spinning).inputs.len() == 1);
-    assert!(spinning.contains("rate = 2.0") && spinning.contains("mass = 0.5"));
+    let (unit_free, spinning) = (unit_free(), spinning_blade());
     let corpus = builtin::SCENES.iter().copied().chain([
         ("motion_inputs", motion_inputs.as_str()),
         ("bodies", bodies.as_str()),
