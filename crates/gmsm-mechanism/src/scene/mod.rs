@@ -142,6 +142,8 @@ pub fn apply_overrides(model: &mut Model, o: &Overrides, origin: &str) -> Result
 }
 
 #[cfg(test)]
+mod doc_blocks;
+#[cfg(test)]
 mod fuzz;
 #[cfg(test)]
 mod tests;
