@@ -383,6 +383,15 @@ ends = ["bar.end"]
     assert!(held.linearised_about.contains("holds"), "{}", held.linearised_about);
 }
 
+/// The shipped spin-up scene with its hub turning at `speed` rad/s from the start (a `ramp`
+/// input in place of the spin-up's).
+fn spin_up_turning_at(speed: f64) -> String {
+    let base = gmsm_mechanism::builtin::text("spin_up").unwrap();
+    let start = base.find("[inputs.phi]").unwrap();
+    let end = start + base[start..].find("\n\n").unwrap();
+    format!("{}[inputs.phi]\nkind = \"ramp\"\nrate = {speed}{}", &base[..start], &base[end..])
+}
+
 /// Modes about a steady rotation: the spin-up beam (the paper's Case 1 section) turned at a
 /// constant speed from t = 0, its in-plane frequencies in the turning frame against the
 /// textbook stiffened cantilever solved independently (`reference::rotating_beam`) at four
@@ -395,9 +404,7 @@ fn a_spinning_beams_modes_are_the_stiffened_cantilevers() {
     let (rho_a, ei, l) = (2766.67 * 7.299e-5, 6.895e10 * 8.214e-9, 8.0f64);
     let scale = f64::sqrt(rho_a * l.powi(4) / ei);
     for speed in [0.5, 2.0, 6.0, 100.0] {
-        let start = base.find("[inputs.phi]").unwrap();
-        let end = start + base[start..].find("\n\n").unwrap();
-        let text = format!("{}[inputs.phi]\nkind = \"ramp\"\nrate = {speed}{}", &base[..start], &base[end..]);
+        let text = spin_up_turning_at(speed);
         // Inextensible, as the textbook equation is (with stretch the two part by 2e-5 at 6 rad/s).
         let text = text
             .replace("axial = true", "axial = false")
@@ -432,7 +439,6 @@ fn a_spinning_beams_modes_are_the_stiffened_cantilevers() {
 #[test]
 fn a_spinning_beam_soft_in_stretch_feels_the_coriolis_force() {
     use gmsm_mechanism::reference::rotating_beam::{Extensible, rotating_extensible_frequencies};
-    let base = gmsm_mechanism::builtin::text("spin_up").unwrap();
     let alpha = 60.0;
     let (rho_a, e, area, l) = (2766.67 * 7.299e-5, 6.895e10, 7.299e-5, 8.0f64);
     let inertia = area * l * l / alpha;
@@ -442,11 +448,7 @@ fn a_spinning_beam_soft_in_stretch_feels_the_coriolis_force() {
         [(1.0, false, 0.0), (3.0, false, 0.0), (3.0, true, 0.0), (2.0, false, 0.5)]
     {
         let speed = lambda / scale;
-        let start = base.find("[inputs.phi]").unwrap();
-        let end = start + base[start..].find("\n\n").unwrap();
-        let mut text =
-            format!("{}[inputs.phi]\nkind = \"ramp\"\nrate = {speed}{}", &base[..start], &base[end..])
-                .replace("I = 8.214e-9", &format!("I = {inertia:e}"));
+        let mut text = spin_up_turning_at(speed).replace("I = 8.214e-9", &format!("I = {inertia:e}"));
         if rotary_inertia {
             text = text.replace("axial = true", "axial = true\nrotary_inertia = true");
         }

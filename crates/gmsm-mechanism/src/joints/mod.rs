@@ -23,4 +23,5 @@ pub use self::library::{
 pub use self::lumped::{
     Coordinate, Lumped, LumpedBody, LumpedLinearSpring, LumpedSpring, Rotation, SpringForce, SpringPart, Term,
 };
+pub(crate) use self::set::central_differences;
 pub use self::set::{Equation, JointSet, Target};

@@ -375,24 +375,38 @@ impl BoundaryConditions for JointSet {
         self.columns.iter().enumerate().flat_map(|(r, cols)| cols.iter().map(move |&c| (r, c))).collect()
     }
 
-    /// Central differences, equation by equation over its own few columns: cheap (each joint
-    /// equation touches at most a few states) and accurate to about 1e-10.
+    /// Central differences over each equation's own few columns ([`central_differences`]).
     fn jacobian(&self, q0: &[f64], q1: &[f64], values: &mut [f64]) {
-        let mut q = [q0.to_vec(), q1.to_vec()];
-        let mut v = 0;
-        for (k, cols) in self.columns.iter().enumerate() {
-            for &c in cols {
-                let (side, i) = (c / self.n, c % self.n);
-                let base = q[side][i];
-                let h = f64::EPSILON.cbrt() * base.abs().max(1.0);
-                q[side][i] = base + h;
-                let fp = self.eval(k, &q[0], &q[1]);
-                q[side][i] = base - h;
-                let fm = self.eval(k, &q[0], &q[1]);
-                q[side][i] = base;
-                values[v] = (fp - fm) / (2.0 * h);
-                v += 1;
-            }
+        central_differences(q0, q1, &self.columns, |k, a, b| self.eval(k, a, b), values);
+    }
+}
+
+/// Central differences of equations over their own columns: `values` in pattern order (equation
+/// `k`'s `columns[k]` in turn), column `c < n` the start state `q0[c]`, `n + c` the end state
+/// `q1[c]` (`n = q0.len()`); `eval(k, q0, q1)` is equation `k`. Accurate to about 1e-10 for
+/// the joint equations, and cheap: each touches a few states.
+pub(crate) fn central_differences(
+    q0: &[f64],
+    q1: &[f64],
+    columns: &[Vec<usize>],
+    eval: impl Fn(usize, &[f64], &[f64]) -> f64,
+    values: &mut [f64],
+) {
+    let n = q0.len();
+    let mut q = [q0.to_vec(), q1.to_vec()];
+    let mut v = 0;
+    for (k, cols) in columns.iter().enumerate() {
+        for &c in cols {
+            let (side, i) = (c / n, c % n);
+            let base = q[side][i];
+            let h = f64::EPSILON.cbrt() * base.abs().max(1.0);
+            q[side][i] = base + h;
+            let fp = eval(k, &q[0], &q[1]);
+            q[side][i] = base - h;
+            let fm = eval(k, &q[0], &q[1]);
+            q[side][i] = base;
+            values[v] = (fp - fm) / (2.0 * h);
+            v += 1;
         }
     }
 }

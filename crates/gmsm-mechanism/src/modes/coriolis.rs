@@ -11,18 +11,19 @@
 //! Both are marched as two copies of each link ([`Pair`]: the state `[a, b]`), bound by two
 //! copies of the joint equations ([`DoubledJoints`]). The doubled shooting matrix is the real
 //! form `[[A, −B], [B, A]]` of the complex one `A + i B` (the RK4 map and the joint rows keep that
-//! form), singular where `det (A + i B) = 0`: [`complex_matrix`] gathers `A + i B` from it. On
+//! form), singular where `det (A + i B) = 0`: [`complex_entries`] gathers `A + i B` from it. On
 //! a straight inextensible link in its centrifugal equilibrium the coupling acts along the
 //! link and changes no frequency to first order; on stretching, curved or bent links it does.
 //!
-//! Counted for the links' distributed mass and the lumped bodies' centres of mass. For `ω² ≤ 0` (an unstable or rigid direction) it is
-//! left out: the count of unstable directions is that of the stiffness in the turning frame.
+//! Counted for the links' distributed mass and the lumped bodies' centres of mass. For `ω² ≤ 0`
+//! (an unstable or rigid direction) it is left out: the count of unstable directions is that of
+//! the stiffness in the turning frame.
 
 use faer::c64;
 use gmsm_core::linalg::PatternMatrix;
 use gmsm_core::{BoundaryConditions, OdeSystem};
 
-use crate::joints::JointSet;
+use crate::joints::{JointSet, central_differences};
 use crate::link::{LinkSystem, X, Y};
 
 /// The most states a link has (with stretch).
@@ -308,24 +309,9 @@ impl BoundaryConditions for DoubledJoints<'_> {
 
     /// Central differences equation by equation over its few columns, as the plain joint set's.
     fn jacobian(&self, q0: &[f64], q1: &[f64], values: &mut [f64]) {
-        let (n, size) = (self.layout.n, 2 * self.layout.n);
-        let mut q = [q0.to_vec(), q1.to_vec()];
-        let mut v = 0;
-        for row in 0..size {
-            let (imaginary, k) = (row >= n, row % n);
-            for c in self.columns(imaginary, k) {
-                let (side, i) = (c / size, c % size);
-                let base = q[side][i];
-                let h = f64::EPSILON.cbrt() * base.abs().max(1.0);
-                q[side][i] = base + h;
-                let fp = self.eval(imaginary, k, &q[0], &q[1]);
-                q[side][i] = base - h;
-                let fm = self.eval(imaginary, k, &q[0], &q[1]);
-                q[side][i] = base;
-                values[v] = (fp - fm) / (2.0 * h);
-                v += 1;
-            }
-        }
+        let n = self.layout.n;
+        let columns: Vec<Vec<usize>> = (0..2 * n).map(|row| self.columns(row >= n, row % n)).collect();
+        central_differences(q0, q1, &columns, |row, a, b| self.eval(row >= n, row % n, a, b), values);
     }
 
     fn row_scale(&self, i: usize) -> f64 {

@@ -187,9 +187,10 @@ fn tension_grid(model: &Model, eq: &Equilibrium, spin: &Spin) -> crate::grid::Gr
         .fold(0.0, f64::max);
     let wanted = crate::stepping::auto_subintervals_for(lambda);
     let (n, m) = (eq.grid.subintervals(), eq.grid.steps_per_sub);
-    match (1..=m).find(|k| m % k == 0 && n * k >= wanted) {
-        _ if wanted <= n => eq.grid,
-        Some(k) => crate::grid::Grid::of_steps(n * k, m / k),
-        None => crate::grid::Grid::of_steps(n * m, 1),
+    if wanted <= n {
+        return eq.grid;
     }
+    // The fewest whole RK4 steps per subinterval that split into enough subintervals.
+    let k = (1..=m).find(|k| m % k == 0 && n * k >= wanted).unwrap_or(m);
+    crate::grid::Grid::of_steps(n * k, m / k)
 }
