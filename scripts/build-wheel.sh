@@ -17,7 +17,7 @@ trap 'rm -rf "$work"' EXIT
 
 echo "== maturin build --release"
 python3 -m venv "$work/build"
-"$work/build/bin/python" -m pip install --quiet "maturin>=1.9,<2"
+"$work/build/bin/python" -m pip install --quiet "maturin>=1.9.4,<2"
 rm -rf target/wheels
 # --strip: the release profile's line tables are for profiling here, not for users (9.5 MB -> less).
 "$work/build/bin/maturin" build --release --strip --manifest-path python/Cargo.toml --out target/wheels

@@ -52,7 +52,7 @@ phase "python module into .venv"
 python3 -m venv .venv
 # shellcheck disable=SC1091
 . .venv/bin/activate
-python -m pip install --quiet "maturin>=1.9,<2" pytest
+python -m pip install --quiet "maturin>=1.9.4,<2" pytest
 # The extras' packages (matplotlib, Dask) come from python/pyproject.toml.
 log=$(mktemp)
 if ! maturin develop --manifest-path python/Cargo.toml --extras plot,dask >"$log" 2>&1; then

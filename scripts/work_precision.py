@@ -44,15 +44,15 @@ def main() -> None:
         report = gmsm.precision(gmsm.Scene.builtin(name), probe=column, t_end=t_end)
         csv_lines = ["knob,value,wall_time,max_error,end_error,mean_iterations,failure"]
         rows = ["| knob | value | wall [s] | max error | end error | Newton its/step |", "|---|---|---|---|---|---|"]
-        for p in report["points"]:
+        for p in report:
             csv_lines.append(
-                f"{p['knob']},{p['value']},{p['wall_time']},{p['max_error']},{p['end_error']},{p['mean_iterations']},{p['failure'] or ''}"
+                f"{p.knob},{p.value},{p.wall_time},{p.max_error},{p.end_error},{p.mean_iterations},{p.failure or ''}"
             )
-            if p["failure"]:
-                rows.append(f"| {p['knob']} | {p['value']:g} | failed: {p['failure']} | | | |")
+            if p.failure:
+                rows.append(f"| {p.knob} | {p.value:g} | failed: {p.failure} | | | |")
             else:
                 rows.append(
-                    f"| {p['knob']} | {p['value']:g} | {p['wall_time']:.3f} | {p['max_error']:.2e} | {p['end_error']:.2e} | {p['mean_iterations']:.2f} |"
+                    f"| {p.knob} | {p.value:g} | {p.wall_time:.3f} | {p.max_error:.2e} | {p.end_error:.2e} | {p.mean_iterations:.2f} |"
                 )
         (OUT / f"{name}.csv").write_text("\n".join(csv_lines) + "\n")
         gmsm.plot.work_precision(report, path=str(OUT / f"{name}.png"))
@@ -60,7 +60,7 @@ def main() -> None:
         parts += [
             f"## {name}: `{column}` over {span}",
             "",
-            f"Reference: {report['reference']}; its own error about {report['reference_error']:.1e}.",
+            f"Reference: {report.reference}; its own error about {report.reference_error:.1e}.",
             "",
             *rows,
             "",

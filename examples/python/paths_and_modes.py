@@ -66,8 +66,8 @@ def cantilever_path(out):
         + "[path]\nto = 1.0\nmax_step = 0.5\n"
     )
     res = gmsm.path(scene)
-    dy = res["rows"][-1][res["columns"].index("tip.dy")]
-    print(f"cantilever: {len(res['rows'])} points, tip dy / L at P L^2/EI = 10: {-dy / L:.6f} (Bisshopp-Drucker 0.8106)")
+    dy = res["tip.dy"][-1]
+    print(f"cantilever: {len(res)} points, tip dy / L at P L^2/EI = 10: {-dy / L:.6f} (Bisshopp-Drucker 0.8106)")
     plot.path(res, x="tip.dy", path=f"{out}/cantilever_path.png")
 
 
@@ -78,8 +78,8 @@ def column_frequencies(out):
     for r in ratios:
         end = f'kind = "slider"\naxis = [1.0, 0.0]\nforce = {-r * p_cr}'
         res = gmsm.modes(gmsm.Scene.from_toml(BEAM.format(name="column", root="free", end=end)), 1)
-        first.append(res["modes"][0]["omega2"])
-        unstable.append(res["unstable"])
+        first.append(res[0].omega2)
+        unstable.append(res.unstable)
     for r, w, u in zip(ratios, first, unstable):
         print(f"column: P/Pcr = {r:4.2f}  omega1^2 = {w:+.6e} 1/s^2  unstable directions {u}")
     import matplotlib.pyplot as plt
@@ -98,17 +98,16 @@ def column_frequencies(out):
 
 def bistable_curve(out):
     res = gmsm.path(gmsm.Scene.builtin("bistable_beam"))
-    f, dy = res["columns"].index("lambda"), res["columns"].index("apex.dy")
-    limits = [(row[f], row[dy]) for row, kind in zip(res["rows"], res["kinds"]) if kind == "limit"]
+    f, dy = res.lam, res["apex.dy"]
+    limits = [(f[e["index"]], dy[e["index"]]) for e in res.events if e["kind"] == "limit"]
     for force, d in limits:
         print(f"bistable beam: limit point F = {force:+.4f} N at apex dy = {d * 1e3:+.4f} mm")
-    rows = res["rows"]
     second = next(
-        rows[k][dy] + (rows[k + 1][dy] - rows[k][dy]) * rows[k][f] / (rows[k][f] - rows[k + 1][f])
-        for k in range(len(rows) - 1)
-        if rows[k][dy] < limits[-1][1] and rows[k][f] <= 0 < rows[k + 1][f]
+        dy[k] + (dy[k + 1] - dy[k]) * f[k] / (f[k] - f[k + 1])
+        for k in range(len(res) - 1)
+        if dy[k] < limits[-1][1] and f[k] <= 0 < f[k + 1]
     )
-    print(f"bistable beam: {len(rows)} points, second stable state at apex dy = {second * 1e3:.4f} mm")
+    print(f"bistable beam: {len(res)} points, second stable state at apex dy = {second * 1e3:.4f} mm")
     plot.path(res, x="apex.dy", path=f"{out}/bistable_path.png")
 
 
@@ -128,12 +127,11 @@ def column_post_buckling(out):
         "[path]\nto = 2.5\nmax_step = 0.5\nswitch_branch = true\n"
     )
     res = gmsm.path(gmsm.Scene.from_toml(text))
-    lam, mid = res["columns"].index("lambda"), res["columns"].index("mid.dy")
-    bif = next(row[lam] for row, kind in zip(res["rows"], res["kinds"]) if kind == "bifurcation")
-    print(f"column: bifurcation at P/Pcr = {bif:.10f}; {len(res['rows'])} points to P/Pcr = 2.5")
+    bif = next(e["lambda"] for e in res.events if e["kind"] == "bifurcation")
+    print(f"column: bifurcation at P/Pcr = {bif:.10f}; {len(res)} points to P/Pcr = 2.5")
     fig = plot.path(res, x="mid.dy")
     # The elastica: P/Pcr = (2 K(k) / pi)^2, mid-span deflection w/L = k / K(k) (k = sin(alpha/2)).
-    sign = math.copysign(1.0, res["rows"][-1][mid])
+    sign = math.copysign(1.0, res["mid.dy"][-1])
     ks = [0.001 * i for i in range(1, 999)]
     ratios = [(2.0 * elliptic_k(k) / math.pi) ** 2 for k in ks]
     keep = [(sign * L * k / elliptic_k(k), r) for k, r in zip(ks, ratios) if r <= 2.5]

@@ -1,5 +1,6 @@
 """Type stubs of the native module (re-exported by ``gmsm``)."""
 
+import os
 from typing import Any, Dict, Iterator, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
@@ -25,11 +26,35 @@ class SolverError(RuntimeError):
     verdict: Optional[str]
     """For an instability, the check run's verdict: "integrator", "mechanism" or "time_step"."""
 
+__version__: str
+"""The package's version (the workspace's, Cargo.toml)."""
+
+class SceneError(ValueError):
+    """A scene that is not valid (raised by ``Scene.from_file``, ``from_toml``, ``with_values``,
+    ``with_params``): the message names the file, table and key."""
+
+    file: Optional[str]
+    """The path, ``<string>`` or ``builtin:NAME``."""
+    table: Optional[str]
+    """The table, as ``links[1] "rod"``, ``analysis`` or ``materials.steel``."""
+    key: Optional[str]
+    """The key within it (for an override, its dotted path)."""
+    line: Optional[int]
+    """1-based line of the key, or of its table where the key is not written."""
+
 class Scene:
     """A validated scene: a mechanism and its analysis settings."""
 
     @staticmethod
-    def from_toml(path_or_text: str) -> "Scene": ...
+    def from_file(path: Union[str, "os.PathLike[str]"]) -> "Scene":
+        """A scene file. One that cannot be opened raises the matching OSError
+        (FileNotFoundError, IsADirectoryError, PermissionError); one that is not a valid scene
+        raises SceneError."""
+        ...
+    @staticmethod
+    def from_toml(text: str) -> "Scene":
+        """A scene from TOML text (a file: ``from_file``)."""
+        ...
     @staticmethod
     def builtin(name: str) -> "Scene": ...
     def with_params(
@@ -121,7 +146,8 @@ class StaticResult:
 
 class Result:
     """Time series of a run. Reads like a pandas DataFrame: ``len()`` is the number of rows
-    (instants); iteration, ``keys()``, ``in`` and ``[]`` go by column name."""
+    (instants); iteration, ``keys()``, ``in`` and ``[]`` go by column name. A column is a
+    read-only view of one array made on first access, not a copy per access."""
 
     @property
     def t(self) -> FloatArray: ...
@@ -161,8 +187,18 @@ class Result:
         and ``companions_wall_time`` (their own stepping time)."""
         ...
     @property
+    def error_estimate(self) -> Optional[Dict[str, Any]]:
+        """The error estimate by the names of a run's JSON output (``columns`` with per column
+        ``space_max``, ``space_end``, ``time_max``, ``time_end``; ``time_order``,
+        ``space_from``, ...: the same object as ``stats["error_estimate"]``); None without one."""
+        ...
+    @property
     def snapshots(self) -> List[Tuple[float, Dict[str, Tuple[FloatArray, FloatArray]]]]: ...
     def to_csv(self, path: str) -> None: ...
+    def to_frame(self) -> Any:
+        """A pandas DataFrame: index ``t``, a column per probe, energy and reaction column
+        (needs pandas: ``pip install "gmsm[sweep]"``)."""
+        ...
 
 class Simulation:
     """Time stepping of a dynamic scene."""
@@ -190,6 +226,8 @@ class Simulation:
 def builtin_scenes() -> List[str]: ...
 def builtin_toml(name: str) -> str: ...
 def solve_static(scene: Scene) -> StaticResult: ...
-def modes(scene: Scene, count: int = 6) -> Dict[str, object]: ...
-def path(scene: Scene, to: Optional[float] = None, max_points: Optional[int] = None) -> Dict[str, object]: ...
-def precision(scene: Scene, probe: Optional[str] = None, t_end: Optional[float] = None) -> Dict[str, object]: ...
+# The documents gmsm.modes, gmsm.path and gmsm.precision wrap in their typed results
+# (gmsm/results.py): the CLI's JSON output as dicts.
+def modes(scene: Scene, count: int = 6) -> Dict[str, Any]: ...
+def path(scene: Scene, to: Optional[float] = None, max_points: Optional[int] = None) -> Dict[str, Any]: ...
+def precision(scene: Scene, probe: Optional[str] = None, t_end: Optional[float] = None) -> Dict[str, Any]: ...

@@ -169,15 +169,15 @@ def work_precision(report, path: Optional[str] = None):
     plt = _plt()
     fig, ax = plt.subplots(figsize=(6.5, 4.5))
     for knob in ("dt", "step", "subintervals"):
-        pts = [p for p in report["points"] if p["knob"] == knob and p["failure"] is None and p["max_error"] > 0]
+        pts = [p for p in report.points if p.knob == knob and p.failure is None and p.max_error > 0]
         if not pts:
             continue
-        ax.loglog([p["wall_time"] for p in pts], [p["max_error"] for p in pts], "o-", label=knob)
+        ax.loglog([p.wall_time for p in pts], [p.max_error for p in pts], "o-", label=knob)
         for p in pts:
-            ax.annotate(f"{p['value']:g}", (p["wall_time"], p["max_error"]), fontsize=7, xytext=(3, 3), textcoords="offset points")
-    ax.axhline(report["reference_error"], color="grey", linestyle=":", label="reference error")
+            ax.annotate(f"{p.value:g}", (p.wall_time, p.max_error), fontsize=7, xytext=(3, 3), textcoords="offset points")
+    ax.axhline(report.reference_error, color="grey", linestyle=":", label="reference error")
     ax.set_xlabel("wall time [s]")
-    ax.set_ylabel(f"max error of {report['column']}")
+    ax.set_ylabel(f"max error of {report.column}")
     ax.set_title("work-precision")
     ax.legend()
     ax.grid(True, which="both", alpha=0.3)
@@ -192,14 +192,12 @@ def path(res, x: str, y: str = "lambda", path: Optional[str] = None):
     (an output such as ``"tip.dy"``), stable parts solid, unstable parts dashed, parts whose
     stability was not counted dotted, limit points as circles and bifurcations as diamonds."""
     plt = _plt()
-    columns = res["columns"]
     for name in (x, y):
-        if name not in columns:
-            raise KeyError(f"{name!r} is not a column of the path; columns: {', '.join(columns)}")
-    xs = [row[columns.index(x)] for row in res["rows"]]
-    ys = [row[columns.index(y)] for row in res["rows"]]
+        if name not in res:
+            raise KeyError(f"{name!r} is not a column of the path; columns: {', '.join(res.columns)}")
+    xs, ys = list(res[x]), list(res[y])
     # Stable (0) solid, unstable (> 0) dashed, not counted (None) dotted grey.
-    state = ["unknown" if u is None else ("unstable" if u > 0 else "stable") for u in res["unstable"]]
+    state = ["unknown" if u is None else ("unstable" if u > 0 else "stable") for u in res.unstable]
     styles = {
         "stable": ("-", "C0", "stable"),
         "unstable": ("--", "C3", "unstable"),
@@ -214,7 +212,7 @@ def path(res, x: str, y: str = "lambda", path: Optional[str] = None):
             ax.plot(xs[start:stop], ys[start:stop], style, color=color, label=label)
             start = k
     for kind, marker in (("limit", "o"), ("bifurcation", "D")):
-        pts = [(a, b) for a, b, kd in zip(xs, ys, res["kinds"]) if kd == kind]
+        pts = [(a, b) for a, b, kd in zip(xs, ys, res.kinds) if kd == kind]
         if pts:
             ax.plot(*zip(*pts), marker, color="k", fillstyle="none", label=kind)
     handles, labels = ax.get_legend_handles_labels()
@@ -222,6 +220,6 @@ def path(res, x: str, y: str = "lambda", path: Optional[str] = None):
     ax.legend(unique.values(), unique.keys())
     ax.set_xlabel(x)
     ax.set_ylabel(y)
-    ax.set_title(f"{res['scene']}: equilibrium path")
+    ax.set_title(f"{res.scene}: equilibrium path")
     ax.grid(True, alpha=0.3)
     return _finish(fig, path)

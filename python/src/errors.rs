@@ -5,6 +5,7 @@
 
 use gmsm_mechanism::error::{InstabilityCheck, SimError};
 use gmsm_mechanism::results::{RunFailure, RunResult};
+use gmsm_mechanism::scene::SceneError as RustSceneError;
 use pyo3::exceptions::{PyKeyboardInterrupt, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 
@@ -16,6 +17,32 @@ pyo3::create_exception!(
     PyRuntimeError,
     "A run or solve that stopped: `.t`, `.kind`, `.verdict`, `.iterations`, `.residual`, and what was computed before the failure in `.partial`."
 );
+
+pyo3::create_exception!(
+    gmsm,
+    SceneError,
+    PyValueError,
+    "A scene that is not valid: the message names the file, table and key; `.file`, `.table`, `.key` and `.line` (1-based) hold them, None where the error has none."
+);
+
+/// A scene that could not be read or validated: `SceneError` located in `text`, the source it
+/// was read from (`None`: none at hand, no line).
+pub(crate) fn scene_error(py: Python<'_>, e: &RustSceneError, text: Option<&str>) -> PyErr {
+    let err = SceneError::new_err(e.to_string());
+    let at = e.location(text.unwrap_or(""));
+    let set = || -> PyResult<()> {
+        let value = err.value(py);
+        value.setattr("file", at.file)?;
+        value.setattr("table", at.table)?;
+        value.setattr("key", at.key)?;
+        value.setattr("line", text.and(at.line))?;
+        Ok(())
+    };
+    match set() {
+        Ok(()) => err,
+        Err(failed) => failed,
+    }
+}
 
 /// A user mistake: `ValueError` with the located message.
 pub(crate) fn value_error(e: impl std::fmt::Display) -> PyErr {

@@ -36,6 +36,8 @@ fn _gmsm(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(analyses::modes, m)?)?;
     m.add_function(wrap_pyfunction!(analyses::path, m)?)?;
     m.add("SolverError", m.py().get_type::<errors::SolverError>())?;
+    m.add("SceneError", m.py().get_type::<errors::SceneError>())?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_function(wrap_pyfunction!(simulation::_interrupt, m)?)?;
     m.add_function(wrap_pyfunction!(simulation::_clear_interrupt, m)?)?;
     Ok(())

@@ -1,13 +1,17 @@
 //! `Result`: a run's time series as numpy arrays, with its statistics and error estimate.
 //!
 //! It reads like a pandas `DataFrame`: `len()` is the number of rows (instants), while
-//! iteration, `keys()`, `in` and `[]` go by column name.
+//! iteration, `keys()`, `in` and `[]` go by column name. The rows are turned into one
+//! column-major numpy array on the first access and kept: a column is a read-only view of it,
+//! never a fresh copy, however often it is read.
+
+use std::sync::OnceLock;
 
 use gmsm_mechanism::results::{ErrorEstimate, RunResult, ToleranceReport, run_metrics, write_csv};
-use numpy::PyArray1;
-use pyo3::exceptions::{PyKeyError, PyOSError};
+use numpy::{PyArray1, PyArray2, PyArrayMethods};
+use pyo3::exceptions::{PyImportError, PyKeyError, PyOSError};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyIterator, PyList};
+use pyo3::types::{IntoPyDict, PyDict, PyIterator, PyList};
 use pythonize::pythonize;
 
 use crate::arrays::array;
@@ -22,11 +26,39 @@ pub struct PyRunResult {
     snapshots: Vec<Snapshot>,
     errors: Option<ErrorEstimate>,
     tolerance: Option<ToleranceReport>,
+    /// Every column, one row of this array each (read-only), made on first access.
+    table: OnceLock<Py<PyArray2<f64>>>,
 }
 
 impl PyRunResult {
     pub(crate) fn new(inner: RunResult, snapshots: Vec<Snapshot>) -> Self {
-        Self { inner, snapshots, errors: None, tolerance: None }
+        Self { inner, snapshots, errors: None, tolerance: None, table: OnceLock::new() }
+    }
+
+    /// The columns as one read-only array, column `k` in row `k`.
+    fn table<'py>(&self, py: Python<'py>) -> PyResult<&Bound<'py, PyArray2<f64>>> {
+        if self.table.get().is_none() {
+            let (rows, cols) = (self.inner.rows.len(), self.inner.columns.len());
+            let mut data = vec![0.0; rows * cols];
+            for (i, row) in self.inner.rows.iter().enumerate() {
+                for (k, v) in row.iter().enumerate().take(cols) {
+                    data[k * rows + i] = *v;
+                }
+            }
+            let a = PyArray1::from_vec(py, data).reshape([cols, rows])?;
+            a.getattr("flags")?.setattr("writeable", false)?;
+            // Another thread may have set it meanwhile: either is the same table.
+            let _ = self.table.set(a.unbind());
+        }
+        Ok(self.table.get().map(|t| t.bind(py)).expect("set above"))
+    }
+
+    /// Column `name` as a read-only view of [`table`](Self::table).
+    fn view<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyAny>> {
+        let k = self.inner.columns.iter().position(|c| c == name).ok_or_else(|| {
+            PyKeyError::new_err(format!("no column {name:?}; columns: {:?}", self.inner.columns))
+        })?;
+        self.table(py)?.get_item(k)
     }
 
     /// With the report of the tolerance search that chose its steps.
@@ -45,8 +77,8 @@ impl PyRunResult {
 impl PyRunResult {
     /// Times, s.
     #[getter]
-    fn t<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        array(py, self.inner.column("t").unwrap_or_default())
+    fn t<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.view(py, "t")
     }
 
     /// Every column name.
@@ -65,10 +97,31 @@ impl PyRunResult {
         PyList::new(py, &self.inner.columns)?.try_iter()
     }
 
-    fn __getitem__<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        self.inner.column(name).map(|c| array(py, c)).ok_or_else(|| {
-            PyKeyError::new_err(format!("no column {name:?}; columns: {:?}", self.inner.columns))
-        })
+    fn __getitem__<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyAny>> {
+        self.view(py, name)
+    }
+
+    /// The run as a pandas DataFrame: index `t` (s), one column per probe, energy and reaction
+    /// column. Needs pandas (`pip install "gmsm[sweep]"`).
+    fn to_frame<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let pandas = py.import("pandas").map_err(|_| {
+            PyImportError::new_err("Result.to_frame() needs pandas: pip install \"gmsm[sweep]\"")
+        })?;
+        let data = PyDict::new(py);
+        for c in self.inner.columns.iter().filter(|c| *c != "t") {
+            data.set_item(c, self.view(py, c)?)?;
+        }
+        let index = pandas
+            .getattr("Index")?
+            .call((self.view(py, "t")?,), Some(&[("name", "t")].into_py_dict(py)?))?;
+        pandas.getattr("DataFrame")?.call((data,), Some(&[("index", index)].into_py_dict(py)?))
+    }
+
+    /// The error estimate as a run's JSON output carries it (`error_estimate`: the same fields
+    /// by the same names), or None for a run without one.
+    #[getter]
+    fn error_estimate<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
+        self.errors.as_ref().map(|e| Ok(pythonize(py, &e.to_json_value())?)).transpose()
     }
 
     fn __contains__(&self, name: &str) -> bool {
@@ -87,7 +140,7 @@ impl PyRunResult {
         let d = PyDict::new(py);
         for c in &self.inner.columns {
             if let Some(k) = c.strip_prefix("energy.") {
-                d.set_item(k, array(py, self.inner.column(c).unwrap_or_default()))?;
+                d.set_item(k, self.view(py, c)?)?;
             }
         }
         Ok(d)

@@ -8,7 +8,11 @@ use gmsm_mechanism::observe::probe_columns;
 use gmsm_mechanism::scene::{apply_overrides, from_toml, read_file, with_input_samples, with_values};
 use pyo3::prelude::*;
 
-use crate::errors::value_error;
+use std::path::{Path, PathBuf};
+
+use pyo3::exceptions::{PyFileNotFoundError, PyIsADirectoryError, PyOSError, PyPermissionError};
+
+use crate::errors::{scene_error, value_error};
 
 /// A validated scene (a mechanism and its analysis settings).
 #[pyclass(name = "Scene", module = "gmsm", from_py_object)]
@@ -24,8 +28,8 @@ pub struct Scene {
 
 impl Scene {
     /// A scene read from `text` (from `origin`).
-    fn read(text: String, origin: String) -> PyResult<Self> {
-        let model = from_toml(&text, &origin).map_err(value_error)?;
+    fn read(py: Python<'_>, text: String, origin: String) -> PyResult<Self> {
+        let model = from_toml(&text, &origin).map_err(|e| scene_error(py, &e, Some(&text)))?;
         Ok(Scene { model, source: Some((text, origin)) })
     }
 
@@ -33,6 +37,7 @@ impl Scene {
     /// model, whose errors say it in the caller's words) has passed.
     fn changed(
         &self,
+        py: Python<'_>,
         checked: PyResult<Model>,
         edit: impl FnOnce(&str, &str) -> Result<String, gmsm_mechanism::scene::SceneError>,
     ) -> PyResult<Self> {
@@ -40,36 +45,70 @@ impl Scene {
         let Some((text, origin)) = &self.source else {
             return Ok(Scene { model, source: None });
         };
-        Scene::read(edit(text, origin).map_err(value_error)?, origin.clone())
+        let edited = edit(text, origin).map_err(|e| scene_error(py, &e, Some(text)))?;
+        Scene::read(py, edited, origin.clone())
     }
+}
+
+/// A file that cannot be opened as Python's own `OSError` subclass for it
+/// (`FileNotFoundError`, `IsADirectoryError`, `PermissionError`), with errno and filename.
+fn os_error(path: &Path) -> Option<PyErr> {
+    let name = path.display().to_string();
+    if path.is_dir() {
+        // Linux opens a directory for reading; a scene is never one.
+        return Some(PyIsADirectoryError::new_err((21, "Is a directory: give a scene file (.toml)", name)));
+    }
+    let e = std::fs::File::open(path).err()?;
+    let errno = e.raw_os_error().unwrap_or(0);
+    // The OS's own words ("No such file or directory"), as Python's open() gives them.
+    let message = e.to_string();
+    let message = message.split(" (os error").next().unwrap_or(&message).to_string();
+    Some(match e.kind() {
+        std::io::ErrorKind::NotFound => PyFileNotFoundError::new_err((errno, message, name)),
+        std::io::ErrorKind::PermissionDenied => PyPermissionError::new_err((errno, message, name)),
+        _ => PyOSError::new_err((errno, message, name)),
+    })
 }
 
 #[pymethods]
 impl Scene {
-    /// Loads a scene from a TOML file path, or from TOML text.
+    /// Loads a scene file (a `str` or `os.PathLike`). A file that cannot be opened raises the
+    /// matching `OSError` (`FileNotFoundError`, `IsADirectoryError`, `PermissionError`); one
+    /// that is not a valid scene raises `SceneError`.
     #[staticmethod]
-    fn from_toml(path_or_text: &str) -> PyResult<Self> {
-        let one_line = !path_or_text.contains('\n');
-        if one_line && (std::path::Path::new(path_or_text).is_file() || path_or_text.ends_with(".toml")) {
-            // A path (a missing `*.toml` file is reported as such, not as bad TOML).
-            let text = read_file(path_or_text).map_err(value_error)?;
-            return Scene::read(text, path_or_text.to_string());
+    fn from_file(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
+        if let Some(e) = os_error(&path) {
+            return Err(e);
         }
-        Scene::read(path_or_text.to_string(), "<string>".to_string())
+        let text = read_file(&path).map_err(|e| scene_error(py, &e, None))?;
+        Scene::read(py, text, path.display().to_string())
+    }
+
+    /// Loads a scene from TOML text (a file: `Scene.from_file`). Text that is not a valid
+    /// scene raises `SceneError`.
+    #[staticmethod]
+    fn from_toml(py: Python<'_>, text: &str) -> PyResult<Self> {
+        let trimmed = text.trim();
+        if !trimmed.contains(['\n', '=', '[']) && trimmed.ends_with(".toml") {
+            return Err(value_error(format!(
+                "{trimmed:?} looks like a path, and from_toml reads TOML text: use Scene.from_file({trimmed:?})"
+            )));
+        }
+        Scene::read(py, text.to_string(), "<string>".to_string())
     }
 
     /// A shipped scene by name (see `gmsm.builtin_scenes()`).
     #[staticmethod]
-    fn builtin(name: &str) -> PyResult<Self> {
+    fn builtin(py: Python<'_>, name: &str) -> PyResult<Self> {
         let text = builtin::text(name).ok_or_else(|| value_error(builtin::not_found(name)))?;
-        Scene::read(text.to_string(), builtin::origin(name))
+        Scene::read(py, text.to_string(), builtin::origin(name))
     }
 
     /// A copy with scene values replaced by dotted path: `{"materials.aluminium.E": 3e6,
     /// "links.rod.length": 0.45, "joints.J3.mass": 0.1, "analysis.dt": 0.0025}` (array tables
     /// by their entries' `name`). Validated like a file: a path that names nothing, or a value
     /// of the wrong type or range, is a `ValueError` that says where.
-    fn with_values(&self, values: &Bound<'_, pyo3::types::PyDict>) -> PyResult<Self> {
+    fn with_values(&self, py: Python<'_>, values: &Bound<'_, pyo3::types::PyDict>) -> PyResult<Self> {
         let Some((text, origin)) = &self.source else {
             return Err(value_error("with_values edits the scene's TOML, and this one has none"));
         };
@@ -79,8 +118,8 @@ impl Scene {
             let value = toml_value(&value).map_err(|m| value_error(format!("with_values[{key:?}]: {m}")))?;
             pairs.push((key, value));
         }
-        let edited = with_values(text, origin, &pairs).map_err(value_error)?;
-        Scene::read(edited, origin.clone())
+        let edited = with_values(text, origin, &pairs).map_err(|e| scene_error(py, &e, Some(text)))?;
+        Scene::read(py, edited, origin.clone())
     }
 
     /// The scene's TOML text, with every `with_values`, `with_params` and `with_input` applied.
@@ -104,6 +143,7 @@ impl Scene {
     #[pyo3(signature = (*, t_end=None, dt=None, subintervals=None, step=None))]
     fn with_params(
         &self,
+        py: Python<'_>,
         t_end: Option<f64>,
         dt: Option<f64>,
         subintervals: Option<SubintervalsArg>,
@@ -120,7 +160,7 @@ impl Scene {
         let mut model = self.model.clone();
         let checked =
             apply_overrides(&mut model, &Overrides { t_end, dt, subintervals, step }, "with_params")
-                .map_err(value_error)
+                .map_err(|e| scene_error(py, &e, None))
                 .map(|()| model);
         let mut pairs: Vec<(String, toml_edit::Value)> = Vec::new();
         for (key, v) in [("t_end", t_end), ("dt", dt), ("step", step)] {
@@ -133,7 +173,7 @@ impl Scene {
             Some(Subintervals::Count(n)) => pairs.push(("analysis.subintervals".into(), (n as i64).into())),
             None => {}
         }
-        self.changed(checked, |text, origin| with_values(text, origin, &pairs))
+        self.changed(py, checked, |text, origin| with_values(text, origin, &pairs))
     }
 
     /// A copy with the input `name` given as samples `(t, value)`: a natural cubic spline
@@ -141,7 +181,14 @@ impl Scene {
     /// tangents: what an angle input needs) or piecewise linear, held constant outside
     /// (`smooth=False`, a scene's `table`). Every joint that refers to the input follows it.
     #[pyo3(signature = (name, t, value, *, smooth=true))]
-    fn with_input(&self, name: &str, t: Vec<f64>, value: Vec<f64>, smooth: bool) -> PyResult<Self> {
+    fn with_input(
+        &self,
+        py: Python<'_>,
+        name: &str,
+        t: Vec<f64>,
+        value: Vec<f64>,
+        smooth: bool,
+    ) -> PyResult<Self> {
         let checked = Input::from_samples(&t, &value, smooth)
             .map_err(|e| value_error(format!("with_input(\"{name}\"): {}: {}", e.field, e.message)))
             .and_then(|input| {
@@ -149,7 +196,7 @@ impl Scene {
                 model.replace_input(name, input).map_err(value_error)?;
                 Ok(model)
             });
-        self.changed(checked, |text, origin| with_input_samples(text, origin, name, smooth, &t, &value))
+        self.changed(py, checked, |text, origin| with_input_samples(text, origin, name, smooth, &t, &value))
     }
 
     /// The names of the scene's inputs (`[inputs.NAME]`), for `with_input`.

@@ -2,6 +2,7 @@
 //! with progress, snapshots of the deformed shape and error estimates.
 
 use std::collections::BTreeMap;
+use std::io::IsTerminal;
 use std::time::{Duration, Instant};
 
 use gmsm_mechanism::accuracy::run_as_asked;
@@ -153,7 +154,8 @@ impl PySimulation {
     }
 
     /// Runs to `t_end` (the scene's when None) without holding the GIL. `progress` shows a bar on
-    /// long runs in a terminal; `snapshot_every` records the deformed shape every that many steps;
+    /// runs longer than a second, in a terminal (stderr) or a Jupyter notebook (the cell's
+    /// output), as the CLI does; elsewhere, or with `progress=False`, none; `snapshot_every` records the deformed shape every that many steps;
     /// `estimate_error` adds Richardson error estimates (companion runs with 2dt and with 2d and 2dt
     /// on another thread) to `res.stats["error_estimate"]`. A scene with `analysis.tolerance`
     /// picks its own dt, d and N (always with the estimate): the search is in
@@ -169,13 +171,9 @@ impl PySimulation {
         snapshot_points: usize,
         estimate_error: bool,
     ) -> PyResult<PyRunResult> {
-        if let Some(t) = t_end {
-            rules::t_end(t).map_err(|e| value_error(format!("t_end={t}: {e}")))?;
-        }
-        if snapshot_every == Some(0) || snapshot_points < 2 {
-            return Err(value_error("snapshot_every must be at least 1 and snapshot_points at least 2"));
-        }
+        check_run_arguments(t_end, snapshot_every, snapshot_points)?;
         let sim = &mut self.sim;
+        let notebook = if progress && !std::io::stderr().is_terminal() { notebook_bar(py)? } else { None };
         let (outcome, errors, snapshots, report) = py.detach(move || {
             let mut bar = TerminalProgress::new(progress);
             let mut snaps = Vec::new();
@@ -193,7 +191,14 @@ impl PySimulation {
                 // after this step with its rows, raised as KeyboardInterrupt below.
                 if signals_checked.elapsed() >= CHECK_SIGNALS_EVERY {
                     signals_checked = Instant::now();
-                    if Python::attach(|py| py.check_signals()).is_err() {
+                    let stop = Python::attach(|py| {
+                        if let Some(update) = &notebook {
+                            // A bar that fails to draw is no reason to stop a run.
+                            let _ = update.call1(py, (s.t(), end, false));
+                        }
+                        py.check_signals().is_err()
+                    });
+                    if stop {
                         interrupt::request(interrupt::SIGINT);
                     }
                 }
@@ -211,6 +216,10 @@ impl PySimulation {
             let run = run_as_asked(sim, t_end, estimate_error, observe);
             let (outcome, errors, report) = (run.outcome, run.estimate, run.tolerance);
             bar.finish();
+            if let Some(update) = &notebook {
+                let end = t_end.unwrap_or(sim.model().analysis.t_end);
+                Python::attach(|py| update.call1(py, (sim.t(), end, true)).map(drop).ok());
+            }
             (outcome, errors, snaps, report)
         });
         match outcome {
@@ -234,6 +243,27 @@ impl PySimulation {
     fn __repr__(&self) -> String {
         format!("Simulation({:?}, t={})", self.sim.model().name, self.sim.t())
     }
+}
+
+/// `run`'s arguments, before anything runs.
+fn check_run_arguments(
+    t_end: Option<f64>,
+    snapshot_every: Option<usize>,
+    snapshot_points: usize,
+) -> PyResult<()> {
+    if let Some(t) = t_end {
+        rules::t_end(t).map_err(|e| value_error(format!("t_end={t}: {e}")))?;
+    }
+    if snapshot_every == Some(0) || snapshot_points < 2 {
+        return Err(value_error("snapshot_every must be at least 1 and snapshot_points at least 2"));
+    }
+    Ok(())
+}
+
+/// The notebook's progress bar (`gmsm._progress.notebook_bar`), or None outside a notebook.
+fn notebook_bar(py: Python<'_>) -> PyResult<Option<Py<PyAny>>> {
+    let bar = py.import("gmsm._progress")?.call_method0("notebook_bar")?;
+    Ok((!bar.is_none()).then(|| bar.unbind()))
 }
 
 /// The deformed shape of every link now, at `points` points each.

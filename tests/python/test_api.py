@@ -13,7 +13,7 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 def test_builtin_scenes_and_loading():
     names = gmsm.builtin_scenes()
     assert {"slider_crank", "spin_up", "four_bar", "cantilever"} <= set(names)
-    from_file = gmsm.Scene.from_toml(str(ROOT / "scenes" / "slider_crank.toml"))
+    from_file = gmsm.Scene.from_file(ROOT / "scenes" / "slider_crank.toml")
     from_text = gmsm.Scene.from_toml(gmsm.builtin_toml("slider_crank"))
     assert from_file.name == from_text.name == "slider_crank"
     assert from_file.links == ["crank", "rod"]
@@ -77,6 +77,31 @@ def test_run_result_arrays_are_consistent():
     assert sim.t == pytest.approx(0.2)
 
 
+def test_a_result_is_read_without_copies_and_as_a_data_frame():
+    res = gmsm.Simulation(gmsm.Scene.builtin("slider_crank").with_params(t_end=0.1)).run(progress=False)
+    a, b = res["slider.x"], res["slider.x"]
+    # Views of one table made once: the same memory on every access, and read-only.
+    assert np.shares_memory(a, b) and np.shares_memory(res.t, res["t"])
+    assert not a.flags.writeable
+    with pytest.raises(ValueError):
+        a[0] = 1.0
+    frame = res.to_frame()
+    assert frame.index.name == "t" and np.array_equal(frame.index.to_numpy(), res.t)
+    assert list(frame.columns) == [c for c in res.columns if c != "t"]
+    assert {"slider.x", "energy.total", "J1.M"} <= set(frame.columns)
+    assert np.array_equal(frame["slider.x"].to_numpy(), a)
+    # The error estimate by the JSON's names.
+    e = res.error_estimate
+    assert e == res.stats["error_estimate"]
+    assert set(e["columns"]["slider.x"]) >= {"space_max", "space_end", "time_max", "time_end"}
+    quick = gmsm.Simulation(gmsm.Scene.builtin("slider_crank").with_params(t_end=0.02))
+    assert quick.run(progress=False, estimate_error=False).error_estimate is None
+
+
+def test_the_package_has_a_version():
+    assert gmsm.__version__.count(".") == 2 and gmsm.__version__[0].isdigit()
+
+
 def test_step_state_shape_probes_energy():
     sim = gmsm.Simulation(gmsm.Scene.builtin("slider_crank"))
     t = sim.step()
@@ -123,12 +148,16 @@ def test_solve_static_matches_the_elastica():
 
 def test_precision_report_sweeps_the_knobs():
     report = gmsm.precision(gmsm.Scene.builtin("slider_crank"), probe="slider.x", t_end=0.3)
-    assert report["column"] == "slider.x" and report["reference_error"] >= 0
-    knobs = [p["knob"] for p in report["points"]]
+    assert isinstance(report, gmsm.PrecisionResult)
+    assert report.column == "slider.x" and report.reference_error >= 0
+    knobs = [p.knob for p in report]
     assert knobs.count("dt") == knobs.count("step") == knobs.count("subintervals") == 4
-    dt = [p for p in report["points"] if p["knob"] == "dt"]
+    dt = [p for p in report if p.knob == "dt"]
+    frame = report.to_frame()
+    assert len(frame) == 12 and list(frame.columns)[:3] == ["knob", "value", "wall_time"]
+    assert str(report) == report.table and report.table.startswith("work-precision of slider.x")
     # Second order in time: halving dt divides the error by about 4.
-    ratio = dt[1]["max_error"] / dt[2]["max_error"]
+    ratio = dt[1].max_error / dt[2].max_error
     assert 3.0 < ratio < 5.5, ratio
     with pytest.raises(ValueError, match="no column"):
         gmsm.precision(gmsm.Scene.builtin("slider_crank"), probe="nope", t_end=0.05)

@@ -1,6 +1,8 @@
 """Every error path: bad scenes are ValueErrors with located messages, solver failures are
 SolverErrors that keep what was computed."""
 
+import pathlib
+
 import pytest
 
 import gmsm
@@ -8,21 +10,32 @@ import gmsm
 
 def test_bad_scene_text_names_table_and_field():
     text = gmsm.builtin_toml("slider_crank").replace("length = 0.2", "length = -0.2")
-    with pytest.raises(ValueError, match=r'links\[0\] "crank"\] length: must be positive'):
+    with pytest.raises(gmsm.SceneError, match=r'links\[0\] "crank"\] length: must be positive') as info:
         gmsm.Scene.from_toml(text)
+    e = info.value
+    assert isinstance(e, ValueError)
+    assert (e.file, e.table, e.key) == ("<string>", 'links[0] "crank"', "length")
+    assert text.splitlines()[e.line - 1].strip() == "length = -0.2"
 
 
 def test_unknown_key_and_malformed_toml():
     with pytest.raises(ValueError, match="lenght"):
         gmsm.Scene.from_toml(gmsm.builtin_toml("slider_crank").replace("length = 0.2", "lenght = 0.2"))
-    with pytest.raises(ValueError, match="line"):
+    with pytest.raises(gmsm.SceneError, match="line") as info:
         gmsm.Scene.from_toml("[scene\nname = 1\n")
+    assert info.value.line == 1 and info.value.file == "<string>"
 
 
 def test_missing_file_and_unknown_builtin():
     with pytest.raises(ValueError, match="no built-in scene"):
         gmsm.Scene.builtin("nope")
-    with pytest.raises(ValueError, match="/nonexistent/scene.toml: cannot read"):
+    with pytest.raises(FileNotFoundError) as info:
+        gmsm.Scene.from_file("/nonexistent/scene.toml")
+    assert info.value.filename == "/nonexistent/scene.toml"
+    with pytest.raises(IsADirectoryError):
+        gmsm.Scene.from_file(pathlib.Path(__file__).parent)
+    # Text that is a path: from_toml says to use from_file, not that TOML is malformed.
+    with pytest.raises(ValueError, match="from_file"):
         gmsm.Scene.from_toml("/nonexistent/scene.toml")
     with pytest.raises(ValueError):
         gmsm.builtin_toml("nope")

@@ -2,6 +2,8 @@
 
 import math
 
+import numpy as np
+
 import gmsm
 
 
@@ -38,27 +40,36 @@ ends = ["beam.end"]
     ei = 200e9 * 0.02 * 0.002**3 / 12
     rho_a = 7850.0 * 0.02 * 0.002
     exact = 1.875104068711961**2 * math.sqrt(ei / (rho_a * 0.5**4)) / (2 * math.pi)
-    assert abs(res["frequencies"][0] - exact) < 1e-7 * exact
-    assert res["unstable"] == 0
-    mode = res["modes"][0]
-    assert mode["kind"] == "elastic"
-    shape = mode["shapes"][0]
-    assert shape["link"] == "beam" and len(shape["u"]) == len(shape["dy"])
+    assert isinstance(res, gmsm.ModesResult) and len(res) == 2
+    assert abs(res.frequencies[0] - exact) < 1e-7 * exact
+    assert res.unstable == 0
+    mode = res[0]
+    assert mode.kind == "elastic" and mode.frequency == res.frequencies[0]
+    shape = mode.shapes["beam"]
+    assert shape.link == "beam" and shape.u.shape == shape.dy.shape and shape.dy.dtype == np.float64
     # Scaled so that the largest displacement, or rotation times the link's length, is 1.
-    largest = max(max(map(abs, shape["dy"])), max(abs(0.5 * p) for p in shape["dpsi"]))
+    largest = max(np.abs(shape.dy).max(), np.abs(0.5 * shape.dpsi).max())
     assert abs(largest - 1.0) < 1e-12
+    frame = res.to_frame()
+    assert list(frame.columns) == ["frequency", "omega2", "kind"] and frame.index.name == "mode"
+    assert frame.loc[1, "frequency"] == res.frequencies[0]
+    assert "2 modes, unstable=0" in repr(res).splitlines()[0] and "Hz" in repr(res)
 
 
 def test_a_load_path_from_python_ends_at_its_end_value_and_plots(tmp_path):
     toml = gmsm.builtin_toml("cantilever")
     scene = gmsm.Scene.from_toml(toml)
     res = gmsm.path(scene, to=0.5, max_points=200)
-    assert res["kinds"][0] == "start" and res["kinds"][-1] == "end"
-    assert abs(res["rows"][-1][0] - 0.5) < 1e-12
-    assert all(u == 0 for u in res["unstable"])
+    assert isinstance(res, gmsm.PathResult)
+    assert res.kinds[0] == "start" and res.kinds[-1] == "end"
+    assert abs(res.lam[-1] - 0.5) < 1e-12 and res["lambda"] is not None
+    assert all(u == 0 for u in res.unstable)
+    frame = res.to_frame()
+    assert len(frame) == len(res) and {"lambda", "kind", "unstable"} <= set(frame.columns)
+    assert "points" in repr(res) and res.stop
     from gmsm import plot
 
-    x = next(c for c in res["columns"] if c.endswith(".dy") or c.endswith(".y"))
+    x = next(c for c in res.columns if c.endswith(".dy") or c.endswith(".y"))
     plot.path(res, x=x, path=str(tmp_path / "path.png"))
     assert (tmp_path / "path.png").stat().st_size > 1000
 
@@ -94,15 +105,15 @@ ends = ["beam.end"]
 
 def test_a_floating_beam_has_three_rigid_modes_then_free_free_frequencies():
     res = gmsm.modes(gmsm.Scene.from_toml(FREE_FREE), 4)
-    kinds = [m["kind"] for m in res["modes"]]
+    kinds = [m.kind for m in res]
     assert kinds == ["rigid", "rigid", "rigid", "elastic"]
     ei = 200e9 * 0.02 * 0.002**3 / 12
     rho_a = 7850.0 * 0.02 * 0.002
     exact = 4.730040744862704**2 * math.sqrt(ei / (rho_a * 0.5**4)) / (2 * math.pi)
-    assert abs(res["frequencies"][3] - exact) < 1e-7 * exact
-    assert res["linearised_about"].startswith("the static equilibrium at t = 0") and "notes" not in res
+    assert abs(res.frequencies[3] - exact) < 1e-7 * exact
+    assert res.linearised_about.startswith("the static equilibrium at t = 0") and res.notes == []
     spinning = gmsm.modes(gmsm.Scene.builtin("spin_up"), 1)
-    assert spinning["linearised_about"].startswith("the steady rotation at 2.000000 rad/s")
+    assert spinning.linearised_about.startswith("the steady rotation at 2.000000 rad/s")
 
 
 def test_a_path_scales_only_its_named_loads_from_python():
@@ -111,6 +122,6 @@ def test_a_path_scales_only_its_named_loads_from_python():
     toml += 'force = [0.0, -10.0]\n[[probes]]\nname = "tip"\nat = "beam.end"\nquantities = ["dy"]\n'
     toml += '[path]\nloads = ["right"]\nstability = false\n'
     res = gmsm.path(gmsm.Scene.from_toml(toml))
-    dy = [row[res["columns"].index("tip.dy")] for row in res["rows"]]
+    dy = res["tip.dy"]
     # The weight acts from the start; the tip force grows with the load factor.
     assert dy[0] < -1e-3 and dy[-1] < dy[0]

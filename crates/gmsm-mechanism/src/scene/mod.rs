@@ -8,6 +8,7 @@
 //! |---|---|
 //! | the file as written (serde types; joints kind by kind) | `schema.rs` |
 //! | the error, located by file, table, field (and line where known) | `error.rs` |
+//! | that location as fields, the line looked up in the text | `locate.rs` |
 //! | the checks every table uses (positive, finite, bounded; link ends; values) | `check.rs` |
 //! | `[analysis]`, by the rules of [`crate::model::rules`] | `analysis.rs` |
 //! | `[materials]`, `[sections]`, `[[links]]` | `links.rs` |
@@ -25,6 +26,7 @@ mod error;
 mod inputs;
 mod joints;
 mod links;
+mod locate;
 mod lumped;
 pub mod overrides;
 mod path;
@@ -37,6 +39,7 @@ use std::path::Path;
 
 use self::check::Validator;
 pub use self::error::SceneError;
+pub use self::locate::{Location, line_of};
 pub use self::overrides::{parse_assignment, with_input_samples, with_values};
 use self::schema::SceneFile;
 use crate::model::{Model, Overrides, step_following_dt};
