@@ -69,9 +69,17 @@ impl SceneArg {
     }
 }
 
+// What each command writes, for its `--help` (the files' columns are in docs/reference).
+const WRITES_RUN: &str = "Writes:\n  OUTPUT (default SCENE.csv): a dynamic run's rows (t, the probe columns, energy.*, JOINT.Fx/Fy/M) streamed while it runs, and a last `# gmsm:` line saying how it ended; `.json`: the rows with the error estimate and a tolerance run's search as objects. A static scene: its outputs, and the shapes beside it in OUTPUT.shape.csv.\n  OUTPUT.checkpoint: while a dynamic run runs and when it stops (removed when it finishes), for --resume.\n  stdout: a summary and the error estimate (none with --quiet).\nExit: 0 finished, 1 stopped by the solver (OUTPUT holds every step computed), 2 bad input, 130/143 interrupted (OUTPUT and the checkpoint kept).";
+const WRITES_PRECISION: &str = "Writes:\n  OUTPUT (default SCENE-precision.csv): knob, value, wall_time, max_error, end_error, mean_iterations, failure per run.\n  stdout: the same as a table (none with --quiet).";
+const WRITES_MODES: &str = "Writes:\n  OUTPUT (default SCENE.modes.csv): per mode its omega2, frequency (Hz) and kind; the shapes beside it in OUTPUT.shape.csv (`.json`: one file with both).\n  stdout: the frequencies and the equilibrium's unstable count (none with --quiet).";
+const WRITES_PATH: &str = "Writes:\n  OUTPUT (default SCENE.path.csv): lambda, every output, kind and unstable count per point; the shapes of the start, limit, bifurcation and end points beside it in OUTPUT.shape.csv (`.json`: one file).\n  stdout: a summary of the limit and bifurcation points (none with --quiet).\nAn interrupted path writes its points so far (exit 130/143).";
+const WRITES_SWEEP: &str = "Writes:\n  OUTPUT (default SCENE.sweep.csv): one row per case, in case order, and a last `# gmsm:` line saying how the sweep ended.\n  OUTPUT.journal: each finished case as it finishes (removed when all are done), for --resume.\n  stdout: cases per second and the failed cases (none with --quiet).\nExit: 0 all cases ran, 1 some failed (their rows say why), 2 bad input, 130/143 interrupted.";
+
 #[derive(Subcommand)]
 enum Command {
     /// Run a scene (a TOML path or a built-in name) and write its probes and energies.
+    #[command(after_help = WRITES_RUN)]
     Run {
         #[command(flatten)]
         scene: SceneArg,
@@ -90,7 +98,7 @@ enum Command {
         /// Output file: `.csv` (default `SCENE.csv`) or `.json`.
         #[arg(long, short)]
         output: Option<String>,
-        /// No summary and no progress bar.
+        /// No summary, notes or progress bar on stdout (errors still go to stderr).
         #[arg(long, short)]
         quiet: bool,
         /// Skip the error estimate (companion runs with 2dt and with 2d and 2dt, on another thread).
@@ -108,6 +116,7 @@ enum Command {
     },
     /// Work-precision report: sweep dt, the RK4 step and N; wall time and error against a fine
     /// reference (dt/4, d/2) for a probe column.
+    #[command(after_help = WRITES_PRECISION)]
     Precision {
         #[command(flatten)]
         scene: SceneArg,
@@ -120,9 +129,13 @@ enum Command {
         /// CSV output path (default: SCENE-precision.csv).
         #[arg(long, short)]
         output: Option<String>,
+        /// No summary, notes or progress bar on stdout (errors still go to stderr).
+        #[arg(long, short)]
+        quiet: bool,
     },
     /// Natural frequencies and mode shapes about the scene's static equilibrium (its loads,
     /// holds and gravity applied), and how many directions that equilibrium is unstable in.
+    #[command(after_help = WRITES_MODES)]
     Modes {
         #[command(flatten)]
         scene: SceneArg,
@@ -139,9 +152,13 @@ enum Command {
         /// `SCENE.modes.shape.csv`) or `.json`.
         #[arg(long, short)]
         output: Option<String>,
+        /// No summary, notes or progress bar on stdout (errors still go to stderr).
+        #[arg(long, short)]
+        quiet: bool,
     },
     /// Trace the equilibrium path of a static scene as its load factor goes from `from` to `to`
     /// (its `[path]` table, or 0 to 1), through limit points, with each point's stability.
+    #[command(after_help = WRITES_PATH)]
     Path {
         #[command(flatten)]
         scene: SceneArg,
@@ -155,10 +172,14 @@ enum Command {
         /// bifurcation and end points beside it in `SCENE.path.shape.csv`) or `.json`.
         #[arg(long, short)]
         output: Option<String>,
+        /// No summary, notes or progress bar on stdout (errors still go to stderr).
+        #[arg(long, short)]
+        quiet: bool,
     },
     /// A design study: run the scene for the cartesian product of `--set` values, in-process on
     /// `--jobs` threads; one CSV row per case (the values, per probe column min/max/final/RMS,
     /// energy drift, Newton statistics, steps, status, message, wall time), in case order.
+    #[command(after_help = WRITES_SWEEP)]
     Sweep {
         /// Scene file or built-in name.
         scene: String,
@@ -172,7 +193,7 @@ enum Command {
         /// CSV output (default `SCENE.sweep.csv`).
         #[arg(long, short)]
         output: Option<String>,
-        /// No progress bar and no summary.
+        /// No summary, notes or progress bar on stdout (errors still go to stderr).
         #[arg(long, short)]
         quiet: bool,
         /// Each case with its error estimate (a `COLUMN.error` column per probe column; about
@@ -185,6 +206,9 @@ enum Command {
         resume: bool,
     },
     /// Validate a scene and print its links, joints and equation counts.
+    #[command(
+        after_help = "Writes: nothing; prints the report to stdout. Exit 0 for a valid scene, 2 for an invalid one."
+    )]
     Check {
         #[command(flatten)]
         scene: SceneArg,
@@ -322,12 +346,14 @@ fn execute(command: Command) -> Result<(), CliError> {
         Command::Sweep { scene, set, jobs, output, quiet, estimate, resume } => {
             sweep(&scene, &set, SweepOptions { jobs, output, quiet, estimate, resume })
         }
-        Command::Path { scene, to, points, output } => path(&scene, to, points, output),
-        Command::Modes { scene, count, subintervals, step, output } => {
+        Command::Path { scene, to, points, output, quiet } => path(&scene, to, points, output, quiet),
+        Command::Modes { scene, count, subintervals, step, output, quiet } => {
             let subintervals = subintervals.map(count_or_auto);
-            modes(&scene, count, Overrides { subintervals, step, ..Default::default() }, output)
+            modes(&scene, count, Overrides { subintervals, step, ..Default::default() }, output, quiet)
         }
-        Command::Precision { scene, probe, t_end, output } => precision(&scene, probe, t_end, output),
+        Command::Precision { scene, probe, t_end, output, quiet } => {
+            precision(&scene, probe, t_end, output, quiet)
+        }
         Command::Scenes => {
             for name in builtin::names() {
                 let description = builtin::load(name).map(|m| m.description).unwrap_or_default();
@@ -526,6 +552,7 @@ fn path(
     to: Option<f64>,
     points: Option<usize>,
     output: Option<String>,
+    quiet: bool,
 ) -> Result<(), CliError> {
     let model = scene.load()?;
     let mut settings = model.path.clone().unwrap_or_default();
@@ -536,14 +563,18 @@ fn path(
         settings.max_points = n;
     }
     let settings = settings.checked().map_err(|e| SceneError::setting("command line", e))?;
-    say!("{}", gmsm::warnings(&model));
+    if !quiet {
+        say!("{}", gmsm::warnings(&model));
+    }
     let output = output.unwrap_or_else(|| format!("{}.path.csv", gmsm::output_stem(&scene.scene)));
     let out = ShapedOutput::create(&output)?;
     let tracing = interrupt::StopsBetweenSteps::begin();
     let r = solved(trace_path(&model, &settings), out)?;
     drop(tracing);
-    say!("{}", gmsm::path_summary(&r.0));
-    wrote(&r.1.commit(&r.0)?, false);
+    if !quiet {
+        say!("{}", gmsm::path_summary(&r.0));
+    }
+    wrote(&r.1.commit(&r.0)?, quiet);
     match interrupt::requested() {
         Some(signal) => Err(CliError::Interrupted {
             message: format!(
@@ -563,14 +594,19 @@ fn modes(
     count: usize,
     overrides: Overrides,
     output: Option<String>,
+    quiet: bool,
 ) -> Result<(), CliError> {
     let model = load_with(scene, &overrides)?;
-    say!("{}", gmsm::warnings(&model));
+    if !quiet {
+        say!("{}", gmsm::warnings(&model));
+    }
     let output = output.unwrap_or_else(|| format!("{}.modes.csv", gmsm::output_stem(&scene.scene)));
     let out = ShapedOutput::create(&output)?;
     let r = solved(natural_modes(&model, count), out)?;
-    say!("{}", gmsm::modes_summary(&r.0));
-    wrote(&r.1.commit(&r.0)?, false);
+    if !quiet {
+        say!("{}", gmsm::modes_summary(&r.0));
+    }
+    wrote(&r.1.commit(&r.0)?, quiet);
     match &r.0.stopped {
         Some(why) => Err(CliError::Solver(format!(
             "{why}\n{output} holds the {} lowest of the {count} modes asked",
@@ -602,13 +638,14 @@ fn precision(
     probe: Option<String>,
     t_end: Option<f64>,
     output: Option<String>,
+    quiet: bool,
 ) -> Result<(), CliError> {
     let model = scene.load()?;
     let column = probe.or_else(|| probe_columns(&model).into_iter().next()).ok_or_else(|| {
         CliError::input("the scene has no probes; give --probe energy.total or add a [[probes]] table")
     })?;
     check_column(&model, &column).map_err(|e| CliError::Input(format!("--probe: {e}")))?;
-    if model.analysis.extrapolate.is_on() {
+    if model.analysis.extrapolate.is_on() && !quiet {
         sayln!("  note: analysis.extrapolate is not applied here: the report measures plain runs");
     }
     let path = output.unwrap_or_else(|| format!("{}-precision.csv", gmsm::output_stem(&scene.scene)));
@@ -626,9 +663,11 @@ fn precision(
             });
         }
     };
-    say!("{}", report.table());
+    if !quiet {
+        say!("{}", report.table());
+    }
     out.commit(&report.to_csv())?;
-    wrote(&[path], false);
+    wrote(&[path], quiet);
     Ok(())
 }
 

@@ -495,3 +495,31 @@ fn a_sweep_ranges_one_entry_of_a_vector() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("an array of 2 entries"));
 }
+
+/// Every command that writes a file takes `-o` and `-q` alike: `--quiet` leaves stdout empty,
+/// and its `--help` says what it writes.
+#[test]
+fn the_same_flags_mean_the_same_on_every_command() {
+    let cases: [(&str, &[&str]); 5] = [
+        ("run", &["slider_crank", "--t-end", "0.02"]),
+        ("path", &["cantilever", "--to", "0.1"]),
+        ("modes", &["cantilever", "--count", "1"]),
+        ("precision", &["slider_crank", "--t-end", "0.02"]),
+        ("sweep", &["cantilever", "--set", "joints.tip.force=[0.0,1.0]", "--jobs", "1"]),
+    ];
+    for (command, args) in cases {
+        let help = gmsm(&[command, "--help"]);
+        let help = String::from_utf8_lossy(&help.stdout);
+        for part in ["-o, --output", "-q, --quiet", "Writes:\n  OUTPUT (default"] {
+            assert!(help.contains(part), "gmsm {command} --help lacks {part:?}:\n{help}");
+        }
+        let output = tmp(&format!("flags-{command}.csv"));
+        let mut all = vec![command];
+        all.extend_from_slice(args);
+        all.extend_from_slice(&["-q", "-o", &output]);
+        let out = gmsm(&all);
+        assert!(out.status.success(), "gmsm {all:?}: {}", String::from_utf8_lossy(&out.stderr));
+        assert!(out.stdout.is_empty(), "gmsm {all:?} -q printed {}", String::from_utf8_lossy(&out.stdout));
+        assert!(std::path::Path::new(&output).exists(), "gmsm {all:?} wrote no {output}");
+    }
+}
