@@ -184,7 +184,7 @@ def work_precision(report, path: Optional[str] = None):
     return _finish(fig, path)
 
 
-__all__: Iterable[str] = ["time_series", "energies", "snapshots", "animate", "work_precision"]
+__all__: Iterable[str] = ["time_series", "energies", "snapshots", "animate", "static_shape", "path", "work_precision"]
 
 
 def path(res, x: str, y: str = "lambda", path: Optional[str] = None):

@@ -10,7 +10,7 @@ mod cli_fuzz;
 mod compliant_guide;
 mod curved_links;
 mod distributed_loads;
-mod doc_commands;
+mod docs;
 mod elastica;
 mod energy_audit;
 mod error_estimate;

@@ -1,5 +1,5 @@
 //! TOML scene files: the schema (serde, unknown keys rejected) and its validation, table by
-//! table, into a [`Model`]. The format is documented in `docs/scene-format.md`.
+//! table, into a [`Model`]. The format is documented in `docs/reference/scene.md` (every key) and docs/guides/.
 //!
 //! Errors name the file, the table and the field, and the line and column wherever the TOML
 //! parser knows them; nothing here panics on any input.
@@ -19,9 +19,11 @@
 //! | the mechanism as a whole: grounded, equations that count | `topology.rs` |
 //! | values valid but implausible in SI (unit mistakes): warnings | `plausibility.rs` |
 //! | parameter overrides by dotted path (`links.rod.length = 0.45`) on the text | `overrides.rs` |
+//! | what the docs' tests ask of the schema: a block accepted, every table's keys | `doc_blocks.rs` |
 
 mod analysis;
 mod check;
+mod doc_blocks;
 mod error;
 mod inputs;
 mod joints;
@@ -38,6 +40,8 @@ mod topology;
 use std::path::Path;
 
 use self::check::Validator;
+#[doc(hidden)]
+pub use self::doc_blocks::{schema_accepts, schema_keys};
 pub use self::error::SceneError;
 pub use self::locate::{Location, line_of};
 pub use self::overrides::{parse_assignment, with_input_samples, with_values};
@@ -144,8 +148,6 @@ pub fn apply_overrides(model: &mut Model, o: &Overrides, origin: &str) -> Result
     o.apply(&mut model.analysis).map_err(|e| SceneError::setting(origin, e))
 }
 
-#[cfg(test)]
-mod doc_blocks;
 #[cfg(test)]
 mod fuzz;
 #[cfg(test)]
