@@ -58,7 +58,8 @@ EXAMPLES = sorted((ROOT / "examples" / "python").glob("*.py"))
 @pytest.mark.parametrize("script", EXAMPLES, ids=lambda p: p.name)
 def test_every_python_example_runs(script, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
-    monkeypatch.setattr(sys, "argv", [str(script), str(tmp_path)])
+    # No arguments: each script writes its figures into the working directory, tmp_path.
+    monkeypatch.setattr(sys, "argv", [str(script)])
     monkeypatch.setenv("MPLBACKEND", "Agg")
     runpy.run_path(str(script), run_name="__main__")
     assert os.getcwd() == str(tmp_path)

@@ -4,7 +4,7 @@ shows none), change with the legs' thickness and the distance the coupler is pus
 is released? A 5 x 5 grid, run on every core (gmsm.sweep), drawn as a contour plot.
 
     pip install "./python[plot,sweep]"
-    python examples/four_bar_study.py [out.png]
+    python examples/python/four_bar_study.py [out.png]
 
 The same study on a Dask cluster: give gmsm.sweep an executor,
     from distributed import Client
