@@ -19,6 +19,13 @@ gmsm. Models and settings of the peer, as a user of it would write them:
   with shear stiffness 5/6 G A and rotary inertia rho I; gmsm's links are inextensible
   Euler-Bernoulli), pins and the slider by coordinate constraints, the torque pulse set once per
   step. Output: slider x.
+- strip pendulum (the shipped strip_pendulum, 0-2 s: aluminium 1 m x 20 x 2 mm, stretching,
+  pinned, released horizontal under gravity): ANCF Cable2D elements (axial and bending, no
+  rotary inertia: gmsm's stretching link), the root node's position fixed and its slope free,
+  Exudyn's gravity on every element. Output: tip y.
+- strip on a hub (the shipped hub_strip_move, 0-1.5 s: aluminium 0.5 m x 20 x 2 mm,
+  stretching, a cycloidal quarter turn in 0.5 s, then held): ANCF Cable2D elements, the root
+  clamped to the hub direction as for the spin-up. Output: tip deflection in the hub frame.
 - four-bar (Example 4, the shipped scene's strips, 0-2 s): ANCF Cable2D elements; the clamps fix
   the end nodes' positions and slopes; each rigid 90-degree bracket sets equal positions and
   turns the slope by -90 degrees, by coordinate constraints. J3 is pushed 0.11 m in +x by a
@@ -166,6 +173,63 @@ def exudyn_spin_up(elements, dt, t_end):
     return d[:, 0], -np.sin(phi) * d[:, 1] + np.cos(phi) * d[:, 2], wall
 
 
+def exudyn_strip_pendulum(elements, dt, t_end):
+    """The shipped strip_pendulum: ANCF Cable2D (stretch, no rotary inertia), the root node's
+    position fixed and its slope free (a pin), gravity on every element. Output: the tip's y."""
+    import exudyn as exu
+    from exudyn.itemInterface import Cable2D, SensorNode
+    from exudyn.beams import GenerateBeamElementsAlongLine
+
+    L, E, rho, b, t = 1.0, 70e9, 2700.0, 0.02, 0.002
+    A, I = b * t, b * t**3 / 12
+    sc, mbs, _ = new_system(exu)
+    cable = Cable2D(physicsMassPerLength=rho * A, physicsBendingStiffness=E * I, physicsAxialStiffness=E * A)
+    nodes = GenerateBeamElementsAlongLine(mbs, [0, 0, 0], [L, 0, 0], elements, cable, gravity=[0, -9.81, 0],
+                                          groundConstraintsStart=[True, True, False, False])["nodes"]
+    sensor = mbs.AddSensor(SensorNode(nodeNumber=nodes[-1], storeInternal=True, outputVariableType=exu.OutputVariableType.Position))
+    mbs.Assemble()
+    d, wall = solve_timed(exu, mbs, sensor, dt, t_end)
+    return d[:, 0], d[:, 2], wall
+
+
+def quarter_turn(t, amplitude=math.pi / 2, duration=0.5):
+    """The cycloidal rest-to-rest move of hub_strip_move."""
+    s = min(max(t / duration, 0.0), 1.0)
+    return amplitude * (s - math.sin(2 * math.pi * s) / (2 * math.pi))
+
+
+def exudyn_hub_strip(elements, dt, t_end):
+    """The shipped hub_strip_move: ANCF Cable2D, the root node's position fixed and its slope
+    set to the hub direction (cos phi, sin phi) by two coordinate constraints whose offsets a
+    pre-step function sets (as for the spin-up). Output: the tip's deflection in the hub frame."""
+    import exudyn as exu
+    from exudyn.itemInterface import Cable2D, CoordinateConstraint, SensorNode
+    from exudyn.beams import GenerateBeamElementsAlongLine
+
+    L, E, rho, b, t = 0.5, 70e9, 2700.0, 0.02, 0.002
+    A, I = b * t, b * t**3 / 12
+    sc, mbs, ground = new_system(exu)
+    cable = Cable2D(physicsMassPerLength=rho * A, physicsBendingStiffness=E * I, physicsAxialStiffness=E * A)
+    nodes = GenerateBeamElementsAlongLine(mbs, [0, 0, 0], [L, 0, 0], elements, cable,
+                                          groundConstraintsStart=[True, True, False, False])["nodes"]
+    slope = []
+    for k, value in ((2, lambda t: math.cos(quarter_turn(t)) - 1.0), (3, lambda t: math.sin(quarter_turn(t)))):
+        m = coordinate(mbs, nodes[0], k)
+        slope.append((mbs.AddObject(CoordinateConstraint(markerNumbers=[ground, m])), value))
+
+    def pre_step(mbs, t):
+        for c, value in slope:
+            mbs.SetObjectParameter(c, "offset", value(t))
+        return True
+
+    mbs.SetPreStepUserFunction(pre_step)
+    sensor = mbs.AddSensor(SensorNode(nodeNumber=nodes[-1], storeInternal=True, outputVariableType=exu.OutputVariableType.Position))
+    mbs.Assemble()
+    d, wall = solve_timed(exu, mbs, sensor, dt, t_end)
+    phi = np.array([quarter_turn(t) for t in d[:, 0]])
+    return d[:, 0], -np.sin(phi) * d[:, 1] + np.cos(phi) * d[:, 2], wall
+
+
 def exudyn_slider_crank(elements, dt, t_end):
     import exudyn as exu
     from exudyn.itemInterface import (CoordinateConstraint, LoadCoordinate, NodeRigidBody2D, ObjectBeamGeometricallyExact2D,
@@ -309,6 +373,31 @@ CASES = {
         exudyn_points=[(4, 0.0025), (8, 0.00125), (16, 0.00125), (32, 0.00125), (32, 0.000625), (32, 0.0003125),
                        (48, 0.0003125), (48, 0.00015625)],
         exudyn_ref=(48, 0.000078125), exudyn_label="ANCF Cable2D"),
+    "strip_pendulum": dict(
+        title="strip pendulum, stretching, released horizontal, 0-2 s, tip y [m]",
+        t_end=2.0, column="tip.y",
+        gmsm=[(0.004, 0.02, "auto", P), (0.002, 0.01, "auto", P), (0.001, 0.01, "auto", P), (0.0005, 0.005, "auto", P),
+              (0.00025, 0.005, "auto", P), (0.000125, 0.0025, "auto", P),
+              (0.002, 0.01, "auto", X), (0.001, 0.01, "auto", X), (0.0005, 0.005, "auto", X),
+              (0.001, 0.01, "auto", S), (0.0005, 0.005, "auto", S), (0.00025, 0.004, "auto", S)],
+        # A plain reference: extrapolated in space at dt = 3.125e-5, d = 0.00125 it was 8.5e-5
+        # off (its space error, growing as d^4/dt^2, was 1.2e-4 there: past what 2d extrapolates).
+        # This one is 2.3e-6 from d = 0.00125 at its dt; its time error is about 1e-5 (the
+        # release's error falls as dt^1.4 in both codes, so a reference costs).
+        gmsm_ref=(0.0000625, 0.000625, "auto", P),
+        exudyn=exudyn_strip_pendulum,
+        exudyn_points=[(8, 0.002), (16, 0.001), (16, 0.0005), (32, 0.00025), (32, 0.000125)],
+        exudyn_ref=(64, 0.00003125), exudyn_label="ANCF Cable2D"),
+    "hub_strip_move": dict(
+        title="strip on a hub, a quarter turn in 0.5 s, held, 0-1.5 s, tip deflection in the hub frame [m]",
+        t_end=1.5, column="tip.y_local",
+        gmsm=[(0.004, 0.02, "auto", P), (0.002, 0.01, "auto", P), (0.001, 0.01, "auto", P), (0.0005, 0.005, "auto", P),
+              (0.00025, 0.005, "auto", P), (0.000125, 0.0025, "auto", P),
+              (0.004, 0.02, "auto", X), (0.002, 0.01, "auto", X), (0.001, 0.01, "auto", X), (0.0005, 0.005, "auto", X)],
+        gmsm_ref=(0.00003125, 0.00125, "auto", X),
+        exudyn=exudyn_hub_strip,
+        exudyn_points=[(4, 0.002), (8, 0.001), (8, 0.0005), (16, 0.00025), (16, 0.000125)],
+        exudyn_ref=(32, 0.00003125), exudyn_label="ANCF Cable2D"),
 }
 
 
@@ -356,7 +445,7 @@ def compare(name, case, binary, repeat, tmp):
 
 def report(name, case, gm, ex, apart):
     dt, d, n, x = case["gmsm_ref"]
-    how = "extrapolated in space" if x == S else "extrapolated"
+    how = {P: "plain", X: "extrapolated", S: "extrapolated in space"}[x]
     lines = [f"#### {case['title']}", "",
              f"References: gmsm dt = {dt}, d = {d}, N = {n}, {how}; Exudyn {case['exudyn_ref'][0]} "
              f"{case['exudyn_label']} elements, dt = {case['exudyn_ref'][1]}. The two references differ by at most "

@@ -35,6 +35,7 @@ mod spin_up;
 mod springs;
 mod statics;
 mod stiff;
+mod strips;
 mod tapered;
 mod timoshenko;
 mod tolerance;

@@ -20,6 +20,8 @@ pub const SCENES: &[(&str, &str)] = &[
     ("robot_arm_payload_move", include_str!("../../../scenes/robot_arm_payload_move.toml")),
     ("compliant_guide", include_str!("../../../scenes/compliant_guide.toml")),
     ("bistable_beam", include_str!("../../../scenes/bistable_beam.toml")),
+    ("strip_pendulum", include_str!("../../../scenes/strip_pendulum.toml")),
+    ("hub_strip_move", include_str!("../../../scenes/hub_strip_move.toml")),
 ];
 
 /// The TOML text of a shipped scene.
