@@ -21,8 +21,11 @@ pub fn load_scene_with(arg: &str, sets: &[String]) -> Result<Model, SceneError> 
             })
         })
         .collect::<Result<Vec<_>, _>>()?;
-    let text = if values.is_empty() { text } else { scene::with_values(&text, &origin, &values)? };
-    scene::from_toml(&text, &origin)
+    if values.is_empty() {
+        return scene::from_toml(&text, &origin);
+    }
+    let edited = scene::with_values(&text, &origin, &values)?;
+    scene::from_toml(&edited, &origin).map_err(|e| scene::blame_override(&text, &origin, &values, e))
 }
 
 /// The TOML text of the scene `arg` names and where it came from (the file, or the built-in's

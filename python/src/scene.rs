@@ -5,7 +5,9 @@ use gmsm_mechanism::builtin;
 use gmsm_mechanism::inputs::Input;
 use gmsm_mechanism::model::{Model, Overrides, Subintervals, rules};
 use gmsm_mechanism::observe::probe_columns;
-use gmsm_mechanism::scene::{apply_overrides, from_toml, read_file, with_input_samples, with_values};
+use gmsm_mechanism::scene::{
+    apply_overrides, blame_override, from_toml, read_file, with_input_samples, with_values,
+};
 use pyo3::prelude::*;
 
 use std::path::{Path, PathBuf};
@@ -119,7 +121,10 @@ impl Scene {
             pairs.push((key, value));
         }
         let edited = with_values(text, origin, &pairs).map_err(|e| scene_error(py, &e, Some(text)))?;
-        Scene::read(py, edited, origin.clone())
+        match from_toml(&edited, origin) {
+            Ok(model) => Ok(Scene { model, source: Some((edited, origin.clone())) }),
+            Err(e) => Err(scene_error(py, &blame_override(text, origin, &pairs, e), Some(&edited))),
+        }
     }
 
     /// The scene's TOML text, with every `with_values`, `with_params` and `with_input` applied.

@@ -43,6 +43,10 @@ def test_missing_file_and_unknown_builtin():
 
 def test_bad_overrides():
     s = gmsm.Scene.builtin("slider_crank")
+    # A key the table does not take: the override is named (it has no line in the file).
+    with pytest.raises(gmsm.SceneError, match=r"override `links.rod.lenth`: unknown field `lenth`") as info:
+        s.with_values({"links.rod.lenth": 1.0})
+    assert info.value.key == "links.rod.lenth" and info.value.line is None
     with pytest.raises(ValueError, match="dt"):
         s.with_params(dt=-1.0)
     with pytest.raises(ValueError, match="step"):

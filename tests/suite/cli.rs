@@ -282,6 +282,10 @@ fn set_overrides_scene_values_by_dotted_path() {
         ("links.shaft.length=0.3", "override `links.shaft.length`: no `links` entry named \"shaft\""),
         ("materials.aluminium.E=-1", "E"),
         ("analysis.t_end", "give KEY=VALUE"),
+        // A key the table does not take, or a value of the wrong type: the override is named,
+        // not a line of the edited text.
+        ("links.rod.lenth=1", "override `links.rod.lenth`: unknown field `lenth`, expected one of"),
+        ("links.rod.length=abc", "override `links.rod.length`: invalid type: string \"abc\""),
     ] {
         let out = gmsm(&["check", "slider_crank", "--set", set]);
         let stderr = String::from_utf8_lossy(&out.stderr);

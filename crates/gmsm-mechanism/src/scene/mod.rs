@@ -44,7 +44,7 @@ use self::check::Validator;
 pub use self::doc_blocks::{schema_accepts, schema_keys};
 pub use self::error::SceneError;
 pub use self::locate::{Location, line_of};
-pub use self::overrides::{parse_assignment, with_input_samples, with_values};
+pub use self::overrides::{blame_override, parse_assignment, with_input_samples, with_values};
 use self::schema::SceneFile;
 use crate::model::{Model, Overrides, step_following_dt};
 
