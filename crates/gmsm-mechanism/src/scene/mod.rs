@@ -44,7 +44,7 @@ use self::check::Validator;
 pub use self::doc_blocks::{schema_accepts, schema_keys};
 pub use self::error::SceneError;
 pub use self::locate::{Location, line_of};
-pub use self::overrides::{blame_override, parse_assignment, with_input_samples, with_values};
+pub use self::overrides::{parse_assignment, with_input_samples, with_values};
 use self::schema::SceneFile;
 use crate::model::{Model, Overrides, step_following_dt};
 
@@ -88,6 +88,38 @@ pub fn from_toml(text: &str, origin: &str) -> Result<Model, SceneError> {
         message: e.to_string().trim_end().into(),
     })?;
     Validator { file: origin, text }.model(raw)
+}
+
+/// The error `e` of a scene edited by `values`, in the overrides' words when it is theirs: a key
+/// a table does not take (`links.rod.lenth`) or a value of the wrong type fails the parse of the
+/// edited text, at a line the file as written does not have. When the scene as written parses,
+/// the first override that alone fails it is named, with the parser's description; any other
+/// error is `e` as it is.
+pub fn blame_override(
+    text: &str,
+    origin: &str,
+    values: &[(String, toml_edit::Value)],
+    e: SceneError,
+) -> SceneError {
+    let structural = |e: &SceneError| matches!(e, SceneError::Parse { .. } | SceneError::Schema { .. });
+    if !structural(&e) || from_toml(text, origin).as_ref().is_err_and(structural) {
+        return e;
+    }
+    for (path, value) in values {
+        let Ok(one) = with_values(text, origin, std::slice::from_ref(&(path.clone(), value.clone()))) else {
+            continue;
+        };
+        let message = match from_toml(&one, origin) {
+            // The parser's description is its message's last line (the lines before quote the text).
+            Err(SceneError::Parse { message, .. }) => {
+                message.lines().rev().find(|l| !l.trim().is_empty()).unwrap_or_default().trim().to_string()
+            }
+            Err(SceneError::Schema { table, message, .. }) => format!("[{table}] {message}"),
+            _ => continue,
+        };
+        return SceneError::Override { file: origin.into(), path: path.clone(), message };
+    }
+    e
 }
 
 impl Validator<'_> {

@@ -31,33 +31,6 @@ pub fn with_values(text: &str, origin: &str, values: &[(String, Value)]) -> Resu
     Ok(doc.to_string())
 }
 
-/// The error `e` of a scene edited by `values`, in the overrides' words when it is theirs: a key
-/// a table does not take (`links.rod.lenth`) or a value of the wrong type fails the parse of the
-/// edited text, at a line the file as written does not have. When the scene as written parses,
-/// the first override that alone fails it is named, with the parser's description; any other
-/// error is `e` as it is.
-pub fn blame_override(text: &str, origin: &str, values: &[(String, Value)], e: SceneError) -> SceneError {
-    let structural = |e: &SceneError| matches!(e, SceneError::Parse { .. } | SceneError::Schema { .. });
-    if !structural(&e) || super::from_toml(text, origin).as_ref().is_err_and(structural) {
-        return e;
-    }
-    for (path, value) in values {
-        let Ok(one) = with_values(text, origin, std::slice::from_ref(&(path.clone(), value.clone()))) else {
-            continue;
-        };
-        let message = match super::from_toml(&one, origin) {
-            // The parser's description is its message's last line (the lines before quote the text).
-            Err(SceneError::Parse { message, .. }) => {
-                message.lines().rev().find(|l| !l.trim().is_empty()).unwrap_or_default().trim().to_string()
-            }
-            Err(SceneError::Schema { table, message, .. }) => format!("[{table}] {message}"),
-            _ => continue,
-        };
-        return SceneError::Override { file: origin.into(), path: path.clone(), message };
-    }
-    e
-}
-
 /// `text` with the input `[inputs.NAME]` replaced by samples: a `spline` through them
 /// (`smooth`) or a `table`, the scene's own kinds, so that a scene given sampled inputs in code
 /// still is its TOML (pickled, swept, edited by `with_values`). The samples are checked when the
