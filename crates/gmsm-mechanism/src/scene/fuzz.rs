@@ -50,6 +50,10 @@ fn solve_briefly(mut m: Model, thorough: bool, modes: bool) {
     if !(t_end.is_finite() && t_end > 0.0) {
         return;
     }
+    // A mutated step below 1e-4 makes even three steps take tens of seconds (5e-6 on the crank
+    // with bodies: 44 s) and reaches no code a coarser one does not: the scene was read and
+    // checked at its own step above; the run goes at 1e-4.
+    m.analysis.step = m.analysis.step.max(1e-4);
     m.analysis.t_end = t_end;
     if let Some(tolerance) = m.analysis.tolerance.clone() {
         // The search: every attempt a few steps long, any outcome but a panic or a NaN.
