@@ -145,18 +145,21 @@ def spin_up_angle(t, ws=2.0, ts=15.0):
     return ws * (t - ts / 2)
 
 
-def exudyn_spin_up(elements, dt, t_end):
-    import exudyn as exu
+def hub_driven_cable(exu, L, E, rho, A, I, elements, angle, dt, t_end):
+    """ANCF Cable2D elements from the origin along x, the root node's position fixed and its
+    slope set to the hub direction (cos phi, sin phi), phi = angle(t), by two coordinate
+    constraints whose offsets a pre-step function sets once per step (an offset user function,
+    called at every Newton iteration, gave the same results to 2.5e-10 and was slower). Returns
+    the times, the tip's deflection in the hub frame and SolveDynamic's wall time."""
     from exudyn.itemInterface import Cable2D, CoordinateConstraint, SensorNode
     from exudyn.beams import GenerateBeamElementsAlongLine
 
-    L, E, rho, A, I = 8.0, 6.895e10, 2766.67, 7.299e-5, 8.214e-9
     sc, mbs, ground = new_system(exu)
     cable = Cable2D(physicsMassPerLength=rho * A, physicsBendingStiffness=E * I, physicsAxialStiffness=E * A)
     nodes = GenerateBeamElementsAlongLine(mbs, [0, 0, 0], [L, 0, 0], elements, cable,
                                           groundConstraintsStart=[True, True, False, False])["nodes"]
     slope = []  # the root's slope coordinates (displacements from the reference slope (1, 0))
-    for k, value in ((2, lambda t: math.cos(spin_up_angle(t)) - 1.0), (3, lambda t: math.sin(spin_up_angle(t)))):
+    for k, value in ((2, lambda t: math.cos(angle(t)) - 1.0), (3, lambda t: math.sin(angle(t)))):
         m = coordinate(mbs, nodes[0], k)
         slope.append((mbs.AddObject(CoordinateConstraint(markerNumbers=[ground, m])), value))
 
@@ -169,8 +172,15 @@ def exudyn_spin_up(elements, dt, t_end):
     sensor = mbs.AddSensor(SensorNode(nodeNumber=nodes[-1], storeInternal=True, outputVariableType=exu.OutputVariableType.Position))
     mbs.Assemble()
     d, wall = solve_timed(exu, mbs, sensor, dt, t_end)
-    phi = np.array([spin_up_angle(t) for t in d[:, 0]])
+    phi = np.array([angle(t) for t in d[:, 0]])
     return d[:, 0], -np.sin(phi) * d[:, 1] + np.cos(phi) * d[:, 2], wall
+
+
+def exudyn_spin_up(elements, dt, t_end):
+    import exudyn as exu
+
+    L, E, rho, A, I = 8.0, 6.895e10, 2766.67, 7.299e-5, 8.214e-9
+    return hub_driven_cable(exu, L, E, rho, A, I, elements, spin_up_angle, dt, t_end)
 
 
 def exudyn_strip_pendulum(elements, dt, t_end):
@@ -199,35 +209,12 @@ def quarter_turn(t, amplitude=math.pi / 2, duration=0.5):
 
 
 def exudyn_hub_strip(elements, dt, t_end):
-    """The shipped hub_strip_move: ANCF Cable2D, the root node's position fixed and its slope
-    set to the hub direction (cos phi, sin phi) by two coordinate constraints whose offsets a
-    pre-step function sets (as for the spin-up). Output: the tip's deflection in the hub frame."""
+    """The shipped hub_strip_move, clamped to the hub as the spin-up is. Output: the tip's
+    deflection in the hub frame."""
     import exudyn as exu
-    from exudyn.itemInterface import Cable2D, CoordinateConstraint, SensorNode
-    from exudyn.beams import GenerateBeamElementsAlongLine
 
     L, E, rho, b, t = 0.5, 70e9, 2700.0, 0.02, 0.002
-    A, I = b * t, b * t**3 / 12
-    sc, mbs, ground = new_system(exu)
-    cable = Cable2D(physicsMassPerLength=rho * A, physicsBendingStiffness=E * I, physicsAxialStiffness=E * A)
-    nodes = GenerateBeamElementsAlongLine(mbs, [0, 0, 0], [L, 0, 0], elements, cable,
-                                          groundConstraintsStart=[True, True, False, False])["nodes"]
-    slope = []
-    for k, value in ((2, lambda t: math.cos(quarter_turn(t)) - 1.0), (3, lambda t: math.sin(quarter_turn(t)))):
-        m = coordinate(mbs, nodes[0], k)
-        slope.append((mbs.AddObject(CoordinateConstraint(markerNumbers=[ground, m])), value))
-
-    def pre_step(mbs, t):
-        for c, value in slope:
-            mbs.SetObjectParameter(c, "offset", value(t))
-        return True
-
-    mbs.SetPreStepUserFunction(pre_step)
-    sensor = mbs.AddSensor(SensorNode(nodeNumber=nodes[-1], storeInternal=True, outputVariableType=exu.OutputVariableType.Position))
-    mbs.Assemble()
-    d, wall = solve_timed(exu, mbs, sensor, dt, t_end)
-    phi = np.array([quarter_turn(t) for t in d[:, 0]])
-    return d[:, 0], -np.sin(phi) * d[:, 1] + np.cos(phi) * d[:, 2], wall
+    return hub_driven_cable(exu, L, E, rho, b * t, b * t**3 / 12, elements, quarter_turn, dt, t_end)
 
 
 def exudyn_slider_crank(elements, dt, t_end):
