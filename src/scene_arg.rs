@@ -24,8 +24,7 @@ pub fn load_scene_with(arg: &str, sets: &[String]) -> Result<Model, SceneError> 
     if values.is_empty() {
         return scene::from_toml(&text, &origin);
     }
-    let edited = scene::with_values(&text, &origin, &values)?;
-    scene::from_toml(&edited, &origin).map_err(|e| scene::blame_override(&text, &origin, &values, e))
+    scene::from_toml_with_values(&text, &origin, &values).map(|(_, model)| model)
 }
 
 /// The TOML text of the scene `arg` names and where it came from (the file, or the built-in's

@@ -6,7 +6,7 @@ use gmsm_mechanism::inputs::Input;
 use gmsm_mechanism::model::{Model, Overrides, Subintervals, rules};
 use gmsm_mechanism::observe::probe_columns;
 use gmsm_mechanism::scene::{
-    apply_overrides, blame_override, from_toml, read_file, with_input_samples, with_values,
+    apply_overrides, from_toml, from_toml_with_values, read_file, with_input_samples, with_values,
 };
 use pyo3::prelude::*;
 
@@ -120,11 +120,11 @@ impl Scene {
             let value = toml_value(&value).map_err(|m| value_error(format!("with_values[{key:?}]: {m}")))?;
             pairs.push((key, value));
         }
-        let edited = with_values(text, origin, &pairs).map_err(|e| scene_error(py, &e, Some(text)))?;
-        match from_toml(&edited, origin) {
-            Ok(model) => Ok(Scene { model, source: Some((edited, origin.clone())) }),
-            Err(e) => Err(scene_error(py, &blame_override(text, origin, &pairs, e), Some(&edited))),
-        }
+        // Located in the file as written: the edit keeps its layout, and a key it added has no
+        // line there (its table's is given).
+        let (edited, model) =
+            from_toml_with_values(text, origin, &pairs).map_err(|e| scene_error(py, &e, Some(text)))?;
+        Ok(Scene { model, source: Some((edited, origin.clone())) })
     }
 
     /// The scene's TOML text, with every `with_values`, `with_params` and `with_input` applied.

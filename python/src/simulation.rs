@@ -155,7 +155,8 @@ impl PySimulation {
 
     /// Runs to `t_end` (the scene's when None) without holding the GIL. `progress` shows a bar on
     /// runs longer than a second, in a terminal (stderr) or a Jupyter notebook (the cell's
-    /// output), as the CLI does; elsewhere, or with `progress=False`, none; `snapshot_every` records the deformed shape every that many steps;
+    /// output), as the CLI does; elsewhere, or with `progress=False`, none. `snapshot_every`
+    /// records the deformed shape every that many steps;
     /// `estimate_error` adds Richardson error estimates (companion runs with 2dt and with 2d and 2dt
     /// on another thread) to `res.stats["error_estimate"]`. A scene with `analysis.tolerance`
     /// picks its own dt, d and N (always with the estimate): the search is in

@@ -80,24 +80,20 @@ fn input_kinds() -> Vec<String> {
 /// The keys a joint of `kind` takes: its head (`name`, `kind`, `ends`), the lumped body's, and
 /// its kind's.
 fn joint_keys(kind: &str) -> Vec<String> {
+    // The joint's rejection of `extra` beside its head: the keys the table it lands in takes.
+    let rejected = |key: &str, extra: toml::Value| {
+        let mut t = toml::Table::new();
+        t.insert("name".into(), "j".into());
+        t.insert("kind".into(), kind.into());
+        t.insert("ends".into(), toml::Value::Array(vec!["a.start".into()]));
+        t.insert(key.into(), extra);
+        listed(&parse_joint(t).err().map(|e| format!("{e:?}")).unwrap_or_default())
+    };
     let mut keys: Vec<String> =
         ["name", "kind", "ends", "mass", "inertia", "center_of_mass", "spring"].map(String::from).into();
-    let mut t = toml::Table::new();
-    t.insert("name".into(), "j".into());
-    t.insert("kind".into(), kind.into());
-    t.insert("ends".into(), toml::Value::Array(vec!["a.start".into()]));
-    t.insert("zz_not_a_key".into(), 1.into());
-    let message = parse_joint(t).err().map(|e| format!("{e:?}")).unwrap_or_default();
-    keys.extend(listed(&message));
-    let mut spring = toml::Table::new();
-    spring.insert("zz_not_a_key".into(), 1.into());
-    let mut t = toml::Table::new();
-    t.insert("name".into(), "j".into());
-    t.insert("kind".into(), kind.into());
-    t.insert("ends".into(), toml::Value::Array(vec!["a.start".into()]));
-    t.insert("spring".into(), toml::Value::Table(spring));
-    let message = parse_joint(t).err().map(|e| format!("{e:?}")).unwrap_or_default();
-    keys.extend(listed(&message).into_iter().map(|k| format!("spring.{k}")));
+    keys.extend(rejected("zz_not_a_key", 1.into()));
+    let spring = toml::Table::from_iter([("zz_not_a_key".to_string(), toml::Value::from(1))]);
+    keys.extend(rejected("spring", toml::Value::Table(spring)).into_iter().map(|k| format!("spring.{k}")));
     keys
 }
 

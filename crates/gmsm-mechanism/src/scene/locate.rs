@@ -61,7 +61,7 @@ fn parser_line(message: &str) -> Option<usize> {
 /// The 1-based line of `field` in the table labelled `table` (`links[1] "rod"`, `joints[0]`,
 /// `materials.steel`, `analysis`), or of the table's header when the field is not written
 /// there; `None` when the table is not in the text.
-pub fn line_of(text: &str, table: &str, field: &str) -> Option<usize> {
+fn line_of(text: &str, table: &str, field: &str) -> Option<usize> {
     let doc = Document::parse(text).ok()?;
     let at = |span: std::ops::Range<usize>| Some(text.get(..span.start)?.matches('\n').count() + 1);
     let t = find_table(doc.as_table(), table)?;

@@ -43,7 +43,7 @@ use self::check::Validator;
 #[doc(hidden)]
 pub use self::doc_blocks::{schema_accepts, schema_keys};
 pub use self::error::SceneError;
-pub use self::locate::{Location, line_of};
+pub use self::locate::Location;
 pub use self::overrides::{parse_assignment, with_input_samples, with_values};
 use self::schema::SceneFile;
 use crate::model::{Model, Overrides, step_following_dt};
@@ -90,12 +90,29 @@ pub fn from_toml(text: &str, origin: &str) -> Result<Model, SceneError> {
     Validator { file: origin, text }.model(raw)
 }
 
-/// The error `e` of a scene edited by `values`, in the overrides' words when it is theirs: a key
-/// a table does not take (`links.rod.lenth`) or a value of the wrong type fails the parse of the
-/// edited text, at a line the file as written does not have. When the scene as written parses,
-/// the first override that alone fails it is named, with the parser's description; any other
-/// error is `e` as it is.
-pub fn blame_override(
+/// Scene text `text` (from `origin`) with every `(path, value)` of `values` set
+/// ([`with_values`]), read and validated: the edited text and its model. The command line's
+/// `--set` and Python's `Scene.with_values` both read a scene this way.
+///
+/// A key a table does not take (`links.rod.lenth`) or a value of the wrong type fails the
+/// parse of the edited text, at a line the file as written does not have: when the scene as
+/// written parses, the error names the first override that alone fails it, with the parser's
+/// description. Any other error is validation's own.
+pub fn from_toml_with_values(
+    text: &str,
+    origin: &str,
+    values: &[(String, toml_edit::Value)],
+) -> Result<(String, Model), SceneError> {
+    let edited = with_values(text, origin, values)?;
+    match from_toml(&edited, origin) {
+        Ok(model) => Ok((edited, model)),
+        Err(e) => Err(blame_override(text, origin, values, e)),
+    }
+}
+
+/// The error `e` of `text` edited by `values`, in the override's words when it is one's
+/// ([`from_toml_with_values`]).
+fn blame_override(
     text: &str,
     origin: &str,
     values: &[(String, toml_edit::Value)],
