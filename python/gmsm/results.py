@@ -99,7 +99,7 @@ class ModesResult:
     def to_frame(self):
         """One row per mode: ``frequency`` (Hz), ``omega2``, ``kind``; index ``mode`` from 1."""
         pd = _pandas()
-        frame = pd.DataFrame(
+        return pd.DataFrame(
             {
                 "frequency": self.frequencies,
                 "omega2": [m.omega2 for m in self.modes],
@@ -107,7 +107,6 @@ class ModesResult:
             },
             index=pd.RangeIndex(1, len(self.modes) + 1, name="mode"),
         )
-        return frame
 
     def __repr__(self) -> str:
         lines = [f"ModesResult({self.scene!r}, {len(self)} modes, unstable={self.unstable})"]
@@ -126,8 +125,7 @@ class PathResult:
         self.scene: str = doc["scene"]
         self.columns: List[str] = list(doc["columns"])
         data = np.asarray(doc["rows"], dtype=np.float64).reshape(len(doc["rows"]), len(self.columns))
-        self._data = data.T.copy()
-        self._data.flags.writeable = False
+        self._data = _readonly(data.T.copy())
         self.kinds: List[str] = list(doc["kinds"])
         self.unstable: List[Optional[int]] = list(doc["unstable"])
         """Each point's count of unstable directions (None: not counted, past the dense bound)."""
