@@ -30,6 +30,7 @@ mod reactions;
 mod rigid;
 mod robot_arm;
 mod section_forces;
+mod shifted_march;
 mod slider_crank;
 mod spin_up;
 mod springs;

@@ -269,3 +269,31 @@ fn point_load_mistakes_are_located() {
         }
     }
 }
+
+/// The shifted march breaks its predicted shape at a point load (the shear, and with stretch
+/// `x'`, jump there): a point-loaded link converges in the step at fourth order. On this short,
+/// stiff strip (`λ d ≈ 0.04`) it gains nothing on the plain march: measured 3.2e-8 and 2.1e-9 m
+/// at d = 0.002 and 0.001 against the plain march's 1.6e-8 and 1.2e-9 (docs/guides/accuracy.md).
+#[test]
+fn a_point_load_in_a_shifted_run_converges_in_the_step() {
+    let p = 0.5 * EI / (L * L);
+    let text = |step: &str, march: &str| {
+        let kind = format!("t_end = 0.05\ndt = 0.0005\nsubintervals = 10\nmarch = \"{march}\"");
+        one_link(&kind, 0.3, [0.0, -p], 0.0).replace("step = 0.002", &format!("step = {step}"))
+    };
+    let tip = |step: &str, march: &str| {
+        let r = common::run(gmsm_mechanism::scene::from_toml(&text(step, march), "<point>").unwrap());
+        common::col(&r, "tip.y")
+    };
+    let reference = tip("0.00025", "plain");
+    let error = |y: Vec<f64>| y.iter().zip(&reference).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    let swing = reference.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let (coarse, fine) = (error(tip("0.002", "shifted")), error(tip("0.001", "shifted")));
+    let plain = (error(tip("0.002", "plain")), error(tip("0.001", "plain")));
+    eprintln!(
+        "shifted: {coarse:.1e} -> {fine:.1e} m; plain {:.1e} -> {:.1e} m; swing {swing:.3e} m",
+        plain.0, plain.1
+    );
+    assert!(coarse < 1e-5 * swing && fine < 1e-6 * swing, "{coarse} {fine}");
+    assert!(coarse / fine > 8.0, "{coarse} -> {fine}");
+}

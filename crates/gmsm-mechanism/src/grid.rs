@@ -34,12 +34,6 @@ pub fn simpson_weight(k: usize, points: usize) -> f64 {
     w / (3 * (points - 1)) as f64
 }
 
-/// The point of a grid of `points` equally spaced points over `u ∈ [0, 1]` nearest to `u`: where
-/// a point load at `u` acts (the model puts a grid point there, `Model::subintervals_fitting_loads`).
-pub fn nearest_point(u: f64, points: usize) -> usize {
-    (u * (points - 1) as f64).round() as usize
-}
-
 /// The shooting grid: `N` subintervals of `m` RK4 steps of at most `d`.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Grid {
@@ -218,7 +212,7 @@ pub fn fill_profiles<'a>(
         s.left.clear();
         let loads = &link.props().point_loads;
         for (i, load) in loads.iter().enumerate() {
-            let g = nearest_point(load.u, points);
+            let g = load.nearest_point(points);
             // Only at an interior point (the model's N puts a node there, Model::subintervals_fitting_loads).
             if g == 0 || g >= points - 1 || s.left.last().is_some_and(|(at, _, _)| *at == 2 * g) {
                 continue;
@@ -226,7 +220,7 @@ pub fn fill_profiles<'a>(
             // Every load at this point (they are sorted by u).
             let mut jump = vec![0.0; n];
             let mut q = s.q[2 * g * n..(2 * g + 1) * n].to_vec();
-            for other in loads[i..].iter().take_while(|o| nearest_point(o.u, points) == g) {
+            for other in loads[i..].iter().take_while(|o| o.nearest_point(points) == g) {
                 link.props().add_jump_at(other, q[PSI], &mut jump);
             }
             q.iter_mut().zip(&jump).for_each(|(v, j)| *v -= j);

@@ -132,6 +132,12 @@ pub struct StepCoefficients {
     af: f64,
     /// `1 / (β Δt²)`.
     inv_beta_dt2: f64,
+    /// `γ − ½`: the scheme's damping of its highest modes (first order in it; generalized-α's
+    /// is `(1 − ρ∞)/(1 + ρ∞)`).
+    pub high_mode_damping: f64,
+    /// Whether the links march the step in the deviation from its predicted shape where that
+    /// holds (`analysis.march = "shifted"`; the problem sets it, [`Scheme::at`] leaves it off).
+    pub shifted: bool,
 }
 
 impl Scheme {
@@ -146,6 +152,8 @@ impl Scheme {
             am: self.alpha_m / (1.0 - self.alpha_f),
             af: self.alpha_f / (1.0 - self.alpha_f),
             inv_beta_dt2: 1.0 / (self.beta * dt * dt),
+            high_mode_damping: self.gamma - 0.5,
+            shifted: false,
         }
     }
 }

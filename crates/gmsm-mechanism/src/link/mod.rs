@@ -35,10 +35,12 @@
 //! | the link's properties | `props.rs` |
 //! | the trait the solvers see, the history terms | `system.rs` |
 //! | the ODE, its Jacobian, the variants and their choice | `ode.rs` |
+//! | a time step's march in the deviation from the predicted shape | `shifted.rs` |
 
 mod layout;
 mod ode;
 mod props;
+mod shifted;
 mod system;
 
 pub use self::layout::{DE, DPSI, E, H, NU, PSI, X, Y};

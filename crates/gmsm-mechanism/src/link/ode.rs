@@ -1,10 +1,11 @@
 //! The link ODE (paper Eq. 8) with its analytic Jacobian and tangent products, specialised by
 //! const switches for the terms in use ([`build_link`]).
 
-use gmsm_core::{OdeSystem, TangentProduct};
+use gmsm_core::{Error, March, MarchStats, OdeSystem, TangentProduct};
 
 use super::layout::{DE, DPSI, E, H, NU, PSI, X, Y};
 use super::props::LinkProps;
+use super::shifted::{self, Prediction};
 use super::system::{InertiaTerms, LinkSystem};
 use crate::integrator::{Field, StepCoefficients};
 /// Builds the link ODE with exactly the terms in use: stretch and rotary inertia from `props`,
@@ -329,6 +330,16 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
         self.jacobian_with(u, q, s, c, jac);
     }
 
+    /// A time step marches the deviation from the predicted shape where it has one
+    /// (`shifted.rs`); everything else the plain RK4.
+    fn march(&self, job: March<'_>) -> Result<MarchStats, Error> {
+        if DY && !self.inertia.prediction.is_empty() {
+            shifted::march_shifted(self, &self.inertia.prediction, self.inertia.per_unit, job)
+        } else {
+            gmsm_core::rk4(self, job)
+        }
+    }
+
     /// The product from the Jacobian's nonzeros: the dense product was 19 % of the spin-up's
     /// profile.
     #[inline(always)]
@@ -393,6 +404,16 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
                 t.rpsi[k] = psi.terms(k, c).0;
             }
         }
+        t.prediction = Prediction::default();
+        if shifted::wanted(&self.props, c, 2.0 / t.per_unit) {
+            let xy: Vec<[f64; 2]> = (0..points).map(|k| [t.rx[k] / c.ca, t.ry[k] / c.ca]).collect();
+            let psi: Vec<f64> = (0..points).map(|k| psi.terms(k, c).0 / c.ca).collect();
+            let p = &self.props;
+            let bend = !p.rigid && p.taper.is_none() && p.curvature.is_straight() && !RO;
+            let breaks: Vec<usize> =
+                p.point_loads.iter().map(|l| 2 * l.nearest_point(points / 2 + 1)).collect();
+            t.prediction = Prediction::new(&xy, &psi, t.per_unit, bend, &breaks);
+        }
     }
 
     fn load_harmonic(&mut self, s: f64, s_rotary: f64, x: &[f64], y: &[f64], psi: &[f64]) {
@@ -401,6 +422,7 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
         }
         let t = &mut self.inertia;
         (t.ca, t.ca_psi, t.cv, t.per_unit) = (-s, -s_rotary, 0.0, (x.len() - 1) as f64);
+        t.prediction = Prediction::default();
         let about = |w: &[f64], s: f64| w.iter().map(|w| -s * w).collect::<Vec<_>>();
         (t.rx, t.ry) = (about(x, s), about(y, s));
         if RO {

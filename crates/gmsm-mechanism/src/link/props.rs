@@ -107,6 +107,14 @@ pub struct PointLoad {
     pub fixed: bool,
 }
 
+impl PointLoad {
+    /// The point of a grid of `points` equally spaced points over `u ∈ [0, 1]` nearest to the
+    /// load: where it acts (the model puts a grid point there, `Model::subintervals_fitting_loads`).
+    pub fn nearest_point(&self, points: usize) -> usize {
+        (self.u * (points - 1) as f64).round() as usize
+    }
+}
+
 /// What the outer-fibre stress `N/A ∓ m c/I` needs of a section.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Fibre {
@@ -129,6 +137,12 @@ impl LinkProps {
 }
 
 impl LinkProps {
+    /// `λ_b = (Aρ L⁴ c_a / EI)^{1/4}`, the bending exponent of a time step's u-ODE; 0 for a
+    /// rigid link (its u-ODE has no growing solutions: its states are polynomials in `u`).
+    pub fn bending_exponent(&self, ca: f64) -> f64 {
+        if self.rigid { 0.0 } else { (self.rho_a * self.length.powi(4) * ca / self.ei).powf(0.25) }
+    }
+
     /// The internal moment per unit of the state's `ψ'` slot: `EI/L` (`m = EI ψ'/L`), or 1 for
     /// a rigid link, whose slot holds `m` itself. Every joint equation and observable reads the
     /// moment through it, so they serve both kinds.

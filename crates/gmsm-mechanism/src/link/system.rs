@@ -4,6 +4,7 @@
 use gmsm_core::OdeSystem;
 
 use super::props::LinkProps;
+use super::shifted::Prediction;
 use crate::integrator::{Field, StepCoefficients};
 /// History terms of one time step on the half-step grid (`2 m N + 1` points for `N`
 /// subintervals of `m` RK4 steps): `ẍ = c_a x − rx[k]`, `ẋ = c_v x − sx[k]`, likewise y and ψ.
@@ -29,6 +30,8 @@ pub struct InertiaTerms {
     pub(super) sx: Vec<f64>,
     /// `s_y` per grid point (damping only).
     pub(super) sy: Vec<f64>,
+    /// The shape the step's march is shifted by (empty: marched as it is).
+    pub(super) prediction: Prediction,
 }
 
 impl InertiaTerms {

@@ -29,6 +29,29 @@ pub enum Subintervals {
     Auto,
 }
 
+/// How a time step's link ODE is marched in `u` (`analysis.march`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SpaceMarch {
+    /// RK4 on the state itself, the paper's march (`"plain"`).
+    #[default]
+    Plain,
+    /// RK4 on the deviation of `(x, y, ψ, ψ')` from the shape the history predicts
+    /// (`"shifted"`, crate::link's `shifted.rs`): a space error proportional to the step's
+    /// motion, not to `d⁴/Δt²`, where the integrator damps its highest modes and `λ d ≤ 0.5`;
+    /// elsewhere plain.
+    Shifted,
+}
+
+impl SpaceMarch {
+    /// Its word in a scene.
+    pub fn key(self) -> &'static str {
+        match self {
+            SpaceMarch::Plain => "plain",
+            SpaceMarch::Shifted => "shifted",
+        }
+    }
+}
+
 /// Which errors a dynamic run's output columns are Richardson-extrapolated out of, with its
 /// error estimate's companion runs (see [`crate::accuracy::extrapolate`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -97,6 +120,8 @@ pub struct Analysis {
     /// Whether and how a dynamic run's output columns are Richardson-extrapolated with its error
     /// estimate's companion runs.
     pub extrapolate: Extrapolation,
+    /// How each time step's link ODE is marched in `u`.
+    pub march: SpaceMarch,
 }
 
 /// The error a run is to meet: the largest estimated error over the run (space plus time) of

@@ -2,7 +2,7 @@
 //! half-step grid, and the generalized (force, displacement) pairs whose work the inputs do.
 
 use super::configuration::Configuration;
-use crate::grid::{nearest_point, simpson, simpson_weight};
+use crate::grid::{simpson, simpson_weight};
 use crate::joints::{Lumped, Term};
 use crate::link::{DE, DPSI, PSI, X, Y};
 use crate::model::{EndRef, GroundRotation, JointKind, Load, Model};
@@ -189,7 +189,7 @@ pub fn energy(model: &Model, config: &impl Configuration, input_work: f64, dissi
             });
         for load in &p.point_loads {
             // Dead, hence conservative: the potential is minus the work, −(F · r + M ψ) at u.
-            let k = nearest_point(load.u, points);
+            let k = load.nearest_point(points);
             let q = &s.q[k * n..(k + 1) * n];
             e.potential -= load.force[0] * q[X] + load.force[1] * q[Y] + load.moment * q[PSI];
         }

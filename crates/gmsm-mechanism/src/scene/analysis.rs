@@ -6,8 +6,8 @@ use super::error::SceneError;
 use super::schema::{AnalysisDef, ExtrapolateDef, IntegratorDef, SubintervalsDef};
 use crate::model::{
     Analysis, DEFAULT_ENERGY_GUARD, DEFAULT_INTEGRATOR, DEFAULT_NEWMARK, DEFAULT_RHO_INF, DEFAULT_STABILITY,
-    DEFAULT_STATIC_SUBINTERVALS, DEFAULT_STEP, DEFAULT_STEP_CUTS, Extrapolation, Model, Subintervals,
-    Tolerance, rules,
+    DEFAULT_STATIC_SUBINTERVALS, DEFAULT_STEP, DEFAULT_STEP_CUTS, Extrapolation, Model, SpaceMarch,
+    Subintervals, Tolerance, rules,
 };
 use crate::observe::probe_columns;
 
@@ -71,6 +71,21 @@ impl Validator<'_> {
         let stability = a.stability.unwrap_or(DEFAULT_STABILITY);
         let tolerance = self.tolerance(a, dynamic)?;
         let extrapolate = self.extrapolation(a.extrapolate.as_ref(), dynamic)?;
+        let march = match a.march.as_deref() {
+            None => SpaceMarch::default(),
+            Some("plain") => SpaceMarch::Plain,
+            Some("shifted") => SpaceMarch::Shifted,
+            Some(other) => {
+                return Err(self.err(
+                    t,
+                    "march",
+                    format!("must be \"plain\" or \"shifted\", got \"{other}\""),
+                ));
+            }
+        };
+        if march != SpaceMarch::Plain && !dynamic {
+            return Err(self.err(t, "march", "is for dynamic analyses (a static solve predicts no shape)"));
+        }
         Ok(Analysis {
             dynamic,
             t_end,
@@ -85,6 +100,7 @@ impl Validator<'_> {
             stability,
             tolerance,
             extrapolate,
+            march,
         })
     }
 

@@ -196,6 +196,8 @@ fn fuzz(part: u64) {
     let space_extrapolated = extrapolated.replace("extrapolate = true", "extrapolate = \"space\"");
     let space_extrapolated_to = extrapolated_to.replace("extrapolate = true", "extrapolate = \"space\"");
     let (unit_free, spinning) = (unit_free(), spinning_blade());
+    let shifted =
+        builtin::text("hub_strip_move").unwrap().replace("[analysis]", "[analysis]\nmarch = \"shifted\"");
     let corpus = builtin::SCENES.iter().copied().chain([
         ("motion_inputs", motion_inputs.as_str()),
         ("bodies", bodies.as_str()),
@@ -210,6 +212,7 @@ fn fuzz(part: u64) {
         ("space_extrapolated_to_tolerance", space_extrapolated_to.as_str()),
         ("unit_free", unit_free.as_str()),
         ("spinning", spinning.as_str()),
+        ("shifted", shifted.as_str()),
     ]);
     for (name, text) in corpus {
         for _ in 0..rounds {

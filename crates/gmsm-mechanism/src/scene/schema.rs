@@ -121,6 +121,7 @@ pub(super) struct AnalysisDef {
     pub(super) tolerance: Option<f64>,
     pub(super) tolerance_on: Option<Vec<String>>,
     pub(super) extrapolate: Option<ExtrapolateDef>,
+    pub(super) march: Option<String>,
 }
 
 #[derive(Debug, Deserialize)]

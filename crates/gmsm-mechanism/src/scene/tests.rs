@@ -64,6 +64,11 @@ fn non_positive_or_non_finite_properties_name_table_and_field() {
         ("step = 0.005", "step = 1.5", vec!["analysis", "step"]),
         ("step = 0.005", "step = 0.005\nstep_cuts = 40", vec!["analysis", "step_cuts"]),
         ("step = 0.005", "step = 0.005\nenergy_guard = -1.0", vec!["analysis", "energy_guard"]),
+        (
+            "step = 0.005",
+            "step = 0.005\nmarch = \"shifting\"",
+            vec!["analysis", "march", "\"plain\" or \"shifted\""],
+        ),
         // Each number fine, their products out of range (found by the fuzzer: A = 1e308 made
         // every energy NaN).
         ("A = 7.225e-5", "A = 1e308", vec!["links[0] \"crank\"", "E·A = inf", "out of floating-point range"]),

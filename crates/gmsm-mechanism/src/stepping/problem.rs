@@ -5,7 +5,7 @@ use super::state::RunState;
 use crate::integrator::{Scheme, StepCoefficients};
 use crate::joints::JointSet;
 use crate::link::{LinkSystem, build_link};
-use crate::model::Model;
+use crate::model::{Model, SpaceMarch};
 
 /// The time-discrete problem: the model, its integrator, and the link ODEs and joint
 /// equations that every step solves.
@@ -30,7 +30,8 @@ impl Problem {
     /// A step of `h` with `scheme` from `state`: its history into the link ODEs and the lumped
     /// coordinates, the joint targets at the new time; the integrator's coefficients.
     pub(super) fn load_step(&mut self, state: &RunState, h: f64, scheme: Scheme) -> StepCoefficients {
-        let c = scheme.at(h);
+        let mut c = scheme.at(h);
+        c.shifted = self.model.analysis.march == SpaceMarch::Shifted;
         for (link, s) in self.links.iter_mut().zip(&state.links) {
             link.load_history(&c, &s.x, &s.y, &s.psi);
         }

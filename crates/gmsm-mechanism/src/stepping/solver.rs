@@ -25,14 +25,8 @@ pub fn stiffness_exponent(model: &Model, ca: f64) -> f64 {
     model
         .links
         .iter()
-        .map(|l| bending_exponent(&l.props, ca).max(axial_exponent(&l.props, ca)))
+        .map(|l| l.props.bending_exponent(ca).max(axial_exponent(&l.props, ca)))
         .fold(0.0, f64::max)
-}
-
-/// `λ_b = (Aρ L⁴ c_a / EI)^{1/4}` of one link; 0 for a rigid one (its u-ODE has no growing
-/// solutions: its states are polynomials in `u`).
-fn bending_exponent(p: &LinkProps, ca: f64) -> f64 {
-    if p.rigid { 0.0 } else { (p.rho_a * p.length.powi(4) * ca / p.ei).powf(0.25) }
 }
 
 /// `λ_a = L (Aρ c_a / EA)^{1/2}` of a stretching link, 0 for an inextensible one.
@@ -107,7 +101,7 @@ const CHORD_CONTRACTION: f64 = 0.3;
 /// that bound (measured on the four-bar's pre-step, `λ⁴ ≈ 6e8`: stall at 8e-12).
 pub(super) fn residual_tolerance(model: &Model, ca: f64) -> f64 {
     // The bending exponent: the axial one amplifies rounding only as `ε λ_a²`, far less.
-    let lambda4 = model.links.iter().map(|l| bending_exponent(&l.props, ca)).fold(0.0, f64::max).powi(4);
+    let lambda4 = model.links.iter().map(|l| l.props.bending_exponent(ca)).fold(0.0, f64::max).powi(4);
     DYNAMIC_RESIDUAL_TOL.max(1e-3 * f64::EPSILON * lambda4)
 }
 
