@@ -5,7 +5,7 @@ use gmsm_core::{Error, March, MarchStats, OdeSystem, TangentProduct};
 
 use super::layout::{DE, DPSI, E, H, NU, PSI, X, Y};
 use super::props::LinkProps;
-use super::shifted::{self, Prediction};
+use super::shifted;
 use super::system::{InertiaTerms, LinkSystem};
 use crate::integrator::{Field, StepCoefficients};
 /// Builds the link ODE with exactly the terms in use: stretch and rotary inertia from `props`,
@@ -404,15 +404,16 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
                 t.rpsi[k] = psi.terms(k, c).0;
             }
         }
-        t.prediction = Prediction::default();
+        t.prediction.clear();
         if shifted::wanted(&self.props, c, 2.0 / t.per_unit) {
-            let xy: Vec<[f64; 2]> = (0..points).map(|k| [t.rx[k] / c.ca, t.ry[k] / c.ca]).collect();
-            let psi: Vec<f64> = (0..points).map(|k| psi.terms(k, c).0 / c.ca).collect();
             let p = &self.props;
             let bend = !p.rigid && p.taper.is_none() && p.curvature.is_straight() && !RO;
             let breaks: Vec<usize> =
                 p.point_loads.iter().map(|l| 2 * l.nearest_point(points / 2 + 1)).collect();
-            t.prediction = Prediction::new(&xy, &psi, t.per_unit, bend, &breaks);
+            let (rx, ry, per_unit) = (&t.rx, &t.ry, t.per_unit);
+            let psi_hat = |k: usize| if bend && k % 2 == 0 { psi.terms(k, c).0 / c.ca } else { 0.0 };
+            let predicted = |k: usize| [rx[k] / c.ca, ry[k] / c.ca, psi_hat(k)];
+            t.prediction.update(points, predicted, per_unit, bend, &breaks);
         }
     }
 
@@ -422,7 +423,7 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
         }
         let t = &mut self.inertia;
         (t.ca, t.ca_psi, t.cv, t.per_unit) = (-s, -s_rotary, 0.0, (x.len() - 1) as f64);
-        t.prediction = Prediction::default();
+        t.prediction.clear();
         let about = |w: &[f64], s: f64| w.iter().map(|w| -s * w).collect::<Vec<_>>();
         (t.rx, t.ry) = (about(x, s), about(y, s));
         if RO {

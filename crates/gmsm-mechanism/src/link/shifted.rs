@@ -51,55 +51,81 @@ pub struct Prediction {
     pub(super) rates: Vec<[f64; 4]>,
     /// `(point, value, rate)` at each break, of the stretch that ends there.
     pub(super) left: Vec<(usize, [f64; 4], [f64; 4])>,
+    /// Buffers kept from step to step (the prediction is rebuilt every step).
+    scratch: Scratch,
+}
+
+#[derive(Debug, Clone, Default, PartialEq)]
+struct Scratch {
+    predicted: Vec<[f64; 3]>,
+    column: Vec<f64>,
+    slopes: Vec<f64>,
+    spline: SplineBuffers,
 }
 
 impl Prediction {
-    /// The prediction from `x̂`, `ŷ` at every half-step point and `ψ̂` at the RK4 points (the
-    /// even ones), `per_unit` half-step points per unit `u`, broken at the RK4 points `breaks`
-    /// (half-step indices, ascending). ψ and `ψ'` are shifted only where the slot holds `ψ'`
-    /// itself (`bend`: not rigid, tapered or curved, no rotary inertia).
-    pub(super) fn new(xy: &[[f64; 2]], psi: &[f64], per_unit: f64, bend: bool, breaks: &[usize]) -> Self {
+    /// None: the step is marched as it is.
+    pub(super) fn clear(&mut self) {
+        self.values.clear();
+        self.rates.clear();
+        self.left.clear();
+    }
+
+    /// The prediction from `predicted(k) = [x̂, ŷ, ψ̂]` at the `points` half-step points,
+    /// `per_unit` of them per unit `u`, broken at the RK4 points `breaks` (half-step indices,
+    /// ascending). ψ and `ψ'` are shifted only where the slot holds `ψ'` itself (`bend`: not
+    /// rigid, tapered or curved, no rotary inertia); ψ̂ is read at the RK4 points only.
+    pub(super) fn update(
+        &mut self,
+        points: usize,
+        predicted: impl Fn(usize) -> [f64; 3],
+        per_unit: f64,
+        bend: bool,
+        breaks: &[usize],
+    ) {
         let h = 2.0 / per_unit;
-        let n = xy.len();
-        let mut values = vec![[0.0; 4]; n];
-        let mut rates = vec![[0.0; 4]; n];
-        let mut left = Vec::new();
+        self.clear();
+        self.values.resize(points, [0.0; 4]);
+        self.rates.resize(points, [0.0; 4]);
+        self.scratch.predicted.clear();
+        self.scratch.predicted.extend((0..points).map(predicted));
         let mut ends: Vec<usize> = std::iter::once(0)
-            .chain(breaks.iter().copied().filter(|&b| b > 0 && b + 1 < n))
-            .chain([n - 1])
+            .chain(breaks.iter().copied().filter(|&b| b > 0 && b + 1 < points))
+            .chain([points - 1])
             .collect();
         ends.dedup();
         for (i, w) in ends.windows(2).enumerate() {
             let (a, b) = (w[0], w[1]);
-            let mut piece = Self::stretch(&xy[a..=b], &psi[a..=b], h, bend);
+            // A break's point is written by the stretch after it: keep the one before.
+            let before = (self.values[b], self.rates[b]);
+            self.stretch(a, b, h, bend);
             if i + 2 < ends.len() {
-                let (v, r) = piece.pop().unwrap();
-                left.push((b, v, r));
-            }
-            for (k, (v, r)) in piece.into_iter().enumerate() {
-                (values[a + k], rates[a + k]) = (v, r);
+                self.left.push((b, self.values[b], self.rates[b]));
+                (self.values[b], self.rates[b]) = before;
             }
         }
-        Self { values, rates, left }
     }
 
-    /// Values and rates over one stretch without breaks.
-    fn stretch(xy: &[[f64; 2]], psi: &[f64], h: f64, bend: bool) -> Vec<([f64; 4], [f64; 4])> {
-        let mut out = vec![([0.0; 4], [0.0; 4]); xy.len()];
+    /// Values and rates over the points `a..=b`, a stretch without breaks.
+    fn stretch(&mut self, a: usize, b: usize, h: f64, bend: bool) {
+        let Scratch { predicted, column, slopes, spline: buffers } = &mut self.scratch;
+        let (values, rates) = (&mut self.values[a..=b], &mut self.rates[a..=b]);
         for c in 0..2 {
-            let column: Vec<f64> = xy.iter().map(|v| v[c]).collect();
-            for (k, slope) in c1_slopes(&column, h).into_iter().enumerate() {
-                (out[k].0[c], out[k].1[c]) = (column[k], slope);
+            column.clear();
+            column.extend(predicted[a..=b].iter().map(|p| p[c]));
+            c1_slopes(column, h, slopes);
+            for k in 0..column.len() {
+                (values[k][c], rates[k][c]) = (column[k], slopes[k]);
             }
         }
         if bend {
-            let even: Vec<f64> = psi.iter().step_by(2).copied().collect();
-            for (k, [v, dv, ddv]) in spline(&even, h).into_iter().enumerate() {
-                (out[k].0[2], out[k].1[2]) = (v, dv);
-                (out[k].0[3], out[k].1[3]) = (dv, ddv);
+            column.clear();
+            column.extend(predicted[a..=b].iter().step_by(2).map(|p| p[2]));
+            for (k, &[v, dv, ddv]) in spline(column, h, buffers).iter().enumerate() {
+                (values[k][2], rates[k][2]) = (v, dv);
+                (values[k][3], rates[k][3]) = (dv, ddv);
             }
         }
-        out
     }
 
     /// Whether a step has one.
@@ -133,11 +159,12 @@ pub(super) fn wanted(props: &LinkProps, c: &StepCoefficients, step: f64) -> bool
 /// derivative. That leaves one constant free: the first step's quadratic gives it, and where
 /// there are enough points, the offset that matches fourth-order differences over the middle
 /// half, away from the boundary layers of the ends.
-fn c1_slopes(p: &[f64], h: f64) -> Vec<f64> {
+fn c1_slopes(p: &[f64], h: f64, m: &mut Vec<f64>) {
     let n = p.len();
-    let mut m = vec![0.0; n];
+    m.clear();
+    m.resize(n, 0.0);
     if n < 3 {
-        return m;
+        return;
     }
     m[0] = (-3.0 * p[0] + 4.0 * p[1] - p[2]) / h;
     for j in 0..(n - 1) / 2 {
@@ -155,7 +182,6 @@ fn c1_slopes(p: &[f64], h: f64) -> Vec<f64> {
     for j in 0..steps {
         m[2 * j + 1] = 1.5 * (p[2 * j + 2] - p[2 * j]) / h - 0.25 * (m[2 * j] + m[2 * j + 2]);
     }
-    m
 }
 
 /// Fourth-order central difference at RK4 point `j` (half-step index `2 j`) from the RK4 points.
@@ -169,12 +195,15 @@ fn central_difference(p: &[f64], j: usize, h: f64) -> f64 {
 /// the ends: a not-a-knot spline, exact there for a cubic, made the point-loaded strip's tip in
 /// a run (tests/suite/point_loads.rs) ten times less accurate than the plain march, the natural
 /// one twice.
-fn spline(y: &[f64], h: f64) -> Vec<[f64; 3]> {
+fn spline<'a>(y: &[f64], h: f64, buffers: &'a mut SplineBuffers) -> &'a [[f64; 3]] {
     let n = y.len();
-    let mut second = vec![0.0; n];
+    let SplineBuffers { second, c, d, out } = buffers;
+    for v in [&mut *second, &mut *c, &mut *d] {
+        v.clear();
+        v.resize(n, 0.0);
+    }
     if n >= 3 {
         // M[i-1] + 4 M[i] + M[i+1] = 6 (y[i+1] − 2 y[i] + y[i-1]) / h², M = 0 at the ends (Thomas).
-        let (mut c, mut d) = (vec![0.0; n], vec![0.0; n]);
         for i in 1..n - 1 {
             let rhs = 6.0 * (y[i + 1] - 2.0 * y[i] + y[i - 1]) / (h * h);
             let den = 4.0 - c[i - 1];
@@ -185,7 +214,7 @@ fn spline(y: &[f64], h: f64) -> Vec<[f64; 3]> {
         }
     }
     let m = &second;
-    let mut out = Vec::with_capacity(2 * n - 1);
+    out.clear();
     for i in 0..n {
         let slope = if i + 1 < n {
             (y[i + 1] - y[i]) / h - h / 6.0 * (2.0 * m[i] + m[i + 1])
@@ -200,6 +229,15 @@ fn spline(y: &[f64], h: f64) -> Vec<[f64; 3]> {
         }
     }
     out
+}
+
+/// The spline's work arrays: its second derivatives, Thomas' coefficients, its values.
+#[derive(Debug, Clone, Default, PartialEq)]
+struct SplineBuffers {
+    second: Vec<f64>,
+    c: Vec<f64>,
+    d: Vec<f64>,
+    out: Vec<[f64; 3]>,
 }
 
 /// `sys` seen in the deviation `z = q − q̂(u)`.
@@ -226,18 +264,24 @@ impl<S: OdeSystem + ?Sized> Shifted<'_, S> {
     /// `q = z + q̂(u)` into `q` (at most 8 states).
     #[inline(always)]
     fn unshifted(&self, u: f64, z: &[f64], q: &mut [f64; 8]) {
-        q[..z.len()].copy_from_slice(z);
-        for (&i, s) in SHIFTED.iter().zip(self.at(u).0) {
-            q[i] += s;
-        }
+        shift(z, self.at(u).0, q);
     }
+}
 
-    /// `dq − q̂'(u)` in place.
-    #[inline(always)]
-    fn less_rate(&self, u: f64, dq: &mut [f64]) {
-        for (&i, r) in SHIFTED.iter().zip(self.at(u).1) {
-            dq[i] -= r;
-        }
+/// `q = z + value` into `q`.
+#[inline(always)]
+fn shift(z: &[f64], value: &[f64; 4], q: &mut [f64; 8]) {
+    q[..z.len()].copy_from_slice(z);
+    for (&i, s) in SHIFTED.iter().zip(value) {
+        q[i] += s;
+    }
+}
+
+/// `dq − rate` in place.
+#[inline(always)]
+fn less(rate: &[f64; 4], dq: &mut [f64]) {
+    for (&i, r) in SHIFTED.iter().zip(rate) {
+        dq[i] -= r;
     }
 }
 
@@ -248,10 +292,11 @@ impl<S: OdeSystem + ?Sized> OdeSystem for Shifted<'_, S> {
 
     #[inline(always)]
     fn rhs(&self, u: f64, z: &[f64], dz: &mut [f64]) {
+        let (value, rate) = self.at(u);
         let mut q = [0.0; 8];
-        self.unshifted(u, z, &mut q);
+        shift(z, value, &mut q);
         self.sys.rhs(u, &q[..z.len()], dz);
-        self.less_rate(u, dz);
+        less(rate, dz);
     }
 
     fn has_analytic_jacobian(&self) -> bool {
@@ -265,18 +310,20 @@ impl<S: OdeSystem + ?Sized> OdeSystem for Shifted<'_, S> {
     }
 
     fn rhs_and_jacobian(&self, u: f64, z: &[f64], dz: &mut [f64], jac: &mut [f64]) {
+        let (value, rate) = self.at(u);
         let mut q = [0.0; 8];
-        self.unshifted(u, z, &mut q);
+        shift(z, value, &mut q);
         self.sys.rhs_and_jacobian(u, &q[..z.len()], dz, jac);
-        self.less_rate(u, dz);
+        less(rate, dz);
     }
 
     #[inline(always)]
     fn rhs_and_tangent(&self, u: f64, z: &[f64], dz: &mut [f64], product: TangentProduct<'_>) {
+        let (value, rate) = self.at(u);
         let mut q = [0.0; 8];
-        self.unshifted(u, z, &mut q);
+        shift(z, value, &mut q);
         self.sys.rhs_and_tangent(u, &q[..z.len()], dz, product);
-        self.less_rate(u, dz);
+        less(rate, dz);
     }
 
     fn typical_magnitude(&self, i: usize) -> f64 {
@@ -296,19 +343,19 @@ pub(super) fn march_shifted<S: OdeSystem + ?Sized>(
     let March { span, q, phi, ws, observe } = job;
     let mut shifted = Shifted { sys, prediction, per_unit, end: 0 };
     shifted.end = shifted.index(span.u1);
-    let shift = |u: f64, q: &mut [f64], sign: f64| {
+    let move_by = |u: f64, q: &mut [f64], sign: f64| {
         for (&i, s) in SHIFTED.iter().zip(shifted.at(u).0) {
             q[i] += sign * s;
         }
     };
-    shift(span.u0, q, -1.0);
+    move_by(span.u0, q, -1.0);
     let mut seen = |u: f64, z: &[f64]| {
         let mut q = [0.0; 8];
         shifted.unshifted(u, z, &mut q);
         observe(u, &q[..z.len()]);
     };
     let stats = gmsm_core::rk4(&shifted, March { span, q: &mut *q, phi, ws, observe: &mut seen });
-    shift(span.u1, q, 1.0);
+    move_by(span.u1, q, 1.0);
     stats
 }
 
@@ -333,12 +380,14 @@ mod tests {
                 p.push(0.5 * (f(u) + f(u + h)) + h / 8.0 * (df(u) - df(u + h)));
             }
         }
-        let m = c1_slopes(&p, h);
+        let mut m = Vec::new();
+        c1_slopes(&p, h, &mut m);
         for j in 0..=steps {
             assert!((m[2 * j] - df(j as f64 * h)).abs() < 1e-6, "{j}: {} {}", m[2 * j], df(j as f64 * h));
         }
         let y: Vec<f64> = (0..=steps).map(|j| f(j as f64 * h)).collect();
-        let s = spline(&y, h);
+        let mut buffers = SplineBuffers::default();
+        let s = spline(&y, h, &mut buffers);
         for i in 0..steps {
             // The piece over [i, i+1] from its end data: its midpoint value and slope.
             let (a, b) = (s[2 * i], s[2 * i + 2]);
