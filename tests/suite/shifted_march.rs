@@ -2,10 +2,14 @@
 //! its history predicts (crates/gmsm-mechanism/src/link/shifted.rs). Against plain runs with a
 //! step 16 times finer at the same `dt` (the space error alone): the error falls by two orders
 //! at small `dt` and converges at fourth order in `d`; where the shifted march would not be
-//! stable (an undamped integrator, `λ d > 0.5`) the run is the plain one, to the bit.
+//! stable (an undamped integrator, `λ d` above `SHIFTED_MAX_LAMBDA_STEP`) the run is the plain
+//! one, to the bit; and the error estimate's companions march as the run does, so its space
+//! estimate stays within a factor 3 of the true space error.
 
 use crate::common::{col, run, scene};
-use gmsm_mechanism::model::{Integrator, Model, SpaceMarch};
+use gmsm_mechanism::accuracy::run_with_error_estimate;
+use gmsm_mechanism::model::{Integrator, Model, SHIFTED_MAX_LAMBDA_STEP, SpaceMarch};
+use gmsm_mechanism::stepping::Simulation;
 
 /// The hub-driven strip's quarter turn, 0-0.75 s (the move and the first ringing), at `dt` and
 /// step `d`, marched as `march`.
@@ -24,19 +28,41 @@ fn apart(a: &Model, b: &Model) -> f64 {
 
 #[test]
 fn the_shifted_march_takes_the_space_error_out_of_a_small_dt() {
-    for dt in [1e-3, 2.5e-4] {
+    // (dt, the coarser step): both steps within λ d ≤ SHIFTED_MAX_LAMBDA_STEP.
+    for (dt, coarse_d) in [(1e-3, 0.02), (2.5e-4, 0.01)] {
         let reference = hub(dt, 0.000625, SpaceMarch::Plain);
         let plain = apart(&hub(dt, 0.01, SpaceMarch::Plain), &reference);
-        let coarse = apart(&hub(dt, 0.02, SpaceMarch::Shifted), &reference);
-        let shifted = apart(&hub(dt, 0.01, SpaceMarch::Shifted), &reference);
+        let coarse = apart(&hub(dt, coarse_d, SpaceMarch::shifted()), &reference);
+        let fine = apart(&hub(dt, coarse_d / 2.0, SpaceMarch::shifted()), &reference);
         eprintln!(
-            "dt = {dt:.1e}: space error at d = 0.01 plain {plain:.2e}, shifted {shifted:.2e}; shifted at 0.02 {coarse:.2e}"
+            "dt = {dt:.1e}: space error plain at d = 0.01 {plain:.2e}; shifted at {coarse_d} {coarse:.2e}, at {} {fine:.2e}",
+            coarse_d / 2.0
         );
+        let shifted = if coarse_d == 0.01 { coarse } else { fine };
         assert!(shifted < plain / 50.0, "{shifted} against plain {plain}");
-        // Twice the step, shifted, is still far below the plain march.
-        assert!(coarse < plain / 3.0, "{coarse} against plain {plain}");
         // Fourth order in d (16 per halving; the reference's own error is 1/4096 of plain's).
-        assert!(coarse / shifted > 10.0, "{coarse} -> {shifted}");
+        assert!(coarse / fine > 10.0, "{coarse} -> {fine}");
+    }
+}
+
+/// The hub move at dt = 2.5e-4 with d = 0.01 (λ d = 0.23, shifted with its companions) and
+/// 0.02 (0.46: plain, and so are they): the space estimate against plain runs at d = 0.000625.
+#[test]
+fn the_space_estimate_of_a_shifted_run_is_within_a_factor_3() {
+    let reference = hub(2.5e-4, 0.000625, SpaceMarch::Plain);
+    for d in [0.01, 0.02] {
+        let m = hub(2.5e-4, d, SpaceMarch::shifted());
+        let (res, est) = run_with_error_estimate(&mut Simulation::new(m.clone()).unwrap(), None, |_, _| {});
+        let lambda_d = {
+            let s = &res.as_ref().unwrap().stats;
+            s.stiffness_exponent * s.rk4_step
+        };
+        let estimate = est.unwrap().column("tip.y_local").unwrap().space.unwrap().0;
+        let truth = apart(&m, &reference);
+        eprintln!("d = {d}: λ d = {lambda_d:.2}, space estimate {estimate:.2e}, true {truth:.2e}");
+        assert_eq!(lambda_d < SHIFTED_MAX_LAMBDA_STEP, d == 0.01);
+        let ratio = estimate / truth;
+        assert!((1.0 / 3.0..=3.0).contains(&ratio), "off by {ratio}");
     }
 }
 
@@ -54,21 +80,21 @@ fn where_the_shifted_march_would_not_be_stable_the_run_is_the_plain_one() {
         m.analysis.t_end = 0.1;
         m
     };
-    assert_eq!(rows(newmark(SpaceMarch::Shifted)), rows(newmark(SpaceMarch::Plain)));
-    // λ d > 0.5: the strip's bending exponent at dt = 1e-4 is about 42.
+    assert_eq!(rows(newmark(SpaceMarch::shifted())), rows(newmark(SpaceMarch::Plain)));
+    // λ d > SHIFTED_MAX_LAMBDA_STEP: the strip's bending exponent at dt = 1e-4 is about 42.
     let stiff = |march| {
         let mut m = hub(1e-4, 0.02, march);
         m.analysis.t_end = 0.01;
         m
     };
-    assert!(lambda_d(stiff(SpaceMarch::Plain)) > 0.5);
-    assert_eq!(rows(stiff(SpaceMarch::Shifted)), rows(stiff(SpaceMarch::Plain)));
+    assert!(lambda_d(stiff(SpaceMarch::Plain)) > SHIFTED_MAX_LAMBDA_STEP);
+    assert_eq!(rows(stiff(SpaceMarch::shifted())), rows(stiff(SpaceMarch::Plain)));
     // And the damped one at a moderate step is not.
     let damped = |march| {
         let mut m = hub(1e-3, 0.01, march);
         m.analysis.t_end = 0.1;
         m
     };
-    assert!(lambda_d(damped(SpaceMarch::Plain)) < 0.5);
-    assert_ne!(rows(damped(SpaceMarch::Shifted)), rows(damped(SpaceMarch::Plain)));
+    assert!(lambda_d(damped(SpaceMarch::Plain)) < SHIFTED_MAX_LAMBDA_STEP);
+    assert_ne!(rows(damped(SpaceMarch::shifted())), rows(damped(SpaceMarch::Plain)));
 }

@@ -135,9 +135,9 @@ pub struct StepCoefficients {
     /// `γ − ½`: the scheme's damping of its highest modes (first order in it; generalized-α's
     /// is `(1 − ρ∞)/(1 + ρ∞)`).
     pub high_mode_damping: f64,
-    /// Whether the links march the step in the deviation from its predicted shape where that
-    /// holds (`analysis.march = "shifted"`; the problem sets it, [`Scheme::at`] leaves it off).
-    pub shifted: bool,
+    /// The largest `λ d` at which the links march the step in the deviation from its predicted
+    /// shape (`analysis.march`; the problem sets it, [`Scheme::at`] leaves it 0: plain).
+    pub shifted_lambda_step: f64,
 }
 
 impl Scheme {
@@ -153,7 +153,7 @@ impl Scheme {
             af: self.alpha_f / (1.0 - self.alpha_f),
             inv_beta_dt2: 1.0 / (self.beta * dt * dt),
             high_mode_damping: self.gamma - 0.5,
-            shifted: false,
+            shifted_lambda_step: 0.0,
         }
     }
 }

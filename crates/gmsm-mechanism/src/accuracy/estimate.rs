@@ -40,7 +40,7 @@
 use super::extrapolate::{
     CompanionRows, Extrapolated, MIN_RK4_GROWTH, extrapolate, extrapolate_space, rk4_growth, space_divisor,
 };
-use crate::model::{Extrapolation, Integrator, Model, STEP_RANGE};
+use crate::model::{Extrapolation, Integrator, Model, STEP_RANGE, SpaceMarch};
 use crate::results::{ColumnError, ErrorEstimate, RunFailure, RunResult, SpaceCompanion};
 use crate::stepping::Simulation;
 
@@ -137,8 +137,14 @@ fn space_dominates(estimate: &ErrorEstimate, model: &Model, run: &RunResult) -> 
         n => format!(" and {n} more column{}", if n == 1 { "" } else { "s" }),
     };
     let origin = if model.analysis.step_follows_dt.is_some() { "followed dt" } else { "was given" };
+    let growth = match model.analysis.march {
+        SpaceMarch::Plain => "the space error grows as d^4/dt^2",
+        SpaceMarch::Shifted { .. } => {
+            "the space error grows as dt falls, if slower than d^4/dt^2 where the march is shifted"
+        }
+    };
     Some(format!(
-        "the space error exceeds the time error in {worst} ({space:.2e} against {time:.2e}){others}: a smaller dt alone would make them less accurate (the space error grows as d^4/dt^2); the step {d} {origin}, analysis.step = {finer:.2e} brings the space error to half the time error"
+        "the space error exceeds the time error in {worst} ({space:.2e} against {time:.2e}){others}: a smaller dt alone would make them less accurate ({growth}); the step {d} {origin}, analysis.step = {finer:.2e} brings the space error to half the time error"
     ))
 }
 
@@ -147,6 +153,7 @@ fn scaled(model: &Model, space: f64, time: f64) -> Model {
     let mut m = model.clone();
     m.analysis.step = (space * model.analysis.step).min(*STEP_RANGE.end());
     m.analysis.dt *= time;
+    m.analysis.march = model.analysis.march.scaled(space, time);
     m
 }
 

@@ -15,10 +15,10 @@
 //! half points: without rotary inertia nothing else reads it). The shooting unknowns and the
 //! march's Jacobian are those of `q`; only RK4's error changes.
 //!
-//! The shifted march is stable for a smaller `λ d` than the plain one (measured: the spin-up
-//! with generalized-α 0.9 at `Δt = 1e-4` fails at `λ d = 0.66` shifted, runs at 0.5; plain
-//! runs to about 1), and it feeds an oscillation that an undamped integrator leaves: above
-//! [`MAX_LAMBDA_STEP`], or below [`MIN_HIGH_MODE_DAMPING`], the link is marched as it is.
+//! The shifted march is stable for a smaller `λ d` than the plain one, and it feeds an
+//! oscillation that an undamped integrator leaves: above the step's `shifted_lambda_step`
+//! (`crate::model::SHIFTED_MAX_LAMBDA_STEP` says why), or below [`MIN_HIGH_MODE_DAMPING`],
+//! the link is marched as it is.
 //! `analysis.march = "shifted"` asks for it; the default is the plain march.
 
 use gmsm_core::{Error, March, MarchStats, OdeSystem, TangentProduct};
@@ -29,9 +29,6 @@ use crate::integrator::StepCoefficients;
 
 /// The shifted states, in the order of [`Prediction`]'s entries.
 const SHIFTED: [usize; 4] = [X, Y, PSI, DPSI];
-
-/// Largest `λ d` (bending exponent times RK4 step) at which a step is marched shifted.
-pub(super) const MAX_LAMBDA_STEP: f64 = 0.5;
 
 /// Least high-mode damping `γ − ½` of the time integrator at which a step is marched shifted:
 /// generalized-α with `ρ∞ ≤ 0.95`, Newmark with `a1 ≥ 0.525`. The shifted march's error feeds
@@ -146,11 +143,11 @@ impl Prediction {
 /// Whether a time step of `props` with coefficients `c` on RK4 steps of `step` is marched
 /// shifted.
 pub(super) fn wanted(props: &LinkProps, c: &StepCoefficients, step: f64) -> bool {
-    c.shifted
+    c.shifted_lambda_step > 0.0
         && c.ca.is_finite()
         && c.ca > 0.0
         && c.high_mode_damping >= MIN_HIGH_MODE_DAMPING
-        && props.bending_exponent(c.ca) * step <= MAX_LAMBDA_STEP
+        && props.bending_exponent(c.ca) * step <= c.shifted_lambda_step
 }
 
 /// Slopes at the half-step points (spacing `h / 2`) of the C¹ piecewise cubic whose pieces

@@ -30,24 +30,59 @@ pub enum Subintervals {
 }
 
 /// How a time step's link ODE is marched in `u` (`analysis.march`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub enum SpaceMarch {
     /// RK4 on the state itself, the paper's march (`"plain"`).
     #[default]
     Plain,
     /// RK4 on the deviation of `(x, y, ψ, ψ')` from the shape the history predicts
     /// (`"shifted"`, crate::link's `shifted.rs`): a space error proportional to the step's
-    /// motion, not to `d⁴/Δt²`, where the integrator damps its highest modes and `λ d ≤ 0.5`;
-    /// elsewhere plain.
-    Shifted,
+    /// motion, not to `d⁴/Δt²`, where the integrator damps its highest modes and the step's
+    /// `λ d` is at most `max_lambda_step`; elsewhere plain.
+    Shifted {
+        /// [`SHIFTED_MAX_LAMBDA_STEP`] for a run; its error estimate's companions scale it by
+        /// their own `λ d` against the run's, so that they march as the run does.
+        max_lambda_step: f64,
+    },
 }
+
+/// The largest `λ d` (bending exponent times RK4 step) at which a run marches a step shifted:
+/// the shifted march is stable to `λ d = 0.5` (measured: the spin-up with generalized-α 0.9 at
+/// `Δt = 1e-4` failed at 0.66 and ran at 0.5; the plain march runs to about 1), and the error
+/// estimate's space companion, with `2d` and `2Δt`, has `√2` times the run's `λ d` (λ grows as
+/// `Δt^(-1/2)`). A companion marching plain where the run marched shifted made the space
+/// estimate 78 times the true error (the hub move at `Δt = 2.5e-4`, `d = 0.02`, `λ d = 0.46`).
+pub const SHIFTED_MAX_LAMBDA_STEP: f64 = 0.5 / std::f64::consts::SQRT_2;
 
 impl SpaceMarch {
     /// Its word in a scene.
     pub fn key(self) -> &'static str {
         match self {
             SpaceMarch::Plain => "plain",
-            SpaceMarch::Shifted => "shifted",
+            SpaceMarch::Shifted { .. } => "shifted",
+        }
+    }
+
+    /// The shifted march of a run.
+    pub fn shifted() -> Self {
+        SpaceMarch::Shifted { max_lambda_step: SHIFTED_MAX_LAMBDA_STEP }
+    }
+
+    /// The largest `λ d` at which a step is marched shifted; 0 for the plain march.
+    pub fn max_lambda_step(self) -> f64 {
+        match self {
+            SpaceMarch::Plain => 0.0,
+            SpaceMarch::Shifted { max_lambda_step } => max_lambda_step,
+        }
+    }
+
+    /// The same march for a companion run with steps `space · d` and `time · Δt`.
+    pub fn scaled(self, space: f64, time: f64) -> Self {
+        match self {
+            SpaceMarch::Plain => SpaceMarch::Plain,
+            SpaceMarch::Shifted { max_lambda_step } => {
+                SpaceMarch::Shifted { max_lambda_step: max_lambda_step * space / time.sqrt() }
+            }
         }
     }
 }

@@ -14,8 +14,8 @@ use nalgebra::{Point2, Vector2};
 pub use self::analysis::{
     Analysis, DEFAULT_ENERGY_GUARD, DEFAULT_INTEGRATOR, DEFAULT_NEWMARK, DEFAULT_RHO_INF, DEFAULT_STABILITY,
     DEFAULT_STATIC_SUBINTERVALS, DEFAULT_STEP, DEFAULT_STEP_CUTS, Extrapolation, Integrator, MAX_STEP_CUTS,
-    MAX_SUBINTERVALS, Overrides, STEP_PER_LINK_TIME, STEP_RANGE, SettingError, SpaceMarch, Subintervals,
-    Tolerance, rules, step_following_dt,
+    MAX_SUBINTERVALS, Overrides, SHIFTED_MAX_LAMBDA_STEP, STEP_PER_LINK_TIME, STEP_RANGE, SettingError,
+    SpaceMarch, Subintervals, Tolerance, rules, step_following_dt,
 };
 pub use self::joint::{
     Body, EndRef, GroundRotation, JointKind, JointSpec, LinearSpring, Load, PlateRotation, SliderRotation,

@@ -74,7 +74,7 @@ impl Validator<'_> {
         let march = match a.march.as_deref() {
             None => SpaceMarch::default(),
             Some("plain") => SpaceMarch::Plain,
-            Some("shifted") => SpaceMarch::Shifted,
+            Some("shifted") => SpaceMarch::shifted(),
             Some(other) => {
                 return Err(self.err(
                     t,

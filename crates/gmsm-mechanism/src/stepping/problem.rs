@@ -5,7 +5,7 @@ use super::state::RunState;
 use crate::integrator::{Scheme, StepCoefficients};
 use crate::joints::JointSet;
 use crate::link::{LinkSystem, build_link};
-use crate::model::{Model, SpaceMarch};
+use crate::model::Model;
 
 /// The time-discrete problem: the model, its integrator, and the link ODEs and joint
 /// equations that every step solves.
@@ -31,7 +31,7 @@ impl Problem {
     /// coordinates, the joint targets at the new time; the integrator's coefficients.
     pub(super) fn load_step(&mut self, state: &RunState, h: f64, scheme: Scheme) -> StepCoefficients {
         let mut c = scheme.at(h);
-        c.shifted = self.model.analysis.march == SpaceMarch::Shifted;
+        c.shifted_lambda_step = self.model.analysis.march.max_lambda_step();
         for (link, s) in self.links.iter_mut().zip(&state.links) {
             link.load_history(&c, &s.x, &s.y, &s.psi);
         }
