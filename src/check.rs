@@ -4,10 +4,36 @@
 
 use std::fmt::Write as _;
 
+use gmsm_mechanism::integrator::{SHIFTED_MIN_HIGH_MODE_DAMPING, Scheme};
 use gmsm_mechanism::joints::{JointSet, joint_equations};
-use gmsm_mechanism::model::{DEFAULT_STEP, JointSpec, Model, STEP_PER_LINK_TIME, SpringEnd, Subintervals};
+use gmsm_mechanism::model::{
+    DEFAULT_STEP, JointSpec, Model, STEP_PER_LINK_TIME, SpaceMarch, SpringEnd, Subintervals,
+};
 
 use crate::report::warnings;
+
+/// How a dynamic scene's steps are marched in `u`, with the step's bending exponent `λ` at its
+/// `dt` (the fastest-bending link) and the largest `d` the shifted march takes.
+fn march(model: &Model) -> String {
+    let a = &model.analysis;
+    let c = Scheme::of(a.integrator).at(a.dt);
+    let lambda = model.links.iter().map(|l| l.props.bending_exponent(c.ca)).fold(0.0, f64::max);
+    let at = format!("λ = {lambda:.4} at this dt, λ d = {:.3}", lambda * a.step);
+    match a.march {
+        SpaceMarch::Plain => format!("plain ({at})"),
+        SpaceMarch::Shifted { .. } if c.high_mode_damping < SHIFTED_MIN_HIGH_MODE_DAMPING => format!(
+            "shifted asked, plain run: the integrator leaves its highest modes undamped (shifted needs generalized-alpha with rho_inf <= 0.95 or Newmark with a1 >= 0.526; {at})"
+        ),
+        SpaceMarch::Shifted { max_lambda_step } => {
+            let verdict =
+                if lambda * a.step <= max_lambda_step { "shifted" } else { "plain, the step is too coarse" };
+            format!(
+                "{verdict} ({at}; shifted where λ d <= {max_lambda_step:.3}, a step of at most d = {:.4} here)",
+                max_lambda_step / lambda.max(1e-300)
+            )
+        }
+    }
+}
 
 /// The report, as `gmsm check` prints it.
 pub fn report(model: &Model) -> String {
@@ -28,6 +54,7 @@ pub fn report(model: &Model) -> String {
             "  dynamic: t_end = {} s, dt = {} s, {:?}, N = {:?}, d = {}{follows}",
             a.t_end, a.dt, a.integrator, a.subintervals, a.step
         );
+        let _ = writeln!(out, "  march: {}", march(model));
     } else {
         let n = match a.subintervals {
             Subintervals::Count(n) => n,

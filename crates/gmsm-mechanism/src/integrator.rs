@@ -60,6 +60,14 @@ impl Scheme {
     }
 }
 
+/// Least high-mode damping `γ − ½` of the time integrator at which a step is marched shifted:
+/// generalized-α with `ρ∞ ≤ 0.95`, Newmark with `a1 ≥ 0.526`. The shifted march's error feeds
+/// the period-2-4 Δt oscillation that an undamped scheme leaves: measured on the spin-up to
+/// 20 s (step 0.005), undamped Newmark at `Δt = 1.25e-3` stops on the energy guard at 6.3 s
+/// shifted (plain: runs), `ρ∞ = 0.98` and 0.99 at `Δt = 5e-4` at 1.7 and 1.3 s (plain: runs,
+/// 3.3 s), `ρ∞ = 0.95` runs at both.
+pub const SHIFTED_MIN_HIGH_MODE_DAMPING: f64 = (1.0 - 0.95) / (1.0 + 0.95) - 1e-12;
+
 /// Position, velocity, acceleration-like and true acceleration of one field (x, y or ψ of a
 /// link) at every point of the half-step grid.
 #[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize)]

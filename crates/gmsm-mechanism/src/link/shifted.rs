@@ -17,7 +17,7 @@
 //!
 //! The shifted march is stable for a smaller `λ d` than the plain one, and it feeds an
 //! oscillation that an undamped integrator leaves: above the step's `shifted_lambda_step`
-//! (`crate::model::SHIFTED_MAX_LAMBDA_STEP` says why), or below [`MIN_HIGH_MODE_DAMPING`],
+//! (`crate::model::SHIFTED_MAX_LAMBDA_STEP` says why), or below `SHIFTED_MIN_HIGH_MODE_DAMPING`,
 //! the link is marched as it is.
 //! `analysis.march = "shifted"` asks for it; the default is the plain march.
 
@@ -25,18 +25,10 @@ use gmsm_core::{Error, March, MarchStats, OdeSystem, TangentProduct};
 
 use super::layout::{DPSI, PSI, X, Y};
 use super::props::LinkProps;
-use crate::integrator::StepCoefficients;
+use crate::integrator::{SHIFTED_MIN_HIGH_MODE_DAMPING, StepCoefficients};
 
 /// The shifted states, in the order of [`Prediction`]'s entries.
 const SHIFTED: [usize; 4] = [X, Y, PSI, DPSI];
-
-/// Least high-mode damping `γ − ½` of the time integrator at which a step is marched shifted:
-/// generalized-α with `ρ∞ ≤ 0.95`, Newmark with `a1 ≥ 0.525`. The shifted march's error feeds
-/// the period-2-4 Δt oscillation that an undamped scheme leaves: measured on the spin-up to
-/// 20 s (step 0.005), undamped Newmark at `Δt = 1.25e-3` stops on the energy guard at 6.3 s
-/// shifted (plain: runs), `ρ∞ = 0.98` and 0.99 at `Δt = 5e-4` at 1.7 and 1.3 s (plain: runs,
-/// 3.3 s), `ρ∞ = 0.95` runs at both.
-pub(super) const MIN_HIGH_MODE_DAMPING: f64 = (1.0 - 0.95) / (1.0 + 0.95) - 1e-12;
 
 /// The predicted shape `q̂` of [`SHIFTED`] and its rates `q̂'` at every half-step point; empty
 /// when the step is marched as it is. A point load is a break: `x'` (with stretch), `ψ'` (a
@@ -146,7 +138,7 @@ pub(super) fn wanted(props: &LinkProps, c: &StepCoefficients, step: f64) -> bool
     c.shifted_lambda_step > 0.0
         && c.ca.is_finite()
         && c.ca > 0.0
-        && c.high_mode_damping >= MIN_HIGH_MODE_DAMPING
+        && c.high_mode_damping >= SHIFTED_MIN_HIGH_MODE_DAMPING
         && props.bending_exponent(c.ca) * step <= c.shifted_lambda_step
 }
 
