@@ -81,11 +81,12 @@ def gmsm_run(binary, scene, column, dt, d, n, extrapolated, t_end, out):
             "--set", f"analysis.dt={dt}", "--set", f"analysis.step={d}", "--set", f"analysis.subintervals={n}",
             "--set", 'analysis.integrator={kind="generalized_alpha",rho_inf=0.9}']
     args += {P: ["--no-estimate"], X: ["--set", "analysis.extrapolate=true"],
-             S: ["--set", 'analysis.extrapolate="space"']}[extrapolated]
+             S: ["--set", 'analysis.extrapolate="space"'],
+             SH: ["--no-estimate", "--set", 'analysis.march="shifted"']}[extrapolated]
     subprocess.run(args, check=True, capture_output=True)
     r = json.loads(pathlib.Path(out).read_text())
     wall = one_core = r["stats"]["wall_time"]
-    if extrapolated:
+    if extrapolated in (X, S):
         e = r["error_estimate"]
         if not e["extrapolated"]:
             raise RuntimeError(f"{scene} dt {dt} d {d}: not extrapolated: {e['notes']}")
@@ -308,7 +309,8 @@ def exudyn_four_bar(elements, dt, t_end, push=0.11, load_steps=10):
 # settings: (dt, d, N, extrapolated); its references are extrapolated runs.
 
 P, X, S = False, True, "space"  # plain, extrapolated, extrapolated in space only
-LABELS = {P: "gmsm", X: "gmsm, extrapolated", S: "gmsm, extrapolated in space"}
+SH = "shifted"  # plain, marched in the deviation from the predicted shape (analysis.march)
+LABELS = {P: "gmsm", X: "gmsm, extrapolated", S: "gmsm, extrapolated in space", SH: "gmsm, shifted march"}
 CASES = {
     "spin_up": dict(
         title="spin-up Case 1, 0-15 s, tip deflection in the hub frame [m]",
@@ -366,7 +368,9 @@ CASES = {
         gmsm=[(0.004, 0.02, "auto", P), (0.002, 0.01, "auto", P), (0.001, 0.01, "auto", P), (0.0005, 0.005, "auto", P),
               (0.00025, 0.005, "auto", P), (0.000125, 0.0025, "auto", P),
               (0.002, 0.01, "auto", X), (0.001, 0.01, "auto", X), (0.0005, 0.005, "auto", X),
-              (0.001, 0.01, "auto", S), (0.0005, 0.005, "auto", S), (0.00025, 0.004, "auto", S)],
+              (0.001, 0.01, "auto", S), (0.0005, 0.005, "auto", S), (0.00025, 0.004, "auto", S),
+              # Shifted at lambda d <= 0.35 (gmsm check prints the largest step).
+              (0.0005, 0.01, "auto", SH), (0.00025, 0.007, "auto", SH), (0.000125, 0.005, "auto", SH)],
         # A plain reference: extrapolated in space at dt = 3.125e-5, d = 0.00125 it was 8.5e-5
         # off (its space error, growing as d^4/dt^2, was 1.2e-4 there: past what 2d extrapolates).
         # This one is 2.3e-6 from d = 0.00125 at its dt; its time error is about 1e-5 (the
@@ -380,7 +384,9 @@ CASES = {
         t_end=1.5, column="tip.y_local",
         gmsm=[(0.004, 0.02, "auto", P), (0.002, 0.01, "auto", P), (0.001, 0.01, "auto", P), (0.0005, 0.005, "auto", P),
               (0.00025, 0.005, "auto", P), (0.000125, 0.0025, "auto", P),
-              (0.004, 0.02, "auto", X), (0.002, 0.01, "auto", X), (0.001, 0.01, "auto", X), (0.0005, 0.005, "auto", X)],
+              (0.004, 0.02, "auto", X), (0.002, 0.01, "auto", X), (0.001, 0.01, "auto", X), (0.0005, 0.005, "auto", X),
+              (0.001, 0.02, "auto", SH), (0.0005, 0.0175, "auto", SH), (0.00025, 0.01, "auto", SH),
+              (0.000125, 0.007, "auto", SH)],
         gmsm_ref=(0.00003125, 0.00125, "auto", X),
         exudyn=exudyn_hub_strip,
         exudyn_points=[(4, 0.002), (8, 0.001), (8, 0.0005), (16, 0.00025), (16, 0.000125)],
@@ -432,7 +438,7 @@ def compare(name, case, binary, repeat, tmp):
 
 def report(name, case, gm, ex, apart):
     dt, d, n, x = case["gmsm_ref"]
-    how = {P: "plain", X: "extrapolated", S: "extrapolated in space"}[x]
+    how = {P: "plain", X: "extrapolated", S: "extrapolated in space", SH: "shifted march"}[x]
     lines = [f"#### {case['title']}", "",
              f"References: gmsm dt = {dt}, d = {d}, N = {n}, {how}; Exudyn {case['exudyn_ref'][0]} "
              f"{case['exudyn_label']} elements, dt = {case['exudyn_ref'][1]}. The two references differ by at most "
@@ -461,6 +467,7 @@ def plot(results, path):
                   ("gmsm, extrapolated (on one core)", [(v[1], v[2]) for p, v in gm.items() if p[3] is X], "^-"),
                   ("gmsm, extrapolated in space (wall, companions on a 2nd core)",
                    [(v[1], v[0]) for p, v in gm.items() if p[3] == S], "v-"),
+                  ("gmsm, shifted march", [(v[1], v[0]) for p, v in gm.items() if p[3] == SH], "D-"),
                   (f"Exudyn ({case['exudyn_label']})", [(v[1], v[0]) for v in ex.values()], "s--"))
         for label, pts, style in curves:
             if not pts:
