@@ -7,7 +7,8 @@ use std::fmt::Write as _;
 use gmsm_mechanism::integrator::{SHIFTED_MIN_HIGH_MODE_DAMPING, Scheme};
 use gmsm_mechanism::joints::{JointSet, joint_equations};
 use gmsm_mechanism::model::{
-    DEFAULT_STEP, JointSpec, Model, STEP_PER_LINK_TIME, SpaceMarch, SpringEnd, Subintervals,
+    Analysis, DEFAULT_STEP, JointSpec, Model, SHIFTED_MAX_DEFAULT_STEP, SHIFTED_STEP_SHARE,
+    STEP_PER_LINK_TIME, SpaceMarch, SpringEnd, Subintervals, step_following_dt,
 };
 
 use crate::report::warnings;
@@ -43,7 +44,11 @@ pub fn report(model: &Model) -> String {
     out.push_str(&warnings(model));
     let a = &model.analysis;
     if a.dynamic {
+        let plain_rule = Analysis { march: SpaceMarch::Plain, ..a.clone() };
         let follows = match a.step_follows_dt {
+            Some(omega) if step_following_dt(&plain_rule, omega) != a.step => format!(
+                " (no analysis.step: it follows dt for the shifted march, {SHIFTED_STEP_SHARE} of its largest step at this dt, at most {SHIFTED_MAX_DEFAULT_STEP})"
+            ),
             Some(omega) => format!(
                 " (no analysis.step: it follows dt, {STEP_PER_LINK_TIME} x dt x {omega:.4} 1/s, the fastest link's sqrt(EI / (rho A L^4)), at most {DEFAULT_STEP})"
             ),

@@ -3,7 +3,8 @@
 //! `ẇ_{n+1} = c_v w_{n+1} − s_n` (see [`crate::stepping`] for the derivation and why the history
 //! lives on the RK4 half-step grid).
 
-use crate::model::analysis::Integrator;
+pub use crate::model::analysis::SHIFTED_MIN_HIGH_MODE_DAMPING;
+use crate::model::analysis::{Integrator, acceleration_coefficient};
 
 /// Integrator coefficients in the Arnold–Brüls form.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -21,20 +22,13 @@ pub struct Scheme {
 impl Scheme {
     /// The coefficients of an integrator.
     pub fn of(integrator: Integrator) -> Self {
-        match integrator {
-            Integrator::Newmark { a1, a2 } => Self { alpha_m: 0.0, alpha_f: 0.0, gamma: a1, beta: 0.5 * a2 },
-            Integrator::GeneralizedAlpha { rho_inf } => {
-                let alpha_m = (2.0 * rho_inf - 1.0) / (rho_inf + 1.0);
-                let alpha_f = rho_inf / (rho_inf + 1.0);
-                let gamma = 0.5 + alpha_f - alpha_m;
-                Self { alpha_m, alpha_f, gamma, beta: 0.25 * (gamma + 0.5).powi(2) }
-            }
-        }
+        let (alpha_m, alpha_f, gamma, beta) = integrator.alpha_form();
+        Self { alpha_m, alpha_f, gamma, beta }
     }
 
     /// Acceleration coefficient `c_a` for step `dt`.
     pub fn ca(&self, dt: f64) -> f64 {
-        (1.0 - self.alpha_m) / ((1.0 - self.alpha_f) * self.beta * dt * dt)
+        acceleration_coefficient(self.alpha_m, self.alpha_f, self.beta, dt)
     }
 
     /// Velocity coefficient `c_v` for step `dt`.
@@ -59,14 +53,6 @@ impl Scheme {
         (1.0 / 6.0 - self.beta - 0.5 * q, q)
     }
 }
-
-/// Least high-mode damping `γ − ½` of the time integrator at which a step is marched shifted:
-/// generalized-α with `ρ∞ ≤ 0.95`, Newmark with `a1 ≥ 0.526`. The shifted march's error feeds
-/// the period-2-4 Δt oscillation that an undamped scheme leaves: measured on the spin-up to
-/// 20 s (step 0.005), undamped Newmark at `Δt = 1.25e-3` stops on the energy guard at 6.3 s
-/// shifted (plain: runs), `ρ∞ = 0.98` and 0.99 at `Δt = 5e-4` at 1.7 and 1.3 s (plain: runs,
-/// 3.3 s), `ρ∞ = 0.95` runs at both.
-pub const SHIFTED_MIN_HIGH_MODE_DAMPING: f64 = (1.0 - 0.95) / (1.0 + 0.95) - 1e-12;
 
 /// Position, velocity, acceleration-like and true acceleration of one field (x, y or ψ of a
 /// link) at every point of the half-step grid.

@@ -20,6 +20,27 @@ pub enum Integrator {
     },
 }
 
+impl Integrator {
+    /// `(αm, αf, γ, β)` of the Arnold–Brüls form (Newmark: `αm = αf = 0`).
+    pub fn alpha_form(self) -> (f64, f64, f64, f64) {
+        match self {
+            Integrator::Newmark { a1, a2 } => (0.0, 0.0, a1, 0.5 * a2),
+            Integrator::GeneralizedAlpha { rho_inf } => {
+                let alpha_m = (2.0 * rho_inf - 1.0) / (rho_inf + 1.0);
+                let alpha_f = rho_inf / (rho_inf + 1.0);
+                let gamma = 0.5 + alpha_f - alpha_m;
+                (alpha_m, alpha_f, gamma, 0.25 * (gamma + 0.5).powi(2))
+            }
+        }
+    }
+}
+
+/// The acceleration coefficient `c_a` of a step `dt` (`ẅ_{n+1} = c_a w_{n+1} − r_n`, see
+/// `crate::stepping`).
+pub fn acceleration_coefficient(alpha_m: f64, alpha_f: f64, beta: f64, dt: f64) -> f64 {
+    (1.0 - alpha_m) / ((1.0 - alpha_f) * beta * dt * dt)
+}
+
 /// How many shooting subintervals.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Subintervals {
@@ -53,6 +74,22 @@ pub enum SpaceMarch {
 /// `Δt^(-1/2)`). A companion marching plain where the run marched shifted made the space
 /// estimate 78 times the true error (the hub move at `Δt = 2.5e-4`, `d = 0.02`, `λ d = 0.46`).
 pub const SHIFTED_MAX_LAMBDA_STEP: f64 = 0.5 / std::f64::consts::SQRT_2;
+
+/// Least high-mode damping `γ − ½` of the time integrator at which a step is marched shifted:
+/// generalized-α with `ρ∞ ≤ 0.95`, Newmark with `a1 ≥ 0.526`. The shifted march's error feeds
+/// the period-2-4 Δt oscillation that an undamped scheme leaves: measured on the spin-up to
+/// 20 s (step 0.005), undamped Newmark at `Δt = 1.25e-3` stops on the energy guard at 6.3 s
+/// shifted (plain: runs), `ρ∞ = 0.98` and 0.99 at `Δt = 5e-4` at 1.7 and 1.3 s (plain: runs,
+/// 3.3 s), `ρ∞ = 0.95` runs at both.
+pub const SHIFTED_MIN_HIGH_MODE_DAMPING: f64 = (1.0 - 0.95) / (1.0 + 0.95) - 1e-12;
+
+/// A shifted run's step when the scene gives none, as a share of its largest `λ d`: `0.3` at
+/// the default integrator, inside the limit with room for a step cut's `√2`.
+pub const SHIFTED_STEP_SHARE: f64 = 0.85;
+/// The coarsest step a shifted run takes when the scene gives none: the shape's own resolution
+/// (the hub move at `dt = 1e-3`, `d = 0.02`: a space error of 5.5e-8 m against a time error of
+/// 5.7e-5 m).
+pub const SHIFTED_MAX_DEFAULT_STEP: f64 = 0.02;
 
 impl SpaceMarch {
     /// Its word in a scene.
@@ -198,15 +235,26 @@ pub const DEFAULT_STEP: f64 = 0.005;
 /// larger anyway.
 pub const STEP_PER_LINK_TIME: f64 = 0.7;
 
-/// The RK4 step of a dynamic scene that gives none, at the time step `dt` for the links'
-/// fastest bending rate `omega` (1/s; 0 when every link is rigid): proportional to `dt`
+/// The RK4 step of a dynamic scene that gives none, at its time step for the links' fastest
+/// bending rate `omega` (1/s; 0 when every link is rigid). Marched plain: proportional to `dt`
 /// ([`STEP_PER_LINK_TIME`]), never coarser than [`DEFAULT_STEP`] (the shipped scenes that give
-/// no step keep it at their `dt`) nor finer than the smallest accepted.
-pub fn step_following_dt(dt: f64, omega: f64) -> f64 {
-    if omega > 0.0 {
-        (STEP_PER_LINK_TIME * omega * dt).clamp(*STEP_RANGE.start(), DEFAULT_STEP)
-    } else {
-        DEFAULT_STEP
+/// no step keep it at their `dt`) nor finer than the smallest accepted. Marched shifted (where
+/// the integrator damps its highest modes): a share [`SHIFTED_STEP_SHARE`] of the largest step
+/// it takes, `max_lambda_step / λ` with `λ = (c_a / ω²)^{1/4}` at `dt`, between the plain rule's
+/// step and [`SHIFTED_MAX_DEFAULT_STEP`].
+pub fn step_following_dt(a: &Analysis, omega: f64) -> f64 {
+    if omega <= 0.0 {
+        return DEFAULT_STEP;
+    }
+    let plain = (STEP_PER_LINK_TIME * omega * a.dt).clamp(*STEP_RANGE.start(), DEFAULT_STEP);
+    let (alpha_m, alpha_f, gamma, beta) = a.integrator.alpha_form();
+    match a.march {
+        SpaceMarch::Shifted { max_lambda_step } if gamma - 0.5 >= SHIFTED_MIN_HIGH_MODE_DAMPING => {
+            let lambda =
+                (acceleration_coefficient(alpha_m, alpha_f, beta, a.dt) / (omega * omega)).powf(0.25);
+            (SHIFTED_STEP_SHARE * max_lambda_step / lambda).clamp(plain, SHIFTED_MAX_DEFAULT_STEP)
+        }
+        _ => plain,
     }
 }
 
@@ -393,7 +441,7 @@ impl Overrides {
                 out.step = rules::step(d)?;
                 out.step_follows_dt = None;
             }
-            (None, Some(omega)) => out.step = step_following_dt(out.dt, omega),
+            (None, Some(omega)) => out.step = step_following_dt(&out, omega),
             (None, None) => {}
         }
         *a = out;

@@ -155,7 +155,7 @@ impl Validator<'_> {
                 .filter(|l| !l.props.rigid)
                 .map(|l| (l.props.ei / (l.props.rho_a * l.props.length.powi(4))).sqrt())
                 .fold(0.0, f64::max);
-            analysis.step = step_following_dt(analysis.dt, omega);
+            analysis.step = step_following_dt(&analysis, omega);
             analysis.step_follows_dt = Some(omega);
         }
         let path_loads = raw.path.as_ref().and_then(|p| p.loads.as_deref());

@@ -635,3 +635,31 @@ fn the_step_follows_dt_when_no_step_is_given() {
     assert_eq!(four_bar.analysis.step_follows_dt, None);
     assert_eq!(with(&four_bar, 1e-4, None).step, four_bar.analysis.step);
 }
+
+/// Marched shifted, a scene's step follows `dt` at `λ d = 0.85 · 0.354 ≈ 0.3` (λ of the
+/// fastest-bending link at `dt`), at most 0.02; with an undamped integrator (marched plain) it
+/// is the plain rule's.
+#[test]
+fn a_shifted_runs_step_follows_its_bending_exponent() {
+    use crate::integrator::Scheme;
+    use crate::model::{Overrides, SHIFTED_MAX_LAMBDA_STEP, SHIFTED_STEP_SHARE, STEP_PER_LINK_TIME};
+    let text =
+        builtin::text("hub_strip_move").unwrap().replace("[analysis]", "[analysis]\nmarch = \"shifted\"");
+    let hub = from_toml(&text, "<hub>").unwrap();
+    let omega = hub.analysis.step_follows_dt.expect("the scene gives no step");
+    let at = |m: &crate::model::Model, dt: f64| {
+        let mut m = m.clone();
+        super::apply_overrides(&mut m, &Overrides { dt: Some(dt), ..Default::default() }, "test").unwrap();
+        let lambda = m.links[0].props.bending_exponent(Scheme::of(m.analysis.integrator).ca(dt));
+        (m.analysis.step, lambda)
+    };
+    let (d, lambda) = at(&hub, 2.5e-4);
+    assert!((lambda * d - SHIFTED_STEP_SHARE * SHIFTED_MAX_LAMBDA_STEP).abs() < 1e-12, "{d} {lambda}");
+    assert_eq!(at(&hub, 2e-3).0, 0.02, "capped");
+    let (d, lambda) = at(&hub, 1e-5);
+    assert!((lambda * d - SHIFTED_STEP_SHARE * SHIFTED_MAX_LAMBDA_STEP).abs() < 1e-12, "{d} {lambda}");
+    let plain_rule = |dt: f64| STEP_PER_LINK_TIME * omega * dt;
+    let undamped = text.replace("[analysis]", "[analysis]\nintegrator = { kind = \"newmark\" }");
+    let undamped = from_toml(&undamped, "<undamped>").unwrap();
+    assert!((at(&undamped, 2.5e-4).0 - plain_rule(2.5e-4)).abs() < 1e-15);
+}
