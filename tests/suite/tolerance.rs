@@ -5,7 +5,7 @@ use crate::common;
 
 use common::{col, run, scene};
 use gmsm_mechanism::accuracy::{run_to_tolerance, run_with_error_estimate};
-use gmsm_mechanism::model::{Extrapolation, Integrator, Model, Tolerance};
+use gmsm_mechanism::model::{Extrapolation, Integrator, Model, SpaceMarch, Tolerance};
 use gmsm_mechanism::results::RunResult;
 use gmsm_mechanism::scene::from_toml;
 use gmsm_mechanism::stepping::Simulation;
@@ -71,6 +71,17 @@ fn spin_up_meets_its_tolerance_without_overdoing_it() {
     // The first 8 s, as the estimate's own test: the reference's undamped Newmark holds there.
     let m = scene("spin_up", None, Some(8.0));
     check(m.clone(), "tip.y_local", 1e-4, fine(m, 0.00125, 0.0025));
+}
+
+/// Marched shifted (`analysis.march = "shifted"`), the search keeps its steps where the shifted
+/// march takes them: the hub move (0-0.75 s) against a plain reference at dt = 6.25e-5.
+#[test]
+fn a_shifted_run_meets_its_tolerance_without_overdoing_it() {
+    let mut m = scene("hub_strip_move", None, Some(0.75));
+    m.analysis.march = SpaceMarch::shifted();
+    let mut reference = fine(m.clone(), 6.25e-5, 0.00125);
+    reference.analysis.march = SpaceMarch::Plain;
+    check(m, "tip.y_local", 1e-5, reference);
 }
 
 /// An extrapolated reference run (its error far below the runs'; `analysis.extrapolate`).
