@@ -3,7 +3,7 @@
 
 use std::fmt::Write as _;
 
-use gmsm_mechanism::model::{Extrapolation, Model};
+use gmsm_mechanism::model::{Extrapolation, Model, SpaceMarch};
 use gmsm_mechanism::results::{ErrorEstimate, ModesResult, PathResult, PointKind, RunResult, StaticResult};
 use gmsm_mechanism::stepping::{
     COARSE_LAMBDA_PER_RK4_STEP, MAX_LAMBDA_PER_RK4_STEP, MAX_LAMBDA_PER_SUBINTERVAL,
@@ -19,9 +19,9 @@ pub fn warnings(model: &Model) -> String {
     model.warnings.iter().map(|w| format!("  warning: {w}\n")).collect()
 }
 
-/// A human summary of a dynamic run: steps, Newton work, wall time, energy drift, and the
-/// extremes of every probe column (`highlight` first when given).
-pub fn summary(name: &str, dt: f64, t: f64, res: &RunResult) -> String {
+/// A human summary of a dynamic run marched as `march` asks: steps, Newton work, wall time,
+/// energy drift, and the extremes of every probe column (`highlight` first when given).
+pub fn summary(name: &str, dt: f64, t: f64, res: &RunResult, march: SpaceMarch) -> String {
     let s = &res.stats;
     let mut out = String::new();
     let _ = writeln!(
@@ -36,6 +36,16 @@ pub fn summary(name: &str, dt: f64, t: f64, res: &RunResult) -> String {
         s.max_iterations,
         s.jacobian_evaluations
     );
+    if let SpaceMarch::Shifted { max_lambda_step } = march {
+        let plain = if s.shifted_steps < s.steps {
+            format!(
+                " (the others plain: lambda d above {max_lambda_step:.3}, or an integrator that leaves its highest modes undamped; gmsm check says which)"
+            )
+        } else {
+            String::new()
+        };
+        let _ = writeln!(out, "  shifted march      {} of the {} steps{plain}", s.shifted_steps, s.steps);
+    }
     if let Some(n) = s.subintervals_raised_from {
         let _ = writeln!(
             out,

@@ -68,7 +68,12 @@ fn the_space_estimate_of_a_shifted_run_is_within_a_factor_3() {
 
 #[test]
 fn where_the_shifted_march_would_not_be_stable_the_run_is_the_plain_one() {
-    let rows = |m: Model| run(m).rows;
+    let rows = |m: Model| {
+        let r = run(m);
+        // The statistics count the steps marched shifted: all of them or none here.
+        assert!(r.stats.shifted_steps == 0 || r.stats.shifted_steps == r.stats.steps, "{:?}", r.stats);
+        (r.stats.shifted_steps > 0, r.rows)
+    };
     let lambda_d = |m: Model| {
         let r = run(m);
         r.stats.stiffness_exponent * r.stats.rk4_step
@@ -81,6 +86,7 @@ fn where_the_shifted_march_would_not_be_stable_the_run_is_the_plain_one() {
         m
     };
     assert_eq!(rows(newmark(SpaceMarch::shifted())), rows(newmark(SpaceMarch::Plain)));
+    assert!(!rows(newmark(SpaceMarch::shifted())).0);
     // λ d > SHIFTED_MAX_LAMBDA_STEP: the strip's bending exponent at dt = 1e-4 is about 42.
     let stiff = |march| {
         let mut m = hub(1e-4, 0.02, march);
@@ -96,5 +102,7 @@ fn where_the_shifted_march_would_not_be_stable_the_run_is_the_plain_one() {
         m
     };
     assert!(lambda_d(damped(SpaceMarch::Plain)) < SHIFTED_MAX_LAMBDA_STEP);
-    assert_ne!(rows(damped(SpaceMarch::shifted())), rows(damped(SpaceMarch::Plain)));
+    let (shifted, plain) = (rows(damped(SpaceMarch::shifted())), rows(damped(SpaceMarch::Plain)));
+    assert!(shifted.0 && !plain.0);
+    assert_ne!(shifted.1, plain.1);
 }

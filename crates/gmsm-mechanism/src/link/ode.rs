@@ -434,6 +434,10 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
         }
     }
 
+    fn marched_shifted(&self) -> bool {
+        DY && !self.inertia.prediction.is_empty()
+    }
+
     fn acceleration_gain(&self, u: f64, q: &[f64], gain: &mut [[f64; 2]]) {
         gain.fill([0.0; 2]);
         if !DY {

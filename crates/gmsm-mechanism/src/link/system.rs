@@ -64,4 +64,9 @@ pub trait LinkSystem: OdeSystem + Send + Sync {
     /// at `u` (row `i` of `gain` is state `i`'s rate per unit `a_x` and `a_y`): how the Coriolis
     /// force enters the modes about a steady rotation (modes/coriolis.rs). Zero without inertia.
     fn acceleration_gain(&self, u: f64, q: &[f64], gain: &mut [[f64; 2]]);
+    /// Whether the time step loaded last is marched in the deviation from its predicted shape
+    /// (`analysis.march = "shifted"` where it holds, `shifted.rs`).
+    fn marched_shifted(&self) -> bool {
+        false
+    }
 }

@@ -42,6 +42,10 @@ pub struct RunStats {
     pub stiffness_exponent: f64,
     /// The RK4 step `h` in `u` at the start (`d`, or a subinterval when shorter).
     pub rk4_step: f64,
+    /// Time steps in which a link was marched shifted (`analysis.march = "shifted"`: where the
+    /// integrator damps its highest modes and `λ d` is within the limit).
+    #[serde(default)]
+    pub shifted_steps: usize,
 }
 
 impl RunStats {

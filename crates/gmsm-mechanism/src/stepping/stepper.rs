@@ -48,6 +48,9 @@ impl Stepper {
         fill_profiles(state.links.iter_mut().map(|s| &mut s.profile), &problem.links, states);
         self.buffers = shooting.into_buffers();
         self.record_stats(&solved);
+        if problem.links.iter().any(|l| l.marched_shifted()) {
+            self.stats.shifted_steps += 1;
+        }
         state.predictor.push(std::mem::replace(&mut state.mu, guess));
         for s in &mut state.links {
             for k in 0..s.x.w.len() {
