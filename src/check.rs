@@ -4,12 +4,13 @@
 
 use std::fmt::Write as _;
 
-use gmsm_mechanism::integrator::{SHIFTED_MIN_HIGH_MODE_DAMPING, Scheme};
+use gmsm_mechanism::integrator::Scheme;
 use gmsm_mechanism::joints::{JointSet, joint_equations};
 use gmsm_mechanism::model::{
     Analysis, DEFAULT_STEP, JointSpec, Model, SHIFTED_MAX_DEFAULT_STEP, SHIFTED_STEP_SHARE,
     STEP_PER_LINK_TIME, SpaceMarch, SpringEnd, Subintervals, step_following_dt,
 };
+use gmsm_mechanism::stepping::{bending_exponent, shifted_step_limit};
 
 use crate::report::warnings;
 
@@ -17,20 +18,18 @@ use crate::report::warnings;
 /// `dt` (the fastest-bending link) and the largest `d` the shifted march takes.
 fn march(model: &Model) -> String {
     let a = &model.analysis;
-    let c = Scheme::of(a.integrator).at(a.dt);
-    let lambda = model.links.iter().map(|l| l.props.bending_exponent(c.ca)).fold(0.0, f64::max);
+    let lambda = bending_exponent(model, Scheme::of(a.integrator).ca(a.dt));
     let at = format!("λ = {lambda:.4} at this dt, λ d = {:.3}", lambda * a.step);
-    match a.march {
-        SpaceMarch::Plain => format!("plain ({at})"),
-        SpaceMarch::Shifted { .. } if c.high_mode_damping < SHIFTED_MIN_HIGH_MODE_DAMPING => format!(
+    match (a.march, shifted_step_limit(model, a.dt)) {
+        (SpaceMarch::Plain, _) => format!("plain ({at})"),
+        (SpaceMarch::Shifted { .. }, None) if lambda == 0.0 => "plain: every link is rigid".into(),
+        (SpaceMarch::Shifted { .. }, None) => format!(
             "shifted asked, plain run: the integrator leaves its highest modes undamped (shifted needs generalized-alpha with rho_inf <= 0.95 or Newmark with a1 >= 0.526; {at})"
         ),
-        SpaceMarch::Shifted { max_lambda_step } => {
-            let verdict =
-                if lambda * a.step <= max_lambda_step { "shifted" } else { "plain, the step is too coarse" };
+        (SpaceMarch::Shifted { max_lambda_step }, Some(largest)) => {
+            let verdict = if a.step <= largest { "shifted" } else { "plain, the step is too coarse" };
             format!(
-                "{verdict} ({at}; shifted where λ d <= {max_lambda_step:.3}, a step of at most d = {:.4} here)",
-                max_lambda_step / lambda.max(1e-300)
+                "{verdict} ({at}; shifted where λ d <= {max_lambda_step:.3}, a step of at most d = {largest:.4} here)"
             )
         }
     }

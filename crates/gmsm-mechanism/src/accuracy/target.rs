@@ -36,11 +36,11 @@
 use std::time::Instant;
 
 use super::estimate::{run_with_error_estimate, time_order};
-use crate::integrator::{SHIFTED_MIN_HIGH_MODE_DAMPING, Scheme};
+use crate::integrator::Scheme;
 use crate::model::{Extrapolation, Model, Tolerance};
 use crate::observe::probe_columns;
 use crate::results::{Attempt, ColumnError, ErrorEstimate, RunFailure, RunResult, ToleranceReport};
-use crate::stepping::{COARSE_LAMBDA_PER_RK4_STEP, Simulation, stiffness_exponent};
+use crate::stepping::{COARSE_LAMBDA_PER_RK4_STEP, Simulation, shifted_step_limit, stiffness_exponent};
 
 /// Share of the tolerance the next attempt aims its time error at.
 const TIME_SHARE: f64 = 0.4;
@@ -335,17 +335,9 @@ fn resolved_step(m: &Model, dt: f64, space: f64) -> f64 {
 /// and, for a shifted run, that the shifted march still takes (a coarser one would march plain,
 /// with a space error far above the one the estimate steered by), at most [`MAX_STEP`].
 fn resolution_limit(m: &Model, dt: f64) -> f64 {
-    let c = Scheme::of(m.analysis.integrator).at(dt);
-    let lambda = stiffness_exponent(m, c.ca);
+    let lambda = stiffness_exponent(m, Scheme::of(m.analysis.integrator).ca(dt));
     let resolved = if lambda > 0.0 { COARSE_LAMBDA_PER_RK4_STEP / lambda } else { MAX_STEP };
-    let bending = m.links.iter().map(|l| l.props.bending_exponent(c.ca)).fold(0.0, f64::max);
-    let shifted = match m.analysis.march.max_lambda_step() {
-        limit if limit > 0.0 && bending > 0.0 && c.high_mode_damping >= SHIFTED_MIN_HIGH_MODE_DAMPING => {
-            limit / bending
-        }
-        _ => MAX_STEP,
-    };
-    resolved.min(shifted).min(MAX_STEP)
+    resolved.min(shifted_step_limit(m, dt).unwrap_or(MAX_STEP)).min(MAX_STEP)
 }
 
 /// The next attempt's `(Δt, d)` from this one's estimated errors (module docs).

@@ -333,7 +333,7 @@ impl<const ST: bool, const RO: bool, const DA: bool, const GR: bool, const DY: b
     /// A time step marches the deviation from the predicted shape where it has one
     /// (`shifted.rs`); everything else the plain RK4.
     fn march(&self, job: March<'_>) -> Result<MarchStats, Error> {
-        if DY && !self.inertia.prediction.is_empty() {
+        if self.marched_shifted() {
             shifted::march_shifted(self, &self.inertia.prediction, self.inertia.per_unit, job)
         } else {
             gmsm_core::rk4(self, job)

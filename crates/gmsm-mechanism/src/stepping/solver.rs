@@ -4,6 +4,7 @@
 use gmsm_core::{JacobianUpdate, NewtonOptions, RelativeTolerance};
 
 use crate::grid::Grid;
+use crate::integrator::{SHIFTED_MIN_HIGH_MODE_DAMPING, Scheme};
 use crate::link::LinkProps;
 use crate::model::Model;
 
@@ -27,6 +28,22 @@ pub fn stiffness_exponent(model: &Model, ca: f64) -> f64 {
         .iter()
         .map(|l| l.props.bending_exponent(ca).max(axial_exponent(&l.props, ca)))
         .fold(0.0, f64::max)
+}
+
+/// The largest bending exponent `λ_b` of the links at `c_a` (0 when every link is rigid).
+pub fn bending_exponent(model: &Model, ca: f64) -> f64 {
+    model.links.iter().map(|l| l.props.bending_exponent(ca)).fold(0.0, f64::max)
+}
+
+/// The largest RK4 step that the shifted march takes in a time step of `dt`,
+/// `max_lambda_step / λ_b` (each link decides by the same bound, `crate::link`'s `shifted.rs`);
+/// `None` when the run marches plain: `analysis.march = "plain"`, an integrator that leaves its
+/// highest modes undamped, or rigid links only.
+pub fn shifted_step_limit(model: &Model, dt: f64) -> Option<f64> {
+    let c = Scheme::of(model.analysis.integrator).at(dt);
+    let (limit, lambda) = (model.analysis.march.max_lambda_step(), bending_exponent(model, c.ca));
+    (limit > 0.0 && lambda > 0.0 && c.high_mode_damping >= SHIFTED_MIN_HIGH_MODE_DAMPING)
+        .then(|| limit / lambda)
 }
 
 /// `λ_a = L (Aρ c_a / EA)^{1/2}` of a stretching link, 0 for an inextensible one.
@@ -101,7 +118,7 @@ const CHORD_CONTRACTION: f64 = 0.3;
 /// that bound (measured on the four-bar's pre-step, `λ⁴ ≈ 6e8`: stall at 8e-12).
 pub(super) fn residual_tolerance(model: &Model, ca: f64) -> f64 {
     // The bending exponent: the axial one amplifies rounding only as `ε λ_a²`, far less.
-    let lambda4 = model.links.iter().map(|l| l.props.bending_exponent(ca)).fold(0.0, f64::max).powi(4);
+    let lambda4 = bending_exponent(model, ca).powi(4);
     DYNAMIC_RESIDUAL_TOL.max(1e-3 * f64::EPSILON * lambda4)
 }
 
