@@ -83,8 +83,8 @@ pub const SHIFTED_MAX_LAMBDA_STEP: f64 = 0.5 / std::f64::consts::SQRT_2;
 /// 3.3 s), `ρ∞ = 0.95` runs at both.
 pub const SHIFTED_MIN_HIGH_MODE_DAMPING: f64 = (1.0 - 0.95) / (1.0 + 0.95) - 1e-12;
 
-/// A shifted run's step when the scene gives none, as a share of its largest `λ d`: `0.3` at
-/// the default integrator, inside the limit with room for a step cut's `√2`.
+/// A shifted run's step when the scene gives none, as a share of its largest step: `λ d = 0.3`,
+/// a margin below the limit (a step cut's halved `dt`, at `√2` times the `λ d`, marches plain).
 pub const SHIFTED_STEP_SHARE: f64 = 0.85;
 /// The coarsest step a shifted run takes when the scene gives none: the shape's own resolution
 /// (the hub move at `dt = 1e-3`, `d = 0.02`: a space error of 5.5e-8 m against a time error of
@@ -92,14 +92,6 @@ pub const SHIFTED_STEP_SHARE: f64 = 0.85;
 pub const SHIFTED_MAX_DEFAULT_STEP: f64 = 0.02;
 
 impl SpaceMarch {
-    /// Its word in a scene.
-    pub fn key(self) -> &'static str {
-        match self {
-            SpaceMarch::Plain => "plain",
-            SpaceMarch::Shifted { .. } => "shifted",
-        }
-    }
-
     /// The shifted march of a run.
     pub fn shifted() -> Self {
         SpaceMarch::Shifted { max_lambda_step: SHIFTED_MAX_LAMBDA_STEP }
