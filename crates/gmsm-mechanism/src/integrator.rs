@@ -83,7 +83,7 @@ impl Field {
     }
 
     /// `(r, s)` at point `k`: `ẅ = c_a w − r`, `ẇ = c_v w − s`.
-    #[inline]
+    #[inline(always)]
     pub fn terms(&self, k: usize, c: &StepCoefficients) -> (f64, f64) {
         let pred = self.predictor(k, c);
         let r = c.ca * pred - c.am * self.a[k] + c.af * self.acc[k];
@@ -92,7 +92,7 @@ impl Field {
     }
 
     /// Advances point `k` to the converged new position `w_new`.
-    #[inline]
+    #[inline(always)]
     pub fn advance(&mut self, k: usize, w_new: f64, c: &StepCoefficients) {
         let (r, s) = self.terms(k, c);
         let pred = self.predictor(k, c);
@@ -102,7 +102,7 @@ impl Field {
         self.w[k] = w_new;
     }
 
-    #[inline]
+    #[inline(always)]
     fn predictor(&self, k: usize, c: &StepCoefficients) -> f64 {
         self.w[k] + c.dt * self.v[k] + c.w_a * self.a[k]
     }

@@ -5,7 +5,7 @@
 //! before the work ([`ShapedOutput::create`], [`RunOutput::create`]) so that a path that cannot
 //! be written fails at once.
 
-use super::csv::csv_number;
+use super::csv::push_csv_row;
 use super::estimate::ErrorEstimate;
 use super::modes::ModesResult;
 use super::output::{Committed, OutputError, OutputFile, write_atomically};
@@ -180,12 +180,60 @@ pub struct RunOutput {
     /// The time of the last row streamed; a row at an earlier time starts the stream again (a
     /// tolerance search's next attempt).
     last_t: Option<f64>,
+    /// What the file holds since the stream last started.
+    streamed: StreamDigest,
+    /// The text of one row, reused.
+    line: String,
+}
+
+/// The header and rows streamed into a file, as a count and a digest of their bits: when a
+/// run's final rows are the ones streamed, its CSV is already written but for the last line,
+/// and formatting every number again took as long as streaming them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct StreamDigest {
+    rows: usize,
+    hash: u64,
+}
+
+impl StreamDigest {
+    const EMPTY: Self = Self { rows: 0, hash: 0xcbf2_9ce4_8422_2325 };
+
+    fn mix(&mut self, word: u64) {
+        self.hash = (self.hash ^ word).wrapping_mul(0x0000_0100_0000_01b3).rotate_left(29);
+    }
+
+    fn header(columns: &[String]) -> Self {
+        let mut d = Self::EMPTY;
+        for c in columns {
+            d.mix(c.len() as u64);
+            c.bytes().for_each(|b| d.mix(u64::from(b)));
+        }
+        d
+    }
+
+    fn row(&mut self, row: &[f64]) {
+        self.rows += 1;
+        self.mix(row.len() as u64);
+        row.iter().for_each(|v| self.mix(v.to_bits()));
+    }
+
+    fn of(res: &RunResult) -> Self {
+        let mut d = Self::header(&res.columns);
+        res.rows.iter().for_each(|r| d.row(r));
+        d
+    }
 }
 
 impl RunOutput {
     /// Opens `path` for a run.
     pub fn create(path: &str) -> Result<Self, OutputError> {
-        Ok(Self { file: OutputFile::create(path)?, json: path.ends_with(".json"), last_t: None })
+        Ok(Self {
+            file: OutputFile::create(path)?,
+            json: path.ends_with(".json"),
+            last_t: None,
+            streamed: StreamDigest::EMPTY,
+            line: String::new(),
+        })
     }
 
     /// The output path as given.
@@ -199,24 +247,25 @@ impl RunOutput {
             return;
         }
         let t = row.first().copied().unwrap_or(0.0);
-        let mut text = String::new();
+        self.line.clear();
         if self.last_t.is_none_or(|last| t < last) {
             if self.last_t.is_some() {
                 // A new attempt from t = 0: its rows replace the last attempt's.
                 let _ = self.file.rewrite("");
             }
-            text.push_str(&columns.join(","));
-            text.push('\n');
+            self.line.push_str(&columns.join(","));
+            self.line.push('\n');
+            self.streamed = StreamDigest::header(columns);
         }
         self.last_t = Some(t);
-        let cells: Vec<String> = row.iter().map(|v| csv_number(*v)).collect();
-        text.push_str(&cells.join(","));
-        text.push('\n');
-        self.file.append(&text);
+        push_csv_row(&mut self.line, row);
+        self.streamed.row(row);
+        self.file.append(&self.line);
     }
 
     /// Writes the run's final text ([`run_text`]) and `ending`, how the run ended: a last line
-    /// `# gmsm: ENDING` of a CSV, the key `ended` of a JSON document.
+    /// `# gmsm: ENDING` of a CSV, the key `ended` of a JSON document. A CSV whose rows are all
+    /// streamed gets the last line appended; any other is written whole.
     pub fn commit(
         self,
         res: &RunResult,
@@ -225,6 +274,14 @@ impl RunOutput {
         ending: &str,
     ) -> Result<Committed, OutputError> {
         let path = self.file.path().to_string();
+        let last_line = format!("# gmsm: {}\n", ending.replace('\n', " "));
+        if !self.json
+            && self.last_t.is_some()
+            && self.file.is_intact()
+            && self.streamed == StreamDigest::of(res)
+        {
+            return self.file.commit_appending(&last_line);
+        }
         let mut text = run_text(res, &path, estimate, tolerance);
         if self.json {
             // The document is one object on one line; its end is `}\n`.
@@ -233,7 +290,7 @@ impl RunOutput {
                 text.replace_range(cut.., &format!(", \"ended\": {ended}}}\n"));
             }
         } else {
-            text.push_str(&format!("# gmsm: {}\n", ending.replace('\n', " ")));
+            text.push_str(&last_line);
         }
         self.file.commit(&text)
     }
@@ -241,5 +298,57 @@ impl RunOutput {
     /// Removes what was opened: the run never started, nothing is written.
     pub fn discard(self) {
         self.file.discard();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::results::RunStats;
+
+    fn result(rows: Vec<Vec<f64>>) -> RunResult {
+        RunResult { columns: vec!["t".into(), "tip.y".into()], rows, stats: RunStats::default() }
+    }
+
+    fn output(name: &str) -> String {
+        let d = std::env::temp_dir().join(format!("gmsm-run-output-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        d.join("run.csv").display().to_string()
+    }
+
+    fn streamed(path: &str, rows: &[Vec<f64>]) -> RunOutput {
+        let mut out = RunOutput::create(path).unwrap();
+        let columns = result(vec![]).columns;
+        rows.iter().for_each(|r| out.stream(&columns, r));
+        out
+    }
+
+    #[test]
+    fn the_final_csv_is_the_rows_and_the_ending_whether_streamed_or_not() {
+        let rows = vec![vec![0.0, 1.0], vec![0.5, -2.5e-7], vec![1.0, f64::NAN]];
+        let res = result(rows.clone());
+        let whole = format!("{}# gmsm: finished\n", res.to_csv());
+        // Every row streamed: the ending is appended.
+        let path = output("all");
+        streamed(&path, &rows).commit(&res, None, None, "finished").unwrap();
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), whole);
+        // Rows streamed that the result does not hold, or holds otherwise: written whole.
+        for (case, stream) in [
+            ("fewer", rows[..2].to_vec()),
+            ("more", [rows.clone(), vec![vec![1.5, 0.0]]].concat()),
+            ("other", vec![rows[0].clone(), vec![0.5, -2.6e-7], rows[2].clone()]),
+            ("none", vec![]),
+        ] {
+            let path = output(case);
+            streamed(&path, &stream).commit(&res, None, None, "finished").unwrap();
+            assert_eq!(std::fs::read_to_string(&path).unwrap(), whole, "{case}");
+        }
+        // A new attempt from t = 0 starts the stream again.
+        let path = output("again");
+        let mut out = streamed(&path, &[vec![0.0, 9.0], vec![0.5, 9.0], vec![1.0, 9.0]]);
+        rows.iter().for_each(|r| out.stream(&res.columns, r));
+        out.commit(&res, None, None, "finished").unwrap();
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), whole);
     }
 }

@@ -202,6 +202,11 @@ impl OutputFile {
         if let Err(e) = written {
             return Err(self.abandon(e));
         }
+        self.rename_into_place()
+    }
+
+    /// Renames the complete temporary file onto the output.
+    fn rename_into_place(mut self) -> Result<Committed, OutputError> {
         let changed = std::fs::metadata(&self.target).and_then(|m| m.modified()).ok();
         let replaced_another = changed.is_some() && changed != self.before;
         if let Err(e) = std::fs::rename(&self.temp, &self.target) {
@@ -209,6 +214,30 @@ impl OutputFile {
         }
         self.done = true;
         Ok(Committed { replaced_another })
+    }
+
+    /// Appends `tail` to what was streamed and renames the whole into place: the final text of
+    /// a run whose every row is already in the file. A stream that broke is not resumed: the
+    /// caller writes the whole text with [`commit`](Self::commit) instead.
+    pub fn commit_appending(mut self, tail: &str) -> Result<Committed, OutputError> {
+        if let Some(e) = self.broken.take() {
+            return Err(self.abandon(e));
+        }
+        let written = self
+            .file
+            .write_all(tail.as_bytes())
+            .and_then(|()| self.file.flush())
+            .and_then(|()| self.file.get_ref().sync_all());
+        if let Err(e) = written {
+            return Err(self.abandon(e));
+        }
+        self.rename_into_place()
+    }
+
+    /// Whether everything appended so far reached the file (no write failed since the last
+    /// rewrite).
+    pub fn is_intact(&self) -> bool {
+        self.broken.is_none()
     }
 
     /// Removes the temporary file: nothing of this writer stays on disk (as when it is

@@ -6,7 +6,7 @@ use std::io::{self, Write};
 use serde::Serialize;
 use serde::ser::SerializeMap;
 
-use super::csv::csv_number;
+use super::csv::push_csv_row;
 use crate::error::SimError;
 use crate::observe::energy::{DAMPING_COLUMN, Energy};
 
@@ -132,9 +132,7 @@ impl RunResult {
         let mut s = self.columns.join(",");
         s.push('\n');
         for r in &self.rows {
-            let line: Vec<String> = r.iter().map(|v| csv_number(*v)).collect();
-            s.push_str(&line.join(","));
-            s.push('\n');
+            push_csv_row(&mut s, r);
         }
         s
     }
