@@ -219,15 +219,16 @@ fn the_run_summary_measures_the_drift_against_the_energy_in_play() {
 
 #[test]
 fn the_run_summary_notes_an_rk4_step_too_coarse_for_the_stiffness() {
-    // The very flexible pendulum at dt = 1e-3 with the default step: lambda h = 1.0, at which
-    // the full run fails at 0.33 s. The note names the step that resolves it.
+    // The very flexible pendulum at dt = 1e-3 with d = 0.005: N = 105 subintervals of two RK4
+    // steps, lambda h = 1.49 (at lambda h = 1.0 the full run fails at 0.33 s). The note names
+    // the step that resolves it.
     let csv = tmp("very_flexible.csv");
     let args = ["run", "very_flexible_pendulum", "--dt", "1e-3", "--step", "0.005", "--t-end", "0.005"];
     let out = gmsm(&[&args[..], &["--no-estimate", "-o", &csv]].concat());
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let s = String::from_utf8_lossy(&out.stdout);
     let line = s.lines().find(|l| l.contains("note: the RK4 step")).unwrap_or_else(|| panic!("{s}"));
-    assert!(line.contains("lambda h = 1.00") && line.contains("analysis.step <= 9.6e-4"), "{line}");
+    assert!(line.contains("lambda h = 1.49") && line.contains("analysis.step <= 9.6e-4"), "{line}");
     let shipped = gmsm(&["run", "very_flexible_pendulum", "--t-end", "0.001", "--no-estimate", "-o", &csv]);
     assert!(!String::from_utf8_lossy(&shipped.stdout).contains("note: the RK4 step"));
 }

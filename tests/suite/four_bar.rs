@@ -79,10 +79,11 @@ fn undamped_newmark_on_the_four_bar_runs_or_names_the_instability() {
     }
 }
 
-/// At dt = 6.25e-4 with N automatic (12) and d = 0.0025 the first release sub-step (dt/32)
-/// did not converge on 12 subintervals while the start-up ran on the scene's RK4 grid, and was
-/// recovered with more (N = 68 from then on). On the start-up's own finer grid it converges
-/// there, and the run keeps its 12 subintervals and the energy it started with. (A sub-step
+/// At dt = 6.25e-4 with N automatic (12, when it was `⌈λ/2⌉`) and d = 0.0025 the first release
+/// sub-step (dt/32) did not converge on 12 subintervals while the start-up ran on the scene's
+/// RK4 grid, and was recovered with more (N = 68 from then on). On the start-up's own finer grid
+/// it converges there, and the run keeps its automatic 8 subintervals (`⌈λ/3⌉`, λ = 23) and the
+/// energy it started with. (A sub-step
 /// that fails is still recovered like any step: the release takes its sub-steps through the
 /// same `advance` as every step.)
 #[test]
@@ -99,7 +100,7 @@ fn the_release_at_a_fine_step_on_automatic_subintervals_keeps_its_grid_and_energ
         "N {} ({} refinements), energy drift {drift:.2e} of the initial strain energy",
         r.stats.subintervals, r.stats.refinements
     );
-    assert_eq!((r.stats.refinements, r.stats.subintervals), (0, 12), "{:?}", r.stats);
+    assert_eq!((r.stats.refinements, r.stats.subintervals), (0, 8), "{:?}", r.stats);
     assert!(drift < 1e-4, "energy drift {drift:e} of the initial strain energy");
 }
 
@@ -110,11 +111,13 @@ fn the_release_at_a_fine_step_on_automatic_subintervals_keeps_its_grid_and_energ
 /// 12 times the time); the hand-back then gave N = 165 of 5 steps, the scene's 825. Since chord
 /// steps are kept while they cut the residual threefold (`CHORD_CONTRACTION`), that case's
 /// sub-steps converge without a recovery; at d = 0.001 (33 subintervals of 31 steps) one still
-/// recovers, and the run goes on with N = 93 of 11 steps, the scene's 1023.
+/// recovers, and the run goes on with N = 93 of 11 steps, the scene's 1023. (33 was the
+/// automatic `⌈λ/2⌉`; the automatic 22 of `⌈λ/3⌉` converges without a recovery, in up to 14
+/// iterations, so the case gives its 33.)
 #[test]
 fn a_recovery_in_the_release_still_hands_the_run_the_scenes_rk4_steps() {
     let mut model = scene("four_bar", Some(7.8125e-5), Some(0.002));
-    model.analysis.subintervals = Subintervals::Auto;
+    model.analysis.subintervals = Subintervals::Count(33);
     model.analysis.step = 0.001;
     model.analysis.integrator = Integrator::GeneralizedAlpha { rho_inf: 0.9 };
     let r = run(model);

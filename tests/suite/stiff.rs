@@ -61,7 +61,7 @@ fn spin_up_generalized_alpha(dt: f64, subintervals: Subintervals, t_end: f64) ->
 
 #[test]
 fn a_tiny_time_step_converges_with_the_automatic_subintervals() {
-    // dt = 1e-4: λ ≈ 155 across the beam; "auto" takes N = ⌈λ/2⌉ = 78.
+    // dt = 1e-4: λ ≈ 155 across the beam; "auto" takes N = ⌈λ/3⌉ = 52.
     let r = run(spin_up_generalized_alpha(1e-4, Subintervals::Auto, 0.2));
     eprintln!(
         "dt = 1e-4, auto N = {}: {} steps, Newton {:.2} / step",
@@ -69,17 +69,17 @@ fn a_tiny_time_step_converges_with_the_automatic_subintervals() {
         r.stats.steps,
         r.stats.mean_iterations()
     );
-    assert_eq!(r.stats.subintervals, 78);
+    assert_eq!(r.stats.subintervals, 52);
     assert!(col(&r, "tip.y_local").iter().all(|v| v.is_finite()));
     // Too few subintervals (N = 5, λ / N = 31): Newton still converges for a while, on a
     // solution off by 0.35 % (rounding amplified by exp(31) across a subinterval), so N is
-    // raised at the start to the automatic 78, reported, and the run is the automatic one.
+    // raised at the start to the automatic 52, reported, and the run is the automatic one.
     let few = run(spin_up_generalized_alpha(1e-4, Subintervals::Count(5), 0.2));
     eprintln!(
         "dt = 1e-4, N = 5: raised from {:?} to {}",
         few.stats.subintervals_raised_from, few.stats.subintervals
     );
-    assert_eq!((few.stats.subintervals_raised_from, few.stats.subintervals), (Some(5), 78));
+    assert_eq!((few.stats.subintervals_raised_from, few.stats.subintervals), (Some(5), 52));
     assert_eq!(col(&few, "tip.y_local"), col(&r, "tip.y_local"));
     // At 12 per subinterval (N = 13) the scene's N is kept and agrees with N = 100 to 1e-9.
     let kept = run(spin_up_generalized_alpha(1e-4, Subintervals::Count(13), 0.2));

@@ -84,6 +84,18 @@ impl Grid {
         Self::of_steps(self.subintervals(), self.steps_per_sub / f)
     }
 
+    /// At least `wanted` subintervals on the same RK4 points: each subinterval cut into the
+    /// fewest equal whole parts that give enough (into its `m` steps when even that is too
+    /// few). A solve on it samples back onto this grid exactly.
+    pub fn split_to(&self, wanted: usize) -> Self {
+        let (n, m) = (self.subintervals(), self.steps_per_sub);
+        if wanted <= n {
+            return *self;
+        }
+        let k = (1..=m).find(|k| m % k == 0 && n * k >= wanted).unwrap_or(m);
+        Self::of_steps(n * k, m / k)
+    }
+
     /// `N` subintervals of exactly `m` RK4 steps.
     pub fn of_steps(subintervals: usize, m: usize) -> Self {
         let max_step = 1.0 / (subintervals * m) as f64;

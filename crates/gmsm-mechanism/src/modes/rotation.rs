@@ -185,12 +185,5 @@ fn tension_grid(model: &Model, eq: &Equilibrium, spin: &Spin) -> crate::grid::Gr
         .filter(|l| !l.props.rigid)
         .map(|l| l.props.length * (tension / l.props.ei).sqrt())
         .fold(0.0, f64::max);
-    let wanted = crate::stepping::auto_subintervals_for(lambda);
-    let (n, m) = (eq.grid.subintervals(), eq.grid.steps_per_sub);
-    if wanted <= n {
-        return eq.grid;
-    }
-    // The fewest whole RK4 steps per subinterval that split into enough subintervals.
-    let k = (1..=m).find(|k| m % k == 0 && n * k >= wanted).unwrap_or(m);
-    crate::grid::Grid::of_steps(n * k, m / k)
+    eq.grid.split_to(crate::stepping::subintervals_from_rest(lambda))
 }

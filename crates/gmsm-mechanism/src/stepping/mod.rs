@@ -65,6 +65,7 @@ pub use self::simulation::Simulation;
 pub use self::solver::{
     COARSE_LAMBDA_PER_RK4_STEP, MAX_AUTO_SUBINTERVALS, MAX_LAMBDA_PER_RK4_STEP, MAX_LAMBDA_PER_SUBINTERVAL,
     auto_subintervals, auto_subintervals_for, bending_exponent, shifted_step_limit, stiffness_exponent,
+    subintervals_from_rest,
 };
 pub use self::state::RunState;
 

@@ -22,6 +22,7 @@
 //! sub-steps) leaves the history where it is.
 
 use super::simulation::Simulation;
+use super::solver::{stiffness_exponent, subintervals_from_rest};
 use super::velocities::{RigidVelocity, constrained_part};
 use crate::error::SimError;
 use crate::integrator::Scheme;
@@ -36,13 +37,16 @@ impl Simulation {
     /// [`history_arrays`](Self::history_arrays); `z` the initial velocities.
     pub(super) fn initial_jerk(&self, z: Option<&[RigidVelocity]>) -> Result<Vec<Vec<f64>>, SimError> {
         let linear = Scheme { alpha_m: 0.0, alpha_f: 0.0, gamma: 0.5, beta: 1.0 / 6.0 };
-        let (dt, grid) = (self.problem.dt, self.state.grid);
+        let dt = self.problem.dt;
         let start = self.history_arrays(|f| &f.acc);
         let jerk_over = |tau: f64| {
+            // A step from rest, stiffer than the run's: enough subintervals on the run's points.
+            let lambda = stiffness_exponent(&self.problem.model, linear.ca(tau));
+            let grid = self.state.grid.split_to(subintervals_from_rest(lambda));
             let copy =
-                self.trial_step(grid.subintervals(), self.stepper.stats.rk4_step, tau, linear, z).map_err(
-                    |e| SimError::Setup(format!("consistent start (the jerk's step {tau:.1e} s): {e}")),
-                )?;
+                self.trial_step(grid.subintervals(), grid.rk4_step(), tau, linear, z).map_err(|e| {
+                    SimError::Setup(format!("consistent start (the jerk's step {tau:.1e} s): {e}"))
+                })?;
             let acc = self.sampled(&copy, |f| &f.acc);
             Ok::<_, SimError>(
                 acc.iter()

@@ -77,14 +77,40 @@ pub const COARSE_LAMBDA_PER_RK4_STEP: f64 = 0.5;
 /// the shooting matrix grows past what a step's Newton solve costs at the shipped scenes' speed.
 pub const MAX_AUTO_SUBINTERVALS: usize = 400;
 
-/// The automatic number of subintervals: `max(4, ⌈λ/2⌉)`, at most [`MAX_AUTO_SUBINTERVALS`].
+/// The stiffness exponent per subinterval, `λ / N`, that the automatic `N` gives a run's steps,
+/// whose guesses come from the history. The shooting matrix's factorisation costs `O(N)` and
+/// the marches do not depend on `N`, so fewer subintervals are cheaper; a guess's error grows
+/// `e^{λ/N}` across one. Measured (callgrind, `gmsm run … --no-estimate`, against 2): the hub
+/// move marched shifted at `Δt = 2.5e-4` (N 14 → 10) 16 % fewer instructions, the very
+/// flexible pendulum 6 %, the four-bar, robot arm and strip pendulum within 1.5 %; at 4 the
+/// released strip pendulum's steps took 1.4 times the Newton iterations.
+pub const AUTO_LAMBDA_PER_SUBINTERVAL: f64 = 3.0;
+
+/// [`AUTO_LAMBDA_PER_SUBINTERVAL`] for a solve whose guess is the mechanism at rest (the
+/// start-up's pre-steps and jerk steps, a rotating equilibrium): with 3, the jerk's step of the
+/// flexible slider crank (crank at 150 rad/s) failed from rest.
+pub const FROM_REST_LAMBDA_PER_SUBINTERVAL: f64 = 2.0;
+
+/// The automatic number of subintervals: `max(4, ⌈λ / AUTO_LAMBDA_PER_SUBINTERVAL⌉)`, at most
+/// [`MAX_AUTO_SUBINTERVALS`].
 pub fn auto_subintervals(model: &Model, ca: f64) -> usize {
     auto_subintervals_for(stiffness_exponent(model, ca))
 }
 
 /// [`auto_subintervals`] for a known `λ`.
 pub fn auto_subintervals_for(lambda: f64) -> usize {
-    ((lambda / 2.0).ceil() as usize).clamp(4, MAX_AUTO_SUBINTERVALS)
+    subintervals_at(lambda, AUTO_LAMBDA_PER_SUBINTERVAL)
+}
+
+/// The subintervals of a solve from rest ([`FROM_REST_LAMBDA_PER_SUBINTERVAL`]) of stiffness
+/// `λ`.
+pub fn subintervals_from_rest(lambda: f64) -> usize {
+    subintervals_at(lambda, FROM_REST_LAMBDA_PER_SUBINTERVAL)
+}
+
+/// `max(4, ⌈λ / per⌉)`, at most [`MAX_AUTO_SUBINTERVALS`].
+fn subintervals_at(lambda: f64, per: f64) -> usize {
+    ((lambda / per).ceil() as usize).clamp(4, MAX_AUTO_SUBINTERVALS)
 }
 
 /// Scaled residual tolerance of a time step (see [`dynamic_newton_options`]).

@@ -17,7 +17,10 @@
 //! and polished on the finer one.
 
 use super::simulation::Simulation;
-use super::solver::{MAX_AUTO_SUBINTERVALS, auto_subintervals, stiffness_exponent, too_stiff_for};
+use super::solver::{
+    FROM_REST_LAMBDA_PER_SUBINTERVAL, MAX_AUTO_SUBINTERVALS, stiffness_exponent, subintervals_from_rest,
+    too_stiff_for,
+};
 use super::state::{LinkState, RunState};
 use super::velocities::{RigidVelocity, apply_velocities, initial_velocities, starts_moving};
 use crate::equilibrium::{failure_hint, solve_with_continuation, static_links};
@@ -151,7 +154,8 @@ impl Simulation {
         let pre = Scheme { alpha_m: 0.0, alpha_f: 0.0, gamma: 1.0, beta: 0.5 };
         let tau = self.pre_step_length(pre);
         // The pre-step's u-ODE is stiffer (c_a ∝ 1/τ²): solve it on a shooting grid of its own.
-        let n_sub = auto_subintervals(&self.problem.model, pre.ca(tau)).max(self.state.grid.subintervals());
+        let lambda = stiffness_exponent(&self.problem.model, pre.ca(tau));
+        let n_sub = subintervals_from_rest(lambda).max(self.state.grid.subintervals());
         let step = self.resolving_step(pre.ca(tau)).max(self.state.grid.rk4_step() / MAX_PRE_STEP_REFINEMENT);
         let pre_step = |this: &Self, tau: f64| {
             this.trial_step(n_sub, step, tau, pre, z)
@@ -235,13 +239,14 @@ impl Simulation {
 
     /// The pre-step's length: shorter than the first release sub-step, `Δt/2^(m+3)`, so that the
     /// start it gives is resolved, but no shorter than the u-ODE allows. Its stiffness exponent
-    /// grows as `τ^(-1/2)`, and past `λ = 2·MAX_AUTO_SUBINTERVALS` no grid resolves it (the
+    /// grows as `τ^(-1/2)`, and past `λ = FROM_REST_LAMBDA_PER_SUBINTERVAL · MAX_AUTO_SUBINTERVALS`
+    /// no grid resolves it (the
     /// Berzeri–Shabana pendulum, `EI/(ρA L⁴) = 4e-4 s⁻²`: `λ = 5900` at `τ = 2e-6 s`, a singular
     /// shooting matrix). So `τ` doubles until `λ` fits, at most to `Δt`: the accelerations are then
     /// averages over a longer first interval, still consistent with the loads at `t = 0`.
     fn pre_step_length(&self, pre: Scheme) -> f64 {
         let dt = self.problem.dt;
-        let resolvable = 2.0 * MAX_AUTO_SUBINTERVALS as f64;
+        let resolvable = FROM_REST_LAMBDA_PER_SUBINTERVAL * MAX_AUTO_SUBINTERVALS as f64;
         let mut tau = dt / f64::powi(2.0, RELEASE_SUBSTEPS as i32 + 3);
         while tau < dt && stiffness_exponent(&self.problem.model, pre.ca(tau)) > resolvable {
             tau *= 2.0;

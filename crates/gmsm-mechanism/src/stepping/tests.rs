@@ -13,13 +13,13 @@ fn a_failure_with_fewer_subintervals_than_the_automatic_choice_says_which_to_use
     let mut model = builtin::load("spin_up").unwrap();
     model.analysis.integrator = Integrator::GeneralizedAlpha { rho_inf: 0.9 };
     model.analysis.dt = 1e-4;
-    model.analysis.subintervals = Subintervals::Count(14); // λ / N = 11: kept
+    model.analysis.subintervals = Subintervals::Count(14); // λ = 155, λ / N = 11: kept
     let sim = Simulation::new(model).unwrap();
     assert_eq!(sim.stepper.stats.subintervals_raised_from, None);
     let source = CoreError::InvalidOption { field: "x", reason: "a stand-in failure".into() };
     let named = sim.classify_failure(SimError::StepFailed { t: 0.1, step: 1000, source });
     let SimError::TooFewSubintervals { subintervals, needed, .. } = &named else { panic!("{named}") };
-    assert_eq!((*subintervals, *needed), (14, 78));
+    assert_eq!((*subintervals, *needed), (14, 52)); // ⌈λ / 3⌉
     assert!(named.to_string().contains("analysis.subintervals = \"auto\""), "{named}");
 }
 
