@@ -24,8 +24,10 @@ def test_builtin_scenes_and_loading():
 def test_the_very_flexible_pendulum_reports_its_stiffness():
     s = gmsm.Scene.builtin("very_flexible_pendulum").with_params(t_end=0.002)
     res = gmsm.Simulation(s).run(progress=False)
-    # lambda = 851 at dt = 2.5e-4 (the axial exponent), N = 400, and the scene's step resolves it.
-    assert res.stats["subintervals"] == 400 and res.stats["rk4_step"] == s.step == 5e-4
+    # lambda = 851 at dt = 2.5e-4 (the axial exponent), N = ceil(lambda / 3) = 284 of 8 RK4
+    # steps each (the scene's step, 5e-4, fitted into them), which resolve it.
+    assert res.stats["subintervals"] == 284 and s.step == 5e-4
+    assert res.stats["rk4_step"] == 1 / (284 * 8)
     assert 800 < res.stats["stiffness_exponent"] < 900
     tip_y = res["tip.y"]
     t = res["t"]

@@ -86,7 +86,7 @@ def test_solver_failure_is_a_solver_error_with_the_partial_result():
 
 
 def test_too_few_subintervals_are_raised_and_reported():
-    # dt = 1e-4 on the spin-up wants N = 78; N = 5 (31 per subinterval) would converge on a
+    # dt = 1e-4 on the spin-up wants N = 52; N = 5 (31 per subinterval) would converge on a
     # wrong answer for a while, so it is raised at the start, and the stats say so.
     text = gmsm.builtin_toml("spin_up").replace(
         'integrator = { kind = "newmark", a1 = 0.5, a2 = 0.5 }',
@@ -95,7 +95,7 @@ def test_too_few_subintervals_are_raised_and_reported():
     assert "generalized_alpha" in text
     scene = gmsm.Scene.from_toml(text).with_params(dt=1e-4, subintervals=5, t_end=0.01)
     res = gmsm.Simulation(scene).run(progress=False)
-    assert res.stats["subintervals_raised_from"] == 5 and res.stats["subintervals"] == 78
+    assert res.stats["subintervals_raised_from"] == 5 and res.stats["subintervals"] == 52
     kept = gmsm.Simulation(scene.with_params(subintervals=20)).run(progress=False)
     assert kept.stats["subintervals_raised_from"] is None and kept.stats["subintervals"] == 20
 
