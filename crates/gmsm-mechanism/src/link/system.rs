@@ -3,6 +3,7 @@
 
 use gmsm_core::OdeSystem;
 
+use super::layout::grid_point;
 use super::props::LinkProps;
 use super::shifted::Prediction;
 use crate::integrator::{Field, StepCoefficients};
@@ -36,12 +37,9 @@ pub struct InertiaTerms {
 
 impl InertiaTerms {
     /// Index of the grid point at `u` (the marcher only evaluates there).
-    #[inline]
+    #[inline(always)]
     pub(super) fn index(&self, u: f64) -> usize {
-        let x = u * self.per_unit;
-        debug_assert!((x - x.round()).abs() < 1e-6, "u = {u} is off the history grid");
-        // Truncation of x + ½ rounds (u ≥ 0); `f64::round` is a library call on baseline x86-64.
-        ((x + 0.5).max(0.0) as usize).min(self.rx.len().saturating_sub(1))
+        grid_point(u, self.per_unit, self.rx.len())
     }
 }
 
