@@ -24,7 +24,7 @@ fn march(model: &Model) -> String {
         (SpaceMarch::Plain, _) => format!("plain ({at})"),
         (SpaceMarch::Shifted { .. }, None) if lambda == 0.0 => "plain: every link is rigid".into(),
         (SpaceMarch::Shifted { .. }, None) => format!(
-            "shifted asked, plain run: the integrator leaves its highest modes undamped (shifted needs generalized-alpha with rho_inf <= 0.95 or Newmark with a1 >= 0.526; {at})"
+            "plain: the integrator leaves its highest modes undamped (shifted needs generalized-alpha with rho_inf <= 0.95 or Newmark with a1 >= 0.526; {at})"
         ),
         (SpaceMarch::Shifted { max_lambda_step }, Some(largest)) => {
             let verdict = if a.step <= largest { "shifted" } else { "plain, the step is too coarse" };

@@ -176,7 +176,7 @@ class Result:
         it was too few), ``stiffness_exponent`` (lambda of a time step's u-ODE) and ``rk4_step``
         (h in u; keep lambda h <= 0.3 on soft links), ``recoveries`` (failed steps redone) and
         ``refinements`` (of those, with more subintervals), ``shifted_steps`` (steps marched in
-        the deviation from the predicted shape, ``analysis.march = "shifted"``); with an error estimate also
+        the deviation from the predicted shape, ``analysis.march = "shifted"``, the default); with an error estimate also
         ``error_estimate``, the object a run's JSON output carries by that name: ``columns``
         (per column ``space_max``, ``space_end``, ``time_max``, ``time_end``, and for
         extrapolated values their own ``extrapolated_max``, ``extrapolated_end``), ``notes``,

@@ -186,7 +186,8 @@ fn check_shows_what_a_hold_replaces_and_a_static_scene_refuses_time_settings() {
 }
 
 /// `gmsm check` says how a dynamic scene is marched, with `λ` at its `dt` and the largest step
-/// the shifted march takes; an undamped integrator's scene is run plain, and says why.
+/// the shifted march (the default) takes; an undamped integrator's scene is run plain, and says
+/// why.
 #[test]
 fn check_says_how_the_steps_are_marched() {
     let says = |scene: &str, set: &[&str]| {
@@ -197,13 +198,14 @@ fn check_says_how_the_steps_are_marched() {
         let s = String::from_utf8_lossy(&out.stdout).into_owned();
         s.lines().find(|l| l.trim_start().starts_with("march:")).unwrap_or_else(|| panic!("{s}")).to_string()
     };
-    assert!(says("hub_strip_move", &[]).contains("plain (λ = 9.2"), "{}", says("hub_strip_move", &[]));
-    let shifted = says("hub_strip_move", &["analysis.march=shifted"]);
+    let plain = says("hub_strip_move", &["analysis.march=plain"]);
+    assert!(plain.contains("plain (λ = 9.2"), "{plain}");
+    let shifted = says("hub_strip_move", &[]);
     assert!(shifted.contains("shifted (") && shifted.contains("at most d = 0.038"), "{shifted}");
-    let coarse = says("hub_strip_move", &["analysis.march=shifted", "analysis.step=0.05"]);
+    let coarse = says("hub_strip_move", &["analysis.step=0.05"]);
     assert!(coarse.contains("plain, the step is too coarse"), "{coarse}");
-    let undamped = says("spin_up", &["analysis.march=shifted"]);
-    assert!(undamped.contains("plain run: the integrator leaves its highest modes undamped"), "{undamped}");
+    let undamped = says("spin_up", &[]);
+    assert!(undamped.contains("plain: the integrator leaves its highest modes undamped"), "{undamped}");
 }
 
 #[test]

@@ -79,19 +79,22 @@ fn a_failed_companion_still_estimates_the_span_it_covered() {
 }
 
 /// A run whose space error exceeds its time error says so, with the step that would bring it
-/// to half: the hub move at dt = 5e-4, 0-1.5 s, with the step 0.005 given (the tip 3.7e-6 m in
-/// space against 7.4e-7 in time); the suggested step, or none given (it then follows dt),
-/// leaves no such note.
+/// to half: the hub move marched plain at dt = 5e-4, 0-1.5 s, with the step 0.005 given (the
+/// tip 3.7e-6 m in space against 7.4e-7 in time); the suggested step, or none given (it then
+/// follows dt), leaves no such note, and nor does the shifted march (the default) at 0.005.
 #[test]
 fn a_space_error_larger_than_the_time_error_gets_a_note() {
-    let notes = |step: Option<f64>| {
+    use gmsm_mechanism::model::SpaceMarch;
+    let notes_marched = |step: Option<f64>, march: SpaceMarch| {
         let mut m = scene("robot_arm_payload_move", None, Some(1.5));
+        m.analysis.march = march;
         let o = gmsm_mechanism::model::Overrides { dt: Some(5e-4), step, ..Default::default() };
         gmsm_mechanism::scene::apply_overrides(&mut m, &o, "test").unwrap();
         let (res, est) = run_with_error_estimate(&mut Simulation::new(m).unwrap(), None, |_, _| {});
         res.unwrap();
         est.unwrap().notes.into_iter().filter(|n| n.contains("space error exceeds")).collect::<Vec<_>>()
     };
+    let notes = |step: Option<f64>| notes_marched(step, SpaceMarch::Plain);
     let given = notes(Some(0.005));
     eprintln!("{given:?}");
     assert_eq!(given.len(), 1, "{given:?}");
@@ -99,4 +102,5 @@ fn a_space_error_larger_than_the_time_error_gets_a_note() {
         given[0].split("analysis.step = ").nth(1).unwrap().split(' ').next().unwrap().parse().unwrap();
     assert!(suggested < 0.004, "{suggested}");
     assert!(notes(Some(suggested)).is_empty() && notes(None).is_empty());
+    assert!(notes_marched(Some(0.005), SpaceMarch::shifted()).is_empty());
 }

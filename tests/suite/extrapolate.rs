@@ -115,8 +115,12 @@ fn at_n(model: &Model, dt: f64, d: f64, n: usize) -> Model {
 #[test]
 fn the_four_bar_extrapolated_in_space_keeps_its_time_error_and_a_remainder_of_higher_order() {
     // The released four-bar, whose time error is past the range where extrapolating it holds
-    // (docs/benchmarks.md): `extrapolate = "space"` takes out the space error alone.
-    let model = scene("four_bar", None, Some(0.5));
+    // (docs/benchmarks.md): `extrapolate = "space"` takes out the space error alone. Marched
+    // plain, whose space error is a series in d⁴: shifted (the default), the run's space error
+    // also fell as d^4.2 (5.8e-6, 3.2e-7 m), but what the extrapolation left did not (9.1e-9,
+    // 5.6e-8 m), although its estimate held.
+    let mut model = scene("four_bar", None, Some(0.5));
+    model.analysis.march = gmsm_mechanism::model::SpaceMarch::Plain;
     let dt = 0.000625;
     // At the same dt and a far finer d the runs differ by their space errors alone (the time
     // error is the same run for run).

@@ -4,7 +4,7 @@ use crate::common;
 
 use common::{col, run, scene};
 use gmsm_mechanism::error::SimError;
-use gmsm_mechanism::model::{Integrator, Subintervals};
+use gmsm_mechanism::model::{Integrator, SpaceMarch, Subintervals};
 use gmsm_mechanism::stepping::Simulation;
 
 /// Mean period from the downward zero crossings of `v`.
@@ -113,10 +113,12 @@ fn the_release_at_a_fine_step_on_automatic_subintervals_keeps_its_grid_and_energ
 /// sub-steps converge without a recovery; at d = 0.001 (33 subintervals of 31 steps) one still
 /// recovers, and the run goes on with N = 93 of 11 steps, the scene's 1023. (33 was the
 /// automatic `⌈λ/2⌉`; the automatic 22 of `⌈λ/3⌉` converges without a recovery, in up to 14
-/// iterations, so the case gives its 33.)
+/// iterations, so the case gives its 33. Marched plain: shifted, the sub-steps converge without
+/// a recovery, in up to 7 iterations.)
 #[test]
 fn a_recovery_in_the_release_still_hands_the_run_the_scenes_rk4_steps() {
     let mut model = scene("four_bar", Some(7.8125e-5), Some(0.002));
+    model.analysis.march = SpaceMarch::Plain;
     model.analysis.subintervals = Subintervals::Count(33);
     model.analysis.step = 0.001;
     model.analysis.integrator = Integrator::GeneralizedAlpha { rho_inf: 0.9 };
@@ -131,7 +133,7 @@ fn a_recovery_in_the_release_still_hands_the_run_the_scenes_rk4_steps() {
 }
 
 /// The released four-bar over its first 0.02 s at dt = 3.125e-4 on RK4 steps d = 0.005 and
-/// 0.0025 against d = 3.125e-4. The start's short steps (the pre-step Δt/512 that gives the
+/// 0.0025 against d = 3.125e-4, marched plain and shifted. The start's short steps (the pre-step Δt/512 that gives the
 /// initial accelerations, the release sub-steps from Δt/32) are solved on grids that resolve
 /// them as the run's grid resolves Δt, so the start adds nothing to the space error. When they
 /// ran on the run's grid, d = 0.0025 was off by 5.7e-5 m after 0.01 s, and at d ≤ 0.00125 the
@@ -139,28 +141,34 @@ fn a_recovery_in_the_release_still_hands_the_run_the_scenes_rk4_steps() {
 /// then differed by 8.2e-8 m between the two sides of d = 0.002).
 #[test]
 fn the_released_start_is_resolved_as_finely_as_the_run() {
-    let at = |d: f64| {
+    let at = |d: f64, march: SpaceMarch| {
         let mut model = scene("four_bar", Some(3.125e-4), Some(0.02));
         model.analysis.step = d;
         model.analysis.integrator = Integrator::GeneralizedAlpha { rho_inf: 0.9 };
+        model.analysis.march = march;
         let r = run(model);
         (col(&r, "J3.dx"), col(&r, "B.dx"))
     };
-    let (j_ref, b_ref) = at(3.125e-4);
-    let apart: Vec<f64> = [0.005, 0.0025]
-        .into_iter()
-        .map(|d| {
-            let (j, b) = at(d);
-            let first = (j[1] - j_ref[1]).abs();
-            let apart = b.iter().zip(&b_ref).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
-            eprintln!("d = {d}: J3 after the first step {first:.1e} m from d = 3.125e-4, B over 0.02 s {apart:.1e} m");
-            assert!(first < 1e-10, "{first}");
-            apart
-        })
-        .collect();
-    // The run's own space error, falling as d^4: 1.1e-7 and 6.3e-9 m measured.
-    assert!(apart[0] < 3e-7 && apart[1] < 2e-8, "{apart:?}");
-    assert!(apart[0] / apart[1] > 8.0, "{apart:?}");
+    for march in [SpaceMarch::Plain, SpaceMarch::shifted()] {
+        let (j_ref, b_ref) = at(3.125e-4, march);
+        let apart: Vec<f64> = [0.005, 0.0025]
+            .into_iter()
+            .map(|d| {
+                let (j, b) = at(d, march);
+                let first = (j[1] - j_ref[1]).abs();
+                let apart = b.iter().zip(&b_ref).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+                eprintln!("{march:?}, d = {d}: J3 after the first step {first:.1e} m from d = 3.125e-4, B over 0.02 s {apart:.1e} m");
+                // The start adds nothing: after the first step a hundredth of the run's own
+                // error (measured 2e-4 of it plain, 2e-3 shifted at d = 0.005).
+                assert!(first < 1e-2 * apart, "{first} of {apart}");
+                apart
+            })
+            .collect();
+        // The run's own space error, falling as d^4: 7.6e-8 and 5.3e-9 m measured plain, 5.5e-8
+        // and 2.4e-9 shifted.
+        assert!(apart[0] < 3e-7 && apart[1] < 2e-8, "{apart:?}");
+        assert!(apart[0] / apart[1] > 8.0, "{apart:?}");
+    }
 }
 
 /// While the released start runs on its finer grid, the simulation shows the scene's: the

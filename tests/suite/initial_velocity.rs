@@ -45,8 +45,14 @@ fn a_crank_at_constant_speed_starts_with_the_velocities_its_joints_imply_and_bal
     assert!(balance < 2e-4, "energy balance {balance}");
     assert!(departure < 3e-4, "energy departure {departure}");
     assert!(speed < 1e-9);
-    // Second order: a quarter of it at half the step.
-    let r = common::run(common::scene("flexible_slider_crank", Some(5e-5), None));
+    // Second order: a quarter of it at half the step, which moves the RK4 step along as `--dt`
+    // does (the scene gives none). Kept at the one for dt = 1e-4, the step is past the shifted
+    // march's limit at 5e-5 and the run marches plain on it, with a space error that fell short
+    // of the quarter (departure 8.4e-5).
+    let mut half = common::scene("flexible_slider_crank", None, None);
+    let o = gmsm_mechanism::model::Overrides { dt: Some(5e-5), ..Default::default() };
+    gmsm_mechanism::scene::apply_overrides(&mut half, &o, "test").unwrap();
+    let r = common::run(half);
     let total = common::col(&r, "energy.total");
     let finer = total.iter().map(|e| (e - total[0]).abs()).fold(0.0, f64::max) / input;
     eprintln!("at dt = 5e-5: the largest departure {finer:.2e}");

@@ -201,12 +201,15 @@ fn small_point_loads_deflect_a_cantilever_as_the_linear_closed_forms() {
 #[test]
 fn a_point_load_in_a_dynamic_run_matches_the_welded_pair() {
     let p = 0.5 * EI / (L * L);
-    let kind = "t_end = 0.05\ndt = 0.0005\nsubintervals = 10";
     let run = |text: &str| common::run(gmsm_mechanism::scene::from_toml(text, "<point>").unwrap());
     // The two grids differ (the pair's links are 0.15 and 0.35 m on the same step in u), so
-    // the runs are apart by the space error: measured 1.4e-8 m at step 0.002, 8.6e-10 at
-    // 0.001 and 6.5e-11 at 0.0005, falling as d^4.
-    let apart_at = |step: &str| {
+    // the runs are apart by the space error: measured marched plain 1.4e-8 m at step 0.002,
+    // 8.6e-10 at 0.001 and 6.5e-11 at 0.0005, falling as d^4; shifted (the default) 2.8e-8 and
+    // 2.2e-9: these short steel links have λ d = 0.04, where the shifted march gains nothing
+    // and measures up to twice the plain one's space error (docs/guides/accuracy.md).
+    let apart_at = |step: &str, march: &str| {
+        let kind = format!("t_end = 0.05\ndt = 0.0005\nsubintervals = 10\nmarch = \"{march}\"");
+        let kind = kind.as_str();
         let on = |text: String| text.replace("step = 0.002", &format!("step = {step}"));
         let one = run(&on(one_link(kind, 0.3, [0.0, -p], 0.0)));
         let two = run(&on(two_links(kind, 0.3, [0.0, -p], 0.0)));
@@ -216,15 +219,18 @@ fn a_point_load_in_a_dynamic_run_matches_the_welded_pair() {
         let (e1, e2) = (common::col(&one, "energy.total"), common::col(&two, "energy.total"));
         let drift = |e: &[f64]| e.iter().fold(0.0f64, |m, v| m.max((v - e[0]).abs()));
         eprintln!(
-            "dynamic, step {step}: tip y apart {apart:.1e} m of a {swing:.3e} m swing; energy total drift {:.1e} J (pair {:.1e} J)",
+            "dynamic, {march}, step {step}: tip y apart {apart:.1e} m of a {swing:.3e} m swing; energy total drift {:.1e} J (pair {:.1e} J)",
             drift(&e1),
             drift(&e2)
         );
         (apart, swing)
     };
-    let ((coarse, swing), (fine, _)) = (apart_at("0.002"), apart_at("0.001"));
+    let ((coarse, swing), (fine, _)) = (apart_at("0.002", "plain"), apart_at("0.001", "plain"));
     assert!(coarse < 1e-6 * swing && fine < 1e-7 * swing, "{coarse} {fine}");
     assert!(coarse / fine > 8.0, "apart by the space error, falling as d^4: {coarse} -> {fine}");
+    let ((s_coarse, _), (s_fine, _)) = (apart_at("0.002", "shifted"), apart_at("0.001", "shifted"));
+    assert!(s_coarse < 3.0 * coarse && s_fine < 3.0 * fine, "shifted {s_coarse} {s_fine}");
+    assert!(s_coarse / s_fine > 8.0, "shifted, falling as d^4: {s_coarse} -> {s_fine}");
 }
 
 #[test]

@@ -125,15 +125,17 @@ fn after_a_rest_to_rest_move_the_held_arm_vibrates_at_the_clamped_tip_mass_frequ
     assert!((period / exact - 1.0).abs() < 2e-3, "period {period} vs {exact}");
 }
 
-/// The hub move over 0-0.4 s, its scene giving no `analysis.step`: with the step following
-/// `dt` (the CLI's `--dt`, an override), each halving of `dt` cuts the tip's error about
-/// fourfold; at the fixed step 0.005 the halving from 1e-3 to 5e-4 made it larger, the space
-/// error (growing as d⁴/Δt²) taking over. The reference: the runs at 5e-4 and 2.5e-4 with the
-/// step following, Richardson-extrapolated (both errors then fall as Δt²).
+/// The hub move over 0-0.4 s, its scene giving no `analysis.step`, marched plain: with the step
+/// following `dt` (the CLI's `--dt`, an override), each halving of `dt` cuts the tip's error
+/// about fourfold; at the fixed step 0.005 the halving from 1e-3 to 5e-4 made it larger, the
+/// space error (growing as d⁴/Δt²) taking over. The reference: the runs at 5e-4 and 2.5e-4 with
+/// the step following, Richardson-extrapolated (both errors then fall as Δt²). Marched shifted
+/// (the default), whose space error does not grow so, the fixed step's error falls with `dt`.
 #[test]
 fn a_smaller_dt_is_more_accurate_when_the_step_follows_it() {
-    let run = |dt: f64, step: Option<f64>| {
+    let run_marched = |dt: f64, step: Option<f64>, march: gmsm_mechanism::model::SpaceMarch| {
         let mut m = common::scene("robot_arm_payload_move", None, Some(0.4));
+        m.analysis.march = march;
         let o = gmsm_mechanism::model::Overrides { dt: Some(dt), step, ..Default::default() };
         gmsm_mechanism::scene::apply_overrides(&mut m, &o, "test").unwrap();
         let r = common::run(m);
@@ -141,6 +143,7 @@ fn a_smaller_dt_is_more_accurate_when_the_step_follows_it() {
         let y = common::col(&r, "tip.y_local");
         (t, y)
     };
+    let run = |dt: f64, step: Option<f64>| run_marched(dt, step, gmsm_mechanism::model::SpaceMarch::Plain);
     let (t_ref, coarse) = run(5e-4, None);
     let (_, fine) = run(2.5e-4, None);
     let reference: Vec<f64> =
@@ -156,4 +159,11 @@ fn a_smaller_dt_is_more_accurate_when_the_step_follows_it() {
     );
     assert!(following[0] > 3.0 * following[1] && following[1] > 3.0 * following[2], "{following:?}");
     assert!(fixed[1] > fixed[0], "the fixed step's error grew as dt halved: {fixed:?}");
+    let shifted: Vec<f64> = [1e-3, 5e-4]
+        .iter()
+        .map(|&dt| error(run_marched(dt, Some(0.005), gmsm_mechanism::model::SpaceMarch::shifted())))
+        .collect();
+    eprintln!("shifted, at the fixed step 0.005, dt = 1e-3, 5e-4: {shifted:?}");
+    // Measured 4.4e-7 and 1.7e-7 (plain: 3.7e-7 and 4.6e-7).
+    assert!(shifted[1] < 0.5 * shifted[0], "shifted, the fixed step's error falls with dt: {shifted:?}");
 }

@@ -50,11 +50,11 @@ pub enum Subintervals {
     Auto,
 }
 
-/// How a time step's link ODE is marched in `u` (`analysis.march`).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+/// How a time step's link ODE is marched in `u` (`analysis.march`; [`SpaceMarch::default_for`]
+/// when a scene gives none).
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum SpaceMarch {
     /// RK4 on the state itself, the paper's march (`"plain"`).
-    #[default]
     Plain,
     /// RK4 on the deviation of `(x, y, ψ, ψ')` from the shape the history predicts
     /// (`"shifted"`, crate::link's `shifted.rs`): a space error proportional to the step's
@@ -95,6 +95,13 @@ impl SpaceMarch {
     /// The shifted march of a run.
     pub fn shifted() -> Self {
         SpaceMarch::Shifted { max_lambda_step: SHIFTED_MAX_LAMBDA_STEP }
+    }
+
+    /// The march of a scene that names none: shifted for a dynamic one (it falls back to plain,
+    /// link by link and step by step, where it is not stable), plain for a static one, which
+    /// has no history to predict a shape from.
+    pub fn default_for(dynamic: bool) -> Self {
+        if dynamic { SpaceMarch::shifted() } else { SpaceMarch::Plain }
     }
 
     /// The largest `λ d` at which a step is marched shifted; 0 for the plain march.

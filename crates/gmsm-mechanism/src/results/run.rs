@@ -42,8 +42,9 @@ pub struct RunStats {
     pub stiffness_exponent: f64,
     /// The RK4 step `h` in `u` at the start (`d`, or a subinterval when shorter).
     pub rk4_step: f64,
-    /// Time steps in which a link was marched shifted (`analysis.march = "shifted"`: where the
-    /// integrator damps its highest modes and `λ d` is within the limit).
+    /// Time steps in which a link was marched shifted (`analysis.march = "shifted"`, the
+    /// default: where the integrator damps its highest modes and `λ d` is within the limit); a
+    /// step taken in sub-steps (a release, a recovery) counts once, as in `steps`.
     #[serde(default)]
     pub shifted_steps: usize,
 }

@@ -72,7 +72,7 @@ impl Validator<'_> {
         let tolerance = self.tolerance(a, dynamic)?;
         let extrapolate = self.extrapolation(a.extrapolate.as_ref(), dynamic)?;
         let march = match a.march.as_deref() {
-            None => SpaceMarch::default(),
+            None => SpaceMarch::default_for(dynamic),
             Some("plain") => SpaceMarch::Plain,
             Some("shifted") => SpaceMarch::shifted(),
             Some(other) => {

@@ -611,11 +611,15 @@ fn values_that_look_like_unit_mistakes_warn_and_name_the_field_and_the_likely_in
 }
 
 /// A dynamic scene that gives no `step` has one that follows `dt`, here and under an override
-/// of `dt`; a step given by the scene or the override stays as given.
+/// of `dt`; a step given by the scene or the override stays as given. Marched plain: the
+/// shifted march's rule is the next test's.
 #[test]
 fn the_step_follows_dt_when_no_step_is_given() {
     use crate::model::{DEFAULT_STEP, Overrides, STEP_PER_LINK_TIME};
-    let arm = from_toml(builtin::text("robot_arm_payload_move").unwrap(), "<arm>").unwrap();
+    let text = builtin::text("robot_arm_payload_move")
+        .unwrap()
+        .replace("[analysis]", "[analysis]\nmarch = \"plain\"");
+    let arm = from_toml(&text, "<arm>").unwrap();
     // Aluminium 1 m x 50 x 3 mm: EI = 7.875 N m², rho A = 0.405 kg/m.
     let omega = (7.875f64 / 0.405).sqrt();
     let follows = arm.analysis.step_follows_dt.expect("the scene gives no step");
@@ -636,16 +640,16 @@ fn the_step_follows_dt_when_no_step_is_given() {
     assert_eq!(with(&four_bar, 1e-4, None).step, four_bar.analysis.step);
 }
 
-/// Marched shifted, a scene's step follows `dt` at `λ d = 0.85 · 0.354 ≈ 0.3` (λ of the
-/// fastest-bending link at `dt`), at most 0.02; with an undamped integrator (marched plain) it
-/// is the plain rule's.
+/// Marched shifted (the default), a scene's step follows `dt` at `λ d = 0.85 · 0.354 ≈ 0.3`
+/// (λ of the fastest-bending link at `dt`), at most 0.02; with an undamped integrator (marched
+/// plain) it is the plain rule's.
 #[test]
 fn a_shifted_runs_step_follows_its_bending_exponent() {
     use crate::integrator::Scheme;
     use crate::model::{Overrides, SHIFTED_MAX_LAMBDA_STEP, SHIFTED_STEP_SHARE, STEP_PER_LINK_TIME};
-    let text =
-        builtin::text("hub_strip_move").unwrap().replace("[analysis]", "[analysis]\nmarch = \"shifted\"");
-    let hub = from_toml(&text, "<hub>").unwrap();
+    let text = builtin::text("hub_strip_move").unwrap();
+    let hub = from_toml(text, "<hub>").unwrap();
+    assert_eq!(hub.analysis.march, crate::model::SpaceMarch::shifted(), "the default");
     let omega = hub.analysis.step_follows_dt.expect("the scene gives no step");
     let at = |m: &crate::model::Model, dt: f64| {
         let mut m = m.clone();

@@ -158,6 +158,7 @@ impl Simulation {
         self.check_inputs_at(self.state.t + self.problem.dt)?;
         let (dt, scheme) = (self.problem.dt, self.problem.scheme);
         let (t0, step0, steps0) = (self.state.t, self.state.step, self.stepper.stats.steps);
+        let shifted0 = self.stepper.stats.shifted_steps;
         let result = if self.state.step == 0 && !self.problem.model.holds.is_empty() {
             self.release(dt, scheme)
         } else {
@@ -167,6 +168,8 @@ impl Simulation {
             // Sub-steps (release, recovery) make one recorded step, ending exactly on the grid.
             self.state.step = step0 + 1;
             self.stepper.stats.steps = steps0 + 1;
+            let shifted = self.stepper.stats.shifted_steps > shifted0;
+            self.stepper.stats.shifted_steps = shifted0 + usize::from(shifted);
             self.state.t = t0 + dt;
         }
         match result {
