@@ -80,8 +80,11 @@ def gmsm_run(binary, scene, column, dt, d, n, extrapolated, t_end, out):
     args = [binary, "run", scene, "-q", "-o", out, "--set", f"analysis.t_end={t_end}",
             "--set", f"analysis.dt={dt}", "--set", f"analysis.step={d}", "--set", f"analysis.subintervals={n}",
             "--set", 'analysis.integrator={kind="generalized_alpha",rho_inf=0.9}']
-    args += {P: ["--no-estimate"], X: ["--set", "analysis.extrapolate=true"],
-             S: ["--set", 'analysis.extrapolate="space"'],
+    # The march is named in every mode: the shifted march is the default since 2026-12-25, and
+    # the rows before it (plain, extrapolated) were measured marched plain.
+    plain = ["--set", 'analysis.march="plain"']
+    args += {P: ["--no-estimate"] + plain, X: ["--set", "analysis.extrapolate=true"] + plain,
+             S: ["--set", 'analysis.extrapolate="space"'] + plain,
              SH: ["--no-estimate", "--set", 'analysis.march="shifted"']}[extrapolated]
     subprocess.run(args, check=True, capture_output=True)
     r = json.loads(pathlib.Path(out).read_text())

@@ -193,8 +193,10 @@ def test_extrapolated_values_are_closer_to_a_fine_run_than_the_run_itself():
 
 
 def test_values_extrapolated_in_space_only_lose_their_space_error():
-    # The released four-bar, whose time error extrapolation cannot take out (docs/benchmarks.md).
-    base = gmsm.Scene.builtin("four_bar").with_values({"analysis.t_end": 0.2, "analysis.dt": 0.000625, "analysis.step": 0.01})
+    # The released four-bar, whose time error extrapolation cannot take out (docs/benchmarks.md),
+    # marched plain, whose space error is a series in d^4 (tests/suite/extrapolate.rs).
+    values = {"analysis.t_end": 0.2, "analysis.dt": 0.000625, "analysis.step": 0.01, "analysis.march": "plain"}
+    base = gmsm.Scene.builtin("four_bar").with_values(values)
     plain = gmsm.Simulation(base).run(progress=False, estimate_error=False)
     x = gmsm.Simulation(base.with_values({"analysis.extrapolate": "space"})).run(progress=False)
     assert x.stats["error_estimate"]["extrapolated"] and x.stats["error_estimate"]["extrapolation"] == "space" and len(x["t"]) == len(plain["t"])

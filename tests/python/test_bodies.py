@@ -8,7 +8,11 @@ import gmsm
 
 
 def test_the_robot_arm_with_hub_inertia_and_a_payload_balances_its_energy():
-    res = gmsm.Simulation(gmsm.Scene.builtin("robot_arm_payload").with_params(t_end=1.5)).run(progress=False)
+    # At a step that resolves the strain energy: the default step of the shifted march, 0.0185
+    # at the scene's dt, leaves a space error of 2.5e-5 of the input work in the balance (its
+    # estimate says 9.3e-7 J), 5.2e-7 at 0.005 (plain at its default 0.0049: 9.2e-7).
+    scene = gmsm.Scene.builtin("robot_arm_payload").with_params(t_end=1.5, step=0.005)
+    res = gmsm.Simulation(scene).run(progress=False)
     e = res.energy
     work = np.abs(e["input_work"]).max()
     assert work > 0.01
