@@ -77,8 +77,10 @@ def gmsm_run(binary, scene, column, dt, d, n, extrapolated, t_end, out):
     companions on a second thread) the wall time until the companions are done, and the run's
     plus the companions'."""
     n = f'"{n}"' if n == "auto" else n
+    # d = "default": the scene gives none, and the run takes the step its march's rule gives.
+    step = [] if d == "default" else ["--set", f"analysis.step={d}"]
     args = [binary, "run", scene, "-q", "-o", out, "--set", f"analysis.t_end={t_end}",
-            "--set", f"analysis.dt={dt}", "--set", f"analysis.step={d}", "--set", f"analysis.subintervals={n}",
+            "--set", f"analysis.dt={dt}"] + step + ["--set", f"analysis.subintervals={n}",
             "--set", 'analysis.integrator={kind="generalized_alpha",rho_inf=0.9}']
     # The march is named in every mode: the shifted march is the default since 2026-12-25, and
     # the rows before it (plain, extrapolated) were measured marched plain.
@@ -88,13 +90,17 @@ def gmsm_run(binary, scene, column, dt, d, n, extrapolated, t_end, out):
              SH: ["--no-estimate", "--set", 'analysis.march="shifted"']}[extrapolated]
     subprocess.run(args, check=True, capture_output=True)
     r = json.loads(pathlib.Path(out).read_text())
-    wall = one_core = r["stats"]["wall_time"]
+    stats = r["stats"]
+    if extrapolated == SH and stats["shifted_steps"] < stats["steps"]:
+        # Past the shifted march's largest step (gmsm check prints it) a step is marched plain.
+        raise RuntimeError(f"{scene} dt {dt} d {d}: {stats['steps'] - stats['shifted_steps']} steps marched plain")
+    wall = one_core = stats["wall_time"]
     if extrapolated in (X, S):
         e = r["error_estimate"]
         if not e["extrapolated"]:
             raise RuntimeError(f"{scene} dt {dt} d {d}: not extrapolated: {e['notes']}")
         wall, one_core = e["wall_time"], one_core + e["companions_wall_time"]
-    return np.array(r["data"]["t"]), np.array(r["data"][column]), wall, one_core
+    return np.array(r["data"]["t"]), np.array(r["data"][column]), wall, one_core, stats["rk4_step"]
 
 
 # ---------------------------------------------------------------------------------------------
@@ -312,7 +318,7 @@ def exudyn_four_bar(elements, dt, t_end, push=0.11, load_steps=10):
 # settings: (dt, d, N, extrapolated); its references are extrapolated runs.
 
 P, X, S = False, True, "space"  # plain, extrapolated, extrapolated in space only
-SH = "shifted"  # plain, marched in the deviation from the predicted shape (analysis.march)
+SH = "shifted"  # no extrapolation, marched in the deviation from the predicted shape (analysis.march)
 LABELS = {P: "gmsm", X: "gmsm, extrapolated", S: "gmsm, extrapolated in space", SH: "gmsm, shifted march"}
 CASES = {
     "spin_up": dict(
@@ -373,7 +379,8 @@ CASES = {
               (0.002, 0.01, "auto", X), (0.001, 0.01, "auto", X), (0.0005, 0.005, "auto", X),
               (0.001, 0.01, "auto", S), (0.0005, 0.005, "auto", S), (0.00025, 0.004, "auto", S),
               # Shifted at lambda d <= 0.35 (gmsm check prints the largest step).
-              (0.0005, 0.01, "auto", SH), (0.00025, 0.007, "auto", SH), (0.000125, 0.005, "auto", SH)],
+              (0.001, "default", "auto", SH), (0.0005, "default", "auto", SH),
+              (0.00025, "default", "auto", SH), (0.000125, "default", "auto", SH)],
         # A plain reference: extrapolated in space at dt = 3.125e-5, d = 0.00125 it was 8.5e-5
         # off (its space error, growing as d^4/dt^2, was 1.2e-4 there: past what 2d extrapolates).
         # This one is 2.3e-6 from d = 0.00125 at its dt; its time error is about 1e-5 (the
@@ -388,8 +395,8 @@ CASES = {
         gmsm=[(0.004, 0.02, "auto", P), (0.002, 0.01, "auto", P), (0.001, 0.01, "auto", P), (0.0005, 0.005, "auto", P),
               (0.00025, 0.005, "auto", P), (0.000125, 0.0025, "auto", P),
               (0.004, 0.02, "auto", X), (0.002, 0.01, "auto", X), (0.001, 0.01, "auto", X), (0.0005, 0.005, "auto", X),
-              (0.001, 0.02, "auto", SH), (0.0005, 0.0175, "auto", SH), (0.00025, 0.01, "auto", SH),
-              (0.000125, 0.007, "auto", SH)],
+              (0.001, "default", "auto", SH), (0.0005, "default", "auto", SH),
+              (0.00025, "default", "auto", SH), (0.000125, "default", "auto", SH)],
         gmsm_ref=(0.00003125, 0.00125, "auto", X),
         exudyn=exudyn_hub_strip,
         exudyn_points=[(4, 0.002), (8, 0.001), (8, 0.0005), (16, 0.00025), (16, 0.000125)],
@@ -420,16 +427,16 @@ def equal_error_time(error, curve):
 def compare(name, case, binary, repeat, tmp):
     out = os.path.join(tmp, "run.json")
     col, t_end = case["column"], case["t_end"]
-    t_g, v_g, _, _ = gmsm_run(binary, name, col, *case["gmsm_ref"], t_end, out)
+    t_g, v_g, _, _, _ = gmsm_run(binary, name, col, *case["gmsm_ref"], t_end, out)
     t_e, v_e, _ = case["exudyn"](*case["exudyn_ref"], t_end)
-    gm = {p: [math.inf, None, math.inf] for p in case["gmsm"]}
+    gm = {p: [math.inf, None, math.inf, None] for p in case["gmsm"]}
     ex = {p: [math.inf, None] for p in case["exudyn_points"]}
     for _ in range(repeat):
         for k in range(max(len(gm), len(ex))):
             if k < len(case["gmsm"]):
                 p = case["gmsm"][k]
-                t, v, w, one = gmsm_run(binary, name, col, *p, t_end, out)
-                gm[p] = [min(gm[p][0], w), max_error(t, v, t_g, v_g), min(gm[p][2], one)]
+                t, v, w, one, h = gmsm_run(binary, name, col, *p, t_end, out)
+                gm[p] = [min(gm[p][0], w), max_error(t, v, t_g, v_g), min(gm[p][2], one), h]
             if k < len(case["exudyn_points"]):
                 p = case["exudyn_points"][k]
                 t, v, w = case["exudyn"](*p, t_end)
@@ -449,7 +456,8 @@ def report(name, case, gm, ex, apart):
              "| code | settings | max error | wall [s] | on one core [s] | Exudyn at equal error [s] | gmsm / Exudyn, wall | on one core |",
              "|---|---|---|---|---|---|---|---|"]
     curve = [(e, w) for w, e in ex.values()]
-    for (dt, d, n, x), (w, e, one) in gm.items():
+    for (dt, d, n, x), (w, e, one, h) in gm.items():
+        d = f"{d}" if d != "default" else f"default, {h:.4f}"
         other = equal_error_time(e, curve)
         ratio = f"{w / other:.2f} | {one / other:.2f}" if other else "outside Exudyn's range |"
         at = f"{other:.3f}" if other else ""

@@ -26,7 +26,7 @@ pub fn run_scene(model: Model, csv: &str) -> Result<RunResult, Box<dyn std::erro
         Ok(r) => r.clone(),
         Err(f) => f.partial.clone(),
     };
-    print!("{}", summary(&name, sim.dt(), sim.t(), &res, sim.model().analysis.march));
+    print!("{}", summary(&name, sim.dt(), sim.t(), &res, sim.model()));
     write_run(&res, csv, None, None)?;
     println!("  wrote {csv}");
     match outcome {

@@ -471,7 +471,7 @@ fn run_dynamic(model: Model, mut out: RunOutput, options: RunOptions) -> Result<
     };
     let t = res.rows.last().map_or(0.0, |r| r[0]);
     if !quiet {
-        say!("{}", gmsm::summary(&name, dt, t, &res, sim.model().analysis.march));
+        say!("{}", gmsm::summary(&name, dt, t, &res, sim.model()));
         if let Some(e) = &errors {
             say!("{}", gmsm::error_summary(e));
         }

@@ -6,7 +6,7 @@ use std::fmt::Write as _;
 use gmsm_mechanism::model::{Extrapolation, Model, SpaceMarch};
 use gmsm_mechanism::results::{ErrorEstimate, ModesResult, PathResult, PointKind, RunResult, StaticResult};
 use gmsm_mechanism::stepping::{
-    COARSE_LAMBDA_PER_RK4_STEP, MAX_LAMBDA_PER_RK4_STEP, MAX_LAMBDA_PER_SUBINTERVAL,
+    COARSE_LAMBDA_PER_RK4_STEP, MAX_LAMBDA_PER_RK4_STEP, MAX_LAMBDA_PER_SUBINTERVAL, shifted_step_limit,
 };
 
 /// Smallest and largest value of a series.
@@ -19,9 +19,10 @@ pub fn warnings(model: &Model) -> String {
     model.warnings.iter().map(|w| format!("  warning: {w}\n")).collect()
 }
 
-/// A human summary of a dynamic run marched as `march` asks: steps, Newton work, wall time,
-/// energy drift, and the extremes of every probe column (`highlight` first when given).
-pub fn summary(name: &str, dt: f64, t: f64, res: &RunResult, march: SpaceMarch) -> String {
+/// A human summary of a dynamic run of `model` at `dt`: steps, Newton work, how the steps were
+/// marched, wall time, energy drift, and the extremes of every probe column.
+pub fn summary(name: &str, dt: f64, t: f64, res: &RunResult, model: &Model) -> String {
+    let march = model.analysis.march;
     let s = &res.stats;
     let mut out = String::new();
     let _ = writeln!(
@@ -37,12 +38,14 @@ pub fn summary(name: &str, dt: f64, t: f64, res: &RunResult, march: SpaceMarch) 
         s.jacobian_evaluations
     );
     if let SpaceMarch::Shifted { max_lambda_step } = march {
-        let plain = if s.shifted_steps < s.steps {
-            format!(
-                " (the others plain: lambda d above {max_lambda_step:.3}, or an integrator that leaves its highest modes undamped; gmsm check says which)"
-            )
-        } else {
-            String::new()
+        // A step just past the limit marches plain, with the plain march's far larger space
+        // error: the summary names the step that would not.
+        let plain = match (s.shifted_steps < s.steps, shifted_step_limit(model, dt)) {
+            (false, _) => String::new(),
+            (true, Some(largest)) => format!(
+                " (the others plain: lambda d above {max_lambda_step:.3}; analysis.step <= {largest:.4} marches shifted at this dt, gmsm check says more)"
+            ),
+            (true, None) => " (the others plain: the integrator leaves its highest modes undamped, or the links are rigid; gmsm check says more)".into(),
         };
         let _ = writeln!(out, "  shifted march      {} of the {} steps{plain}", s.shifted_steps, s.steps);
     }

@@ -208,6 +208,27 @@ fn check_says_how_the_steps_are_marched() {
     assert!(undamped.contains("plain: the integrator leaves its highest modes undamped"), "{undamped}");
 }
 
+/// A run's summary counts the steps marched shifted, and when a given step is past the shifted
+/// march's limit (marched plain, with the plain march's far larger space error), it names the
+/// step that would march shifted; an undamped integrator's run says why instead.
+#[test]
+fn the_run_summary_says_how_many_steps_were_marched_shifted_and_what_would_march_the_rest() {
+    let csv = tmp("marched.csv");
+    let line = |args: &[&str]| {
+        let out = gmsm(&[args, &["--no-estimate", "-o", &csv]].concat());
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let s = String::from_utf8_lossy(&out.stdout).into_owned();
+        s.lines().find(|l| l.contains("shifted march")).unwrap_or_else(|| panic!("{s}")).to_string()
+    };
+    let all = line(&["run", "strip_pendulum", "--t-end", "0.02"]);
+    assert!(all.contains("10 of the 10 steps") && !all.contains("plain"), "{all}");
+    // λ = 52 at dt = 2.5e-4: d = 0.007 (0.0069 on the automatic grid) has λ d = 0.36.
+    let coarse = line(&["run", "strip_pendulum", "--dt", "2.5e-4", "--step", "0.007", "--t-end", "0.005"]);
+    assert!(coarse.contains("0 of the 20 steps") && coarse.contains("analysis.step <= 0.0068"), "{coarse}");
+    let undamped = line(&["run", "spin_up", "--t-end", "0.01"]);
+    assert!(undamped.contains("highest modes undamped"), "{undamped}");
+}
+
 #[test]
 fn the_run_summary_measures_the_drift_against_the_energy_in_play() {
     let csv = tmp("pendulum.csv");
