@@ -327,7 +327,11 @@ CASES = {
         gmsm=[(0.02, 0.04, "auto", P), (0.01, 0.02, "auto", P), (0.01, 0.01, 20, P), (0.005, 0.01, 20, P),
               (0.005, 0.005, 20, P), (0.0025, 0.005, "auto", P),
               (0.04, 0.04, "auto", X), (0.02, 0.04, "auto", X), (0.02, 0.02, "auto", X), (0.01, 0.01, "auto", X),
-              (0.005, 0.005, "auto", X)],
+              (0.005, 0.005, "auto", X),
+              # Shifted, at lambda d = 0.3 (the rule of a scene without a step; this one gives
+              # 0.005): lambda = 22 at dt = 0.005, growing as dt^(-1/2).
+              (0.02, 0.02, "auto", SH), (0.01, 0.019, "auto", SH), (0.005, 0.0135, "auto", SH),
+              (0.0025, 0.0095, "auto", SH)],
         gmsm_ref=(0.000625, 0.00125, 20, X),
         exudyn=exudyn_spin_up, exudyn_points=[(4, 0.02), (8, 0.02), (8, 0.01), (8, 0.005), (16, 0.0025), (16, 0.00125)],
         exudyn_ref=(32, 0.0003125), exudyn_label="ANCF Cable2D"),
@@ -358,7 +362,10 @@ CASES = {
               # (d = 0.005 at dt = 1.5625e-4: 8.9e-5, estimated 7.2e-5; d = 0.0025: 9.1e-6).
               (0.00125, 0.014, 20, S), (0.000625, 0.01, "auto", S), (0.0004, 0.006, "auto", S),
               (0.0003125, 0.006, "auto", S), (0.0003125, 0.005, "auto", S), (0.00025, 0.005, "auto", S),
-              (0.0002, 0.003, "auto", S), (0.00015625, 0.0025, "auto", S)],
+              (0.0002, 0.003, "auto", S), (0.00015625, 0.0025, "auto", S),
+              # Shifted, at lambda d = 0.3 (lambda = 8.2 at dt = 0.005), at most 0.02.
+              (0.005, 0.02, "auto", SH), (0.00125, 0.018, "auto", SH), (0.000625, 0.0125, "auto", SH),
+              (0.0003125, 0.009, "auto", SH), (0.00015625, 0.0064, "auto", SH)],
         # Extrapolated in space (its own estimate 3.7e-6); the extrapolated dt = 1.5625e-4,
         # d = 0.0025 run it replaced was 7.1e-6 from it.
         gmsm_ref=(0.000078125, 0.00125, "auto", S),
@@ -465,7 +472,25 @@ def report(name, case, gm, ex, apart):
         lines.append(f"| {code} | dt {dt}, d {d}, N {n} | {e:.2e} | {w:.3f} | {one:.3f} | {at} | {ratio} |")
     for (n, dt), (w, e) in ex.items():
         lines.append(f"| Exudyn | {n} {case['exudyn_label']}, dt {dt} | {e:.2e} | {w:.3f} | {w:.3f} | | | |")
+    slopes = [(LABELS[x], work_slope(sorted((v[1], v[0]) for p, v in gm.items() if p[3] == x)))
+              for x in (P, X, S, SH)]
+    slopes.append(("Exudyn", work_slope(sorted((e, w) for w, e in ex.values()))))
+    said = ", ".join(f"{label} {s:.2f}" for label, s in slopes if s is not None)
+    lines += ["", f"Wall time against error, least-squares slopes of log time on log error: {said}."]
     return "\n".join(lines) + "\n"
+
+
+def work_slope(points):
+    """The least-squares slope of log(time) against log(error) over (error, time) points: how
+    the cost grows as the error is cut (the issue's goal: no faster than error^(-1/2)); None for
+    fewer than two points."""
+    pts = [(math.log(e), math.log(w)) for e, w in points if e > 0 and w > 0]
+    if len(pts) < 2:
+        return None
+    mx = sum(x for x, _ in pts) / len(pts)
+    my = sum(y for _, y in pts) / len(pts)
+    sxx = sum((x - mx) ** 2 for x, _ in pts)
+    return sum((x - mx) * (y - my) for x, y in pts) / sxx if sxx > 0 else None
 
 
 def plot(results, path):
@@ -484,6 +509,9 @@ def plot(results, path):
             if not pts:
                 continue
             by_error = sorted(pts)
+            slope = work_slope(by_error)
+            if slope is not None:
+                label = f"{label}, time ~ error^{slope:.2f}"
             ax.loglog([p[0] for p in by_error], [p[1] for p in by_error], style, label=label)
         ax.set_xlabel("largest error over the run [m]")
         ax.set_ylabel("wall time of the solve [s]")
