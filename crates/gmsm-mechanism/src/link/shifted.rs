@@ -258,8 +258,8 @@ impl<S: OdeSystem + ?Sized> Shifted<'_, S> {
 }
 
 /// `q = z + value` into `q`. A link has 6 or 8 states: copies of a fixed length, where a
-/// slice's copy of a length known only at run time called `memcpy` at every RK4 stage (the
-/// shifted four-bar's residual marches took 1.46 times the plain ones' instructions).
+/// slice's copy of a length known only at run time called `memcpy` at every RK4 stage
+/// (docs/benchmarks.md, 2026-12-25).
 #[inline(always)]
 fn shift(z: &[f64], value: &[f64; 4], q: &mut [f64; 8]) {
     if z.len() == 8 {

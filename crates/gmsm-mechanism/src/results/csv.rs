@@ -10,7 +10,7 @@ pub fn csv_number(v: f64) -> String {
 }
 
 /// Appends [`csv_number`]'s text of `v` to `out`, without a string of its own: a run writes a
-/// row per step, and one allocation per cell was a tenth of a small step's time.
+/// row per step, so a cell allocates nothing.
 pub fn push_csv_number(out: &mut String, v: f64) {
     // Writing to a String cannot fail.
     let _ = write!(out, "{v:.12e}");

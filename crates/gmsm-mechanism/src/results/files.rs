@@ -188,7 +188,7 @@ pub struct RunOutput {
 
 /// The header and rows streamed into a file, as a count and a digest of their bits: when a
 /// run's final rows are the ones streamed, its CSV is already written but for the last line,
-/// and formatting every number again took as long as streaming them.
+/// and no number need be formatted again.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 struct StreamDigest {
     rows: usize,

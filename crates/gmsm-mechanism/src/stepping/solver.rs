@@ -80,10 +80,8 @@ pub const MAX_AUTO_SUBINTERVALS: usize = 400;
 /// The stiffness exponent per subinterval, `λ / N`, that the automatic `N` gives a run's steps,
 /// whose guesses come from the history. The shooting matrix's factorisation costs `O(N)` and
 /// the marches do not depend on `N`, so fewer subintervals are cheaper; a guess's error grows
-/// `e^{λ/N}` across one. Measured (callgrind, `gmsm run … --no-estimate`, against 2): the hub
-/// move marched shifted at `Δt = 2.5e-4` (N 14 → 10) 16 % fewer instructions, the very
-/// flexible pendulum 6 %, the four-bar, robot arm and strip pendulum within 1.5 %; at 4 the
-/// released strip pendulum's steps took 1.4 times the Newton iterations.
+/// `e^{λ/N}` across one, so too few cost Newton iterations after a release (measured against
+/// 2 and 4 in docs/benchmarks.md, 2026-12-25).
 pub const AUTO_LAMBDA_PER_SUBINTERVAL: f64 = 3.0;
 
 /// [`AUTO_LAMBDA_PER_SUBINTERVAL`] for a solve whose guess is the mechanism at rest (the
