@@ -71,8 +71,9 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 
 def gmsm_run(binary, scene, column, dt, d, n, extrapolated, t_end, out):
-    """`n`: the subintervals, or "auto"; `extrapolated`: P, X or S (below). Returns the times,
-    the column, the wall time of the solve and its time on one core: the same for a plain run
+    """`d`: the RK4 step, or "default"; `n`: the subintervals, or "auto"; `extrapolated`: P, X,
+    S or SH (below). Returns the times, the column, the wall time of the solve, its time on one
+    core, and the RK4 step the run took: the same time twice for a run without companions
     (`--no-estimate`); for an extrapolated one (`analysis.extrapolate`, the run and its
     companions on a second thread) the wall time until the companions are done, and the run's
     plus the companions'."""

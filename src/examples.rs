@@ -19,14 +19,13 @@ pub fn run_scene(model: Model, csv: &str) -> Result<RunResult, Box<dyn std::erro
         }
         return Ok(RunResult::default());
     }
-    let name = model.name.clone();
     let mut sim = Simulation::new(model)?;
     let outcome = sim.run(None);
     let res = match &outcome {
         Ok(r) => r.clone(),
         Err(f) => f.partial.clone(),
     };
-    print!("{}", summary(&name, sim.dt(), sim.t(), &res, sim.model()));
+    print!("{}", summary(sim.model(), sim.t(), &res));
     write_run(&res, csv, None, None)?;
     println!("  wrote {csv}");
     match outcome {

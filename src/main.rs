@@ -432,7 +432,6 @@ fn run(
 /// and the error says what is on disk.
 fn run_dynamic(model: Model, mut out: RunOutput, options: RunOptions) -> Result<(), CliError> {
     let RunOptions { quiet, estimate, resume, checkpoint_every } = options;
-    let name = model.name.clone();
     let mut progress = TerminalProgress::new(!quiet);
     if model.analysis.tolerance.is_some() && !estimate && !quiet {
         sayln!("  note: --no-estimate is ignored: a run to analysis.tolerance steers by its estimate");
@@ -463,7 +462,6 @@ fn run_dynamic(model: Model, mut out: RunOutput, options: RunOptions) -> Result<
     let AskedRun { outcome, estimate: errors, tolerance: target } =
         run_as_asked(&mut sim, None, estimate, observe);
     drop(stepping);
-    let dt = sim.dt();
     progress.finish();
     let (res, failure) = match outcome {
         Ok(r) => (r, None),
@@ -471,7 +469,7 @@ fn run_dynamic(model: Model, mut out: RunOutput, options: RunOptions) -> Result<
     };
     let t = res.rows.last().map_or(0.0, |r| r[0]);
     if !quiet {
-        say!("{}", gmsm::summary(&name, dt, t, &res, sim.model()));
+        say!("{}", gmsm::summary(sim.model(), t, &res));
         if let Some(e) = &errors {
             say!("{}", gmsm::error_summary(e));
         }

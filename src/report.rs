@@ -19,10 +19,10 @@ pub fn warnings(model: &Model) -> String {
     model.warnings.iter().map(|w| format!("  warning: {w}\n")).collect()
 }
 
-/// A human summary of a dynamic run of `model` at `dt`: steps, Newton work, how the steps were
+/// A human summary of a dynamic run of `model` to `t`: steps, Newton work, how the steps were
 /// marched, wall time, energy drift, and the extremes of every probe column.
-pub fn summary(name: &str, dt: f64, t: f64, res: &RunResult, model: &Model) -> String {
-    let march = model.analysis.march;
+pub fn summary(model: &Model, t: f64, res: &RunResult) -> String {
+    let (name, dt, march) = (&model.name, model.analysis.dt, model.analysis.march);
     let s = &res.stats;
     let mut out = String::new();
     let _ = writeln!(
