@@ -7,7 +7,7 @@ use std::fmt::Write as _;
 use gmsm_mechanism::integrator::Scheme;
 use gmsm_mechanism::joints::{JointSet, joint_equations};
 use gmsm_mechanism::model::{
-    Analysis, DEFAULT_STEP, JointSpec, Model, SHIFTED_MAX_DEFAULT_STEP, SHIFTED_STEP_SHARE,
+    Analysis, DEFAULT_STEP, JointKind, JointSpec, Model, SHIFTED_MAX_DEFAULT_STEP, SHIFTED_STEP_SHARE,
     STEP_PER_LINK_TIME, SpaceMarch, SpringEnd, Subintervals, step_following_dt,
 };
 use gmsm_mechanism::stepping::{bending_exponent, shifted_step_limit};
@@ -162,7 +162,7 @@ fn links(out: &mut String, model: &Model) {
     }
 }
 
-/// `gmsm check`'s lines of a joint's body and torsional spring.
+/// `gmsm check`'s lines of a joint's body, torsional spring and stops.
 fn lumped(out: &mut String, joint: &JointSpec) {
     if let Some(b) = joint.body {
         let (gx, gy) = (b.center_of_mass.x, b.center_of_mass.y);
@@ -178,6 +178,14 @@ fn lumped(out: &mut String, joint: &JointSpec) {
             "             torsional spring: k = {} N m/rad, c = {} N m s/rad, rest angle {} rad",
             sp.stiffness, sp.damping, sp.rest_angle
         );
+    }
+    if let Some(s) = joint.stops {
+        let what = match joint.kind {
+            JointKind::Slider { .. } => "travel along the guide, m",
+            JointKind::Ground { .. } => "end angle, rad",
+            _ => "rotation of the second end against the first, rad",
+        };
+        let _ = writeln!(out, "             stops: [{}, {}] ({what}, from assembly)", s.lower, s.upper);
     }
 }
 

@@ -157,6 +157,14 @@ pub fn static_summary(name: &str, r: &StaticResult) -> String {
             re.joint, re.force[0], re.force[1], re.moment
         );
     }
+    for s in &r.stops {
+        let (travel, force) = s.units();
+        let state = match s.at {
+            "open" => "open".to_string(),
+            limit => format!("on its {limit} stop, pushing {:+.6e} {force}", s.reaction),
+        };
+        let _ = writeln!(out, "  stops {:<12} travel {:+.6e} {travel}, {state}", s.joint, s.travel);
+    }
     let _ = writeln!(out, "  strain energy      {:.6e} J", r.strain_energy);
     let _ = match r.unstable {
         Some(0) => writeln!(out, "  equilibrium        stable"),

@@ -112,6 +112,22 @@ impl PyStaticResult {
         Ok(d)
     }
 
+    /// `{joint: {"travel", "reaction", "at"}}` of every joint with stops: its coordinate from
+    /// assembly (rad, or m along a slider's guide), what the stop exerts (N m or N; 0 while
+    /// open) and `"lower"`, `"upper"` or `"open"`.
+    #[getter]
+    fn stops<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for s in &self.inner.stops {
+            let e = PyDict::new(py);
+            e.set_item("travel", s.travel)?;
+            e.set_item("reaction", s.reaction)?;
+            e.set_item("at", s.at)?;
+            d.set_item(&s.joint, e)?;
+        }
+        Ok(d)
+    }
+
     /// Strain energy, J.
     #[getter]
     fn strain_energy(&self) -> f64 {

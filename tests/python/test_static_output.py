@@ -98,3 +98,46 @@ def test_the_static_shape_plot(tmp_path, res):
     assert path.stat().st_size > 1000
     gmsm.plot.static_shape(res, color_by=None, scale=5.0, path=str(path))
     assert path.stat().st_size > 1000
+
+
+FINGER_ON_A_STOP = """
+[scene]
+name = "finger_on_a_stop"
+[analysis]
+kind = "static"
+[materials.steel]
+E = 200e9
+rho = 7850.0
+[sections.leaf]
+rectangle = { b = 0.01, t = 0.0005 }
+[[links]]
+name = "finger"
+length = 0.08
+material = "steel"
+section = "leaf"
+start = [0.0, 0.0]
+[[joints]]
+name = "root"
+kind = "ground"
+ends = ["finger.start"]
+rotation = "free"
+spring = { stiffness = 0.05 }
+stops = [-0.05, 0.2]
+[[joints]]
+name = "tip"
+kind = "free"
+ends = ["finger.end"]
+force = [0.0, -2.0]
+"""
+
+
+def test_a_joint_on_its_stop_reports_where_it_rests_and_what_the_stop_pushes_with():
+    r = gmsm.solve_static(gmsm.Scene.from_toml(FINGER_ON_A_STOP))
+    s = r.stops["root"]
+    assert s["at"] == "lower"
+    assert s["travel"] == pytest.approx(-0.05, abs=1e-12)
+    # The tip force's moment about the hub, less the spring's k * 0.05, is the stop's.
+    moment = r.reactions["root"]["M"]
+    assert s["reaction"] == pytest.approx(moment - 0.05 * 0.05, rel=1e-9)
+    assert r["root.stop"] == s["reaction"] and r["root.travel"] == s["travel"]
+    assert json.loads(r.to_json())["stops"][0]["at"] == "lower"

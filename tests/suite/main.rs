@@ -36,6 +36,7 @@ mod spin_up;
 mod springs;
 mod statics;
 mod stiff;
+mod stops;
 mod strips;
 mod tapered;
 mod timoshenko;

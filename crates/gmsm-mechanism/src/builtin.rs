@@ -22,6 +22,7 @@ pub const SCENES: &[(&str, &str)] = &[
     ("bistable_beam", include_str!("../../../scenes/bistable_beam.toml")),
     ("strip_pendulum", include_str!("../../../scenes/strip_pendulum.toml")),
     ("hub_strip_move", include_str!("../../../scenes/hub_strip_move.toml")),
+    ("finger_stop", include_str!("../../../scenes/finger_stop.toml")),
 ];
 
 /// The TOML text of a shipped scene.

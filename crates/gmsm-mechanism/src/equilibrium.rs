@@ -7,7 +7,7 @@ use gmsm_core::{Error as CoreError, MultipleShooting, Newton, NewtonOptions};
 
 use crate::error::SimError;
 use crate::grid::{Grid, LinkProfile, initial_unknowns, march_profiles};
-use crate::joints::{JointSet, moving_joints, rigid_mobility};
+use crate::joints::{JointSet, Stop, moving_joints, rigid_mobility};
 use crate::link::{LinkProps, LinkSystem, PointLoad, build_link};
 use crate::model::{DEFAULT_STATIC_SUBINTERVALS, Model, Subintervals};
 use crate::observe::{Configuration, LinkVelocity};
@@ -210,14 +210,102 @@ pub(crate) fn find_equilibrium(
                  gmsm modes); add a ground or slider joint"
             )));
         }
-        Ok(None) => solve_with_continuation(model, &links, &mut joints.clone(), &grid, 0.0, None)
-            .map_err(|e| failed(&joints, e))?,
+        Ok(None) => match solve_with_continuation(model, &links, &mut joints.clone(), &grid, 0.0, None) {
+            Ok(solved) => solved,
+            Err(e) => solve_on_stops(model, &links, &joints, &grid).ok_or_else(|| failed(&joints, e))?,
+        },
         Err(e) => return Err(failed(&joints, e)),
     };
+    let eq = marched(model, &links, &joints, grid, mu).map_err(|e| failed(&joints, e))?;
+    Ok((eq, work, joints))
+}
+
+/// The equilibrium of the unknowns `mu`: every link's states marched along the grid.
+fn marched(
+    model: &Model,
+    links: &[Box<dyn LinkSystem>],
+    joints: &JointSet,
+    grid: Grid,
+    mu: Vec<f64>,
+) -> Result<Equilibrium, CoreError> {
     let profiles = model.links.iter().map(|l| LinkProfile::zeros(l.props.dim(), grid.points())).collect();
     let mut eq = Equilibrium { grid, mu, profiles };
-    march_profiles(&links, &joints, &grid, &eq.mu, eq.profiles.iter_mut()).map_err(|e| failed(&joints, e))?;
-    Ok((eq, work, joints))
+    march_profiles(links, joints, &grid, &eq.mu, eq.profiles.iter_mut())?;
+    Ok(eq)
+}
+
+/// Most stops whose closings [`solve_on_stops`] tries in every combination (`3^k` solves at
+/// worst).
+const MAX_STOPS_TRIED: usize = 4;
+
+/// An equilibrium that rests on stops, found when the solve from the straight shape failed:
+/// a mechanism held only by its stops (a pin without a spring loaded into its stop) has a
+/// singular Jacobian off them, where that solve starts. Each stop is tried open, at its lower
+/// and at its upper limit (finite ones), each combination solved with the closed stops held
+/// there; the first solution whose reactions push away from their limits is the equilibrium
+/// (the complementarity holds there, so it solves the scene's equations as they are). `None`
+/// when no combination does, or with more than [`MAX_STOPS_TRIED`] stops.
+fn solve_on_stops(
+    model: &Model,
+    links: &[Box<dyn LinkSystem>],
+    joints: &JointSet,
+    grid: &Grid,
+) -> Option<(Vec<f64>, StaticWork)> {
+    let stops: Vec<&Stop> = joints.equations().iter().filter_map(|e| e.stop.as_ref()).collect();
+    if stops.is_empty() || stops.len() > MAX_STOPS_TRIED {
+        return None;
+    }
+    let choices = |s: &Stop| {
+        let mut c = vec![None];
+        c.extend(
+            [(false, s.lower), (true, s.upper)]
+                .into_iter()
+                .filter(|(_, v)| v.is_finite())
+                .map(|(u, _)| Some(u)),
+        );
+        c
+    };
+    let mut combinations: Vec<Vec<Option<bool>>> = vec![Vec::new()];
+    for s in &stops {
+        combinations = combinations
+            .into_iter()
+            .flat_map(|prefix| choices(s).into_iter().map(move |c| [prefix.clone(), vec![c]].concat()))
+            .collect();
+    }
+    let mut work = StaticWork::default();
+    for sides in combinations.into_iter().filter(|c| c.iter().any(Option::is_some)) {
+        let mut trial = joints.clone();
+        trial.close_stops(&sides);
+        let Ok((mu, w)) = solve_with_continuation(model, links, &mut trial, grid, 0.0, None) else {
+            continue;
+        };
+        work.iterations += w.iterations;
+        work.load_steps += w.load_steps;
+        let Ok(eq) = marched(model, links, joints, *grid, mu) else { continue };
+        let (q0, q1) = end_states(model, &eq);
+        let holds = joints.stop_states(&q0, &q1).into_iter().all(|(k, g, r)| {
+            joints.equations()[k].stop.as_ref().is_some_and(|s| s.complementary(g, r, 1e-8))
+        });
+        if holds {
+            return Some((eq.mu, work));
+        }
+    }
+    None
+}
+
+/// The stacked states of every link at `u = 0` and at `u = 1` in `eq` (what the joint
+/// equations read).
+pub(crate) fn end_states(model: &Model, eq: &Equilibrium) -> (Vec<f64>, Vec<f64>) {
+    let offsets = model.offsets();
+    let mut ends = [vec![0.0; model.state_dim()], vec![0.0; model.state_dim()]];
+    for (i, &offset) in offsets.iter().enumerate().take(model.links.len()) {
+        for (side, q) in ends.iter_mut().enumerate() {
+            let state = eq.profile(i).end(side == 1);
+            q[offset..offset + state.len()].copy_from_slice(state);
+        }
+    }
+    let [q0, q1] = ends;
+    (q0, q1)
 }
 
 /// The unstressed configuration's unknowns when its residual is within Newton's tolerance.

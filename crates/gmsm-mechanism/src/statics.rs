@@ -3,12 +3,13 @@
 
 use std::time::Instant;
 
-use crate::equilibrium::{Equilibrium, find_equilibrium, ramped_props};
+use crate::equilibrium::{Equilibrium, end_states, find_equilibrium, ramped_props};
 use crate::error::SimError;
-use crate::model::Model;
+use crate::joints::JointSet;
+use crate::model::{JointKind, Model};
 use crate::modes::unstable_directions;
 use crate::observe::{energy, link_shapes, probe_columns, probe_values, reactions};
-use crate::results::StaticResult;
+use crate::results::{StaticResult, StopState};
 
 /// A static solve of a static scene: the unknowns and the equilibrium's probe values.
 pub fn solve_static(model: &Model) -> Result<StaticResult, SimError> {
@@ -17,12 +18,14 @@ pub fn solve_static(model: &Model) -> Result<StaticResult, SimError> {
     }
     let start = Instant::now();
     let (eq, work, joints) = find_equilibrium(model, false)?;
+    let stops = stop_states(model, &eq, &joints);
     let unstable = if model.analysis.stability {
         unstable_directions(model, ramped_props(model, 1.0), &eq, joints)
     } else {
         Err(NOT_ASKED.into())
     };
     let mut result = static_result(model, eq, unstable);
+    result.stops = stops;
     (result.newton_iterations, result.load_steps) = (work.iterations, work.load_steps);
     result.wall_time = start.elapsed().as_secs_f64();
     Ok(result)
@@ -44,6 +47,7 @@ pub(crate) fn static_result(model: &Model, eq: Equilibrium, unstable: Result<usi
         strain_energy: energy(model, &eq, 0.0, 0.0).strain,
         shapes: link_shapes(model, &eq),
         reactions: reactions(model, &eq),
+        stops: Vec::new(),
         newton_iterations: 0,
         load_steps: 0,
         unstable,
@@ -51,4 +55,30 @@ pub(crate) fn static_result(model: &Model, eq: Equilibrium, unstable: Result<usi
         wall_time: 0.0,
         unknowns: eq.mu,
     }
+}
+
+/// Where each stop's coordinate came to rest at `eq` and what the stop exerts there.
+fn stop_states(model: &Model, eq: &Equilibrium, joints: &JointSet) -> Vec<StopState> {
+    let (q0, q1) = end_states(model, eq);
+    joints
+        .stop_states(&q0, &q1)
+        .into_iter()
+        .map(|(k, g, reaction)| {
+            let e = &joints.equations()[k];
+            let stop = e.stop.as_ref().expect("stop_states lists equations with stops");
+            // At a limit to rounding: the solve holds the coordinate there exactly.
+            let near = |limit: f64| limit.is_finite() && (g - limit).abs() <= 1e-9 * limit.abs().max(1.0);
+            let at = if near(stop.lower) {
+                "lower"
+            } else if near(stop.upper) {
+                "upper"
+            } else {
+                "open"
+            };
+            let reaction = if at == "open" { 0.0 } else { reaction };
+            let joint = &model.joints[e.joint];
+            let angular = !matches!(joint.kind, JointKind::Slider { .. });
+            StopState { joint: joint.name.clone(), travel: g - stop.assembly, reaction, at, angular }
+        })
+        .collect()
 }

@@ -87,6 +87,16 @@ pub enum Constraint {
         /// Unit direction.
         dir: Unit<Vector2<f64>>,
     },
+    /// The end's travel along the line through `point` along unit `dir`: `(P − point) · dir`
+    /// (what a slider's stops limit).
+    Along {
+        /// The end.
+        end: EndSlot,
+        /// A point of the line.
+        point: Point2<f64>,
+        /// Unit direction.
+        dir: Unit<Vector2<f64>>,
+    },
     /// Force on the joint along `dir`: `s (h, ν) · dir` (a frictionless guide).
     ForceAlong {
         /// The end.
@@ -172,6 +182,7 @@ pub fn eval_constraint(c: &Constraint, q0: &[f64], q1: &[f64]) -> f64 {
             end.ea * get(end, DE, q0, q1) - end.length * (get(end, H, q0, q1) * c + get(end, NU, q0, q1) * s)
         }
         Constraint::OnLine { end, point, dir } => (pos(end, q0, q1) - point).perp(dir),
+        Constraint::Along { end, point, dir } => (pos(end, q0, q1) - point).dot(dir),
         Constraint::ForceAlong { end, dir } => {
             end.sign() * (get(end, H, q0, q1) * dir.x + get(end, NU, q0, q1) * dir.y)
         }
@@ -216,6 +227,7 @@ pub(super) fn scale_of(c: &Constraint, ca: f64) -> f64 {
         Constraint::ForceAlong { end, .. } => force(end),
         Constraint::AngleDiff { .. } => 1.0,
         Constraint::OnLine { end, .. }
+        | Constraint::Along { end, .. }
         | Constraint::RigidOffset { end, .. }
         | Constraint::Distance { end, .. }
         | Constraint::RigidFrame { end, .. } => end.length,
@@ -232,7 +244,7 @@ pub(super) fn columns_of(n: usize, c: &Constraint) -> Vec<usize> {
         }
         Constraint::AxialStart { end } => vec![end.col(n, E)],
         Constraint::AxialEnd { end } => [PSI, H, NU, DE].iter().map(|&k| end.col(n, k)).collect(),
-        Constraint::OnLine { end, .. } => vec![end.col(n, X), end.col(n, Y)],
+        Constraint::OnLine { end, .. } | Constraint::Along { end, .. } => vec![end.col(n, X), end.col(n, Y)],
         Constraint::ForceAlong { end, .. } => vec![end.col(n, H), end.col(n, NU)],
         Constraint::AngleDiff { end, reference } => vec![end.col(n, PSI), reference.col(n, PSI)],
         Constraint::RigidOffset { end, reference, .. } => {

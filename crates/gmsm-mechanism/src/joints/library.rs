@@ -6,7 +6,7 @@ use super::constraint::{Constraint, EndSlot};
 use super::lumped::{
     Coordinate, Lumped, LumpedBody, LumpedLinearSpring, LumpedSpring, Rotation, SpringForce, SpringPart, Term,
 };
-use super::set::{Equation, JointSet, Target};
+use super::set::{Equation, JointSet, Stop, Target};
 use crate::link::{DPSI, H, NU, PSI, X, Y};
 use crate::model::{
     COINCIDENT, EndRef, GroundRotation, Hold, JointKind, Load, Model, PlateRotation, SliderRotation,
@@ -57,7 +57,14 @@ struct Builder<'a> {
 
 impl Builder<'_> {
     fn push(&mut self, constraint: Constraint, target: Target, label: &'static str) {
-        self.out.push(Equation { constraint, target, joint: self.joint, label, terms: Vec::new() });
+        self.out.push(Equation {
+            constraint,
+            target,
+            joint: self.joint,
+            label,
+            terms: Vec::new(),
+            stop: None,
+        });
     }
 
     /// `q[comp] = value` at one end.
@@ -78,12 +85,14 @@ impl Builder<'_> {
             let psi0 = self.angle_at(k);
             match rotation {
                 GroundRotation::Clamped => self.fix(s, PSI, Target::constant(psi0), "angle clamped"),
-                // A hub of its own (inertia, a spring to ground): its moment balance.
-                GroundRotation::Pinned if self.body.is_some() || self.spring.is_some() => self.push(
-                    Constraint::MomentSum { ends: vec![s] },
-                    Target::constant(0.0),
-                    "moment balance of the hub",
-                ),
+                // A hub of its own (inertia, a spring to ground), or stops: its moment balance.
+                GroundRotation::Pinned if self.body.is_some() || self.spring.is_some() || self.stopped() => {
+                    self.push(
+                        Constraint::MomentSum { ends: vec![s] },
+                        Target::constant(0.0),
+                        "moment balance of the hub",
+                    )
+                }
                 GroundRotation::Pinned => self.fix(s, DPSI, Target::constant(0.0), "no moment (pin)"),
                 GroundRotation::Angle(i) => {
                     let target = Target {
@@ -275,6 +284,74 @@ impl Builder<'_> {
         }
     }
 
+    /// Whether the joint has stops.
+    fn stopped(&self) -> bool {
+        self.model.joints[self.joint].stops.is_some()
+    }
+
+    /// The joint's stops on the balance of its free coordinate ([`Stop`]): a free ground
+    /// joint's moment balance of each end against its angle, a slider's force along the guide
+    /// against its travel, a pin's second end's moment against its rotation from the first
+    /// (the first end's moment condition then becomes the pin's moment balance, the stop's
+    /// moment acting on both ends). The scene admits stops on these kinds only.
+    fn stops(&mut self) {
+        let Some(stops) = self.model.joints[self.joint].stops else { return };
+        let angle = |s: &EndSlot| self.model.links[s.link].end_angle(s.at_end);
+        let moment_unit = |s: &EndSlot| s.ei / s.length;
+        let limit = |at_assembly: f64, gap: Constraint, compliance: f64| Stop {
+            gap,
+            assembly: at_assembly,
+            lower: at_assembly + stops.lower,
+            upper: at_assembly + stops.upper,
+            compliance,
+            closed_at: None,
+        };
+        match &self.model.joints[self.joint].kind {
+            JointKind::Ground { .. } => {
+                for e in &mut self.out {
+                    if let Constraint::MomentSum { ends } = &e.constraint {
+                        let s = ends[0];
+                        let gap = Constraint::Component { end: s, comp: PSI, factor: 1.0 };
+                        e.stop = Some(limit(angle(&s), gap, 1.0 / moment_unit(&s)));
+                    }
+                }
+            }
+            JointKind::Slider { at, axis, .. } => {
+                let s = self.slots[0];
+                let p0 = self.model.links[s.link].end_position(s.at_end);
+                let travel = (p0 - at).dot(axis);
+                let force_unit = s.ei / (s.length * s.length);
+                for e in &mut self.out {
+                    if matches!(e.constraint, Constraint::ForceAlong { .. }) {
+                        let gap = Constraint::Along { end: s, point: *at, dir: *axis };
+                        e.stop = Some(limit(travel, gap, s.length / force_unit));
+                    }
+                }
+            }
+            JointKind::Plate { .. } => {
+                let (first, second) = (self.slots[0], self.slots[1]);
+                let is_moment_of = |e: &Equation, s: &EndSlot| matches!(&e.constraint, Constraint::Component { end, comp: DPSI, .. } if end == s);
+                for e in &mut self.out {
+                    if is_moment_of(e, &first) {
+                        // The pin's moment balance: the spring's and the stop's moments cancel.
+                        e.constraint = Constraint::MomentSum { ends: vec![first, second] };
+                        e.terms.clear();
+                        e.label = "moment balance of the pin";
+                    } else if is_moment_of(e, &second) {
+                        e.constraint = Constraint::Component {
+                            end: second,
+                            comp: DPSI,
+                            factor: second.sign() * second.moment_factor,
+                        };
+                        let gap = Constraint::AngleDiff { end: second, reference: first };
+                        e.stop = Some(limit(angle(&second) - angle(&first), gap, 1.0 / moment_unit(&second)));
+                    }
+                }
+            }
+            JointKind::Free { .. } => {}
+        }
+    }
+
     /// With axial stretch, every link also gets `e(0) = 0` at its start and the axial force
     /// condition at its end.
     fn axial(&mut self) {
@@ -426,6 +503,7 @@ fn joint_equations_with(model: &Model, j: usize, lumped: &Lumped) -> Vec<Equatio
         JointKind::Plate { rotation, force, moment } => b.plate(*rotation, *force, *moment),
     }
     b.lumped_terms();
+    b.stops();
     b.axial();
     b.out
 }
@@ -508,6 +586,12 @@ fn hold_slider(
     dir: nalgebra::Unit<nalgebra::Vector2<f64>>,
 ) -> Result<(), String> {
     let name = &model.joints[j].name;
+    if model.joints[j].stops.is_some() {
+        return Err(format!(
+            "the end of slider \"{name}\" is held, which prescribes its travel: its stops would not act; \
+             remove them, or hold a point the slider's link carries"
+        ));
+    }
     let (dx, dy) = (h.dx.unwrap_or(0.0), h.dy.unwrap_or(0.0));
     let across = (dx * dir.y - dy * dir.x).abs();
     if across > 1e-9 * dx.hypot(dy) {

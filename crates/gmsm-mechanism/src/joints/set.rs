@@ -47,6 +47,55 @@ pub struct Equation {
     pub label: &'static str,
     /// What lumped bodies and springs add to its left-hand side (mostly none).
     pub terms: Vec<Term>,
+    /// Stops on the coordinate this balance lets move (a free pin's angle, a slider's travel).
+    pub stop: Option<Stop>,
+}
+
+/// Stops on a coordinate `g` (`gap`) that a balance equation leaves free: the equation's
+/// residual `r` (its left-hand side less its load: the force or moment the joint lacks) is the
+/// stop's reaction, which may push only away from the limit it is at. The complementarity
+/// `lower ≤ g ≤ upper`, `r ≥ 0` at `lower`, `r ≤ 0` at `upper`, `r = 0` between, is the one
+/// equation `g − clamp(g − c r, lower, upper) = 0` (its natural residual, semismooth: Newton
+/// converges on it as on the balance or the fixed coordinate it becomes), divided by `c` to keep
+/// the balance's unit. `c` (the equation's coordinate unit over its force unit) weighs the two
+/// alike; any positive value gives the same solution.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Stop {
+    /// The limited coordinate.
+    pub gap: Constraint,
+    /// Its value at assembly, from which the scene gives the limits.
+    pub assembly: f64,
+    /// Its limits (absolute: the value at assembly added).
+    pub lower: f64,
+    /// .
+    pub upper: f64,
+    /// `c`, coordinate per force.
+    pub compliance: f64,
+    /// A limit the coordinate is held at regardless of the reaction's sign (a trial of which
+    /// stops are closed, [`JointSet::close_stops`]); `None` for the complementarity.
+    pub closed_at: Option<f64>,
+}
+
+impl Stop {
+    /// The equation's residual given the balance's residual `r` and the coordinate `g`.
+    pub fn residual(&self, g: f64, r: f64) -> f64 {
+        let c = self.compliance;
+        match self.closed_at {
+            Some(limit) => (g - limit) / c,
+            None => (g - (g - c * r).clamp(self.lower, self.upper)) / c,
+        }
+    }
+
+    /// Whether reaction `r` at coordinate `g` keeps the complementarity (zero between the
+    /// limits, pushing away from the limit it rests on) to `tol` of `r` or of the force unit
+    /// `1 / c`, whichever is larger: a reaction of the wrong sign leaves `r` as the residual.
+    pub fn complementary(&self, g: f64, r: f64, tol: f64) -> bool {
+        self.residual_open(g, r).abs() <= tol * r.abs().max(1.0 / self.compliance)
+    }
+
+    fn residual_open(&self, g: f64, r: f64) -> f64 {
+        Stop { closed_at: None, ..self.clone() }.residual(g, r)
+    }
 }
 
 /// The time discretisation of the lumped coordinates in the step being solved: `ẅ = c_a w −
@@ -104,6 +153,9 @@ struct AxialStep {
 /// The pattern columns of an equation: its constraint's and its terms' coordinates'.
 fn equation_columns(n: usize, e: &Equation, lumped: &Lumped) -> Vec<usize> {
     let mut cols = columns_of(n, &e.constraint);
+    if let Some(stop) = &e.stop {
+        cols.extend(columns_of(n, &stop.gap));
+    }
     for t in &e.terms {
         cols.extend(t.own_columns(n));
         for c in t.coordinates() {
@@ -259,6 +311,7 @@ impl JointSet {
         e.target = target;
         e.label = label;
         e.terms.clear();
+        e.stop = None;
         self.columns[index] = equation_columns(self.n, e, &self.lumped);
     }
 
@@ -274,10 +327,42 @@ impl JointSet {
     /// Equation `k`'s residual with `added[c]` added to the acceleration of every lumped
     /// coordinate `c` (the Coriolis force on bodies in the modes about a steady rotation).
     pub(crate) fn eval_with(&self, k: usize, q0: &[f64], q1: &[f64], added: Option<&[f64]>) -> f64 {
+        let balance = self.balance(k, q0, q1, added);
+        match &self.equations[k].stop {
+            None => balance,
+            Some(stop) => stop.residual(eval_constraint(&stop.gap, q0, q1), balance),
+        }
+    }
+
+    /// Equation `k`'s left-hand side less its target: the residual of its balance, before a
+    /// stop (which reads it as its reaction).
+    fn balance(&self, k: usize, q0: &[f64], q1: &[f64], added: Option<&[f64]>) -> f64 {
         let e = &self.equations[k];
         let factor = self.factor(e.target.fixed);
         let terms: f64 = e.terms.iter().map(|t| self.term(t, q0, q1, factor, added)).sum();
         eval_constraint(&e.constraint, q0, q1) + terms - self.values[k]
+    }
+
+    /// Holds every stop's coordinate at a limit, or releases it to the complementarity:
+    /// `sides[i]` for the `i`-th stop in equation order, `Some(true)` at its upper limit,
+    /// `Some(false)` at its lower, `None` released.
+    pub fn close_stops(&mut self, sides: &[Option<bool>]) {
+        let stops = self.equations.iter_mut().filter_map(|e| e.stop.as_mut());
+        for (stop, side) in stops.zip(sides) {
+            stop.closed_at = side.map(|upper| if upper { stop.upper } else { stop.lower });
+        }
+    }
+
+    /// Every stop's coordinate and reaction at `q0`, `q1` (a solution's end states), in
+    /// equation order: `(equation, coordinate, reaction)`. The reaction is the stop equation's
+    /// balance, the force or moment the stop exerts (0 where it is open).
+    pub fn stop_states(&self, q0: &[f64], q1: &[f64]) -> Vec<(usize, f64, f64)> {
+        (0..self.equations.len())
+            .filter_map(|k| {
+                let stop = self.equations[k].stop.as_ref()?;
+                Some((k, eval_constraint(&stop.gap, q0, q1), self.balance(k, q0, q1, None)))
+            })
+            .collect()
     }
 
     fn coordinate(&self, k: usize, q0: &[f64], q1: &[f64]) -> f64 {

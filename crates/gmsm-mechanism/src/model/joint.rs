@@ -169,6 +169,19 @@ pub struct LinearSpring {
     pub rest_length: f64,
 }
 
+/// The limits of a joint's free coordinate, from its value at assembly: a free ground joint's
+/// end angle (rad), a slider's travel along its axis (m), a pin's rotation of its second end
+/// against its first (rad). Either may be infinite (one stop). Between them the joint is free;
+/// at one, the stop pushes back with whatever force keeps the coordinate there, and only away
+/// from the limit: a unilateral constraint, exact in the Newton solve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stops {
+    /// The lower limit (at most 0).
+    pub lower: f64,
+    /// The upper limit (at least 0).
+    pub upper: f64,
+}
+
 /// A joint and the link ends it joins.
 #[derive(Debug, Clone, PartialEq)]
 pub struct JointSpec {
@@ -182,6 +195,8 @@ pub struct JointSpec {
     pub body: Option<Body>,
     /// A torsional spring at the joint.
     pub spring: Option<TorsionSpring>,
+    /// Stops on its free coordinate.
+    pub stops: Option<Stops>,
     /// Its forces and moments act at full value all along a load path (not named by
     /// `[path] loads`).
     pub fixed_load: bool,

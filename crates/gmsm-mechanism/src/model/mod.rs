@@ -20,7 +20,7 @@ pub use self::analysis::{
 };
 pub use self::joint::{
     Body, EndRef, GroundRotation, JointKind, JointSpec, LinearSpring, Load, PlateRotation, SliderRotation,
-    SpringEnd, TorsionSpring,
+    SpringEnd, Stops, TorsionSpring,
 };
 pub use self::path::{PathSettings, PathStop};
 pub use self::probe::{FrameTurn, Probe, ProbeFrame, ProbePoint, Quantity};

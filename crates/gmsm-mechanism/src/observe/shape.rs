@@ -68,10 +68,12 @@ pub fn reactions(model: &Model, config: &impl Configuration) -> Vec<Reaction> {
 }
 
 /// Whether joint `j` of `model` can exert a moment on the ends it holds: clamped, driven or
-/// torqued ground joints, clamped sliders, and any joint with a torsional spring.
+/// torqued ground joints, clamped sliders, and any joint with a torsional spring or an angle
+/// stop.
 fn takes_moment(j: &crate::model::JointSpec) -> bool {
     use crate::model::{GroundRotation, SliderRotation};
     j.spring.is_some()
+        || (j.stops.is_some() && matches!(j.kind, JointKind::Ground { .. }))
         || match &j.kind {
             JointKind::Ground { rotation, .. } => *rotation != GroundRotation::Pinned,
             JointKind::Slider { rotation, .. } => *rotation == SliderRotation::Clamped,

@@ -20,6 +20,8 @@ pub struct StaticResult {
     pub shapes: Vec<LinkShape>,
     /// What each ground joint and slider exerts on the links.
     pub reactions: Vec<Reaction>,
+    /// Each joint's stops: where its coordinate came to rest and what the stop pushes with.
+    pub stops: Vec<StopState>,
     /// Newton's work: iterations summed over the load steps, and the load steps (1 when the
     /// full load converged at once).
     pub newton_iterations: usize,
@@ -71,6 +73,29 @@ pub struct Reaction {
     pub moment: f64,
 }
 
+/// A joint's stops at an equilibrium.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StopState {
+    /// The joint's name.
+    pub joint: String,
+    /// Its coordinate from assembly: an angle (rad) or a slider's travel (m).
+    pub travel: f64,
+    /// What the stop exerts: a moment (N m, counter-clockwise; on a pin's second end) or a
+    /// force along the slider's axis (N); 0 while open.
+    pub reaction: f64,
+    /// `"lower"` or `"upper"` where the coordinate rests on a limit, `"open"` between.
+    pub at: &'static str,
+    /// An angle and a moment (a ground joint's or a pin's stops), or a slider's travel and force.
+    pub angular: bool,
+}
+
+impl StopState {
+    /// The units of `travel` and `reaction`.
+    pub fn units(&self) -> (&'static str, &'static str) {
+        if self.angular { ("rad", "N m") } else { ("m", "N") }
+    }
+}
+
 impl StaticResult {
     /// A probe value by column name.
     pub fn probe(&self, name: &str) -> Option<f64> {
@@ -78,13 +103,18 @@ impl StaticResult {
     }
 
     /// The labelled scalar outputs: the probe columns, then `JOINT.Fx`, `JOINT.Fy`, `JOINT.M`
-    /// of every reaction, then `energy.strain`.
+    /// of every reaction, `JOINT.travel` and `JOINT.stop` of every joint with stops, then
+    /// `energy.strain`.
     pub fn outputs(&self) -> Vec<(String, f64)> {
         let mut out = self.probes.clone();
         for r in &self.reactions {
             out.push((format!("{}.Fx", r.joint), r.force[0]));
             out.push((format!("{}.Fy", r.joint), r.force[1]));
             out.push((format!("{}.M", r.joint), r.moment));
+        }
+        for s in &self.stops {
+            out.push((format!("{}.travel", s.joint), s.travel));
+            out.push((format!("{}.stop", s.joint), s.reaction));
         }
         out.push(("energy.strain".into(), self.strain_energy));
         out
@@ -113,13 +143,16 @@ impl StaticResult {
         s
     }
 
-    /// JSON: `{"outputs": {name: value}, "reactions": [...], "shapes": [...], "strain_energy",
+    /// JSON: `{"outputs": {name: value}, "reactions": [...], "stops": [...] (where a joint has
+    /// them), "shapes": [...], "strain_energy",
     /// "newton_iterations", "load_steps", "wall_time"}`.
     pub fn to_json(&self) -> String {
         #[derive(Serialize)]
         struct Doc<'a> {
             outputs: serde_json::Map<String, serde_json::Value>,
             reactions: &'a [Reaction],
+            #[serde(skip_serializing_if = "<[StopState]>::is_empty")]
+            stops: &'a [StopState],
             shapes: &'a [LinkShape],
             strain_energy: f64,
             newton_iterations: usize,
@@ -133,6 +166,7 @@ impl StaticResult {
         let doc = Doc {
             outputs,
             reactions: &self.reactions,
+            stops: &self.stops,
             shapes: &self.shapes,
             strain_energy: self.strain_energy,
             newton_iterations: self.newton_iterations,

@@ -205,6 +205,7 @@ fn fuzz(part: u64) {
         ("shapes", SHAPES),
         ("held", HELD),
         ("floating", FLOATING),
+        ("stops", STOPS),
         ("tolerance", tolerance.as_str()),
         ("extrapolated", extrapolated.as_str()),
         ("extrapolated_to_tolerance", extrapolated_to.as_str()),
@@ -270,3 +271,67 @@ fn fuzzed_scenes_never_panic_part_2() {
 fn fuzzed_scenes_never_panic_part_3() {
     fuzz(3);
 }
+
+/// Stops on a free hub (with a spring), on a pin without a spring and on a slider: a finger
+/// pressed onto its hub's stop, a tip link turned onto its pin's stop, a post pushed into its
+/// slider's end stop.
+const STOPS: &str = r#"
+[scene]
+name = "stops"
+[analysis]
+kind = "static"
+subintervals = 2
+[materials.steel]
+E = 200e9
+rho = 7850.0
+[sections.leaf]
+rectangle = { b = 0.01, t = 0.0005 }
+[[links]]
+name = "finger"
+length = 0.08
+material = "steel"
+section = "leaf"
+start = [0.0, 0.0]
+[[links]]
+name = "nail"
+length = 0.02
+material = "steel"
+section = "leaf"
+start = [0.08, 0.0]
+[[links]]
+name = "post"
+length = 0.05
+material = "steel"
+section = "leaf"
+start = [0.0, -0.1]
+angle_deg = 90.0
+[[joints]]
+name = "root"
+kind = "ground"
+ends = ["finger.start"]
+rotation = "free"
+spring = { stiffness = 0.05 }
+stops = [-0.05, 0.2]
+[[joints]]
+name = "knuckle"
+kind = "pin"
+ends = ["finger.end", "nail.start"]
+stops = [-0.3, inf]
+[[joints]]
+name = "tip"
+kind = "free"
+ends = ["nail.end"]
+force = [0.0, -2.0]
+[[joints]]
+name = "base"
+kind = "slider"
+ends = ["post.start"]
+axis = [1.0, 0.0]
+rotation = "clamped"
+stops = [-0.01, 0.02]
+[[joints]]
+name = "top"
+kind = "free"
+ends = ["post.end"]
+force = [0.5, 0.0]
+"#;

@@ -15,7 +15,7 @@ use super::schema::{
 };
 use crate::model::{
     COINCIDENT, EndRef, GroundRotation, JointKind, JointSpec, LinkSpec, Load, PlateRotation, SliderRotation,
-    length_scale, offsets_from_first,
+    Stops, length_scale, offsets_from_first,
 };
 
 /// What the rules of one joint see: its table label, its ends as written and resolved, the
@@ -85,7 +85,16 @@ impl Validator<'_> {
                 JointDef::Plate(p) => self.plate(&cx, p)?,
             };
             let (body, spring) = self.lumped(&cx.table, &kind, &cx.ends, links, lumped)?;
-            out.push(JointSpec { name: head.name, kind, ends: cx.ends, body, spring, fixed_load: false });
+            let stops = head.stops.map(|s| self.stops(&cx, &kind, &head.kind, s.0)).transpose()?;
+            out.push(JointSpec {
+                name: head.name,
+                kind,
+                ends: cx.ends,
+                body,
+                spring,
+                stops,
+                fixed_load: false,
+            });
         }
         for (li, l) in links.iter().enumerate() {
             for (at_end, word) in [(false, "start"), (true, "end")] {
@@ -99,6 +108,72 @@ impl Validator<'_> {
             }
         }
         Ok(out)
+    }
+
+    /// `stops = [lower, upper]`: on a free ground joint's angle, a slider's travel or a pin's
+    /// rotation (of two ends), from assembly, with the assembly between them.
+    fn stops(
+        &self,
+        cx: &JointContext,
+        kind: &JointKind,
+        word: &str,
+        [lower, upper]: [f64; 2],
+    ) -> Result<Stops, SceneError> {
+        let t = &cx.table;
+        let free_ground = matches!(kind, JointKind::Ground { rotation: GroundRotation::Pinned, .. });
+        let pin = word == "pin" && cx.ends.len() == 2;
+        if !(free_ground || pin || matches!(kind, JointKind::Slider { .. })) {
+            let message = "limits a free coordinate: a ground joint's with rotation = \"free\" (its angle), a \
+                           slider's (its travel) or a pin's of two ends (their relative rotation)";
+            return Err(self.err(t, "stops", message));
+        }
+        if free_ground && cx.ends.len() != 1 {
+            return Err(self.err(t, "stops", "a ground joint with stops holds one link end"));
+        }
+        let (unit, limit) = if matches!(kind, JointKind::Slider { .. }) { ("m", 1e6) } else { ("rad", 1e3) };
+        for (k, v) in [lower, upper].into_iter().enumerate() {
+            if v.is_nan() || (v.is_finite() && v.abs() > limit) {
+                let message =
+                    format!("must be a number of at most {limit:e} {unit} or ±inf (no stop), got {v}");
+                return Err(self.err(t, &format!("stops[{k}]"), message));
+            }
+        }
+        if !(lower <= 0.0 && 0.0 <= upper && lower < upper) {
+            let message = format!(
+                "[{lower}, {upper}] must hold the assembly between them: lower <= 0 <= upper, lower < upper \
+                 ({unit} from the assembled position)"
+            );
+            return Err(self.err(t, "stops", message));
+        }
+        Ok(Stops { lower, upper })
+    }
+
+    /// Stops act in a static solve so far: a scene that runs, traces a path or asks for modes
+    /// with them is refused at the first joint that has them.
+    pub(super) fn stops_supported(
+        &self,
+        joints: &[JointSpec],
+        dynamic: bool,
+        path: bool,
+    ) -> Result<(), SceneError> {
+        let what = if dynamic {
+            "a dynamic run"
+        } else if path {
+            "a load path"
+        } else {
+            return Ok(());
+        };
+        match joints.iter().position(|j| j.stops.is_some()) {
+            None => Ok(()),
+            Some(i) => {
+                let message = format!(
+                    "stops act in a static solve (analysis.kind = \"static\", no [path]) so far; {what} \
+                     with stops is not supported yet (impacts in a run, contact onset and lift-off along \
+                     a path)"
+                );
+                Err(self.err(format!("joints[{i}] \"{}\"", joints[i].name), "stops", message))
+            }
+        }
     }
 
     /// A joint table that does not fit its schema, at byte `at` of the source.
