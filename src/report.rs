@@ -165,6 +165,14 @@ pub fn static_summary(name: &str, r: &StaticResult) -> String {
         };
         let _ = writeln!(out, "  stops {:<12} travel {:+.6e} {travel}, {state}", s.joint, s.travel);
     }
+    for c in &r.contacts {
+        let state = if c.touching {
+            format!("touching at ({:+.6e}, {:+.6e}) m, pushed {:+.6e} N", c.point[0], c.point[1], c.force)
+        } else {
+            format!("apart, gap {:+.6e} m", c.gap)
+        };
+        let _ = writeln!(out, "  contact {:<10} on {}: {state}", c.joint, c.obstacle);
+    }
     let _ = writeln!(out, "  strain energy      {:.6e} J", r.strain_energy);
     let _ = match r.unstable {
         Some(0) => writeln!(out, "  equilibrium        stable"),

@@ -128,6 +128,24 @@ impl PyStaticResult {
         Ok(d)
     }
 
+    /// `{joint: {"obstacle", "gap", "force", "point", "touching"}}` of every free end that
+    /// touches an obstacle: the gap (m), the obstacle's normal force on it (N; 0 while apart),
+    /// where the end is (m) and whether it rests on the obstacle.
+    #[getter]
+    fn contacts<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for c in &self.inner.contacts {
+            let e = PyDict::new(py);
+            e.set_item("obstacle", &c.obstacle)?;
+            e.set_item("gap", c.gap)?;
+            e.set_item("force", c.force)?;
+            e.set_item("point", c.point.to_vec())?;
+            e.set_item("touching", c.touching)?;
+            d.set_item(&c.joint, e)?;
+        }
+        Ok(d)
+    }
+
     /// Strain energy, J.
     #[getter]
     fn strain_energy(&self) -> f64 {

@@ -141,3 +141,16 @@ def test_a_joint_on_its_stop_reports_where_it_rests_and_what_the_stop_pushes_wit
     assert s["reaction"] == pytest.approx(moment - 0.05 * 0.05, rel=1e-9)
     assert r["root.stop"] == s["reaction"] and r["root.travel"] == s["travel"]
     assert json.loads(r.to_json())["stops"][0]["at"] == "lower"
+
+
+def test_a_tip_pressed_onto_a_floor_reports_its_contact():
+    text = FINGER_ON_A_STOP.replace('stops = [-0.05, 0.2]\n', "").replace(
+        'force = [0.0, -2.0]', 'force = [0.0, -2.0]\ntouches = "floor"'
+    ) + '[[obstacles]]\nname = "floor"\nkind = "line"\npoint = [0.0, -0.01]\nnormal = [0.0, 1.0]\n'
+    r = gmsm.solve_static(gmsm.Scene.from_toml(text))
+    c = r.contacts["tip"]
+    assert c["obstacle"] == "floor" and c["touching"]
+    assert c["point"][1] == pytest.approx(-0.01, abs=1e-12)
+    # The floor and the hub share the tendon's 2 N.
+    assert c["force"] + r.reactions["root"]["Fy"] == pytest.approx(2.0, rel=1e-9)
+    assert r["tip.contact"] == c["force"] and r["tip.gap"] == c["gap"]

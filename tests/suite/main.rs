@@ -8,6 +8,7 @@ mod bodies;
 mod cli;
 mod cli_fuzz;
 mod compliant_guide;
+mod contact;
 mod curved_links;
 mod distributed_loads;
 mod docs;

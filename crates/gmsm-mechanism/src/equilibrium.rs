@@ -193,6 +193,9 @@ pub(crate) fn find_equilibrium(
     let links = static_links(model);
     // Held displacements are prescribed displacements in statics.
     let mut joints = JointSet::held(model).map_err(SimError::Setup)?;
+    // The loads at full value: what the equilibrium balances, and what its stops and contacts
+    // read their reactions from.
+    joints.set_time(0.0, 1.0, &model.inputs);
     let failed =
         |joints: &JointSet, source| SimError::Static { hint: failure_hint(model, joints, &source), source };
     let floating = model.floating_links();

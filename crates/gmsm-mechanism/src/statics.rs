@@ -5,11 +5,12 @@ use std::time::Instant;
 
 use crate::equilibrium::{Equilibrium, end_states, find_equilibrium, ramped_props};
 use crate::error::SimError;
-use crate::joints::JointSet;
+use crate::joints::{ContactRow, JointSet};
+use crate::link::{X, Y};
 use crate::model::{JointKind, Model};
 use crate::modes::unstable_directions;
 use crate::observe::{energy, link_shapes, probe_columns, probe_values, reactions};
-use crate::results::{StaticResult, StopState};
+use crate::results::{ContactState, StaticResult, StopState};
 
 /// A static solve of a static scene: the unknowns and the equilibrium's probe values.
 pub fn solve_static(model: &Model) -> Result<StaticResult, SimError> {
@@ -18,14 +19,14 @@ pub fn solve_static(model: &Model) -> Result<StaticResult, SimError> {
     }
     let start = Instant::now();
     let (eq, work, joints) = find_equilibrium(model, false)?;
-    let stops = stop_states(model, &eq, &joints);
+    let (stops, contacts) = unilateral_states(model, &eq, &joints);
     let unstable = if model.analysis.stability {
         unstable_directions(model, ramped_props(model, 1.0), &eq, joints)
     } else {
         Err(NOT_ASKED.into())
     };
     let mut result = static_result(model, eq, unstable);
-    result.stops = stops;
+    (result.stops, result.contacts) = (stops, contacts);
     (result.newton_iterations, result.load_steps) = (work.iterations, work.load_steps);
     result.wall_time = start.elapsed().as_secs_f64();
     Ok(result)
@@ -48,6 +49,7 @@ pub(crate) fn static_result(model: &Model, eq: Equilibrium, unstable: Result<usi
         shapes: link_shapes(model, &eq),
         reactions: reactions(model, &eq),
         stops: Vec::new(),
+        contacts: Vec::new(),
         newton_iterations: 0,
         load_steps: 0,
         unstable,
@@ -57,28 +59,50 @@ pub(crate) fn static_result(model: &Model, eq: Equilibrium, unstable: Result<usi
     }
 }
 
-/// Where each stop's coordinate came to rest at `eq` and what the stop exerts there.
-fn stop_states(model: &Model, eq: &Equilibrium, joints: &JointSet) -> Vec<StopState> {
+/// Where each stop's coordinate came to rest at `eq` and what the stop exerts there; each
+/// touching end's gap and normal force.
+fn unilateral_states(
+    model: &Model,
+    eq: &Equilibrium,
+    joints: &JointSet,
+) -> (Vec<StopState>, Vec<ContactState>) {
     let (q0, q1) = end_states(model, eq);
-    joints
-        .stop_states(&q0, &q1)
-        .into_iter()
-        .map(|(k, g, reaction)| {
-            let e = &joints.equations()[k];
-            let stop = e.stop.as_ref().expect("stop_states lists equations with stops");
-            // At a limit to rounding: the solve holds the coordinate there exactly.
-            let near = |limit: f64| limit.is_finite() && (g - limit).abs() <= 1e-9 * limit.abs().max(1.0);
-            let at = if near(stop.lower) {
-                "lower"
-            } else if near(stop.upper) {
-                "upper"
-            } else {
-                "open"
-            };
-            let reaction = if at == "open" { 0.0 } else { reaction };
-            let joint = &model.joints[e.joint];
-            let angular = !matches!(joint.kind, JointKind::Slider { .. });
-            StopState { joint: joint.name.clone(), travel: g - stop.assembly, reaction, at, angular }
-        })
-        .collect()
+    let (mut stops, mut contacts) = (Vec::new(), Vec::new());
+    for (k, g, reaction) in joints.stop_states(&q0, &q1) {
+        let e = &joints.equations()[k];
+        let stop = e.stop.as_ref().expect("stop_states lists equations with stops");
+        let joint = &model.joints[e.joint];
+        // At a limit to rounding: the solve holds the coordinate there exactly.
+        let near = |limit: f64| limit.is_finite() && (g - limit).abs() <= 1e-9 * limit.abs().max(1.0);
+        if let Some(c) = &e.contact {
+            let touching = near(0.0);
+            let p = eval_point(c, &q0, &q1);
+            contacts.push(ContactState {
+                joint: joint.name.clone(),
+                obstacle: joint.touches.map(|o| model.obstacles[o].name.clone()).unwrap_or_default(),
+                gap: g,
+                force: if touching { reaction } else { 0.0 },
+                point: p,
+                touching,
+            });
+            continue;
+        }
+        let at = if near(stop.lower) {
+            "lower"
+        } else if near(stop.upper) {
+            "upper"
+        } else {
+            "open"
+        };
+        let reaction = if at == "open" { 0.0 } else { reaction };
+        let angular = !matches!(joint.kind, JointKind::Slider { .. });
+        stops.push(StopState { joint: joint.name.clone(), travel: g - stop.assembly, reaction, at, angular });
+    }
+    (stops, contacts)
+}
+
+/// The touching end's position.
+fn eval_point(c: &ContactRow, q0: &[f64], q1: &[f64]) -> [f64; 2] {
+    let q = if c.end.at_end { q1 } else { q0 };
+    [q[c.end.offset + X], q[c.end.offset + Y]]
 }

@@ -7,6 +7,8 @@
 
 use nalgebra::{Point2, Unit, UnitComplex, Vector2};
 
+use crate::model::Shape;
+
 use crate::link::{DE, DPSI, E, H, NU, PSI, X, Y};
 
 /// One link end as seen by the joint equations.
@@ -97,6 +99,13 @@ pub enum Constraint {
         /// Unit direction.
         dir: Unit<Vector2<f64>>,
     },
+    /// The end's gap to an obstacle, positive on its free side ([`Shape::gap`]).
+    Gap {
+        /// The end.
+        end: EndSlot,
+        /// The obstacle's shape.
+        shape: Shape,
+    },
     /// Force on the joint along `dir`: `s (h, ν) · dir` (a frictionless guide).
     ForceAlong {
         /// The end.
@@ -156,7 +165,7 @@ pub(super) fn get(e: &EndSlot, comp: usize, q0: &[f64], q1: &[f64]) -> f64 {
     if e.at_end { q1[e.offset + comp] } else { q0[e.offset + comp] }
 }
 
-fn pos(e: &EndSlot, q0: &[f64], q1: &[f64]) -> Point2<f64> {
+pub(super) fn pos(e: &EndSlot, q0: &[f64], q1: &[f64]) -> Point2<f64> {
     Point2::new(get(e, X, q0, q1), get(e, Y, q0, q1))
 }
 
@@ -183,6 +192,7 @@ pub fn eval_constraint(c: &Constraint, q0: &[f64], q1: &[f64]) -> f64 {
         }
         Constraint::OnLine { end, point, dir } => (pos(end, q0, q1) - point).perp(dir),
         Constraint::Along { end, point, dir } => (pos(end, q0, q1) - point).dot(dir),
+        Constraint::Gap { end, shape } => shape.gap(pos(end, q0, q1)),
         Constraint::ForceAlong { end, dir } => {
             end.sign() * (get(end, H, q0, q1) * dir.x + get(end, NU, q0, q1) * dir.y)
         }
@@ -228,6 +238,7 @@ pub(super) fn scale_of(c: &Constraint, ca: f64) -> f64 {
         Constraint::AngleDiff { .. } => 1.0,
         Constraint::OnLine { end, .. }
         | Constraint::Along { end, .. }
+        | Constraint::Gap { end, .. }
         | Constraint::RigidOffset { end, .. }
         | Constraint::Distance { end, .. }
         | Constraint::RigidFrame { end, .. } => end.length,
@@ -244,7 +255,9 @@ pub(super) fn columns_of(n: usize, c: &Constraint) -> Vec<usize> {
         }
         Constraint::AxialStart { end } => vec![end.col(n, E)],
         Constraint::AxialEnd { end } => [PSI, H, NU, DE].iter().map(|&k| end.col(n, k)).collect(),
-        Constraint::OnLine { end, .. } | Constraint::Along { end, .. } => vec![end.col(n, X), end.col(n, Y)],
+        Constraint::OnLine { end, .. } | Constraint::Along { end, .. } | Constraint::Gap { end, .. } => {
+            vec![end.col(n, X), end.col(n, Y)]
+        }
         Constraint::ForceAlong { end, .. } => vec![end.col(n, H), end.col(n, NU)],
         Constraint::AngleDiff { end, reference } => vec![end.col(n, PSI), reference.col(n, PSI)],
         Constraint::RigidOffset { end, reference, .. } => {

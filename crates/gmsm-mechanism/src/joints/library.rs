@@ -6,7 +6,7 @@ use super::constraint::{Constraint, EndSlot};
 use super::lumped::{
     Coordinate, Lumped, LumpedBody, LumpedLinearSpring, LumpedSpring, Rotation, SpringForce, SpringPart, Term,
 };
-use super::set::{Equation, JointSet, Stop, Target};
+use super::set::{ContactRow, Equation, JointSet, Stop, Target};
 use crate::link::{DPSI, H, NU, PSI, X, Y};
 use crate::model::{
     COINCIDENT, EndRef, GroundRotation, Hold, JointKind, Load, Model, PlateRotation, SliderRotation,
@@ -64,6 +64,7 @@ impl Builder<'_> {
             label,
             terms: Vec::new(),
             stop: None,
+            contact: None,
         });
     }
 
@@ -352,6 +353,35 @@ impl Builder<'_> {
         }
     }
 
+    /// A free end that touches an obstacle: its force balances along x and y turned to the
+    /// surface's tangent (unloaded: frictionless) and normal, the normal force the reaction of
+    /// a stop on the gap, which may only push the end away ([`ContactRow`]).
+    fn contact(&mut self) {
+        let Some(o) = self.model.joints[self.joint].touches else { return };
+        let (end, shape) = (self.slots[0], self.model.obstacles[o].shape);
+        let force_unit = end.ei / (end.length * end.length);
+        for e in &mut self.out {
+            let Constraint::ForceSum { comp, .. } = e.constraint else { continue };
+            let normal = comp == NU;
+            e.contact = Some(ContactRow { end, shape, normal });
+            if normal {
+                e.label = "contact: gap and normal force";
+                let gap = Constraint::Gap { end, shape };
+                let compliance = end.length / force_unit;
+                e.stop = Some(Stop {
+                    gap,
+                    assembly: 0.0,
+                    lower: 0.0,
+                    upper: f64::INFINITY,
+                    compliance,
+                    closed_at: None,
+                });
+            } else {
+                e.label = "contact: no tangential force";
+            }
+        }
+    }
+
     /// With axial stretch, every link also gets `e(0) = 0` at its start and the axial force
     /// condition at its end.
     fn axial(&mut self) {
@@ -504,6 +534,7 @@ fn joint_equations_with(model: &Model, j: usize, lumped: &Lumped) -> Vec<Equatio
     }
     b.lumped_terms();
     b.stops();
+    b.contact();
     b.axial();
     b.out
 }
@@ -554,6 +585,13 @@ fn held_target(base: f64, delta: f64, h: &Hold) -> Target {
 
 /// Holds `h` on joint `j`'s end by replacing its force balance along each held direction.
 fn hold_balance(set: &mut JointSet, model: &Model, h: &Hold, j: usize) -> Result<(), String> {
+    if let Some(o) = model.joints[j].touches {
+        return Err(format!(
+            "joint \"{}\" touches obstacle \"{}\": a held end's position is prescribed, so the contact \
+             would not act; hold another point, or drop touches",
+            model.joints[j].name, model.obstacles[o].name
+        ));
+    }
     let offsets = model.offsets();
     let p0 = model.links[h.end.link].end_position(h.end.at_end);
     for (delta, comp, pos, label) in [(h.dx, H, X, "held x"), (h.dy, NU, Y, "held y")] {

@@ -3,12 +3,12 @@
 
 use gmsm_core::BoundaryConditions;
 
-use super::constraint::{Constraint, columns_of, eval_constraint, get, scale_of};
+use super::constraint::{Constraint, EndSlot, columns_of, eval_constraint, get, pos, scale_of};
 use super::lumped::{Coordinate, Lumped, SpringPart, Term};
 use crate::inputs::Input;
 use crate::integrator::{Field, StepCoefficients};
 use crate::link::{DE, LinkProps, PSI, X, Y};
-use crate::model::{Model, POINT_LOAD_SNAP};
+use crate::model::{Model, POINT_LOAD_SNAP, Shape};
 
 /// What the right-hand side of an equation follows in time.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -47,8 +47,26 @@ pub struct Equation {
     pub label: &'static str,
     /// What lumped bodies and springs add to its left-hand side (mostly none).
     pub terms: Vec<Term>,
-    /// Stops on the coordinate this balance lets move (a free pin's angle, a slider's travel).
+    /// Stops on the coordinate this balance lets move (a free pin's angle, a slider's travel,
+    /// a touching end's gap).
     pub stop: Option<Stop>,
+    /// A touching end's force balance turned to the obstacle's frame.
+    pub contact: Option<ContactRow>,
+}
+
+/// One of the two force balances of a free end that touches an obstacle, turned to the
+/// surface's frame at the end: the balance along x (this equation, `normal = false`; its
+/// partner, the balance along y, next) becomes the balance along the tangent, which a
+/// frictionless contact leaves unloaded; the balance along y (`normal = true`, its partner
+/// before it) becomes the normal force, the reaction of the gap's stop ([`Stop`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ContactRow {
+    /// The touching end.
+    pub end: EndSlot,
+    /// The obstacle.
+    pub shape: Shape,
+    /// The normal row (else the tangential one).
+    pub normal: bool,
 }
 
 /// Stops on a coordinate `g` (`gap`) that a balance equation leaves free: the equation's
@@ -171,7 +189,18 @@ impl JointSet {
     /// Collects equations for a stacked state of dimension `n`, with the lumped elements their
     /// terms refer to.
     pub fn new(n: usize, equations: Vec<Equation>, lumped: Lumped) -> Self {
-        let columns = equations.iter().map(|e| equation_columns(n, e, &lumped)).collect();
+        let mut columns: Vec<Vec<usize>> =
+            equations.iter().map(|e| equation_columns(n, e, &lumped)).collect();
+        // A contact row reads both force balances of its end.
+        for (k, e) in equations.iter().enumerate() {
+            if let Some(c) = &e.contact {
+                let partner = if c.normal { k - 1 } else { k + 1 };
+                let merged = [columns[k].clone(), columns[partner].clone()].concat();
+                columns[k] = merged;
+                columns[k].sort_unstable();
+                columns[k].dedup();
+            }
+        }
         let values = equations.iter().map(|e| e.target.base).collect();
         let k = lumped.coordinates.len();
         let history = CoordinateHistory {
@@ -312,6 +341,7 @@ impl JointSet {
         e.label = label;
         e.terms.clear();
         e.stop = None;
+        e.contact = None;
         self.columns[index] = equation_columns(self.n, e, &self.lumped);
     }
 
@@ -327,15 +357,25 @@ impl JointSet {
     /// Equation `k`'s residual with `added[c]` added to the acceleration of every lumped
     /// coordinate `c` (the Coriolis force on bodies in the modes about a steady rotation).
     pub(crate) fn eval_with(&self, k: usize, q0: &[f64], q1: &[f64], added: Option<&[f64]>) -> f64 {
-        let balance = self.balance(k, q0, q1, added);
+        let balance = self.reaction(k, q0, q1, added);
         match &self.equations[k].stop {
             None => balance,
             Some(stop) => stop.residual(eval_constraint(&stop.gap, q0, q1), balance),
         }
     }
 
-    /// Equation `k`'s left-hand side less its target: the residual of its balance, before a
-    /// stop (which reads it as its reaction).
+    /// What equation `k` balances, before a stop (which reads it as its reaction): its own
+    /// balance, or at a touching end the two force balances turned to the obstacle's
+    /// tangent or normal there ([`ContactRow`]).
+    fn reaction(&self, k: usize, q0: &[f64], q1: &[f64], added: Option<&[f64]>) -> f64 {
+        let Some(c) = &self.equations[k].contact else { return self.balance(k, q0, q1, added) };
+        let x = if c.normal { k - 1 } else { k };
+        let (rx, ry) = (self.balance(x, q0, q1, added), self.balance(x + 1, q0, q1, added));
+        let n = c.shape.normal(pos(&c.end, q0, q1));
+        if c.normal { rx * n.x + ry * n.y } else { ry * n.x - rx * n.y }
+    }
+
+    /// Equation `k`'s left-hand side less its target: the residual of its balance.
     fn balance(&self, k: usize, q0: &[f64], q1: &[f64], added: Option<&[f64]>) -> f64 {
         let e = &self.equations[k];
         let factor = self.factor(e.target.fixed);
@@ -360,7 +400,7 @@ impl JointSet {
         (0..self.equations.len())
             .filter_map(|k| {
                 let stop = self.equations[k].stop.as_ref()?;
-                Some((k, eval_constraint(&stop.gap, q0, q1), self.balance(k, q0, q1, None)))
+                Some((k, eval_constraint(&stop.gap, q0, q1), self.reaction(k, q0, q1, None)))
             })
             .collect()
     }

@@ -197,6 +197,9 @@ pub struct JointSpec {
     pub spring: Option<TorsionSpring>,
     /// Stops on its free coordinate.
     pub stops: Option<Stops>,
+    /// The obstacle (index into [`crate::model::Model::obstacles`]) that a free joint's end may
+    /// touch: a frictionless point contact, its gap and normal force complementary.
+    pub touches: Option<usize>,
     /// Its forces and moments act at full value all along a load path (not named by
     /// `[path] loads`).
     pub fixed_load: bool,

@@ -6,6 +6,7 @@
 
 pub mod analysis;
 pub mod joint;
+pub mod obstacle;
 pub mod path;
 pub mod probe;
 
@@ -22,6 +23,7 @@ pub use self::joint::{
     Body, EndRef, GroundRotation, JointKind, JointSpec, LinearSpring, Load, PlateRotation, SliderRotation,
     SpringEnd, Stops, TorsionSpring,
 };
+pub use self::obstacle::{Obstacle, Shape};
 pub use self::path::{PathSettings, PathStop};
 pub use self::probe::{FrameTurn, Probe, ProbeFrame, ProbePoint, Quantity};
 use crate::inputs::Input;
@@ -164,6 +166,8 @@ pub struct Model {
     pub springs: Vec<LinearSpring>,
     /// The load path of a static scene (`[path]`), when it names one.
     pub path: Option<PathSettings>,
+    /// Rigid obstacles that free link ends touch ([`JointSpec::touches`]).
+    pub obstacles: Vec<Obstacle>,
     /// What looked like a unit mistake when the scene was read (`[table] field: what was likely
     /// meant`): warnings, for `gmsm check`, the run summary and Python.
     pub warnings: Vec<String>,

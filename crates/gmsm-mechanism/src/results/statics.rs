@@ -22,6 +22,8 @@ pub struct StaticResult {
     pub reactions: Vec<Reaction>,
     /// Each joint's stops: where its coordinate came to rest and what the stop pushes with.
     pub stops: Vec<StopState>,
+    /// Each touching end's contact: its gap and the obstacle's normal force.
+    pub contacts: Vec<ContactState>,
     /// Newton's work: iterations summed over the load steps, and the load steps (1 when the
     /// full load converged at once).
     pub newton_iterations: usize,
@@ -89,6 +91,23 @@ pub struct StopState {
     pub angular: bool,
 }
 
+/// A free end's contact with an obstacle at an equilibrium.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ContactState {
+    /// The free joint's name.
+    pub joint: String,
+    /// The obstacle's name.
+    pub obstacle: String,
+    /// The gap, m (0 in contact).
+    pub gap: f64,
+    /// The obstacle's force on the end along the surface's normal, N (0 while apart).
+    pub force: f64,
+    /// The end's position, m.
+    pub point: [f64; 2],
+    /// Whether the end rests on the obstacle.
+    pub touching: bool,
+}
+
 impl StopState {
     /// The units of `travel` and `reaction`.
     pub fn units(&self) -> (&'static str, &'static str) {
@@ -115,6 +134,10 @@ impl StaticResult {
         for s in &self.stops {
             out.push((format!("{}.travel", s.joint), s.travel));
             out.push((format!("{}.stop", s.joint), s.reaction));
+        }
+        for c in &self.contacts {
+            out.push((format!("{}.gap", c.joint), c.gap));
+            out.push((format!("{}.contact", c.joint), c.force));
         }
         out.push(("energy.strain".into(), self.strain_energy));
         out
@@ -143,8 +166,8 @@ impl StaticResult {
         s
     }
 
-    /// JSON: `{"outputs": {name: value}, "reactions": [...], "stops": [...] (where a joint has
-    /// them), "shapes": [...], "strain_energy",
+    /// JSON: `{"outputs": {name: value}, "reactions": [...], "stops": [...], "contacts": [...]
+    /// (where there are any), "shapes": [...], "strain_energy",
     /// "newton_iterations", "load_steps", "wall_time"}`.
     pub fn to_json(&self) -> String {
         #[derive(Serialize)]
@@ -153,6 +176,8 @@ impl StaticResult {
             reactions: &'a [Reaction],
             #[serde(skip_serializing_if = "<[StopState]>::is_empty")]
             stops: &'a [StopState],
+            #[serde(skip_serializing_if = "<[ContactState]>::is_empty")]
+            contacts: &'a [ContactState],
             shapes: &'a [LinkShape],
             strain_energy: f64,
             newton_iterations: usize,
@@ -167,6 +192,7 @@ impl StaticResult {
             outputs,
             reactions: &self.reactions,
             stops: &self.stops,
+            contacts: &self.contacts,
             shapes: &self.shapes,
             strain_energy: self.strain_energy,
             newton_iterations: self.newton_iterations,

@@ -57,6 +57,7 @@ pub fn schema_keys() -> Vec<(String, Vec<String>)> {
     table("[[probes]]", format!("{scene}[[probes]]\n{PROBE}\n"));
     table("[[springs]]", format!("{scene}[[springs]]\n{PROBE}\n"));
     table("[[loads]]", format!("{scene}[[loads]]\n{PROBE}\n"));
+    table("[[obstacles]]", format!("{scene}[[obstacles]]\n{PROBE}\n"));
     table("[[initial.hold]]", format!("{scene}[[initial.hold]]\n{PROBE}\n"));
     table("[[initial.velocity]]", format!("{scene}[[initial.velocity]]\n{PROBE}\n"));
     table("[path]", format!("{scene}[path]\n{PROBE}\n"));

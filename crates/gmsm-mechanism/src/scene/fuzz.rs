@@ -272,9 +272,10 @@ fn fuzzed_scenes_never_panic_part_3() {
     fuzz(3);
 }
 
-/// Stops on a free hub (with a spring), on a pin without a spring and on a slider: a finger
-/// pressed onto its hub's stop, a tip link turned onto its pin's stop, a post pushed into its
-/// slider's end stop.
+/// Stops on a free hub (with a spring), on a pin without a spring and on a slider, and
+/// obstacles: a finger pressed onto its hub's stop, a tip link turned onto its pin's stop, a
+/// post pushed into its slider's end stop and its top against a wall (and a peg no end
+/// touches, for the mutations to point one at).
 const STOPS: &str = r#"
 [scene]
 name = "stops"
@@ -334,4 +335,15 @@ name = "top"
 kind = "free"
 ends = ["post.end"]
 force = [0.5, 0.0]
+touches = "wall"
+[[obstacles]]
+name = "wall"
+kind = "line"
+point = [0.0205, 0.0]
+normal = [-1.0, 0.0]
+[[obstacles]]
+name = "peg"
+kind = "circle"
+center = [0.2, -0.1]
+radius = 0.01
 "#;

@@ -14,8 +14,8 @@ use super::schema::{
     ValueDef, parse_joint,
 };
 use crate::model::{
-    COINCIDENT, EndRef, GroundRotation, JointKind, JointSpec, LinkSpec, Load, PlateRotation, SliderRotation,
-    Stops, length_scale, offsets_from_first,
+    COINCIDENT, EndRef, GroundRotation, JointKind, JointSpec, LinkSpec, Load, Obstacle, PlateRotation,
+    SliderRotation, Stops, length_scale, offsets_from_first,
 };
 
 /// What the rules of one joint see: its table label, its ends as written and resolved, the
@@ -34,6 +34,7 @@ impl Validator<'_> {
         defs: &[Spanned<Table>],
         links: &[LinkSpec],
         inputs: &[String],
+        obstacles: &[Obstacle],
     ) -> Result<Vec<JointSpec>, SceneError> {
         let mut out: Vec<JointSpec> = Vec::new();
         let mut used: BTreeMap<(usize, bool), String> = BTreeMap::new();
@@ -62,10 +63,12 @@ impl Validator<'_> {
                 ends.push(e);
             }
             let cx = JointContext { table: t, names: &head.ends, ends, links, inputs };
+            let mut touches = None;
             let kind = match kind {
                 JointDef::Ground(g) => self.ground(&cx, g)?,
                 JointDef::Free(l) => {
                     self.single(&cx, "free")?;
+                    touches = l.touches.as_deref().map(|o| self.touches(&cx, o, obstacles)).transpose()?;
                     let follower = match l.follower {
                         None => [0.0; 2],
                         Some(Planar([t, n])) => [
@@ -93,6 +96,7 @@ impl Validator<'_> {
                 body,
                 spring,
                 stops,
+                touches,
                 fixed_load: false,
             });
         }
@@ -148,6 +152,29 @@ impl Validator<'_> {
         Ok(Stops { lower, upper })
     }
 
+    /// `touches = "OBSTACLE"` of a free joint: the obstacle's index; the end must start on its
+    /// free side.
+    fn touches(&self, cx: &JointContext, name: &str, obstacles: &[Obstacle]) -> Result<usize, SceneError> {
+        let Some(k) = obstacles.iter().position(|o| o.name == name) else {
+            let known: Vec<&str> = obstacles.iter().map(|o| o.name.as_str()).collect();
+            let message = format!(
+                "no obstacle \"{name}\" (obstacles: {})",
+                if known.is_empty() { "none".into() } else { known.join(", ") }
+            );
+            return Err(self.err(&cx.table, "touches", message));
+        };
+        let p = cx.links[cx.ends[0].link].end_position(cx.ends[0].at_end);
+        let gap = obstacles[k].shape.gap(p);
+        if gap < -COINCIDENT * length_scale(cx.links).max(1.0) {
+            let message = format!(
+                "{} starts {:.6} m inside obstacle \"{name}\" (at ({}, {})): assemble it on the free side",
+                cx.names[0], -gap, p.x, p.y
+            );
+            return Err(self.err(&cx.table, "touches", message));
+        }
+        Ok(k)
+    }
+
     /// Stops act in a static solve so far: a scene that runs, traces a path or asks for modes
     /// with them is refused at the first joint that has them.
     pub(super) fn stops_supported(
@@ -163,15 +190,18 @@ impl Validator<'_> {
         } else {
             return Ok(());
         };
-        match joints.iter().position(|j| j.stops.is_some()) {
+        let unilateral = |j: &JointSpec| {
+            if j.stops.is_some() { Some("stops") } else { j.touches.map(|_| "touches") }
+        };
+        match joints.iter().enumerate().find_map(|(i, j)| unilateral(j).map(|f| (i, f))) {
             None => Ok(()),
-            Some(i) => {
+            Some((i, field)) => {
                 let message = format!(
-                    "stops act in a static solve (analysis.kind = \"static\", no [path]) so far; {what} \
-                     with stops is not supported yet (impacts in a run, contact onset and lift-off along \
-                     a path)"
+                    "stops and contacts act in a static solve (analysis.kind = \"static\", no [path]) so \
+                     far; {what} with them is not supported yet (impacts in a run, contact onset and \
+                     lift-off along a path)"
                 );
-                Err(self.err(format!("joints[{i}] \"{}\"", joints[i].name), "stops", message))
+                Err(self.err(format!("joints[{i}] \"{}\"", joints[i].name), field, message))
             }
         }
     }

@@ -30,6 +30,7 @@ mod joints;
 mod links;
 mod locate;
 mod lumped;
+mod obstacles;
 pub mod overrides;
 mod path;
 mod plausibility;
@@ -160,7 +161,8 @@ impl Validator<'_> {
         }
         let path_loads = raw.path.as_ref().and_then(|p| p.loads.as_deref());
         self.point_loads(&raw.loads, &mut links, path_loads)?;
-        let joints = self.joints(&raw.joints, &links, &input_names)?;
+        let obstacles = self.obstacles(&raw.obstacles)?;
+        let joints = self.joints(&raw.joints, &links, &input_names, &obstacles)?;
         let holds = self.holds(&raw.initial.hold, &links)?;
         let initial_velocities = self.initial_velocities(&raw.initial.velocity, &links)?;
         let springs = self.springs(&raw.springs, &links)?;
@@ -180,6 +182,7 @@ impl Validator<'_> {
             initial_velocities,
             springs,
             path,
+            obstacles,
             warnings: Vec::new(),
         };
         if let Some(names) = path_loads {

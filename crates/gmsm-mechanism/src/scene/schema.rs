@@ -34,6 +34,20 @@ pub(super) struct SceneFile {
     pub(super) loads: Vec<PointLoadDef>,
     #[serde(default)]
     pub(super) path: Option<PathDef>,
+    #[serde(default)]
+    pub(super) obstacles: Vec<ObstacleDef>,
+}
+
+/// `[[obstacles]]`: a rigid shape that free link ends may touch (`touches` on the joint).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct ObstacleDef {
+    pub(super) name: String,
+    pub(super) kind: String,
+    pub(super) point: Option<Planar<f64>>,
+    pub(super) normal: Option<Planar<f64>>,
+    pub(super) center: Option<Planar<f64>>,
+    pub(super) radius: Option<f64>,
 }
 
 /// `[path]`: the load path of a static scene.
@@ -343,6 +357,7 @@ pub(super) struct FreeDef {
     pub(super) force: Option<Planar<ValueDef>>,
     pub(super) moment: Option<ValueDef>,
     pub(super) follower: Option<Planar<f64>>,
+    pub(super) touches: Option<String>,
 }
 
 /// `slider`: a guide through `at` along `axis`.

@@ -1,0 +1,54 @@
+//! Rigid obstacles that link ends touch: their shapes, and the gap and normal of a point to
+//! each, in one place for the contact equations, the outputs and the plots.
+
+use nalgebra::{Point2, Unit, Vector2};
+
+/// A fixed rigid obstacle.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Obstacle {
+    /// Name, for messages and output columns.
+    pub name: String,
+    /// Its shape.
+    pub shape: Shape,
+}
+
+/// An obstacle's shape.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Shape {
+    /// The line through `point` with unit `normal`, bounding the half-plane a touching end
+    /// stays on (the side the normal points to).
+    Line {
+        /// A point of the line.
+        point: Point2<f64>,
+        /// Unit normal, towards the free side.
+        normal: Unit<Vector2<f64>>,
+    },
+    /// A circle (a peg, a cylinder seen end on) that a touching end stays outside of.
+    Circle {
+        /// Its centre.
+        center: Point2<f64>,
+        /// Its radius, m.
+        radius: f64,
+    },
+}
+
+impl Shape {
+    /// The signed distance of `p` from the obstacle's surface, positive on the free side, m.
+    pub fn gap(&self, p: Point2<f64>) -> f64 {
+        match *self {
+            Shape::Line { point, normal } => (p - point).dot(&normal),
+            Shape::Circle { center, radius } => (p - center).norm() - radius,
+        }
+    }
+
+    /// The unit normal of the surface nearest `p`, towards the free side (a circle's at its
+    /// centre is taken along x: no point touching it sits there).
+    pub fn normal(&self, p: Point2<f64>) -> Unit<Vector2<f64>> {
+        match *self {
+            Shape::Line { normal, .. } => normal,
+            Shape::Circle { center, .. } => {
+                Unit::try_new(p - center, 0.0).unwrap_or_else(|| Unit::new_unchecked(Vector2::x()))
+            }
+        }
+    }
+}
