@@ -8,7 +8,7 @@ use gmsm_mechanism::integrator::Scheme;
 use gmsm_mechanism::joints::{JointSet, joint_equations};
 use gmsm_mechanism::model::{
     Analysis, DEFAULT_STEP, JointKind, JointSpec, Model, SHIFTED_MAX_DEFAULT_STEP, SHIFTED_STEP_SHARE,
-    STEP_PER_LINK_TIME, SpaceMarch, SpringEnd, Subintervals, step_following_dt,
+    STEP_PER_LINK_TIME, Shape, SpaceMarch, SpringEnd, Subintervals, step_following_dt,
 };
 use gmsm_mechanism::stepping::{bending_exponent, shifted_step_limit};
 
@@ -99,7 +99,15 @@ pub fn report(model: &Model) -> String {
             labels.join("; ")
         );
         lumped(out, joint);
+        if let Some(o) = joint.touches {
+            let _ = writeln!(
+                out,
+                "             touches obstacle {} (frictionless point contact)",
+                model.obstacles[o].name
+            );
+        }
     }
+    obstacles(out, model);
     springs_and_velocities(out, model);
     let n = model.state_dim();
     let _ =
@@ -186,6 +194,35 @@ fn lumped(out: &mut String, joint: &JointSpec) {
             _ => "rotation of the second end against the first, rad",
         };
         let _ = writeln!(out, "             stops: [{}, {}] ({what}, from assembly)", s.lower, s.upper);
+    }
+}
+
+/// `gmsm check`'s lines of the obstacles and the ends that may touch each.
+fn obstacles(out: &mut String, model: &Model) {
+    for (k, o) in model.obstacles.iter().enumerate() {
+        let shape = match o.shape {
+            Shape::Line { point, normal } => {
+                format!(
+                    "line through ({}, {}) m, free side towards ({}, {})",
+                    point.x, point.y, normal.x, normal.y
+                )
+            }
+            Shape::Circle { center, radius } => {
+                format!("circle at ({}, {}) m, radius {radius} m", center.x, center.y)
+            }
+        };
+        let ends: Vec<String> = model
+            .joints
+            .iter()
+            .filter(|j| j.touches == Some(k))
+            .flat_map(|j| j.ends.iter().map(|&e| model.end_name(e)))
+            .collect();
+        let ends = if ends.is_empty() {
+            "no end touches it".to_string()
+        } else {
+            format!("touched by {}", ends.join(", "))
+        };
+        let _ = writeln!(out, "  obstacle {}: {shape}; {ends}", o.name);
     }
 }
 

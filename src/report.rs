@@ -172,6 +172,14 @@ pub fn static_summary(name: &str, r: &StaticResult) -> String {
             format!("apart, gap {:+.6e} m", c.gap)
         };
         let _ = writeln!(out, "  contact {:<10} on {}: {state}", c.joint, c.obstacle);
+        if c.penetration > 0.0 {
+            let _ = writeln!(
+                out,
+                "  warning: the link of {} reaches {:.3e} m into {} along its length, where only its end's \
+                 contact is modelled: the obstacle does not hold it there",
+                c.joint, c.penetration, c.obstacle
+            );
+        }
     }
     let _ = writeln!(out, "  strain energy      {:.6e} J", r.strain_energy);
     let _ = match r.unstable {

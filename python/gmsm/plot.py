@@ -118,12 +118,73 @@ def static_shape(res, color_by: Optional[str] = "stress", scale: float = 1.0, pa
         unit = {"stress": "Pa", "moment": "N m", "axial": "N", "shear": "N"}.get(color_by, "")
         fig.colorbar(plt.cm.ScalarMappable(norm=norm, cmap="viridis"), ax=ax, label=f"{color_by} [{unit}]")
     ax.autoscale()
+    _obstacles(ax, res)
     ax.set_aspect("equal")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     shown = "" if scale == 1.0 else f", displacements x{scale:g}"
     ax.set_title(f"dashed: unstressed{shown}")
     return _finish(fig, path)
+
+
+def _obstacles(ax, res):
+    """Draws a static result's obstacles (grey: a hatched line across the view, a circle) and,
+    at each end touching one, the obstacle's force on it (an arrow, the largest a tenth of the
+    view), widening the view to show them."""
+    import numpy as np
+    from matplotlib.patches import Circle
+
+    obstacles = getattr(res, "obstacles", [])
+    if not obstacles:
+        return
+    (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+    span = max(x1 - x0, y1 - y0, 1e-12)
+    centre = np.array([(x0 + x1) / 2, (y0 + y1) / 2])
+    by_name = {o["name"]: o for o in obstacles}
+
+    def normal_at(o, point):
+        if o["kind"] == "circle":
+            return (point - np.asarray(o["center"])) / o["radius"]
+        return np.asarray(o["normal"])
+
+    contacts = [c for c in getattr(res, "contacts", {}).values() if c["touching"]]
+    largest = max((abs(c["force"]) for c in contacts), default=0.0)
+    arrows = []
+    for c in contacts:
+        o, point = by_name[c["obstacle"]], np.asarray(c["point"])
+        length = 0.1 * span * abs(c["force"]) / largest if largest > 0 else 0.0
+        arrows.append((point, point - length * normal_at(o, point), c["force"]))
+    # What the view must hold: the circles, a band beyond each line, the arrows' tails.
+    shown = [tail for _, tail, _ in arrows]
+    for o in obstacles:
+        if o["kind"] == "circle":
+            (cx, cy), r = o["center"], o["radius"]
+            shown += [np.array([cx - r, cy - r]), np.array([cx + r, cy + r])]
+        else:
+            p, n = np.asarray(o["point"]), np.asarray(o["normal"])
+            foot = centre - np.dot(centre - p, n) * n
+            shown.append(foot - 0.06 * span * n)
+    for q in shown:
+        x0, x1, y0, y1 = min(x0, q[0]), max(x1, q[0]), min(y0, q[1]), max(y1, q[1])
+    span = max(x1 - x0, y1 - y0, 1e-12)
+    for o in obstacles:
+        if o["kind"] == "circle":
+            ax.add_patch(Circle(o["center"], o["radius"], facecolor="0.85", edgecolor="0.4"))
+            continue
+        p, n = np.asarray(o["point"]), np.asarray(o["normal"])
+        t = np.array([-n[1], n[0]])
+        foot = centre - np.dot(centre - p, n) * n
+        ends = np.array([foot - 2 * span * t, foot + 2 * span * t])
+        ax.plot(ends[:, 0], ends[:, 1], color="0.4", linewidth=1.5)
+        for s in np.linspace(-2 * span, 2 * span, 80):
+            a = foot + s * t
+            b = a - 0.03 * span * (n + t)
+            ax.plot([a[0], b[0]], [a[1], b[1]], color="0.6", linewidth=0.8)
+    for point, tail, force in arrows:
+        ax.annotate("", xy=point, xytext=tail, arrowprops=dict(arrowstyle="->", color="C3"))
+        ax.annotate(f"{force:.3g} N", tail, fontsize=8, color="C3")
+    ax.set_xlim(x0, x1)
+    ax.set_ylim(y0, y1)
 
 
 def animate(res_or_sim, path: str, fps: int = 25, t_end: Optional[float] = None, every: int = 1):

@@ -128,9 +128,10 @@ impl PyStaticResult {
         Ok(d)
     }
 
-    /// `{joint: {"obstacle", "gap", "force", "point", "touching"}}` of every free end that
-    /// touches an obstacle: the gap (m), the obstacle's normal force on it (N; 0 while apart),
-    /// where the end is (m) and whether it rests on the obstacle.
+    /// `{joint: {"obstacle", "gap", "force", "point", "touching", "penetration"}}` of every free
+    /// end that touches an obstacle: the gap (m), the obstacle's normal force on it (N; 0 while
+    /// apart), where the end is (m), whether it rests on the obstacle, and how deep its link
+    /// reaches into the obstacle along its length (m; only the end's contact is modelled).
     #[getter]
     fn contacts<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
@@ -141,9 +142,39 @@ impl PyStaticResult {
             e.set_item("force", c.force)?;
             e.set_item("point", c.point.to_vec())?;
             e.set_item("touching", c.touching)?;
+            e.set_item("penetration", c.penetration)?;
             d.set_item(&c.joint, e)?;
         }
         Ok(d)
+    }
+
+    /// The scene's obstacles: `[{"name", "kind": "line", "point", "normal"}` or `{"name", "kind":
+    /// "circle", "center", "radius"}, ...]`, m.
+    #[getter]
+    fn obstacles<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        use gmsm_mechanism::results::ObstacleView;
+        self.inner
+            .obstacles
+            .iter()
+            .map(|o| {
+                let d = PyDict::new(py);
+                match o {
+                    ObstacleView::Line { name, point, normal } => {
+                        d.set_item("name", name)?;
+                        d.set_item("kind", "line")?;
+                        d.set_item("point", point.to_vec())?;
+                        d.set_item("normal", normal.to_vec())?;
+                    }
+                    ObstacleView::Circle { name, center, radius } => {
+                        d.set_item("name", name)?;
+                        d.set_item("kind", "circle")?;
+                        d.set_item("center", center.to_vec())?;
+                        d.set_item("radius", *radius)?;
+                    }
+                }
+                Ok(d)
+            })
+            .collect()
     }
 
     /// Strain energy, J.

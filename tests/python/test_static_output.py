@@ -154,3 +154,18 @@ def test_a_tip_pressed_onto_a_floor_reports_its_contact():
     # The floor and the hub share the tendon's 2 N.
     assert c["force"] + r.reactions["root"]["Fy"] == pytest.approx(2.0, rel=1e-9)
     assert r["tip.contact"] == c["force"] and r["tip.gap"] == c["gap"]
+    assert r.obstacles == [{"name": "floor", "kind": "line", "point": [0.0, -0.01], "normal": [0.0, 1.0]}]
+    assert json.loads(r.to_json())["obstacles"][0]["kind"] == "line"
+
+
+def test_the_static_shape_plot_draws_obstacles_and_contact_forces(tmp_path):
+    import gmsm.plot
+
+    text = FINGER_ON_A_STOP.replace('stops = [-0.05, 0.2]\n', "").replace(
+        'force = [0.0, -2.0]', 'force = [0.0, -2.0]\ntouches = "peg"'
+    ) + '[[obstacles]]\nname = "peg"\nkind = "circle"\ncenter = [0.07, -0.03]\nradius = 0.01\n'
+    r = gmsm.solve_static(gmsm.Scene.from_toml(text))
+    assert r.contacts["tip"]["touching"]
+    path = tmp_path / "peg.png"
+    gmsm.plot.static_shape(r, path=str(path))
+    assert path.stat().st_size > 1000

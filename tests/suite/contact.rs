@@ -107,11 +107,13 @@ fn a_tip_pressed_onto_a_flat_is_the_tip_on_a_slider_along_it_and_apart_the_free_
 
 #[test]
 fn a_tip_pushed_against_a_peg_is_the_tip_on_a_slider_along_the_pegs_tangent_there() {
-    // A peg of radius 0.1 m below and beyond the tip's path: the leaf bends down onto it.
-    let peg = "[[obstacles]]\nname = \"peg\"\nkind = \"circle\"\ncenter = [0.9, -0.2]\nradius = 0.1";
-    let r = solve(&leaf(&free_tip([0.0, -0.02], Some("peg")), peg));
+    // A peg of radius 0.1 m below the tip's path: the leaf bends down onto its top.
+    let peg = |x: f64| {
+        format!("[[obstacles]]\nname = \"peg\"\nkind = \"circle\"\ncenter = [{x}, -0.2]\nradius = 0.1")
+    };
+    let r = solve(&leaf(&free_tip([0.0, -0.05], Some("peg")), &peg(1.0)));
     let c = &r.contacts[0];
-    let (cx, cy) = (0.9, -0.2);
+    let (cx, cy) = (1.0, -0.2);
     let n = [(c.point[0] - cx) / 0.1, (c.point[1] - cy) / 0.1];
     eprintln!(
         "peg: touching {}, at ({:.9}, {:.9}), force {:.6e} N, normal ({:.6}, {:.6})",
@@ -123,10 +125,16 @@ fn a_tip_pushed_against_a_peg_is_the_tip_on_a_slider_along_the_pegs_tangent_ther
     let slider =
         format!("kind = \"slider\"\naxis = [{}, {}]\nat = [{}, {}]", -n[1], n[0], c.point[0], c.point[1]);
     // The push, less its part the guide takes, along the guide: zero normal to the peg.
-    let along = 0.02 * n[0];
+    let along = 0.05 * n[0];
     let on_slider = solve(&leaf(&format!("{slider}\nforce = {}", -along), ""));
     eprintln!("against the slider: tip {:.2e} m", apart(tip(&r), tip(&on_slider)));
     assert!(apart(tip(&r), tip(&on_slider)) <= 1e-9);
+    assert_eq!(c.penetration, 0.0);
+    // Nearer the root the peg is in the leaf's way: the tip rests on it, the leaf crosses it
+    // before (only the end's contact is modelled), and the result says how deep.
+    let crossed = solve(&leaf(&free_tip([0.0, -0.02], Some("peg")), &peg(0.9)));
+    eprintln!("peg nearer: the leaf reaches {:.3e} m into it", crossed.contacts[0].penetration);
+    assert!(crossed.contacts[0].touching && crossed.contacts[0].penetration > 0.03);
 }
 
 #[test]

@@ -7,10 +7,11 @@ use crate::equilibrium::{Equilibrium, end_states, find_equilibrium, ramped_props
 use crate::error::SimError;
 use crate::joints::{ContactRow, JointSet};
 use crate::link::{X, Y};
-use crate::model::{JointKind, Model};
+use crate::model::{JointKind, Model, Obstacle, Shape};
 use crate::modes::unstable_directions;
+use crate::observe::Configuration;
 use crate::observe::{energy, link_shapes, probe_columns, probe_values, reactions};
-use crate::results::{ContactState, StaticResult, StopState};
+use crate::results::{ContactState, ObstacleView, StaticResult, StopState};
 
 /// A static solve of a static scene: the unknowns and the equilibrium's probe values.
 pub fn solve_static(model: &Model) -> Result<StaticResult, SimError> {
@@ -50,6 +51,7 @@ pub(crate) fn static_result(model: &Model, eq: Equilibrium, unstable: Result<usi
         reactions: reactions(model, &eq),
         stops: Vec::new(),
         contacts: Vec::new(),
+        obstacles: model.obstacles.iter().map(obstacle_view).collect(),
         newton_iterations: 0,
         load_steps: 0,
         unstable,
@@ -77,6 +79,12 @@ fn unilateral_states(
         if let Some(c) = &e.contact {
             let touching = near(0.0);
             let p = eval_point(c, &q0, &q1);
+            let profile = eq.profile(c.end.link);
+            let penetration = (0..profile.points())
+                .map(|k| -c.shape.gap(nalgebra::Point2::new(profile.at(k)[X], profile.at(k)[Y])))
+                .fold(0.0, f64::max);
+            // The touching end itself sits on the surface to rounding.
+            let penetration = if penetration > 1e-9 * c.end.length { penetration } else { 0.0 };
             contacts.push(ContactState {
                 joint: joint.name.clone(),
                 obstacle: joint.touches.map(|o| model.obstacles[o].name.clone()).unwrap_or_default(),
@@ -84,6 +92,7 @@ fn unilateral_states(
                 force: if touching { reaction } else { 0.0 },
                 point: p,
                 touching,
+                penetration,
             });
             continue;
         }
@@ -105,4 +114,17 @@ fn unilateral_states(
 fn eval_point(c: &ContactRow, q0: &[f64], q1: &[f64]) -> [f64; 2] {
     let q = if c.end.at_end { q1 } else { q0 };
     [q[c.end.offset + X], q[c.end.offset + Y]]
+}
+
+/// How the outputs give `o`.
+fn obstacle_view(o: &Obstacle) -> ObstacleView {
+    let name = o.name.clone();
+    match o.shape {
+        Shape::Line { point, normal } => {
+            ObstacleView::Line { name, point: [point.x, point.y], normal: [normal.x, normal.y] }
+        }
+        Shape::Circle { center, radius } => {
+            ObstacleView::Circle { name, center: [center.x, center.y], radius }
+        }
+    }
 }

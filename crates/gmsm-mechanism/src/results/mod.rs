@@ -43,6 +43,6 @@ pub use self::output::{Committed, OutputError, OutputFile, remove_empty_temporar
 pub use self::path::{PathPoint, PathResult, PointKind};
 pub use self::precision::{PrecisionPoint, PrecisionReport};
 pub use self::run::{EnergyDrift, RunFailure, RunResult, RunStats};
-pub use self::statics::{ContactState, LinkShape, Reaction, StaticResult, StopState};
+pub use self::statics::{ContactState, LinkShape, ObstacleView, Reaction, StaticResult, StopState};
 pub use self::sweep::{SweepRow, sweep_csv};
 pub use self::tolerance::{Attempt, ToleranceReport};

@@ -24,6 +24,8 @@ pub struct StaticResult {
     pub stops: Vec<StopState>,
     /// Each touching end's contact: its gap and the obstacle's normal force.
     pub contacts: Vec<ContactState>,
+    /// The scene's obstacles, to draw beside the shape.
+    pub obstacles: Vec<ObstacleView>,
     /// Newton's work: iterations summed over the load steps, and the load steps (1 when the
     /// full load converged at once).
     pub newton_iterations: usize,
@@ -91,6 +93,30 @@ pub struct StopState {
     pub angular: bool,
 }
 
+/// An obstacle's shape as the outputs give it (`kind` `"line"` or `"circle"`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "lowercase")]
+pub enum ObstacleView {
+    /// A line through `point` with `normal` towards the free side.
+    Line {
+        /// Its name.
+        name: String,
+        /// A point of it, m.
+        point: [f64; 2],
+        /// Unit normal.
+        normal: [f64; 2],
+    },
+    /// A circle.
+    Circle {
+        /// Its name.
+        name: String,
+        /// Its centre, m.
+        center: [f64; 2],
+        /// Its radius, m.
+        radius: f64,
+    },
+}
+
 /// A free end's contact with an obstacle at an equilibrium.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ContactState {
@@ -106,6 +132,10 @@ pub struct ContactState {
     pub point: [f64; 2],
     /// Whether the end rests on the obstacle.
     pub touching: bool,
+    /// How deep the end's link reaches into the obstacle anywhere along it, m (0 when it stays
+    /// out): only the end's contact is modelled, so a link crossing the obstacle is not held
+    /// by it, and the summary warns.
+    pub penetration: f64,
 }
 
 impl StopState {
@@ -166,8 +196,8 @@ impl StaticResult {
         s
     }
 
-    /// JSON: `{"outputs": {name: value}, "reactions": [...], "stops": [...], "contacts": [...]
-    /// (where there are any), "shapes": [...], "strain_energy",
+    /// JSON: `{"outputs": {name: value}, "reactions": [...], "stops": [...], "contacts": [...],
+    /// "obstacles": [...] (where there are any), "shapes": [...], "strain_energy",
     /// "newton_iterations", "load_steps", "wall_time"}`.
     pub fn to_json(&self) -> String {
         #[derive(Serialize)]
@@ -178,6 +208,8 @@ impl StaticResult {
             stops: &'a [StopState],
             #[serde(skip_serializing_if = "<[ContactState]>::is_empty")]
             contacts: &'a [ContactState],
+            #[serde(skip_serializing_if = "<[ObstacleView]>::is_empty")]
+            obstacles: &'a [ObstacleView],
             shapes: &'a [LinkShape],
             strain_energy: f64,
             newton_iterations: usize,
@@ -193,6 +225,7 @@ impl StaticResult {
             reactions: &self.reactions,
             stops: &self.stops,
             contacts: &self.contacts,
+            obstacles: &self.obstacles,
             shapes: &self.shapes,
             strain_energy: self.strain_energy,
             newton_iterations: self.newton_iterations,
