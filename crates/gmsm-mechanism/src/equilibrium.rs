@@ -156,6 +156,16 @@ pub(crate) struct Equilibrium {
     pub profiles: Vec<LinkProfile>,
 }
 
+impl Equilibrium {
+    /// The stacked states of every link at `u = 0` and at `u = 1` (what the joint equations
+    /// read).
+    pub(crate) fn stacked_ends(&self) -> (Vec<f64>, Vec<f64>) {
+        let stack =
+            |at_end: bool| self.profiles.iter().flat_map(|p| p.end(at_end).to_vec()).collect::<Vec<_>>();
+        (stack(false), stack(true))
+    }
+}
+
 impl Configuration for Equilibrium {
     fn profile(&self, link: usize) -> &LinkProfile {
         &self.profiles[link]
@@ -285,7 +295,7 @@ fn solve_on_stops(
         work.iterations += w.iterations;
         work.load_steps += w.load_steps;
         let Ok(eq) = marched(model, links, joints, *grid, mu) else { continue };
-        let (q0, q1) = end_states(model, &eq);
+        let (q0, q1) = eq.stacked_ends();
         let holds = joints.stop_states(&q0, &q1).into_iter().all(|(k, g, r)| {
             joints.equations()[k].stop.as_ref().is_some_and(|s| s.complementary(g, r, 1e-8))
         });
@@ -294,21 +304,6 @@ fn solve_on_stops(
         }
     }
     None
-}
-
-/// The stacked states of every link at `u = 0` and at `u = 1` in `eq` (what the joint
-/// equations read).
-pub(crate) fn end_states(model: &Model, eq: &Equilibrium) -> (Vec<f64>, Vec<f64>) {
-    let offsets = model.offsets();
-    let mut ends = [vec![0.0; model.state_dim()], vec![0.0; model.state_dim()]];
-    for (i, &offset) in offsets.iter().enumerate().take(model.links.len()) {
-        for (side, q) in ends.iter_mut().enumerate() {
-            let state = eq.profile(i).end(side == 1);
-            q[offset..offset + state.len()].copy_from_slice(state);
-        }
-    }
-    let [q0, q1] = ends;
-    (q0, q1)
 }
 
 /// The unstressed configuration's unknowns when its residual is within Newton's tolerance.

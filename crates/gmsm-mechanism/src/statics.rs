@@ -3,9 +3,9 @@
 
 use std::time::Instant;
 
-use crate::equilibrium::{Equilibrium, end_states, find_equilibrium, ramped_props};
+use crate::equilibrium::{Equilibrium, find_equilibrium, ramped_props};
 use crate::error::SimError;
-use crate::joints::{ContactRow, JointSet};
+use crate::joints::{JointSet, end_position};
 use crate::link::{X, Y};
 use crate::model::{JointKind, Model, Obstacle, Shape};
 use crate::modes::unstable_directions;
@@ -68,7 +68,7 @@ fn unilateral_states(
     eq: &Equilibrium,
     joints: &JointSet,
 ) -> (Vec<StopState>, Vec<ContactState>) {
-    let (q0, q1) = end_states(model, eq);
+    let (q0, q1) = eq.stacked_ends();
     let (mut stops, mut contacts) = (Vec::new(), Vec::new());
     for (k, g, reaction) in joints.stop_states(&q0, &q1) {
         let e = &joints.equations()[k];
@@ -78,7 +78,7 @@ fn unilateral_states(
         let near = |limit: f64| limit.is_finite() && (g - limit).abs() <= 1e-9 * limit.abs().max(1.0);
         if let Some(c) = &e.contact {
             let touching = near(0.0);
-            let p = eval_point(c, &q0, &q1);
+            let p = end_position(&c.end, &q0, &q1);
             let profile = eq.profile(c.end.link);
             let penetration = (0..profile.points())
                 .map(|k| -c.shape.gap(nalgebra::Point2::new(profile.at(k)[X], profile.at(k)[Y])))
@@ -90,7 +90,7 @@ fn unilateral_states(
                 obstacle: joint.touches.map(|o| model.obstacles[o].name.clone()).unwrap_or_default(),
                 gap: g,
                 force: if touching { reaction } else { 0.0 },
-                point: p,
+                point: [p.x, p.y],
                 touching,
                 penetration,
             });
@@ -108,12 +108,6 @@ fn unilateral_states(
         stops.push(StopState { joint: joint.name.clone(), travel: g - stop.assembly, reaction, at, angular });
     }
     (stops, contacts)
-}
-
-/// The touching end's position.
-fn eval_point(c: &ContactRow, q0: &[f64], q1: &[f64]) -> [f64; 2] {
-    let q = if c.end.at_end { q1 } else { q0 };
-    [q[c.end.offset + X], q[c.end.offset + Y]]
 }
 
 /// How the outputs give `o`.

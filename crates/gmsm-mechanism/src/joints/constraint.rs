@@ -165,7 +165,8 @@ pub(super) fn get(e: &EndSlot, comp: usize, q0: &[f64], q1: &[f64]) -> f64 {
     if e.at_end { q1[e.offset + comp] } else { q0[e.offset + comp] }
 }
 
-pub(super) fn pos(e: &EndSlot, q0: &[f64], q1: &[f64]) -> Point2<f64> {
+/// End `e`'s position in the stacked end states `q0`, `q1`.
+pub fn end_position(e: &EndSlot, q0: &[f64], q1: &[f64]) -> Point2<f64> {
     Point2::new(get(e, X, q0, q1), get(e, Y, q0, q1))
 }
 
@@ -175,11 +176,11 @@ pub fn eval_constraint(c: &Constraint, q0: &[f64], q1: &[f64]) -> f64 {
         Constraint::Component { end, comp, factor } => factor * get(end, *comp, q0, q1),
         Constraint::ForceSum { ends, comp } => ends.iter().map(|e| e.sign() * get(e, *comp, q0, q1)).sum(),
         Constraint::MomentSum { ends } => {
-            let r = pos(&ends[0], q0, q1);
+            let r = end_position(&ends[0], q0, q1);
             ends.iter()
                 .map(|e| {
                     let s = e.sign();
-                    let arm = pos(e, q0, q1) - r;
+                    let arm = end_position(e, q0, q1) - r;
                     s * e.moment_factor * get(e, DPSI, q0, q1) + arm.x * s * get(e, NU, q0, q1)
                         - arm.y * s * get(e, H, q0, q1)
                 })
@@ -190,9 +191,9 @@ pub fn eval_constraint(c: &Constraint, q0: &[f64], q1: &[f64]) -> f64 {
             let (s, c) = get(end, PSI, q0, q1).sin_cos();
             end.ea * get(end, DE, q0, q1) - end.length * (get(end, H, q0, q1) * c + get(end, NU, q0, q1) * s)
         }
-        Constraint::OnLine { end, point, dir } => (pos(end, q0, q1) - point).perp(dir),
-        Constraint::Along { end, point, dir } => (pos(end, q0, q1) - point).dot(dir),
-        Constraint::Gap { end, shape } => shape.gap(pos(end, q0, q1)),
+        Constraint::OnLine { end, point, dir } => (end_position(end, q0, q1) - point).perp(dir),
+        Constraint::Along { end, point, dir } => (end_position(end, q0, q1) - point).dot(dir),
+        Constraint::Gap { end, shape } => shape.gap(end_position(end, q0, q1)),
         Constraint::ForceAlong { end, dir } => {
             end.sign() * (get(end, H, q0, q1) * dir.x + get(end, NU, q0, q1) * dir.y)
         }
@@ -200,16 +201,16 @@ pub fn eval_constraint(c: &Constraint, q0: &[f64], q1: &[f64]) -> f64 {
         Constraint::RigidOffset { end, reference, d, beta, axis } => {
             let a = get(reference, PSI, q0, q1) + beta;
             let offset = if *axis == 0 { d * a.cos() } else { d * a.sin() };
-            (pos(end, q0, q1) - pos(reference, q0, q1))[*axis] - offset
+            (end_position(end, q0, q1) - end_position(reference, q0, q1))[*axis] - offset
         }
         Constraint::Distance { end, reference, d } => {
-            let v = pos(end, q0, q1) - pos(reference, q0, q1);
+            let v = end_position(end, q0, q1) - end_position(reference, q0, q1);
             v.x.hypot(v.y) - d
         }
         Constraint::RigidFrame { end, reference, frame, ratio, theta, axis } => {
-            let r = pos(reference, q0, q1);
-            let rotated = UnitComplex::new(*theta) * (pos(frame, q0, q1) - r);
-            (pos(end, q0, q1) - r)[*axis] - ratio * rotated[*axis]
+            let r = end_position(reference, q0, q1);
+            let rotated = UnitComplex::new(*theta) * (end_position(frame, q0, q1) - r);
+            (end_position(end, q0, q1) - r)[*axis] - ratio * rotated[*axis]
         }
     }
 }

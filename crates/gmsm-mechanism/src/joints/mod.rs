@@ -16,7 +16,7 @@ mod library;
 mod lumped;
 mod set;
 
-pub use self::constraint::{Constraint, EndSlot, eval_constraint};
+pub use self::constraint::{Constraint, EndSlot, end_position, eval_constraint};
 pub use self::library::{
     CountMismatch, check_equation_counts, is_kinematic, joint_equations, moving_joints, rigid_mobility,
 };

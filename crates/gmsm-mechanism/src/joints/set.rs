@@ -3,7 +3,7 @@
 
 use gmsm_core::BoundaryConditions;
 
-use super::constraint::{Constraint, EndSlot, columns_of, eval_constraint, get, pos, scale_of};
+use super::constraint::{Constraint, EndSlot, columns_of, end_position, eval_constraint, get, scale_of};
 use super::lumped::{Coordinate, Lumped, SpringPart, Term};
 use crate::inputs::Input;
 use crate::integrator::{Field, StepCoefficients};
@@ -371,7 +371,7 @@ impl JointSet {
         let Some(c) = &self.equations[k].contact else { return self.balance(k, q0, q1, added) };
         let x = if c.normal { k - 1 } else { k };
         let (rx, ry) = (self.balance(x, q0, q1, added), self.balance(x + 1, q0, q1, added));
-        let n = c.shape.normal(pos(&c.end, q0, q1));
+        let n = c.shape.normal(end_position(&c.end, q0, q1));
         if c.normal { rx * n.x + ry * n.y } else { ry * n.x - rx * n.y }
     }
 

@@ -94,7 +94,7 @@ impl<'e> Linearised<'e> {
     /// [`new`](Self::new) for links of properties `props` (a load step's, scaled).
     pub(crate) fn with_props(props: Vec<LinkProps>, eq: &'e Equilibrium, joints: JointSet) -> Self {
         let links = props.into_iter().map(|p| build_link(p, true)).collect();
-        let (q0, q1) = Self::stacked_ends(eq);
+        let (q0, q1) = eq.stacked_ends();
         let len = eq.mu.len();
         let mut me = Self {
             eq,
@@ -131,13 +131,6 @@ impl<'e> Linearised<'e> {
         self.shift = f64::NAN;
         self.set_shift(0.0);
         self
-    }
-
-    /// The equilibrium's stacked states at `u = 0` and `u = 1`.
-    pub(crate) fn stacked_ends(eq: &Equilibrium) -> (Vec<f64>, Vec<f64>) {
-        let stack =
-            |at_end: bool| eq.profiles.iter().flat_map(|p| p.end(at_end).to_vec()).collect::<Vec<_>>();
-        (stack(false), stack(true))
     }
 
     /// Loads the harmonic history for `s = ω²` into links and joints.

@@ -12,7 +12,6 @@
 //! centre of mass is loaded like the links' material, its rotation like their sections'.
 //! A spring between links turns with them; one to the ground is refused (no steady state).
 
-use super::linearised::Linearised;
 use crate::equilibrium::Equilibrium;
 use crate::error::SimError;
 use crate::grid::{LinkProfile, march_profiles};
@@ -129,7 +128,7 @@ pub(crate) fn rotating_equilibrium(
     };
     let grid = tension_grid(model, eq, spin);
     let start = crate::grid::unknowns_from_profiles(model, eq.profiles.iter(), &grid);
-    let (q0, q1) = Linearised::stacked_ends(eq);
+    let (q0, q1) = eq.stacked_ends();
     // The links and joints under the centrifugal load of `w2`.
     let loaded = |w2: f64| {
         let mut links: Vec<_> = model.links.iter().map(|l| build_link(l.props.clone(), true)).collect();
