@@ -240,7 +240,7 @@ pub fn path_summary(r: &PathResult) -> String {
         r.stop
     );
     for (i, p) in r.points.iter().enumerate() {
-        if matches!(p.kind, PointKind::Limit | PointKind::Bifurcation | PointKind::End) {
+        if matches!(p.kind, PointKind::Limit | PointKind::Bifurcation | PointKind::Contact | PointKind::End) {
             // None: not counted ([path] stability = false) or not determined (see the docs).
             let stability = p
                 .unstable

@@ -272,7 +272,7 @@ def path(res, x: str, y: str = "lambda", path: Optional[str] = None):
             style, color, label = styles[state[start]]
             ax.plot(xs[start:stop], ys[start:stop], style, color=color, label=label)
             start = k
-    for kind, marker in (("limit", "o"), ("bifurcation", "D")):
+    for kind, marker in (("limit", "o"), ("bifurcation", "D"), ("contact", "s")):
         pts = [(a, b) for a, b, kd in zip(xs, ys, res.kinds) if kd == kind]
         if pts:
             ax.plot(*zip(*pts), marker, color="k", fillstyle="none", label=kind)

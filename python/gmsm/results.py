@@ -118,8 +118,9 @@ class ModesResult:
 class PathResult:
     """An equilibrium path (:func:`gmsm.path`): the load factor ``lam`` and every output along
     it, ``res["tip.dy"]`` by column as for a run's :class:`gmsm.Result`; ``kinds`` says what
-    each point is ("start", "regular", "limit", "bifurcation", "end") and ``unstable`` its
-    count of unstable directions."""
+    each point is ("start", "regular", "limit", "bifurcation", "contact", "end": a
+    "contact" point is where a stop or contact closes or opens) and ``unstable`` its count of
+    unstable directions."""
 
     def __init__(self, doc: Dict[str, Any]):
         self.scene: str = doc["scene"]
@@ -141,11 +142,12 @@ class PathResult:
 
     @property
     def events(self) -> List[Dict[str, Any]]:
-        """The limit and bifurcation points: ``{"index", "kind", "lambda"}`` each."""
+        """The limit, bifurcation and contact points (where a stop or contact closes or opens):
+        ``{"index", "kind", "lambda"}`` each."""
         return [
             {"index": i, "kind": k, "lambda": float(self.lam[i])}
             for i, k in enumerate(self.kinds)
-            if k in ("limit", "bifurcation")
+            if k in ("limit", "bifurcation", "contact")
         ]
 
     def keys(self) -> List[str]:

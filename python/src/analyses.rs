@@ -55,7 +55,8 @@ pub(crate) fn modes<'py>(py: Python<'py>, scene: &Scene, count: usize) -> PyResu
 /// The equilibrium path of a static scene (its `[path]`, or the load factor from 0 to `to`):
 /// `{"scene", "columns", "rows", "kinds", "unstable", "stop", "newton_iterations",
 /// "wall_time"}`; `rows[i]` holds `lambda` then every output of point `i`, `kinds[i]` is
-/// "start", "regular", "limit", "bifurcation" or "end".
+/// "start", "regular", "limit", "bifurcation", "contact" (a stop or contact closes or opens)
+/// or "end".
 #[pyfunction]
 #[pyo3(signature = (scene, to=None, max_points=None))]
 pub(crate) fn path<'py>(

@@ -169,3 +169,21 @@ def test_the_static_shape_plot_draws_obstacles_and_contact_forces(tmp_path):
     path = tmp_path / "peg.png"
     gmsm.plot.static_shape(r, path=str(path))
     assert path.stat().st_size > 1000
+
+
+def test_a_load_path_marks_where_the_stop_closes_and_plots_it(tmp_path):
+    import gmsm.plot
+
+    res = gmsm.path(gmsm.Scene.from_toml(FINGER_ON_A_STOP))
+    (event,) = res.events
+    assert event["kind"] == "contact"
+    k = event["index"]
+    # The spring turns the hub to its stop at 0.05 rad, where it carries k * 0.05; from there
+    # the stop takes the rest of the moment.
+    assert res["root.travel"][k] == pytest.approx(-0.05, abs=1e-12)
+    assert res["root.M"][k] == pytest.approx(0.05 * 0.05, rel=1e-9)
+    assert all(res["root.stop"][:k] == 0.0) and all(res["root.stop"][k + 1 :] > 0.0)
+    assert res.unstable == [0] * len(res.kinds)
+    path = tmp_path / "closing.png"
+    gmsm.plot.path(res, x="root.travel", path=str(path))
+    assert path.stat().st_size > 1000

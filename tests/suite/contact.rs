@@ -9,16 +9,16 @@ use gmsm_mechanism::scene::from_toml;
 use gmsm_mechanism::statics::solve_static;
 
 /// `EI` of the leaf: E 1e7 Pa, I 1e-9 m⁴; L = 1 m.
-const EI: f64 = 0.01;
+pub(crate) const EI: f64 = 0.01;
 
-fn solve(text: &str) -> StaticResult {
+pub(crate) fn solve(text: &str) -> StaticResult {
     let model = from_toml(text, "<contact>").unwrap_or_else(|e| panic!("{e}"));
     solve_static(&model).unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// A clamped leaf along x; `tip` is the tip joint's kind and keys (a free end with its force,
 /// touching an obstacle or not, or a slider), `obstacles` the obstacle tables.
-fn leaf(tip: &str, obstacles: &str) -> String {
+pub(crate) fn leaf(tip: &str, obstacles: &str) -> String {
     format!(
         r#"
 [scene]
@@ -57,12 +57,12 @@ quantities = ["x", "y", "psi"]
 }
 
 /// A free tip pushed by `[fx, fy]`, touching `obstacle` when given.
-fn free_tip(force: [f64; 2], obstacle: Option<&str>) -> String {
+pub(crate) fn free_tip(force: [f64; 2], obstacle: Option<&str>) -> String {
     let touches = obstacle.map_or(String::new(), |o| format!("\ntouches = \"{o}\""));
     format!("kind = \"free\"\nforce = [{}, {}]{touches}", force[0], force[1])
 }
 
-fn floor(y: f64) -> String {
+pub(crate) fn floor(y: f64) -> String {
     format!("[[obstacles]]\nname = \"floor\"\nkind = \"line\"\npoint = [0.0, {y}]\nnormal = [0.0, 1.0]")
 }
 

@@ -25,6 +25,7 @@ mod link_options;
 mod load_paths;
 mod modes;
 mod nothing_lost;
+mod paths_through_contact;
 mod pendulum;
 mod point_loads;
 mod reactions;

@@ -39,7 +39,7 @@ fn arc(x: f64, y: f64, a: f64, k: f64, l: f64) -> (f64, f64, f64) {
 }
 
 /// One link on a free hub with a torsional spring `k` and stops, its tip loaded by `m`.
-fn hub(k: f64, stops: &str, m: f64) -> String {
+pub(crate) fn hub(k: f64, stops: &str, m: f64) -> String {
     head(&format!(
         r#"
 [[links]]

@@ -7,7 +7,7 @@ use gmsm_core::{Error as CoreError, MultipleShooting, Newton, NewtonOptions};
 
 use crate::error::SimError;
 use crate::grid::{Grid, LinkProfile, initial_unknowns, march_profiles};
-use crate::joints::{JointSet, Stop, moving_joints, rigid_mobility};
+use crate::joints::{JointSet, Side, Stop, moving_joints, rigid_mobility};
 use crate::link::{LinkProps, LinkSystem, PointLoad, build_link};
 use crate::model::{DEFAULT_STATIC_SUBINTERVALS, Model, Subintervals};
 use crate::observe::{Configuration, LinkVelocity};
@@ -234,7 +234,7 @@ pub(crate) fn find_equilibrium(
 }
 
 /// The equilibrium of the unknowns `mu`: every link's states marched along the grid.
-fn marched(
+pub(crate) fn marched(
     model: &Model,
     links: &[Box<dyn LinkSystem>],
     joints: &JointSet,
@@ -271,14 +271,14 @@ fn solve_on_stops(
     let choices = |s: &Stop| {
         let mut c = vec![None];
         c.extend(
-            [(false, s.lower), (true, s.upper)]
+            [(Side::Lower, s.lower), (Side::Upper, s.upper)]
                 .into_iter()
                 .filter(|(_, v)| v.is_finite())
                 .map(|(u, _)| Some(u)),
         );
         c
     };
-    let mut combinations: Vec<Vec<Option<bool>>> = vec![Vec::new()];
+    let mut combinations: Vec<Vec<Option<Side>>> = vec![Vec::new()];
     for s in &stops {
         combinations = combinations
             .into_iter()
@@ -288,7 +288,7 @@ fn solve_on_stops(
     let mut work = StaticWork::default();
     for sides in combinations.into_iter().filter(|c| c.iter().any(Option::is_some)) {
         let mut trial = joints.clone();
-        trial.close_stops(&sides);
+        trial.hold_stops(&sides);
         let Ok((mu, w)) = solve_with_continuation(model, links, &mut trial, grid, 0.0, None) else {
             continue;
         };

@@ -20,14 +20,12 @@ pub fn solve_static(model: &Model) -> Result<StaticResult, SimError> {
     }
     let start = Instant::now();
     let (eq, work, joints) = find_equilibrium(model, false)?;
-    let (stops, contacts) = unilateral_states(model, &eq, &joints);
     let unstable = if model.analysis.stability {
-        unstable_directions(model, ramped_props(model, 1.0), &eq, joints)
+        unstable_directions(model, ramped_props(model, 1.0), &eq, joints.clone())
     } else {
         Err(NOT_ASKED.into())
     };
-    let mut result = static_result(model, eq, unstable);
-    (result.stops, result.contacts) = (stops, contacts);
+    let mut result = static_result(model, eq, &joints, unstable);
     (result.newton_iterations, result.load_steps) = (work.iterations, work.load_steps);
     result.wall_time = start.elapsed().as_secs_f64();
     Ok(result)
@@ -36,21 +34,27 @@ pub fn solve_static(model: &Model) -> Result<StaticResult, SimError> {
 /// Why a static result has no stability count when none was asked.
 pub(crate) const NOT_ASKED: &str = "not asked (analysis.stability = false)";
 
-/// What an equilibrium reads as a static result: probes, strain energy, shapes, reactions and
-/// the stability count given, or why there is none (Newton's work and the wall time left zero
-/// for the caller).
-pub(crate) fn static_result(model: &Model, eq: Equilibrium, unstable: Result<usize, String>) -> StaticResult {
+/// What an equilibrium of the equations `joints` reads as a static result: probes, strain
+/// energy, shapes, reactions, stops and contacts, and the stability count given, or why there
+/// is none (Newton's work and the wall time left zero for the caller).
+pub(crate) fn static_result(
+    model: &Model,
+    eq: Equilibrium,
+    joints: &JointSet,
+    unstable: Result<usize, String>,
+) -> StaticResult {
     let (unstable, stability_note) = match unstable {
         Ok(n) => (Some(n), None),
         Err(why) => (None, Some(why)),
     };
+    let (stops, contacts) = unilateral_states(model, &eq, joints);
     StaticResult {
         probes: probe_columns(model).into_iter().zip(probe_values(model, &eq, 0.0)).collect(),
         strain_energy: energy(model, &eq, 0.0, 0.0).strain,
         shapes: link_shapes(model, &eq),
         reactions: reactions(model, &eq),
-        stops: Vec::new(),
-        contacts: Vec::new(),
+        stops,
+        contacts,
         obstacles: model.obstacles.iter().map(obstacle_view).collect(),
         newton_iterations: 0,
         load_steps: 0,

@@ -305,7 +305,7 @@ impl Builder<'_> {
             lower: at_assembly + stops.lower,
             upper: at_assembly + stops.upper,
             compliance,
-            closed_at: None,
+            held: None,
         };
         match &self.model.joints[self.joint].kind {
             JointKind::Ground { .. } => {
@@ -374,7 +374,7 @@ impl Builder<'_> {
                     lower: 0.0,
                     upper: f64::INFINITY,
                     compliance,
-                    closed_at: None,
+                    held: None,
                 });
             } else {
                 e.label = "contact: no tangential force";

@@ -89,19 +89,55 @@ pub struct Stop {
     pub upper: f64,
     /// `c`, coordinate per force.
     pub compliance: f64,
-    /// A limit the coordinate is held at regardless of the reaction's sign (a trial of which
-    /// stops are closed, [`JointSet::close_stops`]); `None` for the complementarity.
-    pub closed_at: Option<f64>,
+    /// Where the coordinate is held regardless of the complementarity: at a limit (a trial of
+    /// which stops are closed), or open (its balance alone, one side of a path's switch point);
+    /// [`JointSet::hold_stops`]. `None` for the complementarity.
+    pub held: Option<Side>,
+}
+
+/// Where a stop leaves its coordinate: free between its limits, or resting on one of them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Side {
+    /// Between the limits, the balance holding.
+    Open,
+    /// At the lower limit.
+    Lower,
+    /// At the upper limit.
+    Upper,
 }
 
 impl Stop {
     /// The equation's residual given the balance's residual `r` and the coordinate `g`.
     pub fn residual(&self, g: f64, r: f64) -> f64 {
         let c = self.compliance;
-        match self.closed_at {
-            Some(limit) => (g - limit) / c,
+        match self.held {
             None => (g - (g - c * r).clamp(self.lower, self.upper)) / c,
+            Some(Side::Open) => r,
+            Some(Side::Lower) => (g - self.lower) / c,
+            Some(Side::Upper) => (g - self.upper) / c,
         }
+    }
+
+    /// The side the complementarity puts the coordinate on at `g` with reaction `r`: the limit
+    /// that `g − c r` lies beyond, else open.
+    pub fn side(&self, g: f64, r: f64) -> Side {
+        let v = g - self.compliance * r;
+        if v < self.lower {
+            Side::Lower
+        } else if v > self.upper {
+            Side::Upper
+        } else {
+            Side::Open
+        }
+    }
+
+    /// How far `g − c r` is inside the limit on the `upper` side or the other, in the
+    /// coordinate's unit: continuous along a load path, positive where the stop is open at that
+    /// limit, negative where it rests on it, zero where it closes or opens (the open side's
+    /// `r = 0` leaves the gap to the limit, the closed side's `g` at it the reaction times `c`).
+    pub fn switching(&self, g: f64, r: f64, upper: bool) -> f64 {
+        let v = g - self.compliance * r;
+        if upper { self.upper - v } else { v - self.lower }
     }
 
     /// Whether reaction `r` at coordinate `g` keeps the complementarity (zero between the
@@ -112,7 +148,7 @@ impl Stop {
     }
 
     fn residual_open(&self, g: f64, r: f64) -> f64 {
-        Stop { closed_at: None, ..self.clone() }.residual(g, r)
+        Stop { held: None, ..self.clone() }.residual(g, r)
     }
 }
 
@@ -383,14 +419,18 @@ impl JointSet {
         eval_constraint(&e.constraint, q0, q1) + terms - self.values[k]
     }
 
-    /// Holds every stop's coordinate at a limit, or releases it to the complementarity:
-    /// `sides[i]` for the `i`-th stop in equation order, `Some(true)` at its upper limit,
-    /// `Some(false)` at its lower, `None` released.
-    pub fn close_stops(&mut self, sides: &[Option<bool>]) {
+    /// Holds every stop's coordinate on a side (at a limit, or open), or releases it to the
+    /// complementarity (`None`): `sides[i]` for the `i`-th stop in equation order.
+    pub fn hold_stops(&mut self, sides: &[Option<Side>]) {
         let stops = self.equations.iter_mut().filter_map(|e| e.stop.as_mut());
         for (stop, side) in stops.zip(sides) {
-            stop.closed_at = side.map(|upper| if upper { stop.upper } else { stop.lower });
+            stop.held = *side;
         }
+    }
+
+    /// Whether any equation has a stop (a joint stop or a contact).
+    pub fn has_stops(&self) -> bool {
+        self.equations.iter().any(|e| e.stop.is_some())
     }
 
     /// Every stop's coordinate and reaction at `q0`, `q1` (a solution's end states), in

@@ -15,6 +15,14 @@
 //! that, a bifurcation. Both are located by regula falsi on the step from the point before,
 //! and entered as points of their kind.
 //!
+//! A stop or a contact (a unilateral constraint, [`crate::joints::Stop`]) that closes or opens
+//! gives the path a corner: the tangent jumps there, and so may the unstable count and the sign
+//! of `det J`, with no limit or bifurcation point. Each point records which side of its limits
+//! each stop is on; a step across which one changes is cut at the switch (where `g − c r`
+//! crosses the limit, regula falsi on the step as for the other events), entered as a point of
+//! kind `contact`, and the path goes on from there with the tangent and the count of the side it
+//! enters (the stop held there). A closed stop is a constraint of the stability count.
+//!
 //! A step can also land on another branch: near `P_cr` an imperfect column's branch turns
 //! within a small fraction of a step, and the corrector found the nearly straight, unstable
 //! branch beyond it, as close in scaled unknowns as the turn. Its tangent had not turned and the
@@ -28,11 +36,11 @@ pub(crate) mod problem;
 use std::time::Instant;
 
 use self::problem::{PathProblem, links_at};
-use crate::equilibrium::{Equilibrium, failure_hint, ramped_props, static_grid};
+use crate::equilibrium::{Equilibrium, failure_hint, marched, ramped_props, static_grid};
 use crate::error::SimError;
 use crate::grid::Grid;
 use crate::grid::{LinkProfile, initial_unknowns, march_profiles};
-use crate::joints::JointSet;
+use crate::joints::{JointSet, Side, Stop};
 use crate::model::{Model, PathSettings};
 use crate::modes::unstable_directions;
 use crate::observe::probe_columns;
@@ -57,10 +65,12 @@ const NARROW: f64 = 1e-4;
 /// `det J` located where it stays larger is a jump of the corrector to another branch.
 const SINGULAR: f64 = 1e-3;
 
-/// A converged point in unknowns `z = (μ, λ)` with its unit tangent (scaled).
+/// A converged point in unknowns `z = (μ, λ)` with its unit tangent (scaled) and the side of
+/// its limits each stop is on (in equation order).
 struct Point {
     z: Vec<f64>,
     tangent: Vec<f64>,
+    sides: Vec<Side>,
 }
 
 /// The continuation's state: the bordered problem, Newton, the work done.
@@ -101,6 +111,7 @@ impl<'m> Tracer<'m> {
         self.problem.anchor.clone_from(&from.z);
         self.problem.tangent.clone_from(&from.tangent);
         self.problem.ds = ds;
+        self.hold(&from.sides);
         let mut z: Vec<f64> =
             (0..n).map(|i| from.z[i] + ds * from.tangent[i] * self.problem.scale(i)).collect();
         let solved = self.newton.solve(&mut self.problem, &mut z);
@@ -109,9 +120,94 @@ impl<'m> Tracer<'m> {
             Err(e) => e.not_converged().map_or(0, |nc| nc.iterations),
         };
         self.iterations += self.last;
+        if std::env::var("GMSM_DEBUG").is_ok() {
+            eprintln!("step ds {ds:e} from λ {:e}: {} its {}", from.z[n - 1], self.last, solved.is_ok());
+        }
         solved?;
         let tangent = self.tangent(&z)?;
-        Ok(Point { z, tangent })
+        let sides = self.sides(&z)?;
+        Ok(Point { z, tangent, sides })
+    }
+
+    /// Each stop at `z` (in equation order) with its coordinate and reaction.
+    fn stops_at(&mut self, z: &[f64]) -> Result<Vec<(Stop, f64, f64)>, CoreError> {
+        let m = z.len() - 1;
+        let joints = self.problem.joints_at(z[m]);
+        if !joints.has_stops() {
+            return Ok(Vec::new());
+        }
+        let joints = joints.clone();
+        let links = links_at(self.model, z[m]);
+        let (q0, q1) = marched(self.model, &links, &joints, self.grid, z[..m].to_vec())?.stacked_ends();
+        let stop = |k: usize| joints.equations()[k].stop.clone().expect("stop_states lists stops");
+        Ok(joints.stop_states(&q0, &q1).into_iter().map(|(k, g, r)| (stop(k), g, r)).collect())
+    }
+
+    /// Holds each stop on its side in `sides` (the path follows one side's smooth branch; a
+    /// step that crosses a switch is cut there, [`Self::switch_between`]).
+    fn hold(&mut self, sides: &[Side]) {
+        let held: Vec<Option<Side>> = sides.iter().copied().map(Some).collect();
+        self.problem.hold_stops(&held);
+    }
+
+    /// The side each stop is on at `z`: where the stops are held, the side the complementarity
+    /// would put it on (an open stop held past its limit is on the limit's side, a closed one
+    /// pulling on its limit open).
+    fn sides(&mut self, z: &[f64]) -> Result<Vec<Side>, CoreError> {
+        Ok(self.stops_at(z)?.iter().map(|(s, g, r)| s.side(*g, *r)).collect())
+    }
+
+    /// Where a stop closes or opens on the step `ds` from `here` to `next` (both with the stops
+    /// held on `here`'s sides, so the step follows that side's branch past the switch), the
+    /// first of those that do (by the linear guess from the ends): the point there, with the
+    /// tangent and the unstable count of the side it goes on to, where it leaves the stops held;
+    /// `None` when every stop is on the same side at both ends. On the held branch the stop's
+    /// [`Stop::switching`] is smooth and so is the corrector's problem: regula falsi and Newton
+    /// converge as fast as on a path without stops (the complementarity's corner cost the
+    /// corrector 5-12 iterations per trial, and failures, on a tip pressed onto a flat).
+    fn switch_between(
+        &mut self,
+        here: &Point,
+        ds: f64,
+        next: &Point,
+        stability: bool,
+    ) -> Result<Option<(Point, PathPoint)>, CoreError> {
+        if here.sides == next.sides {
+            return Ok(None);
+        }
+        let m = self.problem.len() - 1;
+        let (before, after) = (self.stops_at(&here.z)?, self.stops_at(&next.z)?);
+        let mut first: Option<(usize, bool, f64, f64)> = None;
+        let mut earliest = f64::INFINITY;
+        for (i, (a, b)) in here.sides.iter().zip(&next.sides).enumerate() {
+            if a == b {
+                continue;
+            }
+            // The limit that changes first: the one it leaves, else the one it reaches.
+            let upper = *a == Side::Upper || (*a == Side::Open && *b == Side::Upper);
+            let f = |(s, g, r): &(Stop, f64, f64)| s.switching(*g, *r, upper);
+            let (f0, f1) = (f(&before[i]), f(&after[i]));
+            let fraction = if f0 == f1 { 0.0 } else { f0 / (f0 - f1) };
+            if fraction < earliest {
+                earliest = fraction;
+                first = Some((i, upper, f0, f1));
+            }
+        }
+        let Some((i, upper, f0, f1)) = first else { return Ok(None) };
+        let switching = move |t: &mut Tracer, p: &Point| -> Result<f64, CoreError> {
+            let (s, g, r) = &t.stops_at(&p.z)?[i];
+            Ok(s.switching(*g, *r, upper))
+        };
+        let mut p = self.locate(here, ds, (f0, f1), switching)?;
+        let limit = if upper { Side::Upper } else { Side::Lower };
+        let side = if here.sides[i] == limit { Side::Open } else { limit };
+        p.sides.clone_from(&here.sides);
+        p.sides[i] = side;
+        // The tangent oriented as the step's (the problem's tangent is `here`'s after locate).
+        self.hold(&p.sides);
+        p.tangent = self.tangent(&p.z)?;
+        let point = self.point(&p.z, PointKind::Contact, p.tangent[m], stability)?;
+        Ok(Some((p, point)))
     }
 
     /// The path point at `z`: its equilibrium as a static result, with its unstable count
@@ -133,11 +229,11 @@ impl<'m> Tracer<'m> {
         let mut eq = Equilibrium { grid, mu: z[..m].to_vec(), profiles };
         march_profiles(&links, &joints, &grid, &eq.mu, eq.profiles.iter_mut())?;
         let unstable = if stability {
-            unstable_directions(model, ramped_props(model, lambda), &eq, joints)
+            unstable_directions(model, ramped_props(model, lambda), &eq, joints.clone())
         } else {
             Err(crate::statics::NOT_ASKED.into())
         };
-        let equilibrium = static_result(model, eq, unstable);
+        let equilibrium = static_result(model, eq, &joints, unstable);
         let unstable = equilibrium.unstable;
         Ok(PathPoint { lambda, kind, unstable, slope, equilibrium })
     }
@@ -325,6 +421,8 @@ enum Advance {
     On(Point, usize),
     /// It switched onto the branch crossing a bifurcation: its first point.
     Switched(Point),
+    /// A stop closed or opened on the step: the point there (it goes on from there).
+    Contact(Point, Box<PathPoint>),
 }
 
 /// Whether the unstable count changed along a step, and where.
@@ -354,9 +452,16 @@ impl Tracer<'_> {
                 return Ok((points, format!("the most points, {}", path.max_points)));
             }
             let advance = match self.step(&here, ds) {
-                Ok(next) => match self.left_path(&here, &next) {
-                    Some(why) => Advance::Rejected(why),
-                    None => self.advance(&here, ds, next, &mut points, path, !switched)?,
+                Ok(next) => match self.switch_between(&here, ds, &next, path.stability) {
+                    // A switch beyond the end value: the shorter steps to it do not cross it.
+                    Ok(Some((p, point))) if (p.z[m] - path.to) * direction < 0.0 => {
+                        Advance::Contact(p, Box::new(point))
+                    }
+                    Err(e) => Advance::Rejected(format!("a stop closed or opened at no located point ({e})")),
+                    _ => match self.left_path(&here, &next) {
+                        Some(why) => Advance::Rejected(why),
+                        None => self.advance(&here, ds, next, &mut points, path, !switched)?,
+                    },
                 },
                 Err(e) => Advance::Rejected(e.to_string()),
             };
@@ -380,6 +485,10 @@ impl Tracer<'_> {
                     here = first;
                     ds = path.step;
                     switched = true;
+                }
+                Advance::Contact(p, point) => {
+                    points.push(*point);
+                    here = p;
                 }
             }
         }
@@ -508,6 +617,8 @@ impl Tracer<'_> {
         let mut z = initial_unknowns(self.model, self.grid.subintervals());
         z.push(path.from);
         self.solve_at(&mut z, path.from)?;
+        let sides = self.sides(&z)?;
+        self.hold(&sides);
         self.problem.tangent = vec![0.0; m + 1];
         self.problem.tangent[m] = direction;
         self.problem.anchor.clone_from(&z);
@@ -525,7 +636,7 @@ impl Tracer<'_> {
         if tangent[m] * direction < 0.0 {
             tangent.iter_mut().for_each(|v| *v = -*v);
         }
-        Ok(Point { z, tangent })
+        Ok(Point { z, tangent, sides })
     }
 
     /// The end value itself, between `here` and `next` (the step `ds` that passed it): regula
@@ -549,7 +660,7 @@ impl Tracer<'_> {
     fn onto_crossing_branch(&mut self, p: Point, path: &PathSettings) -> Result<Point, CoreError> {
         let m = self.problem.len() - 1;
         let tangent = branch_tangent(self, &p)?;
-        let start = Point { z: p.z, tangent };
+        let start = Point { z: p.z, tangent, sides: p.sides };
         // The first step's own tangent is ill-determined so near the bifurcation (the bordered
         // matrix is nearly singular in the old branch's direction): the secant from the
         // bifurcation replaces it.

@@ -88,6 +88,12 @@ impl<'m> PathProblem<'m> {
         (0..=self.m).map(|i| self.tangent[i] * (z[i] - self.anchor[i]) / self.scale(i)).sum::<f64>() - self.ds
     }
 
+    /// Holds each stop on a side or releases it to the complementarity (`None`):
+    /// [`JointSet::hold_stops`].
+    pub(crate) fn hold_stops(&mut self, sides: &[Option<crate::joints::Side>]) {
+        self.joints.hold_stops(sides);
+    }
+
     /// The joint set, with the targets of the last evaluation's `λ`.
     pub(crate) fn joints_at(&mut self, lambda: f64) -> &JointSet {
         self.joints.set_time(0.0, lambda, &self.model.inputs);

@@ -20,6 +20,9 @@ pub enum PointKind {
     Start,
     /// The last point.
     End,
+    /// A stop or a contact closes or opens here: the path has a corner, and the point's
+    /// tangent, slope and unstable count are those of the side it goes on to.
+    Contact,
 }
 
 impl PointKind {
@@ -31,6 +34,7 @@ impl PointKind {
             PointKind::Bifurcation => "bifurcation",
             PointKind::Start => "start",
             PointKind::End => "end",
+            PointKind::Contact => "contact",
         }
     }
 }
@@ -102,7 +106,7 @@ impl PathResult {
         s
     }
 
-    /// The deformed shapes of the start, limit, bifurcation and end points as CSV: `point`
+    /// The deformed shapes of the start, limit, bifurcation, contact and end points as CSV: `point`
     /// (its row, from 0), then the columns of [`StaticResult::shapes_csv`].
     pub fn shapes_csv(&self) -> String {
         let mut s = String::from("point,link,u,x,y,psi,axial,shear,moment,stress\n");

@@ -346,4 +346,6 @@ name = "peg"
 kind = "circle"
 center = [0.2, -0.1]
 radius = 0.01
+[path]
+to = 1.0
 "#;

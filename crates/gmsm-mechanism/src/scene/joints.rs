@@ -175,32 +175,21 @@ impl Validator<'_> {
         Ok(k)
     }
 
-    /// Stops act in a static solve so far: a scene that runs, traces a path or asks for modes
-    /// with them is refused at the first joint that has them.
-    pub(super) fn stops_supported(
-        &self,
-        joints: &[JointSpec],
-        dynamic: bool,
-        path: bool,
-    ) -> Result<(), SceneError> {
-        let what = if dynamic {
-            "a dynamic run"
-        } else if path {
-            "a load path"
-        } else {
+    /// Stops act in statics so far (equilibria, load paths, modes): a scene that runs with
+    /// them is refused at the first joint that has them.
+    pub(super) fn stops_supported(&self, joints: &[JointSpec], dynamic: bool) -> Result<(), SceneError> {
+        if !dynamic {
             return Ok(());
-        };
+        }
         let unilateral = |j: &JointSpec| {
             if j.stops.is_some() { Some("stops") } else { j.touches.map(|_| "touches") }
         };
         match joints.iter().enumerate().find_map(|(i, j)| unilateral(j).map(|f| (i, f))) {
             None => Ok(()),
             Some((i, field)) => {
-                let message = format!(
-                    "stops and contacts act in a static solve (analysis.kind = \"static\", no [path]) so \
-                     far; {what} with them is not supported yet (impacts in a run, contact onset and \
-                     lift-off along a path)"
-                );
+                let message = "stops and contacts act in statics (analysis.kind = \"static\": equilibria, \
+                               load paths, modes) so far; a dynamic run with them is not supported yet \
+                               (impacts)";
                 Err(self.err(format!("joints[{i}] \"{}\"", joints[i].name), field, message))
             }
         }
