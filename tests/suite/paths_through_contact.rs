@@ -132,3 +132,91 @@ fn a_sprung_hub_closes_its_stop_where_the_spring_moment_reaches_it_and_stays_sta
     }
     assert!(!r.points.iter().any(|p| matches!(p.kind, PointKind::Limit | PointKind::Bifurcation)));
 }
+
+/// The left finger of the shipped gripper by single shooting along its elastica (fine RK4 from
+/// the clamped jaw), independent of the scene's solver: the leaf of length `L` and bending
+/// stiffness `EI` stands upright on its jaw at `x_jaw`; its rigid pad of length `p` points along
+/// the leaf's tip tangent turned by −90°, and the cylinder (centre `c`, radius `R`) pushes its
+/// end along the normal with force `N`. Unknowns: where on the cylinder the pad ends (angle
+/// `φ`) and `N`; the moment at arc length `s` is `(P − r(s)) × F`. Returns `(N, P)`.
+fn gripper_finger(x_jaw: f64, guess: (f64, f64)) -> (f64, [f64; 2]) {
+    let (l, ei, pad, c, radius) = (0.06, 200e9 * 0.010 * 0.0005f64.powi(3) / 12.0, 0.01, [0.0, 0.06], 0.01);
+    let on_cylinder = |phi: f64| [c[0] + radius * phi.cos(), c[1] + radius * phi.sin()];
+    // The pad end the shape reaches, less the assumed one.
+    let miss = |phi: f64, n: f64| -> [f64; 2] {
+        let p = on_cylinder(phi);
+        let f = [n * phi.cos(), n * phi.sin()];
+        let rate = |s: [f64; 3]| {
+            let m = (p[0] - s[1]) * f[1] - (p[1] - s[2]) * f[0];
+            [m / ei, s[0].cos(), s[0].sin()]
+        };
+        let steps = 4000;
+        let h = l / steps as f64;
+        let mut s = [std::f64::consts::FRAC_PI_2, x_jaw, 0.0];
+        let add = |a: [f64; 3], b: [f64; 3], k: f64| [a[0] + k * b[0], a[1] + k * b[1], a[2] + k * b[2]];
+        for _ in 0..steps {
+            let k1 = rate(s);
+            let k2 = rate(add(s, k1, h / 2.0));
+            let k3 = rate(add(s, k2, h / 2.0));
+            let k4 = rate(add(s, k3, h));
+            for i in 0..3 {
+                s[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+            }
+        }
+        let end = [s[1] + pad * s[0].sin(), s[2] - pad * s[0].cos()];
+        [end[0] - p[0], end[1] - p[1]]
+    };
+    let (mut phi, mut n) = guess;
+    for _ in 0..30 {
+        let r = miss(phi, n);
+        if r[0].abs().max(r[1].abs()) < 1e-15 {
+            break;
+        }
+        let (dp, dn) = (1e-7, 1e-7 * n.abs().max(1e-3));
+        let (a, b) = (miss(phi + dp, n), miss(phi, n + dn));
+        let j = [[(a[0] - r[0]) / dp, (b[0] - r[0]) / dn], [(a[1] - r[1]) / dp, (b[1] - r[1]) / dn]];
+        let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+        phi -= (j[1][1] * r[0] - j[0][1] * r[1]) / det;
+        n -= (j[0][0] * r[1] - j[1][0] * r[0]) / det;
+    }
+    (n, on_cylinder(phi))
+}
+
+#[test]
+fn the_shipped_gripper_touches_at_half_stroke_and_grips_as_its_fingers_elastica_says() {
+    let text = gmsm_mechanism::builtin::text("gripper_grasp").unwrap();
+    let r = trace(text);
+    assert!(r.stop.contains("end value"), "{}", r.stop);
+    // Before contact the jaws carry the rigid fingers: both pads touch at 10 mm of the 20 mm.
+    let at = switches(&r);
+    assert_eq!(at.len(), 2, "each pad touches once");
+    for &k in &at {
+        assert!((r.points[k].lambda - 0.5).abs() <= 1e-9, "{}", r.points[k].lambda);
+    }
+    let (stroke, left, right) =
+        (column(&r, "stroke.dx"), column(&r, "left_tip.contact"), column(&r, "right_tip.contact"));
+    let (x, y) = (column(&r, "left_pad_tip.x"), column(&r, "left_pad_tip.y"));
+    let mut worst: f64 = 0.0;
+    for j in 0..r.points.len() {
+        assert_eq!(r.points[j].unstable, Some(0));
+        // Symmetric: the two pads push alike.
+        assert!((left[j] - right[j]).abs() <= 1e-9 * left[j].abs() + 1e-12, "{} {}", left[j], right[j]);
+        if stroke[j] <= 0.01 + 1e-9 {
+            assert!(left[j].abs() <= 1e-12);
+            continue;
+        }
+        let phi = (y[j] - 0.06).atan2(x[j]);
+        let (n, p) = gripper_finger(-0.03 + stroke[j], (phi, left[j]));
+        let error = ((left[j] - n) / n).abs();
+        eprintln!(
+            "stroke {:.4} mm: grip {:.9} N (elastica {n:.9}), pad end off by {:.1e} m",
+            stroke[j] * 1e3,
+            left[j],
+            (x[j] - p[0]).hypot(y[j] - p[1])
+        );
+        worst = worst.max(error);
+        assert!((x[j] - p[0]).hypot(y[j] - p[1]) <= 1e-9);
+    }
+    eprintln!("worst grip force error {worst:.1e}");
+    assert!(worst <= 1e-8, "{worst:e}");
+}

@@ -23,6 +23,7 @@ pub const SCENES: &[(&str, &str)] = &[
     ("strip_pendulum", include_str!("../../../scenes/strip_pendulum.toml")),
     ("hub_strip_move", include_str!("../../../scenes/hub_strip_move.toml")),
     ("finger_stop", include_str!("../../../scenes/finger_stop.toml")),
+    ("gripper_grasp", include_str!("../../../scenes/gripper_grasp.toml")),
 ];
 
 /// The TOML text of a shipped scene.
