@@ -172,6 +172,17 @@ pub fn static_summary(name: &str, r: &StaticResult) -> String {
             format!("apart, gap {:+.6e} m", c.gap)
         };
         let _ = writeln!(out, "  contact {:<10} on {}: {state}", c.joint, c.obstacle);
+        if c.mu > 0.0 && c.touching {
+            let holds = if c.sticking { "sticks" } else { "slides" };
+            let _ = writeln!(
+                out,
+                "  friction {:<9} {holds}: {:+.6e} N along the surface (mu N {:.6e} N), slid {:+.6e} m",
+                c.joint,
+                c.friction,
+                c.mu * c.force,
+                c.slip
+            );
+        }
         if c.penetration > 0.0 {
             let _ = writeln!(
                 out,

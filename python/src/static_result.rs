@@ -128,22 +128,18 @@ impl PyStaticResult {
         Ok(d)
     }
 
-    /// `{joint: {"obstacle", "gap", "force", "point", "touching", "penetration"}}` of every free
-    /// end that touches an obstacle: the gap (m), the obstacle's normal force on it (N; 0 while
-    /// apart), where the end is (m), whether it rests on the obstacle, and how deep its link
-    /// reaches into the obstacle along its length (m; only the end's contact is modelled).
+    /// `{joint: {"obstacle", "gap", "force", "point", "touching", "penetration", "mu",
+    /// "friction", "slip", "sticking"}}` of every free end that touches an obstacle (the fields
+    /// of `ContactState`, as the JSON has them): the gap (m), the obstacle's normal force on it
+    /// (N; 0 while apart), where the end is (m), whether it rests on the obstacle, how deep its
+    /// link reaches into the obstacle along its length (m; only the end's contact is modelled),
+    /// and with friction its coefficient, the force along the surface (N), the slide from where
+    /// it touched (m) and whether it sticks.
     #[getter]
     fn contacts<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
         for c in &self.inner.contacts {
-            let e = PyDict::new(py);
-            e.set_item("obstacle", &c.obstacle)?;
-            e.set_item("gap", c.gap)?;
-            e.set_item("force", c.force)?;
-            e.set_item("point", c.point.to_vec())?;
-            e.set_item("touching", c.touching)?;
-            e.set_item("penetration", c.penetration)?;
-            d.set_item(&c.joint, e)?;
+            d.set_item(&c.joint, pythonize::pythonize(py, c)?)?;
         }
         Ok(d)
     }

@@ -187,3 +187,17 @@ def test_a_load_path_marks_where_the_stop_closes_and_plots_it(tmp_path):
     path = tmp_path / "closing.png"
     gmsm.plot.path(res, x="root.travel", path=str(path))
     assert path.stat().st_size > 1000
+
+
+def test_friction_holds_a_pressed_tip_where_it_touched_and_reports_its_force():
+    text = FINGER_ON_A_STOP.replace('stops = [-0.05, 0.2]\n', "").replace(
+        'force = [0.0, -2.0]', 'force = [0.5, -2.0]\ntouches = "floor"'
+    ) + '[[obstacles]]\nname = "floor"\nkind = "line"\npoint = [0.0, -0.01]\nnormal = [0.0, 1.0]\nfriction = 0.5\n'
+    r = gmsm.solve_static(gmsm.Scene.from_toml(text))
+    c = r.contacts["tip"]
+    assert c["touching"] and c["mu"] == 0.5
+    # Within mu N it sticks where it touched: no slip, and the friction takes the pull along the floor.
+    assert abs(c["friction"]) <= 0.5 * c["force"] and c["sticking"] == (abs(c["friction"]) < 0.5 * c["force"])
+    assert r["tip.friction"] == c["friction"] and r["tip.slip"] == c["slip"]
+    with pytest.raises(Exception, match="friction"):
+        gmsm.modes(gmsm.Scene.from_toml(text), count=1)

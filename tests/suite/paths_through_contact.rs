@@ -133,6 +133,47 @@ fn a_sprung_hub_closes_its_stop_where_the_spring_moment_reaches_it_and_stays_sta
     assert!(!r.points.iter().any(|p| matches!(p.kind, PointKind::Limit | PointKind::Bifurcation)));
 }
 
+/// The end state `[ψ, x, y]` of an inextensible leaf of length `l` and stiffness `ei` from
+/// `root` (`[ψ, x, y]`), loaded only by the force `f` at the point `p` (rigidly attached beyond
+/// the end, or the end itself): `EI ψ' = (p − r) × f`, by fine RK4 along the arc.
+fn elastica_end(root: [f64; 3], l: f64, ei: f64, p: [f64; 2], f: [f64; 2]) -> [f64; 3] {
+    let rate = |s: [f64; 3]| {
+        let m = (p[0] - s[1]) * f[1] - (p[1] - s[2]) * f[0];
+        [m / ei, s[0].cos(), s[0].sin()]
+    };
+    let steps = 4000;
+    let h = l / steps as f64;
+    let mut s = root;
+    let add = |a: [f64; 3], b: [f64; 3], k: f64| [a[0] + k * b[0], a[1] + k * b[1], a[2] + k * b[2]];
+    for _ in 0..steps {
+        let k1 = rate(s);
+        let k2 = rate(add(s, k1, h / 2.0));
+        let k3 = rate(add(s, k2, h / 2.0));
+        let k4 = rate(add(s, k3, h));
+        for i in 0..3 {
+            s[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+    }
+    s
+}
+
+/// Newton on two unknowns `x` by forward differences until `f(x)` is below `tol`.
+fn newton2(mut x: [f64; 2], f: impl Fn([f64; 2]) -> [f64; 2], tol: f64) -> [f64; 2] {
+    for _ in 0..30 {
+        let r = f(x);
+        if r[0].abs().max(r[1].abs()) < tol {
+            break;
+        }
+        let d = [1e-7 * x[0].abs().max(1e-3), 1e-7 * x[1].abs().max(1e-3)];
+        let (a, b) = (f([x[0] + d[0], x[1]]), f([x[0], x[1] + d[1]]));
+        let j = [[(a[0] - r[0]) / d[0], (b[0] - r[0]) / d[1]], [(a[1] - r[1]) / d[0], (b[1] - r[1]) / d[1]]];
+        let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+        x[0] -= (j[1][1] * r[0] - j[0][1] * r[1]) / det;
+        x[1] -= (j[0][0] * r[1] - j[1][0] * r[0]) / det;
+    }
+    x
+}
+
 /// The left finger of the shipped gripper by single shooting along its elastica (fine RK4 from
 /// the clamped jaw), independent of the scene's solver: the leaf of length `L` and bending
 /// stiffness `EI` stands upright on its jaw at `x_jaw`; its rigid pad of length `p` points along
@@ -145,40 +186,12 @@ fn gripper_finger(x_jaw: f64, guess: (f64, f64)) -> (f64, [f64; 2]) {
     // The pad end the shape reaches, less the assumed one.
     let miss = |phi: f64, n: f64| -> [f64; 2] {
         let p = on_cylinder(phi);
-        let f = [n * phi.cos(), n * phi.sin()];
-        let rate = |s: [f64; 3]| {
-            let m = (p[0] - s[1]) * f[1] - (p[1] - s[2]) * f[0];
-            [m / ei, s[0].cos(), s[0].sin()]
-        };
-        let steps = 4000;
-        let h = l / steps as f64;
-        let mut s = [std::f64::consts::FRAC_PI_2, x_jaw, 0.0];
-        let add = |a: [f64; 3], b: [f64; 3], k: f64| [a[0] + k * b[0], a[1] + k * b[1], a[2] + k * b[2]];
-        for _ in 0..steps {
-            let k1 = rate(s);
-            let k2 = rate(add(s, k1, h / 2.0));
-            let k3 = rate(add(s, k2, h / 2.0));
-            let k4 = rate(add(s, k3, h));
-            for i in 0..3 {
-                s[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-            }
-        }
+        let s =
+            elastica_end([std::f64::consts::FRAC_PI_2, x_jaw, 0.0], l, ei, p, [n * phi.cos(), n * phi.sin()]);
         let end = [s[1] + pad * s[0].sin(), s[2] - pad * s[0].cos()];
         [end[0] - p[0], end[1] - p[1]]
     };
-    let (mut phi, mut n) = guess;
-    for _ in 0..30 {
-        let r = miss(phi, n);
-        if r[0].abs().max(r[1].abs()) < 1e-15 {
-            break;
-        }
-        let (dp, dn) = (1e-7, 1e-7 * n.abs().max(1e-3));
-        let (a, b) = (miss(phi + dp, n), miss(phi, n + dn));
-        let j = [[(a[0] - r[0]) / dp, (b[0] - r[0]) / dn], [(a[1] - r[1]) / dp, (b[1] - r[1]) / dn]];
-        let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
-        phi -= (j[1][1] * r[0] - j[0][1] * r[1]) / det;
-        n -= (j[0][0] * r[1] - j[1][0] * r[0]) / det;
-    }
+    let [phi, n] = newton2([guess.0, guess.1], |x| miss(x[0], x[1]), 1e-15);
     (n, on_cylinder(phi))
 }
 
@@ -219,4 +232,80 @@ fn the_shipped_gripper_touches_at_half_stroke_and_grips_as_its_fingers_elastica_
     }
     eprintln!("worst grip force error {worst:.1e}");
     assert!(worst <= 1e-8, "{worst:e}");
+}
+
+#[test]
+fn a_tip_pressed_onto_a_rough_floor_sticks_while_its_root_is_pushed_until_the_friction_reaches_mu_n() {
+    let (p, gap, mu, push) = (0.005, 0.05, 0.3, 0.1);
+    // The leaf's tip pressed onto the floor by a held 5 mN (a preload), its clamped root pushed
+    // along x by up to 0.1 m: the path scales the push only.
+    let text = leaf(&free_tip([0.0, -p], Some("floor")), &(floor(-gap) + &format!("\nfriction = {mu}")))
+        + &format!(
+            "[[initial.hold]]\nat = \"leaf.start\"\ndx = {push}\n[path]\nto = 1.0\nloads = [\"leaf.start\"]\n"
+        );
+    let r = trace(&text);
+    assert!(r.stop.contains("end value"), "{}", r.stop);
+    let at = switches(&r);
+    assert_eq!(at.len(), 1, "one switch, stick to slip");
+    let k = at[0];
+    let (x, force, friction, slip, lambda) = (
+        column(&r, "tip.x"),
+        column(&r, "tip.contact"),
+        column(&r, "tip.friction"),
+        column(&r, "tip.slip"),
+        column(&r, "lambda"),
+    );
+    // The start rests where the frictionless press put it; the tip sticks there while the force
+    // along the floor grows, and slides with it at mu N from the switch on.
+    let stuck = x[0];
+    for j in 0..r.points.len() {
+        assert_eq!(r.points[j].unstable, Some(0), "point {j}");
+        if j <= k {
+            assert!(
+                (x[j] - stuck).abs() <= 1e-12 && slip[j].abs() <= 1e-12,
+                "point {j} stuck: {} {}",
+                x[j],
+                slip[j]
+            );
+            assert!(friction[j].abs() <= mu * force[j] * (1.0 + 1e-9), "point {j}");
+        } else {
+            assert!(
+                (friction[j].abs() - mu * force[j]).abs() <= 1e-9 * mu * force[j],
+                "point {j} slides at mu N"
+            );
+            assert!(x[j] > stuck && slip[j] < 0.0, "point {j}: slides along +x (the tangent is -x)");
+        }
+    }
+    let ratio = friction[k].abs() / force[k];
+    eprintln!("slides at a push of {:.6e} m: friction/normal {ratio:.12} (mu {mu})", lambda[k] * push);
+    assert!((ratio - mu).abs() <= 1e-9 * mu);
+    // Independently: the leaf by its own shooting with its root pushed to the switch and its tip
+    // pinned where it stuck: the pin's force, less the preload, is the floor's, at mu.
+    let tip = [stuck, -gap];
+    let root = [0.0, lambda[k] * push, 0.0];
+    let f = newton2(
+        [friction[k], force[k] - p],
+        |f| {
+            let e = elastica_end(root, 1.0, EI, tip, f);
+            [e[1] - tip[0], e[2] - tip[1]]
+        },
+        1e-15,
+    );
+    let (normal, along) = (f[1] + p, f[0]);
+    eprintln!(
+        "pinned leaf: normal {normal:.12e} (path {:.12e}), along {along:.12e} (path {:.12e})",
+        force[k], -friction[k]
+    );
+    // The stuck leaf is stiff along the floor (700 N/m: 1.07 mN at a push of 1.5 um), so the
+    // along force is as exact as the tip's position is (1e-13 m is 7e-11 N).
+    assert!((normal - force[k]).abs() <= 1e-8 * normal && (along + friction[k]).abs() <= 2e-7 * along.abs());
+    // Beyond the switch the shape slides unchanged: the root's travel less the tip's is fixed.
+    let end = r.points.len() - 1;
+    assert!(((x[end] - stuck) - (lambda[end] - lambda[k]) * push).abs() <= 1e-9);
+    // A static solve of the scene follows the same path and ends where it does.
+    let solved = solve(&text);
+    assert!(
+        (solved.contacts[0].friction - friction[end]).abs() <= 1e-12
+            && (solved.probe("tip.x").unwrap() - x[end]).abs() <= 1e-12
+    );
 }

@@ -21,6 +21,7 @@
 pub mod accuracy;
 pub mod builtin;
 pub mod equilibrium;
+pub(crate) mod equilibrium_result;
 pub mod error;
 pub mod generate;
 pub mod grid;

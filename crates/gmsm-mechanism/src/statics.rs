@@ -3,15 +3,12 @@
 
 use std::time::Instant;
 
-use crate::equilibrium::{Equilibrium, find_equilibrium, ramped_props};
+use crate::equilibrium::{find_equilibrium, ramped_props};
+use crate::equilibrium_result::{NOT_ASKED, static_result};
 use crate::error::SimError;
-use crate::joints::{JointSet, end_position};
-use crate::link::{X, Y};
-use crate::model::{JointKind, Model, Obstacle, Shape};
+use crate::model::Model;
 use crate::modes::unstable_directions;
-use crate::observe::Configuration;
-use crate::observe::{energy, link_shapes, probe_columns, probe_values, reactions};
-use crate::results::{ContactState, ObstacleView, StaticResult, StopState};
+use crate::results::StaticResult;
 
 /// A static solve of a static scene: the unknowns and the equilibrium's probe values.
 pub fn solve_static(model: &Model) -> Result<StaticResult, SimError> {
@@ -19,6 +16,9 @@ pub fn solve_static(model: &Model) -> Result<StaticResult, SimError> {
         return Err(SimError::Setup(format!("scene \"{}\" is dynamic: use Simulation", model.name)));
     }
     let start = Instant::now();
+    if model.has_friction() {
+        return static_along_path(model, start);
+    }
     let (eq, work, joints) = find_equilibrium(model, false)?;
     let unstable = if model.analysis.stability {
         unstable_directions(model, ramped_props(model, 1.0), &eq, joints.clone())
@@ -31,98 +31,23 @@ pub fn solve_static(model: &Model) -> Result<StaticResult, SimError> {
     Ok(result)
 }
 
-/// Why a static result has no stability count when none was asked.
-pub(crate) const NOT_ASKED: &str = "not asked (analysis.stability = false)";
-
-/// What an equilibrium of the equations `joints` reads as a static result: probes, strain
-/// energy, shapes, reactions, stops and contacts, and the stability count given, or why there
-/// is none (Newton's work and the wall time left zero for the caller).
-pub(crate) fn static_result(
-    model: &Model,
-    eq: Equilibrium,
-    joints: &JointSet,
-    unstable: Result<usize, String>,
-) -> StaticResult {
-    let (unstable, stability_note) = match unstable {
-        Ok(n) => (Some(n), None),
-        Err(why) => (None, Some(why)),
+/// Friction depends on how the load came: a static solve with it is the end of the load path
+/// from unloaded to the scene's loads (those its `[path] loads` leaves out held at full value
+/// from the start, as on its path), each contact sticking where it touches and sliding where
+/// its force reaches `μ N` on the way.
+fn static_along_path(model: &Model, start: Instant) -> Result<StaticResult, SimError> {
+    let settings = crate::model::PathSettings { stability: model.analysis.stability, ..Default::default() };
+    let path = crate::path::trace_path(model, &settings)?;
+    let reached = path.points.last().filter(|p| p.kind == crate::results::PointKind::End);
+    let Some(end) = reached else {
+        return Err(SimError::Setup(format!(
+            "scene \"{}\" has friction, so its equilibrium is the end of its load path from unloaded, \
+             which stopped before the full loads: {}",
+            model.name, path.stop
+        )));
     };
-    let (stops, contacts) = unilateral_states(model, &eq, joints);
-    StaticResult {
-        probes: probe_columns(model).into_iter().zip(probe_values(model, &eq, 0.0)).collect(),
-        strain_energy: energy(model, &eq, 0.0, 0.0).strain,
-        shapes: link_shapes(model, &eq),
-        reactions: reactions(model, &eq),
-        stops,
-        contacts,
-        obstacles: model.obstacles.iter().map(obstacle_view).collect(),
-        newton_iterations: 0,
-        load_steps: 0,
-        unstable,
-        stability_note,
-        wall_time: 0.0,
-        unknowns: eq.mu,
-    }
-}
-
-/// Where each stop's coordinate came to rest at `eq` and what the stop exerts there; each
-/// touching end's gap and normal force.
-fn unilateral_states(
-    model: &Model,
-    eq: &Equilibrium,
-    joints: &JointSet,
-) -> (Vec<StopState>, Vec<ContactState>) {
-    let (q0, q1) = eq.stacked_ends();
-    let (mut stops, mut contacts) = (Vec::new(), Vec::new());
-    for (k, g, reaction) in joints.stop_states(&q0, &q1) {
-        let e = &joints.equations()[k];
-        let stop = e.stop.as_ref().expect("stop_states lists equations with stops");
-        let joint = &model.joints[e.joint];
-        // At a limit to rounding: the solve holds the coordinate there exactly.
-        let near = |limit: f64| limit.is_finite() && (g - limit).abs() <= 1e-9 * limit.abs().max(1.0);
-        if let Some(c) = &e.contact {
-            let touching = near(0.0);
-            let p = end_position(&c.end, &q0, &q1);
-            let profile = eq.profile(c.end.link);
-            let penetration = (0..profile.points())
-                .map(|k| -c.shape.gap(nalgebra::Point2::new(profile.at(k)[X], profile.at(k)[Y])))
-                .fold(0.0, f64::max);
-            // The touching end itself sits on the surface to rounding.
-            let penetration = if penetration > 1e-9 * c.end.length { penetration } else { 0.0 };
-            contacts.push(ContactState {
-                joint: joint.name.clone(),
-                obstacle: joint.touches.map(|o| model.obstacles[o].name.clone()).unwrap_or_default(),
-                gap: g,
-                force: if touching { reaction } else { 0.0 },
-                point: [p.x, p.y],
-                touching,
-                penetration,
-            });
-            continue;
-        }
-        let at = if near(stop.lower) {
-            "lower"
-        } else if near(stop.upper) {
-            "upper"
-        } else {
-            "open"
-        };
-        let reaction = if at == "open" { 0.0 } else { reaction };
-        let angular = !matches!(joint.kind, JointKind::Slider { .. });
-        stops.push(StopState { joint: joint.name.clone(), travel: g - stop.assembly, reaction, at, angular });
-    }
-    (stops, contacts)
-}
-
-/// How the outputs give `o`.
-fn obstacle_view(o: &Obstacle) -> ObstacleView {
-    let name = o.name.clone();
-    match o.shape {
-        Shape::Line { point, normal } => {
-            ObstacleView::Line { name, point: [point.x, point.y], normal: [normal.x, normal.y] }
-        }
-        Shape::Circle { center, radius } => {
-            ObstacleView::Circle { name, center: [center.x, center.y], radius }
-        }
-    }
+    let mut result = end.equilibrium.clone();
+    (result.newton_iterations, result.load_steps) = (path.newton_iterations, path.points.len());
+    result.wall_time = start.elapsed().as_secs_f64();
+    Ok(result)
 }

@@ -6,7 +6,7 @@ use super::constraint::{Constraint, EndSlot};
 use super::lumped::{
     Coordinate, Lumped, LumpedBody, LumpedLinearSpring, LumpedSpring, Rotation, SpringForce, SpringPart, Term,
 };
-use super::set::{ContactRow, Equation, JointSet, Stop, Target};
+use super::set::{ContactRow, Equation, Friction, JointSet, Stop, Target};
 use crate::link::{DPSI, H, NU, PSI, X, Y};
 use crate::model::{
     COINCIDENT, EndRef, GroundRotation, Hold, JointKind, Load, Model, PlateRotation, SliderRotation,
@@ -65,6 +65,7 @@ impl Builder<'_> {
             terms: Vec::new(),
             stop: None,
             contact: None,
+            friction: None,
         });
     }
 
@@ -354,11 +355,14 @@ impl Builder<'_> {
     }
 
     /// A free end that touches an obstacle: its force balances along x and y turned to the
-    /// surface's tangent (unloaded: frictionless) and normal, the normal force the reaction of
-    /// a stop on the gap, which may only push the end away ([`ContactRow`]).
+    /// surface's tangent (unloaded where frictionless, else Coulomb's [`Friction`], anchored
+    /// where the end is assembled) and normal, the normal force the reaction of a stop on the
+    /// gap, which may only push the end away ([`ContactRow`]).
     fn contact(&mut self) {
         let Some(o) = self.model.joints[self.joint].touches else { return };
         let (end, shape) = (self.slots[0], self.model.obstacles[o].shape);
+        let mu = self.model.obstacles[o].friction;
+        let assembled = self.model.links[end.link].end_position(end.at_end);
         let force_unit = end.ei / (end.length * end.length);
         for e in &mut self.out {
             let Constraint::ForceSum { comp, .. } = e.constraint else { continue };
@@ -374,6 +378,15 @@ impl Builder<'_> {
                     lower: 0.0,
                     upper: f64::INFINITY,
                     compliance,
+                    held: None,
+                });
+            } else if mu > 0.0 {
+                e.label = "contact: friction";
+                e.friction = Some(Friction {
+                    mu,
+                    anchor: assembled,
+                    touched: assembled,
+                    compliance: end.length / force_unit,
                     held: None,
                 });
             } else {

@@ -24,4 +24,4 @@ pub use self::lumped::{
     Coordinate, Lumped, LumpedBody, LumpedLinearSpring, LumpedSpring, Rotation, SpringForce, SpringPart, Term,
 };
 pub(crate) use self::set::central_differences;
-pub use self::set::{ContactRow, Equation, JointSet, Side, Stop, Target};
+pub use self::set::{ContactRow, Equation, Friction, JointSet, Side, Stop, Target, Unilateral};

@@ -2,6 +2,7 @@
 //! states, with right-hand sides that follow the inputs in time.
 
 use gmsm_core::BoundaryConditions;
+use nalgebra::Point2;
 
 use super::constraint::{Constraint, EndSlot, columns_of, end_position, eval_constraint, get, scale_of};
 use super::lumped::{Coordinate, Lumped, SpringPart, Term};
@@ -52,6 +53,9 @@ pub struct Equation {
     pub stop: Option<Stop>,
     /// A touching end's force balance turned to the obstacle's frame.
     pub contact: Option<ContactRow>,
+    /// Coulomb friction on a touching end's tangential balance (its partner, the next
+    /// equation, the normal force).
+    pub friction: Option<Friction>,
 }
 
 /// One of the two force balances of a free end that touches an obstacle, turned to the
@@ -67,6 +71,20 @@ pub struct ContactRow {
     pub shape: Shape,
     /// The normal row (else the tangential one).
     pub normal: bool,
+}
+
+/// A stop or a friction's values at a solution ([`JointSet::unilaterals`]): what decides its
+/// side and locates its switches along a load path.
+#[derive(Debug, Clone, Copy)]
+pub struct Unilateral {
+    /// Its equation.
+    pub equation: usize,
+    /// A stop's coordinate; a friction's slide from its anchor, m.
+    pub g: f64,
+    /// The force (or moment) it exerts: a stop's reaction, a friction's tangential force.
+    pub r: f64,
+    /// A friction's `μ N` (0 for a stop).
+    pub bound: f64,
 }
 
 /// Stops on a coordinate `g` (`gap`) that a balance equation leaves free: the equation's
@@ -95,7 +113,8 @@ pub struct Stop {
     pub held: Option<Side>,
 }
 
-/// Where a stop leaves its coordinate: free between its limits, or resting on one of them.
+/// Where a stop leaves its coordinate (free between its limits, or resting on one of them), or
+/// how a frictional contact holds its end (stuck, or sliding one way or the other).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Side {
     /// Between the limits, the balance holding.
@@ -104,6 +123,48 @@ pub enum Side {
     Lower,
     /// At the upper limit.
     Upper,
+    /// Stuck where it stuck (its anchor), the tangential force within `μ N`.
+    Stick,
+    /// Sliding along the surface's tangent, the friction force `−μ N` (free while apart).
+    SlipForward,
+    /// Sliding against it, the friction force `+μ N`.
+    SlipBackward,
+}
+
+/// Coulomb friction at a touching end, rate-independent: the end sticks at its anchor while the
+/// tangential force `r` the contact must supply stays within `μ N`, and slides with `r = ∓μ N`
+/// otherwise. Without a held side it is one step of the incremental law from the anchor, the
+/// natural residual `r − clamp(r − s/c, −μ N, μ N)` (`s` the slide from the anchor), which is
+/// also free (`r = 0`) where the end is apart (`N = 0`). Along a load path the sides are held and
+/// switched where the force reaches `μ N` (stick to slip) or the slide turns back (slip to
+/// stick, the anchor moving to where it turned), so the history is followed exactly.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Friction {
+    /// Coulomb's coefficient.
+    pub mu: f64,
+    /// Where the end sticks (or would, from the start; on a held path, where it stuck last).
+    pub anchor: Point2<f64>,
+    /// Where it touched the obstacle last (the slip's origin), m.
+    pub touched: Point2<f64>,
+    /// `c`, slide per force (as a stop's).
+    pub compliance: f64,
+    /// The side it is held on ([`JointSet::hold_stops`]); `None` for the incremental law.
+    pub held: Option<Side>,
+}
+
+impl Friction {
+    /// The equation's residual, in force units, from the slide `s` from the anchor, the
+    /// tangential force `r` and the normal force `n`.
+    pub fn residual(&self, s: f64, r: f64, n: f64) -> f64 {
+        let bound = self.mu * n.max(0.0);
+        match self.held {
+            Some(Side::Stick) => s / self.compliance,
+            Some(Side::SlipForward) => r + bound,
+            Some(Side::SlipBackward) => r - bound,
+            Some(Side::Open) => r,
+            _ => r - (r - s / self.compliance).clamp(-bound, bound),
+        }
+    }
 }
 
 impl Stop {
@@ -111,7 +172,9 @@ impl Stop {
     pub fn residual(&self, g: f64, r: f64) -> f64 {
         let c = self.compliance;
         match self.held {
-            None => (g - (g - c * r).clamp(self.lower, self.upper)) / c,
+            None | Some(Side::Stick | Side::SlipForward | Side::SlipBackward) => {
+                (g - (g - c * r).clamp(self.lower, self.upper)) / c
+            }
             Some(Side::Open) => r,
             Some(Side::Lower) => (g - self.lower) / c,
             Some(Side::Upper) => (g - self.upper) / c,
@@ -378,6 +441,7 @@ impl JointSet {
         e.terms.clear();
         e.stop = None;
         e.contact = None;
+        e.friction = None;
         self.columns[index] = equation_columns(self.n, e, &self.lumped);
     }
 
@@ -394,9 +458,16 @@ impl JointSet {
     /// coordinate `c` (the Coriolis force on bodies in the modes about a steady rotation).
     pub(crate) fn eval_with(&self, k: usize, q0: &[f64], q1: &[f64], added: Option<&[f64]>) -> f64 {
         let balance = self.reaction(k, q0, q1, added);
-        match &self.equations[k].stop {
-            None => balance,
-            Some(stop) => stop.residual(eval_constraint(&stop.gap, q0, q1), balance),
+        let e = &self.equations[k];
+        if let Some(stop) = &e.stop {
+            return stop.residual(eval_constraint(&stop.gap, q0, q1), balance);
+        }
+        match (&e.friction, &e.contact) {
+            (Some(f), Some(c)) => {
+                let slide = c.shape.slide(f.anchor, end_position(&c.end, q0, q1));
+                f.residual(slide, balance, self.reaction(k + 1, q0, q1, added))
+            }
+            _ => balance,
         }
     }
 
@@ -419,18 +490,115 @@ impl JointSet {
         eval_constraint(&e.constraint, q0, q1) + terms - self.values[k]
     }
 
-    /// Holds every stop's coordinate on a side (at a limit, or open), or releases it to the
-    /// complementarity (`None`): `sides[i]` for the `i`-th stop in equation order.
+    /// Holds every stop's coordinate and every friction on a side, or releases it to the
+    /// complementarity (`None`): `sides[i]` for the `i`-th of them in equation order
+    /// ([`Self::unilaterals`]).
     pub fn hold_stops(&mut self, sides: &[Option<Side>]) {
-        let stops = self.equations.iter_mut().filter_map(|e| e.stop.as_mut());
-        for (stop, side) in stops.zip(sides) {
-            stop.held = *side;
+        let mut sides = sides.iter();
+        for e in &mut self.equations {
+            let held = match (&mut e.stop, &mut e.friction) {
+                (Some(s), _) => &mut s.held,
+                (None, Some(f)) => &mut f.held,
+                _ => continue,
+            };
+            match sides.next() {
+                Some(side) => *held = *side,
+                None => return,
+            }
         }
     }
 
-    /// Whether any equation has a stop (a joint stop or a contact).
+    /// Whether any equation has a stop (a joint stop or a contact) or friction.
     pub fn has_stops(&self) -> bool {
-        self.equations.iter().any(|e| e.stop.is_some())
+        self.equations.iter().any(|e| e.stop.is_some() || e.friction.is_some())
+    }
+
+    /// Every stop and friction at `q0`, `q1` (a solution's end states), in equation order.
+    pub fn unilaterals(&self, q0: &[f64], q1: &[f64]) -> Vec<Unilateral> {
+        (0..self.equations.len())
+            .filter_map(|k| {
+                let e = &self.equations[k];
+                if let Some(stop) = &e.stop {
+                    let g = eval_constraint(&stop.gap, q0, q1);
+                    return Some(Unilateral {
+                        equation: k,
+                        g,
+                        r: self.reaction(k, q0, q1, None),
+                        bound: 0.0,
+                    });
+                }
+                let (f, c) = (e.friction.as_ref()?, e.contact.as_ref()?);
+                let p = end_position(&c.end, q0, q1);
+                let bound = f.mu * self.reaction(k + 1, q0, q1, None).max(0.0);
+                Some(Unilateral {
+                    equation: k,
+                    g: c.shape.slide(f.anchor, p),
+                    r: self.reaction(k, q0, q1, None),
+                    bound,
+                })
+            })
+            .collect()
+    }
+
+    /// The side unilateral `u` is on, held on `held` until now, where its coordinate moves at
+    /// `rate` along the path: a stop's by the complementarity; a friction stuck slides the way
+    /// the force it cannot hold pushes, and one sliding sticks where its slide turns back.
+    pub fn side_of(&self, u: &Unilateral, held: Side, rate: f64) -> Side {
+        let e = &self.equations[u.equation];
+        if let Some(stop) = &e.stop {
+            return stop.side(u.g, u.r);
+        }
+        match held {
+            Side::SlipForward if rate < 0.0 => Side::Stick,
+            Side::SlipBackward if rate > 0.0 => Side::Stick,
+            // Apart: free until its contact closes (which sticks it, in the path).
+            Side::Open => Side::Open,
+            Side::Stick | Side::Lower | Side::Upper => {
+                if u.r > u.bound {
+                    Side::SlipBackward
+                } else if u.r < -u.bound {
+                    Side::SlipForward
+                } else {
+                    Side::Stick
+                }
+            }
+            slipping => slipping,
+        }
+    }
+
+    /// A function of unilateral `u` continuous along a load path, positive on side `from` and
+    /// zero where it switches to `to` ([`Stop::switching`] for a stop; a friction's margin
+    /// `μ N ∓ r` while stuck, its slide's `rate` forward or back while sliding).
+    pub fn switching(&self, u: &Unilateral, rate: f64, from: Side, to: Side) -> f64 {
+        let e = &self.equations[u.equation];
+        if let Some(stop) = &e.stop {
+            let upper = from == Side::Upper || (from == Side::Open && to == Side::Upper);
+            return stop.switching(u.g, u.r, upper);
+        }
+        match (from, to) {
+            (Side::SlipForward, _) => rate,
+            (Side::SlipBackward, _) => -rate,
+            (_, Side::SlipForward) => u.bound + u.r,
+            _ => u.bound - u.r,
+        }
+    }
+
+    /// The friction on the tangential balance before the normal row `k`, if any.
+    pub fn friction_before(&self, k: usize) -> Option<usize> {
+        let c = self.equations[k].contact.as_ref()?;
+        (c.normal && self.equations[k - 1].friction.is_some()).then(|| k - 1)
+    }
+
+    /// Moves the anchor of the friction of equation `k` to its end's position in `q0`, `q1`
+    /// (where it sticks from now), and its touch point too when `touched`.
+    pub fn anchor_friction(&mut self, k: usize, q0: &[f64], q1: &[f64], touched: bool) {
+        let e = &mut self.equations[k];
+        if let (Some(f), Some(c)) = (&mut e.friction, &e.contact) {
+            f.anchor = end_position(&c.end, q0, q1);
+            if touched {
+                f.touched = f.anchor;
+            }
+        }
     }
 
     /// Every stop's coordinate and reaction at `q0`, `q1` (a solution's end states), in

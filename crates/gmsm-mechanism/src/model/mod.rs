@@ -228,6 +228,12 @@ impl Model {
             || self.springs.iter().any(|s| s.damping != 0.0)
     }
 
+    /// Whether any touching end has friction with its obstacle (its equilibrium then depends
+    /// on the loading history).
+    pub fn has_friction(&self) -> bool {
+        self.joints.iter().any(|j| j.touches.is_some_and(|o| self.obstacles[o].friction > 0.0))
+    }
+
     /// Whether any joint carries a body or a spring (their terms cost nothing otherwise).
     pub fn has_lumped(&self) -> bool {
         !self.springs.is_empty() || self.joints.iter().any(|j| j.body.is_some() || j.spring.is_some())

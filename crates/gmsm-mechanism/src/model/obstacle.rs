@@ -10,6 +10,8 @@ pub struct Obstacle {
     pub name: String,
     /// Its shape.
     pub shape: Shape,
+    /// Coulomb's coefficient `μ` between it and the ends that touch it (0: frictionless).
+    pub friction: f64,
 }
 
 /// An obstacle's shape.
@@ -38,6 +40,20 @@ impl Shape {
         match *self {
             Shape::Line { point, normal } => (p - point).dot(&normal),
             Shape::Circle { center, radius } => (p - center).norm() - radius,
+        }
+    }
+
+    /// The signed distance along the surface from `from` to `p` (both on or near it), in the
+    /// direction of the tangent `(−n_y, n_x)` ([`Self::normal`] turned a quarter to the left),
+    /// m: along a line the projection, around a circle the arc at its radius (the angle between
+    /// the two radii, so no branch cut lies between nearby points).
+    pub fn slide(&self, from: Point2<f64>, p: Point2<f64>) -> f64 {
+        match *self {
+            Shape::Line { normal, .. } => -(p - from).perp(&normal),
+            Shape::Circle { center, radius } => {
+                let (a, b) = (from - center, p - center);
+                radius * a.perp(&b).atan2(a.dot(&b))
+            }
         }
     }
 

@@ -405,6 +405,14 @@ pub fn natural_modes(model: &Model, count: usize) -> Result<ModesResult, SimErro
     if count == 0 {
         return Err(SimError::Setup("ask for at least one mode".into()));
     }
+    if model.has_friction() {
+        return Err(SimError::Setup(format!(
+            "scene \"{}\" has friction: modes about a frictional contact (stuck: held along the surface; \
+             sliding: not a conservative system) are not supported yet; set the obstacles' friction to 0 \
+             for the frictionless modes",
+            model.name
+        )));
+    }
     let start = Instant::now();
     let spin = rotation::steady_spin(model).map_err(SimError::Setup)?;
     let (rest, _, joints) = find_equilibrium(model, true)?;

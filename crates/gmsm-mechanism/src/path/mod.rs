@@ -37,15 +37,15 @@ use std::time::Instant;
 
 use self::problem::{PathProblem, links_at};
 use crate::equilibrium::{Equilibrium, failure_hint, marched, ramped_props, static_grid};
+use crate::equilibrium_result::static_result;
 use crate::error::SimError;
 use crate::grid::Grid;
 use crate::grid::{LinkProfile, initial_unknowns, march_profiles};
-use crate::joints::{JointSet, Side, Stop};
+use crate::joints::{JointSet, Side, Unilateral};
 use crate::model::{Model, PathSettings};
 use crate::modes::unstable_directions;
 use crate::observe::probe_columns;
 use crate::results::{PathPoint, PathResult, PointKind, StaticResult};
-use crate::statics::static_result;
 use gmsm_core::NonlinearProblem;
 use gmsm_core::linalg::{DenseLu, PatternMatrix, dot};
 use gmsm_core::{
@@ -125,46 +125,72 @@ impl<'m> Tracer<'m> {
         }
         solved?;
         let tangent = self.tangent(&z)?;
-        let sides = self.sides(&z)?;
+        let sides = self.sides(&z, &tangent, &from.sides)?;
         Ok(Point { z, tangent, sides })
     }
 
-    /// Each stop at `z` (in equation order) with its coordinate and reaction.
-    fn stops_at(&mut self, z: &[f64]) -> Result<Vec<(Stop, f64, f64)>, CoreError> {
+    /// The joint set at `z`'s `λ` and the end states there.
+    fn ends_at(&mut self, z: &[f64]) -> Result<(JointSet, Vec<f64>, Vec<f64>), CoreError> {
         let m = z.len() - 1;
-        let joints = self.problem.joints_at(z[m]);
-        if !joints.has_stops() {
-            return Ok(Vec::new());
-        }
-        let joints = joints.clone();
+        let joints = self.problem.joints_at(z[m]).clone();
         let links = links_at(self.model, z[m]);
         let (q0, q1) = marched(self.model, &links, &joints, self.grid, z[..m].to_vec())?.stacked_ends();
-        let stop = |k: usize| joints.equations()[k].stop.clone().expect("stop_states lists stops");
-        Ok(joints.stop_states(&q0, &q1).into_iter().map(|(k, g, r)| (stop(k), g, r)).collect())
+        Ok((joints, q0, q1))
     }
 
-    /// Holds each stop on its side in `sides` (the path follows one side's smooth branch; a
-    /// step that crosses a switch is cut there, [`Self::switch_between`]).
+    /// Each stop and friction at `z` (in equation order) with the rate of its coordinate along
+    /// the path's unit `tangent` there (a friction's slide, by a difference along it; 0 for a
+    /// stop), and the joint set.
+    fn unilaterals_at(
+        &mut self,
+        z: &[f64],
+        tangent: &[f64],
+    ) -> Result<(Vec<(Unilateral, f64)>, JointSet), CoreError> {
+        if !self.problem.joints_at(z[z.len() - 1]).has_stops() {
+            return Ok((Vec::new(), self.problem.joints_at(z[z.len() - 1]).clone()));
+        }
+        let (joints, q0, q1) = self.ends_at(z)?;
+        let here = joints.unilaterals(&q0, &q1);
+        let mut rates = vec![0.0; here.len()];
+        if here.iter().any(|u| joints.equations()[u.equation].friction.is_some()) {
+            let eps = 1e-7;
+            let ahead: Vec<f64> =
+                z.iter().enumerate().map(|(i, v)| v + eps * tangent[i] * self.problem.scale(i)).collect();
+            let (_, a0, a1) = self.ends_at(&ahead)?;
+            for (rate, (u, v)) in rates.iter_mut().zip(here.iter().zip(joints.unilaterals(&a0, &a1))) {
+                *rate = (v.g - u.g) / eps;
+            }
+        }
+        Ok((here.into_iter().zip(rates).collect(), joints))
+    }
+
+    /// Holds each stop and friction on its side in `sides` (the path follows one side's smooth
+    /// branch; a step that crosses a switch is cut there, [`Self::switch_between`]).
     fn hold(&mut self, sides: &[Side]) {
         let held: Vec<Option<Side>> = sides.iter().copied().map(Some).collect();
         self.problem.hold_stops(&held);
     }
 
-    /// The side each stop is on at `z`: where the stops are held, the side the complementarity
-    /// would put it on (an open stop held past its limit is on the limit's side, a closed one
-    /// pulling on its limit open).
-    fn sides(&mut self, z: &[f64]) -> Result<Vec<Side>, CoreError> {
-        Ok(self.stops_at(z)?.iter().map(|(s, g, r)| s.side(*g, *r)).collect())
+    /// The side each stop and friction is on at `z` (tangent `tangent`), held on `held` until
+    /// there: the side the complementarity would put it on (an open stop held past its limit is
+    /// on the limit's side, a closed one pulling on its limit open, a stuck end whose force
+    /// exceeds `μ N` sliding, a sliding one that turned back stuck).
+    fn sides(&mut self, z: &[f64], tangent: &[f64], held: &[Side]) -> Result<Vec<Side>, CoreError> {
+        let (us, joints) = self.unilaterals_at(z, tangent)?;
+        Ok(us.iter().zip(held).map(|((u, rate), h)| joints.side_of(u, *h, *rate)).collect())
     }
 
-    /// Where a stop closes or opens on the step `ds` from `here` to `next` (both with the stops
-    /// held on `here`'s sides, so the step follows that side's branch past the switch), the
-    /// first of those that do (by the linear guess from the ends): the point there, with the
-    /// tangent and the unstable count of the side it goes on to, where it leaves the stops held;
-    /// `None` when every stop is on the same side at both ends. On the held branch the stop's
-    /// [`Stop::switching`] is smooth and so is the corrector's problem: regula falsi and Newton
-    /// converge as fast as on a path without stops (the complementarity's corner cost the
-    /// corrector 5-12 iterations per trial, and failures, on a tip pressed onto a flat).
+    /// Where a stop closes or opens, or a friction sticks or slides, on the step `ds` from
+    /// `here` to `next` (both with the sides held as at `here`, so the step follows that side's
+    /// branch past the switch), the first of those that do (by the linear guess from the ends):
+    /// the point there, with the tangent and the unstable count of the side it goes on to, where
+    /// it leaves them held; `None` when every one is on the same side at both ends. On the held
+    /// branch the switching function ([`JointSet::switching`]) is smooth and so is the
+    /// corrector's problem: regula falsi and Newton converge as fast as on a path without stops
+    /// (the complementarity's corner cost the corrector 5-12 iterations per trial, and failures,
+    /// on a tip pressed onto a flat). A contact that closes sticks where it touched (its
+    /// friction's anchor moves there) and one that opens leaves its friction free; a friction
+    /// that sticks is anchored where it stops sliding.
     fn switch_between(
         &mut self,
         here: &Point,
@@ -176,33 +202,54 @@ impl<'m> Tracer<'m> {
             return Ok(None);
         }
         let m = self.problem.len() - 1;
-        let (before, after) = (self.stops_at(&here.z)?, self.stops_at(&next.z)?);
-        let mut first: Option<(usize, bool, f64, f64)> = None;
+        let (before, joints) = self.unilaterals_at(&here.z, &here.tangent)?;
+        let (after, _) = self.unilaterals_at(&next.z, &next.tangent)?;
+        let friction_of = |i: usize| joints.friction_before(before[i].0.equation).map(|_| i - 1);
+        let mut first: Option<(usize, f64, f64)> = None;
         let mut earliest = f64::INFINITY;
         for (i, (a, b)) in here.sides.iter().zip(&next.sides).enumerate() {
-            if a == b {
+            // A friction whose contact opens or closes follows the contact.
+            let contact_switches = i + 1 < here.sides.len()
+                && friction_of(i + 1) == Some(i)
+                && here.sides[i + 1] != next.sides[i + 1];
+            if a == b || contact_switches {
                 continue;
             }
-            // The limit that changes first: the one it leaves, else the one it reaches.
-            let upper = *a == Side::Upper || (*a == Side::Open && *b == Side::Upper);
-            let f = |(s, g, r): &(Stop, f64, f64)| s.switching(*g, *r, upper);
+            let f = |(u, rate): &(Unilateral, f64)| joints.switching(u, *rate, *a, *b);
             let (f0, f1) = (f(&before[i]), f(&after[i]));
             let fraction = if f0 == f1 { 0.0 } else { f0 / (f0 - f1) };
             if fraction < earliest {
                 earliest = fraction;
-                first = Some((i, upper, f0, f1));
+                first = Some((i, f0, f1));
             }
         }
-        let Some((i, upper, f0, f1)) = first else { return Ok(None) };
+        let Some((i, f0, f1)) = first else { return Ok(None) };
+        let (from, to) = (here.sides[i], next.sides[i]);
         let switching = move |t: &mut Tracer, p: &Point| -> Result<f64, CoreError> {
-            let (s, g, r) = &t.stops_at(&p.z)?[i];
-            Ok(s.switching(*g, *r, upper))
+            let (us, joints) = t.unilaterals_at(&p.z, &p.tangent)?;
+            let (u, rate) = &us[i];
+            Ok(joints.switching(u, *rate, from, to))
         };
         let mut p = self.locate(here, ds, (f0, f1), switching)?;
-        let limit = if upper { Side::Upper } else { Side::Lower };
-        let side = if here.sides[i] == limit { Side::Open } else { limit };
+        let side = match (from, to) {
+            // A stop leaves a limit (to open), or reaches one.
+            (Side::Lower | Side::Upper, _) => Side::Open,
+            (Side::Open, Side::Lower | Side::Upper) => to,
+            // A friction.
+            _ => to,
+        };
         p.sides.clone_from(&here.sides);
         p.sides[i] = side;
+        let (_, q0, q1) = self.ends_at(&p.z)?;
+        match friction_of(i) {
+            Some(f) if side == Side::Lower => {
+                p.sides[f] = Side::Stick;
+                self.problem.anchor_friction(before[f].0.equation, &q0, &q1, true);
+            }
+            Some(f) if side == Side::Open => p.sides[f] = Side::Open,
+            _ if side == Side::Stick => self.problem.anchor_friction(before[i].0.equation, &q0, &q1, false),
+            _ => {}
+        }
         // The tangent oriented as the step's (the problem's tangent is `here`'s after locate).
         self.hold(&p.sides);
         p.tangent = self.tangent(&p.z)?;
@@ -231,7 +278,7 @@ impl<'m> Tracer<'m> {
         let unstable = if stability {
             unstable_directions(model, ramped_props(model, lambda), &eq, joints.clone())
         } else {
-            Err(crate::statics::NOT_ASKED.into())
+            Err(crate::equilibrium_result::NOT_ASKED.into())
         };
         let equilibrium = static_result(model, eq, &joints, unstable);
         let unstable = equilibrium.unstable;
@@ -616,9 +663,7 @@ impl Tracer<'_> {
         let m = self.problem.len() - 1;
         let mut z = initial_unknowns(self.model, self.grid.subintervals());
         z.push(path.from);
-        self.solve_at(&mut z, path.from)?;
-        let sides = self.sides(&z)?;
-        self.hold(&sides);
+        let sides = self.start_sides(&mut z, path.from)?;
         self.problem.tangent = vec![0.0; m + 1];
         self.problem.tangent[m] = direction;
         self.problem.anchor.clone_from(&z);
@@ -637,6 +682,33 @@ impl Tracer<'_> {
             tangent.iter_mut().for_each(|v| *v = -*v);
         }
         Ok(Point { z, tangent, sides })
+    }
+
+    /// Solves the start at `lambda` from `z` (its μ) and returns each stop's and friction's
+    /// side there, holding them so. The start is solved frictionless: a contact closed there
+    /// sticks where it rests (its friction anchored there), as it would after a frictionless
+    /// approach, and the others' friction is free until they touch.
+    fn start_sides(&mut self, z: &mut [f64], lambda: f64) -> Result<Vec<Side>, CoreError> {
+        let (us, joints) = self.unilaterals_at(z, &vec![0.0; z.len()])?;
+        let free: Vec<Option<Side>> = us
+            .iter()
+            .map(|(u, _)| joints.equations()[u.equation].friction.as_ref().map(|_| Side::Open))
+            .collect();
+        self.problem.hold_stops(&free);
+        self.solve_at(z, lambda)?;
+        let (us, joints) = self.unilaterals_at(z, &vec![0.0; z.len()])?;
+        let (_, q0, q1) = self.ends_at(z)?;
+        let mut sides: Vec<Side> = us.iter().map(|(u, _)| joints.side_of(u, Side::Open, 0.0)).collect();
+        for (i, (u, _)) in us.iter().enumerate() {
+            if let Some(f) = joints.friction_before(u.equation)
+                && sides[i] == Side::Lower
+            {
+                self.problem.anchor_friction(f, &q0, &q1, true);
+                sides[i - 1] = Side::Stick;
+            }
+        }
+        self.hold(&sides);
+        Ok(sides)
     }
 
     /// The end value itself, between `here` and `next` (the step `ds` that passed it): regula

@@ -94,6 +94,12 @@ impl<'m> PathProblem<'m> {
         self.joints.hold_stops(sides);
     }
 
+    /// Moves the anchor of equation `k`'s friction to its end at `q0`, `q1`
+    /// ([`JointSet::anchor_friction`]).
+    pub(crate) fn anchor_friction(&mut self, k: usize, q0: &[f64], q1: &[f64], touched: bool) {
+        self.joints.anchor_friction(k, q0, q1, touched);
+    }
+
     /// The joint set, with the targets of the last evaluation's `λ`.
     pub(crate) fn joints_at(&mut self, lambda: f64) -> &JointSet {
         self.joints.set_time(0.0, lambda, &self.model.inputs);

@@ -136,6 +136,15 @@ pub struct ContactState {
     /// out): only the end's contact is modelled, so a link crossing the obstacle is not held
     /// by it, and the summary warns.
     pub penetration: f64,
+    /// Coulomb's coefficient with the obstacle (0: frictionless).
+    pub mu: f64,
+    /// The friction force on the end along the surface's tangent `(−n_y, n_x)`, N (0 while
+    /// apart or frictionless).
+    pub friction: f64,
+    /// How far the end has slid along the surface from where it touched, m (0 frictionless).
+    pub slip: f64,
+    /// Whether friction holds the end where it stuck (touching, the force within `μ N`).
+    pub sticking: bool,
 }
 
 impl StopState {
@@ -168,6 +177,10 @@ impl StaticResult {
         for c in &self.contacts {
             out.push((format!("{}.gap", c.joint), c.gap));
             out.push((format!("{}.contact", c.joint), c.force));
+            if c.mu > 0.0 {
+                out.push((format!("{}.friction", c.joint), c.friction));
+                out.push((format!("{}.slip", c.joint), c.slip));
+            }
         }
         out.push(("energy.strain".into(), self.strain_energy));
         out

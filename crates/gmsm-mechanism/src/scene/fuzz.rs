@@ -341,6 +341,7 @@ name = "wall"
 kind = "line"
 point = [0.0205, 0.0]
 normal = [-1.0, 0.0]
+friction = 0.2
 [[obstacles]]
 name = "peg"
 kind = "circle"

@@ -62,7 +62,17 @@ impl Validator<'_> {
                     return Err(self.err(&t, "kind", format!("unknown obstacle kind \"{other}\" ({KINDS})")));
                 }
             };
-            out.push(Obstacle { name: d.name.clone(), shape });
+            let friction = match d.friction {
+                None => 0.0,
+                Some(mu) => {
+                    let mu = self.bounded(&t, "friction", mu, 100.0, "")?;
+                    if mu < 0.0 {
+                        return Err(self.err(&t, "friction", format!("must be 0 or more, got {mu}")));
+                    }
+                    mu
+                }
+            };
+            out.push(Obstacle { name: d.name.clone(), shape, friction });
         }
         Ok(out)
     }

@@ -48,6 +48,7 @@ pub(super) struct ObstacleDef {
     pub(super) normal: Option<Planar<f64>>,
     pub(super) center: Option<Planar<f64>>,
     pub(super) radius: Option<f64>,
+    pub(super) friction: Option<f64>,
 }
 
 /// `[path]`: the load path of a static scene.

@@ -1,0 +1,132 @@
+//! What an equilibrium reads as a static result: probes, strain energy, shapes, reactions,
+//! stops and contacts, the obstacles, and the stability count (one home for the static solve
+//! and every point of a load path).
+
+use crate::equilibrium::Equilibrium;
+use crate::joints::{JointSet, end_position};
+use crate::link::{X, Y};
+use crate::model::{JointKind, Model, Obstacle, Shape};
+use crate::observe::Configuration;
+use crate::observe::{energy, link_shapes, probe_columns, probe_values, reactions};
+use crate::results::{ContactState, ObstacleView, StaticResult, StopState};
+
+/// Why a static result has no stability count when none was asked.
+pub(crate) const NOT_ASKED: &str = "not asked (analysis.stability = false)";
+
+/// What an equilibrium of the equations `joints` reads as a static result: probes, strain
+/// energy, shapes, reactions, stops and contacts, and the stability count given, or why there
+/// is none (Newton's work and the wall time left zero for the caller).
+pub(crate) fn static_result(
+    model: &Model,
+    eq: Equilibrium,
+    joints: &JointSet,
+    unstable: Result<usize, String>,
+) -> StaticResult {
+    let (unstable, stability_note) = match unstable {
+        Ok(n) => (Some(n), None),
+        Err(why) => (None, Some(why)),
+    };
+    let (stops, contacts) = unilateral_states(model, &eq, joints);
+    StaticResult {
+        probes: probe_columns(model).into_iter().zip(probe_values(model, &eq, 0.0)).collect(),
+        strain_energy: energy(model, &eq, 0.0, 0.0).strain,
+        shapes: link_shapes(model, &eq),
+        reactions: reactions(model, &eq),
+        stops,
+        contacts,
+        obstacles: model.obstacles.iter().map(obstacle_view).collect(),
+        newton_iterations: 0,
+        load_steps: 0,
+        unstable,
+        stability_note,
+        wall_time: 0.0,
+        unknowns: eq.mu,
+    }
+}
+
+/// Where each stop's coordinate came to rest at `eq` and what the stop exerts there; each
+/// touching end's gap and normal force.
+fn unilateral_states(
+    model: &Model,
+    eq: &Equilibrium,
+    joints: &JointSet,
+) -> (Vec<StopState>, Vec<ContactState>) {
+    let (q0, q1) = eq.stacked_ends();
+    let (mut stops, mut contacts) = (Vec::new(), Vec::new());
+    for (k, g, reaction) in joints.stop_states(&q0, &q1) {
+        let e = &joints.equations()[k];
+        let stop = e.stop.as_ref().expect("stop_states lists equations with stops");
+        let joint = &model.joints[e.joint];
+        // At a limit to rounding: the solve holds the coordinate there exactly.
+        let near = |limit: f64| limit.is_finite() && (g - limit).abs() <= 1e-9 * limit.abs().max(1.0);
+        if let Some(c) = &e.contact {
+            let touching = near(0.0);
+            let p = end_position(&c.end, &q0, &q1);
+            let profile = eq.profile(c.end.link);
+            let penetration = (0..profile.points())
+                .map(|k| -c.shape.gap(nalgebra::Point2::new(profile.at(k)[X], profile.at(k)[Y])))
+                .fold(0.0, f64::max);
+            // The touching end itself sits on the surface to rounding.
+            let penetration = if penetration > 1e-9 * c.end.length { penetration } else { 0.0 };
+            let (mu, friction, slip, sticking) = friction_state(joints, k, touching, p, &q0, &q1);
+            contacts.push(ContactState {
+                joint: joint.name.clone(),
+                obstacle: joint.touches.map(|o| model.obstacles[o].name.clone()).unwrap_or_default(),
+                gap: g,
+                force: if touching { reaction } else { 0.0 },
+                point: [p.x, p.y],
+                touching,
+                penetration,
+                mu,
+                friction,
+                slip,
+                sticking,
+            });
+            continue;
+        }
+        let at = if near(stop.lower) {
+            "lower"
+        } else if near(stop.upper) {
+            "upper"
+        } else {
+            "open"
+        };
+        let reaction = if at == "open" { 0.0 } else { reaction };
+        let angular = !matches!(joint.kind, JointKind::Slider { .. });
+        stops.push(StopState { joint: joint.name.clone(), travel: g - stop.assembly, reaction, at, angular });
+    }
+    (stops, contacts)
+}
+
+/// The friction at the touching end whose normal row is equation `k` (at `p`): `μ`, the
+/// tangential force, the slide from where it touched, and whether it sticks (all 0 and false
+/// without friction).
+fn friction_state(
+    joints: &JointSet,
+    k: usize,
+    touching: bool,
+    p: nalgebra::Point2<f64>,
+    q0: &[f64],
+    q1: &[f64],
+) -> (f64, f64, f64, bool) {
+    let Some(f) = joints.friction_before(k) else { return (0.0, 0.0, 0.0, false) };
+    let e = &joints.equations()[f];
+    let (Some(fr), Some(c)) = (&e.friction, &e.contact) else { return (0.0, 0.0, 0.0, false) };
+    let u = joints.unilaterals(q0, q1).into_iter().find(|u| u.equation == f);
+    let force = if touching { u.map_or(0.0, |u| u.r) } else { 0.0 };
+    let sticking = touching && u.is_some_and(|u| u.r.abs() < u.bound * (1.0 - 1e-9));
+    (fr.mu, force, c.shape.slide(fr.touched, p), sticking)
+}
+
+/// How the outputs give `o`.
+fn obstacle_view(o: &Obstacle) -> ObstacleView {
+    let name = o.name.clone();
+    match o.shape {
+        Shape::Line { point, normal } => {
+            ObstacleView::Line { name, point: [point.x, point.y], normal: [normal.x, normal.y] }
+        }
+        Shape::Circle { center, radius } => {
+            ObstacleView::Circle { name, center: [center.x, center.y], radius }
+        }
+    }
+}
