@@ -174,3 +174,51 @@ fn rigid_link_mistakes_are_located() {
         .to_string();
     assert!(e.contains("mass") && e.contains("rigid = true"), "{e}");
 }
+
+/// A rigid bar (0.5 m, 0.1 kg) standing up on a ground joint of `rotation` (with `spring`),
+/// under gravity.
+fn standing_bar(rotation: &str, spring: &str) -> gmsm_mechanism::results::StaticResult {
+    let text = format!(
+        r#"
+[scene]
+name = "standing_bar"
+[analysis]
+kind = "static"
+gravity = [0.0, -9.81]
+[[links]]
+name = "bar"
+length = 0.5
+start = [0.0, 0.0]
+angle = 1.5707963267948966
+rigid = true
+mass = 0.1
+[[joints]]
+name = "root"
+kind = "ground"
+ends = ["bar.start"]
+rotation = "{rotation}"
+{spring}
+[[joints]]
+name = "top"
+kind = "free"
+ends = ["bar.end"]
+"#
+    );
+    let model = gmsm_mechanism::scene::from_toml(&text, "<standing bar>").unwrap_or_else(|e| panic!("{e}"));
+    gmsm_mechanism::statics::solve_static(&model).unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn a_standing_rigid_bar_is_stable_clamped_or_on_a_spring_stiffer_than_its_weight_tips_it() {
+    // Clamped it cannot move at all: nothing is unstable (its pencil has only infinite
+    // eigenvalues, whose rounding was once read as sixteen unstable directions).
+    assert_eq!(standing_bar("clamped", "").unstable, Some(0));
+    // On a torsion spring it tips over unless k > m g L/2 (the weight's moment per radian).
+    let critical = 0.1 * 9.81 * 0.25;
+    for (factor, unstable) in [(2.0, 0), (0.5, 1)] {
+        let spring = format!("spring = {{ stiffness = {} }}", factor * critical);
+        let r = standing_bar("free", &spring);
+        eprintln!("k = {factor} m g L/2: unstable {:?}", r.unstable);
+        assert_eq!(r.unstable, Some(unstable), "k = {factor} m g L/2");
+    }
+}

@@ -359,6 +359,9 @@ pub(crate) fn unstable_directions(
     dense_fits(eq, "the stability count")?;
     let s_ref = scale(model);
     let mut lin = Linearised::with_props(props, eq, joints);
+    if no_finite_eigenvalue(&mut lin, s_ref)? {
+        return Ok(0);
+    }
     // Fine enough to order the lowest few eigenvalues (at 8 trapezoidal intervals a column's
     // third eigenvalue was bracketed for its second).
     let intervals = pencil_intervals(eq, model.state_dim(), 16);
@@ -376,6 +379,18 @@ pub(crate) fn unstable_directions(
             Err("det J(ω²) changes sign below zero, but no eigenvalue was found there: not determined".into())
         }
     }
+}
+
+/// Whether the mechanism cannot move at all about its equilibrium (every link held, rigid
+/// ones clamped): `det J(ω²)` is then the same at every `ω²`, as it is a product over the
+/// finite eigenvalues of `ω² − ω²_i` (times what does not depend on `ω²`), and the pencil has
+/// only infinite eigenvalues, whose rounding it returns as `±1e10` to `±1e19` (a clamped rigid
+/// bar was counted unstable in 14 and 16 directions). Two trial values far apart tell.
+fn no_finite_eigenvalue(lin: &mut Linearised, s_ref: f64) -> Result<bool, String> {
+    let fail = |e: gmsm_core::Error| format!("the stability count's check failed: {e}");
+    let (a, pa) = lin.log_det(-0.37 * s_ref).map_err(fail)?;
+    let (b, pb) = lin.log_det(5.3 * s_ref).map_err(fail)?;
+    Ok(a.is_finite() && (a - b).abs() <= 1e-9 * a.abs().max(1.0) && (pa - pb).cos() > 0.0)
 }
 
 /// 1 when `det J(ω²)` changes sign between below the lowest of the pencil's `estimates` (twice
