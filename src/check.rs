@@ -100,11 +100,13 @@ pub fn report(model: &Model) -> String {
         );
         lumped(out, joint);
         if let Some(o) = joint.touches {
-            let _ = writeln!(
-                out,
-                "             touches obstacle {} (frictionless point contact)",
-                model.obstacles[o].name
-            );
+            let o = &model.obstacles[o];
+            let kind = if o.friction > 0.0 {
+                format!("point contact with friction {}", o.friction)
+            } else {
+                "frictionless point contact".to_string()
+            };
+            let _ = writeln!(out, "             touches obstacle {} ({kind})", o.name);
         }
     }
     obstacles(out, model);
@@ -222,7 +224,15 @@ fn obstacles(out: &mut String, model: &Model) {
         } else {
             format!("touched by {}", ends.join(", "))
         };
-        let _ = writeln!(out, "  obstacle {}: {shape}; {ends}", o.name);
+        let mut extra = String::new();
+        if o.is_moved() {
+            let when = if o.fixed { "from the start" } else { "at full load" };
+            extra += &format!("; moved by ({}, {}) m {when}", o.shift.x, o.shift.y);
+        }
+        if o.friction > 0.0 {
+            extra += &format!("; friction {}", o.friction);
+        }
+        let _ = writeln!(out, "  obstacle {}: {shape}{extra}; {ends}", o.name);
     }
 }
 

@@ -309,3 +309,48 @@ fn a_tip_pressed_onto_a_rough_floor_sticks_while_its_root_is_pushed_until_the_fr
             && (solved.probe("tip.x").unwrap() - x[end]).abs() <= 1e-12
     );
 }
+
+#[test]
+fn a_cylinder_moved_down_onto_a_cantilever_tip_touches_it_at_the_gap_and_then_bends_it_as_a_tip_load() {
+    let (gap, travel, radius) = (0.02, 0.06, 0.01);
+    // A pusher, a cylinder 20 mm in diameter whose lowest point is 20 mm above the tip, moved
+    // 60 mm down at full value.
+    let pusher = format!(
+        "[[obstacles]]\nname = \"pusher\"\nkind = \"circle\"\ncenter = [1.0, {}]\nradius = {radius}\nmove = [0.0, -{travel}]",
+        gap + radius
+    );
+    let text = leaf("kind = \"free\"\ntouches = \"pusher\"", &pusher) + "[path]\nto = 1.0\n";
+    let r = trace(&text);
+    assert!(r.stop.contains("end value"), "{}", r.stop);
+    let at = switches(&r);
+    assert_eq!(at.len(), 1);
+    // The unloaded leaf does not move until the cylinder reaches it, at a third of the travel.
+    assert!((r.points[at[0]].lambda - gap / travel).abs() <= 1e-9, "{}", r.points[at[0]].lambda);
+    let (x, y, force, lambda) =
+        (column(&r, "tip.x"), column(&r, "tip.y"), column(&r, "tip.contact"), column(&r, "lambda"));
+    let mut worst: f64 = 0.0;
+    for j in 0..r.points.len() {
+        if j <= at[0] {
+            assert!(y[j] == 0.0 && force[j].abs() <= 1e-12, "point {j}");
+            continue;
+        }
+        // On the cylinder where it is now, and bent as the free leaf under its push (along the
+        // cylinder's normal there).
+        let c = [1.0, gap + radius - lambda[j] * travel];
+        let d = [x[j] - c[0], y[j] - c[1]];
+        let norm = d[0].hypot(d[1]);
+        assert!((norm - radius).abs() <= 1e-10, "point {j}: {norm} from the centre");
+        let push = [force[j] * d[0] / norm, force[j] * d[1] / norm];
+        let free = solve(&leaf(&free_tip(push, None), ""));
+        let off =
+            (free.probe("tip.x").unwrap() - x[j]).abs().max((free.probe("tip.y").unwrap() - y[j]).abs());
+        worst = worst.max(off);
+        assert_eq!(r.points[j].equilibrium.contacts[0].penetration, 0.0, "point {j}");
+    }
+    eprintln!("tip against the free leaf under the cylinder's push: {worst:.1e} m");
+    assert!(worst <= 1e-10, "{worst:e}");
+    // The outputs place the cylinder where it was moved to.
+    let last = &r.points.last().unwrap().equilibrium;
+    let moved = serde_json::to_value(&last.obstacles[0]).unwrap();
+    assert!((moved["center"][1].as_f64().unwrap() - (gap + radius - travel)).abs() <= 1e-15);
+}

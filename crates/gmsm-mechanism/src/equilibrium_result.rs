@@ -34,7 +34,7 @@ pub(crate) fn static_result(
         reactions: reactions(model, &eq),
         stops,
         contacts,
-        obstacles: model.obstacles.iter().map(obstacle_view).collect(),
+        obstacles: model.obstacles.iter().map(|o| obstacle_view(o, joints.load_factor())).collect(),
         newton_iterations: 0,
         load_steps: 0,
         unstable,
@@ -115,13 +115,13 @@ fn friction_state(
     let u = joints.unilaterals(q0, q1).into_iter().find(|u| u.equation == f);
     let force = if touching { u.map_or(0.0, |u| u.r) } else { 0.0 };
     let sticking = touching && u.is_some_and(|u| u.r.abs() < u.bound * (1.0 - 1e-9));
-    (fr.mu, force, c.shape.slide(fr.touched, p), sticking)
+    (fr.mu, force, c.shape.slide(fr.touched + c.offset, p), sticking)
 }
 
-/// How the outputs give `o`.
-fn obstacle_view(o: &Obstacle) -> ObstacleView {
+/// How the outputs give `o`, where it is at load factor `lambda`.
+fn obstacle_view(o: &Obstacle, lambda: f64) -> ObstacleView {
     let name = o.name.clone();
-    match o.shape {
+    match o.at(lambda) {
         Shape::Line { point, normal } => {
             ObstacleView::Line { name, point: [point.x, point.y], normal: [normal.x, normal.y] }
         }

@@ -360,14 +360,18 @@ impl Builder<'_> {
     /// gap, which may only push the end away ([`ContactRow`]).
     fn contact(&mut self) {
         let Some(o) = self.model.joints[self.joint].touches else { return };
-        let (end, shape) = (self.slots[0], self.model.obstacles[o].shape);
-        let mu = self.model.obstacles[o].friction;
-        let assembled = self.model.links[end.link].end_position(end.at_end);
+        let obstacle = &self.model.obstacles[o];
+        let (end, base, mu) = (self.slots[0], obstacle.shape, obstacle.friction);
+        let (shift, fixed) = (obstacle.shift, obstacle.fixed);
+        // Where the obstacle is before any load (moved already when a path keeps its move).
+        let offset = obstacle.offset(0.0);
+        let shape = base.moved(offset);
+        let assembled = self.model.links[end.link].end_position(end.at_end) - offset;
         let force_unit = end.ei / (end.length * end.length);
         for e in &mut self.out {
             let Constraint::ForceSum { comp, .. } = e.constraint else { continue };
             let normal = comp == NU;
-            e.contact = Some(ContactRow { end, shape, normal });
+            e.contact = Some(ContactRow { end, shape, normal, base, shift, fixed, offset });
             if normal {
                 e.label = "contact: gap and normal force";
                 let gap = Constraint::Gap { end, shape };

@@ -2,7 +2,7 @@
 //! states, with right-hand sides that follow the inputs in time.
 
 use gmsm_core::BoundaryConditions;
-use nalgebra::Point2;
+use nalgebra::{Point2, Vector2};
 
 use super::constraint::{Constraint, EndSlot, columns_of, end_position, eval_constraint, get, scale_of};
 use super::lumped::{Coordinate, Lumped, SpringPart, Term};
@@ -67,10 +67,18 @@ pub struct Equation {
 pub struct ContactRow {
     /// The touching end.
     pub end: EndSlot,
-    /// The obstacle.
+    /// The obstacle where it is now ([`JointSet::set_time`] moves it).
     pub shape: Shape,
     /// The normal row (else the tangential one).
     pub normal: bool,
+    /// The obstacle as the scene places it.
+    pub base: Shape,
+    /// Its move at full load ([`crate::model::Obstacle`]).
+    pub shift: Vector2<f64>,
+    /// Whether a load path keeps the move at full value.
+    pub fixed: bool,
+    /// Its displacement now: a friction's anchor is held in the obstacle's frame.
+    pub offset: Vector2<f64>,
 }
 
 /// A stop or a friction's values at a solution ([`JointSet::unilaterals`]): what decides its
@@ -142,9 +150,10 @@ pub enum Side {
 pub struct Friction {
     /// Coulomb's coefficient.
     pub mu: f64,
-    /// Where the end sticks (or would, from the start; on a held path, where it stuck last).
+    /// Where the end sticks (or would, from the start; on a held path, where it stuck last),
+    /// in the obstacle's frame (as the scene places it).
     pub anchor: Point2<f64>,
-    /// Where it touched the obstacle last (the slip's origin), m.
+    /// Where it touched the obstacle last (the slip's origin), m, in the obstacle's frame.
     pub touched: Point2<f64>,
     /// `c`, slide per force (as a stop's).
     pub compliance: f64,
@@ -424,6 +433,23 @@ impl JointSet {
             let factor = if tg.is_load && !tg.fixed { lambda } else { 1.0 };
             *v = tg.base + factor * tg.scale * driven;
         }
+        // Moving obstacles, the gap of each touching end to where its obstacle is now.
+        for e in &mut self.equations {
+            let Some(c) = &mut e.contact else { continue };
+            if c.shift == Vector2::zeros() {
+                continue;
+            }
+            c.offset = c.shift * if c.fixed { 1.0 } else { lambda };
+            c.shape = c.base.moved(c.offset);
+            if let Some(Stop { gap: Constraint::Gap { shape, .. }, .. }) = &mut e.stop {
+                *shape = c.shape;
+            }
+        }
+    }
+
+    /// The load factor of the last [`Self::set_time`].
+    pub fn load_factor(&self) -> f64 {
+        self.lambda
     }
 
     /// The acceleration coefficient `c_a` of the time step (0 in statics): force and moment
@@ -464,7 +490,7 @@ impl JointSet {
         }
         match (&e.friction, &e.contact) {
             (Some(f), Some(c)) => {
-                let slide = c.shape.slide(f.anchor, end_position(&c.end, q0, q1));
+                let slide = c.shape.slide(f.anchor + c.offset, end_position(&c.end, q0, q1));
                 f.residual(slide, balance, self.reaction(k + 1, q0, q1, added))
             }
             _ => balance,
@@ -532,7 +558,7 @@ impl JointSet {
                 let bound = f.mu * self.reaction(k + 1, q0, q1, None).max(0.0);
                 Some(Unilateral {
                     equation: k,
-                    g: c.shape.slide(f.anchor, p),
+                    g: c.shape.slide(f.anchor + c.offset, p),
                     r: self.reaction(k, q0, q1, None),
                     bound,
                 })
@@ -594,7 +620,7 @@ impl JointSet {
     pub fn anchor_friction(&mut self, k: usize, q0: &[f64], q1: &[f64], touched: bool) {
         let e = &mut self.equations[k];
         if let (Some(f), Some(c)) = (&mut e.friction, &e.contact) {
-            f.anchor = end_position(&c.end, q0, q1);
+            f.anchor = end_position(&c.end, q0, q1) - c.offset;
             if touched {
                 f.touched = f.anchor;
             }

@@ -198,7 +198,8 @@ pub struct JointSpec {
     /// Stops on its free coordinate.
     pub stops: Option<Stops>,
     /// The obstacle (index into [`crate::model::Model::obstacles`]) that a free joint's end may
-    /// touch: a frictionless point contact, its gap and normal force complementary.
+    /// touch: a point contact, its gap and normal force complementary (and with the obstacle's
+    /// friction, Coulomb's law along the surface).
     pub touches: Option<usize>,
     /// Its forces and moments act at full value all along a load path (not named by
     /// `[path] loads`).

@@ -12,6 +12,29 @@ pub struct Obstacle {
     pub shape: Shape,
     /// Coulomb's coefficient `μ` between it and the ends that touch it (0: frictionless).
     pub friction: f64,
+    /// How far it is moved at full load, m: a load path scales the move with `λ` (unless its
+    /// `[path] loads` leaves the obstacle out: then it is moved from the start), and a static
+    /// solve ramps it in with the loads.
+    pub shift: Vector2<f64>,
+    /// Moved at full value all along a load path (`[path] loads` does not name it).
+    pub fixed: bool,
+}
+
+impl Obstacle {
+    /// Whether the scene moves it.
+    pub fn is_moved(&self) -> bool {
+        self.shift != Vector2::zeros()
+    }
+
+    /// Its displacement at load factor `lambda`.
+    pub fn offset(&self, lambda: f64) -> Vector2<f64> {
+        self.shift * if self.fixed { 1.0 } else { lambda }
+    }
+
+    /// Its shape at load factor `lambda`.
+    pub fn at(&self, lambda: f64) -> Shape {
+        self.shape.moved(self.offset(lambda))
+    }
 }
 
 /// An obstacle's shape.
@@ -35,6 +58,14 @@ pub enum Shape {
 }
 
 impl Shape {
+    /// The shape translated by `d`.
+    pub fn moved(&self, d: Vector2<f64>) -> Shape {
+        match *self {
+            Shape::Line { point, normal } => Shape::Line { point: point + d, normal },
+            Shape::Circle { center, radius } => Shape::Circle { center: center + d, radius },
+        }
+    }
+
     /// The signed distance of `p` from the obstacle's surface, positive on the free side, m.
     pub fn gap(&self, p: Point2<f64>) -> f64 {
         match *self {

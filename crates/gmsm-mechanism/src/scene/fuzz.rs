@@ -347,6 +347,7 @@ name = "peg"
 kind = "circle"
 center = [0.2, -0.1]
 radius = 0.01
+move = [0.0, 0.05]
 [path]
 to = 1.0
 "#;

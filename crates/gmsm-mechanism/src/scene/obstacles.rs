@@ -72,7 +72,14 @@ impl Validator<'_> {
                     mu
                 }
             };
-            out.push(Obstacle { name: d.name.clone(), shape, friction });
+            let shift = match d.shift {
+                None => Vector2::zeros(),
+                Some(Planar([dx, dy])) => Vector2::new(
+                    self.bounded(&t, "move[0]", dx, 1e6, "m")?,
+                    self.bounded(&t, "move[1]", dy, 1e6, "m")?,
+                ),
+            };
+            out.push(Obstacle { name: d.name.clone(), shape, friction, shift, fixed: false });
         }
         Ok(out)
     }

@@ -70,13 +70,17 @@ impl Validator<'_> {
             let joint_loaded = joint.is_some_and(|j| carries_load(&j.kind));
             let hold = model.holds.iter().any(|h| &model.end_name(h.end) == name);
             let gravity = name == "gravity" && model.analysis.gravity != [0.0; 2];
-            if !(point_load || link_loaded || joint_loaded || hold || gravity) {
+            let moved =
+                model.obstacles.iter().any(|o| &o.name == name && o.shift != nalgebra::Vector2::zeros());
+            if !(point_load || link_loaded || joint_loaded || hold || gravity || moved) {
                 let why = if link.is_some() {
                     format!("link \"{name}\" has no distributed load or pressure")
                 } else if joint.is_some() {
                     format!("joint \"{name}\" applies no force or moment")
                 } else if name == "gravity" {
                     "the scene has no gravity".to_string()
+                } else if model.obstacles.iter().any(|o| &o.name == name) {
+                    format!("obstacle \"{name}\" has no move")
                 } else {
                     format!("nothing is named \"{name}\"")
                 };
@@ -86,7 +90,7 @@ impl Validator<'_> {
                     format!(
                         "{why}; name [[loads]] entries, loaded links (their distributed load and \
                          pressure), loaded joints (their forces and moments), held ends (LINK.start, \
-                         LINK.end) or \"gravity\""
+                         LINK.end), moved obstacles or \"gravity\""
                     ),
                 ));
             }
@@ -102,6 +106,9 @@ impl Validator<'_> {
         let held: Vec<String> = model.holds.iter().map(|h| model.end_name(h.end)).collect();
         for (h, end) in model.holds.iter_mut().zip(held) {
             h.fixed = !named(&end);
+        }
+        for o in &mut model.obstacles {
+            o.fixed = !named(&o.name);
         }
         Ok(())
     }

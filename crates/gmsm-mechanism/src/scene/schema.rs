@@ -49,6 +49,8 @@ pub(super) struct ObstacleDef {
     pub(super) center: Option<Planar<f64>>,
     pub(super) radius: Option<f64>,
     pub(super) friction: Option<f64>,
+    #[serde(rename = "move")]
+    pub(super) shift: Option<Planar<f64>>,
 }
 
 /// `[path]`: the load path of a static scene.
