@@ -354,3 +354,18 @@ fn a_cylinder_moved_down_onto_a_cantilever_tip_touches_it_at_the_gap_and_then_be
     let moved = serde_json::to_value(&last.obstacles[0]).unwrap();
     assert!((moved["center"][1].as_f64().unwrap() - (gap + radius - travel)).abs() <= 1e-15);
 }
+
+#[test]
+fn a_path_whose_contact_can_neither_stick_nor_slide_stops_and_says_so() {
+    // The rough floor's leaf with its root lowered to the floor: halfway the leaf lies flat
+    // along it (contact along its length, not modelled), where its tip can neither stick nor
+    // slide on; the path ends there with the reason, and a static solve says it too.
+    let text = leaf(&free_tip([0.0, -0.005], Some("floor")), &(floor(-0.05) + "\nfriction = 0.3"))
+        + "[[initial.hold]]\nat = \"leaf.start\"\ndy = -0.1\n[path]\nto = 1.0\nloads = [\"leaf.start\"]\n";
+    let r = trace(&text);
+    eprintln!("{} points: {}", r.points.len(), r.stop);
+    assert!(r.stop.contains("switching back and forth") && r.points.len() < 30, "{}", r.stop);
+    let model = from_toml(&text, "<chatter>").unwrap();
+    let e = gmsm_mechanism::statics::solve_static(&model).unwrap_err().to_string();
+    assert!(e.contains("friction") && e.contains("switching back and forth"), "{e}");
+}

@@ -491,6 +491,10 @@ impl Tracer<'_> {
         let mut points = vec![self.point(&here.z, PointKind::Start, here.tangent[m], path.stability)?];
         let mut ds = path.step;
         let mut switched = false;
+        // Switches in a row at one point: a few where several stops switch together, without
+        // end where none of their sides holds beyond it.
+        let (mut last_switch, mut repeats): (Option<Vec<f64>>, usize) = (None, 0);
+        let most_repeats = 2 * here.sides.len();
         loop {
             if let Some(signal) = crate::interrupt::requested() {
                 return Ok((points, format!("a {} that interrupted it", crate::interrupt::name(signal))));
@@ -534,7 +538,24 @@ impl Tracer<'_> {
                     switched = true;
                 }
                 Advance::Contact(p, point) => {
+                    let same = last_switch.as_ref().is_some_and(|z| {
+                        let apart =
+                            (0..=m).map(|i| ((p.z[i] - z[i]) / self.problem.scale(i)).powi(2)).sum::<f64>();
+                        apart.sqrt() <= 1e-9
+                    });
+                    repeats = if same { repeats + 1 } else { 0 };
+                    last_switch = Some(p.z.clone());
                     points.push(*point);
+                    if repeats > most_repeats {
+                        let stop = format!(
+                            "stops or contacts switching back and forth at λ = {:.6} without the path moving on: \
+                             no side of theirs holds beyond it (a contact that can neither stick nor slide, \
+                             or a link lying along the obstacle, whose contact along its length is not \
+                             modelled)",
+                            p.z[m]
+                        );
+                        return Ok((points, stop));
+                    }
                     here = p;
                 }
             }
