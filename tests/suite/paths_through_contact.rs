@@ -357,9 +357,11 @@ fn a_cylinder_moved_down_onto_a_cantilever_tip_touches_it_at_the_gap_and_then_be
 
 #[test]
 fn a_path_whose_contact_can_neither_stick_nor_slide_stops_and_says_so() {
-    // The rough floor's leaf with its root lowered to the floor: halfway the leaf lies flat
-    // along it (contact along its length, not modelled), where its tip can neither stick nor
-    // slide on; the path ends there with the reason, and a static solve says it too.
+    // The rough floor's leaf, inextensible, with its root lowered past the floor: halfway it is
+    // drawn straight against its stuck tip and lies flat along the floor (contact along its
+    // length is not modelled), where the tip can neither stick nor slide on; the path ends
+    // there with the reason, and a static solve says it too. (Stretching, it goes on: the test
+    // below.)
     let text = leaf(&free_tip([0.0, -0.005], Some("floor")), &(floor(-0.05) + "\nfriction = 0.3"))
         + "[[initial.hold]]\nat = \"leaf.start\"\ndy = -0.1\n[path]\nto = 1.0\nloads = [\"leaf.start\"]\n";
     let r = trace(&text);
@@ -368,4 +370,48 @@ fn a_path_whose_contact_can_neither_stick_nor_slide_stops_and_says_so() {
     let model = from_toml(&text, "<chatter>").unwrap();
     let e = gmsm_mechanism::statics::solve_static(&model).unwrap_err().to_string();
     assert!(e.contains("friction") && e.contains("switching back and forth"), "{e}");
+}
+
+#[test]
+fn a_sliding_tip_sticks_where_its_slide_turns_back_and_slides_back_when_the_friction_reverses() {
+    let (p, mu) = (0.005, 0.3);
+    // A stretching leaf (axial = true: straight, an inextensible one locks against its stuck tip)
+    // whose root is lowered 0.1 m past the rough floor its tip rests on: the frictionless tip
+    // would move out until the root passes the floor's level and back after. With friction it
+    // sticks, slides out at mu N, sticks where the slide turns back, holds while its friction
+    // force turns over, and slides back at mu N the other way.
+    let text = leaf(&free_tip([0.0, -p], Some("floor")), &(floor(-0.05) + &format!("\nfriction = {mu}")))
+        .replace("start = [0.0, 0.0]", "start = [0.0, 0.0]\naxial = true")
+        + "[[initial.hold]]\nat = \"leaf.start\"\ndy = -0.1\n[path]\nto = 1.0\nloads = [\"leaf.start\"]\n";
+    let r = trace(&text);
+    assert!(r.stop.contains("end value"), "{}", r.stop);
+    let at = switches(&r);
+    assert_eq!(at.len(), 3, "stick-slip, slip-stick, stick-slip: {at:?}");
+    let (x, force, friction) = (column(&r, "tip.x"), column(&r, "tip.contact"), column(&r, "tip.friction"));
+    let ratio = |j: usize| friction[j] / force[j];
+    // Out (along −t, the friction along +t), then back the other way.
+    assert!(
+        (ratio(at[0]) - mu).abs() <= 1e-9 && (ratio(at[2]) + mu).abs() <= 1e-9,
+        "{} {}",
+        ratio(at[0]),
+        ratio(at[2])
+    );
+    // It sticks where it was farthest out, still at mu N there.
+    let farthest = x.iter().copied().fold(f64::MIN, f64::max);
+    assert!((x[at[1]] - farthest).abs() <= 1e-12 && (ratio(at[1]) - mu).abs() <= 1e-9);
+    for j in 0..r.points.len() {
+        let stuck = (j <= at[0]) || (at[1]..=at[2]).contains(&j);
+        if stuck {
+            assert!(ratio(j).abs() <= mu * (1.0 + 1e-9), "point {j}: {}", ratio(j));
+            if j >= at[1] {
+                assert!((x[j] - x[at[1]]).abs() <= 1e-10, "point {j} held: {}", x[j] - x[at[1]]);
+            }
+        } else {
+            assert!((ratio(j).abs() - mu).abs() <= 1e-9, "point {j} slides at mu N: {}", ratio(j));
+        }
+    }
+    eprintln!(
+        "slides out at λ = {:.6}, sticks at {:.6} (x {:.9}), slides back at {:.6}",
+        r.points[at[0]].lambda, r.points[at[1]].lambda, x[at[1]], r.points[at[2]].lambda
+    );
 }

@@ -549,9 +549,9 @@ impl Tracer<'_> {
                     if repeats > most_repeats {
                         let stop = format!(
                             "stops or contacts switching back and forth at λ = {:.6} without the path moving on: \
-                             no side of theirs holds beyond it (a contact that can neither stick nor slide, \
-                             or a link lying along the obstacle, whose contact along its length is not \
-                             modelled)",
+                             no side of theirs holds beyond it (a contact that can neither stick nor slide: \
+                             an inextensible link drawn straight against its stuck end, or a link lying \
+                             along the obstacle, whose contact along its length is not modelled)",
                             p.z[m]
                         );
                         return Ok((points, stop));
