@@ -296,8 +296,8 @@ fn solve_on_stops(
         work.load_steps += w.load_steps;
         let Ok(eq) = marched(model, links, joints, *grid, mu) else { continue };
         let (q0, q1) = eq.stacked_ends();
-        let holds = joints.stop_states(&q0, &q1).into_iter().all(|(k, g, r)| {
-            joints.equations()[k].stop.as_ref().is_some_and(|s| s.complementary(g, r, 1e-8))
+        let holds = joints.unilaterals(&q0, &q1).iter().all(|u| {
+            joints.equations()[u.equation].stop.as_ref().is_none_or(|s| s.complementary(u.g, u.r, 1e-8))
         });
         if holds {
             return Some((eq.mu, work));

@@ -3,7 +3,7 @@
 //! and every point of a load path).
 
 use crate::equilibrium::Equilibrium;
-use crate::joints::{JointSet, end_position};
+use crate::joints::{JointSet, Unilateral, end_position};
 use crate::link::{X, Y};
 use crate::model::{JointKind, Model, Obstacle, Shape};
 use crate::observe::Configuration;
@@ -53,9 +53,12 @@ fn unilateral_states(
 ) -> (Vec<StopState>, Vec<ContactState>) {
     let (q0, q1) = eq.stacked_ends();
     let (mut stops, mut contacts) = (Vec::new(), Vec::new());
-    for (k, g, reaction) in joints.stop_states(&q0, &q1) {
+    let unilaterals = joints.unilaterals(&q0, &q1);
+    for u in &unilaterals {
+        let (k, g, reaction) = (u.equation, u.g, u.r);
         let e = &joints.equations()[k];
-        let stop = e.stop.as_ref().expect("stop_states lists equations with stops");
+        // A friction is read with its contact's stop.
+        let Some(stop) = &e.stop else { continue };
         let joint = &model.joints[e.joint];
         // At a limit to rounding: the solve holds the coordinate there exactly.
         let near = |limit: f64| limit.is_finite() && (g - limit).abs() <= 1e-9 * limit.abs().max(1.0);
@@ -68,7 +71,7 @@ fn unilateral_states(
                 .fold(0.0, f64::max);
             // The touching end itself sits on the surface to rounding.
             let penetration = if penetration > 1e-9 * c.end.length { penetration } else { 0.0 };
-            let (mu, friction, slip, sticking) = friction_state(joints, k, touching, p, &q0, &q1);
+            let (mu, friction, slip, sticking) = friction_state(joints, &unilaterals, k, touching, p);
             contacts.push(ContactState {
                 joint: joint.name.clone(),
                 obstacle: joint.touches.map(|o| model.obstacles[o].name.clone()).unwrap_or_default(),
@@ -98,21 +101,20 @@ fn unilateral_states(
     (stops, contacts)
 }
 
-/// The friction at the touching end whose normal row is equation `k` (at `p`): `μ`, the
-/// tangential force, the slide from where it touched, and whether it sticks (all 0 and false
-/// without friction).
+/// The friction at the touching end whose normal row is equation `k` (at `p`), from the
+/// joint set's `unilaterals` there: `μ`, the tangential force, the slide from where it touched,
+/// and whether it sticks (all 0 and false without friction).
 fn friction_state(
     joints: &JointSet,
+    unilaterals: &[Unilateral],
     k: usize,
     touching: bool,
     p: nalgebra::Point2<f64>,
-    q0: &[f64],
-    q1: &[f64],
 ) -> (f64, f64, f64, bool) {
     let Some(f) = joints.friction_before(k) else { return (0.0, 0.0, 0.0, false) };
     let e = &joints.equations()[f];
     let (Some(fr), Some(c)) = (&e.friction, &e.contact) else { return (0.0, 0.0, 0.0, false) };
-    let u = joints.unilaterals(q0, q1).into_iter().find(|u| u.equation == f);
+    let u = unilaterals.iter().find(|u| u.equation == f);
     let force = if touching { u.map_or(0.0, |u| u.r) } else { 0.0 };
     let sticking = touching && u.is_some_and(|u| u.r.abs() < u.bound * (1.0 - 1e-9));
     (fr.mu, force, c.shape.slide(fr.touched + c.offset, p), sticking)

@@ -539,7 +539,9 @@ impl JointSet {
         self.equations.iter().any(|e| e.stop.is_some() || e.friction.is_some())
     }
 
-    /// Every stop and friction at `q0`, `q1` (a solution's end states), in equation order.
+    /// Every stop and friction at `q0`, `q1` (a solution's end states), in equation order. A
+    /// stop's reaction is its equation's balance, the force or moment it exerts (0 where it is
+    /// open).
     pub fn unilaterals(&self, q0: &[f64], q1: &[f64]) -> Vec<Unilateral> {
         (0..self.equations.len())
             .filter_map(|k| {
@@ -625,18 +627,6 @@ impl JointSet {
                 f.touched = f.anchor;
             }
         }
-    }
-
-    /// Every stop's coordinate and reaction at `q0`, `q1` (a solution's end states), in
-    /// equation order: `(equation, coordinate, reaction)`. The reaction is the stop equation's
-    /// balance, the force or moment the stop exerts (0 where it is open).
-    pub fn stop_states(&self, q0: &[f64], q1: &[f64]) -> Vec<(usize, f64, f64)> {
-        (0..self.equations.len())
-            .filter_map(|k| {
-                let stop = self.equations[k].stop.as_ref()?;
-                Some((k, eval_constraint(&stop.gap, q0, q1), self.reaction(k, q0, q1, None)))
-            })
-            .collect()
     }
 
     fn coordinate(&self, k: usize, q0: &[f64], q1: &[f64]) -> f64 {

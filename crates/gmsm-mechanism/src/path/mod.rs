@@ -120,9 +120,6 @@ impl<'m> Tracer<'m> {
             Err(e) => e.not_converged().map_or(0, |nc| nc.iterations),
         };
         self.iterations += self.last;
-        if std::env::var("GMSM_DEBUG").is_ok() {
-            eprintln!("step ds {ds:e} from λ {:e}: {} its {}", from.z[n - 1], self.last, solved.is_ok());
-        }
         solved?;
         let tangent = self.tangent(&z)?;
         let sides = self.sides(&z, &tangent, &from.sides)?;
@@ -136,6 +133,14 @@ impl<'m> Tracer<'m> {
         let links = links_at(self.model, z[m]);
         let (q0, q1) = marched(self.model, &links, &joints, self.grid, z[..m].to_vec())?.stacked_ends();
         Ok((joints, q0, q1))
+    }
+
+    /// Anchors the friction of equation `k` where its end is at `z` (and its touch point there
+    /// too when `touched`): [`JointSet::anchor_friction`].
+    fn anchor_at(&mut self, z: &[f64], k: usize, touched: bool) -> Result<(), CoreError> {
+        let (_, q0, q1) = self.ends_at(z)?;
+        self.problem.anchor_friction(k, &q0, &q1, touched);
+        Ok(())
     }
 
     /// Each stop and friction at `z` (in equation order) with the rate of its coordinate along
@@ -176,6 +181,9 @@ impl<'m> Tracer<'m> {
     /// on the limit's side, a closed one pulling on its limit open, a stuck end whose force
     /// exceeds `μ N` sliding, a sliding one that turned back stuck).
     fn sides(&mut self, z: &[f64], tangent: &[f64], held: &[Side]) -> Result<Vec<Side>, CoreError> {
+        if held.is_empty() {
+            return Ok(Vec::new());
+        }
         let (us, joints) = self.unilaterals_at(z, tangent)?;
         Ok(us.iter().zip(held).map(|((u, rate), h)| joints.side_of(u, *h, *rate)).collect())
     }
@@ -240,14 +248,13 @@ impl<'m> Tracer<'m> {
         };
         p.sides.clone_from(&here.sides);
         p.sides[i] = side;
-        let (_, q0, q1) = self.ends_at(&p.z)?;
         match friction_of(i) {
             Some(f) if side == Side::Lower => {
                 p.sides[f] = Side::Stick;
-                self.problem.anchor_friction(before[f].0.equation, &q0, &q1, true);
+                self.anchor_at(&p.z, before[f].0.equation, true)?;
             }
             Some(f) if side == Side::Open => p.sides[f] = Side::Open,
-            _ if side == Side::Stick => self.problem.anchor_friction(before[i].0.equation, &q0, &q1, false),
+            _ if side == Side::Stick => self.anchor_at(&p.z, before[i].0.equation, false)?,
             _ => {}
         }
         // The tangent oriented as the step's (the problem's tangent is `here`'s after locate).
@@ -718,13 +725,12 @@ impl Tracer<'_> {
         self.problem.hold_stops(&free);
         self.solve_at(z, lambda)?;
         let (us, joints) = self.unilaterals_at(z, &vec![0.0; z.len()])?;
-        let (_, q0, q1) = self.ends_at(z)?;
         let mut sides: Vec<Side> = us.iter().map(|(u, _)| joints.side_of(u, Side::Open, 0.0)).collect();
         for (i, (u, _)) in us.iter().enumerate() {
             if let Some(f) = joints.friction_before(u.equation)
                 && sides[i] == Side::Lower
             {
-                self.problem.anchor_friction(f, &q0, &q1, true);
+                self.anchor_at(z, f, true)?;
                 sides[i - 1] = Side::Stick;
             }
         }

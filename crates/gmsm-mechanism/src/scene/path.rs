@@ -70,8 +70,7 @@ impl Validator<'_> {
             let joint_loaded = joint.is_some_and(|j| carries_load(&j.kind));
             let hold = model.holds.iter().any(|h| &model.end_name(h.end) == name);
             let gravity = name == "gravity" && model.analysis.gravity != [0.0; 2];
-            let moved =
-                model.obstacles.iter().any(|o| &o.name == name && o.shift != nalgebra::Vector2::zeros());
+            let moved = model.obstacles.iter().any(|o| &o.name == name && o.is_moved());
             if !(point_load || link_loaded || joint_loaded || hold || gravity || moved) {
                 let why = if link.is_some() {
                     format!("link \"{name}\" has no distributed load or pressure")
