@@ -88,6 +88,9 @@ pub fn summary(model: &Model, t: f64, res: &RunResult) -> String {
         if let Some(d) = e.dissipated {
             let _ = writeln!(out, "  damping            {d:.4e} J dissipated (in the balance)");
         }
+        if let Some(d) = e.impacts {
+            let _ = writeln!(out, "  impacts            {} ({d:.4e} J lost, in the balance)", s.impacts());
+        }
     }
     for c in res.columns.iter().skip(1).filter(|c| !c.starts_with("energy.")) {
         if let Some(v) = res.column(c) {

@@ -10,7 +10,7 @@ use gmsm_mechanism::error::SimError;
 use gmsm_mechanism::interrupt;
 use gmsm_mechanism::link::{X, Y};
 use gmsm_mechanism::model::rules;
-use gmsm_mechanism::observe::{Recorder, energy_columns};
+use gmsm_mechanism::observe::{EnergyColumns, Recorder, energy_columns};
 use gmsm_mechanism::progress::TerminalProgress;
 use gmsm_mechanism::results::RunResult;
 use gmsm_mechanism::stepping::{Checkpoint, Simulation as RustSimulation};
@@ -149,7 +149,7 @@ impl PySimulation {
     /// dissipated, in a damped scene).
     fn energy(&self) -> BTreeMap<String, f64> {
         let model = self.sim.model();
-        let values = self.sim.energy().values(model.is_damped());
+        let values = self.sim.energy().values(EnergyColumns::of(model));
         energy_columns(model).into_iter().map(String::from).zip(values).collect()
     }
 

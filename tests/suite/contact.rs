@@ -173,9 +173,16 @@ fn obstacles_and_touches_that_cannot_hold_are_refused_by_name() {
             "positive",
         ),
         (
-            good().replace("kind = \"static\"", "kind = \"dynamic\"\nt_end = 0.1\ndt = 0.01"),
+            good()
+                .replace("kind = \"static\"", "kind = \"dynamic\"\nt_end = 0.1\ndt = 0.01")
+                .replace("normal = [0.0, 1.0]", "normal = [0.0, 1.0]\nfriction = 0.3"),
             "touches",
-            "a dynamic run",
+            "friction acts in statics",
+        ),
+        (
+            good().replace("touches = \"floor\"", "touches = \"floor\"\nrestitution = 1.5"),
+            "restitution",
+            "between 0",
         ),
         (good() + "\n[[initial.hold]]\nat = \"leaf.end\"\ndy = -0.01\n", "hold", "touches obstacle"),
     ];

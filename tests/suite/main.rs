@@ -19,6 +19,7 @@ mod extrapolate;
 mod follower;
 mod four_bar;
 mod holds;
+mod impacts;
 mod initial_velocity;
 mod inputs;
 mod link_options;

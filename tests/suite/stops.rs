@@ -258,9 +258,10 @@ fn stops_outside_a_static_solve_or_on_a_joint_without_a_free_coordinate_are_refu
         ),
         (
             hub(0.05, "[-0.1, 0.5]", 0.02)
-                .replace("kind = \"static\"", "kind = \"dynamic\"\nt_end = 0.1\ndt = 0.01"),
-            "a dynamic run",
+                .replace("stops = [-0.1, 0.5]", "stops = [-0.1, 0.5]\nrestitution = -0.5"),
+            "between 0",
         ),
+        (hub(0.05, "[-0.1, 0.5]", 0.02).replace("stops = [-0.1, 0.5]", "restitution = 0.5"), "give stops"),
         (
             pinned_pair("", "[-0.1, 0.1]", 0.01).replace("kind = \"pin\"", "kind = \"weld\""),
             "limits a free coordinate",

@@ -307,6 +307,7 @@ impl Builder<'_> {
             upper: at_assembly + stops.upper,
             compliance,
             held: None,
+            restitution: self.model.joints[self.joint].restitution,
         };
         match &self.model.joints[self.joint].kind {
             JointKind::Ground { .. } => {
@@ -383,6 +384,7 @@ impl Builder<'_> {
                     upper: f64::INFINITY,
                     compliance,
                     held: None,
+                    restitution: self.model.joints[self.joint].restitution,
                 });
             } else if mu > 0.0 {
                 e.label = "contact: friction";

@@ -119,11 +119,13 @@ pub struct Stop {
     /// which stops are closed), or open (its balance alone, one side of a path's switch point);
     /// [`JointSet::hold_stops`]. `None` for the complementarity.
     pub held: Option<Side>,
+    /// Newton's coefficient of restitution of its impacts in a run (the joint's).
+    pub restitution: f64,
 }
 
 /// Where a stop leaves its coordinate (free between its limits, or resting on one of them), or
 /// how a frictional contact holds its end (stuck, or sliding one way or the other).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Side {
     /// Between the limits, the balance holding.
     Open,

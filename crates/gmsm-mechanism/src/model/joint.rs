@@ -201,6 +201,9 @@ pub struct JointSpec {
     /// touch: a point contact, its gap and normal force complementary (and with the obstacle's
     /// friction, Coulomb's law along the surface).
     pub touches: Option<usize>,
+    /// Newton's coefficient of restitution of its stops' or its contact's impacts in a run
+    /// (0: the impact stops the rigid-body motion against the limit; 1: it reverses it whole).
+    pub restitution: f64,
     /// Its forces and moments act at full value all along a load path (not named by
     /// `[path] loads`).
     pub fixed_load: bool,

@@ -228,6 +228,11 @@ impl Model {
             || self.springs.iter().any(|s| s.damping != 0.0)
     }
 
+    /// Whether any joint has stops or a contact.
+    pub fn has_unilaterals(&self) -> bool {
+        self.joints.iter().any(|j| j.stops.is_some() || j.touches.is_some())
+    }
+
     /// Whether any touching end has friction with its obstacle (its equilibrium then depends
     /// on the loading history).
     pub fn has_friction(&self) -> bool {

@@ -11,7 +11,8 @@ use crate::model::{EndRef, GroundRotation, JointKind, Load, Model};
 type Field = fn(&mut Energy) -> &mut f64;
 
 /// The energy columns of every run, `energy.NAME`, in output order, with the field each
-/// holds; a damped scene adds [`DAMPING_COLUMN`] after them. The one place of the names and
+/// holds; a damped scene adds [`DAMPING_COLUMN`] after them, a scene with stops or contacts
+/// [`IMPACTS_COLUMN`] last. The one place of the names and
 /// their order: [`energy_columns`], [`Energy::values`] and [`Energy::reader`] read it.
 const COLUMNS: [(&str, Field); 5] = [
     ("kinetic", |e| &mut e.kinetic),
@@ -24,15 +25,39 @@ const COLUMNS: [(&str, Field); 5] = [
 /// The column of the energy dissipated by viscous damping since `t = 0`, in damped scenes.
 pub const DAMPING_COLUMN: &str = "damping";
 
-/// The energy columns and their fields, the damping column last when `damped`.
-fn columns(damped: bool) -> impl Iterator<Item = (&'static str, Field)> {
+/// The column of the kinetic energy lost in impacts since `t = 0`, in scenes with stops or
+/// contacts.
+pub const IMPACTS_COLUMN: &str = "impacts";
+
+/// Which of the optional energy columns a scene's runs have.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct EnergyColumns {
+    /// [`DAMPING_COLUMN`]: the scene is damped.
+    pub damped: bool,
+    /// [`IMPACTS_COLUMN`]: it has stops or contacts.
+    pub impacts: bool,
+}
+
+impl EnergyColumns {
+    /// Those of `model`.
+    pub fn of(model: &Model) -> Self {
+        Self { damped: model.is_damped(), impacts: model.has_unilaterals() }
+    }
+
+    /// Every optional column.
+    const ALL: Self = Self { damped: true, impacts: true };
+}
+
+/// The energy columns and their fields, the optional ones last as `extra` has them.
+fn columns(extra: EnergyColumns) -> impl Iterator<Item = (&'static str, Field)> {
     let damping: (&str, Field) = (DAMPING_COLUMN, |e| &mut e.dissipated);
-    COLUMNS.into_iter().chain(damped.then_some(damping))
+    let impacts: (&str, Field) = (IMPACTS_COLUMN, |e| &mut e.impacts);
+    COLUMNS.into_iter().chain(extra.damped.then_some(damping)).chain(extra.impacts.then_some(impacts))
 }
 
 /// The energy columns of `model`'s runs, in output order.
 pub fn energy_columns(model: &Model) -> Vec<&'static str> {
-    columns(model.is_damped()).map(|(name, _)| name).collect()
+    columns(EnergyColumns::of(model)).map(|(name, _)| name).collect()
 }
 
 /// Energies at one instant, J.
@@ -48,27 +73,31 @@ pub struct Energy {
     pub input_work: f64,
     /// Energy dissipated by viscous damping since `t = 0` (0 without damping).
     pub dissipated: f64,
+    /// Kinetic energy lost in impacts on stops and obstacles since `t = 0` (0 without them).
+    #[serde(default)]
+    pub impacts: f64,
     /// `kinetic + strain + potential − input_work`: constant for an exact undamped solution;
-    /// with damping it falls by [`dissipated`](Self::dissipated).
+    /// with damping it falls by [`dissipated`](Self::dissipated), with impacts by
+    /// [`impacts`](Self::impacts).
     pub total: f64,
 }
 
 impl Energy {
-    /// The values in the order of [`energy_columns`]: the damping column when `damped`.
-    pub fn values(&self, damped: bool) -> Vec<f64> {
+    /// The values in the order of [`energy_columns`], with the optional columns `extra`.
+    pub fn values(&self, extra: EnergyColumns) -> Vec<f64> {
         let mut e = *self;
-        columns(damped).map(|(_, field)| *field(&mut e)).collect()
+        columns(extra).map(|(_, field)| *field(&mut e)).collect()
     }
 
     /// How to read energies off rows of output columns, `index(name)` the position of
-    /// `energy.NAME`: `None` when a column is missing, but for the damping column, which reads
-    /// as 0 when absent (an undamped scene's).
+    /// `energy.NAME`: `None` when a column is missing, but for the damping and the impacts
+    /// columns, which read as 0 when absent (a scene's without damping or stops).
     pub fn reader(index: impl Fn(&str) -> Option<usize>) -> Option<impl Fn(&[f64]) -> Energy> {
         let mut at = Vec::new();
-        for (name, field) in columns(true) {
+        for (name, field) in columns(EnergyColumns::ALL) {
             match index(name) {
                 Some(k) => at.push((k, field)),
-                None if name == DAMPING_COLUMN => {}
+                None if name == DAMPING_COLUMN || name == IMPACTS_COLUMN => {}
                 None => return None,
             }
         }
@@ -81,10 +110,10 @@ impl Energy {
         })
     }
 
-    /// `total + dissipated`: constant for an exact solution, damped or not. What it loses or
-    /// gains is the integrator's (numerical damping, drift).
+    /// `total + dissipated + impacts`: constant for an exact solution, damped or not, with
+    /// impacts or not. What it loses or gains is the integrator's (numerical damping, drift).
     pub fn balance(&self) -> f64 {
-        self.total + self.dissipated
+        self.total + self.dissipated + self.impacts
     }
 
     /// The energy in play now, against the energies `start` at `t = 0`: the largest of the
@@ -98,6 +127,7 @@ impl Energy {
             .max((self.potential - start.potential).abs())
             .max(self.input_work.abs())
             .max(self.dissipated)
+            .max(self.impacts)
     }
 }
 

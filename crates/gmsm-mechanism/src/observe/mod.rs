@@ -20,7 +20,10 @@ mod shape;
 
 pub use self::columns::{check_column, output_columns, probe_columns};
 pub use self::configuration::{Configuration, LinkVelocity};
-pub use self::energy::{DAMPING_COLUMN, Energy, damping_power, energy, energy_columns, generalized_loads};
+pub use self::energy::{
+    DAMPING_COLUMN, Energy, EnergyColumns, IMPACTS_COLUMN, damping_power, energy, energy_columns,
+    generalized_loads,
+};
 pub use self::probes::probe_values;
 pub use self::recorder::Recorder;
 pub use self::shape::{link_shapes, reaction_columns, reaction_values, reactions};

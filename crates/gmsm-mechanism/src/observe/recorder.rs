@@ -1,14 +1,14 @@
 //! Collects the rows of a run as it steps: `t`, the probe values, the energies.
 
 use super::columns::output_columns;
-use super::energy::Energy;
+use super::energy::{Energy, EnergyColumns};
 use crate::model::Model;
 use crate::results::{RunResult, RunStats};
 
 /// Rows in the order of [`output_columns`] after `t`.
 pub struct Recorder {
     result: RunResult,
-    damped: bool,
+    energy: EnergyColumns,
 }
 
 impl Recorder {
@@ -17,20 +17,20 @@ impl Recorder {
         let mut columns = vec!["t".to_string()];
         columns.extend(output_columns(model));
         let result = RunResult { columns, rows: Vec::new(), stats: RunStats::default() };
-        Self { result, damped: model.is_damped() }
+        Self { result, energy: EnergyColumns::of(model) }
     }
 
     /// One row: time, probe values (in column order) and energies.
     pub fn record(&mut self, t: f64, probes: Vec<f64>, energy: &Energy) {
         let mut row = vec![t];
         row.extend(probes);
-        row.extend(energy.values(self.damped));
+        row.extend(energy.values(self.energy));
         self.result.rows.push(row);
     }
 
     /// Goes on with `earlier`, the rows of a run before it was checkpointed.
     pub fn continuing(model: &Model, earlier: RunResult) -> Self {
-        Self { result: earlier, damped: model.is_damped() }
+        Self { result: earlier, energy: EnergyColumns::of(model) }
     }
 
     /// The rows so far (for a checkpoint), the statistics left as they were.

@@ -8,7 +8,7 @@ use serde::ser::SerializeMap;
 
 use super::csv::push_csv_row;
 use crate::error::SimError;
-use crate::observe::energy::{DAMPING_COLUMN, Energy};
+use crate::observe::energy::{DAMPING_COLUMN, Energy, IMPACTS_COLUMN};
 
 /// Statistics of a run.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, serde::Deserialize)]
@@ -47,9 +47,37 @@ pub struct RunStats {
     /// step taken in sub-steps (a release, a recovery) counts once, as in `steps`.
     #[serde(default)]
     pub shifted_steps: usize,
+    /// Every impact on a stop or an obstacle and every one that let go, in time order.
+    #[serde(default)]
+    pub contact_events: Vec<ContactEvent>,
+}
+
+/// A stop or a contact that switched during a run, at the instant located in its step.
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
+pub struct ContactEvent {
+    /// When, s.
+    pub t: f64,
+    /// The joint.
+    pub joint: String,
+    /// `"impact"`: it closed, Newton's law acting on the rigid-body motion; `"rest"`: it closed
+    /// and stays closed (a restitution of 0, or an impact too slow to rebound); `"release"`: it
+    /// opened, its reaction having fallen to zero.
+    pub kind: String,
+    /// The rate of its coordinate (the gap, the angle, the travel) before, per s (positive
+    /// opening).
+    pub rate_before: f64,
+    /// And after.
+    pub rate_after: f64,
+    /// The kinetic energy the impact took, J.
+    pub loss: f64,
 }
 
 impl RunStats {
+    /// The impacts among the [`contact_events`](Self::contact_events).
+    pub fn impacts(&self) -> usize {
+        self.contact_events.iter().filter(|e| e.kind != "release").count()
+    }
+
     /// `λ h`: above [`COARSE_LAMBDA_PER_RK4_STEP`](crate::stepping::COARSE_LAMBDA_PER_RK4_STEP)
     /// the grid resolves the time step's fast solutions coarsely (the run summary warns).
     pub fn stiffness_per_rk4_step(&self) -> f64 {
@@ -191,12 +219,14 @@ impl serde_json::ser::Formatter for Spaced {
 /// The energy audit of a run: how far the balance drifted, against the energy in play.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EnergyDrift {
-    /// Last minus first of the balance (`total + dissipated`), J.
+    /// Last minus first of the balance (`total + dissipated + impacts`), J.
     pub drift: f64,
     /// The largest energy in play over the run ([`Energy::in_play`]), J.
     pub in_play: f64,
     /// The energy dissipated by damping, for a damped scene, J.
     pub dissipated: Option<f64>,
+    /// The kinetic energy lost in impacts, for a scene with stops or contacts, J.
+    pub impacts: Option<f64>,
 }
 
 impl EnergyDrift {
@@ -219,11 +249,12 @@ impl RunResult {
         let energies = self.energies()?;
         let (first, last) = (energies.first()?, energies.last()?);
         let in_play = energies.iter().map(|e| e.in_play(first)).fold(0.0, f64::max);
-        let damped = self.columns.iter().any(|c| c.strip_prefix("energy.") == Some(DAMPING_COLUMN));
+        let has = |name: &str| self.columns.iter().any(|c| c.strip_prefix("energy.") == Some(name));
         Some(EnergyDrift {
             drift: last.balance() - first.balance(),
             in_play,
-            dissipated: damped.then_some(last.dissipated),
+            dissipated: has(DAMPING_COLUMN).then_some(last.dissipated),
+            impacts: has(IMPACTS_COLUMN).then_some(last.impacts),
         })
     }
 }

@@ -89,6 +89,8 @@ impl Validator<'_> {
             };
             let (body, spring) = self.lumped(&cx.table, &kind, &cx.ends, links, lumped)?;
             let stops = head.stops.map(|s| self.stops(&cx, &kind, &head.kind, s.0)).transpose()?;
+            let restitution =
+                self.restitution(&cx, head.restitution, stops.is_some() || touches.is_some())?;
             out.push(JointSpec {
                 name: head.name,
                 kind,
@@ -97,6 +99,7 @@ impl Validator<'_> {
                 spring,
                 stops,
                 touches,
+                restitution,
                 fixed_load: false,
             });
         }
@@ -152,6 +155,24 @@ impl Validator<'_> {
         Ok(Stops { lower, upper })
     }
 
+    /// `restitution = e` (default 0) of a joint with stops or a contact: `0 <= e <= 1`.
+    fn restitution(&self, cx: &JointContext, e: Option<f64>, unilateral: bool) -> Result<f64, SceneError> {
+        let Some(e) = e else { return Ok(0.0) };
+        if !unilateral {
+            let message = "is the impact law of a joint's stops or contact: give stops (or touches on a free \
+                           joint), or leave restitution out";
+            return Err(self.err(&cx.table, "restitution", message));
+        }
+        if !(0.0..=1.0).contains(&e) {
+            let message = format!(
+                "must be between 0 (the impact stops the motion against the limit) and 1 (it reverses it \
+                 whole), got {e}"
+            );
+            return Err(self.err(&cx.table, "restitution", message));
+        }
+        Ok(e)
+    }
+
     /// `touches = "OBSTACLE"` of a free joint: the obstacle's index; the end must start on its
     /// free side.
     fn touches(&self, cx: &JointContext, name: &str, obstacles: &[Obstacle]) -> Result<usize, SceneError> {
@@ -175,22 +196,25 @@ impl Validator<'_> {
         Ok(k)
     }
 
-    /// Stops act in statics so far (equilibria, load paths, modes): a scene that runs with
-    /// them is refused at the first joint that has them.
-    pub(super) fn stops_supported(&self, joints: &[JointSpec], dynamic: bool) -> Result<(), SceneError> {
+    /// Friction acts in statics so far (equilibria and load paths): a run whose ends touch a
+    /// rough obstacle is refused at the first joint that does.
+    pub(super) fn stops_supported(
+        &self,
+        joints: &[JointSpec],
+        obstacles: &[Obstacle],
+        dynamic: bool,
+    ) -> Result<(), SceneError> {
         if !dynamic {
             return Ok(());
         }
-        let unilateral = |j: &JointSpec| {
-            if j.stops.is_some() { Some("stops") } else { j.touches.map(|_| "touches") }
-        };
-        match joints.iter().enumerate().find_map(|(i, j)| unilateral(j).map(|f| (i, f))) {
+        let rough = |j: &JointSpec| j.touches.is_some_and(|o| obstacles[o].friction > 0.0);
+        match joints.iter().position(rough) {
             None => Ok(()),
-            Some((i, field)) => {
-                let message = "stops and contacts act in statics (analysis.kind = \"static\": equilibria, \
-                               load paths, modes) so far; a dynamic run with them is not supported yet \
-                               (impacts)";
-                Err(self.err(format!("joints[{i}] \"{}\"", joints[i].name), field, message))
+            Some(i) => {
+                let message = "friction acts in statics (analysis.kind = \"static\": equilibria and load paths) \
+                               so far; a run with it is not supported yet: set the obstacle's friction to 0 \
+                               (frictionless contact and stops run, with impacts)";
+                Err(self.err(format!("joints[{i}] \"{}\"", joints[i].name), "touches", message))
             }
         }
     }

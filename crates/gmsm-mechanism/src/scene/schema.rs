@@ -321,6 +321,8 @@ pub(super) struct JointHead {
     pub(super) ends: Vec<String>,
     /// `[lower, upper]` of the joint's free coordinate (where it has one: the rules say).
     pub(super) stops: Option<Planar<f64>>,
+    /// Newton's coefficient of restitution of its stops' or its contact's impacts in a run.
+    pub(super) restitution: Option<f64>,
 }
 
 /// The joint kinds, each with the keys it takes besides `name`, `kind` and `ends`.
@@ -532,7 +534,7 @@ pub(super) enum JointError {
 pub(super) fn parse_joint(mut table: Table) -> Result<(JointHead, LumpedDef, JointDef), JointError> {
     let text = |e: toml::de::Error| e.to_string().trim_end().replace('\n', " ");
     let mut head = Table::new();
-    for key in ["name", "kind", "ends", "stops"] {
+    for key in ["name", "kind", "ends", "stops", "restitution"] {
         if let Some(v) = table.remove(key) {
             head.insert(key.into(), v);
         }

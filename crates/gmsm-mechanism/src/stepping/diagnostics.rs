@@ -8,7 +8,6 @@ use super::state::RunState;
 use super::watch::kinematic_name;
 use crate::error::{InstabilityCheck, SimError};
 use crate::model::{Integrator, Model, Subintervals};
-use crate::observe::energy;
 
 /// Steps over which the energy guard asks the growth to rise.
 const ENERGY_GUARD_STEPS: usize = 20;
@@ -23,7 +22,7 @@ impl Simulation {
         let model = &self.problem.model;
         let guard = model.analysis.energy_guard;
         let s = &mut self.state;
-        let e = energy(model, &*s, s.work, s.dissipated);
+        let e = s.energy_now(model);
         s.energy = e;
         s.energy_scale = s.energy_scale.max(e.in_play(&s.start));
         let growth = (e.balance() - s.start.balance()) / s.energy_scale.max(f64::MIN_POSITIVE);

@@ -43,12 +43,14 @@
 //! | start-up: holds, consistent start, release sub-steps | `startup.rs` |
 //! | initial velocities: the rigid-body velocity field the joints and drives imply at `t = 0` | `velocities.rs` |
 //! | recovery of a failed step: halved steps, more subintervals | `recovery.rs` |
+//! | stops and contacts: their switches located in a step, impacts | `impacts.rs` |
 //! | energy guard, instability check and its verdicts | `diagnostics.rs` |
 //! | what the diagnostics remember between steps (signal, checkpoints) | `watch.rs` |
 //! | stiffness, automatic `N`, Newton settings of a step | `solver.rs` |
 
 mod checkpoint;
 pub mod diagnostics;
+mod impacts;
 mod problem;
 mod recovery;
 mod simulation;

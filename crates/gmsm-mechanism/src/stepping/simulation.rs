@@ -16,7 +16,7 @@ use crate::grid::Grid;
 use crate::integrator::Scheme;
 use crate::model::{Model, Subintervals, rules};
 use crate::observe::{
-    Energy, Recorder, damping_power, energy, generalized_loads, probe_columns, probe_values, reaction_values,
+    Energy, Recorder, damping_power, generalized_loads, probe_columns, probe_values, reaction_values,
 };
 use crate::results::{RunFailure, RunResult, RunStats};
 
@@ -32,6 +32,9 @@ pub struct Simulation {
     /// The rows recorded before a checkpoint this simulation resumed from: its next run goes
     /// on with them.
     pub(super) resumed_rows: Option<RunResult>,
+    /// Whether a step locates where its stops and contacts switch (`impacts.rs`); the
+    /// start-up's pre-steps hold them where they are.
+    pub(super) locate_switches: bool,
 }
 
 impl Simulation {
@@ -89,8 +92,16 @@ impl Simulation {
             ..Default::default()
         };
         let stepper = Stepper { newton, buffers: ShootingBuffers::default(), stats };
-        let mut sim =
-            Self { problem, stepper, state, watch: Watch::default(), recording: None, resumed_rows: None };
+        let mut sim = Self {
+            problem,
+            stepper,
+            state,
+            watch: Watch::default(),
+            recording: None,
+            resumed_rows: None,
+            locate_switches: true,
+        };
+        sim.initial_sides();
         sim.reset_energy_reference();
         Ok(sim)
     }
@@ -101,7 +112,7 @@ impl Simulation {
         let (model, s) = (&self.problem.model, &mut self.state);
         s.loads_prev = generalized_loads(model, s, s.t);
         s.damping_power = damping_power(model, s);
-        s.energy = energy(model, s, s.work, s.dissipated);
+        s.energy = s.energy_now(model);
         s.start = s.energy;
         s.energy_scale = s.energy.in_play(&s.start);
     }
@@ -273,7 +284,14 @@ impl Simulation {
     /// Takes a step of `h` with `scheme` from the current state (on failure the state is
     /// unchanged); a full step feeds the instability signal.
     pub(super) fn take_step(&mut self, h: f64, scheme: Scheme) -> Result<(), SimError> {
-        self.stepper.take_step(&mut self.problem, &mut self.state, h, scheme)?;
+        if !self.state.sides.is_empty() {
+            self.hold_sides();
+        }
+        if self.state.sides.is_empty() || !self.locate_switches {
+            self.stepper.take_step(&mut self.problem, &mut self.state, h, scheme)?;
+        } else {
+            self.step_through_contacts(h, scheme)?;
+        }
         if h == self.problem.dt {
             // The instability signal is read on full steps only.
             self.watch.observe_step(&self.problem.model, &self.state);

@@ -60,6 +60,7 @@ impl Simulation {
     pub(super) fn start(&mut self) -> Result<(), SimError> {
         if !self.problem.model.holds.is_empty() {
             self.initial_static_solve()?;
+            self.initial_sides();
         }
         let velocities = if starts_moving(&self.problem.model, &self.problem.joints) {
             let z = initial_velocities(&self.problem.model, &self.problem.joints, &self.state)?;
@@ -358,6 +359,8 @@ impl Simulation {
             }
         }
         other.state.lumped = self.state.lumped.clone();
+        other.state.sides.clone_from(&self.state.sides);
+        other.locate_switches = false;
         let grid: Grid = other.state.grid;
         other.state.mu =
             unknowns_from_profiles(&other.problem.model, other.state.links.iter().map(|s| &s.profile), &grid);

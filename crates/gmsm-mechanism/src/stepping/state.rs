@@ -4,10 +4,10 @@
 
 use crate::grid::{Grid, LinkProfile, initial_unknowns};
 use crate::integrator::Field;
-use crate::joints::Lumped;
+use crate::joints::{Lumped, Side};
 use crate::link::{LinkSystem, PSI, X, Y};
 use crate::model::Model;
-use crate::observe::{Configuration, Energy, LinkVelocity};
+use crate::observe::{Configuration, Energy, LinkVelocity, energy};
 
 /// One link: its state along `u`, and per field x, y, ψ the integrator's history.
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
@@ -117,6 +117,15 @@ pub struct RunState {
     /// time, like the work).
     pub(super) dissipated: f64,
     pub(super) damping_power: f64,
+    /// The kinetic energy lost in impacts since `t = 0` (`impacts.rs`).
+    #[serde(default)]
+    pub(super) impacts: f64,
+    /// The side each stop and contact is held on, in equation order ([`JointSet::unilaterals`]):
+    /// empty without them.
+    ///
+    /// [`JointSet::unilaterals`]: crate::joints::JointSet::unilaterals
+    #[serde(default)]
+    pub(super) sides: Vec<Side>,
     /// The energies now (computed once per step).
     pub(super) energy: Energy,
     /// The energies at `t = 0` and the largest energy in play so far, for the energy guard.
@@ -144,6 +153,8 @@ impl RunState {
             loads_prev: Vec::new(),
             dissipated: 0.0,
             damping_power: 0.0,
+            impacts: 0.0,
+            sides: Vec::new(),
             energy: Energy::default(),
             start: Energy::default(),
             energy_scale: 0.0,
@@ -180,6 +191,12 @@ impl RunState {
     /// [`fields`](Self::fields), to change.
     pub(super) fn fields_mut(&mut self) -> impl Iterator<Item = &mut Field> {
         self.links.iter_mut().flat_map(|s| [&mut s.x, &mut s.y, &mut s.psi]).chain(self.lumped.iter_mut())
+    }
+
+    /// The energies now: the work done on the mechanism, the energy dissipated by damping and
+    /// lost in impacts as accumulated.
+    pub(super) fn energy_now(&self, model: &Model) -> Energy {
+        Energy { impacts: self.impacts, ..energy(model, self, self.work, self.dissipated) }
     }
 
     /// The profiles, in link order.

@@ -17,10 +17,14 @@ use nalgebra::{Matrix3, Vector3};
 use super::state::RunState;
 use crate::error::SimError;
 use crate::grid::{simpson, simpson_weight};
+use crate::integrator::Field;
 use crate::joints::{Equation, JointSet, eval_constraint, is_kinematic};
 use crate::link::{PSI, X, Y};
 use crate::model::Model;
 use crate::observe::Configuration;
+
+/// A function of the boundary states `q0`, `q1` (a stop's coordinate).
+pub(super) type BoundaryFn<'a> = dyn Fn(&[f64], &[f64]) -> f64 + 'a;
 
 /// `(v₀x, v₀y, ω)` of one link at `t = 0`.
 pub(super) type RigidVelocity = [f64; 3];
@@ -130,18 +134,338 @@ pub(super) fn initial_velocities(
 /// Gives the run state's history the velocities `z`: every point of every link, and every
 /// lumped coordinate (by its derivative along the motion).
 pub(super) fn apply_velocities(model: &Model, joints: &JointSet, state: &mut RunState, z: &[RigidVelocity]) {
+    set_velocities(model, joints, state, z, |f, k, r| f.v[k] = r);
+}
+
+/// Adds the rigid velocities `dz` to the history's `part` (an impact's change: of the
+/// velocities, or of the accelerations of a contact coming to rest).
+pub(super) fn add_velocities(
+    model: &Model,
+    joints: &JointSet,
+    state: &mut RunState,
+    dz: &[RigidVelocity],
+    part: Part,
+) {
+    set_velocities(model, joints, state, dz, |f, k, r| part.of_mut(f)[k] += r);
+}
+
+/// A part of the integrator's history that an impact changes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Part {
+    /// The velocities `ẇ`.
+    Velocity,
+    /// The acceleration-like variables `a`.
+    AccelerationLike,
+    /// The accelerations `ẅ`.
+    Acceleration,
+}
+
+impl Part {
+    fn of(self, f: &Field) -> &Vec<f64> {
+        match self {
+            Part::Velocity => &f.v,
+            Part::AccelerationLike => &f.a,
+            Part::Acceleration => &f.acc,
+        }
+    }
+
+    fn of_mut(self, f: &mut Field) -> &mut Vec<f64> {
+        match self {
+            Part::Velocity => &mut f.v,
+            Part::AccelerationLike => &mut f.a,
+            Part::Acceleration => &mut f.acc,
+        }
+    }
+}
+
+/// `put(field, k, r)` at every history point `k` of every field with the rigid motion `z`'s
+/// rate `r` there.
+fn set_velocities(
+    model: &Model,
+    joints: &JointSet,
+    state: &mut RunState,
+    z: &[RigidVelocity],
+    put: impl Fn(&mut Field, usize, f64),
+) {
     for (s, &[vx, vy, w]) in state.links.iter_mut().zip(z) {
         let (x0, y0) = (s.x.w[0], s.y.w[0]);
         for k in 0..s.x.w.len() {
-            s.x.v[k] = vx - w * (s.y.w[k] - y0);
-            s.y.v[k] = vy + w * (s.x.w[k] - x0);
-            s.psi.v[k] = w;
+            let (rx, ry) = (vx - w * (s.y.w[k] - y0), vy + w * (s.x.w[k] - x0));
+            put(&mut s.x, k, rx);
+            put(&mut s.y, k, ry);
+            put(&mut s.psi, k, w);
         }
     }
     let rates = lumped_rates(model, joints, state, z);
     for (f, r) in state.lumped.iter_mut().zip(rates) {
-        f.v[0] = r;
+        put(f, 0, r);
     }
+}
+
+/// Where a stop or contact comes to rest on an elastic link's end (`impacts.rs`): the end
+/// points' history velocity and accelerations made to keep `f` of the boundary states
+/// constant, by the smallest change along its gradient in the ends' x, y and ψ. An
+/// Euler–Bernoulli link's end point carries no mass of its own, so this takes no impulse: it
+/// only keeps the integrator's history at the held point from ringing (a held point moving in
+/// the history makes the next steps' velocities there alternate in sign).
+pub(super) fn hold_elastic_ends(model: &Model, state: &mut RunState, f: impl Fn(&[f64], &[f64]) -> f64) {
+    let (q0, q1) = state.boundary_states(model.links.len());
+    let offsets = model.offsets();
+    let h = 1e-7 * (1.0 + q0.iter().chain(&q1).fold(0.0f64, |m, v| m.max(v.abs())));
+    // The gradient in the elastic ends' x, y, ψ: (link, at end, component, value).
+    let mut gradient = Vec::new();
+    for (i, _) in model.links.iter().enumerate().filter(|(_, l)| !l.props.rigid) {
+        for (at_end, component) in [false, true].into_iter().flat_map(|e| [X, Y, PSI].map(|c| (e, c))) {
+            let column = offsets[i] + component;
+            let shifted = |s: f64| {
+                let (mut a, mut b) = (q0.clone(), q1.clone());
+                if at_end {
+                    b[column] += s * h
+                } else {
+                    a[column] += s * h
+                }
+                f(&a, &b)
+            };
+            let g = (shifted(1.0) - shifted(-1.0)) / (2.0 * h);
+            if g != 0.0 {
+                gradient.push((i, at_end, component, g));
+            }
+        }
+    }
+    let norm: f64 = gradient.iter().map(|(.., g)| g * g).sum();
+    if norm == 0.0 {
+        return;
+    }
+    fn field(state: &mut RunState, i: usize, c: usize) -> &mut crate::integrator::Field {
+        let s = &mut state.links[i];
+        match c {
+            X => &mut s.x,
+            Y => &mut s.y,
+            _ => &mut s.psi,
+        }
+    }
+    // The velocity, the acceleration-like variable and the acceleration, each in turn.
+    let parts: [fn(&mut crate::integrator::Field) -> &mut Vec<f64>; 3] =
+        [|f| &mut f.v, |f| &mut f.a, |f| &mut f.acc];
+    for part in parts {
+        let mut along = 0.0;
+        for &(i, at_end, c, g) in &gradient {
+            let values = part(field(state, i, c));
+            along += g * values[if at_end { values.len() - 1 } else { 0 }];
+        }
+        for &(i, at_end, c, g) in &gradient {
+            let values = part(field(state, i, c));
+            let k = if at_end { values.len() - 1 } else { 0 };
+            values[k] -= along / norm * g;
+        }
+    }
+}
+
+/// The rate of the function `f` of the boundary states along the history's velocities now (by
+/// central differences).
+pub(super) fn history_rate(model: &Model, state: &RunState, f: impl Fn(&[f64], &[f64]) -> f64) -> f64 {
+    history_rate_of(model, state, Part::Velocity, &f)
+}
+
+/// [`history_rate`] along the history's `part` (the second derivative along the
+/// accelerations, less the velocities' part of it).
+fn history_rate_of(model: &Model, state: &RunState, part: Part, f: &impl Fn(&[f64], &[f64]) -> f64) -> f64 {
+    let (q0, q1) = state.boundary_states(model.links.len());
+    let offsets = model.offsets();
+    let (mut v0, mut v1) = (vec![0.0; q0.len()], vec![0.0; q1.len()]);
+    for (i, s) in state.links.iter().enumerate() {
+        let (o, last) = (offsets[i], s.x.v.len() - 1);
+        for (v, k) in [(&mut v0, 0), (&mut v1, last)] {
+            (v[o + X], v[o + Y], v[o + PSI]) = (part.of(&s.x)[k], part.of(&s.y)[k], part.of(&s.psi)[k]);
+        }
+    }
+    directional_rate(&q0, &q1, &v0, &v1, f)
+}
+
+/// The derivative of `f` at `q0`, `q1` along `d0`, `d1`, by central differences.
+fn directional_rate(
+    q0: &[f64],
+    q1: &[f64],
+    d0: &[f64],
+    d1: &[f64],
+    f: &impl Fn(&[f64], &[f64]) -> f64,
+) -> f64 {
+    let h = 1e-7 * (1.0 + q0.iter().chain(q1).fold(0.0f64, |m, v| m.max(v.abs())));
+    let shifted = |s: f64| {
+        let a: Vec<f64> = q0.iter().zip(d0).map(|(q, d)| q + s * h * d).collect();
+        let b: Vec<f64> = q1.iter().zip(d1).map(|(q, d)| q + s * h * d).collect();
+        f(&a, &b)
+    };
+    (shifted(1.0) - shifted(-1.0)) / (2.0 * h)
+}
+
+/// The rate of `f` of the boundary states per unit of each rigid velocity (a row in `z`).
+fn rigid_row(model: &Model, q0: &[f64], q1: &[f64], f: impl Fn(&[f64], &[f64]) -> f64) -> Vec<f64> {
+    (0..3 * model.links.len())
+        .map(|k| {
+            let mut z = vec![[0.0; 3]; model.links.len()];
+            z[k / 3][k % 3] = 1.0;
+            let (d0, d1) = boundary_velocities(model, q0, q1, &z);
+            directional_rate(q0, q1, &d0, &d1, &f)
+        })
+        .collect()
+}
+
+/// The rate of the function `f` of the boundary states along the rigid-body part of the
+/// history's velocities, the part an impact acts on (`impacts.rs`): the rigid motion `z` with
+/// the momentum of the whole motion (`M z = p`, in the metric of [`impact_terms`]), projected in
+/// that metric onto the motions with the joint conditions' rates the history has. An impact
+/// that reverses this rate by `Δz` of [`impulsive_change`] changes the kinetic energy by
+/// `−(1 − e²)/2`-like amounts only: `Δzᵀ p + ½ Δzᵀ M Δz = μ ġ (1 − e)/2 ≤ 0`.
+pub(super) fn rigid_part_rate(
+    model: &Model,
+    joints: &JointSet,
+    state: &RunState,
+    part: Part,
+    f: impl Fn(&[f64], &[f64]) -> f64,
+) -> Result<f64, SimError> {
+    let (q0, q1) = state.boundary_states(model.links.len());
+    let (metric, momentum) = impact_terms(model, joints, state, part);
+    let setup = |message: String| SimError::Setup(format!("an impact at t = {:.6} s: {message}", state.t));
+    let n = momentum.len();
+    let m = nalgebra::DMatrix::from_fn(n, n, |r, c| metric[(r, c)]);
+    let fit = m
+        .cholesky()
+        .ok_or_else(|| {
+            setup("the rigid-body mass matrix is not positive definite (a link without mass?)".into())
+        })?
+        .solve(&nalgebra::DVector::from_column_slice(&momentum));
+    let rows: Vec<(Vec<f64>, f64)> = joints
+        .equations()
+        .iter()
+        .filter(|e| is_kinematic(&e.constraint))
+        .map(|e| {
+            let g = |a: &[f64], b: &[f64]| eval_constraint(&e.constraint, a, b);
+            let row = rigid_row(model, &q0, &q1, g);
+            let misfit = row.iter().zip(fit.iter()).map(|(a, z)| a * z).sum::<f64>()
+                - history_rate_of(model, state, part, &g);
+            (row, misfit)
+        })
+        .collect();
+    let z: Vec<f64> = if rows.is_empty() {
+        fit.iter().copied().collect()
+    } else {
+        let a = Mat::from_fn(rows.len(), n, |r, c| rows[r].0[c]);
+        let misfit: Vec<f64> = rows.iter().map(|r| r.1).collect();
+        let correction = least_norm_solution(a.as_ref(), &misfit, metric.as_ref())
+            .map_err(|e| setup(format!("the rigid-body motion's projection: {e}")))?;
+        fit.iter().zip(&correction).map(|(f, c)| f - c).collect()
+    };
+    let z: Vec<RigidVelocity> = z.chunks(3).map(|c| [c[0], c[1], c[2]]).collect();
+    let (d0, d1) = boundary_velocities(model, &q0, &q1, &z);
+    Ok(directional_rate(&q0, &q1, &d0, &d1, &f))
+}
+
+/// The change of every link's rigid velocity in an impact (`impacts.rs`): the one of least
+/// kinetic energy `½ Δzᵀ M Δz` (`M` the links' rigid-body masses in their shapes now and the
+/// bodies' at the joints) that keeps the rate of every joint condition and changes the rate of
+/// each function `f` of `rows` by its value. That is Newton's impulse on the rigid-body motion:
+/// `M Δz = Aᵀ μ`, the impulses `μ` of the joints and of the stops in `rows`. Fails when a row's
+/// change cannot be made (its coordinate is fixed by the joints).
+pub(super) fn impulsive_change(
+    model: &Model,
+    joints: &JointSet,
+    state: &RunState,
+    rows: &[(&BoundaryFn<'_>, f64)],
+) -> Result<Vec<RigidVelocity>, SimError> {
+    let (q0, q1) = state.boundary_states(model.links.len());
+    let mut all = kinematic_rows(model, joints, &q0, &q1, false);
+    all.extend(rows.iter().map(|(f, change)| (rigid_row(model, &q0, &q1, f), *change)));
+    let unknowns = 3 * model.links.len();
+    let a = Mat::from_fn(all.len(), unknowns, |r, c| all[r].0[c]);
+    let b: Vec<f64> = all.iter().map(|r| r.1).collect();
+    let (metric, _) = impact_terms(model, joints, state, Part::Velocity);
+    let setup = |message: String| SimError::Setup(format!("an impact at t = {:.6} s: {message}", state.t));
+    let dz = least_norm_solution(a.as_ref(), &b, metric.as_ref())
+        .map_err(|e| setup(format!("the rigid-body mass matrix as the metric: {e}")))?;
+    let misfit = (0..all.len())
+        .map(|r| (all[r].0.iter().zip(&dz).map(|(a, z)| a * z).sum::<f64>() - b[r]).abs())
+        .fold(0.0f64, f64::max);
+    let b_max = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if misfit > 1e-6 * b_max {
+        return Err(setup(format!(
+            "the joints leave no rigid-body motion that changes the rate of the closing stop (misfit {misfit:.3e} of \
+             {b_max:.3e})"
+        )));
+    }
+    Ok(dz.chunks(3).map(|c| [c[0], c[1], c[2]]).collect())
+}
+
+/// The kinetic energy's metric in `z` and the history's momentum in it (`p` with `pᵀ z` the
+/// work of the velocities on a rigid motion `z`): each link's rigid-body mass matrix from the
+/// points of its history ([`rigid_points`]), and each body's mass and rotary inertia by its
+/// coordinates' rates along the unit motions.
+fn impact_terms(model: &Model, joints: &JointSet, state: &RunState, part: Part) -> (Mat<f64>, Vec<f64>) {
+    let mut blocks = Vec::new();
+    let mut momentum = Vec::new();
+    for (i, s) in state.links.iter().enumerate() {
+        let (mut m, mut p) = (Matrix3::<f64>::zeros(), Vector3::<f64>::zeros());
+        for (k, (g, weights)) in rigid_points(model, s, i).into_iter().enumerate() {
+            let v = [part.of(&s.x)[k], part.of(&s.y)[k], part.of(&s.psi)[k]];
+            for (g, (weight, v)) in g.iter().zip(weights.into_iter().zip(v)) {
+                m += weight * g * g.transpose();
+                p += weight * g * v;
+            }
+        }
+        blocks.push(m);
+        momentum.extend(p.iter().copied());
+    }
+    let mut m = block_diagonal(&blocks);
+    let bodies = &joints.lumped().bodies;
+    if bodies.is_empty() {
+        return (m, momentum);
+    }
+    let n = 3 * model.links.len();
+    let unit = |k: usize| {
+        let mut z = vec![[0.0; 3]; model.links.len()];
+        z[k / 3][k % 3] = 1.0;
+        lumped_rates(model, joints, state, &z)
+    };
+    let rates: Vec<Vec<f64>> = (0..n).map(unit).collect();
+    for b in bodies {
+        let mut add = |coordinate: usize, inertia: f64| {
+            let v = part.of(&state.lumped[coordinate])[0];
+            for r in 0..n {
+                momentum[r] += inertia * rates[r][coordinate] * v;
+                for c in 0..n {
+                    m[(r, c)] += inertia * rates[r][coordinate] * rates[c][coordinate];
+                }
+            }
+        };
+        add(b.x, b.mass);
+        add(b.y, b.mass);
+        if let Some(a) = b.angle {
+            add(a, b.inertia);
+        }
+    }
+    (m, momentum)
+}
+
+/// Link `i`'s rigid-body mass matrix in `z` in its shape now, and per point of its history the
+/// rigid field per unit of `z` (x, y, ψ rows) with the mass and rotary inertia there (Simpson's
+/// weights, the quadrature of the energy audit: a rigid motion's kinetic energy is exact).
+fn rigid_points(model: &Model, s: &super::state::LinkState, i: usize) -> Vec<([Vector3<f64>; 3], [f64; 3])> {
+    let p = &model.links[i].props;
+    let (x0, y0, n) = (s.x.w[0], s.y.w[0], s.x.w.len());
+    (0..n)
+        .map(|k| {
+            let u = k as f64 / (n - 1) as f64;
+            let (fa, fi) = p.section_ratios(u);
+            let w = simpson_weight(k, n) * p.length;
+            let (mass, rot) = (w * p.rho_a * fa, if p.rotary_inertia { w * p.rho_i * fi } else { 0.0 });
+            let g = [
+                Vector3::new(1.0, 0.0, -(s.y.w[k] - y0)),
+                Vector3::new(0.0, 1.0, s.x.w[k] - x0),
+                Vector3::new(0.0, 0.0, 1.0),
+            ];
+            (g, [mass, mass, rot])
+        })
+        .collect()
 }
 
 /// The time derivative of every position and angle condition of the joints as a row in `z`
@@ -153,30 +477,13 @@ fn kinematic_rows(
     q1: &[f64],
     rates: bool,
 ) -> Vec<(Vec<f64>, f64)> {
-    let unit = |k: usize| {
-        let mut z = vec![[0.0; 3]; model.links.len()];
-        z[k / 3][k % 3] = 1.0;
-        boundary_velocities(model, q0, q1, &z)
-    };
-    let basis: Vec<(Vec<f64>, Vec<f64>)> = (0..3 * model.links.len()).map(unit).collect();
-    let h = 1e-7 * (1.0 + q0.iter().chain(q1).fold(0.0f64, |m, v| m.max(v.abs())));
     joints
         .equations()
         .iter()
         .filter(|e| is_kinematic(&e.constraint))
         .map(|e| {
             // The directional derivative of the constraint along each unit motion.
-            let row = basis
-                .iter()
-                .map(|(d0, d1)| {
-                    let shifted = |s: f64| {
-                        let a: Vec<f64> = q0.iter().zip(d0).map(|(q, d)| q + s * h * d).collect();
-                        let b: Vec<f64> = q1.iter().zip(d1).map(|(q, d)| q + s * h * d).collect();
-                        eval_constraint(&e.constraint, &a, &b)
-                    };
-                    (shifted(1.0) - shifted(-1.0)) / (2.0 * h)
-                })
-                .collect();
+            let row = rigid_row(model, q0, q1, |a, b| eval_constraint(&e.constraint, a, b));
             let rate = match e.target.input {
                 Some(i) if rates => e.target.scale * model.inputs[i].initial_rate(),
                 _ => 0.0,
@@ -217,21 +524,9 @@ pub(super) fn constrained_part(
     let mut blocks = Vec::new();
     let mut fit = Vec::new();
     for (i, s) in state.links.iter().enumerate() {
-        let p = &model.links[i].props;
-        let (x0, y0, n) = (s.x.w[0], s.y.w[0], s.x.w.len());
         let (mut m, mut momentum) = (Matrix3::<f64>::zeros(), Vector3::<f64>::zeros());
-        for k in 0..n {
-            let u = k as f64 / (n - 1) as f64;
-            let (fa, fi) = p.section_ratios(u);
-            let w = simpson_weight(k, n) * p.length;
-            let (mass, rot) = (w * p.rho_a * fa, if p.rotary_inertia { w * p.rho_i * fi } else { 0.0 });
-            // The rigid field at the point per unit of (v0x, v0y, ω): x, y, then ψ.
-            let g = [
-                Vector3::new(1.0, 0.0, -(s.y.w[k] - y0)),
-                Vector3::new(0.0, 1.0, s.x.w[k] - x0),
-                Vector3::new(0.0, 0.0, 1.0),
-            ];
-            for (f, (g, weight)) in g.iter().zip([mass, mass, rot]).enumerate() {
+        for (k, (g, weights)) in rigid_points(model, s, i).into_iter().enumerate() {
+            for (f, (g, weight)) in g.iter().zip(weights).enumerate() {
                 m += weight * g * g.transpose();
                 momentum += weight * g * d[3 * i + f][k];
             }

@@ -1,0 +1,321 @@
+//! Stops and contacts in a run: each step is solved with every stop and contact held on the
+//! side it had at the step's start (closed: its coordinate at the limit, its reaction free;
+//! open: its balance), as along a load path, so that every step's problem stays smooth. A
+//! step at whose end one of them is on its other side (an open one past its limit, a closed one
+//! pulling on it) is cut where it switched: the instant is located by regula falsi on the
+//! sub-step's length, on the same switching function as a load path's ([`JointSet::switching`],
+//! continuous across the switch). The step then goes on from there with the new side.
+//!
+//! # The impact law
+//! Where a stop or a contact closes, Newton's law acts on the mechanism's rigid-body motion:
+//! the rate of its coordinate `ġ⁻` turns into `ġ⁺ = −e ġ⁻` (`e` the joint's `restitution`) by
+//! the impulse of least kinetic energy that keeps every joint condition
+//! ([`impulsive_change`]): each link's velocity field changes by a rigid motion. For rigid links
+//! and bodies that is the exact impact of rigid bodies. An elastic link's bending rates are
+//! left as they are: the part of its motion that the impact does not reverse rings on in its
+//! bending modes, which the run resolves (or generalized-α damps). With `e > 0` the contact
+//! opens again at once; with `e = 0`, or an impact too slow to rebound within the step, it
+//! stays closed while its reaction pushes, and opens where that falls to zero. The kinetic
+//! energy the impact takes is counted in the balance (`energy.impacts`).
+
+use super::simulation::Simulation;
+use super::solver::{stiffness_exponent, too_stiff_for};
+use super::velocities::{
+    BoundaryFn, Part, add_velocities, history_rate, hold_elastic_ends, impulsive_change, rigid_part_rate,
+};
+use crate::error::SimError;
+use crate::integrator::Scheme;
+use crate::joints::{JointSet, Side, Stop, Unilateral, eval_constraint};
+use crate::observe::Configuration;
+use crate::results::ContactEvent;
+
+/// Switches within one step after which an impact no longer rebounds: a contact that bounces
+/// ever faster (a ball coming to rest, `e > 0`) rests instead of being located without end.
+const BOUNCES_PER_STEP: usize = 8;
+
+/// Switches within one step after which the step fails with the reason.
+const SWITCHES_PER_STEP: usize = 64;
+
+/// Regula falsi stops where the switching function is within this fraction of its change
+/// over the step, or the bracket within this fraction of the step.
+const LOCATE_TOL: f64 = 1e-11;
+
+impl Simulation {
+    /// The sides of the stops and contacts at the start: at a limit (to rounding) closed, else
+    /// open. One closed with nothing pressing it opens at the first step's start.
+    pub(super) fn initial_sides(&mut self) {
+        let model = &self.problem.model;
+        let (q0, q1) = self.state.boundary_states(model.links.len());
+        let joints = &self.problem.joints;
+        self.state.sides = joints
+            .unilaterals(&q0, &q1)
+            .iter()
+            .map(|u| {
+                let stop =
+                    joints.equations()[u.equation].stop.as_ref().expect("a run's unilaterals are stops");
+                let near =
+                    |limit: f64| limit.is_finite() && (u.g - limit).abs() <= 1e-9 * limit.abs().max(1.0);
+                if near(stop.lower) {
+                    Side::Lower
+                } else if near(stop.upper) {
+                    Side::Upper
+                } else {
+                    Side::Open
+                }
+            })
+            .collect();
+    }
+
+    /// Holds the stops and contacts on the state's sides.
+    pub(super) fn hold_sides(&mut self) {
+        let held: Vec<Option<Side>> = self.state.sides.iter().copied().map(Some).collect();
+        self.problem.joints.hold_stops(&held);
+    }
+
+    /// The stops and contacts at the state, read with the joint equations of the step that
+    /// reached it (their reactions are that step's).
+    fn unilaterals_now(&self) -> Vec<Unilateral> {
+        let (q0, q1) = self.state.boundary_states(self.problem.model.links.len());
+        self.problem.joints.unilaterals(&q0, &q1)
+    }
+
+    /// A step of `h` through the switches of its stops and contacts (module docs); on failure
+    /// the state is as before it.
+    pub(super) fn step_through_contacts(&mut self, h: f64, scheme: Scheme) -> Result<(), SimError> {
+        let (before_step, events) = (self.state.clone(), self.stepper.stats.contact_events.len());
+        let result = self.switching_substeps(h, scheme);
+        if result.is_err() {
+            self.state = before_step;
+            self.stepper.stats.contact_events.truncate(events);
+        }
+        result
+    }
+
+    fn switching_substeps(&mut self, h: f64, scheme: Scheme) -> Result<(), SimError> {
+        let (t_end, dt) = (self.state.t + h, self.problem.dt);
+        let shortest = self.shortest_substep(scheme);
+        let (mut switches, mut just) = (0, None);
+        loop {
+            let left = t_end - self.state.t;
+            if left <= LOCATE_TOL * dt {
+                return Ok(());
+            }
+            self.hold_sides();
+            let start = self.state.clone();
+            let before = self.unilaterals_now();
+            self.stepper.take_step(&mut self.problem, &mut self.state, left, scheme)?;
+            let after = self.unilaterals_now();
+            let Some((i, to, f0, f1)) = self.first_switch(&before, &after, just) else { return Ok(()) };
+            let from = self.state.sides[i];
+            let floor = (shortest / left).min(1.0);
+            let theta = self.locate(&start, left, scheme, i, (from, to), (f0, f1), floor)?;
+            switches += 1;
+            if switches > SWITCHES_PER_STEP {
+                return Err(SimError::Setup(format!(
+                    "{} switched {switches} times in the step to t = {t_end:.6} s: it neither rests nor \
+                     leaves (a stop or contact chattering); a smaller dt, or a restitution of 0, may settle it",
+                    self.joint_name(i)
+                )));
+            }
+            if theta == 0.0 {
+                self.state = start;
+            }
+            self.switch(i, from, to, switches > BOUNCES_PER_STEP)?;
+            just = Some(i);
+            self.restart_after_substeps();
+        }
+    }
+
+    /// The shortest sub-step that the grid in force resolves (a sub-step stiffens the u-ODE as
+    /// `λ ∝ h^{-1/2}`): halved from `dt` while its stiffness is within the grid's limits, down to
+    /// `LOCATE_TOL dt` (rigid links have no u-ODE to stiffen).
+    fn shortest_substep(&self, scheme: Scheme) -> f64 {
+        let (model, dt) = (&self.problem.model, self.problem.dt);
+        let n = self.state.grid.subintervals();
+        let mut h = dt;
+        let resolves =
+            |h: f64| !too_stiff_for(stiffness_exponent(model, scheme.ca(h)), n, model.analysis.step);
+        while h > LOCATE_TOL * dt && resolves(0.5 * h) {
+            h *= 0.5;
+        }
+        h
+    }
+
+    /// The stop or contact that switches first on the step from `before` to `after` (by the
+    /// linear guess between its switching function's values there), with the side it goes to
+    /// and those values. The one `just` switched at the step's start has a switching function
+    /// there of the side it left (its reaction is unknown until a step on its new side): it is
+    /// taken as just inside the new side.
+    fn first_switch(
+        &self,
+        before: &[Unilateral],
+        after: &[Unilateral],
+        just: Option<usize>,
+    ) -> Option<(usize, Side, f64, f64)> {
+        let joints = &self.problem.joints;
+        let mut first: Option<(usize, Side, f64, f64)> = None;
+        let mut earliest = f64::INFINITY;
+        for (i, (a, b)) in before.iter().zip(after).enumerate() {
+            let held = self.state.sides[i];
+            let to = joints.side_of(b, held, 0.0);
+            if to == held {
+                continue;
+            }
+            let f1 = switching(joints, b, held, to);
+            let f0 = match switching(joints, a, held, to) {
+                f if just == Some(i) && f <= 0.0 => f64::MIN_POSITIVE,
+                f => f,
+            };
+            let fraction = if f0 <= 0.0 { 0.0 } else { f0 / (f0 - f1) };
+            if fraction < earliest {
+                earliest = fraction;
+                first = Some((i, to, f0, f1));
+            }
+        }
+        first
+    }
+
+    /// The fraction `θ` of the step `left` from `start` where unilateral `i` switches `from` →
+    /// `to`, by regula falsi (Illinois) on its switching function, `f` the values at the step's
+    /// two ends; the state is left at the sub-step `θ left`. Sub-steps are at least `floor` of
+    /// the step: a switch before that is placed at the start (`θ = 0`, the state left as it was
+    /// at the end).
+    #[allow(clippy::too_many_arguments)]
+    fn locate(
+        &mut self,
+        start: &super::state::RunState,
+        left: f64,
+        scheme: Scheme,
+        i: usize,
+        (from, to): (Side, Side),
+        (f0, f1): (f64, f64),
+        floor: f64,
+    ) -> Result<f64, SimError> {
+        if f0 <= 0.0 || floor >= 1.0 {
+            return Ok(0.0);
+        }
+        let dt = self.problem.dt;
+        let tol = LOCATE_TOL * (f0 - f1).abs();
+        let (mut a, mut fa, mut b, mut fb) = (0.0, f0, 1.0, f1);
+        let mut kept_side: i8 = 0;
+        for _ in 0..60 {
+            let guess = (a * fb - b * fa) / (fb - fa);
+            let theta = if guess.is_finite() && guess > a && guess < b { guess } else { 0.5 * (a + b) };
+            let theta = theta.max(floor);
+            if theta >= b {
+                // The switch lies within the shortest sub-step from the start.
+                return Ok(0.0);
+            }
+            self.state = start.clone();
+            self.hold_sides();
+            self.stepper.take_step(&mut self.problem, &mut self.state, theta * left, scheme)?;
+            let u = self.unilaterals_now()[i];
+            let f = switching(&self.problem.joints, &u, from, to);
+            if f.abs() <= tol || (b - a) * left <= LOCATE_TOL * dt {
+                return Ok(theta);
+            }
+            if f > 0.0 {
+                (a, fa) = (theta, f);
+                if kept_side == 1 {
+                    fb *= 0.5;
+                }
+                kept_side = 1;
+            } else {
+                (b, fb) = (theta, f);
+                if kept_side == -1 {
+                    fa *= 0.5;
+                }
+                kept_side = -1;
+            }
+        }
+        Ok(a.max(floor))
+    }
+
+    /// Puts unilateral `i` on its side after switching `from` → `to` at the state: a stop or
+    /// contact that opens is open; one that closes takes the impact (module docs), without a
+    /// rebound when `resting`.
+    fn switch(&mut self, i: usize, from: Side, to: Side, resting: bool) -> Result<(), SimError> {
+        let model = &self.problem.model;
+        let k = self.unilaterals_now()[i].equation;
+        let stop = self.problem.joints.equations()[k].stop.clone().expect("a run's unilaterals are stops");
+        let gap = |q0: &[f64], q1: &[f64]| eval_constraint(&stop.gap, q0, q1);
+        let rate_before = history_rate(model, &self.state, gap);
+        let mut event = ContactEvent {
+            t: self.state.t,
+            joint: self.joint_name(i),
+            kind: "release".into(),
+            rate_before,
+            rate_after: rate_before,
+            loss: 0.0,
+        };
+        if from != Side::Open {
+            self.state.sides[i] = Side::Open;
+            self.stepper.stats.contact_events.push(event);
+            return Ok(());
+        }
+        // Closing: the rate towards the limit (the lower one's coordinate falls) of the whole
+        // motion and of its rigid-body part, which the impact reverses.
+        let sign = if to == Side::Upper { 1.0 } else { -1.0 };
+        let rigid = rigid_part_rate(model, &self.problem.joints, &self.state, Part::Velocity, gap)?;
+        let e = if resting { 0.0 } else { stop.restitution };
+        let joints = &self.problem.joints;
+        let kinetic = self.state.energy_now(model).kinetic;
+        if sign * rigid > 0.0 {
+            // The other closed stops and contacts keep their rates, as the joints do.
+            let others: Vec<Stop> = self
+                .unilaterals_now()
+                .iter()
+                .enumerate()
+                .filter(|&(j, _)| j != i && self.state.sides[j] != Side::Open)
+                .map(|(_, u)| joints.equations()[u.equation].stop.clone().expect("a stop"))
+                .collect();
+            let other_gaps: Vec<_> = others
+                .iter()
+                .map(|o| move |q0: &[f64], q1: &[f64]| eval_constraint(&o.gap, q0, q1))
+                .collect();
+            let mut rows: Vec<(&BoundaryFn<'_>, f64)> = vec![(&gap, -(1.0 + e) * rigid)];
+            rows.extend(other_gaps.iter().map(|f| (f as &BoundaryFn<'_>, 0.0)));
+            let dz = impulsive_change(model, joints, &self.state, &rows)?;
+            add_velocities(model, joints, &mut self.state, &dz, Part::Velocity);
+        }
+        // It leaves the limit again where it rebounds; otherwise it rests on it, elastic ends
+        // held there in the history too.
+        let rebounds = sign * history_rate(model, &self.state, gap) < 0.0;
+        if !rebounds {
+            // At rest there, a rigid mechanism's acceleration towards the limit goes too (what
+            // the integrator's history keeps of the motion before would press on it). An
+            // elastic link's accelerations are its bending's: measured, changing them by a rigid
+            // motion rings the link harder than leaving them.
+            let rigid_only = model.links.iter().all(|l| l.props.rigid);
+            for part in [Part::AccelerationLike, Part::Acceleration].into_iter().filter(|_| rigid_only) {
+                let joints = &self.problem.joints;
+                let towards = rigid_part_rate(model, joints, &self.state, part, gap)?;
+                let dz = impulsive_change(model, joints, &self.state, &[(&gap, -towards)])?;
+                add_velocities(model, joints, &mut self.state, &dz, part);
+            }
+            hold_elastic_ends(model, &mut self.state, gap);
+        }
+        let rate_after = history_rate(model, &self.state, gap);
+        let loss = kinetic - self.state.energy_now(model).kinetic;
+        self.state.impacts += loss;
+        self.state.sides[i] = if rebounds { Side::Open } else { to };
+        event.kind = if rebounds { "impact" } else { "rest" }.into();
+        (event.rate_after, event.loss) = (rate_after, loss);
+        self.stepper.stats.contact_events.push(event);
+        Ok(())
+    }
+
+    /// The name of the joint of unilateral `i`.
+    fn joint_name(&self, i: usize) -> String {
+        let k = self.unilaterals_now()[i].equation;
+        self.problem.model.joints[self.problem.joints.equations()[k].joint].name.clone()
+    }
+}
+
+/// Unilateral `u`'s switching function from side `from` to `to` ([`JointSet::switching`]),
+/// signed to be positive on `from`: a stop's is positive where it is open, negative where it
+/// rests.
+fn switching(joints: &JointSet, u: &Unilateral, from: Side, to: Side) -> f64 {
+    let f = joints.switching(u, 0.0, from, to);
+    if from == Side::Open { f } else { -f }
+}
