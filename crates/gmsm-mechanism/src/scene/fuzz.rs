@@ -206,6 +206,7 @@ fn fuzz(part: u64) {
         ("held", HELD),
         ("floating", FLOATING),
         ("stops", STOPS),
+        ("impacts", IMPACTS),
         ("tolerance", tolerance.as_str()),
         ("extrapolated", extrapolated.as_str()),
         ("extrapolated_to_tolerance", extrapolated_to.as_str()),
@@ -276,6 +277,61 @@ fn fuzzed_scenes_never_panic_part_3() {
 /// obstacles: a finger pressed onto its hub's stop, a tip link turned onto its pin's stop, a
 /// post pushed into its slider's end stop and its top against a wall (and a peg no end
 /// touches, for the mutations to point one at).
+/// A run with a stop that strikes and a contact (its `restitution`).
+const IMPACTS: &str = r#"
+[scene]
+name = "impacts"
+[analysis]
+t_end = 0.5
+dt = 0.002
+gravity = [0.0, -9.81]
+[materials.steel]
+E = 200e9
+rho = 7850.0
+[sections.strip]
+rectangle = { b = 0.02, t = 0.004 }
+[[links]]
+name = "bar"
+length = 0.5
+start = [0.0, 0.0]
+rigid = true
+mass = 2.0
+inertia = 0.1
+[[links]]
+name = "arm"
+length = 0.5
+material = "steel"
+section = "strip"
+start = [1.0, 0.0]
+[[joints]]
+name = "pivot"
+kind = "ground"
+ends = ["bar.start"]
+rotation = "free"
+stops = [-1.5707963267948966, 1.0]
+restitution = 0.5
+[[joints]]
+name = "tip"
+kind = "free"
+ends = ["bar.end"]
+[[joints]]
+name = "hinge"
+kind = "ground"
+ends = ["arm.start"]
+rotation = "free"
+[[joints]]
+name = "arm_tip"
+kind = "free"
+ends = ["arm.end"]
+touches = "floor"
+restitution = 1.0
+[[obstacles]]
+name = "floor"
+kind = "line"
+point = [1.0, -0.3]
+normal = [0.0, 1.0]
+"#;
+
 const STOPS: &str = r#"
 [scene]
 name = "stops"
