@@ -243,3 +243,33 @@ fn a_run_with_impacts_resumed_from_a_checkpoint_records_the_uninterrupted_rows_a
     }
     assert_eq!(rest.stats.contact_events, whole.stats.contact_events);
 }
+
+#[test]
+fn an_elastic_strip_bouncing_on_a_floor_loses_energy_at_every_impact_and_the_balance_counts_it() {
+    let r = run(&strip_over_floor(0.5));
+    let ev = events(&r);
+    let impacts: Vec<&ContactEvent> = ev.iter().filter(|x| x.kind == "impact").collect();
+    let in_play = common::col(&r, "energy.kinetic").iter().fold(0.0f64, |a, b| a.max(*b));
+    let (total, lost) = (common::col(&r, "energy.total"), common::col(&r, "energy.impacts"));
+    let balance = total.iter().zip(&lost).map(|(t, l)| (t + l - total[0]).abs()).fold(0.0, f64::max);
+    let lowest = common::col(&r, "tip.y").iter().fold(0.0f64, |a, b| a.min(*b));
+    eprintln!(
+        "{} events, {} impacts; first rebound {:.5} of the strike; lost {:.5} of {in_play:.5} J; balance {:.1e}; lowest tip {lowest:.9} m",
+        ev.len(),
+        impacts.len(),
+        -impacts[0].rate_after / impacts[0].rate_before,
+        lost.last().unwrap(),
+        balance / in_play
+    );
+    // Bouncing lower each time (each strike's rigid part reversed at half its speed) until the
+    // strip's ringing and its weight settle it on the floor.
+    assert!(impacts.len() >= 5, "{ev:?}");
+    assert!(impacts[..5].windows(2).all(|w| w[1].rate_before.abs() < 0.6 * w[0].rate_before.abs()), "{ev:?}");
+    assert!(ev.iter().all(|x| x.loss >= -1e-9 * in_play), "an impact gained energy: {ev:?}");
+    let sum: f64 = ev.iter().map(|x| x.loss).sum();
+    assert!((lost.last().unwrap() - sum).abs() <= 1e-12 * in_play);
+    assert!(balance <= 1e-3 * in_play, "the balance with the impacts' losses drifts {balance} J");
+    // A strike located within the shortest sub-step the strip's grid resolves (dt/4 here) from
+    // its step's end is placed at the end, the tip that much into the floor: 0.1 mm at 0.6 m/s.
+    assert!(lowest >= -0.3 - 1.5e-4, "the tip went {} m into the floor", -0.3 - lowest);
+}

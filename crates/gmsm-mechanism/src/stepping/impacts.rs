@@ -19,7 +19,7 @@
 //! energy the impact takes is counted in the balance (`energy.impacts`).
 
 use super::simulation::Simulation;
-use super::solver::{stiffness_exponent, too_stiff_for};
+use super::solver::{auto_subintervals_for, stiffness_exponent};
 use super::velocities::{
     BoundaryFn, Part, add_velocities, history_rate, hold_elastic_ends, impulsive_change, rigid_part_rate,
 };
@@ -95,6 +95,8 @@ impl Simulation {
         let (t_end, dt) = (self.state.t + h, self.problem.dt);
         let shortest = self.shortest_substep(scheme);
         let (mut switches, mut just) = (0, None);
+        // The unilateral that switched at the instant now and how often; one held over a sub-step.
+        let (mut instant, mut ignore): (Option<(usize, usize)>, Option<usize>) = (None, None);
         loop {
             let left = t_end - self.state.t;
             if left <= LOCATE_TOL * dt {
@@ -105,10 +107,15 @@ impl Simulation {
             let before = self.unilaterals_now();
             self.stepper.take_step(&mut self.problem, &mut self.state, left, scheme)?;
             let after = self.unilaterals_now();
-            let Some((i, to, f0, f1)) = self.first_switch(&before, &after, just) else { return Ok(()) };
+            let found = self.first_switch(&before, &after, just, ignore.take());
+            let Some((i, to, f0, f1)) = found else { return Ok(()) };
+            let end = self.state.clone();
             let from = self.state.sides[i];
             let floor = (shortest / left).min(1.0);
             let theta = self.locate(&start, left, scheme, i, (from, to), (f0, f1), floor)?;
+            if theta == 1.0 {
+                self.state = end;
+            }
             switches += 1;
             if switches > SWITCHES_PER_STEP {
                 return Err(SimError::Setup(format!(
@@ -119,6 +126,21 @@ impl Simulation {
             }
             if theta == 0.0 {
                 self.state = start;
+                let repeats = match instant {
+                    Some((j, n)) if j == i => n + 1,
+                    _ => 1,
+                };
+                instant = Some((i, repeats));
+                if repeats >= 3 && from != Side::Open {
+                    // It would leave the limit at the instant it came to rest there, and come
+                    // back at once: an elastic end that the held end pulls on while free it
+                    // moves in. Held over the next sub-step, its reaction settles.
+                    ignore = Some(i);
+                    instant = None;
+                    continue;
+                }
+            } else {
+                instant = None;
             }
             self.switch(i, from, to, switches > BOUNCES_PER_STEP)?;
             just = Some(i);
@@ -127,14 +149,16 @@ impl Simulation {
     }
 
     /// The shortest sub-step that the grid in force resolves (a sub-step stiffens the u-ODE as
-    /// `λ ∝ h^{-1/2}`): halved from `dt` while its stiffness is within the grid's limits, down to
-    /// `LOCATE_TOL dt` (rigid links have no u-ODE to stiffen).
+    /// `λ ∝ h^{-1/2}`): halved from `dt` while the automatic `N` for it is within twice the grid's,
+    /// down to `LOCATE_TOL dt` (rigid links have no u-ODE to stiffen).
     fn shortest_substep(&self, scheme: Scheme) -> f64 {
         let (model, dt) = (&self.problem.model, self.problem.dt);
         let n = self.state.grid.subintervals();
         let mut h = dt;
-        let resolves =
-            |h: f64| !too_stiff_for(stiffness_exponent(model, scheme.ca(h)), n, model.analysis.step);
+        let resolves = |h: f64| {
+            let lambda = stiffness_exponent(model, scheme.ca(h));
+            lambda == 0.0 || auto_subintervals_for(lambda) <= 2 * n
+        };
         while h > LOCATE_TOL * dt && resolves(0.5 * h) {
             h *= 0.5;
         }
@@ -143,7 +167,7 @@ impl Simulation {
 
     /// The stop or contact that switches first on the step from `before` to `after` (by the
     /// linear guess between its switching function's values there), with the side it goes to
-    /// and those values. The one `just` switched at the step's start has a switching function
+    /// and those values, `ignore` left out. The one `just` switched at the step's start has a switching function
     /// there of the side it left (its reaction is unknown until a step on its new side): it is
     /// taken as just inside the new side.
     fn first_switch(
@@ -151,6 +175,7 @@ impl Simulation {
         before: &[Unilateral],
         after: &[Unilateral],
         just: Option<usize>,
+        ignore: Option<usize>,
     ) -> Option<(usize, Side, f64, f64)> {
         let joints = &self.problem.joints;
         let mut first: Option<(usize, Side, f64, f64)> = None;
@@ -158,7 +183,7 @@ impl Simulation {
         for (i, (a, b)) in before.iter().zip(after).enumerate() {
             let held = self.state.sides[i];
             let to = joints.side_of(b, held, 0.0);
-            if to == held {
+            if to == held || ignore == Some(i) {
                 continue;
             }
             let f1 = switching(joints, b, held, to);
@@ -177,9 +202,10 @@ impl Simulation {
 
     /// The fraction `θ` of the step `left` from `start` where unilateral `i` switches `from` →
     /// `to`, by regula falsi (Illinois) on its switching function, `f` the values at the step's
-    /// two ends; the state is left at the sub-step `θ left`. Sub-steps are at least `floor` of
-    /// the step: a switch before that is placed at the start (`θ = 0`, the state left as it was
-    /// at the end).
+    /// two ends; the state is left at the sub-step `θ left`. Sub-steps, and what is left of
+    /// the step after them, are at least `floor` of the step: a switch before that is placed at
+    /// the start (`θ = 0`), one after `1 − floor` at the end (`θ = 1`); the caller puts the
+    /// state back at either.
     #[allow(clippy::too_many_arguments)]
     fn locate(
         &mut self,
@@ -191,24 +217,32 @@ impl Simulation {
         (f0, f1): (f64, f64),
         floor: f64,
     ) -> Result<f64, SimError> {
-        if f0 <= 0.0 || floor >= 1.0 {
+        if f0 <= 0.0 || floor >= 0.5 {
             return Ok(0.0);
         }
         let dt = self.problem.dt;
         let tol = LOCATE_TOL * (f0 - f1).abs();
         let (mut a, mut fa, mut b, mut fb) = (0.0, f0, 1.0, f1);
         let mut kept_side: i8 = 0;
+        let mut theta_last = 0.0;
         for _ in 0..60 {
             let guess = (a * fb - b * fa) / (fb - fa);
             let theta = if guess.is_finite() && guess > a && guess < b { guess } else { 0.5 * (a + b) };
-            let theta = theta.max(floor);
+            let theta = theta.clamp(floor, 1.0 - floor);
             if theta >= b {
                 // The switch lies within the shortest sub-step from the start.
                 return Ok(0.0);
             }
+            if theta <= a {
+                // Or from the end: it switches at the end, late by less than the shortest
+                // sub-step (a contact closing there is that much inside its obstacle: drawing it
+                // onto the limit from an earlier instant would do work on the mechanism).
+                return Ok(1.0);
+            }
             self.state = start.clone();
             self.hold_sides();
             self.stepper.take_step(&mut self.problem, &mut self.state, theta * left, scheme)?;
+            theta_last = theta;
             let u = self.unilaterals_now()[i];
             let f = switching(&self.problem.joints, &u, from, to);
             if f.abs() <= tol || (b - a) * left <= LOCATE_TOL * dt {
@@ -228,7 +262,7 @@ impl Simulation {
                 kept_side = -1;
             }
         }
-        Ok(a.max(floor))
+        Ok(theta_last)
     }
 
     /// Puts unilateral `i` on its side after switching `from` → `to` at the state: a stop or
@@ -260,7 +294,8 @@ impl Simulation {
         let e = if resting { 0.0 } else { stop.restitution };
         let joints = &self.problem.joints;
         let kinetic = self.state.energy_now(model).kinetic;
-        if sign * rigid > 0.0 {
+        let strikes = sign * rigid > 0.0;
+        if strikes {
             // The other closed stops and contacts keep their rates, as the joints do.
             let others: Vec<Stop> = self
                 .unilaterals_now()
@@ -280,7 +315,7 @@ impl Simulation {
         }
         // It leaves the limit again where it rebounds; otherwise it rests on it, elastic ends
         // held there in the history too.
-        let rebounds = sign * history_rate(model, &self.state, gap) < 0.0;
+        let rebounds = strikes && e > 0.0 && sign * history_rate(model, &self.state, gap) < 0.0;
         if !rebounds {
             // At rest there, a rigid mechanism's acceleration towards the limit goes too (what
             // the integrator's history keeps of the motion before would press on it). An
