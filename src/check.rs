@@ -108,6 +108,13 @@ pub fn report(model: &Model) -> String {
             };
             let _ = writeln!(out, "             touches obstacle {} ({kind})", o.name);
         }
+        if model.analysis.dynamic && (joint.stops.is_some() || joint.touches.is_some()) {
+            let _ = writeln!(
+                out,
+                "             impacts: restitution {} (the rigid-body rate towards the limit reversed times it)",
+                joint.restitution
+            );
+        }
     }
     obstacles(out, model);
     springs_and_velocities(out, model);

@@ -273,3 +273,30 @@ fn an_elastic_strip_bouncing_on_a_floor_loses_energy_at_every_impact_and_the_bal
     // its step's end is placed at the end, the tip that much into the floor: 0.1 mm at 0.6 m/s.
     assert!(lowest >= -0.3 - 1.5e-4, "the tip went {} m into the floor", -0.3 - lowest);
 }
+
+#[test]
+fn the_shipped_pendulum_strikes_the_wall_where_and_as_fast_as_its_free_tip_reaches_it() {
+    let text = gmsm_mechanism::builtin::text("pendulum_wall").unwrap();
+    let r = run(text);
+    let free = run(&text.replace("touches = \"wall\"\nrestitution = 0.5\n", ""));
+    // Where the free pendulum's tip passes x = 0.25 m (linear between its rows), and its speed
+    // there (the rows' difference).
+    let (t, x) = (common::col(&free, "t"), common::col(&free, "tip.x"));
+    let k = (1..t.len()).find(|&k| x[k] >= 0.25).expect("the free tip passes the wall's line");
+    let crossing = t[k - 1] + (t[k] - t[k - 1]) * (0.25 - x[k - 1]) / (x[k] - x[k - 1]);
+    let speed = (x[k] - x[k - 1]) / (t[k] - t[k - 1]);
+    let ev = events(&r);
+    let first = &ev[0];
+    eprintln!(
+        "{} events; first strike at {:.7} s, {:.5} m/s; the free tip at the wall at {crossing:.7} s, {speed:.5} m/s; lost {:.4} J",
+        ev.len(),
+        first.t,
+        -first.rate_before,
+        common::col(&r, "energy.impacts").last().unwrap()
+    );
+    assert_eq!(first.kind, "impact");
+    assert!((first.t - crossing).abs() <= 1e-5, "{} against {crossing}", first.t);
+    assert!((-first.rate_before - speed).abs() <= 2e-3 * speed, "{} against {speed}", -first.rate_before);
+    let x = common::col(&r, "tip.x");
+    assert!(x.iter().all(|&x| x <= 0.25 + 1e-4), "the tip went into the wall");
+}

@@ -24,6 +24,7 @@ pub const SCENES: &[(&str, &str)] = &[
     ("hub_strip_move", include_str!("../../../scenes/hub_strip_move.toml")),
     ("finger_stop", include_str!("../../../scenes/finger_stop.toml")),
     ("gripper_grasp", include_str!("../../../scenes/gripper_grasp.toml")),
+    ("pendulum_wall", include_str!("../../../scenes/pendulum_wall.toml")),
 ];
 
 /// The TOML text of a shipped scene.

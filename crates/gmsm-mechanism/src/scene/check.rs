@@ -53,9 +53,13 @@ impl Validator<'_> {
         self.text.get(..at).map_or(0, |s| s.matches('\n').count()) + 1
     }
 
+    /// Positive, finite and normal: a subnormal value (below 2.2e-308, a section's area of
+    /// 1e-308 m²) has lost its digits, and what is divided by it overflows (a stress of inf).
     pub(super) fn positive(&self, table: &str, field: &str, v: f64) -> Result<f64, SceneError> {
-        if v.is_finite() && v > 0.0 {
+        if v.is_normal() && v > 0.0 {
             Ok(v)
+        } else if v > 0.0 && v.is_finite() {
+            Err(self.err(table, field, format!("must be at least {:e}, got {v:e}", f64::MIN_POSITIVE)))
         } else {
             Err(self.err(table, field, format!("must be positive and finite, got {v}")))
         }

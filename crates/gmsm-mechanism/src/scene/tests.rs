@@ -72,7 +72,13 @@ fn non_positive_or_non_finite_properties_name_table_and_field() {
         // Each number fine, their products out of range (found by the fuzzer: A = 1e308 made
         // every energy NaN).
         ("A = 7.225e-5", "A = 1e308", vec!["links[0] \"crank\"", "E·A = inf", "out of floating-point range"]),
-        ("I = 4.350e-10", "I = 1e-320", vec!["links[0] \"crank\"", "E·I", "out of floating-point range"]),
+        (
+            "I = 4.350e-10",
+            "I = 1e300",
+            vec!["links[0] \"crank\"", "E·I = inf", "out of floating-point range"],
+        ),
+        // A subnormal value has lost its digits (found by the fuzzer: A = 1e-308 made a stress inf).
+        ("I = 4.350e-10", "I = 1e-320", vec!["sections.bar", "I", "must be at least"]),
     ] {
         let text = slider_crank().replace(from, to);
         assert_ne!(text, slider_crank(), "replacement {from} did not apply");
