@@ -104,3 +104,10 @@ fn a_space_error_larger_than_the_time_error_gets_a_note() {
     assert!(notes(Some(suggested)).is_empty() && notes(None).is_empty());
     assert!(notes_marched(Some(0.005), SpaceMarch::shifted()).is_empty());
 }
+
+#[test]
+fn a_pendulum_striking_a_wall_estimates_its_error_across_the_impacts_within_a_factor_3() {
+    // Each impact located in the run and in each companion: the error of the instant, times the
+    // jump of the tip's speed, is the error there.
+    check("pendulum_wall", "tip.x", 1.5, 4);
+}
