@@ -300,3 +300,40 @@ fn the_shipped_pendulum_strikes_the_wall_where_and_as_fast_as_its_free_tip_reach
     let x = common::col(&r, "tip.x");
     assert!(x.iter().all(|&x| x <= 0.25 + 1e-4), "the tip went into the wall");
 }
+
+#[test]
+fn the_papers_slider_crank_with_an_end_stop_strikes_it_rebounds_at_half_and_never_passes_it() {
+    // The slider of Lan, Lee and Liou's first example, its guide stopped 5 cm behind where it
+    // starts; the crank's sine torque drives it back into the stop.
+    let text = gmsm_mechanism::builtin::text("slider_crank").unwrap().replace(
+        "ends = [\"rod.start\"]\naxis = [1.0, 0.0]\n",
+        "ends = [\"rod.start\"]\naxis = [1.0, 0.0]\nstops = [-0.05, 1.0]\nrestitution = 0.5\n",
+    );
+    assert_ne!(text, gmsm_mechanism::builtin::text("slider_crank").unwrap());
+    let r = run(&text);
+    let ev = events(&r);
+    let x = common::col(&r, "slider.x");
+    let (total, lost) = (common::col(&r, "energy.total"), common::col(&r, "energy.impacts"));
+    let in_play = common::col(&r, "energy.kinetic").iter().fold(0.0f64, |a, b| a.max(*b));
+    let balance = total.iter().zip(&lost).map(|(t, l)| (t + l - total[0]).abs()).fold(0.0, f64::max);
+    let lowest = x.iter().fold(f64::INFINITY, |a, b| a.min(*b));
+    eprintln!(
+        "{} impacts, the first at {:.6} s at {:.5} m/s; lost {:.4e} J; balance {:.1e} of {in_play:.4e} J; lowest x {:.9} m from {:.9}",
+        ev.len(),
+        ev[0].t,
+        -ev[0].rate_before,
+        lost.last().unwrap(),
+        balance / in_play,
+        lowest,
+        x[0]
+    );
+    assert!(!ev.is_empty() && ev.iter().all(|e| e.kind == "impact" && e.joint == "J3"), "{ev:?}");
+    // The slider block is massless: the rigid-body part the impact reverses is the links'.
+    assert!(
+        (ev[0].rate_after + 0.5 * ev[0].rate_before).abs() <= 0.02 * ev[0].rate_before.abs(),
+        "{:?}",
+        ev[0]
+    );
+    assert!(lowest >= x[0] - 0.05 - 1e-9, "the slider passed its stop by {} m", x[0] - 0.05 - lowest);
+    assert!(balance <= 1e-3 * in_play, "the balance with the impacts' losses drifts {balance} J");
+}
