@@ -6,7 +6,7 @@ use crate::common;
 
 use std::f64::consts::PI;
 
-use gmsm_mechanism::results::{ContactEvent, RunResult};
+use gmsm_mechanism::results::{ContactEvent, ContactEventKind, RunResult};
 use gmsm_mechanism::scene::from_toml;
 use gmsm_mechanism::stepping::{Checkpoint, Simulation};
 
@@ -83,7 +83,7 @@ fn a_rigid_pendulum_strikes_its_stop_and_rebounds_with_the_restitution_at_the_cl
         let r = run(&pendulum(-PI / 2.0, e, dt, 1.3));
         let ev = events(&r);
         assert_eq!(ev.len(), 2, "{ev:?}");
-        assert!(ev.iter().all(|x| x.kind == "impact" && x.joint == "pivot"), "{ev:?}");
+        assert!(ev.iter().all(|x| x.kind == ContactEventKind::Impact && x.joint == "pivot"), "{ev:?}");
         let (first, second) = (&ev[0], &ev[1]);
         // Newton's law at each impact, on the bar's rigid motion: the history's point velocities
         // (each integrated on its own) are a rigid motion to O(dt²).
@@ -136,7 +136,7 @@ fn a_pendulum_without_restitution_comes_to_rest_on_its_stop_which_then_carries_i
     let r = run(&pendulum(-PI / 6.0, 0.0, 1e-3, 0.5));
     let ev = events(&r);
     assert_eq!(ev.len(), 1, "{ev:?}");
-    assert_eq!(ev[0].kind, "rest");
+    assert_eq!(ev[0].kind, ContactEventKind::Rest);
     assert!(ev[0].rate_after.abs() <= 1e-5 * ev[0].rate_before.abs(), "{:?}", ev[0]);
     let (t, psi, moment) = (common::col(&r, "t"), common::col(&r, "root.psi"), common::col(&r, "pivot.M"));
     let weight = m * g * l / 2.0 * (PI / 6.0).cos();
@@ -218,7 +218,7 @@ fn an_elastic_strip_striking_a_floor_with_full_restitution_keeps_its_energy_and_
         ev[0].rate_after,
         drift / in_play
     );
-    assert!(ev.iter().all(|x| x.kind == "impact"), "{ev:?}");
+    assert!(ev.iter().all(|x| x.kind == ContactEventKind::Impact), "{ev:?}");
     assert!(lost <= 1e-8 * in_play, "an impact with e = 1 took {lost} J");
     assert!(drift <= 1e-4 * in_play, "the energy drifted {drift} J");
     assert!(lowest >= -0.3 - 1e-9, "the tip went {} m into the floor", -0.3 - lowest);
@@ -248,7 +248,7 @@ fn a_run_with_impacts_resumed_from_a_checkpoint_records_the_uninterrupted_rows_a
 fn an_elastic_strip_bouncing_on_a_floor_loses_energy_at_every_impact_and_the_balance_counts_it() {
     let r = run(&strip_over_floor(0.5));
     let ev = events(&r);
-    let impacts: Vec<&ContactEvent> = ev.iter().filter(|x| x.kind == "impact").collect();
+    let impacts: Vec<&ContactEvent> = ev.iter().filter(|x| x.kind == ContactEventKind::Impact).collect();
     let in_play = common::col(&r, "energy.kinetic").iter().fold(0.0f64, |a, b| a.max(*b));
     let (total, lost) = (common::col(&r, "energy.total"), common::col(&r, "energy.impacts"));
     let balance = total.iter().zip(&lost).map(|(t, l)| (t + l - total[0]).abs()).fold(0.0, f64::max);
@@ -294,7 +294,7 @@ fn the_shipped_pendulum_strikes_the_wall_where_and_as_fast_as_its_free_tip_reach
         -first.rate_before,
         common::col(&r, "energy.impacts").last().unwrap()
     );
-    assert_eq!(first.kind, "impact");
+    assert_eq!(first.kind, ContactEventKind::Impact);
     assert!((first.t - crossing).abs() <= 1e-5, "{} against {crossing}", first.t);
     assert!((-first.rate_before - speed).abs() <= 2e-3 * speed, "{} against {speed}", -first.rate_before);
     let x = common::col(&r, "tip.x");
@@ -327,7 +327,10 @@ fn the_papers_slider_crank_with_an_end_stop_strikes_it_rebounds_at_half_and_neve
         lowest,
         x[0]
     );
-    assert!(!ev.is_empty() && ev.iter().all(|e| e.kind == "impact" && e.joint == "J3"), "{ev:?}");
+    assert!(
+        !ev.is_empty() && ev.iter().all(|e| e.kind == ContactEventKind::Impact && e.joint == "J3"),
+        "{ev:?}"
+    );
     // The slider block is massless: the rigid-body part the impact reverses is the links'.
     assert!(
         (ev[0].rate_after + 0.5 * ev[0].rate_before).abs() <= 0.02 * ev[0].rate_before.abs(),

@@ -3,7 +3,7 @@
 //! and every point of a load path).
 
 use crate::equilibrium::Equilibrium;
-use crate::joints::{JointSet, Unilateral, end_position};
+use crate::joints::{JointSet, Side, Unilateral, end_position};
 use crate::link::{X, Y};
 use crate::model::{JointKind, Model, Obstacle, Shape};
 use crate::observe::Configuration;
@@ -60,10 +60,10 @@ fn unilateral_states(
         // A friction is read with its contact's stop.
         let Some(stop) = &e.stop else { continue };
         let joint = &model.joints[e.joint];
-        // At a limit to rounding: the solve holds the coordinate there exactly.
-        let near = |limit: f64| limit.is_finite() && (g - limit).abs() <= 1e-9 * limit.abs().max(1.0);
+        let resting = stop.resting(g);
         if let Some(c) = &e.contact {
-            let touching = near(0.0);
+            // A contact's gap rests on its lower limit, 0.
+            let touching = resting == Side::Lower;
             let p = end_position(&c.end, &q0, &q1);
             let profile = eq.profile(c.end.link);
             let penetration = (0..profile.points())
@@ -87,12 +87,10 @@ fn unilateral_states(
             });
             continue;
         }
-        let at = if near(stop.lower) {
-            "lower"
-        } else if near(stop.upper) {
-            "upper"
-        } else {
-            "open"
+        let at = match resting {
+            Side::Lower => "lower",
+            Side::Upper => "upper",
+            _ => "open",
         };
         let reaction = if at == "open" { 0.0 } else { reaction };
         let angular = !matches!(joint.kind, JointKind::Slider { .. });

@@ -205,6 +205,19 @@ impl Stop {
         }
     }
 
+    /// The limit `g` rests on to rounding (1e-9 of the limit, or of 1 near 0: a solve holds a
+    /// closed stop's coordinate there exactly), or open.
+    pub fn resting(&self, g: f64) -> Side {
+        let near = |limit: f64| limit.is_finite() && (g - limit).abs() <= 1e-9 * limit.abs().max(1.0);
+        if near(self.lower) {
+            Side::Lower
+        } else if near(self.upper) {
+            Side::Upper
+        } else {
+            Side::Open
+        }
+    }
+
     /// How far `g − c r` is inside the limit on the `upper` side or the other, in the
     /// coordinate's unit: continuous along a load path, positive where the stop is open at that
     /// limit, negative where it rests on it, zero where it closes or opens (the open side's
@@ -597,13 +610,15 @@ impl JointSet {
     }
 
     /// A function of unilateral `u` continuous along a load path, positive on side `from` and
-    /// zero where it switches to `to` ([`Stop::switching`] for a stop; a friction's margin
-    /// `μ N ∓ r` while stuck, its slide's `rate` forward or back while sliding).
+    /// zero where it switches to `to` ([`Stop::switching`] for a stop, turned to be positive
+    /// where it rests when it leaves a limit; a friction's margin `μ N ∓ r` while stuck, its
+    /// slide's `rate` forward or back while sliding).
     pub fn switching(&self, u: &Unilateral, rate: f64, from: Side, to: Side) -> f64 {
         let e = &self.equations[u.equation];
         if let Some(stop) = &e.stop {
             let upper = from == Side::Upper || (from == Side::Open && to == Side::Upper);
-            return stop.switching(u.g, u.r, upper);
+            let f = stop.switching(u.g, u.r, upper);
+            return if from == Side::Open { f } else { -f };
         }
         match (from, to) {
             (Side::SlipForward, _) => rate,

@@ -42,7 +42,7 @@ pub use self::modes::{Mode, ModeKind, ModeShape, ModesResult};
 pub use self::output::{Committed, OutputError, OutputFile, remove_empty_temporaries, write_atomically};
 pub use self::path::{PathPoint, PathResult, PointKind};
 pub use self::precision::{PrecisionPoint, PrecisionReport};
-pub use self::run::{ContactEvent, EnergyDrift, RunFailure, RunResult, RunStats};
+pub use self::run::{ContactEvent, ContactEventKind, EnergyDrift, RunFailure, RunResult, RunStats};
 pub use self::statics::{ContactState, LinkShape, ObstacleView, Reaction, StaticResult, StopState};
 pub use self::sweep::{SweepRow, sweep_csv};
 pub use self::tolerance::{Attempt, ToleranceReport};

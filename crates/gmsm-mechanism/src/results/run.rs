@@ -59,10 +59,8 @@ pub struct ContactEvent {
     pub t: f64,
     /// The joint.
     pub joint: String,
-    /// `"impact"`: it closed, Newton's law acting on the rigid-body motion; `"rest"`: it closed
-    /// and stays closed (a restitution of 0, or an impact too slow to rebound); `"release"`: it
-    /// opened, its reaction having fallen to zero.
-    pub kind: String,
+    /// What happened.
+    pub kind: ContactEventKind,
     /// The rate of its coordinate (the gap, the angle, the travel) before, per s (positive
     /// opening).
     pub rate_before: f64,
@@ -72,10 +70,24 @@ pub struct ContactEvent {
     pub loss: f64,
 }
 
+/// What a stop or a contact did at a [`ContactEvent`] (`"impact"`, `"rest"`, `"release"` in
+/// the outputs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ContactEventKind {
+    /// It closed and rebounded, Newton's law acting on the rigid-body motion.
+    Impact,
+    /// It closed and stays closed (a restitution of 0, or an impact too slow to rebound).
+    Rest,
+    /// It opened, its reaction having fallen to zero.
+    Release,
+}
+
 impl RunStats {
-    /// The impacts among the [`contact_events`](Self::contact_events).
+    /// The impacts among the [`contact_events`](Self::contact_events): each closing, rebounding
+    /// or resting.
     pub fn impacts(&self) -> usize {
-        self.contact_events.iter().filter(|e| e.kind != "release").count()
+        self.contact_events.iter().filter(|e| e.kind != ContactEventKind::Release).count()
     }
 
     /// `λ h`: above [`COARSE_LAMBDA_PER_RK4_STEP`](crate::stepping::COARSE_LAMBDA_PER_RK4_STEP)

@@ -198,7 +198,7 @@ impl Validator<'_> {
 
     /// Friction acts in statics so far (equilibria and load paths): a run whose ends touch a
     /// rough obstacle is refused at the first joint that does.
-    pub(super) fn stops_supported(
+    pub(super) fn friction_supported(
         &self,
         joints: &[JointSpec],
         obstacles: &[Obstacle],

@@ -168,7 +168,7 @@ impl Validator<'_> {
         let springs = self.springs(&raw.springs, &links)?;
         let probes = self.probes(&raw.probes, &links, &joints)?;
         let path = raw.path.as_ref().map(|p| self.path(p, &analysis)).transpose()?;
-        self.stops_supported(&joints, &obstacles, analysis.dynamic)?;
+        self.friction_supported(&joints, &obstacles, analysis.dynamic)?;
         let mut model = Model {
             name: raw.scene.name.clone(),
             description: raw.scene.description.clone(),

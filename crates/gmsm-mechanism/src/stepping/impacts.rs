@@ -18,6 +18,8 @@
 //! stays closed while its reaction pushes, and opens where that falls to zero. The kinetic
 //! energy the impact takes is counted in the balance (`energy.impacts`).
 
+use gmsm_core::Illinois;
+
 use super::simulation::Simulation;
 use super::solver::{auto_subintervals_for, stiffness_exponent};
 use super::velocities::{
@@ -25,9 +27,9 @@ use super::velocities::{
 };
 use crate::error::SimError;
 use crate::integrator::Scheme;
-use crate::joints::{JointSet, Side, Stop, Unilateral, eval_constraint};
+use crate::joints::{Side, Stop, Unilateral, eval_constraint};
 use crate::observe::Configuration;
-use crate::results::ContactEvent;
+use crate::results::{ContactEvent, ContactEventKind};
 
 /// Switches within one step after which an impact no longer rebounds: a contact that bounces
 /// ever faster (a ball coming to rest, `e > 0`) rests instead of being located without end.
@@ -44,32 +46,25 @@ impl Simulation {
     /// The sides of the stops and contacts at the start: at a limit (to rounding) closed, else
     /// open. One closed with nothing pressing it opens at the first step's start.
     pub(super) fn initial_sides(&mut self) {
-        let model = &self.problem.model;
-        let (q0, q1) = self.state.boundary_states(model.links.len());
-        let joints = &self.problem.joints;
-        self.state.sides = joints
-            .unilaterals(&q0, &q1)
-            .iter()
-            .map(|u| {
-                let stop =
-                    joints.equations()[u.equation].stop.as_ref().expect("a run's unilaterals are stops");
-                let near =
-                    |limit: f64| limit.is_finite() && (u.g - limit).abs() <= 1e-9 * limit.abs().max(1.0);
-                if near(stop.lower) {
-                    Side::Lower
-                } else if near(stop.upper) {
-                    Side::Upper
-                } else {
-                    Side::Open
-                }
-            })
-            .collect();
+        let sides: Vec<Side> =
+            self.unilaterals_now().iter().enumerate().map(|(i, u)| self.stop(i).1.resting(u.g)).collect();
+        self.state.sides = sides;
     }
 
     /// Holds the stops and contacts on the state's sides.
     pub(super) fn hold_sides(&mut self) {
         let held: Vec<Option<Side>> = self.state.sides.iter().copied().map(Some).collect();
         self.problem.joints.hold_stops(&held);
+    }
+
+    /// The equation of unilateral `i` (the `i`-th stop or contact in equation order: a run's
+    /// unilaterals are stops) and its stop.
+    fn stop(&self, i: usize) -> (usize, &Stop) {
+        let stops = self.problem.joints.equations().iter().enumerate();
+        stops
+            .filter_map(|(k, e)| e.stop.as_ref().map(|s| (k, s)))
+            .nth(i)
+            .expect("a run's unilaterals are stops")
     }
 
     /// The stops and contacts at the state, read with the joint equations of the step that
@@ -186,8 +181,8 @@ impl Simulation {
             if to == held || ignore == Some(i) {
                 continue;
             }
-            let f1 = switching(joints, b, held, to);
-            let f0 = match switching(joints, a, held, to) {
+            let f1 = joints.switching(b, 0.0, held, to);
+            let f0 = match joints.switching(a, 0.0, held, to) {
                 f if just == Some(i) && f <= 0.0 => f64::MIN_POSITIVE,
                 f => f,
             };
@@ -222,18 +217,19 @@ impl Simulation {
         }
         let dt = self.problem.dt;
         let tol = LOCATE_TOL * (f0 - f1).abs();
-        let (mut a, mut fa, mut b, mut fb) = (0.0, f0, 1.0, f1);
-        let mut kept_side: i8 = 0;
+        let mut bracket = Illinois::new(0.0, f0, 1.0, f1);
         let mut theta_last = 0.0;
         for _ in 0..60 {
-            let guess = (a * fb - b * fa) / (fb - fa);
-            let theta = if guess.is_finite() && guess > a && guess < b { guess } else { 0.5 * (a + b) };
+            let (lo, hi) = (bracket.a.min(bracket.b), bracket.a.max(bracket.b));
+            let guess = bracket.trial();
+            let theta =
+                if guess.is_finite() && guess > lo && guess < hi { guess } else { bracket.midpoint() };
             let theta = theta.clamp(floor, 1.0 - floor);
-            if theta >= b {
+            if theta >= hi {
                 // The switch lies within the shortest sub-step from the start.
                 return Ok(0.0);
             }
-            if theta <= a {
+            if theta <= lo {
                 // Or from the end: it switches at the end, late by less than the shortest
                 // sub-step (a contact closing there is that much inside its obstacle: drawing it
                 // onto the limit from an earlier instant would do work on the mechanism).
@@ -244,23 +240,11 @@ impl Simulation {
             self.stepper.take_step(&mut self.problem, &mut self.state, theta * left, scheme)?;
             theta_last = theta;
             let u = self.unilaterals_now()[i];
-            let f = switching(&self.problem.joints, &u, from, to);
-            if f.abs() <= tol || (b - a) * left <= LOCATE_TOL * dt {
+            let f = self.problem.joints.switching(&u, 0.0, from, to);
+            if f.abs() <= tol || bracket.width() * left <= LOCATE_TOL * dt {
                 return Ok(theta);
             }
-            if f > 0.0 {
-                (a, fa) = (theta, f);
-                if kept_side == 1 {
-                    fb *= 0.5;
-                }
-                kept_side = 1;
-            } else {
-                (b, fb) = (theta, f);
-                if kept_side == -1 {
-                    fa *= 0.5;
-                }
-                kept_side = -1;
-            }
+            bracket.update(theta, f);
         }
         Ok(theta_last)
     }
@@ -270,14 +254,13 @@ impl Simulation {
     /// rebound when `resting`.
     fn switch(&mut self, i: usize, from: Side, to: Side, resting: bool) -> Result<(), SimError> {
         let model = &self.problem.model;
-        let k = self.unilaterals_now()[i].equation;
-        let stop = self.problem.joints.equations()[k].stop.clone().expect("a run's unilaterals are stops");
+        let stop = self.stop(i).1.clone();
         let gap = |q0: &[f64], q1: &[f64]| eval_constraint(&stop.gap, q0, q1);
         let rate_before = history_rate(model, &self.state, gap);
         let mut event = ContactEvent {
             t: self.state.t,
             joint: self.joint_name(i),
-            kind: "release".into(),
+            kind: ContactEventKind::Release,
             rate_before,
             rate_after: rate_before,
             loss: 0.0,
@@ -297,12 +280,9 @@ impl Simulation {
         let strikes = sign * rigid > 0.0;
         if strikes {
             // The other closed stops and contacts keep their rates, as the joints do.
-            let others: Vec<Stop> = self
-                .unilaterals_now()
-                .iter()
-                .enumerate()
-                .filter(|&(j, _)| j != i && self.state.sides[j] != Side::Open)
-                .map(|(_, u)| joints.equations()[u.equation].stop.clone().expect("a stop"))
+            let others: Vec<Stop> = (0..self.state.sides.len())
+                .filter(|&j| j != i && self.state.sides[j] != Side::Open)
+                .map(|j| self.stop(j).1.clone())
                 .collect();
             let other_gaps: Vec<_> = others
                 .iter()
@@ -323,7 +303,6 @@ impl Simulation {
             // motion rings the link harder than leaving them.
             let rigid_only = model.links.iter().all(|l| l.props.rigid);
             for part in [Part::AccelerationLike, Part::Acceleration].into_iter().filter(|_| rigid_only) {
-                let joints = &self.problem.joints;
                 let towards = rigid_part_rate(model, joints, &self.state, part, gap)?;
                 let dz = impulsive_change(model, joints, &self.state, &[(&gap, -towards)])?;
                 add_velocities(model, joints, &mut self.state, &dz, part);
@@ -334,7 +313,7 @@ impl Simulation {
         let loss = kinetic - self.state.energy_now(model).kinetic;
         self.state.impacts += loss;
         self.state.sides[i] = if rebounds { Side::Open } else { to };
-        event.kind = if rebounds { "impact" } else { "rest" }.into();
+        event.kind = if rebounds { ContactEventKind::Impact } else { ContactEventKind::Rest };
         (event.rate_after, event.loss) = (rate_after, loss);
         self.stepper.stats.contact_events.push(event);
         Ok(())
@@ -342,15 +321,7 @@ impl Simulation {
 
     /// The name of the joint of unilateral `i`.
     fn joint_name(&self, i: usize) -> String {
-        let k = self.unilaterals_now()[i].equation;
+        let k = self.stop(i).0;
         self.problem.model.joints[self.problem.joints.equations()[k].joint].name.clone()
     }
-}
-
-/// Unilateral `u`'s switching function from side `from` to `to` ([`JointSet::switching`]),
-/// signed to be positive on `from`: a stop's is positive where it is open, negative where it
-/// rests.
-fn switching(joints: &JointSet, u: &Unilateral, from: Side, to: Side) -> f64 {
-    let f = joints.switching(u, 0.0, from, to);
-    if from == Side::Open { f } else { -f }
 }

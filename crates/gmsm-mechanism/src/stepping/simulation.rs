@@ -284,10 +284,11 @@ impl Simulation {
     /// Takes a step of `h` with `scheme` from the current state (on failure the state is
     /// unchanged); a full step feeds the instability signal.
     pub(super) fn take_step(&mut self, h: f64, scheme: Scheme) -> Result<(), SimError> {
-        if !self.state.sides.is_empty() {
+        if self.state.sides.is_empty() {
+            self.stepper.take_step(&mut self.problem, &mut self.state, h, scheme)?;
+        } else if !self.locate_switches {
+            // The start-up's pre-steps: the stops and contacts held where they are.
             self.hold_sides();
-        }
-        if self.state.sides.is_empty() || !self.locate_switches {
             self.stepper.take_step(&mut self.problem, &mut self.state, h, scheme)?;
         } else {
             self.step_through_contacts(h, scheme)?;

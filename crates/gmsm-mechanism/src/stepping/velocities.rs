@@ -110,18 +110,12 @@ pub(super) fn initial_velocities(
             pick(2, w);
         }
     }
-    let a = Mat::from_fn(rows.len(), unknowns, |r, c| rows[r].0[c]);
-    let b: Vec<f64> = rows.iter().map(|r| r.1).collect();
     let m = block_diagonal(
         &(0..model.links.len()).map(|i| link_mass_matrix(model, &q0, &q1, i)).collect::<Vec<_>>(),
     );
     let setup = |message: String| SimError::Setup(format!("initial velocities: {message}"));
-    let z = least_norm_solution(a.as_ref(), &b, m.as_ref())
+    let (z, misfit, b_max) = least_norm_rows(&rows, unknowns, &m)
         .map_err(|e| setup(format!("the links' rigid-body mass matrix as the metric: {e}")))?;
-    let misfit = (0..rows.len())
-        .map(|r| (rows[r].0.iter().zip(&z).map(|(a, z)| a * z).sum::<f64>() - b[r]).abs())
-        .fold(0.0f64, f64::max);
-    let b_max = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     if misfit > 1e-8 * (1.0 + b_max) {
         return Err(setup(format!(
             "the velocities given contradict the joints (a joint condition is violated at a rate of {misfit:.3e}): \
@@ -211,22 +205,14 @@ fn set_velocities(
 pub(super) fn hold_elastic_ends(model: &Model, state: &mut RunState, f: impl Fn(&[f64], &[f64]) -> f64) {
     let (q0, q1) = state.boundary_states(model.links.len());
     let offsets = model.offsets();
-    let h = 1e-7 * (1.0 + q0.iter().chain(&q1).fold(0.0f64, |m, v| m.max(v.abs())));
     // The gradient in the elastic ends' x, y, ψ: (link, at end, component, value).
     let mut gradient = Vec::new();
     for (i, _) in model.links.iter().enumerate().filter(|(_, l)| !l.props.rigid) {
         for (at_end, component) in [false, true].into_iter().flat_map(|e| [X, Y, PSI].map(|c| (e, c))) {
-            let column = offsets[i] + component;
-            let shifted = |s: f64| {
-                let (mut a, mut b) = (q0.clone(), q1.clone());
-                if at_end {
-                    b[column] += s * h
-                } else {
-                    a[column] += s * h
-                }
-                f(&a, &b)
-            };
-            let g = (shifted(1.0) - shifted(-1.0)) / (2.0 * h);
+            let (mut d0, mut d1) = (vec![0.0; q0.len()], vec![0.0; q1.len()]);
+            let d = if at_end { &mut d1 } else { &mut d0 };
+            d[offsets[i] + component] = 1.0;
+            let g = directional_rate(&q0, &q1, &d0, &d1, &f);
             if g != 0.0 {
                 gradient.push((i, at_end, component, g));
             }
@@ -236,28 +222,39 @@ pub(super) fn hold_elastic_ends(model: &Model, state: &mut RunState, f: impl Fn(
     if norm == 0.0 {
         return;
     }
-    fn field(state: &mut RunState, i: usize, c: usize) -> &mut crate::integrator::Field {
-        let s = &mut state.links[i];
-        match c {
-            X => &mut s.x,
-            Y => &mut s.y,
-            _ => &mut s.psi,
-        }
-    }
-    // The velocity, the acceleration-like variable and the acceleration, each in turn.
-    let parts: [fn(&mut crate::integrator::Field) -> &mut Vec<f64>; 3] =
-        [|f| &mut f.v, |f| &mut f.a, |f| &mut f.acc];
-    for part in parts {
-        let mut along = 0.0;
+    for part in [Part::Velocity, Part::AccelerationLike, Part::Acceleration] {
+        let along: f64 = gradient
+            .iter()
+            .map(|&(i, at_end, c, g)| {
+                let values = part.of(link_field(state, i, c));
+                g * values[if at_end { values.len() - 1 } else { 0 }]
+            })
+            .sum();
         for &(i, at_end, c, g) in &gradient {
-            let values = part(field(state, i, c));
-            along += g * values[if at_end { values.len() - 1 } else { 0 }];
-        }
-        for &(i, at_end, c, g) in &gradient {
-            let values = part(field(state, i, c));
+            let values = part.of_mut(link_field_mut(state, i, c));
             let k = if at_end { values.len() - 1 } else { 0 };
             values[k] -= along / norm * g;
         }
+    }
+}
+
+/// Field `c` (x, y or ψ) of link `i`'s history.
+fn link_field(state: &RunState, i: usize, c: usize) -> &Field {
+    let s = &state.links[i];
+    match c {
+        X => &s.x,
+        Y => &s.y,
+        _ => &s.psi,
+    }
+}
+
+/// [`link_field`], to change.
+fn link_field_mut(state: &mut RunState, i: usize, c: usize) -> &mut Field {
+    let s = &mut state.links[i];
+    match c {
+        X => &mut s.x,
+        Y => &mut s.y,
+        _ => &mut s.psi,
     }
 }
 
@@ -303,9 +300,7 @@ fn directional_rate(
 fn rigid_row(model: &Model, q0: &[f64], q1: &[f64], f: impl Fn(&[f64], &[f64]) -> f64) -> Vec<f64> {
     (0..3 * model.links.len())
         .map(|k| {
-            let mut z = vec![[0.0; 3]; model.links.len()];
-            z[k / 3][k % 3] = 1.0;
-            let (d0, d1) = boundary_velocities(model, q0, q1, &z);
+            let (d0, d1) = boundary_velocities(model, q0, q1, &unit_motion(model.links.len(), k));
             directional_rate(q0, q1, &d0, &d1, &f)
         })
         .collect()
@@ -326,34 +321,35 @@ pub(super) fn rigid_part_rate(
 ) -> Result<f64, SimError> {
     let (q0, q1) = state.boundary_states(model.links.len());
     let (metric, momentum) = impact_terms(model, joints, state, part);
-    let setup = |message: String| SimError::Setup(format!("an impact at t = {:.6} s: {message}", state.t));
     let n = momentum.len();
     let m = nalgebra::DMatrix::from_fn(n, n, |r, c| metric[(r, c)]);
     let fit = m
         .cholesky()
         .ok_or_else(|| {
-            setup("the rigid-body mass matrix is not positive definite (a link without mass?)".into())
+            impact_error(
+                state,
+                "the rigid-body mass matrix is not positive definite (a link without mass?)".into(),
+            )
         })?
         .solve(&nalgebra::DVector::from_column_slice(&momentum));
-    let rows: Vec<(Vec<f64>, f64)> = joints
-        .equations()
-        .iter()
-        .filter(|e| is_kinematic(&e.constraint))
-        .map(|e| {
-            let g = |a: &[f64], b: &[f64]| eval_constraint(&e.constraint, a, b);
-            let row = rigid_row(model, &q0, &q1, g);
-            let misfit = row.iter().zip(fit.iter()).map(|(a, z)| a * z).sum::<f64>()
-                - history_rate_of(model, state, part, &g);
+    // Each joint condition's rate along the fit, less the rate the history has.
+    let kinematic = joints.equations().iter().filter(|e| is_kinematic(&e.constraint));
+    let rows: Vec<(Vec<f64>, f64)> = kinematic_rows(model, joints, &q0, &q1, false)
+        .into_iter()
+        .zip(kinematic)
+        .map(|((row, _), e)| {
+            let rate = history_rate_of(model, state, part, &|a: &[f64], b: &[f64]| {
+                eval_constraint(&e.constraint, a, b)
+            });
+            let misfit = row.iter().zip(fit.iter()).map(|(a, z)| a * z).sum::<f64>() - rate;
             (row, misfit)
         })
         .collect();
     let z: Vec<f64> = if rows.is_empty() {
         fit.iter().copied().collect()
     } else {
-        let a = Mat::from_fn(rows.len(), n, |r, c| rows[r].0[c]);
-        let misfit: Vec<f64> = rows.iter().map(|r| r.1).collect();
-        let correction = least_norm_solution(a.as_ref(), &misfit, metric.as_ref())
-            .map_err(|e| setup(format!("the rigid-body motion's projection: {e}")))?;
+        let (correction, ..) = least_norm_rows(&rows, n, &metric)
+            .map_err(|e| impact_error(state, format!("the rigid-body motion's projection: {e}")))?;
         fit.iter().zip(&correction).map(|(f, c)| f - c).collect()
     };
     let z: Vec<RigidVelocity> = z.chunks(3).map(|c| [c[0], c[1], c[2]]).collect();
@@ -376,24 +372,50 @@ pub(super) fn impulsive_change(
     let (q0, q1) = state.boundary_states(model.links.len());
     let mut all = kinematic_rows(model, joints, &q0, &q1, false);
     all.extend(rows.iter().map(|(f, change)| (rigid_row(model, &q0, &q1, f), *change)));
-    let unknowns = 3 * model.links.len();
-    let a = Mat::from_fn(all.len(), unknowns, |r, c| all[r].0[c]);
-    let b: Vec<f64> = all.iter().map(|r| r.1).collect();
     let (metric, _) = impact_terms(model, joints, state, Part::Velocity);
-    let setup = |message: String| SimError::Setup(format!("an impact at t = {:.6} s: {message}", state.t));
-    let dz = least_norm_solution(a.as_ref(), &b, metric.as_ref())
-        .map_err(|e| setup(format!("the rigid-body mass matrix as the metric: {e}")))?;
-    let misfit = (0..all.len())
-        .map(|r| (all[r].0.iter().zip(&dz).map(|(a, z)| a * z).sum::<f64>() - b[r]).abs())
-        .fold(0.0f64, f64::max);
-    let b_max = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let (dz, misfit, b_max) = least_norm_rows(&all, 3 * model.links.len(), &metric)
+        .map_err(|e| impact_error(state, format!("the rigid-body mass matrix as the metric: {e}")))?;
     if misfit > 1e-6 * b_max {
-        return Err(setup(format!(
-            "the joints leave no rigid-body motion that changes the rate of the closing stop (misfit {misfit:.3e} of \
+        return Err(impact_error(
+            state,
+            format!(
+                "the joints leave no rigid-body motion that changes the rate of the closing stop (misfit {misfit:.3e} of \
              {b_max:.3e})"
-        )));
+            ),
+        ));
     }
     Ok(dz.chunks(3).map(|c| [c[0], c[1], c[2]]).collect())
+}
+
+/// The motion `z` (of `unknowns` values) of least `zᵀ M z` that meets every row `(a, b)`,
+/// `a · z = b` (in the least-squares sense where they contradict), with the largest misfit
+/// `|a · z − b|` it leaves and the largest `|b|`.
+fn least_norm_rows(
+    rows: &[(Vec<f64>, f64)],
+    unknowns: usize,
+    metric: &Mat<f64>,
+) -> Result<(Vec<f64>, f64, f64), String> {
+    let a = Mat::from_fn(rows.len(), unknowns, |r, c| rows[r].0[c]);
+    let b: Vec<f64> = rows.iter().map(|r| r.1).collect();
+    let z = least_norm_solution(a.as_ref(), &b, metric.as_ref()).map_err(|e| e.to_string())?;
+    let misfit = rows
+        .iter()
+        .map(|(row, value)| (row.iter().zip(&z).map(|(a, z)| a * z).sum::<f64>() - value).abs())
+        .fold(0.0f64, f64::max);
+    let b_max = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    Ok((z, misfit, b_max))
+}
+
+/// An impact's failure at the state's time.
+fn impact_error(state: &RunState, message: String) -> SimError {
+    SimError::Setup(format!("an impact at t = {:.6} s: {message}", state.t))
+}
+
+/// The unit rigid motion `k` of `links` links: component `k % 3` of link `k / 3`.
+fn unit_motion(links: usize, k: usize) -> Vec<RigidVelocity> {
+    let mut z = vec![[0.0; 3]; links];
+    z[k / 3][k % 3] = 1.0;
+    z
 }
 
 /// The kinetic energy's metric in `z` and the history's momentum in it (`p` with `pᵀ z` the
@@ -421,12 +443,8 @@ fn impact_terms(model: &Model, joints: &JointSet, state: &RunState, part: Part) 
         return (m, momentum);
     }
     let n = 3 * model.links.len();
-    let unit = |k: usize| {
-        let mut z = vec![[0.0; 3]; model.links.len()];
-        z[k / 3][k % 3] = 1.0;
-        lumped_rates(model, joints, state, &z)
-    };
-    let rates: Vec<Vec<f64>> = (0..n).map(unit).collect();
+    let rates: Vec<Vec<f64>> =
+        (0..n).map(|k| lumped_rates(model, joints, state, &unit_motion(model.links.len(), k))).collect();
     for b in bodies {
         let mut add = |coordinate: usize, inertia: f64| {
             let v = part.of(&state.lumped[coordinate])[0];
