@@ -103,6 +103,8 @@ pub fn report(model: &Model) -> String {
             let o = &model.obstacles[o];
             let kind = if o.friction > 0.0 {
                 format!("point contact with friction {}", o.friction)
+            } else if model.lies(j) {
+                "frictionless, at the end or along the link from it".to_string()
             } else {
                 "frictionless point contact".to_string()
             };
@@ -240,6 +242,18 @@ fn obstacles(out: &mut String, model: &Model) {
             extra += &format!("; friction {}", o.friction);
         }
         let _ = writeln!(out, "  obstacle {}: {shape}{extra}; {ends}", o.name);
+        for j in (0..model.joints.len()).filter(|&j| model.joints[j].touches == Some(k)) {
+            let how = if model.lies(j) {
+                "may lie along it (contact along the link from its end, in statics and paths)".to_string()
+            } else {
+                match model.lying_end(j) {
+                    // Eligible, but its link's other end lies already.
+                    Ok(_) => "point contact only: its link's other end lies along an obstacle".to_string(),
+                    Err(why) => format!("point contact only: {why}"),
+                }
+            };
+            let _ = writeln!(out, "           {}: {how}", model.end_name(model.joints[j].ends[0]));
+        }
     }
 }
 

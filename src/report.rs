@@ -175,6 +175,15 @@ pub fn static_summary(name: &str, r: &StaticResult) -> String {
             format!("apart, gap {:+.6e} m", c.gap)
         };
         let _ = writeln!(out, "  contact {:<10} on {}: {state}", c.joint, c.obstacle);
+        if let (Some(length), Some(u)) = (c.lying, c.lift_off_u)
+            && length > 0.0
+        {
+            let _ = writeln!(
+                out,
+                "  lying {:<12} along it over {length:.6e} m, lifting off at u = {u:.6}",
+                c.joint
+            );
+        }
         if c.mu > 0.0 && c.touching {
             let holds = if c.sticking { "sticks" } else { "slides" };
             let _ = writeln!(

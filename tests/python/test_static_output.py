@@ -201,3 +201,57 @@ def test_friction_holds_a_pressed_tip_where_it_touched_and_reports_its_force():
     assert r["tip.friction"] == c["friction"] and r["tip.slip"] == c["slip"]
     with pytest.raises(Exception, match="friction"):
         gmsm.modes(gmsm.Scene.from_toml(text), count=1)
+
+
+LIFTED_STRIP = """
+[scene]
+name = "lifted"
+[analysis]
+kind = "static"
+gravity = [0.0, -9.81]
+[materials.steel]
+E = 210e9
+rho = 7850.0
+[sections.strip]
+rectangle = { b = 0.02, t = 0.001 }
+[[links]]
+name = "strip"
+length = 1.5
+material = "steel"
+section = "strip"
+start = [0.0, 0.002]
+[[obstacles]]
+name = "floor"
+kind = "line"
+point = [0.0, 0.0]
+normal = [0.0, 1.0]
+[[joints]]
+name = "lift"
+kind = "ground"
+ends = ["strip.start"]
+rotation = "clamped"
+[[joints]]
+name = "tip"
+kind = "free"
+ends = ["strip.end"]
+touches = "floor"
+"""
+
+
+def test_a_strip_lifted_off_a_floor_lies_along_it_from_where_it_leaves_it(tmp_path):
+    import gmsm.plot
+
+    r = gmsm.solve_static(gmsm.Scene.from_toml(LIFTED_STRIP))
+    c = r.contacts["tip"]
+    assert c["touching"] and r["tip.lying"] == c["lying"]
+    # Lifted 2 mm by a clamp: it leaves the floor (72 EI h / q)^(1/4) from the lift.
+    ei, q = 210e9 * 0.02 * 1e-9 / 12, 7850.0 * 2e-5 * 9.81
+    assert 1.5 - c["lying"] == pytest.approx((72 * ei * 0.002 / q) ** 0.25, rel=2e-5)
+    assert c["lift_off_u"] == pytest.approx(1 - c["lying"] / 1.5, rel=1e-12)
+    # The lying part is flat on the floor, the free part above it.
+    shape = r.shape("strip")
+    u, y = np.asarray(shape["u"]), np.asarray(shape["y"])
+    assert np.all(np.abs(y[u > c["lift_off_u"] + 1e-9]) < 1e-12) and np.all(y[u < c["lift_off_u"]] > 0)
+    path = tmp_path / "lifted.png"
+    gmsm.plot.static_shape(r, path=str(path))
+    assert path.stat().st_size > 1000

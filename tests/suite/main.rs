@@ -24,6 +24,7 @@ mod initial_velocity;
 mod inputs;
 mod link_options;
 mod load_paths;
+mod lying;
 mod modes;
 mod nothing_lost;
 mod paths_through_contact;

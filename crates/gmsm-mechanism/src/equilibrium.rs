@@ -6,7 +6,7 @@
 use gmsm_core::{Error as CoreError, MultipleShooting, Newton, NewtonOptions};
 
 use crate::error::SimError;
-use crate::grid::{Grid, LinkProfile, initial_unknowns, march_profiles};
+use crate::grid::{Grid, LinkProfile, initial_unknowns, march_profiles, resample};
 use crate::joints::{JointSet, Side, Stop, moving_joints, rigid_mobility};
 use crate::link::{LinkProps, LinkSystem, PointLoad, build_link};
 use crate::model::{DEFAULT_STATIC_SUBINTERVALS, Model, Subintervals};
@@ -154,15 +154,38 @@ pub(crate) struct Equilibrium {
     pub grid: Grid,
     pub mu: Vec<f64>,
     pub profiles: Vec<LinkProfile>,
+    /// The stacked end states the joint equations read, where they differ from the profiles'
+    /// ends: a lying link's lift-off state stands for its lying end ([`crate::link::Lying`]).
+    pub joint_ends: Option<(Vec<f64>, Vec<f64>)>,
 }
 
 impl Equilibrium {
     /// The stacked states of every link at `u = 0` and at `u = 1` (what the joint equations
     /// read).
     pub(crate) fn stacked_ends(&self) -> (Vec<f64>, Vec<f64>) {
+        if let Some(ends) = &self.joint_ends {
+            return ends.clone();
+        }
         let stack =
             |at_end: bool| self.profiles.iter().flat_map(|p| p.end(at_end).to_vec()).collect::<Vec<_>>();
         (stack(false), stack(true))
+    }
+
+    /// Each lying link with part of it on its obstacle: its index and free fraction `σ < 1`.
+    pub(crate) fn lying_links(&self, model: &Model) -> Vec<(usize, f64)> {
+        let (q0, q1) = self.stacked_ends();
+        let offsets = model.offsets();
+        model
+            .links
+            .iter()
+            .enumerate()
+            .filter_map(|(i, l)| {
+                let lying = l.props.lying?;
+                let q = if lying.at_end { &q1 } else { &q0 };
+                let sigma = q[offsets[i] + l.props.beam_dim()];
+                (sigma < 1.0).then_some((i, sigma))
+            })
+            .collect()
     }
 }
 
@@ -242,8 +265,17 @@ pub(crate) fn marched(
     mu: Vec<f64>,
 ) -> Result<Equilibrium, CoreError> {
     let profiles = model.links.iter().map(|l| LinkProfile::zeros(l.props.dim(), grid.points())).collect();
-    let mut eq = Equilibrium { grid, mu, profiles };
+    let mut eq = Equilibrium { grid, mu, profiles, joint_ends: None };
     march_profiles(links, joints, &grid, &eq.mu, eq.profiles.iter_mut())?;
+    if model.links.iter().any(|l| l.props.lying.is_some()) {
+        // The joints read the lift-off states; the outputs the links on their own grid.
+        eq.joint_ends = Some(eq.stacked_ends());
+        for ((spec, profile), link) in model.links.iter().zip(&mut eq.profiles).zip(links) {
+            if let Some(lying) = spec.props.lying {
+                *profile = resample(profile, link.as_ref(), lying);
+            }
+        }
+    }
     Ok(eq)
 }
 

@@ -3,7 +3,7 @@
 //! and every point of a load path).
 
 use crate::equilibrium::Equilibrium;
-use crate::joints::{JointSet, Side, Unilateral, end_position};
+use crate::joints::{JointSet, Side, Unilateral};
 use crate::link::{X, Y};
 use crate::model::{JointKind, Model, Obstacle, Shape};
 use crate::observe::Configuration;
@@ -57,15 +57,29 @@ fn unilateral_states(
     for u in &unilaterals {
         let (k, g, reaction) = (u.equation, u.g, u.r);
         let e = &joints.equations()[k];
-        // A friction is read with its contact's stop.
+        // A friction is read with its contact's stop, a lying end's free fraction with its contact.
         let Some(stop) = &e.stop else { continue };
+        if e.lift_off {
+            continue;
+        }
         let joint = &model.joints[e.joint];
         let resting = stop.resting(g);
         if let Some(c) = &e.contact {
             // A contact's gap rests on its lower limit, 0.
             let touching = resting == Side::Lower;
-            let p = end_position(&c.end, &q0, &q1);
             let profile = eq.profile(c.end.link);
+            // The end itself (a lying end's joint equations read its lift-off point).
+            let end_state = profile.end(c.end.at_end);
+            let p = nalgebra::Point2::new(end_state[X], end_state[Y]);
+            let lift_off = c.lying.as_ref().and_then(|_| unilaterals.iter().find(|u| u.equation == k + 1));
+            let (lying, lift_off_u) = match lift_off {
+                Some(u) => {
+                    let props = &model.links[c.end.link].props;
+                    let lying = props.lying.expect("a lying contact's link lies");
+                    (Some((1.0 - u.g) * props.length), Some(lying.lift_off_u(u.g)))
+                }
+                None => (None, None),
+            };
             let penetration = (0..profile.points())
                 .map(|k| -c.shape.gap(nalgebra::Point2::new(profile.at(k)[X], profile.at(k)[Y])))
                 .fold(0.0, f64::max);
@@ -84,6 +98,8 @@ fn unilateral_states(
                 friction,
                 slip,
                 sticking,
+                lying,
+                lift_off_u,
             });
             continue;
         }

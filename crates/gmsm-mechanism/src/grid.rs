@@ -11,7 +11,7 @@
 use gmsm_core::{MultipleShooting, ShootingOptions, steps_for};
 
 use crate::joints::JointSet;
-use crate::link::{LinkSystem, PSI};
+use crate::link::{LinkSystem, Lying, PSI, free_fraction, lying_state};
 use crate::model::Model;
 
 /// Simpson's rule over `u ∈ [0, 1]` on `points` equally spaced points (an odd number, as the
@@ -121,6 +121,13 @@ impl LinkProfile {
     /// The state at half-grid point `k`.
     pub fn at(&self, k: usize) -> &[f64] {
         &self.q[k * self.n..(k + 1) * self.n]
+    }
+
+    /// Sets the state and its derivative at half-grid point `k`.
+    pub fn set(&mut self, k: usize, q: &[f64], dq: &[f64]) {
+        let n = self.n;
+        self.q[k * n..(k + 1) * n].copy_from_slice(q);
+        self.dq[k * n..(k + 1) * n].copy_from_slice(dq);
     }
 
     /// Number of half-grid points.
@@ -307,4 +314,33 @@ pub fn march_profiles<'a>(
     let mut problem = MultipleShooting::new(links, joints, grid.shooting)?;
     fill_profiles(profiles, links, problem.profile_states(mu)?);
     Ok(())
+}
+
+/// A lying link's solution put back on its own grid of `points` half-step points: the free part
+/// interpolated from `marched` (its profile in `v`, on the same number of points), the lying
+/// part from [`lying_state`]. `link` is the free part's ODE, for the derivatives.
+pub fn resample(marched: &LinkProfile, link: &dyn LinkSystem, lying: Lying) -> LinkProfile {
+    let props = link.props();
+    let (n, points) = (props.dim(), marched.points());
+    let steps = (points - 1) / 2;
+    let lift_off = marched.end(lying.at_end);
+    let sigma = free_fraction(props, lift_off);
+    let mut out = LinkProfile::zeros(n, points);
+    let beam = props.beam_dim();
+    for k in 0..points {
+        let u = k as f64 / (points - 1) as f64;
+        let v = if lying.at_end { u / sigma } else { (u - (1.0 - sigma)) / sigma };
+        let (q, dq) = if (0.0..=1.0).contains(&v) {
+            let q = marched.interpolate(v, steps);
+            let mut dq = vec![0.0; n];
+            // The free part's rate in v is σ times the link's rate in u.
+            link.rhs(v, &q, &mut dq);
+            dq[..beam].iter_mut().for_each(|d| *d /= sigma);
+            (q, dq)
+        } else {
+            lying_state(props, lying, lift_off, u)
+        };
+        out.set(k, &q, &dq);
+    }
+    out
 }

@@ -6,8 +6,11 @@ use super::constraint::{Constraint, EndSlot};
 use super::lumped::{
     Coordinate, Lumped, LumpedBody, LumpedLinearSpring, LumpedSpring, Rotation, SpringForce, SpringPart, Term,
 };
+use super::lying::LyingEnd;
 use super::set::{ContactRow, Equation, Friction, JointSet, Stop, Target};
 use crate::link::{DPSI, H, NU, PSI, X, Y};
+use nalgebra::Vector2;
+
 use crate::model::{
     COINCIDENT, EndRef, GroundRotation, Hold, JointKind, Load, Model, PlateRotation, SliderRotation,
     SpringEnd, length_scale, offsets_from_first,
@@ -66,6 +69,7 @@ impl Builder<'_> {
             stop: None,
             contact: None,
             friction: None,
+            lift_off: false,
         });
     }
 
@@ -369,11 +373,24 @@ impl Builder<'_> {
         let shape = base.moved(offset);
         let assembled = self.model.links[end.link].end_position(end.at_end) - offset;
         let force_unit = end.ei / (end.length * end.length);
-        for e in &mut self.out {
+        let lying = self.model.lies(self.joint).then(|| {
+            let p = &self.model.links[end.link].props;
+            LyingEnd {
+                sigma: p.beam_dim(),
+                weight: p.rho_a * Vector2::from(p.gravity),
+                load: Vector2::from(p.load[0]),
+                pressure: p.pressure[0],
+                fixed: p.fixed,
+            }
+        });
+        let mut normal_row = None;
+        for (k, e) in self.out.iter_mut().enumerate() {
             let Constraint::ForceSum { comp, .. } = e.constraint else { continue };
             let normal = comp == NU;
-            e.contact = Some(ContactRow { end, shape, normal, base, shift, fixed, offset });
+            let lying = lying.clone();
+            e.contact = Some(ContactRow { end, shape, normal, base, shift, fixed, offset, lying });
             if normal {
+                normal_row = Some(k);
                 e.label = "contact: gap and normal force";
                 let gap = Constraint::Gap { end, shape };
                 let compliance = end.length / force_unit;
@@ -398,6 +415,29 @@ impl Builder<'_> {
             } else {
                 e.label = "contact: no tangential force";
             }
+        }
+        if let (Some(l), Some(k)) = (&lying, normal_row) {
+            let sigma = Constraint::Component { end, comp: l.sigma, factor: 1.0 };
+            let row = Equation {
+                constraint: sigma.clone(),
+                target: Target::constant(0.0),
+                joint: self.joint,
+                label: "contact: where the link lifts off",
+                terms: Vec::new(),
+                stop: Some(Stop {
+                    gap: sigma,
+                    assembly: 1.0,
+                    lower: 0.0,
+                    upper: 1.0,
+                    compliance: 1.0,
+                    held: None,
+                    restitution: 0.0,
+                }),
+                contact: None,
+                friction: None,
+                lift_off: true,
+            };
+            self.out.insert(k + 1, row);
         }
     }
 

@@ -6,6 +6,7 @@ use nalgebra::{Point2, Vector2};
 
 use super::constraint::{Constraint, EndSlot, columns_of, end_position, eval_constraint, get, scale_of};
 use super::lumped::{Coordinate, Lumped, SpringPart, Term};
+use super::lying::{LyingEnd, lift_off_balance};
 use crate::inputs::Input;
 use crate::integrator::{Field, StepCoefficients};
 use crate::link::{DE, LinkProps, PSI, X, Y};
@@ -56,6 +57,9 @@ pub struct Equation {
     /// Coulomb friction on a touching end's tangential balance (its partner, the next
     /// equation, the normal force).
     pub friction: Option<Friction>,
+    /// The free fraction's stop of a lying end (joints/lying.rs), the equation after its
+    /// contact's normal row: its balance is the angle at which the free part meets the surface.
+    pub lift_off: bool,
 }
 
 /// One of the two force balances of a free end that touches an obstacle, turned to the
@@ -79,6 +83,8 @@ pub struct ContactRow {
     pub fixed: bool,
     /// Its displacement now: a friction's anchor is held in the obstacle's frame.
     pub offset: Vector2<f64>,
+    /// The end may lie along the obstacle: its balances carry the lying part's load.
+    pub lying: Option<LyingEnd>,
 }
 
 /// A stop or a friction's values at a solution ([`JointSet::unilaterals`]): what decides its
@@ -314,14 +320,29 @@ impl JointSet {
     pub fn new(n: usize, equations: Vec<Equation>, lumped: Lumped) -> Self {
         let mut columns: Vec<Vec<usize>> =
             equations.iter().map(|e| equation_columns(n, e, &lumped)).collect();
-        // A contact row reads both force balances of its end.
+        // A contact row reads both force balances of its end, and a lying end's free fraction
+        // and angle; a lift-off row reads its normal row's columns, the angle and the fraction.
         for (k, e) in equations.iter().enumerate() {
             if let Some(c) = &e.contact {
                 let partner = if c.normal { k - 1 } else { k + 1 };
-                let merged = [columns[k].clone(), columns[partner].clone()].concat();
+                let mut merged = [columns[k].clone(), columns[partner].clone()].concat();
+                if let Some(l) = &c.lying {
+                    merged.extend([c.end.col(n, l.sigma), c.end.col(n, PSI)]);
+                }
+                merged.sort_unstable();
+                merged.dedup();
                 columns[k] = merged;
-                columns[k].sort_unstable();
-                columns[k].dedup();
+            }
+        }
+        for (k, e) in equations.iter().enumerate() {
+            if e.lift_off {
+                let mut merged = [columns[k].clone(), columns[k - 1].clone()].concat();
+                if let Some(c) = &equations[k - 1].contact {
+                    merged.push(c.end.col(n, PSI));
+                }
+                merged.sort_unstable();
+                merged.dedup();
+                columns[k] = merged;
             }
         }
         let values = equations.iter().map(|e| e.target.base).collect();
@@ -483,6 +504,7 @@ impl JointSet {
         e.stop = None;
         e.contact = None;
         e.friction = None;
+        e.lift_off = false;
         self.columns[index] = equation_columns(self.n, e, &self.lumped);
     }
 
@@ -516,11 +538,29 @@ impl JointSet {
     /// balance, or at a touching end the two force balances turned to the obstacle's
     /// tangent or normal there ([`ContactRow`]).
     fn reaction(&self, k: usize, q0: &[f64], q1: &[f64], added: Option<&[f64]>) -> f64 {
+        if self.equations[k].lift_off {
+            return self.lift_off_reaction(k, q0, q1, added);
+        }
         let Some(c) = &self.equations[k].contact else { return self.balance(k, q0, q1, added) };
         let x = if c.normal { k - 1 } else { k };
-        let (rx, ry) = (self.balance(x, q0, q1, added), self.balance(x + 1, q0, q1, added));
+        let (mut rx, mut ry) = (self.balance(x, q0, q1, added), self.balance(x + 1, q0, q1, added));
+        if let Some(l) = &c.lying {
+            let carried = l.lying_part_load(&c.end, q0, q1, |fixed| self.factor(fixed));
+            (rx, ry) = (rx - carried.x, ry - carried.y);
+        }
         let n = c.shape.normal(end_position(&c.end, q0, q1));
         if c.normal { rx * n.x + ry * n.y } else { ry * n.x - rx * n.y }
+    }
+
+    /// The balance of lift-off row `k` ([`lift_off_balance`]), from its contact's normal row
+    /// before it.
+    fn lift_off_reaction(&self, k: usize, q0: &[f64], q1: &[f64], added: Option<&[f64]>) -> f64 {
+        let normal = &self.equations[k - 1];
+        let (Some(c), Some(stop)) = (&normal.contact, &normal.stop) else {
+            unreachable!("a lift-off row follows its contact's normal row")
+        };
+        let w = eval_constraint(&stop.gap, q0, q1) - stop.compliance * self.reaction(k - 1, q0, q1, added);
+        lift_off_balance(&c.end, &c.shape, q0, q1, w)
     }
 
     /// Equation `k`'s left-hand side less its target: the residual of its balance.

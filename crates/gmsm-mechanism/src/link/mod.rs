@@ -36,16 +36,19 @@
 //! | the trait the solvers see, the history terms | `system.rs` |
 //! | the ODE, its Jacobian, the variants and their choice | `ode.rs` |
 //! | a time step's march in the deviation from the predicted shape | `shifted.rs` |
+//! | a link whose end lies along a flat obstacle (statics) | `lying.rs` |
 
 mod layout;
+mod lying;
 mod ode;
 mod props;
 mod shifted;
 mod system;
 
 pub use self::layout::{DE, DPSI, E, H, NU, PSI, X, Y};
+pub use self::lying::{free_fraction, lying_load, lying_state};
 pub use self::ode::{Link, build_link};
-pub use self::props::{Fibre, Fixed, LinkProps, PointLoad, Taper};
+pub use self::props::{Fibre, Fixed, LinkProps, Lying, PointLoad, Taper};
 pub use self::system::{InertiaTerms, LinkSystem};
 
 #[cfg(test)]

@@ -4,6 +4,7 @@
 use gmsm_core::{Error, March, MarchStats, OdeSystem, TangentProduct};
 
 use super::layout::{DE, DPSI, E, H, NU, PSI, X, Y};
+use super::lying::LyingLink;
 use super::props::LinkProps;
 use super::shifted;
 use super::system::{InertiaTerms, LinkSystem};
@@ -11,6 +12,14 @@ use crate::integrator::{Field, StepCoefficients};
 /// Builds the link ODE with exactly the terms in use: stretch and rotary inertia from `props`,
 /// damping and gravity when non-zero, inertia when `dynamic`.
 pub fn build_link(props: LinkProps, dynamic: bool) -> Box<dyn LinkSystem> {
+    match props.lying {
+        Some(lying) => Box::new(LyingLink { inner: build_beam(props, dynamic), lying }),
+        None => build_beam(props, dynamic),
+    }
+}
+
+/// The beam's own ODE ([`build_link`] without the lying end).
+fn build_beam(props: LinkProps, dynamic: bool) -> Box<dyn LinkSystem> {
     let damped = props.damping != [0.0, 0.0];
     // Gravity and a distributed load are one term: a force per length along the link.
     let gravity = props.gravity != [0.0, 0.0] || props.load != [[0.0; 2]; 2] || props.pressure != [0.0; 2];

@@ -45,6 +45,9 @@ pub struct LinkProps {
     pub taper: Option<Taper>,
     /// What of the link's own loads a load path leaves at full value ([`Fixed`]).
     pub fixed: Fixed,
+    /// The end that may lie along a flat obstacle in statics, whose free fraction is then one
+    /// more state ([`Lying`]); `None` for most links.
+    pub lying: Option<Lying>,
 }
 
 /// The loads of a link a load path's `λ` does not scale (`[path] loads` names the others):
@@ -199,8 +202,32 @@ impl LinkProps {
         (-k * (force[0] * c + force[1] * s), k * (force[0] * s - force[1] * c))
     }
 
-    /// State dimension: 8 with stretch, 6 without.
+    /// State dimension: the beam's ([`Self::beam_dim`]), and the free fraction of a lying link.
     pub fn dim(&self) -> usize {
+        self.beam_dim() + usize::from(self.lying.is_some())
+    }
+
+    /// The beam's state dimension: 8 with stretch, 6 without.
+    pub fn beam_dim(&self) -> usize {
         if self.stretch { 8 } else { 6 }
+    }
+}
+
+/// Which end of a link may lie along the obstacle its joint touches.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Lying {
+    /// The end at `u = 1` (else the start, `u = 0`).
+    pub at_end: bool,
+}
+
+impl Lying {
+    /// `u` on the link of the free part's `v` at free fraction `sigma`.
+    pub fn link_u(&self, v: f64, sigma: f64) -> f64 {
+        if self.at_end { sigma * v } else { 1.0 - sigma + sigma * v }
+    }
+
+    /// `u` of the lift-off point at free fraction `sigma`.
+    pub fn lift_off_u(&self, sigma: f64) -> f64 {
+        if self.at_end { sigma } else { 1.0 - sigma }
     }
 }

@@ -26,6 +26,7 @@ fn props(stretch: bool, rotary: bool, damping: f64, gravity: f64) -> LinkProps {
         curvature: if stretch { Curvature::Polynomial(vec![0.5, -1.0]) } else { Curvature::Straight },
         fibre: None,
         fixed: Default::default(),
+        lying: None,
         point_loads: Vec::new(),
         pressure: [0.4 * gravity, -0.2 * gravity],
         taper: (!stretch && gravity != 0.0 && damping != 0.0)

@@ -27,7 +27,7 @@ pub use self::obstacle::{Obstacle, Shape};
 pub use self::path::{PathSettings, PathStop};
 pub use self::probe::{FrameTurn, Probe, ProbeFrame, ProbePoint, Quantity};
 use crate::inputs::Input;
-use crate::link::{LinkProps, PSI, X, Y};
+use crate::link::{LinkProps, Lying, PSI, X, Y};
 use crate::shape::Unstressed;
 
 /// A link and its initial placement (unstressed, at rest).
@@ -81,6 +81,10 @@ impl LinkSpec {
         q[PSI] = self.angle_at(u);
         q[X] = p.x;
         q[Y] = p.y;
+        if self.props.lying.is_some() {
+            // All of it free.
+            q[self.props.beam_dim()] = 1.0;
+        }
     }
 }
 
@@ -298,5 +302,85 @@ impl Model {
     /// The name of a link end, `LINK.start` or `LINK.end`.
     pub fn end_name(&self, e: EndRef) -> String {
         format!("{}.{}", self.links[e.link].name, if e.at_end { "end" } else { "start" })
+    }
+}
+
+// Which touching ends may lie along their obstacle in statics and load paths
+// ([`crate::link::Lying`]): a free end on a flat, frictionless obstacle, at the end of a uniform,
+// straight, inextensible elastic link with nothing else attached there. Every other touching
+// end keeps its point contact, and `gmsm check` says why.
+impl Model {
+    /// Why joint `j`'s touching end cannot lie along its obstacle (`Ok`: it can, at the end it
+    /// names); `Err` also for a joint that touches nothing.
+    pub fn lying_end(&self, j: usize) -> Result<Lying, String> {
+        let joint = &self.joints[j];
+        let Some(o) = joint.touches else { return Err("it touches no obstacle".into()) };
+        let end = joint.ends[0];
+        let p = &self.links[end.link].props;
+        let JointKind::Free { moment, follower, .. } = &joint.kind else {
+            return Err("only a free end lies along an obstacle".into());
+        };
+        let springs = self.springs.iter().any(|s| s.from == end || s.to == SpringEnd::End(end));
+        let refusal = [
+            (
+                self.analysis.dynamic,
+                "a run keeps an end's point contact (contact along a link is static only)",
+            ),
+            (
+                !matches!(self.obstacles[o].shape, Shape::Line { .. }),
+                "only a line is flat: a free end cannot lie on a circle (its moment is zero, the circle's curvature is not)",
+            ),
+            (
+                self.obstacles[o].friction > 0.0,
+                "the obstacle has friction (contact along a link is frictionless)",
+            ),
+            (p.rigid, "the link is rigid"),
+            (p.stretch, "the link stretches (axial = true)"),
+            (p.taper.is_some(), "the link is tapered"),
+            (!p.curvature.is_straight(), "the link is curved"),
+            (!p.point_loads.is_empty(), "the link carries point loads"),
+            (
+                p.load[0] != p.load[1] || p.pressure[0] != p.pressure[1],
+                "the link's distributed load varies along it",
+            ),
+            (*moment != Load::None || *follower != [0.0; 2], "the end carries a moment or a follower force"),
+            (joint.body.is_some(), "the end carries a body"),
+            (springs, "a spring is attached at the end"),
+        ];
+        match refusal.iter().find(|(refused, _)| *refused) {
+            Some((_, why)) => Err((*why).into()),
+            None => Ok(Lying { at_end: end.at_end }),
+        }
+    }
+
+    /// Marks every link whose touching end may lie along its obstacle ([`Self::lying_end`]);
+    /// one end per link (a second touching end of it keeps its point contact).
+    pub(crate) fn assign_lying(&mut self) {
+        for j in 0..self.joints.len() {
+            let Ok(lying) = self.lying_end(j) else { continue };
+            let props = &mut self.links[self.joints[j].ends[0].link].props;
+            if props.lying.is_none() {
+                props.lying = Some(lying);
+            }
+        }
+    }
+
+    /// The model with every end in point contact: what runs, modes and the stability count
+    /// analyse (the lying end's free fraction is a state of the static solve only).
+    pub fn point_contacts_only(&self) -> std::borrow::Cow<'_, Model> {
+        if self.links.iter().all(|l| l.props.lying.is_none()) {
+            return std::borrow::Cow::Borrowed(self);
+        }
+        let mut model = self.clone();
+        model.links.iter_mut().for_each(|l| l.props.lying = None);
+        std::borrow::Cow::Owned(model)
+    }
+
+    /// Whether joint `j`'s end is the lying end of its link.
+    pub fn lies(&self, j: usize) -> bool {
+        let end = self.joints[j].ends[0];
+        self.joints[j].touches.is_some()
+            && self.links[end.link].props.lying.is_some_and(|l| l.at_end == end.at_end)
+            && matches!(self.joints[j].kind, JointKind::Free { .. })
     }
 }

@@ -356,6 +356,14 @@ pub(crate) fn unstable_directions(
     eq: &Equilibrium,
     joints: JointSet,
 ) -> Result<usize, String> {
+    if let Some(&(i, sigma)) = eq.lying_links(model).first() {
+        return Err(format!(
+            "link \"{}\" lies along its obstacle over {:.4} of its length, and the stability count \
+             about a contact along a link is not built yet",
+            model.links[i].name,
+            1.0 - sigma
+        ));
+    }
     dense_fits(eq, "the stability count")?;
     let s_ref = scale(model);
     let mut lin = Linearised::with_props(props, eq, joints);
@@ -420,6 +428,8 @@ pub fn natural_modes(model: &Model, count: usize) -> Result<ModesResult, SimErro
     if count == 0 {
         return Err(SimError::Setup("ask for at least one mode".into()));
     }
+    // Modes about an end's point contact (contact along a link is static only).
+    let model = &*model.point_contacts_only();
     if model.has_friction() {
         return Err(SimError::Setup(format!(
             "scene \"{}\" has friction: modes about a frictional contact (stuck: held along the surface; \

@@ -159,7 +159,7 @@ pub(crate) fn rotating_equilibrium(
     let mut profiles: Vec<LinkProfile> =
         model.links.iter().map(|l| LinkProfile::zeros(l.props.dim(), grid.points())).collect();
     march_profiles(&links, &joints, &grid, &mu, profiles.iter_mut()).map_err(failed)?;
-    Ok(Equilibrium { grid, mu, profiles })
+    Ok(Equilibrium { grid, mu, profiles, joint_ends: None })
 }
 
 /// The grid of the rest equilibrium `eq` with as many subintervals as the centrifugal tension

@@ -36,11 +36,11 @@ pub(crate) mod problem;
 use std::time::Instant;
 
 use self::problem::{PathProblem, links_at};
-use crate::equilibrium::{Equilibrium, failure_hint, marched, ramped_props, static_grid};
+use crate::equilibrium::{failure_hint, marched, ramped_props, static_grid};
 use crate::equilibrium_result::static_result;
 use crate::error::SimError;
 use crate::grid::Grid;
-use crate::grid::{LinkProfile, initial_unknowns, march_profiles};
+use crate::grid::initial_unknowns;
 use crate::joints::{JointSet, Side, Unilateral};
 use crate::model::{Model, PathSettings};
 use crate::modes::unstable_directions;
@@ -279,9 +279,7 @@ impl<'m> Tracer<'m> {
         let joints = self.problem.joints_at(lambda).clone();
         let links = links_at(model, lambda);
         let grid = self.grid;
-        let profiles = model.links.iter().map(|l| LinkProfile::zeros(l.props.dim(), grid.points())).collect();
-        let mut eq = Equilibrium { grid, mu: z[..m].to_vec(), profiles };
-        march_profiles(&links, &joints, &grid, &eq.mu, eq.profiles.iter_mut())?;
+        let eq = marched(model, &links, &joints, grid, z[..m].to_vec())?;
         let unstable = if stability {
             unstable_directions(model, ramped_props(model, lambda), &eq, joints.clone())
         } else {

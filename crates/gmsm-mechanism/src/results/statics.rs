@@ -145,6 +145,11 @@ pub struct ContactState {
     pub slip: f64,
     /// Whether friction holds the end where it stuck (touching, the force within `μ N`).
     pub sticking: bool,
+    /// How much of the link lies along the obstacle from the end, m: 0 at a point contact or
+    /// apart; `None` where the end keeps a point contact (`gmsm check` says why).
+    pub lying: Option<f64>,
+    /// Where the link leaves the obstacle, `u` along it (the end's own at a point contact).
+    pub lift_off_u: Option<f64>,
 }
 
 impl StopState {
@@ -177,6 +182,9 @@ impl StaticResult {
         for c in &self.contacts {
             out.push((format!("{}.gap", c.joint), c.gap));
             out.push((format!("{}.contact", c.joint), c.force));
+            if let Some(length) = c.lying {
+                out.push((format!("{}.lying", c.joint), length));
+            }
             if c.mu > 0.0 {
                 out.push((format!("{}.friction", c.joint), c.friction));
                 out.push((format!("{}.slip", c.joint), c.slip));

@@ -207,6 +207,7 @@ fn fuzz(part: u64) {
         ("floating", FLOATING),
         ("stops", STOPS),
         ("impacts", IMPACTS),
+        ("lying", LYING),
         ("tolerance", tolerance.as_str()),
         ("extrapolated", extrapolated.as_str()),
         ("extrapolated_to_tolerance", extrapolated_to.as_str()),
@@ -273,10 +274,6 @@ fn fuzzed_scenes_never_panic_part_3() {
     fuzz(3);
 }
 
-/// Stops on a free hub (with a spring), on a pin without a spring and on a slider, and
-/// obstacles: a finger pressed onto its hub's stop, a tip link turned onto its pin's stop, a
-/// post pushed into its slider's end stop and its top against a wall (and a peg no end
-/// touches, for the mutations to point one at).
 /// A run with a stop that strikes and a contact (its `restitution`).
 const IMPACTS: &str = r#"
 [scene]
@@ -332,6 +329,10 @@ point = [1.0, -0.3]
 normal = [0.0, 1.0]
 "#;
 
+/// Stops on a free hub (with a spring), on a pin without a spring and on a slider, and
+/// obstacles: a finger pressed onto its hub's stop, a tip link turned onto its pin's stop, a
+/// post pushed into its slider's end stop and its top against a wall (and a peg no end
+/// touches, for the mutations to point one at).
 const STOPS: &str = r#"
 [scene]
 name = "stops"
@@ -404,6 +405,70 @@ kind = "circle"
 center = [0.2, -0.1]
 radius = 0.01
 move = [0.0, 0.05]
+[path]
+to = 1.0
+"#;
+
+/// A heavy strip lifted off a floor by a clamp, its free end lying along the floor, traced
+/// along a load path (and a peg its other strip's end may touch, for the mutations).
+const LYING: &str = r#"
+[scene]
+name = "lying"
+[analysis]
+kind = "static"
+gravity = [0.0, -9.81]
+[materials.steel]
+E = 210e9
+rho = 7850.0
+[sections.strip]
+rectangle = { b = 0.02, t = 0.001 }
+[[links]]
+name = "strip"
+length = 1.5
+material = "steel"
+section = "strip"
+start = [0.0, 0.005]
+[[links]]
+name = "post"
+length = 0.3
+material = "steel"
+section = "strip"
+start = [2.0, 0.0]
+angle = 90.0
+[[obstacles]]
+name = "floor"
+kind = "line"
+point = [0.0, 0.0]
+normal = [0.0, 1.0]
+[[obstacles]]
+name = "peg"
+kind = "circle"
+center = [2.1, 0.31]
+radius = 0.02
+[[joints]]
+name = "lift"
+kind = "ground"
+ends = ["strip.start"]
+rotation = "clamped"
+[[joints]]
+name = "tip"
+kind = "free"
+ends = ["strip.end"]
+touches = "floor"
+[[joints]]
+name = "root"
+kind = "ground"
+ends = ["post.start"]
+rotation = "clamped"
+[[joints]]
+name = "top"
+kind = "free"
+ends = ["post.end"]
+force = [1.0, 0.0]
+[[probes]]
+name = "tip"
+at = "strip.end"
+quantities = ["x", "y", "psi"]
 [path]
 to = 1.0
 "#;

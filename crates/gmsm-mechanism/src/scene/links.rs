@@ -80,6 +80,7 @@ impl Validator<'_> {
             fibre: None,
             point_loads: Vec::new(),
             fixed: Default::default(),
+            lying: None,
             taper: None,
             pressure: self.pressure(t, l)?,
         };

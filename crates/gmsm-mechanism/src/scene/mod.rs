@@ -190,6 +190,7 @@ impl Validator<'_> {
         }
         self.topology(&model)?;
         self.tolerance_columns(&model)?;
+        model.assign_lying();
         model.warnings = self.warnings(&raw, &model);
         Ok(model)
     }

@@ -1,0 +1,145 @@
+//! A link whose end lies along a flat obstacle: the part next to that end rests on the surface,
+//! straight, and only the rest of the link (its free part) bends.
+//!
+//! Where the free part leaves the surface (the lift-off point) is an unknown of the solve: the
+//! free fraction `σ` of the link's length, one more state of the link that the march carries
+//! unchanged (`σ' = 0`). The free part is marched on its own coordinate `v ∈ [0, 1]`, which
+//! maps to the link's `u` as `u = σ v` (the link's end lies) or `u = 1 − σ + σ v` (its start
+//! lies), so its ODE is the link's scaled by `σ`:
+//!
+//! ```text
+//! dq/dv = σ f(u(v), q),   dσ/dv = 0
+//! ```
+//!
+//! and the Jacobian gains the column `∂(σ f)/∂σ = f` (a link admitted here is uniform along its
+//! length, so `f` does not depend on `u` itself). The joint equations then read the lift-off
+//! state where they read the end's: the surface's tangent and zero curvature there, and the
+//! lying part's load passed along it (joints/set.rs). After the solve `grid::resample` puts the
+//! solution back on the link's own grid, the lying part from its closed form: straight along the
+//! surface, carrying only a tangential force that its own load changes linearly.
+//!
+//! Only statics and load paths use it: runs and modes keep the end's point contact
+//! ([`crate::model::Model::point_contacts_only`]), and the stability count is taken only where
+//! nothing lies.
+
+use gmsm_core::{OdeSystem, TangentProduct};
+
+use super::layout::{DPSI, H, NU, PSI, X, Y};
+use super::props::{LinkProps, Lying};
+use super::system::{InertiaTerms, LinkSystem};
+use crate::integrator::{Field, StepCoefficients};
+
+/// The free part's ODE: the link's (`inner`, of dimension `n`) scaled by `σ = q[n]`.
+pub(super) struct LyingLink {
+    pub(super) inner: Box<dyn LinkSystem>,
+    pub(super) lying: Lying,
+}
+
+impl OdeSystem for LyingLink {
+    fn dim(&self) -> usize {
+        self.inner.dim() + 1
+    }
+
+    fn rhs(&self, v: f64, q: &[f64], dq: &mut [f64]) {
+        let n = self.inner.dim();
+        let sigma = q[n];
+        self.inner.rhs(self.lying.link_u(v, sigma), &q[..n], &mut dq[..n]);
+        dq[..n].iter_mut().for_each(|d| *d *= sigma);
+        dq[n] = 0.0;
+    }
+
+    fn has_analytic_jacobian(&self) -> bool {
+        self.inner.has_analytic_jacobian()
+    }
+
+    fn jacobian(&self, v: f64, q: &[f64], jac: &mut [f64]) {
+        let n = self.inner.dim();
+        let (m, sigma) = (n + 1, q[n]);
+        let u = self.lying.link_u(v, sigma);
+        let mut inner = vec![0.0; n * n];
+        let mut f = vec![0.0; n];
+        self.inner.rhs_and_jacobian(u, &q[..n], &mut f, &mut inner);
+        jac.fill(0.0);
+        for i in 0..n {
+            for j in 0..n {
+                jac[i * m + j] = sigma * inner[i * n + j];
+            }
+            jac[i * m + n] = f[i];
+        }
+    }
+
+    fn rhs_and_tangent(&self, v: f64, q: &[f64], dq: &mut [f64], t: TangentProduct<'_>) {
+        let m = self.dim();
+        self.rhs(v, q, dq);
+        self.jacobian(v, q, &mut t.scratch[..m * m]);
+        for i in 0..m {
+            for k in 0..m {
+                t.out[i * m + k] = (0..m).map(|j| t.scratch[i * m + j] * t.phi[j * m + k]).sum();
+            }
+        }
+    }
+
+    fn typical_magnitude(&self, i: usize) -> f64 {
+        if i < self.inner.dim() { self.inner.typical_magnitude(i) } else { 1.0 }
+    }
+}
+
+impl LinkSystem for LyingLink {
+    fn props(&self) -> &LinkProps {
+        self.inner.props()
+    }
+
+    fn inertia(&self) -> Option<&InertiaTerms> {
+        self.inner.inertia()
+    }
+
+    fn load_history(&mut self, _: &StepCoefficients, _: &Field, _: &Field, _: &Field) {
+        debug_assert!(false, "a lying link is static only: runs keep the end's point contact");
+    }
+
+    /// The stability count about an equilibrium where nothing lies (`σ = 1`, so `v = u` and
+    /// the history grid is the link's); one where part of the link lies is refused before
+    /// ([`crate::modes`]).
+    fn load_harmonic(&mut self, s: f64, s_rotary: f64, x: &[f64], y: &[f64], psi: &[f64]) {
+        self.inner.load_harmonic(s, s_rotary, x, y, psi);
+    }
+
+    fn acceleration_gain(&self, _: f64, _: &[f64], gain: &mut [[f64; 2]]) {
+        gain.fill([0.0; 2]);
+    }
+}
+
+/// The free fraction `σ` in a lying link's state.
+pub fn free_fraction(props: &LinkProps, q: &[f64]) -> f64 {
+    q[props.beam_dim()]
+}
+
+/// The lying part's load per length along the link `w = Aρ g + f` at a solve's load factor
+/// (the props as the solve ramped them), N/m: its component along the surface is what the
+/// tangential force at the lift-off carries to the end. A pressure acts along the normal,
+/// which the surface takes.
+pub fn lying_load(props: &LinkProps) -> [f64; 2] {
+    let [gx, gy] = props.gravity;
+    [props.rho_a * gx + props.load[0][0], props.rho_a * gy + props.load[0][1]]
+}
+
+/// The link's state at `u` on its lying part, from the lift-off state `q` (free fraction `σ`
+/// in it): on the surface's tangent through the lift-off point, straight, and carrying only
+/// the tangential force `T` there, which changes by `−L t·w` per unit `u` ([`lying_load`]);
+/// with its derivative in `u`.
+pub fn lying_state(props: &LinkProps, lying: Lying, q: &[f64], u: f64) -> (Vec<f64>, Vec<f64>) {
+    let sigma = free_fraction(props, q);
+    let (s, c) = q[PSI].sin_cos();
+    let l = props.length;
+    let along = (u - lying.lift_off_u(sigma)) * l;
+    let w = lying_load(props);
+    let rate = -l * (c * w[0] + s * w[1]);
+    let tension = c * q[H] + s * q[NU] + rate * (u - lying.lift_off_u(sigma));
+    let mut state = q.to_vec();
+    state[DPSI] = 0.0;
+    (state[H], state[NU]) = (tension * c, tension * s);
+    (state[X], state[Y]) = (q[X] + along * c, q[Y] + along * s);
+    let mut rates = vec![0.0; q.len()];
+    (rates[H], rates[NU], rates[X], rates[Y]) = (rate * c, rate * s, l * c, l * s);
+    (state, rates)
+}
