@@ -110,6 +110,13 @@ pub fn report(model: &Model) -> String {
             };
             let _ = writeln!(out, "             touches obstacle {} ({kind})", o.name);
         }
+        if let Some(o) = joint.wraps {
+            let _ = writeln!(
+                out,
+                "             wraps onto obstacle {} from the clamp (frictionless, in statics and paths)",
+                model.obstacles[o].name
+            );
+        }
         if model.analysis.dynamic && (joint.stops.is_some() || joint.touches.is_some()) {
             let _ = writeln!(
                 out,
@@ -225,7 +232,7 @@ fn obstacles(out: &mut String, model: &Model) {
         let ends: Vec<String> = model
             .joints
             .iter()
-            .filter(|j| j.touches == Some(k))
+            .filter(|j| j.touches == Some(k) || j.wraps == Some(k))
             .flat_map(|j| j.ends.iter().map(|&e| model.end_name(e)))
             .collect();
         let ends = if ends.is_empty() {

@@ -169,7 +169,9 @@ pub fn static_summary(name: &str, r: &StaticResult) -> String {
         let _ = writeln!(out, "  stops {:<12} travel {:+.6e} {travel}, {state}", s.joint, s.travel);
     }
     for c in &r.contacts {
-        let state = if c.touching {
+        let state = if !c.touching && c.gap == 0.0 && c.lying == Some(0.0) {
+            "on its surface at the end only, nothing lying along it".to_string()
+        } else if c.touching {
             format!("touching at ({:+.6e}, {:+.6e}) m, pushed {:+.6e} N", c.point[0], c.point[1], c.force)
         } else {
             format!("apart, gap {:+.6e} m", c.gap)

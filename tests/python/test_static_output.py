@@ -255,3 +255,20 @@ def test_a_strip_lifted_off_a_floor_lies_along_it_from_where_it_leaves_it(tmp_pa
     path = tmp_path / "lifted.png"
     gmsm.plot.static_shape(r, path=str(path))
     assert path.stat().st_size > 1000
+
+
+def test_a_strip_clamped_on_a_drum_wraps_onto_it_under_a_tip_force():
+    text = (
+        LIFTED_STRIP.replace("length = 1.5", "length = 0.3")
+        .replace("start = [0.0, 0.002]", "start = [0.0, 0.0]")
+        .replace('gravity = [0.0, -9.81]\n', "")
+        .replace('rotation = "clamped"', 'rotation = "clamped"\nwraps = "drum"')
+        .replace('touches = "floor"', "force = [0.0, -0.4666666666666667]")
+        .replace('name = "floor"\nkind = "line"\npoint = [0.0, 0.0]\nnormal = [0.0, 1.0]',
+                 'name = "drum"\nkind = "circle"\ncenter = [0.0, -5.0]\nradius = 5.0')
+    )
+    r = gmsm.solve_static(gmsm.Scene.from_toml(text))
+    c = r.contacts["lift"]
+    # At small deflection the free part's root moment P a reaches EI/R: a = EI/(P R) = 0.15 m.
+    assert c["touching"] and 0.3 - c["lying"] == pytest.approx(0.15, rel=1e-3)
+    assert r["lift.lying"] == c["lying"] and c["lift_off_u"] == pytest.approx(c["lying"] / 0.3, rel=1e-12)

@@ -37,9 +37,18 @@ fn q() -> f64 {
     RHO * A * G
 }
 
+/// The steel strip's material, section and link: `l` long along x from `(0, y)`.
+fn strip(l: f64, y: f64) -> String {
+    format!(
+        "[materials.steel]\nE = {E}\nrho = {RHO}\n[sections.strip]\nA = {A}\nI = {I}\n[[links]]\nname = \"strip\"\n\
+         length = {l}\nmaterial = \"steel\"\nsection = \"strip\"\nstart = [0.0, {y}]"
+    )
+}
+
 /// A strip of length `l` along x, its start lifted `h` above a floor at y = 0 by a ground joint
 /// (`rotation`), its end free and touching the floor.
 fn lifted(l: f64, h: f64, rotation: &str) -> String {
+    let strip = strip(l, h);
     format!(
         r#"
 [scene]
@@ -47,18 +56,7 @@ name = "lifted"
 [analysis]
 kind = "static"
 gravity = [0.0, -{G}]
-[materials.steel]
-E = {E}
-rho = {RHO}
-[sections.strip]
-A = {A}
-I = {I}
-[[links]]
-name = "strip"
-length = {l}
-material = "steel"
-section = "strip"
-start = [0.0, {h}]
+{strip}
 [[obstacles]]
 name = "floor"
 kind = "line"
@@ -240,4 +238,137 @@ fn a_strip_whose_weight_grows_touches_the_floor_with_its_tip_then_lies_along_it(
     let direct = solve(&text);
     let apart = (end.contacts[0].lying.unwrap() - direct.contacts[0].lying.unwrap()).abs();
     assert!(apart < 1e-10, "{apart:e}");
+}
+
+/// A strip of length `l` clamped along +x on top of a cylinder of radius `r` (its centre at
+/// `(0, −r)`), wrapping onto it from the clamp, pushed down by `p` at its free end.
+fn on_a_drum(l: f64, r: f64, p: f64) -> String {
+    let strip = strip(l, 0.0);
+    format!(
+        r#"
+[scene]
+name = "drum"
+[analysis]
+kind = "static"
+{strip}
+[[obstacles]]
+name = "drum"
+kind = "circle"
+center = [0.0, -{r}]
+radius = {r}
+[[joints]]
+name = "clamp"
+kind = "ground"
+ends = ["strip.start"]
+rotation = "clamped"
+wraps = "drum"
+[[joints]]
+name = "tip"
+kind = "free"
+ends = ["strip.end"]
+force = [0.0, -{p}]
+[[probes]]
+name = "tip"
+at = "strip.end"
+quantities = ["x", "y", "psi"]
+"#
+    )
+}
+
+/// The test's own reference for the strip on the drum: the free length `a` at which the
+/// elastica of the free part, leaving the drum at arc `l − a` from the clamp with the drum's
+/// tangent and curvature `−1/r`, carries the tip force `(0, −p)` (`EI θ'' = p cos θ`) to a tip
+/// without moment. Returns `a` and the tip's position.
+fn drum_reference(l: f64, r: f64, p: f64, guess: f64) -> (f64, [f64; 2]) {
+    let ei = ei();
+    let shoot = |a: f64| {
+        let wrapped = l - a;
+        let theta = -wrapped / r;
+        let start = [theta, -1.0 / r, -r * theta.sin(), -r + r * theta.cos()];
+        // State [θ, θ', x, y] along the free part.
+        let f = |_s: f64, y: [f64; 4]| [y[1], p * y[0].cos() / ei, y[0].cos(), y[0].sin()];
+        rk4_march(f, 0.0, start, a / 4000.0, 4000)
+    };
+    let (mut a, mut b) = (guess, guess * 1.01);
+    let (mut fa, mut fb) = (shoot(a)[1], shoot(b)[1]);
+    for _ in 0..60 {
+        if fb.abs() < 1e-14 {
+            break;
+        }
+        let next = b - fb * (b - a) / (fb - fa);
+        (a, fa) = (b, fb);
+        b = next;
+        fb = shoot(b)[1];
+    }
+    let end = shoot(b);
+    (b, [end[2], end[3]])
+}
+
+#[test]
+fn a_strip_pushed_onto_a_drum_wraps_onto_it_where_its_free_curvature_would_exceed_the_drums() {
+    let l = 0.3;
+    // Small deflection: the free part's root moment p a reaches EI/r, so a = EI/(p r); the
+    // strip wraps only when p l > EI/r (the free cantilever's curvature at the clamp would cut
+    // into the drum).
+    let mut errors = Vec::new();
+    for r in [5.0, 10.0] {
+        let a = 0.15;
+        let p = ei() / (a * r);
+        let res = solve(&on_a_drum(l, r, p));
+        let c = contact(&res);
+        let free = l - c.lying.expect("the strip may wrap");
+        errors.push((free / a - 1.0).abs());
+        eprintln!(
+            "r = {r}: free length {free:.9} m, EI/(p r) = {a}, relative {:.2e}",
+            errors[errors.len() - 1]
+        );
+        assert!(c.touching && c.penetration == 0.0, "{c:?}");
+    }
+    assert!(errors[0] < 2e-3 && errors[1] < errors[0] / 3.0, "{errors:?}");
+    // Below the onset nothing wraps: the free cantilever.
+    let short = solve(&on_a_drum(l, 5.0, 0.9 * ei() / (l * 5.0)));
+    assert_eq!(contact(&short).lying, Some(0.0));
+    // Large deflection, on a small drum: the elastica of the free part.
+    let (r, p) = (0.1, 40.0);
+    let res = solve(&on_a_drum(l, r, p));
+    let c = contact(&res);
+    let free = l - c.lying.unwrap();
+    let (a_ref, tip_ref) = drum_reference(l, r, p, free);
+    let tip = [res.probe("tip.x").unwrap(), res.probe("tip.y").unwrap()];
+    eprintln!(
+        "r = {r}, p = {p}: free length {free:.12} against {a_ref:.12} m; tip {tip:?} against {tip_ref:?}"
+    );
+    assert!((free - a_ref).abs() < 1e-9 * l);
+    assert!((tip[0] - tip_ref[0]).abs() < 1e-9 * l && (tip[1] - tip_ref[1]).abs() < 1e-9 * l);
+    // The drum, the clamp and the tip load balance.
+    let clamp = res.reactions.iter().find(|x| x.joint == "clamp").unwrap();
+    let resultant = (clamp.force[0]).hypot(clamp.force[1] - p);
+    assert!((c.force - resultant).abs() < 1e-9 * p, "{} against {resultant}", c.force);
+}
+
+#[test]
+fn along_a_path_the_strip_starts_to_wrap_where_the_free_cantilevers_clamp_moment_reaches_ei_over_r() {
+    use gmsm_mechanism::path::trace_path;
+    use gmsm_mechanism::results::PointKind;
+    let (l, r, p) = (0.3, 0.1, 40.0);
+    let text = on_a_drum(l, r, p) + "[path]\nto = 1.0\n";
+    let model = from_toml(&text, "<drum path>").unwrap_or_else(|e| panic!("{e}"));
+    let path = trace_path(&model, model.path.as_ref().unwrap()).unwrap_or_else(|e| panic!("{e}"));
+    assert!(path.stop.contains("end value"), "{}", path.stop);
+    let onsets: Vec<usize> =
+        (0..path.points.len()).filter(|&k| path.points[k].kind == PointKind::Contact).collect();
+    assert_eq!(onsets.len(), 1);
+    let lambda = path.points[onsets[0]].lambda;
+    // The cantilever without the drum at that load: its clamp moment is the drum's EI/r.
+    let free = solve(&on_a_drum(l, r, lambda * p).replace("wraps = \"drum\"\n", ""));
+    let clamp = free.reactions.iter().find(|x| x.joint == "clamp").unwrap();
+    eprintln!(
+        "wraps from λ = {lambda:.12}: the free clamp moment {:.12} against EI/r {:.12}",
+        clamp.moment,
+        ei() / r
+    );
+    assert!((clamp.moment - ei() / r).abs() < 1e-9 * ei() / r);
+    let end = &path.points[path.points.len() - 1].equilibrium;
+    let direct = solve(&on_a_drum(l, r, p));
+    assert!((end.contacts[0].lying.unwrap() - direct.contacts[0].lying.unwrap()).abs() < 1e-10);
 }

@@ -3,8 +3,10 @@
 //! and every point of a load path).
 
 use crate::equilibrium::Equilibrium;
-use crate::joints::{JointSet, Side, Unilateral};
-use crate::link::{X, Y};
+use crate::joints::{Constraint, EndSlot, JointSet, Side, Unilateral};
+use crate::link::{H, NU, X, Y};
+use nalgebra::Vector2;
+
 use crate::model::{JointKind, Model, Obstacle, Shape};
 use crate::observe::Configuration;
 use crate::observe::{energy, link_shapes, probe_columns, probe_values, reactions};
@@ -64,6 +66,10 @@ fn unilateral_states(
         }
         let joint = &model.joints[e.joint];
         let resting = stop.resting(g);
+        if let (Some(o), Constraint::Component { end, .. }) = (joint.wraps, &stop.gap) {
+            contacts.push(wrap_state(model, eq, joints, (&q0, &q1), (e.joint, end), o, g));
+            continue;
+        }
         if let Some(c) = &e.contact {
             // A contact's gap rests on its lower limit, 0.
             let touching = resting == Side::Lower;
@@ -80,11 +86,7 @@ fn unilateral_states(
                 }
                 None => (None, None),
             };
-            let penetration = (0..profile.points())
-                .map(|k| -c.shape.gap(nalgebra::Point2::new(profile.at(k)[X], profile.at(k)[Y])))
-                .fold(0.0, f64::max);
-            // The touching end itself sits on the surface to rounding.
-            let penetration = if penetration > 1e-9 * c.end.length { penetration } else { 0.0 };
+            let penetration = penetration(eq, &c.end, &c.shape);
             let (mu, friction, slip, sticking) = friction_state(joints, &unilaterals, k, touching, p);
             contacts.push(ContactState {
                 joint: joint.name.clone(),
@@ -113,6 +115,57 @@ fn unilateral_states(
         stops.push(StopState { joint: joint.name.clone(), travel: g - stop.assembly, reaction, at, angular });
     }
     (stops, contacts)
+}
+
+/// How deep the link of `end` reaches into `shape` anywhere along it, m: 0 to rounding (1e-9 of its
+/// length), where a touching end or a lying part sits on the surface.
+fn penetration(eq: &Equilibrium, end: &EndSlot, shape: &Shape) -> f64 {
+    let profile = eq.profile(end.link);
+    let depth = (0..profile.points())
+        .map(|k| -shape.gap(nalgebra::Point2::new(profile.at(k)[X], profile.at(k)[Y])))
+        .fold(0.0, f64::max);
+    if depth > 1e-9 * end.length { depth } else { 0.0 }
+}
+
+/// A clamp's wrap onto obstacle `o` (`wraps`) at free fraction `sigma`, as a contact: the
+/// whole force the obstacle exerts on the wrapped part (its size, N), from that part's balance
+/// between the clamp and the lift-off (`ends`, the joints' end states: the free side's force
+/// there), with its own load; where it leaves the obstacle, and how much of the link lies on it.
+fn wrap_state(
+    model: &Model,
+    eq: &Equilibrium,
+    joints: &JointSet,
+    ends: (&[f64], &[f64]),
+    (joint, end): (usize, &EndSlot),
+    o: usize,
+    sigma: f64,
+) -> ContactState {
+    let props = &crate::equilibrium::ramped_props(model, joints.load_factor())[end.link];
+    let lying = props.lying.expect("a wrapping link lies");
+    let at = |q: &[f64]| Vector2::new(q[H], q[NU]);
+    let free = at(&(if end.at_end { ends.1 } else { ends.0 })[end.offset..]);
+    let clamp = at(eq.profile(end.link).end(end.at_end));
+    let w = crate::link::lying_load(props);
+    let weight = Vector2::new(w[0], w[1]) * ((1.0 - sigma) * props.length);
+    // The wrapped part's balance: the force beyond it less the one before, its load, and the
+    // obstacle's.
+    let force = if end.at_end { free - clamp - weight } else { clamp - free - weight };
+    let q = &(if end.at_end { ends.1 } else { ends.0 })[end.offset..];
+    ContactState {
+        joint: model.joints[joint].name.clone(),
+        obstacle: model.obstacles[o].name.clone(),
+        gap: 0.0,
+        force: force.norm(),
+        point: [q[X], q[Y]],
+        touching: sigma < 1.0,
+        penetration: penetration(eq, end, &model.obstacles[o].at(joints.load_factor())),
+        mu: 0.0,
+        friction: 0.0,
+        slip: 0.0,
+        sticking: false,
+        lying: Some((1.0 - sigma) * props.length),
+        lift_off_u: Some(lying.lift_off_u(sigma)),
+    }
 }
 
 /// The friction at the touching end whose normal row is equation `k` (at `p`), from the

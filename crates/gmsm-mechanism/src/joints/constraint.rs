@@ -9,7 +9,7 @@ use nalgebra::{Point2, Unit, UnitComplex, Vector2};
 
 use crate::model::Shape;
 
-use crate::link::{DE, DPSI, E, H, NU, PSI, X, Y};
+use crate::link::{DE, DPSI, E, H, NU, PSI, X, Y, arc_chord};
 
 /// One link end as seen by the joint equations.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -159,6 +159,35 @@ pub enum Constraint {
         /// 0 for x, 1 for y.
         axis: usize,
     },
+    /// A clamp its link may wrap from onto an obstacle ([`crate::link::Lying`]): component
+    /// `comp` (x, y or ψ) of the end's state (the lift-off's) less the surface's there, at arc
+    /// `±(1 − σ) L` from the clamp point `origin` (`+` from a link's start) along the arc that
+    /// leaves it at `angle` with `curvature`.
+    Wrapped {
+        /// The end.
+        end: EndSlot,
+        /// `X`, `Y` or `PSI`.
+        comp: usize,
+        /// The clamp point.
+        origin: Point2<f64>,
+        /// The link's tangent angle there (towards rising `u`).
+        angle: f64,
+        /// The surface's curvature along the link, 1/m.
+        curvature: f64,
+        /// The free fraction's index in the link state.
+        sigma: usize,
+    },
+    /// `τ (ψ' − L κ)`: how much faster the end's tangent turns towards the obstacle (on the
+    /// side `τ = ±1`, `+` its left) than the surface's (curvature `κ`): positive where the
+    /// link would cut into it.
+    CurvatureExcess {
+        /// The end.
+        end: EndSlot,
+        /// The surface's curvature along the link, 1/m.
+        curvature: f64,
+        /// `+1` where the obstacle is on the link's left, `−1` on its right.
+        side: f64,
+    },
 }
 
 pub(super) fn get(e: &EndSlot, comp: usize, q0: &[f64], q1: &[f64]) -> f64 {
@@ -212,6 +241,17 @@ pub fn eval_constraint(c: &Constraint, q0: &[f64], q1: &[f64]) -> f64 {
             let rotated = UnitComplex::new(*theta) * (end_position(frame, q0, q1) - r);
             (end_position(end, q0, q1) - r)[*axis] - ratio * rotated[*axis]
         }
+        Constraint::Wrapped { end, comp, origin, angle, curvature, sigma } => {
+            let s = -end.sign() * (1.0 - get(end, *sigma, q0, q1)) * end.length;
+            let surface = match *comp {
+                PSI => angle + curvature * s,
+                axis => origin[axis - X] + arc_chord(*angle, *curvature, s)[axis - X],
+            };
+            get(end, *comp, q0, q1) - surface
+        }
+        Constraint::CurvatureExcess { end, curvature, side } => {
+            side * (get(end, DPSI, q0, q1) - curvature * end.length)
+        }
     }
 }
 
@@ -236,7 +276,14 @@ pub(super) fn scale_of(c: &Constraint, ca: f64) -> f64 {
         Constraint::AxialStart { end } => end.length,
         Constraint::AxialEnd { end } => moment(end),
         Constraint::ForceAlong { end, .. } => force(end),
-        Constraint::AngleDiff { .. } => 1.0,
+        Constraint::AngleDiff { .. } | Constraint::CurvatureExcess { .. } => 1.0,
+        Constraint::Wrapped { end, comp, .. } => {
+            if *comp == PSI {
+                1.0
+            } else {
+                end.length
+            }
+        }
         Constraint::OnLine { end, .. }
         | Constraint::Along { end, .. }
         | Constraint::Gap { end, .. }
@@ -261,6 +308,8 @@ pub(super) fn columns_of(n: usize, c: &Constraint) -> Vec<usize> {
         }
         Constraint::ForceAlong { end, .. } => vec![end.col(n, H), end.col(n, NU)],
         Constraint::AngleDiff { end, reference } => vec![end.col(n, PSI), reference.col(n, PSI)],
+        Constraint::Wrapped { end, comp, sigma, .. } => vec![end.col(n, *comp), end.col(n, *sigma)],
+        Constraint::CurvatureExcess { end, .. } => vec![end.col(n, DPSI)],
         Constraint::RigidOffset { end, reference, .. } => {
             vec![
                 end.col(n, X),

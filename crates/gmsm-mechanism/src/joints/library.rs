@@ -424,21 +424,48 @@ impl Builder<'_> {
                 joint: self.joint,
                 label: "contact: where the link lifts off",
                 terms: Vec::new(),
-                stop: Some(Stop {
-                    gap: sigma,
-                    assembly: 1.0,
-                    lower: 0.0,
-                    upper: 1.0,
-                    compliance: 1.0,
-                    held: None,
-                    restitution: 0.0,
-                }),
+                stop: Some(free_fraction_stop(sigma)),
                 contact: None,
                 friction: None,
                 lift_off: true,
             };
             self.out.insert(k + 1, row);
         }
+    }
+
+    /// A clamp its link may wrap from onto the obstacle it sits on (`wraps`, joints/lying.rs):
+    /// its position and angle conditions hold the lift-off on the surface at the arc the
+    /// lying part covers from the clamp, and a stop on the free fraction at 1 whose balance is
+    /// how much faster the link turns towards the obstacle there than the surface: closed
+    /// (nothing wraps) while it turns less, open with the surface's curvature at the lift-off.
+    fn wrap(&mut self) {
+        let (Some(o), true) = (self.model.joints[self.joint].wraps, self.model.lies(self.joint)) else {
+            return;
+        };
+        let end = self.slots[0];
+        let link = &self.model.links[end.link];
+        let (origin, angle) = (link.end_position(end.at_end), link.end_angle(end.at_end));
+        let (curvature, sigma) = (link.props.lying.map_or(0.0, |l| l.curvature), link.props.beam_dim());
+        for e in &mut self.out {
+            let Constraint::Component { comp, .. } = e.constraint else { continue };
+            let label = match comp {
+                X => "wrap: x on the obstacle",
+                Y => "wrap: y on the obstacle",
+                PSI => "wrap: angle along it",
+                _ => continue,
+            };
+            e.constraint = Constraint::Wrapped { end, comp, origin, angle, curvature, sigma };
+            (e.target, e.label) = (Target::constant(0.0), label);
+        }
+        let normal = self.model.obstacles[o].shape.normal(origin);
+        let side = if normal.dot(&Vector2::new(-angle.sin(), angle.cos())) < 0.0 { 1.0 } else { -1.0 };
+        let gap = Constraint::Component { end, comp: sigma, factor: 1.0 };
+        self.push(
+            Constraint::CurvatureExcess { end, curvature, side },
+            Target::constant(0.0),
+            "wrap: where the link leaves the obstacle",
+        );
+        self.out.last_mut().expect("just pushed").stop = Some(free_fraction_stop(gap));
     }
 
     /// With axial stretch, every link also gets `e(0) = 0` at its start and the axial force
@@ -454,6 +481,12 @@ impl Builder<'_> {
             }
         }
     }
+}
+
+/// The stop on a lying link's free fraction `σ` (the state `sigma` reads) at 1: nothing lies
+/// while it is closed.
+fn free_fraction_stop(sigma: Constraint) -> Stop {
+    Stop { gap: sigma, assembly: 1.0, lower: 0.0, upper: 1.0, compliance: 1.0, held: None, restitution: 0.0 }
 }
 
 /// A spring's moment `sign · (k (Δψ − Δψ₀) + c Δψ̇)`.
@@ -594,6 +627,7 @@ fn joint_equations_with(model: &Model, j: usize, lumped: &Lumped) -> Vec<Equatio
     b.lumped_terms();
     b.stops();
     b.contact();
+    b.wrap();
     b.axial();
     b.out
 }
@@ -754,7 +788,8 @@ pub fn check_equation_counts(model: &Model) -> Result<(), CountMismatch> {
 pub fn is_kinematic(c: &Constraint) -> bool {
     match c {
         Constraint::Component { comp, .. } => [X, Y, PSI].contains(comp),
-        Constraint::OnLine { .. }
+        Constraint::Wrapped { .. }
+        | Constraint::OnLine { .. }
         | Constraint::AngleDiff { .. }
         | Constraint::RigidOffset { .. }
         | Constraint::Distance { .. }

@@ -114,32 +114,55 @@ pub fn free_fraction(props: &LinkProps, q: &[f64]) -> f64 {
     q[props.beam_dim()]
 }
 
+/// `∫ t ds` over arc length `s` of an arc of curvature `kappa` leaving at angle `theta`: its
+/// chord, m (along a line, `s t`).
+pub fn arc_chord(theta: f64, kappa: f64, s: f64) -> [f64; 2] {
+    if (kappa * s).abs() > 1e-6 {
+        let ((s0, c0), (s1, c1)) = (theta.sin_cos(), (theta + kappa * s).sin_cos());
+        [(s1 - s0) / kappa, (c0 - c1) / kappa]
+    } else {
+        // The chord of a nearly straight arc, to rounding: along the mean angle, shortened by
+        // (κ s)²/24.
+        let mid = theta + 0.5 * kappa * s;
+        let short = 1.0 - (kappa * s).powi(2) / 24.0;
+        [s * short * mid.cos(), s * short * mid.sin()]
+    }
+}
+
 /// The lying part's load per length along the link `w = Aρ g + f` at a solve's load factor
 /// (the props as the solve ramped them), N/m: its component along the surface is what the
-/// tangential force at the lift-off carries to the end. A pressure acts along the normal,
-/// which the surface takes.
+/// tangential force carries along the lying part (the surface takes the normal one).
 pub fn lying_load(props: &LinkProps) -> [f64; 2] {
     let [gx, gy] = props.gravity;
     [props.rho_a * gx + props.load[0][0], props.rho_a * gy + props.load[0][1]]
 }
 
 /// The link's state at `u` on its lying part, from the lift-off state `q` (free fraction `σ`
-/// in it): on the surface's tangent through the lift-off point, straight, and carrying only
-/// the tangential force `T` there, which changes by `−L t·w` per unit `u` ([`lying_load`]);
-/// with its derivative in `u`.
+/// in it), with its derivative in `u`. The lying part follows the surface: an arc of the
+/// surface's curvature `κ` (straight on a line) tangent at the lift-off, its moment `EI κ`
+/// constant, so it carries no shear: only a tangential force `N`, which its own load `w`
+/// changes by `−w·t` per length ([`lying_load`]).
 pub fn lying_state(props: &LinkProps, lying: Lying, q: &[f64], u: f64) -> (Vec<f64>, Vec<f64>) {
     let sigma = free_fraction(props, q);
-    let (s, c) = q[PSI].sin_cos();
-    let l = props.length;
-    let along = (u - lying.lift_off_u(sigma)) * l;
-    let w = lying_load(props);
-    let rate = -l * (c * w[0] + s * w[1]);
-    let tension = c * q[H] + s * q[NU] + rate * (u - lying.lift_off_u(sigma));
+    let (l, kappa, w) = (props.length, lying.curvature, lying_load(props));
+    let s = (u - lying.lift_off_u(sigma)) * l;
+    let theta = q[PSI];
+    let psi = theta + kappa * s;
+    let (s0, c0) = theta.sin_cos();
+    let (s1, c1) = psi.sin_cos();
+    let chord = arc_chord(theta, kappa, s);
+    let tension = c0 * q[H] + s0 * q[NU] - (w[0] * chord[0] + w[1] * chord[1]);
     let mut state = q.to_vec();
-    state[DPSI] = 0.0;
-    (state[H], state[NU]) = (tension * c, tension * s);
-    (state[X], state[Y]) = (q[X] + along * c, q[Y] + along * s);
+    state[PSI] = psi;
+    state[DPSI] = l * kappa;
+    (state[H], state[NU]) = (tension * c1, tension * s1);
+    (state[X], state[Y]) = (q[X] + chord[0], q[Y] + chord[1]);
     let mut rates = vec![0.0; q.len()];
-    (rates[H], rates[NU], rates[X], rates[Y]) = (rate * c, rate * s, l * c, l * s);
+    let rate = -l * (w[0] * c1 + w[1] * s1);
+    let turn = l * kappa;
+    rates[PSI] = turn;
+    rates[H] = rate * c1 - tension * turn * s1;
+    rates[NU] = rate * s1 + tension * turn * c1;
+    (rates[X], rates[Y]) = (l * c1, l * s1);
     (state, rates)
 }

@@ -214,10 +214,13 @@ impl LinkProps {
 }
 
 /// Which end of a link may lie along the obstacle its joint touches.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Lying {
     /// The end at `u = 1` (else the start, `u = 0`).
     pub at_end: bool,
+    /// The surface's curvature along the link, towards rising `u`, 1/m (0 on a line): the
+    /// lying part's, an arc.
+    pub curvature: f64,
 }
 
 impl Lying {

@@ -201,6 +201,9 @@ pub struct JointSpec {
     /// touch: a point contact, its gap and normal force complementary (and with the obstacle's
     /// friction, Coulomb's law along the surface).
     pub touches: Option<usize>,
+    /// The obstacle a clamped ground joint holds its link on, and which the link may wrap
+    /// onto from there in statics (`wraps`; [`crate::link::Lying`]).
+    pub wraps: Option<usize>,
     /// Newton's coefficient of restitution of its stops' or its contact's impacts in a run
     /// (0: the impact stops the rigid-body motion against the limit; 1: it reverses it whole).
     pub restitution: f64,

@@ -314,55 +314,86 @@ impl Model {
     /// names); `Err` also for a joint that touches nothing.
     pub fn lying_end(&self, j: usize) -> Result<Lying, String> {
         let joint = &self.joints[j];
-        let Some(o) = joint.touches else { return Err("it touches no obstacle".into()) };
         let end = joint.ends[0];
         let p = &self.links[end.link].props;
-        let JointKind::Free { moment, follower, .. } = &joint.kind else {
-            return Err("only a free end lies along an obstacle".into());
+        let (o, free) = match (joint.touches, joint.wraps) {
+            (Some(o), _) => (o, true),
+            (None, Some(o)) => (o, false),
+            _ => return Err("it touches no obstacle".into()),
         };
+        let obstacle = &self.obstacles[o];
         let springs = self.springs.iter().any(|s| s.from == end || s.to == SpringEnd::End(end));
-        let refusal = [
+        let mut refusal = vec![
             (
                 self.analysis.dynamic,
-                "a run keeps an end's point contact (contact along a link is static only)",
+                "contact along a link is static only (a run keeps an end's point contact)",
             ),
-            (
-                !matches!(self.obstacles[o].shape, Shape::Line { .. }),
-                "only a line is flat: a free end cannot lie on a circle (its moment is zero, the circle's curvature is not)",
-            ),
-            (
-                self.obstacles[o].friction > 0.0,
-                "the obstacle has friction (contact along a link is frictionless)",
-            ),
+            (obstacle.friction > 0.0, "the obstacle has friction (contact along a link is frictionless)"),
             (p.rigid, "the link is rigid"),
             (p.stretch, "the link stretches (axial = true)"),
             (p.taper.is_some(), "the link is tapered"),
             (!p.curvature.is_straight(), "the link is curved"),
             (!p.point_loads.is_empty(), "the link carries point loads"),
-            (
-                p.load[0] != p.load[1] || p.pressure[0] != p.pressure[1],
-                "the link's distributed load varies along it",
-            ),
-            (*moment != Load::None || *follower != [0.0; 2], "the end carries a moment or a follower force"),
-            (joint.body.is_some(), "the end carries a body"),
+            (p.load[0] != p.load[1], "the link's distributed load varies along it"),
+            (p.pressure != [0.0; 2], "the link carries a pressure"),
             (springs, "a spring is attached at the end"),
         ];
+        let curvature = if free {
+            let JointKind::Free { moment, follower, .. } = &joint.kind else {
+                return Err("only a free end lies along an obstacle".into());
+            };
+            refusal.extend([
+                (
+                    !matches!(obstacle.shape, Shape::Line { .. }),
+                    "only a line is flat: a free end cannot lie on a circle (its moment is zero, the circle's curvature is not)",
+                ),
+                (*moment != Load::None || *follower != [0.0; 2], "the end carries a moment or a follower force"),
+                (joint.body.is_some(), "the end carries a body"),
+            ]);
+            0.0
+        } else {
+            self.wrap_curvature(j, o)
+        };
         match refusal.iter().find(|(refused, _)| *refused) {
             Some((_, why)) => Err((*why).into()),
-            None => Ok(Lying { at_end: end.at_end }),
+            None => Ok(Lying { at_end: end.at_end, curvature }),
         }
     }
 
-    /// Marks every link whose touching end may lie along its obstacle ([`Self::lying_end`]);
-    /// one end per link (a second touching end of it keeps its point contact).
-    pub(crate) fn assign_lying(&mut self) {
+    /// The curvature along the link (towards rising `u`, 1/m) of the surface of obstacle `o`
+    /// where joint `j` clamps its link on it: 0 on a line, `±1/R` on a circle, positive where
+    /// the circle is on the link's left.
+    fn wrap_curvature(&self, j: usize, o: usize) -> f64 {
+        let end = self.joints[j].ends[0];
+        let link = &self.links[end.link];
+        let Shape::Circle { radius, .. } = self.obstacles[o].shape else { return 0.0 };
+        let normal = self.obstacles[o].shape.normal(link.end_position(end.at_end));
+        let (s, c) = link.end_angle(end.at_end).sin_cos();
+        // The outward normal points to the link's right where the circle is on its left.
+        if normal.dot(&Vector2::new(-s, c)) < 0.0 { 1.0 / radius } else { -1.0 / radius }
+    }
+
+    /// Marks every link whose touching end may lie along its obstacle, or that may wrap onto
+    /// the one its clamp holds it on ([`Self::lying_end`]); one end per link (a second
+    /// touching end of it keeps its point contact). A wrap that cannot be modelled is refused,
+    /// with the joint and why: its link would cross the obstacle unseen.
+    pub(crate) fn assign_lying(&mut self) -> Result<(), (usize, String)> {
         for j in 0..self.joints.len() {
-            let Ok(lying) = self.lying_end(j) else { continue };
+            let lying = match self.lying_end(j) {
+                Ok(lying) => lying,
+                Err(why) if self.joints[j].wraps.is_some() => return Err((j, why)),
+                Err(_) => continue,
+            };
             let props = &mut self.links[self.joints[j].ends[0].link].props;
-            if props.lying.is_none() {
-                props.lying = Some(lying);
+            match props.lying {
+                None => props.lying = Some(lying),
+                Some(_) if self.joints[j].wraps.is_some() => {
+                    return Err((j, "the link's other end lies along an obstacle already".into()));
+                }
+                Some(_) => {}
             }
         }
+        Ok(())
     }
 
     /// The model with every end in point contact: what runs, modes and the stability count
@@ -376,11 +407,16 @@ impl Model {
         std::borrow::Cow::Owned(model)
     }
 
-    /// Whether joint `j`'s end is the lying end of its link.
+    /// Whether joint `j`'s end is the lying end of its link: a touching free end that may lie
+    /// along its obstacle, or a clamp the link may wrap from.
     pub fn lies(&self, j: usize) -> bool {
-        let end = self.joints[j].ends[0];
-        self.joints[j].touches.is_some()
-            && self.links[end.link].props.lying.is_some_and(|l| l.at_end == end.at_end)
-            && matches!(self.joints[j].kind, JointKind::Free { .. })
+        let joint = &self.joints[j];
+        let end = joint.ends[0];
+        let kind_fits = match joint.kind {
+            JointKind::Free { .. } => joint.touches.is_some(),
+            JointKind::Ground { .. } => joint.wraps.is_some(),
+            _ => false,
+        };
+        kind_fits && self.links[end.link].props.lying.is_some_and(|l| l.at_end == end.at_end)
     }
 }

@@ -409,8 +409,9 @@ move = [0.0, 0.05]
 to = 1.0
 "#;
 
-/// A heavy strip lifted off a floor by a clamp, its free end lying along the floor, traced
-/// along a load path (and a peg its other strip's end may touch, for the mutations).
+/// A heavy strip lifted off a floor by a clamp, its free end lying along the floor, and a post
+/// pushed onto the drum its clamp holds it on, traced along a load path (and a peg the post's
+/// end may touch, for the mutations).
 const LYING: &str = r#"
 [scene]
 name = "lying"
@@ -434,7 +435,7 @@ length = 0.3
 material = "steel"
 section = "strip"
 start = [2.0, 0.0]
-angle = 90.0
+angle = 1.5707963267948966
 [[obstacles]]
 name = "floor"
 kind = "line"
@@ -445,6 +446,11 @@ name = "peg"
 kind = "circle"
 center = [2.1, 0.31]
 radius = 0.02
+[[obstacles]]
+name = "drum"
+kind = "circle"
+center = [2.1, 0.0]
+radius = 0.1
 [[joints]]
 name = "lift"
 kind = "ground"
@@ -460,11 +466,12 @@ name = "root"
 kind = "ground"
 ends = ["post.start"]
 rotation = "clamped"
+wraps = "drum"
 [[joints]]
 name = "top"
 kind = "free"
 ends = ["post.end"]
-force = [1.0, 0.0]
+force = [15.0, 0.0]
 [[probes]]
 name = "tip"
 at = "strip.end"

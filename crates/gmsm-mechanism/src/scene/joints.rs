@@ -63,9 +63,14 @@ impl Validator<'_> {
                 ends.push(e);
             }
             let cx = JointContext { table: t, names: &head.ends, ends, links, inputs };
-            let mut touches = None;
+            let (mut touches, mut wraps) = (None, None);
             let kind = match kind {
-                JointDef::Ground(g) => self.ground(&cx, g)?,
+                JointDef::Ground(mut g) => {
+                    let wrapped = g.wraps.take();
+                    let kind = self.ground(&cx, g)?;
+                    wraps = wrapped.map(|o| self.wraps(&cx, &kind, &o, obstacles)).transpose()?;
+                    kind
+                }
                 JointDef::Free(l) => {
                     self.single(&cx, "free")?;
                     touches = l.touches.as_deref().map(|o| self.touches(&cx, o, obstacles)).transpose()?;
@@ -99,6 +104,7 @@ impl Validator<'_> {
                 spring,
                 stops,
                 touches,
+                wraps,
                 restitution,
                 fixed_load: false,
             });
@@ -192,6 +198,57 @@ impl Validator<'_> {
                 cx.names[0], -gap, p.x, p.y
             );
             return Err(self.err(&cx.table, "touches", message));
+        }
+        Ok(k)
+    }
+
+    /// `wraps = "OBSTACLE"` of a clamped ground joint of one end: the obstacle's index; the
+    /// clamp must sit on its surface with the link's tangent along it.
+    fn wraps(
+        &self,
+        cx: &JointContext,
+        kind: &JointKind,
+        name: &str,
+        obstacles: &[Obstacle],
+    ) -> Result<usize, SceneError> {
+        let t = &cx.table;
+        if !matches!(kind, JointKind::Ground { rotation: GroundRotation::Clamped, .. }) || cx.ends.len() != 1
+        {
+            let message = "is for a clamped ground joint of one link end, which holds the link on the obstacle \
+                           it may wrap onto";
+            return Err(self.err(t, "wraps", message));
+        }
+        let Some(k) = obstacles.iter().position(|o| o.name == name) else {
+            let known: Vec<&str> = obstacles.iter().map(|o| o.name.as_str()).collect();
+            let known = if known.is_empty() { "none".into() } else { known.join(", ") };
+            return Err(self.err(t, "wraps", format!("no obstacle \"{name}\" (obstacles: {known})")));
+        };
+        let (e, link) = (cx.ends[0], &cx.links[cx.ends[0].link]);
+        let p = link.end_position(e.at_end);
+        let tol = COINCIDENT * length_scale(cx.links).max(1.0);
+        let shape = &obstacles[k].shape;
+        let gap = shape.gap(p);
+        if gap.abs() > tol {
+            let message = format!(
+                "the clamp at ({}, {}) is {gap:.6e} m off obstacle \"{name}\": put it on the surface",
+                p.x, p.y
+            );
+            return Err(self.err(t, "wraps", message));
+        }
+        let (s, c) = link.end_angle(e.at_end).sin_cos();
+        let across = shape.normal(p).dot(&Vector2::new(c, s));
+        if across.abs() > 1e-9 {
+            let message = format!(
+                "{} leaves the clamp at {:.6} rad to obstacle \"{name}\"'s surface: the link must start along it",
+                cx.names[0],
+                across.asin()
+            );
+            return Err(self.err(t, "wraps", message));
+        }
+        if obstacles[k].is_moved() || obstacles[k].friction > 0.0 {
+            let message =
+                format!("obstacle \"{name}\" is moved or rough: a link wraps onto a fixed, frictionless one");
+            return Err(self.err(t, "wraps", message));
         }
         Ok(k)
     }

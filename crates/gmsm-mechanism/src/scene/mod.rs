@@ -190,7 +190,13 @@ impl Validator<'_> {
         }
         self.topology(&model)?;
         self.tolerance_columns(&model)?;
-        model.assign_lying();
+        model.assign_lying().map_err(|(j, why)| {
+            self.err(
+                format!("joints[{j}] \"{}\"", model.joints[j].name),
+                "wraps",
+                format!("cannot wrap: {why}"),
+            )
+        })?;
         model.warnings = self.warnings(&raw, &model);
         Ok(model)
     }

@@ -345,6 +345,7 @@ pub(super) const JOINT_KINDS: &str = "ground, pin, weld, plate, slider, free";
 pub(super) struct GroundDef {
     pub(super) at: Option<Planar<f64>>,
     pub(super) rotation: Option<GroundRotationDef>,
+    pub(super) wraps: Option<String>,
 }
 
 /// `free`, `pin`, `weld`: applied force and moment only.
