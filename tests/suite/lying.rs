@@ -372,3 +372,34 @@ fn along_a_path_the_strip_starts_to_wrap_where_the_free_cantilevers_clamp_moment
     let direct = solve(&on_a_drum(l, r, p));
     assert!((end.contacts[0].lying.unwrap() - direct.contacts[0].lying.unwrap()).abs() < 1e-10);
 }
+
+#[test]
+fn modes_and_the_stability_count_about_a_lying_link_are_refused_with_the_reason() {
+    let text = lifted(1.5, 0.005, "clamped");
+    let r = solve(&text);
+    let note = r.stability_note.as_deref().unwrap_or_default();
+    assert!(r.unstable.is_none() && note.contains("lies along its obstacle"), "{note}");
+    let model = from_toml(&text, "<lying modes>").unwrap();
+    let e = gmsm_mechanism::modes::natural_modes(&model, 2).map(|_| ()).expect_err("refused").to_string();
+    assert!(e.contains("lies along its obstacle over 9.65"), "{e}");
+    // Where nothing wraps the clamp's modes are the cantilever's.
+    let light = from_toml(&on_a_drum(0.3, 0.1, 1.0), "<drum modes>").unwrap();
+    let plain =
+        from_toml(&on_a_drum(0.3, 0.1, 1.0).replace("wraps = \"drum\"\n", ""), "<cantilever>").unwrap();
+    let (a, b) = (
+        gmsm_mechanism::modes::natural_modes(&light, 2).unwrap(),
+        gmsm_mechanism::modes::natural_modes(&plain, 2).unwrap(),
+    );
+    for (x, y) in a.modes.iter().zip(&b.modes) {
+        assert!((x.omega2 / y.omega2 - 1.0).abs() < 1e-12, "{} against {}", x.omega2, y.omega2);
+    }
+}
+
+#[test]
+fn a_strip_clamped_on_the_floor_itself_keeps_its_tips_point_contact_and_is_warned_of() {
+    // Lifted by nothing, all of it would lie: the tip keeps its point contact, and the weight
+    // sags the strip into the floor between its ends, which the result gives.
+    let r = solve(&lifted(1.5, 0.0, "clamped"));
+    let c = contact(&r);
+    assert!(c.lying.is_none() && c.penetration > 0.1, "{c:?}");
+}

@@ -19,7 +19,13 @@ pub fn solve_static(model: &Model) -> Result<StaticResult, SimError> {
     if model.has_friction() {
         return static_along_path(model, start);
     }
-    let (eq, work, joints) = find_equilibrium(model, false)?;
+    let (eq, work, joints) = match find_equilibrium(model, false) {
+        Ok(found) => found,
+        // A contact that closes or a link that comes to lie under a load too large to ramp in
+        // from the unloaded shape: the load path follows each switch where it happens.
+        Err(e) if model.has_unilaterals() => return static_along_path(model, start).map_err(|_| e),
+        Err(e) => return Err(e),
+    };
     let unstable = if model.analysis.stability {
         unstable_directions(model, ramped_props(model, 1.0), &eq, joints.clone())
     } else {

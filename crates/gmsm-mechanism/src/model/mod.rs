@@ -342,7 +342,11 @@ impl Model {
             let JointKind::Free { moment, follower, .. } = &joint.kind else {
                 return Err("only a free end lies along an obstacle".into());
             };
+            // Its other end on the surface too: the whole link would lie, nothing left to bend.
+            let other = self.links[end.link].end_position(!end.at_end);
+            let on_it = obstacle.shape.gap(other).abs() <= COINCIDENT * length_scale(&self.links).max(1.0);
             refusal.extend([
+                (on_it, "the link's other end is on the obstacle too (all of it would lie there)"),
                 (
                     !matches!(obstacle.shape, Shape::Line { .. }),
                     "only a line is flat: a free end cannot lie on a circle (its moment is zero, the circle's curvature is not)",

@@ -428,7 +428,19 @@ pub fn natural_modes(model: &Model, count: usize) -> Result<ModesResult, SimErro
     if count == 0 {
         return Err(SimError::Setup("ask for at least one mode".into()));
     }
-    // Modes about an end's point contact (contact along a link is static only).
+    // Modes about an end's point contact, or a clamp's without a wrap: contact along a link is
+    // static only, so an equilibrium where part of a link lies has no modes yet.
+    if model.links.iter().any(|l| l.props.lying.is_some()) {
+        let (lying, _, _) = find_equilibrium(model, true)?;
+        if let Some(&(i, sigma)) = lying.lying_links(model).first() {
+            return Err(SimError::Setup(format!(
+                "link \"{}\" lies along its obstacle over {:.6e} m at the equilibrium, and modes about a \
+                 contact along a link are not built yet",
+                model.links[i].name,
+                (1.0 - sigma) * model.links[i].props.length
+            )));
+        }
+    }
     let model = &*model.point_contacts_only();
     if model.has_friction() {
         return Err(SimError::Setup(format!(
