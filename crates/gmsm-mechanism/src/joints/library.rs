@@ -379,7 +379,6 @@ impl Builder<'_> {
                 sigma: p.beam_dim(),
                 weight: p.rho_a * Vector2::from(p.gravity),
                 load: Vector2::from(p.load[0]),
-                pressure: p.pressure[0],
                 fixed: p.fixed,
             }
         });

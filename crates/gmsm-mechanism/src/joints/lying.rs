@@ -27,8 +27,6 @@ pub struct LyingEnd {
     pub weight: Vector2<f64>,
     /// The distributed load per length at full load, N/m.
     pub load: Vector2<f64>,
-    /// The pressure at full load (along the link's left normal), N/m.
-    pub pressure: f64,
     /// Which of them a load path keeps at full value.
     pub fixed: Fixed,
 }
@@ -44,9 +42,7 @@ impl LyingEnd {
         factor: impl Fn(bool) -> f64,
     ) -> Vector2<f64> {
         let sigma = get(end, self.sigma, q0, q1);
-        let (s, c) = get(end, PSI, q0, q1).sin_cos();
-        let w = self.weight * factor(self.fixed.gravity)
-            + (self.load + self.pressure * Vector2::new(-s, c)) * factor(self.fixed.load);
+        let w = self.weight * factor(self.fixed.gravity) + self.load * factor(self.fixed.load);
         w * ((1.0 - sigma) * end.length)
     }
 }

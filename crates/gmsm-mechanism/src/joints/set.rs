@@ -327,7 +327,7 @@ impl JointSet {
                 let partner = if c.normal { k - 1 } else { k + 1 };
                 let mut merged = [columns[k].clone(), columns[partner].clone()].concat();
                 if let Some(l) = &c.lying {
-                    merged.extend([c.end.col(n, l.sigma), c.end.col(n, PSI)]);
+                    merged.push(c.end.col(n, l.sigma));
                 }
                 merged.sort_unstable();
                 merged.dedup();
