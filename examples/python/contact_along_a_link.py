@@ -1,16 +1,18 @@
 """Contact along a link (docs/guides/bodies-and-drives.md): a strip lifted off a floor, and a
 strip wrapped onto a drum.
 
-A steel strip 1.5 m x 20 x 1 mm lies on a rigid floor; a clamp lifts one end by h. The part near
-the free end stays flat on the floor and the rest is a beam leaving it tangentially, without a
-moment, where its weight q per length lets it: (72 EI h / q)^(1/4) from the lift at small
-deflection (a pin instead of the clamp: 24 in place of 72). The lift carries the weight of part
-of the free length; the floor the rest, some of it as a line force at the lift-off point.
+The shipped strip_lift_off: a steel strip 1.5 m x 20 x 1 mm lies on a rigid floor, and a clamp
+lifts one end by h. The part near the free end stays flat on the floor and the rest is a beam
+leaving it tangentially, without a moment, where its weight q per length lets it:
+(72 EI h / q)^(1/4) from the lift at small deflection (with a pin instead of the clamp, 24 in
+place of 72). The lift carries the weight of part of the free length; the floor the rest, some
+of it as a line force at the lift-off point.
 
-The same strip, 0.3 m long, is clamped on top of a drum of radius R and pushed down at its tip
-by P: it wraps onto the drum from the clamp, leaving it where the free part's moment reaches
-EI/R, about EI/(P R) from the tip at small deflection. Along a load path it starts to wrap
-where the free cantilever's clamp moment reaches EI/R.
+The shipped strip_on_drum: the same strip, 0.3 m long, is clamped on top of a drum of radius
+R = 0.1 m and pushed down at its tip by up to P = 40 N. It wraps onto the drum from the clamp
+and leaves it where the free part's moment has come down to EI/R: about EI/(P R) from the tip
+at small deflection (on this small drum the free part bends far more, and is longer). Along the
+load path it starts to wrap where the free cantilever's clamp moment reaches EI/R.
 
 With matplotlib, the lifted strips (contact_along_a_link.png).
 
@@ -22,76 +24,11 @@ import gmsm
 E, B, T, RHO, G = 210e9, 0.02, 0.001, 7850.0, 9.81
 EI, Q = E * B * T**3 / 12, RHO * B * T * G
 
-HEAD = f"""
-[scene]
-name = "strip"
-[analysis]
-kind = "static"
-{{gravity}}
-[materials.steel]
-E = {E}
-rho = {RHO}
-[sections.strip]
-rectangle = {{{{ b = {B}, t = {T} }}}}
-"""
-
 
 def lifted(h, rotation="clamped"):
-    """The strip lifted h at its start by a ground joint, its end free on the floor."""
-    return HEAD.format(gravity=f"gravity = [0.0, -{G}]") + f"""
-[[links]]
-name = "strip"
-length = 1.5
-material = "steel"
-section = "strip"
-start = [0.0, {h}]
-[[obstacles]]
-name = "floor"
-kind = "line"
-point = [0.0, 0.0]
-normal = [0.0, 1.0]
-[[joints]]
-name = "lift"
-kind = "ground"
-ends = ["strip.start"]
-rotation = "{rotation}"
-[[joints]]
-name = "tip"
-kind = "free"
-ends = ["strip.end"]
-touches = "floor"
-"""
-
-
-def on_a_drum(radius, push):
-    """The strip 0.3 m long clamped on top of a drum, pushed down at its tip."""
-    return HEAD.format(gravity="") + f"""
-[[links]]
-name = "strip"
-length = 0.3
-material = "steel"
-section = "strip"
-start = [0.0, 0.0]
-[[obstacles]]
-name = "drum"
-kind = "circle"
-center = [0.0, -{radius}]
-radius = {radius}
-[[joints]]
-name = "clamp"
-kind = "ground"
-ends = ["strip.start"]
-rotation = "clamped"
-wraps = "drum"
-[[joints]]
-name = "tip"
-kind = "free"
-ends = ["strip.end"]
-force = [0.0, -{push}]
-[path]
-to = 1.0
-max_step = 0.05
-"""
+    """The shipped strip_lift_off, lifted h at its start by a ground joint of `rotation`."""
+    values = {"links.strip.start": [0.0, h], "joints.lift.rotation": rotation}
+    return gmsm.Scene.builtin("strip_lift_off").with_values(values)
 
 
 def main():
@@ -99,7 +36,7 @@ def main():
     shapes = []
     for rotation, k in (("clamped", 72), ("pinned", 24)):
         for h in (0.002, 0.01, 0.05, 0.2):
-            res = gmsm.solve_static(gmsm.Scene.from_toml(lifted(h, rotation)))
+            res = gmsm.solve_static(lifted(h, rotation))
             c = res.contacts["tip"]
             free = 1.5 - c["lying"]
             theory = (k * EI * h / Q) ** 0.25
@@ -113,7 +50,7 @@ def main():
                 shapes.append((h, res.shape("strip")))
 
     radius, push = 0.1, 40.0
-    path = gmsm.path(gmsm.Scene.from_toml(on_a_drum(radius, push)))
+    path = gmsm.path(gmsm.Scene.builtin("strip_on_drum").with_values({"path.max_step": 0.05}))
     onset = next(e["index"] for e in path.events if e["kind"] == "contact")
     print(f"\non a drum of radius {radius} m the strip starts to wrap at P = {path['lambda'][onset] * push:.4f} N")
     print("  P N      wrapped m   free length m   EI/(P R) m (small deflection)")

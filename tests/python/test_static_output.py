@@ -203,45 +203,12 @@ def test_friction_holds_a_pressed_tip_where_it_touched_and_reports_its_force():
         gmsm.modes(gmsm.Scene.from_toml(text), count=1)
 
 
-LIFTED_STRIP = """
-[scene]
-name = "lifted"
-[analysis]
-kind = "static"
-gravity = [0.0, -9.81]
-[materials.steel]
-E = 210e9
-rho = 7850.0
-[sections.strip]
-rectangle = { b = 0.02, t = 0.001 }
-[[links]]
-name = "strip"
-length = 1.5
-material = "steel"
-section = "strip"
-start = [0.0, 0.002]
-[[obstacles]]
-name = "floor"
-kind = "line"
-point = [0.0, 0.0]
-normal = [0.0, 1.0]
-[[joints]]
-name = "lift"
-kind = "ground"
-ends = ["strip.start"]
-rotation = "clamped"
-[[joints]]
-name = "tip"
-kind = "free"
-ends = ["strip.end"]
-touches = "floor"
-"""
-
 
 def test_a_strip_lifted_off_a_floor_lies_along_it_from_where_it_leaves_it(tmp_path):
     import gmsm.plot
 
-    r = gmsm.solve_static(gmsm.Scene.from_toml(LIFTED_STRIP))
+    scene = gmsm.Scene.builtin("strip_lift_off").with_values({"links.strip.start": [0.0, 0.002]})
+    r = gmsm.solve_static(scene)
     c = r.contacts["tip"]
     assert c["touching"] and r["tip.lying"] == c["lying"]
     # Lifted 2 mm by a clamp: it leaves the floor (72 EI h / q)^(1/4) from the lift.
@@ -258,17 +225,14 @@ def test_a_strip_lifted_off_a_floor_lies_along_it_from_where_it_leaves_it(tmp_pa
 
 
 def test_a_strip_clamped_on_a_drum_wraps_onto_it_under_a_tip_force():
-    text = (
-        LIFTED_STRIP.replace("length = 1.5", "length = 0.3")
-        .replace("start = [0.0, 0.002]", "start = [0.0, 0.0]")
-        .replace('gravity = [0.0, -9.81]\n', "")
-        .replace('rotation = "clamped"', 'rotation = "clamped"\nwraps = "drum"')
-        .replace('touches = "floor"', "force = [0.0, -0.4666666666666667]")
-        .replace('name = "floor"\nkind = "line"\npoint = [0.0, 0.0]\nnormal = [0.0, 1.0]',
-                 'name = "drum"\nkind = "circle"\ncenter = [0.0, -5.0]\nradius = 5.0')
-    )
-    r = gmsm.solve_static(gmsm.Scene.from_toml(text))
-    c = r.contacts["lift"]
-    # At small deflection the free part's root moment P a reaches EI/R: a = EI/(P R) = 0.15 m.
+    # A drum of 5 m and a push of EI/(a R): at small deflection the free part's root moment
+    # P a reaches EI/R with a = 0.15 m.
+    values = {
+        "obstacles.drum.center": [0.0, -5.0],
+        "obstacles.drum.radius": 5.0,
+        "joints.tip.force": [0.0, -0.4666666666666667],
+    }
+    r = gmsm.solve_static(gmsm.Scene.builtin("strip_on_drum").with_values(values))
+    c = r.contacts["clamp"]
     assert c["touching"] and 0.3 - c["lying"] == pytest.approx(0.15, rel=1e-3)
-    assert r["lift.lying"] == c["lying"] and c["lift_off_u"] == pytest.approx(c["lying"] / 0.3, rel=1e-12)
+    assert r["clamp.lying"] == c["lying"] and c["lift_off_u"] == pytest.approx(c["lying"] / 0.3, rel=1e-12)

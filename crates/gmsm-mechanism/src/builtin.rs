@@ -25,6 +25,8 @@ pub const SCENES: &[(&str, &str)] = &[
     ("finger_stop", include_str!("../../../scenes/finger_stop.toml")),
     ("gripper_grasp", include_str!("../../../scenes/gripper_grasp.toml")),
     ("pendulum_wall", include_str!("../../../scenes/pendulum_wall.toml")),
+    ("strip_lift_off", include_str!("../../../scenes/strip_lift_off.toml")),
+    ("strip_on_drum", include_str!("../../../scenes/strip_on_drum.toml")),
 ];
 
 /// The TOML text of a shipped scene.

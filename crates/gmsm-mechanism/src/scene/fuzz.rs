@@ -207,7 +207,6 @@ fn fuzz(part: u64) {
         ("floating", FLOATING),
         ("stops", STOPS),
         ("impacts", IMPACTS),
-        ("lying", LYING),
         ("tolerance", tolerance.as_str()),
         ("extrapolated", extrapolated.as_str()),
         ("extrapolated_to_tolerance", extrapolated_to.as_str()),
@@ -405,77 +404,6 @@ kind = "circle"
 center = [0.2, -0.1]
 radius = 0.01
 move = [0.0, 0.05]
-[path]
-to = 1.0
-"#;
-
-/// A heavy strip lifted off a floor by a clamp, its free end lying along the floor, and a post
-/// pushed onto the drum its clamp holds it on, traced along a load path (and a peg the post's
-/// end may touch, for the mutations).
-const LYING: &str = r#"
-[scene]
-name = "lying"
-[analysis]
-kind = "static"
-gravity = [0.0, -9.81]
-[materials.steel]
-E = 210e9
-rho = 7850.0
-[sections.strip]
-rectangle = { b = 0.02, t = 0.001 }
-[[links]]
-name = "strip"
-length = 1.5
-material = "steel"
-section = "strip"
-start = [0.0, 0.005]
-[[links]]
-name = "post"
-length = 0.3
-material = "steel"
-section = "strip"
-start = [2.0, 0.0]
-angle = 1.5707963267948966
-[[obstacles]]
-name = "floor"
-kind = "line"
-point = [0.0, 0.0]
-normal = [0.0, 1.0]
-[[obstacles]]
-name = "peg"
-kind = "circle"
-center = [2.1, 0.31]
-radius = 0.02
-[[obstacles]]
-name = "drum"
-kind = "circle"
-center = [2.1, 0.0]
-radius = 0.1
-[[joints]]
-name = "lift"
-kind = "ground"
-ends = ["strip.start"]
-rotation = "clamped"
-[[joints]]
-name = "tip"
-kind = "free"
-ends = ["strip.end"]
-touches = "floor"
-[[joints]]
-name = "root"
-kind = "ground"
-ends = ["post.start"]
-rotation = "clamped"
-wraps = "drum"
-[[joints]]
-name = "top"
-kind = "free"
-ends = ["post.end"]
-force = [15.0, 0.0]
-[[probes]]
-name = "tip"
-at = "strip.end"
-quantities = ["x", "y", "psi"]
 [path]
 to = 1.0
 "#;
