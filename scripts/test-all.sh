@@ -32,7 +32,24 @@ phase() {
 phase "cargo fmt --check"
 cargo fmt --all --check
 phase "cargo clippy"
-cargo clippy --workspace --all-targets --quiet -- -D warnings
+lint() { cargo clippy --workspace --all-targets --quiet -- -D warnings; }
+# Cargo caches its probe of the compiler in target/.rustc_info.json, a failed probe too
+# (rust-clippy#12623). On fresh clones that had just built the main job with rustc, clippy's
+# probe has now and then failed, reading a compiler warning's text as its input, and then every
+# later clippy fails at once. That failure is the toolchain's, not the code's: the cache goes
+# and clippy runs once more; any other failure stops here.
+if ! lint_output=$(lint 2>&1); then
+    if ! grep -q "to learn about target-specific information" <<<"$lint_output"; then
+        printf '%s\n' "$lint_output"
+        exit 1
+    fi
+    printf '%s\n' "$lint_output" | head -4
+    echo "clippy's probe of the compiler failed (above); target/.rustc_info.json removed, linting again"
+    rm -f target/.rustc_info.json
+    lint
+else
+    [ -z "$lint_output" ] || printf '%s\n' "$lint_output"
+fi
 phase "source layout"
 python3 scripts/check_layout.py
 
