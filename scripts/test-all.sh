@@ -33,23 +33,25 @@ phase "cargo fmt --check"
 cargo fmt --all --check
 phase "cargo clippy"
 lint() { cargo clippy --workspace --all-targets --quiet -- -D warnings; }
-# Cargo caches its probe of the compiler in target/.rustc_info.json, a failed probe too
-# (rust-clippy#12623). On fresh clones that had just built the main job with rustc, clippy's
-# probe has now and then failed, reading a compiler warning's text as its input, and then every
-# later clippy fails at once. That failure is the toolchain's, not the code's: the cache goes
-# and clippy runs once more; any other failure stops here.
-if ! lint_output=$(lint 2>&1); then
-    if ! grep -q "to learn about target-specific information" <<<"$lint_output"; then
+# On fresh clones that had just built the main job, clippy-driver's probe of the compiler
+# (`rustc - --print=cfg ...`, which cargo caches in target/.rustc_info.json, a failure too:
+# rust-clippy#12623) has failed for a few minutes, reading another compiler's diagnostic text as
+# its input, even when run by hand with its input from /dev/null; then it passes. That failure
+# is the toolchain's, not the code's: the cache goes and clippy runs again, up to six times half
+# a minute apart. Any other failure stops here.
+for attempt in 1 2 3 4 5 6 7; do
+    if lint_output=$(lint 2>&1); then
+        [ -z "$lint_output" ] || printf '%s\n' "$lint_output"
+        break
+    fi
+    if [ "$attempt" = 7 ] || ! grep -q "to learn about target-specific information" <<<"$lint_output"; then
         printf '%s\n' "$lint_output"
         exit 1
     fi
-    printf '%s\n' "$lint_output" | head -4
-    echo "clippy's probe of the compiler failed (above); target/.rustc_info.json removed, linting again"
+    echo "clippy's probe of the compiler failed (attempt $attempt): target/.rustc_info.json removed, linting again in 30 s"
     rm -f target/.rustc_info.json
-    lint
-else
-    [ -z "$lint_output" ] || printf '%s\n' "$lint_output"
-fi
+    sleep 30
+done
 phase "source layout"
 python3 scripts/check_layout.py
 
