@@ -8,7 +8,7 @@ use gmsm_core::{Error as CoreError, MultipleShooting, Newton, NewtonOptions};
 use crate::error::SimError;
 use crate::grid::{Grid, LinkProfile, initial_unknowns, march_profiles, resample};
 use crate::joints::{JointSet, Side, Stop, moving_joints, rigid_mobility};
-use crate::link::{LinkProps, LinkSystem, PointLoad, build_link};
+use crate::link::{LinkProps, LinkSystem, PointLoad, build_link, free_fraction};
 use crate::model::{DEFAULT_STATIC_SUBINTERVALS, Model, Subintervals};
 use crate::observe::{Configuration, LinkVelocity};
 
@@ -182,7 +182,7 @@ impl Equilibrium {
             .filter_map(|(i, l)| {
                 let lying = l.props.lying?;
                 let q = if lying.at_end { &q1 } else { &q0 };
-                let sigma = q[offsets[i] + l.props.beam_dim()];
+                let sigma = free_fraction(&l.props, &q[offsets[i]..]);
                 (sigma < 1.0).then_some((i, sigma))
             })
             .collect()

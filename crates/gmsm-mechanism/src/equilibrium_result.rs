@@ -4,7 +4,7 @@
 
 use crate::equilibrium::Equilibrium;
 use crate::joints::{Constraint, EndSlot, JointSet, Side, Unilateral};
-use crate::link::{H, NU, X, Y};
+use crate::link::{H, NU, X, Y, lying_length, lying_load};
 use nalgebra::Vector2;
 
 use crate::model::{JointKind, Model, Obstacle, Shape};
@@ -82,7 +82,7 @@ fn unilateral_states(
                 Some(u) => {
                     let props = &model.links[c.end.link].props;
                     let lying = props.lying.expect("a lying contact's link lies");
-                    (Some((1.0 - u.g) * props.length), Some(lying.lift_off_u(u.g)))
+                    (Some(lying_length(props, u.g)), Some(lying.lift_off_u(u.g)))
                 }
                 None => (None, None),
             };
@@ -142,15 +142,14 @@ fn wrap_state(
 ) -> ContactState {
     let props = &crate::equilibrium::ramped_props(model, joints.load_factor())[end.link];
     let lying = props.lying.expect("a wrapping link lies");
+    // The lift-off, where the joint equations read the clamp's end.
+    let q = &(if end.at_end { ends.1 } else { ends.0 })[end.offset..];
     let at = |q: &[f64]| Vector2::new(q[H], q[NU]);
-    let free = at(&(if end.at_end { ends.1 } else { ends.0 })[end.offset..]);
-    let clamp = at(eq.profile(end.link).end(end.at_end));
-    let w = crate::link::lying_load(props);
-    let weight = Vector2::new(w[0], w[1]) * ((1.0 - sigma) * props.length);
+    let (free, clamp) = (at(q), at(eq.profile(end.link).end(end.at_end)));
+    let weight = Vector2::from(lying_load(props)) * lying_length(props, sigma);
     // The wrapped part's balance: the force beyond it less the one before, its load, and the
     // obstacle's.
     let force = if end.at_end { free - clamp - weight } else { clamp - free - weight };
-    let q = &(if end.at_end { ends.1 } else { ends.0 })[end.offset..];
     ContactState {
         joint: model.joints[joint].name.clone(),
         obstacle: model.obstacles[o].name.clone(),
@@ -163,7 +162,7 @@ fn wrap_state(
         friction: 0.0,
         slip: 0.0,
         sticking: false,
-        lying: Some((1.0 - sigma) * props.length),
+        lying: Some(lying_length(props, sigma)),
         lift_off_u: Some(lying.lift_off_u(sigma)),
     }
 }

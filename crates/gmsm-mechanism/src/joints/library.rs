@@ -8,9 +8,7 @@ use super::lumped::{
 };
 use super::lying::LyingEnd;
 use super::set::{ContactRow, Equation, Friction, JointSet, Stop, Target};
-use crate::link::{DPSI, H, NU, PSI, X, Y};
-use nalgebra::Vector2;
-
+use crate::link::{DPSI, H, NU, PSI, X, Y, lying_load_parts};
 use crate::model::{
     COINCIDENT, EndRef, GroundRotation, Hold, JointKind, Load, Model, PlateRotation, SliderRotation,
     SpringEnd, length_scale, offsets_from_first,
@@ -375,12 +373,8 @@ impl Builder<'_> {
         let force_unit = end.ei / (end.length * end.length);
         let lying = self.model.lies(self.joint).then(|| {
             let p = &self.model.links[end.link].props;
-            LyingEnd {
-                sigma: p.beam_dim(),
-                weight: p.rho_a * Vector2::from(p.gravity),
-                load: Vector2::from(p.load[0]),
-                fixed: p.fixed,
-            }
+            let [weight, load] = lying_load_parts(p);
+            LyingEnd { sigma: p.beam_dim(), weight: weight.into(), load: load.into(), fixed: p.fixed }
         });
         let mut normal_row = None;
         for (k, e) in self.out.iter_mut().enumerate() {
@@ -456,8 +450,7 @@ impl Builder<'_> {
             e.constraint = Constraint::Wrapped { end, comp, origin, angle, curvature, sigma };
             (e.target, e.label) = (Target::constant(0.0), label);
         }
-        let normal = self.model.obstacles[o].shape.normal(origin);
-        let side = if normal.dot(&Vector2::new(-angle.sin(), angle.cos())) < 0.0 { 1.0 } else { -1.0 };
+        let side = self.model.wrap_side(self.joint, o);
         let gap = Constraint::Component { end, comp: sigma, factor: 1.0 };
         self.push(
             Constraint::CurvatureExcess { end, curvature, side },

@@ -1,5 +1,5 @@
-//! A link whose end lies along a flat obstacle: the part next to that end rests on the surface,
-//! straight, and only the rest of the link (its free part) bends.
+//! A link whose end lies along an obstacle (a free end on a flat, or a clamp's wrap): the part
+//! next to that end rests on the surface, and only the rest of the link (its free part) bends.
 //!
 //! Where the free part leaves the surface (the lift-off point) is an unknown of the solve: the
 //! free fraction `σ` of the link's length, one more state of the link that the march carries
@@ -13,16 +13,16 @@
 //!
 //! and the Jacobian gains the column `∂(σ f)/∂σ = f` (a link admitted here is uniform along its
 //! length, so `f` does not depend on `u` itself). The joint equations then read the lift-off
-//! state where they read the end's: the surface's tangent and zero curvature there, and the
-//! lying part's load passed along it (joints/set.rs). After the solve `grid::resample` puts the
-//! solution back on the link's own grid, the lying part from its closed form: straight along the
-//! surface, carrying only a tangential force that its own load changes linearly.
+//! state where they read the end's: the surface's tangent and curvature there, and the lying
+//! part's load passed along it (joints/lying.rs). After the solve `grid::resample` puts the
+//! solution back on the link's own grid, the lying part from its closed form ([`lying_state`]):
+//! along the surface, carrying only a tangential force that its own load changes.
 //!
 //! Only statics and load paths use it: runs and modes keep the end's point contact
 //! ([`crate::model::Model::point_contacts_only`]), and the stability count is taken only where
 //! nothing lies.
 
-use gmsm_core::{OdeSystem, TangentProduct};
+use gmsm_core::OdeSystem;
 
 use super::layout::{DPSI, H, NU, PSI, X, Y};
 use super::props::{LinkProps, Lying};
@@ -65,17 +65,6 @@ impl OdeSystem for LyingLink {
                 jac[i * m + j] = sigma * inner[i * n + j];
             }
             jac[i * m + n] = f[i];
-        }
-    }
-
-    fn rhs_and_tangent(&self, v: f64, q: &[f64], dq: &mut [f64], t: TangentProduct<'_>) {
-        let m = self.dim();
-        self.rhs(v, q, dq);
-        self.jacobian(v, q, &mut t.scratch[..m * m]);
-        for i in 0..m {
-            for k in 0..m {
-                t.out[i * m + k] = (0..m).map(|j| t.scratch[i * m + j] * t.phi[j * m + k]).sum();
-            }
         }
     }
 
@@ -129,12 +118,24 @@ pub fn arc_chord(theta: f64, kappa: f64, s: f64) -> [f64; 2] {
     }
 }
 
+/// The two parts of the lying part's load per length along the link, N/m: its weight `Aρ g`
+/// and its distributed load `f` (uniform on a link that may lie), as `props` give them.
+pub fn lying_load_parts(props: &LinkProps) -> [[f64; 2]; 2] {
+    let [gx, gy] = props.gravity;
+    [[props.rho_a * gx, props.rho_a * gy], props.load[0]]
+}
+
 /// The lying part's load per length along the link `w = Aρ g + f` at a solve's load factor
 /// (the props as the solve ramped them), N/m: its component along the surface is what the
 /// tangential force carries along the lying part (the surface takes the normal one).
 pub fn lying_load(props: &LinkProps) -> [f64; 2] {
-    let [gx, gy] = props.gravity;
-    [props.rho_a * gx + props.load[0][0], props.rho_a * gy + props.load[0][1]]
+    let [weight, load] = lying_load_parts(props);
+    [weight[0] + load[0], weight[1] + load[1]]
+}
+
+/// How much of a lying link lies on its obstacle at free fraction `sigma`, m.
+pub fn lying_length(props: &LinkProps, sigma: f64) -> f64 {
+    (1.0 - sigma) * props.length
 }
 
 /// The link's state at `u` on its lying part, from the lift-off state `q` (free fraction `σ`

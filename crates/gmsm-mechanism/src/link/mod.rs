@@ -46,7 +46,7 @@ mod shifted;
 mod system;
 
 pub use self::layout::{DE, DPSI, E, H, NU, PSI, X, Y};
-pub use self::lying::{arc_chord, free_fraction, lying_load, lying_state};
+pub use self::lying::{arc_chord, free_fraction, lying_length, lying_load, lying_load_parts, lying_state};
 pub use self::ode::{Link, build_link};
 pub use self::props::{Fibre, Fixed, LinkProps, Lying, PointLoad, Taper};
 pub use self::system::{InertiaTerms, LinkSystem};

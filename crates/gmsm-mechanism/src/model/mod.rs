@@ -366,15 +366,23 @@ impl Model {
 
     /// The curvature along the link (towards rising `u`, 1/m) of the surface of obstacle `o`
     /// where joint `j` clamps its link on it: 0 on a line, `±1/R` on a circle, positive where
-    /// the circle is on the link's left.
+    /// the circle is on the link's left ([`Self::wrap_side`]).
     fn wrap_curvature(&self, j: usize, o: usize) -> f64 {
+        match self.obstacles[o].shape {
+            Shape::Circle { radius, .. } => self.wrap_side(j, o) / radius,
+            Shape::Line { .. } => 0.0,
+        }
+    }
+
+    /// On which side of its link, towards rising `u`, obstacle `o` lies where joint `j` clamps
+    /// the link on it: `+1` on the left, `−1` on the right.
+    pub(crate) fn wrap_side(&self, j: usize, o: usize) -> f64 {
         let end = self.joints[j].ends[0];
         let link = &self.links[end.link];
-        let Shape::Circle { radius, .. } = self.obstacles[o].shape else { return 0.0 };
         let normal = self.obstacles[o].shape.normal(link.end_position(end.at_end));
         let (s, c) = link.end_angle(end.at_end).sin_cos();
-        // The outward normal points to the link's right where the circle is on its left.
-        if normal.dot(&Vector2::new(-s, c)) < 0.0 { 1.0 / radius } else { -1.0 / radius }
+        // The outward normal points to the link's right where the obstacle is on its left.
+        if normal.dot(&Vector2::new(-s, c)) < 0.0 { 1.0 } else { -1.0 }
     }
 
     /// Marks every link whose touching end may lie along its obstacle, or that may wrap onto

@@ -437,7 +437,7 @@ pub fn natural_modes(model: &Model, count: usize) -> Result<ModesResult, SimErro
                 "link \"{}\" lies along its obstacle over {:.6e} m at the equilibrium, and modes about a \
                  contact along a link are not built yet",
                 model.links[i].name,
-                (1.0 - sigma) * model.links[i].props.length
+                crate::link::lying_length(&model.links[i].props, sigma)
             )));
         }
     }

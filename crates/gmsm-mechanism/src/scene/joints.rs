@@ -182,14 +182,7 @@ impl Validator<'_> {
     /// `touches = "OBSTACLE"` of a free joint: the obstacle's index; the end must start on its
     /// free side.
     fn touches(&self, cx: &JointContext, name: &str, obstacles: &[Obstacle]) -> Result<usize, SceneError> {
-        let Some(k) = obstacles.iter().position(|o| o.name == name) else {
-            let known: Vec<&str> = obstacles.iter().map(|o| o.name.as_str()).collect();
-            let message = format!(
-                "no obstacle \"{name}\" (obstacles: {})",
-                if known.is_empty() { "none".into() } else { known.join(", ") }
-            );
-            return Err(self.err(&cx.table, "touches", message));
-        };
+        let k = self.obstacle(cx, "touches", name, obstacles)?;
         let p = cx.links[cx.ends[0].link].end_position(cx.ends[0].at_end);
         let gap = obstacles[k].shape.gap(p);
         if gap < -COINCIDENT * length_scale(cx.links).max(1.0) {
@@ -200,6 +193,21 @@ impl Validator<'_> {
             return Err(self.err(&cx.table, "touches", message));
         }
         Ok(k)
+    }
+
+    /// The index of the obstacle `name` that field `key` names; the error lists the obstacles.
+    fn obstacle(
+        &self,
+        cx: &JointContext,
+        key: &str,
+        name: &str,
+        obstacles: &[Obstacle],
+    ) -> Result<usize, SceneError> {
+        obstacles.iter().position(|o| o.name == name).ok_or_else(|| {
+            let known: Vec<&str> = obstacles.iter().map(|o| o.name.as_str()).collect();
+            let known = if known.is_empty() { "none".into() } else { known.join(", ") };
+            self.err(&cx.table, key, format!("no obstacle \"{name}\" (obstacles: {known})"))
+        })
     }
 
     /// `wraps = "OBSTACLE"` of a clamped ground joint of one end: the obstacle's index; the
@@ -218,11 +226,7 @@ impl Validator<'_> {
                            it may wrap onto";
             return Err(self.err(t, "wraps", message));
         }
-        let Some(k) = obstacles.iter().position(|o| o.name == name) else {
-            let known: Vec<&str> = obstacles.iter().map(|o| o.name.as_str()).collect();
-            let known = if known.is_empty() { "none".into() } else { known.join(", ") };
-            return Err(self.err(t, "wraps", format!("no obstacle \"{name}\" (obstacles: {known})")));
-        };
+        let k = self.obstacle(cx, "wraps", name, obstacles)?;
         let (e, link) = (cx.ends[0], &cx.links[cx.ends[0].link]);
         let p = link.end_position(e.at_end);
         let tol = COINCIDENT * length_scale(cx.links).max(1.0);
